@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(curvature_atlas VERSION 0.1.0 LANGUAGES CXX)
+
+# The folder layout is the architecture: core (model, integrators, indicators,
+# balance) knows nothing of the sweep; the sweep knows nothing of GL; atlas/
+# is the command line only.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ATLAS_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(ATLAS_TESTS "Build the GoogleTest suites" ON)
+option(ATLAS_BENCHMARKS "Build the Google Benchmark executables" ON)
+
+# Results must be bitwise reproducible across thread counts, ranks and
+# resumes: no contraction into FMA, no fast-math, baseline ISA.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(ATLAS_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(tomlplusplus 3.3 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(PNG 1.6 REQUIRED)
+find_package(Freetype REQUIRED)
+find_package(Threads REQUIRED)
+
+find_package(MPI COMPONENTS CXX)
+include(CMakeDependentOption)
+cmake_dependent_option(ATLAS_MPI "Spread sweep tiles over MPI ranks" ON "MPI_CXX_FOUND" OFF)
+
+add_subdirectory(core)
+add_subdirectory(sweep)
+add_subdirectory(render)
+add_subdirectory(atlas)
+
+if(ATLAS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ATLAS_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,101 @@
+// Integrators of the Euler–Poisson flow behind one interface.
+//
+// The interface models Boost.Odeint's stepper concept: `order()` and
+// `do_step(system, x, t, dt)`, where the system is the Body and x is an Orbit:
+// the state (Ω, Γ), optionally the attitude quaternion, and any number of
+// tangent vectors δx. Every integrator propagates the tangent vectors by the
+// exact derivative of its own discrete map: for the Runge–Kutta methods that
+// is the variational equation δx' = J(x) δx integrated by the same stages;
+// for the Lie–Poisson splitting it is the product of the substeps' exact
+// derivatives (as symplectic N-body codes do for MEGNO).
+//
+//   atlas::IntegratorOptions options;          // lie_poisson4, dt = 0.01
+//   options.name = "dopri5";
+//   std::string error;
+//   auto integrator = atlas::MakeIntegrator(options, &error);
+//   atlas::Orbit orbit(x0, /*num_tangents=*/1);
+//   integrator->Advance(body, orbit, 100.0);   // t = 0 → 100, tangents too
+//
+// Batches: the splitting's substeps are written on plain scalars, branch-free
+// per orbit, so that a structure-of-arrays kernel can advance many orbits in
+// lockstep with the same arithmetic (see core/lie_poisson.h).
+#ifndef ATLAS_CORE_INTEGRATOR_H_
+#define ATLAS_CORE_INTEGRATOR_H_
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/model.h"
+
+namespace atlas {
+
+using Tangents = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+// What an integrator advances.
+struct Orbit {
+  Orbit() = default;
+  explicit Orbit(const State& x0, int num_tangents = 0, bool track_attitude = false);
+
+  double t = 0.0;
+  State x = State::Zero();          // (Ω, Γ)
+  bool track_attitude = false;      // integrate q as well
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // body → space, unit
+  Tangents tangents;                // δx, one column per tangent vector
+};
+
+// Called after every accepted step with the orbit and the step just taken.
+using StepObserver = std::function<void(const Orbit& orbit, double h)>;
+
+struct IntegratorOptions {
+  std::string name = "lie_poisson4";  // a name from IntegratorTable()
+  double dt = 0.01;     // step of the fixed-step methods; first try of the adaptive ones
+  double rtol = 1e-10;  // adaptive methods: relative error per step
+  double atol = 1e-12;  // adaptive methods: absolute error per step
+
+  bool IsValid(std::string* error) const;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+
+  virtual std::string_view name() const = 0;
+  virtual int order() const = 0;
+
+  // One step of length dt from orbit.t (odeint's do_step, system = body).
+  // Adaptive methods take it without error control.
+  virtual void do_step(const Body& body, Orbit& orbit, double dt) = 0;
+
+  // Advances the orbit by exactly `span` ≥ 0. Fixed-step methods take
+  // n = ⌈span/dt⌉ equal steps; adaptive ones control the error and land on
+  // t + span. The observer, if any, sees every accepted step.
+  virtual void Advance(const Body& body, Orbit& orbit, double span,
+                       const StepObserver* observer = nullptr) = 0;
+
+  // Forgets per-orbit state (the adaptive step size) before a new orbit.
+  virtual void Reset() {}
+};
+
+struct IntegratorInfo {
+  std::string_view name;
+  int order;
+  bool adaptive;
+  std::string_view description;
+};
+
+// Every integrator, each with its one-line description.
+std::span<const IntegratorInfo> IntegratorTable();
+
+// Null, with a one-line reason in `error`, if the options are not valid.
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options,
+                                           std::string* error);
+
+}  // namespace atlas
+
+#endif  // ATLAS_CORE_INTEGRATOR_H_
