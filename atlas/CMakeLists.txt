@@ -3,3 +3,4 @@ file(GLOB atlas_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(atlas ${atlas_sources})
 target_link_libraries(atlas PRIVATE atlas_core atlas_sweep atlas_render
   CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(atlas PRIVATE ATLAS_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,46 @@
+// The command line is thin: each subcommand lives in its own file, parses and
+// validates its options, calls the libraries and prints. A subcommand
+// registers itself with CLI11 and returns the callback that runs it.
+#ifndef ATLAS_ATLAS_COMMAND_H_
+#define ATLAS_ATLAS_COMMAND_H_
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/model.h"
+
+namespace atlas::cli {
+
+// Thrown for bad input; main prints "atlas: error: <what>" and exits 1.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The exit status of a run that stopped on a signal and can be resumed.
+inline constexpr int kExitResumable = 75;  // EX_TEMPFAIL
+
+using Runner = std::function<int()>;
+
+Runner AddOrbitCommand(CLI::App& app);
+Runner AddBalanceCommand(CLI::App& app);
+Runner AddRunCommand(CLI::App& app);
+Runner AddPlanCommand(CLI::App& app);
+Runner AddMergeCommand(CLI::App& app);
+Runner AddRenderCommand(CLI::App& app);
+Runner AddFiguresCommand(CLI::App& app);
+Runner AddControlCommand(CLI::App& app);
+
+// "1,2,3" → (1, 2, 3); anything but three finite comma-separated numbers is a
+// UsageError naming the option.
+Vec3 ParseVec3(const std::string& text, const std::string& option);
+
+// A finite number, else a UsageError naming the option.
+double RequireFinite(double value, const std::string& option);
+
+}  // namespace atlas::cli
+
+#endif  // ATLAS_ATLAS_COMMAND_H_

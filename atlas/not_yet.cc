@@ -1,0 +1,37 @@
+// Subcommands whose issue has not landed yet: they say so instead of
+// pretending. Each moves to its own file when it is built.
+#include "atlas/command.h"
+
+namespace atlas::cli {
+namespace {
+
+Runner NotYet(CLI::App& app, const char* name, const char* what) {
+  CLI::App* sub = app.add_subcommand(name, what);
+  sub->allow_extras();
+  std::string message = std::string(name) + ": not built yet";
+  return [message]() -> int { throw UsageError(message); };
+}
+
+}  // namespace
+
+Runner AddBalanceCommand(CLI::App& app) {
+  return NotYet(app, "balance", "Balanced solutions and Staude rotations");
+}
+Runner AddRunCommand(CLI::App& app) { return NotYet(app, "run", "Run the atlas sweep"); }
+Runner AddPlanCommand(CLI::App& app) {
+  return NotYet(app, "plan", "Estimate cells, tiles and CPU time of a sweep");
+}
+Runner AddMergeCommand(CLI::App& app) {
+  return NotYet(app, "merge", "Join shards into one result");
+}
+Runner AddRenderCommand(CLI::App& app) {
+  return NotYet(app, "render", "Draw the figures of a finished result");
+}
+Runner AddFiguresCommand(CLI::App& app) {
+  return NotYet(app, "figures", "Regenerate the paper's Figure 1 and Table A7");
+}
+Runner AddControlCommand(CLI::App& app) {
+  return NotYet(app, "control", "The GCCT control benchmark");
+}
+
+}  // namespace atlas::cli
