@@ -47,6 +47,25 @@ std::vector<Invariant> HoldingInvariants(const Body& body, const State& x,
 // separate question (IsPhysical).
 std::string_view Regime(const Body& body, double tolerance = kDefaultCaseTolerance);
 
+// Follows every invariant that holds at x0 along an orbit: its initial and
+// latest value and the largest |value − initial| seen.
+class InvariantMonitor {
+ public:
+  struct Track {
+    Invariant invariant;
+    double initial, final, max_abs_drift;
+  };
+
+  InvariantMonitor(const Body& body, const State& x0,
+                   double tolerance = kDefaultCaseTolerance);
+  void Observe(const State& x);
+  const std::vector<Track>& tracks() const { return tracks_; }
+
+ private:
+  const Body& body_;
+  std::vector<Track> tracks_;
+};
+
 // Real bodies satisfy the triangle inequality I_i ≤ I_j + I_k.
 bool IsPhysical(const Vec3& inertia);
 

@@ -22,7 +22,8 @@ struct MilnorCurvature {
   Vec3 ricci;      // r_i, principal Ricci curvatures
   Vec3 sectional;  // K(e2,e3), K(e1,e3), K(e1,e2): the plane opposite e_i
   double scalar;   // S
-  // Signs of r1, r2, r3, e.g. "(+,+,+)"; a |r_i| below 1e-12·max|r| is "0".
+  // Signs of the r_i in descending order, "(+,+,+)", "(+,0,0)" or "(+,-,-)";
+  // an |r_i| below 1e-12·max|r| counts as 0.
   std::string signature;
 };
 
