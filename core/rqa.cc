@@ -1,0 +1,373 @@
+#include "core/rqa.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace atlas {
+namespace {
+
+constexpr int kWordBits = 64;
+// Radix selection: 16 bits of the distance's bit pattern per pass, and the
+// candidates are collected for std::nth_element once at most this many remain.
+constexpr int kRadixBits = 16;
+constexpr std::size_t kMaxCandidates = std::size_t{1} << 16;
+
+int WordsFor(int bits) { return (bits + kWordBits - 1) / kWordBits; }
+
+// Non-negative doubles order like their bit patterns read as unsigned integers.
+std::uint64_t Bits(double value) { return std::bit_cast<std::uint64_t>(value); }
+
+// In-place transpose of a 64×64 bit block, bit c of a[r] being entry (r, c):
+// swap the off-diagonal j×j sub-blocks of every 2j×2j block, j = 32, 16, …, 1
+// (the recursive block swap of Warren, Hacker's Delight §7-3, written for
+// least-significant-bit-first columns).
+void TransposeBitBlock(std::uint64_t a[kWordBits]) {
+  std::uint64_t mask = 0x00000000FFFFFFFFull;
+  for (int j = 32; j != 0; j >>= 1, mask ^= mask << j) {
+    for (int k = 0; k < kWordBits; k = ((k | j) + 1) & ~j) {
+      // Row k's high half (columns c + j) trades places with row k + j's low half.
+      const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & mask;
+      a[k | j] ^= t;
+      a[k] ^= t << j;
+    }
+  }
+}
+
+// Clears the bits [begin, end) of a word array.
+void ClearBits(std::uint64_t* words, int begin, int end) {
+  for (int c = begin; c < end;) {
+    const int word = c / kWordBits;
+    const int first = c % kWordBits;
+    const int last = std::min(end - word * kWordBits, kWordBits);  // exclusive
+    const std::uint64_t high = last == kWordBits ? ~0ull : (1ull << last) - 1;
+    words[word] &= ~(high & (~0ull << first));
+    c = word * kWordBits + last;
+  }
+}
+
+// Adds the runs of consecutive ones of a row to `histogram` (a run may cross
+// word boundaries; the padding after the last column is zero).
+void CountRuns(const std::uint64_t* row, int words, std::int64_t* histogram) {
+  std::int64_t run = 0;
+  for (int w = 0; w < words; ++w) {
+    const std::uint64_t word = row[w];
+    if (word == 0) {
+      if (run != 0) ++histogram[run];
+      run = 0;
+      continue;
+    }
+    if (word == ~0ull) {
+      run += kWordBits;
+      continue;
+    }
+    int position = 0;
+    while (position < kWordBits) {
+      const std::uint64_t rest = word >> position;
+      if (rest & 1u) {
+        // ~rest has ones above the word's top, so the count is at most 64 − position.
+        const int ones = std::countr_zero(~rest);
+        run += ones;
+        position += ones;
+      } else {
+        if (run != 0) ++histogram[run];
+        run = 0;
+        if (rest == 0) break;
+        position += std::countr_zero(rest);
+      }
+    }
+  }
+  if (run != 0) ++histogram[run];
+}
+
+}  // namespace
+
+bool RqaOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = "rqa: " + message;
+    return false;
+  };
+  if (threshold == Threshold::kFixed && !(std::isfinite(epsilon) && epsilon >= 0)) {
+    return fail("epsilon must be finite and ≥ 0");
+  }
+  if (threshold == Threshold::kRecurrenceRate &&
+      !(recurrence_rate > 0 && recurrence_rate <= 1)) {
+    return fail("recurrence_rate must lie in (0, 1]");
+  }
+  if (theiler_window < 1) return fail("theiler_window must be ≥ 1 (1 excludes the diagonal)");
+  if (min_diagonal < 1) return fail("min_diagonal (l_min) must be ≥ 1");
+  if (min_vertical < 1) return fail("min_vertical (v_min) must be ≥ 1");
+  if (!(std::isfinite(sample_interval) && sample_interval > 0)) {
+    return fail("sample_interval must be finite and > 0");
+  }
+  if (max_samples < 2 || max_samples > 200000) {
+    return fail("max_samples must lie in [2, 200000] (the matrix takes n²/8 bytes)");
+  }
+  return true;
+}
+
+void RecurrenceMatrix::Resize(int n) {
+  n_ = n;
+  words_per_row_ = WordsFor(n);
+  // Rows padded to a multiple of 64 so that SymmetrizeFromUpper works on whole blocks.
+  bits_.assign(static_cast<std::size_t>(words_per_row_) * kWordBits * words_per_row_, 0);
+}
+
+void RecurrenceMatrix::SymmetrizeFromUpper() {
+  std::uint64_t block[kWordBits];
+  for (int bi = 0; bi < words_per_row_; ++bi) {
+    for (int bj = bi; bj < words_per_row_; ++bj) {
+      for (int r = 0; r < kWordBits; ++r) block[r] = Row(bi * kWordBits + r)[bj];
+      TransposeBitBlock(block);
+      // Entry (64bi + c, 64bj + r) of the upper block is (64bj + r, 64bi + c) below.
+      for (int r = 0; r < kWordBits; ++r) {
+        std::uint64_t& target = Row(bj * kWordBits + r)[bi];
+        target = bi == bj ? (target | block[r]) : block[r];
+      }
+    }
+  }
+}
+
+void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
+                          RecurrenceLines* lines) {
+  const int n = matrix.size();
+  const int words = matrix.words_per_row();
+  const int w = std::max(theiler_window, 1);
+  lines->diagonal.assign(n + 1, 0);
+  lines->vertical.assign(n + 1, 0);
+  lines->recurrences = 0;
+  const std::int64_t off_window = std::max(n - w, 0);
+  lines->admissible_pairs = off_window * (off_window + 1) / 2;  // Σ_{k=w}^{n−1} (n − k)
+  if (n == 0) return;
+
+  // Masked copies of rows i−1, i, i+1: the Theiler band |c − i| < w cleared.
+  std::vector<std::uint64_t> buffer(3 * static_cast<std::size_t>(words), 0);
+  std::uint64_t* previous = buffer.data();
+  std::uint64_t* current = previous + words;
+  std::uint64_t* next = current + words;
+  auto load = [&](int i, std::uint64_t* out) {
+    std::memcpy(out, matrix.Row(i), sizeof(std::uint64_t) * words);
+    ClearBits(out, std::max(i - w + 1, 0), std::min(i + w, n));
+  };
+  load(0, next);
+  // start_row[k]: the row where the line now running on diagonal j − i = k began.
+  std::vector<int> start_row(n, 0);
+  std::int64_t* diagonal = lines->diagonal.data();
+
+  for (int i = 0; i < n; ++i) {
+    std::swap(previous, current);  // previous ← row i−1 (still zero for i = 0)
+    std::swap(current, next);      // current ← row i
+    if (i + 1 < n) {
+      load(i + 1, next);
+    } else {
+      std::fill(next, next + words, 0);
+    }
+
+    CountRuns(current, words, lines->vertical.data());
+
+    // Upper triangle: columns j > i (the band has removed j < i + w).
+    const int first = i + 1;
+    if (first >= n) continue;
+    for (int wd = first / kWordBits; wd < words; ++wd) {
+      const std::uint64_t upper = wd == first / kWordBits ? ~0ull << (first % kWordBits) : ~0ull;
+      const std::uint64_t here = current[wd] & upper;
+      if (here == 0) continue;
+      // Bit j of `before` is R_{i−1, j−1}, of `after` R_{i+1, j+1}.
+      const std::uint64_t before = (previous[wd] << 1) | (wd > 0 ? previous[wd - 1] >> 63 : 0);
+      const std::uint64_t after = (next[wd] >> 1) | (wd + 1 < words ? next[wd + 1] << 63 : 0);
+      const std::uint64_t starts = here & ~before;
+      const std::uint64_t ends = here & ~after;
+      lines->recurrences += std::popcount(here);
+      diagonal[1] += std::popcount(starts & ends);  // isolated points
+      for (std::uint64_t s = starts & ~ends; s != 0; s &= s - 1) {
+        const int j = wd * kWordBits + std::countr_zero(s);
+        start_row[j - i] = i;
+      }
+      for (std::uint64_t e = ends & ~starts; e != 0; e &= e - 1) {
+        const int j = wd * kWordBits + std::countr_zero(e);
+        ++diagonal[i - start_row[j - i] + 1];
+      }
+    }
+  }
+}
+
+RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical) {
+  RqaResult result;
+  result.samples = static_cast<int>(lines.diagonal.empty() ? 0 : lines.diagonal.size() - 1);
+  if (lines.admissible_pairs > 0) {
+    result.rr = static_cast<double>(lines.recurrences) / static_cast<double>(lines.admissible_pairs);
+  }
+  std::int64_t points = 0, long_points = 0, long_lines = 0;
+  for (std::size_t l = 1; l < lines.diagonal.size(); ++l) {
+    const std::int64_t count = lines.diagonal[l];
+    if (count == 0) continue;
+    points += static_cast<std::int64_t>(l) * count;
+    result.l_max = static_cast<int>(l);
+    if (static_cast<int>(l) >= min_diagonal) {
+      long_points += static_cast<std::int64_t>(l) * count;
+      long_lines += count;
+    }
+  }
+  if (points > 0) result.det = static_cast<double>(long_points) / static_cast<double>(points);
+  if (long_lines > 0) {
+    result.l_mean = static_cast<double>(long_points) / static_cast<double>(long_lines);
+    for (std::size_t l = std::max(min_diagonal, 1); l < lines.diagonal.size(); ++l) {
+      if (lines.diagonal[l] == 0) continue;
+      const double p = static_cast<double>(lines.diagonal[l]) / static_cast<double>(long_lines);
+      result.entr -= p * std::log(p);
+    }
+  }
+  std::int64_t vertical_points = 0, long_vertical_points = 0, long_vertical_lines = 0;
+  for (std::size_t v = 1; v < lines.vertical.size(); ++v) {
+    const std::int64_t count = lines.vertical[v];
+    vertical_points += static_cast<std::int64_t>(v) * count;
+    if (static_cast<int>(v) >= min_vertical) {
+      long_vertical_points += static_cast<std::int64_t>(v) * count;
+      long_vertical_lines += count;
+    }
+  }
+  if (vertical_points > 0) {
+    result.lam = static_cast<double>(long_vertical_points) / static_cast<double>(vertical_points);
+  }
+  if (long_vertical_lines > 0) {
+    result.tt =
+        static_cast<double>(long_vertical_points) / static_cast<double>(long_vertical_lines);
+  }
+  return result;
+}
+
+void RqaAnalyzer::LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
+  dim_ = static_cast<int>(points.rows());
+  n_ = static_cast<int>(points.cols());
+  if (dim_ < 1 || n_ < 2) throw std::invalid_argument("rqa: need at least 2 points of dimension ≥ 1");
+  if (!points.allFinite()) throw std::invalid_argument("rqa: the points must be finite");
+  coordinates_.resize(static_cast<std::size_t>(dim_) * n_);
+  for (int c = 0; c < dim_; ++c) {
+    for (int j = 0; j < n_; ++j) coordinates_[static_cast<std::size_t>(c) * n_ + j] = points(c, j);
+  }
+  distances_.resize(n_);
+}
+
+void RqaAnalyzer::SquaredDistancesFrom(int i, int begin) {
+  double* d = distances_.data();
+  // The same operations in the same order in every pass, so that the selected
+  // ε² is bit-identical to the value compared against when building R.
+  const double* x = coordinates_.data();
+  const double xi = x[i];
+  for (int j = begin; j < n_; ++j) {
+    const double t = x[j] - xi;
+    d[j] = t * t;
+  }
+  for (int c = 1; c < dim_; ++c) {
+    const double* xc = coordinates_.data() + static_cast<std::size_t>(c) * n_;
+    const double xci = xc[i];
+    for (int j = begin; j < n_; ++j) {
+      const double t = xc[j] - xci;
+      d[j] += t * t;
+    }
+  }
+}
+
+double RqaAnalyzer::RecurrenceRateThreshold(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                                            double rate, int theiler_window) {
+  LoadPoints(points);
+  return std::sqrt(SquaredThresholdForRate(rate, theiler_window));
+}
+
+double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
+  const int w = std::max(theiler_window, 1);
+  if (n_ <= w) throw std::invalid_argument("rqa: no pairs outside the Theiler window");
+  const std::int64_t m = static_cast<std::int64_t>(n_ - w) * (n_ - w + 1) / 2;
+  const std::int64_t k = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>(std::ceil(rate * static_cast<double>(m))), 1, m);
+
+  // Radix selection on the 64-bit patterns, most significant 16 bits first:
+  // `prefix` holds the `known` leading bits of the answer, `rank` its 0-based
+  // rank among the `count` admissible distances that share them.
+  std::uint64_t prefix = 0;
+  int known = 0;
+  std::int64_t rank = k - 1;
+  std::int64_t count = m;
+  auto matches = [&](std::uint64_t bits) { return known == 0 || (bits >> (64 - known)) == prefix; };
+  auto for_each_distance = [&](auto&& visit) {
+    for (int i = 0; i + w < n_; ++i) {
+      SquaredDistancesFrom(i, i + w);
+      for (int j = i + w; j < n_; ++j) visit(distances_[j]);
+    }
+  };
+  histogram_.resize(std::size_t{1} << kRadixBits);
+  while (known < 64) {
+    if (static_cast<std::size_t>(count) <= kMaxCandidates) {
+      candidates_.clear();
+      for_each_distance([&](double d) {
+        if (matches(Bits(d))) candidates_.push_back(d);
+      });
+      std::nth_element(candidates_.begin(), candidates_.begin() + rank, candidates_.end());
+      return candidates_[rank];
+    }
+    std::fill(histogram_.begin(), histogram_.end(), 0);
+    const int shift = 64 - known - kRadixBits;
+    for_each_distance([&](double d) {
+      const std::uint64_t bits = Bits(d);
+      if (matches(bits)) ++histogram_[(bits >> shift) & ((1u << kRadixBits) - 1)];
+    });
+    std::uint64_t bin = 0;
+    while (rank >= static_cast<std::int64_t>(histogram_[bin])) {
+      rank -= static_cast<std::int64_t>(histogram_[bin++]);
+    }
+    prefix = (prefix << kRadixBits) | bin;
+    known += kRadixBits;
+    count = static_cast<std::int64_t>(histogram_[bin]);
+  }
+  // All 64 bits fixed: `count` equal distances, and the answer is that value.
+  return std::bit_cast<double>(prefix);
+}
+
+void RqaAnalyzer::BuildMatrix(const Eigen::Ref<const Eigen::MatrixXd>& points, double epsilon,
+                              int theiler_window, RecurrenceMatrix* matrix) {
+  LoadPoints(points);
+  BuildMatrixFromSquared(epsilon * epsilon, theiler_window, matrix);
+}
+
+void RqaAnalyzer::BuildMatrixFromSquared(double epsilon2, int theiler_window,
+                                         RecurrenceMatrix* matrix) {
+  const int w = std::max(theiler_window, 1);
+  matrix->Resize(n_);
+  const double* d = distances_.data();
+  for (int i = 0; i + w < n_; ++i) {
+    SquaredDistancesFrom(i, i + w);
+    std::uint64_t* row = matrix->Row(i);
+    for (int j = i + w; j < n_;) {
+      const int word = j / kWordBits;
+      const int end = std::min(n_, (word + 1) * kWordBits);
+      std::uint64_t bits = 0;
+      for (; j < end; ++j) bits |= static_cast<std::uint64_t>(d[j] <= epsilon2) << (j % kWordBits);
+      row[word] |= bits;
+    }
+  }
+  matrix->SymmetrizeFromUpper();
+}
+
+RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                               const RqaOptions& options) {
+  LoadPoints(points);
+  if (n_ <= options.theiler_window) {
+    throw std::invalid_argument("rqa: no pairs outside the Theiler window");
+  }
+  // The selected ε² is compared as it is: squaring a square root could move it by an ulp.
+  const double epsilon2 = options.threshold == RqaOptions::Threshold::kRecurrenceRate
+                              ? SquaredThresholdForRate(options.recurrence_rate,
+                                                        options.theiler_window)
+                              : options.epsilon * options.epsilon;
+  BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
+  CountRecurrenceLines(matrix_, options.theiler_window, &lines_);
+  RqaResult result = RqaMeasures(lines_, options.min_diagonal, options.min_vertical);
+  result.epsilon = options.threshold == RqaOptions::Threshold::kRecurrenceRate
+                       ? std::sqrt(epsilon2)
+                       : options.epsilon;
+  return result;
+}
+
+}  // namespace atlas

@@ -1,0 +1,176 @@
+// Recurrence quantification analysis (RQA) of a sampled trajectory
+// (Marwan, Romano, Thiel & Kurths, Phys. Rep. 438, 237, 2007; SPEC §3).
+//
+// n points x_0 … x_{n−1} in R^d give the recurrence matrix
+//   R_ij = Θ(ε − ‖x_i − x_j‖)   (Euclidean, Θ(0) = 1),
+// with the pairs inside the Theiler window, |i − j| < w, left out (w = 1
+// removes only the line of identity). Its diagonal lines measure how long
+// neighbouring stretches of the orbit stay together (determinism), its
+// vertical lines how long a state stays put (laminarity):
+//
+//   rr     = Σ R_ij / #admissible pairs
+//   det    = Σ_{l≥l_min} l P(l) / Σ_{l≥1} l P(l)
+//   l_mean = Σ_{l≥l_min} l P(l) / Σ_{l≥l_min} P(l),   l_max = longest diagonal line
+//   entr   = −Σ_{l≥l_min} p(l) ln p(l),  p(l) = P(l) / Σ_{l≥l_min} P(l)
+//   lam    = Σ_{v≥v_min} v P(v) / Σ_{v≥1} v P(v)
+//   tt     = Σ_{v≥v_min} v P(v) / Σ_{v≥v_min} P(v)
+//
+// where P(l) and P(v) are the histograms of diagonal and vertical line
+// lengths. A ratio with an empty denominator (no recurrences, no long lines)
+// is reported as 0. The threshold is either a fixed ε or the ε that gives a
+// target recurrence rate: the ⌈rate · M⌉-th smallest of the M admissible
+// pairwise distances, found exactly by a radix selection over the distances'
+// bit patterns, recomputed in passes instead of stored (memory O(n)).
+//
+// The matrix is a bit matrix, one bit per pair (n²/8 bytes, rows padded to
+// 64-bit words), and both histograms are counted in one pass over its rows
+// with word operations (see CountRecurrenceLines).
+//
+//   atlas::RqaOptions options;                 // target rr 5 %, w = 1
+//   atlas::RqaAnalyzer analyzer;               // reusable buffers, one per thread
+//   Eigen::MatrixXd points(6, n);              // one column per sample
+//   atlas::RqaResult r = analyzer.Analyze(points, options);
+//   std::printf("det = %.3f\n", r.det);
+#ifndef ATLAS_CORE_RQA_H_
+#define ATLAS_CORE_RQA_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace atlas {
+
+struct RqaOptions {
+  enum class Threshold {
+    kFixed,           // ε = epsilon
+    kRecurrenceRate,  // ε chosen so that rr = recurrence_rate (up to ties)
+  };
+  Threshold threshold = Threshold::kRecurrenceRate;
+  double epsilon = 0.1;           // fixed threshold, in the units of the state
+  double recurrence_rate = 0.05;  // target rr in (0, 1]
+  int theiler_window = 1;         // w ≥ 1: pairs with |i − j| < w are excluded
+  int min_diagonal = 2;           // l_min ≥ 1 of det, l_mean, entr
+  int min_vertical = 2;           // v_min ≥ 1 of lam, tt
+
+  // Sampling of a trajectory (used by IndicatorEngine, not by RqaAnalyzer).
+  double sample_interval = 0.1;  // Δs between samples, time units
+  int max_samples = 10000;       // cap on n (memory n²/8 bytes): Δs widens to T/(cap−1)
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RqaResult {
+  int samples = 0;        // n
+  double epsilon = 0.0;   // the threshold used
+  double rr = 0.0;
+  double det = 0.0;
+  double l_mean = 0.0;
+  int l_max = 0;
+  double entr = 0.0;
+  double lam = 0.0;
+  double tt = 0.0;
+};
+
+// A symmetric n×n bit matrix, row-major, each row padded to whole 64-bit
+// words and the number of rows padded to a multiple of 64 (padding is zero).
+class RecurrenceMatrix {
+ public:
+  RecurrenceMatrix() = default;
+  explicit RecurrenceMatrix(int n) { Resize(n); }
+
+  // n×n, all zero; keeps the allocation when it shrinks.
+  void Resize(int n);
+  int size() const { return n_; }
+  int words_per_row() const { return words_per_row_; }
+  std::size_t bytes() const { return bits_.size() * sizeof(std::uint64_t); }
+
+  bool Get(int i, int j) const {
+    return (Row(i)[j >> 6] >> (j & 63)) & 1u;
+  }
+  // Sets R_ij and R_ji.
+  void Set(int i, int j) {
+    Row(i)[j >> 6] |= std::uint64_t{1} << (j & 63);
+    Row(j)[i >> 6] |= std::uint64_t{1} << (i & 63);
+  }
+
+  const std::uint64_t* Row(int i) const {
+    return bits_.data() + static_cast<std::size_t>(i) * words_per_row_;
+  }
+  std::uint64_t* Row(int i) { return bits_.data() + static_cast<std::size_t>(i) * words_per_row_; }
+
+  // Mirrors the upper triangle (j > i) into the lower one by transposing
+  // 64×64 bit blocks; the lower triangle must be zero before.
+  void SymmetrizeFromUpper();
+
+ private:
+  int n_ = 0;
+  int words_per_row_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
+
+// Line-length histograms of a recurrence matrix, entries with |i − j| < w
+// ignored. diagonal[l] counts the diagonal lines of length l in the upper
+// triangle (each line of the symmetric matrix once: the lower triangle only
+// mirrors it, which doubles every P(l) and changes no measure); vertical[v]
+// counts the vertical lines of length v in all columns. Index 0 is unused.
+struct RecurrenceLines {
+  std::vector<std::int64_t> diagonal;
+  std::vector<std::int64_t> vertical;
+  std::int64_t recurrences = 0;     // R_ij = 1 with i < j, admissible
+  std::int64_t admissible_pairs = 0;  // pairs i < j with j − i ≥ w
+};
+
+// One pass over the rows. A diagonal line through (i, j) starts where
+// R_{i−1,j−1} = 0 and ends where R_{i+1,j+1} = 0: both are word operations on
+// the rows i−1, i, i+1 shifted by one bit, and only starts and ends touch the
+// per-diagonal start row. Vertical lines of column j are the runs of row j
+// (R is symmetric), read a word at a time.
+void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
+                          RecurrenceLines* lines);
+
+// The measures of the header comment from the histograms.
+RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical);
+
+// Builds matrices and selects thresholds with buffers kept between calls, so
+// that a sweep thread allocates once. Not thread-safe: one per thread.
+class RqaAnalyzer {
+ public:
+  // points: d × n, one column per sample (d ≥ 1, n ≥ 2). `options` must be
+  // valid; sample_interval and max_samples are not used here.
+  RqaResult Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points, const RqaOptions& options);
+
+  // The ε of a target recurrence rate: the k-th smallest admissible distance,
+  // k = max(1, ⌈rate · M⌉), exact. Memory O(n + 2¹⁶).
+  double RecurrenceRateThreshold(const Eigen::Ref<const Eigen::MatrixXd>& points, double rate,
+                                 int theiler_window);
+
+  // R_ij = [‖x_i − x_j‖² ≤ ε²] for j − i ≥ w, mirrored.
+  void BuildMatrix(const Eigen::Ref<const Eigen::MatrixXd>& points, double epsilon,
+                   int theiler_window, RecurrenceMatrix* matrix);
+
+  const RecurrenceMatrix& matrix() const { return matrix_; }
+
+ private:
+  // Copies the points into coordinate-major storage (each coordinate contiguous).
+  void LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points);
+  // distances_[j] = ‖x_i − x_j‖² for j in [begin, n).
+  void SquaredDistancesFrom(int i, int begin);
+  // On the loaded points: ε² of a target rate, and R from ε².
+  double SquaredThresholdForRate(double rate, int theiler_window);
+  void BuildMatrixFromSquared(double epsilon2, int theiler_window, RecurrenceMatrix* matrix);
+
+  int n_ = 0;
+  int dim_ = 0;
+  std::vector<double> coordinates_;  // dim_ × n_, coordinate-major
+  std::vector<double> distances_;    // one row of squared distances
+  std::vector<std::uint64_t> histogram_;
+  std::vector<double> candidates_;
+  RecurrenceMatrix matrix_;
+  RecurrenceLines lines_;
+};
+
+}  // namespace atlas
+
+#endif  // ATLAS_CORE_RQA_H_

@@ -1,0 +1,300 @@
+#include "core/rqa.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace atlas {
+namespace {
+
+// Uniform in [0, 1) from the 53 high bits (std::mt19937_64 is specified
+// exactly by the standard; its distributions are not).
+double Uniform(std::mt19937_64& engine) {
+  return static_cast<double>(engine() >> 11) * 0x1.0p-53;
+}
+
+Eigen::MatrixXd RandomPoints(int dim, int n, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  Eigen::MatrixXd points(dim, n);
+  for (int j = 0; j < n; ++j) {
+    for (int c = 0; c < dim; ++c) points(c, j) = Uniform(engine);
+  }
+  return points;
+}
+
+// Points uniform on the unit circle: every ε-neighbourhood has the same
+// measure, so the recurrences of independent points are independent events.
+Eigen::MatrixXd RandomCirclePoints(int n, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  Eigen::MatrixXd points(2, n);
+  for (int j = 0; j < n; ++j) {
+    const double angle = 2 * std::numbers::pi * Uniform(engine);
+    points(0, j) = std::cos(angle);
+    points(1, j) = std::sin(angle);
+  }
+  return points;
+}
+
+// The small recurrence plot counted by hand below (█ = 1; the line of
+// identity, ·, is set too and must be ignored with w = 1):
+//
+//        j: 0 1 2 3 4 5 6 7
+//   i = 0   · █ . █ . . . █
+//   i = 1   █ · █ . . . █ .
+//   i = 2   . █ · █ . . . █
+//   i = 3   █ . █ · . . . .
+//   i = 4   . . . . · . █ .
+//   i = 5   . . . . . · █ █
+//   i = 6   . █ . . █ █ · .
+//   i = 7   █ . █ . . █ . ·
+//
+// Upper-triangle diagonal lines: (0,1)(1,2)(2,3) of length 3; (4,6)(5,7) and
+// (1,6)(2,7) of length 2; (5,6), (0,3), (0,7) of length 1. So P(1) = 3,
+// P(2) = 2, P(3) = 1 and 10 recurrences among 7·8/2 = 28 pairs.
+// Vertical lines, column by column (the band breaks runs): col 0 {1}{3}{7},
+// col 1 {0}{2}{6}, col 2 {1}{3}{7}, col 3 {0}{2}, col 4 {6}, col 5 {6,7},
+// col 6 {1}{4,5}, col 7 {0}{2}{5}: P(1) = 16, P(2) = 2.
+RecurrenceMatrix HandDrawnMatrix() {
+  RecurrenceMatrix matrix(8);
+  for (int i = 0; i < 8; ++i) matrix.Set(i, i);
+  const int pairs[][2] = {{0, 1}, {1, 2}, {2, 3}, {5, 6}, {4, 6},
+                          {5, 7}, {0, 3}, {1, 6}, {2, 7}, {0, 7}};
+  for (const auto& p : pairs) matrix.Set(p[0], p[1]);
+  return matrix;
+}
+
+TEST(RecurrenceLines, HandDrawnMatrixHistograms) {
+  RecurrenceLines lines;
+  CountRecurrenceLines(HandDrawnMatrix(), /*theiler_window=*/1, &lines);
+  EXPECT_EQ(lines.recurrences, 10);
+  EXPECT_EQ(lines.admissible_pairs, 28);
+  EXPECT_EQ(lines.diagonal, (std::vector<std::int64_t>{0, 3, 2, 1, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(lines.vertical, (std::vector<std::int64_t>{0, 16, 2, 0, 0, 0, 0, 0, 0}));
+}
+
+TEST(RecurrenceLines, HandDrawnMatrixMeasures) {
+  RecurrenceLines lines;
+  CountRecurrenceLines(HandDrawnMatrix(), 1, &lines);
+  const RqaResult r = RqaMeasures(lines, /*min_diagonal=*/2, /*min_vertical=*/2);
+  EXPECT_EQ(r.samples, 8);
+  EXPECT_DOUBLE_EQ(r.rr, 10.0 / 28.0);
+  EXPECT_DOUBLE_EQ(r.det, 7.0 / 10.0);     // (2·2 + 3·1) / 10
+  EXPECT_DOUBLE_EQ(r.l_mean, 7.0 / 3.0);   // 7 points in 3 lines of length ≥ 2
+  EXPECT_EQ(r.l_max, 3);
+  // p(2) = 2/3, p(3) = 1/3.
+  EXPECT_DOUBLE_EQ(r.entr, -(2.0 / 3.0) * std::log(2.0 / 3.0) - (1.0 / 3.0) * std::log(1.0 / 3.0));
+  EXPECT_DOUBLE_EQ(r.lam, 4.0 / 20.0);     // 2·2 of 16·1 + 2·2 points
+  EXPECT_DOUBLE_EQ(r.tt, 2.0);
+}
+
+TEST(RecurrenceLines, TheilerWindowTwoDropsTheFirstDiagonal) {
+  // w = 2 also removes offset 1: left are (4,6)(5,7), (1,6)(2,7) of length 2
+  // and (0,3), (0,7) of length 1 among 6·7/2 = 21 pairs. Columns with the band
+  // |c − j| < 2 cleared: 0 {3}{7}, 1 {6}, 2 {7}, 3 {0}, 4 {6}, 5 {7}, 6 {1}{4},
+  // 7 {0}{2}{5}: twelve isolated points.
+  RecurrenceLines lines;
+  CountRecurrenceLines(HandDrawnMatrix(), 2, &lines);
+  EXPECT_EQ(lines.recurrences, 6);
+  EXPECT_EQ(lines.admissible_pairs, 21);
+  EXPECT_EQ(lines.diagonal, (std::vector<std::int64_t>{0, 2, 2, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(lines.vertical, (std::vector<std::int64_t>{0, 12, 0, 0, 0, 0, 0, 0, 0}));
+  const RqaResult r = RqaMeasures(lines, 2, 2);
+  EXPECT_DOUBLE_EQ(r.det, 4.0 / 6.0);
+  EXPECT_EQ(r.lam, 0.0);
+  EXPECT_EQ(r.tt, 0.0);  // no vertical line of length ≥ 2: reported as 0
+}
+
+TEST(RecurrenceMatrix, BuiltMatrixEqualsPairwiseThresholdAcrossWordBoundaries) {
+  // n = 150 spans three words per row and a partial 64×64 block.
+  const int n = 150, w = 3;
+  const double epsilon = 0.45;
+  const Eigen::MatrixXd points = RandomPoints(3, n, 7);
+  RqaAnalyzer analyzer;
+  RecurrenceMatrix matrix;
+  analyzer.BuildMatrix(points, epsilon, w, &matrix);
+  int mismatches = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const bool expected =
+          std::abs(i - j) >= w && (points.col(i) - points.col(j)).squaredNorm() <= epsilon * epsilon;
+      mismatches += matrix.Get(i, j) != expected;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+// The straightforward count: walk every diagonal and every column.
+RecurrenceLines NaiveLines(const RecurrenceMatrix& m, int w) {
+  const int n = m.size();
+  RecurrenceLines lines;
+  lines.diagonal.assign(n + 1, 0);
+  lines.vertical.assign(n + 1, 0);
+  lines.admissible_pairs = static_cast<std::int64_t>(n - w) * (n - w + 1) / 2;
+  for (int k = w; k < n; ++k) {
+    int run = 0;
+    for (int i = 0; i + k < n; ++i) {
+      if (m.Get(i, i + k)) {
+        ++run;
+        ++lines.recurrences;
+      } else if (run > 0) {
+        ++lines.diagonal[run];
+        run = 0;
+      }
+    }
+    if (run > 0) ++lines.diagonal[run];
+  }
+  for (int j = 0; j < n; ++j) {
+    int run = 0;
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(i - j) >= w && m.Get(i, j)) {
+        ++run;
+      } else if (run > 0) {
+        ++lines.vertical[run];
+        run = 0;
+      }
+    }
+    if (run > 0) ++lines.vertical[run];
+  }
+  return lines;
+}
+
+TEST(RecurrenceLines, WordParallelCountEqualsNaiveCount) {
+  // A smooth curve (long lines, runs across words) plus noise (short ones).
+  const int n = 300;
+  Eigen::MatrixXd points(2, n);
+  const Eigen::MatrixXd noise = RandomPoints(2, n, 11);
+  for (int j = 0; j < n; ++j) {
+    points(0, j) = std::cos(0.05 * j) + 0.05 * noise(0, j);
+    points(1, j) = std::sin(0.031 * j) + 0.05 * noise(1, j);
+  }
+  RqaAnalyzer analyzer;
+  for (int w : {1, 2, 5}) {
+    RecurrenceMatrix matrix;
+    analyzer.BuildMatrix(points, 0.3, w, &matrix);
+    RecurrenceLines fast;
+    CountRecurrenceLines(matrix, w, &fast);
+    const RecurrenceLines naive = NaiveLines(matrix, w);
+    EXPECT_EQ(fast.recurrences, naive.recurrences) << "w = " << w;
+    EXPECT_EQ(fast.admissible_pairs, naive.admissible_pairs) << "w = " << w;
+    EXPECT_EQ(fast.diagonal, naive.diagonal) << "w = " << w;
+    EXPECT_EQ(fast.vertical, naive.vertical) << "w = " << w;
+    EXPECT_GT(*std::max_element(fast.vertical.begin() + 2, fast.vertical.end()), 0);
+  }
+}
+
+// The k-th smallest admissible distance by sorting all of them.
+double SortedThreshold(const Eigen::MatrixXd& points, double rate, int w) {
+  std::vector<double> d;
+  const int n = static_cast<int>(points.cols());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + w; j < n; ++j) d.push_back((points.col(i) - points.col(j)).norm());
+  }
+  std::sort(d.begin(), d.end());
+  const auto k = static_cast<std::size_t>(std::ceil(rate * static_cast<double>(d.size())));
+  return d[std::max<std::size_t>(k, 1) - 1];
+}
+
+TEST(RecurrenceRateThreshold, EqualsTheSortedQuantile) {
+  RqaAnalyzer analyzer;
+  // n = 100: 4 851 pairs, selected directly; n = 700: 243 951 pairs > 2¹⁶,
+  // through the 16-bit histogram passes.
+  for (int n : {100, 700}) {
+    const Eigen::MatrixXd points = RandomPoints(6, n, 3 + n);
+    for (double rate : {0.01, 0.05, 0.5}) {
+      // The selected value and the sorted one are the same double up to the
+      // last rounding of the square root: compare to 1 ulp-ish (1e-15 relative).
+      EXPECT_NEAR(analyzer.RecurrenceRateThreshold(points, rate, 2),
+                  SortedThreshold(points, rate, 2), 1e-15)
+          << "n = " << n << ", rate = " << rate;
+    }
+  }
+}
+
+TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
+  // Integer points of a 3×3×3 lattice repeated: only a handful of distinct
+  // distances among 243 951 pairs, so every radix bin stays crowded and the
+  // selection runs through all 64 bits.
+  const int n = 700;
+  Eigen::MatrixXd points(3, n);
+  for (int j = 0; j < n; ++j) points.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
+  RqaAnalyzer analyzer;
+  for (double rate : {0.05, 0.3}) {
+    EXPECT_EQ(analyzer.RecurrenceRateThreshold(points, rate, 1), SortedThreshold(points, rate, 1));
+  }
+}
+
+TEST(Rqa, TargetRateIsMetWithoutTies) {
+  const Eigen::MatrixXd points = RandomPoints(6, 500, 5);
+  RqaOptions options;  // 5 % target, w = 1
+  RqaAnalyzer analyzer;
+  const RqaResult r = analyzer.Analyze(points, options);
+  // Continuous random distances have no ties: exactly ⌈0.05 · 124 750⌉ = 6 238 pairs.
+  EXPECT_DOUBLE_EQ(r.rr, 6238.0 / 124750.0);
+}
+
+TEST(Rqa, PeriodicSignalIsFullyDeterministic) {
+  // x_i on the unit circle with period p = 20 samples. Chords: offset ≡ ±1
+  // (mod 20) is 2 sin(π/20) = 0.313 < ε = 0.4 < 2 sin(2π/20) = 0.618, so the
+  // recurrent offsets are k ≡ 0, ±1 (mod 20), each a whole diagonal of
+  // length n − k ≥ 9 (n = 190: the largest is k = 181; k = 189 ≡ 9 is not).
+  const int n = 190, period = 20;
+  Eigen::MatrixXd points(2, n);
+  for (int j = 0; j < n; ++j) {
+    points(0, j) = std::cos(2 * std::numbers::pi * j / period);
+    points(1, j) = std::sin(2 * std::numbers::pi * j / period);
+  }
+  RqaOptions options;
+  options.threshold = RqaOptions::Threshold::kFixed;
+  options.epsilon = 0.4;
+  RqaAnalyzer analyzer;
+  const RqaResult r = analyzer.Analyze(points, options);
+  std::int64_t recurrent = 0;
+  for (int k = 1; k < n; ++k) {
+    const int residue = k % period;
+    if (residue == 0 || residue == 1 || residue == period - 1) recurrent += n - k;
+  }
+  EXPECT_DOUBLE_EQ(r.rr, static_cast<double>(recurrent) / (189.0 * 190.0 / 2.0));
+  EXPECT_EQ(r.det, 1.0);
+  EXPECT_EQ(r.l_max, n - 1);  // the whole first off-diagonal
+}
+
+TEST(Rqa, IndependentNoiseHasLittleDeterminism) {
+  // Independent points uniform on the circle: a recurrence's diagonal (and
+  // vertical) neighbours are recurrent independently with probability r, so a
+  // recurrent point lies on a line of length ≥ 2 with probability
+  // 1 − (1 − r)² = 0.0975 for r = 0.05. About 25 000 recurrences give a
+  // standard error near 0.003 (pairs of points share a line, hence √2·√(pq/N));
+  // the tolerance 0.015 is 5 of them.
+  const Eigen::MatrixXd points = RandomCirclePoints(1000, 17);
+  RqaOptions options;  // rate 0.05
+  RqaAnalyzer analyzer;
+  const RqaResult r = analyzer.Analyze(points, options);
+  const double expected = 1 - (1 - 0.05) * (1 - 0.05);
+  EXPECT_NEAR(r.rr, 0.05, 1e-5);  // ⌈0.05·M⌉/M, no ties
+  EXPECT_NEAR(r.det, expected, 0.015);
+  EXPECT_NEAR(r.lam, expected, 0.015);
+}
+
+TEST(RqaOptions, RejectsBadValues) {
+  std::string error;
+  RqaOptions options;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  options.recurrence_rate = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("recurrence_rate"), std::string::npos);
+  options = RqaOptions();
+  options.theiler_window = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  options = RqaOptions();
+  options.threshold = RqaOptions::Threshold::kFixed;
+  options.epsilon = -1;
+  EXPECT_FALSE(options.IsValid(&error));
+}
+
+}  // namespace
+}  // namespace atlas
