@@ -17,13 +17,6 @@ Runner NotYet(CLI::App& app, const char* name, const char* what) {
 Runner AddBalanceCommand(CLI::App& app) {
   return NotYet(app, "balance", "Balanced solutions and Staude rotations");
 }
-Runner AddRunCommand(CLI::App& app) { return NotYet(app, "run", "Run the atlas sweep"); }
-Runner AddPlanCommand(CLI::App& app) {
-  return NotYet(app, "plan", "Estimate cells, tiles and CPU time of a sweep");
-}
-Runner AddMergeCommand(CLI::App& app) {
-  return NotYet(app, "merge", "Join shards into one result");
-}
 Runner AddRenderCommand(CLI::App& app) {
   return NotYet(app, "render", "Draw the figures of a finished result");
 }

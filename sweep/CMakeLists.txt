@@ -1,15 +1,24 @@
 # atlas_sweep: config, grid, tiles, scheduling, checkpoints, MPI.
 file(GLOB sweep_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(sweep_sources)
-  add_library(atlas_sweep STATIC ${sweep_sources})
-  target_link_libraries(atlas_sweep
-    PUBLIC atlas_core nlohmann_json::nlohmann_json
-    PRIVATE tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
-  if(ATLAS_MPI)
-    target_link_libraries(atlas_sweep PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(atlas_sweep PRIVATE ATLAS_WITH_MPI=1)
-  endif()
-else()
-  add_library(atlas_sweep INTERFACE)
-  target_link_libraries(atlas_sweep INTERFACE atlas_core)
+
+# The default config is data/default.toml, compiled in as a string so that
+# `atlas run` with no file is the documented default atlas.
+set(default_config ${PROJECT_SOURCE_DIR}/data/default.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_config})
+file(READ ${default_config} ATLAS_DEFAULT_CONFIG)
+configure_file(default_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_config.cc @ONLY)
+
+add_library(atlas_sweep STATIC ${sweep_sources} ${CMAKE_CURRENT_BINARY_DIR}/default_config.cc)
+target_link_libraries(atlas_sweep
+  PUBLIC atlas_core nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX Boost::headers)
+# The manifest records how the binary was built.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+target_compile_definitions(atlas_sweep PRIVATE
+  ATLAS_COMPILER_ID="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  ATLAS_COMPILER_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -Wall -Wextra -ffp-contract=off"
+  ATLAS_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+if(ATLAS_MPI)
+  target_link_libraries(atlas_sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(atlas_sweep PRIVATE ATLAS_WITH_MPI=1)
 endif()

@@ -1,0 +1,461 @@
+#include "sweep/config.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "core/integrator.h"
+#include "sweep/tiles.h"
+
+namespace atlas {
+namespace {
+
+// A problem with one key: which key, and what is wrong with it.
+struct KeyProblem {
+  std::string key;
+  std::string message;
+};
+
+using Reader = std::function<bool(const toml::node&, SweepConfig&, std::string*)>;
+using Writer = std::function<std::string(const SweepConfig&)>;
+
+struct KeySpec {
+  std::string table;
+  std::string name;
+  Reader read;
+  Writer write;
+  std::string Dotted() const { return table + "." + name; }
+};
+
+std::string FormatDouble(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  std::string s = text;
+  // A TOML float needs a '.', an exponent, or inf/nan.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date or time";
+  }
+}
+
+std::optional<double> AsNumber(const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) return f->get();
+  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+
+bool ReadNumber(const toml::node& node, double* out, std::string* why) {
+  std::optional<double> value = AsNumber(node);
+  if (!value) {
+    *why = "expected a number, got " + TypeName(node);
+    return false;
+  }
+  if (!std::isfinite(*value)) {
+    *why = "must be finite";
+    return false;
+  }
+  *out = *value;
+  return true;
+}
+
+// A double with a lower bound (exclusive when `strict`).
+KeySpec DoubleKey(std::string table, std::string name, double SweepConfig::*member, double lower,
+                  bool strict) {
+  Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
+    double value = 0;
+    if (!ReadNumber(node, &value, why)) return false;
+    if (strict ? !(value > lower) : !(value >= lower)) {
+      *why = std::string("must be ") + (strict ? "> " : ">= ") + FormatDouble(lower) + ", got " +
+             FormatDouble(value);
+      return false;
+    }
+    c.*member = value;
+    return true;
+  };
+  Writer write = [=](const SweepConfig& c) { return FormatDouble(c.*member); };
+  return {table, name, read, write};
+}
+
+KeySpec UnboundedDoubleKey(std::string table, std::string name, double SweepConfig::*member) {
+  Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
+    return ReadNumber(node, &(c.*member), why);
+  };
+  Writer write = [=](const SweepConfig& c) { return FormatDouble(c.*member); };
+  return {table, name, read, write};
+}
+
+KeySpec IntKey(std::string table, std::string name, int SweepConfig::*member, std::int64_t lower,
+               std::int64_t upper) {
+  Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
+    const auto* integer = node.as_integer();
+    if (integer == nullptr) {
+      *why = "expected an integer, got " + TypeName(node);
+      return false;
+    }
+    const std::int64_t value = integer->get();
+    if (value < lower || value > upper) {
+      *why = "must be in [" + std::to_string(lower) + ", " + std::to_string(upper) + "], got " +
+             std::to_string(value);
+      return false;
+    }
+    c.*member = static_cast<int>(value);
+    return true;
+  };
+  Writer write = [=](const SweepConfig& c) { return std::to_string(c.*member); };
+  return {table, name, read, write};
+}
+
+KeySpec BoolKey(std::string table, std::string name, bool SweepConfig::*member) {
+  Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
+    const auto* boolean = node.as_boolean();
+    if (boolean == nullptr) {
+      *why = "expected true or false, got " + TypeName(node);
+      return false;
+    }
+    c.*member = boolean->get();
+    return true;
+  };
+  Writer write = [=](const SweepConfig& c) { return std::string(c.*member ? "true" : "false"); };
+  return {table, name, read, write};
+}
+
+// [lo, hi] with 0 < lo ≤ hi: a range of inertia ratios.
+KeySpec RangeKey(std::string table, std::string name, std::array<double, 2> SweepConfig::*member) {
+  Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
+    const auto* array = node.as_array();
+    if (array == nullptr || array->size() != 2) {
+      *why = "expected an array of two numbers [min, max], got " +
+             (array ? std::to_string(array->size()) + " elements" : TypeName(node));
+      return false;
+    }
+    std::array<double, 2> range;
+    for (int k = 0; k < 2; ++k) {
+      if (!ReadNumber(*array->get(k), &range[k], why)) return false;
+    }
+    if (!(range[0] > 0) || !(range[0] <= range[1])) {
+      *why = "must satisfy 0 < min <= max, got [" + FormatDouble(range[0]) + ", " +
+             FormatDouble(range[1]) + "]";
+      return false;
+    }
+    c.*member = range;
+    return true;
+  };
+  Writer write = [=](const SweepConfig& c) {
+    return "[" + FormatDouble((c.*member)[0]) + ", " + FormatDouble((c.*member)[1]) + "]";
+  };
+  return {table, name, read, write};
+}
+
+std::vector<KeySpec> BuildSchema() {
+  std::vector<KeySpec> schema;
+  schema.push_back(RangeKey("grid", "x", &SweepConfig::x));
+  schema.push_back(RangeKey("grid", "y", &SweepConfig::y));
+  schema.push_back(IntKey("grid", "nx", &SweepConfig::nx, 1, 1 << 20));
+  schema.push_back(IntKey("grid", "ny", &SweepConfig::ny, 1, 1 << 20));
+
+  schema.push_back(DoubleKey("body", "I1", &SweepConfig::I1, 0.0, true));
+  schema.push_back(
+      {"body", "mu",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* panels = node.as_array();
+         if (panels == nullptr || panels->empty()) {
+           *why = "expected a non-empty array of [m1, m2, m3] arrays, got " +
+                  (panels ? std::string("an empty array") : TypeName(node));
+           return false;
+         }
+         std::vector<Vec3> mu;
+         for (std::size_t p = 0; p < panels->size(); ++p) {
+           const auto* vector = panels->get(p)->as_array();
+           if (vector == nullptr || vector->size() != 3) {
+             *why = "panel " + std::to_string(p) + ": expected [m1, m2, m3]";
+             return false;
+           }
+           Vec3 m;
+           for (int k = 0; k < 3; ++k) {
+             if (!ReadNumber(*vector->get(k), &m[k], why)) {
+               *why = "panel " + std::to_string(p) + ": " + *why;
+               return false;
+             }
+           }
+           mu.push_back(m);
+         }
+         c.mu = mu;
+         return true;
+       },
+       [](const SweepConfig& c) {
+         std::string text = "[";
+         for (std::size_t p = 0; p < c.mu.size(); ++p) {
+           text += (p ? ", [" : "[") + FormatDouble(c.mu[p][0]) + ", " + FormatDouble(c.mu[p][1]) +
+                   ", " + FormatDouble(c.mu[p][2]) + "]";
+         }
+         return text + "]";
+       }});
+
+  schema.push_back(IntKey("ensemble", "samples", &SweepConfig::samples, 1, 1 << 20));
+  schema.push_back(UnboundedDoubleKey("ensemble", "energy", &SweepConfig::energy));
+  schema.push_back(
+      {"ensemble", "seed",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* integer = node.as_integer();
+         if (integer == nullptr || integer->get() < 0) {
+           *why = integer ? "must be >= 0, got " + std::to_string(integer->get())
+                          : "expected an integer, got " + TypeName(node);
+           return false;
+         }
+         c.seed = static_cast<std::uint64_t>(integer->get());
+         return true;
+       },
+       [](const SweepConfig& c) { return std::to_string(c.seed); }});
+
+  schema.push_back(
+      {"integration", "integrator",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* name = node.as_string();
+         if (name == nullptr) {
+           *why = "expected a string, got " + TypeName(node);
+           return false;
+         }
+         std::string known;
+         for (const IntegratorInfo& info : IntegratorTable()) {
+           if (info.name == name->get()) {
+             c.integrator = name->get();
+             return true;
+           }
+           known += (known.empty() ? "" : ", ") + std::string(info.name);
+         }
+         *why = "unknown integrator '" + name->get() + "' (known: " + known + ")";
+         return false;
+       },
+       [](const SweepConfig& c) { return "\"" + c.integrator + "\""; }});
+  schema.push_back(DoubleKey("integration", "dt", &SweepConfig::dt, 0.0, true));
+  schema.push_back(DoubleKey("integration", "time", &SweepConfig::time, 0.0, true));
+  schema.push_back(DoubleKey("integration", "rtol", &SweepConfig::rtol, 0.0, true));
+  schema.push_back(DoubleKey("integration", "atol", &SweepConfig::atol, 0.0, true));
+  schema.push_back(DoubleKey("integration", "blowup_energy_drift",
+                             &SweepConfig::blowup_energy_drift, 0.0, true));
+
+  schema.push_back(DoubleKey("indicators", "renormalization_interval",
+                             &SweepConfig::renormalization_interval, 0.0, true));
+  schema.push_back(DoubleKey("indicators", "transient", &SweepConfig::transient, 0.0, false));
+  schema.push_back(
+      UnboundedDoubleKey("indicators", "chaos_threshold", &SweepConfig::chaos_threshold));
+  schema.push_back(IntKey("indicators", "rqa_points", &SweepConfig::rqa_points, 10, 100000));
+  schema.push_back(DoubleKey("indicators", "rqa_recurrence_rate",
+                             &SweepConfig::rqa_recurrence_rate, 0.0, true));
+  schema.push_back(IntKey("indicators", "rqa_theiler", &SweepConfig::rqa_theiler, 0, 100000));
+
+  schema.push_back(IntKey("balance", "starts", &SweepConfig::balance_starts, 1, 100000));
+
+  schema.push_back(BoolKey("layers", "analytic", &SweepConfig::analytic_layer));
+  schema.push_back(BoolKey("layers", "balance", &SweepConfig::balance_layer));
+  schema.push_back(BoolKey("layers", "indicators", &SweepConfig::indicator_layer));
+
+  schema.push_back(IntKey("sweep", "tile", &SweepConfig::tile, 1, 4096));
+  return schema;
+}
+
+const std::vector<KeySpec>& Schema() {
+  static const std::vector<KeySpec> schema = BuildSchema();
+  return schema;
+}
+
+// "file:line" of a parsed node.
+std::string Where(std::string_view source, const toml::source_region& region) {
+  return std::string(source) + ":" + std::to_string(region.begin.line);
+}
+
+std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
+  if (c.rqa_recurrence_rate >= 1.0) {
+    return KeyProblem{"indicators.rqa_recurrence_rate", "must be < 1"};
+  }
+  if (c.transient >= c.time) {
+    return KeyProblem{"indicators.transient", "must be shorter than integration.time"};
+  }
+  // The energy surface H = h must meet every panel: a sample needs
+  // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ > 0 for some Γ, i.e. h > −|μ|.
+  for (std::size_t p = 0; p < c.mu.size(); ++p) {
+    if (!(c.energy > -c.mu[p].norm())) {
+      return KeyProblem{"ensemble.energy", "must exceed -|mu| = " + FormatDouble(-c.mu[p].norm()) +
+                                               " of panel " + std::to_string(p) +
+                                               " (the energy surface is empty)"};
+    }
+  }
+  IntegratorOptions integration;
+  integration.name = c.integrator;
+  integration.dt = c.dt;
+  integration.rtol = c.rtol;
+  integration.atol = c.atol;
+  std::string why;
+  if (!integration.IsValid(&why)) return KeyProblem{"integration.integrator", why};
+  return std::nullopt;
+}
+
+// Applies the keys of one parsed document; `where` records the location of
+// each key set.
+bool ApplyTable(const toml::table& root, std::string_view source, SweepConfig* config,
+                std::map<std::string, std::string>* where, std::string* error) {
+  for (auto&& [table_key, table_node] : root) {
+    const auto* table = table_node.as_table();
+    if (table == nullptr) {
+      *error = Where(source, table_key.source()) + ": unknown key '" + std::string(table_key.str()) +
+               "' (keys live in tables such as [grid])";
+      return false;
+    }
+    for (auto&& [key, node] : *table) {
+      const std::string dotted = std::string(table_key.str()) + "." + std::string(key.str());
+      const KeySpec* spec = nullptr;
+      for (const KeySpec& candidate : Schema()) {
+        if (candidate.Dotted() == dotted) spec = &candidate;
+      }
+      const std::string location = Where(source, key.source());
+      if (spec == nullptr) {
+        *error = location + ": unknown key '" + dotted + "'";
+        return false;
+      }
+      std::string why;
+      if (!spec->read(node, *config, &why)) {
+        *error = location + ": key '" + dotted + "': " + why;
+        return false;
+      }
+      (*where)[dotted] = location;
+    }
+  }
+  return true;
+}
+
+bool ParseDocument(std::string_view text, std::string_view source, toml::table* table,
+                   std::string* error) {
+  try {
+    *table = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    *error = std::string(source) + ":" + std::to_string(e.source().begin.line) + ": " +
+             std::string(e.description());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::int64_t SweepConfig::CellCount() const {
+  return static_cast<std::int64_t>(mu.size()) * nx * ny;
+}
+
+bool SweepConfig::IsValid(std::string* error) const {
+  // Re-read the canonical text: it applies every per-key range check.
+  SweepConfig copy;
+  std::string why;
+  if (!LoadSweepConfig(CanonicalToml(*this), "config", {}, &copy, &why)) {
+    if (error) *error = why;
+    return false;
+  }
+  return true;
+}
+
+bool LoadSweepConfig(std::string_view text, std::string_view source,
+                     const std::vector<std::string>& overrides, SweepConfig* config,
+                     std::string* error) {
+  SweepConfig result;
+  std::map<std::string, std::string> where;
+  toml::table table;
+  if (!ParseDocument(text, source, &table, error)) return false;
+  if (!ApplyTable(table, source, &result, &where, error)) return false;
+  for (const std::string& assignment : overrides) {
+    const std::string label = "--set " + assignment;
+    const std::size_t equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0) {
+      *error = label + ": expected key=value";
+      return false;
+    }
+    const std::string key = assignment.substr(0, equals);
+    const std::string value = assignment.substr(equals + 1);
+    toml::table override_table;
+    std::string why;
+    if (!ParseDocument(key + " = " + value, label, &override_table, &why)) {
+      // A bare word is a string: `--set integration.integrator=dopri5`.
+      std::string quoted = "\"";
+      for (char ch : value) {
+        if (ch == '"' || ch == '\\') quoted += '\\';
+        quoted += ch;
+      }
+      quoted += "\"";
+      if (!ParseDocument(key + " = " + quoted, label, &override_table, &why)) {
+        *error = label + ": " + why.substr(why.find(": ") + 2);
+        return false;
+      }
+    }
+    if (!ApplyTable(override_table, label, &result, &where, error)) return false;
+  }
+  if (std::optional<KeyProblem> problem = CrossKeyProblem(result)) {
+    auto found = where.find(problem->key);
+    const std::string location =
+        found != where.end() ? found->second : std::string(source) + " (default value)";
+    *error = location + ": key '" + problem->key + "': " + problem->message;
+    return false;
+  }
+  *config = result;
+  return true;
+}
+
+bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>& overrides,
+                         SweepConfig* config, std::string* source, std::string* error) {
+  std::string text;
+  if (path.empty()) {
+    *source = "(embedded default)";
+    text = std::string(DefaultConfigText());
+  } else {
+    *source = path;
+    std::ifstream file(path, std::ios::binary);
+    if (!file) {
+      *error = path + ": cannot read the config file";
+      return false;
+    }
+    std::stringstream buffer;
+    buffer << file.rdbuf();
+    text = buffer.str();
+  }
+  return LoadSweepConfig(text, *source, overrides, config, error);
+}
+
+std::string CanonicalToml(const SweepConfig& config) {
+  std::string text;
+  std::string table;
+  for (const KeySpec& spec : Schema()) {
+    if (spec.table != table) {
+      text += (table.empty() ? "[" : "\n[") + spec.table + "]\n";
+      table = spec.table;
+    }
+    text += spec.name + " = " + spec.write(config) + "\n";
+  }
+  return text;
+}
+
+std::uint64_t ConfigHash(const SweepConfig& config) {
+  return Fnv1a64(CanonicalToml(config));
+}
+
+std::vector<std::string> ConfigKeys() {
+  std::vector<std::string> keys;
+  for (const KeySpec& spec : Schema()) keys.push_back(spec.Dotted());
+  return keys;
+}
+
+}  // namespace atlas

@@ -1,0 +1,111 @@
+// The sweep's configuration: a TOML file with the keys of SPEC §5 and the
+// few more the sweep needs, each documented in data/config.md beside the
+// default config data/default.toml (which is compiled into the binary).
+//
+// Every key has a default; a file sets any subset, `--set key=value`
+// overrides any key after the file. Unknown keys, wrong types and values out
+// of range are errors that name the file, the line and the key:
+//
+//   atlas::SweepConfig config;
+//   std::string error;
+//   if (!atlas::LoadSweepConfig(text, "mine.toml", {"grid.nx=16"}, &config, &error))
+//     ...;  // error: "mine.toml:3: key 'grid.ny': must be at least 1, got 0"
+//
+// The canonical text (CanonicalToml) lists every key with its resolved value
+// in a fixed order, doubles printed to round-trip; its hash identifies the
+// run, so that tiles of another configuration are never mixed in.
+#ifndef ATLAS_SWEEP_CONFIG_H_
+#define ATLAS_SWEEP_CONFIG_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/model.h"
+
+namespace atlas {
+
+struct SweepConfig {
+  // [grid] — cell centres span the ranges: x_i = x0 + (x1 − x0)·i/(nx − 1).
+  std::array<double, 2> x{0.1, 3.0};  // I2/I1
+  std::array<double, 2> y{0.05, 2.0};  // I3/I1
+  int nx = 30;
+  int ny = 40;
+
+  // [body] — I = I1·(1, x, y); one atlas panel per μ.
+  double I1 = 1.0;
+  std::vector<Vec3> mu{Vec3(1, 0, 0), Vec3(0, 0, 1)};
+
+  // [ensemble] — samples on the energy surface H = energy.
+  int samples = 4;
+  double energy = 1.5;
+  std::uint64_t seed = 1;
+
+  // [integration]
+  std::string integrator = "lie_poisson4";
+  double dt = 0.02;
+  double time = 100.0;
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  // A sample whose |H(t) − h| exceeds this (or whose state stops being
+  // finite) has blown up: it is left out of the cell's means and counted in
+  // the status.
+  double blowup_energy_drift = 0.1;
+
+  // [indicators]
+  double renormalization_interval = 1.0;  // τ of Benettin's method
+  double transient = 0.0;                 // time discarded before averaging
+  double chaos_threshold = 0.05;          // a sample is chaotic where MLE > this
+  int rqa_points = 500;                   // states sampled for RQA along T
+  double rqa_recurrence_rate = 0.05;      // ε chosen to give this rate
+  int rqa_theiler = 1;                    // Theiler window, in samples
+
+  // [balance]
+  int balance_starts = 16;  // multi-start count of the Staude solver
+
+  // [layers] — each layer of a cell can be switched off.
+  bool analytic_layer = true;
+  bool balance_layer = true;
+  bool indicator_layer = true;
+
+  // [sweep]
+  int tile = 8;  // a tile is tile × tile cells of one panel
+
+  // The number of cells of the whole sweep (panels × nx × ny).
+  std::int64_t CellCount() const;
+
+  // Cross-key checks (the per-key ranges are checked when a file is read).
+  bool IsValid(std::string* error) const;
+};
+
+// Parses `text` (named `source` in errors), applies the overrides
+// ("key=value", value in TOML syntax; a bare word is taken as a string) and
+// validates. False with a one-line error naming source, line and key.
+bool LoadSweepConfig(std::string_view text, std::string_view source,
+                     const std::vector<std::string>& overrides, SweepConfig* config,
+                     std::string* error);
+
+// Reads the file at `path` (empty: the embedded default config, named
+// "(embedded default)" in errors and manifests), then as LoadSweepConfig.
+// `source` receives the name used.
+bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>& overrides,
+                         SweepConfig* config, std::string* source, std::string* error);
+
+// The default config (data/default.toml), embedded at build time.
+std::string_view DefaultConfigText();
+
+// Every key = resolved value, one per line, fixed order; parses back to the
+// same config.
+std::string CanonicalToml(const SweepConfig& config);
+
+// FNV-1a 64 of CanonicalToml: the identity of the run's results.
+std::uint64_t ConfigHash(const SweepConfig& config);
+
+// The dotted names of every key, in canonical order.
+std::vector<std::string> ConfigKeys();
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_CONFIG_H_

@@ -1,0 +1,61 @@
+// A counter-based random number generator: Philox4x32-10 (Salmon, Moraes,
+// Dror and Shaw, "Parallel random numbers: as easy as 1, 2, 3", SC'11).
+//
+// A counter-based generator is a pure function of (key, counter): the numbers
+// of a sample depend only on (seed, i, j, sample), never on which thread,
+// rank or shard drew them, nor on what was drawn before. That is what makes
+// the sweep bitwise reproducible in any tile order and across resumes.
+// The transforms to doubles and to the sphere are written here, once, so that
+// no standard-library distribution (whose algorithms differ between library
+// versions) touches the result.
+//
+//   atlas::SampleStream stream(/*seed=*/1, /*i=*/3, /*j=*/4, /*sample=*/0);
+//   double u = stream.NextUniform();        // in [0, 1)
+//   atlas::Vec3 n = stream.NextOnSphere();  // uniform on S²
+#ifndef ATLAS_SWEEP_RNG_H_
+#define ATLAS_SWEEP_RNG_H_
+
+#include <array>
+#include <cstdint>
+
+#include "core/model.h"
+
+namespace atlas {
+
+using PhiloxKey = std::array<std::uint32_t, 2>;
+using PhiloxCounter = std::array<std::uint32_t, 4>;
+
+// Ten rounds of the Philox4x32 bijection of the counter under the key.
+PhiloxCounter Philox4x32(PhiloxCounter counter, PhiloxKey key);
+
+// The 53 high bits of a 64-bit word as a double in [0, 1): exact multiples
+// of 2⁻⁵³, so every value is representable and the map is the same
+// everywhere.
+inline double UnitInterval(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
+
+// Γ uniform on S² by Archimedes' hat-box theorem: z uniform in [−1, 1] and an
+// azimuth φ uniform in [0, 2π) give a uniform point
+// (√(1−z²) cos φ, √(1−z²) sin φ, z). Two uniforms in, no rejection.
+Vec3 SphereFromUniforms(double u_z, double u_phi);
+
+// The stream of one ensemble sample: key = seed, counter = (i, j, sample, n)
+// with n counting the blocks drawn so far. Each block gives two doubles.
+class SampleStream {
+ public:
+  SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j, std::uint32_t sample);
+
+  double NextUniform();   // in [0, 1)
+  Vec3 NextOnSphere();    // uniform on S²
+
+ private:
+  PhiloxKey key_;
+  PhiloxCounter counter_;
+  std::array<double, 2> buffer_{};
+  int buffered_ = 0;
+};
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_RNG_H_

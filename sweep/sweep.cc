@@ -1,0 +1,528 @@
+#include "sweep/sweep.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <boost/version.hpp>
+#include <ceres/version.h>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "sweep/cell.h"
+#include "sweep/mpi_world.h"
+#include "sweep/progress.h"
+#include "sweep/tiles.h"
+
+#ifndef ATLAS_COMPILER_FLAGS
+#define ATLAS_COMPILER_FLAGS "unknown"
+#endif
+#ifndef ATLAS_BUILD_TYPE
+#define ATLAS_BUILD_TYPE "unknown"
+#endif
+
+namespace atlas {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// --- Signals: finish the tile in flight, write it, stop. -------------------
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  bool stopped() const { return g_stop_signal != 0; }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// --- Manifest pieces. ------------------------------------------------------
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+nlohmann::json ConfigJson(const SweepConfig& config) {
+  // Through toml++'s JSON writer: one source of truth, the canonical TOML.
+  std::stringstream json;
+  json << toml::json_formatter{toml::parse(CanonicalToml(config))};
+  return nlohmann::json::parse(json.str());
+}
+
+nlohmann::json BuildInfo(const std::string& version, const World& world) {
+  nlohmann::json info;
+  info["version"] = version;
+  info["compiler"] = {{"id", ATLAS_COMPILER_ID},
+                      {"version", __VERSION__},
+                      {"flags", ATLAS_COMPILER_FLAGS},
+                      {"build_type", ATLAS_BUILD_TYPE}};
+  info["libraries"] = {
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"boost", std::to_string(BOOST_VERSION / 100000) + "." +
+                    std::to_string(BOOST_VERSION / 100 % 1000) + "." +
+                    std::to_string(BOOST_VERSION % 100)},
+      {"ceres", CERES_VERSION_STRING},
+      {"tomlplusplus", std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) +
+                           "." + std::to_string(TOML_LIB_PATCH)},
+      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+      {"openmp", std::to_string(_OPENMP)},
+      {"mpi", world.LibraryVersion()}};
+  return info;
+}
+
+nlohmann::json LayersJson(const SweepConfig& config) {
+  return {{"analytic", LayerState(config, "analytic")},
+          {"balance", LayerState(config, "balance")},
+          {"indicators", LayerState(config, "indicators")}};
+}
+
+// --- Assembly of atlas.csv from the tiles. ---------------------------------
+
+// Writes atlas.csv from the tiles (found by `tile_path`) band by band, so
+// only one row of tiles is in memory. False with the first bad tile's reason
+// if any is missing or corrupt; nothing is written then.
+bool AssembleCsv(const SweepConfig& config, const std::string& out_dir,
+                 const std::function<std::string(int)>& tile_path, double* cell_seconds,
+                 std::string* problem) {
+  const TileLayout layout(config);
+  const std::uint64_t hash = ConfigHash(config);
+  const std::string path = out_dir + "/atlas.csv";
+  AtomicFile file(path);
+  file.Write(CsvHeader() + "\n");
+  *cell_seconds = 0;
+  for (int panel = 0; panel < layout.panels(); ++panel) {
+    for (int ty = 0; ty < layout.tiles_y(); ++ty) {
+      std::vector<TileData> band(static_cast<std::size_t>(layout.tiles_x()));
+      for (int tx = 0; tx < layout.tiles_x(); ++tx) {
+        const int t = layout.Index(panel, tx, ty);
+        std::string reason;
+        if (!ReadTile(tile_path(t), t, layout.Rect(t), hash, &band[tx], &reason)) {
+          *problem = "tile " + std::to_string(t) + ": " + reason;
+          return false;  // the AtomicFile removes its temporary
+        }
+        *cell_seconds += band[tx].seconds;
+      }
+      std::string text;
+      for (int row = 0; row < band[0].rect.nj; ++row) {
+        for (const TileData& tile : band) {
+          for (int col = 0; col < tile.rect.ni; ++col) {
+            text += tile.rows[static_cast<std::size_t>(row * tile.rect.ni + col)];
+            text += '\n';
+          }
+        }
+      }
+      file.Write(text);
+    }
+  }
+  file.Commit();
+  return true;
+}
+
+std::vector<int> ShardTiles(const TileLayout& layout, int shard, int shard_count) {
+  std::vector<int> tiles;
+  for (int t = shard - 1; t < layout.count(); t += shard_count) tiles.push_back(t);
+  return tiles;
+}
+
+void Say(const World& world, const std::string& line) {
+  if (world.IsRoot()) std::fprintf(stderr, "atlas: %s\n", line.c_str());
+}
+
+// A finished result with this config needs no work.
+bool AlreadyComplete(const std::string& dir, std::uint64_t hash) {
+  std::ifstream manifest_file(dir + "/manifest.json");
+  if (!manifest_file || !fs::exists(dir + "/atlas.csv")) return false;
+  try {
+    const nlohmann::json manifest = nlohmann::json::parse(manifest_file);
+    return manifest.value("config_hash", std::string()) == Hex64(hash);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// OpenMP's default, except that ranks sharing a node share its cores
+// (Open MPI says how many ranks run on this node).
+int DefaultThreads(const World& world) {
+  if (world.size() > 1 && std::getenv("OMP_NUM_THREADS") == nullptr) {
+    if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) {
+      const int ranks_here = std::max(1, std::atoi(local));
+      return std::max(1, omp_get_num_procs() / ranks_here);
+    }
+  }
+  return omp_get_max_threads();
+}
+
+}  // namespace
+
+bool RunOptions::IsValid(std::string* error) const {
+  if (out_dir.empty()) {
+    *error = "--out: must name a directory";
+    return false;
+  }
+  if (threads < 0) {
+    *error = "--threads: must be >= 0";
+    return false;
+  }
+  if (shard_count < 1 || shard < 1 || shard > shard_count) {
+    *error = "--shard: expected K/N with 1 <= K <= N, got " + std::to_string(shard) + "/" +
+             std::to_string(shard_count);
+    return false;
+  }
+  return true;
+}
+
+RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const std::string started_utc = UtcNow();
+  std::string error;
+  if (!config.IsValid(&error)) throw std::runtime_error(error);
+  if (!options.IsValid(&error)) throw std::runtime_error(error);
+
+  World& world = World::Get();
+  const TileLayout layout(config);
+  const std::uint64_t hash = ConfigHash(config);
+  const std::string& dir = options.out_dir;
+  const std::vector<int> shard_tiles = ShardTiles(layout, options.shard, options.shard_count);
+  const bool sharded = options.shard_count > 1;
+
+  RunSummary summary;
+  summary.tiles_total = static_cast<int>(shard_tiles.size());
+  summary.ranks = world.size();
+  summary.threads = options.threads > 0 ? options.threads : DefaultThreads(world);
+
+  // Rank 0 prepares DIR and decides what is left to do.
+  std::vector<int> todo;
+  int complete_flag = 0;
+  if (world.IsRoot()) {
+    fs::create_directories(dir + "/tiles");
+    if (!options.resume) {
+      for (const auto& entry : fs::directory_iterator(dir + "/tiles")) fs::remove(entry.path());
+      for (const char* name : {"atlas.csv", "manifest.json", "shard.json"}) {
+        fs::remove(dir + "/" + name);
+      }
+    }
+    if (options.resume && !sharded && AlreadyComplete(dir, hash)) {
+      complete_flag = 1;
+    } else {
+      WriteFileAtomically(dir + "/config.toml", CanonicalToml(config));
+      std::map<std::string, int> reasons;
+      for (int t : shard_tiles) {
+        TileData tile;
+        std::string reason;
+        if (options.resume && ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, &tile, &reason)) {
+          ++summary.tiles_reused;
+          continue;
+        }
+        if (options.resume) {
+          ++reasons[reason];
+          if (reason != "missing") Say(world, "recomputing tile " + std::to_string(t) + " (" + reason + ")");
+        }
+        todo.push_back(t);
+      }
+      if (options.resume) {
+        Say(world, "resuming: " + std::to_string(summary.tiles_reused) + " of " +
+                       std::to_string(shard_tiles.size()) + " tiles reused");
+      }
+    }
+  }
+  std::vector<int> flags{complete_flag, summary.tiles_reused};
+  world.Broadcast(&flags);
+  if (flags[0] != 0) {
+    Say(world, dir + " is already complete");
+    summary.complete = true;
+    summary.tiles_reused = summary.tiles_total;
+    return summary;
+  }
+  world.Broadcast(&todo);
+  summary.tiles_reused = flags[1];
+
+  std::int64_t shard_cells = 0, done_before = 0;
+  {
+    std::set<int> pending(todo.begin(), todo.end());
+    for (int t : shard_tiles) {
+      shard_cells += layout.Rect(t).cells();
+      if (!pending.count(t)) done_before += layout.Rect(t).cells();
+    }
+  }
+
+  // The work: every thread of every rank claims the next tile.
+  StopSignals signals;
+  Progress progress(shard_cells, done_before, options.progress && world.IsRoot());
+  SharedCounter counter(world);
+  std::atomic<int> computed{0};
+  std::string failure;
+  const bool distributed = world.size() > 1;
+  const int todo_count = static_cast<int>(todo.size());
+  std::atomic<bool> failed{false};
+
+  auto compute_tile = [&](CellEvaluator& evaluator, int t) {
+    const Clock::time_point tile_start = Clock::now();
+    TileData tile;
+    tile.index = t;
+    tile.config_hash = hash;
+    tile.rect = layout.Rect(t);
+    for (int j = tile.rect.j0; j < tile.rect.j0 + tile.rect.nj; ++j) {
+      for (int i = tile.rect.i0; i < tile.rect.i0 + tile.rect.ni; ++i) {
+        tile.rows.push_back(FormatCsvRow(evaluator.Evaluate(tile.rect.panel, i, j)));
+      }
+    }
+    tile.seconds = Since(tile_start);
+    WriteFileAtomically(TilePath(dir, t), SerializeTile(tile));
+    ++computed;
+    const std::int64_t cells_done =
+        done_before + counter.FetchAdd(1, tile.rect.cells()) + tile.rect.cells();
+    progress.Update(cells_done);
+  };
+
+#pragma omp parallel num_threads(summary.threads)
+  {
+    try {
+      CellEvaluator evaluator(config);
+      if (distributed) {
+        while (!signals.stopped() && !failed) {
+          const std::int64_t k = counter.FetchAdd(0, 1);
+          if (k >= todo_count) break;
+          compute_tile(evaluator, todo[static_cast<std::size_t>(k)]);
+        }
+      } else {
+#pragma omp for schedule(dynamic, 1)
+        for (int k = 0; k < todo_count; ++k) {
+          if (signals.stopped() || failed) continue;  // finish the tiles in flight only
+          compute_tile(evaluator, todo[static_cast<std::size_t>(k)]);
+        }
+      }
+    } catch (const std::exception& e) {
+#pragma omp critical(atlas_sweep_failure)
+      {
+        if (failure.empty()) failure = e.what();
+      }
+      failed = true;
+    }
+  }
+  if (failed) {
+    if (distributed) {
+      std::fprintf(stderr, "atlas: error: rank %d: %s\n", world.rank(), failure.c_str());
+      world.Abort(1);
+    }
+    throw std::runtime_error(failure);
+  }
+  const bool interrupted = world.AnyOf(signals.stopped());
+  summary.tiles_computed = static_cast<int>(world.Sum(computed.load()));
+  progress.Finish(done_before + counter.Read(1));
+  world.Barrier();
+
+  // Rank 0 writes the result once every tile is there.
+  int complete = 0;
+  if (world.IsRoot()) {
+    std::string problem;
+    double cell_seconds = 0;
+    nlohmann::json manifest = BuildInfo(options.version, world);
+    manifest["config"] = ConfigJson(config);
+    manifest["config_toml"] = CanonicalToml(config);
+    manifest["config_hash"] = Hex64(hash);
+    manifest["config_source"] = options.config_source;
+    manifest["seed"] = config.seed;
+    manifest["chaos_threshold"] = config.chaos_threshold;
+    manifest["layers"] = LayersJson(config);
+    manifest["threads"] = summary.threads;
+    manifest["ranks"] = summary.ranks;
+    manifest["cells"] = config.CellCount();
+    manifest["tiles"] = layout.count();
+    manifest["columns"] = CsvHeader();
+    manifest["started_utc"] = started_utc;
+    if (sharded) {
+      bool whole = true;
+      for (int t : shard_tiles) {
+        TileData tile;
+        if (!ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, &tile, &problem)) {
+          problem = "tile " + std::to_string(t) + ": " + problem;
+          whole = false;
+          break;
+        }
+        cell_seconds += tile.seconds;
+      }
+      if (whole) {
+        manifest["shard"] = {{"index", options.shard}, {"count", options.shard_count},
+                             {"tiles", shard_tiles}};
+        manifest["timings"] = {{"wall_seconds", Since(start)},
+                               {"cell_seconds", cell_seconds},
+                               {"tiles_computed", summary.tiles_computed},
+                               {"tiles_reused", summary.tiles_reused}};
+        WriteFileAtomically(dir + "/shard.json", manifest.dump(2) + "\n");
+        complete = 1;
+      }
+    } else {
+      if (AssembleCsv(config, dir, [&](int t) { return TilePath(dir, t); }, &cell_seconds,
+                      &problem)) {
+        manifest["timings"] = {{"wall_seconds", Since(start)},
+                               {"cell_seconds", cell_seconds},
+                               {"tiles_computed", summary.tiles_computed},
+                               {"tiles_reused", summary.tiles_reused}};
+        WriteFileAtomically(dir + "/manifest.json", manifest.dump(2) + "\n");
+        if (!options.keep_tiles) fs::remove_all(dir + "/tiles");
+        complete = 1;
+      }
+    }
+    if (!complete && !interrupted) {
+      throw std::runtime_error("the result is incomplete: " + problem);
+    }
+  }
+  std::vector<int> complete_flags{complete};
+  world.Broadcast(&complete_flags);
+  summary.complete = complete_flags[0] != 0;
+  summary.interrupted = interrupted && !summary.complete;
+  summary.wall_seconds = Since(start);
+  return summary;
+}
+
+void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                 const std::string& version) {
+  if (shard_dirs.empty()) throw std::runtime_error("merge: no shard directories given");
+  std::vector<nlohmann::json> shards;
+  for (const std::string& dir : shard_dirs) {
+    std::ifstream file(dir + "/shard.json");
+    if (!file) throw std::runtime_error(dir + ": no shard.json (not a finished shard)");
+    try {
+      shards.push_back(nlohmann::json::parse(file));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(dir + "/shard.json: " + e.what());
+    }
+  }
+  const std::string hash = shards[0].value("config_hash", std::string());
+  const int count = shards[0]["shard"].value("count", 0);
+  std::map<int, std::string> dir_of_shard;
+  for (std::size_t k = 0; k < shards.size(); ++k) {
+    const nlohmann::json& shard = shards[k];
+    if (shard.value("config_hash", std::string()) != hash) {
+      throw std::runtime_error(shard_dirs[k] + ": comes from another configuration than " +
+                               shard_dirs[0]);
+    }
+    if (shard["shard"].value("count", 0) != count) {
+      throw std::runtime_error(shard_dirs[k] + ": belongs to a split into " +
+                               std::to_string(shard["shard"].value("count", 0)) +
+                               " shards, not " + std::to_string(count));
+    }
+    const int index = shard["shard"].value("index", 0);
+    if (!dir_of_shard.emplace(index, shard_dirs[k]).second) {
+      throw std::runtime_error(shard_dirs[k] + ": shard " + std::to_string(index) +
+                               " given twice (also " + dir_of_shard[index] + ")");
+    }
+  }
+  for (int index = 1; index <= count; ++index) {
+    if (!dir_of_shard.count(index)) {
+      throw std::runtime_error("merge: shard " + std::to_string(index) + "/" +
+                               std::to_string(count) + " is missing");
+    }
+  }
+  SweepConfig config;
+  std::string error;
+  if (!LoadSweepConfig(shards[0].value("config_toml", std::string()), shard_dirs[0] + "/shard.json",
+                       {}, &config, &error)) {
+    throw std::runtime_error(error);
+  }
+  if (Hex64(ConfigHash(config)) != hash) {
+    throw std::runtime_error(shard_dirs[0] + "/shard.json: config does not match its hash");
+  }
+  fs::create_directories(out_dir);
+  double cell_seconds = 0;
+  std::string problem;
+  const bool whole = AssembleCsv(
+      config, out_dir,
+      [&](int t) { return TilePath(dir_of_shard[t % count + 1], t); }, &cell_seconds, &problem);
+  if (!whole) throw std::runtime_error("merge: " + problem);
+  World& world = World::Get();
+  nlohmann::json manifest = BuildInfo(version, world);
+  manifest["config"] = ConfigJson(config);
+  manifest["config_toml"] = CanonicalToml(config);
+  manifest["config_hash"] = hash;
+  manifest["config_source"] = shards[0].value("config_source", std::string());
+  manifest["seed"] = config.seed;
+  manifest["chaos_threshold"] = config.chaos_threshold;
+  manifest["layers"] = LayersJson(config);
+  manifest["cells"] = config.CellCount();
+  manifest["tiles"] = TileLayout(config).count();
+  manifest["columns"] = CsvHeader();
+  manifest["merged_from"] = nlohmann::json::array();
+  double wall = 0;
+  for (int index = 1; index <= count; ++index) {
+    const nlohmann::json& shard = shards[static_cast<std::size_t>(
+        std::find(shard_dirs.begin(), shard_dirs.end(), dir_of_shard[index]) - shard_dirs.begin())];
+    manifest["merged_from"].push_back({{"dir", dir_of_shard[index]},
+                                       {"shard", index},
+                                       {"threads", shard.value("threads", 0)},
+                                       {"ranks", shard.value("ranks", 0)},
+                                       {"timings", shard.value("timings", nlohmann::json())}});
+    wall = std::max(wall, shard["timings"].value("wall_seconds", 0.0));
+  }
+  manifest["shards"] = count;
+  manifest["timings"] = {{"cell_seconds", cell_seconds}, {"longest_shard_wall_seconds", wall}};
+  WriteFileAtomically(out_dir + "/config.toml", CanonicalToml(config));
+  WriteFileAtomically(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+}
+
+PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
+  PlanEstimate plan;
+  plan.cells = config.CellCount();
+  plan.tiles = TileLayout(config).count();
+  plan.panels = static_cast<int>(config.mu.size());
+  CellEvaluator evaluator(config);
+  // Cells on a diagonal of the grid, cycling through the panels: the cost
+  // varies with (x, y) (orbits near the integrable lines are cheap for the
+  // adaptive methods, the balance solve varies), so one corner is not enough.
+  double seconds = 0;
+  for (int k = 0; k < timed_cells; ++k) {
+    const double s = timed_cells == 1 ? 0.5 : static_cast<double>(k) / (timed_cells - 1);
+    const int i = static_cast<int>(s * (config.nx - 1) + 0.5);
+    const int j = static_cast<int>(s * (config.ny - 1) + 0.5);
+    const Clock::time_point start = Clock::now();
+    evaluator.Evaluate(k % plan.panels, i, j);
+    seconds += Since(start);
+  }
+  plan.timed_cells = timed_cells;
+  plan.seconds_per_cell = seconds / timed_cells;
+  plan.cpu_seconds = plan.seconds_per_cell * static_cast<double>(plan.cells);
+  return plan;
+}
+
+}  // namespace atlas

@@ -1,0 +1,80 @@
+// The atlas sweep: every cell of every panel, computed tile by tile over
+// OpenMP threads and MPI ranks, checkpointed, resumable, and bitwise
+// reproducible (SPEC §4, §5).
+//
+// A result directory DIR holds, while the run is under way, DIR/tiles/ (one
+// checksummed file per finished tile, see sweep/tiles.h) and DIR/config.toml
+// (the resolved config). When every tile is present, rank 0 writes
+// DIR/atlas.csv and DIR/manifest.json, each atomically. Rows depend only on
+// (config, panel, i, j), and the CSV is assembled in a fixed order from the
+// tiles, so the bytes of atlas.csv do not depend on threads, ranks, shards,
+// tile order or interruptions.
+//
+//   atlas::RunOptions options;
+//   options.out_dir = "out/atlas";
+//   atlas::RunSummary summary = atlas::RunSweep(config, options);
+//   if (summary.interrupted) return atlas::cli::kExitResumable;
+//
+// A shard (--shard K/N) computes the tiles t with t mod N = K − 1 and writes
+// DIR/shard.json instead of the CSV; MergeShards joins N shards.
+#ifndef ATLAS_SWEEP_SWEEP_H_
+#define ATLAS_SWEEP_SWEEP_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sweep/config.h"
+
+namespace atlas {
+
+struct RunOptions {
+  std::string out_dir = "out/atlas";
+  int threads = 0;          // OpenMP threads per rank; 0 = OpenMP's default
+  bool resume = false;      // reuse verified tiles of DIR; else start afresh
+  bool keep_tiles = false;  // keep DIR/tiles after the result is written
+  int shard = 1;            // this job's share K of N (1 ≤ K ≤ N)
+  int shard_count = 1;
+  bool progress = true;     // rank 0 reports on stderr
+  std::string config_source = "(embedded default)";  // for the manifest
+  std::string version = "unknown";                   // of the binary
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RunSummary {
+  bool complete = false;     // atlas.csv (or this shard) is whole
+  bool interrupted = false;  // a signal stopped it; --resume continues
+  int tiles_total = 0;       // of this shard
+  int tiles_reused = 0;      // verified from an earlier run
+  int tiles_computed = 0;    // by this run, over all ranks
+  int threads = 1;
+  int ranks = 1;
+  double wall_seconds = 0;
+};
+
+// Runs (or resumes) the sweep. Collective over MPI ranks. Throws
+// std::runtime_error on I/O failures.
+RunSummary RunSweep(const SweepConfig& config, const RunOptions& options);
+
+// Joins the shard directories into `out_dir` (atlas.csv, manifest.json,
+// config.toml). Throws std::runtime_error, naming the problem, if the set is
+// incomplete, mixes configurations or holds a corrupt tile.
+void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                 const std::string& version);
+
+struct PlanEstimate {
+  std::int64_t cells = 0;
+  int tiles = 0;
+  int panels = 0;
+  int timed_cells = 0;          // cells evaluated to time the estimate
+  double seconds_per_cell = 0;  // their mean CPU time
+  double cpu_seconds = 0;       // cells · seconds_per_cell
+};
+
+// Times `timed_cells` cells spread over the grid and panels and extrapolates.
+PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells = 6);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_SWEEP_H_

@@ -1,0 +1,100 @@
+// Tiles: the unit of work, of checkpointing and of distribution.
+//
+// A tile is a rectangle of at most tile × tile cells of one panel. Tiles are
+// numbered panel by panel, row by row: t = (panel·ty_count + ty)·tx_count + tx.
+// A finished tile is one file DIR/tiles/tile-<t>.csv, written atomically
+// (temporary file, fsync, rename) so that a crash leaves either the whole
+// tile or nothing:
+//
+//   atlas-tile 1
+//   config <hash of the canonical config, hex>
+//   tile <t> panel <p> i <i0> <ni> j <j0> <nj>
+//   seconds <compute time>
+//   <ni·nj rows of atlas.csv, row by row>
+//   checksum <FNV-1a 64 of every byte above, hex>
+//
+// ReadTile verifies all of it; a tile that fails is treated as missing.
+//
+//   atlas::TileLayout layout(config);
+//   for (int t = 0; t < layout.count(); ++t) { atlas::TileRect r = layout.Rect(t); ... }
+#ifndef ATLAS_SWEEP_TILES_H_
+#define ATLAS_SWEEP_TILES_H_
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sweep/config.h"
+
+namespace atlas {
+
+struct TileRect {
+  int panel = 0;
+  int i0 = 0, ni = 0;  // cells i0 … i0 + ni − 1 along x
+  int j0 = 0, nj = 0;  // cells j0 … j0 + nj − 1 along y
+  int cells() const { return ni * nj; }
+};
+
+class TileLayout {
+ public:
+  explicit TileLayout(const SweepConfig& config);
+
+  int count() const { return panels_ * tiles_x_ * tiles_y_; }
+  int tiles_x() const { return tiles_x_; }
+  int tiles_y() const { return tiles_y_; }
+  int panels() const { return panels_; }
+  TileRect Rect(int tile) const;
+  int Index(int panel, int tx, int ty) const { return (panel * tiles_y_ + ty) * tiles_x_ + tx; }
+
+ private:
+  int nx_, ny_, tile_, panels_, tiles_x_, tiles_y_;
+};
+
+// A finished tile: its rows in row-major order (j outer, i inner).
+struct TileData {
+  int index = -1;
+  std::uint64_t config_hash = 0;
+  TileRect rect;
+  double seconds = 0;
+  std::vector<std::string> rows;
+};
+
+std::uint64_t Fnv1a64(std::string_view bytes);
+std::string Hex64(std::uint64_t value);
+
+std::string TilePath(const std::string& dir, int tile);
+
+// The file's whole text, checksum line included.
+std::string SerializeTile(const TileData& tile);
+
+// True when `path` holds a complete tile `expected_index` of the layout and
+// config; otherwise false with the reason ("missing", "checksum mismatch", …).
+bool ReadTile(const std::string& path, int expected_index, const TileRect& expected_rect,
+              std::uint64_t config_hash, TileData* tile, std::string* reason);
+
+// A file that appears at `path` whole or not at all: written to a temporary
+// beside it, then fsync, rename over `path`, fsync of the directory on
+// Commit. Destroyed without Commit, it leaves no trace.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::string& path);  // throws on failure
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void Write(std::string_view bytes);  // throws on failure
+  void Commit();                       // throws on failure
+
+ private:
+  std::string path_, temporary_;
+  int fd_ = -1;
+};
+
+// Writes `contents` to `path` atomically: a temporary file beside it,
+// fsync, rename over `path`, fsync of the directory. Throws on failure.
+void WriteFileAtomically(const std::string& path, std::string_view contents);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_TILES_H_
