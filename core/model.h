@@ -19,6 +19,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products and quaternions
 
 namespace atlas {
 

@@ -130,6 +130,7 @@ class AdaptiveRungeKutta final : public Integrator {
 
   void do_step(const Body& body, Orbit& orbit, double dt) override {
     Pack(orbit, buffer_);
+    if constexpr (requires { controlled_.stepper().reset(); }) controlled_.stepper().reset();
     controlled_.stepper().do_step(AugmentedSystem{&body, LayoutOf(orbit)}, buffer_, orbit.t, dt);
     Unpack(buffer_, orbit);
     orbit.t += dt;

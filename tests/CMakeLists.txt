@@ -11,6 +11,7 @@ function(atlas_test_suite name)
   target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${name}_tests PRIVATE
     ATLAS_BINARY="$<TARGET_FILE:atlas>" ATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name}_tests atlas)  # the command-line tests run the binary
   gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -1,0 +1,92 @@
+// The command line as a user meets it: exit status, one-line errors on
+// stderr, nothing on stdout for bad input, and the JSON contract of SPEC §5.
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+Result RunAtlas(const std::string& arguments) {
+  const std::string dir = ::testing::TempDir();
+  // ctest runs test cases in parallel processes: the pid keeps files apart.
+  const std::string stem = dir + "/orbit_cli_" + std::to_string(getpid());
+  const std::string out = stem + ".out", err = stem + ".err";
+  const std::string command =
+      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
+  const int raw = std::system(command.c_str());
+  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
+}
+
+TEST(OrbitCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
+  const std::array<std::pair<const char*, const char*>, 8> cases = {{
+      {"orbit --inertia 1,-2,3", "I2"},
+      {"orbit --inertia 1,nan,3", "--inertia"},
+      {"orbit --inertia 1,inf,3", "--inertia"},
+      {"orbit --gamma 0,0,0", "--gamma"},
+      {"orbit --time -1", "--time"},
+      {"orbit --time inf", "--time"},
+      {"orbit --integrator leapfrog", "leapfrog"},
+      {"orbit --mu 1,2", "--mu"},
+  }};
+  for (const auto& [arguments, named] : cases) {
+    const Result r = RunAtlas(arguments);
+    EXPECT_NE(r.status, 0) << arguments;
+    EXPECT_TRUE(r.out.empty()) << arguments;
+    EXPECT_EQ(r.err.rfind("atlas: error: ", 0), 0u) << arguments << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << arguments << ": " << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << arguments << ": " << r.err;
+  }
+}
+
+TEST(OrbitCli, JsonReportsExactlyTheHoldingInvariants) {
+  // The Kovalevskaya top at unnormalised scale: energy, casimir, area and
+  // kovalevskaya hold, and nothing else may be reported.
+  const Result r = RunAtlas(
+      "orbit --inertia 4,4,2 --mu 1.5,0,0 --omega 0.3,0.2,0.5 --gamma 0.6,0,0.8 "
+      "--time 20 --integrator lie_poisson6 --dt 0.005 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["regime"], "kovalevskaya");
+  std::vector<std::string> names;
+  for (const auto& [name, track] : out["invariants"].items()) {
+    names.push_back(name);
+    // T = 20 at dt = 0.005 with a 6th-order method: drift ~1e-12.
+    EXPECT_LT(track["max_abs_drift"].get<double>(), 1e-9) << name;
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"area", "casimir", "energy", "kovalevskaya"}));
+  // H = ½(4·0.09 + 4·0.04 + 2·0.25) − 1.5·0.6 = 0.51 − 0.9.
+  EXPECT_NEAR(out["invariants"]["energy"]["initial"].get<double>(), -0.39, 1e-15);
+  EXPECT_EQ(out["final_state"]["omega"].size(), 3u);
+  EXPECT_EQ(out["final_state"]["gamma"].size(), 3u);
+}
+
+TEST(OrbitCli, ListsIntegrators) {
+  const Result r = RunAtlas("--list-integrators");
+  ASSERT_EQ(r.status, 0);
+  for (const char* name : {"dopri5", "rkf78", "rk4", "lie_poisson2", "lie_poisson4", "lie_poisson6"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+}
+
+}  // namespace
