@@ -14,9 +14,6 @@ Runner NotYet(CLI::App& app, const char* name, const char* what) {
 
 }  // namespace
 
-Runner AddBalanceCommand(CLI::App& app) {
-  return NotYet(app, "balance", "Balanced solutions and Staude rotations");
-}
 Runner AddRenderCommand(CLI::App& app) {
   return NotYet(app, "render", "Draw the figures of a finished result");
 }

@@ -1,0 +1,215 @@
+#include "core/balance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+namespace atlas {
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+
+// The drift of Ω over t ∈ [0, span]: the largest ‖Ω(t) − Ω0‖ at the
+// integrator's accepted steps.
+double MeasureDrift(const Body& body, const State& x0, double span,
+                    const IntegratorOptions& integrator_options) {
+  if (span <= 0) return 0.0;
+  std::string error;
+  std::unique_ptr<Integrator> integrator = MakeIntegrator(integrator_options, &error);
+  if (!integrator) return HUGE_VAL;  // options were validated; not reached
+  const Vec3 omega0 = x0.head<3>();
+  double drift = 0.0;
+  StepObserver observer = [&](const Orbit& orbit, double) {
+    drift = std::max(drift, (orbit.x.head<3>() - omega0).norm());
+  };
+  Orbit orbit(x0);
+  integrator->Advance(body, orbit, span, &observer);
+  return std::max(drift, (orbit.x.head<3>() - omega0).norm());
+}
+
+}  // namespace
+
+double BalanceResidualNorm(const Body& body, const Vec3& omega, const Vec3& gamma) {
+  Vec3 geo, ext;
+  KGeo(body, omega.data(), geo.data());
+  KExt(body, gamma.data(), ext.data());
+  return (geo + ext).norm();
+}
+
+std::string_view SolutionKindName(SolutionKind kind) {
+  switch (kind) {
+    case SolutionKind::kEquilibrium: return "equilibrium";
+    case SolutionKind::kStaude: return "staude";
+    case SolutionKind::kInstantaneous: return "instantaneous";
+  }
+  return "instantaneous";
+}
+
+LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tolerance) {
+  const Jacobian jacobian = EulerPoissonJacobian(body, x);
+  const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
+  // ∇|Γ|² = (0, 2Γ) and ∇⟨IΩ, Γ⟩ = (IΓ, IΩ): independent, since IΓ ≠ 0.
+  Eigen::Matrix<double, 6, 2> normals;
+  normals.col(0) << Vec3::Zero(), 2.0 * gamma;
+  normals.col(1) << body.inertia.cwiseProduct(gamma), body.inertia.cwiseProduct(omega);
+  Eigen::HouseholderQR<Eigen::Matrix<double, 6, 2>> qr(normals);
+  const Jacobian q = qr.householderQ();
+  const Eigen::Matrix<double, 6, 4> tangent = q.rightCols<4>();  // orthonormal basis of T
+  const Eigen::Matrix4d restricted = tangent.transpose() * jacobian * tangent;
+
+  LeafSpectrum spectrum;
+  Eigen::EigenSolver<Eigen::Matrix4d> solver(restricted, /*computeEigenvectors=*/false);
+  for (int i = 0; i < 4; ++i) spectrum.eigenvalues[i] = solver.eigenvalues()[i];
+  std::sort(spectrum.eigenvalues.begin(), spectrum.eigenvalues.end(),
+            [](const std::complex<double>& a, const std::complex<double>& b) {
+              return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+            });
+  spectrum.scale = restricted.norm();
+  for (const auto& lambda : spectrum.eigenvalues) {
+    spectrum.max_abs_real = std::max(spectrum.max_abs_real, std::abs(lambda.real()));
+  }
+  spectrum.stable = spectrum.max_abs_real <= tolerance * std::max(spectrum.scale, 1e-300);
+  return spectrum;
+}
+
+bool ClassifyOptions::IsValid(std::string* error) const {
+  if (!std::isfinite(kind_tolerance) || !(kind_tolerance > 0)) {
+    return Fail(error, "kind_tolerance must be positive and finite");
+  }
+  if (!std::isfinite(omega_ref) || !(omega_ref > 0)) {
+    return Fail(error, "omega_ref must be positive and finite");
+  }
+  if (!std::isfinite(drift_time) || !(drift_time >= 0)) {
+    return Fail(error, "drift_time must be non-negative and finite");
+  }
+  if (!std::isfinite(stability_tolerance) || !(stability_tolerance > 0)) {
+    return Fail(error, "stability_tolerance must be positive and finite");
+  }
+  return integrator.IsValid(error);
+}
+
+double BodyFrequencyScale(const Body& body) {
+  const double mu = body.mu.norm();
+  if (!(mu > 0)) return 1.0;
+  return std::sqrt(mu / body.inertia.minCoeff());
+}
+
+BalancedSolution ClassifyBalanced(const Body& body, const Vec3& omega, const Vec3& gamma,
+                                  const ClassifyOptions& options) {
+  BalancedSolution solution;
+  solution.omega = omega;
+  solution.gamma = gamma;
+  solution.residual = BalanceResidualNorm(body, omega, gamma);
+  const State x = MakeState(omega, gamma);
+  solution.energy = Energy(body, x.data());
+  const double speed = omega.norm();
+  const bool free_top = body.mu.isZero(0.0);
+  if (speed <= options.kind_tolerance * options.omega_ref) {
+    solution.kind = SolutionKind::kEquilibrium;
+  } else if (free_top || gamma.cross(omega).norm() <= options.kind_tolerance * speed) {
+    solution.kind = SolutionKind::kStaude;
+  } else {
+    solution.kind = SolutionKind::kInstantaneous;
+  }
+  solution.stationary = solution.kind != SolutionKind::kInstantaneous;
+  solution.drift = MeasureDrift(body, x, options.drift_time, options.integrator);
+  if (solution.stationary) {
+    // With μ = 0 and Γ ∦ Ω the state is not a fixed point (Γ precesses), but
+    // Γ does not act on Ω: the spectrum of the Ω-motion is that of the fixed
+    // point with Γ along Ω.
+    State fixed = x;
+    if (free_top && speed > 0) fixed.tail<3>() = omega / speed;
+    solution.spectrum = LinearStabilityOnLeaf(body, fixed, options.stability_tolerance);
+  }
+  return solution;
+}
+
+bool BalanceOptions::IsValid(std::string* error) const {
+  if (num_starts < 1) return Fail(error, "num_starts must be at least 1");
+  if (energy && !std::isfinite(*energy)) return Fail(error, "energy must be finite");
+  if (!std::isfinite(accept_tolerance) || !(accept_tolerance > 0)) {
+    return Fail(error, "accept_tolerance must be positive and finite");
+  }
+  if (!std::isfinite(dedup_tolerance) || !(dedup_tolerance > 0)) {
+    return Fail(error, "dedup_tolerance must be positive and finite");
+  }
+  if (max_iterations < 1) return Fail(error, "max_iterations must be at least 1");
+  ClassifyOptions checked = classify;
+  checked.omega_ref = 1.0;  // set from the body by SolveBalance
+  return checked.IsValid(error);
+}
+
+bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult* result,
+                  std::string* error) {
+  if (!body.IsValid(error) || !options.IsValid(error)) return false;
+  *result = BalanceResult();
+  const double omega_ref = BodyFrequencyScale(body);
+  BalanceResidual residual;
+  residual.body = body;
+  residual.omega_ref = omega_ref;
+  residual.energy_ref = body.inertia.minCoeff() * omega_ref * omega_ref;
+  if (options.energy) {
+    residual.energy_weight = 1.0;
+    residual.energy = *options.energy;
+    residual.energy_ref = std::max(residual.energy_ref, std::abs(*options.energy));
+  }
+  ClassifyOptions classify = options.classify;
+  classify.omega_ref = omega_ref;
+
+  for (int start = 0; start < options.num_starts; ++start) {
+    internal::StartStream stream(options.seed, static_cast<std::uint64_t>(start));
+    Vec3 gamma = stream.OnSphere();
+    const Vec3 direction = stream.OnSphere();
+    double speed = omega_ref * std::exp(std::log(4.0) * (2.0 * stream.Uniform() - 1.0));
+    if (options.energy) {
+      // |Ω| on the energy surface where the kinetic energy h + ⟨μ, Γ⟩ is positive.
+      const double kinetic = *options.energy + body.mu.dot(gamma);
+      if (kinetic > 0) {
+        speed = std::sqrt(2.0 * kinetic / direction.dot(body.inertia.cwiseProduct(direction)));
+      }
+    }
+    ++result->starts;
+    const internal::PolishedPoint point =
+        internal::SolveBalanceFrom(residual, speed * direction, gamma, options.max_iterations);
+    if (!(point.max_residual <= options.accept_tolerance)) continue;
+    ++result->converged;
+    const State x = MakeState(point.omega, point.gamma);
+    const double tolerance = options.dedup_tolerance * (1.0 + point.omega.norm() / omega_ref);
+    const bool seen = std::any_of(
+        result->solutions.begin(), result->solutions.end(), [&](const BalancedSolution& s) {
+          return (MakeState(s.omega, s.gamma) - x).cwiseAbs().maxCoeff() <= tolerance;
+        });
+    if (!seen) result->solutions.push_back(ClassifyBalanced(body, point.omega, point.gamma, classify));
+  }
+  return true;
+}
+
+namespace internal {
+
+StartStream::StartStream(std::uint64_t seed, std::uint64_t index)
+    : state_(seed * 0x9E3779B97F4A7C15ULL ^ (index + 0x632BE59BD9B4E019ULL)) {}
+
+double StartStream::Uniform() {
+  // SplitMix64 (Steele, Lea, Flood 2014), then the top 53 bits as a double.
+  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+Vec3 StartStream::OnSphere() {
+  const double z = 2.0 * Uniform() - 1.0;
+  const double azimuth = 2.0 * M_PI * Uniform();
+  const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return Vec3(rho * std::cos(azimuth), rho * std::sin(azimuth), z);
+}
+
+}  // namespace internal
+}  // namespace atlas
