@@ -20,8 +20,5 @@ Runner AddRenderCommand(CLI::App& app) {
 Runner AddFiguresCommand(CLI::App& app) {
   return NotYet(app, "figures", "Regenerate the paper's Figure 1 and Table A7");
 }
-Runner AddControlCommand(CLI::App& app) {
-  return NotYet(app, "control", "The GCCT control benchmark");
-}
 
 }  // namespace atlas::cli

@@ -1,0 +1,270 @@
+// atlas control: the GCCT benchmark of SPEC §6 — GCCT, the minimum-effort
+// control (Ceres) and a linear baseline moving the Staude rotation of the
+// (2,2,1) top from θ0 = 20° to θ0 + δ in T = 20, with the same metrics.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/command.h"
+#include "core/control.h"
+#include "core/optimal_control.h"
+#include "render/canvas.h"
+#include "render/font.h"
+#include "render/offscreen_context.h"
+#include "render/png_io.h"
+
+namespace atlas::cli {
+namespace {
+
+constexpr int kEvaluationSteps = 800;  // RK4 dt = T/800 = 0.025 for every method
+
+struct ControlArguments {
+  std::optional<double> delta_deg;  // unset: all of SPEC §6's 10°, 30°, 60°
+  int intervals = 80;               // mesh of the optimal control
+  bool json = false;
+  std::string plot;
+};
+
+struct MethodResult {
+  std::string name;
+  ControlRun run;
+  ControlMetrics metrics;
+};
+
+struct CaseResult {
+  double delta_deg = 0;
+  ControlManoeuvre manoeuvre;
+  std::vector<MethodResult> methods;  // gcct, optimal, baseline
+  OptimalControlResult optimal;
+};
+
+CaseResult RunCase(double delta_deg, int intervals) {
+  CaseResult c;
+  c.delta_deg = delta_deg;
+  c.manoeuvre.delta_deg = delta_deg;
+  c.manoeuvre.steps = kEvaluationSteps;
+  std::string error;
+  if (!c.manoeuvre.IsValid(&error)) throw UsageError("--delta: " + error);
+  OptimalControlOptions options;
+  options.intervals = intervals;
+  options.substeps = kEvaluationSteps / intervals;
+  if (!SolveMinimumEffort(c.manoeuvre, options, &c.optimal, &error)) throw UsageError(error);
+
+  const GcctController gcct(c.manoeuvre);
+  const PiecewiseLinearController optimal(c.manoeuvre.duration, c.optimal.torque_nodes);
+  const BaselineController baseline(c.manoeuvre);
+  const std::pair<const char*, const Controller*> laws[] = {
+      {"gcct", &gcct}, {"optimal", &optimal}, {"baseline", &baseline}};
+  for (const auto& [name, law] : laws) {
+    MethodResult m;
+    m.name = name;
+    m.run = SimulateControlled(c.manoeuvre, law);
+    m.metrics = MeasureControl(c.manoeuvre, m.run);
+    c.methods.push_back(std::move(m));
+  }
+  return c;
+}
+
+double RequiredKineticEnergyChange(const ControlManoeuvre& m) {
+  return KineticEnergy(m.body, FamilyOmega(m.body, m.theta1())) -
+         KineticEnergy(m.body, FamilyOmega(m.body, m.theta0()));
+}
+
+nlohmann::json MetricsJson(const ControlMetrics& m) {
+  return {{"terminal_error", m.terminal_error},
+          {"effort", m.effort},
+          {"effort_pre", m.effort_pre},
+          {"effort_mix", m.effort_mix},
+          {"peak_u", m.peak_u},
+          {"smoothness", m.smoothness},
+          {"kinetic_energy_deviation", m.kinetic_energy_deviation},
+          {"max_balance_residual", m.max_balance_residual}};
+}
+
+void PrintJson(const std::vector<CaseResult>& cases, int intervals) {
+  nlohmann::json out;
+  out["manoeuvre"] = {{"inertia", {2, 2, 1}},      {"mu", {1, 0, 0}},
+                      {"theta0_deg", 20.0},        {"duration", 20.0},
+                      {"rk4_steps", kEvaluationSteps}, {"optimal_mesh_intervals", intervals}};
+  out["cases"] = nlohmann::json::array();
+  for (const CaseResult& c : cases) {
+    nlohmann::json entry;
+    entry["delta_deg"] = c.delta_deg;
+    entry["kinetic_energy_change"] = RequiredKineticEnergyChange(c.manoeuvre);
+    for (const MethodResult& m : c.methods) entry["methods"][m.name] = MetricsJson(m.metrics);
+    nlohmann::json& opt = entry["methods"]["optimal"];
+    opt["converged"] = c.optimal.converged;
+    opt["kkt_stationarity"] = c.optimal.kkt_stationarity;
+    opt["effort_gradient"] = c.optimal.effort_gradient;
+    opt["constraint_violation"] = c.optimal.constraint_violation;
+    opt["transcribed_effort"] = c.optimal.effort;
+    opt["solver"] = c.optimal.solver_report;
+    out["cases"].push_back(entry);
+  }
+  std::cout << out.dump(2) << "\n";
+}
+
+void PrintTable(const std::vector<CaseResult>& cases, int intervals) {
+  std::printf("GCCT benchmark (SPEC §6): I = (2, 2, 1), μ = (1, 0, 0), θ0 = 20°, T = 20,\n"
+              "RK4 dt = %.3g; optimal: multiple shooting, %d intervals, Ceres\n",
+              20.0 / kEvaluationSteps, intervals);
+  for (const CaseResult& c : cases) {
+    std::printf("\nδ = %g°   (T_kin(target) − T_kin(start) = %.4g)\n", c.delta_deg,
+                RequiredKineticEnergyChange(c.manoeuvre));
+    std::printf("%-9s %14s %12s %12s %12s %12s %12s %10s\n", "method", "terminal_err", "effort",
+                "effort/opt", "peak_u", "smoothness", "ke_dev", "balance");
+    const double optimal_effort = c.methods[1].metrics.effort;
+    for (const MethodResult& m : c.methods) {
+      const ControlMetrics& x = m.metrics;
+      std::printf("%-9s %14.3e %12.4e %12.3f %12.4e %12.4e %12.4e %10.3e\n", m.name.c_str(),
+                  x.terminal_error, x.effort, x.effort / optimal_effort, x.peak_u, x.smoothness,
+                  x.kinetic_energy_deviation, x.max_balance_residual);
+    }
+    std::printf("optimal: %s, ‖∇L‖∞ = %.2e (‖∇effort‖∞ = %.2e), ‖c‖∞ = %.2e\n",
+                c.optimal.converged ? "converged" : "NOT converged", c.optimal.kkt_stationarity,
+                c.optimal.effort_gradient, c.optimal.constraint_violation);
+  }
+}
+
+// ---- --plot: u, T_kin − T_kin(0) and |K_geo + K_ext| against t, one column per δ.
+
+// About five round tick values (1, 2, 5 × 10^k apart) covering [lo, hi].
+std::vector<double> Ticks(double lo, double hi) {
+  const double raw = (hi - lo) / 5;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {2.0, 5.0, 10.0}) {
+    if (step < raw) step = m * magnitude;
+  }
+  std::vector<double> ticks;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
+    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
+  return ticks;
+}
+
+std::string Format(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
+}
+
+void WritePlot(const std::vector<CaseResult>& cases, const std::string& path) {
+  const Colour colours[3] = {{0.12f, 0.35f, 0.75f}, {0.1f, 0.1f, 0.1f}, {0.85f, 0.4f, 0.05f}};
+  const char* rows[3] = {"|u| (torque)", "T_kin(t) − T_kin(0)", "|K_geo(Ω) + K_ext(Γ)|"};
+  const int cell_w = 460, cell_h = 250, margin_l = 80, margin_t = 70;
+  const int width = margin_l + cell_w * static_cast<int>(cases.size()) + 20;
+  const int height = margin_t + 3 * cell_h + 30;
+  auto gl = CreateOffscreenContext();
+  Font font;
+  Canvas canvas(*gl, width, height);
+  canvas.Clear(kWhite);
+  canvas.DrawText(font, "GCCT benchmark: I = (2, 2, 1), μ = (1, 0, 0), θ0 = 20°, T = 20",
+                  {width / 2.0f, 24}, {.pixel_size = 18, .h_align = HAlign::kCenter});
+  float legend_x = width / 2.0f - 170;
+  for (int k = 0; k < 3; ++k) {
+    canvas.StrokeLine({legend_x, 44}, {legend_x + 30, 44}, 3, colours[k]);
+    canvas.DrawText(font, cases.front().methods[k].name, {legend_x + 36, 49}, {.pixel_size = 14});
+    legend_x += 120;
+  }
+  for (std::size_t col = 0; col < cases.size(); ++col) {
+    const CaseResult& c = cases[col];
+    for (int row = 0; row < 3; ++row) {
+      const Rect plot{static_cast<float>(margin_l + cell_w * col) + 10,
+                      static_cast<float>(margin_t + cell_h * row) + 24,
+                      static_cast<float>(cell_w) - 40, static_cast<float>(cell_h) - 60};
+      auto value = [&](const MethodResult& m, std::size_t n) {
+        if (row == 0) return m.run.u[n].norm();
+        if (row == 1) {
+          return KineticEnergy(c.manoeuvre.body, m.run.x[n].head<3>()) -
+                 KineticEnergy(c.manoeuvre.body, m.run.x[0].head<3>());
+        }
+        return BalanceResidual(c.manoeuvre.body, m.run.x[n]).norm();
+      };
+      double lo = 0, hi = 0;
+      for (const MethodResult& m : c.methods) {
+        for (std::size_t n = 0; n < m.run.t.size(); ++n) {
+          lo = std::min(lo, value(m, n));
+          hi = std::max(hi, value(m, n));
+        }
+      }
+      if (!(hi > lo)) hi = lo + 1;
+      const double t_end = c.manoeuvre.duration;
+      auto to_pixel = [&](double t, double v) {
+        return Point{plot.x + static_cast<float>(t / t_end) * plot.width,
+                     plot.bottom() - static_cast<float>((v - lo) / (hi - lo)) * plot.height};
+      };
+      for (double tick : Ticks(lo, hi)) {
+        const Point p = to_pixel(0, tick);
+        canvas.StrokeLine({plot.x, p.y}, {plot.right(), p.y}, 1, {0.88f, 0.88f, 0.88f});
+        canvas.DrawText(font, Format(tick), {plot.x - 4, p.y},
+                        {.pixel_size = 11, .h_align = HAlign::kRight, .v_align = VAlign::kMiddle});
+      }
+      for (double tick : Ticks(0, t_end)) {
+        const Point p = to_pixel(tick, lo);
+        canvas.DrawText(font, Format(tick), {p.x, plot.bottom() + 4},
+                        {.pixel_size = 11, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
+      }
+      canvas.StrokeRect(plot, 1, kBlack);
+      for (std::size_t k = 0; k < c.methods.size(); ++k) {
+        std::vector<Point> line;
+        for (std::size_t n = 0; n < c.methods[k].run.t.size(); ++n) {
+          line.push_back(to_pixel(c.methods[k].run.t[n], value(c.methods[k], n)));
+        }
+        canvas.StrokePolyline(line, 2, colours[k]);
+      }
+      char title[96];
+      std::snprintf(title, sizeof title, "δ = %g°: %s", c.delta_deg, rows[row]);
+      canvas.DrawText(font, title, {plot.x + plot.width / 2, plot.y - 6},
+                      {.pixel_size = 13, .h_align = HAlign::kCenter});
+      if (row == 2) {
+        canvas.DrawText(font, "t", {plot.x + plot.width / 2, plot.bottom() + 20},
+                        {.pixel_size = 12, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
+      }
+    }
+  }
+  WritePngAtomically(path, canvas.ReadImage(),
+                     {{"Software", "atlas " ATLAS_VERSION}, {"Title", "GCCT benchmark"}});
+}
+
+int RunControl(const ControlArguments& args) {
+  std::vector<double> deltas = {10.0, 30.0, 60.0};
+  if (args.delta_deg.has_value()) deltas = {RequireFinite(*args.delta_deg, "--delta")};
+  if (args.intervals < 1 || kEvaluationSteps % args.intervals != 0) {
+    throw UsageError("--intervals: must divide " + std::to_string(kEvaluationSteps) +
+                     " (the RK4 steps of the evaluation), e.g. 40, 50, 80, 100");
+  }
+  std::vector<CaseResult> cases;
+  for (double delta : deltas) cases.push_back(RunCase(delta, args.intervals));
+  if (!args.plot.empty()) WritePlot(cases, args.plot);
+  if (args.json) {
+    PrintJson(cases, args.intervals);
+  } else {
+    PrintTable(cases, args.intervals);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner AddControlCommand(CLI::App& app) {
+  auto args = std::make_shared<ControlArguments>();
+  CLI::App* sub = app.add_subcommand("control", "The GCCT control benchmark (SPEC §6)");
+  sub->add_option("--delta", args->delta_deg,
+                  "Rotation δ of the precession axis, degrees (default: 10, 30 and 60)");
+  sub->add_option("--intervals", args->intervals,
+                  "Mesh intervals of the optimal control (divides 800)")
+      ->capture_default_str();
+  sub->add_flag("--json", args->json, "Print one JSON object");
+  sub->add_option("--plot", args->plot,
+                  "Also draw u, kinetic energy and balance residual against t to FILE.png");
+  return [args] { return RunControl(*args); };
+}
+
+}  // namespace atlas::cli
