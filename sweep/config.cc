@@ -257,12 +257,13 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(DoubleKey("indicators", "transient", &SweepConfig::transient, 0.0, false));
   schema.push_back(
       UnboundedDoubleKey("indicators", "chaos_threshold", &SweepConfig::chaos_threshold));
-  schema.push_back(IntKey("indicators", "rqa_points", &SweepConfig::rqa_points, 10, 100000));
+  schema.push_back(DoubleKey("indicators", "rqa_sample_interval",
+                             &SweepConfig::rqa_sample_interval, 0.0, true));
   schema.push_back(DoubleKey("indicators", "rqa_recurrence_rate",
                              &SweepConfig::rqa_recurrence_rate, 0.0, true));
-  schema.push_back(IntKey("indicators", "rqa_theiler", &SweepConfig::rqa_theiler, 0, 100000));
+  schema.push_back(IntKey("indicators", "rqa_theiler", &SweepConfig::rqa_theiler, 1, 100000));
 
-  schema.push_back(IntKey("balance", "starts", &SweepConfig::balance_starts, 1, 100000));
+  schema.push_back(IntKey("balance", "starts", &SweepConfig::balance_starts, 0, 100000));
 
   schema.push_back(BoolKey("layers", "analytic", &SweepConfig::analytic_layer));
   schema.push_back(BoolKey("layers", "balance", &SweepConfig::balance_layer));
@@ -283,8 +284,12 @@ std::string Where(std::string_view source, const toml::source_region& region) {
 }
 
 std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
-  if (c.rqa_recurrence_rate >= 1.0) {
-    return KeyProblem{"indicators.rqa_recurrence_rate", "must be < 1"};
+  if (c.rqa_recurrence_rate > 1.0) {
+    return KeyProblem{"indicators.rqa_recurrence_rate", "must be <= 1"};
+  }
+  if (c.rqa_sample_interval * 10 > c.time) {
+    return KeyProblem{"indicators.rqa_sample_interval",
+                      "must leave at least 10 samples in integration.time"};
   }
   if (c.transient >= c.time) {
     return KeyProblem{"indicators.transient", "must be shorter than integration.time"};

@@ -58,12 +58,12 @@ struct SweepConfig {
   double renormalization_interval = 1.0;  // τ of Benettin's method
   double transient = 0.0;                 // time discarded before averaging
   double chaos_threshold = 0.05;          // a sample is chaotic where MLE > this
-  int rqa_points = 500;                   // states sampled for RQA along T
+  double rqa_sample_interval = 0.2;       // Δs between the states RQA samples
   double rqa_recurrence_rate = 0.05;      // ε chosen to give this rate
   int rqa_theiler = 1;                    // Theiler window, in samples
 
   // [balance]
-  int balance_starts = 16;  // multi-start count of the Staude solver
+  int balance_starts = 4;  // Ceres starts cross-checking the Staude count (0 = none)
 
   // [layers] — each layer of a cell can be switched off.
   bool analytic_layer = true;

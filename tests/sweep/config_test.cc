@@ -1,0 +1,100 @@
+#include "sweep/config.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace atlas {
+namespace {
+
+SweepConfig Load(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  SweepConfig config;
+  std::string error;
+  EXPECT_TRUE(LoadSweepConfig(text, "test.toml", overrides, &config, &error)) << error;
+  return config;
+}
+
+std::string LoadError(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  SweepConfig config;
+  std::string error;
+  EXPECT_FALSE(LoadSweepConfig(text, "test.toml", overrides, &config, &error));
+  return error;
+}
+
+// data/default.toml (embedded) and the struct's in-place defaults are the
+// same config: two sources that must not drift apart.
+TEST(SweepConfig, EmbeddedDefaultEqualsStructDefaults) {
+  EXPECT_EQ(CanonicalToml(Load(std::string(DefaultConfigText()))), CanonicalToml(SweepConfig{}));
+}
+
+TEST(SweepConfig, CanonicalTextParsesBackToTheSameConfig) {
+  SweepConfig config = Load("[grid]\nx = [0.3, 0.7]\nnx = 3\n[ensemble]\nenergy = 0.1\n");
+  config.dt = 0.1 + 0.2;  // not a short decimal: the text must keep all 17 digits
+  const std::string text = CanonicalToml(config);
+  EXPECT_EQ(CanonicalToml(Load(text)), text);
+  EXPECT_EQ(ConfigHash(Load(text)), ConfigHash(config));
+}
+
+TEST(SweepConfig, FileSetsKeysAndOverridesWin) {
+  const SweepConfig config = Load("[grid]\nnx = 5\nny = 6\n[body]\nmu = [[0, 0, 2]]\n",
+                                  {"grid.nx=16", "integration.integrator=dopri5"});
+  EXPECT_EQ(config.nx, 16);  // the override beats the file's 5
+  EXPECT_EQ(config.ny, 6);
+  EXPECT_EQ(config.integrator, "dopri5");  // a bare word is a string
+  ASSERT_EQ(config.mu.size(), 1u);
+  EXPECT_EQ(config.mu[0], Vec3(0, 0, 2));
+  EXPECT_EQ(config.seed, SweepConfig{}.seed);  // unset keys keep their defaults
+}
+
+// The truncated file ends inside the μ array that starts on line 3.
+TEST(SweepConfig, TruncatedFileIsRejectedWithItsLine) {
+  const std::string error = LoadError("[grid]\nnx = 4\n[body]\nmu = [[1.0, 0.0,");
+  EXPECT_NE(error.find("test.toml:4"), std::string::npos) << error;
+}
+
+TEST(SweepConfig, UnknownKeyIsRejectedWithFileLineAndKey) {
+  const std::string error = LoadError("[grid]\nnx = 4\n\nnz = 4\n");
+  EXPECT_EQ(error, "test.toml:4: unknown key 'grid.nz'");
+}
+
+TEST(SweepConfig, WrongTypeIsRejectedWithFileLineAndKey) {
+  const std::string error = LoadError("[ensemble]\nsamples = \"eight\"\n");
+  EXPECT_EQ(error, "test.toml:2: key 'ensemble.samples': expected an integer, got a string");
+}
+
+TEST(SweepConfig, OutOfRangeIsRejectedWithFileLineAndKey) {
+  EXPECT_EQ(LoadError("[integration]\ndt = -0.5\n"),
+            "test.toml:2: key 'integration.dt': must be > 0.0, got -0.5");
+  EXPECT_EQ(LoadError("[grid]\nx = [2.0, 1.0]\n"),
+            "test.toml:2: key 'grid.x': must satisfy 0 < min <= max, got [2.0, 1.0]");
+  EXPECT_EQ(LoadError("[integration]\nintegrator = \"euler\"\n").rfind("test.toml:2: key 'integration.integrator': unknown integrator 'euler'", 0), 0u);
+}
+
+// |μ| = 1, so H = −2 < −|μ| leaves no point with ½⟨IΩ,Ω⟩ = H + ⟨μ,Γ⟩ > 0.
+TEST(SweepConfig, EmptyEnergySurfaceIsRejectedAtTheEnergyKey) {
+  const std::string error = LoadError("[body]\nmu = [[1, 0, 0]]\n[ensemble]\nenergy = -2\n");
+  EXPECT_EQ(error.rfind("test.toml:4: key 'ensemble.energy': must exceed -|mu|", 0), 0u) << error;
+}
+
+TEST(SweepConfig, OverrideErrorsNameTheOverride) {
+  EXPECT_EQ(LoadError("", {"grid.nx=0"}),
+            "--set grid.nx=0:1: key 'grid.nx': must be in [1, 1048576], got 0");
+  EXPECT_EQ(LoadError("", {"nx"}), "--set nx: expected key=value");
+}
+
+TEST(SweepConfig, EveryKeyIsDocumented) {
+  // data/config.md documents each key as a `table.key` entry.
+  const std::string path = std::string(ATLAS_SOURCE_DIR) + "/data/config.md";
+  std::FILE* file = std::fopen(path.c_str(), "r");
+  ASSERT_NE(file, nullptr) << path;
+  std::string doc;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, file)) > 0;) doc.append(buffer, n);
+  std::fclose(file);
+  for (const std::string& key : ConfigKeys()) {
+    EXPECT_NE(doc.find("`" + key + "`"), std::string::npos) << key << " is not in data/config.md";
+  }
+}
+
+}  // namespace
+}  // namespace atlas

@@ -1,0 +1,223 @@
+// The sweep driven through the binary, as users and batch systems drive it:
+// the bytes of atlas.csv must not depend on threads, ranks, shards, or on an
+// interruption (SIGKILL or SIGTERM) followed by --resume.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small sweep: 2 panels × 6 × 6 cells in tiles of 2 = 18 tiles, each
+// tile's orbits long enough (T = 60) that a kill lands mid-run.
+const std::vector<std::string> kSmall = {
+    "--quiet",          "--set", "grid.nx=6",          "--set", "grid.ny=6",
+    "--set", "sweep.tile=2",     "--set", "ensemble.samples=2", "--set", "integration.time=60"};
+
+// A scratch directory per test process, removed when the process ends.
+struct ScratchDir {
+  ScratchDir() : path(fs::temp_directory_path() / ("atlas-sweep-test-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+fs::path Scratch() {
+  static const ScratchDir scratch;
+  return scratch.path;
+}
+
+// Starts the binary (or `mpirun … binary`) with `args`; stderr goes to
+// `log`. Returns the child's pid.
+pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, bool mpi = false) {
+  std::vector<std::string> argv;
+  if (mpi) argv = {"mpirun", "--oversubscribe", "-np", "2"};
+  argv.push_back(ATLAS_BINARY);
+  argv.insert(argv.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::FILE* err = std::fopen(log.c_str(), "w");
+    if (err) ::dup2(::fileno(err), STDERR_FILENO);
+    if (mpi) {
+      ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+      ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    }
+    std::vector<char*> c_argv;
+    for (std::string& a : argv) c_argv.push_back(a.data());
+    c_argv.push_back(nullptr);
+    ::execvp(c_argv[0], c_argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int Wait(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
+int RunAtlas(const std::vector<std::string>& args, const std::string& name, bool mpi = false) {
+  return Wait(Spawn(args, Scratch() / (name + ".log"), mpi));
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(file), {});
+}
+
+int TileFiles(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir / "tiles", ec)) {
+    if (entry.path().extension() == ".csv") ++n;
+  }
+  return n;
+}
+
+// `atlas run --out DIR` with the small sweep and `more`.
+std::vector<std::string> RunArgs(const fs::path& out, const std::vector<std::string>& more = {}) {
+  std::vector<std::string> args = {"run", "--out", out.string()};
+  args.insert(args.end(), kSmall.begin(), kSmall.end());
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+// The straight run on one thread, computed once and shared by the tests.
+const std::string& ReferenceCsv() {
+  static const std::string csv = [] {
+    const fs::path out = Scratch() / "reference";
+    EXPECT_EQ(RunAtlas(RunArgs(out, {"--threads", "1"}), "reference"), 0);
+    return Slurp(out / "atlas.csv");
+  }();
+  return csv;
+}
+
+TEST(AtlasRun, ReferenceHasEveryCell) {
+  const std::string& csv = ReferenceCsv();
+  // A header and 2 panels × 36 cells.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 72);
+  EXPECT_FALSE(fs::exists(Scratch() / "reference" / "tiles"));  // gone once complete
+  EXPECT_TRUE(fs::exists(Scratch() / "reference" / "manifest.json"));
+}
+
+TEST(AtlasRun, TwoThreadsGiveTheSameBytesAsOne) {
+  const fs::path out = Scratch() / "two-threads";
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "2"}), "two-threads"), 0);
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+}
+
+TEST(AtlasRun, KilledMidwayThenResumedGivesTheSameBytes) {
+  const fs::path out = Scratch() / "killed";
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / "killed.log");
+  // Kill once some tiles, but not all 18, are on disk.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TileFiles(out) < 3 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  const int done = TileFiles(out);
+  EXPECT_GE(done, 3);
+  EXPECT_LT(done, 18) << "the run finished before the kill; make the tiles slower";
+  EXPECT_FALSE(fs::exists(out / "atlas.csv"));
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "2", "--resume"}), "killed-resume"), 0);
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+}
+
+// SIGTERM (a batch system's warning) finishes the tile in flight and exits
+// with 75, EX_TEMPFAIL: resumable.
+TEST(AtlasRun, TerminatedRunSaysResumableAndResumes) {
+  const fs::path out = Scratch() / "terminated";
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / "terminated.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TileFiles(out) < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 75);
+  EXPECT_FALSE(fs::exists(out / "atlas.csv"));
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "terminated-resume"), 0);
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+}
+
+TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
+  const fs::path out = Scratch() / "corrupt";
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--keep-tiles"}), "corrupt"), 0);
+  const fs::path tile = out / "tiles" / "tile-000005.csv";
+  std::string text = Slurp(tile);
+  ASSERT_FALSE(text.empty());
+  text[text.size() / 2] ^= 1;  // one flipped bit in a row
+  std::ofstream(tile, std::ios::binary) << text;
+  fs::remove(out / "atlas.csv");
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "corrupt-resume"), 0);
+  EXPECT_NE(Slurp(Scratch() / "corrupt-resume.log").find("recomputing tile 5 (checksum mismatch)"),
+            std::string::npos);
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+}
+
+TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
+  const fs::path a = Scratch() / "shard-1", b = Scratch() / "shard-2", c = Scratch() / "shard-3";
+  ASSERT_EQ(RunAtlas(RunArgs(a, {"--shard", "1/3"}), "shard-1"), 0);
+  ASSERT_EQ(RunAtlas(RunArgs(b, {"--shard", "2/3"}), "shard-2"), 0);
+  ASSERT_EQ(RunAtlas(RunArgs(c, {"--shard", "3/3"}), "shard-3"), 0);
+  EXPECT_FALSE(fs::exists(a / "atlas.csv"));  // a shard alone is not a result
+  const fs::path merged = Scratch() / "merged";
+  ASSERT_EQ(RunAtlas({"merge", c.string(), a.string(), b.string(), "--out", merged.string()}, "merge"),
+            0);
+  EXPECT_EQ(Slurp(merged / "atlas.csv"), ReferenceCsv());
+
+  // Refused: a missing shard, and a shard of another configuration.
+  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), "--out", merged.string()}, "merge-incomplete"),
+            1);
+  EXPECT_NE(Slurp(Scratch() / "merge-incomplete.log").find("shard 3/3 is missing"),
+            std::string::npos);
+  const fs::path other = Scratch() / "shard-3-other";
+  ASSERT_EQ(RunAtlas(RunArgs(other, {"--shard", "3/3", "--set", "ensemble.seed=9"}), "shard-other"), 0);
+  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), other.string(), "--out", merged.string()},
+                "merge-mismatch"),
+            1);
+  EXPECT_NE(Slurp(Scratch() / "merge-mismatch.log").find("another configuration"),
+            std::string::npos);
+}
+
+TEST(AtlasRun, TwoMpiRanksGiveTheSameBytesAsOne) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  const std::string& reference = ReferenceCsv();
+  if (Slurp(Scratch() / "reference" / "manifest.json").find("\"mpi\": \"not built\"") !=
+      std::string::npos) {
+    GTEST_SKIP() << "atlas built without MPI";
+  }
+  const fs::path out = Scratch() / "mpi";
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "1"}), "mpi", /*mpi=*/true), 0)
+      << Slurp(Scratch() / "mpi.log");
+  EXPECT_EQ(Slurp(out / "atlas.csv"), reference);
+  EXPECT_NE(Slurp(out / "manifest.json").find("\"ranks\": 2"), std::string::npos);
+}
+
+TEST(AtlasRun, BadConfigIsOneLineNamingFileLineAndKey) {
+  const fs::path config = Scratch() / "bad.toml";
+  std::ofstream(config) << "[grid]\nnx = 4\n[ensemble]\nsamples = -1\n";
+  EXPECT_EQ(RunAtlas({"run", config.string(), "--out", (Scratch() / "bad").string()}, "bad"), 1);
+  EXPECT_EQ(Slurp(Scratch() / "bad.log"),
+            "atlas: error: " + config.string() +
+                ":4: key 'ensemble.samples': must be in [1, 1048576], got -1\n");
+}
+
+}  // namespace

@@ -1,0 +1,110 @@
+#include "sweep/tiles.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace atlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TileFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("atlas-tiles-" + std::to_string(::getpid()));
+    fs::create_directories(dir_ / "tiles");
+    tile_.index = 3;
+    tile_.config_hash = 0x1234;
+    tile_.rect = TileRect{1, 4, 2, 0, 1};
+    tile_.rows = {"a,b,c", "d,e,f"};
+    tile_.seconds = 0.5;
+    path_ = TilePath(dir_.string(), 3);
+    WriteFileAtomically(path_, SerializeTile(tile_));
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Read(std::string* reason) {
+    TileData tile;
+    if (ReadTile(path_, 3, tile_.rect, 0x1234, &tile, reason)) {
+      *reason = "ok";
+      return tile.rows[0] + "|" + tile.rows[1];
+    }
+    return "";
+  }
+  std::string Contents() {
+    std::ifstream file(path_, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(file), {});
+  }
+  void Overwrite(const std::string& text) { std::ofstream(path_, std::ios::binary) << text; }
+
+  fs::path dir_;
+  TileData tile_;
+  std::string path_;
+};
+
+TEST_F(TileFileTest, RoundTrips) {
+  std::string reason;
+  EXPECT_EQ(Read(&reason), "a,b,c|d,e,f");
+  EXPECT_EQ(reason, "ok");
+  // Nothing but the tile is left beside it: the temporary was renamed.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "tiles"), fs::directory_iterator()), 1);
+}
+
+TEST_F(TileFileTest, DetectsAFlippedByte) {
+  std::string text = Contents();
+  text[text.find("d,e,f")] = 'x';
+  Overwrite(text);
+  std::string reason;
+  EXPECT_EQ(Read(&reason), "");
+  EXPECT_EQ(reason, "checksum mismatch");
+}
+
+TEST_F(TileFileTest, DetectsATornWrite) {
+  const std::string text = Contents();
+  Overwrite(text.substr(0, text.size() - 7));
+  std::string reason;
+  EXPECT_EQ(Read(&reason), "");
+  EXPECT_NE(reason.find("truncated"), std::string::npos) << reason;
+}
+
+TEST_F(TileFileTest, RefusesATileOfAnotherConfigOrPlace) {
+  TileData other;
+  std::string reason;
+  EXPECT_FALSE(ReadTile(path_, 3, tile_.rect, 0x9999, &other, &reason));
+  EXPECT_EQ(reason, "written by another configuration");
+  EXPECT_FALSE(ReadTile(path_, 4, tile_.rect, 0x1234, &other, &reason));
+  EXPECT_EQ(reason, "holds another tile");
+  fs::remove(path_);
+  EXPECT_FALSE(ReadTile(path_, 3, tile_.rect, 0x1234, &other, &reason));
+  EXPECT_EQ(reason, "missing");
+}
+
+// A 10 × 7 panel in tiles of 4: 3 × 2 tiles, the last column 2 wide and
+// the last row 3 high; panel 1 starts at tile 6.
+TEST(TileLayout, CoversEveryCellOnce) {
+  SweepConfig config;
+  config.nx = 10;
+  config.ny = 7;
+  config.tile = 4;
+  config.mu = {Vec3(1, 0, 0), Vec3(0, 0, 1)};
+  const TileLayout layout(config);
+  ASSERT_EQ(layout.count(), 12);
+  std::vector<int> hits(2 * 10 * 7, 0);
+  for (int t = 0; t < layout.count(); ++t) {
+    const TileRect r = layout.Rect(t);
+    for (int j = r.j0; j < r.j0 + r.nj; ++j) {
+      for (int i = r.i0; i < r.i0 + r.ni; ++i) ++hits[(r.panel * 7 + j) * 10 + i];
+    }
+  }
+  for (int hit : hits) EXPECT_EQ(hit, 1);
+  EXPECT_EQ(layout.Rect(5).ni, 2);
+  EXPECT_EQ(layout.Rect(5).nj, 3);
+  EXPECT_EQ(layout.Rect(6).panel, 1);
+}
+
+}  // namespace
+}  // namespace atlas
