@@ -20,6 +20,33 @@ constexpr double kW1 = -1.17767998417887, kW2 = 0.235573213359357, kW3 = 0.78451
 constexpr double kW0 = 1.0 - 2.0 * (kW1 + kW2 + kW3);
 constexpr std::array<double, 7> kOrder6 = {kW3, kW2, kW1, kW0, kW1, kW2, kW3};
 
+// sin θ and cos θ: for the small angles of a step (|θ| < 1/4) by their Taylor
+// polynomials, whose first omitted terms are below 1e-19, several times
+// cheaper than a library call; otherwise by the library.
+struct SinCos {
+  double sin, cos;
+};
+
+// Taylor coefficients (−1)ⁿ/(2n+1)! of sin θ/θ and (−1)ⁿ/(2n)! of cos θ in θ²,
+// evaluated by Horner's rule with multiplications only.
+constexpr double kSinSeries[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880,
+                                 -1.0 / 39916800, 1.0 / 6227020800.0};
+constexpr double kCosSeries[] = {1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320,
+                                 -1.0 / 3628800, 1.0 / 479001600.0};
+
+template <std::size_t N>
+double Horner(const double (&coefficients)[N], double x) {
+  double sum = coefficients[N - 1];
+  for (std::size_t k = N - 1; k-- > 0;) sum = sum * x + coefficients[k];
+  return sum;
+}
+
+SinCos SinCosOf(double theta) {
+  if (std::abs(theta) >= 0.25) return {std::sin(theta), std::cos(theta)};
+  const double t2 = theta * theta;
+  return {theta * Horner(kSinSeries, t2), Horner(kCosSeries, t2)};
+}
+
 // The splitting works on M = IΩ; tangents are (δM, δΓ).
 struct SplitState {
   Vec3 m, gamma;
@@ -39,14 +66,19 @@ RotationCoefficients CoefficientsOf(double phi) {
   const double p2 = phi * phi;
   RotationCoefficients k;
   if (phi < 0.25) {
-    // Taylor series; the first omitted term is below 1e-16 relative at 0.25.
-    k.s = 1 - p2 / 6 * (1 - p2 / 20 * (1 - p2 / 42 * (1 - p2 / 72 * (1 - p2 / 110))));
-    k.c = 0.5 * (1 - p2 / 12 * (1 - p2 / 30 * (1 - p2 / 56 * (1 - p2 / 90 * (1 - p2 / 132)))));
+    // Taylor series in φ²; the first omitted term is below 1e-16 relative at 0.25.
     // s'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+1)!,  c'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+2)!.
-    k.ds = -1.0 / 3 + p2 / 30 - p2 * p2 / 840 + p2 * p2 * p2 / 45360 -
-           p2 * p2 * p2 * p2 / 3991680;
-    k.dc = -1.0 / 12 + p2 / 180 - p2 * p2 / 6720 + p2 * p2 * p2 / 453600 -
-           p2 * p2 * p2 * p2 / 47900160;
+    constexpr double kS[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880,
+                             -1.0 / 39916800};
+    constexpr double kC[] = {0.5, -1.0 / 24, 1.0 / 720, -1.0 / 40320, 1.0 / 3628800,
+                             -1.0 / 479001600.0};
+    constexpr double kDs[] = {-1.0 / 3, 1.0 / 30, -1.0 / 840, 1.0 / 45360, -1.0 / 3991680};
+    constexpr double kDc[] = {-1.0 / 12, 1.0 / 180, -1.0 / 6720, 1.0 / 453600,
+                              -1.0 / 47900160};
+    k.s = Horner(kS, p2);
+    k.c = Horner(kC, p2);
+    k.ds = Horner(kDs, p2);
+    k.dc = Horner(kDc, p2);
   } else {
     const double sin_phi = std::sin(phi), cos_phi = std::cos(phi);
     const double half = std::sin(0.5 * phi) / (0.5 * phi);
@@ -72,7 +104,8 @@ class AxisRotation {
     if (coefficient_ == 0) return;
     const double rate = h * coefficient_;
     const double theta = rate * s.m[i_];
-    const double c = std::cos(theta), sn = std::sin(theta);
+    const SinCos trig = SinCosOf(theta);
+    const double c = trig.cos, sn = trig.sin;
     // (v × e_i)_j = v_k and (v × e_i)_k = −v_j: v_j ← c v_j + s v_k, v_k ← c v_k − s v_j.
     auto rotate = [&](Vec3& v) {
       const double vj = v[j_], vk = v[k_];
@@ -95,8 +128,9 @@ class AxisRotation {
       column << dm, dg;
     }
     if (s.attitude) {
-      Quat turn(std::cos(0.5 * theta), 0, 0, 0);
-      turn.vec()[i_] = std::sin(0.5 * theta);
+      const SinCos half = SinCosOf(0.5 * theta);
+      Quat turn(half.cos, 0, 0, 0);
+      turn.vec()[i_] = half.sin;
       s.q = s.q * turn;
     }
   }
