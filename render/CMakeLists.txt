@@ -10,7 +10,7 @@ if(render_sources)
   target_include_directories(atlas_render PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(atlas_render
     PUBLIC atlas_core
-    PRIVATE PNG::PNG Freetype::Freetype PkgConfig::OSMESA)
+    PRIVATE PNG::PNG Freetype::Freetype PkgConfig::OSMESA nlohmann_json::nlohmann_json)
 else()
   add_library(atlas_render INTERFACE)
 endif()

@@ -4,6 +4,7 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -154,6 +155,17 @@ bool DecodePng(std::FILE* file, PngFile* out, std::string* error) {
 void WritePngAtomically(const std::filesystem::path& path, const Image& image,
                         const std::vector<PngText>& text) {
   if (image.empty()) throw RenderError(path.string() + ": refusing to write an empty image");
+  for (const PngText& chunk : text) {
+    // PNG spec §11.3.4: a keyword is 1–79 printable Latin-1 characters.
+    const bool printable = std::all_of(chunk.key.begin(), chunk.key.end(), [](char c) {
+      const auto u = static_cast<unsigned char>(c);
+      return (u >= 32 && u <= 126) || u >= 161;
+    });
+    if (chunk.key.empty() || chunk.key.size() > 79 || !printable) {
+      throw RenderError(path.string() + ": PNG text keyword '" + chunk.key +
+                        "' is not 1-79 printable characters");
+    }
+  }
   const std::filesystem::path directory =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::string name = ".";
