@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace atlas {
@@ -14,6 +15,22 @@ constexpr int kWordBits = 64;
 // candidates are collected for std::nth_element once at most this many remain.
 constexpr int kRadixBits = 16;
 constexpr std::size_t kMaxCandidates = std::size_t{1} << 16;
+
+// Above this many pairs the threshold search first brackets the quantile
+// from a sample of kSampledPairs pairs (one pass instead of two or three).
+constexpr std::int64_t kBracketMinPairs = std::int64_t{1} << 18;
+constexpr std::int64_t kSampledPairs = std::int64_t{1} << 16;
+
+// Steele, Lea & Flood's SplitMix64 (OOPSLA 2014): a fixed sequence of pairs to sample.
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t Next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+};
 
 int WordsFor(int bits) { return (bits + kWordBits - 1) / kWordBits; }
 
@@ -282,6 +299,10 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   const std::int64_t m = static_cast<std::int64_t>(n_ - w) * (n_ - w + 1) / 2;
   const std::int64_t k = std::clamp<std::int64_t>(
       static_cast<std::int64_t>(std::ceil(rate * static_cast<double>(m))), 1, m);
+  if (m > kBracketMinPairs) {
+    double found = 0;
+    if (SelectInSampledBracket(w, m, k - 1, &found)) return found;
+  }
 
   // Radix selection on the 64-bit patterns, most significant 16 bits first:
   // `prefix` holds the `known` leading bits of the answer, `rank` its 0-based
@@ -323,6 +344,58 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   }
   // All 64 bits fixed: `count` equal distances, and the answer is that value.
   return std::bit_cast<double>(prefix);
+}
+
+bool RqaAnalyzer::SelectInSampledBracket(int w, std::int64_t m, std::int64_t rank,
+                                         double* squared) {
+  // 2¹⁶ pairs drawn uniformly (deterministically) from the admissible ones.
+  SplitMix64 random{0x5EEDull ^ static_cast<std::uint64_t>(n_)};
+  candidates_.resize(kSampledPairs);
+  for (double& d : candidates_) {
+    int i = 0, j = 0;
+    do {
+      i = static_cast<int>(random.Next() % static_cast<std::uint64_t>(n_));
+      j = static_cast<int>(random.Next() % static_cast<std::uint64_t>(n_));
+    } while (std::abs(i - j) < w);
+    d = 0;
+    for (int c = 0; c < dim_; ++c) {
+      const double* x = coordinates_.data() + static_cast<std::size_t>(c) * n_;
+      d += (x[j] - x[i]) * (x[j] - x[i]);
+    }
+  }
+  std::sort(candidates_.begin(), candidates_.end());
+  // The sample's count below the true quantile is binomial(S, q): ±6σ (plus
+  // one for rounding) misses with probability ~1e-9, and a miss only costs
+  // the fallback.
+  const double s = kSampledPairs;
+  const double q = static_cast<double>(rank) / static_cast<double>(m);
+  const double spread = 6 * std::sqrt(s * q * (1 - q)) + 1;
+  const auto low_rank = static_cast<std::int64_t>(std::floor(s * q - spread));
+  const auto high_rank = static_cast<std::int64_t>(std::ceil(s * q + spread));
+  const double low = low_rank < 0 ? -1.0 : candidates_[low_rank];
+  const double high = high_rank >= kSampledPairs ? std::numeric_limits<double>::infinity()
+                                                 : candidates_[high_rank];
+
+  const std::size_t cap = std::max<std::size_t>(kMaxCandidates, static_cast<std::size_t>(m / 64));
+  candidates_.clear();
+  std::int64_t below = 0;
+  for (int i = 0; i + w < n_; ++i) {
+    SquaredDistancesFrom(i, i + w);
+    for (int j = i + w; j < n_; ++j) {
+      const double d = distances_[j];
+      if (d < low) {
+        ++below;
+      } else if (d <= high) {
+        candidates_.push_back(d);
+      }
+    }
+    if (candidates_.size() > cap) return false;  // crowded by ties: take the radix route
+  }
+  const std::int64_t inside = static_cast<std::int64_t>(candidates_.size());
+  if (rank < below || rank >= below + inside) return false;
+  std::nth_element(candidates_.begin(), candidates_.begin() + (rank - below), candidates_.end());
+  *squared = candidates_[rank - below];
+  return true;
 }
 
 void RqaAnalyzer::BuildMatrix(const Eigen::Ref<const Eigen::MatrixXd>& points, double epsilon,

@@ -19,8 +19,11 @@
 // lengths. A ratio with an empty denominator (no recurrences, no long lines)
 // is reported as 0. The threshold is either a fixed ε or the ε that gives a
 // target recurrence rate: the ⌈rate · M⌉-th smallest of the M admissible
-// pairwise distances, found exactly by a radix selection over the distances'
-// bit patterns, recomputed in passes instead of stored (memory O(n)).
+// pairwise distances, exactly, without storing the M distances: from 2¹⁶
+// sampled pairs a bracket that holds the quantile with probability 1 − 1e-9,
+// then one pass that counts the distances below it and keeps the ~1 % inside
+// for std::nth_element; should the bracket miss, a radix selection over the
+// distances' bit patterns, 16 bits per pass (memory O(n + 2¹⁶)).
 //
 // The matrix is a bit matrix, one bit per pair (n²/8 bytes, rows padded to
 // 64-bit words), and both histograms are counted in one pass over its rows
@@ -142,7 +145,7 @@ class RqaAnalyzer {
   RqaResult Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points, const RqaOptions& options);
 
   // The ε of a target recurrence rate: the k-th smallest admissible distance,
-  // k = max(1, ⌈rate · M⌉), exact. Memory O(n + 2¹⁶).
+  // k = max(1, ⌈rate · M⌉), exact. Memory O(n + 2¹⁶ + M/64).
   double RecurrenceRateThreshold(const Eigen::Ref<const Eigen::MatrixXd>& points, double rate,
                                  int theiler_window);
 
@@ -159,6 +162,9 @@ class RqaAnalyzer {
   void SquaredDistancesFrom(int i, int begin);
   // On the loaded points: ε² of a target rate, and R from ε².
   double SquaredThresholdForRate(double rate, int theiler_window);
+  // The rank-th smallest of the m admissible ε² by one pass over a bracket
+  // found from sampled pairs; false (nothing found) if the bracket missed it.
+  bool SelectInSampledBracket(int w, std::int64_t m, std::int64_t rank, double* squared);
   void BuildMatrixFromSquared(double epsilon2, int theiler_window, RecurrenceMatrix* matrix);
 
   int n_ = 0;

@@ -202,8 +202,9 @@ double SortedThreshold(const Eigen::MatrixXd& points, double rate, int w) {
 TEST(RecurrenceRateThreshold, EqualsTheSortedQuantile) {
   RqaAnalyzer analyzer;
   // n = 100: 4 851 pairs, selected directly; n = 700: 243 951 pairs > 2¹⁶,
-  // through the 16-bit histogram passes.
-  for (int n : {100, 700}) {
+  // through the 16-bit histogram passes; n = 1000: 498 501 pairs > 2¹⁸,
+  // through the sampled bracket.
+  for (int n : {100, 700, 1000}) {
     const Eigen::MatrixXd points = RandomPoints(6, n, 3 + n);
     for (double rate : {0.01, 0.05, 0.5}) {
       // The selected value and the sorted one are the same double up to the
@@ -217,14 +218,16 @@ TEST(RecurrenceRateThreshold, EqualsTheSortedQuantile) {
 
 TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
   // Integer points of a 3×3×3 lattice repeated: only a handful of distinct
-  // distances among 243 951 pairs, so every radix bin stays crowded and the
-  // selection runs through all 64 bits.
-  const int n = 700;
-  Eigen::MatrixXd points(3, n);
-  for (int j = 0; j < n; ++j) points.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
-  RqaAnalyzer analyzer;
-  for (double rate : {0.05, 0.3}) {
-    EXPECT_EQ(analyzer.RecurrenceRateThreshold(points, rate, 1), SortedThreshold(points, rate, 1));
+  // distances, so every radix bin stays crowded and the selection runs
+  // through all 64 bits (n = 700), or the bracket is crowded (n = 1000).
+  for (int n : {700, 1000}) {
+    Eigen::MatrixXd points(3, n);
+    for (int j = 0; j < n; ++j) points.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
+    RqaAnalyzer analyzer;
+    for (double rate : {0.05, 0.3}) {
+      EXPECT_EQ(analyzer.RecurrenceRateThreshold(points, rate, 1), SortedThreshold(points, rate, 1))
+          << "n = " << n << ", rate = " << rate;
+    }
   }
 }
 

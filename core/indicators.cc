@@ -1,0 +1,280 @@
+#include "core/indicators.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace atlas {
+namespace {
+
+constexpr Indicator kAllIndicators[] = {Indicator::kMle, Indicator::kSpectrum, Indicator::kFli,
+                                        Indicator::kMegno, Indicator::kRqa};
+
+// Times of events agree within this much (t = n·τ against sums of spans).
+double Slack(double t) { return 1e-9 * std::max(1.0, std::abs(t)); }
+
+// Samples at 0, Δs, 2Δs, … ≤ T; beyond the cap, Δs widens so that n = cap.
+struct SampleGrid {
+  long count;
+  double interval;
+};
+
+SampleGrid SampleGridFor(double time, const RqaOptions& rqa) {
+  long count = static_cast<long>(std::floor(time / rqa.sample_interval + 1e-9)) + 1;
+  if (count <= rqa.max_samples) return {count, rqa.sample_interval};
+  return {rqa.max_samples, time / (rqa.max_samples - 1)};
+}
+
+std::string Trim(std::string_view text) {
+  const auto begin = text.find_first_not_of(" \t");
+  if (begin == std::string_view::npos) return "";
+  const auto end = text.find_last_not_of(" \t");
+  return std::string(text.substr(begin, end - begin + 1));
+}
+
+}  // namespace
+
+std::string_view IndicatorName(Indicator indicator) {
+  switch (indicator) {
+    case Indicator::kMle: return "mle";
+    case Indicator::kSpectrum: return "lyapunov_spectrum";
+    case Indicator::kFli: return "fli";
+    case Indicator::kMegno: return "megno";
+    case Indicator::kRqa: return "rqa";
+  }
+  return "";
+}
+
+bool ParseIndicatorList(std::string_view list, IndicatorSet* set, std::string* error) {
+  IndicatorSet parsed = IndicatorSet::None();
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', begin);
+    const std::string name =
+        Trim(list.substr(begin, comma == std::string_view::npos ? comma : comma - begin));
+    bool known = false;
+    if (name == "all") {
+      parsed = IndicatorSet::All();
+      known = true;
+    } else if (name == "spectrum") {
+      parsed.Add(Indicator::kSpectrum);
+      known = true;
+    }
+    for (Indicator indicator : kAllIndicators) {
+      if (name == IndicatorName(indicator)) {
+        parsed.Add(indicator);
+        known = true;
+      }
+    }
+    if (!known) {
+      if (error != nullptr) {
+        *error = (name.empty() ? std::string("empty indicator name")
+                               : "unknown indicator '" + name + "'") +
+                 " in '" + std::string(list) +
+                 "' (expected a comma-separated list of mle, lyapunov_spectrum, fli, megno, rqa, "
+                 "all)";
+      }
+      return false;
+    }
+    if (comma == std::string_view::npos) break;
+    begin = comma + 1;
+  }
+  *set = parsed;
+  return true;
+}
+
+std::string IndicatorListString(const IndicatorSet& set) {
+  std::string out;
+  for (Indicator indicator : kAllIndicators) {
+    if (!set.Has(indicator)) continue;
+    if (!out.empty()) out += ',';
+    out += IndicatorName(indicator);
+  }
+  return out;
+}
+
+bool IndicatorOptions::IsValid(std::string* error) const {
+  std::ostringstream message;
+  std::string inner;
+  if (!integrator.IsValid(&inner)) {
+    message << "integrator: " << inner;
+  } else if (!(std::isfinite(time) && time > 0)) {
+    message << "indicators: time = " << time << " must be finite and > 0";
+  } else if (!(std::isfinite(renormalization_interval) && renormalization_interval > 0)) {
+    message << "indicators: renormalization_interval = " << renormalization_interval
+            << " must be finite and > 0";
+  } else if (!(std::isfinite(transient) && transient >= 0 && transient < time)) {
+    message << "indicators: transient = " << transient << " must lie in [0, time = " << time
+            << ")";
+  } else if (!rqa.IsValid(&inner)) {  // Δs shapes the schedule even without RQA
+    message << inner;
+  } else if (indicators.Has(Indicator::kRqa) &&
+             SampleGridFor(time, rqa).count <= rqa.theiler_window) {
+    message << "rqa: " << SampleGridFor(time, rqa).count << " samples (time / sample_interval + 1)"
+            << " leave no pair outside the Theiler window " << rqa.theiler_window;
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = message.str();
+  return false;
+}
+
+IndicatorEngine::IndicatorEngine(const IndicatorOptions& options) : options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument(error);
+  integrator_ = MakeIntegrator(options_.integrator, &error);
+  if (!integrator_) throw std::invalid_argument("integrator: " + error);
+  for (const IntegratorInfo& info : IntegratorTable()) {
+    if (info.name == options_.integrator.name) fixed_step_ = !info.adaptive;
+  }
+}
+
+IndicatorEngine::~IndicatorEngine() = default;
+IndicatorEngine::IndicatorEngine(IndicatorEngine&&) noexcept = default;
+IndicatorEngine& IndicatorEngine::operator=(IndicatorEngine&&) noexcept = default;
+
+IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
+                                     const StepObserver* observer) {
+  const IndicatorSet want = options_.indicators;
+  const double end = options_.time;
+  // The spectrum needs the whole frame; MLE, FLI and MEGNO share its column 0.
+  const int vectors = want.Has(Indicator::kSpectrum) ? kStateDimension
+                      : want.NeedsTangents()         ? 1
+                                                     : 0;
+  integrator_->Reset();
+  Orbit orbit(x0, vectors);
+  if (vectors > 0) {
+    LyapunovOptions lyapunov;
+    lyapunov.num_exponents = vectors;
+    lyapunov.renormalization_interval = options_.renormalization_interval;
+    lyapunov.transient = options_.transient;
+    lyapunov.record_history = options_.record_history;
+    lyapunov_.Start(lyapunov, orbit.tangents, 0.0);
+  }
+  const bool sampling = want.Has(Indicator::kRqa);
+  long samples = 0;
+  auto take_sample = [&] {
+    if (sampling) samples_.col(samples) = orbit.x;
+    ++samples;
+  };
+  const StepObserver inner = [&](const Orbit& o, double h) {
+    if (vectors > 0) lyapunov_.ObserveStep(o.t, h, o.tangents);
+    if (observer != nullptr) (*observer)(o, h);
+  };
+  IndicatorReport report;
+  auto finite = [&](double t) {
+    if (orbit.x.allFinite() && orbit.tangents.allFinite()) return true;
+    std::ostringstream message;
+    message << "non-finite state or tangent at t = " << t
+            << (vectors > 0 ? " (blown up, or τ too long for the growth)" : " (blown up)");
+    report.failure = message.str();
+    return false;
+  };
+
+  double t = 0.0;
+  SampleGrid grid{0, 0.0};
+  if (fixed_step_) {
+    // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
+    // steps, so the orbit is bitwise the same whatever is selected.
+    const long steps =
+        std::max(1L, static_cast<long>(std::ceil(end / options_.integrator.dt * (1 - 1e-12))));
+    const double h = end / static_cast<double>(steps);
+    const long renormalize_every =
+        std::max(1L, std::lround(options_.renormalization_interval / h));
+    const long transient_step =
+        options_.transient > 0 ? static_cast<long>(std::ceil(options_.transient / h - 1e-9)) : 0;
+    long sample_every = std::max(1L, std::lround(options_.rqa.sample_interval / h));
+    if (steps / sample_every + 1 > options_.rqa.max_samples) {
+      sample_every = (steps + options_.rqa.max_samples - 2) / (options_.rqa.max_samples - 1);
+    }
+    grid = {steps / sample_every + 1, static_cast<double>(sample_every) * h};
+    if (sampling) samples_.resize(kStateDimension, grid.count);
+    take_sample();
+    try {
+      for (long n = 1; n <= steps; ++n) {
+        integrator_->do_step(body, orbit, h);
+        orbit.t = static_cast<double>(n) * h;
+        inner(orbit, h);
+        const bool sample = n % sample_every == 0;
+        const bool renormalize = n < steps && (n % renormalize_every == 0 || n == transient_step);
+        if (!(sample || renormalize || n == steps)) continue;
+        if (!finite(orbit.t)) break;
+        if (sample) take_sample();
+        if (renormalize && vectors > 0) lyapunov_.Renormalize(orbit.t, orbit.tangents);
+      }
+    } catch (const std::runtime_error& e) {
+      report.failure = e.what();
+    }
+    t = orbit.t;
+  } else {
+    // Adaptive: advance from event to event (multiples of τ and Δs, the end
+    // of the transient, T), landing on each.
+    const double tau = options_.renormalization_interval;
+    grid = SampleGridFor(end, options_.rqa);
+    if (sampling) samples_.resize(kStateDimension, grid.count);
+    take_sample();
+    long next_renormalization = 1;  // at next_renormalization · τ
+    bool transient_pending = options_.transient > 0;
+    try {
+      while (end - t > Slack(end)) {
+        double next = std::min(end, static_cast<double>(next_renormalization) * tau);
+        if (transient_pending) next = std::min(next, options_.transient);
+        if (samples < grid.count) {
+          next = std::min(next, static_cast<double>(samples) * grid.interval);
+        }
+        integrator_->Advance(body, orbit, next - t, &inner);
+        t = orbit.t = next;  // the event's own time, free of summed rounding
+        if (!finite(t)) break;
+        const double slack = Slack(t);
+        if (samples < grid.count && static_cast<double>(samples) * grid.interval <= t + slack) {
+          take_sample();
+        }
+        bool renormalize = false;
+        if (static_cast<double>(next_renormalization) * tau <= t + slack) {
+          renormalize = true;
+          ++next_renormalization;
+        }
+        if (transient_pending && options_.transient <= t + slack) {
+          renormalize = true;
+          transient_pending = false;
+        }
+        // At T itself Finish takes the last growth without renormalising.
+        if (vectors > 0 && renormalize && end - t > slack) {
+          lyapunov_.Renormalize(t, orbit.tangents);
+        }
+      }
+    } catch (const std::runtime_error& e) {
+      report.failure = e.what();
+    }
+  }
+  report.time = t;
+  report.final_state = orbit.x;
+  if (sampling && samples <= options_.rqa.theiler_window) {
+    report.failure = "rqa: " + std::to_string(samples) +
+                     " samples leave no pair outside the Theiler window";
+  }
+  if (!report.ok()) return report;
+
+  if (vectors > 0) {
+    const LyapunovResult r = lyapunov_.Finish(t, orbit.tangents);
+    if (want.Has(Indicator::kMle)) report.mle = r.mle;
+    if (want.Has(Indicator::kSpectrum)) {
+      std::copy(r.exponents.begin(), r.exponents.end(), report.lyapunov_spectrum.begin());
+    }
+    if (want.Has(Indicator::kFli)) report.fli = r.fli;
+    if (want.Has(Indicator::kMegno)) {
+      report.megno = r.megno;
+      report.megno_y = r.megno_y;
+    }
+    report.history = r.history;
+  }
+  if (want.Has(Indicator::kRqa)) {
+    report.rqa = rqa_.Analyze(samples_.leftCols(samples), options_.rqa);
+    report.rqa_sample_interval = grid.interval;
+  }
+  report.computed = want;
+  return report;
+}
+
+}  // namespace atlas

@@ -1,0 +1,143 @@
+// The indicator engine: one pass along one trajectory of the Euler–Poisson
+// flow computes the chaos indicators of SPEC §3 — the maximal Lyapunov
+// exponent, the spectrum of 6 exponents, FLI, MEGNO (core/lyapunov.h, from
+// the integrator's exact tangent map) and RQA on the sampled states (Ω, Γ)
+// (core/rqa.h) — and only those that were asked for: the spectrum costs six
+// tangent vectors, MLE/FLI/MEGNO share one, RQA none.
+//
+// An engine owns its integrator and all buffers; a sweep builds one per
+// thread and calls Run for every orbit (Run re-initialises everything, and
+// the result depends only on the options, the body and x0).
+//
+//   atlas::IndicatorOptions options;                 // all indicators, T = 200
+//   std::string error;
+//   atlas::ParseIndicatorList("mle,megno", &options.indicators, &error);
+//   atlas::IndicatorEngine engine(options);          // throws if not IsValid
+//   atlas::IndicatorReport r = engine.Run(body, x0);
+//   if (r.ok()) std::printf("MLE %.4f  MEGNO %.3f\n", r.mle, r.megno);
+//
+// The schedule of one run. A fixed-step method takes N = ⌈T/dt⌉ equal steps
+// h = T/N, and the events — a renormalisation every round(τ/h) steps, the
+// end of the transient, an RQA sample every round(Δs/h) steps — fall on whole
+// steps: the orbit, and so every indicator, is bitwise the same whichever
+// others are selected. An adaptive method advances from event to event
+// (multiples of τ and Δs, the transient, T) and lands on each; its error
+// control also sees the tangents, so its steps depend on the selection.
+#ifndef ATLAS_CORE_INDICATORS_H_
+#define ATLAS_CORE_INDICATORS_H_
+
+#include <array>
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/integrator.h"
+#include "core/lyapunov.h"
+#include "core/model.h"
+#include "core/rqa.h"
+
+namespace atlas {
+
+enum class Indicator : unsigned {
+  kMle = 1u << 0,
+  kSpectrum = 1u << 1,
+  kFli = 1u << 2,
+  kMegno = 1u << 3,
+  kRqa = 1u << 4,
+};
+
+// A set of indicators; the names are those of `atlas orbit --json`.
+class IndicatorSet {
+ public:
+  constexpr IndicatorSet() = default;
+  static constexpr IndicatorSet All() { return IndicatorSet(0x1Fu); }
+  static constexpr IndicatorSet None() { return IndicatorSet(0u); }
+
+  constexpr bool Has(Indicator i) const { return (bits_ & static_cast<unsigned>(i)) != 0; }
+  constexpr IndicatorSet& Add(Indicator i) {
+    bits_ |= static_cast<unsigned>(i);
+    return *this;
+  }
+  constexpr bool empty() const { return bits_ == 0; }
+  // True if any indicator needs tangent vectors (all but RQA).
+  constexpr bool NeedsTangents() const { return (bits_ & 0x0Fu) != 0; }
+  constexpr bool operator==(const IndicatorSet&) const = default;
+
+ private:
+  constexpr explicit IndicatorSet(unsigned bits) : bits_(bits) {}
+  unsigned bits_ = 0x1Fu;
+};
+
+// "mle", "lyapunov_spectrum" (or "spectrum"), "fli", "megno", "rqa", "all".
+std::string_view IndicatorName(Indicator indicator);
+
+// A comma-separated list of the names above, e.g. "mle,rqa". False, with a
+// one-line reason, for an unknown or empty name.
+bool ParseIndicatorList(std::string_view list, IndicatorSet* set, std::string* error);
+
+// The canonical list of a set, e.g. "mle,fli" (empty set: "").
+std::string IndicatorListString(const IndicatorSet& set);
+
+struct IndicatorOptions {
+  IndicatorSet indicators = IndicatorSet::All();
+  IntegratorOptions integrator;           // the method and its steps
+  double time = 200.0;                    // T, time units
+  double renormalization_interval = 1.0;  // τ of Benettin and of the QR, time units
+  double transient = 0.0;                 // time before the exponents accumulate (MLE, spectrum)
+  bool record_history = false;            // LyapunovSample at every renormalisation
+  RqaOptions rqa;                         // threshold, window, Δs, cap on samples
+
+  bool IsValid(std::string* error) const;
+};
+
+inline constexpr int kStateDimension = 6;
+
+struct IndicatorReport {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  IndicatorSet computed = IndicatorSet::None();
+  double mle = kNaN;
+  std::array<double, kStateDimension> lyapunov_spectrum = {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
+  double fli = kNaN;
+  double megno = kNaN;    // ⟨Y⟩(T), the time-averaged MEGNO
+  double megno_y = kNaN;  // Y(T)
+  RqaResult rqa;
+  double rqa_sample_interval = 0.0;  // the Δs used: rounded to whole steps, wider if capped
+  std::vector<LyapunovSample> history;
+
+  double time = 0.0;  // how far the orbit was integrated
+  State final_state = State::Zero();
+  std::string failure;  // empty, or why the orbit stopped (blow-up, non-finite state)
+
+  bool ok() const { return failure.empty(); }
+};
+
+class IndicatorEngine {
+ public:
+  // Throws std::invalid_argument with the one-line reason of IsValid.
+  explicit IndicatorEngine(const IndicatorOptions& options);
+  ~IndicatorEngine();
+  IndicatorEngine(IndicatorEngine&&) noexcept;
+  IndicatorEngine& operator=(IndicatorEngine&&) noexcept;
+
+  // One orbit from x0 = (Ω, Γ) over [0, T]. The optional observer sees every
+  // accepted step, e.g. to monitor invariants in the same pass. Failures of
+  // the orbit are reported in `failure`, not thrown.
+  IndicatorReport Run(const Body& body, const State& x0, const StepObserver* observer = nullptr);
+
+  const IndicatorOptions& options() const { return options_; }
+
+ private:
+  IndicatorOptions options_;
+  std::unique_ptr<Integrator> integrator_;
+  bool fixed_step_ = false;
+  LyapunovAccumulator lyapunov_;
+  RqaAnalyzer rqa_;
+  Eigen::Matrix<double, kStateDimension, Eigen::Dynamic> samples_;
+};
+
+}  // namespace atlas
+
+#endif  // ATLAS_CORE_INDICATORS_H_

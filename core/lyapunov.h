@@ -1,0 +1,125 @@
+// Tangent-space chaos indicators along any discrete tangent map: Lyapunov
+// exponents, FLI and MEGNO, from the tangent vectors δ that an integrator (or
+// any linearised map) carries along the orbit. Nothing here knows the model:
+// the accumulator sees only the d × k matrix of tangent vectors after each
+// accepted step, so a linear map with known exponents tests it exactly.
+//
+// - Lyapunov exponents (Benettin, Galgani, Giorgilli & Strelcyn, Meccanica 15,
+//   1980): every τ the k vectors are re-orthonormalised by a QR decomposition
+//   (Householder; for k = 1 a plain normalisation) and λ_i = (1/T) Σ ln |R_ii|
+//   over the measured span T (after an optional transient). Column 0 is never
+//   mixed with the others, so λ_1 from k = 6 vectors and the MLE from k = 1
+//   are the same number; the exponents are given in that column order
+//   (descending once the frame has converged), not sorted.
+// - FLI (Froeschlé, Lega & Gonczi, Celest. Mech. 67, 1997): sup_{t ≤ T} ln |δ(t)|
+//   of column 0, |δ(0)| = 1, from t = 0.
+// - MEGNO (Cincotta & Simó, A&AS 147, 2000), in the discrete form over the
+//   accepted steps (Goździewski et al., A&A 378, 2001, for maps):
+//     Y(t_n) = (2/t_n) Σ_{k≤n} t_k ln(|δ_k| / |δ_{k−1}|),
+//     ⟨Y⟩(t_n) = (1/t_n) Σ_{k≤n} h_k Y(t_k),
+//   with t measured from the start. ⟨Y⟩ → 2 on quasi-periodic orbits and
+//   grows like λt/2 on chaotic ones. The ratio of consecutive norms does not
+//   see the renormalisations, so the vectors never overflow.
+//
+//   atlas::LyapunovOptions options;   // MLE only, τ = 1
+//   atlas::LyapunovAccumulator acc;
+//   Eigen::MatrixXd tangents(6, options.num_exponents);
+//   acc.Start(options, tangents);
+//   for (each step t_k = t_{k−1} + h) {
+//     advance(tangents);                     // δ ← DΦ_h δ
+//     acc.ObserveStep(t_k, h, tangents);
+//     if (t_k is a multiple of τ) acc.Renormalize(t_k, tangents);
+//   }
+//   atlas::LyapunovResult r = acc.Finish(t, tangents);
+#ifndef ATLAS_CORE_LYAPUNOV_H_
+#define ATLAS_CORE_LYAPUNOV_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+namespace atlas {
+
+struct LyapunovOptions {
+  int num_exponents = 1;                  // k: 1 = the MLE only, up to d = the spectrum
+  double renormalization_interval = 1.0;  // τ, time units (used by the drivers)
+  double transient = 0.0;                 // time before the exponents accumulate
+  bool record_history = false;            // keep a LyapunovSample at every renormalisation
+  // Direction of δ(0) (column 0), normalised; empty = (1, …, 1)/√d.
+  Eigen::VectorXd initial_tangent;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct LyapunovSample {
+  double t;           // time of the renormalisation
+  double log_growth;  // ln |δ(t)| of column 0, |δ(0)| = 1
+  double megno;       // Y(t)
+  double mean_megno;  // ⟨Y⟩(t)
+};
+
+struct LyapunovResult {
+  std::vector<double> exponents;  // k exponents in column order; NaN if T ≤ transient
+  double mle = 0.0;               // exponents[0], Benettin's estimate
+  double fli = 0.0;
+  double megno = 0.0;       // ⟨Y⟩(T): the reported MEGNO
+  double megno_y = 0.0;     // Y(T)
+  double measured_time = 0.0;  // T − transient
+  std::vector<LyapunovSample> history;
+};
+
+class LyapunovAccumulator {
+ public:
+  // Begins an orbit at time t0: writes the initial orthonormal frame into
+  // `tangents` (d × k, k = options.num_exponents), column 0 along the initial
+  // tangent. Throws std::invalid_argument if the options are not valid or k > d.
+  void Start(const LyapunovOptions& options, Eigen::Ref<Eigen::MatrixXd> tangents,
+             double t0 = 0.0);
+
+  // After every accepted step: the time t at its end, its length h, and the
+  // propagated vectors. Updates FLI and MEGNO from column 0.
+  void ObserveStep(double t, double h, const Eigen::Ref<const Eigen::MatrixXd>& tangents);
+
+  // QR re-orthonormalisation at time t: accumulates ln |R_ii| (once t has
+  // passed the transient; the renormalisation at the end of the transient
+  // starts the measurement) and replaces the vectors by the orthonormal frame.
+  void Renormalize(double t, Eigen::Ref<Eigen::MatrixXd> tangents);
+
+  // The indicators at time t, the growth since the last renormalisation included.
+  LyapunovResult Finish(double t, const Eigen::Ref<const Eigen::MatrixXd>& tangents) const;
+
+ private:
+  LyapunovOptions options_;
+  double t0_ = 0.0;
+  bool measuring_ = false;
+  double measure_start_ = 0.0;
+  Eigen::VectorXd log_sums_;       // Σ ln |R_ii| over the measured span
+  double log_growth_ = 0.0;        // ln |δ| of column 0 at the last renormalisation
+  double log_previous_ = 0.0;      // ln |δ_{k−1}| relative to the last renormalisation
+  double fli_ = 0.0;
+  double megno_sum_ = 0.0;         // Σ t_k ln(|δ_k| / |δ_{k−1}|)
+  double megno_y_ = 0.0;
+  double megno_integral_ = 0.0;    // Σ h_k Y(t_k)
+  double last_t_ = 0.0;
+  std::vector<LyapunovSample> history_;
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+  Eigen::VectorXd logs_;
+  Eigen::MatrixXd frame_;
+};
+
+// A map x ↦ Φ_h(x) seen through its tangent map: advances the d × k tangent
+// vectors by one step of length h from time t (a linear system, or any orbit
+// whose state the caller keeps).
+using TangentMapStep = std::function<void(double t, double h, Eigen::Ref<Eigen::MatrixXd>)>;
+
+// Drives the accumulator along `steps` steps of length h from t = 0,
+// renormalising every round(τ/h) steps and at the end of the transient.
+LyapunovResult RunTangentMap(const TangentMapStep& step, int dimension, double h, long steps,
+                             const LyapunovOptions& options);
+
+}  // namespace atlas
+
+#endif  // ATLAS_CORE_LYAPUNOV_H_
