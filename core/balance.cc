@@ -150,7 +150,7 @@ bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult
   if (!body.IsValid(error) || !options.IsValid(error)) return false;
   *result = BalanceResult();
   const double omega_ref = BodyFrequencyScale(body);
-  BalanceResidual residual;
+  BalanceCostFunctor residual;
   residual.body = body;
   residual.omega_ref = omega_ref;
   residual.energy_ref = body.inertia.minCoeff() * omega_ref * omega_ref;

@@ -45,7 +45,7 @@ namespace atlas {
 //   r[6]    = energy_weight · (H(Ω, Γ) − h) / E   the energy level (0 = off)
 //
 // ω_ref and E only make the rows dimensionless; the zeros do not depend on them.
-struct BalanceResidual {
+struct BalanceCostFunctor {
   static constexpr int kNumResiduals = 7;
 
   Body body;
@@ -147,7 +147,7 @@ struct BalanceOptions {
   int num_starts = 32;         // seeded starts (≥ 1)
   std::uint64_t seed = 1;      // starts are a pure function of (seed, start index)
   std::optional<double> energy;  // if set, also ask H = energy
-  // A start counts when the dimensionless residual rows (BalanceResidual) are
+  // A start counts when the dimensionless residual rows (BalanceCostFunctor) are
   // all ≤ accept_tolerance after the solve.
   double accept_tolerance = 1e-10;
   // Two solutions are one when max_i |x_a,i − x_b,i| ≤ dedup_tolerance·(1 + |Ω_a|/ω_ref).
@@ -187,11 +187,11 @@ class StartStream {
 struct PolishedPoint {
   Vec3 omega;
   Vec3 gamma;
-  double max_residual;  // max |r_i| of BalanceResidual at the end
+  double max_residual;  // max |r_i| of BalanceCostFunctor at the end
 };
 
 // Levenberg–Marquardt from (omega, gamma) on R³ × S² (Ceres, autodiff).
-PolishedPoint SolveBalanceFrom(const BalanceResidual& residual, const Vec3& omega,
+PolishedPoint SolveBalanceFrom(const BalanceCostFunctor& residual, const Vec3& omega,
                                const Vec3& gamma, int max_iterations);
 
 }  // namespace internal

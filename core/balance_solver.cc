@@ -6,12 +6,13 @@
 
 namespace atlas::internal {
 
-PolishedPoint SolveBalanceFrom(const BalanceResidual& residual, const Vec3& omega,
+PolishedPoint SolveBalanceFrom(const BalanceCostFunctor& residual, const Vec3& omega,
                                const Vec3& gamma, int max_iterations) {
   PolishedPoint point{omega, gamma.normalized(), 0.0};
   ceres::Problem problem;
-  auto* cost = new ceres::AutoDiffCostFunction<BalanceResidual, BalanceResidual::kNumResiduals,
-                                               3, 3>(new BalanceResidual(residual));
+  using Cost =
+      ceres::AutoDiffCostFunction<BalanceCostFunctor, BalanceCostFunctor::kNumResiduals, 3, 3>;
+  auto* cost = new Cost(new BalanceCostFunctor(residual));
   problem.AddResidualBlock(cost, nullptr, point.omega.data(), point.gamma.data());
   problem.SetManifold(point.gamma.data(), new ceres::SphereManifold<3>());
 
@@ -29,7 +30,7 @@ PolishedPoint SolveBalanceFrom(const BalanceResidual& residual, const Vec3& omeg
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
 
-  double r[BalanceResidual::kNumResiduals];
+  double r[BalanceCostFunctor::kNumResiduals];
   residual(point.omega.data(), point.gamma.data(), r);
   for (double value : r) point.max_residual = std::max(point.max_residual, std::abs(value));
   if (!std::isfinite(point.max_residual)) point.max_residual = HUGE_VAL;

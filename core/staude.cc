@@ -391,7 +391,7 @@ StaudeSearch StaudeRotationsAtEnergy(const Body& body, double h, const StaudeOpt
   search.cone_roots = static_cast<int>(search.rotations.size());
 
   // The Ceres cross-check: the full system from seeded starts.
-  BalanceResidual residual;
+  BalanceCostFunctor residual;
   residual.body = body;
   residual.omega_ref = omega_ref;
   residual.energy_ref = energy_ref;

@@ -26,6 +26,9 @@
 // Ceres multi-start of the full system (balance, Γ × Ω = 0, H = h on R³ × S²)
 // is then checked against that count: each of its solutions must be one of
 // the roots (StaudeSearch::consistent); one that is not is reported and kept.
+// A converged start matches a root within 10·√accept_tolerance (1e-4 by
+// default): where two branches cross, the residual grows only quadratically
+// with the distance from the root, so a start converges only to √residual.
 //
 //   atlas::Body body{{2, 2, 1}, {1, 0, 0}};
 //   atlas::StaudeOptions options;   // 16 seeded Ceres starts as a cross-check
