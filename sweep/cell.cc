@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/invariants.h"
 #include "core/milnor.h"
+#include "core/staude.h"
 #include "sweep/rng.h"
 
 namespace atlas {
@@ -59,21 +61,58 @@ std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int
   return std::nullopt;
 }
 
-// The per-thread engines: built once, re-initialised per orbit.
-struct CellEvaluator::Engines {
-  std::unique_ptr<Integrator> integrator;
-};
+namespace {
 
-CellEvaluator::CellEvaluator(const SweepConfig& config)
-    : config_(config), engines_(std::make_unique<Engines>()) {
+IntegratorOptions IntegrationOptions(const SweepConfig& config) {
   IntegratorOptions options;
   options.name = config.integrator;
   options.dt = config.dt;
   options.rtol = config.rtol;
   options.atol = config.atol;
-  std::string error;
-  engines_->integrator = MakeIntegrator(options, &error);
-  if (!engines_->integrator) throw std::runtime_error("integration: " + error);
+  return options;
+}
+
+// MLE, FLI, MEGNO and RQA share one trajectory and one tangent vector; the
+// spectrum (six tangents) is not part of the atlas.
+IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
+  IndicatorOptions options;
+  options.indicators = IndicatorSet::None()
+                           .Add(Indicator::kMle)
+                           .Add(Indicator::kFli)
+                           .Add(Indicator::kMegno)
+                           .Add(Indicator::kRqa);
+  options.integrator = IntegrationOptions(config);
+  options.time = config.time;
+  options.renormalization_interval = config.renormalization_interval;
+  options.transient = config.transient;
+  options.rqa.threshold = RqaOptions::Threshold::kRecurrenceRate;
+  options.rqa.recurrence_rate = config.rqa_recurrence_rate;
+  options.rqa.theiler_window = config.rqa_theiler;
+  options.rqa.sample_interval = config.rqa_sample_interval;
+  return options;
+}
+
+}  // namespace
+
+// The per-thread engines: built once, re-initialised per orbit.
+struct CellEvaluator::Engines {
+  std::unique_ptr<Integrator> integrator;      // drift-only orbits (indicators off)
+  std::unique_ptr<IndicatorEngine> indicators;  // owns its own integrator
+};
+
+CellEvaluator::CellEvaluator(const SweepConfig& config)
+    : config_(config), engines_(std::make_unique<Engines>()) {
+  if (config.indicator_layer) {
+    try {
+      engines_->indicators = std::make_unique<IndicatorEngine>(EnsembleIndicatorOptions(config));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("indicators: ") + e.what());
+    }
+  } else {
+    std::string error;
+    engines_->integrator = MakeIntegrator(IntegrationOptions(config), &error);
+    if (!engines_->integrator) throw std::runtime_error("integration: " + error);
+  }
 }
 
 CellEvaluator::~CellEvaluator() = default;
@@ -101,39 +140,81 @@ CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
     AppendStatus(&status, "analytic:off");
   }
 
-  // The balance layer.
-  AppendStatus(&status, c.balance_layer ? "balance:not_built" : "balance:off");
+  // The balance layer: every Staude rotation at the ensemble's energy.
+  if (c.balance_layer) {
+    StaudeOptions options;
+    options.num_starts = c.balance_starts;
+    options.seed = c.seed;
+    const StaudeSearch found = StaudeRotationsAtEnergy(body, c.energy, options);
+    cell.n_staude = cell.n_staude_stable = 0;
+    for (const StaudeRotation& rotation : found.rotations) {
+      if (rotation.equilibrium) continue;
+      ++cell.n_staude;
+      if (rotation.spectrum.stable) ++cell.n_staude_stable;
+    }
+    if (!found.consistent) {
+      AppendStatus(&status, "balance:unmatched_starts=" + std::to_string(found.multistart_unmatched));
+    }
+  } else {
+    AppendStatus(&status, "balance:off");
+  }
 
-  // The ensemble. Until the indicator engine is built, each orbit is
-  // integrated for its energy drift alone.
-  int valid = 0, blown_up = 0, off_surface = 0;
-  double worst_drift = 0.0;
+  // The ensemble: one pass per orbit gives the indicators, and the observer
+  // the energy drift, in the same integration.
+  int valid = 0, blown_up = 0, off_surface = 0, chaotic = 0;
+  double worst_drift = 0.0, mle = 0.0, megno = 0.0, fli = 0.0, det = 0.0, lam = 0.0;
+  const double h = c.energy;
   for (int sample = 0; sample < c.samples; ++sample) {
     const std::optional<State> x0 = DrawSample(c, body, i, j, sample);
     if (!x0) {
       ++off_surface;
       continue;
     }
-    Orbit orbit(*x0);
-    engines_->integrator->Reset();
     double drift = 0.0;
     bool finite = true;
-    const double h = c.energy;
     StepObserver observer = [&](const Orbit& o, double) {
       const double e = Energy(body, o.x.data());
       if (!std::isfinite(e)) finite = false;
       drift = std::fmax(drift, std::fabs(e - h));
     };
-    engines_->integrator->Advance(body, orbit, c.time, &observer);
-    if (!finite || !orbit.x.allFinite() || !(drift <= c.blowup_energy_drift)) {
+    bool orbit_ok = true;
+    if (engines_->indicators) {
+      const IndicatorReport report = engines_->indicators->Run(body, *x0, &observer);
+      orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
+                 std::isfinite(report.fli);
+      if (orbit_ok && finite && drift <= c.blowup_energy_drift) {
+        mle += report.mle;
+        megno += report.megno;
+        fli += report.fli;
+        det += report.rqa.det;
+        lam += report.rqa.lam;
+        if (report.mle > c.chaos_threshold) ++chaotic;
+      }
+    } else {
+      Orbit orbit(*x0);
+      engines_->integrator->Reset();
+      engines_->integrator->Advance(body, orbit, c.time, &observer);
+      orbit_ok = orbit.x.allFinite();
+    }
+    if (!orbit_ok || !finite || !(drift <= c.blowup_energy_drift)) {
       ++blown_up;
       continue;
     }
     ++valid;
     worst_drift = std::fmax(worst_drift, drift);
   }
-  if (valid > 0) cell.energy_drift_max = worst_drift;
-  if (c.indicator_layer) AppendStatus(&status, "indicators:not_built");
+  if (valid > 0) {
+    cell.energy_drift_max = worst_drift;
+    if (engines_->indicators) {
+      cell.mle_mean = mle / valid;
+      cell.megno_mean = megno / valid;
+      cell.fli_mean = fli / valid;
+      cell.rqa_det = det / valid;
+      cell.rqa_lam = lam / valid;
+      cell.chaotic_fraction = static_cast<double>(chaotic) / valid;
+    }
+  }
+  if (!c.indicator_layer) AppendStatus(&status, "indicators:off");
   if (blown_up > 0) AppendStatus(&status, "blowup:" + Ratio(blown_up, c.samples));
   if (off_surface > 0) AppendStatus(&status, "off_surface:" + Ratio(off_surface, c.samples));
   cell.status = status.empty() ? "ok" : status;
@@ -184,8 +265,8 @@ std::string FormatCsvRow(const CellResult& cell) {
 
 std::string LayerState(const SweepConfig& config, const std::string& layer) {
   if (layer == "analytic") return config.analytic_layer ? "on" : "off";
-  if (layer == "balance") return config.balance_layer ? "not built" : "off";
-  if (layer == "indicators") return config.indicator_layer ? "not built" : "off";
+  if (layer == "balance") return config.balance_layer ? "on" : "off";
+  if (layer == "indicators") return config.indicator_layer ? "on" : "off";
   return "unknown";
 }
 

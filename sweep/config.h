@@ -57,7 +57,7 @@ struct SweepConfig {
   // [indicators]
   double renormalization_interval = 1.0;  // τ of Benettin's method
   double transient = 0.0;                 // time discarded before averaging
-  double chaos_threshold = 0.05;          // a sample is chaotic where MLE > this
+  double chaos_threshold = 0.1;           // a sample is chaotic where MLE > this
   double rqa_sample_interval = 0.2;       // Δs between the states RQA samples
   double rqa_recurrence_rate = 0.05;      // ε chosen to give this rate
   int rqa_theiler = 1;                    // Theiler window, in samples

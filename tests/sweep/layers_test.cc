@@ -1,0 +1,78 @@
+// The layers of a cell against what is known: integrable cells are regular,
+// a generic cell is chaotic, and the Staude count is consistent.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sweep/cell.h"
+
+namespace atlas {
+namespace {
+
+// One cell at (x, y) with one μ, 4 samples of T = 200 on H = 1.5.
+CellResult EvaluateAt(double x, double y, const Vec3& mu) {
+  SweepConfig config;
+  config.x = {x, x};
+  config.y = {y, y};
+  config.nx = config.ny = 1;
+  config.mu = {mu};
+  config.samples = 4;
+  config.time = 200.0;
+  CellEvaluator evaluator(config);
+  return evaluator.Evaluate(0, 0, 0);
+}
+
+// The finite-time MLE of a regular orbit decays like ln T / T (the tangent
+// grows linearly): ln 200 / 200 = 0.026; twice that allows the prefactor.
+const double kRegularMleBound = 2 * std::log(200.0) / 200.0;
+// ⟨Y⟩ → 2 on quasi-periodic orbits with an O(1/T) approach (Cincotta–Simó
+// 2000); 0.3 at T = 200 with τ = 1 covers the slow tori near separatrices.
+constexpr double kMegnoTolerance = 0.3;
+
+TEST(CellLayers, KovalevskayaPointIsRegular) {
+  const CellResult cell = EvaluateAt(1.0, 0.5, Vec3(1, 0, 0));  // I = (1, 1, 0.5), μ = e1
+  EXPECT_EQ(cell.regime, "kovalevskaya");
+  EXPECT_LT(cell.mle_mean, kRegularMleBound);
+  EXPECT_NEAR(cell.megno_mean, 2.0, kMegnoTolerance);
+  EXPECT_EQ(cell.chaotic_fraction, 0.0);
+  EXPECT_EQ(cell.status, "ok");
+}
+
+TEST(CellLayers, LagrangeLineIsRegular) {
+  for (double y : {0.7, 1.6}) {  // I = (1, 1, y), μ = e3: both sides of the spherical top
+    const CellResult cell = EvaluateAt(1.0, y, Vec3(0, 0, 1));
+    EXPECT_EQ(cell.regime, "lagrange");
+    EXPECT_LT(cell.mle_mean, kRegularMleBound) << "y = " << y;
+    EXPECT_NEAR(cell.megno_mean, 2.0, kMegnoTolerance) << "y = " << y;
+    EXPECT_EQ(cell.chaotic_fraction, 0.0) << "y = " << y;
+  }
+}
+
+// I = (1, 2.2, 1.5) with μ = e1 is far from every integrable case. Chaos:
+// MLE above the default threshold 0.1 (about four times the regular bound)
+// in every sample, and MEGNO far above 2 (it grows like λT/2 ≈ 15 here).
+TEST(CellLayers, GenericCellIsChaotic) {
+  const CellResult cell = EvaluateAt(2.2, 1.5, Vec3(1, 0, 0));
+  EXPECT_EQ(cell.regime, "generic");
+  EXPECT_GT(cell.mle_mean, 0.1);
+  EXPECT_EQ(cell.chaotic_fraction, 1.0);
+  EXPECT_GT(cell.megno_mean, 5.0);
+  EXPECT_GT(cell.fli_mean, std::log(200.0));  // ln|δ| beyond linear growth
+}
+
+// Staude rotations come in pairs ±Ω (the time reversal, with the same
+// stability), so both counts are even; and stable ones are among them.
+TEST(CellLayers, StaudeCountsArePairedAndOrdered) {
+  for (const CellResult& cell : {EvaluateAt(1.0, 0.5, Vec3(1, 0, 0)),
+                                 EvaluateAt(2.2, 1.5, Vec3(1, 0, 0)),
+                                 EvaluateAt(1.0, 0.7, Vec3(0, 0, 1))}) {
+    ASSERT_GE(cell.n_staude, 0);
+    EXPECT_EQ(cell.n_staude % 2, 0) << cell.regime;
+    EXPECT_EQ(cell.n_staude_stable % 2, 0) << cell.regime;
+    EXPECT_LE(cell.n_staude_stable, cell.n_staude);
+    EXPECT_GT(cell.n_staude, 0);  // at h = 1.5 > |μ| every cell has rotations
+  }
+}
+
+}  // namespace
+}  // namespace atlas
