@@ -73,6 +73,19 @@ TEST(Invariants, ConservedAlongOrbitsByAdaptiveAndSplittingIntegrators) {
   }
 }
 
+TEST(Invariants, EnergyCasimirAndAreaHoldForEveryBody) {
+  // A generic body has exactly the three universal integrals, conserved by
+  // both kinds of integrator as tightly as in the integrable cases.
+  const Case generic{"generic", {{1.0, 1.7, 0.6}, {0.3, -0.2, 0.9}},
+                     MakeState({0.3, 0.2, 0.5}, {0.6, 0, 0.8})};
+  EXPECT_EQ(Regime(generic.body), "generic");
+  for (const std::string integrator : {"dopri5", "lie_poisson6"}) {
+    const auto drifts = Drifts(generic, integrator);
+    ASSERT_EQ(drifts.size(), 3u);
+    for (const auto& [name, drift] : drifts) EXPECT_LT(drift, 1e-9) << integrator << " " << name;
+  }
+}
+
 TEST(Invariants, GoryachevChaplyginNeedsZeroArea) {
   Case c = IntegrableCases()[3];
   c.x0 = MakeState({0.5, 0.1, 0.6}, {0.6, 0, 0.8});  // area = 1.2 + 0.48 ≠ 0
