@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -224,7 +226,11 @@ BaselineController::BaselineController(const ControlManoeuvre& manoeuvre,
     const Eigen::Matrix<double, 5, 6> p = ErrorCoordinates(theta);
     const Eigen::MatrixXd a = p * EulerPoissonJacobian(body_, FamilyState(body_, theta)) * p.transpose();
     const Eigen::MatrixXd k = LqrGain(a, p * b_full, q, r);
-    gains_.push_back(k.size() == 15 ? Gain(k) : Gain::Zero());
+    if (k.size() != 15) {
+      throw std::runtime_error("baseline: no stabilising LQR gain at theta = " +
+                               std::to_string(theta) + " rad");
+    }
+    gains_.push_back(Gain(k));
   }
 }
 

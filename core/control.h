@@ -169,7 +169,8 @@ struct BaselineOptions {
 // five error coordinates (Ω − Ω_fam, ⟨Γ − Γ_fam, e2⟩, ⟨Γ − Γ_fam, dΓ_fam/dθ⟩)
 // (|Γ| = 1 removes the sixth, an uncontrollable zero mode) and K(θ) is the
 // continuous-time LQR gain of the linearisation at x_fam(θ), tabulated and
-// interpolated linearly in θ.
+// interpolated linearly in θ. The constructor throws std::runtime_error if
+// an LQR solve fails (it does not for the benchmark's bodies and weights).
 class BaselineController final : public Controller {
  public:
   explicit BaselineController(const ControlManoeuvre& manoeuvre,
@@ -222,7 +223,7 @@ void ControlledRk4Step(const Body& body, double t, double dt, const Torque& torq
   const double offsets[4] = {0.0, half, half, dt};
   for (int s = 0; s < 4; ++s) {
     for (int i = 0; i < 6; ++i) stage[i] = s == 0 ? x[i] : x[i] + offsets[s] * k[s - 1][i];
-    torque(t + (s == 0 ? 0.0 : s == 3 ? dt : 0.5 * dt), static_cast<const T*>(stage), u);
+    torque(t + offsets[s], static_cast<const T*>(stage), u);
     EulerPoissonRhs(body, static_cast<const T*>(stage), k[s], static_cast<const T*>(u));
   }
   for (int i = 0; i < 6; ++i) {

@@ -168,10 +168,10 @@ TEST(ControlManoeuvre, RejectsBodiesWithoutTheFamilyAndBadAngles) {
   EXPECT_FALSE(m.IsValid(&error));
 }
 
-class Benchmark : public ::testing::TestWithParam<double> {};
+class ControlBenchmark : public ::testing::TestWithParam<double> {};
 
 // SPEC §6's acceptance: every method within 1e-3 of the target at T.
-TEST_P(Benchmark, GcctReachesTheTarget) {
+TEST_P(ControlBenchmark, GcctReachesTheTarget) {
   const ControlManoeuvre m = Manoeuvre(GetParam());
   const GcctController gcct(m);
   const ControlMetrics metrics = MeasureControl(m, SimulateControlled(m, &gcct));
@@ -181,7 +181,7 @@ TEST_P(Benchmark, GcctReachesTheTarget) {
   EXPECT_LT(metrics.terminal_error, 1e-6);
 }
 
-TEST_P(Benchmark, GcctFeedbackRecoversFromAPerturbedStart) {
+TEST_P(ControlBenchmark, GcctFeedbackRecoversFromAPerturbedStart) {
   const ControlManoeuvre m = Manoeuvre(GetParam());
   const GcctController gcct(m);
   State start = FamilyState(m.body, m.theta0());
@@ -192,14 +192,14 @@ TEST_P(Benchmark, GcctFeedbackRecoversFromAPerturbedStart) {
   EXPECT_LT(metrics.terminal_error, 1e-3);
 }
 
-TEST_P(Benchmark, BaselineReachesTheTarget) {
+TEST_P(ControlBenchmark, BaselineReachesTheTarget) {
   const ControlManoeuvre m = Manoeuvre(GetParam());
   const BaselineController baseline(m);
   const ControlMetrics metrics = MeasureControl(m, SimulateControlled(m, &baseline));
   EXPECT_LT(metrics.terminal_error, 1e-3);
 }
 
-TEST_P(Benchmark, GcctKeepsTheBalanceResidualOrderOfTheRate) {
+TEST_P(ControlBenchmark, GcctKeepsTheBalanceResidualOrderOfTheRate) {
   // On the reference the residual is (½ θ' ρ sin θ, 0, 0), largest while
   // cruising at θ'_c = δ / 15 (ramp 0.25 of T = 20): below its value at θ1,
   // and at least its value where the cruise ends, θ1 − θ'_c τ/2 = θ1 − δ/6.
@@ -215,7 +215,7 @@ TEST_P(Benchmark, GcctKeepsTheBalanceResidualOrderOfTheRate) {
   EXPECT_GE(metrics.max_balance_residual, residual_at(m.theta1() - delta / 6) - 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Deltas, Benchmark, ::testing::Values(10.0, 30.0, 60.0));
+INSTANTIATE_TEST_SUITE_P(Deltas, ControlBenchmark, ::testing::Values(10.0, 30.0, 60.0));
 
 }  // namespace
 }  // namespace atlas

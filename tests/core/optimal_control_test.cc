@@ -50,9 +50,9 @@ TEST(OptimalControlOptions, RejectsEmptyMeshes) {
   EXPECT_NE(error.find("intervals"), std::string::npos);
 }
 
-class Optimal : public ::testing::TestWithParam<double> {};
+class OptimalControl : public ::testing::TestWithParam<double> {};
 
-TEST_P(Optimal, SatisfiesTheFirstOrderConditions) {
+TEST_P(OptimalControl, SatisfiesTheFirstOrderConditions) {
   const OptimalControlResult& r = Solved(GetParam(), 40);
   EXPECT_TRUE(r.converged) << r.solver_report;
   EXPECT_LE(r.constraint_violation, 1e-11);  // OptimalControlOptions::constraint_tolerance
@@ -63,13 +63,13 @@ TEST_P(Optimal, SatisfiesTheFirstOrderConditions) {
   EXPECT_GT(r.effort_gradient, 0);
 }
 
-TEST_P(Optimal, OpenLoopReachesTheTarget) {
+TEST_P(OptimalControl, OpenLoopReachesTheTarget) {
   // The same RK4 arithmetic as the transcription, so only ‖c‖ ≤ 1e-11 and
   // round-off, grown by the flow's instability over T, separate them.
   EXPECT_LT(Simulated(GetParam(), 40).terminal_error, 1e-3);
 }
 
-TEST_P(Optimal, EffortIsNoLargerThanGcctOrBaseline) {
+TEST_P(OptimalControl, EffortIsNoLargerThanGcctOrBaseline) {
   const ControlManoeuvre m = Manoeuvre(GetParam());
   const GcctController gcct(m);
   const BaselineController baseline(m);
@@ -78,14 +78,14 @@ TEST_P(Optimal, EffortIsNoLargerThanGcctOrBaseline) {
   EXPECT_LE(optimal, MeasureControl(m, SimulateControlled(m, &baseline)).effort);
 }
 
-TEST_P(Optimal, HalvingTheMeshChangesTheEffortByLessThanOnePerMille) {
+TEST_P(OptimalControl, HalvingTheMeshChangesTheEffortByLessThanOnePerMille) {
   // The report gives three significant figures; a relative change below
   // 1e-3 cannot alter them (observed: 2e-6 at δ = 10°, 30°; 4e-5 at 60°).
   const double coarse = Solved(GetParam(), 40).effort, fine = Solved(GetParam(), 80).effort;
   EXPECT_LT(std::abs(coarse - fine), 1e-3 * fine);
 }
 
-TEST_P(Optimal, TranscribedEffortIsTheExactIntegral) {
+TEST_P(OptimalControl, TranscribedEffortIsTheExactIntegral) {
   // On each evaluation step u is linear, |u|² quadratic, and the trapezoid
   // rule over-estimates ∫|u|² by exactly h²/6 ∫|u'|² (its error −h³f''/12
   // with f'' = 2|u'|²); the transcription's closed form has no such term.
@@ -95,7 +95,7 @@ TEST_P(Optimal, TranscribedEffortIsTheExactIntegral) {
   EXPECT_NEAR(sim.effort - h * h / 6 * sim.smoothness, exact, 1e-12 * exact);
 }
 
-INSTANTIATE_TEST_SUITE_P(Deltas, Optimal, ::testing::Values(10.0, 30.0, 60.0));
+INSTANTIATE_TEST_SUITE_P(Deltas, OptimalControl, ::testing::Values(10.0, 30.0, 60.0));
 
 }  // namespace
 }  // namespace atlas
