@@ -7,16 +7,20 @@
 
 namespace atlas::cli {
 
+void RenderFinishedResult(const std::string& dir);  // atlas/run_command.cc
+
 Runner AddMergeCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("merge", "Join shards into one result");
   struct Args {
     std::vector<std::string> shard_dirs;
     std::string out_dir;
+    bool no_render = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("DIR", args->shard_dirs, "Shard result directories (from run --shard K/N)")
       ->required();
   sub->add_option("--out", args->out_dir, "Directory of the merged result")->required();
+  sub->add_flag("--no-render", args->no_render, "Write atlas.csv and manifest.json only, no PNGs");
   return [args]() -> int {
     try {
       MergeShards(args->shard_dirs, args->out_dir, ATLAS_VERSION);
@@ -25,6 +29,7 @@ Runner AddMergeCommand(CLI::App& app) {
     }
     std::fprintf(stderr, "atlas: merged %zu shards into %s\n", args->shard_dirs.size(),
                  args->out_dir.c_str());
+    if (!args->no_render) RenderFinishedResult(args->out_dir);
     return 0;
   };
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "atlas/command.h"
+#include "render/atlas_figure.h"
 #include "sweep/config.h"
 #include "sweep/mpi_world.h"
 #include "sweep/sweep.h"
@@ -29,11 +30,23 @@ void ParseShard(const std::string& text, int* shard, int* count) {
   }
 }
 
-// The renderer draws atlas.png and one PNG per panel from a finished result.
-// It lives in render/ and is wired in here when it lands: call
-// atlas::RenderResult(dir) (or the equivalent) and report its failure as a
-// warning, since the CSV and manifest are already safe on disk.
-void RenderFinishedResult(const std::string& /*dir*/) {}
+}  // namespace
+
+// Draws atlas.png and the per-panel PNGs of a finished result. A failure is
+// a warning, not an error: atlas.csv and manifest.json are already safe on
+// disk, and `atlas render DIR` can try again.
+void RenderFinishedResult(const std::string& dir) {
+  try {
+    AtlasRenderOptions options;
+    options.metadata = {{"Software", "atlas " ATLAS_VERSION}};
+    RenderAtlasDirectory(dir, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atlas: warning: %s: drawing the figures failed (%s); retry with "
+                 "`atlas render %s`\n", dir.c_str(), e.what(), dir.c_str());
+  }
+}
+
+namespace {
 
 // The file (or the embedded default) plus --set; config errors name file,
 // line and key.
@@ -55,6 +68,7 @@ Runner AddRunCommand(CLI::App& app) {
     RunOptions options;
     std::string shard;
     bool quiet = false;
+    bool no_render = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("CONFIG", args->config_path, "Sweep config (TOML); see data/config.md");
@@ -67,6 +81,7 @@ Runner AddRunCommand(CLI::App& app) {
   sub->add_flag("--keep-tiles", args->options.keep_tiles,
                 "Keep DIR/tiles after the result is written");
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");
+  sub->add_flag("--no-render", args->no_render, "Write atlas.csv and manifest.json only, no PNGs");
   return [args]() -> int {
     std::string source;
     const SweepConfig config = LoadConfigOrThrow(args->config_path, args->overrides, &source);
@@ -103,7 +118,9 @@ Runner AddRunCommand(CLI::App& app) {
                    summary.tiles_total, summary.tiles_computed, summary.tiles_reused,
                    summary.wall_seconds, summary.threads, summary.ranks);
     }
-    if (world.IsRoot() && options.shard_count == 1) RenderFinishedResult(options.out_dir);
+    if (world.IsRoot() && options.shard_count == 1 && !args->no_render) {
+      RenderFinishedResult(options.out_dir);
+    }
     return 0;
   };
 }

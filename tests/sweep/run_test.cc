@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 // A small sweep: 2 panels × 6 × 6 cells in tiles of 2 = 18 tiles, each
 // tile's orbits long enough (T = 60) that a kill lands mid-run.
 const std::vector<std::string> kSmall = {
-    "--quiet",          "--set", "grid.nx=6",          "--set", "grid.ny=6",
+    "--quiet", "--no-render",          "--set", "grid.nx=6",          "--set", "grid.ny=6",
     "--set", "sweep.tile=2",     "--set", "ensemble.samples=2", "--set", "integration.time=60"};
 
 // A scratch directory per test process, removed when the process ends.
@@ -179,18 +179,18 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   ASSERT_EQ(RunAtlas(RunArgs(c, {"--shard", "3/3"}), "shard-3"), 0);
   EXPECT_FALSE(fs::exists(a / "atlas.csv"));  // a shard alone is not a result
   const fs::path merged = Scratch() / "merged";
-  ASSERT_EQ(RunAtlas({"merge", c.string(), a.string(), b.string(), "--out", merged.string()}, "merge"),
+  ASSERT_EQ(RunAtlas({"merge", c.string(), a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge"),
             0);
   EXPECT_EQ(Slurp(merged / "atlas.csv"), ReferenceCsv());
 
   // Refused: a missing shard, and a shard of another configuration.
-  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), "--out", merged.string()}, "merge-incomplete"),
+  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge-incomplete"),
             1);
   EXPECT_NE(Slurp(Scratch() / "merge-incomplete.log").find("shard 3/3 is missing"),
             std::string::npos);
   const fs::path other = Scratch() / "shard-3-other";
   ASSERT_EQ(RunAtlas(RunArgs(other, {"--shard", "3/3", "--set", "ensemble.seed=9"}), "shard-other"), 0);
-  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), other.string(), "--out", merged.string()},
+  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), other.string(), "--out", merged.string(), "--no-render"},
                 "merge-mismatch"),
             1);
   EXPECT_NE(Slurp(Scratch() / "merge-mismatch.log").find("another configuration"),
