@@ -5,7 +5,7 @@
 namespace atlas::cli {
 namespace {
 
-Runner NotYet(CLI::App& app, const char* name, const char* what) {
+[[maybe_unused]] Runner NotYet(CLI::App& app, const char* name, const char* what) {
   CLI::App* sub = app.add_subcommand(name, what);
   sub->allow_extras();
   std::string message = std::string(name) + ": not built yet";
@@ -13,12 +13,5 @@ Runner NotYet(CLI::App& app, const char* name, const char* what) {
 }
 
 }  // namespace
-
-Runner AddRenderCommand(CLI::App& app) {
-  return NotYet(app, "render", "Draw the figures of a finished result");
-}
-Runner AddFiguresCommand(CLI::App& app) {
-  return NotYet(app, "figures", "Regenerate the paper's Figure 1 and Table A7");
-}
 
 }  // namespace atlas::cli

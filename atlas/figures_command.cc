@@ -1,0 +1,121 @@
+// atlas figures [--out DIR] [--from RESULT]: regenerate the paper's Table A7
+// (Markdown and LaTeX) and Figure 1 (the schematic atlas over a computed MLE
+// layer). Without --from, Figure 1's MLE layer comes from a small built-in
+// sweep run into DIR/figure1_sweep (kept, so the figure can be redrawn with
+// --from DIR/figure1_sweep).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "atlas/command.h"
+#include "render/atlas_figure.h"
+#include "render/paper_figures.h"
+#include "render/provenance.h"
+#include "render/render_error.h"
+#include "sweep/config.h"
+#include "sweep/sweep.h"
+
+namespace atlas::cli {
+namespace {
+
+// The small built-in sweep behind Figure 1: one μ in the equatorial plane
+// (the Kovalevskaya and Goryachev–Chaplygin points are integrable there),
+// a coarse grid and short orbits, about a minute of CPU on one core.
+constexpr const char* kFigure1Sweep = R"(
+[grid]
+x = [0.05, 3.0]
+y = [0.05, 2.0]
+nx = 30
+ny = 20
+[body]
+mu = [[1.0, 0.0, 0.0]]
+[ensemble]
+samples = 2
+[integration]
+time = 40.0
+[layers]
+balance = false
+)";
+
+struct FiguresArguments {
+  std::string out = "out/figures";
+  std::string from;
+};
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+// Runs the built-in sweep into `dir` and returns it.
+std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
+  SweepConfig config;
+  std::string error;
+  if (!LoadSweepConfig(kFigure1Sweep, "(built-in Figure 1 sweep)", {}, &config, &error)) {
+    throw std::runtime_error(error);
+  }
+  RunOptions options;
+  options.out_dir = dir.string();
+  options.resume = true;  // a finished earlier run is reused as it is
+  options.progress = false;
+  options.config_source = "(built-in Figure 1 sweep)";
+  options.version = ATLAS_VERSION;
+  const RunSummary summary = RunSweep(config, options);
+  if (!summary.complete) throw std::runtime_error("the Figure 1 sweep did not complete");
+  return dir;
+}
+
+int RunFigures(const FiguresArguments& args) {
+  const std::filesystem::path out(args.out);
+  std::filesystem::create_directories(out);
+  if (!args.from.empty() && !std::filesystem::exists(std::filesystem::path(args.from) / "atlas.csv")) {
+    throw UsageError("--from: '" + args.from + "' holds no atlas.csv");
+  }
+  WriteText(out / "table_a7.md", TableA7Markdown());
+  WriteText(out / "table_a7.tex", TableA7Latex());
+
+  const std::filesystem::path result =
+      args.from.empty() ? RunFigure1Sweep(out / "figure1_sweep") : std::filesystem::path(args.from);
+  try {
+    const std::vector<AtlasPanelData> panels = ReadAtlasCsv(result / "atlas.csv");
+    const AtlasPanelData& panel = panels.front();
+    const auto mle = panel.layers.find("mle_mean");
+    if (mle == panel.layers.end()) {
+      throw UsageError("--from: '" + result.string() + "' has no MLE layer (indicators off)");
+    }
+    const Font font;
+    auto context = CreateOffscreenContext();
+    const RenderedPanel figure = RenderFigure1(*context, font, &mle->second, FormatMu(panel.mu));
+    std::vector<PngText> text = ProvenanceText("atlas " ATLAS_VERSION, ConfigDigestOf(result));
+    text.push_back({"Title", "Figure 1 (regenerated)"});
+    text.push_back({"Source", (result / "atlas.csv").string()});
+    WritePngAtomically(out / "figure1.png", figure.image, text);
+  } catch (const RenderError& e) {
+    throw std::runtime_error(std::string("figures: ") + e.what());
+  }
+  std::printf("wrote %s, %s and %s\n", (out / "table_a7.md").c_str(), (out / "table_a7.tex").c_str(),
+              (out / "figure1.png").c_str());
+  return 0;
+}
+
+}  // namespace
+
+Runner AddFiguresCommand(CLI::App& app) {
+  auto args = std::make_shared<FiguresArguments>();
+  CLI::App* sub = app.add_subcommand("figures", "Regenerate the paper's Figure 1 and Table A7");
+  sub->add_option("--out", args->out, "Directory for table_a7.{md,tex} and figure1.png")
+      ->capture_default_str();
+  sub->add_option("--from", args->from,
+                  "Draw Figure 1 over the MLE layer (first μ panel) of this finished result "
+                  "instead of running the built-in sweep");
+  return [args]() { return RunFigures(*args); };
+}
+
+}  // namespace atlas::cli
