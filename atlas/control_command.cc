@@ -49,8 +49,11 @@ CaseResult RunCase(double delta_deg, int intervals) {
   c.delta_deg = delta_deg;
   c.manoeuvre.delta_deg = delta_deg;
   c.manoeuvre.steps = kEvaluationSteps;
+  if (!(std::abs(c.manoeuvre.theta0_deg + delta_deg) < 90)) {
+    throw UsageError("--delta: θ0 + δ must lie strictly between −90° and 90° (θ0 = 20°)");
+  }
   std::string error;
-  if (!c.manoeuvre.IsValid(&error)) throw UsageError("--delta: " + error);
+  if (!c.manoeuvre.IsValid(&error)) throw UsageError(error);
   OptimalControlOptions options;
   options.intervals = intervals;
   options.substeps = kEvaluationSteps / intervals;

@@ -21,7 +21,7 @@ ControlManoeuvre Manoeuvre(double delta_deg) {
   return m;
 }
 
-// Each solve takes 0.2–2 s, so every (δ, N) is solved once for all tests.
+// Each solve takes 0.2–2 s: within one process every (δ, N) is solved once.
 const OptimalControlResult& Solved(double delta_deg, int intervals) {
   static std::map<std::pair<double, int>, OptimalControlResult> cache;
   auto [it, inserted] = cache.try_emplace({delta_deg, intervals});
@@ -52,7 +52,9 @@ TEST(OptimalControlOptions, RejectsEmptyMeshes) {
 
 class OptimalControl : public ::testing::TestWithParam<double> {};
 
-TEST_P(OptimalControl, SatisfiesTheFirstOrderConditions) {
+// ctest runs each case in its own process, so each test below solves afresh:
+// the checks of one solution share one test.
+TEST_P(OptimalControl, IsAFeasibleStationaryPointThatArrives) {
   const OptimalControlResult& r = Solved(GetParam(), 40);
   EXPECT_TRUE(r.converged) << r.solver_report;
   EXPECT_LE(r.constraint_violation, 1e-11);  // OptimalControlOptions::constraint_tolerance
@@ -61,38 +63,32 @@ TEST_P(OptimalControl, SatisfiesTheFirstOrderConditions) {
   // for six digits of cancellation (observed ≤ 1e-7).
   EXPECT_LE(r.kkt_stationarity, 1e-6 * r.effort_gradient) << r.solver_report;
   EXPECT_GT(r.effort_gradient, 0);
+
+  // The open loop on the evaluation grid: the same RK4 arithmetic as the
+  // transcription, so only ‖c‖ ≤ 1e-11 and round-off, grown by the flow over
+  // T, separate it from the target.
+  const ControlMetrics sim = Simulated(GetParam(), 40);
+  EXPECT_LT(sim.terminal_error, 1e-3);
+
+  // On each evaluation step u is linear, |u|² quadratic, and the trapezoid
+  // rule over-estimates ∫|u|² by exactly h²/6 ∫|u'|² (its error −h³f''/12
+  // with f'' = 2|u'|²); the transcription's closed form has no such term.
+  const double h = Manoeuvre(GetParam()).dt();
+  EXPECT_NEAR(sim.effort - h * h / 6 * sim.smoothness, r.effort, 1e-12 * r.effort);
 }
 
-TEST_P(OptimalControl, OpenLoopReachesTheTarget) {
-  // The same RK4 arithmetic as the transcription, so only ‖c‖ ≤ 1e-11 and
-  // round-off, grown by the flow's instability over T, separate them.
-  EXPECT_LT(Simulated(GetParam(), 40).terminal_error, 1e-3);
-}
-
-TEST_P(OptimalControl, EffortIsNoLargerThanGcctOrBaseline) {
+TEST_P(OptimalControl, EffortIsBelowGcctAndBaselineAndMeshIndependent) {
   const ControlManoeuvre m = Manoeuvre(GetParam());
   const GcctController gcct(m);
   const BaselineController baseline(m);
   const double optimal = Simulated(GetParam(), 40).effort;
   EXPECT_LE(optimal, MeasureControl(m, SimulateControlled(m, &gcct)).effort);
   EXPECT_LE(optimal, MeasureControl(m, SimulateControlled(m, &baseline)).effort);
-}
-
-TEST_P(OptimalControl, HalvingTheMeshChangesTheEffortByLessThanOnePerMille) {
-  // The report gives three significant figures; a relative change below
-  // 1e-3 cannot alter them (observed: 2e-6 at δ = 10°, 30°; 4e-5 at 60°).
+  // Halving the mesh: the report gives three significant figures, and a
+  // relative change below 1e-3 cannot alter them (observed: 2e-6 at δ = 10°
+  // and 30°, 4e-5 at 60°).
   const double coarse = Solved(GetParam(), 40).effort, fine = Solved(GetParam(), 80).effort;
   EXPECT_LT(std::abs(coarse - fine), 1e-3 * fine);
-}
-
-TEST_P(OptimalControl, TranscribedEffortIsTheExactIntegral) {
-  // On each evaluation step u is linear, |u|² quadratic, and the trapezoid
-  // rule over-estimates ∫|u|² by exactly h²/6 ∫|u'|² (its error −h³f''/12
-  // with f'' = 2|u'|²); the transcription's closed form has no such term.
-  const ControlMetrics sim = Simulated(GetParam(), 40);
-  const double h = Manoeuvre(GetParam()).dt();
-  const double exact = Solved(GetParam(), 40).effort;
-  EXPECT_NEAR(sim.effort - h * h / 6 * sim.smoothness, exact, 1e-12 * exact);
 }
 
 INSTANTIATE_TEST_SUITE_P(Deltas, OptimalControl, ::testing::Values(10.0, 30.0, 60.0));
