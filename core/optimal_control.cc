@@ -133,11 +133,13 @@ bool SolveMinimumEffort(const ControlManoeuvre& manoeuvre, const OptimalControlO
   std::vector<std::array<double, 3>> torques(n + 1);
   for (int k = 0; k <= n; ++k) {
     const FamilyReference ref = ReferenceAt(body, profile, k * h);
+    const bool warm = options.warm_start_on_family;
     if (k < n) {
-      const State x = k == 0 ? FamilyState(body, manoeuvre.theta0()) : ref.x;
+      const State x = k == 0 || !warm ? FamilyState(body, manoeuvre.theta0()) : ref.x;
       std::copy(x.data(), x.data() + 6, states[k].begin());
     }
-    std::copy(ref.torque.data(), ref.torque.data() + 3, torques[k].begin());
+    const Vec3 u = warm ? ref.torque : Vec3::Zero();
+    std::copy(u.data(), u.data() + 3, torques[k].begin());
   }
 
   ceres::Problem problem;

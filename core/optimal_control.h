@@ -20,7 +20,8 @@
 // Ceres gradient equals ∇_z L(z, λ_new) = ∇(½∫|u|²) + Jᵀλ_new, the
 // stationarity part of the KKT conditions: that is `kkt_stationarity`.
 // The initial guess is the GCCT reference path (core/control.h), so the
-// result is the local extremal nearest the family path. Example:
+// result is a local extremal (a cold start from rest finds the same one on
+// the benchmark, see the tests). Example:
 //
 //   atlas::ControlManoeuvre manoeuvre;
 //   atlas::OptimalControlOptions options;     // N = 50, 16 RK4 steps each
@@ -46,6 +47,10 @@ struct OptimalControlOptions {
   int max_outer_iterations = 12;        // multiplier updates
   int max_inner_iterations = 200;       // Levenberg–Marquardt iterations per outer step
   double constraint_tolerance = 1e-11;  // ‖c‖∞ to stop at
+  // Start from the GCCT reference path and its torque (true), or from u = 0
+  // with every node state at the start, x_k = x_fam(θ0) (false): a check
+  // that the extremal does not depend on the warm start.
+  bool warm_start_on_family = true;
 
   bool IsValid(std::string* error) const;
 };

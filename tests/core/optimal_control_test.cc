@@ -41,6 +41,24 @@ ControlMetrics Simulated(double delta_deg, int intervals) {
   return MeasureControl(m, SimulateControlled(m, &u));
 }
 
+TEST(OptimalControl, ColdStartFromRestFindsTheSameExtremal) {
+  // u = 0 and every node at the start is far from feasible (defects of size
+  // |Ω| h); it still converges to the warm start's extremal. Both satisfy the
+  // KKT conditions to ~1e-10, so the same extremal gives the same effort to
+  // far better than 1e-6 relative (observed 2e-9); another local minimum
+  // would differ at O(1).
+  OptimalControlOptions options;
+  options.intervals = 40;
+  options.substeps = 20;
+  options.warm_start_on_family = false;
+  OptimalControlResult cold;
+  std::string error;
+  ASSERT_TRUE(SolveMinimumEffort(Manoeuvre(30), options, &cold, &error)) << error;
+  EXPECT_TRUE(cold.converged) << cold.solver_report;
+  const double warm = Solved(30, 40).effort;
+  EXPECT_NEAR(cold.effort, warm, 1e-6 * warm);
+}
+
 TEST(OptimalControlOptions, RejectsEmptyMeshes) {
   OptimalControlOptions options;
   std::string error;
