@@ -27,18 +27,19 @@ constexpr std::string_view kColumns[] = {
 
 const AtlasLayer kLayers[] = {
     {"mle_mean", "indicators", "Maximal Lyapunov exponent", "mean MLE \u27e8\u03bb\u27e9 (1/t)",
-     ColourScale::kSequential, 0.0, kNaN, false},
+     ColourScale::kSequential, 0.0, kNaN, false, 0},
     {"chaotic_fraction", "indicators", "Chaotic fraction", "fraction of chaotic samples",
-     ColourScale::kSequential, 0.0, 1.0, false},
+     ColourScale::kSequential, 0.0, 1.0, false, 0},
     {"megno_mean", "indicators", "MEGNO", "mean \u27e8Y\u27e9 (2: quasi-periodic)",
-     ColourScale::kSequential, 0.0, kNaN, false},
+     ColourScale::kSequential, 0.0, kNaN, false, 0},
     {"rqa_det", "indicators", "RQA determinism", "DET (recurrences on diagonals)",
-     ColourScale::kSequential, 0.0, 1.0, false},
+     ColourScale::kSequential, 0.0, 1.0, false, 0},
     {"n_staude_stable", "balance", "Stable Staude rotations", "number of stable rotations",
-     ColourScale::kSequential, 0.0, kNaN, true},
-    {"scalar_curvature", "analytic", "Milnor scalar curvature",
-     "S (1/I\u2081); sign change: Ricci (+,+,+) \u2192 (+,\u2212,\u2212)",
-     ColourScale::kDiverging, kNaN, kNaN, false},
+     ColourScale::kSequential, 0.0, kNaN, true, 0},
+    // S = 3/2 for the sphere and reaches −160 at (0.05, 0.05): an asinh
+    // scale with a unit linear part shows both.
+    {"scalar_curvature", "analytic", "Milnor scalar curvature", "S (units of 1/I\u2081, asinh scale)",
+     ColourScale::kDiverging, kNaN, kNaN, false, 1.0},
 };
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {
@@ -267,6 +268,10 @@ AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
       spec.colourbar_label = std::string(layer.colourbar_label);
       spec.scale = layer.scale;
       spec.integer_values = layer.integer_values;
+      spec.asinh_scale = layer.asinh_scale;
+      if (layer.group == "analytic") {
+        spec.nonphysical_legend = "non-physical: Ricci signature (+,\u2212,\u2212)";
+      }
       if (std::isfinite(layer.fixed_min)) spec.value_min = layer.fixed_min;
       if (std::isfinite(layer.fixed_max)) spec.value_max = layer.fixed_max;
       RenderedPanel rendered = RenderPanel(*context, font, found->second, spec, options.panel);

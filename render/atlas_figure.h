@@ -39,6 +39,7 @@ struct AtlasLayer {
   ColourScale scale;
   double fixed_min, fixed_max;       // NaN: from the data
   bool integer_values;
+  double asinh_scale;                // > 0: asinh colour scale (PanelSpec::asinh_scale)
 };
 
 // The layers in the order they are drawn.

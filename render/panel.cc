@@ -77,6 +77,10 @@ Point PanelLayout::DataToPixel(double x, double y) const {
 
 double PanelLayout::Normalise(double value) const {
   if (!(value_max > value_min)) return 0.5;
+  if (asinh_scale > 0) {
+    const double lo = std::asinh(value_min / asinh_scale), hi = std::asinh(value_max / asinh_scale);
+    return std::clamp((std::asinh(value / asinh_scale) - lo) / (hi - lo), 0.0, 1.0);
+  }
   return std::clamp((value - value_min) / (value_max - value_min), 0.0, 1.0);
 }
 
@@ -239,7 +243,8 @@ class PanelPainter {
     }
     layout_.value_min = lo;
     layout_.value_max = hi;
-    colourbar_ticks_ = NiceTicks(lo, hi, 6);
+    layout_.asinh_scale = spec_.asinh_scale;
+    colourbar_ticks_ = spec_.asinh_scale > 0 ? AsinhTickCandidates(lo, hi) : NiceTicks(lo, hi, 6);
     if (spec_.integer_values) {
       std::erase_if(colourbar_ticks_, [](double t) { return t != std::round(t); });
     }
@@ -263,7 +268,7 @@ class PanelPainter {
     if (has_values_) {
       for (double t : colourbar_ticks_) {
         cb_tick_w = std::max(cb_tick_w, static_cast<float>(font_.MeasureWidth(
-                                            FormatTick(t, Step(colourbar_ticks_)), options_.tick_px)));
+                                            ColourbarTickLabel(t), options_.tick_px)));
       }
     }
 
@@ -283,7 +288,49 @@ class PanelPainter {
   }
 
   static double Step(const std::vector<double>& ticks) {
-    return ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+    if (ticks.size() < 2) return 1.0;
+    double step = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < ticks.size(); ++k) step = std::min(step, ticks[k] - ticks[k - 1]);
+    return step;
+  }
+
+  // Linear ticks share one step's decimals; asinh ticks each show their own.
+  std::string ColourbarTickLabel(double t) const {
+    if (spec_.asinh_scale > 0) return FormatTick(t, t == 0 ? 1.0 : std::abs(t));
+    return FormatTick(t, Step(colourbar_ticks_));
+  }
+
+  // 0 and ±{1, 2, 5}·10^k within [lo, hi]: the candidates of an asinh scale.
+  static std::vector<double> AsinhTickCandidates(double lo, double hi) {
+    std::vector<double> ticks;
+    if (lo <= 0 && hi >= 0) ticks.push_back(0);
+    const double top = std::max(std::abs(lo), std::abs(hi));
+    for (double decade = 1e-3; decade <= top; decade *= 10) {
+      for (double m : {1.0, 2.0, 5.0}) {
+        for (double v : {m * decade, -m * decade}) {
+          if (v >= lo && v <= hi) ticks.push_back(v);
+        }
+      }
+    }
+    std::sort(ticks.begin(), ticks.end());
+    return ticks;
+  }
+
+  // Keeps the ticks nearest zero first, dropping any closer than a label's
+  // height plus 4 px to one already kept, so that no two labels touch.
+  void ThinAsinhTicks(const Rect& bar) {
+    std::vector<double> by_size = colourbar_ticks_;
+    std::stable_sort(by_size.begin(), by_size.end(),
+                     [](double a, double b) { return std::abs(a) < std::abs(b); });
+    std::vector<double> kept;
+    for (double t : by_size) {
+      const double py = layout_.Normalise(t) * bar.height;
+      bool clear = true;
+      for (double k : kept) clear = clear && std::abs(layout_.Normalise(k) * bar.height - py) >= tick_h_ + 4;
+      if (clear) kept.push_back(t);
+    }
+    std::sort(kept.begin(), kept.end());
+    colourbar_ticks_ = kept;
   }
 
   Colour CellColour(int i, int j) const {
@@ -519,10 +566,11 @@ class PanelPainter {
     float label_x = bar.right() + kTickLength + 4;
     const TextStyle tick{.pixel_size = options_.tick_px, .colour = kInk,
                          .h_align = HAlign::kLeft, .v_align = VAlign::kMiddle};
+    if (spec_.asinh_scale > 0) ThinAsinhTicks(bar);
     for (double t : colourbar_ticks_) {
       const float py = static_cast<float>(bar.bottom() - layout_.Normalise(t) * bar.height);
       canvas_.StrokeLine({bar.right(), py}, {bar.right() + kTickLength, py}, 1.0f, kInk);
-      const Rect box = Text(FormatTick(t, Step(colourbar_ticks_)), {bar.right() + kTickLength + 3, py}, tick);
+      const Rect box = Text(ColourbarTickLabel(t), {bar.right() + kTickLength + 3, py}, tick);
       label_x = std::max(label_x, box.right());
     }
     const int size = FitSize(font_, spec_.colourbar_label, options_.label_px, bar.height);
@@ -536,7 +584,7 @@ class PanelPainter {
     const int size = options_.annotation_px;
     const float swatch = static_cast<float>(std::round(size * 0.95));
     const std::string failed = "failed cell (" + std::to_string(field_.FailedCount()) + ")";
-    const std::string nonphysical = "non-physical: triangle inequality fails";
+    const std::string& nonphysical = spec_.nonphysical_legend;
     const float gap = 8, between = 26;
     float total = swatch + gap + font_.MeasureWidth(failed, size);
     if (options_.shade_nonphysical) total += between + swatch + gap + font_.MeasureWidth(nonphysical, size);

@@ -72,11 +72,19 @@ struct PanelSpec {
   // ±max|v|).
   std::optional<double> value_min = std::nullopt, value_max = std::nullopt;
   bool integer_values = false;  // colour-bar ticks on integers only
+  // > 0: the colour scale is linear in asinh(v/asinh_scale) — linear within
+  // a few asinh_scale of zero, logarithmic beyond — for signed data spanning
+  // decades (the Milnor curvature grows like 1/(I2 I3) towards the axes).
+  double asinh_scale = 0;
+  // The legend's text for the shaded region.
+  std::string nonphysical_legend = "non-physical: triangle inequality fails";
 };
 
 struct PanelOptions {
-  int width = 720, height = 560;  // pixels; 720 px prints 3.6 in wide at 200 dpi
-  int title_px = 19, label_px = 17, tick_px = 14, annotation_px = 14;
+  // Pixels. At 760 px across a printed column (3.4 in, 224 dpi), 16 px ticks
+  // read as 7 pt and 19 px axis labels as 8 pt.
+  int width = 760, height = 600;
+  int title_px = 21, label_px = 19, tick_px = 16, annotation_px = 15;
   bool shade_nonphysical = true;
   int hatch_spacing_px = 9;       // 0: wash without hatching
   bool paper_overlays = true;     // Lagrange, Kovalevskaya, G–C, spherical, dotted lines
@@ -99,6 +107,7 @@ struct PanelLayout {
   Rect colourbar;   // the colour ramp (empty if the field has no finite value)
   double axis_x_min = 0, axis_x_max = 0, axis_y_min = 0, axis_y_max = 0;
   double value_min = 0, value_max = 0;
+  double asinh_scale = 0;          // as PanelSpec::asinh_scale
   std::vector<PlacedText> texts;   // every piece of text drawn, in drawing order
   std::vector<PlacedText> overlay_labels;  // the subset labelling overlays
 

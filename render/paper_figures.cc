@@ -71,7 +71,8 @@ std::string ToLatexText(std::string text) {
       {"\u0393", "$\\Gamma$"}, {"\u03a9", "$\\Omega$"},  {"\u2081", "$_1$"},
       {"\u2082", "$_2$"},      {"\u2083", "$_3$"},      {"\u2013", "--"},
       {"\u2192", "$\\to$"},    {"\u2260", "$\\neq$"},   {"\u2264", "$\\le$"},
-      {"<", "$<$"},            {">", "$>$"},
+      {"<", "$<$"},            {">", "$>$"},            {"\u03c9", "$\\omega$"},
+      {"\u00a7", "\\S{}"},        {"\u2019", "'"},
   };
   for (const auto& [from, to] : replacements) {
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {

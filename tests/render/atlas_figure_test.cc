@@ -157,15 +157,16 @@ TEST(AtlasFigure, RendersEveryComputedLayerAndTheGridWithProvenance) {
   EXPECT_EQ(panel.text[1], (PngText{"Config digest", "abc123"}));
   EXPECT_EQ(panel.text[2].value, spec.title);
 
-  // atlas.png: 3 columns of 720 px, ⌈10/3⌉ = 4 rows of 560 px under a strip.
+  // atlas.png: 3 columns of panels, ⌈10/3⌉ = 4 rows under a title strip.
+  const int w = PanelOptions{}.width, h = PanelOptions{}.height;
   const PngFile grid = ReadPng(dir / "atlas.png");
-  EXPECT_EQ(grid.image.width(), 3 * 720);
-  EXPECT_GT(grid.image.height(), 4 * 560);
-  EXPECT_LT(grid.image.height(), 4 * 560 + 80);
-  const int strip = grid.image.height() - 4 * 560;
+  EXPECT_EQ(grid.image.width(), 3 * w);
+  EXPECT_GT(grid.image.height(), 4 * h);
+  EXPECT_LT(grid.image.height(), 4 * h + 80);
+  const int strip = grid.image.height() - 4 * h;
   // The first panel sits unchanged in the grid's top-left corner.
-  for (int y : {0, 100, 300, 559}) {
-    for (int x : {0, 150, 400, 719}) {
+  for (int y : {0, 100, 300, h - 1}) {
+    for (int x : {0, 150, 400, w - 1}) {
       EXPECT_EQ(grid.image.At(x, strip + y), panel.image.At(x, y)) << x << "," << y;
     }
   }

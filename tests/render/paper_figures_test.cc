@@ -55,6 +55,8 @@ TEST(TableA7, MarkdownAndLatexHoldEveryRow) {
   // No raw Unicode minus or Greek left for LaTeX to choke on.
   EXPECT_EQ(tex.find("\u2212"), std::string::npos);
   EXPECT_EQ(tex.find("\u03bc"), std::string::npos);
+  EXPECT_EQ(tex.find("\u03c9"), std::string::npos);
+  EXPECT_EQ(tex.find("\u00a7"), std::string::npos);
 }
 
 TEST(FormatFraction, SimplestFractions) {
