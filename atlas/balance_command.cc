@@ -98,12 +98,20 @@ int RunBalance(const BalanceArguments& args) {
     for (const Vec3& gamma : {down, Vec3(-down)}) {
       solutions.push_back(ClassifyBalanced(body, Vec3::Zero(), gamma, options.classify));
     }
+  } else {
+    // The free top at rest: Γ does not act, one representative for every Γ.
+    solutions.push_back(ClassifyBalanced(body, Vec3::Zero(), Vec3::UnitZ(), options.classify));
+    solutions.back().representative = true;
   }
   BalanceResult result;
   if (!SolveBalance(body, options, &result, &error)) throw UsageError(error);
   for (const BalancedSolution& s : result.solutions) {
     bool seen = false;
-    for (const BalancedSolution& t : solutions) seen |= SameState(s, t, options.classify.omega_ref);
+    for (const BalancedSolution& t : solutions) {
+      seen |= SameState(s, t, options.classify.omega_ref) ||
+              (s.representative && t.representative && s.kind == SolutionKind::kEquilibrium &&
+               t.kind == SolutionKind::kEquilibrium);
+    }
     if (!seen) solutions.push_back(s);
   }
 

@@ -175,17 +175,39 @@ bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult
       }
     }
     ++result->starts;
-    const internal::PolishedPoint point =
+    internal::PolishedPoint point =
         internal::SolveBalanceFrom(residual, speed * direction, gamma, options.max_iterations);
     if (!(point.max_residual <= options.accept_tolerance)) continue;
     ++result->converged;
+    // Ω enters the balance quadratically, so near Ω = 0 Levenberg–Marquardt
+    // converges only sublinearly and stops with |Ω| ~ √residual. A point
+    // that close to rest is snapped onto the equilibrium it approaches when
+    // that is itself a solution (Γ = ±μ/|μ|; any Γ for μ = 0).
+    if (point.omega.norm() <= 10.0 * std::sqrt(options.accept_tolerance) * omega_ref) {
+      internal::PolishedPoint rest = point;
+      rest.omega.setZero();
+      if (!body.mu.isZero(0.0)) {
+        rest.gamma = std::copysign(1.0, body.mu.dot(point.gamma)) * body.mu.normalized();
+      }
+      double r[BalanceCostFunctor::kNumResiduals];
+      residual(rest.omega.data(), rest.gamma.data(), r);
+      rest.max_residual = 0.0;
+      for (double value : r) rest.max_residual = std::max(rest.max_residual, std::abs(value));
+      if (rest.max_residual <= options.accept_tolerance) point = rest;
+    }
     const State x = MakeState(point.omega, point.gamma);
     const double tolerance = options.dedup_tolerance * (1.0 + point.omega.norm() / omega_ref);
+    // The free top at rest is one state whatever Γ (Γ does not act): one
+    // representative of that continuum.
+    const bool free_rest = body.mu.isZero(0.0) && point.omega.isZero(0.0);
     const bool seen = std::any_of(
         result->solutions.begin(), result->solutions.end(), [&](const BalancedSolution& s) {
+          if (free_rest) return s.omega.isZero(0.0);
           return (MakeState(s.omega, s.gamma) - x).cwiseAbs().maxCoeff() <= tolerance;
         });
-    if (!seen) result->solutions.push_back(ClassifyBalanced(body, point.omega, point.gamma, classify));
+    if (seen) continue;
+    result->solutions.push_back(ClassifyBalanced(body, point.omega, point.gamma, classify));
+    result->solutions.back().representative = free_rest;
   }
   return true;
 }

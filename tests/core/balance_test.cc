@@ -53,6 +53,38 @@ TEST(Balance, MultiStartSolutionsWithGammaNotAlongOmegaDrift) {
   EXPECT_GE(result.converged, 6);  // half of the 12 starts at least
 }
 
+TEST(Balance, NearRestStartsLandExactlyOnTheEquilibria) {
+  // Ω enters the balance quadratically: a start creeping towards rest is
+  // snapped onto Ω = 0, Γ = ±μ/|μ| (or any Γ, once, for the free top).
+  for (const Body& body : {kKovalevskaya, Body{{1, 2, 3}, {0, 0, 0}}}) {
+    BalanceOptions options;
+    options.num_starts = 16;
+    options.classify.drift_time = 0.0;
+    BalanceResult result;
+    std::string error;
+    ASSERT_TRUE(SolveBalance(body, options, &result, &error)) << error;
+    int rest = 0;
+    for (const BalancedSolution& s : result.solutions) {
+      // 1e-4 = 10·√accept_tolerance·ω_ref, the snapping radius (ω_ref = 1 here).
+      if (s.omega.norm() < 1e-4) {
+        EXPECT_TRUE(s.omega.isZero(0.0));
+        EXPECT_EQ(s.kind, SolutionKind::kEquilibrium);
+        ++rest;
+      }
+      if (body.mu.isZero(0.0) && !s.omega.isZero(0.0)) {
+        // The free top balances only about a principal axis: two components 0.
+        int zeros = 0;
+        for (int i = 0; i < 3; ++i) zeros += std::abs(s.omega[i]) < 1e-8 * s.omega.norm();
+        EXPECT_EQ(zeros, 2) << s.omega.transpose();
+        EXPECT_EQ(s.kind, SolutionKind::kStaude);  // Ω(t) ≡ Ω0 whatever Γ
+      }
+    }
+    if (body.mu.isZero(0.0)) {
+      EXPECT_LE(rest, 1);  // one representative of the rest states
+    }
+  }
+}
+
 TEST(Balance, AtEnergyEverySolutionHasThatEnergy) {
   BalanceOptions options;
   options.num_starts = 8;
