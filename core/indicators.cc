@@ -158,10 +158,13 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     if (sampling) samples_.col(samples) = orbit.x;
     ++samples;
   };
+  // FLI and MEGNO need every step; the exponents only the renormalisations.
+  const bool watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   const StepObserver inner = [&](const Orbit& o, double h) {
-    if (vectors > 0) lyapunov_.ObserveStep(o.t, h, o.tangents);
+    if (watch_steps) lyapunov_.ObserveStep(o.t, h, o.tangents);
     if (observer != nullptr) (*observer)(o, h);
   };
+  const StepObserver* per_step = watch_steps || observer != nullptr ? &inner : nullptr;
   IndicatorReport report;
   auto finite = [&](double t) {
     if (orbit.x.allFinite() && orbit.tangents.allFinite()) return true;
@@ -176,7 +179,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   SampleGrid grid{0, 0.0};
   if (fixed_step_) {
     // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
-    // steps, so the orbit is bitwise the same whatever is selected.
+    // steps and are the same whatever is selected, so is the orbit.
     const long steps =
         std::max(1L, static_cast<long>(std::ceil(end / options_.integrator.dt * (1 - 1e-12))));
     const double h = end / static_cast<double>(steps);
@@ -192,16 +195,24 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     if (sampling) samples_.resize(kStateDimension, grid.count);
     take_sample();
     try {
-      for (long n = 1; n <= steps; ++n) {
-        integrator_->do_step(body, orbit, h);
+      long n = 0;
+      while (n < steps) {
+        // The next event: a renormalisation, the end of the transient, a sample, or N.
+        long next = std::min(steps, (n / renormalize_every + 1) * renormalize_every);
+        next = std::min(next, (n / sample_every + 1) * sample_every);
+        if (transient_step > n) next = std::min(next, transient_step);
+        // next − n whole steps: Advance divides the span into ⌈span/dt⌉ = next − n
+        // steps, since h ≤ dt and h > dt (1 − 1/N).
+        integrator_->Advance(body, orbit, static_cast<double>(next) * h - static_cast<double>(n) * h,
+                             per_step);
+        n = next;
         orbit.t = static_cast<double>(n) * h;
-        inner(orbit, h);
-        const bool sample = n % sample_every == 0;
-        const bool renormalize = n < steps && (n % renormalize_every == 0 || n == transient_step);
-        if (!(sample || renormalize || n == steps)) continue;
         if (!finite(orbit.t)) break;
-        if (sample) take_sample();
-        if (renormalize && vectors > 0) lyapunov_.Renormalize(orbit.t, orbit.tangents);
+        if (n % sample_every == 0) take_sample();
+        const bool renormalize = n % renormalize_every == 0 || n == transient_step;
+        if (renormalize && n < steps && vectors > 0) {
+          lyapunov_.Renormalize(orbit.t, orbit.tangents);
+        }
       }
     } catch (const std::runtime_error& e) {
       report.failure = e.what();
@@ -223,7 +234,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
         if (samples < grid.count) {
           next = std::min(next, static_cast<double>(samples) * grid.interval);
         }
-        integrator_->Advance(body, orbit, next - t, &inner);
+        integrator_->Advance(body, orbit, next - t, per_step);
         t = orbit.t = next;  // the event's own time, free of summed rounding
         if (!finite(t)) break;
         const double slack = Slack(t);

@@ -16,10 +16,12 @@ constexpr int kWordBits = 64;
 constexpr int kRadixBits = 16;
 constexpr std::size_t kMaxCandidates = std::size_t{1} << 16;
 
-// Above this many pairs the threshold search first brackets the quantile
-// from a sample of kSampledPairs pairs (one pass instead of two or three).
-constexpr std::int64_t kBracketMinPairs = std::int64_t{1} << 18;
-constexpr std::int64_t kSampledPairs = std::int64_t{1} << 16;
+// From this many pairs on, the threshold search first brackets the quantile
+// from a sample of M/32 pairs (within [2¹², 2¹⁶]): one pass instead of two
+// or three, and none at all when the matrix is built in the same pass.
+constexpr std::int64_t kBracketMinPairs = std::int64_t{1} << 14;
+constexpr std::int64_t kMinSampledPairs = std::int64_t{1} << 12;
+constexpr std::int64_t kMaxSampledPairs = std::int64_t{1} << 16;
 
 // Steele, Lea & Flood's SplitMix64 (OOPSLA 2014): a fixed sequence of pairs to sample.
 struct SplitMix64 {
@@ -293,15 +295,91 @@ double RqaAnalyzer::RecurrenceRateThreshold(const Eigen::Ref<const Eigen::Matrix
   return std::sqrt(SquaredThresholdForRate(rate, theiler_window));
 }
 
+std::int64_t RqaAnalyzer::TargetRank(double rate, int w, std::int64_t* m) const {
+  if (n_ <= w) throw std::invalid_argument("rqa: no pairs outside the Theiler window");
+  *m = static_cast<std::int64_t>(n_ - w) * (n_ - w + 1) / 2;
+  const auto k = static_cast<std::int64_t>(std::ceil(rate * static_cast<double>(*m)));
+  return std::clamp<std::int64_t>(k, 1, *m) - 1;
+}
+
+bool RqaAnalyzer::SampledBracket(int w, std::int64_t m, std::int64_t rank, double* low,
+                                 double* high) {
+  if (m < kBracketMinPairs) return false;  // a direct selection is as cheap
+  // S pairs drawn uniformly from the admissible ones by a fixed sequence.
+  const std::int64_t samples = std::clamp<std::int64_t>(m / 32, kMinSampledPairs, kMaxSampledPairs);
+  SplitMix64 random{0x5EEDull ^ static_cast<std::uint64_t>(n_)};
+  auto index = [&] {  // uniform in [0, n) by Lemire's multiply-shift
+    return static_cast<int>(((random.Next() >> 32) * static_cast<std::uint64_t>(n_)) >> 32);
+  };
+  candidates_.resize(samples);
+  for (double& d : candidates_) {
+    int i = 0, j = 0;
+    do {
+      i = index();
+      j = index();
+    } while (std::abs(i - j) < w);
+    d = 0;
+    for (int c = 0; c < dim_; ++c) {
+      const double* x = coordinates_.data() + static_cast<std::size_t>(c) * n_;
+      d += (x[j] - x[i]) * (x[j] - x[i]);
+    }
+  }
+  // The sample's count below the true quantile is binomial(S, q): ±6σ (plus
+  // one for rounding) misses with probability ~1e-9, and a miss only costs
+  // the fallback.
+  const double s = static_cast<double>(samples);
+  const double q = static_cast<double>(rank) / static_cast<double>(m);
+  const double spread = 6 * std::sqrt(s * q * (1 - q)) + 1;
+  const auto low_rank = static_cast<std::int64_t>(std::floor(s * q - spread));
+  const auto high_rank = static_cast<std::int64_t>(std::ceil(s * q + spread));
+  *low = -1.0;  // below every distance
+  *high = std::numeric_limits<double>::infinity();
+  if (low_rank >= 0) {
+    std::nth_element(candidates_.begin(), candidates_.begin() + low_rank, candidates_.end());
+    *low = candidates_[low_rank];
+  }
+  if (high_rank < samples) {
+    std::nth_element(candidates_.begin() + std::max<std::int64_t>(low_rank, 0),
+                     candidates_.begin() + high_rank, candidates_.end());
+    *high = candidates_[high_rank];
+  }
+  return true;
+}
+
+std::size_t RqaAnalyzer::BracketCap(std::int64_t m) {
+  return std::max<std::size_t>(kMaxCandidates, static_cast<std::size_t>(m / 64));
+}
+
 double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   const int w = std::max(theiler_window, 1);
-  if (n_ <= w) throw std::invalid_argument("rqa: no pairs outside the Theiler window");
-  const std::int64_t m = static_cast<std::int64_t>(n_ - w) * (n_ - w + 1) / 2;
-  const std::int64_t k = std::clamp<std::int64_t>(
-      static_cast<std::int64_t>(std::ceil(rate * static_cast<double>(m))), 1, m);
-  if (m > kBracketMinPairs) {
-    double found = 0;
-    if (SelectInSampledBracket(w, m, k - 1, &found)) return found;
+  std::int64_t m = 0;
+  std::int64_t rank = TargetRank(rate, w, &m);
+
+  double low = 0, high = 0;
+  if (SampledBracket(w, m, rank, &low, &high)) {
+    // One pass: count the distances below the bracket, keep those inside.
+    const std::size_t cap = BracketCap(m);
+    candidates_.clear();
+    std::int64_t below = 0;
+    bool crowded = false;
+    for (int i = 0; i + w < n_ && !crowded; ++i) {
+      SquaredDistancesFrom(i, i + w);
+      for (int j = i + w; j < n_; ++j) {
+        const double d = distances_[j];
+        if (d < low) {
+          ++below;
+        } else if (d <= high) {
+          candidates_.push_back(d);
+        }
+      }
+      crowded = candidates_.size() > cap;  // ties crowd the bracket: take the radix route
+    }
+    const auto inside = static_cast<std::int64_t>(candidates_.size());
+    if (!crowded && rank >= below && rank < below + inside) {
+      std::nth_element(candidates_.begin(), candidates_.begin() + (rank - below),
+                       candidates_.end());
+      return candidates_[rank - below];
+    }
   }
 
   // Radix selection on the 64-bit patterns, most significant 16 bits first:
@@ -309,7 +387,6 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   // rank among the `count` admissible distances that share them.
   std::uint64_t prefix = 0;
   int known = 0;
-  std::int64_t rank = k - 1;
   std::int64_t count = m;
   auto matches = [&](std::uint64_t bits) { return known == 0 || (bits >> (64 - known)) == prefix; };
   auto for_each_distance = [&](auto&& visit) {
@@ -346,55 +423,54 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   return std::bit_cast<double>(prefix);
 }
 
-bool RqaAnalyzer::SelectInSampledBracket(int w, std::int64_t m, std::int64_t rank,
-                                         double* squared) {
-  // 2¹⁶ pairs drawn uniformly (deterministically) from the admissible ones.
-  SplitMix64 random{0x5EEDull ^ static_cast<std::uint64_t>(n_)};
-  candidates_.resize(kSampledPairs);
-  for (double& d : candidates_) {
-    int i = 0, j = 0;
-    do {
-      i = static_cast<int>(random.Next() % static_cast<std::uint64_t>(n_));
-      j = static_cast<int>(random.Next() % static_cast<std::uint64_t>(n_));
-    } while (std::abs(i - j) < w);
-    d = 0;
-    for (int c = 0; c < dim_; ++c) {
-      const double* x = coordinates_.data() + static_cast<std::size_t>(c) * n_;
-      d += (x[j] - x[i]) * (x[j] - x[i]);
-    }
-  }
-  std::sort(candidates_.begin(), candidates_.end());
-  // The sample's count below the true quantile is binomial(S, q): ±6σ (plus
-  // one for rounding) misses with probability ~1e-9, and a miss only costs
-  // the fallback.
-  const double s = kSampledPairs;
-  const double q = static_cast<double>(rank) / static_cast<double>(m);
-  const double spread = 6 * std::sqrt(s * q * (1 - q)) + 1;
-  const auto low_rank = static_cast<std::int64_t>(std::floor(s * q - spread));
-  const auto high_rank = static_cast<std::int64_t>(std::ceil(s * q + spread));
-  const double low = low_rank < 0 ? -1.0 : candidates_[low_rank];
-  const double high = high_rank >= kSampledPairs ? std::numeric_limits<double>::infinity()
-                                                 : candidates_[high_rank];
-
-  const std::size_t cap = std::max<std::size_t>(kMaxCandidates, static_cast<std::size_t>(m / 64));
+bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
+                                    double* epsilon2) {
+  const int w = std::max(theiler_window, 1);
+  std::int64_t m = 0;
+  const std::int64_t rank = TargetRank(rate, w, &m);
+  double low = 0, high = 0;
+  if (!SampledBracket(w, m, rank, &low, &high)) return false;
+  // One pass: below the bracket a pair is a recurrence whatever ε is; inside
+  // it, the pair and its distance wait for the exact ε; above, it is not.
+  const std::size_t cap = BracketCap(m);
   candidates_.clear();
+  bracket_pairs_.clear();
+  matrix->Resize(n_);
   std::int64_t below = 0;
+  const double* d = distances_.data();
   for (int i = 0; i + w < n_; ++i) {
     SquaredDistancesFrom(i, i + w);
-    for (int j = i + w; j < n_; ++j) {
-      const double d = distances_[j];
-      if (d < low) {
-        ++below;
-      } else if (d <= high) {
-        candidates_.push_back(d);
+    std::uint64_t* row = matrix->Row(i);
+    for (int j = i + w; j < n_;) {
+      const int word = j / kWordBits;
+      const int end = std::min(n_, (word + 1) * kWordBits);
+      std::uint64_t bits = 0;
+      for (; j < end; ++j) {
+        bits |= static_cast<std::uint64_t>(d[j] < low) << (j % kWordBits);
+        if (d[j] >= low && d[j] <= high) {
+          candidates_.push_back(d[j]);
+          bracket_pairs_.push_back((static_cast<std::uint64_t>(i) << 32) |
+                                   static_cast<std::uint32_t>(j));
+        }
       }
+      row[word] |= bits;
+      below += std::popcount(bits);
     }
-    if (candidates_.size() > cap) return false;  // crowded by ties: take the radix route
+    if (candidates_.size() > cap) return false;
   }
-  const std::int64_t inside = static_cast<std::int64_t>(candidates_.size());
+  const auto inside = static_cast<std::int64_t>(candidates_.size());
   if (rank < below || rank >= below + inside) return false;
-  std::nth_element(candidates_.begin(), candidates_.begin() + (rank - below), candidates_.end());
-  *squared = candidates_[rank - below];
+  selection_ = candidates_;
+  std::nth_element(selection_.begin(), selection_.begin() + (rank - below), selection_.end());
+  *epsilon2 = selection_[rank - below];
+  for (std::size_t p = 0; p < bracket_pairs_.size(); ++p) {
+    if (candidates_[p] <= *epsilon2) {
+      const int i = static_cast<int>(bracket_pairs_[p] >> 32);
+      const int j = static_cast<int>(bracket_pairs_[p] & 0xFFFFFFFFu);
+      matrix->Row(i)[j / kWordBits] |= std::uint64_t{1} << (j % kWordBits);
+    }
+  }
+  matrix->SymmetrizeFromUpper();
   return true;
 }
 
@@ -430,11 +506,16 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
     throw std::invalid_argument("rqa: no pairs outside the Theiler window");
   }
   // The selected ε² is compared as it is: squaring a square root could move it by an ulp.
-  const double epsilon2 = options.threshold == RqaOptions::Threshold::kRecurrenceRate
-                              ? SquaredThresholdForRate(options.recurrence_rate,
-                                                        options.theiler_window)
-                              : options.epsilon * options.epsilon;
-  BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
+  double epsilon2 = options.epsilon * options.epsilon;
+  if (options.threshold == RqaOptions::Threshold::kRecurrenceRate) {
+    if (!BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_,
+                           &epsilon2)) {
+      epsilon2 = SquaredThresholdForRate(options.recurrence_rate, options.theiler_window);
+      BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
+    }
+  } else {
+    BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
+  }
   CountRecurrenceLines(matrix_, options.theiler_window, &lines_);
   RqaResult result = RqaMeasures(lines_, options.min_diagonal, options.min_vertical);
   result.epsilon = options.threshold == RqaOptions::Threshold::kRecurrenceRate

@@ -19,11 +19,13 @@
 // lengths. A ratio with an empty denominator (no recurrences, no long lines)
 // is reported as 0. The threshold is either a fixed ε or the ε that gives a
 // target recurrence rate: the ⌈rate · M⌉-th smallest of the M admissible
-// pairwise distances, exactly, without storing the M distances: from 2¹⁶
-// sampled pairs a bracket that holds the quantile with probability 1 − 1e-9,
-// then one pass that counts the distances below it and keeps the ~1 % inside
-// for std::nth_element; should the bracket miss, a radix selection over the
-// distances' bit patterns, 16 bits per pass (memory O(n + 2¹⁶)).
+// pairwise distances, exactly, without storing the M distances: from M/32
+// (at most 2¹⁶) sampled pairs a bracket that holds the quantile with
+// probability 1 − 1e-9, then the one pass that builds the matrix sets the
+// pairs below the bracket and keeps the ~1 % inside (distance and index) for
+// std::nth_element, which fixes ε and their bits. Should the bracket miss or
+// be crowded by ties, a radix selection over the distances' bit patterns,
+// 16 bits per pass (memory O(n + 2¹⁶)), then a separate build.
 //
 // The matrix is a bit matrix, one bit per pair (n²/8 bytes, rows padded to
 // 64-bit words), and both histograms are counted in one pass over its rows
@@ -160,12 +162,18 @@ class RqaAnalyzer {
   void LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points);
   // distances_[j] = ‖x_i − x_j‖² for j in [begin, n).
   void SquaredDistancesFrom(int i, int begin);
-  // On the loaded points: ε² of a target rate, and R from ε².
+  // On the loaded points: the 0-based rank of the target ε² among the m
+  // admissible pairs, ε² itself, and R from ε².
+  std::int64_t TargetRank(double rate, int w, std::int64_t* m) const;
   double SquaredThresholdForRate(double rate, int theiler_window);
-  // The rank-th smallest of the m admissible ε² by one pass over a bracket
-  // found from sampled pairs; false (nothing found) if the bracket missed it.
-  bool SelectInSampledBracket(int w, std::int64_t m, std::int64_t rank, double* squared);
   void BuildMatrixFromSquared(double epsilon2, int theiler_window, RecurrenceMatrix* matrix);
+  // A bracket [low, high] of ε² from sampled pairs (false if m is small).
+  bool SampledBracket(int w, std::int64_t m, std::int64_t rank, double* low, double* high);
+  static std::size_t BracketCap(std::int64_t m);
+  // R at a target rate in one pass: bits below the bracket set at once, the
+  // pairs inside kept until ε² is selected. False if the bracket missed.
+  bool BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
+                         double* epsilon2);
 
   int n_ = 0;
   int dim_ = 0;
@@ -173,6 +181,8 @@ class RqaAnalyzer {
   std::vector<double> distances_;    // one row of squared distances
   std::vector<std::uint64_t> histogram_;
   std::vector<double> candidates_;
+  std::vector<double> selection_;
+  std::vector<std::uint64_t> bracket_pairs_;  // (i << 32) | j of the pairs inside the bracket
   RecurrenceMatrix matrix_;
   RecurrenceLines lines_;
 };

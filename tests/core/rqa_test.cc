@@ -231,6 +231,53 @@ TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
   }
 }
 
+// ‖x_i − x_j‖² summed over the coordinates in order, as the analyzer does,
+// so that the k-th smallest is bitwise the analyzer's ε².
+double OrderedSquaredDistance(const Eigen::MatrixXd& points, int i, int j) {
+  double d = 0;
+  for (int c = 0; c < points.rows(); ++c) {
+    const double t = points(c, j) - points(c, i);
+    d += t * t;
+  }
+  return d;
+}
+
+// Every admissible pair of the target-rate matrix is R_ij = [d_ij² ≤ ε²] with
+// ε² the sorted k-th smallest, nothing inside the window.
+void ExpectMatrixAtSortedQuantile(const Eigen::MatrixXd& points, double rate, int w) {
+  const int n = static_cast<int>(points.cols());
+  std::vector<double> d;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + w; j < n; ++j) d.push_back(OrderedSquaredDistance(points, i, j));
+  }
+  std::sort(d.begin(), d.end());
+  const double e2 = d[static_cast<std::size_t>(std::ceil(rate * static_cast<double>(d.size()))) - 1];
+  RqaOptions options;
+  options.recurrence_rate = rate;
+  options.theiler_window = w;
+  RqaAnalyzer analyzer;
+  const RqaResult r = analyzer.Analyze(points, options);
+  EXPECT_EQ(r.epsilon, std::sqrt(e2));
+  int mismatches = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const bool expected = std::abs(i - j) >= w && OrderedSquaredDistance(points, i, j) <= e2;
+      mismatches += analyzer.matrix().Get(i, j) != expected;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(Rqa, TargetRateMatrixIsTheSortedQuantileThreshold) {
+  // n = 600: 179 101 pairs, built in one pass around the sampled bracket.
+  ExpectMatrixAtSortedQuantile(RandomPoints(6, 600, 23), 0.05, 2);
+  // Lattice points: ties crowd the bracket, so the radix selection and a
+  // separate build take over; the matrix must be the same function of ε.
+  Eigen::MatrixXd lattice(3, 600);
+  for (int j = 0; j < 600; ++j) lattice.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
+  ExpectMatrixAtSortedQuantile(lattice, 0.05, 1);
+}
+
 TEST(Rqa, TargetRateIsMetWithoutTies) {
   const Eigen::MatrixXd points = RandomPoints(6, 500, 5);
   RqaOptions options;  // 5 % target, w = 1
