@@ -71,7 +71,7 @@ struct SweepConfig {
   bool indicator_layer = true;
 
   // [sweep]
-  int tile = 8;  // a tile is tile × tile cells of one panel
+  int tile = 4;  // a tile is tile × tile cells of one panel
 
   // The number of cells of the whole sweep (panels × nx × ny).
   std::int64_t CellCount() const;

@@ -238,9 +238,12 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     fs::create_directories(dir + "/tiles");
     if (!options.resume) {
       for (const auto& entry : fs::directory_iterator(dir + "/tiles")) fs::remove(entry.path());
-      for (const char* name : {"atlas.csv", "manifest.json", "shard.json"}) {
+      // A fresh run leaves nothing of an earlier one that could be taken for
+      // its result (the figures included).
+      for (const char* name : {"atlas.csv", "manifest.json", "shard.json", "atlas.png"}) {
         fs::remove(dir + "/" + name);
       }
+      fs::remove_all(dir + "/panels");
     }
     if (options.resume && !sharded && AlreadyComplete(dir, hash)) {
       complete_flag = 1;

@@ -1,0 +1,61 @@
+// The sweep's scaling on this machine: the same small atlas on 1 and 2
+// OpenMP threads (the baseline is the 1-thread run in the same binary), and
+// the cost of one cell with every layer on and with each layer alone.
+// MPI ranks and memory against grid size are measured by
+// bench/sweep_scaling.sh, which drives the binary.
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "sweep/cell.h"
+#include "sweep/config.h"
+#include "sweep/sweep.h"
+
+namespace {
+
+// 2 panels × 8 × 8 cells in tiles of 2 (32 tiles, so 2 threads share them
+// evenly), 2 samples of T = 50: about a second of work.
+atlas::SweepConfig BenchConfig() {
+  atlas::SweepConfig config;
+  config.nx = config.ny = 8;
+  config.tile = 2;
+  config.samples = 2;
+  config.time = 50.0;
+  return config;
+}
+
+void BM_SweepThreads(benchmark::State& state) {
+  const atlas::SweepConfig config = BenchConfig();
+  atlas::RunOptions options;
+  options.out_dir = (std::filesystem::temp_directory_path() /
+                     ("atlas-sweep-bench-" + std::to_string(::getpid())))
+                        .string();
+  options.threads = static_cast<int>(state.range(0));
+  options.progress = false;
+  for (auto _ : state) {
+    const atlas::RunSummary summary = atlas::RunSweep(config, options);
+    if (!summary.complete) state.SkipWithError("sweep incomplete");
+  }
+  std::filesystem::remove_all(options.out_dir);
+  state.SetItemsProcessed(state.iterations() * config.CellCount());
+  state.counters["threads"] = static_cast<double>(options.threads);
+}
+BENCHMARK(BM_SweepThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// One cell of the default atlas (I = (1, 2.2, 1.5), μ = e1, a generic
+// chaotic cell): 0 = every layer, 1 = analytic only, 2 = + balance,
+// 3 = + indicators.
+void BM_DefaultCell(benchmark::State& state) {
+  atlas::SweepConfig config;
+  const int layers = static_cast<int>(state.range(0));
+  config.balance_layer = layers == 0 || layers == 2;
+  config.indicator_layer = layers == 0 || layers == 3;
+  atlas::CellEvaluator evaluator(config);
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(0, 21, 29));
+}
+BENCHMARK(BM_DefaultCell)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
