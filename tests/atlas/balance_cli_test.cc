@@ -1,0 +1,99 @@
+// `atlas balance` as a user meets it: one-line errors, nothing on stdout for
+// bad input, and the JSON contract of SPEC §5.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+Result RunAtlas(const std::string& arguments) {
+  const std::string stem = ::testing::TempDir() + "/balance_cli_" + std::to_string(getpid());
+  const std::string out = stem + ".out", err = stem + ".err";
+  const std::string command =
+      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
+  const int raw = std::system(command.c_str());
+  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
+}
+
+TEST(BalanceCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
+  const std::array<std::pair<const char*, const char*>, 9> cases = {{
+      {"balance --inertia 1,-2,3 --mu 0,0,1", "I2"},
+      {"balance --inertia 0,1,1 --mu 0,0,1", "I1"},
+      {"balance --inertia 1,2,3 --mu 0,nan,1", "--mu"},
+      {"balance --inertia 1,2,3", "--mu"},
+      {"balance --inertia 1,2,3 --mu 0,0,1 --energy inf", "--energy"},
+      {"balance --inertia 1,2,3 --mu 0,0,1 --starts 0", "--starts"},
+      {"balance --inertia 1,2,3 --mu 0,0,1 --drift-time -1", "--drift-time"},
+      {"balance --inertia 1,2,3 --mu 0,0,1 --integrator leapfrog", "leapfrog"},
+      {"balance --inertia 1,2,3 --mu 0,0,1 --starts 1 --family /nonexistent/f.csv",
+       "/nonexistent/f.csv"},
+  }};
+  for (const auto& [arguments, named] : cases) {
+    const Result r = RunAtlas(arguments);
+    EXPECT_NE(r.status, 0) << arguments;
+    EXPECT_TRUE(r.out.empty()) << arguments;
+    EXPECT_EQ(r.err.rfind("atlas: error: ", 0), 0u) << arguments << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << arguments << ": " << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << arguments << ": " << r.err;
+  }
+}
+
+TEST(BalanceCli, JsonListsTheKovalevskayaRotationsAndTheDriftingBalances) {
+  const Result r = RunAtlas(
+      "balance --inertia 2,2,1 --mu 1,0,0 --energy 1.5 --json --starts 4 --drift-time 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  int staude = 0, instantaneous = 0;
+  for (const auto& s : out.at("solutions")) {
+    for (const char* key : {"omega", "gamma", "residual", "stationary", "kind", "drift",
+                            "stability", "eigenvalues"}) {
+      EXPECT_TRUE(s.contains(key)) << key;
+    }
+    const std::string kind = s.at("kind");
+    if (kind == "staude") {
+      ++staude;
+      EXPECT_TRUE(s.at("stationary").get<bool>());
+      EXPECT_EQ(s.at("eigenvalues").size(), 4u);  // the leaf's, Casimir zeros removed
+      EXPECT_EQ(s.at("eigenvalues")[0].size(), 2u);  // [re, im]
+      // At h = 1.5 only the axis e1 (hand count in tests/core/staude_test.cc):
+      // Γ = −e1 with ω² = 0.5 and Γ = e1 with ω² = 2.5 (H = ω² ∓ 1).
+      const double gamma1 = s.at("gamma")[0];
+      const double omega1 = s.at("omega")[0];
+      EXPECT_NEAR(std::abs(gamma1), 1.0, 1e-12);
+      EXPECT_NEAR(omega1 * omega1, gamma1 > 0 ? 2.5 : 0.5, 1e-12);
+      EXPECT_LT(s.at("drift").get<double>(), 1e-9);  // a fixed point: round-off only
+    } else {
+      ASSERT_EQ(kind, "instantaneous");
+      ++instantaneous;
+      EXPECT_FALSE(s.at("stationary").get<bool>());
+      EXPECT_TRUE(s.at("stability").is_null());  // not a fixed point: no linear stability
+      EXPECT_GT(s.at("drift").get<double>(), 1e-2);
+    }
+  }
+  EXPECT_EQ(staude, 4);
+  EXPECT_GE(instantaneous, 1);
+  EXPECT_TRUE(out.at("staude_search").at("consistent").get<bool>());
+}
+
+}  // namespace
