@@ -76,3 +76,36 @@ TEST(CellLayers, StaudeCountsArePairedAndOrdered) {
 
 }  // namespace
 }  // namespace atlas
+
+namespace atlas {
+namespace {
+
+// Classical RK4 is stable only for ω·dt ≲ 2.8; at dt = 0.8 the faster of
+// the 8 samples (|Ω| up to ~3 at H = 1.5) blow up and the slower survive.
+// Each blown-up sample is counted in the status and left out of the means;
+// the cell still reports the others.
+TEST(CellLayers, BlownUpSamplesAreCountedAndTheCellGoesOn) {
+  SweepConfig config;
+  config.x = {2.2, 2.2};
+  config.y = {1.5, 1.5};
+  config.nx = config.ny = 1;
+  config.mu = {Vec3(1, 0, 0)};
+  config.samples = 8;
+  config.integrator = "rk4";
+  config.dt = 0.8;
+  config.time = 50.0;
+  config.renormalization_interval = 2.4;  // multiples of dt keep the steps whole
+  config.rqa_sample_interval = 2.4;
+  CellEvaluator evaluator(config);
+  const CellResult cell = evaluator.Evaluate(0, 0, 0);
+  ASSERT_EQ(cell.status.rfind("blowup:", 0), 0u) << cell.status;
+  const int blown_up = std::stoi(cell.status.substr(7));
+  EXPECT_GT(blown_up, 0);
+  EXPECT_LT(blown_up, 8) << "every sample blew up: the test needs a smaller dt";
+  EXPECT_EQ(cell.status, "blowup:" + std::to_string(blown_up) + "/8");
+  EXPECT_TRUE(std::isfinite(cell.mle_mean));
+  EXPECT_LE(cell.energy_drift_max, config.blowup_energy_drift);  // only survivors count
+}
+
+}  // namespace
+}  // namespace atlas
