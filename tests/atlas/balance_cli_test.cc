@@ -97,3 +97,26 @@ TEST(BalanceCli, JsonListsTheKovalevskayaRotationsAndTheDriftingBalances) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(BalanceCli, FamilyCsvHasEveryBranchOfTheKovalevskayaCone) {
+  const std::string csv = ::testing::TempDir() + "/balance_family_" + std::to_string(getpid()) + ".csv";
+  const Result r = RunAtlas("balance --inertia 2,2,1 --mu 1,0,0 --starts 1 --drift-time 0 --json --family " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line.rfind("branch,type,parameter,omega,", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  // μ = e1 has one pole (λ = I1 = I2 = 2): pencil branches (−∞, 2) and (2, ∞)
+  // (the axis e1, Γ = ∓e1); e3 ⊥ μ adds the eigenspace branch λ = I3 = 1 with
+  // σ = ±1 (SPEC §6, θ ≷ 0): 4 branches × 400 points (FamilyOptions default).
+  EXPECT_EQ(rows, 4 * 400);
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(out.at("stability_changes").is_array());
+  std::remove(csv.c_str());
+}
+
+}  // namespace
