@@ -63,7 +63,8 @@ std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
   }
   RunOptions options;
   options.out_dir = dir.string();
-  options.resume = true;  // a finished earlier run is reused as it is
+  // A finished earlier run of this same config is reused as it is.
+  options.resume = std::filesystem::exists(dir);
   options.progress = false;
   options.config_source = "(built-in Figure 1 sweep)";
   options.version = ATLAS_VERSION;

@@ -32,8 +32,10 @@ const AtlasLayer kLayers[] = {
      ColourScale::kSequential, 0.0, 1.0, false, 0},
     {"megno_mean", "indicators", "MEGNO", "mean \u27e8Y\u27e9 (2: quasi-periodic)",
      ColourScale::kSequential, 0.0, kNaN, false, 0},
+    // DET crowds near 1 on regular and chaotic orbits alike: the data's own
+    // range shows its structure, where [0, 1] would paint one colour.
     {"rqa_det", "indicators", "RQA determinism", "DET (recurrences on diagonals)",
-     ColourScale::kSequential, 0.0, 1.0, false, 0},
+     ColourScale::kSequential, kNaN, kNaN, false, 0},
     {"n_staude_stable", "balance", "Stable Staude rotations", "number of stable rotations",
      ColourScale::kSequential, 0.0, kNaN, true, 0},
     // S = 3/2 for the sphere and reaches −160 at (0.05, 0.05): an asinh

@@ -1,6 +1,7 @@
 #include "render/png_io.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -178,6 +179,10 @@ void WritePngAtomically(const std::filesystem::path& path, const Image& image,
                       directory.string() + "': " + std::strerror(errno));
   }
   const std::string temporary = pattern;
+  // mkstemp makes the file 0600; give it the mode a plain create would have.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
   std::FILE* file = fdopen(fd, "wb");
   std::string error;
   bool ok = file != nullptr;

@@ -1,6 +1,7 @@
 #include "render/png_io.h"
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -63,6 +64,14 @@ TEST(PngIo, RoundTripsPixelsAndTextChunks) {
   EXPECT_EQ(back.image.bytes(), image.bytes());  // bit for bit, alpha included
   EXPECT_EQ(back.text, text);
   EXPECT_EQ(EntriesIn(dir), 1);  // no temporary left beside it
+  // Readable by others as a plainly created file would be (umask 022 → 0644),
+  // not mkstemp's private 0600.
+  const mode_t mask = ::umask(022);
+  WritePngAtomically(dir / "q.png", image);
+  ::umask(mask);
+  EXPECT_EQ(fs::status(dir / "q.png").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                fs::perms::others_read);
   fs::remove_all(dir);
 }
 
