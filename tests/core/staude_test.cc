@@ -183,3 +183,24 @@ TEST(StaudeContinuation, EveryFamilyPointIsAStaudeRotation) {
 
 }  // namespace
 }  // namespace atlas
+
+namespace atlas {
+namespace {
+
+TEST(StaudeContinuation, KovalevskayaTiltedFamilyChangesStabilityAtItsEnergyMinimum) {
+  // Along a family of relative equilibria dH = ω d⟨IΩ,Γ⟩, so where H is
+  // extremal the leaf spectrum has a zero eigenvalue and may change type.
+  // SPEC §6: H(s) = s/2 + 3/(2s), s = ω² = 1/cos θ, extremal at s = √3.
+  const StaudeFamily family = ContinueStaudeFamily(kKovalevskaya, {});
+  int tilted = 0;
+  for (const StabilityChange& change : family.changes) {
+    if (family.branches[change.branch].type != StaudeBranchType::kEigenspace) continue;
+    ++tilted;  // one per sign of θ
+    EXPECT_NEAR(change.parameter, std::sqrt(3.0), 1e-9);  // bisection to 1e-12 relative
+    EXPECT_TRUE(change.stable_above);
+  }
+  EXPECT_EQ(tilted, 2);
+}
+
+}  // namespace
+}  // namespace atlas
