@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atlas/command.h"
+#include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/invariants.h"
 
@@ -19,9 +20,55 @@ struct OrbitArguments {
   double time = 10.0;
   IntegratorOptions integrator;
   bool json = false;
+  // Chaos indicators (core/indicators.h): which ones, and their settings.
+  std::string indicators = "all";
+  IndicatorOptions indicator_options;
 };
 
 nlohmann::json ToJson(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+// A number, or null where the indicator was not asked for.
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+// The indicator fields of SPEC §5; the ones not computed are null.
+void AddIndicators(const IndicatorReport& r, nlohmann::json& out) {
+  out["indicators"] = IndicatorListString(r.computed);
+  out["mle"] = NumberOrNull(r.mle);
+  out["lyapunov_spectrum"] = nullptr;
+  if (r.computed.Has(Indicator::kSpectrum)) {
+    out["lyapunov_spectrum"] = nlohmann::json::array();
+    for (double l : r.lyapunov_spectrum) out["lyapunov_spectrum"].push_back(NumberOrNull(l));
+  }
+  out["fli"] = NumberOrNull(r.fli);
+  out["megno"] = NumberOrNull(r.megno);
+  out["rqa"] = nullptr;
+  if (r.computed.Has(Indicator::kRqa)) {
+    out["rqa"] = {{"rr", r.rqa.rr},         {"det", r.rqa.det},     {"lam", r.rqa.lam},
+                  {"l_mean", r.rqa.l_mean}, {"l_max", r.rqa.l_max}, {"entr", r.rqa.entr},
+                  {"tt", r.rqa.tt},         {"epsilon", r.rqa.epsilon},
+                  {"samples", r.rqa.samples}, {"sample_interval", r.rqa_sample_interval}};
+  }
+}
+
+void PrintIndicators(const IndicatorReport& r) {
+  std::printf("\nindicators  %s\n", IndicatorListString(r.computed).c_str());
+  if (r.computed.Has(Indicator::kMle)) std::printf("mle         % .6e\n", r.mle);
+  if (r.computed.Has(Indicator::kSpectrum)) {
+    std::printf("spectrum   ");
+    for (double l : r.lyapunov_spectrum) std::printf(" % .6e", l);
+    std::printf("\n");
+  }
+  if (r.computed.Has(Indicator::kFli)) std::printf("fli         % .6e\n", r.fli);
+  if (r.computed.Has(Indicator::kMegno)) std::printf("megno       % .6e  (<Y>)\n", r.megno);
+  if (r.computed.Has(Indicator::kRqa)) {
+    std::printf("rqa         rr %.4f det %.4f lam %.4f l_mean %.3f l_max %d entr %.4f tt %.3f\n",
+                r.rqa.rr, r.rqa.det, r.rqa.lam, r.rqa.l_mean, r.rqa.l_max, r.rqa.entr, r.rqa.tt);
+    std::printf("            n = %d samples every %g, eps = %.6g\n", r.rqa.samples,
+                r.rqa_sample_interval, r.rqa.epsilon);
+  }
+}
 
 int RunOrbit(const OrbitArguments& args) {
   Body body{ParseVec3(args.inertia, "--inertia"), ParseVec3(args.mu, "--mu")};
@@ -36,11 +83,28 @@ int RunOrbit(const OrbitArguments& args) {
   }
   auto integrator = MakeIntegrator(args.integrator, &error);
   if (!integrator) throw UsageError("--integrator: " + error);
+  IndicatorOptions indicator_options = args.indicator_options;
+  if (!ParseIndicatorList(args.indicators, &indicator_options.indicators, &error)) {
+    throw UsageError("--indicators: " + error);
+  }
+  indicator_options.integrator = args.integrator;
+  indicator_options.time = args.time;
+  const bool with_indicators = args.time > 0;  // T = 0: nothing to measure
+  if (with_indicators && !indicator_options.IsValid(&error)) throw UsageError(error);
 
   Orbit orbit(MakeState(omega, gamma));
   InvariantMonitor monitor(body, orbit.x);
   const StepObserver observe = [&](const Orbit& o, double) { monitor.Observe(o.x); };
-  integrator->Advance(body, orbit, args.time, &observe);
+  IndicatorReport indicators;
+  if (with_indicators) {
+    // One pass: the engine integrates, the observer watches the invariants.
+    IndicatorEngine engine(indicator_options);
+    indicators = engine.Run(body, orbit.x, &observe);
+    if (!indicators.ok()) throw std::runtime_error("the orbit failed: " + indicators.failure);
+    orbit.x = indicators.final_state;
+  } else {
+    integrator->Advance(body, orbit, args.time, &observe);
+  }
   if (!orbit.x.allFinite()) throw std::runtime_error("the orbit blew up (non-finite state)");
 
   const std::string_view regime = Regime(body);
@@ -56,6 +120,7 @@ int RunOrbit(const OrbitArguments& args) {
     }
     out["final_state"] = {{"omega", ToJson(orbit.x.head<3>())},
                           {"gamma", ToJson(orbit.x.tail<3>())}};
+    AddIndicators(indicators, out);
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -70,6 +135,7 @@ int RunOrbit(const OrbitArguments& args) {
     std::printf("%-20.*s % 23.15e % 23.15e %12.3e\n", static_cast<int>(name.size()), name.data(),
                 track.initial, track.final, track.max_abs_drift);
   }
+  if (with_indicators) PrintIndicators(indicators);
   return 0;
 }
 
@@ -95,6 +161,27 @@ Runner AddOrbitCommand(CLI::App& app) {
   sub->add_option("--atol", args->integrator.atol, "Absolute tolerance (adaptive)")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print one JSON object");
+  IndicatorOptions& ind = args->indicator_options;
+  sub->add_option("--indicators", args->indicators,
+                  "Comma-separated: mle,lyapunov_spectrum,fli,megno,rqa or all")
+      ->capture_default_str();
+  sub->add_option("--tau", ind.renormalization_interval, "Renormalisation interval of the tangents")
+      ->capture_default_str();
+  sub->add_option("--transient", ind.transient, "Time before the Lyapunov exponents accumulate")
+      ->capture_default_str();
+  sub->add_option("--rqa-interval", ind.rqa.sample_interval, "RQA: time between samples")
+      ->capture_default_str();
+  sub->add_option("--rqa-rate", ind.rqa.recurrence_rate, "RQA: target recurrence rate")
+      ->capture_default_str();
+  sub->add_option_function<double>(
+      "--rqa-epsilon",
+      [args](double epsilon) {
+        args->indicator_options.rqa.threshold = RqaOptions::Threshold::kFixed;
+        args->indicator_options.rqa.epsilon = epsilon;
+      },
+      "RQA: fixed threshold instead of a target rate");
+  sub->add_option("--theiler", ind.rqa.theiler_window, "RQA: Theiler window w (|i-j| < w left out)")
+      ->capture_default_str();
   return [args] { return RunOrbit(*args); };
 }
 
