@@ -15,7 +15,7 @@ namespace {
 struct RenderArguments {
   std::string dir;
   int columns = 3;
-  int width = 720, height = 560;
+  int width = PanelOptions{}.width, height = PanelOptions{}.height;
 };
 
 int RunRender(const RenderArguments& args) {
@@ -29,8 +29,7 @@ int RunRender(const RenderArguments& args) {
   }
   AtlasRenderOptions options;
   options.columns = args.columns;
-  options.panel.width = args.width;
-  options.panel.height = args.height;
+  options.panel = PanelOptionsForSize(args.width, args.height);
   std::string error;
   if (!options.panel.IsValid(&error)) throw UsageError("render: " + error);
   if (options.columns < 1) throw UsageError("render: --columns must be at least 1");

@@ -68,6 +68,19 @@ bool PanelOptions::IsValid(std::string* error) const {
   return true;
 }
 
+PanelOptions PanelOptionsForSize(int width, int height) {
+  PanelOptions options;
+  const double scale = std::min(static_cast<double>(width) / options.width,
+                                static_cast<double>(height) / options.height);
+  for (int* size : {&options.title_px, &options.label_px, &options.tick_px, &options.annotation_px}) {
+    *size = std::max(8, static_cast<int>(std::lround(*size * scale)));
+  }
+  options.hatch_spacing_px = std::max(5, static_cast<int>(std::lround(options.hatch_spacing_px * scale)));
+  options.width = width;
+  options.height = height;
+  return options;
+}
+
 Point PanelLayout::DataToPixel(double x, double y) const {
   const double u = (x - axis_x_min) / (axis_x_max - axis_x_min);
   const double v = (y - axis_y_min) / (axis_y_max - axis_y_min);
@@ -272,16 +285,18 @@ class PanelPainter {
       }
     }
 
+    colourbar_width_ = static_cast<float>(std::max(12, options_.tick_px));
     const float left = kPad + label_h + 8 + y_tick_w + kTickLength + 4;
     const float right = has_values_
-                            ? width - (kPad + label_h + 8 + cb_tick_w + kTickLength + 4 + 16 + 18)
+                            ? width - (kPad + label_h + 8 + cb_tick_w + kTickLength + 4 + colourbar_width_ + 18)
                             : width - kPad - 12;
     const float top = kPad + title_h + 12;
     const float bottom = height - (kPad + legend_h + 10 + label_h + 6 + tick_h + kTickLength + 4);
     layout_.plot = {std::round(left), std::round(top), std::round(right - left),
                     std::round(bottom - top)};
     if (has_values_) {
-      layout_.colourbar = {layout_.plot.right() + 18, layout_.plot.y, 16, layout_.plot.height};
+      layout_.colourbar = {layout_.plot.right() + 18, layout_.plot.y, colourbar_width_,
+                           layout_.plot.height};
     }
     tick_h_ = tick_h;
     label_h_ = label_h;
@@ -436,17 +451,23 @@ class PanelPainter {
 
   // Places `text` at the first candidate anchor whose box stays inside the
   // plot and clear of every label and marker placed so far.
+  // If none fits at the annotation size, smaller sizes are tried down to 60 %
+  // of it (and 8 px) before giving up.
   void PlaceLabel(const std::string& text, const std::vector<std::pair<Point, TextStyle>>& candidates) {
-    for (const auto& [anchor, style] : candidates) {
-      const Rect box = canvas_.TextBox(font_, text, anchor, style).Inflated(2);
-      if (!layout_.plot.Inflated(-1).Encloses(box)) continue;
-      bool clear = true;
-      for (const Rect& taken : taken_) clear = clear && !taken.Intersects(box);
-      if (!clear) continue;
-      canvas_.FillRect(box, kLabelBackground);
-      Text(text, anchor, style, /*overlay=*/true);
-      taken_.push_back(box);
-      return;
+    const int smallest = std::max(8, static_cast<int>(0.6 * options_.annotation_px));
+    for (int size = options_.annotation_px; size >= smallest; --size) {
+      for (auto [anchor, style] : candidates) {
+        style.pixel_size = size;
+        const Rect box = canvas_.TextBox(font_, text, anchor, style).Inflated(2);
+        if (!layout_.plot.Inflated(-1).Encloses(box)) continue;
+        bool clear = true;
+        for (const Rect& taken : taken_) clear = clear && !taken.Intersects(box);
+        if (!clear) continue;
+        canvas_.FillRect(box, kLabelBackground);
+        Text(text, anchor, style, /*overlay=*/true);
+        taken_.push_back(box);
+        return;
+      }
     }
     throw RenderError("panel: no room for the label '" + text + "'; enlarge the panel");
   }
@@ -482,9 +503,11 @@ class PanelPainter {
     for (const Marker& m : markers) {
       if (!InPlot(m.x, m.y)) continue;
       const Point p = layout_.DataToPixel(m.x, m.y);
-      canvas_.FillCircle(p, 6.0f, kWhite);
-      canvas_.FillCircle(p, 4.2f, kInk);
-      taken_.push_back({p.x - 6, p.y - 6, 12, 12});
+      // Marker radii follow the annotation size: 6 and 4.2 px at 15 px.
+      const float outer = 0.4f * size, inner = 0.28f * size;
+      canvas_.FillCircle(p, outer, kWhite);
+      canvas_.FillCircle(p, inner, kInk);
+      taken_.push_back({p.x - outer, p.y - outer, 2 * outer, 2 * outer});
       shown.push_back(&m);
     }
     auto style = [size](HAlign h, VAlign v) {
@@ -492,10 +515,11 @@ class PanelPainter {
     };
     for (const Marker* m : shown) {
       const Point p = layout_.DataToPixel(m->x, m->y);
-      PlaceLabel(m->label, {{{p.x + 10, p.y - 4}, style(HAlign::kLeft, VAlign::kBottom)},
-                            {{p.x + 10, p.y + 4}, style(HAlign::kLeft, VAlign::kTop)},
-                            {{p.x - 10, p.y - 4}, style(HAlign::kRight, VAlign::kBottom)},
-                            {{p.x - 10, p.y + 4}, style(HAlign::kRight, VAlign::kTop)}});
+      const float d = 0.4f * size + 4;  // clear of the marker and its backing
+      PlaceLabel(m->label, {{{p.x + d, p.y - 4}, style(HAlign::kLeft, VAlign::kBottom)},
+                            {{p.x + d, p.y + 4}, style(HAlign::kLeft, VAlign::kTop)},
+                            {{p.x - d, p.y - 4}, style(HAlign::kRight, VAlign::kBottom)},
+                            {{p.x - d, p.y + 4}, style(HAlign::kRight, VAlign::kTop)}});
     }
     for (const Ratio& r : ratios) {
       if (!InPlot(layout_.axis_x_min, r.y)) continue;
@@ -624,7 +648,7 @@ class PanelPainter {
   PanelLayout layout_;
   bool has_values_ = false;
   int title_px_ = 0;
-  float tick_h_ = 0, label_h_ = 0;
+  float tick_h_ = 0, label_h_ = 0, colourbar_width_ = 16;
   std::vector<double> x_ticks_, y_ticks_, colourbar_ticks_;
   std::vector<Rect> taken_;  // overlay labels and markers placed so far
 };

@@ -94,6 +94,10 @@ struct PanelOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The default options with every text size scaled to a width × height panel
+// (by the smaller of the two ratios to the default size, at least 8 px).
+PanelOptions PanelOptionsForSize(int width, int height);
+
 // The wash over the non-physical region: white at this opacity.
 inline constexpr float kNonPhysicalWashAlpha = 0.55f;
 
