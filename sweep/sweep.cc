@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -318,29 +319,45 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     progress.Update(cells_done);
   };
 
+  auto record_failure = [&](const std::exception& e) {
+#pragma omp critical(atlas_sweep_failure)
+    {
+      if (failure.empty()) failure = e.what();
+    }
+    failed = true;
+  };
+
 #pragma omp parallel num_threads(summary.threads)
   {
+    // No exception may leave a worksharing loop (the other threads would
+    // wait at its barrier for ever): failures are recorded and the
+    // remaining iterations skipped.
+    std::unique_ptr<CellEvaluator> evaluator;
     try {
-      CellEvaluator evaluator(config);
-      if (distributed) {
-        while (!signals.stopped() && !failed) {
+      evaluator = std::make_unique<CellEvaluator>(config);
+    } catch (const std::exception& e) {
+      record_failure(e);
+    }
+    if (distributed) {
+      while (evaluator && !signals.stopped() && !failed) {
+        try {
           const std::int64_t k = counter.FetchAdd(0, 1);
           if (k >= todo_count) break;
-          compute_tile(evaluator, todo[static_cast<std::size_t>(k)]);
+          compute_tile(*evaluator, todo[static_cast<std::size_t>(k)]);
+        } catch (const std::exception& e) {
+          record_failure(e);
         }
-      } else {
+      }
+    } else {
 #pragma omp for schedule(dynamic, 1)
-        for (int k = 0; k < todo_count; ++k) {
-          if (signals.stopped() || failed) continue;  // finish the tiles in flight only
-          compute_tile(evaluator, todo[static_cast<std::size_t>(k)]);
+      for (int k = 0; k < todo_count; ++k) {
+        if (!evaluator || signals.stopped() || failed) continue;  // finish the tiles in flight only
+        try {
+          compute_tile(*evaluator, todo[static_cast<std::size_t>(k)]);
+        } catch (const std::exception& e) {
+          record_failure(e);
         }
       }
-    } catch (const std::exception& e) {
-#pragma omp critical(atlas_sweep_failure)
-      {
-        if (failure.empty()) failure = e.what();
-      }
-      failed = true;
     }
   }
   if (failed) {
