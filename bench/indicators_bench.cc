@@ -38,9 +38,8 @@ void BM_IndicatorEngineMle(benchmark::State& state) {
     benchmark::DoNotOptimize(mle);
   }
   state.counters["mle"] = mle;
-  state.counters["ns_per_step"] =
-      benchmark::Counter(1e5 * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
-                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_step"] = benchmark::Counter(
+      1e5 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_IndicatorEngineMle)->Unit(benchmark::kMillisecond);
 
@@ -103,7 +102,8 @@ RecurrenceLines NaiveLines(const Eigen::MatrixXd& points, double epsilon, int w)
     for (int j = 0; j < n; ++j) {
       if (std::abs(i - j) < w) continue;
       double d2 = 0;
-      for (int c = 0; c < 6; ++c) d2 += (points(c, i) - points(c, j)) * (points(c, i) - points(c, j));
+      for (int c = 0; c < 6; ++c)
+        d2 += (points(c, i) - points(c, j)) * (points(c, i) - points(c, j));
       r[static_cast<std::size_t>(i) * n + j] = d2 <= e2;
     }
   }

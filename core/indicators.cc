@@ -37,11 +37,16 @@ std::string Trim(std::string_view text) {
 
 std::string_view IndicatorName(Indicator indicator) {
   switch (indicator) {
-    case Indicator::kMle: return "mle";
-    case Indicator::kSpectrum: return "lyapunov_spectrum";
-    case Indicator::kFli: return "fli";
-    case Indicator::kMegno: return "megno";
-    case Indicator::kRqa: return "rqa";
+    case Indicator::kMle:
+      return "mle";
+    case Indicator::kSpectrum:
+      return "lyapunov_spectrum";
+    case Indicator::kFli:
+      return "fli";
+    case Indicator::kMegno:
+      return "megno";
+    case Indicator::kRqa:
+      return "rqa";
   }
   return "";
 }
@@ -105,8 +110,7 @@ bool IndicatorOptions::IsValid(std::string* error) const {
     message << "indicators: renormalization_interval = " << renormalization_interval
             << " must be finite and > 0";
   } else if (!(std::isfinite(transient) && transient >= 0 && transient < time)) {
-    message << "indicators: transient = " << transient << " must lie in [0, time = " << time
-            << ")";
+    message << "indicators: transient = " << transient << " must lie in [0, time = " << time << ")";
   } else if (!rqa.IsValid(&inner)) {  // Δs shapes the schedule even without RQA
     message << inner;
   } else if (indicators.Has(Indicator::kRqa) &&
@@ -183,8 +187,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     const long steps =
         std::max(1L, static_cast<long>(std::ceil(end / options_.integrator.dt * (1 - 1e-12))));
     const double h = end / static_cast<double>(steps);
-    const long renormalize_every =
-        std::max(1L, std::lround(options_.renormalization_interval / h));
+    const long renormalize_every = std::max(1L, std::lround(options_.renormalization_interval / h));
     const long transient_step =
         options_.transient > 0 ? static_cast<long>(std::ceil(options_.transient / h - 1e-9)) : 0;
     long sample_every = std::max(1L, std::lround(options_.rqa.sample_interval / h));
@@ -203,8 +206,8 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
         if (transient_step > n) next = std::min(next, transient_step);
         // next − n whole steps: Advance divides the span into ⌈span/dt⌉ = next − n
         // steps, since h ≤ dt and h > dt (1 − 1/N).
-        integrator_->Advance(body, orbit, static_cast<double>(next) * h - static_cast<double>(n) * h,
-                             per_step);
+        integrator_->Advance(body, orbit,
+                             static_cast<double>(next) * h - static_cast<double>(n) * h, per_step);
         n = next;
         orbit.t = static_cast<double>(n) * h;
         if (!finite(orbit.t)) break;
@@ -262,8 +265,8 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   report.time = t;
   report.final_state = orbit.x;
   if (sampling && samples <= options_.rqa.theiler_window) {
-    report.failure = "rqa: " + std::to_string(samples) +
-                     " samples leave no pair outside the Theiler window";
+    report.failure =
+        "rqa: " + std::to_string(samples) + " samples leave no pair outside the Theiler window";
   }
   if (!report.ok()) return report;
 

@@ -51,7 +51,7 @@ enum class Indicator : unsigned {
 // A set of indicators; the names are those of `atlas orbit --json`.
 class IndicatorSet {
  public:
-  constexpr IndicatorSet() = default;
+  constexpr IndicatorSet() = default;  // all of them
   static constexpr IndicatorSet All() { return IndicatorSet(0x1Fu); }
   static constexpr IndicatorSet None() { return IndicatorSet(0u); }
 

@@ -52,8 +52,7 @@ bool LyapunovOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(transient) && transient >= 0)) {
     return fail("transient must be finite and ≥ 0");
   }
-  if (initial_tangent.size() > 0 &&
-      !(initial_tangent.allFinite() && initial_tangent.norm() > 0)) {
+  if (initial_tangent.size() > 0 && !(initial_tangent.allFinite() && initial_tangent.norm() > 0)) {
     return fail("initial_tangent must be finite and non-zero");
   }
   return true;
@@ -65,9 +64,9 @@ void LyapunovAccumulator::Start(const LyapunovOptions& options,
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const Eigen::Index d = tangents.rows(), k = tangents.cols();
   if (k != options.num_exponents || k > d) {
-    throw std::invalid_argument("lyapunov: need num_exponents = " +
-                                std::to_string(options.num_exponents) +
-                                " tangent vectors, at most the dimension " + std::to_string(d));
+    throw std::invalid_argument(
+        "lyapunov: need num_exponents = " + std::to_string(options.num_exponents) +
+        " tangent vectors, at most the dimension " + std::to_string(d));
   }
   if (options.initial_tangent.size() != 0 && options.initial_tangent.size() != d) {
     throw std::invalid_argument("lyapunov: initial_tangent has the wrong dimension");
@@ -133,8 +132,8 @@ void LyapunovAccumulator::Renormalize(double t, Eigen::Ref<Eigen::MatrixXd> tang
   }
 }
 
-LyapunovResult LyapunovAccumulator::Finish(double t,
-                                           const Eigen::Ref<const Eigen::MatrixXd>& tangents) const {
+LyapunovResult LyapunovAccumulator::Finish(
+    double t, const Eigen::Ref<const Eigen::MatrixXd>& tangents) const {
   Eigen::HouseholderQR<Eigen::MatrixXd> qr;
   Eigen::VectorXd logs;
   QrLogs(qr, tangents, logs, nullptr);

@@ -65,8 +65,8 @@ struct LyapunovResult {
   std::vector<double> exponents;  // k exponents in column order; NaN if T ≤ transient
   double mle = 0.0;               // exponents[0], Benettin's estimate
   double fli = 0.0;
-  double megno = 0.0;       // ⟨Y⟩(T): the reported MEGNO
-  double megno_y = 0.0;     // Y(T)
+  double megno = 0.0;          // ⟨Y⟩(T): the reported MEGNO
+  double megno_y = 0.0;        // Y(T)
   double measured_time = 0.0;  // T − transient
   std::vector<LyapunovSample> history;
 };
@@ -76,8 +76,7 @@ class LyapunovAccumulator {
   // Begins an orbit at time t0: writes the initial orthonormal frame into
   // `tangents` (d × k, k = options.num_exponents), column 0 along the initial
   // tangent. Throws std::invalid_argument if the options are not valid or k > d.
-  void Start(const LyapunovOptions& options, Eigen::Ref<Eigen::MatrixXd> tangents,
-             double t0 = 0.0);
+  void Start(const LyapunovOptions& options, Eigen::Ref<Eigen::MatrixXd> tangents, double t0 = 0.0);
 
   // After every accepted step: the time t at its end, its length h, and the
   // propagated vectors. Updates FLI and MEGNO from column 0.
@@ -96,13 +95,13 @@ class LyapunovAccumulator {
   double t0_ = 0.0;
   bool measuring_ = false;
   double measure_start_ = 0.0;
-  Eigen::VectorXd log_sums_;       // Σ ln |R_ii| over the measured span
-  double log_growth_ = 0.0;        // ln |δ| of column 0 at the last renormalisation
-  double log_previous_ = 0.0;      // ln |δ_{k−1}| relative to the last renormalisation
+  Eigen::VectorXd log_sums_;   // Σ ln |R_ii| over the measured span
+  double log_growth_ = 0.0;    // ln |δ| of column 0 at the last renormalisation
+  double log_previous_ = 0.0;  // ln |δ_{k−1}| relative to the last renormalisation
   double fli_ = 0.0;
-  double megno_sum_ = 0.0;         // Σ t_k ln(|δ_k| / |δ_{k−1}|)
+  double megno_sum_ = 0.0;  // Σ t_k ln(|δ_k| / |δ_{k−1}|)
   double megno_y_ = 0.0;
-  double megno_integral_ = 0.0;    // Σ h_k Y(t_k)
+  double megno_integral_ = 0.0;  // Σ h_k Y(t_k)
   double last_t_ = 0.0;
   std::vector<LyapunovSample> history_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;

@@ -111,8 +111,7 @@ bool RqaOptions::IsValid(std::string* error) const {
   if (threshold == Threshold::kFixed && !(std::isfinite(epsilon) && epsilon >= 0)) {
     return fail("epsilon must be finite and ≥ 0");
   }
-  if (threshold == Threshold::kRecurrenceRate &&
-      !(recurrence_rate > 0 && recurrence_rate <= 1)) {
+  if (threshold == Threshold::kRecurrenceRate && !(recurrence_rate > 0 && recurrence_rate <= 1)) {
     return fail("recurrence_rate must lie in (0, 1]");
   }
   if (theiler_window < 1) return fail("theiler_window must be ≥ 1 (1 excludes the diagonal)");
@@ -216,7 +215,8 @@ RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_ve
   RqaResult result;
   result.samples = static_cast<int>(lines.diagonal.empty() ? 0 : lines.diagonal.size() - 1);
   if (lines.admissible_pairs > 0) {
-    result.rr = static_cast<double>(lines.recurrences) / static_cast<double>(lines.admissible_pairs);
+    result.rr =
+        static_cast<double>(lines.recurrences) / static_cast<double>(lines.admissible_pairs);
   }
   std::int64_t points = 0, long_points = 0, long_lines = 0;
   for (std::size_t l = 1; l < lines.diagonal.size(); ++l) {
@@ -260,7 +260,8 @@ RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_ve
 void RqaAnalyzer::LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   dim_ = static_cast<int>(points.rows());
   n_ = static_cast<int>(points.cols());
-  if (dim_ < 1 || n_ < 2) throw std::invalid_argument("rqa: need at least 2 points of dimension ≥ 1");
+  if (dim_ < 1 || n_ < 2)
+    throw std::invalid_argument("rqa: need at least 2 points of dimension ≥ 1");
   if (!points.allFinite()) throw std::invalid_argument("rqa: the points must be finite");
   coordinates_.resize(static_cast<std::size_t>(dim_) * n_);
   for (int c = 0; c < dim_; ++c) {
@@ -508,8 +509,7 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
   // The selected ε² is compared as it is: squaring a square root could move it by an ulp.
   double epsilon2 = options.epsilon * options.epsilon;
   if (options.threshold == RqaOptions::Threshold::kRecurrenceRate) {
-    if (!BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_,
-                           &epsilon2)) {
+    if (!BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_, &epsilon2)) {
       epsilon2 = SquaredThresholdForRate(options.recurrence_rate, options.theiler_window);
       BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
     }
@@ -518,9 +518,8 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
   }
   CountRecurrenceLines(matrix_, options.theiler_window, &lines_);
   RqaResult result = RqaMeasures(lines_, options.min_diagonal, options.min_vertical);
-  result.epsilon = options.threshold == RqaOptions::Threshold::kRecurrenceRate
-                       ? std::sqrt(epsilon2)
-                       : options.epsilon;
+  result.epsilon = options.threshold == RqaOptions::Threshold::kRecurrenceRate ? std::sqrt(epsilon2)
+                                                                               : options.epsilon;
   return result;
 }
 

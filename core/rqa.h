@@ -67,8 +67,8 @@ struct RqaOptions {
 };
 
 struct RqaResult {
-  int samples = 0;        // n
-  double epsilon = 0.0;   // the threshold used
+  int samples = 0;       // n
+  double epsilon = 0.0;  // the threshold used
   double rr = 0.0;
   double det = 0.0;
   double l_mean = 0.0;
@@ -91,9 +91,7 @@ class RecurrenceMatrix {
   int words_per_row() const { return words_per_row_; }
   std::size_t bytes() const { return bits_.size() * sizeof(std::uint64_t); }
 
-  bool Get(int i, int j) const {
-    return (Row(i)[j >> 6] >> (j & 63)) & 1u;
-  }
+  bool Get(int i, int j) const { return (Row(i)[j >> 6] >> (j & 63)) & 1u; }
   // Sets R_ij and R_ji.
   void Set(int i, int j) {
     Row(i)[j >> 6] |= std::uint64_t{1} << (j & 63);
@@ -123,7 +121,7 @@ class RecurrenceMatrix {
 struct RecurrenceLines {
   std::vector<std::int64_t> diagonal;
   std::vector<std::int64_t> vertical;
-  std::int64_t recurrences = 0;     // R_ij = 1 with i < j, admissible
+  std::int64_t recurrences = 0;       // R_ij = 1 with i < j, admissible
   std::int64_t admissible_pairs = 0;  // pairs i < j with j − i ≥ w
 };
 

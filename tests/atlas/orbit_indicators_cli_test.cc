@@ -92,12 +92,9 @@ TEST(OrbitIndicatorsCli, SelectionDoesNotChangeTheOrbit) {
 
 TEST(OrbitIndicatorsCli, BadIndicatorSettingsGiveOneLineErrors) {
   const std::pair<const char*, const char*> cases[] = {
-      {"orbit --indicators mle,chaos", "chaos"},
-      {"orbit --indicators ,", "empty"},
-      {"orbit --time 10 --transient 20", "transient"},
-      {"orbit --rqa-rate 1.5", "recurrence_rate"},
-      {"orbit --tau 0", "renormalization_interval"},
-      {"orbit --theiler 0", "theiler"},
+      {"orbit --indicators mle,chaos", "chaos"},       {"orbit --indicators ,", "empty"},
+      {"orbit --time 10 --transient 20", "transient"}, {"orbit --rqa-rate 1.5", "recurrence_rate"},
+      {"orbit --tau 0", "renormalization_interval"},   {"orbit --theiler 0", "theiler"},
   };
   for (const auto& [arguments, named] : cases) {
     const Result r = RunAtlas(arguments);

@@ -79,12 +79,12 @@ TEST_P(IntegrableTopTest, MleFallsLikeLogTOverTAndMegnoTendsToTwo) {
   EXPECT_LT(r.mle, 1.5 * std::log(1000.0) / 1000.0) << top.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Tops, IntegrableTopTest,
-    ::testing::Values(IntegrableTop{"euler", Body{{1, 2, 3}, {0, 0, 0}}},
-                      IntegrableTop{"lagrange", Body{{1, 1, 1.5}, {0, 0, 1}}},
-                      IntegrableTop{"kovalevskaya", Body{{2, 2, 1}, {1, 0, 0}}}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Tops, IntegrableTopTest,
+                         ::testing::Values(IntegrableTop{"euler", Body{{1, 2, 3}, {0, 0, 0}}},
+                                           IntegrableTop{"lagrange", Body{{1, 1, 1.5}, {0, 0, 1}}},
+                                           IntegrableTop{"kovalevskaya",
+                                                         Body{{2, 2, 1}, {1, 0, 0}}}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(ChaoticOrbit, MleIsPositiveAndAgreesBetweenIntegrators) {
   // Two integrators follow different (round-off-separated) orbits of the same

@@ -42,7 +42,8 @@ TEST(LyapunovSpectrum, LinearMapExponentsToOneInAMillion) {
   LyapunovOptions options;
   options.num_exponents = kDim;
   options.transient = 100;
-  const LyapunovResult r = RunTangentMap(Apply(LinearMap(lambda, kStep)), kDim, kStep, 3000, options);
+  const LyapunovResult r =
+      RunTangentMap(Apply(LinearMap(lambda, kStep)), kDim, kStep, 3000, options);
   ASSERT_EQ(r.exponents.size(), 6u);
   EXPECT_NEAR(r.measured_time, 200.0, 1e-9);
   for (int i = 0; i < kDim; ++i) EXPECT_NEAR(r.exponents[i], lambda[i], 1e-6) << "i = " << i;

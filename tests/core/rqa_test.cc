@@ -14,9 +14,7 @@ namespace {
 
 // Uniform in [0, 1) from the 53 high bits (std::mt19937_64 is specified
 // exactly by the standard; its distributions are not).
-double Uniform(std::mt19937_64& engine) {
-  return static_cast<double>(engine() >> 11) * 0x1.0p-53;
-}
+double Uniform(std::mt19937_64& engine) { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
 
 Eigen::MatrixXd RandomPoints(int dim, int n, std::uint64_t seed) {
   std::mt19937_64 engine(seed);
@@ -83,12 +81,12 @@ TEST(RecurrenceLines, HandDrawnMatrixMeasures) {
   const RqaResult r = RqaMeasures(lines, /*min_diagonal=*/2, /*min_vertical=*/2);
   EXPECT_EQ(r.samples, 8);
   EXPECT_DOUBLE_EQ(r.rr, 10.0 / 28.0);
-  EXPECT_DOUBLE_EQ(r.det, 7.0 / 10.0);     // (2·2 + 3·1) / 10
-  EXPECT_DOUBLE_EQ(r.l_mean, 7.0 / 3.0);   // 7 points in 3 lines of length ≥ 2
+  EXPECT_DOUBLE_EQ(r.det, 7.0 / 10.0);    // (2·2 + 3·1) / 10
+  EXPECT_DOUBLE_EQ(r.l_mean, 7.0 / 3.0);  // 7 points in 3 lines of length ≥ 2
   EXPECT_EQ(r.l_max, 3);
   // p(2) = 2/3, p(3) = 1/3.
   EXPECT_DOUBLE_EQ(r.entr, -(2.0 / 3.0) * std::log(2.0 / 3.0) - (1.0 / 3.0) * std::log(1.0 / 3.0));
-  EXPECT_DOUBLE_EQ(r.lam, 4.0 / 20.0);     // 2·2 of 16·1 + 2·2 points
+  EXPECT_DOUBLE_EQ(r.lam, 4.0 / 20.0);  // 2·2 of 16·1 + 2·2 points
   EXPECT_DOUBLE_EQ(r.tt, 2.0);
 }
 
@@ -120,8 +118,8 @@ TEST(RecurrenceMatrix, BuiltMatrixEqualsPairwiseThresholdAcrossWordBoundaries) {
   int mismatches = 0;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      const bool expected =
-          std::abs(i - j) >= w && (points.col(i) - points.col(j)).squaredNorm() <= epsilon * epsilon;
+      const bool expected = std::abs(i - j) >= w &&
+                            (points.col(i) - points.col(j)).squaredNorm() <= epsilon * epsilon;
       mismatches += matrix.Get(i, j) != expected;
     }
   }
@@ -251,7 +249,8 @@ void ExpectMatrixAtSortedQuantile(const Eigen::MatrixXd& points, double rate, in
     for (int j = i + w; j < n; ++j) d.push_back(OrderedSquaredDistance(points, i, j));
   }
   std::sort(d.begin(), d.end());
-  const double e2 = d[static_cast<std::size_t>(std::ceil(rate * static_cast<double>(d.size()))) - 1];
+  const double e2 =
+      d[static_cast<std::size_t>(std::ceil(rate * static_cast<double>(d.size()))) - 1];
   RqaOptions options;
   options.recurrence_rate = rate;
   options.theiler_window = w;
