@@ -120,8 +120,9 @@ bool RqaOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(sample_interval) && sample_interval > 0)) {
     return fail("sample_interval must be finite and > 0");
   }
-  if (max_samples < 2 || max_samples > 200000) {
-    return fail("max_samples must lie in [2, 200000] (the matrix takes n²/8 bytes)");
+  if (max_samples < 2 || max_samples > 100000) {
+    return fail(
+        "max_samples must lie in [2, 100000] (the matrix takes n²/8 bytes: 1.25 GB at the cap)");
   }
   return true;
 }
