@@ -11,6 +11,12 @@
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/invariants.h"
+#include "core/staude.h"
+#include "render/font.h"
+#include "render/offscreen_context.h"
+#include "render/png_io.h"
+#include "render/provenance.h"
+#include "render/sphere_plot.h"
 
 namespace atlas::cli {
 namespace {
@@ -20,6 +26,7 @@ struct OrbitArguments {
   double time = 10.0;
   IntegratorOptions integrator;
   bool json = false;
+  std::string plot;  // PNG of Γ(t) on the Poisson sphere, if set
   // Chaos indicators (core/indicators.h): which ones, and their settings.
   std::string indicators = "all";
   IndicatorOptions indicator_options;
@@ -70,6 +77,29 @@ void PrintIndicators(const IndicatorReport& r) {
   }
 }
 
+// Γ(t) on the Poisson sphere with the Staude axes of the body at the orbit's
+// energy (the directions Γ of the permanent rotations, SPEC §2.2).
+void PlotPoissonSphere(const std::string& path, const Body& body, const State& x0,
+                       const std::vector<Vec3>& gamma) {
+  SpherePlotData data;
+  data.gamma = gamma;
+  StaudeOptions staude;
+  staude.num_starts = 0;  // the complete 1-D count along the cone suffices here
+  const double energy = Energy(body, x0.data());
+  for (const StaudeRotation& r : StaudeRotationsAtEnergy(body, energy, staude).rotations) {
+    data.staude_axes.push_back(r.gamma);
+  }
+  char title[256];
+  std::snprintf(title, sizeof title, "Γ(t), I = (%g, %g, %g), μ = (%g, %g, %g), H = %.4g",
+                body.inertia[0], body.inertia[1], body.inertia[2], body.mu[0], body.mu[1],
+                body.mu[2], energy);
+  data.title = title;
+  auto context = CreateOffscreenContext();
+  const Font font;
+  WritePngAtomically(path, RenderPoissonSphere(*context, font, data),
+                     ProvenanceText("atlas " ATLAS_VERSION, "none (atlas orbit)"));
+}
+
 int RunOrbit(const OrbitArguments& args) {
   Body body{ParseVec3(args.inertia, "--inertia"), ParseVec3(args.mu, "--mu")};
   std::string error;
@@ -94,7 +124,19 @@ int RunOrbit(const OrbitArguments& args) {
 
   Orbit orbit(MakeState(omega, gamma));
   InvariantMonitor monitor(body, orbit.x);
-  const StepObserver observe = [&](const Orbit& o, double) { monitor.Observe(o.x); };
+  // For --plot: Γ at every step, thinned to at most kMaxPlotPoints.
+  constexpr std::size_t kMaxPlotPoints = 20000;
+  std::vector<Vec3> gamma_path;
+  long step = 0, stride = 1;
+  if (!args.plot.empty()) {
+    const long steps = static_cast<long>(std::ceil(args.time / args.integrator.dt));
+    stride = std::max(1L, steps / static_cast<long>(kMaxPlotPoints));
+    gamma_path.push_back(orbit.x.tail<3>());
+  }
+  const StepObserver observe = [&](const Orbit& o, double) {
+    monitor.Observe(o.x);
+    if (!args.plot.empty() && ++step % stride == 0) gamma_path.push_back(o.x.tail<3>());
+  };
   IndicatorReport indicators;
   if (with_indicators) {
     // One pass: the engine integrates, the observer watches the invariants.
@@ -106,6 +148,8 @@ int RunOrbit(const OrbitArguments& args) {
     integrator->Advance(body, orbit, args.time, &observe);
   }
   if (!orbit.x.allFinite()) throw std::runtime_error("the orbit blew up (non-finite state)");
+
+  if (!args.plot.empty()) PlotPoissonSphere(args.plot, body, MakeState(omega, gamma), gamma_path);
 
   const std::string_view regime = Regime(body);
   if (args.json) {
@@ -161,6 +205,8 @@ Runner AddOrbitCommand(CLI::App& app) {
   sub->add_option("--atol", args->integrator.atol, "Absolute tolerance (adaptive)")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print one JSON object");
+  sub->add_option("--plot", args->plot,
+                  "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE.png");
   IndicatorOptions& ind = args->indicator_options;
   sub->add_option("--indicators", args->indicators,
                   "Comma-separated: mle,lyapunov_spectrum,fli,megno,rqa or all")

@@ -81,6 +81,27 @@ TEST(OrbitCli, JsonReportsExactlyTheHoldingInvariants) {
   EXPECT_EQ(out["final_state"]["gamma"].size(), 3u);
 }
 
+TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
+  const std::string png = ::testing::TempDir() + "/orbit_plot_" + std::to_string(getpid()) + ".png";
+  const Result r = RunAtlas(
+      "orbit --inertia 2,2,1 --mu 1,0,0 --omega 0.3,0.2,1 --gamma 0.6,0,-0.8 --time 5 "
+      "--indicators mle --plot " + png);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string bytes = Slurp(png);
+  // The PNG signature, then IHDR: width and height big-endian at bytes 16–23,
+  // 640 × 640 being the sphere plot's default size.
+  ASSERT_GT(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  auto be32 = [&](int at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) |
+           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 640);
+  EXPECT_EQ(be32(20), 640);
+  std::remove(png.c_str());
+}
+
 TEST(OrbitCli, ListsIntegrators) {
   const Result r = RunAtlas("--list-integrators");
   ASSERT_EQ(r.status, 0);
