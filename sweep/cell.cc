@@ -72,8 +72,8 @@ IntegratorOptions IntegrationOptions(const SweepConfig& config) {
   return options;
 }
 
-// MLE, FLI, MEGNO and RQA share one trajectory and one tangent vector; the
-// spectrum (six tangents) is not part of the atlas.
+}  // namespace
+
 IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
   IndicatorOptions options;
   options.indicators = IndicatorSet::None()
@@ -91,8 +91,6 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
   options.rqa.sample_interval = config.rqa_sample_interval;
   return options;
 }
-
-}  // namespace
 
 // The per-thread engines: built once, re-initialised per orbit.
 struct CellEvaluator::Engines {

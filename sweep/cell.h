@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 
+#include "core/indicators.h"
 #include "core/model.h"
 #include "sweep/config.h"
 
@@ -36,6 +37,10 @@ Body CellBody(const SweepConfig& config, int panel, int i, int j);
 // within a bounded number of attempts.
 std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,
                                 int sample);
+
+// The indicator engine's options of a sweep's ensemble: MLE, FLI, MEGNO and
+// RQA from one trajectory and one tangent vector (not the spectrum).
+IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
 
 struct CellResult {
   int panel = 0;

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "core/integrator.h"
+#include "sweep/cell.h"
 #include "sweep/tiles.h"
 
 namespace atlas {
@@ -310,6 +311,9 @@ std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
   integration.atol = c.atol;
   std::string why;
   if (!integration.IsValid(&why)) return KeyProblem{"integration.integrator", why};
+  if (c.indicator_layer && !EnsembleIndicatorOptions(c).IsValid(&why)) {
+    return KeyProblem{"indicators.renormalization_interval", why};
+  }
   return std::nullopt;
 }
 
