@@ -237,6 +237,12 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   int complete_flag = 0;
   if (world.IsRoot()) {
     fs::create_directories(dir + "/tiles");
+    // Temporaries of tiles that a killed run never renamed into place.
+    for (const auto& entry : fs::directory_iterator(dir + "/tiles")) {
+      if (entry.path().filename().string().find(".tmp.") != std::string::npos) {
+        fs::remove(entry.path());
+      }
+    }
     if (!options.resume) {
       for (const auto& entry : fs::directory_iterator(dir + "/tiles")) fs::remove(entry.path());
       // A fresh run leaves nothing of an earlier one that could be taken for
