@@ -34,6 +34,12 @@ Runner AddRenderCommand(CLI::App& app);
 Runner AddFiguresCommand(CLI::App& app);
 Runner AddControlCommand(CLI::App& app);
 
+// Draws atlas.png and the per-panel PNGs of a finished result (run, merge),
+// with the provenance text chunks. A failure is a warning, not an error:
+// atlas.csv and manifest.json are already safe on disk, and `atlas render
+// DIR` can try again.
+void RenderFinishedResult(const std::string& dir);
+
 // "1,2,3" → (1, 2, 3); anything but three finite comma-separated numbers is a
 // UsageError naming the option.
 Vec3 ParseVec3(const std::string& text, const std::string& option);

@@ -7,8 +7,6 @@
 
 namespace atlas::cli {
 
-void RenderFinishedResult(const std::string& dir);  // atlas/run_command.cc
-
 Runner AddMergeCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("merge", "Join shards into one result");
   struct Args {

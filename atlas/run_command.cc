@@ -6,6 +6,7 @@
 
 #include "atlas/command.h"
 #include "render/atlas_figure.h"
+#include "render/provenance.h"
 #include "sweep/config.h"
 #include "sweep/mpi_world.h"
 #include "sweep/sweep.h"
@@ -32,13 +33,10 @@ void ParseShard(const std::string& text, int* shard, int* count) {
 
 }  // namespace
 
-// Draws atlas.png and the per-panel PNGs of a finished result. A failure is
-// a warning, not an error: atlas.csv and manifest.json are already safe on
-// disk, and `atlas render DIR` can try again.
 void RenderFinishedResult(const std::string& dir) {
   try {
     AtlasRenderOptions options;
-    options.metadata = {{"Software", "atlas " ATLAS_VERSION}};
+    options.metadata = ProvenanceText("atlas " ATLAS_VERSION, ConfigDigestOf(dir));
     RenderAtlasDirectory(dir, options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "atlas: warning: %s: drawing the figures failed (%s); retry with "
