@@ -9,6 +9,7 @@ function(atlas_test_suite name)
   endif()
   add_executable(${name}_tests ${sources})
   target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${name}_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name}_tests PRIVATE
     ATLAS_BINARY="$<TARGET_FILE:atlas>" ATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name}_tests atlas)  # the command-line tests run the binary

@@ -1,40 +1,25 @@
 // `atlas balance` as a user meets it: one-line errors, nothing on stdout for
 // bad input, and the JSON contract of SPEC §5.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "tests/atlas/run_atlas.h"
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-Result RunAtlas(const std::string& arguments) {
-  const std::string stem = ::testing::TempDir() + "/balance_cli_" + std::to_string(getpid());
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string command =
-      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
-  const int raw = std::system(command.c_str());
-  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
-}
+using atlas::testing::Result;
+using atlas::testing::RunAtlas;
+using atlas::testing::Slurp;
+using atlas::testing::TempPath;
 
 TEST(BalanceCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
   const std::array<std::pair<const char*, const char*>, 9> cases = {{
@@ -60,8 +45,8 @@ TEST(BalanceCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
 }
 
 TEST(BalanceCli, JsonListsTheKovalevskayaRotationsAndTheDriftingBalances) {
-  const Result r = RunAtlas(
-      "balance --inertia 2,2,1 --mu 1,0,0 --energy 1.5 --json --starts 4 --drift-time 1");
+  const Result r =
+      RunAtlas("balance --inertia 2,2,1 --mu 1,0,0 --energy 1.5 --json --starts 4 --drift-time 1");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json out = nlohmann::json::parse(r.out);
   int staude = 0, instantaneous = 0;
@@ -74,7 +59,7 @@ TEST(BalanceCli, JsonListsTheKovalevskayaRotationsAndTheDriftingBalances) {
     if (kind == "staude") {
       ++staude;
       EXPECT_TRUE(s.at("stationary").get<bool>());
-      EXPECT_EQ(s.at("eigenvalues").size(), 4u);  // the leaf's, Casimir zeros removed
+      EXPECT_EQ(s.at("eigenvalues").size(), 4u);     // the leaf's, Casimir zeros removed
       EXPECT_EQ(s.at("eigenvalues")[0].size(), 2u);  // [re, im]
       // At h = 1.5 only the axis e1 (hand count in tests/core/staude_test.cc):
       // Γ = −e1 with ω² = 0.5 and Γ = e1 with ω² = 2.5 (H = ω² ∓ 1).
@@ -101,8 +86,9 @@ TEST(BalanceCli, JsonListsTheKovalevskayaRotationsAndTheDriftingBalances) {
 namespace {
 
 TEST(BalanceCli, FamilyCsvHasEveryBranchOfTheKovalevskayaCone) {
-  const std::string csv = ::testing::TempDir() + "/balance_family_" + std::to_string(getpid()) + ".csv";
-  const Result r = RunAtlas("balance --inertia 2,2,1 --mu 1,0,0 --starts 1 --drift-time 0 --json --family " + csv);
+  const std::string csv = TempPath("balance_family.csv");
+  const Result r = RunAtlas(
+      "balance --inertia 2,2,1 --mu 1,0,0 --starts 1 --drift-time 0 --json --family " + csv);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(csv);
   std::string line;

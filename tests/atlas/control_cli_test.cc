@@ -1,40 +1,24 @@
 // atlas control as a user meets it: the JSON contract of SPEC §6, one-line
 // errors with nothing on stdout, and the PNG of --plot.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "tests/atlas/run_atlas.h"
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-Result RunAtlas(const std::string& arguments) {
-  // ctest runs test cases in parallel processes: the pid keeps files apart.
-  const std::string stem = ::testing::TempDir() + "/control_cli_" + std::to_string(getpid());
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string command =
-      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
-  const int raw = std::system(command.c_str());
-  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
-}
+using atlas::testing::Result;
+using atlas::testing::RunAtlas;
+using atlas::testing::Slurp;
+using atlas::testing::TempPath;
 
 TEST(ControlCli, JsonHasEveryMethodAndMetricAndAllArrive) {
   // One δ and a coarse mesh keep this under a second.
@@ -49,7 +33,8 @@ TEST(ControlCli, JsonHasEveryMethodAndMetricAndAllArrive) {
     for (const char* key : {"terminal_error", "effort", "peak_u", "smoothness",
                             "kinetic_energy_deviation", "max_balance_residual"}) {
       ASSERT_TRUE(m.contains(key)) << method << "." << key;
-      EXPECT_GE(m[key].get<double>(), 0.0) << method << "." << key;  // norms and integrals of squares
+      EXPECT_GE(m[key].get<double>(), 0.0)
+          << method << "." << key;  // norms and integrals of squares
     }
     EXPECT_LT(m["terminal_error"].get<double>(), 1e-3) << method;  // SPEC §6's arrival
     // Every method ends on the target, so its kinetic-energy excursion is at
@@ -73,8 +58,7 @@ TEST(ControlCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
 }
 
 TEST(ControlCli, PlotWritesAPng) {
-  const std::string path =
-      ::testing::TempDir() + "/control_plot_" + std::to_string(getpid()) + ".png";
+  const std::string path = TempPath("control_plot.png");
   const Result r = RunAtlas("control --delta 10 --intervals 40 --plot " + path);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string png = Slurp(path);

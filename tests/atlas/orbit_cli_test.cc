@@ -1,41 +1,24 @@
 // The command line as a user meets it: exit status, one-line errors on
 // stderr, nothing on stdout for bad input, and the JSON contract of SPEC §5.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "tests/atlas/run_atlas.h"
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-Result RunAtlas(const std::string& arguments) {
-  const std::string dir = ::testing::TempDir();
-  // ctest runs test cases in parallel processes: the pid keeps files apart.
-  const std::string stem = dir + "/orbit_cli_" + std::to_string(getpid());
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string command =
-      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
-  const int raw = std::system(command.c_str());
-  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
-}
+using atlas::testing::Result;
+using atlas::testing::RunAtlas;
+using atlas::testing::Slurp;
+using atlas::testing::TempPath;
 
 TEST(OrbitCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
   const std::array<std::pair<const char*, const char*>, 8> cases = {{
@@ -82,10 +65,11 @@ TEST(OrbitCli, JsonReportsExactlyTheHoldingInvariants) {
 }
 
 TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
-  const std::string png = ::testing::TempDir() + "/orbit_plot_" + std::to_string(getpid()) + ".png";
+  const std::string png = TempPath("orbit_plot.png");
   const Result r = RunAtlas(
       "orbit --inertia 2,2,1 --mu 1,0,0 --omega 0.3,0.2,1 --gamma 0.6,0,-0.8 --time 5 "
-      "--indicators mle --plot " + png);
+      "--indicators mle --plot " +
+      png);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string bytes = Slurp(png);
   // The PNG signature, then IHDR: width and height big-endian at bytes 16–23,
@@ -95,7 +79,8 @@ TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
   auto be32 = [&](int at) {
     return (static_cast<unsigned char>(bytes[at]) << 24) |
            (static_cast<unsigned char>(bytes[at + 1]) << 16) |
-           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
+           static_cast<unsigned char>(bytes[at + 3]);
   };
   EXPECT_EQ(be32(16), 640);
   EXPECT_EQ(be32(20), 640);
@@ -105,7 +90,8 @@ TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
 TEST(OrbitCli, ListsIntegrators) {
   const Result r = RunAtlas("--list-integrators");
   ASSERT_EQ(r.status, 0);
-  for (const char* name : {"dopri5", "rkf78", "rk4", "lie_poisson2", "lie_poisson4", "lie_poisson6"}) {
+  for (const char* name :
+       {"dopri5", "rkf78", "rk4", "lie_poisson2", "lie_poisson4", "lie_poisson6"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
 }

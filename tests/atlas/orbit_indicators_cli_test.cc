@@ -1,40 +1,24 @@
 // `atlas orbit` with the chaos indicators: the JSON fields of SPEC §5, the
 // --indicators selection, and one-line errors for bad indicator settings.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "tests/atlas/run_atlas.h"
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-Result RunAtlas(const std::string& arguments) {
-  // ctest runs test cases in parallel processes: the pid keeps files apart.
-  const std::string stem = ::testing::TempDir() + "/orbit_indicators_" + std::to_string(getpid());
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string command =
-      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
-  const int raw = std::system(command.c_str());
-  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
-}
+using atlas::testing::Result;
+using atlas::testing::RunAtlas;
+using atlas::testing::Slurp;
+using atlas::testing::TempPath;
 
 // The generic chaotic top of the core tests (λ ≈ 0.13).
 const char* kChaotic =

@@ -1,0 +1,46 @@
+// Runs the atlas binary as a user would, capturing exit status, stdout and
+// stderr, for the command-line tests.
+#ifndef ATLAS_TESTS_ATLAS_RUN_ATLAS_H_
+#define ATLAS_TESTS_ATLAS_RUN_ATLAS_H_
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace atlas::testing {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+inline std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A path in the test's temporary directory; ctest runs test cases in
+// parallel processes, so the pid keeps their files apart.
+inline std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
+}
+
+inline Result RunAtlas(const std::string& arguments) {
+  const std::string out = TempPath("atlas.out"), err = TempPath("atlas.err");
+  const std::string command =
+      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
+  const int raw = std::system(command.c_str());
+  return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
+}
+
+}  // namespace atlas::testing
+
+#endif  // ATLAS_TESTS_ATLAS_RUN_ATLAS_H_
