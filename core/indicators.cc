@@ -21,8 +21,10 @@ struct SampleGrid {
 };
 
 SampleGrid SampleGridFor(double time, const RqaOptions& rqa) {
-  long count = static_cast<long>(std::floor(time / rqa.sample_interval + 1e-9)) + 1;
-  if (count <= rqa.max_samples) return {count, rqa.sample_interval};
+  // Compared as a double: T/Δs can exceed the range of long (Δs = 1e-300),
+  // and converting such a value is undefined.
+  const double count = std::floor(time / rqa.sample_interval + 1e-9) + 1;
+  if (count <= rqa.max_samples) return {static_cast<long>(count), rqa.sample_interval};
   return {rqa.max_samples, time / (rqa.max_samples - 1)};
 }
 

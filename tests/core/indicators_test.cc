@@ -268,6 +268,9 @@ TEST(IndicatorOptions, RejectsBadValues) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THROW(IndicatorEngine{options}, std::invalid_argument);
   options = IndicatorOptions();
+  options.rqa.sample_interval = 1e-300;  // T/Δs = 2e302 samples, far past any long: capped
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  options = IndicatorOptions();
   options.time = 0.05;  // one sample (t = 0) at Δs = 0.1: no pair at all
   options.rqa.theiler_window = 2;
   EXPECT_FALSE(options.IsValid(&error));
