@@ -189,10 +189,9 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     const long steps =
         std::max(1L, static_cast<long>(std::ceil(end / options_.integrator.dt * (1 - 1e-12))));
     const double h = end / static_cast<double>(steps);
-    const long renormalize_every = std::max(1L, std::lround(options_.renormalization_interval / h));
-    const long transient_step =
-        options_.transient > 0 ? static_cast<long>(std::ceil(options_.transient / h - 1e-9)) : 0;
-    long sample_every = std::max(1L, std::lround(options_.rqa.sample_interval / h));
+    const long renormalize_every = internal::StepsPerEvent(options_.renormalization_interval, h);
+    const long transient_step = internal::TransientEndStep(options_.transient, h);
+    long sample_every = internal::StepsPerEvent(options_.rqa.sample_interval, h);
     if (steps / sample_every + 1 > options_.rqa.max_samples) {
       sample_every = (steps + options_.rqa.max_samples - 2) / (options_.rqa.max_samples - 1);
     }

@@ -157,14 +157,26 @@ LyapunovResult LyapunovAccumulator::Finish(
   return result;
 }
 
+namespace internal {
+
+long StepsPerEvent(double interval, double h) {
+  return std::max(1L, std::lround(std::min(interval / h, 0x1.0p62)));
+}
+
+long TransientEndStep(double transient, double h) {
+  if (!(transient > 0)) return 0;
+  return static_cast<long>(std::ceil(std::min(transient / h - 1e-9, 0x1.0p62)));
+}
+
+}  // namespace internal
+
 LyapunovResult RunTangentMap(const TangentMapStep& step, int dimension, double h, long steps,
                              const LyapunovOptions& options) {
   LyapunovAccumulator accumulator;
   Eigen::MatrixXd tangents(dimension, options.num_exponents);
   accumulator.Start(options, tangents, 0.0);
-  const long every = std::max(1L, std::lround(options.renormalization_interval / h));
-  const long transient_step =
-      options.transient > 0 ? static_cast<long>(std::ceil(options.transient / h - 1e-9)) : 0;
+  const long every = internal::StepsPerEvent(options.renormalization_interval, h);
+  const long transient_step = internal::TransientEndStep(options.transient, h);
   for (long n = 1; n <= steps; ++n) {
     const double t = static_cast<double>(n) * h;
     step(t - h, h, tangents);

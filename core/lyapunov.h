@@ -114,6 +114,21 @@ class LyapunovAccumulator {
 // whose state the caller keeps).
 using TangentMapStep = std::function<void(double t, double h, Eigen::Ref<Eigen::MatrixXd>)>;
 
+namespace internal {
+
+// The schedule of a fixed-step run, shared by RunTangentMap and
+// IndicatorEngine so that both place their events alike. Events every
+// `interval` time units fall every round(interval/h) ≥ 1 steps; the ratio
+// is clamped below 2⁶² first, since std::lround of a value beyond the range
+// of long is unspecified (τ = 1e300 must mean "never", not "every step").
+long StepsPerEvent(double interval, double h);
+// The first step at or after the end of a transient: ⌈transient/h⌉, the
+// 1e-9 absorbing the rounding of a transient that is a whole number of steps
+// (0 without a transient).
+long TransientEndStep(double transient, double h);
+
+}  // namespace internal
+
 // Drives the accumulator along `steps` steps of length h from t = 0,
 // renormalising every round(τ/h) steps and at the end of the transient.
 LyapunovResult RunTangentMap(const TangentMapStep& step, int dimension, double h, long steps,
