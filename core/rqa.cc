@@ -101,6 +101,23 @@ void CountRuns(const std::uint64_t* row, int words, std::int64_t* histogram) {
   if (run != 0) ++histogram[run];
 }
 
+// Sets bit j of `row` for every j in [begin, n) with recurrent(j), one word
+// at a time (j increasing, so side effects of `recurrent` keep that order);
+// returns how many bits it set.
+template <typename Recurrent>
+std::int64_t SetRowBits(std::uint64_t* row, int begin, int n, Recurrent&& recurrent) {
+  std::int64_t set = 0;
+  for (int j = begin; j < n;) {
+    const int word = j / kWordBits;
+    const int end = std::min(n, (word + 1) * kWordBits);
+    std::uint64_t bits = 0;
+    for (; j < end; ++j) bits |= static_cast<std::uint64_t>(recurrent(j)) << (j % kWordBits);
+    row[word] |= bits;
+    set += std::popcount(bits);
+  }
+  return set;
+}
+
 }  // namespace
 
 bool RqaOptions::IsValid(std::string* error) const {
@@ -442,22 +459,14 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
   const double* d = distances_.data();
   for (int i = 0; i + w < n_; ++i) {
     SquaredDistancesFrom(i, i + w);
-    std::uint64_t* row = matrix->Row(i);
-    for (int j = i + w; j < n_;) {
-      const int word = j / kWordBits;
-      const int end = std::min(n_, (word + 1) * kWordBits);
-      std::uint64_t bits = 0;
-      for (; j < end; ++j) {
-        bits |= static_cast<std::uint64_t>(d[j] < low) << (j % kWordBits);
-        if (d[j] >= low && d[j] <= high) {
-          candidates_.push_back(d[j]);
-          bracket_pairs_.push_back((static_cast<std::uint64_t>(i) << 32) |
-                                   static_cast<std::uint32_t>(j));
-        }
+    below += SetRowBits(matrix->Row(i), i + w, n_, [&](int j) {
+      if (d[j] >= low && d[j] <= high) {
+        candidates_.push_back(d[j]);
+        bracket_pairs_.push_back((static_cast<std::uint64_t>(i) << 32) |
+                                 static_cast<std::uint32_t>(j));
       }
-      row[word] |= bits;
-      below += std::popcount(bits);
-    }
+      return d[j] < low;
+    });
     if (candidates_.size() > cap) return false;
   }
   const auto inside = static_cast<std::int64_t>(candidates_.size());
@@ -489,14 +498,7 @@ void RqaAnalyzer::BuildMatrixFromSquared(double epsilon2, int theiler_window,
   const double* d = distances_.data();
   for (int i = 0; i + w < n_; ++i) {
     SquaredDistancesFrom(i, i + w);
-    std::uint64_t* row = matrix->Row(i);
-    for (int j = i + w; j < n_;) {
-      const int word = j / kWordBits;
-      const int end = std::min(n_, (word + 1) * kWordBits);
-      std::uint64_t bits = 0;
-      for (; j < end; ++j) bits |= static_cast<std::uint64_t>(d[j] <= epsilon2) << (j % kWordBits);
-      row[word] |= bits;
-    }
+    SetRowBits(matrix->Row(i), i + w, n_, [&](int j) { return d[j] <= epsilon2; });
   }
   matrix->SymmetrizeFromUpper();
 }
