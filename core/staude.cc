@@ -517,7 +517,11 @@ bool WriteStaudeFamilyCsv(const StaudeFamily& family, const std::string& path,
                  p.point.gamma[1], p.point.gamma[2], p.point.energy, p.area, p.stable ? 1 : 0,
                  p.max_abs_real);
   }
-  if (std::ferror(file.get())) return Fail(error, path + ": write failed");
+  const bool write_failed = std::ferror(file.get()) != 0;
+  // fclose flushes the last buffer, so a full disk may show only here.
+  if (std::fclose(file.release()) != 0 || write_failed) {
+    return Fail(error, path + ": write failed");
+  }
   return true;
 }
 

@@ -3,6 +3,8 @@
 #include "core/staude.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -179,6 +181,20 @@ TEST(StaudeContinuation, EveryFamilyPointIsAStaudeRotation) {
     EXPECT_LE(BalanceResidualNorm(body, omega, p.point.gamma),
               1e-12 * (1 + p.point.omega * p.point.omega));
   }
+}
+
+TEST(StaudeContinuation, CsvWriteToAFullDiskIsAnError) {
+  // /dev/full accepts fopen and buffered writes and fails every flush with
+  // ENOSPC. An empty family writes only the header line (~130 bytes), which
+  // stays in stdio's buffer until fclose: only a checked fclose reports it.
+  if (std::FILE* probe = std::fopen("/dev/full", "w")) {
+    std::fclose(probe);
+  } else {
+    GTEST_SKIP() << "no /dev/full";
+  }
+  std::string error;
+  EXPECT_FALSE(WriteStaudeFamilyCsv(StaudeFamily{}, "/dev/full", &error));
+  EXPECT_NE(error.find("write failed"), std::string::npos) << error;
 }
 
 }  // namespace
