@@ -199,9 +199,10 @@ double SortedThreshold(const Eigen::MatrixXd& points, double rate, int w) {
 
 TEST(RecurrenceRateThreshold, EqualsTheSortedQuantile) {
   RqaAnalyzer analyzer;
-  // n = 100: 4 851 pairs, selected directly; n = 700: 243 951 pairs > 2¹⁶,
-  // through the 16-bit histogram passes; n = 1000: 498 501 pairs > 2¹⁸,
-  // through the sampled bracket.
+  // n = 100: 4 851 pairs, below the bracket's 2¹⁴, selected directly;
+  // n = 700 and 1000: 243 951 and 498 501 pairs, through the sampled bracket.
+  // (The 16-bit radix passes run only when the bracket misses or is crowded:
+  // ResolvesMassiveTies below.)
   for (int n : {100, 700, 1000}) {
     const Eigen::MatrixXd points = RandomPoints(6, n, 3 + n);
     for (double rate : {0.01, 0.05, 0.5}) {
