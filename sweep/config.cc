@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -432,6 +433,13 @@ bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>
     text = std::string(DefaultConfigText());
   } else {
     *source = path;
+    // A directory opens as an ifstream on Linux and reads as empty text, which
+    // would silently be the all-defaults config.
+    std::error_code ignored;
+    if (std::filesystem::is_directory(path, ignored)) {
+      *error = path + ": is a directory, not a config file";
+      return false;
+    }
     std::ifstream file(path, std::ios::binary);
     if (!file) {
       *error = path + ": cannot read the config file";
@@ -439,6 +447,10 @@ bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>
     }
     std::stringstream buffer;
     buffer << file.rdbuf();
+    if (file.bad()) {
+      *error = path + ": cannot read the config file";
+      return false;
+    }
     text = buffer.str();
   }
   return LoadSweepConfig(text, *source, overrides, config, error);

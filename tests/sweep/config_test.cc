@@ -82,6 +82,22 @@ TEST(SweepConfig, OverrideErrorsNameTheOverride) {
   EXPECT_EQ(LoadError("", {"nx"}), "--set nx: expected key=value");
 }
 
+// A directory opens as an ifstream on Linux and reads as empty text; without
+// the check it would run the all-defaults config under the directory's name.
+TEST(SweepConfig, DirectoryGivenAsConfigIsRejected) {
+  SweepConfig config;
+  std::string source, error;
+  EXPECT_FALSE(LoadSweepConfigFile(ATLAS_SOURCE_DIR, {}, &config, &source, &error));
+  EXPECT_EQ(error, std::string(ATLAS_SOURCE_DIR) + ": is a directory, not a config file");
+}
+
+TEST(SweepConfig, MissingFileIsRejectedWithItsPath) {
+  SweepConfig config;
+  std::string source, error;
+  EXPECT_FALSE(LoadSweepConfigFile("/nonexistent/atlas.toml", {}, &config, &source, &error));
+  EXPECT_EQ(error, "/nonexistent/atlas.toml: cannot read the config file");
+}
+
 TEST(SweepConfig, EveryKeyIsDocumented) {
   // data/config.md documents each key as a `table.key` entry.
   const std::string path = std::string(ATLAS_SOURCE_DIR) + "/data/config.md";
