@@ -177,8 +177,12 @@ void AtomicFile::Write(std::string_view bytes) {
 void AtomicFile::Commit() {
   const int fd = fd_;
   fd_ = -1;
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string message = SystemError("cannot sync", temporary_);
+  // Both always run: a failed fsync must not leak the descriptor.
+  const bool synced = ::fsync(fd) == 0;
+  const std::string sync_error = synced ? "" : SystemError("cannot sync", temporary_);
+  const bool closed = ::close(fd) == 0;
+  if (!synced || !closed) {
+    const std::string message = synced ? SystemError("cannot close", temporary_) : sync_error;
     ::unlink(temporary_.c_str());
     throw std::runtime_error(message);
   }
