@@ -5,7 +5,6 @@
 // --from DIR/figure1_sweep).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "atlas/command.h"
@@ -15,6 +14,7 @@
 #include "render/render_error.h"
 #include "sweep/config.h"
 #include "sweep/sweep.h"
+#include "sweep/tiles.h"
 
 namespace atlas::cli {
 namespace {
@@ -43,17 +43,6 @@ struct FiguresArguments {
   std::string from;
 };
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
-  }
-  std::filesystem::rename(temporary, path);
-}
-
 // Runs the built-in sweep into `dir` and returns it.
 std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
   SweepConfig config;
@@ -79,8 +68,8 @@ int RunFigures(const FiguresArguments& args) {
   if (!args.from.empty() && !std::filesystem::exists(std::filesystem::path(args.from) / "atlas.csv")) {
     throw UsageError("--from: '" + args.from + "' holds no atlas.csv");
   }
-  WriteText(out / "table_a7.md", TableA7Markdown());
-  WriteText(out / "table_a7.tex", TableA7Latex());
+  WriteFileAtomically((out / "table_a7.md").string(), TableA7Markdown());
+  WriteFileAtomically((out / "table_a7.tex").string(), TableA7Latex());
 
   const std::filesystem::path result =
       args.from.empty() ? RunFigure1Sweep(out / "figure1_sweep") : std::filesystem::path(args.from);
