@@ -55,6 +55,10 @@ class StopSignals {
     g_stop_signal = 0;
     struct sigaction action {};
     action.sa_handler = OnStopSignal;
+    // One-shot: the first signal finishes the tiles in flight; a second one
+    // (an impatient Ctrl-C) kills at once, which is safe because every file
+    // is written atomically and --resume picks up the finished tiles.
+    action.sa_flags = SA_RESETHAND;
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, &old_int_);
     sigaction(SIGTERM, &action, &old_term_);
