@@ -35,12 +35,7 @@ TEST(BalanceCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
        "/nonexistent/f.csv"},
   }};
   for (const auto& [arguments, named] : cases) {
-    const Result r = RunAtlas(arguments);
-    EXPECT_NE(r.status, 0) << arguments;
-    EXPECT_TRUE(r.out.empty()) << arguments;
-    EXPECT_EQ(r.err.rfind("atlas: error: ", 0), 0u) << arguments << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << arguments << ": " << r.err;
-    EXPECT_NE(r.err.find(named), std::string::npos) << arguments << ": " << r.err;
+    atlas::testing::ExpectOneLineError(arguments, named);
   }
 }
 

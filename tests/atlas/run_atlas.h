@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -39,6 +40,17 @@ inline Result RunAtlas(const std::string& arguments) {
       std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
   const int raw = std::system(command.c_str());
   return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
+}
+
+// SPEC §5's contract for bad input: non-zero exit, nothing on stdout, and
+// exactly one line on stderr, "atlas: error: …", that names `named`.
+inline void ExpectOneLineError(const std::string& arguments, const std::string& named) {
+  const Result r = RunAtlas(arguments);
+  EXPECT_NE(r.status, 0) << arguments;
+  EXPECT_TRUE(r.out.empty()) << arguments << ": " << r.out;
+  EXPECT_EQ(r.err.rfind("atlas: error: ", 0), 0u) << arguments << ": " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << arguments << ": " << r.err;
+  EXPECT_NE(r.err.find(named), std::string::npos) << arguments << ": " << r.err;
 }
 
 }  // namespace atlas::testing
