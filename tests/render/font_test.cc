@@ -68,7 +68,8 @@ TEST(Font, LineHeightDoesNotDependOnTheLetters) {
   const TextBitmap a = font.Rasterize("a", 15), g = font.Rasterize("\u03a9g\u2083", 15);
   EXPECT_EQ(a.height, g.height);
   EXPECT_EQ(a.baseline, g.baseline);
-  // Wider text is wider: "aa" spans twice the advance of "a" (±1 for rounding).
+  // Wider text is wider: "aaaa" spans four times the width of "a", within
+  // ±1 px per glyph (each advance is rounded to whole pixels): ±4.
   EXPECT_NEAR(font.MeasureWidth("aaaa", 15), 4 * font.MeasureWidth("a", 15), 4);
 }
 
