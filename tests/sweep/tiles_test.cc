@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +87,34 @@ TEST_F(TileFileTest, RefusesATileOfAnotherConfigOrPlace) {
 
 // A 10 × 7 panel in tiles of 4: 3 × 2 tiles, the last column 2 wide and
 // the last row 3 high; panel 1 starts at tile 6.
+// An AtomicFile dropped before Commit (a failure mid-write) leaves the old
+// file as it was and no temporary beside it: the directory holds exactly the
+// one tile SetUp wrote.
+TEST_F(TileFileTest, UncommittedWriteLeavesTheOldFileAndNoTemporary) {
+  const std::string before = Contents();
+  {
+    AtomicFile file(path_);
+    file.Write("half a tile");
+  }
+  EXPECT_EQ(Contents(), before);
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir_ / "tiles")) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+// A directory that does not exist is an error naming the temporary's path,
+// and nothing is created.
+TEST_F(TileFileTest, WriteIntoAMissingDirectoryThrowsAndCreatesNothing) {
+  const std::string missing = (dir_ / "no-such-dir" / "file").string();
+  try {
+    WriteFileAtomically(missing, "x");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "no-such-dir"));
+}
+
 TEST(TileLayout, CoversEveryCellOnce) {
   SweepConfig config;
   config.nx = 10;
