@@ -249,16 +249,18 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     }
     if (!options.resume) {
       for (const auto& entry : fs::directory_iterator(dir + "/tiles")) fs::remove(entry.path());
-      // A fresh run leaves nothing of an earlier one that could be taken for
-      // its result (the figures included).
-      for (const char* name : {"atlas.csv", "manifest.json", "shard.json", "atlas.png"}) {
-        fs::remove(dir + "/" + name);
-      }
-      fs::remove_all(dir + "/panels");
     }
     if (options.resume && !sharded && AlreadyComplete(dir, hash)) {
       complete_flag = 1;
     } else {
+      // A run that will write the result leaves nothing of an earlier one
+      // that could be taken for it (the figures included): not even on
+      // --resume, where it would be another config's result until this run
+      // completes, and for ever if it is interrupted.
+      for (const char* name : {"atlas.csv", "manifest.json", "shard.json", "atlas.png"}) {
+        fs::remove(dir + "/" + name);
+      }
+      fs::remove_all(dir + "/panels");
       WriteFileAtomically(dir + "/config.toml", CanonicalToml(config));
       std::map<std::string, int> reasons;
       for (int t : shard_tiles) {

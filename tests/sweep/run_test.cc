@@ -157,6 +157,26 @@ TEST(AtlasRun, TerminatedRunSaysResumableAndResumes) {
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
 }
 
+// --resume with another config over a finished result: the old atlas.csv and
+// manifest.json go at once, so an interrupted run does not leave another
+// config's result in DIR looking like its own.
+TEST(AtlasRun, ResumeWithAnotherConfigRemovesTheOldResult) {
+  const fs::path out = Scratch() / "stale";
+  ReferenceCsv();  // Scratch()/reference holds a finished result
+  fs::copy(Scratch() / "reference", out, fs::copy_options::recursive);
+  ASSERT_TRUE(fs::exists(out / "atlas.csv"));
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1", "--resume", "--set", "ensemble.seed=9"}),
+                          Scratch() / "stale.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TileFiles(out) < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 75) << "the run finished before the signal; make the tiles slower";
+  EXPECT_FALSE(fs::exists(out / "atlas.csv"));
+  EXPECT_FALSE(fs::exists(out / "manifest.json"));
+}
+
 TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   const fs::path out = Scratch() / "corrupt";
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--keep-tiles"}), "corrupt"), 0);
