@@ -186,8 +186,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   if (fixed_step_) {
     // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
     // steps and are the same whatever is selected, so is the orbit.
-    const long steps =
-        std::max(1L, static_cast<long>(std::ceil(end / options_.integrator.dt * (1 - 1e-12))));
+    const long steps = FixedStepCount(end, options_.integrator.dt);
     const double h = end / static_cast<double>(steps);
     const long renormalize_every = internal::StepsPerEvent(options_.renormalization_interval, h);
     const long transient_step = internal::TransientEndStep(options_.transient, h);

@@ -22,6 +22,8 @@
 #ifndef ATLAS_CORE_INTEGRATOR_H_
 #define ATLAS_CORE_INTEGRATOR_H_
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <span>
@@ -81,6 +83,13 @@ class Integrator {
   // Forgets per-orbit state (the adaptive step size) before a new orbit.
   virtual void Reset() {}
 };
+
+// The fixed-step methods' schedule: n = ⌈span/dt⌉ equal steps of span/n (at
+// least one). The 1e-12 keeps span = k·dt to k steps despite rounding of the
+// quotient. Everything that must reproduce a fixed-step orbit uses this.
+inline long FixedStepCount(double span, double dt) {
+  return std::max(1L, static_cast<long>(std::ceil(span / dt * (1 - 1e-12))));
+}
 
 struct IntegratorInfo {
   std::string_view name;

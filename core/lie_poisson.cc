@@ -187,6 +187,7 @@ class LiePoissonIntegrator final : public Integrator {
   int order() const override { return order_; }
 
   void do_step(const Body& body, Orbit& orbit, double dt) override {
+    Prepare(body);
     SplitState s = Load(body, orbit);
     Step(body, s, dt);
     Store(body, s, orbit);
@@ -196,9 +197,10 @@ class LiePoissonIntegrator final : public Integrator {
   void Advance(const Body& body, Orbit& orbit, double span,
                const StepObserver* observer) override {
     if (span <= 0) return;
-    const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ * (1 - 1e-12))));
+    const long steps = FixedStepCount(span, dt_);
     const double h = span / steps;
     const double t0 = orbit.t;
+    Prepare(body);
     SplitState s = Load(body, orbit);
     for (long n = 1; n <= steps; ++n) {
       Step(body, s, h);
@@ -228,8 +230,8 @@ class LiePoissonIntegrator final : public Integrator {
   }
 
   // The composition Π S2(w_s h) with adjacent half kicks merged.
+  // Needs Prepare(body) first.
   void Step(const Body& body, SplitState& s, double h) {
-    Prepare(body);
     double pending_kick = 0.5 * weights_[0] * h;
     for (std::size_t stage = 0; stage < weights_.size(); ++stage) {
       const double w = weights_[stage] * h;

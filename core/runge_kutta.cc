@@ -94,7 +94,7 @@ class FixedRungeKutta final : public Integrator {
   void Advance(const Body& body, Orbit& orbit, double span,
                const StepObserver* observer) override {
     if (span <= 0) return;
-    const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ * (1 - 1e-12))));
+    const long steps = FixedStepCount(span, dt_);
     const double h = span / steps, t0 = orbit.t;
     const AugmentedSystem system{&body, LayoutOf(orbit)};
     Pack(orbit, buffer_);
