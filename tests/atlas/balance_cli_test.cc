@@ -1,7 +1,6 @@
 // `atlas balance` as a user meets it: one-line errors, nothing on stdout for
 // bad input, and the JSON contract of SPEC §5.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -9,7 +8,6 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "tests/atlas/run_atlas.h"

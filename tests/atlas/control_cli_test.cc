@@ -1,14 +1,11 @@
 // atlas control as a user meets it: the JSON contract of SPEC §6, one-line
 // errors with nothing on stdout, and the PNG of --plot.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "tests/atlas/run_atlas.h"

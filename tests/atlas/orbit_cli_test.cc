@@ -1,14 +1,11 @@
 // The command line as a user meets it: exit status, one-line errors on
 // stderr, nothing on stdout for bad input, and the JSON contract of SPEC §5.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "tests/atlas/run_atlas.h"

@@ -1,14 +1,11 @@
 // `atlas orbit` with the chaos indicators: the JSON fields of SPEC §5, the
 // --indicators selection, and one-line errors for bad indicator settings.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "tests/atlas/run_atlas.h"
