@@ -2,8 +2,10 @@ cmake_minimum_required(VERSION 3.25)
 project(curvature_atlas VERSION 0.1.0 LANGUAGES CXX)
 
 # The folder layout is the architecture: core (model, integrators, indicators,
-# balance) knows nothing of the sweep; the sweep knows nothing of GL; atlas/
-# is the command line only.
+# balance) knows nothing of the sweep; the sweep knows nothing of GL; draw/ is
+# a drawing layer that knows nothing of the atlas (canvas, text, colour maps,
+# PNG/PDF/SVG backends); figures/ composes the atlas's figures from the typed
+# results with it; atlas/ is the command line only.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,6 +18,9 @@ endif()
 option(ATLAS_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(ATLAS_TESTS "Build the GoogleTest suites" ON)
 option(ATLAS_BENCHMARKS "Build the Google Benchmark executables" ON)
+# Off: core, sweep, the CLI and their tests build without any GL, cairo,
+# FreeType or libpng package; the commands that draw say so and fail.
+option(ATLAS_RENDER "Draw the figures (draw/ and figures/)" ON)
 
 # Results must be bitwise reproducible across thread counts, ranks and
 # resumes: no contraction into FMA, no fast-math, baseline ISA.
@@ -33,8 +38,6 @@ find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
-find_package(PNG 1.6 REQUIRED)
-find_package(Freetype REQUIRED)
 find_package(Threads REQUIRED)
 
 find_package(MPI COMPONENTS CXX)
@@ -43,7 +46,10 @@ cmake_dependent_option(ATLAS_MPI "Spread sweep tiles over MPI ranks" ON "MPI_CXX
 
 add_subdirectory(core)
 add_subdirectory(sweep)
-add_subdirectory(render)
+if(ATLAS_RENDER)
+  add_subdirectory(draw)
+  add_subdirectory(figures)
+endif()
 add_subdirectory(atlas)
 
 if(ATLAS_TESTS)

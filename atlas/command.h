@@ -12,6 +12,10 @@
 
 #include "core/model.h"
 
+#ifndef ATLAS_WITH_RENDER
+#define ATLAS_WITH_RENDER 0  // built with -DATLAS_RENDER=OFF: no figures
+#endif
+
 namespace atlas::cli {
 
 // Thrown for bad input; main prints "atlas: error: <what>" and exits 1.

@@ -14,10 +14,9 @@
 #include "atlas/command.h"
 #include "core/control.h"
 #include "core/optimal_control.h"
-#include "render/canvas.h"
-#include "render/font.h"
-#include "render/offscreen_context.h"
-#include "render/png_io.h"
+#if ATLAS_WITH_RENDER
+#include "figures/control_chart.h"
+#endif
 
 namespace atlas::cli {
 namespace {
@@ -135,108 +134,10 @@ void PrintTable(const std::vector<CaseResult>& cases, int intervals) {
   }
 }
 
-// ---- --plot: u, T_kin − T_kin(0) and |K_geo + K_ext| against t, one column per δ.
-
-// About five round tick values (1, 2, 5 × 10^k apart) covering [lo, hi].
-std::vector<double> Ticks(double lo, double hi) {
-  const double raw = (hi - lo) / 5;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = magnitude;
-  for (double m : {2.0, 5.0, 10.0}) {
-    if (step < raw) step = m * magnitude;
-  }
-  std::vector<double> ticks;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
-    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
-  }
-  return ticks;
-}
-
-std::string Format(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", v);
-  return buffer;
-}
-
-void WritePlot(const std::vector<CaseResult>& cases, const std::string& path) {
-  const Colour colours[3] = {{0.12f, 0.35f, 0.75f}, {0.1f, 0.1f, 0.1f}, {0.85f, 0.4f, 0.05f}};
-  const char* rows[3] = {"|u| (torque)", "T_kin(t) − T_kin(0)", "|K_geo(Ω) + K_ext(Γ)|"};
-  const int cell_w = 460, cell_h = 250, margin_l = 80, margin_t = 70;
-  const int width = margin_l + cell_w * static_cast<int>(cases.size()) + 20;
-  const int height = margin_t + 3 * cell_h + 30;
-  auto gl = CreateOffscreenContext();
-  Font font;
-  Canvas canvas(*gl, width, height);
-  canvas.Clear(kWhite);
-  canvas.DrawText(font, "GCCT benchmark: I = (2, 2, 1), μ = (1, 0, 0), θ0 = 20°, T = 20",
-                  {width / 2.0f, 24}, {.pixel_size = 18, .h_align = HAlign::kCenter});
-  float legend_x = width / 2.0f - 170;
-  for (int k = 0; k < 3; ++k) {
-    canvas.StrokeLine({legend_x, 44}, {legend_x + 30, 44}, 3, colours[k]);
-    canvas.DrawText(font, cases.front().methods[k].name, {legend_x + 36, 49}, {.pixel_size = 14});
-    legend_x += 120;
-  }
-  for (std::size_t col = 0; col < cases.size(); ++col) {
-    const CaseResult& c = cases[col];
-    for (int row = 0; row < 3; ++row) {
-      const Rect plot{static_cast<float>(margin_l + cell_w * col) + 10,
-                      static_cast<float>(margin_t + cell_h * row) + 24,
-                      static_cast<float>(cell_w) - 40, static_cast<float>(cell_h) - 60};
-      auto value = [&](const MethodResult& m, std::size_t n) {
-        if (row == 0) return m.run.u[n].norm();
-        if (row == 1) {
-          return KineticEnergy(c.manoeuvre.body, m.run.x[n].head<3>()) -
-                 KineticEnergy(c.manoeuvre.body, m.run.x[0].head<3>());
-        }
-        return BalanceResidual(c.manoeuvre.body, m.run.x[n]).norm();
-      };
-      double lo = 0, hi = 0;
-      for (const MethodResult& m : c.methods) {
-        for (std::size_t n = 0; n < m.run.t.size(); ++n) {
-          lo = std::min(lo, value(m, n));
-          hi = std::max(hi, value(m, n));
-        }
-      }
-      if (!(hi > lo)) hi = lo + 1;
-      const double t_end = c.manoeuvre.duration;
-      auto to_pixel = [&](double t, double v) {
-        return Point{plot.x + static_cast<float>(t / t_end) * plot.width,
-                     plot.bottom() - static_cast<float>((v - lo) / (hi - lo)) * plot.height};
-      };
-      for (double tick : Ticks(lo, hi)) {
-        const Point p = to_pixel(0, tick);
-        canvas.StrokeLine({plot.x, p.y}, {plot.right(), p.y}, 1, {0.88f, 0.88f, 0.88f});
-        canvas.DrawText(font, Format(tick), {plot.x - 4, p.y},
-                        {.pixel_size = 11, .h_align = HAlign::kRight, .v_align = VAlign::kMiddle});
-      }
-      for (double tick : Ticks(0, t_end)) {
-        const Point p = to_pixel(tick, lo);
-        canvas.DrawText(font, Format(tick), {p.x, plot.bottom() + 4},
-                        {.pixel_size = 11, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
-      }
-      canvas.StrokeRect(plot, 1, kBlack);
-      for (std::size_t k = 0; k < c.methods.size(); ++k) {
-        std::vector<Point> line;
-        for (std::size_t n = 0; n < c.methods[k].run.t.size(); ++n) {
-          line.push_back(to_pixel(c.methods[k].run.t[n], value(c.methods[k], n)));
-        }
-        canvas.StrokePolyline(line, 2, colours[k]);
-      }
-      char title[96];
-      std::snprintf(title, sizeof title, "δ = %g°: %s", c.delta_deg, rows[row]);
-      canvas.DrawText(font, title, {plot.x + plot.width / 2, plot.y - 6},
-                      {.pixel_size = 13, .h_align = HAlign::kCenter});
-      if (row == 2) {
-        canvas.DrawText(font, "t", {plot.x + plot.width / 2, plot.bottom() + 20},
-                        {.pixel_size = 12, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
-      }
-    }
-  }
-  WritePngAtomically(path, canvas.ReadImage(),
-                     {{"Software", "atlas " ATLAS_VERSION}, {"Title", "GCCT benchmark"}});
-}
-
 int RunControl(const ControlArguments& args) {
+  if (!args.plot.empty() && !ATLAS_WITH_RENDER) {
+    throw UsageError("--plot: this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  }
   std::vector<double> deltas = {10.0, 30.0, 60.0};
   if (args.delta_deg.has_value()) deltas = {RequireFinite(*args.delta_deg, "--delta")};
   if (args.intervals < 1 || kEvaluationSteps % args.intervals != 0) {
@@ -245,7 +146,18 @@ int RunControl(const ControlArguments& args) {
   }
   std::vector<CaseResult> cases;
   for (double delta : deltas) cases.push_back(RunCase(delta, args.intervals));
-  if (!args.plot.empty()) WritePlot(cases, args.plot);
+  if (!args.plot.empty()) {
+#if ATLAS_WITH_RENDER
+    std::vector<ControlChartCase> chart;
+    for (const CaseResult& c : cases) {
+      ControlChartCase& column = chart.emplace_back();
+      column.manoeuvre = c.manoeuvre;
+      for (const MethodResult& m : c.methods) column.methods.push_back({m.name, m.run});
+    }
+    WriteControlChart(args.plot, chart,
+                      {{"Software", "atlas " ATLAS_VERSION}, {"Title", "GCCT benchmark"}});
+#endif
+  }
   if (args.json) {
     PrintJson(cases, args.intervals);
   } else {

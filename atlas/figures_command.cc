@@ -8,10 +8,11 @@
 #include <string>
 
 #include "atlas/command.h"
-#include "render/atlas_figure.h"
-#include "render/paper_figures.h"
-#include "render/provenance.h"
-#include "render/render_error.h"
+#if ATLAS_WITH_RENDER
+#include "draw/render_error.h"
+#include "figures/atlas_figure.h"
+#include "figures/paper_figures.h"
+#include "figures/provenance.h"
 #include "sweep/config.h"
 #include "sweep/sweep.h"
 #include "sweep/tiles.h"
@@ -65,7 +66,8 @@ std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
 int RunFigures(const FiguresArguments& args) {
   const std::filesystem::path out(args.out);
   std::filesystem::create_directories(out);
-  if (!args.from.empty() && !std::filesystem::exists(std::filesystem::path(args.from) / "atlas.csv")) {
+  if (!args.from.empty() &&
+      !std::filesystem::exists(std::filesystem::path(args.from) / "atlas.csv")) {
     throw UsageError("--from: '" + args.from + "' holds no atlas.csv");
   }
   WriteFileAtomically((out / "table_a7.md").string(), TableA7Markdown());
@@ -90,8 +92,8 @@ int RunFigures(const FiguresArguments& args) {
   } catch (const RenderError& e) {
     throw std::runtime_error(std::string("figures: ") + e.what());
   }
-  std::printf("wrote %s, %s and %s\n", (out / "table_a7.md").c_str(), (out / "table_a7.tex").c_str(),
-              (out / "figure1.png").c_str());
+  std::printf("wrote %s, %s and %s\n", (out / "table_a7.md").c_str(),
+              (out / "table_a7.tex").c_str(), (out / "figure1.png").c_str());
   return 0;
 }
 
@@ -109,3 +111,20 @@ Runner AddFiguresCommand(CLI::App& app) {
 }
 
 }  // namespace atlas::cli
+
+#else  // built with -DATLAS_RENDER=OFF
+
+namespace atlas::cli {
+
+Runner AddFiguresCommand(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "figures", "Regenerate the paper's Figure 1 and Table A7 (not built: ATLAS_RENDER=OFF)");
+  sub->allow_extras();
+  return []() -> int {
+    throw UsageError("figures: this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  };
+}
+
+}  // namespace atlas::cli
+
+#endif

@@ -12,11 +12,13 @@
 #include "core/integrator.h"
 #include "core/invariants.h"
 #include "core/staude.h"
-#include "render/font.h"
-#include "render/offscreen_context.h"
-#include "render/png_io.h"
-#include "render/provenance.h"
-#include "render/sphere_plot.h"
+#if ATLAS_WITH_RENDER
+#include "draw/font.h"
+#include "draw/offscreen_context.h"
+#include "draw/png_io.h"
+#include "figures/provenance.h"
+#include "figures/sphere_plot.h"
+#endif
 
 namespace atlas::cli {
 namespace {
@@ -81,6 +83,7 @@ void PrintIndicators(const IndicatorReport& r) {
 // energy (the directions Γ of the permanent rotations, SPEC §2.2).
 void PlotPoissonSphere(const std::string& path, const Body& body, const State& x0,
                        const std::vector<Vec3>& gamma) {
+#if ATLAS_WITH_RENDER
   SpherePlotData data;
   data.gamma = gamma;
   StaudeOptions staude;
@@ -98,9 +101,15 @@ void PlotPoissonSphere(const std::string& path, const Body& body, const State& x
   const Font font;
   WritePngAtomically(path, RenderPoissonSphere(*context, font, data),
                      ProvenanceText("atlas " ATLAS_VERSION, "none (atlas orbit)"));
+#else
+  (void)path, (void)body, (void)x0, (void)gamma;
+#endif
 }
 
 int RunOrbit(const OrbitArguments& args) {
+  if (!args.plot.empty() && !ATLAS_WITH_RENDER) {
+    throw UsageError("--plot: this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  }
   Body body{ParseVec3(args.inertia, "--inertia"), ParseVec3(args.mu, "--mu")};
   std::string error;
   if (!body.IsValid(&error)) throw UsageError(error);

@@ -5,9 +5,10 @@
 #include <string>
 
 #include "atlas/command.h"
-#include "render/atlas_figure.h"
-#include "render/provenance.h"
-#include "render/render_error.h"
+#if ATLAS_WITH_RENDER
+#include "draw/render_error.h"
+#include "figures/atlas_figure.h"
+#include "figures/provenance.h"
 
 namespace atlas::cli {
 namespace {
@@ -61,3 +62,20 @@ Runner AddRenderCommand(CLI::App& app) {
 }
 
 }  // namespace atlas::cli
+
+#else  // built with -DATLAS_RENDER=OFF
+
+namespace atlas::cli {
+
+Runner AddRenderCommand(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "render", "Draw the figures of a finished result (not built: ATLAS_RENDER=OFF)");
+  sub->allow_extras();
+  return []() -> int {
+    throw UsageError("render: this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  };
+}
+
+}  // namespace atlas::cli
+
+#endif

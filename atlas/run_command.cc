@@ -5,8 +5,10 @@
 #include <sstream>
 
 #include "atlas/command.h"
-#include "render/atlas_figure.h"
-#include "render/provenance.h"
+#if ATLAS_WITH_RENDER
+#include "figures/atlas_figure.h"
+#include "figures/provenance.h"
+#endif
 #include "sweep/config.h"
 #include "sweep/mpi_world.h"
 #include "sweep/sweep.h"
@@ -34,6 +36,10 @@ void ParseShard(const std::string& text, int* shard, int* count) {
 }  // namespace
 
 void RenderFinishedResult(const std::string& dir) {
+#if !ATLAS_WITH_RENDER
+  std::fprintf(stderr, "atlas: note: %s: no figures, this atlas was built without rendering\n",
+               dir.c_str());
+#else
   try {
     AtlasRenderOptions options;
     options.metadata = ProvenanceText("atlas " ATLAS_VERSION, ConfigDigestOf(dir));
@@ -42,6 +48,7 @@ void RenderFinishedResult(const std::string& dir) {
     std::fprintf(stderr, "atlas: warning: %s: drawing the figures failed (%s); retry with "
                  "`atlas render %s`\n", dir.c_str(), e.what(), dir.c_str());
   }
+#endif
 }
 
 namespace {

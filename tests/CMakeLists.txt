@@ -1,4 +1,6 @@
 # One GoogleTest executable per library folder, mirroring the source layout.
+# Only the command-line suite (tests/atlas) runs the atlas binary and depends
+# on it; the library suites build and run without it.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -10,13 +12,17 @@ function(atlas_test_suite name)
   add_executable(${name}_tests ${sources})
   target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest_main)
   target_include_directories(${name}_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name}_tests PRIVATE
-    ATLAS_BINARY="$<TARGET_FILE:atlas>" ATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name}_tests atlas)  # the command-line tests run the binary
+  target_compile_definitions(${name}_tests PRIVATE ATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
 endfunction()
 
 atlas_test_suite(core atlas_core Ceres::ceres Boost::headers)
 atlas_test_suite(sweep atlas_sweep)
-atlas_test_suite(render atlas_render)
+if(ATLAS_RENDER)
+  atlas_test_suite(draw atlas_draw)
+  atlas_test_suite(figures atlas_figures atlas_sweep)
+endif()
 atlas_test_suite(atlas nlohmann_json::nlohmann_json)
+target_compile_definitions(atlas_tests PRIVATE ATLAS_BINARY="$<TARGET_FILE:atlas>"
+  ATLAS_WITH_RENDER=$<BOOL:${ATLAS_RENDER}>)
+add_dependencies(atlas_tests atlas)

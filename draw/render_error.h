@@ -1,0 +1,26 @@
+// The one exception type of the rendering library. Everything that can go
+// wrong while drawing a figure — no GL context, a missing font, a glyph the
+// font lacks, a PNG that cannot be written — throws a RenderError whose
+// message names the thing that failed, so that the command line can print it
+// as one line:
+//
+//   try {
+//     atlas::Font font("/no/such/font.ttf");
+//   } catch (const atlas::RenderError& e) {
+//     std::fprintf(stderr, "atlas: error: %s\n", e.what());
+//   }
+#ifndef ATLAS_DRAW_RENDER_ERROR_H_
+#define ATLAS_DRAW_RENDER_ERROR_H_
+
+#include <stdexcept>
+
+namespace atlas {
+
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace atlas
+
+#endif  // ATLAS_DRAW_RENDER_ERROR_H_

@@ -1,0 +1,37 @@
+#include "figures/provenance.h"
+
+#include <fstream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
+
+namespace atlas {
+
+std::string ConfigDigestOf(const std::filesystem::path& result_dir) {
+  std::ifstream in(result_dir / "manifest.json");
+  if (!in) return "unknown (no manifest.json)";
+  try {
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    const auto hash = manifest.find("config_hash");
+    if (hash != manifest.end() && hash->is_string()) return hash->get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+    return "unknown (manifest.json is not JSON)";
+  }
+  return "unknown (manifest.json has no config_hash)";
+}
+
+std::string CommandLine() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!raw.empty() && raw.back() == '\0') raw.pop_back();
+  for (char& c : raw) {
+    if (c == '\0') c = ' ';
+  }
+  return raw.empty() ? "atlas" : raw;
+}
+
+std::vector<PngText> ProvenanceText(const std::string& software, const std::string& config_digest) {
+  return {{"Software", software}, {"Config digest", config_digest}, {"Command line", CommandLine()}};
+}
+
+}  // namespace atlas
