@@ -12,37 +12,41 @@ constexpr std::array<Invariant, 7> kAll = {
     Invariant::kEuler,    Invariant::kLagrange,     Invariant::kKovalevskaya,
     Invariant::kGoryachevChaplygin};
 
-bool Near(double a, double b, double tolerance) {
-  return std::abs(a - b) <= tolerance * std::max(std::abs(a), std::abs(b));
+// The frame `invariant` is evaluated in for this body: its case's frame if the
+// body is that case, else the body frame with c = μ1 (μ3 for Lagrange).
+CaseFrame EvaluationFrame(Invariant invariant, const Body& body, double tolerance) {
+  if (auto frame = FindCaseFrame(CaseOf(invariant), body, tolerance)) return *frame;
+  CaseFrame frame;
+  frame.inertia_3 = body.inertia[2];
+  frame.mu_on_axis = invariant == Invariant::kLagrange ? body.mu[2] : body.mu[0];
+  return frame;
 }
 
-// I1 = I2 = k·I3.
-bool EquatorialRatio(const Vec3& I, double k, double tolerance) {
-  return Near(I[0], I[1], tolerance) && Near(I[0], k * I[2], tolerance);
-}
-
-bool MuIsZero(const Body& body) { return body.mu.isZero(0.0); }
-
-// μ ∥ e_axis, and not zero.
-bool MuAlong(const Body& body, int axis, double tolerance) {
-  const double norm = body.mu.norm();
-  if (norm == 0) return false;
-  for (int i = 0; i < 3; ++i) {
-    if (i != axis && std::abs(body.mu[i]) > tolerance * norm) return false;
+double EvaluateInFrame(Invariant invariant, const Body& body, const CaseFrame& frame,
+                       const State& x) {
+  const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
+  const Vec3 m = body.inertia.cwiseProduct(omega);
+  switch (invariant) {
+    case Invariant::kEnergy: return Energy(body, x.data());
+    case Invariant::kCasimir: return gamma.squaredNorm();
+    case Invariant::kArea: return m.dot(gamma);
+    case Invariant::kEuler: return m.squaredNorm();
+    default: break;
   }
-  return true;
-}
-
-bool IsKovalevskaya(const Body& body, double tolerance) {
-  return EquatorialRatio(body.inertia, 2.0, tolerance) && MuAlong(body, 0, tolerance);
-}
-
-bool IsGoryachevChaplyginBody(const Body& body, double tolerance) {
-  return EquatorialRatio(body.inertia, 4.0, tolerance) && MuAlong(body, 0, tolerance);
-}
-
-bool IsLagrange(const Body& body, double tolerance) {
-  return Near(body.inertia[0], body.inertia[1], tolerance) && MuAlong(body, 2, tolerance);
+  const Vec3 w = frame.rotation * omega, g = frame.rotation * gamma;
+  const double c_over_i3 = frame.mu_on_axis / frame.inertia_3;
+  switch (invariant) {
+    case Invariant::kLagrange: return w[2];
+    case Invariant::kKovalevskaya: {
+      // ξ = (ω1 + iω2)² + (c/I3)(γ1 + iγ2); the integral is |ξ|².
+      const double re = w[0] * w[0] - w[1] * w[1] + c_over_i3 * g[0];
+      const double im = 2 * w[0] * w[1] + c_over_i3 * g[1];
+      return re * re + im * im;
+    }
+    case Invariant::kGoryachevChaplygin:
+      return w[2] * (w[0] * w[0] + w[1] * w[1]) + c_over_i3 * w[0] * g[2];
+    default: return 0;
+  }
 }
 
 }  // namespace
@@ -62,27 +66,19 @@ std::string_view InvariantName(Invariant invariant) {
   return "?";
 }
 
-double EvaluateInvariant(Invariant invariant, const Body& body, const State& x) {
-  const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
-  const Vec3 m = body.inertia.cwiseProduct(omega);
-  const double c_over_i3 = body.mu[0] / body.inertia[2];
+IntegrableCase CaseOf(Invariant invariant) {
   switch (invariant) {
-    case Invariant::kEnergy: return Energy(body, x.data());
-    case Invariant::kCasimir: return gamma.squaredNorm();
-    case Invariant::kArea: return m.dot(gamma);
-    case Invariant::kEuler: return m.squaredNorm();
-    case Invariant::kLagrange: return omega[2];
-    case Invariant::kKovalevskaya: {
-      // ξ = (ω1 + iω2)² + (c/I3)(γ1 + iγ2); the integral is |ξ|².
-      const double re = omega[0] * omega[0] - omega[1] * omega[1] + c_over_i3 * gamma[0];
-      const double im = 2 * omega[0] * omega[1] + c_over_i3 * gamma[1];
-      return re * re + im * im;
-    }
-    case Invariant::kGoryachevChaplygin:
-      return omega[2] * (omega[0] * omega[0] + omega[1] * omega[1]) +
-             c_over_i3 * omega[0] * gamma[2];
+    case Invariant::kEuler: return IntegrableCase::kEuler;
+    case Invariant::kLagrange: return IntegrableCase::kLagrange;
+    case Invariant::kKovalevskaya: return IntegrableCase::kKovalevskaya;
+    case Invariant::kGoryachevChaplygin: return IntegrableCase::kGoryachevChaplygin;
+    default: return IntegrableCase::kGeneric;
   }
-  return 0;
+}
+
+double EvaluateInvariant(Invariant invariant, const Body& body, const State& x,
+                         double tolerance) {
+  return EvaluateInFrame(invariant, body, EvaluationFrame(invariant, body, tolerance), x);
 }
 
 bool InvariantHolds(Invariant invariant, const Body& body, const State& x, double tolerance) {
@@ -90,14 +86,15 @@ bool InvariantHolds(Invariant invariant, const Body& body, const State& x, doubl
     case Invariant::kEnergy:
     case Invariant::kCasimir:
     case Invariant::kArea: return true;
-    case Invariant::kEuler: return MuIsZero(body);
-    case Invariant::kLagrange: return IsLagrange(body, tolerance);
-    case Invariant::kKovalevskaya: return IsKovalevskaya(body, tolerance);
+    case Invariant::kEuler: return body.mu.isZero(0.0);
+    case Invariant::kLagrange:
+    case Invariant::kKovalevskaya:
+      return FindCaseFrame(CaseOf(invariant), body, tolerance).has_value();
     case Invariant::kGoryachevChaplygin: {
-      // d/dt of the G–C quantity is (c/I1) ω2 ⟨IΩ,Γ⟩: it needs area 0.
+      // d/dt of the G–C quantity is (c/I1) ω2 ⟨IΩ,Γ⟩ (case frame): it needs area 0.
       const Vec3 m = body.inertia.cwiseProduct(x.head<3>());
       const double area = m.dot(x.tail<3>());
-      return IsGoryachevChaplyginBody(body, tolerance) &&
+      return FindCaseFrame(IntegrableCase::kGoryachevChaplygin, body, tolerance).has_value() &&
              std::abs(area) <= tolerance * std::max(1.0, m.norm());
     }
   }
@@ -112,27 +109,19 @@ std::vector<Invariant> HoldingInvariants(const Body& body, const State& x, doubl
   return holding;
 }
 
-std::string_view Regime(const Body& body, double tolerance) {
-  const Vec3& I = body.inertia;
-  if (Near(I[0], I[1], tolerance) && Near(I[1], I[2], tolerance)) return "spherical";
-  if (MuIsZero(body)) return "euler";
-  if (IsKovalevskaya(body, tolerance)) return "kovalevskaya";
-  if (IsGoryachevChaplyginBody(body, tolerance)) return "goryachev_chaplygin";
-  if (IsLagrange(body, tolerance)) return "lagrange";
-  return "generic";
-}
-
 InvariantMonitor::InvariantMonitor(const Body& body, const State& x0, double tolerance)
     : body_(body) {
   for (Invariant invariant : HoldingInvariants(body, x0, tolerance)) {
-    const double value = EvaluateInvariant(invariant, body, x0);
+    frames_.push_back(EvaluationFrame(invariant, body, tolerance));
+    const double value = EvaluateInFrame(invariant, body, frames_.back(), x0);
     tracks_.push_back({invariant, value, value, 0.0});
   }
 }
 
 void InvariantMonitor::Observe(const State& x) {
-  for (Track& track : tracks_) {
-    track.final = EvaluateInvariant(track.invariant, body_, x);
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    Track& track = tracks_[k];
+    track.final = EvaluateInFrame(track.invariant, body_, frames_[k], x);
     track.max_abs_drift = std::max(track.max_abs_drift, std::abs(track.final - track.initial));
   }
 }

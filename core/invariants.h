@@ -1,6 +1,11 @@
-// First integrals of the uncontrolled Euler–Poisson flow and recognition of
-// the integrable cases (SPEC §1). Each invariant is reported only where it
-// holds; the ratios of the moments are compared with a relative tolerance.
+// First integrals of the uncontrolled Euler–Poisson flow. Each invariant is
+// reported only where it holds; the integrable cases behind the last four are
+// recognised in every assignment of the body axes (core/integrable_cases.h),
+// and their integrals are evaluated in the case's own frame, where the
+// symmetry axis is e3 and μ lies on e1 (Kovalevskaya, Goryachev–Chaplygin)
+// or e3 (Lagrange). So the body (6, 6, 3) with μ = (0, 2, 0) is a
+// Kovalevskaya top whose integral is |(ω1'+iω2')² + (2/3)(γ1'+iγ2')|² with
+// ω' = (ω2, −ω1, ω3), the body frame turned by −90° about e3.
 //
 //   auto names = atlas::HoldingInvariants(body, x);   // {"energy", ...}
 //   double k = atlas::EvaluateInvariant(atlas::Invariant::kKovalevskaya, body, x);
@@ -11,27 +16,35 @@
 #include <string_view>
 #include <vector>
 
+#include "core/integrable_cases.h"
 #include "core/model.h"
 
 namespace atlas {
-
-inline constexpr double kDefaultCaseTolerance = 1e-9;
 
 enum class Invariant {
   kEnergy,             // H = ½⟨IΩ,Ω⟩ − ⟨μ,Γ⟩, always
   kCasimir,            // ⟨Γ,Γ⟩, always
   kArea,               // ⟨IΩ,Γ⟩, always
   kEuler,              // ⟨IΩ,IΩ⟩, μ = 0
+  // In the case frame (primes dropped), with c = μ's component on e1:
   kLagrange,           // ω3, I1 = I2 and μ ∥ e3
   kKovalevskaya,       // |(ω1+iω2)² + (c/I3)(γ1+iγ2)|², I1 = I2 = 2I3, μ = (c,0,0)
   kGoryachevChaplygin  // ω3(ω1²+ω2²) + (c/I3)ω1γ3, I1 = I2 = 4I3, μ = (c,0,0), area 0
 };
 
+// The integrable case whose integral `invariant` is (kGeneric for energy,
+// casimir and area, kEuler for euler).
+IntegrableCase CaseOf(Invariant invariant);
+
 // Every invariant, in the order of SPEC §1.
 std::span<const Invariant> AllInvariants();
 std::string_view InvariantName(Invariant invariant);
 
-double EvaluateInvariant(Invariant invariant, const Body& body, const State& x);
+// The invariant's value at x: for lagrange, kovalevskaya and
+// goryachev_chaplygin in the frame of that case if the body is it
+// (FindCaseFrame), else in the body frame as written above.
+double EvaluateInvariant(Invariant invariant, const Body& body, const State& x,
+                         double tolerance = kDefaultCaseTolerance);
 
 // True where the invariant is a first integral of this body; the
 // Goryachev–Chaplygin one also needs area 0 on this orbit (`x`), judged with
@@ -40,12 +53,6 @@ bool InvariantHolds(Invariant invariant, const Body& body, const State& x,
                     double tolerance = kDefaultCaseTolerance);
 std::vector<Invariant> HoldingInvariants(const Body& body, const State& x,
                                          double tolerance = kDefaultCaseTolerance);
-
-// The body's regime: "spherical" (I1 = I2 = I3), "euler" (μ = 0),
-// "kovalevskaya", "goryachev_chaplygin", "lagrange" (cases of SPEC §1), else
-// "generic". An integrable case names the body with its μ; "physical" is a
-// separate question (IsPhysical).
-std::string_view Regime(const Body& body, double tolerance = kDefaultCaseTolerance);
 
 // Follows every invariant that holds at x0 along an orbit: its initial and
 // latest value and the largest |value − initial| seen.
@@ -64,6 +71,7 @@ class InvariantMonitor {
  private:
   const Body& body_;
   std::vector<Track> tracks_;
+  std::vector<CaseFrame> frames_;  // per track: the frame its integral is evaluated in
 };
 
 // Real bodies satisfy the triangle inequality I_i ≤ I_j + I_k.

@@ -56,6 +56,30 @@ TEST(OrbitCli, JsonReportsExactlyTheHoldingInvariants) {
   EXPECT_EQ(out["final_state"]["gamma"].size(), 3u);
 }
 
+TEST(OrbitCli, RecognisesCasesInPermutedAxesAndConservesTheirIntegrals) {
+  // Kovalevskaya with the symmetry axis on e1: I2 = I3 = 2I1 and μ in the
+  // e2–e3 plane; and Lagrange with the symmetry axis on e2: I1 = I3, μ ∥ e2.
+  // Each is recognised, and its integral (evaluated in the case's own
+  // frame) is conserved by the 6th-order splitting at dt = 0.005 over T = 20
+  // to ~1e-12 (1e-9 bound as above); in the body frame neither formula is.
+  struct Case {
+    const char* arguments;
+    const char* regime;
+  };
+  for (const Case& c : {Case{"--inertia 1.5,3,3 --mu 0,0.9,-1.2", "kovalevskaya"},
+                        Case{"--inertia 2.5,1.2,2.5 --mu 0,-0.8,0", "lagrange"}}) {
+    const Result r = RunAtlas(std::string("orbit ") + c.arguments +
+                              " --omega 0.3,-0.4,0.5 --gamma 0.48,0.6,0.64 --time 20"
+                              " --integrator lie_poisson6 --dt 0.005 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto out = nlohmann::json::parse(r.out);
+    EXPECT_EQ(out["regime"], c.regime) << c.arguments;
+    ASSERT_TRUE(out["invariants"].contains(c.regime)) << c.arguments;
+    EXPECT_LT(out["invariants"][c.regime]["max_abs_drift"].get<double>(), 1e-9) << c.arguments;
+    EXPECT_EQ(out["invariants"].size(), 4u) << c.arguments;  // energy, casimir, area and it
+  }
+}
+
 TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
   const std::string png = TempPath("orbit_plot.png");
   const Result r = RunAtlas(
