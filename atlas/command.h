@@ -37,6 +37,7 @@ Runner AddMergeCommand(CLI::App& app);
 Runner AddRenderCommand(CLI::App& app);
 Runner AddFiguresCommand(CLI::App& app);
 Runner AddControlCommand(CLI::App& app);
+Runner AddSchemaCommand(CLI::App& app);
 
 // Draws atlas.png and the per-panel PNGs of a finished result (run, merge),
 // with the provenance text chunks. A failure is a warning, not an error:

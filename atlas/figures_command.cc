@@ -14,6 +14,7 @@
 #include "figures/paper_figures.h"
 #include "figures/provenance.h"
 #include "sweep/config.h"
+#include "sweep/result.h"
 #include "sweep/sweep.h"
 #include "sweep/tiles.h"
 
@@ -66,9 +67,10 @@ std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
 int RunFigures(const FiguresArguments& args) {
   const std::filesystem::path out(args.out);
   std::filesystem::create_directories(out);
-  if (!args.from.empty() &&
-      !std::filesystem::exists(std::filesystem::path(args.from) / "atlas.csv")) {
-    throw UsageError("--from: '" + args.from + "' holds no atlas.csv");
+  if (!args.from.empty()) {
+    VerifiedResult verified;
+    std::string problem;
+    if (!VerifyResult(args.from, &verified, &problem)) throw UsageError("--from: " + problem);
   }
   WriteFileAtomically((out / "table_a7.md").string(), TableA7Markdown());
   WriteFileAtomically((out / "table_a7.tex").string(), TableA7Latex());
@@ -76,7 +78,7 @@ int RunFigures(const FiguresArguments& args) {
   const std::filesystem::path result =
       args.from.empty() ? RunFigure1Sweep(out / "figure1_sweep") : std::filesystem::path(args.from);
   try {
-    const std::vector<AtlasPanelData> panels = ReadAtlasCsv(result / "atlas.csv");
+    const std::vector<AtlasPanelData> panels = ReadAtlasResult(result);
     const AtlasPanelData& panel = panels.front();
     const auto mle = panel.layers.find("mle_mean");
     if (mle == panel.layers.end()) {

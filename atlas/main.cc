@@ -72,6 +72,7 @@ int Main(int argc, char** argv) {
   add(AddRenderCommand);
   add(AddFiguresCommand);
   add(AddControlCommand);
+  add(AddSchemaCommand);
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,5 @@
-// atlas render DIR: redraw the atlas figures of a finished result from its
-// atlas.csv, without recomputing anything.
+// atlas render DIR: redraw the atlas figures of a finished result, verified
+// against its manifest, without recomputing anything.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -24,9 +24,9 @@ int RunRender(const RenderArguments& args) {
   if (!std::filesystem::is_directory(dir)) {
     throw UsageError("render: '" + args.dir + "' is not a directory");
   }
-  if (!std::filesystem::exists(dir / "atlas.csv")) {
-    throw UsageError("render: '" + (dir / "atlas.csv").string() +
-                     "' is missing (run `atlas run --out " + args.dir + "` first)");
+  if (!std::filesystem::exists(dir / "manifest.json")) {
+    throw UsageError("render: '" + args.dir + "' holds no finished result (no manifest.json; run " +
+                     "`atlas run --out " + args.dir + "` first)");
   }
   AtlasRenderOptions options;
   options.columns = args.columns;
@@ -54,7 +54,7 @@ int RunRender(const RenderArguments& args) {
 Runner AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArguments>();
   CLI::App* sub = app.add_subcommand("render", "Draw the figures of a finished result");
-  sub->add_option("DIR", args->dir, "Result directory holding atlas.csv")->required();
+  sub->add_option("DIR", args->dir, "Finished result directory (atlas.csv, manifest.json)")->required();
   sub->add_option("--columns", args->columns, "Panels per row of atlas.png")->capture_default_str();
   sub->add_option("--width", args->width, "Width of one panel in pixels")->capture_default_str();
   sub->add_option("--height", args->height, "Height of one panel in pixels")->capture_default_str();

@@ -1,15 +1,15 @@
-// The atlas figure from a finished result: reads DIR/atlas.csv (the columns
-// of SPEC §5) and draws one panel per layer and per μ panel — maximal
+// The atlas figure from a finished result: reads DIR through the sweep's
+// typed, verified result (sweep/result.h LoadResult) and draws one panel per layer and per μ panel — maximal
 // Lyapunov exponent, chaotic fraction, MEGNO, RQA determinism, stable
 // Staude rotations and the Milnor scalar curvature (diverging, its sign
 // change being the Ricci-signature boundary) — as DIR/panels/<layer>_<panel>.png
 // and all of them in a grid as DIR/atlas.png. Nothing is recomputed.
 //
-// The status column is a ';'-separated list of reasons. A reason "<group>:off"
-// or "<group>:not_built" says that a layer group was not computed (its
-// panels are left out); any other reason (a blow-up, samples off the energy
-// surface, …) marks the cell failed in the dynamical layers, drawn in the
-// failed colour. A non-finite value in a computed layer is a failure too.
+// The status column's bits say which layer groups were switched off (their
+// panels are left out when off in every cell); any other reason (a blow-up,
+// samples off the energy surface, …) marks the cell failed in the dynamical
+// layers, drawn in the failed colour. A non-finite value in a computed layer
+// is a failure too.
 //
 //   atlas::AtlasRenderOptions options;
 //   options.metadata = {{"Software", "atlas 0.1.0"}, {"Command line", "atlas render out"}};
@@ -27,6 +27,7 @@
 #include "core/model.h"
 #include "figures/panel.h"
 #include "draw/png_io.h"
+#include "sweep/result.h"
 
 namespace atlas {
 
@@ -45,18 +46,18 @@ struct AtlasLayer {
 // The layers in the order they are drawn.
 std::span<const AtlasLayer> AtlasLayers();
 
-// The columns atlas.csv must have (SPEC §5), in order.
-std::span<const std::string_view> AtlasCsvColumns();
-
 struct AtlasPanelData {
   int panel = 0;
   Vec3 mu = Vec3::Zero();
   std::map<std::string, ScalarField, std::less<>> layers;  // by column; computed layers only
 };
 
-// Reads atlas.csv; throws RenderError naming the file, the line and the
-// column for a missing column, a malformed number or an inconsistent grid.
-std::vector<AtlasPanelData> ReadAtlasCsv(const std::filesystem::path& csv);
+// The drawable layers of each panel of a result.
+std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result);
+
+// LoadResult(dir) and AtlasPanels; a result that is missing or fails its
+// verification is a RenderError with LoadResult's one-line reason.
+std::vector<AtlasPanelData> ReadAtlasResult(const std::filesystem::path& dir);
 
 struct AtlasRenderOptions {
   PanelOptions panel;
@@ -69,7 +70,7 @@ struct AtlasRenderSummary {
   std::vector<std::string> skipped_layers;     // not computed in this result
 };
 
-// Renders DIR/atlas.csv into DIR/atlas.png and DIR/panels/. Throws
+// Renders the result in DIR into DIR/atlas.png and DIR/panels/. Throws
 // RenderError; files already written stay whole (each PNG is atomic).
 AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
                                         const AtlasRenderOptions& options = {});

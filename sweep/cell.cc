@@ -1,7 +1,9 @@
 #include "sweep/cell.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/indicators.h"
 #include "core/integrator.h"
@@ -21,15 +23,6 @@ constexpr int kMaxDrawAttempts = 10000;
 double Centre(const std::array<double, 2>& range, int n, int k) {
   if (n == 1) return 0.5 * (range[0] + range[1]);
   return range[0] + (range[1] - range[0]) * k / (n - 1);
-}
-
-void AppendStatus(std::string* status, const std::string& reason) {
-  if (!status->empty()) *status += ';';
-  *status += reason;
-}
-
-std::string Ratio(int part, int whole) {
-  return std::to_string(part) + "/" + std::to_string(whole);
 }
 
 }  // namespace
@@ -94,7 +87,7 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
 
 // The per-thread engines: built once, re-initialised per orbit.
 struct CellEvaluator::Engines {
-  std::unique_ptr<Integrator> integrator;      // drift-only orbits (indicators off)
+  std::unique_ptr<Integrator> integrator;       // drift-only orbits (indicators off)
   std::unique_ptr<IndicatorEngine> indicators;  // owns its own integrator
 };
 
@@ -118,24 +111,25 @@ CellEvaluator::~CellEvaluator() = default;
 CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
   const SweepConfig& c = config_;
   const Body body = CellBody(c, panel, i, j);
-  CellResult cell;
-  cell.panel = panel;
-  cell.mu = body.mu;
-  cell.i = i;
-  cell.j = j;
-  cell.x = GridX(c, i);
-  cell.y = GridY(c, j);
-  std::string status;
+  CellResult cell(c.samples);
+  cell.Set(Col("panel"), panel);
+  for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, body.mu[k]);
+  cell.Set(Col("i"), i);
+  cell.Set(Col("j"), j);
+  cell.Set(Col("x"), GridX(c, i));
+  cell.Set(Col("y"), GridY(c, j));
+  int status = 0;
+  auto flag = [&status](std::string_view reason) { status |= FlagBit(Col("status"), reason); };
 
   // The analytic layers: exact functions of I and μ.
-  cell.physical = IsPhysical(body.inertia);
-  cell.regime = std::string(Regime(body));
+  cell.Set(Col("physical"), IsPhysical(body.inertia) ? 1 : 0);
+  cell.Set(Col("regime"), CategoryCode(Col("regime"), Regime(body)));
   if (c.analytic_layer) {
     const MilnorCurvature milnor = ComputeMilnorCurvature(body.inertia);
-    cell.ricci = milnor.ricci;
-    cell.scalar_curvature = milnor.scalar;
+    for (int k = 0; k < 3; ++k) cell.Set(Col("ricci"), k, milnor.ricci[k]);
+    cell.Set(Col("scalar_curvature"), milnor.scalar);
   } else {
-    AppendStatus(&status, "analytic:off");
+    flag("analytic_off");
   }
 
   // The balance layer: every Staude rotation at the ensemble's energy.
@@ -144,121 +138,160 @@ CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
     options.num_starts = c.balance_starts;
     options.seed = c.seed;
     const StaudeSearch found = StaudeRotationsAtEnergy(body, c.energy, options);
-    cell.n_staude = cell.n_staude_stable = 0;
+    int rotations = 0, stable = 0;
     for (const StaudeRotation& rotation : found.rotations) {
       if (rotation.equilibrium) continue;
-      ++cell.n_staude;
-      if (rotation.spectrum.stable) ++cell.n_staude_stable;
+      ++rotations;
+      if (rotation.spectrum.stable) ++stable;
     }
-    if (!found.consistent) {
-      AppendStatus(&status, "balance:unmatched_starts=" + std::to_string(found.multistart_unmatched));
-    }
+    cell.Set(Col("n_staude"), rotations);
+    cell.Set(Col("n_staude_stable"), stable);
+    cell.Set(Col("balance_unmatched_starts"), found.multistart_unmatched);
+    if (!found.consistent) flag("balance_unmatched_starts");
   } else {
-    AppendStatus(&status, "balance:off");
+    flag("balance_off");
   }
+  if (!c.indicator_layer) flag("indicators_off");
+  cell.Set(Col("status"), status);
 
-  // The ensemble: one pass per orbit gives the indicators, and the observer
-  // the energy drift, in the same integration.
-  int valid = 0, blown_up = 0, off_surface = 0, chaotic = 0;
-  double worst_drift = 0.0, mle = 0.0, megno = 0.0, fli = 0.0, det = 0.0, lam = 0.0;
-  const double h = c.energy;
-  for (int sample = 0; sample < c.samples; ++sample) {
-    const std::optional<State> x0 = DrawSample(c, body, i, j, sample);
-    if (!x0) {
-      ++off_surface;
-      continue;
-    }
-    double drift = 0.0;
-    bool finite = true;
-    StepObserver observer = [&](const Orbit& o, double) {
-      const double e = Energy(body, o.x.data());
-      if (!std::isfinite(e)) finite = false;
-      drift = std::fmax(drift, std::fabs(e - h));
-    };
-    bool orbit_ok = true;
-    if (engines_->indicators) {
-      const IndicatorReport report = engines_->indicators->Run(body, *x0, &observer);
-      orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
-                 std::isfinite(report.fli);
-      if (orbit_ok && finite && drift <= c.blowup_energy_drift) {
-        mle += report.mle;
-        megno += report.megno;
-        fli += report.fli;
-        det += report.rqa.det;
-        lam += report.rqa.lam;
-        if (report.mle > c.chaos_threshold) ++chaotic;
-      }
-    } else {
-      Orbit orbit(*x0);
-      engines_->integrator->Reset();
-      engines_->integrator->Advance(body, orbit, c.time, &observer);
-      orbit_ok = orbit.x.allFinite();
-    }
-    if (!orbit_ok || !finite || !(drift <= c.blowup_energy_drift)) {
-      ++blown_up;
-      continue;
-    }
-    ++valid;
-    worst_drift = std::fmax(worst_drift, drift);
-  }
-  if (valid > 0) {
-    cell.energy_drift_max = worst_drift;
-    if (engines_->indicators) {
-      cell.mle_mean = mle / valid;
-      cell.megno_mean = megno / valid;
-      cell.fli_mean = fli / valid;
-      cell.rqa_det = det / valid;
-      cell.rqa_lam = lam / valid;
-      cell.chaotic_fraction = static_cast<double>(chaotic) / valid;
-    }
-  }
-  if (!c.indicator_layer) AppendStatus(&status, "indicators:off");
-  if (blown_up > 0) AppendStatus(&status, "blowup:" + Ratio(blown_up, c.samples));
-  if (off_surface > 0) AppendStatus(&status, "off_surface:" + Ratio(off_surface, c.samples));
-  cell.status = status.empty() ? "ok" : status;
+  for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, i, j, sample, &cell);
+  SummarizeEnsemble(c, &cell);
   return cell;
 }
 
-std::string CsvHeader() {
-  return "panel,mu_1,mu_2,mu_3,i,j,x,y,physical,regime,ricci_1,ricci_2,ricci_3,scalar_curvature,"
-         "n_staude,n_staude_stable,mle_mean,chaotic_fraction,megno_mean,fli_mean,rqa_det,rqa_lam,"
-         "energy_drift_max,status";
+void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell) {
+  const SweepConfig& c = config_;
+  auto set_status = [&](std::string_view status) {
+    cell->SetSample(Col("sample_status"), sample, CategoryCode(Col("sample_status"), status));
+  };
+  const std::optional<State> x0 = DrawSample(c, body, i, j, sample);
+  if (!x0) {
+    set_status("off_surface");
+    return;
+  }
+  for (int k = 0; k < 3; ++k) {
+    cell->SetSample(Col("omega_0"), sample, k, (*x0)[k]);
+    cell->SetSample(Col("gamma_0"), sample, k, (*x0)[3 + k]);
+  }
+  // One pass per orbit gives the indicators, and the observer the energy
+  // drift, in the same integration.
+  double drift = 0.0;
+  bool finite = true;
+  const double h = c.energy;
+  StepObserver observer = [&](const Orbit& o, double) {
+    const double e = Energy(body, o.x.data());
+    if (!std::isfinite(e)) finite = false;
+    drift = std::fmax(drift, std::fabs(e - h));
+  };
+  bool orbit_ok = true;
+  IndicatorReport report;
+  if (engines_->indicators) {
+    report = engines_->indicators->Run(body, *x0, &observer);
+    orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
+               std::isfinite(report.fli);
+  } else {
+    Orbit orbit(*x0);
+    engines_->integrator->Reset();
+    engines_->integrator->Advance(body, orbit, c.time, &observer);
+    orbit_ok = orbit.x.allFinite();
+  }
+  cell->SetSample(Col("sample_energy_drift"), sample,
+                  finite ? drift : std::numeric_limits<double>::quiet_NaN());
+  if (!orbit_ok || !finite || !(drift <= c.blowup_energy_drift)) {
+    set_status("blowup");
+    return;
+  }
+  set_status("ok");
+  if (engines_->indicators) {
+    cell->SetSample(Col("sample_mle"), sample, report.mle);
+    cell->SetSample(Col("sample_fli"), sample, report.fli);
+    cell->SetSample(Col("sample_megno"), sample, report.megno);
+    cell->SetSample(Col("sample_rqa_det"), sample, report.rqa.det);
+    cell->SetSample(Col("sample_rqa_lam"), sample, report.rqa.lam);
+  }
 }
 
-std::string FormatCsvRow(const CellResult& cell) {
-  std::string row;
-  auto number = [&row](double value) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g,", value);
-    row += text;
-  };
-  auto integer = [&row](long long value) { row += std::to_string(value) + ","; };
-  auto count = [&row](int value) { row += value < 0 ? std::string("nan,") : std::to_string(value) + ","; };
-  integer(cell.panel);
-  number(cell.mu[0]);
-  number(cell.mu[1]);
-  number(cell.mu[2]);
-  integer(cell.i);
-  integer(cell.j);
-  number(cell.x);
-  number(cell.y);
-  integer(cell.physical ? 1 : 0);
-  row += cell.regime + ",";
-  number(cell.ricci[0]);
-  number(cell.ricci[1]);
-  number(cell.ricci[2]);
-  number(cell.scalar_curvature);
-  count(cell.n_staude);
-  count(cell.n_staude_stable);
-  number(cell.mle_mean);
-  number(cell.chaotic_fraction);
-  number(cell.megno_mean);
-  number(cell.fli_mean);
-  number(cell.rqa_det);
-  number(cell.rqa_lam);
-  number(cell.energy_drift_max);
-  row += cell.status;
-  return row;
+namespace {
+
+// numpy's linear quantile (its _lerp included, which takes the upper end
+// for t ≥ 1/2), so that xarray's ds.X.quantile(q, "sample") gives the same.
+double Quantile(const std::vector<double>& sorted, double q) {
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  const double t = position - static_cast<double>(below);
+  const double a = sorted[below], b = sorted[above], diff = b - a;
+  return t >= 0.5 ? b - diff * (1 - t) : a + diff * t;
+}
+
+// An indicator: its per-sample column, the column of its mean and those of
+// its spread.
+struct Reduction {
+  ColumnId sample, mean, std, q1, median, q3;
+};
+constexpr Reduction kReductions[] = {
+    {Col("sample_mle"), Col("mle_mean"), Col("mle_std"), Col("mle_q1"), Col("mle_median"),
+     Col("mle_q3")},
+    {Col("sample_megno"), Col("megno_mean"), Col("megno_std"), Col("megno_q1"), Col("megno_median"),
+     Col("megno_q3")},
+    {Col("sample_fli"), Col("fli_mean"), Col("fli_std"), Col("fli_q1"), Col("fli_median"),
+     Col("fli_q3")},
+    {Col("sample_rqa_det"), Col("rqa_det"), Col("rqa_det_std"), Col("rqa_det_q1"),
+     Col("rqa_det_median"), Col("rqa_det_q3")},
+    {Col("sample_rqa_lam"), Col("rqa_lam"), Col("rqa_lam_std"), Col("rqa_lam_q1"),
+     Col("rqa_lam_median"), Col("rqa_lam_q3")},
+};
+
+}  // namespace
+
+void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
+  const int ok_code = CategoryCode(Col("sample_status"), "ok");
+  const int blowup_code = CategoryCode(Col("sample_status"), "blowup");
+  int ok = 0, blown_up = 0, off_surface = 0, chaotic = 0;
+  double worst_drift = 0.0;
+  for (int s = 0; s < cell->samples(); ++s) {
+    const double status = cell->GetSample(Col("sample_status"), s);
+    if (status == ok_code) {
+      ++ok;
+      worst_drift = std::fmax(worst_drift, cell->GetSample(Col("sample_energy_drift"), s));
+      if (cell->GetSample(Col("sample_mle"), s) > config.chaos_threshold) ++chaotic;
+    } else if (status == blowup_code) {
+      ++blown_up;
+    } else {
+      ++off_surface;
+    }
+  }
+  cell->Set(Col("n_ok"), ok);
+  cell->Set(Col("n_blowup"), blown_up);
+  cell->Set(Col("n_off_surface"), off_surface);
+  int status = static_cast<int>(cell->Get(Col("status")));
+  if (blown_up > 0) status |= FlagBit(Col("status"), "blowup");
+  if (off_surface > 0) status |= FlagBit(Col("status"), "off_surface");
+  cell->Set(Col("status"), status);
+  if (ok == 0) return;
+  cell->Set(Col("energy_drift_max"), worst_drift);
+  if (!config.indicator_layer) return;
+  cell->Set(Col("chaotic_fraction"), static_cast<double>(chaotic) / ok);
+
+  std::vector<double> values;
+  for (const Reduction& r : kReductions) {
+    values.clear();
+    double sum = 0.0;
+    for (int s = 0; s < cell->samples(); ++s) {
+      if (cell->GetSample(Col("sample_status"), s) != ok_code) continue;
+      values.push_back(cell->GetSample(r.sample, s));
+      sum += values.back();
+    }
+    const double mean = sum / ok;
+    double squares = 0.0;
+    for (double v : values) squares += (v - mean) * (v - mean);
+    std::sort(values.begin(), values.end());
+    cell->Set(r.mean, mean);
+    cell->Set(r.std, std::sqrt(squares / ok));
+    cell->Set(r.q1, Quantile(values, 0.25));
+    cell->Set(r.median, Quantile(values, 0.5));
+    cell->Set(r.q3, Quantile(values, 0.75));
+  }
 }
 
 std::string LayerState(const SweepConfig& config, const std::string& layer) {

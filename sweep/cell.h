@@ -9,10 +9,15 @@
 //
 //   atlas::CellEvaluator evaluator(config);
 //   atlas::CellResult cell = evaluator.Evaluate(/*panel=*/0, /*i=*/3, /*j=*/5);
+//   double mle = cell.Get(atlas::Col("mle_mean"));
 //   std::string row = atlas::FormatCsvRow(cell);
 //
-// Layers that are not built yet (or switched off in [layers]) leave their
-// columns NaN and say so in `status`.
+// The result is typed by the schema (sweep/result_schema.h). Evaluation is
+// in two steps kept apart: the ensemble's orbits fill the per-sample columns
+// (EvaluateSample, one orbit each), then SummarizeEnsemble reduces them to the
+// per-cell columns (means, spread, counts, status), a pure function of the
+// per-sample values. Layers switched off in [layers] leave their columns
+// missing (NaN) and say so in `status`.
 #ifndef ATLAS_SWEEP_CELL_H_
 #define ATLAS_SWEEP_CELL_H_
 
@@ -23,6 +28,7 @@
 #include "core/indicators.h"
 #include "core/model.h"
 #include "sweep/config.h"
+#include "sweep/result_schema.h"
 
 namespace atlas {
 
@@ -42,28 +48,12 @@ std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int
 // RQA from one trajectory and one tangent vector (not the spectrum).
 IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
 
-struct CellResult {
-  int panel = 0;
-  Vec3 mu = Vec3::Zero();
-  int i = 0, j = 0;
-  double x = 0, y = 0;
-  bool physical = false;
-  std::string regime;
-  Vec3 ricci = Vec3::Constant(kNaN());
-  double scalar_curvature = kNaN();
-  int n_staude = -1;          // −1: layer absent
-  int n_staude_stable = -1;
-  double mle_mean = kNaN();
-  double chaotic_fraction = kNaN();
-  double megno_mean = kNaN();
-  double fli_mean = kNaN();
-  double rqa_det = kNaN();
-  double rqa_lam = kNaN();
-  double energy_drift_max = kNaN();
-  std::string status;  // "ok", or ';'-separated reasons
-
-  static constexpr double kNaN() { return __builtin_nan(""); }
-};
+// The per-cell columns of the ensemble from its per-sample columns: n_ok,
+// n_blowup, n_off_surface, the means (summed in sample order), the chaotic
+// fraction, energy_drift_max, the spread, and the blowup / off_surface bits
+// of the status. Missing where no sample is ok (the indicator columns also
+// where the indicator layer is off).
+void SummarizeEnsemble(const SweepConfig& config, CellResult* cell);
 
 class CellEvaluator {
  public:
@@ -75,15 +65,14 @@ class CellEvaluator {
   CellResult Evaluate(int panel, int i, int j);
 
  private:
+  // Sample s of the cell: its initial condition, status, indicators and
+  // energy drift, into the per-sample columns of `cell`.
+  void EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell);
+
   struct Engines;
   SweepConfig config_;
   std::unique_ptr<Engines> engines_;
 };
-
-// The header row and one row of atlas.csv (SPEC §5 columns, in order);
-// doubles are printed with %.17g so that they read back bit for bit.
-std::string CsvHeader();
-std::string FormatCsvRow(const CellResult& cell);
 
 // Whether each layer is built into this binary ("on", "off", "not built").
 std::string LayerState(const SweepConfig& config, const std::string& layer);

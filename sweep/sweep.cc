@@ -24,6 +24,7 @@
 #include "sweep/cell.h"
 #include "sweep/mpi_world.h"
 #include "sweep/progress.h"
+#include "sweep/result.h"
 #include "sweep/tiles.h"
 
 #ifndef ATLAS_COMPILER_FLAGS
@@ -122,45 +123,41 @@ nlohmann::json LayersJson(const SweepConfig& config) {
           {"indicators", LayerState(config, "indicators")}};
 }
 
-// --- Assembly of atlas.csv from the tiles. ---------------------------------
+// --- Assembly of the result from the tiles. -------------------------------
 
-// Writes atlas.csv from the tiles (found by `tile_path`) band by band, so
-// only one row of tiles is in memory. False with the first bad tile's reason
-// if any is missing or corrupt; nothing is written then.
-bool AssembleCsv(const SweepConfig& config, const std::string& out_dir,
-                 const std::function<std::string(int)>& tile_path, double* cell_seconds,
-                 std::string* problem) {
+// Writes the result files from the tiles (found by `tile_path`) band by
+// band, so only one row of tiles is in memory, then the manifest that
+// `manifest(cell_seconds)` gives, last. False with the first bad tile's
+// reason if any is missing or corrupt; no result is written then.
+bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
+                    const std::function<std::string(int)>& tile_path,
+                    const std::function<nlohmann::json(double)>& manifest, std::string* problem) {
   const TileLayout layout(config);
   const std::uint64_t hash = ConfigHash(config);
-  const std::string path = out_dir + "/atlas.csv";
-  AtomicFile file(path);
-  file.Write(CsvHeader() + "\n");
-  *cell_seconds = 0;
+  ResultWriter writer(out_dir, config);
+  double cell_seconds = 0;
   for (int panel = 0; panel < layout.panels(); ++panel) {
     for (int ty = 0; ty < layout.tiles_y(); ++ty) {
       std::vector<TileData> band(static_cast<std::size_t>(layout.tiles_x()));
       for (int tx = 0; tx < layout.tiles_x(); ++tx) {
         const int t = layout.Index(panel, tx, ty);
         std::string reason;
-        if (!ReadTile(tile_path(t), t, layout.Rect(t), hash, &band[tx], &reason)) {
+        if (!ReadTile(tile_path(t), t, layout.Rect(t), hash, config.samples, &band[tx], &reason)) {
           *problem = "tile " + std::to_string(t) + ": " + reason;
-          return false;  // the AtomicFile removes its temporary
+          return false;  // the writer removes its temporaries
         }
-        *cell_seconds += band[tx].seconds;
+        cell_seconds += band[tx].seconds;
       }
-      std::string text;
       for (int row = 0; row < band[0].rect.nj; ++row) {
         for (const TileData& tile : band) {
           for (int col = 0; col < tile.rect.ni; ++col) {
-            text += tile.rows[static_cast<std::size_t>(row * tile.rect.ni + col)];
-            text += '\n';
+            writer.Append(tile.cells[static_cast<std::size_t>(row * tile.rect.ni + col)]);
           }
         }
       }
-      file.Write(text);
     }
   }
-  file.Commit();
+  writer.Commit(manifest(cell_seconds));
   return true;
 }
 
@@ -174,16 +171,16 @@ void Say(const World& world, const std::string& line) {
   if (world.IsRoot()) std::fprintf(stderr, "atlas: %s\n", line.c_str());
 }
 
-// A finished result with this config needs no work.
-bool AlreadyComplete(const std::string& dir, std::uint64_t hash) {
-  std::ifstream manifest_file(dir + "/manifest.json");
-  if (!manifest_file || !fs::exists(dir + "/atlas.csv")) return false;
-  try {
-    const nlohmann::json manifest = nlohmann::json::parse(manifest_file);
-    return manifest.value("config_hash", std::string()) == Hex64(hash);
-  } catch (const std::exception&) {
+// A finished result with this config needs no work; one that fails its
+// verification is said so and computed again.
+bool AlreadyComplete(const World& world, const std::string& dir, std::uint64_t hash) {
+  VerifiedResult result;
+  std::string problem;
+  if (!VerifyResult(dir, &result, &problem)) {
+    if (fs::exists(dir + "/manifest.json")) Say(world, problem + "; computing the result again");
     return false;
   }
+  return result.config_hash == hash;
 }
 
 // OpenMP's default, except that ranks sharing a node share its cores
@@ -250,7 +247,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     if (!options.resume) {
       for (const auto& entry : fs::directory_iterator(dir + "/tiles")) fs::remove(entry.path());
     }
-    if (options.resume && !sharded && AlreadyComplete(dir, hash)) {
+    if (options.resume && !sharded && AlreadyComplete(world, dir, hash)) {
       complete_flag = 1;
     } else {
       // A run that will write the result leaves nothing of an earlier one
@@ -266,7 +263,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       for (int t : shard_tiles) {
         TileData tile;
         std::string reason;
-        if (options.resume && ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, &tile, &reason)) {
+        if (options.resume && ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &reason)) {
           ++summary.tiles_reused;
           continue;
         }
@@ -318,9 +315,10 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     tile.index = t;
     tile.config_hash = hash;
     tile.rect = layout.Rect(t);
+    tile.samples = config.samples;
     for (int j = tile.rect.j0; j < tile.rect.j0 + tile.rect.nj; ++j) {
       for (int i = tile.rect.i0; i < tile.rect.i0 + tile.rect.ni; ++i) {
-        tile.rows.push_back(FormatCsvRow(evaluator.Evaluate(tile.rect.panel, i, j)));
+        tile.cells.push_back(evaluator.Evaluate(tile.rect.panel, i, j));
       }
     }
     tile.seconds = Since(tile_start);
@@ -388,7 +386,6 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   int complete = 0;
   if (world.IsRoot()) {
     std::string problem;
-    double cell_seconds = 0;
     nlohmann::json manifest = BuildInfo(options.version, world);
     manifest["config"] = ConfigJson(config);
     manifest["config_toml"] = CanonicalToml(config);
@@ -405,33 +402,35 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     manifest["started_utc"] = started_utc;
     if (sharded) {
       bool whole = true;
+      double shard_seconds = 0;
       for (int t : shard_tiles) {
         TileData tile;
-        if (!ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, &tile, &problem)) {
+        if (!ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &problem)) {
           problem = "tile " + std::to_string(t) + ": " + problem;
           whole = false;
           break;
         }
-        cell_seconds += tile.seconds;
+        shard_seconds += tile.seconds;
       }
       if (whole) {
         manifest["shard"] = {{"index", options.shard}, {"count", options.shard_count},
                              {"tiles", shard_tiles}};
         manifest["timings"] = {{"wall_seconds", Since(start)},
-                               {"cell_seconds", cell_seconds},
+                               {"cell_seconds", shard_seconds},
                                {"tiles_computed", summary.tiles_computed},
                                {"tiles_reused", summary.tiles_reused}};
         WriteFileAtomically(dir + "/shard.json", manifest.dump(2) + "\n");
         complete = 1;
       }
     } else {
-      if (AssembleCsv(config, dir, [&](int t) { return TilePath(dir, t); }, &cell_seconds,
-                      &problem)) {
+      const auto finish = [&](double seconds) {
         manifest["timings"] = {{"wall_seconds", Since(start)},
-                               {"cell_seconds", cell_seconds},
+                               {"cell_seconds", seconds},
                                {"tiles_computed", summary.tiles_computed},
                                {"tiles_reused", summary.tiles_reused}};
-        WriteFileAtomically(dir + "/manifest.json", manifest.dump(2) + "\n");
+        return manifest;
+      };
+      if (AssembleResult(config, dir, [&](int t) { return TilePath(dir, t); }, finish, &problem)) {
         if (!options.keep_tiles) fs::remove_all(dir + "/tiles");
         complete = 1;
       }
@@ -497,12 +496,19 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     throw std::runtime_error(shard_dirs[0] + "/shard.json: config does not match its hash");
   }
   fs::create_directories(out_dir);
-  double cell_seconds = 0;
-  std::string problem;
-  const bool whole = AssembleCsv(
-      config, out_dir,
-      [&](int t) { return TilePath(dir_of_shard[t % count + 1], t); }, &cell_seconds, &problem);
-  if (!whole) throw std::runtime_error("merge: " + problem);
+  const TileLayout layout(config);
+  const auto tile_path = [&](int t) { return TilePath(dir_of_shard[t % count + 1], t); };
+  // Every tile is checked before anything in out_dir changes: a merge that
+  // fails leaves an earlier result there as it was.
+  for (int t = 0; t < layout.count(); ++t) {
+    TileData tile;
+    std::string reason;
+    if (!ReadTile(tile_path(t), t, layout.Rect(t), ConfigHash(config), config.samples, &tile,
+                  &reason)) {
+      throw std::runtime_error("merge: tile " + std::to_string(t) + " (" + tile_path(t) +
+                               "): " + reason);
+    }
+  }
   World& world = World::Get();
   nlohmann::json manifest = BuildInfo(version, world);
   manifest["config"] = ConfigJson(config);
@@ -512,8 +518,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   manifest["seed"] = config.seed;
   manifest["chaos_threshold"] = config.chaos_threshold;
   manifest["layers"] = LayersJson(config);
-  manifest["cells"] = config.CellCount();
-  manifest["tiles"] = TileLayout(config).count();
+  manifest["tiles"] = layout.count();
   manifest["columns"] = CsvHeader();
   manifest["merged_from"] = nlohmann::json::array();
   double wall = 0;
@@ -528,9 +533,16 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     wall = std::max(wall, shard["timings"].value("wall_seconds", 0.0));
   }
   manifest["shards"] = count;
-  manifest["timings"] = {{"cell_seconds", cell_seconds}, {"longest_shard_wall_seconds", wall}};
-  WriteFileAtomically(out_dir + "/config.toml", CanonicalToml(config));
-  WriteFileAtomically(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  std::string problem;
+  const bool whole = AssembleResult(
+      config, out_dir, tile_path,
+      [&](double cell_seconds) {
+        manifest["timings"] = {{"cell_seconds", cell_seconds},
+                               {"longest_shard_wall_seconds", wall}};
+        return manifest;
+      },
+      &problem);
+  if (!whole) throw std::runtime_error("merge: " + problem);
 }
 
 PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {

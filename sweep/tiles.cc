@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <cinttypes>
 #include <cstdio>
@@ -16,26 +17,10 @@
 namespace atlas {
 namespace {
 
-constexpr std::string_view kMagic = "atlas-tile 1";
+constexpr std::string_view kMagic = "atlas-tile 2";
 
 std::string SystemError(const std::string& what, const std::string& path) {
   return what + " " + path + ": " + std::strerror(errno);
-}
-
-// Splits at '\n'; the text must end with one.
-std::vector<std::string_view> Lines(std::string_view text) {
-  std::vector<std::string_view> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) {
-      lines.push_back(text.substr(start));  // unterminated: a torn write
-      break;
-    }
-    lines.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return lines;
 }
 
 }  // namespace
@@ -61,9 +46,9 @@ TileRect TileLayout::Rect(int tile) const {
   return rect;
 }
 
-std::uint64_t Fnv1a64(std::string_view bytes) {
-  // FNV-1a, 64 bit: offset basis and prime of Fowler, Noll and Vo.
-  std::uint64_t hash = 0xcbf29ce484222325ull;
+std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t hash) {
+  // FNV-1a, 64 bit: offset basis (the default of `hash`) and prime of
+  // Fowler, Noll and Vo.
   for (unsigned char byte : bytes) {
     hash ^= byte;
     hash *= 0x100000001b3ull;
@@ -79,26 +64,49 @@ std::string Hex64(std::uint64_t value) {
 
 std::string TilePath(const std::string& dir, int tile) {
   char name[32];
-  std::snprintf(name, sizeof name, "tile-%06d.csv", tile);
+  std::snprintf(name, sizeof name, "tile-%06d.bin", tile);
   return dir + "/tiles/" + name;
 }
 
+namespace {
+
+constexpr std::size_t kHeaderSize = kMagic.size() + 1 + 8 + 8 + 7 * 4 + 8;
+
+void Put(std::uint64_t bits, int bytes, std::string* out) {
+  for (int k = 0; k < bytes; ++k) out->push_back(static_cast<char>((bits >> (8 * k)) & 0xFF));
+}
+
+std::uint64_t Get(std::string_view bytes, std::size_t* offset, int size) {
+  std::uint64_t bits = 0;
+  for (int k = 0; k < size; ++k) {
+    bits |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[*offset + k])) << (8 * k);
+  }
+  *offset += static_cast<std::size_t>(size);
+  return bits;
+}
+
+std::int32_t GetInt32(std::string_view bytes, std::size_t* offset) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(Get(bytes, offset, 4)));
+}
+
+}  // namespace
+
 std::string SerializeTile(const TileData& tile) {
   const TileRect& r = tile.rect;
-  char seconds[40];
-  std::snprintf(seconds, sizeof seconds, "%.6f", tile.seconds);
-  std::string body = std::string(kMagic) + "\n";
-  body += "config " + Hex64(tile.config_hash) + "\n";
-  body += "tile " + std::to_string(tile.index) + " panel " + std::to_string(r.panel) + " i " +
-          std::to_string(r.i0) + " " + std::to_string(r.ni) + " j " + std::to_string(r.j0) + " " +
-          std::to_string(r.nj) + "\n";
-  body += std::string("seconds ") + seconds + "\n";
-  for (const std::string& row : tile.rows) body += row + "\n";
-  return body + "checksum " + Hex64(Fnv1a64(body)) + "\n";
+  std::string bytes = std::string(kMagic) + "\n";
+  Put(SchemaDigest(), 8, &bytes);
+  Put(tile.config_hash, 8, &bytes);
+  for (int value : {tile.index, r.panel, r.i0, r.ni, r.j0, r.nj, tile.samples}) {
+    Put(static_cast<std::uint32_t>(value), 4, &bytes);
+  }
+  Put(std::bit_cast<std::uint64_t>(tile.seconds), 8, &bytes);
+  for (const CellResult& cell : tile.cells) EncodeCell(cell, &bytes);
+  Put(Fnv1a64(bytes), 8, &bytes);
+  return bytes;
 }
 
 bool ReadTile(const std::string& path, int expected_index, const TileRect& expected_rect,
-              std::uint64_t config_hash, TileData* tile, std::string* reason) {
+              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     *reason = "missing";
@@ -106,43 +114,56 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
   }
   std::stringstream buffer;
   buffer << file.rdbuf();
-  const std::string text = buffer.str();
-  const std::vector<std::string_view> lines = Lines(text);
-  const std::size_t expected_lines = 5 + static_cast<std::size_t>(expected_rect.cells());
-  if (lines.size() != expected_lines || text.empty() || text.back() != '\n') {
-    *reason = "truncated (" + std::to_string(lines.size()) + " lines, expected " +
-              std::to_string(expected_lines) + ")";
+  const std::string bytes = buffer.str();
+  const std::size_t expected_size =
+      kHeaderSize + static_cast<std::size_t>(expected_rect.cells()) * EncodedCellSize(samples) + 8;
+  if (bytes.size() != expected_size) {
+    *reason = "truncated (" + std::to_string(bytes.size()) + " bytes, expected " +
+              std::to_string(expected_size) + ")";
     return false;
   }
-  const std::string_view checksum_line = lines.back();
-  const std::size_t body_size = text.size() - checksum_line.size() - 1;
-  if (checksum_line != "checksum " + Hex64(Fnv1a64(std::string_view(text).substr(0, body_size)))) {
+  std::size_t offset = bytes.size() - 8;
+  const std::uint64_t checksum = Get(bytes, &offset, 8);
+  if (checksum != Fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8))) {
     *reason = "checksum mismatch";
     return false;
   }
-  if (lines[0] != kMagic) {
+  if (std::string_view(bytes).substr(0, kMagic.size() + 1) != std::string(kMagic) + "\n") {
     *reason = "not a tile file";
     return false;
   }
-  if (lines[1] != "config " + Hex64(config_hash)) {
+  offset = kMagic.size() + 1;
+  if (Get(bytes, &offset, 8) != SchemaDigest()) {
+    *reason = "written with another result schema";
+    return false;
+  }
+  if (Get(bytes, &offset, 8) != config_hash) {
     *reason = "written by another configuration";
     return false;
   }
   const TileRect& r = expected_rect;
-  const std::string header = "tile " + std::to_string(expected_index) + " panel " +
-                             std::to_string(r.panel) + " i " + std::to_string(r.i0) + " " +
-                             std::to_string(r.ni) + " j " + std::to_string(r.j0) + " " +
-                             std::to_string(r.nj);
-  if (lines[2] != header) {
-    *reason = "holds another tile";
-    return false;
+  for (int value : {expected_index, r.panel, r.i0, r.ni, r.j0, r.nj, samples}) {
+    if (GetInt32(bytes, &offset) != value) {
+      *reason = "holds another tile";
+      return false;
+    }
   }
   TileData result;
   result.index = expected_index;
   result.config_hash = config_hash;
   result.rect = expected_rect;
-  result.seconds = std::strtod(std::string(lines[3].substr(lines[3].find(' ') + 1)).c_str(), nullptr);
-  for (std::size_t k = 4; k + 1 < lines.size(); ++k) result.rows.emplace_back(lines[k]);
+  result.samples = samples;
+  result.seconds = std::bit_cast<double>(Get(bytes, &offset, 8));
+  result.cells.reserve(static_cast<std::size_t>(r.cells()));
+  for (int k = 0; k < r.cells(); ++k) {
+    CellResult cell;
+    std::string error;
+    if (!DecodeCell(bytes, &offset, samples, &cell, &error)) {
+      *reason = "cell " + std::to_string(k) + ": " + error;
+      return false;
+    }
+    result.cells.push_back(std::move(cell));
+  }
   *tile = std::move(result);
   return true;
 }

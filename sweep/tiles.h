@@ -2,18 +2,19 @@
 //
 // A tile is a rectangle of at most tile × tile cells of one panel. Tiles are
 // numbered panel by panel, row by row: t = (panel·ty_count + ty)·tx_count + tx.
-// A finished tile is one file DIR/tiles/tile-<t>.csv, written atomically
+// A finished tile is one file DIR/tiles/tile-<t>.bin, written atomically
 // (temporary file, fsync, rename) so that a crash leaves either the whole
-// tile or nothing:
+// tile or nothing. It holds the cells' typed values, bit for bit:
 //
-//   atlas-tile 1
-//   config <hash of the canonical config, hex>
-//   tile <t> panel <p> i <i0> <ni> j <j0> <nj>
-//   seconds <compute time>
-//   <ni·nj rows of atlas.csv, row by row>
-//   checksum <FNV-1a 64 of every byte above, hex>
+//   "atlas-tile 2\n"
+//   u64 result schema digest, u64 config hash        (little-endian)
+//   i32 tile, panel, i0, ni, j0, nj, samples; f64 seconds of compute
+//   ni·nj cells, row by row, each as EncodeCell (sweep/result_schema.h)
+//   u64 FNV-1a 64 of every byte above
 //
-// ReadTile verifies all of it; a tile that fails is treated as missing.
+// ReadTile verifies all of it (size, checksum, schema, config, place, and
+// that every value is one of its type); a tile that fails is treated as
+// missing.
 //
 //   atlas::TileLayout layout(config);
 //   for (int t = 0; t < layout.count(); ++t) { atlas::TileRect r = layout.Rect(t); ... }
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "sweep/config.h"
+#include "sweep/result_schema.h"
 
 namespace atlas {
 
@@ -51,27 +53,30 @@ class TileLayout {
   int nx_, ny_, tile_, panels_, tiles_x_, tiles_y_;
 };
 
-// A finished tile: its rows in row-major order (j outer, i inner).
+// A finished tile: its cells in row-major order (j outer, i inner).
 struct TileData {
   int index = -1;
   std::uint64_t config_hash = 0;
   TileRect rect;
+  int samples = 0;  // per cell
   double seconds = 0;
-  std::vector<std::string> rows;
+  std::vector<CellResult> cells;
 };
 
-std::uint64_t Fnv1a64(std::string_view bytes);
+// FNV-1a 64 of `bytes`, continuing from `hash` (the offset basis: a fresh hash).
+std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t hash = 0xcbf29ce484222325ull);
 std::string Hex64(std::uint64_t value);
 
 std::string TilePath(const std::string& dir, int tile);
 
-// The file's whole text, checksum line included.
+// The file's bytes, checksum included.
 std::string SerializeTile(const TileData& tile);
 
 // True when `path` holds a complete tile `expected_index` of the layout and
-// config; otherwise false with the reason ("missing", "checksum mismatch", …).
+// config with `samples` samples per cell; otherwise false with the reason
+// ("missing", "checksum mismatch", …).
 bool ReadTile(const std::string& path, int expected_index, const TileRect& expected_rect,
-              std::uint64_t config_hash, TileData* tile, std::string* reason);
+              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason);
 
 // A file that appears at `path` whole or not at all: written to a temporary
 // beside it, then fsync, rename over `path`, fsync of the directory on

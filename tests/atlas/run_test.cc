@@ -86,7 +86,7 @@ int TileFiles(const fs::path& dir) {
   int n = 0;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir / "tiles", ec)) {
-    if (entry.path().extension() == ".csv") ++n;
+    if (entry.path().extension() == ".bin") ++n;
   }
   return n;
 }
@@ -180,7 +180,7 @@ TEST(AtlasRun, ResumeWithAnotherConfigRemovesTheOldResult) {
 TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   const fs::path out = Scratch() / "corrupt";
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--keep-tiles"}), "corrupt"), 0);
-  const fs::path tile = out / "tiles" / "tile-000005.csv";
+  const fs::path tile = out / "tiles" / "tile-000005.bin";
   std::string text = Slurp(tile);
   ASSERT_FALSE(text.empty());
   text[text.size() / 2] ^= 1;  // one flipped bit in a row
@@ -190,6 +190,27 @@ TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   EXPECT_NE(Slurp(Scratch() / "corrupt-resume.log").find("recomputing tile 5 (checksum mismatch)"),
             std::string::npos);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+}
+
+// A finished result whose atlas.csv lost its tail is not "already
+// complete": --resume says so and computes it again, to the same bytes.
+TEST(AtlasRun, ResumeOverATruncatedResultComputesItAgain) {
+  const fs::path out = Scratch() / "truncated";
+  ReferenceCsv();
+  fs::copy(Scratch() / "reference", out, fs::copy_options::recursive);
+  const std::string csv = Slurp(out / "atlas.csv");
+  std::ofstream(out / "atlas.csv", std::ios::binary) << csv.substr(0, csv.size() / 2);
+  ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "truncated"), 0);
+  const std::string log = Slurp(Scratch() / "truncated.log");
+  EXPECT_NE(log.find("(truncated or replaced); computing the result again"), std::string::npos)
+      << log;
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  // And render refuses such a file with one line naming it.
+  std::ofstream(out / "atlas.csv", std::ios::binary) << csv.substr(0, 100);
+  EXPECT_EQ(RunAtlas({"render", out.string()}, "truncated-render"), 1);
+  const std::string render_log = Slurp(Scratch() / "truncated-render.log");
+  EXPECT_EQ(std::count(render_log.begin(), render_log.end(), '\n'), 1) << render_log;
+  EXPECT_NE(render_log.find((out / "atlas.csv").string()), std::string::npos) << render_log;
 }
 
 TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
@@ -202,6 +223,23 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   ASSERT_EQ(RunAtlas({"merge", c.string(), a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge"),
             0);
   EXPECT_EQ(Slurp(merged / "atlas.csv"), ReferenceCsv());
+
+  // Merged again into a directory holding another config's result: that
+  // result is replaced whole (manifest included), and the old one's figures go.
+  const fs::path over = Scratch() / "merged-over";
+  ASSERT_EQ(RunAtlas(RunArgs(over, {"--set", "ensemble.seed=7"}), "merged-over-run"), 0);
+  std::ofstream(over / "atlas.png") << "the old result's figure";
+  ASSERT_EQ(RunAtlas({"merge", a.string(), b.string(), c.string(), "--out", over.string(),
+                      "--no-render"},
+                     "merge-over"),
+            0);
+  EXPECT_EQ(Slurp(over / "atlas.csv"), ReferenceCsv());
+  EXPECT_EQ(Slurp(over / "manifest.json").find("\"seed\": 7"), std::string::npos);
+  EXPECT_FALSE(fs::exists(over / "atlas.png"));
+  // --resume with the shards' config calls it complete; it is.
+  ASSERT_EQ(RunAtlas(RunArgs(over, {"--resume"}), "merge-over-resume"), 0);
+  EXPECT_NE(Slurp(Scratch() / "merge-over-resume.log").find("already complete"),
+            std::string::npos);
 
   // Refused: a missing shard, and a shard of another configuration.
   EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge-incomplete"),

@@ -54,7 +54,7 @@ TEST(SweepCli, MergeRejectsADirectoryThatIsNoShard) {
 
 TEST(SweepCli, RenderRejectsADirectoryWithoutResult) {
   const std::string dir = EmptyDirectory();
-  ExpectOneLineError("render " + dir, "atlas.csv");
+  ExpectOneLineError("render " + dir, "no finished result");
   ExpectOneLineError("render /nonexistent/result", "not a directory");
 }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "draw/render_error.h"
+#include "sweep/result.h"
 
 namespace atlas {
 namespace {
@@ -35,46 +36,60 @@ double Scalar(double x, double y) {
   return 2 * (m2 * m3 + m1 * m3 + m1 * m2);
 }
 
-std::string Number(double v) {
-  if (std::isnan(v)) return "nan";
-  char text[40];
-  std::snprintf(text, sizeof(text), "%.17g", v);
-  return text;
-}
-
-// The MLE the test CSV gives cell (i, j) of panel p: distinct per cell.
+// The MLE the test result gives cell (i, j) of panel p: distinct per cell.
 double Mle(int p, int i, int j) { return 0.01 * (i + 6 * j) + 0.1 * p; }
 
-// Two panels of 6 × 4 cells on [0.5, 1.75] × [0.25, 1.0]; cell (2, 1) of
-// panel 0 blew up, cell (4, 3) of panel 1 has a NaN MEGNO, and the balance
-// layer was not built (its panels must be left out).
-void WriteCsv(const fs::path& path) {
-  std::ofstream out(path);
-  out << "panel,mu_1,mu_2,mu_3,i,j,x,y,physical,regime,ricci_1,ricci_2,ricci_3,scalar_curvature,"
-         "n_staude,n_staude_stable,mle_mean,chaotic_fraction,megno_mean,fli_mean,rqa_det,rqa_lam,"
-         "energy_drift_max,status\n";
+// Two panels of 6 × 4 cells on [0.5, 1.75] × [0.25, 1.0], written through
+// the sweep's result writer; cell (2, 1) of panel 0 blew up, cell (4, 3) of
+// panel 1 has a NaN MEGNO, and the balance layer was off (its panels must be
+// left out).
+void WriteResult(const fs::path& dir) {
+  SweepConfig config;
+  config.x = {0.5, 1.75};
+  config.y = {0.25, 1.0};
+  config.nx = 6;
+  config.ny = 4;
+  config.mu = {Vec3(1, 0, 0), Vec3(0, 0, 1)};
+  config.balance_layer = false;
+  ResultWriter writer(dir.string(), config);
+  const int balance_off = FlagBit(Col("status"), "balance_off");
   for (int p = 0; p < 2; ++p) {
     for (int j = 0; j < 4; ++j) {
       for (int i = 0; i < 6; ++i) {
         const double x = 0.5 + 0.25 * i, y = 0.25 + 0.25 * j;
         const bool blown = p == 0 && i == 2 && j == 1;
-        const double megno = (p == 1 && i == 4 && j == 3) ? kNaN : 2.0 + 0.1 * i;
-        out << p << "," << (p == 0 ? "1,0,0" : "0,0,1") << "," << i << "," << j << ","
-            << Number(x) << "," << Number(y) << ",1,generic,0,0,0," << Number(Scalar(x, y))
-            << ",-1,-1," << Number(Mle(p, i, j)) << ",0.25," << Number(megno) << ",1,0.9,0.8,1e-9,"
-            << (blown ? "balance:not_built;blowup:1/4" : "balance:not_built") << "\n";
+        CellResult cell(config.samples);
+        cell.Set(Col("panel"), p);
+        for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, config.mu[p][k]);
+        cell.Set(Col("i"), i);
+        cell.Set(Col("j"), j);
+        cell.Set(Col("x"), x);
+        cell.Set(Col("y"), y);
+        cell.Set(Col("physical"), 1);
+        cell.Set(Col("regime"), 0);
+        cell.Set(Col("scalar_curvature"), Scalar(x, y));
+        cell.Set(Col("mle_mean"), Mle(p, i, j));
+        cell.Set(Col("chaotic_fraction"), 0.25);
+        cell.Set(Col("megno_mean"), (p == 1 && i == 4 && j == 3) ? kNaN : 2.0 + 0.1 * i);
+        cell.Set(Col("rqa_det"), 0.9);
+        cell.Set(Col("n_ok"), blown ? 3 : 4);
+        cell.Set(Col("n_blowup"), blown ? 1 : 0);
+        cell.Set(Col("n_off_surface"), 0);
+        cell.Set(Col("status"), balance_off | (blown ? FlagBit(Col("status"), "blowup") : 0));
+        writer.Append(cell);
       }
     }
   }
+  writer.Commit({{"version", "test"}});
 }
 
-TEST(AtlasCsv, ReadsPanelsLayersValuesAndFailures) {
+TEST(AtlasResult, ReadsPanelsLayersValuesAndFailures) {
   const fs::path dir = FreshDirectory("read");
-  WriteCsv(dir / "atlas.csv");
-  const std::vector<AtlasPanelData> panels = ReadAtlasCsv(dir / "atlas.csv");
+  WriteResult(dir);
+  const std::vector<AtlasPanelData> panels = ReadAtlasResult(dir);
   ASSERT_EQ(panels.size(), 2u);
   EXPECT_EQ(panels[1].mu, Vec3(0, 0, 1));
-  // The balance layer was not built: no n_staude_stable field.
+  // The balance layer was off: no n_staude_stable field.
   EXPECT_FALSE(panels[0].layers.contains("n_staude_stable"));
   for (const char* layer : {"mle_mean", "chaotic_fraction", "megno_mean", "rqa_det", "scalar_curvature"}) {
     EXPECT_TRUE(panels[0].layers.contains(layer)) << layer;
@@ -98,40 +113,31 @@ TEST(AtlasCsv, ReadsPanelsLayersValuesAndFailures) {
   fs::remove_all(dir);
 }
 
-TEST(AtlasCsv, MissingColumnOrBadNumberNamesFileLineAndColumn) {
-  const fs::path dir = FreshDirectory("bad");
-  std::ofstream(dir / "atlas.csv") << "panel,mu_1\n0,1\n";
-  try {
-    ReadAtlasCsv(dir / "atlas.csv");
-    FAIL() << "expected a RenderError";
-  } catch (const RenderError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("atlas.csv:1:"), std::string::npos) << message;
-    EXPECT_NE(message.find("'mu_2'"), std::string::npos) << message;
-  }
-  WriteCsv(dir / "atlas.csv");
+// One byte of atlas.csv changed after the run: the figure is not drawn from
+// it, and the error names the file.
+TEST(AtlasResult, AnAlteredResultIsRefusedNamingTheFile) {
+  const fs::path dir = FreshDirectory("altered");
+  WriteResult(dir);
   {
-    std::ifstream in(dir / "atlas.csv");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    // The chaotic fraction (0.25, followed by the MEGNO 2.1) of line 3.
-    const std::size_t at = text.find(",0.25,2", text.find('\n', text.find('\n') + 1));
-    text.replace(at, 6, ",zero,");
-    std::ofstream(dir / "atlas.csv") << text;
+    std::fstream file(dir / "atlas.csv", std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(400);
+    file.put('7');
   }
   try {
-    ReadAtlasCsv(dir / "atlas.csv");
+    RenderAtlasDirectory(dir);
     FAIL() << "expected a RenderError";
   } catch (const RenderError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("atlas.csv:3:"), std::string::npos) << message;
-    EXPECT_NE(message.find("chaotic_fraction"), std::string::npos) << message;
+    EXPECT_NE(message.find("atlas.csv"), std::string::npos) << message;
+    EXPECT_NE(message.find("digest"), std::string::npos) << message;
   }
+  EXPECT_FALSE(fs::exists(dir / "atlas.png"));
   fs::remove_all(dir);
 }
 
 TEST(AtlasFigure, RendersEveryComputedLayerAndTheGridWithProvenance) {
   const fs::path dir = FreshDirectory("render");
-  WriteCsv(dir / "atlas.csv");
+  WriteResult(dir);
   AtlasRenderOptions options;
   options.metadata = {{"Software", "atlas test"}, {"Config digest", "abc123"}};
   const AtlasRenderSummary summary = RenderAtlasDirectory(dir, options);
@@ -144,7 +150,7 @@ TEST(AtlasFigure, RendersEveryComputedLayerAndTheGridWithProvenance) {
 
   // The panel file is exactly what RenderPanel draws for the CSV's field.
   const PngFile panel = ReadPng(dir / "panels" / "mle_mean_0.png");
-  const std::vector<AtlasPanelData> data = ReadAtlasCsv(dir / "atlas.csv");
+  const std::vector<AtlasPanelData> data = ReadAtlasResult(dir);
   auto gl = CreateOffscreenContext();
   const Font font;
   PanelSpec spec;
@@ -173,7 +179,7 @@ TEST(AtlasFigure, RendersEveryComputedLayerAndTheGridWithProvenance) {
   fs::remove_all(dir);
 }
 
-TEST(AtlasFigure, MissingCsvIsAClearErrorAndWritesNothing) {
+TEST(AtlasFigure, MissingResultIsAClearErrorAndWritesNothing) {
   const fs::path dir = FreshDirectory("missing");
   EXPECT_THROW(RenderAtlasDirectory(dir), RenderError);
   EXPECT_TRUE(fs::is_empty(dir));

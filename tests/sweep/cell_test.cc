@@ -1,10 +1,11 @@
 #include "sweep/cell.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "sweep/tiles.h"
+#include "core/model.h"
 
 namespace atlas {
 namespace {
@@ -44,13 +45,14 @@ TEST(CellEvaluator, AnalyticLayerAtTheKovalevskayaPoint) {
   config.time = 1.0;
   CellEvaluator evaluator(config);
   const CellResult cell = evaluator.Evaluate(0, 9, 9);
-  EXPECT_EQ(cell.regime, "kovalevskaya");
-  EXPECT_TRUE(cell.physical);
-  EXPECT_NEAR(cell.ricci[0], 0.75, 1e-14);
-  EXPECT_NEAR(cell.ricci[1], 0.75, 1e-14);
-  EXPECT_NEAR(cell.ricci[2], 0.25, 1e-14);
-  EXPECT_NEAR(cell.scalar_curvature, 1.75, 1e-14);
-  EXPECT_LT(cell.energy_drift_max, 1e-6);  // a 4th-order splitting at dt = 0.02, T = 1
+  EXPECT_EQ(CategoryMeaning(Col("regime"), cell.Get(Col("regime"))), "kovalevskaya");
+  EXPECT_EQ(cell.Get(Col("physical")), 1);
+  EXPECT_NEAR(cell.Get(Col("ricci"), 0), 0.75, 1e-14);
+  EXPECT_NEAR(cell.Get(Col("ricci"), 1), 0.75, 1e-14);
+  EXPECT_NEAR(cell.Get(Col("ricci"), 2), 0.25, 1e-14);
+  EXPECT_NEAR(cell.Get(Col("scalar_curvature")), 1.75, 1e-14);
+  // A 4th-order splitting at dt = 0.02, T = 1.
+  EXPECT_LT(cell.Get(Col("energy_drift_max")), 1e-6);
 }
 
 TEST(CellEvaluator, SameCellGivesTheSameRowOnAnyEvaluator) {
@@ -62,28 +64,67 @@ TEST(CellEvaluator, SameCellGivesTheSameRowOnAnyEvaluator) {
   EXPECT_EQ(FormatCsvRow(first.Evaluate(0, 4, 5)), FormatCsvRow(second.Evaluate(0, 4, 5)));
 }
 
-// 24 columns, exactly SPEC §5's, and rows with as many fields.
-TEST(Csv, HeaderHasTheSpecColumnsAndRowsMatchIt) {
-  const std::string header = CsvHeader();
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 23);
+// The ensemble's per-cell columns are the reductions of its per-sample
+// columns: recomputed here from the per-sample values of a real cell.
+TEST(CellEvaluator, CellColumnsReduceTheSampleColumns) {
   SweepConfig config;
-  config.samples = 1;
-  config.time = 1.0;
+  config.samples = 5;  // odd and even positions in the quartiles
+  config.time = 20.0;
   CellEvaluator evaluator(config);
-  const std::string row = FormatCsvRow(evaluator.Evaluate(0, 0, 0));
-  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 23) << row;
+  const CellResult cell = evaluator.Evaluate(0, 21, 29);  // generic, chaotic samples
+  ASSERT_EQ(cell.Get(Col("n_ok")), 5);
+  std::vector<double> mle;
+  double sum = 0;
+  for (int s = 0; s < 5; ++s) {
+    mle.push_back(cell.GetSample(Col("sample_mle"), s));
+    sum += mle.back();
+    // The initial condition lies on H = h (DrawSample).
+    Vec3 omega, gamma;
+    for (int k = 0; k < 3; ++k) {
+      omega[k] = cell.GetSample(Col("omega_0"), s, k);
+      gamma[k] = cell.GetSample(Col("gamma_0"), s, k);
+    }
+    EXPECT_NEAR(Energy(CellBody(config, 0, 21, 29), MakeState(omega, gamma).data()), 1.5, 1e-13);
+  }
+  EXPECT_EQ(cell.Get(Col("mle_mean")), sum / 5);  // the same sum, in sample order
+  std::sort(mle.begin(), mle.end());
+  // Five sorted values: the quartiles are order statistics 1, 2, 3 exactly
+  // (positions 0.25·4 = 1, 2, 3), no interpolation.
+  EXPECT_EQ(cell.Get(Col("mle_q1")), mle[1]);
+  EXPECT_EQ(cell.Get(Col("mle_median")), mle[2]);
+  EXPECT_EQ(cell.Get(Col("mle_q3")), mle[3]);
+  double squares = 0;
+  for (double v : mle) squares += (v - sum / 5) * (v - sum / 5);
+  EXPECT_NEAR(cell.Get(Col("mle_std")), std::sqrt(squares / 5), 1e-15);  // population, ddof 0
 }
 
-TEST(Csv, DoublesRoundTrip) {
-  CellResult cell;
-  cell.x = 0.1 + 0.2;  // 0.30000000000000004: needs 17 digits
-  const std::string row = FormatCsvRow(cell);
-  const std::size_t start = [&] {
-    std::size_t p = 0;
-    for (int comma = 0; comma < 6; ++comma) p = row.find(',', p) + 1;
-    return p;
-  }();
-  EXPECT_EQ(std::strtod(row.c_str() + start, nullptr), 0.1 + 0.2);
+// Four samples: the quartile positions 0.75, 1.5, 2.25 interpolate linearly
+// (numpy's default), checked on hand-set per-sample values.
+TEST(SummarizeEnsemble, QuartilesInterpolateAndSkipSamplesThatAreNotOk) {
+  SweepConfig config;
+  config.samples = 5;
+  CellResult cell(5);
+  cell.Set(Col("status"), 0);
+  const double values[] = {4.0, 1.0, 100.0, 2.0, 3.0};  // sample 2 blew up
+  for (int s = 0; s < 5; ++s) {
+    cell.SetSample(Col("sample_status"), s, s == 2 ? 1 : 0);
+    cell.SetSample(Col("sample_energy_drift"), s, 1e-9 * (s + 1));
+    for (ColumnId c : {Col("sample_mle"), Col("sample_fli"), Col("sample_megno"),
+                       Col("sample_rqa_det"), Col("sample_rqa_lam")}) {
+      cell.SetSample(c, s, s == 2 ? CellResult().Get(Col("x")) : values[s]);
+    }
+  }
+  SummarizeEnsemble(config, &cell);
+  EXPECT_EQ(cell.Get(Col("n_ok")), 4);
+  EXPECT_EQ(cell.Get(Col("n_blowup")), 1);
+  EXPECT_EQ(StatusText(cell), "blowup:1/5");
+  EXPECT_EQ(cell.Get(Col("mle_mean")), 2.5);       // (4 + 1 + 2 + 3)/4
+  EXPECT_EQ(cell.Get(Col("mle_q1")), 1.75);        // 1 + 0.75·(2 − 1)
+  EXPECT_EQ(cell.Get(Col("mle_median")), 2.5);     // 2 + 0.5·(3 − 2)
+  EXPECT_EQ(cell.Get(Col("mle_q3")), 3.25);        // 3 + 0.25·(4 − 3)
+  EXPECT_EQ(cell.Get(Col("mle_std")), std::sqrt(1.25));  // (2.25 + 0.25 + 0.25 + 2.25)/4
+  EXPECT_EQ(cell.Get(Col("energy_drift_max")), 5e-9);    // sample 4; sample 2 is not ok
+  EXPECT_EQ(cell.Get(Col("chaotic_fraction")), 1.0);     // every MLE > 0.1
 }
 
 }  // namespace

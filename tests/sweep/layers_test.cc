@@ -31,20 +31,20 @@ constexpr double kMegnoTolerance = 0.3;
 
 TEST(CellLayers, KovalevskayaPointIsRegular) {
   const CellResult cell = EvaluateAt(1.0, 0.5, Vec3(1, 0, 0));  // I = (1, 1, 0.5), μ = e1
-  EXPECT_EQ(cell.regime, "kovalevskaya");
-  EXPECT_LT(cell.mle_mean, kRegularMleBound);
-  EXPECT_NEAR(cell.megno_mean, 2.0, kMegnoTolerance);
-  EXPECT_EQ(cell.chaotic_fraction, 0.0);
-  EXPECT_EQ(cell.status, "ok");
+  EXPECT_EQ(std::string(CategoryMeaning(Col("regime"), cell.Get(Col("regime")))), "kovalevskaya");
+  EXPECT_LT(cell.Get(Col("mle_mean")), kRegularMleBound);
+  EXPECT_NEAR(cell.Get(Col("megno_mean")), 2.0, kMegnoTolerance);
+  EXPECT_EQ(cell.Get(Col("chaotic_fraction")), 0.0);
+  EXPECT_EQ(StatusText(cell), "ok");
 }
 
 TEST(CellLayers, LagrangeLineIsRegular) {
   for (double y : {0.7, 1.6}) {  // I = (1, 1, y), μ = e3: both sides of the spherical top
     const CellResult cell = EvaluateAt(1.0, y, Vec3(0, 0, 1));
-    EXPECT_EQ(cell.regime, "lagrange");
-    EXPECT_LT(cell.mle_mean, kRegularMleBound) << "y = " << y;
-    EXPECT_NEAR(cell.megno_mean, 2.0, kMegnoTolerance) << "y = " << y;
-    EXPECT_EQ(cell.chaotic_fraction, 0.0) << "y = " << y;
+    EXPECT_EQ(std::string(CategoryMeaning(Col("regime"), cell.Get(Col("regime")))), "lagrange");
+    EXPECT_LT(cell.Get(Col("mle_mean")), kRegularMleBound) << "y = " << y;
+    EXPECT_NEAR(cell.Get(Col("megno_mean")), 2.0, kMegnoTolerance) << "y = " << y;
+    EXPECT_EQ(cell.Get(Col("chaotic_fraction")), 0.0) << "y = " << y;
   }
 }
 
@@ -53,11 +53,11 @@ TEST(CellLayers, LagrangeLineIsRegular) {
 // in every sample, and MEGNO far above 2 (it grows like λT/2 ≈ 15 here).
 TEST(CellLayers, GenericCellIsChaotic) {
   const CellResult cell = EvaluateAt(2.2, 1.5, Vec3(1, 0, 0));
-  EXPECT_EQ(cell.regime, "generic");
-  EXPECT_GT(cell.mle_mean, 0.1);
-  EXPECT_EQ(cell.chaotic_fraction, 1.0);
-  EXPECT_GT(cell.megno_mean, 5.0);
-  EXPECT_GT(cell.fli_mean, std::log(200.0));  // ln|δ| beyond linear growth
+  EXPECT_EQ(std::string(CategoryMeaning(Col("regime"), cell.Get(Col("regime")))), "generic");
+  EXPECT_GT(cell.Get(Col("mle_mean")), 0.1);
+  EXPECT_EQ(cell.Get(Col("chaotic_fraction")), 1.0);
+  EXPECT_GT(cell.Get(Col("megno_mean")), 5.0);
+  EXPECT_GT(cell.Get(Col("fli_mean")), std::log(200.0));  // ln|δ| beyond linear growth
 }
 
 // Staude rotations come in pairs ±Ω (the time reversal, with the same
@@ -66,11 +66,13 @@ TEST(CellLayers, StaudeCountsArePairedAndOrdered) {
   for (const CellResult& cell : {EvaluateAt(1.0, 0.5, Vec3(1, 0, 0)),
                                  EvaluateAt(2.2, 1.5, Vec3(1, 0, 0)),
                                  EvaluateAt(1.0, 0.7, Vec3(0, 0, 1))}) {
-    ASSERT_GE(cell.n_staude, 0);
-    EXPECT_EQ(cell.n_staude % 2, 0) << cell.regime;
-    EXPECT_EQ(cell.n_staude_stable % 2, 0) << cell.regime;
-    EXPECT_LE(cell.n_staude_stable, cell.n_staude);
-    EXPECT_GT(cell.n_staude, 0);  // at h = 1.5 > |μ| every cell has rotations
+    const int rotations = static_cast<int>(cell.Get(Col("n_staude")));
+    const int stable = static_cast<int>(cell.Get(Col("n_staude_stable")));
+    const std::string regime(CategoryMeaning(Col("regime"), cell.Get(Col("regime"))));
+    EXPECT_EQ(rotations % 2, 0) << regime;
+    EXPECT_EQ(stable % 2, 0) << regime;
+    EXPECT_LE(stable, rotations);
+    EXPECT_GT(rotations, 0);  // at h = 1.5 > |μ| every cell has rotations
   }
 }
 
@@ -98,13 +100,13 @@ TEST(CellLayers, BlownUpSamplesAreCountedAndTheCellGoesOn) {
   config.rqa_sample_interval = 2.4;
   CellEvaluator evaluator(config);
   const CellResult cell = evaluator.Evaluate(0, 0, 0);
-  ASSERT_EQ(cell.status.rfind("blowup:", 0), 0u) << cell.status;
-  const int blown_up = std::stoi(cell.status.substr(7));
+  ASSERT_EQ(StatusText(cell).rfind("blowup:", 0), 0u) << StatusText(cell);
+  const int blown_up = std::stoi(StatusText(cell).substr(7));
   EXPECT_GT(blown_up, 0);
   EXPECT_LT(blown_up, 8) << "every sample blew up: the test needs a smaller dt";
-  EXPECT_EQ(cell.status, "blowup:" + std::to_string(blown_up) + "/8");
-  EXPECT_TRUE(std::isfinite(cell.mle_mean));
-  EXPECT_LE(cell.energy_drift_max, config.blowup_energy_drift);  // only survivors count
+  EXPECT_EQ(StatusText(cell), "blowup:" + std::to_string(blown_up) + "/8");
+  EXPECT_TRUE(std::isfinite(cell.Get(Col("mle_mean"))));
+  EXPECT_LE(cell.Get(Col("energy_drift_max")), config.blowup_energy_drift);  // only survivors count
 }
 
 }  // namespace

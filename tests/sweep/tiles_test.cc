@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -22,7 +23,15 @@ class TileFileTest : public ::testing::Test {
     tile_.index = 3;
     tile_.config_hash = 0x1234;
     tile_.rect = TileRect{1, 4, 2, 0, 1};
-    tile_.rows = {"a,b,c", "d,e,f"};
+    tile_.samples = 2;
+    for (int k = 0; k < 2; ++k) {
+      CellResult cell(2);
+      cell.Set(Col("i"), 4 + k);
+      cell.Set(Col("x"), 0.1 + 0.2 * k);  // 0.30000000000000004: every bit must survive
+      cell.Set(Col("regime"), 4);
+      cell.SetSample(Col("sample_mle"), 1, -0.0);
+      tile_.cells.push_back(cell);
+    }
     tile_.seconds = 0.5;
     path_ = TilePath(dir_.string(), 3);
     WriteFileAtomically(path_, SerializeTile(tile_));
@@ -31,9 +40,10 @@ class TileFileTest : public ::testing::Test {
 
   std::string Read(std::string* reason) {
     TileData tile;
-    if (ReadTile(path_, 3, tile_.rect, 0x1234, &tile, reason)) {
+    if (ReadTile(path_, 3, tile_.rect, 0x1234, 2, &tile, reason)) {
       *reason = "ok";
-      return tile.rows[0] + "|" + tile.rows[1];
+      return FormatCsvRow(tile.cells[0]) + "|" + FormatCsvRow(tile.cells[1]) + "|" +
+             (std::signbit(tile.cells[0].GetSample(Col("sample_mle"), 1)) ? "-0" : "+0");
     }
     return "";
   }
@@ -50,7 +60,8 @@ class TileFileTest : public ::testing::Test {
 
 TEST_F(TileFileTest, RoundTrips) {
   std::string reason;
-  EXPECT_EQ(Read(&reason), "a,b,c|d,e,f");
+  EXPECT_EQ(Read(&reason), FormatCsvRow(tile_.cells[0]) + "|" + FormatCsvRow(tile_.cells[1]) + "|-0");
+  EXPECT_NE(Read(&reason).find(",0.30000000000000004,"), std::string::npos);
   EXPECT_EQ(reason, "ok");
   // Nothing but the tile is left beside it: the temporary was renamed.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "tiles"), fs::directory_iterator()), 1);
@@ -58,7 +69,7 @@ TEST_F(TileFileTest, RoundTrips) {
 
 TEST_F(TileFileTest, DetectsAFlippedByte) {
   std::string text = Contents();
-  text[text.find("d,e,f")] = 'x';
+  text[text.size() / 2] ^= 0x10;
   Overwrite(text);
   std::string reason;
   EXPECT_EQ(Read(&reason), "");
@@ -76,12 +87,12 @@ TEST_F(TileFileTest, DetectsATornWrite) {
 TEST_F(TileFileTest, RefusesATileOfAnotherConfigOrPlace) {
   TileData other;
   std::string reason;
-  EXPECT_FALSE(ReadTile(path_, 3, tile_.rect, 0x9999, &other, &reason));
+  EXPECT_FALSE(ReadTile(path_, 3, tile_.rect, 0x9999, 2, &other, &reason));
   EXPECT_EQ(reason, "written by another configuration");
-  EXPECT_FALSE(ReadTile(path_, 4, tile_.rect, 0x1234, &other, &reason));
+  EXPECT_FALSE(ReadTile(path_, 4, tile_.rect, 0x1234, 2, &other, &reason));
   EXPECT_EQ(reason, "holds another tile");
   fs::remove(path_);
-  EXPECT_FALSE(ReadTile(path_, 3, tile_.rect, 0x1234, &other, &reason));
+  EXPECT_FALSE(ReadTile(path_, 3, tile_.rect, 0x1234, 2, &other, &reason));
   EXPECT_EQ(reason, "missing");
 }
 

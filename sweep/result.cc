@@ -1,0 +1,295 @@
+#include "sweep/result.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "sweep/cell.h"
+#include "sweep/tiles.h"
+
+namespace atlas {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kCsvName = "atlas.csv";
+
+// Buffered writes: the CSV goes out in pieces of about this size.
+constexpr std::size_t kWriteChunk = 1 << 20;
+
+void SyncDirectory(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Size and FNV-1a 64 of a file, read in pieces; false if it cannot be read.
+bool DigestFile(const std::string& path, std::uint64_t* bytes, std::uint64_t* digest) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return false;
+  std::vector<char> buffer(kWriteChunk);
+  *bytes = 0;
+  *digest = Fnv1a64({});
+  while (file) {
+    file.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const std::size_t got = static_cast<std::size_t>(file.gcount());
+    *digest = Fnv1a64(std::string_view(buffer.data(), got), *digest);
+    *bytes += got;
+  }
+  return file.eof();
+}
+
+}  // namespace
+
+ResultTable::ResultTable(const SweepConfig& config)
+    : config_(config),
+      slots_(static_cast<std::size_t>(kCellSlots),
+             std::vector<double>(static_cast<std::size_t>(config.CellCount()), kNaN)) {}
+
+std::int64_t ResultTable::CellIndex(int panel, int i, int j) const {
+  if (panel < 0 || panel >= panels() || i < 0 || i >= nx() || j < 0 || j >= ny()) {
+    throw std::out_of_range("ResultTable: no cell (" + std::to_string(panel) + ", " +
+                            std::to_string(i) + ", " + std::to_string(j) + ")");
+  }
+  return (static_cast<std::int64_t>(panel) * ny() + j) * nx() + i;
+}
+
+double ResultTable::Get(ColumnId column, int panel, int i, int j, int component) const {
+  const ColumnDescriptor& c = column.descriptor();
+  if (IsPerSample(c) || component < 0 || component >= c.components) {
+    throw std::logic_error("ResultTable: '" + std::string(c.name) + "' component " +
+                           std::to_string(component) + " is not a per-cell value");
+  }
+  return slots_[static_cast<std::size_t>(SlotOf(column) + component)]
+               [static_cast<std::size_t>(CellIndex(panel, i, j))];
+}
+
+void ResultTable::Put(const CellResult& cell) {
+  const std::int64_t index =
+      CellIndex(static_cast<int>(cell.Get(Col("panel"))), static_cast<int>(cell.Get(Col("i"))),
+                static_cast<int>(cell.Get(Col("j"))));
+  const std::span<const double> values = cell.cell_slots();
+  for (std::size_t slot = 0; slot < values.size(); ++slot) {
+    slots_[slot][static_cast<std::size_t>(index)] = values[slot];
+  }
+}
+
+// --- Writing. ---------------------------------------------------------------
+
+struct ResultWriter::Files {
+  explicit Files(const std::string& dir) : csv(dir + "/" + kCsvName) {}
+  AtomicFile csv;
+  std::string pending;
+  std::uint64_t csv_bytes = 0;
+  std::uint64_t csv_digest = Fnv1a64({});
+
+  void Write(std::string_view text) {
+    csv.Write(text);
+    csv_bytes += text.size();
+    csv_digest = Fnv1a64(text, csv_digest);
+  }
+  void Flush() {
+    Write(pending);
+    pending.clear();
+  }
+};
+
+ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
+    : dir_(dir), config_(config) {
+  fs::create_directories(dir);
+  // First the manifest: from here on DIR holds no result until Commit.
+  if (fs::remove(dir + "/manifest.json")) SyncDirectory(dir);
+  fs::remove(dir + "/atlas.png");
+  fs::remove_all(dir + "/panels");
+  files_ = std::make_unique<Files>(dir);
+  files_->pending = CsvHeader() + "\n";
+}
+
+ResultWriter::~ResultWriter() = default;
+
+void ResultWriter::Append(const CellResult& cell) {
+  const std::int64_t per_panel = static_cast<std::int64_t>(config_.nx) * config_.ny;
+  const int panel = static_cast<int>(next_ / per_panel);
+  const int j = static_cast<int>(next_ % per_panel / config_.nx);
+  const int i = static_cast<int>(next_ % config_.nx);
+  if (next_ >= config_.CellCount() || cell.Get(Col("panel")) != panel || cell.Get(Col("i")) != i ||
+      cell.Get(Col("j")) != j) {
+    throw std::logic_error("ResultWriter: cell " + std::to_string(next_) + " out of order");
+  }
+  ++next_;
+  files_->pending += FormatCsvRow(cell);
+  files_->pending += '\n';
+  if (files_->pending.size() >= kWriteChunk) files_->Flush();
+}
+
+void ResultWriter::Commit(nlohmann::json manifest) {
+  if (next_ != config_.CellCount()) {
+    throw std::logic_error("ResultWriter: " + std::to_string(next_) + " of " +
+                           std::to_string(config_.CellCount()) + " cells written");
+  }
+  files_->Flush();
+  files_->csv.Commit();
+  const std::string config_toml = CanonicalToml(config_);
+  WriteFileAtomically(dir_ + "/config.toml", config_toml);
+  manifest["result_schema"] = Hex64(SchemaDigest());
+  manifest["config_toml"] = config_toml;
+  manifest["config_hash"] = Hex64(ConfigHash(config_));
+  manifest["cells"] = config_.CellCount();
+  manifest["files"] = {
+      {kCsvName,
+       {{"bytes", files_->csv_bytes},
+        {"fnv1a64", Hex64(files_->csv_digest)},
+        {"rows", config_.CellCount() + 1}}},
+      {"config.toml", {{"bytes", config_toml.size()}, {"fnv1a64", Hex64(Fnv1a64(config_toml))}}}};
+  // Last: the manifest makes the result.
+  WriteFileAtomically(dir_ + "/manifest.json", manifest.dump(2) + "\n");
+  files_.reset();
+}
+
+// --- Verifying and reading. -------------------------------------------------
+
+bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* problem) {
+  const std::string manifest_path = dir + "/manifest.json";
+  std::ifstream manifest_file(manifest_path);
+  if (!manifest_file) {
+    *problem = manifest_path + ": missing (not a finished result)";
+    return false;
+  }
+  VerifiedResult verified;
+  try {
+    verified.manifest = nlohmann::json::parse(manifest_file);
+  } catch (const std::exception& e) {
+    *problem = manifest_path + ": not valid JSON";
+    return false;
+  }
+  const nlohmann::json& m = verified.manifest;
+  auto text = [&](const char* key) {
+    const auto found = m.find(key);
+    return found != m.end() && found->is_string() ? found->get<std::string>() : std::string();
+  };
+  if (!m.is_object() || text("result_schema").empty() || !m.contains("files")) {
+    *problem = manifest_path + ": not the manifest of a finished result";
+    return false;
+  }
+  if (text("result_schema") != Hex64(SchemaDigest())) {
+    *problem = manifest_path + ": written with another result schema (by atlas " + text("version") +
+               "); compute it again with this version";
+    return false;
+  }
+  std::string error;
+  if (!LoadSweepConfig(text("config_toml"), manifest_path + " config_toml", {}, &verified.config,
+                       &error)) {
+    *problem = error;
+    return false;
+  }
+  verified.config_hash = ConfigHash(verified.config);
+  if (text("config_hash") != Hex64(verified.config_hash)) {
+    *problem = manifest_path + ": its config does not match its config_hash";
+    return false;
+  }
+  const auto cells = m.find("cells");
+  if (cells == m.end() || !cells->is_number_integer() ||
+      cells->get<std::int64_t>() != verified.config.CellCount()) {
+    *problem = manifest_path + ": its cell count does not match its config";
+    return false;
+  }
+  const nlohmann::json& files = m["files"];
+  if (!files.is_object() || !files.contains(kCsvName)) {
+    *problem = manifest_path + ": names no " + kCsvName;
+    return false;
+  }
+  for (const auto& [name, entry] : files.items()) {
+    const std::string path = dir + "/" + name;
+    const auto bytes = entry.find("bytes");
+    const auto digest = entry.find("fnv1a64");
+    if (name.find('/') != std::string::npos || bytes == entry.end() ||
+        !bytes->is_number_unsigned() || digest == entry.end() || !digest->is_string()) {
+      *problem = manifest_path + ": malformed entry for '" + name + "'";
+      return false;
+    }
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) {
+      *problem = path + ": missing (its manifest names it)";
+      return false;
+    }
+    if (size != bytes->get<std::uint64_t>()) {
+      *problem = path + ": " + std::to_string(size) + " bytes, its manifest says " +
+                 std::to_string(bytes->get<std::uint64_t>()) + " (truncated or replaced)";
+      return false;
+    }
+    std::uint64_t read_bytes = 0, read_digest = 0;
+    if (!DigestFile(path, &read_bytes, &read_digest) || read_bytes != size) {
+      *problem = path + ": cannot be read";
+      return false;
+    }
+    if (Hex64(read_digest) != digest->get<std::string>()) {
+      *problem = path + ": its digest differs from its manifest's (altered since it was written)";
+      return false;
+    }
+  }
+  *result = std::move(verified);
+  return true;
+}
+
+ResultTable LoadResult(const std::string& dir) {
+  VerifiedResult verified;
+  std::string problem;
+  if (!VerifyResult(dir, &verified, &problem)) throw ResultError(problem);
+  const SweepConfig& config = verified.config;
+  const std::string path = dir + "/" + kCsvName;
+  // A row holds at least one character and a separator per slot: a config
+  // asking for more cells than the file could hold is refused before any
+  // allocation.
+  const std::uintmax_t size = fs::file_size(path);
+  if (static_cast<double>(size) < 2.0 * kCellSlots * static_cast<double>(config.CellCount())) {
+    throw ResultError(path + ": " + std::to_string(size) + " bytes cannot hold the " +
+                      std::to_string(config.CellCount()) + " cells of its config");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  auto fail = [&](std::int64_t line_number, const std::string& why) {
+    throw ResultError(path + ":" + std::to_string(line_number) + ": " + why);
+  };
+  if (!std::getline(in, line) || line != CsvHeader()) {
+    fail(1, "the header is not this schema's columns");
+  }
+  ResultTable table(config);
+  std::int64_t index = 0;
+  for (int panel = 0; panel < table.panels(); ++panel) {
+    for (int j = 0; j < config.ny; ++j) {
+      for (int i = 0; i < config.nx; ++i, ++index) {
+        const std::int64_t number = index + 2;
+        if (!std::getline(in, line))
+          fail(number, "missing (the config has " + std::to_string(config.CellCount()) + " cells)");
+        CellResult cell(config.samples);
+        std::string error;
+        if (!ParseCsvRow(line, &cell, &error)) fail(number, error);
+        if (cell.Get(Col("panel")) != panel || cell.Get(Col("i")) != i || cell.Get(Col("j")) != j) {
+          fail(number, "expected cell (panel " + std::to_string(panel) + ", i " +
+                           std::to_string(i) + ", j " + std::to_string(j) + ")");
+        }
+        if (cell.Get(Col("x")) != GridX(config, i) || cell.Get(Col("y")) != GridY(config, j)) {
+          fail(number, "x, y differ from the centre the config gives the cell");
+        }
+        for (int k = 0; k < 3; ++k) {
+          if (cell.Get(Col("mu"), k) != config.mu[static_cast<std::size_t>(panel)][k]) {
+            fail(number, "mu differs from the config's panel " + std::to_string(panel));
+          }
+        }
+        table.Put(cell);
+      }
+    }
+  }
+  if (std::getline(in, line)) fail(index + 2, "more rows than the config's cells");
+  return table;
+}
+
+}  // namespace atlas

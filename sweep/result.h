@@ -1,0 +1,116 @@
+// A finished result on disk, written in one commit and verified before it is
+// trusted.
+//
+// A result directory DIR holds atlas.csv (one row per panel and cell, the
+// per-cell columns of sweep/result_schema.h) and manifest.json, which is
+// written LAST and names the size, FNV-1a 64 digest and row count of every
+// result file, the schema digest and the resolved config. So DIR holds a
+// finished result exactly when manifest.json exists and every file it names
+// has its size and digest: ResultWriter removes the old manifest before it
+// writes anything, writes the files under temporary names, renames them into
+// place, and only then writes the manifest. A kill at any moment leaves
+// either the whole new result or no result (never a new atlas.csv beside an
+// old manifest). `run --resume`, `render` and `merge` trust a result only
+// through VerifyResult / LoadResult:
+//
+//   atlas::ResultTable result = atlas::LoadResult("out/atlas");  // throws ResultError
+//   for (int j = 0; j < result.ny(); ++j)
+//     for (int i = 0; i < result.nx(); ++i)
+//       double mle = result.Get(atlas::Col("mle_mean"), /*panel=*/0, i, j);
+//
+// LoadResult takes the grid from the verified config, never from the rows:
+// row k must be cell k (panel-major, then j, then i) with the x, y and μ the
+// config gives it, bit for bit, so a file cannot make a reader index (or
+// allocate) beyond the grid its config declares.
+#ifndef ATLAS_SWEEP_RESULT_H_
+#define ATLAS_SWEEP_RESULT_H_
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sweep/config.h"
+#include "sweep/result_schema.h"
+
+namespace atlas {
+
+// A result that is not there, not whole, or not what its manifest says. The
+// message is one line naming the file.
+class ResultError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Every per-cell (and per-panel) value of a result, indexed by cell.
+class ResultTable {
+ public:
+  // The table of `config`'s grid, every value missing.
+  explicit ResultTable(const SweepConfig& config);
+
+  const SweepConfig& config() const { return config_; }
+  int panels() const { return static_cast<int>(config_.mu.size()); }
+  int nx() const { return config_.nx; }
+  int ny() const { return config_.ny; }
+  std::int64_t cells() const { return config_.CellCount(); }
+  // (panel·ny + j)·nx + i: the row of the cell in atlas.csv, less the header.
+  std::int64_t CellIndex(int panel, int i, int j) const;
+
+  double Get(ColumnId column, int panel, int i, int j, int component = 0) const;
+  // Stores a cell's per-cell values at its own (panel, i, j).
+  void Put(const CellResult& cell);
+
+ private:
+  SweepConfig config_;
+  std::vector<std::vector<double>> slots_;  // kCellSlots columns of cells() values
+};
+
+// Writes a result into `dir` cell by cell, in result order.
+class ResultWriter {
+ public:
+  // Removes DIR/manifest.json (so DIR holds no result from here on until
+  // Commit) and the figures of an earlier result, then opens atlas.csv under
+  // a temporary name. Throws std::runtime_error on I/O failure.
+  ResultWriter(const std::string& dir, const SweepConfig& config);
+  ~ResultWriter();  // without Commit: the temporaries are removed
+  ResultWriter(const ResultWriter&) = delete;
+  ResultWriter& operator=(const ResultWriter&) = delete;
+
+  // The next cell; throws std::logic_error if it is not the one expected.
+  void Append(const CellResult& cell);
+  // Renames the files into place (config.toml, the resolved config, too),
+  // then writes DIR/manifest.json: `manifest` plus "result_schema",
+  // "config_toml", "config_hash", "cells" and "files" (size, digest and rows
+  // of each).
+  void Commit(nlohmann::json manifest);
+
+ private:
+  struct Files;
+  std::string dir_;
+  SweepConfig config_;
+  std::int64_t next_ = 0;
+  std::unique_ptr<Files> files_;
+};
+
+// What VerifyResult found.
+struct VerifiedResult {
+  SweepConfig config;
+  std::uint64_t config_hash = 0;
+  nlohmann::json manifest;
+};
+
+// True when DIR holds a finished result: manifest.json parses, was written
+// with this schema, its config matches its hash and cell count, and every
+// file it names has its size and digest. Otherwise false with one line
+// saying what is wrong ("DIR/atlas.csv: 712 bytes, its manifest says …").
+bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* problem);
+
+// VerifyResult, then every row of atlas.csv read through the schema and
+// checked against its place in the grid. Throws ResultError.
+ResultTable LoadResult(const std::string& dir);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_RESULT_H_

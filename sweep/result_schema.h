@@ -1,0 +1,386 @@
+// The result schema: every value a sweep writes, described once.
+//
+// kResultColumns is the one table of the atlas's output (after REBOUND's
+// reb_binarydata_field_descriptor): each row names a column, its type, its
+// extent (one value per panel, per cell or per sample of the cell's
+// ensemble), its number of components, the layer that fills it, its units,
+// long name and exact definition. The cell evaluator fills a CellResult by
+// column, and everything else is driven by the table: the binary tile codec,
+// the CSV writer and reader, the netCDF writer, the figure reader, merge,
+// and the column reference (docs/output-columns.md is `atlas schema
+// --markdown`). Adding a column is one row here plus the code computing it:
+//
+//   // in kResultColumns:
+//   {"mle_max", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+//    "largest MLE of the ensemble", "", "max of sample_mle over the ok samples."},
+//   // in CellEvaluator::Evaluate:
+//   cell.Set(Col("mle_max"), *std::max_element(mle.begin(), mle.end()));
+//
+// Col("name") is consteval: a name that is not in the table does not compile.
+// Values are held as doubles (an int32 or a category code is exact in one);
+// NaN is "missing" for every type (an absent layer, a sample off the energy
+// surface). Per-cell and per-panel columns go to atlas.csv and atlas.nc,
+// per-sample ones to atlas.nc only (a CSV row is one cell).
+#ifndef ATLAS_SWEEP_RESULT_SCHEMA_H_
+#define ATLAS_SWEEP_RESULT_SCHEMA_H_
+
+#include <cstdint>
+#include <iterator>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace atlas {
+
+enum class ValueType : std::uint8_t {
+  kFloat64,   // IEEE double; CSV %.17g, "nan" when missing
+  kInt32,     // integer; CSV digits, "nan" when missing; on disk kMissingInt32
+  kCategory,  // one of `flags` (CF flag_values); CSV: its meaning
+  kFlagMask,  // a sum of `flags` (CF flag_masks); CSV: the status reasons
+};
+
+// How many values a column has, which is also its netCDF dimensions. The
+// CSV repeats every value but the per-sample ones in each cell's row.
+enum class Extent : std::uint8_t {
+  kPanel,   // one per panel: (panel)
+  kAlongX,  // one per column of the grid, the same in every panel: (x)
+  kAlongY,  // one per row of the grid: (y)
+  kCell,    // one per cell: (panel, y, x)
+  kSample,  // one per sample of the cell's ensemble: (panel, y, x, sample); atlas.nc only
+};
+
+enum class Layer : std::uint8_t {
+  kCell,        // where the cell is and what body it holds: always
+  kAnalytic,    // Milnor curvature ([layers] analytic)
+  kBalance,     // Staude rotations ([layers] balance)
+  kEnsemble,    // the integration of the samples: always
+  kIndicators,  // MLE, FLI, MEGNO, RQA ([layers] indicators)
+};
+
+// A value of a category or a bit of a flag mask, with what it means.
+struct FlagMeaning {
+  int value;
+  std::string_view meaning;      // CF flag_meanings word, and the CSV text
+  std::string_view description;  // for the docs
+};
+
+struct ColumnDescriptor {
+  std::string_view name;  // CSV header (name_1… for components) and netCDF variable
+  ValueType type;
+  Extent extent;
+  int components;  // 1, or 3 (CSV name_1..name_3; netCDF dimension `component`)
+  Layer layer;
+  std::string_view units;          // UDUNITS ("1": dimensionless); "" for flags
+  std::string_view long_name;      // CF long_name
+  std::string_view standard_name;  // CF standard_name, "" where CF has none
+  std::string_view description;    // the exact definition
+  std::span<const FlagMeaning> flags = {};
+};
+
+// What the regime column can say (core/invariants.h Regime).
+inline constexpr FlagMeaning kRegimeFlags[] = {
+    {0, "generic", "none of the cases below"},
+    {1, "spherical", "I1 = I2 = I3"},
+    {2, "euler", "mu = 0: the free Euler top"},
+    {3, "lagrange", "two equal moments with mu on the symmetry axis"},
+    {4, "kovalevskaya", "two moments twice the third, mu in the plane of the equal ones"},
+    {5, "goryachev_chaplygin",
+     "two moments four times the third, mu in the plane of the equal ones (integrable on area 0)"},
+};
+
+// The bits of a cell's status, in the order its CSV text lists them.
+inline constexpr FlagMeaning kStatusFlags[] = {
+    {1, "analytic_off", "the analytic layer was switched off (CSV: analytic:off)"},
+    {2, "balance_off", "the balance layer was switched off (CSV: balance:off)"},
+    {4, "balance_unmatched_starts",
+     "Ceres starts reached rotations the one-dimensional count missed; they are counted too "
+     "(CSV: balance:unmatched_starts=N, N = balance_unmatched_starts)"},
+    {8, "indicators_off", "the indicator layer was switched off (CSV: indicators:off)"},
+    {16, "blowup", "some samples blew up (CSV: blowup:k/n, k = n_blowup, n = ensemble.samples)"},
+    {32, "off_surface",
+     "some samples found no point of the energy surface (CSV: off_surface:k/n, k = n_off_surface)"},
+};
+
+inline constexpr FlagMeaning kSampleStatusFlags[] = {
+    {0, "ok", "the orbit finished and its values enter the cell's means"},
+    {1, "blowup",
+     "the orbit stopped (non-finite state, integrator failure) or its energy drifted beyond "
+     "integration.blowup_energy_drift; its indicators are missing"},
+    {2, "off_surface", "no draw landed on the energy surface; every value is missing"},
+};
+
+// Definitions shared by several rows.
+#define ATLAS_OK_SAMPLES " over the ok samples (sample_status = ok)"
+#define ATLAS_STD(of)                                                                           \
+  "Population standard deviation (ddof = 0) of " of ATLAS_OK_SAMPLES                            \
+  ": xarray's ds." of ".std('sample')."
+#define ATLAS_QUANTILE(which, of)                                                               \
+  which " of " of ATLAS_OK_SAMPLES ", linearly interpolated between order statistics (numpy's " \
+        "and xarray's default method): ds." of ".quantile(q, 'sample')."
+#define ATLAS_SPREAD(name, of, long)                                                          \
+  {name "_std", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",               \
+   "standard deviation of " long, "", ATLAS_STD(of)},                                         \
+      {name "_q1", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",            \
+       "first quartile of " long, "", ATLAS_QUANTILE("First quartile (q = 0.25)", of)},       \
+      {name "_median", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",        \
+       "median of " long, "", ATLAS_QUANTILE("Median (q = 0.5)", of)},                        \
+      {name "_q3", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",            \
+       "third quartile of " long, "", ATLAS_QUANTILE("Third quartile (q = 0.75)", of)}
+
+inline constexpr ColumnDescriptor kResultColumns[] = {
+    // --- The cell: its place in the atlas and its body. The first 24 per-cell
+    // columns are the documented atlas.csv contract, in its order.
+    {"panel", ValueType::kInt32, Extent::kPanel, 1, Layer::kCell, "1", "atlas panel", "",
+     "Index (from 0) of the panel: the entry of body.mu this cell's body carries."},
+    {"mu", ValueType::kFloat64, Extent::kPanel, 3, Layer::kCell, "1",
+     "centre-of-mass vector times the weight", "",
+     "mu = (m1, m2, m3), the radius vector of the centre of mass times the weight, in the body "
+     "frame, in units of I1 per model time unit squared: the panel's entry of body.mu."},
+    {"i", ValueType::kInt32, Extent::kAlongX, 1, Layer::kCell, "1", "cell index along x", "",
+     "Index (from 0) of the cell along x."},
+    {"j", ValueType::kInt32, Extent::kAlongY, 1, Layer::kCell, "1", "cell index along y", "",
+     "Index (from 0) of the cell along y."},
+    {"x", ValueType::kFloat64, Extent::kAlongX, 1, Layer::kCell, "1", "inertia ratio I2/I1", "",
+     "x = I2/I1 at the cell centre; the centres span grid.x: x_i = x_min + (x_max - x_min) i / "
+     "(nx - 1), the midpoint if nx = 1. The cell's body is I = I1 (1, x, y)."},
+    {"y", ValueType::kFloat64, Extent::kAlongY, 1, Layer::kCell, "1", "inertia ratio I3/I1", "",
+     "y = I3/I1 at the cell centre, spanning grid.y likewise."},
+    {"physical", ValueType::kInt32, Extent::kCell, 1, Layer::kCell, "1",
+     "body obeys the triangle inequality", "",
+     "1 where I obeys the triangle inequality I_i <= I_j + I_k (x + y >= 1 and |x - y| <= 1), "
+     "else 0."},
+    {"regime", ValueType::kCategory, Extent::kCell, 1, Layer::kCell, "", "integrable case", "",
+     "The integrable case the body (I, mu) is, recognised with a relative tolerance of 1e-9 on "
+     "the ratios, or generic.",
+     kRegimeFlags},
+    {"ricci", ValueType::kFloat64, Extent::kCell, 3, Layer::kAnalytic, "1",
+     "principal Ricci curvatures", "",
+     "(r1, r2, r3) of the left-invariant metric <X, Y> = X^T I Y on su(2) (Milnor 1976), in "
+     "units of 1/I1: with l_i = I_i / sqrt(I1 I2 I3) and m_i = (l1 + l2 + l3)/2 - l_i, "
+     "r1 = 2 m2 m3, r2 = 2 m1 m3, r3 = 2 m1 m2. The signature is (+,+,+) exactly on the "
+     "physical region, (+,0,0) on its boundary, (+,-,-) outside."},
+    {"scalar_curvature", ValueType::kFloat64, Extent::kCell, 1, Layer::kAnalytic, "1",
+     "Milnor scalar curvature", "", "S = r1 + r2 + r3, in units of 1/I1 (3/2 for the sphere)."},
+    {"n_staude", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
+     "number of Staude rotations at H = h", "",
+     "Staude's permanent rotations (Omega = w e, Gamma = +-e, e on the cone det(e, Ie, mu) = 0) "
+     "at the ensemble's energy h = ensemble.energy: both senses of rotation, equilibria "
+     "excluded, a symmetric continuum counted once by its representative."},
+    {"n_staude_stable", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
+     "number of spectrally stable Staude rotations", "",
+     "Of n_staude, those spectrally stable on their symplectic leaf: every eigenvalue of the "
+     "linearisation (the two Casimir zeros removed) on the imaginary axis."},
+    {"mle_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+     "mean maximal Lyapunov exponent", "",
+     "Mean of sample_mle" ATLAS_OK_SAMPLES ", per model time unit."},
+    {"chaotic_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+     "fraction of chaotic samples", "",
+     "Share of the ok samples whose sample_mle exceeds indicators.chaos_threshold."},
+    {"megno_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1", "mean MEGNO",
+     "", "Mean of sample_megno" ATLAS_OK_SAMPLES "."},
+    {"fli_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+     "mean fast Lyapunov indicator", "", "Mean of sample_fli" ATLAS_OK_SAMPLES "."},
+    {"rqa_det", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+     "mean RQA determinism", "", "Mean of sample_rqa_det" ATLAS_OK_SAMPLES "."},
+    {"rqa_lam", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+     "mean RQA laminarity", "", "Mean of sample_rqa_lam" ATLAS_OK_SAMPLES "."},
+    {"energy_drift_max", ValueType::kFloat64, Extent::kCell, 1, Layer::kEnsemble, "1",
+     "largest energy drift of the ensemble", "",
+     "Largest sample_energy_drift" ATLAS_OK_SAMPLES ", in units of I1 per model time unit "
+     "squared."},
+    {"status", ValueType::kFlagMask, Extent::kCell, 1, Layer::kCell, "", "cell status",
+     "status_flag",
+     "ok, or the reasons, ';'-separated, in this order: analytic:off, balance:off, "
+     "balance:unmatched_starts=N, indicators:off, blowup:k/n, off_surface:k/n. In atlas.nc the "
+     "bits of the reasons (flag_masks; 0 = ok).",
+     kStatusFlags},
+    // --- After the contract: the ensemble's counts and spread.
+    {"n_ok", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1", "number of ok samples",
+     "", "Samples whose orbit finished within the energy bound: the means and spreads are over "
+     "these."},
+    {"n_blowup", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1",
+     "number of blown-up samples", "", "Samples with sample_status = blowup."},
+    {"n_off_surface", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1",
+     "number of samples off the energy surface", "",
+     "Samples with sample_status = off_surface."},
+    {"balance_unmatched_starts", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
+     "Ceres starts that the one-dimensional count missed", "",
+     "Distinct rotations the balance.starts seeded Ceres starts reached that were not among the "
+     "roots of the one-dimensional count along Staude's cone (0 when the two agree); they are "
+     "counted in n_staude."},
+    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent"),
+    ATLAS_SPREAD("megno", "sample_megno", "MEGNO"),
+    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator"),
+    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism"),
+    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity"),
+    // --- Per sample of the ensemble (atlas.nc only).
+    {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
+     "initial angular velocity", "",
+     "Omega(0) in the body frame, per model time unit: direction uniform on S^2, |Omega(0)| "
+     "such that H = h. Drawn by Philox4x32-10 keyed by (ensemble.seed, i, j, sample)."},
+    {"gamma_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
+     "initial direction of the field", "",
+     "Gamma(0) in the body frame, uniform on S^2, drawn again with the direction of Omega "
+     "while h + <mu, Gamma> <= 0. `atlas orbit --config DIR/config.toml` from (omega_0, "
+     "gamma_0) repeats the sample's orbit and its values bit for bit."},
+    {"sample_mle", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
+     "maximal Lyapunov exponent",
+     "",
+     "Benettin's estimate on the integrator's exact tangent map: one tangent vector, "
+     "delta(0) = (1, ..., 1)/sqrt(6), renormalised every tau = indicators.renormalization_interval; "
+     "mle = (1/(T - t_tr)) sum_k ln|delta_k| over the renormalisations after the transient "
+     "t_tr = indicators.transient, T = integration.time. Per model time unit; decays like "
+     "ln T / T on regular orbits."},
+    {"sample_fli", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
+     "fast Lyapunov indicator", "",
+     "FLI of Froeschle, Lega and Gonczi (1997): sup over the accepted steps t <= T of "
+     "ln|delta(t)| for the same tangent vector, |delta(0)| = 1, from t = 0 (no transient)."},
+    {"sample_megno", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
+     "mean exponential growth of nearby orbits", "",
+     "The time-averaged MEGNO <Y>(T) of Cincotta and Simo (2000) in its discrete form over the "
+     "accepted steps, t from 0: Y(t_n) = (2/t_n) sum_{k<=n} t_k ln(|delta_k|/|delta_{k-1}|), "
+     "<Y>(t_n) = (1/t_n) sum_{k<=n} h_k Y(t_k). Tends to 2 on quasi-periodic orbits, 0 on "
+     "stable isochronous periodic ones, grows like mle T / 2 on chaotic ones."},
+    {"sample_rqa_det", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
+     "RQA determinism", "",
+     "Recurrence quantification (Marwan et al., Phys. Rep. 438, 2007) of the states (Omega, "
+     "Gamma) in R^6 sampled every indicators.rqa_sample_interval (rounded to whole steps) over "
+     "[0, T]: R_ij = 1 where |x_i - x_j| <= eps (Euclidean), pairs with |i - j| < w left out "
+     "(w = indicators.rqa_theiler), eps the smallest distance giving the recurrence rate "
+     "indicators.rqa_recurrence_rate. DET = sum_{l>=2} l P(l) / sum_{l>=1} l P(l), P the "
+     "histogram of diagonal line lengths (0 without recurrences)."},
+    {"sample_rqa_lam", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
+     "RQA laminarity", "",
+     "LAM = sum_{v>=2} v P(v) / sum_{v>=1} v P(v) over the vertical lines of the same "
+     "recurrence matrix."},
+    {"sample_energy_drift", ValueType::kFloat64, Extent::kSample, 1, Layer::kEnsemble, "1",
+     "energy drift of the orbit", "",
+     "max over the accepted steps of |H(t) - H(0)|, H = <I Omega, Omega>/2 - <mu, Gamma>: the "
+     "integration error (present for blown-up samples too: it is the evidence)."},
+    {"sample_status", ValueType::kCategory, Extent::kSample, 1, Layer::kEnsemble, "",
+     "sample status", "status_flag", "What became of the sample.", kSampleStatusFlags},
+};
+
+#undef ATLAS_SPREAD
+#undef ATLAS_QUANTILE
+#undef ATLAS_STD
+#undef ATLAS_OK_SAMPLES
+
+inline constexpr int kResultColumnCount = static_cast<int>(std::size(kResultColumns));
+
+// A column of kResultColumns, by its index.
+struct ColumnId {
+  int index;
+  constexpr const ColumnDescriptor& descriptor() const { return kResultColumns[index]; }
+};
+
+// The column called `name`; a name not in the table is a compile error.
+consteval ColumnId Col(std::string_view name) {
+  for (int k = 0; k < kResultColumnCount; ++k) {
+    if (kResultColumns[k].name == name) return ColumnId{k};
+  }
+  throw "no such column in kResultColumns";
+}
+
+// Storage: the values of one cell are `cell slots` (per-panel and per-cell
+// columns, each component a slot, in table order) and `sample slots` per
+// sample (per-sample columns likewise).
+constexpr bool IsPerSample(const ColumnDescriptor& c) { return c.extent == Extent::kSample; }
+constexpr int SlotOf(ColumnId column) {
+  int slot = 0;
+  const bool per_sample = IsPerSample(column.descriptor());
+  for (int k = 0; k < column.index; ++k) {
+    if (IsPerSample(kResultColumns[k]) == per_sample) slot += kResultColumns[k].components;
+  }
+  return slot;
+}
+constexpr int CountSlots(bool per_sample) {
+  int slots = 0;
+  for (const ColumnDescriptor& c : kResultColumns) {
+    if (IsPerSample(c) == per_sample) slots += c.components;
+  }
+  return slots;
+}
+inline constexpr int kCellSlots = CountSlots(false);
+inline constexpr int kSampleSlots = CountSlots(true);
+
+// On disk (tiles, netCDF) a missing int32 is NC_FILL_INT.
+inline constexpr std::int32_t kMissingInt32 = -2147483647;
+
+// The typed values of one cell: its per-cell columns and, for each sample of
+// its ensemble, the per-sample ones. Every value starts missing (NaN).
+class CellResult {
+ public:
+  explicit CellResult(int samples = 0);
+
+  int samples() const { return samples_; }
+  // Per-panel and per-cell columns; per-sample ones throw std::logic_error.
+  double Get(ColumnId column, int component = 0) const;
+  void Set(ColumnId column, double value) { Set(column, 0, value); }
+  void Set(ColumnId column, int component, double value);
+  // Per-sample columns of sample s.
+  double GetSample(ColumnId column, int sample, int component = 0) const;
+  void SetSample(ColumnId column, int sample, double value) { SetSample(column, sample, 0, value); }
+  void SetSample(ColumnId column, int sample, int component, double value);
+
+  // The raw slots, for the codecs.
+  std::span<double> cell_slots() { return cell_; }
+  std::span<const double> cell_slots() const { return cell_; }
+  std::span<double> sample_slots() { return sample_; }
+  std::span<const double> sample_slots() const { return sample_; }
+
+ private:
+  std::size_t CellIndex(ColumnId column, int component) const;
+  std::size_t SampleIndex(ColumnId column, int sample, int component) const;
+  int samples_ = 0;
+  std::vector<double> cell_;    // kCellSlots
+  std::vector<double> sample_;  // samples × kSampleSlots, sample-major
+};
+
+// The code of a category's meaning (e.g. "kovalevskaya"); throws
+// std::logic_error for a meaning the column does not list.
+int CategoryCode(ColumnId column, std::string_view meaning);
+// The meaning of a code, or "" if the column has none such.
+std::string_view CategoryMeaning(ColumnId column, double code);
+// The bit of a flag-mask meaning ("blowup" → 16); throws for an unknown one.
+int FlagBit(ColumnId column, std::string_view meaning);
+// True where `status` (a value of the status column) has the bit of `meaning`.
+bool HasFlag(double status, std::string_view meaning);
+
+// FNV-1a 64 of every column's name, type, extent and components: tiles and
+// results of another schema are never mixed in.
+std::uint64_t SchemaDigest();
+
+// atlas.csv: the per-panel and per-cell columns in table order, components
+// as name_1…name_3; doubles with %.17g so that they read back bit for bit.
+std::string CsvHeader();
+std::string FormatCsvRow(const CellResult& cell);
+// Reads a row written by FormatCsvRow (the per-sample values stay missing).
+// False with the column and the reason, e.g. "column 'x': 'abc' is not a number".
+bool ParseCsvRow(std::string_view line, CellResult* cell, std::string* error);
+
+// The status text of a cell ("ok", "balance:off;blowup:1/4", …) from its
+// status bits and counts.
+std::string StatusText(const CellResult& cell);
+
+// The binary form of a cell in a tile: each slot little-endian by its
+// column's type (int32 for integers, categories and masks, IEEE binary64
+// for doubles), per-cell slots then sample by sample.
+std::size_t EncodedCellSize(int samples);
+void EncodeCell(const CellResult& cell, std::string* out);
+// Reads one cell of `samples` samples from `bytes` at *offset (advanced);
+// false with the reason if the bytes do not hold a valid cell.
+bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples, CellResult* cell,
+                std::string* error);
+
+// The reference page of the output (docs/output-columns.md).
+std::string SchemaMarkdown();
+
+std::string_view ValueTypeName(ValueType type);
+std::string_view ExtentName(Extent extent);
+std::string_view LayerName(Layer layer);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_RESULT_SCHEMA_H_

@@ -1,0 +1,183 @@
+#include "sweep/result_schema.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <string>
+
+namespace atlas {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The documented atlas.csv columns, in their order: a contract that new
+// columns may only follow.
+constexpr const char* kContractColumns =
+    "panel,mu_1,mu_2,mu_3,i,j,x,y,physical,regime,ricci_1,ricci_2,ricci_3,scalar_curvature,"
+    "n_staude,n_staude_stable,mle_mean,chaotic_fraction,megno_mean,fli_mean,rqa_det,rqa_lam,"
+    "energy_drift_max,status";
+
+TEST(ResultSchema, CsvHeaderStartsWithTheContractColumns) {
+  const std::string header = CsvHeader();
+  EXPECT_EQ(header.substr(0, std::string(kContractColumns).size() + 1),
+            std::string(kContractColumns) + ",");
+  // Every per-cell slot is one CSV column, per-sample ones none.
+  EXPECT_EQ(std::count(header.begin(), header.end(), ',') + 1, kCellSlots);
+}
+
+TEST(ResultSchema, NamesAreUniqueAndEveryColumnIsDescribed) {
+  std::set<std::string_view> names;
+  for (const ColumnDescriptor& c : kResultColumns) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name;
+    EXPECT_FALSE(c.long_name.empty()) << c.name;
+    EXPECT_FALSE(c.description.empty()) << c.name;
+    const bool flags = c.type == ValueType::kCategory || c.type == ValueType::kFlagMask;
+    EXPECT_EQ(flags, !c.flags.empty()) << c.name;
+    EXPECT_EQ(flags, c.units.empty()) << c.name;  // CF: flag variables carry no units
+  }
+  // Col() resolves at compile time to the row of that name.
+  static_assert(kResultColumns[Col("mle_mean").index].name == "mle_mean");
+  static_assert(SlotOf(Col("panel")) == 0 && SlotOf(Col("mu")) == 1 && SlotOf(Col("i")) == 4);
+}
+
+// A cell with every kind of value survives the binary codec bit for bit:
+// NaN, −0, a 17-digit double, missing and present integers, categories and
+// flag masks.
+TEST(ResultSchema, BinaryCodecRoundTripsEveryBit) {
+  CellResult cell(3);
+  cell.Set(Col("panel"), 1);
+  cell.Set(Col("x"), 0.1 + 0.2);
+  cell.Set(Col("y"), -0.0);
+  cell.Set(Col("regime"), CategoryCode(Col("regime"), "goryachev_chaplygin"));
+  cell.Set(Col("status"), FlagBit(Col("status"), "balance_off") | FlagBit(Col("status"), "blowup"));
+  cell.Set(Col("n_staude"), 2147483647);  // the largest int32
+  cell.SetSample(Col("omega_0"), 2, 1, 1e-300);
+  cell.SetSample(Col("sample_status"), 1, 2);
+  std::string bytes;
+  EncodeCell(cell, &bytes);
+  ASSERT_EQ(bytes.size(), EncodedCellSize(3));
+  std::size_t offset = 0;
+  CellResult back;
+  std::string error;
+  ASSERT_TRUE(DecodeCell(bytes, &offset, 3, &back, &error)) << error;
+  EXPECT_EQ(offset, bytes.size());
+  for (std::size_t k = 0; k < cell.cell_slots().size(); ++k) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(cell.cell_slots()[k]),
+              std::bit_cast<std::uint64_t>(back.cell_slots()[k]))
+        << "slot " << k;
+  }
+  for (std::size_t k = 0; k < cell.sample_slots().size(); ++k) {
+    const double a = cell.sample_slots()[k], b = back.sample_slots()[k];
+    EXPECT_TRUE((std::isnan(a) && std::isnan(b)) ||
+                std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b))
+        << "sample slot " << k;
+  }
+  EXPECT_TRUE(std::signbit(back.Get(Col("y"))));
+  EXPECT_TRUE(std::isnan(back.Get(Col("n_staude_stable"))));  // missing stays missing
+}
+
+TEST(ResultSchema, CodecRefusesValuesOutsideTheirType) {
+  CellResult cell(1);
+  cell.Set(Col("regime"), 99);  // no such regime
+  std::string bytes;
+  EXPECT_THROW(EncodeCell(cell, &bytes), std::logic_error);
+  cell.Set(Col("regime"), 0);
+  cell.Set(Col("n_ok"), 0.5);  // not an integer
+  EXPECT_THROW(EncodeCell(cell, &bytes), std::logic_error);
+  cell.Set(Col("n_ok"), 1);
+  bytes.clear();
+  EncodeCell(cell, &bytes);
+  // The regime's int32 sits after panel (4 bytes), μ (24), i, j (8), x, y
+  // (16) and physical (4): byte 56. A code 99 written there is refused.
+  bytes[56] = 99;
+  std::size_t offset = 0;
+  CellResult back;
+  std::string error;
+  EXPECT_FALSE(DecodeCell(bytes, &offset, 1, &back, &error));
+  EXPECT_NE(error.find("'regime'"), std::string::npos) << error;
+  offset = 0;
+  EXPECT_FALSE(DecodeCell(bytes.substr(0, 10), &offset, 1, &back, &error));
+  EXPECT_EQ(error, "truncated cell");
+}
+
+TEST(ResultSchema, StatusTextListsTheReasonsWithTheirCounts) {
+  CellResult cell(4);
+  cell.Set(Col("status"), 0);
+  EXPECT_EQ(StatusText(cell), "ok");
+  cell.Set(Col("status"), FlagBit(Col("status"), "off_surface") |
+                              FlagBit(Col("status"), "analytic_off") |
+                              FlagBit(Col("status"), "balance_unmatched_starts"));
+  cell.Set(Col("n_off_surface"), 3);
+  cell.Set(Col("balance_unmatched_starts"), 2);
+  // The order is the table's, whatever order the bits were set in.
+  EXPECT_EQ(StatusText(cell), "analytic:off;balance:unmatched_starts=2;off_surface:3/4");
+}
+
+TEST(ResultSchema, CsvRowReadsBackBitForBit) {
+  CellResult cell(4);
+  cell.Set(Col("panel"), 1);
+  for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, 0.1 * (k + 1));
+  cell.Set(Col("i"), 3);
+  cell.Set(Col("j"), 2);
+  cell.Set(Col("x"), 0.1 + 0.2);
+  cell.Set(Col("y"), 2.0 / 3.0);
+  cell.Set(Col("physical"), 0);
+  cell.Set(Col("regime"), CategoryCode(Col("regime"), "lagrange"));
+  cell.Set(Col("mle_mean"), 1e-310);  // subnormal
+  cell.Set(Col("n_blowup"), 1);
+  cell.Set(Col("status"), FlagBit(Col("status"), "blowup"));
+  const std::string row = FormatCsvRow(cell);
+  CellResult back(4);
+  std::string error;
+  ASSERT_TRUE(ParseCsvRow(row, &back, &error)) << error;
+  EXPECT_EQ(FormatCsvRow(back), row);
+  EXPECT_EQ(back.Get(Col("x")), 0.1 + 0.2);
+  EXPECT_EQ(back.Get(Col("mle_mean")), 1e-310);
+  EXPECT_EQ(back.Get(Col("status")), cell.Get(Col("status")));
+  EXPECT_NE(row.find(",lagrange,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",blowup:1/4,"), std::string::npos) << row;
+}
+
+TEST(ResultSchema, CsvRowParseErrorsNameTheColumn) {
+  CellResult cell(4);
+  cell.Set(Col("regime"), 0);
+  cell.Set(Col("status"), 0);
+  const std::string row = FormatCsvRow(cell);
+  CellResult back(4);
+  std::string error;
+  EXPECT_FALSE(ParseCsvRow(row + ",1", &back, &error));
+  EXPECT_NE(error.find("fields, expected"), std::string::npos) << error;
+  std::string bad = row;
+  bad.replace(0, 3, "abc");  // the panel index "nan" becomes "abc"
+  EXPECT_FALSE(ParseCsvRow(bad, &back, &error));
+  EXPECT_NE(error.find("column 'panel'"), std::string::npos) << error;
+  // A status that its counts contradict: blowup claimed, n_blowup missing.
+  bad = row.substr(0, row.find(",ok,")) + ",blowup:1/4," + row.substr(row.find(",ok,") + 4);
+  EXPECT_FALSE(ParseCsvRow(bad, &back, &error));
+  EXPECT_NE(error.find("column 'status'"), std::string::npos) << error;
+}
+
+TEST(ResultSchema, CellResultRefusesTheWrongExtent) {
+  CellResult cell(2);
+  EXPECT_THROW(cell.Get(Col("sample_mle")), std::logic_error);
+  EXPECT_THROW(cell.GetSample(Col("mle_mean"), 0), std::logic_error);
+  EXPECT_THROW(cell.GetSample(Col("sample_mle"), 2), std::logic_error);  // samples 0 and 1
+  EXPECT_THROW(cell.Get(Col("mu"), 3), std::logic_error);
+  EXPECT_TRUE(std::isnan(cell.Get(Col("mu"), 2)));
+}
+
+// docs/output-columns.md is generated: it must be what the schema says now
+// (regenerate with `build/bin/atlas schema --markdown > docs/output-columns.md`).
+TEST(ResultSchema, DocsColumnTableIsTheGeneratedOne) {
+  std::ifstream file(std::string(ATLAS_SOURCE_DIR) + "/docs/output-columns.md", std::ios::binary);
+  ASSERT_TRUE(file) << "docs/output-columns.md is missing";
+  const std::string committed((std::istreambuf_iterator<char>(file)), {});
+  EXPECT_EQ(committed, SchemaMarkdown())
+      << "regenerate: build/bin/atlas schema --markdown > docs/output-columns.md";
+}
+
+}  // namespace
+}  // namespace atlas

@@ -1,0 +1,224 @@
+#include "sweep/result.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "sweep/cell.h"
+#include "sweep/tiles.h"
+
+namespace atlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDirectory(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("atlas-result-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// 1 panel of 3 × 2 cells with hand-set values: cell k has mle_mean = k/8.
+SweepConfig SmallConfig() {
+  SweepConfig config;
+  config.x = {0.5, 1.5};
+  config.y = {0.25, 0.75};
+  config.nx = 3;
+  config.ny = 2;
+  config.mu = {Vec3(1, 0, 0)};
+  config.samples = 2;
+  return config;
+}
+
+CellResult Cell(const SweepConfig& config, int i, int j) {
+  CellResult cell(config.samples);
+  cell.Set(Col("panel"), 0);
+  for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, config.mu[0][k]);
+  cell.Set(Col("i"), i);
+  cell.Set(Col("j"), j);
+  cell.Set(Col("x"), GridX(config, i));
+  cell.Set(Col("y"), GridY(config, j));
+  cell.Set(Col("physical"), 1);
+  cell.Set(Col("regime"), 0);
+  cell.Set(Col("status"), 0);
+  cell.Set(Col("mle_mean"), (j * 3 + i) / 8.0);
+  return cell;
+}
+
+void WriteSmallResult(const fs::path& dir, const SweepConfig& config) {
+  ResultWriter writer(dir.string(), config);
+  for (int j = 0; j < config.ny; ++j) {
+    for (int i = 0; i < config.nx; ++i) writer.Append(Cell(config, i, j));
+  }
+  writer.Commit({{"version", "test"}});
+}
+
+// `csv` as the atlas.csv of `config`, with a manifest that matches it
+// (size and digest): what a hand-edited result with a rewritten manifest is.
+void WriteHandMadeResult(const fs::path& dir, const SweepConfig& config, const std::string& csv) {
+  std::ofstream(dir / "atlas.csv", std::ios::binary) << csv;
+  const nlohmann::json manifest = {
+      {"result_schema", Hex64(SchemaDigest())},
+      {"config_hash", Hex64(ConfigHash(config))},
+      {"config_toml", CanonicalToml(config)},
+      {"cells", config.CellCount()},
+      {"files", {{"atlas.csv", {{"bytes", csv.size()}, {"fnv1a64", Hex64(Fnv1a64(csv))}}}}}};
+  std::ofstream(dir / "manifest.json") << manifest.dump();
+}
+
+std::string Problem(const fs::path& dir) {
+  VerifiedResult result;
+  std::string problem;
+  return VerifyResult(dir.string(), &result, &problem) ? "ok" : problem;
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(file), {});
+}
+
+TEST(Result, WrittenResultVerifiesAndLoads) {
+  const fs::path dir = FreshDirectory("ok");
+  const SweepConfig config = SmallConfig();
+  WriteSmallResult(dir, config);
+  EXPECT_EQ(Problem(dir), "ok");
+  const ResultTable table = LoadResult(dir.string());
+  EXPECT_EQ(table.cells(), 6);
+  EXPECT_EQ(table.Get(Col("mle_mean"), 0, 2, 1), 5 / 8.0);  // cell (2, 1): k = 5
+  EXPECT_EQ(table.Get(Col("x"), 0, 1, 0), 1.0);             // the middle of [0.5, 1.5]
+  EXPECT_EQ(Slurp(dir / "config.toml"), CanonicalToml(config));
+  fs::remove_all(dir);
+}
+
+// A truncated, an altered, a replaced and a deleted atlas.csv: each refused
+// with one line naming the file.
+TEST(Result, DamagedResultFilesAreRefusedNamingTheFile) {
+  const fs::path dir = FreshDirectory("damaged");
+  const SweepConfig config = SmallConfig();
+  WriteSmallResult(dir, config);
+  const std::string csv = Slurp(dir / "atlas.csv");
+  auto expect = [&](const std::string& contents, const std::string& words) {
+    std::ofstream(dir / "atlas.csv", std::ios::binary) << contents;
+    const std::string problem = Problem(dir);
+    EXPECT_NE(problem.find((dir / "atlas.csv").string()), std::string::npos) << problem;
+    EXPECT_NE(problem.find(words), std::string::npos) << problem;
+    EXPECT_EQ(problem.find('\n'), std::string::npos) << problem;
+    EXPECT_THROW(LoadResult(dir.string()), ResultError);
+  };
+  expect(csv.substr(0, csv.size() - 10), "truncated or replaced");
+  std::string altered = csv;
+  altered[csv.size() - 3] = altered[csv.size() - 3] == '0' ? '1' : '0';
+  expect(altered, "altered since it was written");
+  fs::remove(dir / "atlas.csv");
+  EXPECT_NE(Problem(dir).find("missing"), std::string::npos) << Problem(dir);
+  fs::remove_all(dir);
+}
+
+// A manifest of another config, another schema, or none at all.
+TEST(Result, ForeignOrMalformedManifestsAreRefused) {
+  const fs::path dir = FreshDirectory("foreign");
+  const SweepConfig config = SmallConfig();
+  WriteSmallResult(dir, config);
+  const std::string manifest = Slurp(dir / "manifest.json");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = manifest;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    std::ofstream(dir / "manifest.json") << text;
+    return Problem(dir);
+  };
+  EXPECT_NE(with("\"result_schema\": \"", "\"result_schema\": \"0").find("another result schema"),
+            std::string::npos);
+  EXPECT_NE(with("\"cells\": 6", "\"cells\": 7").find("cell count"), std::string::npos);
+  EXPECT_NE(with("nx = 3", "nx = 4").find("config_hash"), std::string::npos);
+  std::ofstream(dir / "manifest.json") << "{ not json";
+  EXPECT_NE(Problem(dir).find("not valid JSON"), std::string::npos);
+  fs::remove(dir / "manifest.json");
+  EXPECT_NE(Problem(dir).find("not a finished result"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The reader never takes the grid from the rows: a row of the wrong cell, or
+// whose centre is not the config's, is refused, though its digest matches
+// (the manifest rewritten to match the edited file).
+TEST(Result, RowsMustBeTheConfigsCellsInOrder) {
+  const fs::path dir = FreshDirectory("order");
+  SweepConfig config = SmallConfig();
+  {
+    ResultWriter writer(dir.string(), config);
+    for (int j = 0; j < config.ny; ++j) {
+      for (int i = 0; i < config.nx; ++i) writer.Append(Cell(config, i, j));
+    }
+    EXPECT_THROW(writer.Append(Cell(config, 0, 0)), std::logic_error);  // one too many
+  }
+  // A hand-made file whose row 3 claims cell (5, 0) of a 3-wide grid.
+  std::string csv = CsvHeader() + "\n";
+  for (int k = 0; k < 6; ++k) {
+    CellResult cell = Cell(config, k % 3, k / 3);
+    if (k == 2) cell.Set(Col("i"), 5);
+    csv += FormatCsvRow(cell) + "\n";
+  }
+  WriteHandMadeResult(dir, config, csv);
+  EXPECT_EQ(Problem(dir), "ok");
+  try {
+    LoadResult(dir.string());
+    FAIL() << "no ResultError";
+  } catch (const ResultError& e) {
+    EXPECT_NE(std::string(e.what()).find("atlas.csv:4: expected cell (panel 0, i 2, j 0)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// A 712-byte file whose manifest claims 2 panels of 2²⁰ × 2²⁰ cells: refused
+// before anything is allocated for them.
+TEST(Result, AHugeGridInASmallFileIsRefusedBeforeAllocating) {
+  const fs::path dir = FreshDirectory("huge");
+  SweepConfig config = SmallConfig();
+  config.nx = config.ny = 1 << 20;
+  const std::string csv(712, 'x');
+  WriteHandMadeResult(dir, config, csv);
+  try {
+    LoadResult(dir.string());
+    FAIL() << "no ResultError";
+  } catch (const ResultError& e) {
+    EXPECT_NE(std::string(e.what()).find("712 bytes cannot hold the 1099511627776 cells"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// The commit protocol: a writer started over a finished result removes its
+// manifest before it writes anything, so a kill at any later moment (here:
+// the writer dropped mid-way) leaves no result, never the new atlas.csv
+// beside the old manifest; the old files stay and no temporary is left.
+TEST(Result, AWriterStartedOverAResultLeavesNoResultUntilItCommits) {
+  const fs::path dir = FreshDirectory("commit");
+  const SweepConfig config = SmallConfig();
+  WriteSmallResult(dir, config);
+  const std::string old_csv = Slurp(dir / "atlas.csv");
+  std::ofstream(dir / "atlas.png") << "old figure";
+  {
+    ResultWriter writer(dir.string(), config);
+    EXPECT_FALSE(fs::exists(dir / "manifest.json"));
+    EXPECT_FALSE(fs::exists(dir / "atlas.png"));  // the old result's figure goes too
+    writer.Append(Cell(config, 0, 0));
+  }
+  EXPECT_NE(Problem(dir).find("not a finished result"), std::string::npos);
+  EXPECT_EQ(Slurp(dir / "atlas.csv"), old_csv);
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace atlas
