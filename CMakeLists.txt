@@ -30,6 +30,7 @@ if(ATLAS_WERROR)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -51,6 +52,7 @@ if(ATLAS_RENDER)
   add_subdirectory(figures)
 endif()
 add_subdirectory(atlas)
+include(cmake/package.cmake)  # cmake --install: CurvatureAtlas::core and its config
 
 if(ATLAS_TESTS)
   enable_testing()

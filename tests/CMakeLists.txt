@@ -26,3 +26,12 @@ atlas_test_suite(atlas nlohmann_json::nlohmann_json)
 target_compile_definitions(atlas_tests PRIVATE ATLAS_BINARY="$<TARGET_FILE:atlas>"
   ATLAS_WITH_RENDER=$<BOOL:${ATLAS_RENDER}>)
 add_dependencies(atlas_tests atlas)
+
+# The C++ package: install into a scratch prefix, build examples/consumer
+# against it and run it (tests/package/build_consumer.cmake).
+add_test(NAME Package.ConsumerBuildsAgainstInstall
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DCONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/examples/consumer
+    -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/build_consumer.cmake)
