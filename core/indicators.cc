@@ -8,8 +8,8 @@
 namespace atlas {
 namespace {
 
-constexpr Indicator kAllIndicators[] = {Indicator::kMle, Indicator::kSpectrum, Indicator::kFli,
-                                        Indicator::kMegno, Indicator::kRqa};
+constexpr Indicator kAllIndicators[] = {Indicator::kMle,   Indicator::kSpectrum, Indicator::kFli,
+                                        Indicator::kMegno, Indicator::kRqa,      Indicator::kGali};
 
 // Times of events agree within this much (t = n·τ against sums of spans).
 double Slack(double t) { return 1e-9 * std::max(1.0, std::abs(t)); }
@@ -49,6 +49,8 @@ std::string_view IndicatorName(Indicator indicator) {
       return "megno";
     case Indicator::kRqa:
       return "rqa";
+    case Indicator::kGali:
+      return "gali";
   }
   return "";
 }
@@ -80,7 +82,7 @@ bool ParseIndicatorList(std::string_view list, IndicatorSet* set, std::string* e
                                : "unknown indicator '" + name + "'") +
                  " in '" + std::string(list) +
                  "' (expected a comma-separated list of mle, lyapunov_spectrum, fli, megno, rqa, "
-                 "all)";
+                 "gali, all)";
       }
       return false;
     }
@@ -115,6 +117,8 @@ bool IndicatorOptions::IsValid(std::string* error) const {
     message << "indicators: transient = " << transient << " must lie in [0, time = " << time << ")";
   } else if (!rqa.IsValid(&inner)) {  // Δs shapes the schedule even without RQA
     message << inner;
+  } else if (indicators.Has(Indicator::kGali) && !gali.IsValid(&inner)) {
+    message << inner;
   } else if (indicators.Has(Indicator::kRqa) &&
              SampleGridFor(time, rqa).count <= rqa.theiler_window) {
     message << "rqa: " << SampleGridFor(time, rqa).count << " samples (time / sample_interval + 1)"
@@ -145,19 +149,34 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   const IndicatorSet want = options_.indicators;
   const double end = options_.time;
   // The spectrum needs the whole frame; MLE, FLI and MEGNO share its column 0.
-  const int vectors = want.Has(Indicator::kSpectrum) ? kStateDimension
-                      : want.NeedsTangents()         ? 1
-                                                     : 0;
+  // GALI's k vectors follow in columns of their own: the tangent map acts on
+  // each column alone, so they change nothing of the others.
+  const bool lyapunov = want.Has(Indicator::kSpectrum) || want.Has(Indicator::kMle) ||
+                        want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
+  const int vectors = want.Has(Indicator::kSpectrum) ? kStateDimension : lyapunov ? 1 : 0;
+  const int gali_vectors = want.Has(Indicator::kGali) ? options_.gali.k : 0;
   integrator_->Reset();
-  Orbit orbit(x0, vectors);
+  Orbit orbit(x0, vectors + gali_vectors);
+  auto lyapunov_vectors = [&](auto& tangents) { return tangents.leftCols(vectors); };
+  auto gali_columns = [&](auto& tangents) { return tangents.rightCols(gali_vectors); };
   if (vectors > 0) {
-    LyapunovOptions lyapunov;
-    lyapunov.num_exponents = vectors;
-    lyapunov.renormalization_interval = options_.renormalization_interval;
-    lyapunov.transient = options_.transient;
-    lyapunov.record_history = options_.record_history;
-    lyapunov_.Start(lyapunov, orbit.tangents, 0.0);
+    LyapunovOptions lyapunov_options;
+    lyapunov_options.num_exponents = vectors;
+    lyapunov_options.renormalization_interval = options_.renormalization_interval;
+    lyapunov_options.transient = options_.transient;
+    lyapunov_options.record_history = options_.record_history;
+    lyapunov_.Start(lyapunov_options, lyapunov_vectors(orbit.tangents), 0.0);
   }
+  if (gali_vectors > 0) {
+    GaliOptions gali_options = options_.gali;
+    gali_options.record_history = options_.record_history;
+    gali_.Start(gali_options, body, x0, gali_columns(orbit.tangents), 0.0);
+  }
+  // Every τ (not at T, where Finish takes the last growth).
+  auto renormalize_all = [&](double at) {
+    if (vectors > 0) lyapunov_.Renormalize(at, lyapunov_vectors(orbit.tangents));
+    if (gali_vectors > 0) gali_.Renormalize(at, gali_columns(orbit.tangents));
+  };
   const bool sampling = want.Has(Indicator::kRqa);
   long samples = 0;
   auto take_sample = [&] {
@@ -167,7 +186,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   // FLI and MEGNO need every step; the exponents only the renormalisations.
   const bool watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   const StepObserver inner = [&](const Orbit& o, double h) {
-    if (watch_steps) lyapunov_.ObserveStep(o.t, h, o.tangents);
+    if (watch_steps) lyapunov_.ObserveStep(o.t, h, lyapunov_vectors(o.tangents));
     if (observer != nullptr) (*observer)(o, h);
   };
   const StepObserver* per_step = watch_steps || observer != nullptr ? &inner : nullptr;
@@ -213,9 +232,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
         if (!finite(orbit.t)) break;
         if (n % sample_every == 0) take_sample();
         const bool renormalize = n % renormalize_every == 0 || n == transient_step;
-        if (renormalize && n < steps && vectors > 0) {
-          lyapunov_.Renormalize(orbit.t, orbit.tangents);
-        }
+        if (renormalize && n < steps) renormalize_all(orbit.t);
       }
     } catch (const std::runtime_error& e) {
       report.failure = e.what();
@@ -254,9 +271,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
           transient_pending = false;
         }
         // At T itself Finish takes the last growth without renormalising.
-        if (vectors > 0 && renormalize && end - t > slack) {
-          lyapunov_.Renormalize(t, orbit.tangents);
-        }
+        if (renormalize && end - t > slack) renormalize_all(t);
       }
     } catch (const std::runtime_error& e) {
       report.failure = e.what();
@@ -271,7 +286,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   if (!report.ok()) return report;
 
   if (vectors > 0) {
-    const LyapunovResult r = lyapunov_.Finish(t, orbit.tangents);
+    const LyapunovResult r = lyapunov_.Finish(t, lyapunov_vectors(orbit.tangents));
     if (want.Has(Indicator::kMle)) report.mle = r.mle;
     if (want.Has(Indicator::kSpectrum)) {
       std::copy(r.exponents.begin(), r.exponents.end(), report.lyapunov_spectrum.begin());
@@ -283,6 +298,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     }
     report.history = r.history;
   }
+  if (gali_vectors > 0) report.gali = gali_.Finish(t, gali_columns(orbit.tangents));
   if (want.Has(Indicator::kRqa)) {
     report.rqa = rqa_.Analyze(samples_.leftCols(samples), options_.rqa);
     report.rqa_sample_interval = grid.interval;

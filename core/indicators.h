@@ -1,9 +1,10 @@
 // The indicator engine: one pass along one trajectory of the Euler–Poisson
 // flow computes the chaos indicators of SPEC §3 — the maximal Lyapunov
 // exponent, the spectrum of 6 exponents, FLI, MEGNO (core/lyapunov.h, from
-// the integrator's exact tangent map) and RQA on the sampled states (Ω, Γ)
-// (core/rqa.h) — and only those that were asked for: the spectrum costs six
-// tangent vectors, MLE/FLI/MEGNO share one, RQA none.
+// the integrator's exact tangent map), GALI_k (core/gali.h, opt-in) and RQA
+// on the sampled states (Ω, Γ) (core/rqa.h) — and only those that were asked
+// for: the spectrum costs six tangent vectors, MLE/FLI/MEGNO share one,
+// GALI_k adds k of its own, RQA none.
 //
 // An engine owns its integrator and all buffers; a sweep builds one per
 // thread and calls Run for every orbit (Run re-initialises everything, and
@@ -33,6 +34,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/gali.h"
 #include "core/integrator.h"
 #include "core/lyapunov.h"
 #include "core/model.h"
@@ -46,12 +48,14 @@ enum class Indicator : unsigned {
   kFli = 1u << 2,
   kMegno = 1u << 3,
   kRqa = 1u << 4,
+  kGali = 1u << 5,  // not in All(): it costs k more tangent vectors
 };
 
 // A set of indicators; the names are those of `atlas orbit --json`.
 class IndicatorSet {
  public:
-  constexpr IndicatorSet() = default;  // all of them
+  constexpr IndicatorSet() = default;  // All()
+  // The five of `atlas orbit --json`'s contract: MLE, spectrum, FLI, MEGNO, RQA.
   static constexpr IndicatorSet All() { return IndicatorSet(0x1Fu); }
   static constexpr IndicatorSet None() { return IndicatorSet(0u); }
 
@@ -62,7 +66,7 @@ class IndicatorSet {
   }
   constexpr bool empty() const { return bits_ == 0; }
   // True if any indicator needs tangent vectors (all but RQA).
-  constexpr bool NeedsTangents() const { return (bits_ & 0x0Fu) != 0; }
+  constexpr bool NeedsTangents() const { return (bits_ & 0x2Fu) != 0; }
   constexpr bool operator==(const IndicatorSet&) const = default;
 
  private:
@@ -70,7 +74,8 @@ class IndicatorSet {
   unsigned bits_ = 0x1Fu;
 };
 
-// "mle", "lyapunov_spectrum" (or "spectrum"), "fli", "megno", "rqa", "all".
+// "mle", "lyapunov_spectrum" (or "spectrum"), "fli", "megno", "rqa", "gali";
+// "all" is All() (add ",gali" for GALI as well).
 std::string_view IndicatorName(Indicator indicator);
 
 // A comma-separated list of the names above, e.g. "mle,rqa". False, with a
@@ -86,8 +91,9 @@ struct IndicatorOptions {
   double time = 200.0;                    // T, time units
   double renormalization_interval = 1.0;  // τ of Benettin and of the QR, time units
   double transient = 0.0;                 // time before the exponents accumulate (MLE, spectrum)
-  bool record_history = false;            // LyapunovSample at every renormalisation
+  bool record_history = false;            // Lyapunov and GALI samples at every renormalisation
   RqaOptions rqa;                         // threshold, window, Δs, cap on samples
+  GaliOptions gali;                       // k and the alignment threshold (record_history above)
 
   bool IsValid(std::string* error) const;
 };
@@ -105,6 +111,7 @@ struct IndicatorReport {
   double megno_y = kNaN;  // Y(T)
   RqaResult rqa;
   double rqa_sample_interval = 0.0;  // the Δs used: rounded to whole steps, wider if capped
+  GaliResult gali;                   // k = 0 unless computed
   std::vector<LyapunovSample> history;
 
   double time = 0.0;  // how far the orbit was integrated
@@ -134,6 +141,7 @@ class IndicatorEngine {
   std::unique_ptr<Integrator> integrator_;
   bool fixed_step_ = false;
   LyapunovAccumulator lyapunov_;
+  GaliAccumulator gali_;
   RqaAnalyzer rqa_;
   Eigen::Matrix<double, kStateDimension, Eigen::Dynamic> samples_;
 };
