@@ -12,4 +12,4 @@ set_target_properties(atlas_core PROPERTIES EXPORT_NAME core
   OUTPUT_NAME curvature_atlas_core POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(atlas_core
   PUBLIC Eigen3::Eigen
-  PRIVATE Boost::headers Ceres::ceres)
+  PRIVATE Boost::headers Ceres::ceres nlohmann_json::nlohmann_json)

@@ -1,0 +1,196 @@
+#include "core/orbit_analysis.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace atlas {
+namespace {
+
+// printf into a std::string.
+[[gnu::format(printf, 2, 3)]] void Append(std::string* out, const char* format, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof buffer, format, args);
+  va_end(args);
+  *out += buffer;
+}
+
+nlohmann::json Vec3Json(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+// A number, or null where the indicator was not asked for.
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json StateJson(const State& x) {
+  return {{"omega", Vec3Json(x.head<3>())}, {"gamma", Vec3Json(x.tail<3>())}};
+}
+
+}  // namespace
+
+bool OrbitOptions::IsValid(std::string* error) const {
+  if (!(std::isfinite(indicators.time) && indicators.time >= 0)) {
+    if (error != nullptr) *error = "orbit: time must be finite and non-negative";
+    return false;
+  }
+  if (indicators.time == 0) return indicators.integrator.IsValid(error);
+  return indicators.IsValid(error);
+}
+
+Vec3 UnitFieldDirection(const Vec3& gamma) {
+  const double norm = gamma.norm();
+  if (!(norm > 0) || std::abs(norm - 1) <= 1e-14) {
+    return gamma;
+  }
+  return gamma / norm;
+}
+
+OrbitAnalysis AnalyseOrbit(const Body& body, const State& x0, const OrbitOptions& options,
+                           const StepObserver* observer) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  OrbitAnalysis result;
+  result.body = body;
+  result.initial_state = x0;
+  result.regime = std::string(Regime(body, options.case_tolerance));
+  result.integrator = options.indicators.integrator.name;
+  result.time = options.indicators.time;
+  result.final_state = x0;
+
+  InvariantMonitor monitor(body, x0, options.case_tolerance);
+  const StepObserver observe = [&](const Orbit& o, double h) {
+    monitor.Observe(o.x);
+    if (observer != nullptr) (*observer)(o, h);
+  };
+  if (result.time > 0) {
+    // One pass: the engine integrates, the observer watches the invariants.
+    IndicatorEngine engine(options.indicators);
+    result.indicators = engine.Run(body, x0, &observe);
+    result.final_state = result.indicators.final_state;
+    result.failure = result.indicators.failure;
+  }
+  if (result.ok() && !result.final_state.allFinite()) {
+    result.failure = "the orbit blew up (non-finite state)";
+  }
+  result.invariants = monitor.tracks();
+  return result;
+}
+
+std::string OrbitAnalysis::BriefReport() const {
+  std::string out;
+  Append(&out, "%s, %s, T = %g", regime.c_str(), integrator.c_str(), time);
+  if (!ok()) {
+    Append(&out, ": FAILED (%s)", failure.c_str());
+    return out;
+  }
+  const IndicatorReport& r = indicators;
+  const char* separator = ":";
+  auto number = [&](Indicator indicator, const char* name, double value) {
+    if (!r.computed.Has(indicator)) return;
+    Append(&out, "%s %s %.4g", separator, name, value);
+    separator = ",";
+  };
+  number(Indicator::kMle, "mle", r.mle);
+  number(Indicator::kFli, "fli", r.fli);
+  number(Indicator::kMegno, "megno", r.megno);
+  if (r.computed.Has(Indicator::kGali)) {
+    Append(&out, "%s gali_%d %.3g", separator, r.gali.k, r.gali.gali);
+    separator = ",";
+  }
+  if (r.computed.Has(Indicator::kRqa)) {
+    Append(&out, "%s rqa det %.4g", separator, r.rqa.det);
+    separator = ",";
+  }
+  double worst = 0;
+  for (const auto& track : invariants) {
+    worst = std::max(worst, track.max_abs_drift / std::max(1.0, std::abs(track.initial)));
+  }
+  Append(&out, "%s max relative drift of %zu invariants %.2g", separator, invariants.size(), worst);
+  return out;
+}
+
+std::string OrbitAnalysis::FullReport() const {
+  std::string out;
+  Append(&out, "regime      %s\n", regime.c_str());
+  Append(&out, "integrator  %s, T = %g\n", integrator.c_str(), time);
+  const State& x = final_state;
+  Append(&out, "final Ω     % .15e % .15e % .15e\n", x[0], x[1], x[2]);
+  Append(&out, "final Γ     % .15e % .15e % .15e\n\n", x[3], x[4], x[5]);
+  Append(&out, "%-20s %23s %23s %12s\n", "invariant", "initial", "final", "max |drift|");
+  for (const auto& track : invariants) {
+    Append(&out, "%-20s % 23.15e % 23.15e %12.3e\n",
+           std::string(InvariantName(track.invariant)).c_str(), track.initial, track.final,
+           track.max_abs_drift);
+  }
+  if (time <= 0) return out;
+  const IndicatorReport& r = indicators;
+  Append(&out, "\nindicators  %s\n", IndicatorListString(r.computed).c_str());
+  if (r.computed.Has(Indicator::kMle)) Append(&out, "mle         % .6e\n", r.mle);
+  if (r.computed.Has(Indicator::kSpectrum)) {
+    Append(&out, "spectrum   ");
+    for (double l : r.lyapunov_spectrum) Append(&out, " % .6e", l);
+    Append(&out, "\n");
+  }
+  if (r.computed.Has(Indicator::kFli)) Append(&out, "fli         % .6e\n", r.fli);
+  if (r.computed.Has(Indicator::kMegno)) Append(&out, "megno       % .6e  (<Y>)\n", r.megno);
+  if (r.computed.Has(Indicator::kGali)) {
+    Append(&out, "gali_%d      % .6e  (%s at t = %g)\n", r.gali.k, r.gali.gali,
+           r.gali.aligned ? "aligned" : "not aligned", r.gali.alignment_time);
+  }
+  if (r.computed.Has(Indicator::kRqa)) {
+    Append(&out, "rqa         rr %.4f det %.4f lam %.4f l_mean %.3f l_max %d entr %.4f tt %.3f\n",
+           r.rqa.rr, r.rqa.det, r.rqa.lam, r.rqa.l_mean, r.rqa.l_max, r.rqa.entr, r.rqa.tt);
+    Append(&out, "            n = %d samples every %g, eps = %.6g\n", r.rqa.samples,
+           r.rqa_sample_interval, r.rqa.epsilon);
+  }
+  return out;
+}
+
+std::string OrbitAnalysis::ToJson() const {
+  nlohmann::json out;
+  out["regime"] = regime;
+  out["integrator"] = integrator;
+  out["time"] = time;
+  out["invariants"] = nlohmann::json::object();
+  for (const auto& track : invariants) {
+    out["invariants"][std::string(InvariantName(track.invariant))] = {
+        {"initial", track.initial}, {"final", track.final}, {"max_abs_drift", track.max_abs_drift}};
+  }
+  out["initial_state"] = StateJson(initial_state);
+  out["final_state"] = StateJson(final_state);
+  if (!ok()) out["failure"] = failure;
+  // The indicator fields; the ones not computed are null.
+  const IndicatorReport& r = indicators;
+  out["indicators"] = IndicatorListString(r.computed);
+  out["mle"] = NumberOrNull(r.mle);
+  out["lyapunov_spectrum"] = nullptr;
+  if (r.computed.Has(Indicator::kSpectrum)) {
+    out["lyapunov_spectrum"] = nlohmann::json::array();
+    for (double l : r.lyapunov_spectrum) out["lyapunov_spectrum"].push_back(NumberOrNull(l));
+  }
+  out["fli"] = NumberOrNull(r.fli);
+  out["megno"] = NumberOrNull(r.megno);
+  out["gali"] = nullptr;
+  if (r.computed.Has(Indicator::kGali)) {
+    out["gali"] = {{"k", r.gali.k},
+                   {"value", r.gali.gali},
+                   {"aligned", r.gali.aligned},
+                   {"alignment_time", r.gali.alignment_time},
+                   {"threshold", r.gali.threshold}};
+  }
+  out["rqa"] = nullptr;
+  if (r.computed.Has(Indicator::kRqa)) {
+    out["rqa"] = {{"rr", r.rqa.rr},           {"det", r.rqa.det},
+                  {"lam", r.rqa.lam},         {"l_mean", r.rqa.l_mean},
+                  {"l_max", r.rqa.l_max},     {"entr", r.rqa.entr},
+                  {"tt", r.rqa.tt},           {"epsilon", r.rqa.epsilon},
+                  {"samples", r.rqa.samples}, {"sample_interval", r.rqa_sample_interval}};
+  }
+  return out.dump(2);
+}
+
+}  // namespace atlas
