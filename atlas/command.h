@@ -7,6 +7,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -38,6 +39,7 @@ Runner AddRenderCommand(CLI::App& app);
 Runner AddFiguresCommand(CLI::App& app);
 Runner AddControlCommand(CLI::App& app);
 Runner AddSchemaCommand(CLI::App& app);
+Runner AddSectionCommand(CLI::App& app);
 
 // Draws atlas.png and the per-panel PNGs of a finished result (run, merge),
 // with the provenance text chunks. A failure is a warning, not an error:
@@ -48,6 +50,11 @@ void RenderFinishedResult(const std::string& dir);
 // "1,2,3" → (1, 2, 3); anything but three finite comma-separated numbers is a
 // UsageError naming the option.
 Vec3 ParseVec3(const std::string& text, const std::string& option);
+
+// `count` finite comma-separated numbers, else a UsageError naming the
+// option and the expected `form` (e.g. "n1,...,n6").
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option, int count,
+                                 const std::string& form);
 
 // A finite number, else a UsageError naming the option.
 double RequireFinite(double value, const std::string& option);

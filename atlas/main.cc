@@ -11,7 +11,8 @@
 
 namespace atlas::cli {
 
-Vec3 ParseVec3(const std::string& text, const std::string& option) {
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option, int count,
+                                 const std::string& form) {
   std::vector<double> values;
   std::stringstream stream(text);
   std::string item;
@@ -24,14 +25,19 @@ Vec3 ParseVec3(const std::string& text, const std::string& option) {
       used = 0;
     }
     if (used == 0 || used != item.size()) {
-      throw UsageError(option + ": '" + item + "' is not a number (expected x,y,z)");
+      throw UsageError(option + ": '" + item + "' is not a number (expected " + form + ")");
     }
     values.push_back(RequireFinite(value, option));
   }
-  if (values.size() != 3 || (!text.empty() && text.back() == ',')) {
-    throw UsageError(option + ": expected three comma-separated numbers x,y,z, got '" + text +
-                     "'");
+  if (static_cast<int>(values.size()) != count || (!text.empty() && text.back() == ',')) {
+    throw UsageError(option + ": expected " + std::to_string(count) +
+                     " comma-separated numbers " + form + ", got '" + text + "'");
   }
+  return values;
+}
+
+Vec3 ParseVec3(const std::string& text, const std::string& option) {
+  const std::vector<double> values = ParseNumbers(text, option, 3, "x,y,z");
   return Vec3(values[0], values[1], values[2]);
 }
 
@@ -73,6 +79,7 @@ int Main(int argc, char** argv) {
   add(AddFiguresCommand);
   add(AddControlCommand);
   add(AddSchemaCommand);
+  add(AddSectionCommand);
 
   try {
     app.parse(argc, argv);
