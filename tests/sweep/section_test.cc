@@ -41,11 +41,11 @@ TEST(Section, OrbitsAreThoseOfAnalyseOrbitBitForBit) {
   }
 }
 
-TEST(Section, OfACellAveragesToTheCellsIndicatorsExactly) {
-  // SectionOptionsForCell redoes the cell's ensemble: same draws, same
-  // engine options, so the mean of its MLEs (summed in sample order, as the
-  // cell does) is the cell's mle_mean to the last bit — when every sample
-  // counts (status ok: none off the surface or blown up).
+TEST(Section, OfACellHasTheCellsOrbitsExactly) {
+  // SectionOptionsForCell redoes the cell's ensemble: the same draws and the
+  // same engine options, so every sample's initial state, MLE, FLI and MEGNO
+  // are the cell's per-sample values to the last bit, and so (summed in
+  // sample order) is the cell's mle_mean.
   SweepConfig config;
   config.nx = 4;
   config.ny = 4;
@@ -53,18 +53,23 @@ TEST(Section, OfACellAveragesToTheCellsIndicatorsExactly) {
   config.time = 30;
   CellEvaluator evaluator(config);
   const CellResult cell = evaluator.Evaluate(0, 2, 1);
-  ASSERT_EQ(cell.status, "ok");
+  ASSERT_EQ(StatusText(cell), "ok");
   const SectionResult section = ComputeSection(SectionOptionsForCell(config, 0, 2, 1));
   ASSERT_EQ(section.orbits.size(), 3u);
-  double mle = 0, megno = 0, fli = 0;
+  double mle = 0;
   for (const SectionOrbit& orbit : section.orbits) {
+    const int s = orbit.sample;
+    const State& x0 = orbit.orbit.initial_state;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(x0[k], cell.GetSample(Col("omega_0"), s, k));
+      EXPECT_EQ(x0[3 + k], cell.GetSample(Col("gamma_0"), s, k));
+    }
+    EXPECT_EQ(orbit.orbit.indicators.mle, cell.GetSample(Col("sample_mle"), s));
+    EXPECT_EQ(orbit.orbit.indicators.fli, cell.GetSample(Col("sample_fli"), s));
+    EXPECT_EQ(orbit.orbit.indicators.megno, cell.GetSample(Col("sample_megno"), s));
     mle += orbit.orbit.indicators.mle;
-    megno += orbit.orbit.indicators.megno;
-    fli += orbit.orbit.indicators.fli;
   }
-  EXPECT_EQ(mle / 3, cell.mle_mean);
-  EXPECT_EQ(megno / 3, cell.megno_mean);
-  EXPECT_EQ(fli / 3, cell.fli_mean);
+  EXPECT_EQ(mle / 3, cell.Get(Col("mle_mean")));
 }
 
 TEST(Section, CsvHasARowPerCrossing) {
