@@ -41,11 +41,17 @@ nlohmann::json SolutionJson(const BalancedSolution& s) {
   out["drift"] = s.drift;
   out["representative"] = s.representative;
   // Linear stability is a property of a stationary state; an instantaneous
-  // balance is not one, so it has none (null, no eigenvalues).
+  // balance is not one, so it has none (null, no eigenvalues). "undecided"
+  // where the spectrum cannot tell (a collision within its resolution), and
+  // "spectrum" says whether it is simple, semisimple or defective.
   out["stability"] = nullptr;
+  out["spectrum"] = nullptr;
+  out["spectral_separation"] = nullptr;
   out["eigenvalues"] = nlohmann::json::array();
   if (s.spectrum) {
-    out["stability"] = s.spectrum->stable ? "stable" : "unstable";
+    out["stability"] = SpectralVerdictName(s.spectrum->verdict);
+    out["spectrum"] = SpectrumStructureName(s.spectrum->structure);
+    out["spectral_separation"] = s.spectrum->separation;
     for (const auto& lambda : s.spectrum->eigenvalues) {
       out["eigenvalues"].push_back({lambda.real(), lambda.imag()});
     }
@@ -161,13 +167,14 @@ int RunBalance(const BalanceArguments& args) {
   }
   std::printf("balanced states: %d of %d starts converged; drift over t <= %g (%s)\n\n",
               result.converged, result.starts, args.drift_time, args.integrator.name.c_str());
-  std::printf("%-13s %-9s %10s %10s %12s  %-40s %-40s\n", "kind", "stability", "drift",
-              "residual", "energy", "omega", "gamma");
+  std::printf("%-13s %-9s %-10s %10s %10s %12s  %-40s %-40s\n", "kind", "stability", "spectrum",
+              "drift", "residual", "energy", "omega", "gamma");
   for (const BalancedSolution& s : solutions) {
     const std::string_view kind = SolutionKindName(s.kind);
-    const char* stability = !s.spectrum ? "-" : s.spectrum->stable ? "stable" : "unstable";
-    std::printf("%-13.*s %-9s %10.3e %10.3e %12.6g  (% .6e,% .6e,% .6e) (% .6e,% .6e,% .6e)%s\n",
-                static_cast<int>(kind.size()), kind.data(), stability, s.drift, s.residual,
+    const char* stability = !s.spectrum ? "-" : SpectralVerdictName(s.spectrum->verdict).data();
+    const char* structure = !s.spectrum ? "-" : SpectrumStructureName(s.spectrum->structure).data();
+    std::printf("%-13.*s %-9s %-10s %10.3e %10.3e %12.6g  (% .6e,% .6e,% .6e) (% .6e,% .6e,% .6e)%s\n",
+                static_cast<int>(kind.size()), kind.data(), stability, structure, s.drift, s.residual,
                 s.energy, s.omega[0], s.omega[1], s.omega[2], s.gamma[0], s.gamma[1], s.gamma[2],
                 s.representative ? " *" : "");
   }

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Eigenvalues>  // SelfAdjointEigenSolver (symmetric: always converges)
+#include <Eigen/LU>           // the 4×4 determinant
 #include <Eigen/QR>
+
+#include "core/integrable_cases.h"
 
 namespace atlas {
 namespace {
@@ -33,6 +36,46 @@ double MeasureDrift(const Body& body, const State& x0, double span,
   return std::max(drift, (orbit.x.head<3>() - omega0).norm());
 }
 
+// Whether the energy–Casimir function F = H − a|Γ|² − ν⟨IΩ,Γ⟩ has a
+// definite Hessian on the leaf's tangent space (columns of `tangent`):
+// multipliers by least squares from ∇H = a∇|Γ|² + ν∇⟨IΩ,Γ⟩ (exact at a fixed
+// point), ∇²F = [[I, −νI], [−νI, −2a]]. A symmetric eigenproblem, whose
+// solver converges (checked all the same).
+bool EnergyCasimirHessianIsDefinite(const Body& body, const State& x,
+                                    const Eigen::HouseholderQR<Eigen::Matrix<double, 6, 2>>& qr,
+                                    const Eigen::Matrix<double, 6, 4>& tangent, double tolerance) {
+  const Vec3 omega = x.head<3>();
+  State grad_h;
+  grad_h << body.inertia.cwiseProduct(omega), -body.mu;
+  const Eigen::Vector2d multipliers = qr.solve(grad_h);
+  const double a = multipliers[0], nu = multipliers[1];
+  Jacobian hessian = Jacobian::Zero();
+  for (int i = 0; i < 3; ++i) {
+    hessian(i, i) = body.inertia[i];
+    hessian(i, 3 + i) = hessian(3 + i, i) = -nu * body.inertia[i];
+    hessian(3 + i, 3 + i) = -2.0 * a;
+  }
+  const Eigen::Matrix4d on_leaf = tangent.transpose() * hessian * tangent;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(on_leaf, Eigen::EigenvaluesOnly);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::Vector4d e = solver.eigenvalues();  // ascending
+  const double margin = tolerance * e.cwiseAbs().maxCoeff();
+  return e[0] > margin || e[3] < -margin;
+}
+
+// A continuous symmetry forces a zero pair: for a Lagrange top (or a
+// spherical one with μ ≠ 0) the turn about its axis e moves x along
+// ξ = (e × Ω, e × Γ), a circle of fixed points on the same leaf, unless x is
+// on the axis (ξ = 0).
+bool SymmetryForcesZeroPair(const Body& body, const State& x) {
+  const std::optional<CaseFrame> frame = FindCaseFrame(IntegrableCase::kLagrange, body);
+  if (!frame) return false;
+  const Vec3 e = frame->rotation.row(2).transpose();
+  State xi;
+  xi << e.cross(Vec3(x.head<3>())), e.cross(Vec3(x.tail<3>()));
+  return xi.norm() > 1e-8 * x.norm();
+}
+
 }  // namespace
 
 double BalanceResidualNorm(const Body& body, const Vec3& omega, const Vec3& gamma) {
@@ -51,6 +94,24 @@ std::string_view SolutionKindName(SolutionKind kind) {
   return "instantaneous";
 }
 
+std::string_view SpectralVerdictName(SpectralVerdict verdict) {
+  switch (verdict) {
+    case SpectralVerdict::kStable: return "stable";
+    case SpectralVerdict::kUnstable: return "unstable";
+    case SpectralVerdict::kUndecided: return "undecided";
+  }
+  return "undecided";
+}
+
+std::string_view SpectrumStructureName(SpectrumStructure structure) {
+  switch (structure) {
+    case SpectrumStructure::kSimple: return "simple";
+    case SpectrumStructure::kSemisimple: return "semisimple";
+    case SpectrumStructure::kDefective: return "defective";
+  }
+  return "defective";
+}
+
 LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tolerance) {
   const Jacobian jacobian = EulerPoissonJacobian(body, x);
   const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
@@ -64,17 +125,106 @@ LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tole
   const Eigen::Matrix4d restricted = tangent.transpose() * jacobian * tangent;
 
   LeafSpectrum spectrum;
-  Eigen::EigenSolver<Eigen::Matrix4d> solver(restricted, /*computeEigenvectors=*/false);
-  for (int i = 0; i < 4; ++i) spectrum.eigenvalues[i] = solver.eigenvalues()[i];
-  std::sort(spectrum.eigenvalues.begin(), spectrum.eigenvalues.end(),
-            [](const std::complex<double>& a, const std::complex<double>& b) {
-              return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-            });
   spectrum.scale = restricted.norm();
-  for (const auto& lambda : spectrum.eigenvalues) {
-    spectrum.max_abs_real = std::max(spectrum.max_abs_real, std::abs(lambda.real()));
+  if (!restricted.allFinite()) {
+    spectrum.eigenvalues.fill({NAN, NAN});
+    spectrum.max_abs_real = NAN;
+    spectrum.separation = NAN;
+    spectrum.verdict = SpectralVerdict::kUndecided;
+    spectrum.structure = SpectrumStructure::kDefective;
+    return spectrum;
   }
-  spectrum.stable = spectrum.max_abs_real <= tolerance * std::max(spectrum.scale, 1e-300);
+  if (spectrum.scale == 0) {
+    // A = 0 (the free top at rest): the linear flow is the identity.
+    spectrum.eigenvalues.fill(0.0);
+    spectrum.verdict = SpectralVerdict::kStable;
+    spectrum.structure = SpectrumStructure::kSemisimple;
+    return spectrum;
+  }
+
+  spectrum.definite_energy = EnergyCasimirHessianIsDefinite(body, x, qr, tangent, tolerance);
+
+  // z² + βz + γ = 0 for z = (λ/‖A‖)², from A/‖A‖ (entries ≤ 1, |z| ≤ 1).
+  const Eigen::Matrix4d unit = restricted / spectrum.scale;
+  const Eigen::Matrix4d unit_squared = unit * unit;
+  const double beta = -0.5 * unit_squared.trace();
+  const double gamma_coefficient = unit.determinant();
+  double discriminant = beta * beta - 4.0 * gamma_coefficient;
+  const double collision_band = 4.0 * tolerance;  // |z1 − z2| = √|discriminant| below this
+  const double zero_band = tolerance * tolerance;  // |z| below this: |λ| ≤ tolerance
+  if (spectrum.definite_energy && discriminant < 0) discriminant = 0;  // on the axis, proven
+
+  const bool symmetry_zero = SymmetryForcesZeroPair(body, x);
+
+  std::array<std::complex<double>, 2> z;
+  bool collision = false;
+  if (symmetry_zero) {
+    z = {0.0, -beta};  // z1 + z2 = −β with z1 = 0 exactly
+  } else if (discriminant >= 0) {
+    // Real roots, the larger in magnitude first (no cancellation), the other from z1·z2 = γ.
+    const double root = std::sqrt(discriminant);
+    const double big = -0.5 * (beta + std::copysign(root, beta));
+    z = {big, big != 0 ? gamma_coefficient / big : 0.0};
+    collision = root <= collision_band;
+  } else {
+    const double root = std::sqrt(-discriminant);
+    z = {std::complex<double>(-0.5 * beta, 0.5 * root),
+         std::complex<double>(-0.5 * beta, -0.5 * root)};
+    collision = root <= collision_band;
+  }
+  for (int k = 0; k < 2; ++k) {
+    const std::complex<double> lambda = std::sqrt(z[k]) * spectrum.scale;
+    spectrum.eigenvalues[2 * k] = lambda;
+    spectrum.eigenvalues[2 * k + 1] = -lambda;
+  }
+  std::sort(spectrum.eigenvalues.begin(), spectrum.eigenvalues.end(),
+            [](const std::complex<double>& l, const std::complex<double>& r) {
+              return l.real() != r.real() ? l.real() < r.real() : l.imag() < r.imag();
+            });
+  spectrum.separation = HUGE_VAL;
+  for (int i = 0; i < 4; ++i) {
+    spectrum.max_abs_real = std::max(spectrum.max_abs_real, std::abs(spectrum.eigenvalues[i].real()));
+    for (int j = i + 1; j < 4; ++j) {
+      spectrum.separation = std::min(
+          spectrum.separation,
+          std::abs(spectrum.eigenvalues[i] - spectrum.eigenvalues[j]) / spectrum.scale);
+    }
+  }
+
+  // Structure: at a double root z0 ≠ 0, A is diagonalisable iff A² = z0·I; at
+  // a zero pair beside z2, iff A(A² − z2·I) = 0 (the minimal polynomial has
+  // simple roots). A Jordan block leaves a residual of order 1 (entries of
+  // A/‖A‖), a near-collision one of order |z1 − z2| ≤ 4·tolerance: √tolerance
+  // separates them.
+  const bool zero_pair = symmetry_zero || std::abs(z[0]) <= zero_band || std::abs(z[1]) <= zero_band;
+  const double jordan_threshold = std::sqrt(tolerance);
+  if (collision && !symmetry_zero) {
+    const double z0 = -0.5 * beta;
+    const double residual =
+        std::abs(z0) <= zero_band
+            ? 1.0  // a quadruple zero of a non-zero A is nilpotent
+            : (unit_squared - z0 * Eigen::Matrix4d::Identity()).norm();
+    spectrum.structure =
+        residual > jordan_threshold ? SpectrumStructure::kDefective : SpectrumStructure::kSemisimple;
+  } else if (zero_pair) {
+    const double other = std::abs(z[0]) <= std::abs(z[1]) ? z[1].real() : z[0].real();
+    const double residual = (unit * (unit_squared - other * Eigen::Matrix4d::Identity())).norm();
+    spectrum.structure =
+        residual > jordan_threshold ? SpectrumStructure::kDefective : SpectrumStructure::kSemisimple;
+  }
+
+  if (spectrum.definite_energy) {
+    spectrum.verdict = SpectralVerdict::kStable;
+  } else if (spectrum.max_abs_real > tolerance * spectrum.scale) {
+    spectrum.verdict = SpectralVerdict::kUnstable;
+  } else if (symmetry_zero) {
+    spectrum.verdict = std::abs(z[1]) <= zero_band ? SpectralVerdict::kUndecided
+                                                   : SpectralVerdict::kStable;
+  } else if (collision || zero_pair) {
+    spectrum.verdict = SpectralVerdict::kUndecided;
+  } else {
+    spectrum.verdict = SpectralVerdict::kStable;  // two simple imaginary pairs
+  }
   return spectrum;
 }
 

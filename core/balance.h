@@ -88,18 +88,64 @@ std::string_view SolutionKindName(SolutionKind kind);  // "equilibrium", ...
 // R⁶ into the leaf's tangent space T: J restricted to T (4×4, in an
 // orthonormal basis of T) carries the remaining eigenvalues, and the two
 // Casimir zeros are removed exactly rather than by picking small eigenvalues.
+//
+// The restriction A = J|_T is a Hamiltonian vector field's linearisation, so
+// its characteristic polynomial is even, λ⁴ + bλ² + c with b = −½ tr A²,
+// c = det A: the eigenvalues are ±√z for the two roots z of z² + bz + c.
+// Nothing iterates (no QR algorithm that may fail to converge on a Jordan
+// block), and the structure is exact: a simple root z < 0 is an imaginary
+// pair ±i√−z whose real part is exactly 0, and it stays on the imaginary axis
+// under any small perturbation that keeps the structure. What rounding (and
+// the accuracy of the stationary state) cannot resolve is a collision: two
+// roots z within the resolution of each other (a double pair, possibly a
+// Jordan block) or a root at 0. There the verdict is decided only where it is
+// certain anyway:
+//  - some |Re λ| > tolerance·‖A‖: unstable;
+//  - the energy–Casimir function F = H − ν⟨IΩ,Γ⟩ − a|Γ|² (multipliers from
+//    ∇H = a∇|Γ|² + ν∇⟨IΩ,Γ⟩ at the fixed point) has a definite Hessian on T:
+//    stable (Lyapunov, and every eigenvalue on the imaginary axis; Arnold's
+//    energy–Casimir argument), collision or not;
+//  - a zero pair forced by a continuous symmetry (the Lagrange top's
+//    rotations about its axis move a tilted rotation along a circle of
+//    rotations on the same leaf): that pair is exactly 0, the other decides;
+//  - otherwise a collision is `undecided` (a Hamiltonian–Hopf threshold, a
+//    fold of the family): never guessed.
+enum class SpectralVerdict { kStable, kUnstable, kUndecided };
+std::string_view SpectralVerdictName(SpectralVerdict verdict);  // "stable", "unstable", "undecided"
+
+// The eigenvalue structure, as resolved at the tolerance.
+enum class SpectrumStructure {
+  kSimple,      // four distinct eigenvalues
+  kSemisimple,  // a repeated eigenvalue, diagonalisable
+  kDefective,   // a repeated eigenvalue with a Jordan block: ill-conditioned
+};
+std::string_view SpectrumStructureName(SpectrumStructure structure);  // "simple", ...
+
 struct LeafSpectrum {
   std::array<std::complex<double>, 4> eigenvalues;  // sorted by (re, im)
   double max_abs_real = 0.0;  // max |Re λ|
   double scale = 0.0;         // ‖J|_T‖ (Frobenius), the spectral scale
-  bool stable = false;        // max |Re λ| ≤ tolerance · max(scale, tiny)
+  SpectralVerdict verdict = SpectralVerdict::kUndecided;
+  SpectrumStructure structure = SpectrumStructure::kSimple;
+  // min |λ_i − λ_j| / scale over i ≠ j: 0 at a collision; the eigenvalues'
+  // own error is ~1e-16/separation (simple) up to ~1e-8 (a Jordan block).
+  double separation = 0.0;
+  // The energy–Casimir Hessian on the leaf is definite (Lyapunov stable).
+  bool definite_energy = false;
+
+  bool stable() const { return verdict == SpectralVerdict::kStable; }
+  bool decided() const { return verdict != SpectralVerdict::kUndecided; }
 };
 
-// Spectral stability tolerance: eigenvalues with |Re λ| ≤ 1e-7·‖J|_T‖ count as
-// imaginary. Round-off in a 4×4 eigenproblem is ~1e-15·‖J‖ for simple
-// eigenvalues and ~√1e-16 = 1e-8 at a double (Krein-colliding) one, so 1e-7
-// separates rounding from true instability, whose |Re λ| grows like the square
-// root of the distance to the threshold.
+// The resolution of the leaf spectrum: real parts |Re λ| ≤ 1e-7·‖J|_T‖ are
+// not told from 0, nor are two eigenvalue pairs whose squares z differ by
+// less than 4e-7·‖J|_T‖² (then |Re λ| ≤ 1e-7·‖J|_T‖ whichever side of the
+// collision the state is). At a double root an error e in the coefficients
+// of the polynomial moves z by √e: round-off (~1e-15 relative) and the
+// accuracy of the Staude rotations of the one-dimensional root count
+// (~1e-16) give ~3e-8, inside the band, so a true collision is recognised as
+// one. A state known only to 1e-12 (a Ceres polish) needs a band ≥ √1e-12,
+// i.e. a tolerance ≥ 2.5e-7.
 inline constexpr double kDefaultStabilityTolerance = 1e-7;
 
 // The spectrum of the linearisation at x, which must be stationary (the

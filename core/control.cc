@@ -269,7 +269,7 @@ Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
   Eigen::MatrixXd h(2 * n, 2 * n);
   h << a, -b * r_inv * b.transpose(), -q, -a.transpose();
   Eigen::EigenSolver<Eigen::MatrixXd> solver(h);
-  if (solver.info() != Eigen::Success) return {};
+  if (solver.info() != Eigen::Success) return {};  // the QR algorithm did not converge
   Eigen::MatrixXcd stable(2 * n, n);
   Eigen::Index count = 0;
   for (Eigen::Index i = 0; i < 2 * n; ++i) {
@@ -286,6 +286,16 @@ Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
   const Eigen::MatrixXd riccati =
       a.transpose() * p + p * a - p * b * r_inv * b.transpose() * p + q;
   if (!(riccati.norm() <= 1e-8 * (1 + q.norm() + p.norm()))) return {};
+  // The certificate that the gain stabilises, whatever the eigen-solve did
+  // near the imaginary axis: with the Riccati equation, A_clᵀP + PA_cl = −W for
+  // A_cl = A − BK and W = Q + PBR⁻¹BᵀP, so P ≻ 0 and W ≻ 0 make A_cl Hurwitz
+  // (Lyapunov). Symmetric eigenproblems, whose solver always converges.
+  const Eigen::MatrixXd w = q + p * b * r_inv * b.transpose() * p;
+  for (const Eigen::MatrixXd* m : {static_cast<const Eigen::MatrixXd*>(&p), &w}) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> definite(0.5 * (*m + m->transpose()),
+                                                            Eigen::EigenvaluesOnly);
+    if (definite.info() != Eigen::Success || !(definite.eigenvalues().minCoeff() > 0)) return {};
+  }
   return r_inv * b.transpose() * p;
 }
 

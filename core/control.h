@@ -203,7 +203,10 @@ class PiecewiseLinearController final : public Controller {
 
 // The continuous-time LQR gain K = R⁻¹BᵀP, P the stabilising solution of
 // AᵀP + PA − PBR⁻¹BᵀP + Q = 0, from the stable invariant subspace of the
-// Hamiltonian matrix [A −BR⁻¹Bᵀ; −Q −Aᵀ]. Empty (0×0) if it fails.
+// Hamiltonian matrix [A −BR⁻¹Bᵀ; −Q −Aᵀ]. Returned only when certified: the
+// eigen-solve converged, the Riccati residual is at round-off, and P ≻ 0 and
+// Q + PBR⁻¹BᵀP ≻ 0 (a Lyapunov proof that A − BK is Hurwitz). Empty (0×0)
+// otherwise, e.g. for an unstabilisable pair.
 Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                         const Eigen::MatrixXd& q, const Eigen::MatrixXd& r);
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Geometry>
@@ -463,19 +464,24 @@ StaudeFamily ContinueStaudeFamily(const Body& body, const FamilyOptions& options
       out->area = body.inertia.cwiseProduct(omega).dot(out->point.gamma);
       const LeafSpectrum spectrum = LinearStabilityOnLeaf(
           body, MakeState(omega, out->point.gamma), options.stability_tolerance);
-      out->stable = spectrum.stable;
+      out->verdict = spectrum.verdict;
+      out->structure = spectrum.structure;
       out->max_abs_real = spectrum.max_abs_real;
     };
     const int n = options.samples_per_branch;
-    double previous_u = 0.0;
+    // The last decided point of this branch: a change lies between decided points.
+    std::optional<SpectralVerdict> last_verdict;
+    double last_decided_u = 0.0;
     for (int k = 0; k < n; ++k) {
       const double u = 0.5 * (1.0 - std::cos(M_PI * (k + 0.5) / n));
       FamilyPoint point;
       evaluate(u, &point);
-      if (k > 0 && point.stable != family.points.back().stable) {
-        // Bisection on u, keeping the stability of each end.
-        double lo = previous_u, hi = u;
-        const bool stable_lo = family.points.back().stable;
+      const bool decided = point.verdict != SpectralVerdict::kUndecided;
+      if (decided && last_verdict && point.verdict != *last_verdict) {
+        // Bisection on u, keeping the verdict of each end; an undecided probe
+        // is the collision itself and ends the search there.
+        double lo = last_decided_u, hi = u;
+        const SpectralVerdict verdict_lo = *last_verdict;
         for (int iteration = 0; iteration < 200; ++iteration) {
           const double mid = 0.5 * (lo + hi);
           const double width = std::abs(parameter_of(hi) - parameter_of(lo));
@@ -485,17 +491,24 @@ StaudeFamily ContinueStaudeFamily(const Body& body, const FamilyOptions& options
           }
           FamilyPoint probe;
           evaluate(mid, &probe);
-          (probe.stable == stable_lo ? lo : hi) = mid;
+          if (probe.verdict == SpectralVerdict::kUndecided) {
+            lo = hi = mid;
+            break;
+          }
+          (probe.verdict == verdict_lo ? lo : hi) = mid;
         }
         StabilityChange change;
         change.branch = static_cast<int>(b);
         change.parameter = parameter_of(0.5 * (lo + hi));
         change.point = EvaluateStaudeBranch(body, branch, change.parameter);
-        change.stable_above = !stable_lo;
+        change.stable_above = verdict_lo != SpectralVerdict::kStable;
         family.changes.push_back(change);
       }
       family.points.push_back(point);
-      previous_u = u;
+      if (decided) {
+        last_verdict = point.verdict;
+        last_decided_u = u;
+      }
     }
   }
   return family;
@@ -507,15 +520,20 @@ bool WriteStaudeFamilyCsv(const StaudeFamily& family, const std::string& path,
   if (!file) return Fail(error, path + ": cannot open for writing");
   std::fprintf(file.get(),
                "branch,type,parameter,omega,omega_1,omega_2,omega_3,gamma_1,gamma_2,gamma_3,"
-               "energy,area,stable,max_abs_real_eigenvalue\n");
+               "energy,area,stable,max_abs_real_eigenvalue,verdict,structure\n");
   for (const FamilyPoint& p : family.points) {
     const StaudeBranch& branch = family.branches[p.branch];
     const Vec3 omega = p.point.omega * p.point.gamma;
-    std::fprintf(file.get(), "%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n",
+    const char* stable = p.verdict == SpectralVerdict::kStable     ? "1"
+                         : p.verdict == SpectralVerdict::kUnstable ? "0"
+                                                                   : "";
+    std::fprintf(file.get(),
+                 "%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%s,%s\n",
                  p.branch, branch.type == StaudeBranchType::kPencil ? "pencil" : "eigenspace",
                  p.parameter, p.point.omega, omega[0], omega[1], omega[2], p.point.gamma[0],
-                 p.point.gamma[1], p.point.gamma[2], p.point.energy, p.area, p.stable ? 1 : 0,
-                 p.max_abs_real);
+                 p.point.gamma[1], p.point.gamma[2], p.point.energy, p.area, stable,
+                 p.max_abs_real, SpectralVerdictName(p.verdict).data(),
+                 SpectrumStructureName(p.structure).data());
   }
   const bool write_failed = std::ferror(file.get()) != 0;
   // fclose flushes the last buffer, so a full disk may show only here.

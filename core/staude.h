@@ -33,7 +33,7 @@
 //   atlas::Body body{{2, 2, 1}, {1, 0, 0}};
 //   atlas::StaudeOptions options;   // 16 seeded Ceres starts as a cross-check
 //   atlas::StaudeSearch found = atlas::StaudeRotationsAtEnergy(body, 1.5, options);
-//   for (const atlas::StaudeRotation& r : found.rotations) { r.spectrum.stable, ... }
+//   for (const atlas::StaudeRotation& r : found.rotations) { r.spectrum.verdict, ... }
 //   atlas::StaudeFamily family = atlas::ContinueStaudeFamily(body, {});
 //   for (const atlas::StabilityChange& c : family.changes) { c.omega, c.energy }
 //
@@ -141,10 +141,14 @@ struct FamilyPoint {
   double parameter = 0.0;
   StaudePoint point;
   double area = 0.0;
-  bool stable = false;
+  SpectralVerdict verdict = SpectralVerdict::kUndecided;  // of LinearStabilityOnLeaf
+  SpectrumStructure structure = SpectrumStructure::kSimple;
   double max_abs_real = 0.0;
 };
 
+// Between two family points of opposite decided verdicts. An undecided point
+// between them (the collision at a Hamiltonian–Hopf threshold or a fold) ends
+// the bisection: the change is there, within the resolution of the spectrum.
 struct StabilityChange {
   int branch = 0;
   double parameter = 0.0;     // λ or s where the stability flips
@@ -160,11 +164,13 @@ struct StaudeFamily {
 
 // The whole family, continued along each branch of the cone, with energy and
 // stability along it and every change of stability between grid points
-// located by bisection.
+// located by bisection (undecided points are skipped: a change is between
+// the decided points on either side).
 StaudeFamily ContinueStaudeFamily(const Body& body, const FamilyOptions& options);
 
-// Writes the family as CSV (header row; one row per point). False, with the
-// reason, if the file cannot be written.
+// Writes the family as CSV (header row; one row per point; `stable` is 1, 0,
+// or empty where undecided, `verdict` and `structure` name them). False, with
+// the reason, if the file cannot be written.
 bool WriteStaudeFamilyCsv(const StaudeFamily& family, const std::string& path,
                           std::string* error);
 

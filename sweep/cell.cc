@@ -139,15 +139,19 @@ CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
     options.seed = c.seed;
     const StaudeSearch found = StaudeRotationsAtEnergy(body, c.energy, options);
     int rotations = 0, stable = 0;
+    int undecided = 0;  // a spectral collision: counted in n_staude, never as stable
     for (const StaudeRotation& rotation : found.rotations) {
       if (rotation.equilibrium) continue;
       ++rotations;
-      if (rotation.spectrum.stable) ++stable;
+      if (rotation.spectrum.stable()) ++stable;
+      if (!rotation.spectrum.decided()) ++undecided;
     }
     cell.Set(Col("n_staude"), rotations);
     cell.Set(Col("n_staude_stable"), stable);
     cell.Set(Col("balance_unmatched_starts"), found.multistart_unmatched);
+    cell.Set(Col("n_staude_undecided"), undecided);
     if (!found.consistent) flag("balance_unmatched_starts");
+    if (undecided > 0) flag("balance_undecided_stability");
   } else {
     flag("balance_off");
   }

@@ -194,6 +194,10 @@ std::string StatusText(const CellResult& cell) {
     if (m == "balance_unmatched_starts") {
       text += "balance:unmatched_starts=" + CountText(cell, Col("balance_unmatched_starts"));
     }
+    if (m == "balance_undecided_stability") {
+      text += "balance:undecided_stability=" + CountText(cell, Col("n_staude_undecided")) + "/" +
+              CountText(cell, Col("n_staude"));
+    }
     if (m == "blowup") text += "blowup:" + CountText(cell, Col("n_blowup")) + "/" + samples;
     if (m == "off_surface") {
       text += "off_surface:" + CountText(cell, Col("n_off_surface")) + "/" + samples;
@@ -299,6 +303,8 @@ bool ParseCsvRow(std::string_view line, CellResult* cell, std::string* error) {
       if (key == "indicators:off") bit = FlagBit(Col("status"), "indicators_off");
       if (key == "balance:unmatched_starts")
         bit = FlagBit(Col("status"), "balance_unmatched_starts");
+      if (key == "balance:undecided_stability")
+        bit = FlagBit(Col("status"), "balance_undecided_stability");
       if (key.substr(0, 7) == "blowup:") bit = FlagBit(Col("status"), "blowup");
       if (key.substr(0, 12) == "off_surface:") bit = FlagBit(Col("status"), "off_surface");
       if (bit == 0) {

@@ -100,6 +100,10 @@ inline constexpr FlagMeaning kStatusFlags[] = {
     {16, "blowup", "some samples blew up (CSV: blowup:k/n, k = n_blowup, n = ensemble.samples)"},
     {32, "off_surface",
      "some samples found no point of the energy surface (CSV: off_surface:k/n, k = n_off_surface)"},
+    {64, "balance_undecided_stability",
+     "some Staude rotations sit on a spectral collision the leaf spectrum cannot resolve; they "
+     "are in n_staude, not in n_staude_stable (CSV: balance:undecided_stability=k/n, "
+     "k = n_staude_undecided, n = n_staude)"},
 };
 
 inline constexpr FlagMeaning kSampleStatusFlags[] = {
@@ -170,7 +174,9 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"n_staude_stable", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "number of spectrally stable Staude rotations", "",
      "Of n_staude, those spectrally stable on their symplectic leaf: every eigenvalue of the "
-     "linearisation (the two Casimir zeros removed) on the imaginary axis."},
+     "linearisation (the two Casimir zeros removed) on the imaginary axis, from its even "
+     "characteristic polynomial. Rotations whose spectrum is a collision within its "
+     "resolution are not counted (n_staude_undecided)."},
     {"mle_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
      "mean maximal Lyapunov exponent", "",
      "Mean of sample_mle" ATLAS_OK_SAMPLES ", per model time unit."},
@@ -192,7 +198,8 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"status", ValueType::kFlagMask, Extent::kCell, 1, Layer::kCell, "", "cell status",
      "status_flag",
      "ok, or the reasons, ';'-separated, in this order: analytic:off, balance:off, "
-     "balance:unmatched_starts=N, indicators:off, blowup:k/n, off_surface:k/n. In atlas.nc the "
+     "balance:unmatched_starts=N, indicators:off, blowup:k/n, off_surface:k/n, "
+     "balance:undecided_stability=k/n. In atlas.nc the "
      "bits of the reasons (flag_masks; 0 = ok).",
      kStatusFlags},
     // --- After the contract: the ensemble's counts and spread.
@@ -209,6 +216,11 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "Distinct rotations the balance.starts seeded Ceres starts reached that were not among the "
      "roots of the one-dimensional count along Staude's cone (0 when the two agree); they are "
      "counted in n_staude."},
+    {"n_staude_undecided", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
+     "Staude rotations of undecided stability", "",
+     "Rotations among n_staude whose leaf spectrum is a collision within its resolution (a "
+     "Hamiltonian-Hopf threshold, a fold of the family): neither stable nor unstable is "
+     "certain, so they are not counted in n_staude_stable."},
     ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent"),
     ATLAS_SPREAD("megno", "sample_megno", "MEGNO"),
     ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator"),

@@ -78,6 +78,35 @@ TEST(BalanceCli, JsonListsTheKovalevskayaRotationsAndTheDriftingBalances) {
 
 namespace {
 
+TEST(BalanceCli, JsonSaysWhenTheSpectrumIsDefective) {
+  // I = (1, ½, 5/4), μ = e1, h = 1.5: the rotations Ω = ±e1, Γ = −e1 (H = ½ + 1)
+  // have the double real pair λ = ±1 with a Jordan block (derivation in
+  // tests/core/balance_test.cc): unstable, "defective"; the other rotations
+  // of that level are simple.
+  const Result r = RunAtlas(
+      "balance --inertia 1,0.5,1.25 --mu 1,0,0 --energy 1.5 --json --starts 2 --drift-time 0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  int defective = 0;
+  for (const auto& s : out.at("solutions")) {
+    if (s.at("kind") != "staude") {
+      EXPECT_TRUE(s.at("spectrum").is_null());
+      continue;
+    }
+    const std::string spectrum = s.at("spectrum");
+    EXPECT_TRUE(spectrum == "simple" || spectrum == "semisimple" || spectrum == "defective");
+    const bool axis = std::abs(s.at("gamma")[0].get<double>() + 1.0) < 1e-12 &&
+                      std::abs(std::abs(s.at("omega")[0].get<double>()) - 1.0) < 1e-12;
+    if (axis) {
+      ++defective;
+      EXPECT_EQ(spectrum, "defective");
+      EXPECT_EQ(s.at("stability"), "unstable");
+      EXPECT_LT(s.at("spectral_separation").get<double>(), 1e-7);
+    }
+  }
+  EXPECT_EQ(defective, 2);  // both senses of rotation
+}
+
 TEST(BalanceCli, FamilyCsvHasEveryBranchOfTheKovalevskayaCone) {
   const std::string csv = TempPath("balance_family.csv");
   const Result r = RunAtlas(

@@ -9,6 +9,8 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "core/integrator.h"
+
 namespace atlas {
 namespace {
 
@@ -132,10 +134,25 @@ TEST(LeafSpectrum, HangingEquilibriumStableUprightUnstable) {
   // the fixed point, Γ pointing along gravity); Γ = −μ/|μ| its maximum.
   const LeafSpectrum hanging = LinearStabilityOnLeaf(body, MakeState(Vec3::Zero(), down));
   const LeafSpectrum upright = LinearStabilityOnLeaf(body, MakeState(Vec3::Zero(), -down));
-  EXPECT_TRUE(hanging.stable);
-  EXPECT_FALSE(upright.stable);
+  EXPECT_TRUE(hanging.stable());
+  EXPECT_EQ(upright.verdict, SpectralVerdict::kUnstable);
   EXPECT_LT(hanging.max_abs_real, 1e-12 * hanging.scale);  // exact 0 up to round-off
   EXPECT_GT(upright.max_abs_real, 0.1 * upright.scale);    // a real saddle pair, O(scale)
+}
+
+TEST(LeafSpectrum, SymmetricHangingTopIsStableThoughItsPairsCollide) {
+  // I1 = I2 with μ ∥ e3 hanging at rest: two equal pendulum modes, a double
+  // imaginary pair ±i√(m/I1) = ±i — a collision, but at the minimum of the
+  // energy on the leaf (Hessian diag(I, m) there): stable, decided.
+  const LeafSpectrum s = LinearStabilityOnLeaf({{1, 1, 0.5}, {0, 0, 1}},
+                                               MakeState(Vec3::Zero(), Vec3::UnitZ()));
+  EXPECT_TRUE(s.definite_energy);
+  EXPECT_EQ(s.verdict, SpectralVerdict::kStable);
+  EXPECT_EQ(s.structure, SpectrumStructure::kSemisimple);
+  for (const auto& lambda : s.eigenvalues) {
+    EXPECT_EQ(lambda.real(), 0.0);
+    EXPECT_NEAR(std::abs(lambda.imag()), 1.0, 1e-12);
+  }
 }
 
 TEST(LeafSpectrum, IsTheFullJacobianSpectrumWithoutTheTwoCasimirZeros) {
@@ -156,6 +173,119 @@ TEST(LeafSpectrum, IsTheFullJacobianSpectrumWithoutTheTwoCasimirZeros) {
   }
   ASSERT_EQ(remaining.size(), 2u);
   for (const auto& zero : remaining) EXPECT_LT(std::abs(zero), 1e-7 * leaf.scale);
+}
+
+
+// Rotation about the axis e1 with Γ = −e1, μ = m e1: in the leaf coordinates
+// (δω2, δω3, δγ2, δγ3) the linearisation is X' = BY, Y' = CX for X = (δω2,
+// δγ2), Y = (δω3, δγ3), so λ² runs over the eigenvalues z of BC:
+//   B = [[ω(I3−I1)/I2, −m/I2], [1, ω]],  C = [[ω(I1−I2)/I3, m/I3], [−1, −ω]]
+// (δω2' = (ω(I3−I1)δω3 − mδγ3)/I2, δγ2' = ωδγ3 + δω3, …). For I = (1, ½, c),
+// m = ω = 1: det B·det C = 2c·1/(2c) = 1 and tr BC = 2 for every c, so
+// z² − 2z + 1 = (z − 1)²: a double real pair λ = ±1 (the body is
+// c = ¼). BC − 1 = [[(2c−1)/c, (4c−2)/c], [(1−2c)/(2c), (1−2c)/c]] vanishes
+// only at c = ½, so for c ≠ ½ each λ = ±1 is a Jordan block.
+State AxisRotation(double omega) { return MakeState({omega, 0, 0}, {-1, 0, 0}); }
+
+// |δ(t)| of the linearised flow, from the difference of two orbits 1e-12
+// apart (dopri5 at rtol 1e-13: the difference is resolved to ~1e-3 of
+// itself), at t = T/2 and T.
+std::pair<double, double> PerturbationGrowth(const Body& body, const State& x0, double span) {
+  IntegratorOptions options{"dopri5", 0.01, 1e-13, 1e-16};
+  State dx;
+  dx << 0.3, -0.5, 0.7, 0.0, 0.4, -0.2;  // a generic direction
+  dx *= 1e-12 / dx.norm();
+  double at_half = 0, at_end = 0;
+  for (double t_end : {0.5 * span, span}) {
+    auto a = MakeIntegrator(options, nullptr), b = MakeIntegrator(options, nullptr);
+    Orbit base(x0), perturbed(x0 + dx);
+    a->Advance(body, base, t_end, nullptr);
+    b->Advance(body, perturbed, t_end, nullptr);
+    (t_end < span ? at_half : at_end) = (perturbed.x - base.x).norm() / 1e-12;
+  }
+  return {at_half, at_end};
+}
+
+TEST(LeafSpectrum, DoubleRealPairWithAJordanBlockIsUnstableAndSaidDefective) {
+  const Body body{{1, 0.5, 1.25}, {1, 0, 0}};  // c = 1.25 in the derivation above
+  for (double omega : {1.0, -1.0}) {
+    const LeafSpectrum s = LinearStabilityOnLeaf(body, AxisRotation(omega));
+    EXPECT_EQ(s.verdict, SpectralVerdict::kUnstable) << omega;
+    EXPECT_EQ(s.structure, SpectrumStructure::kDefective) << omega;
+    // A Jordan block splits under rounding ε by √ε: λ = ±1 to ~1e-8.
+    for (const auto& lambda : s.eigenvalues) {
+      EXPECT_NEAR(std::abs(lambda.real()), 1.0, 1e-7) << lambda;
+      EXPECT_NEAR(lambda.imag(), 0.0, 1e-7) << lambda;
+    }
+    EXPECT_LT(s.separation, 1e-7);
+  }
+  // The integration agrees: between T/2 = 8 and T = 16 a perturbation grows
+  // like t·e^{t} (Re λ = 1 with a Jordan block), a rate of
+  // 1 + ln 2/8 = 1.09; a stable rotation would give ~0.
+  const auto [half, end] = PerturbationGrowth(body, AxisRotation(1.0), 16.0);
+  const double rate = std::log(end / half) / 8.0;
+  EXPECT_GT(rate, 0.95);
+  EXPECT_LT(rate, 1.15);
+}
+
+TEST(LeafSpectrum, DoubleRealPairOfTheSymmetricTopIsSemisimple) {
+  // c = ½: I = (1, ½, ½) is a Lagrange top about e1 spinning upright below
+  // its Maievskii threshold ω² = 4mI⊥/I∥² = 2 (see below): BC = 1, two
+  // equal saddles.
+  const LeafSpectrum s = LinearStabilityOnLeaf({{1, 0.5, 0.5}, {1, 0, 0}}, AxisRotation(1.0));
+  EXPECT_EQ(s.verdict, SpectralVerdict::kUnstable);
+  EXPECT_EQ(s.structure, SpectrumStructure::kSemisimple);
+  for (const auto& lambda : s.eigenvalues) EXPECT_NEAR(std::abs(lambda.real()), 1.0, 1e-12);
+}
+
+TEST(LeafSpectrum, HamiltonianHopfThresholdIsUndecidedNotGuessed) {
+  // The Lagrange top I = (1, ¾, ¾) about e1 spinning upright (Γ = −e1, m = 1)
+  // at its Maievskii threshold ω² = 4mI⊥/I∥² = 3. In space its two nutation
+  // frequencies meet at I∥ω/(2I⊥) = (2/3)ω; in the body, which turns at ω,
+  // at ±(2/3 − 1)ω = ∓ω/3: the imaginary pairs collide at ±i/√3 (double, a
+  // Jordan block), and on either side of ω = √3 the verdict differs.
+  // Rounding cannot tell the side: undecided.
+  const Body body{{1, 0.75, 0.75}, {1, 0, 0}};
+  const double threshold = std::sqrt(3.0);
+  const LeafSpectrum at = LinearStabilityOnLeaf(body, AxisRotation(threshold));
+  EXPECT_EQ(at.verdict, SpectralVerdict::kUndecided);
+  EXPECT_EQ(at.structure, SpectrumStructure::kDefective);
+  EXPECT_FALSE(at.stable());
+  for (const auto& lambda : at.eigenvalues) {
+    EXPECT_NEAR(std::abs(lambda.imag()), 1 / threshold, 1e-6) << lambda;  // √ε of a Jordan block
+  }
+  // A resolved distance from the threshold decides (1e-3 relative in ω).
+  EXPECT_EQ(LinearStabilityOnLeaf(body, AxisRotation(threshold * 1.001)).verdict,
+            SpectralVerdict::kStable);
+  EXPECT_EQ(LinearStabilityOnLeaf(body, AxisRotation(threshold * 0.999)).verdict,
+            SpectralVerdict::kUnstable);
+  // The integration agrees with "not exponentially unstable": a Jordan block
+  // on the imaginary axis grows linearly, so doubling the time from 40 to 80
+  // about doubles |δ| (an exponential of rate ≥ 0.05 would give ≥ e² = 7.4).
+  const auto [half, end] = PerturbationGrowth(body, AxisRotation(threshold), 80.0);
+  EXPECT_LT(end / half, 3.0);
+  EXPECT_GT(end / half, 1.2);  // and it does grow: secular, not bounded
+}
+
+TEST(LeafSpectrum, SymmetryZeroPairOfTiltedLagrangeRotationsIsExact) {
+  // Every tilted permanent rotation of a Lagrange top lies on a circle of
+  // them (turns about the axis e3) on its own leaf: an exact zero pair, so
+  // the other pair decides, and nothing is left undecided.
+  const Body body{{1, 1, 0.5}, {0, 0, 1}};
+  // Γ = e = (sin θ, 0, cos θ), Ω = ωΓ: the balance (ω²IΓ + μ) × Γ = 0 asks
+  // (ω² sin θ, 0, ½ω² cos θ + 1) ∥ (sin θ, 0, cos θ), i.e. ω² = 2/cos θ.
+  const double theta = 0.4;
+  const Vec3 e(std::sin(theta), 0, std::cos(theta));
+  const double omega = std::sqrt(2.0 / std::cos(theta));
+  const State x = MakeState(omega * e, e);
+  State dxdt;
+  EulerPoissonRhs(body, x.data(), dxdt.data());
+  ASSERT_LT(dxdt.norm(), 1e-14);  // a fixed point
+  const LeafSpectrum s = LinearStabilityOnLeaf(body, x);
+  EXPECT_TRUE(s.decided());
+  int zeros = 0;
+  for (const auto& lambda : s.eigenvalues) zeros += lambda == std::complex<double>(0.0, 0.0);
+  EXPECT_EQ(zeros, 2);  // exactly, not to round-off
 }
 
 }  // namespace

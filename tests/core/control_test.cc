@@ -153,6 +153,17 @@ TEST(LqrGain, MatchesTheAnalyticDoubleIntegrator) {
   EXPECT_NEAR(k(0, 1), std::sqrt(3.0), 1e-12);
 }
 
+TEST(LqrGain, RefusesAnUnstabilisablePair) {
+  // x1' = x1 is unstable and not reached by u (B = e2): no gain stabilises,
+  // so none may be returned, whatever the eigen-solve gives for the Riccati
+  // equation (whose solutions here have p11 = −½ < 0: not a Lyapunov proof).
+  Eigen::MatrixXd a(2, 2), b(2, 1);
+  a << 1, 0, 0, -1;
+  b << 0, 1;
+  EXPECT_EQ(LqrGain(a, b, Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(1, 1)).size(),
+            0);
+}
+
 TEST(ControlManoeuvre, RejectsBodiesWithoutTheFamilyAndBadAngles) {
   std::string error;
   ControlManoeuvre m;

@@ -99,7 +99,7 @@ TEST(StaudeAtEnergy, FreeTopRotatesAboutEveryPrincipalAxis) {
     int axis;
     r.omega.cwiseAbs().maxCoeff(&axis);
     EXPECT_NEAR(r.omega.norm(), std::sqrt(2.0 / body.inertia[axis]), 1e-14);
-    EXPECT_EQ(r.spectrum.stable, axis != 1) << "axis " << axis;
+    EXPECT_EQ(r.spectrum.stable(), axis != 1) << "axis " << axis;
   }
 }
 
@@ -165,7 +165,8 @@ TEST(StaudeContinuation, SleepingLagrangeTopStabilisesAtMaievskiiThreshold) {
     for (double factor : {0.999, 1.001}) {
       const double omega = factor * threshold;
       const LeafSpectrum s = LinearStabilityOnLeaf(body, MakeState({0, 0, omega}, {0, 0, -1}));
-      EXPECT_EQ(s.stable, factor > 1) << factor;
+      EXPECT_EQ(s.stable(), factor > 1) << factor;
+      EXPECT_TRUE(s.decided()) << factor;
     }
   }
 }

@@ -1,6 +1,7 @@
 // The layers of a cell against what is known: integrable cells are regular,
 // a generic cell is chaotic, and the Staude count is consistent.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -9,13 +10,19 @@
 namespace atlas {
 namespace {
 
-// One cell at (x, y) with one μ, 4 samples of T = 200 on H = 1.5.
-CellResult EvaluateAt(double x, double y, const Vec3& mu) {
+// A 1×1 grid: the cell (x, y) with one μ, the rest default.
+SweepConfig OneCellConfig(double x, double y, const Vec3& mu) {
   SweepConfig config;
   config.x = {x, x};
   config.y = {y, y};
   config.nx = config.ny = 1;
   config.mu = {mu};
+  return config;
+}
+
+// One cell at (x, y) with one μ, 4 samples of T = 200 on H = 1.5.
+CellResult EvaluateAt(double x, double y, const Vec3& mu) {
+  SweepConfig config = OneCellConfig(x, y, mu);
   config.samples = 4;
   config.time = 200.0;
   CellEvaluator evaluator(config);
@@ -76,6 +83,29 @@ TEST(CellLayers, StaudeCountsArePairedAndOrdered) {
   }
 }
 
+// A Staude rotation at a Hamiltonian–Hopf threshold: the Lagrange top
+// I = (1, ¾, ¾) about e1 (the line y = x for μ = e1) spins upright
+// (Γ = −e1) at its Maievskii threshold ω² = 4·1·¾/1² = 3, on the level
+// H = ½·3 + 1 = 2.5. Its spectrum is a collision the rounding cannot
+// resolve (core/balance.h): both senses are counted in n_staude, neither as
+// stable, and the status says so.
+TEST(CellLayers, UndecidedStabilityIsReportedNotCountedStable) {
+  SweepConfig config = OneCellConfig(0.75, 0.75, Vec3(1, 0, 0));
+  config.energy = 2.5;
+  config.indicator_layer = false;
+  CellEvaluator evaluator(config);
+  const CellResult cell = evaluator.Evaluate(0, 0, 0);
+  EXPECT_EQ(std::string(CategoryMeaning(Col("regime"), cell.Get(Col("regime")))), "lagrange");
+  const int rotations = static_cast<int>(cell.Get(Col("n_staude")));
+  ASSERT_GE(rotations, 2);
+  EXPECT_EQ(cell.Get(Col("n_staude_undecided")), 2.0);
+  EXPECT_TRUE(HasFlag(cell.Get(Col("status")), "balance_undecided_stability"));
+  EXPECT_NE(StatusText(cell).find("balance:undecided_stability=2/" + std::to_string(rotations)),
+            std::string::npos)
+      << StatusText(cell);
+  EXPECT_LE(cell.Get(Col("n_staude_stable")), rotations - 2);
+}
+
 }  // namespace
 }  // namespace atlas
 
@@ -87,11 +117,7 @@ namespace {
 // Each blown-up sample is counted in the status and left out of the means;
 // the cell still reports the others.
 TEST(CellLayers, BlownUpSamplesAreCountedAndTheCellGoesOn) {
-  SweepConfig config;
-  config.x = {2.2, 2.2};
-  config.y = {1.5, 1.5};
-  config.nx = config.ny = 1;
-  config.mu = {Vec3(1, 0, 0)};
+  SweepConfig config = OneCellConfig(2.2, 1.5, Vec3(1, 0, 0));
   config.samples = 8;
   config.integrator = "rk4";
   config.dt = 0.8;
