@@ -1,23 +1,15 @@
 #include "core/control_benchmark.h"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <utility>
 
+#include "core/report_format.h"
+
 namespace atlas {
 namespace {
-
-[[gnu::format(printf, 2, 3)]] void Append(std::string* out, const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof buffer, format, args);
-  va_end(args);
-  *out += buffer;
-}
 
 // A method "arrives" when it ends this close to the target rotation.
 constexpr double kArrival = 1e-3;
@@ -109,9 +101,10 @@ std::string ControlBenchmark::BriefReport() const {
     const double optimal = c.Method("optimal").metrics.effort;
     bool arrive = true;
     for (const ControlMethodResult& m : c.methods) arrive &= m.metrics.terminal_error < kArrival;
-    Append(&out, "%sδ = %g°: effort gcct/optimal %.3g, baseline/optimal %.3g; %s",
-           out.empty() ? "" : "\n", c.delta_deg, c.Method("gcct").metrics.effort / optimal,
-           c.Method("baseline").metrics.effort / optimal, arrive ? "all arrive" : "NOT all arrive");
+    AppendFormat(&out, "%sδ = %g°: effort gcct/optimal %.3g, baseline/optimal %.3g; %s",
+                 out.empty() ? "" : "\n", c.delta_deg, c.Method("gcct").metrics.effort / optimal,
+                 c.Method("baseline").metrics.effort / optimal,
+                 arrive ? "all arrive" : "NOT all arrive");
   }
   return out;
 }
@@ -119,25 +112,25 @@ std::string ControlBenchmark::BriefReport() const {
 std::string ControlBenchmark::FullReport() const {
   const ControlManoeuvre manoeuvre;
   std::string out;
-  Append(&out,
-         "GCCT benchmark: I = (2, 2, 1), μ = (1, 0, 0), θ0 = 20°, T = 20,\n"
-         "RK4 dt = %.3g; optimal: multiple shooting, %d intervals, Ceres\n",
-         manoeuvre.duration / options.evaluation_steps, options.intervals);
+  AppendFormat(&out,
+               "GCCT benchmark: I = (2, 2, 1), μ = (1, 0, 0), θ0 = 20°, T = 20,\n"
+               "RK4 dt = %.3g; optimal: multiple shooting, %d intervals, Ceres\n",
+               manoeuvre.duration / options.evaluation_steps, options.intervals);
   for (const ControlCaseResult& c : cases) {
-    Append(&out, "\nδ = %g°   (T_kin(target) − T_kin(start) = %.4g)\n", c.delta_deg,
-           c.kinetic_energy_change);
-    Append(&out, "%-9s %14s %12s %12s %12s %12s %12s %10s\n", "method", "terminal_err", "effort",
-           "effort/opt", "peak_u", "smoothness", "ke_dev", "balance");
+    AppendFormat(&out, "\nδ = %g°   (T_kin(target) − T_kin(start) = %.4g)\n", c.delta_deg,
+                 c.kinetic_energy_change);
+    AppendFormat(&out, "%-9s %14s %12s %12s %12s %12s %12s %10s\n", "method", "terminal_err",
+                 "effort", "effort/opt", "peak_u", "smoothness", "ke_dev", "balance");
     const double optimal_effort = c.Method("optimal").metrics.effort;
     for (const ControlMethodResult& m : c.methods) {
       const ControlMetrics& x = m.metrics;
-      Append(&out, "%-9s %14.3e %12.4e %12.3f %12.4e %12.4e %12.4e %10.3e\n", m.name.c_str(),
-             x.terminal_error, x.effort, x.effort / optimal_effort, x.peak_u, x.smoothness,
-             x.kinetic_energy_deviation, x.max_balance_residual);
+      AppendFormat(&out, "%-9s %14.3e %12.4e %12.3f %12.4e %12.4e %12.4e %10.3e\n", m.name.c_str(),
+                   x.terminal_error, x.effort, x.effort / optimal_effort, x.peak_u, x.smoothness,
+                   x.kinetic_energy_deviation, x.max_balance_residual);
     }
-    Append(&out, "optimal: %s, ‖∇L‖∞ = %.2e (‖∇effort‖∞ = %.2e), ‖c‖∞ = %.2e\n",
-           c.optimal.converged ? "converged" : "NOT converged", c.optimal.kkt_stationarity,
-           c.optimal.effort_gradient, c.optimal.constraint_violation);
+    AppendFormat(&out, "optimal: %s, ‖∇L‖∞ = %.2e (‖∇effort‖∞ = %.2e), ‖c‖∞ = %.2e\n",
+                 c.optimal.converged ? "converged" : "NOT converged", c.optimal.kkt_stationarity,
+                 c.optimal.effort_gradient, c.optimal.constraint_violation);
   }
   return out;
 }

@@ -1,23 +1,14 @@
 #include "core/orbit_analysis.h"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/report_format.h"
+
 namespace atlas {
 namespace {
-
-// printf into a std::string.
-[[gnu::format(printf, 2, 3)]] void Append(std::string* out, const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof buffer, format, args);
-  va_end(args);
-  *out += buffer;
-}
 
 nlohmann::json Vec3Json(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
@@ -82,70 +73,72 @@ OrbitAnalysis AnalyseOrbit(const Body& body, const State& x0, const OrbitOptions
 
 std::string OrbitAnalysis::BriefReport() const {
   std::string out;
-  Append(&out, "%s, %s, T = %g", regime.c_str(), integrator.c_str(), time);
+  AppendFormat(&out, "%s, %s, T = %g", regime.c_str(), integrator.c_str(), time);
   if (!ok()) {
-    Append(&out, ": FAILED (%s)", failure.c_str());
+    AppendFormat(&out, ": FAILED (%s)", failure.c_str());
     return out;
   }
   const IndicatorReport& r = indicators;
   const char* separator = ":";
   auto number = [&](Indicator indicator, const char* name, double value) {
     if (!r.computed.Has(indicator)) return;
-    Append(&out, "%s %s %.4g", separator, name, value);
+    AppendFormat(&out, "%s %s %.4g", separator, name, value);
     separator = ",";
   };
   number(Indicator::kMle, "mle", r.mle);
   number(Indicator::kFli, "fli", r.fli);
   number(Indicator::kMegno, "megno", r.megno);
   if (r.computed.Has(Indicator::kGali)) {
-    Append(&out, "%s gali_%d %.3g", separator, r.gali.k, r.gali.gali);
+    AppendFormat(&out, "%s gali_%d %.3g", separator, r.gali.k, r.gali.gali);
     separator = ",";
   }
   if (r.computed.Has(Indicator::kRqa)) {
-    Append(&out, "%s rqa det %.4g", separator, r.rqa.det);
+    AppendFormat(&out, "%s rqa det %.4g", separator, r.rqa.det);
     separator = ",";
   }
   double worst = 0;
   for (const auto& track : invariants) {
     worst = std::max(worst, track.max_abs_drift / std::max(1.0, std::abs(track.initial)));
   }
-  Append(&out, "%s max relative drift of %zu invariants %.2g", separator, invariants.size(), worst);
+  AppendFormat(&out, "%s max relative drift of %zu invariants %.2g", separator, invariants.size(),
+               worst);
   return out;
 }
 
 std::string OrbitAnalysis::FullReport() const {
   std::string out;
-  Append(&out, "regime      %s\n", regime.c_str());
-  Append(&out, "integrator  %s, T = %g\n", integrator.c_str(), time);
+  AppendFormat(&out, "regime      %s\n", regime.c_str());
+  AppendFormat(&out, "integrator  %s, T = %g\n", integrator.c_str(), time);
   const State& x = final_state;
-  Append(&out, "final Ω     % .15e % .15e % .15e\n", x[0], x[1], x[2]);
-  Append(&out, "final Γ     % .15e % .15e % .15e\n\n", x[3], x[4], x[5]);
-  Append(&out, "%-20s %23s %23s %12s\n", "invariant", "initial", "final", "max |drift|");
+  AppendFormat(&out, "final Ω     % .15e % .15e % .15e\n", x[0], x[1], x[2]);
+  AppendFormat(&out, "final Γ     % .15e % .15e % .15e\n\n", x[3], x[4], x[5]);
+  AppendFormat(&out, "%-20s %23s %23s %12s\n", "invariant", "initial", "final", "max |drift|");
   for (const auto& track : invariants) {
-    Append(&out, "%-20s % 23.15e % 23.15e %12.3e\n",
-           std::string(InvariantName(track.invariant)).c_str(), track.initial, track.final,
-           track.max_abs_drift);
+    AppendFormat(&out, "%-20s % 23.15e % 23.15e %12.3e\n",
+                 std::string(InvariantName(track.invariant)).c_str(), track.initial, track.final,
+                 track.max_abs_drift);
   }
   if (time <= 0) return out;
   const IndicatorReport& r = indicators;
-  Append(&out, "\nindicators  %s\n", IndicatorListString(r.computed).c_str());
-  if (r.computed.Has(Indicator::kMle)) Append(&out, "mle         % .6e\n", r.mle);
+  AppendFormat(&out, "\nindicators  %s\n", IndicatorListString(r.computed).c_str());
+  if (r.computed.Has(Indicator::kMle)) AppendFormat(&out, "mle         % .6e\n", r.mle);
   if (r.computed.Has(Indicator::kSpectrum)) {
-    Append(&out, "spectrum   ");
-    for (double l : r.lyapunov_spectrum) Append(&out, " % .6e", l);
-    Append(&out, "\n");
+    AppendFormat(&out, "spectrum   ");
+    for (double l : r.lyapunov_spectrum) AppendFormat(&out, " % .6e", l);
+    AppendFormat(&out, "\n");
   }
-  if (r.computed.Has(Indicator::kFli)) Append(&out, "fli         % .6e\n", r.fli);
-  if (r.computed.Has(Indicator::kMegno)) Append(&out, "megno       % .6e  (<Y>)\n", r.megno);
+  if (r.computed.Has(Indicator::kFli)) AppendFormat(&out, "fli         % .6e\n", r.fli);
+  if (r.computed.Has(Indicator::kMegno)) AppendFormat(&out, "megno       % .6e  (<Y>)\n", r.megno);
   if (r.computed.Has(Indicator::kGali)) {
-    Append(&out, "gali_%d      % .6e  (%s at t = %g)\n", r.gali.k, r.gali.gali,
-           r.gali.aligned ? "aligned" : "not aligned", r.gali.alignment_time);
+    AppendFormat(&out, "gali_%d      % .6e  (%s at t = %g)\n", r.gali.k, r.gali.gali,
+                 r.gali.aligned ? "aligned" : "not aligned", r.gali.alignment_time);
   }
   if (r.computed.Has(Indicator::kRqa)) {
-    Append(&out, "rqa         rr %.4f det %.4f lam %.4f l_mean %.3f l_max %d entr %.4f tt %.3f\n",
-           r.rqa.rr, r.rqa.det, r.rqa.lam, r.rqa.l_mean, r.rqa.l_max, r.rqa.entr, r.rqa.tt);
-    Append(&out, "            n = %d samples every %g, eps = %.6g\n", r.rqa.samples,
-           r.rqa_sample_interval, r.rqa.epsilon);
+    AppendFormat(&out,
+                 "rqa         rr %.4f det %.4f lam %.4f l_mean %.3f l_max %d entr %.4f tt %.3f\n",
+                 r.rqa.rr, r.rqa.det, r.rqa.lam, r.rqa.l_mean, r.rqa.l_max, r.rqa.entr, r.rqa.tt);
+    AppendFormat(&out, "            n = %d samples every %g, eps = %.6g\n", r.rqa.samples,
+                 r.rqa_sample_interval, r.rqa.epsilon);
   }
   return out;
 }

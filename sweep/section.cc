@@ -2,25 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/report_format.h"
 #include "sweep/cell.h"
 
 namespace atlas {
 namespace {
-
-[[gnu::format(printf, 2, 3)]] void Append(std::string* out, const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof buffer, format, args);
-  va_end(args);
-  *out += buffer;
-}
 
 nlohmann::json Vec3Json(const Vec3& v) { return {v[0], v[1], v[2]}; }
 nlohmann::json StateJson(const State& x) {
@@ -124,34 +115,34 @@ std::string SectionResult::BriefReport() const {
       hi = std::max(hi, mle);
     }
   }
-  Append(&out,
-         "section %s = %g (%s) of I = (%g, %g, %g), mu = (%g, %g, %g) [%s], H = %g: ", "<n,x>",
-         options.plane.offset, std::string(DirectionName(options.plane.direction)).c_str(),
-         body.inertia[0], body.inertia[1], body.inertia[2], body.mu[0], body.mu[1], body.mu[2],
-         std::string(Regime(body)).c_str(), options.energy);
-  Append(&out, "%d of %d orbits, %d crossings over T = %g", analysed,
-         static_cast<int>(orbits.size()), CrossingCount(), options.orbit.indicators.time);
-  if (lo <= hi) Append(&out, ", mle in [%.3g, %.3g]", lo, hi);
+  AppendFormat(
+      &out, "section %s = %g (%s) of I = (%g, %g, %g), mu = (%g, %g, %g) [%s], H = %g: ", "<n,x>",
+      options.plane.offset, std::string(DirectionName(options.plane.direction)).c_str(),
+      body.inertia[0], body.inertia[1], body.inertia[2], body.mu[0], body.mu[1], body.mu[2],
+      std::string(Regime(body)).c_str(), options.energy);
+  AppendFormat(&out, "%d of %d orbits, %d crossings over T = %g", analysed,
+               static_cast<int>(orbits.size()), CrossingCount(), options.orbit.indicators.time);
+  if (lo <= hi) AppendFormat(&out, ", mle in [%.3g, %.3g]", lo, hi);
   return out;
 }
 
 std::string SectionResult::FullReport() const {
   std::string out = BriefReport() + "\n";
   const State& n = options.plane.normal;
-  Append(&out, "plane normal (%g, %g, %g, %g, %g, %g) over (omega, gamma), offset %g\n\n", n[0],
-         n[1], n[2], n[3], n[4], n[5], options.plane.offset);
-  Append(&out, "%-6s %-58s %12s %12s %9s\n", "sample", "initial (omega, gamma)", "mle", "fli",
-         "crossings");
+  AppendFormat(&out, "plane normal (%g, %g, %g, %g, %g, %g) over (omega, gamma), offset %g\n\n",
+               n[0], n[1], n[2], n[3], n[4], n[5], options.plane.offset);
+  AppendFormat(&out, "%-6s %-58s %12s %12s %9s\n", "sample", "initial (omega, gamma)", "mle", "fli",
+               "crossings");
   for (const SectionOrbit& orbit : orbits) {
     if (!orbit.on_surface) {
-      Append(&out, "%-6d no draw landed on the energy surface\n", orbit.sample);
+      AppendFormat(&out, "%-6d no draw landed on the energy surface\n", orbit.sample);
       continue;
     }
     const State& x = orbit.orbit.initial_state;
-    Append(&out, "%-6d (% .5f,% .5f,% .5f) (% .5f,% .5f,% .5f) % 12.5e % 12.5e %9zu%s\n",
-           orbit.sample, x[0], x[1], x[2], x[3], x[4], x[5], orbit.orbit.indicators.mle,
-           orbit.orbit.indicators.fli, orbit.crossings.size(),
-           orbit.orbit.ok() ? "" : (" FAILED: " + orbit.orbit.failure).c_str());
+    AppendFormat(&out, "%-6d (% .5f,% .5f,% .5f) (% .5f,% .5f,% .5f) % 12.5e % 12.5e %9zu%s\n",
+                 orbit.sample, x[0], x[1], x[2], x[3], x[4], x[5], orbit.orbit.indicators.mle,
+                 orbit.orbit.indicators.fli, orbit.crossings.size(),
+                 orbit.orbit.ok() ? "" : (" FAILED: " + orbit.orbit.failure).c_str());
   }
   return out;
 }
@@ -200,9 +191,9 @@ std::string SectionResult::ToCsv() const {
     const IndicatorReport& r = orbit.orbit.indicators;
     for (std::size_t k = 0; k < orbit.crossings.size(); ++k) {
       const SectionCrossing& c = orbit.crossings[k];
-      Append(&out, "%d,%zu,%.17g", orbit.sample, k, c.t);
-      for (int i = 0; i < 6; ++i) Append(&out, ",%.17g", c.x[i]);
-      Append(&out, ",%.17g,%.17g,%.17g\n", r.mle, r.fli, r.megno);
+      AppendFormat(&out, "%d,%zu,%.17g", orbit.sample, k, c.t);
+      for (int i = 0; i < 6; ++i) AppendFormat(&out, ",%.17g", c.x[i]);
+      AppendFormat(&out, ",%.17g,%.17g,%.17g\n", r.mle, r.fli, r.megno);
     }
   }
   return out;
