@@ -3,13 +3,17 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <ctime>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "sweep/cell.h"
+#include "sweep/netcdf_result.h"
 #include "sweep/tiles.h"
 
 namespace atlas {
@@ -18,6 +22,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kCsvName = "atlas.csv";
+constexpr const char* kNetcdfName = "atlas.nc";
 
 // Buffered writes: the CSV goes out in pieces of about this size.
 constexpr std::size_t kWriteChunk = 1 << 20;
@@ -46,6 +51,35 @@ bool DigestFile(const std::string& path, std::uint64_t* bytes, std::uint64_t* di
   return file.eof();
 }
 
+
+// This process's arguments joined by spaces (from /proc/self/cmdline).
+std::string CommandLine() {
+  std::ifstream file("/proc/self/cmdline", std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(file)), {});
+  while (!text.empty() && text.back() == '\0') text.pop_back();
+  std::replace(text.begin(), text.end(), '\0', ' ');
+  return text.empty() ? "atlas" : text;
+}
+
+std::string HostName() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+// Renames `from` onto `to` after syncing it, then syncs the directory.
+void CommitRename(const std::string& from, const std::string& to, const std::string& dir) {
+  const int fd = ::open(from.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!synced || ::rename(from.c_str(), to.c_str()) != 0) {
+    const std::string message = "cannot commit " + to + ": " + std::strerror(errno);
+    ::unlink(from.c_str());
+    throw std::runtime_error(message);
+  }
+  SyncDirectory(dir);
+}
+
 }  // namespace
 
 ResultTable::ResultTable(const SweepConfig& config)
@@ -71,6 +105,15 @@ double ResultTable::Get(ColumnId column, int panel, int i, int j, int component)
                [static_cast<std::size_t>(CellIndex(panel, i, j))];
 }
 
+void ResultTable::Set(ColumnId column, int panel, int i, int j, int component, double value) {
+  const ColumnDescriptor& c = column.descriptor();
+  if (IsPerSample(c) || component < 0 || component >= c.components) {
+    throw std::logic_error("ResultTable: '" + std::string(c.name) + "' is not a per-cell value");
+  }
+  slots_[static_cast<std::size_t>(SlotOf(column) + component)]
+        [static_cast<std::size_t>(CellIndex(panel, i, j))] = value;
+}
+
 void ResultTable::Put(const CellResult& cell) {
   const std::int64_t index =
       CellIndex(static_cast<int>(cell.Get(Col("panel"))), static_cast<int>(cell.Get(Col("i"))),
@@ -81,11 +124,29 @@ void ResultTable::Put(const CellResult& cell) {
   }
 }
 
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
 // --- Writing. ---------------------------------------------------------------
 
 struct ResultWriter::Files {
-  explicit Files(const std::string& dir) : csv(dir + "/" + kCsvName) {}
+  Files(const std::string& dir, const SweepConfig& config)
+      : csv(dir + "/" + kCsvName),
+        nc_temporary(dir + "/" + kNetcdfName + ".tmp." + std::to_string(::getpid())),
+        nc(std::in_place, nc_temporary, config) {}
+  ~Files() {
+    nc.reset();
+    if (!nc_temporary.empty()) ::unlink(nc_temporary.c_str());
+  }
   AtomicFile csv;
+  std::string nc_temporary;
+  std::optional<NetcdfResultWriter> nc;
   std::string pending;
   std::uint64_t csv_bytes = 0;
   std::uint64_t csv_digest = Fnv1a64({});
@@ -108,7 +169,7 @@ ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
   if (fs::remove(dir + "/manifest.json")) SyncDirectory(dir);
   fs::remove(dir + "/atlas.png");
   fs::remove_all(dir + "/panels");
-  files_ = std::make_unique<Files>(dir);
+  files_ = std::make_unique<Files>(dir, config);
   files_->pending = CsvHeader() + "\n";
 }
 
@@ -124,6 +185,7 @@ void ResultWriter::Append(const CellResult& cell) {
     throw std::logic_error("ResultWriter: cell " + std::to_string(next_) + " out of order");
   }
   ++next_;
+  files_->nc->Append(cell);
   files_->pending += FormatCsvRow(cell);
   files_->pending += '\n';
   if (files_->pending.size() >= kWriteChunk) files_->Flush();
@@ -135,18 +197,53 @@ void ResultWriter::Commit(nlohmann::json manifest) {
                            std::to_string(config_.CellCount()) + " cells written");
   }
   files_->Flush();
-  files_->csv.Commit();
   const std::string config_toml = CanonicalToml(config_);
+  const std::string config_hash = Hex64(ConfigHash(config_));
+  manifest["command_line"] = CommandLine();
+  manifest["host"] = HostName();
+  manifest["finished_utc"] = UtcNow();
+  auto text = [&](const char* key) {
+    const auto found = manifest.find(key);
+    return found != manifest.end() && found->is_string() ? found->get<std::string>()
+                                                         : std::string("unknown");
+  };
+  files_->nc->Close({
+      {"Conventions", "CF-1.8"},
+      {"title", "Curvature atlas of the heavy rigid body on SU(2) over (I2/I1, I3/I1)"},
+      {"source", "atlas " + text("version")},
+      {"references",
+       "E. A. Mityushov, Curvature-Driven Dynamics on S^3: A Geometric Atlas; column "
+       "definitions: docs/output-columns.md of the program"},
+      {"history", text("finished_utc") + ": " + text("command_line")},
+      {"program_version", text("version")},
+      {"git_commit", text("git_commit")},
+      {"command_line", text("command_line")},
+      {"host", text("host")},
+      {"start_time", text("started_utc")},
+      {"end_time", text("finished_utc")},
+      {"config_toml", config_toml},
+      {"config_digest", config_hash},
+      {"result_schema", Hex64(SchemaDigest())},
+  });
+  files_->nc.reset();
+  std::uint64_t nc_bytes = 0, nc_digest = 0;
+  if (!DigestFile(files_->nc_temporary, &nc_bytes, &nc_digest)) {
+    throw std::runtime_error(files_->nc_temporary + ": cannot be read back");
+  }
+  files_->csv.Commit();
+  CommitRename(files_->nc_temporary, dir_ + "/" + kNetcdfName, dir_);
+  files_->nc_temporary.clear();
   WriteFileAtomically(dir_ + "/config.toml", config_toml);
   manifest["result_schema"] = Hex64(SchemaDigest());
   manifest["config_toml"] = config_toml;
-  manifest["config_hash"] = Hex64(ConfigHash(config_));
+  manifest["config_hash"] = config_hash;
   manifest["cells"] = config_.CellCount();
   manifest["files"] = {
       {kCsvName,
        {{"bytes", files_->csv_bytes},
         {"fnv1a64", Hex64(files_->csv_digest)},
         {"rows", config_.CellCount() + 1}}},
+      {kNetcdfName, {{"bytes", nc_bytes}, {"fnv1a64", Hex64(nc_digest)}}},
       {"config.toml", {{"bytes", config_toml.size()}, {"fnv1a64", Hex64(Fnv1a64(config_toml))}}}};
   // Last: the manifest makes the result.
   WriteFileAtomically(dir_ + "/manifest.json", manifest.dump(2) + "\n");
@@ -201,9 +298,11 @@ bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* p
     return false;
   }
   const nlohmann::json& files = m["files"];
-  if (!files.is_object() || !files.contains(kCsvName)) {
-    *problem = manifest_path + ": names no " + kCsvName;
-    return false;
+  for (const char* name : {kCsvName, kNetcdfName}) {
+    if (!files.is_object() || !files.contains(name)) {
+      *problem = manifest_path + ": names no " + name;
+      return false;
+    }
   }
   for (const auto& [name, entry] : files.items()) {
     const std::string path = dir + "/" + name;
@@ -253,42 +352,12 @@ ResultTable LoadResult(const std::string& dir) {
     throw ResultError(path + ": " + std::to_string(size) + " bytes cannot hold the " +
                       std::to_string(config.CellCount()) + " cells of its config");
   }
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  auto fail = [&](std::int64_t line_number, const std::string& why) {
-    throw ResultError(path + ":" + std::to_string(line_number) + ": " + why);
-  };
-  if (!std::getline(in, line) || line != CsvHeader()) {
-    fail(1, "the header is not this schema's columns");
-  }
   ResultTable table(config);
-  std::int64_t index = 0;
-  for (int panel = 0; panel < table.panels(); ++panel) {
-    for (int j = 0; j < config.ny; ++j) {
-      for (int i = 0; i < config.nx; ++i, ++index) {
-        const std::int64_t number = index + 2;
-        if (!std::getline(in, line))
-          fail(number, "missing (the config has " + std::to_string(config.CellCount()) + " cells)");
-        CellResult cell(config.samples);
-        std::string error;
-        if (!ParseCsvRow(line, &cell, &error)) fail(number, error);
-        if (cell.Get(Col("panel")) != panel || cell.Get(Col("i")) != i || cell.Get(Col("j")) != j) {
-          fail(number, "expected cell (panel " + std::to_string(panel) + ", i " +
-                           std::to_string(i) + ", j " + std::to_string(j) + ")");
-        }
-        if (cell.Get(Col("x")) != GridX(config, i) || cell.Get(Col("y")) != GridY(config, j)) {
-          fail(number, "x, y differ from the centre the config gives the cell");
-        }
-        for (int k = 0; k < 3; ++k) {
-          if (cell.Get(Col("mu"), k) != config.mu[static_cast<std::size_t>(panel)][k]) {
-            fail(number, "mu differs from the config's panel " + std::to_string(panel));
-          }
-        }
-        table.Put(cell);
-      }
-    }
+  try {
+    ReadNetcdfResult(dir + "/" + kNetcdfName, verified.config_hash, &table);
+  } catch (const std::runtime_error& e) {
+    throw ResultError(e.what());
   }
-  if (std::getline(in, line)) fail(index + 2, "more rows than the config's cells");
   return table;
 }
 

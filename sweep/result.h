@@ -2,7 +2,9 @@
 // trusted.
 //
 // A result directory DIR holds atlas.csv (one row per panel and cell, the
-// per-cell columns of sweep/result_schema.h) and manifest.json, which is
+// per-cell columns of sweep/result_schema.h), atlas.nc (every column, the
+// per-sample ones included: sweep/netcdf_result.h), config.toml and
+// manifest.json, which is
 // written LAST and names the size, FNV-1a 64 digest and row count of every
 // result file, the schema digest and the resolved config. So DIR holds a
 // finished result exactly when manifest.json exists and every file it names
@@ -18,10 +20,12 @@
 //     for (int i = 0; i < result.nx(); ++i)
 //       double mle = result.Get(atlas::Col("mle_mean"), /*panel=*/0, i, j);
 //
-// LoadResult takes the grid from the verified config, never from the rows:
-// row k must be cell k (panel-major, then j, then i) with the x, y and μ the
-// config gives it, bit for bit, so a file cannot make a reader index (or
-// allocate) beyond the grid its config declares.
+// LoadResult reads the typed values from atlas.nc and takes the grid from the
+// verified config, never from the file: the file's dimensions must be the
+// config's and its coordinates and μ the config's, bit for bit, so a file
+// cannot make a reader index (or allocate) beyond the grid its config
+// declares; and a config claiming more cells than its atlas.csv could hold
+// is refused before anything is allocated.
 #ifndef ATLAS_SWEEP_RESULT_H_
 #define ATLAS_SWEEP_RESULT_H_
 
@@ -59,6 +63,7 @@ class ResultTable {
   std::int64_t CellIndex(int panel, int i, int j) const;
 
   double Get(ColumnId column, int panel, int i, int j, int component = 0) const;
+  void Set(ColumnId column, int panel, int i, int j, int component, double value);
   // Stores a cell's per-cell values at its own (panel, i, j).
   void Put(const CellResult& cell);
 
@@ -107,8 +112,11 @@ struct VerifiedResult {
 // saying what is wrong ("DIR/atlas.csv: 712 bytes, its manifest says …").
 bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* problem);
 
-// VerifyResult, then every row of atlas.csv read through the schema and
-// checked against its place in the grid. Throws ResultError.
+// The current time in UTC, ISO 8601 to the second ("2026-12-15T07:30:00Z").
+std::string UtcNow();
+
+// VerifyResult, then the per-cell values of atlas.nc, checked against the
+// config's grid. Throws ResultError.
 ResultTable LoadResult(const std::string& dir);
 
 }  // namespace atlas

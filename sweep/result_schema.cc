@@ -1,7 +1,6 @@
 #include "sweep/result_schema.h"
 
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -230,96 +229,6 @@ std::string FormatCsvRow(const CellResult& cell) {
     }
   });
   return row;
-}
-
-bool ParseCsvRow(std::string_view line, CellResult* cell, std::string* error) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  const std::size_t expected = static_cast<std::size_t>(kCellSlots);
-  if (fields.size() != expected) {
-    *error = std::to_string(fields.size()) + " fields, expected " + std::to_string(expected);
-    return false;
-  }
-  std::span<double> slots = cell->cell_slots();
-  std::string_view status_field;
-  bool ok = true;
-  ForEachSlotColumn(false, [&](const ColumnDescriptor& c, int slot) {
-    for (int k = 0; k < c.components && ok; ++k) {
-      const std::string_view text = fields[static_cast<std::size_t>(slot + k)];
-      double& value = slots[static_cast<std::size_t>(slot + k)];
-      auto fail = [&](const std::string& why) {
-        *error = "column '" + ComponentName(c, k) + "': '" + std::string(text) + "' " + why;
-        ok = false;
-      };
-      if (c.type == ValueType::kFlagMask) {
-        status_field = text;
-        value = 0;
-        continue;  // checked below, once the counts are read
-      }
-      if (c.type == ValueType::kCategory) {
-        value = kNaN;
-        for (const FlagMeaning& f : c.flags) {
-          if (f.meaning == text) value = f.value;
-        }
-        if (std::isnan(value)) fail("is not one of its values");
-        continue;
-      }
-      if (text == "nan" || text == "-nan") {
-        value = kNaN;
-        continue;
-      }
-      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-      if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
-        fail("is not a number");
-      } else if (c.type == ValueType::kInt32) {
-        std::int32_t unused = 0;
-        if (!ToInt32(value, &unused)) fail("is not an integer");
-      }
-    }
-  });
-  if (!ok) return false;
-  // The status bits from the reasons, which must then be exactly the text
-  // the counts give.
-  double& status = slots[static_cast<std::size_t>(SlotOf(Col("status")))];
-  status = 0;
-  if (status_field != "ok") {
-    std::size_t begin = 0;
-    while (begin <= status_field.size()) {
-      const std::size_t end = std::min(status_field.find(';', begin), status_field.size());
-      const std::string_view reason = status_field.substr(begin, end - begin);
-      begin = end + 1;
-      const std::string_view key = reason.substr(
-          0, reason.find_first_of("=/") == std::string_view::npos ? reason.size()
-                                                                  : reason.find_first_of("=/"));
-      int bit = 0;
-      if (key == "analytic:off") bit = FlagBit(Col("status"), "analytic_off");
-      if (key == "balance:off") bit = FlagBit(Col("status"), "balance_off");
-      if (key == "indicators:off") bit = FlagBit(Col("status"), "indicators_off");
-      if (key == "balance:unmatched_starts")
-        bit = FlagBit(Col("status"), "balance_unmatched_starts");
-      if (key == "balance:undecided_stability")
-        bit = FlagBit(Col("status"), "balance_undecided_stability");
-      if (key.substr(0, 7) == "blowup:") bit = FlagBit(Col("status"), "blowup");
-      if (key.substr(0, 12) == "off_surface:") bit = FlagBit(Col("status"), "off_surface");
-      if (bit == 0) {
-        *error = "column 'status': unknown reason '" + std::string(reason) + "'";
-        return false;
-      }
-      status += (static_cast<int>(status) & bit) ? 0 : bit;
-    }
-  }
-  if (StatusText(*cell) != status_field) {
-    *error = "column 'status': '" + std::string(status_field) +
-             "' disagrees with the counts of the row ('" + StatusText(*cell) + "')";
-    return false;
-  }
-  return true;
 }
 
 std::size_t EncodedCellSize(int samples) {

@@ -368,9 +368,6 @@ std::uint64_t SchemaDigest();
 // as name_1…name_3; doubles with %.17g so that they read back bit for bit.
 std::string CsvHeader();
 std::string FormatCsvRow(const CellResult& cell);
-// Reads a row written by FormatCsvRow (the per-sample values stay missing).
-// False with the column and the reason, e.g. "column 'x': 'abc' is not a number".
-bool ParseCsvRow(std::string_view line, CellResult* cell, std::string* error);
 
 // The status text of a cell ("ok", "balance:off;blowup:1/4", …) from its
 // status bits and counts.

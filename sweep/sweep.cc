@@ -33,6 +33,9 @@
 #ifndef ATLAS_BUILD_TYPE
 #define ATLAS_BUILD_TYPE "unknown"
 #endif
+#ifndef ATLAS_GIT_COMMIT
+#define ATLAS_GIT_COMMIT "unknown"
+#endif
 
 namespace atlas {
 namespace fs = std::filesystem;
@@ -77,14 +80,6 @@ class StopSignals {
 
 // --- Manifest pieces. ------------------------------------------------------
 
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 nlohmann::json ConfigJson(const SweepConfig& config) {
   // Through toml++'s JSON writer: one source of truth, the canonical TOML.
@@ -96,6 +91,7 @@ nlohmann::json ConfigJson(const SweepConfig& config) {
 nlohmann::json BuildInfo(const std::string& version, const World& world) {
   nlohmann::json info;
   info["version"] = version;
+  info["git_commit"] = ATLAS_GIT_COMMIT;
   info["compiler"] = {{"id", ATLAS_COMPILER_ID},
                       {"version", __VERSION__},
                       {"flags", ATLAS_COMPILER_FLAGS},

@@ -17,7 +17,7 @@ function(atlas_test_suite name)
 endfunction()
 
 atlas_test_suite(core atlas_core Ceres::ceres Boost::headers)
-atlas_test_suite(sweep atlas_sweep)
+atlas_test_suite(sweep atlas_sweep PkgConfig::NETCDF)
 if(ATLAS_RENDER)
   atlas_test_suite(draw atlas_draw)
   atlas_test_suite(figures atlas_figures atlas_sweep)
@@ -35,3 +35,10 @@ add_test(NAME Package.ConsumerBuildsAgainstInstall
     -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/build_consumer.cmake)
+
+# atlas.nc read as a user reads it: xarray (Debian python3-xarray and
+# python3-netcdf4, for /usr/bin/python3) against atlas.csv, on a small sweep.
+set(ATLAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with xarray and netCDF4 (Debian's)")
+add_test(NAME AtlasNc.XarrayReadsTheValuesOfTheCsv
+  COMMAND ${CMAKE_COMMAND} -E env ATLAS=$<TARGET_FILE:atlas> PYTHON=${ATLAS_PYTHON}
+    bash ${PROJECT_SOURCE_DIR}/tests/atlas/check_atlas_nc.sh ${CMAKE_CURRENT_BINARY_DIR}/atlas-nc-check)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -109,6 +110,16 @@ const std::string& ReferenceCsv() {
   return csv;
 }
 
+// atlas.nc of `out` holds the reference run's data (its run attributes —
+// host, command line, times — aside), judged by xarray.
+void ExpectSameNetcdfData(const fs::path& out) {
+  const std::string command = "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) +
+                              "/tools/check_atlas_nc.py --same " +
+                              (Scratch() / "reference").string() + " " + out.string() +
+                              " >/dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
 TEST(AtlasRun, ReferenceHasEveryCell) {
   const std::string& csv = ReferenceCsv();
   // A header and 2 panels × 36 cells.
@@ -121,6 +132,7 @@ TEST(AtlasRun, TwoThreadsGiveTheSameBytesAsOne) {
   const fs::path out = Scratch() / "two-threads";
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "2"}), "two-threads"), 0);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  ExpectSameNetcdfData(out);
 }
 
 TEST(AtlasRun, KilledMidwayThenResumedGivesTheSameBytes) {
@@ -139,6 +151,7 @@ TEST(AtlasRun, KilledMidwayThenResumedGivesTheSameBytes) {
   EXPECT_FALSE(fs::exists(out / "atlas.csv"));
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "2", "--resume"}), "killed-resume"), 0);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  ExpectSameNetcdfData(out);
 }
 
 // SIGTERM (a batch system's warning) finishes the tile in flight and exits
@@ -155,6 +168,7 @@ TEST(AtlasRun, TerminatedRunSaysResumableAndResumes) {
   EXPECT_FALSE(fs::exists(out / "atlas.csv"));
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "terminated-resume"), 0);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  ExpectSameNetcdfData(out);
 }
 
 // --resume with another config over a finished result: the old atlas.csv and
@@ -190,6 +204,7 @@ TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   EXPECT_NE(Slurp(Scratch() / "corrupt-resume.log").find("recomputing tile 5 (checksum mismatch)"),
             std::string::npos);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  ExpectSameNetcdfData(out);
 }
 
 // A finished result whose atlas.csv lost its tail is not "already
@@ -205,6 +220,7 @@ TEST(AtlasRun, ResumeOverATruncatedResultComputesItAgain) {
   EXPECT_NE(log.find("(truncated or replaced); computing the result again"), std::string::npos)
       << log;
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  ExpectSameNetcdfData(out);
   // And render refuses such a file with one line naming it.
   std::ofstream(out / "atlas.csv", std::ios::binary) << csv.substr(0, 100);
   EXPECT_EQ(RunAtlas({"render", out.string()}, "truncated-render"), 1);
@@ -223,6 +239,7 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   ASSERT_EQ(RunAtlas({"merge", c.string(), a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge"),
             0);
   EXPECT_EQ(Slurp(merged / "atlas.csv"), ReferenceCsv());
+  ExpectSameNetcdfData(merged);
 
   // Merged again into a directory holding another config's result: that
   // result is replaced whole (manifest included), and the old one's figures go.
@@ -266,6 +283,7 @@ TEST(AtlasRun, TwoMpiRanksGiveTheSameBytesAsOne) {
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "1"}), "mpi", /*mpi=*/true), 0)
       << Slurp(Scratch() / "mpi.log");
   EXPECT_EQ(Slurp(out / "atlas.csv"), reference);
+  ExpectSameNetcdfData(out);
   EXPECT_NE(Slurp(out / "manifest.json").find("\"ranks\": 2"), std::string::npos);
 }
 

@@ -116,48 +116,27 @@ TEST(ResultSchema, StatusTextListsTheReasonsWithTheirCounts) {
   EXPECT_EQ(StatusText(cell), "analytic:off;balance:unmatched_starts=2;off_surface:3/4");
 }
 
-TEST(ResultSchema, CsvRowReadsBackBitForBit) {
+// The row's text for each type: %.17g doubles (17 digits where needed),
+// integers, "nan" for missing, the category's word, the status reasons.
+TEST(ResultSchema, CsvRowWritesEachTypeAsDocumented) {
   CellResult cell(4);
   cell.Set(Col("panel"), 1);
-  for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, 0.1 * (k + 1));
+  for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, k == 0 ? 1.0 : 0.0);
   cell.Set(Col("i"), 3);
   cell.Set(Col("j"), 2);
   cell.Set(Col("x"), 0.1 + 0.2);
-  cell.Set(Col("y"), 2.0 / 3.0);
+  cell.Set(Col("y"), 0.5);
   cell.Set(Col("physical"), 0);
   cell.Set(Col("regime"), CategoryCode(Col("regime"), "lagrange"));
-  cell.Set(Col("mle_mean"), 1e-310);  // subnormal
   cell.Set(Col("n_blowup"), 1);
   cell.Set(Col("status"), FlagBit(Col("status"), "blowup"));
   const std::string row = FormatCsvRow(cell);
-  CellResult back(4);
-  std::string error;
-  ASSERT_TRUE(ParseCsvRow(row, &back, &error)) << error;
-  EXPECT_EQ(FormatCsvRow(back), row);
-  EXPECT_EQ(back.Get(Col("x")), 0.1 + 0.2);
-  EXPECT_EQ(back.Get(Col("mle_mean")), 1e-310);
-  EXPECT_EQ(back.Get(Col("status")), cell.Get(Col("status")));
-  EXPECT_NE(row.find(",lagrange,"), std::string::npos) << row;
-  EXPECT_NE(row.find(",blowup:1/4,"), std::string::npos) << row;
-}
-
-TEST(ResultSchema, CsvRowParseErrorsNameTheColumn) {
-  CellResult cell(4);
-  cell.Set(Col("regime"), 0);
-  cell.Set(Col("status"), 0);
-  const std::string row = FormatCsvRow(cell);
-  CellResult back(4);
-  std::string error;
-  EXPECT_FALSE(ParseCsvRow(row + ",1", &back, &error));
-  EXPECT_NE(error.find("fields, expected"), std::string::npos) << error;
-  std::string bad = row;
-  bad.replace(0, 3, "abc");  // the panel index "nan" becomes "abc"
-  EXPECT_FALSE(ParseCsvRow(bad, &back, &error));
-  EXPECT_NE(error.find("column 'panel'"), std::string::npos) << error;
-  // A status that its counts contradict: blowup claimed, n_blowup missing.
-  bad = row.substr(0, row.find(",ok,")) + ",blowup:1/4," + row.substr(row.find(",ok,") + 4);
-  EXPECT_FALSE(ParseCsvRow(bad, &back, &error));
-  EXPECT_NE(error.find("column 'status'"), std::string::npos) << error;
+  EXPECT_EQ(row.substr(0, row.find(",nan")),
+            "1,1,0,0,3,2,0.30000000000000004,0.5,0,lagrange");
+  // n_staude is missing; the status comes after energy_drift_max.
+  EXPECT_NE(row.find(",lagrange,nan,nan,nan,nan,nan,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",nan,blowup:1/4,nan,1,nan,"), std::string::npos) << row;
+  EXPECT_EQ(std::count(row.begin(), row.end(), ',') + 1, kCellSlots);
 }
 
 TEST(ResultSchema, CellResultRefusesTheWrongExtent) {

@@ -1,6 +1,9 @@
 #include "sweep/result.h"
 
 #include <gtest/gtest.h>
+#include <netcdf.h>
+
+#include <cmath>
 #include <unistd.h>
 
 #include <filesystem>
@@ -67,7 +70,10 @@ void WriteHandMadeResult(const fs::path& dir, const SweepConfig& config, const s
       {"config_hash", Hex64(ConfigHash(config))},
       {"config_toml", CanonicalToml(config)},
       {"cells", config.CellCount()},
-      {"files", {{"atlas.csv", {{"bytes", csv.size()}, {"fnv1a64", Hex64(Fnv1a64(csv))}}}}}};
+      {"files",
+       {{"atlas.csv", {{"bytes", csv.size()}, {"fnv1a64", Hex64(Fnv1a64(csv))}}},
+        {"atlas.nc", {{"bytes", csv.size()}, {"fnv1a64", Hex64(Fnv1a64(csv))}}}}}};
+  std::ofstream(dir / "atlas.nc", std::ios::binary) << csv;
   std::ofstream(dir / "manifest.json") << manifest.dump();
 }
 
@@ -144,37 +150,57 @@ TEST(Result, ForeignOrMalformedManifestsAreRefused) {
   fs::remove_all(dir);
 }
 
-// The reader never takes the grid from the rows: a row of the wrong cell, or
-// whose centre is not the config's, is refused, though its digest matches
-// (the manifest rewritten to match the edited file).
-TEST(Result, RowsMustBeTheConfigsCellsInOrder) {
-  const fs::path dir = FreshDirectory("order");
-  SweepConfig config = SmallConfig();
-  {
-    ResultWriter writer(dir.string(), config);
-    for (int j = 0; j < config.ny; ++j) {
-      for (int i = 0; i < config.nx; ++i) writer.Append(Cell(config, i, j));
+// The reader never takes the grid from the file: an atlas.nc whose x
+// coordinate is not the config's centre, or that belongs to another
+// config, is refused, though the manifest was rewritten to match it.
+TEST(Result, AtlasNcMustHoldTheConfigsGrid) {
+  const fs::path dir = FreshDirectory("grid");
+  const SweepConfig config = SmallConfig();
+  WriteSmallResult(dir, config);
+  const fs::path nc = dir / "atlas.nc";
+  auto rewrite_manifest = [&] {
+    nlohmann::json manifest = nlohmann::json::parse(Slurp(dir / "manifest.json"));
+    const std::string bytes = Slurp(nc);
+    manifest["files"]["atlas.nc"] = {{"bytes", bytes.size()}, {"fnv1a64", Hex64(Fnv1a64(bytes))}};
+    std::ofstream(dir / "manifest.json") << manifest.dump();
+  };
+  auto load_error = [&] {
+    try {
+      LoadResult(dir.string());
+    } catch (const ResultError& e) {
+      return std::string(e.what());
     }
-    EXPECT_THROW(writer.Append(Cell(config, 0, 0)), std::logic_error);  // one too many
-  }
-  // A hand-made file whose row 3 claims cell (5, 0) of a 3-wide grid.
-  std::string csv = CsvHeader() + "\n";
-  for (int k = 0; k < 6; ++k) {
-    CellResult cell = Cell(config, k % 3, k / 3);
-    if (k == 2) cell.Set(Col("i"), 5);
-    csv += FormatCsvRow(cell) + "\n";
-  }
-  WriteHandMadeResult(dir, config, csv);
+    return std::string("loaded");
+  };
+  EXPECT_EQ(load_error(), "loaded");
+  int ncid = -1, varid = -1;
+  ASSERT_EQ(nc_open(nc.c_str(), NC_WRITE, &ncid), NC_NOERR);
+  ASSERT_EQ(nc_inq_varid(ncid, "x", &varid), NC_NOERR);
+  const std::size_t at = 1;
+  const double off_centre = std::nextafter(1.0, 2.0);  // x_1 = 1 is the centre
+  ASSERT_EQ(nc_put_var1_double(ncid, varid, &at, &off_centre), NC_NOERR);
+  ASSERT_EQ(nc_close(ncid), NC_NOERR);
+  EXPECT_NE(Problem(dir).find("atlas.nc"), std::string::npos);  // size or digest changed
+  rewrite_manifest();
   EXPECT_EQ(Problem(dir), "ok");
-  try {
-    LoadResult(dir.string());
-    FAIL() << "no ResultError";
-  } catch (const ResultError& e) {
-    EXPECT_NE(std::string(e.what()).find("atlas.csv:4: expected cell (panel 0, i 2, j 0)"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_NE(load_error().find("atlas.nc: x[1] is not the config's centre"), std::string::npos)
+      << load_error();
+  // Another config's atlas.nc in its place.
+  SweepConfig other = config;
+  other.seed = 9;
+  const fs::path elsewhere = FreshDirectory("grid-other");
+  WriteSmallResult(elsewhere, other);
+  fs::copy_file(elsewhere / "atlas.nc", nc, fs::copy_options::overwrite_existing);
+  rewrite_manifest();
+  EXPECT_NE(load_error().find("atlas.nc: written by another configuration"), std::string::npos)
+      << load_error();
+  // And a file that is no netCDF at all.
+  std::ofstream(nc, std::ios::binary) << "not netCDF";
+  rewrite_manifest();
+  EXPECT_NE(load_error().find("atlas.nc: not a readable netCDF file"), std::string::npos)
+      << load_error();
   fs::remove_all(dir);
+  fs::remove_all(elsewhere);
 }
 
 // A 712-byte file whose manifest claims 2 panels of 2²⁰ × 2²⁰ cells: refused

@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""Checks a result's atlas.nc the way a user reads it: with xarray.
+
+  check_atlas_nc.py DIR           atlas.nc against atlas.csv, value by value
+  check_atlas_nc.py --same A B    two results hold the same data
+
+DIR mode opens DIR/atlas.nc with xr.open_dataset and DIR/atlas.csv with the
+csv module and requires: every CSV column equals the Dataset's value at that
+cell bit for bit (missing = NaN; regime by its flag_meanings word; status by
+its flag_masks bits and counts); the coordinates x, y are the CSV's centres
+and ds.sel(x=1.0) works where a centre is 1; every variable has long_name and
+units or flag_meanings; the per-cell means, counts and spread are xarray's
+reductions of the per-sample variables over the ok samples (to 1e-12
+relative: numpy sums pairwise). --same compares every variable and every
+global attribute but the run's own (history, command_line, host, start_time,
+end_time). Needs Debian's python3-xarray and python3-netcdf4 (run it with
+/usr/bin/python3). Exit 0 and one line "... ok", or 1 with the first problem.
+"""
+import csv
+import math
+import re
+import sys
+
+import numpy as np
+import xarray as xr
+
+RUN_ATTRIBUTES = {"history", "command_line", "host", "start_time", "end_time"}
+
+
+def reason_bit(reason):
+    """The flag meaning of a CSV status reason: "blowup:1/4" -> "blowup",
+    "balance:unmatched_starts=2" -> "balance_unmatched_starts"."""
+    key = re.split("[=/]", reason)[0]
+    key = re.sub(r":[0-9]+$", "", key)
+    return key.replace(":", "_")
+INDICATORS = {"mle": "mle_mean", "megno": "megno_mean", "fli": "fli_mean",
+              "rqa_det": "rqa_det", "rqa_lam": "rqa_lam"}
+
+
+class Problem(Exception):
+    pass
+
+
+def same_number(a, b):
+    return (math.isnan(a) and math.isnan(b)) or a == b
+
+
+def csv_number(text):
+    return float("nan") if text in ("nan", "-nan") else float(text)
+
+
+def check_against_csv(directory):
+    ds = xr.open_dataset(f"{directory}/atlas.nc")
+    with open(f"{directory}/atlas.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    nx, ny, npanel = ds.sizes["x"], ds.sizes["y"], ds.sizes["panel"]
+    if len(rows) != nx * ny * npanel:
+        raise Problem(f"{len(rows)} CSV rows, atlas.nc has {npanel} x {ny} x {nx} cells")
+    for name, var in ds.variables.items():
+        if "long_name" not in var.attrs:
+            raise Problem(f"variable {name} has no long_name")
+        if "units" not in var.attrs and "flag_meanings" not in var.attrs:
+            raise Problem(f"variable {name} has neither units nor flag_meanings")
+    regime_words = ds.regime.attrs["flag_meanings"].split()
+    regime_codes = list(ds.regime.attrs["flag_values"])
+    status_words = ds.status.attrs["flag_meanings"].split()
+    status_masks = list(ds.status.attrs["flag_masks"])
+    samples = ds.sizes["sample"]
+    cell_vars = [n for n, v in ds.data_vars.items() if v.dims[:3] == ("panel", "y", "x")
+                 and "sample" not in v.dims]
+    arrays = {n: ds[n].values for n in cell_vars}
+    x, y, mu = ds.x.values, ds.y.values, ds.mu.values
+    for k, row in enumerate(rows):
+        p, j, i = k // (nx * ny), k // nx % ny, k % nx
+        where = f"atlas.csv row {k + 2} (panel {p}, i {i}, j {j})"
+        if (int(row["panel"]), int(row["i"]), int(row["j"])) != (p, i, j):
+            raise Problem(f"{where}: the CSV holds another cell")
+        for name, value in (("x", x[i]), ("y", y[j]), ("mu_1", mu[p, 0]), ("mu_2", mu[p, 1]),
+                            ("mu_3", mu[p, 2])):
+            if not same_number(csv_number(row[name]), float(value)):
+                raise Problem(f"{where}: {name} {row[name]} != atlas.nc {value!r}")
+        for name in cell_vars:
+            value = arrays[name][p, j, i]
+            if name == "regime":
+                word = regime_words[regime_codes.index(int(value))]
+                if word != row["regime"]:
+                    raise Problem(f"{where}: regime {row['regime']} != atlas.nc {word}")
+                continue
+            if name == "status":
+                bits = {w for w, m in zip(status_words, status_masks) if int(value) & int(m)}
+                reasons = [] if row["status"] == "ok" else row["status"].split(";")
+                said = {reason_bit(r) for r in reasons}
+                if bits != said or len(reasons) != len(bits):
+                    raise Problem(f"{where}: status {row['status']} != atlas.nc bits {sorted(bits)}")
+                continue
+            columns = [name] if value.ndim == 0 else [f"{name}_{c + 1}" for c in range(value.size)]
+            for c, column in enumerate(columns):
+                v = float(value if value.ndim == 0 else value[c])
+                if not same_number(csv_number(row[column]), v):
+                    raise Problem(f"{where}: {column} {row[column]} != atlas.nc {v!r}")
+    # The ensemble's per-cell columns are xarray's reductions of the samples.
+    ok = ds.sample_status == 0
+    count = ok.sum("sample")
+    if not (count == ds.n_ok).all():
+        raise Problem("n_ok is not the number of samples with sample_status = ok")
+    for stem, mean in INDICATORS.items():
+        values = ds[f"sample_{stem}"].where(ok)
+        expected = {mean: values.mean("sample"), f"{stem}_std": values.std("sample"),
+                    f"{stem}_q1": values.quantile(0.25, "sample"),
+                    f"{stem}_median": values.quantile(0.5, "sample"),
+                    f"{stem}_q3": values.quantile(0.75, "sample")}
+        for name, reduction in expected.items():
+            got = ds[name].values
+            want = reduction.values
+            if not np.allclose(got, want, rtol=1e-12, atol=1e-15, equal_nan=True):
+                raise Problem(f"{name} is not xarray's reduction of sample_{stem} over the ok samples")
+    if samples < 1:
+        raise Problem("no sample dimension")
+    for centre, axis in ((1.0, "x"), (0.5, "y")):
+        if centre in ds[axis].values:
+            ds.sel({axis: centre})  # must not raise
+    return f"{directory}/atlas.nc: {len(rows)} cells x {samples} samples equal atlas.csv; ok"
+
+
+def check_same(a, b):
+    da, db = xr.open_dataset(f"{a}/atlas.nc"), xr.open_dataset(f"{b}/atlas.nc")
+    for ds in (da, db):
+        for name in RUN_ATTRIBUTES:
+            ds.attrs.pop(name, None)
+    if not da.identical(db):
+        for name in set(da.variables) | set(db.variables):
+            if name not in da.variables or name not in db.variables or \
+                    not da[name].identical(db[name]):
+                raise Problem(f"{a}/atlas.nc and {b}/atlas.nc differ in {name}")
+        raise Problem(f"{a}/atlas.nc and {b}/atlas.nc differ in their attributes")
+    return f"{a}/atlas.nc and {b}/atlas.nc hold the same data; ok"
+
+
+def main(argv):
+    try:
+        if len(argv) == 4 and argv[1] == "--same":
+            print(check_same(argv[2], argv[3]))
+        elif len(argv) == 2:
+            print(check_against_csv(argv[1]))
+        else:
+            print(__doc__.strip().splitlines()[2:5][0], file=sys.stderr)
+            return 2
+    except (Problem, OSError, KeyError, ValueError) as e:
+        print(f"check_atlas_nc: error: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
