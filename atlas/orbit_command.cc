@@ -10,6 +10,8 @@
 #include "core/integrator.h"
 #include "core/orbit_analysis.h"
 #include "core/staude.h"
+#include "sweep/cell.h"
+#include "sweep/config.h"
 #if ATLAS_WITH_RENDER
 #include "draw/font.h"
 #include "draw/offscreen_context.h"
@@ -30,10 +32,13 @@ struct OrbitArguments {
   // Chaos indicators (core/indicators.h): which ones, and their settings.
   std::string indicators = "all";
   IndicatorOptions indicator_options;
+  // A sweep config whose ensemble's integrator, steps, time and indicator
+  // options replace the flags above (a sample of a result, repeated).
+  std::string config;
 };
 
 // Γ(t) on the Poisson sphere with the Staude axes of the body at the orbit's
-// energy (the directions Γ of the permanent rotations, SPEC §2.2).
+// energy (the directions Γ of the permanent rotations, docs/model.md).
 void PlotPoissonSphere(const std::string& path, const Body& body, const State& x0,
                        const std::vector<Vec3>& gamma) {
 #if ATLAS_WITH_RENDER
@@ -69,18 +74,28 @@ int RunOrbit(const OrbitArguments& args) {
   const Vec3 omega = ParseVec3(args.omega, "--omega");
   const Vec3 gamma = UnitFieldDirection(ParseVec3(args.gamma, "--gamma"));
   if (!(gamma.norm() > 0)) throw UsageError("--gamma: the field direction must not be zero");
-  if (!std::isfinite(args.time) || args.time < 0) {
-    throw UsageError("--time: must be finite and non-negative");
-  }
-  if (!args.integrator.IsValid(&error)) throw UsageError("--integrator: " + error);
   OrbitOptions options;
-  options.indicators = args.indicator_options;
-  if (!ParseIndicatorList(args.indicators, &options.indicators.indicators, &error)) {
-    throw UsageError("--indicators: " + error);
+  if (args.config.empty()) {
+    if (!std::isfinite(args.time) || args.time < 0) {
+      throw UsageError("--time: must be finite and non-negative");
+    }
+    if (!args.integrator.IsValid(&error)) throw UsageError("--integrator: " + error);
+    options.indicators = args.indicator_options;
+    if (!ParseIndicatorList(args.indicators, &options.indicators.indicators, &error)) {
+      throw UsageError("--indicators: " + error);
+    }
+    options.indicators.integrator = args.integrator;
+    options.indicators.time = args.time;
+  } else {
+    // The options of the sweep's ensemble, as its cells build them: the
+    // same engine on the same x0 gives the sample's values bit for bit.
+    SweepConfig config;
+    std::string source;
+    if (!LoadSweepConfigFile(args.config, {}, &config, &source, &error)) throw UsageError(error);
+    options.indicators = EnsembleIndicatorOptions(config);
   }
-  options.indicators.integrator = args.integrator;
-  options.indicators.time = args.time;
   if (!options.IsValid(&error)) throw UsageError(error);
+  const double time = options.indicators.time;
 
   // For --plot: Γ at every step, thinned to at most kMaxPlotPoints.
   const State x0 = MakeState(omega, gamma);
@@ -88,7 +103,7 @@ int RunOrbit(const OrbitArguments& args) {
   std::vector<Vec3> gamma_path;
   long step = 0, stride = 1;
   if (!args.plot.empty()) {
-    const long steps = static_cast<long>(std::ceil(args.time / args.integrator.dt));
+    const long steps = static_cast<long>(std::ceil(time / options.indicators.integrator.dt));
     stride = std::max(1L, steps / static_cast<long>(kMaxPlotPoints));
     gamma_path.push_back(gamma);
   }
@@ -154,6 +169,17 @@ Runner AddOrbitCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--gali-threshold", ind.gali.threshold, "GALI_k below this counts as aligned")
       ->capture_default_str();
+  CLI::Option* config =
+      sub->add_option("--config", args->config,
+                      "Take the integrator, dt, tolerances, time and indicators (MLE, FLI, MEGNO, "
+                      "RQA) with their settings from this sweep config's ensemble (e.g. "
+                      "DIR/config.toml of a result): with a cell's inertia and mu and a sample's "
+                      "omega_0 and gamma_0 it repeats that sample bit for bit");
+  for (const char* flag : {"--time", "--integrator", "--dt", "--rtol", "--atol", "--indicators",
+                           "--tau", "--transient", "--rqa-interval", "--rqa-rate", "--rqa-epsilon",
+                           "--theiler", "--gali-k", "--gali-threshold"}) {
+    config->excludes(flag);
+  }
   return [args] { return RunOrbit(*args); };
 }
 

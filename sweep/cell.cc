@@ -179,9 +179,11 @@ void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, C
   }
   // One pass per orbit gives the indicators, and the observer the energy
   // drift, in the same integration.
+  // The drift is the integration's error, |H(t) − H(0)|, as `atlas orbit`
+  // reports it (H(0) differs from h by the sampler's rounding).
   double drift = 0.0;
   bool finite = true;
-  const double h = c.energy;
+  const double h = Energy(body, x0->data());
   StepObserver observer = [&](const Orbit& o, double) {
     const double e = Energy(body, o.x.data());
     if (!std::isfinite(e)) finite = false;

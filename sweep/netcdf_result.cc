@@ -265,14 +265,22 @@ void NetcdfResultWriter::Close(const std::vector<std::pair<std::string, std::str
   Check(nc_close(ncid), s.path, "cannot close");
 }
 
-void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, ResultTable* table) {
-  const SweepConfig& config = table->config();
+namespace {
+
+// An atlas.nc opened for reading, closed when it goes out of scope.
+struct OpenResultFile {
   int ncid = -1;
-  Check(nc_open(path.c_str(), NC_NOWRITE, &ncid), path, "not a readable netCDF file");
-  struct Closer {
-    int id;
-    ~Closer() { nc_close(id); }
-  } closer{ncid};
+  ~OpenResultFile() {
+    if (ncid >= 0) nc_close(ncid);
+  }
+};
+
+// Opens `path` and checks that it is a result of this schema, of the config
+// with `config_hash`, with the config's dimensions.
+void OpenResult(const std::string& path, std::uint64_t config_hash, const SweepConfig& config,
+                OpenResultFile* file) {
+  Check(nc_open(path.c_str(), NC_NOWRITE, &file->ncid), path, "not a readable netCDF file");
+  const int ncid = file->ncid;
   auto attribute = [&](const char* name) {
     std::size_t length = 0;
     if (nc_inq_attlen(ncid, NC_GLOBAL, name, &length) != NC_NOERR) return std::string();
@@ -303,6 +311,15 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
                                std::to_string(size));
     }
   }
+}
+
+}  // namespace
+
+void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, ResultTable* table) {
+  const SweepConfig& config = table->config();
+  OpenResultFile file;
+  OpenResult(path, config_hash, config, &file);
+  const int ncid = file.ncid;
   const std::int64_t cells = table->cells();
   std::vector<double> values;
   for (int k = 0; k < kResultColumnCount; ++k) {
@@ -394,6 +411,93 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
       throw std::runtime_error(path + ": y[" + std::to_string(j) + "] is not the config's centre");
     }
   }
+}
+
+CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
+                          const SweepConfig& config, int panel, int i, int j) {
+  if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
+      j < 0 || j >= config.ny) {
+    throw std::runtime_error(path + ": no cell (panel " + std::to_string(panel) + ", i " +
+                             std::to_string(i) + ", j " + std::to_string(j) + ") in its " +
+                             std::to_string(config.mu.size()) + " x " + std::to_string(config.nx) +
+                             " x " + std::to_string(config.ny) + " grid");
+  }
+  OpenResultFile file;
+  OpenResult(path, config_hash, config, &file);
+  Dimensions d{};
+  Check(nc_inq_dimid(file.ncid, "panel", &d.panel), path, "dimension panel");
+  Check(nc_inq_dimid(file.ncid, "y", &d.y), path, "dimension y");
+  Check(nc_inq_dimid(file.ncid, "x", &d.x), path, "dimension x");
+  Check(nc_inq_dimid(file.ncid, "sample", &d.sample), path, "dimension sample");
+  Check(nc_inq_dimid(file.ncid, "component", &d.component), path, "dimension component");
+  CellResult cell(config.samples);
+  const std::size_t samples = static_cast<std::size_t>(config.samples);
+  std::vector<double> values;
+  for (int k = 0; k < kResultColumnCount; ++k) {
+    const ColumnDescriptor& c = kResultColumns[k];
+    const std::string name(c.name);
+    int varid = -1, ndims = 0;
+    int dimids[NC_MAX_VAR_DIMS];
+    Check(nc_inq_varid(file.ncid, name.c_str(), &varid), path, "variable " + name);
+    Check(nc_inq_var(file.ncid, varid, nullptr, nullptr, &ndims, dimids, nullptr), path, name);
+    if (std::vector<int>(dimids, dimids + ndims) != DimensionsOf(c, d)) {
+      throw std::runtime_error(path + ": variable '" + name + "' is not on the dimensions of " +
+                               std::string(ExtentName(c.extent)) + " values");
+    }
+    // The hyperslab of the cell in the variable's dimensions (DimensionsOf).
+    std::vector<std::size_t> start, count;
+    switch (c.extent) {
+      case Extent::kPanel:
+        start = {static_cast<std::size_t>(panel)};
+        break;
+      case Extent::kAlongX:
+        start = {static_cast<std::size_t>(i)};
+        break;
+      case Extent::kAlongY:
+        start = {static_cast<std::size_t>(j)};
+        break;
+      case Extent::kCell:
+      case Extent::kSample:
+        start = {static_cast<std::size_t>(panel), static_cast<std::size_t>(j),
+                 static_cast<std::size_t>(i)};
+        break;
+    }
+    count.assign(start.size(), 1);
+    if (c.extent == Extent::kSample) {
+      start.push_back(0);
+      count.push_back(samples);
+    }
+    if (c.components > 1) {
+      start.push_back(0);
+      count.push_back(static_cast<std::size_t>(c.components));
+    }
+    values.resize((c.extent == Extent::kSample ? samples : 1) *
+                  static_cast<std::size_t>(c.components));
+    Check(nc_get_vara_double(file.ncid, varid, start.data(), count.data(), values.data()), path,
+          "variable " + name);
+    const ColumnId column{k};
+    for (std::size_t n = 0; n < values.size(); ++n) {
+      double v = values[n];
+      if (IsInteger(c.type) && v == kMissingInt32) v = kNaN;
+      const int m = static_cast<int>(n % static_cast<std::size_t>(c.components));
+      if (c.extent == Extent::kSample) {
+        cell.SetSample(column, static_cast<int>(n / static_cast<std::size_t>(c.components)), m, v);
+      } else {
+        cell.Set(column, m, v);
+      }
+    }
+  }
+  // The cell is where the config puts it, bit for bit.
+  const Vec3& mu = config.mu[static_cast<std::size_t>(panel)];
+  if (cell.Get(Col("panel")) != panel || cell.Get(Col("i")) != i || cell.Get(Col("j")) != j ||
+      cell.Get(Col("x")) != GridX(config, i) || cell.Get(Col("y")) != GridY(config, j) ||
+      cell.Get(Col("mu"), 0) != mu[0] || cell.Get(Col("mu"), 1) != mu[1] ||
+      cell.Get(Col("mu"), 2) != mu[2]) {
+    throw std::runtime_error(path + ": cell (panel " + std::to_string(panel) + ", i " +
+                             std::to_string(i) + ", j " + std::to_string(j) +
+                             ") is not at the config's place and mu");
+  }
+  return cell;
 }
 
 }  // namespace atlas

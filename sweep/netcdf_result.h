@@ -70,6 +70,12 @@ class NetcdfResultWriter {
 // std::runtime_error with one line naming the file.
 void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, ResultTable* table);
 
+// The values of one cell of `path`, per-sample ones included, checked as
+// ReadNetcdfResult checks the file, and the cell's coordinates and μ
+// against `config` (the file's). Throws std::runtime_error naming the file.
+CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
+                          const SweepConfig& config, int panel, int i, int j);
+
 }  // namespace atlas
 
 #endif  // ATLAS_SWEEP_NETCDF_RESULT_H_

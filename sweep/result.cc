@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <ctime>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -50,7 +50,6 @@ bool DigestFile(const std::string& path, std::uint64_t* bytes, std::uint64_t* di
   }
   return file.eof();
 }
-
 
 // This process's arguments joined by spaces (from /proc/self/cmdline).
 std::string CommandLine() {
@@ -359,6 +358,21 @@ ResultTable LoadResult(const std::string& dir) {
     throw ResultError(e.what());
   }
   return table;
+}
+
+CellResult LoadResultCell(const std::string& dir, int panel, int i, int j,
+                          VerifiedResult* verified) {
+  VerifiedResult result;
+  std::string problem;
+  if (!VerifyResult(dir, &result, &problem)) throw ResultError(problem);
+  try {
+    CellResult cell =
+        ReadNetcdfCell(dir + "/" + kNetcdfName, result.config_hash, result.config, panel, i, j);
+    if (verified != nullptr) *verified = std::move(result);
+    return cell;
+  } catch (const std::runtime_error& e) {
+    throw ResultError(e.what());
+  }
 }
 
 }  // namespace atlas

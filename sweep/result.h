@@ -119,6 +119,16 @@ std::string UtcNow();
 // config's grid. Throws ResultError.
 ResultTable LoadResult(const std::string& dir);
 
+// VerifyResult, then every value of one cell of atlas.nc, the per-sample ones
+// (each orbit's initial condition and indicators) included:
+//
+//   atlas::CellResult cell = atlas::LoadResultCell("out/atlas", /*panel=*/0, /*i=*/3, /*j=*/5);
+//   double mle = cell.GetSample(atlas::Col("sample_mle"), /*sample=*/2);
+//
+// Throws ResultError (also for a cell outside the result's grid).
+CellResult LoadResultCell(const std::string& dir, int panel, int i, int j,
+                          VerifiedResult* verified = nullptr);
+
 }  // namespace atlas
 
 #endif  // ATLAS_SWEEP_RESULT_H_

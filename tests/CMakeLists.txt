@@ -22,7 +22,7 @@ if(ATLAS_RENDER)
   atlas_test_suite(draw atlas_draw)
   atlas_test_suite(figures atlas_figures atlas_sweep)
 endif()
-atlas_test_suite(atlas nlohmann_json::nlohmann_json)
+atlas_test_suite(atlas nlohmann_json::nlohmann_json atlas_sweep)
 target_compile_definitions(atlas_tests PRIVATE ATLAS_BINARY="$<TARGET_FILE:atlas>"
   ATLAS_WITH_RENDER=$<BOOL:${ATLAS_RENDER}>)
 add_dependencies(atlas_tests atlas)
