@@ -157,7 +157,7 @@ void BM_RqaBitMatrix(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
   // The same answer as the naive count, or the comparison means nothing.
-  const RqaResult naive = RqaMeasures(NaiveLines(points, options.epsilon, 1), 2, 2);
+  const RqaResult naive = RqaMeasures(NaiveLines(points, options.epsilon, 1), 2, 2, 1);
   if (naive.det != r.det || naive.lam != r.lam || naive.rr != r.rr) {
     state.SkipWithError("bit-matrix RQA differs from the naive count");
   }
@@ -171,7 +171,7 @@ void BM_RqaNaiveBytes(benchmark::State& state) {
   const double epsilon = FixedEpsilon(points);
   RqaResult r;
   for (auto _ : state) {
-    r = RqaMeasures(NaiveLines(points, epsilon, 1), 2, 2);
+    r = RqaMeasures(NaiveLines(points, epsilon, 1), 2, 2, 1);
     benchmark::DoNotOptimize(r);
   }
   state.counters["det"] = r.det;
@@ -204,7 +204,7 @@ void BM_RqaNaiveTargetRate(benchmark::State& state) {
     }
     const std::size_t k = static_cast<std::size_t>(std::ceil(0.05 * static_cast<double>(d.size())));
     std::nth_element(d.begin(), d.begin() + (k - 1), d.end());
-    RqaResult r = RqaMeasures(NaiveLines(points, d[k - 1], 1), 2, 2);
+    RqaResult r = RqaMeasures(NaiveLines(points, d[k - 1], 1), 2, 2, 1);
     benchmark::DoNotOptimize(r);
   }
 }

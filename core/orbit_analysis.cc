@@ -134,9 +134,10 @@ std::string OrbitAnalysis::FullReport() const {
                  r.gali.aligned ? "aligned" : "not aligned", r.gali.alignment_time);
   }
   if (r.computed.Has(Indicator::kRqa)) {
-    AppendFormat(&out,
-                 "rqa         rr %.4f det %.4f lam %.4f l_mean %.3f l_max %d entr %.4f tt %.3f\n",
-                 r.rqa.rr, r.rqa.det, r.rqa.lam, r.rqa.l_mean, r.rqa.l_max, r.rqa.entr, r.rqa.tt);
+    AppendFormat(
+        &out,
+        "rqa         rr %.4f det %.4f lam %.4f l_mean %.3f l_max %d entr %.4f tt %.3f rte %.4f\n",
+        r.rqa.rr, r.rqa.det, r.rqa.lam, r.rqa.l_mean, r.rqa.l_max, r.rqa.entr, r.rqa.tt, r.rqa.rte);
     AppendFormat(&out, "            n = %d samples every %g, eps = %.6g\n", r.rqa.samples,
                  r.rqa_sample_interval, r.rqa.epsilon);
   }
@@ -177,11 +178,17 @@ std::string OrbitAnalysis::ToJson() const {
   }
   out["rqa"] = nullptr;
   if (r.computed.Has(Indicator::kRqa)) {
-    out["rqa"] = {{"rr", r.rqa.rr},           {"det", r.rqa.det},
-                  {"lam", r.rqa.lam},         {"l_mean", r.rqa.l_mean},
-                  {"l_max", r.rqa.l_max},     {"entr", r.rqa.entr},
-                  {"tt", r.rqa.tt},           {"epsilon", r.rqa.epsilon},
-                  {"samples", r.rqa.samples}, {"sample_interval", r.rqa_sample_interval}};
+    out["rqa"] = {{"rr", r.rqa.rr},
+                  {"det", r.rqa.det},
+                  {"lam", r.rqa.lam},
+                  {"l_mean", r.rqa.l_mean},
+                  {"l_max", r.rqa.l_max},
+                  {"entr", r.rqa.entr},
+                  {"tt", r.rqa.tt},
+                  {"rte", r.rqa.rte},
+                  {"epsilon", r.rqa.epsilon},
+                  {"samples", r.rqa.samples},
+                  {"sample_interval", r.rqa_sample_interval}};
   }
   return out.dump(2);
 }

@@ -67,38 +67,39 @@ void ClearBits(std::uint64_t* words, int begin, int end) {
   }
 }
 
-// Adds the runs of consecutive ones of a row to `histogram` (a run may cross
-// word boundaries; the padding after the last column is zero).
-void CountRuns(const std::uint64_t* row, int words, std::int64_t* histogram) {
-  std::int64_t run = 0;
+// Adds the runs of consecutive ones of a row to `black` and the runs of
+// zeros between two of them to `white` — except the gap that holds column
+// `band`: the Theiler band around the line of identity is cleared and cut out
+// of the column, so a gap across it is not a white line. Runs may cross word
+// boundaries; the padding after the last column is zero. Starts and ends of
+// runs are word operations (a start is a one after a zero, an end a one
+// before a zero); only they are visited.
+void CountRuns(const std::uint64_t* row, int words, int band, std::int64_t* black,
+               std::int64_t* white) {
+  int start = 0;      // first column of the run of ones in progress
+  int last_end = -1;  // one past the last finished run of ones; −1: none yet
   for (int w = 0; w < words; ++w) {
     const std::uint64_t word = row[w];
-    if (word == 0) {
-      if (run != 0) ++histogram[run];
-      run = 0;
-      continue;
-    }
-    if (word == ~0ull) {
-      run += kWordBits;
-      continue;
-    }
-    int position = 0;
-    while (position < kWordBits) {
-      const std::uint64_t rest = word >> position;
-      if (rest & 1u) {
-        // ~rest has ones above the word's top, so the count is at most 64 − position.
-        const int ones = std::countr_zero(~rest);
-        run += ones;
-        position += ones;
+    if (word == 0) continue;
+    const std::uint64_t carry_in = w > 0 ? row[w - 1] >> 63 : 0;
+    const std::uint64_t carry_out = w + 1 < words ? row[w + 1] << 63 : 0;
+    std::uint64_t starts = word & ~((word << 1) | carry_in);
+    std::uint64_t ends = word & ~((word >> 1) | carry_out);
+    const int base = w * kWordBits;
+    while ((starts | ends) != 0) {
+      const int s = starts != 0 ? std::countr_zero(starts) : kWordBits;
+      const int e = ends != 0 ? std::countr_zero(ends) : kWordBits;
+      if (s <= e) {  // a run of one bit starts and ends at the same column: start first
+        start = base + s;
+        if (last_end >= 0 && !(last_end <= band && band < start)) ++white[start - last_end];
+        starts &= starts - 1;
       } else {
-        if (run != 0) ++histogram[run];
-        run = 0;
-        if (rest == 0) break;
-        position += std::countr_zero(rest);
+        last_end = base + e + 1;
+        ++black[last_end - start];
+        ends &= ends - 1;
       }
     }
   }
-  if (run != 0) ++histogram[run];
 }
 
 // Sets bit j of `row` for every j in [begin, n) with recurrent(j), one word
@@ -134,6 +135,7 @@ bool RqaOptions::IsValid(std::string* error) const {
   if (theiler_window < 1) return fail("theiler_window must be ≥ 1 (1 excludes the diagonal)");
   if (min_diagonal < 1) return fail("min_diagonal (l_min) must be ≥ 1");
   if (min_vertical < 1) return fail("min_vertical (v_min) must be ≥ 1");
+  if (min_white < 1) return fail("min_white (the shortest recurrence time of rte) must be ≥ 1");
   if (!(std::isfinite(sample_interval) && sample_interval > 0)) {
     return fail("sample_interval must be finite and > 0");
   }
@@ -173,6 +175,7 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
   const int w = std::max(theiler_window, 1);
   lines->diagonal.assign(n + 1, 0);
   lines->vertical.assign(n + 1, 0);
+  lines->white.assign(n + 1, 0);
   lines->recurrences = 0;
   const std::int64_t off_window = std::max(n - w, 0);
   lines->admissible_pairs = off_window * (off_window + 1) / 2;  // Σ_{k=w}^{n−1} (n − k)
@@ -201,7 +204,7 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
       std::fill(next, next + words, 0);
     }
 
-    CountRuns(current, words, lines->vertical.data());
+    CountRuns(current, words, i, lines->vertical.data(), lines->white.data());
 
     // Upper triangle: columns j > i (the band has removed j < i + w).
     const int first = i + 1;
@@ -229,7 +232,8 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
   }
 }
 
-RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical) {
+RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical,
+                      int min_white) {
   RqaResult result;
   result.samples = static_cast<int>(lines.diagonal.empty() ? 0 : lines.diagonal.size() - 1);
   if (lines.admissible_pairs > 0) {
@@ -271,6 +275,15 @@ RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_ve
   if (long_vertical_lines > 0) {
     result.tt =
         static_cast<double>(long_vertical_points) / static_cast<double>(long_vertical_lines);
+  }
+  std::int64_t white_lines = 0;
+  for (std::size_t t = std::max(min_white, 1); t < lines.white.size(); ++t) {
+    white_lines += lines.white[t];
+  }
+  for (std::size_t t = std::max(min_white, 1); t < lines.white.size() && white_lines > 0; ++t) {
+    if (lines.white[t] == 0) continue;
+    const double p = static_cast<double>(lines.white[t]) / static_cast<double>(white_lines);
+    result.rte -= p * std::log(p);
   }
   return result;
 }
@@ -520,7 +533,8 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
     BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
   }
   CountRecurrenceLines(matrix_, options.theiler_window, &lines_);
-  RqaResult result = RqaMeasures(lines_, options.min_diagonal, options.min_vertical);
+  RqaResult result =
+      RqaMeasures(lines_, options.min_diagonal, options.min_vertical, options.min_white);
   result.epsilon = options.threshold == RqaOptions::Threshold::kRecurrenceRate ? std::sqrt(epsilon2)
                                                                                : options.epsilon;
   return result;

@@ -1,5 +1,5 @@
 // Recurrence quantification analysis (RQA) of a sampled trajectory
-// (Marwan, Romano, Thiel & Kurths, Phys. Rep. 438, 237, 2007; SPEC §3).
+// (Marwan, Romano, Thiel & Kurths, Phys. Rep. 438, 237, 2007).
 //
 // n points x_0 … x_{n−1} in R^d give the recurrence matrix
 //   R_ij = Θ(ε − ‖x_i − x_j‖)   (Euclidean, Θ(0) = 1),
@@ -14,28 +14,38 @@
 //   entr   = −Σ_{l≥l_min} p(l) ln p(l),  p(l) = P(l) / Σ_{l≥l_min} P(l)
 //   lam    = Σ_{v≥v_min} v P(v) / Σ_{v≥1} v P(v)
 //   tt     = Σ_{v≥v_min} v P(v) / Σ_{v≥v_min} P(v)
+//   rte    = −Σ_{t≥t_min} p(t) ln p(t),  p(t) = W(t) / Σ_{t≥t_min} W(t)
 //
 // where P(l) and P(v) are the histograms of diagonal and vertical line
-// lengths. A ratio with an empty denominator (no recurrences, no long lines)
-// is reported as 0. The threshold is either a fixed ε or the ε that gives a
-// target recurrence rate: the ⌈rate · M⌉-th smallest of the M admissible
-// pairwise distances, exactly, without storing the M distances: from M/32
-// (at most 2¹⁶) sampled pairs a bracket that holds the quantile with
-// probability 1 − 1e-9, then the one pass that builds the matrix sets the
-// pairs below the bracket and keeps the ~1 % inside (distance and index) for
-// std::nth_element, which fixes ε and their bits. Should the bracket miss or
-// be crowded by ties, a radix selection over the distances' bit patterns,
-// 16 bits per pass (memory O(n + 2¹⁶)), then a separate build.
+// lengths and W(t) that of the white vertical lines: the gaps of a column
+// between two recurrences on the same side of the Theiler window, each a
+// time to return to the ε-ball. rte is the recurrence-time entropy (the
+// entropy of the recurrence period density of Little et al. 2007, on white
+// lines as in Kraemer et al., Chaos 28, 085720, 2018): a quasi-periodic
+// orbit returns after a few distinct times, a chaotic one after a broad
+// spread of them, so it is the measure that tells the atlas's regular orbits
+// from its chaotic ones (docs/rqa-study.md). A ratio or an entropy with an
+// empty denominator (no recurrences, no long lines) is reported as 0.
+//
+// The threshold is either a fixed ε or the ε that gives a target recurrence
+// rate: the ⌈rate · M⌉-th smallest of the M admissible pairwise distances,
+// exactly, without storing the M distances: from M/32 (at most 2¹⁶) sampled
+// pairs a bracket that holds the quantile with probability 1 − 1e-9, then
+// the one pass that builds the matrix sets the pairs below the bracket and
+// keeps the ~1 % inside (distance and index) for std::nth_element, which
+// fixes ε and their bits. Should the bracket miss or be crowded by ties, a
+// radix selection over the distances' bit patterns, 16 bits per pass
+// (memory O(n + 2¹⁶)), then a separate build.
 //
 // The matrix is a bit matrix, one bit per pair (n²/8 bytes, rows padded to
-// 64-bit words), and both histograms are counted in one pass over its rows
+// 64-bit words), and the three histograms are counted in one pass over its rows
 // with word operations (see CountRecurrenceLines).
 //
 //   atlas::RqaOptions options;                 // target rr 5 %, w = 1
 //   atlas::RqaAnalyzer analyzer;               // reusable buffers, one per thread
 //   Eigen::MatrixXd points(6, n);              // one column per sample
 //   atlas::RqaResult r = analyzer.Analyze(points, options);
-//   std::printf("det = %.3f\n", r.det);
+//   std::printf("det = %.3f  rte = %.3f\n", r.det, r.rte);
 #ifndef ATLAS_CORE_RQA_H_
 #define ATLAS_CORE_RQA_H_
 
@@ -58,6 +68,7 @@ struct RqaOptions {
   int theiler_window = 1;         // w ≥ 1: pairs with |i − j| < w are excluded
   int min_diagonal = 2;           // l_min ≥ 1 of det, l_mean, entr
   int min_vertical = 2;           // v_min ≥ 1 of lam, tt
+  int min_white = 1;              // t_min ≥ 1 of rte: shorter white lines are not counted
 
   // Sampling of a trajectory (used by IndicatorEngine, not by RqaAnalyzer).
   double sample_interval = 0.1;  // Δs between samples, time units
@@ -76,6 +87,7 @@ struct RqaResult {
   double entr = 0.0;
   double lam = 0.0;
   double tt = 0.0;
+  double rte = 0.0;  // recurrence-time entropy, nats
 };
 
 // A symmetric n×n bit matrix, row-major, each row padded to whole 64-bit
@@ -117,10 +129,15 @@ class RecurrenceMatrix {
 // ignored. diagonal[l] counts the diagonal lines of length l in the upper
 // triangle (each line of the symmetric matrix once: the lower triangle only
 // mirrors it, which doubles every P(l) and changes no measure); vertical[v]
-// counts the vertical lines of length v in all columns. Index 0 is unused.
+// counts the vertical lines of length v in all columns; white[t] the white
+// vertical lines of length t: runs of non-recurrent entries of a column
+// between two recurrences on the same side of the Theiler band (a return to
+// the ε-ball after t + 1 samples; a gap across the band or open at the
+// matrix's edge is not counted). Index 0 is unused.
 struct RecurrenceLines {
   std::vector<std::int64_t> diagonal;
   std::vector<std::int64_t> vertical;
+  std::vector<std::int64_t> white;
   std::int64_t recurrences = 0;       // R_ij = 1 with i < j, admissible
   std::int64_t admissible_pairs = 0;  // pairs i < j with j − i ≥ w
 };
@@ -134,7 +151,8 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
                           RecurrenceLines* lines);
 
 // The measures of the header comment from the histograms.
-RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical);
+RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical,
+                      int min_white);
 
 // Builds matrices and selects thresholds with buffers kept between calls, so
 // that a sweep thread allocates once. Not thread-safe: one per thread.
@@ -154,6 +172,8 @@ class RqaAnalyzer {
                    int theiler_window, RecurrenceMatrix* matrix);
 
   const RecurrenceMatrix& matrix() const { return matrix_; }
+  // The line histograms of the last Analyze.
+  const RecurrenceLines& lines() const { return lines_; }
 
  private:
   // Copies the points into coordinate-major storage (each coordinate contiguous).

@@ -73,12 +73,18 @@ TEST(RecurrenceLines, HandDrawnMatrixHistograms) {
   EXPECT_EQ(lines.admissible_pairs, 28);
   EXPECT_EQ(lines.diagonal, (std::vector<std::int64_t>{0, 3, 2, 1, 0, 0, 0, 0, 0}));
   EXPECT_EQ(lines.vertical, (std::vector<std::int64_t>{0, 16, 2, 0, 0, 0, 0, 0, 0}));
+  // White lines, column by column, each side of the band separately: col 0
+  // rows 1·3·7 → gaps {2}, {4,5,6}; col 1 rows 2·6 below the band → {3,4,5};
+  // col 2 rows 3·7 → {4,5,6}; col 3 rows 0·2 above → {1}; col 4, col 5 none;
+  // col 6 rows 1·4·5 above → {2,3}; col 7 rows 0·2·5 → {1}, {3,4}.
+  // So P(1) = 3, P(2) = 2, P(3) = 3.
+  EXPECT_EQ(lines.white, (std::vector<std::int64_t>{0, 3, 2, 3, 0, 0, 0, 0, 0}));
 }
 
 TEST(RecurrenceLines, HandDrawnMatrixMeasures) {
   RecurrenceLines lines;
   CountRecurrenceLines(HandDrawnMatrix(), 1, &lines);
-  const RqaResult r = RqaMeasures(lines, /*min_diagonal=*/2, /*min_vertical=*/2);
+  const RqaResult r = RqaMeasures(lines, /*min_diagonal=*/2, /*min_vertical=*/2, /*min_white=*/1);
   EXPECT_EQ(r.samples, 8);
   EXPECT_DOUBLE_EQ(r.rr, 10.0 / 28.0);
   EXPECT_DOUBLE_EQ(r.det, 7.0 / 10.0);    // (2·2 + 3·1) / 10
@@ -88,6 +94,13 @@ TEST(RecurrenceLines, HandDrawnMatrixMeasures) {
   EXPECT_DOUBLE_EQ(r.entr, -(2.0 / 3.0) * std::log(2.0 / 3.0) - (1.0 / 3.0) * std::log(1.0 / 3.0));
   EXPECT_DOUBLE_EQ(r.lam, 4.0 / 20.0);  // 2·2 of 16·1 + 2·2 points
   EXPECT_DOUBLE_EQ(r.tt, 2.0);
+  // White lines P(1) = 3, P(2) = 2, P(3) = 3 (HandDrawnMatrixHistograms): p = 3/8, 2/8, 3/8.
+  EXPECT_DOUBLE_EQ(r.rte,
+                   -2 * (3.0 / 8.0) * std::log(3.0 / 8.0) - (2.0 / 8.0) * std::log(2.0 / 8.0));
+  // t_min = 2 drops the three of length 1: p = 2/5, 3/5; t_min = 4 leaves none (0).
+  EXPECT_DOUBLE_EQ(RqaMeasures(lines, 2, 2, /*min_white=*/2).rte,
+                   -(2.0 / 5.0) * std::log(2.0 / 5.0) - (3.0 / 5.0) * std::log(3.0 / 5.0));
+  EXPECT_EQ(RqaMeasures(lines, 2, 2, /*min_white=*/4).rte, 0.0);
 }
 
 TEST(RecurrenceLines, TheilerWindowTwoDropsTheFirstDiagonal) {
@@ -101,7 +114,11 @@ TEST(RecurrenceLines, TheilerWindowTwoDropsTheFirstDiagonal) {
   EXPECT_EQ(lines.admissible_pairs, 21);
   EXPECT_EQ(lines.diagonal, (std::vector<std::int64_t>{0, 2, 2, 0, 0, 0, 0, 0, 0}));
   EXPECT_EQ(lines.vertical, (std::vector<std::int64_t>{0, 12, 0, 0, 0, 0, 0, 0, 0}));
-  const RqaResult r = RqaMeasures(lines, 2, 2);
+  // White lines with the wider band: col 0 rows 3·7 → {4,5,6}; col 6 rows
+  // 1·4 → {2,3}; col 7 rows 0·2·5 → {1}, {3,4}; the other columns hold at
+  // most one recurrence per side. P(1) = 1, P(2) = 2, P(3) = 1.
+  EXPECT_EQ(lines.white, (std::vector<std::int64_t>{0, 1, 2, 1, 0, 0, 0, 0, 0}));
+  const RqaResult r = RqaMeasures(lines, 2, 2, 1);
   EXPECT_DOUBLE_EQ(r.det, 4.0 / 6.0);
   EXPECT_EQ(r.lam, 0.0);
   EXPECT_EQ(r.tt, 0.0);  // no vertical line of length ≥ 2: reported as 0
@@ -158,6 +175,19 @@ RecurrenceLines NaiveLines(const RecurrenceMatrix& m, int w) {
     }
     if (run > 0) ++lines.vertical[run];
   }
+  // White lines: in each column, the two sides of the band [j − w + 1, j + w − 1]
+  // on their own; every gap between two consecutive recurrences of a side.
+  lines.white.assign(n + 1, 0);
+  for (int j = 0; j < n; ++j) {
+    for (const auto& [first, last] : {std::pair{0, j - w}, std::pair{j + w, n - 1}}) {
+      int previous = -1;
+      for (int i = first; i <= last; ++i) {
+        if (!m.Get(i, j)) continue;
+        if (previous >= 0 && i - previous > 1) ++lines.white[i - previous - 1];
+        previous = i;
+      }
+    }
+  }
   return lines;
 }
 
@@ -181,7 +211,9 @@ TEST(RecurrenceLines, WordParallelCountEqualsNaiveCount) {
     EXPECT_EQ(fast.admissible_pairs, naive.admissible_pairs) << "w = " << w;
     EXPECT_EQ(fast.diagonal, naive.diagonal) << "w = " << w;
     EXPECT_EQ(fast.vertical, naive.vertical) << "w = " << w;
+    EXPECT_EQ(fast.white, naive.white) << "w = " << w;
     EXPECT_GT(*std::max_element(fast.vertical.begin() + 2, fast.vertical.end()), 0);
+    EXPECT_GT(*std::max_element(fast.white.begin() + 64, fast.white.end()), 0);  // across words
   }
 }
 
@@ -280,7 +312,8 @@ TEST(Rqa, TargetRateMatrixIsTheSortedQuantileThreshold) {
 
 TEST(Rqa, TargetRateIsMetWithoutTies) {
   const Eigen::MatrixXd points = RandomPoints(6, 500, 5);
-  RqaOptions options;  // 5 % target, w = 1
+  RqaOptions options;  // 5 % target
+  options.theiler_window = 1;
   RqaAnalyzer analyzer;
   const RqaResult r = analyzer.Analyze(points, options);
   // Continuous random distances have no ties: exactly ⌈0.05 · 124 750⌉ = 6 238 pairs.
@@ -301,6 +334,8 @@ TEST(Rqa, PeriodicSignalIsFullyDeterministic) {
   RqaOptions options;
   options.threshold = RqaOptions::Threshold::kFixed;
   options.epsilon = 0.4;
+  options.theiler_window = 1;
+  options.min_diagonal = 2;
   RqaAnalyzer analyzer;
   const RqaResult r = analyzer.Analyze(points, options);
   std::int64_t recurrent = 0;
@@ -322,6 +357,8 @@ TEST(Rqa, IndependentNoiseHasLittleDeterminism) {
   // the tolerance 0.015 is 5 of them.
   const Eigen::MatrixXd points = RandomCirclePoints(1000, 17);
   RqaOptions options;  // rate 0.05
+  options.theiler_window = 1;
+  options.min_diagonal = options.min_vertical = 2;
   RqaAnalyzer analyzer;
   const RqaResult r = analyzer.Analyze(points, options);
   const double expected = 1 - (1 - 0.05) * (1 - 0.05);
@@ -344,6 +381,10 @@ TEST(RqaOptions, RejectsBadValues) {
   options.threshold = RqaOptions::Threshold::kFixed;
   options.epsilon = -1;
   EXPECT_FALSE(options.IsValid(&error));
+  options = RqaOptions();
+  options.min_white = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("min_white"), std::string::npos);
 }
 
 }  // namespace
