@@ -6,3 +6,8 @@ if(bench_sources)
   add_executable(atlas_bench ${bench_sources})
   target_link_libraries(atlas_bench PRIVATE atlas_core atlas_sweep Boost::headers benchmark::benchmark_main)
 endif()
+
+# The RQA study (docs/rqa-study.md): labels orbits of the atlas by long MLE /
+# MEGNO runs and scores every candidate recurrence measure against them.
+add_executable(rqa_study rqa_study.cc)
+target_link_libraries(rqa_study PRIVATE atlas_core atlas_sweep CLI11::CLI11 OpenMP::OpenMP_CXX)

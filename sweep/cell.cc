@@ -81,6 +81,9 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
   options.rqa.threshold = RqaOptions::Threshold::kRecurrenceRate;
   options.rqa.recurrence_rate = config.rqa_recurrence_rate;
   options.rqa.theiler_window = config.rqa_theiler;
+  options.rqa.min_diagonal = config.rqa_min_diagonal;
+  options.rqa.min_vertical = config.rqa_min_vertical;
+  options.rqa.min_white = config.rqa_min_white;
   options.rqa.sample_interval = config.rqa_sample_interval;
   return options;
 }

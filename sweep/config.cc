@@ -264,6 +264,11 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(DoubleKey("indicators", "rqa_recurrence_rate",
                              &SweepConfig::rqa_recurrence_rate, 0.0, true));
   schema.push_back(IntKey("indicators", "rqa_theiler", &SweepConfig::rqa_theiler, 1, 100000));
+  schema.push_back(
+      IntKey("indicators", "rqa_min_diagonal", &SweepConfig::rqa_min_diagonal, 1, 100000));
+  schema.push_back(
+      IntKey("indicators", "rqa_min_vertical", &SweepConfig::rqa_min_vertical, 1, 100000));
+  schema.push_back(IntKey("indicators", "rqa_min_white", &SweepConfig::rqa_min_white, 1, 100000));
 
   schema.push_back(IntKey("balance", "starts", &SweepConfig::balance_starts, 0, 100000));
 

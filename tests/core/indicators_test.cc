@@ -201,6 +201,9 @@ TEST(IndicatorEngine, PeriodicOrbitIsFullyDeterministic) {
   IndicatorOptions options = Options("rqa", "lie_poisson4", 99);
   options.rqa.threshold = RqaOptions::Threshold::kFixed;
   options.rqa.epsilon = 0.1;
+  options.rqa.sample_interval = 0.1;
+  options.rqa.theiler_window = 1;
+  options.rqa.min_diagonal = 2;
   IndicatorEngine engine(options);
   const IndicatorReport r =
       engine.Run(Body{{1, 1, 1}, {0, 0, 0}}, MakeState({0, 0, std::numbers::pi}, {1, 0, 0}));
@@ -271,7 +274,7 @@ TEST(IndicatorOptions, RejectsBadValues) {
   options.rqa.sample_interval = 1e-300;  // T/Δs = 2e302 samples, far past any long: capped
   EXPECT_TRUE(options.IsValid(&error)) << error;
   options = IndicatorOptions();
-  options.time = 0.05;  // one sample (t = 0) at Δs = 0.1: no pair at all
+  options.time = 0.05;  // one sample (t = 0) at Δs = 0.2: no pair at all
   options.rqa.theiler_window = 2;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("Theiler"), std::string::npos) << error;
