@@ -41,7 +41,7 @@
 // 64-bit words), and the three histograms are counted in one pass over its rows
 // with word operations (see CountRecurrenceLines).
 //
-//   atlas::RqaOptions options;                 // target rr 5 %, w = 1
+//   atlas::RqaOptions options;                 // target rr 5 %, w = 5
 //   atlas::RqaAnalyzer analyzer;               // reusable buffers, one per thread
 //   Eigen::MatrixXd points(6, n);              // one column per sample
 //   atlas::RqaResult r = analyzer.Analyze(points, options);
@@ -62,16 +62,22 @@ struct RqaOptions {
     kFixed,           // ε = epsilon
     kRecurrenceRate,  // ε chosen so that rr = recurrence_rate (up to ties)
   };
+  // The defaults are those that told regular from chaotic orbits of the
+  // atlas best (docs/rqa-study.md): a target rate, not a fixed ε; a window
+  // of 1 time unit at the default Δs, which keeps the orbit's own passage
+  // through the ε-ball out of the lines; DET on lines of at least 100
+  // samples (20 time units), LAM on vertical lines of at least 10, and the
+  // recurrence-time entropy on returns after at least 20 samples.
   Threshold threshold = Threshold::kRecurrenceRate;
   double epsilon = 0.1;           // fixed threshold, in the units of the state
   double recurrence_rate = 0.05;  // target rr in (0, 1]
-  int theiler_window = 1;         // w ≥ 1: pairs with |i − j| < w are excluded
-  int min_diagonal = 2;           // l_min ≥ 1 of det, l_mean, entr
-  int min_vertical = 2;           // v_min ≥ 1 of lam, tt
-  int min_white = 1;              // t_min ≥ 1 of rte: shorter white lines are not counted
+  int theiler_window = 5;         // w ≥ 1: pairs with |i − j| < w are excluded
+  int min_diagonal = 100;         // l_min ≥ 1 of det, l_mean, entr
+  int min_vertical = 10;          // v_min ≥ 1 of lam, tt
+  int min_white = 20;             // t_min ≥ 1 of rte: shorter white lines are not counted
 
   // Sampling of a trajectory (used by IndicatorEngine, not by RqaAnalyzer).
-  double sample_interval = 0.1;  // Δs between samples, time units
+  double sample_interval = 0.2;  // Δs between samples, time units
   int max_samples = 10000;       // cap on n (memory n²/8 bytes): Δs widens to T/(cap−1)
 
   bool IsValid(std::string* error) const;

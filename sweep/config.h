@@ -58,12 +58,13 @@ struct SweepConfig {
   double renormalization_interval = 1.0;  // τ of Benettin's method
   double transient = 0.0;                 // time discarded before averaging
   double chaos_threshold = 0.1;           // a sample is chaotic where MLE > this
+  // RQA: the defaults tell regular from chaotic orbits best (docs/rqa-study.md).
   double rqa_sample_interval = 0.2;   // Δs between the states RQA samples
   double rqa_recurrence_rate = 0.05;  // ε chosen to give this rate
-  int rqa_theiler = 1;                // Theiler window, in samples
-  int rqa_min_diagonal = 2;           // l_min of det, in samples
-  int rqa_min_vertical = 2;           // v_min of lam, in samples
-  int rqa_min_white = 1;              // t_min of rte (recurrence times), in samples
+  int rqa_theiler = 5;                // Theiler window, in samples
+  int rqa_min_diagonal = 100;         // l_min of det, in samples
+  int rqa_min_vertical = 10;          // v_min of lam, in samples
+  int rqa_min_white = 20;             // t_min of rte (recurrence times), in samples
 
   // [balance]
   int balance_starts = 4;  // Ceres starts cross-checking the Staude count (0 = none)

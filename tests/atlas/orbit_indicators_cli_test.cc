@@ -37,12 +37,13 @@ TEST(OrbitIndicatorsCli, JsonHasEveryIndicatorField) {
   EXPECT_GT(out["mle"].get<double>(), 0.05);
   EXPECT_TRUE(out["fli"].is_number());
   EXPECT_GT(out["megno"].get<double>(), 4.0);  // ≈ λT/2 ≈ 20, far from 2
-  for (const char* key : {"rr", "det", "lam", "l_mean", "l_max", "entr", "tt"}) {
+  for (const char* key : {"rr", "det", "lam", "l_mean", "l_max", "entr", "tt", "rte"}) {
     EXPECT_TRUE(out["rqa"][key].is_number()) << key;
   }
-  // Default target rate 5 %: exactly ⌈0.05 M⌉/M of the M = 3000·3001/2 pairs.
+  // Default target rate 5 %: ⌈0.05 M⌉/M of the M = 1496·1497/2 pairs outside
+  // the default Theiler window w = 5 (no ties among continuous distances).
   EXPECT_NEAR(out["rqa"]["rr"].get<double>(), 0.05, 1e-6);
-  EXPECT_EQ(out["rqa"]["samples"].get<int>(), 3001);  // T/Δs + 1, Δs = 0.1
+  EXPECT_EQ(out["rqa"]["samples"].get<int>(), 1501);  // T/Δs + 1, Δs = 0.2
 }
 
 TEST(OrbitIndicatorsCli, SelectionLeavesTheOthersNull) {

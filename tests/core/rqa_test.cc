@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/indicators.h"
+
 namespace atlas {
 namespace {
 
@@ -365,6 +367,45 @@ TEST(Rqa, IndependentNoiseHasLittleDeterminism) {
   EXPECT_NEAR(r.rr, 0.05, 1e-5);  // ⌈0.05·M⌉/M, no ties
   EXPECT_NEAR(r.det, expected, 0.015);
   EXPECT_NEAR(r.lam, expected, 0.015);
+}
+
+// The atlas's orbit (T = 100, lie_poisson4 with dt = 0.02, as the default
+// sweep) with the default RQA, MLE and MEGNO.
+IndicatorReport AtlasOrbit(const Body& body, const State& x0) {
+  IndicatorOptions options;
+  ParseIndicatorList("mle,megno,rqa", &options.indicators, nullptr);
+  options.integrator.dt = 0.02;
+  options.time = 100;
+  IndicatorEngine engine(options);  // options.rqa: the defaults under test
+  return engine.Run(body, x0);
+}
+
+TEST(Rqa, DefaultsTellAKovalevskayaOrbitFromAChaoticOne) {
+  // Both on the default atlas's energy surface H = 1.5 with μ = e1. The
+  // Kovalevskaya top I = (1, 1, 0.5) (the atlas point (1, 0.5)), Ω = (1.5,
+  // 0.5, 1), Γ = (0, 0.6, 0.8): integrable, so regular — MLE(T = 5000) =
+  // 0.0017, ⟨Y⟩ = 2.00. The body I = (1, 1.5, 0.5), Ω = (1, 1, 1), Γ = e3:
+  // chaotic — MLE(5000) = 0.27, ⟨Y⟩ = 671 (both long runs: lie_poisson4,
+  // dt = 0.01, `atlas orbit --time 5000`).
+  const IndicatorReport regular =
+      AtlasOrbit(Body{{1, 1, 0.5}, {1, 0, 0}}, MakeState({1.5, 0.5, 1}, {0, 0.6, 0.8}));
+  const IndicatorReport chaotic =
+      AtlasOrbit(Body{{1, 1.5, 0.5}, {1, 0, 0}}, MakeState({1, 1, 1}, {0, 0, 1}));
+  ASSERT_TRUE(regular.ok() && chaotic.ok());
+  // The labels hold already at T = 100: ⟨Y⟩ near 2 against ⟨Y⟩ ≈ λT/2.
+  EXPECT_LT(regular.megno, 2.5);
+  EXPECT_GT(chaotic.megno, 4.0);
+  // The study's decision rule for the defaults (docs/rqa-study.md): chaotic
+  // where rte > 2.774 nats, the cut of least balanced error on its training
+  // half. Each orbit lies on its side by more than 0.5 nats, about one
+  // held-out standard deviation of either class (0.65 regular, 0.55 chaotic),
+  // so the pair fails if the defaults stop separating, not by noise.
+  constexpr double kCut = 2.774, kMargin = 0.5;
+  EXPECT_LT(regular.rqa.rte, kCut - kMargin);  // 1.50: few distinct return times
+  EXPECT_GT(chaotic.rqa.rte, kCut + kMargin);  // 4.16: a broad spread of them
+  // DET on lines of ≥ 100 samples (20 time units) tells them apart too:
+  // the regular orbit's neighbours stay together, the chaotic one's part.
+  EXPECT_GT(regular.rqa.det, chaotic.rqa.det);
 }
 
 TEST(RqaOptions, RejectsBadValues) {

@@ -1,4 +1,6 @@
-// The sweep's [indicators] rqa_* keys are the RQA of its indicator engine.
+// The sweep's RQA and the core's defaults are one choice (docs/rqa-study.md):
+// `atlas orbit`, which takes RqaOptions' defaults, computes a default
+// sweep's sample with the same recurrence analysis.
 #include <gtest/gtest.h>
 
 #include "core/rqa.h"
@@ -7,6 +9,18 @@
 
 namespace atlas {
 namespace {
+
+TEST(RqaDefaults, SweepAndCoreAgree) {
+  const RqaOptions sweep = EnsembleIndicatorOptions(SweepConfig{}).rqa;
+  const RqaOptions core;
+  EXPECT_EQ(sweep.threshold, core.threshold);
+  EXPECT_EQ(sweep.recurrence_rate, core.recurrence_rate);
+  EXPECT_EQ(sweep.sample_interval, core.sample_interval);
+  EXPECT_EQ(sweep.theiler_window, core.theiler_window);
+  EXPECT_EQ(sweep.min_diagonal, core.min_diagonal);
+  EXPECT_EQ(sweep.min_vertical, core.min_vertical);
+  EXPECT_EQ(sweep.min_white, core.min_white);
+}
 
 TEST(RqaDefaults, ConfigKeysReachTheEngine) {
   SweepConfig config;
