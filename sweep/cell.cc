@@ -217,6 +217,7 @@ void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, C
     cell->SetSample(Col("sample_megno"), sample, report.megno);
     cell->SetSample(Col("sample_rqa_det"), sample, report.rqa.det);
     cell->SetSample(Col("sample_rqa_lam"), sample, report.rqa.lam);
+    cell->SetSample(Col("sample_rqa_rte"), sample, report.rqa.rte);
   }
 }
 
@@ -249,6 +250,8 @@ constexpr Reduction kReductions[] = {
      Col("rqa_det_median"), Col("rqa_det_q3")},
     {Col("sample_rqa_lam"), Col("rqa_lam"), Col("rqa_lam_std"), Col("rqa_lam_q1"),
      Col("rqa_lam_median"), Col("rqa_lam_q3")},
+    {Col("sample_rqa_rte"), Col("rqa_rte"), Col("rqa_rte_std"), Col("rqa_rte_q1"),
+     Col("rqa_rte_median"), Col("rqa_rte_q3")},
 };
 
 }  // namespace

@@ -221,11 +221,16 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "Rotations among n_staude whose leaf spectrum is a collision within its resolution (a "
      "Hamiltonian-Hopf threshold, a fold of the family): neither stable nor unstable is "
      "certain, so they are not counted in n_staude_stable."},
+    {"rqa_rte", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
+     "mean RQA recurrence-time entropy", "",
+     "Mean of sample_rqa_rte" ATLAS_OK_SAMPLES ": the RQA measure that separates regular from "
+     "chaotic orbits best (docs/rqa-study.md), low on regular cells, high on chaotic ones."},
     ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent"),
     ATLAS_SPREAD("megno", "sample_megno", "MEGNO"),
     ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator"),
     ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism"),
     ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity"),
+    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy"),
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
@@ -260,12 +265,21 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "Gamma) in R^6 sampled every indicators.rqa_sample_interval (rounded to whole steps) over "
      "[0, T]: R_ij = 1 where |x_i - x_j| <= eps (Euclidean), pairs with |i - j| < w left out "
      "(w = indicators.rqa_theiler), eps the smallest distance giving the recurrence rate "
-     "indicators.rqa_recurrence_rate. DET = sum_{l>=2} l P(l) / sum_{l>=1} l P(l), P the "
-     "histogram of diagonal line lengths (0 without recurrences)."},
+     "indicators.rqa_recurrence_rate. DET = sum_{l>=l_min} l P(l) / sum_{l>=1} l P(l), P the "
+     "histogram of diagonal line lengths, l_min = indicators.rqa_min_diagonal (0 without "
+     "recurrences)."},
     {"sample_rqa_lam", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
      "RQA laminarity", "",
-     "LAM = sum_{v>=2} v P(v) / sum_{v>=1} v P(v) over the vertical lines of the same "
-     "recurrence matrix."},
+     "LAM = sum_{v>=v_min} v P(v) / sum_{v>=1} v P(v) over the vertical lines of the same "
+     "recurrence matrix, v_min = indicators.rqa_min_vertical."},
+    {"sample_rqa_rte", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
+     "RQA recurrence-time entropy", "",
+     "RTE = -sum_{t>=t_min} p(t) ln p(t), in nats, p(t) = W(t) / sum_{t>=t_min} W(t), W the "
+     "histogram of the white vertical lines of the same recurrence matrix (the runs of "
+     "non-recurrent pairs of a column between two recurrences on one side of the Theiler "
+     "window: times to return to the eps-ball), t_min = indicators.rqa_min_white (0 without "
+     "such lines). Few distinct return times, a quasi-periodic orbit, give a low value; a "
+     "broad spread, a chaotic one, a high value."},
     {"sample_energy_drift", ValueType::kFloat64, Extent::kSample, 1, Layer::kEnsemble, "1",
      "energy drift of the orbit", "",
      "max over the accepted steps of |H(t) - H(0)|, H = <I Omega, Omega>/2 - <mu, Gamma>: the "

@@ -110,7 +110,7 @@ TEST(SummarizeEnsemble, QuartilesInterpolateAndSkipSamplesThatAreNotOk) {
     cell.SetSample(Col("sample_status"), s, s == 2 ? 1 : 0);
     cell.SetSample(Col("sample_energy_drift"), s, 1e-9 * (s + 1));
     for (ColumnId c : {Col("sample_mle"), Col("sample_fli"), Col("sample_megno"),
-                       Col("sample_rqa_det"), Col("sample_rqa_lam")}) {
+                       Col("sample_rqa_det"), Col("sample_rqa_lam"), Col("sample_rqa_rte")}) {
       cell.SetSample(c, s, s == 2 ? CellResult().Get(Col("x")) : values[s]);
     }
   }
@@ -125,6 +125,10 @@ TEST(SummarizeEnsemble, QuartilesInterpolateAndSkipSamplesThatAreNotOk) {
   EXPECT_EQ(cell.Get(Col("mle_std")), std::sqrt(1.25));  // (2.25 + 0.25 + 0.25 + 2.25)/4
   EXPECT_EQ(cell.Get(Col("energy_drift_max")), 5e-9);    // sample 4; sample 2 is not ok
   EXPECT_EQ(cell.Get(Col("chaotic_fraction")), 1.0);     // every MLE > 0.1
+
+  // The recurrence-time entropy has the same values, so the same mean and quartile.
+  EXPECT_EQ(cell.Get(Col("rqa_rte")), 2.5);
+  EXPECT_EQ(cell.Get(Col("rqa_rte_q3")), 3.25);
 }
 
 }  // namespace
