@@ -23,10 +23,11 @@ const AtlasLayer kLayers[] = {
      ColourScale::kSequential, 0.0, 1.0, false, 0},
     {"megno_mean", "indicators", "MEGNO", "mean \u27e8Y\u27e9 (2: quasi-periodic)",
      ColourScale::kSequential, 0.0, kNaN, false, 0},
-    // DET crowds near 1 on regular and chaotic orbits alike: the data's own
-    // range shows its structure, where [0, 1] would paint one colour.
-    {"rqa_det", "indicators", "RQA determinism", "DET (recurrences on diagonals)",
-     ColourScale::kSequential, kNaN, kNaN, false, 0},
+    // Of the RQA measures the recurrence-time entropy separates regular from
+    // chaotic orbits best (docs/rqa-study.md): about 2 nats on regular
+    // cells, 4 to 5 on chaotic ones; 0 is an orbit with one return time.
+    {"rqa_rte", "indicators", "RQA recurrence-time entropy", "RTE (nats; high: chaotic)",
+     ColourScale::kSequential, 0.0, kNaN, false, 0},
     {"n_staude_stable", "balance", "Stable Staude rotations", "number of stable rotations",
      ColourScale::kSequential, 0.0, kNaN, true, 0},
     // S = 3/2 for the sphere and reaches −160 at (0.05, 0.05): an asinh

@@ -1,6 +1,6 @@
 // The atlas figure from a finished result: reads DIR through the sweep's
 // typed, verified result (sweep/result.h LoadResult) and draws one panel per layer and per μ panel — maximal
-// Lyapunov exponent, chaotic fraction, MEGNO, RQA determinism, stable
+// Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy, stable
 // Staude rotations and the Milnor scalar curvature (diverging, its sign
 // change being the Ricci-signature boundary) — as DIR/panels/<layer>_<panel>.png
 // and all of them in a grid as DIR/atlas.png. Nothing is recomputed.

@@ -34,7 +34,7 @@ def reason_bit(reason):
     key = re.sub(r":[0-9]+$", "", key)
     return key.replace(":", "_")
 INDICATORS = {"mle": "mle_mean", "megno": "megno_mean", "fli": "fli_mean",
-              "rqa_det": "rqa_det", "rqa_lam": "rqa_lam"}
+              "rqa_det": "rqa_det", "rqa_lam": "rqa_lam", "rqa_rte": "rqa_rte"}
 
 
 class Problem(Exception):

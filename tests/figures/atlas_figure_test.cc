@@ -71,7 +71,7 @@ void WriteResult(const fs::path& dir) {
         cell.Set(Col("mle_mean"), Mle(p, i, j));
         cell.Set(Col("chaotic_fraction"), 0.25);
         cell.Set(Col("megno_mean"), (p == 1 && i == 4 && j == 3) ? kNaN : 2.0 + 0.1 * i);
-        cell.Set(Col("rqa_det"), 0.9);
+        cell.Set(Col("rqa_rte"), 2.0);
         cell.Set(Col("n_ok"), blown ? 3 : 4);
         cell.Set(Col("n_blowup"), blown ? 1 : 0);
         cell.Set(Col("n_off_surface"), 0);
@@ -91,7 +91,7 @@ TEST(AtlasResult, ReadsPanelsLayersValuesAndFailures) {
   EXPECT_EQ(panels[1].mu, Vec3(0, 0, 1));
   // The balance layer was off: no n_staude_stable field.
   EXPECT_FALSE(panels[0].layers.contains("n_staude_stable"));
-  for (const char* layer : {"mle_mean", "chaotic_fraction", "megno_mean", "rqa_det", "scalar_curvature"}) {
+  for (const char* layer : {"mle_mean", "chaotic_fraction", "megno_mean", "rqa_rte", "scalar_curvature"}) {
     EXPECT_TRUE(panels[0].layers.contains(layer)) << layer;
   }
   const ScalarField& mle = panels[0].layers.at("mle_mean");
