@@ -166,6 +166,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     lyapunov_options.transient = options_.transient;
     lyapunov_options.record_history = options_.record_history;
     lyapunov_.Start(lyapunov_options, lyapunov_vectors(orbit.tangents), 0.0);
+    lyapunov_.SetStartRate(TangentLogRate(body, orbit.x.data(), orbit.tangents.col(0).data()));
   }
   if (gali_vectors > 0) {
     GaliOptions gali_options = options_.gali;
@@ -186,7 +187,10 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   // FLI and MEGNO need every step; the exponents only the renormalisations.
   const bool watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   const StepObserver inner = [&](const Orbit& o, double h) {
-    if (watch_steps) lyapunov_.ObserveStep(o.t, h, lyapunov_vectors(o.tangents));
+    if (watch_steps) {
+      lyapunov_.ObserveStep(o.t, h, lyapunov_vectors(o.tangents),
+                            TangentLogRate(body, o.x.data(), o.tangents.col(0).data()));
+    }
     if (observer != nullptr) (*observer)(o, h);
   };
   const StepObserver* per_step = watch_steps || observer != nullptr ? &inner : nullptr;

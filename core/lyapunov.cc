@@ -99,19 +99,34 @@ void LyapunovAccumulator::Start(const LyapunovOptions& options,
   megno_sum_ = 0;
   megno_y_ = 0;
   megno_integral_ = 0;
+  SetStartRate(kUnknownRate);
   history_.clear();
 }
 
+void LyapunovAccumulator::SetStartRate(double log_rate) {
+  log_rate_ = log_rate;
+  megno_y_rate_ = log_rate;  // Y(t) = L'(0)·t + O(t²) near 0
+}
+
 void LyapunovAccumulator::ObserveStep(double t, double h,
-                                      const Eigen::Ref<const Eigen::MatrixXd>& tangents) {
+                                      const Eigen::Ref<const Eigen::MatrixXd>& tangents,
+                                      double log_rate) {
   const double log_norm = std::log(tangents.col(0).norm());
-  const double increment = log_norm - log_previous_;  // ln(|δ_k| / |δ_{k−1}|)
+  const double increment = log_norm - log_previous_;  // ΔL = ln(|δ_k| / |δ_{k−1}|)
   log_previous_ = log_norm;
   fli_ = std::max(fli_, log_growth_ + log_norm);
-  const double elapsed = t - t0_;
-  megno_sum_ += elapsed * increment;
-  megno_y_ = 2 * megno_sum_ / elapsed;
-  megno_integral_ += h * megno_y_;
+  // The step [a, b] = [t − h, t] from the start; the h² terms only where both
+  // ends' rates are known (NaN propagates: the test is the finiteness).
+  const double b = t - t0_, a = b - h, h2 = h * h / 12;
+  const double s_correction = h2 * (log_rate_ - log_rate);
+  megno_sum_ += 0.5 * (a + b) * increment - (std::isfinite(s_correction) ? s_correction : 0.0);
+  const double y_a = megno_y_;
+  megno_y_ = 2 * megno_sum_ / b;
+  const double y_rate = 2 * log_rate - megno_y_ / b;
+  const double y_correction = h2 * (megno_y_rate_ - y_rate);
+  megno_integral_ += 0.5 * h * (y_a + megno_y_) + (std::isfinite(y_correction) ? y_correction : 0.0);
+  log_rate_ = log_rate;
+  megno_y_rate_ = y_rate;
   last_t_ = t;
 }
 

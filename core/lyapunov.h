@@ -13,13 +13,24 @@
 //   (descending once the frame has converged), not sorted.
 // - FLI (Froeschlé, Lega & Gonczi, Celest. Mech. 67, 1997): sup_{t ≤ T} ln |δ(t)|
 //   of column 0, |δ(0)| = 1, from t = 0.
-// - MEGNO (Cincotta & Simó, A&AS 147, 2000), in the discrete form over the
-//   accepted steps (Goździewski et al., A&A 378, 2001, for maps):
-//     Y(t_n) = (2/t_n) Σ_{k≤n} t_k ln(|δ_k| / |δ_{k−1}|),
-//     ⟨Y⟩(t_n) = (1/t_n) Σ_{k≤n} h_k Y(t_k),
-//   with t measured from the start. ⟨Y⟩ → 2 on quasi-periodic orbits and
-//   grows like λt/2 on chaotic ones. The ratio of consecutive norms does not
-//   see the renormalisations, so the vectors never overflow.
+// - MEGNO (Cincotta & Simó, A&AS 147, 2000): with L = ln |δ| and t from the
+//   start,
+//     Y(t) = (2/t) ∫₀ᵗ s dL(s),   ⟨Y⟩(t) = (1/t) ∫₀ᵗ Y(s) ds,
+//   integrated over the accepted steps by the rule that is exact when L (and
+//   then Y) is the cubic through the values and slopes at the two ends of a
+//   step, t_a → t_b with h = t_b − t_a:
+//     ∫ s dL = ½(t_a + t_b)·ΔL − (h²/12)(L'_a − L'_b)   (by parts, Hermite),
+//     ∫ Y ds = ½h(Y_a + Y_b) + (h²/12)(Y'_a − Y'_b),    Y' = 2L' − Y/t,
+//   with L' = ⟨δ, δ'⟩/⟨δ, δ⟩ the tangent's growth rate, given by the caller
+//   at each step end (TangentLogRate for the Euler–Poisson flow). That is
+//   fourth order for any step sequence, so adaptive steps carry no bias; a
+//   caller that has no rate (a bare map) gets the second-order rule (the
+//   h² terms dropped), still exact for exponential growth. The right-end sum
+//   (2/t_n) Σ t_k ΔL_k used before was first order, biased by ~h·L'/2 per
+//   step: 7e-4 to 9e-3 in ⟨Y⟩ with lie_poisson4 at dt = 0.02, and 4e-3 to
+//   5e-2 with rkf78, whose long steps follow L'. ⟨Y⟩ → 2 on quasi-periodic
+//   orbits and grows like λt/2 on chaotic ones. ΔL is the log-ratio of
+//   consecutive norms, blind to the renormalisations, so nothing overflows.
 //
 //   atlas::LyapunovOptions options;   // MLE only, τ = 1
 //   atlas::LyapunovAccumulator acc;
@@ -35,6 +46,7 @@
 #define ATLAS_CORE_LYAPUNOV_H_
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -78,9 +90,17 @@ class LyapunovAccumulator {
   // tangent. Throws std::invalid_argument if the options are not valid or k > d.
   void Start(const LyapunovOptions& options, Eigen::Ref<Eigen::MatrixXd> tangents, double t0 = 0.0);
 
-  // After every accepted step: the time t at its end, its length h, and the
-  // propagated vectors. Updates FLI and MEGNO from column 0.
-  void ObserveStep(double t, double h, const Eigen::Ref<const Eigen::MatrixXd>& tangents);
+  // L' = ⟨δ, δ'⟩/⟨δ, δ⟩ of column 0 at t0, once Start has written the frame
+  // (unknown until set: MEGNO's first step is then second order).
+  void SetStartRate(double log_rate);
+
+  // After every accepted step: the time t at its end, its length h, the
+  // propagated vectors and L' of column 0 at t (NaN: unknown, then MEGNO's
+  // rule is second order over this step). Updates FLI and MEGNO from column 0.
+  void ObserveStep(double t, double h, const Eigen::Ref<const Eigen::MatrixXd>& tangents,
+                   double log_rate = kUnknownRate);
+
+  static constexpr double kUnknownRate = std::numeric_limits<double>::quiet_NaN();
 
   // QR re-orthonormalisation at time t: accumulates ln |R_ii| (once t has
   // passed the transient; the renormalisation at the end of the transient
@@ -99,9 +119,11 @@ class LyapunovAccumulator {
   double log_growth_ = 0.0;    // ln |δ| of column 0 at the last renormalisation
   double log_previous_ = 0.0;  // ln |δ_{k−1}| relative to the last renormalisation
   double fli_ = 0.0;
-  double megno_sum_ = 0.0;  // Σ t_k ln(|δ_k| / |δ_{k−1}|)
-  double megno_y_ = 0.0;
-  double megno_integral_ = 0.0;  // Σ h_k Y(t_k)
+  double megno_sum_ = 0.0;       // ∫₀ᵗ s dL
+  double megno_y_ = 0.0;         // Y(t)
+  double megno_integral_ = 0.0;  // ∫₀ᵗ Y ds
+  double log_rate_ = 0.0;        // L'(t), NaN if unknown
+  double megno_y_rate_ = 0.0;    // Y'(t), NaN if unknown
   double last_t_ = 0.0;
   std::vector<LyapunovSample> history_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;

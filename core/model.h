@@ -120,6 +120,28 @@ inline Jacobian EulerPoissonJacobian(const Body& body, const State& x) {
   return jac;
 }
 
+// d/dt ln|δ| = ⟨δ, Jδ⟩/⟨δ, δ⟩ for a tangent vector δ = (δΩ, δΓ) at x, J the
+// Jacobian above: the growth rate that MEGNO integrates (core/lyapunov.h).
+// ⟨δΓ, δΓ × Ω⟩ = 0, so three blocks of J enter:
+//   ⟨δΩ, ∂K_geo/∂Ω δΩ⟩ + ⟨δΩ, I⁻¹(μ × δΓ)⟩ + ⟨δΓ, Γ × δΩ⟩.
+inline double TangentLogRate(const Body& body, const double* x, const double* delta) {
+  const double I1 = body.inertia[0], I2 = body.inertia[1], I3 = body.inertia[2];
+  const double a1 = (I2 - I3) / I1, a2 = (I3 - I1) / I2, a3 = (I1 - I2) / I3;
+  const double *w = x, *g = x + 3, *d = delta, *e = delta + 3;
+  const Vec3& m = body.mu;
+  const double geo = a1 * d[0] * (w[2] * d[1] + w[1] * d[2]) +
+                     a2 * d[1] * (w[2] * d[0] + w[0] * d[2]) +
+                     a3 * d[2] * (w[1] * d[0] + w[0] * d[1]);
+  const double ext = d[0] * (m[1] * e[2] - m[2] * e[1]) / I1 +
+                     d[1] * (m[2] * e[0] - m[0] * e[2]) / I2 +
+                     d[2] * (m[0] * e[1] - m[1] * e[0]) / I3;
+  const double pull = e[0] * (g[1] * d[2] - g[2] * d[1]) + e[1] * (g[2] * d[0] - g[0] * d[2]) +
+                      e[2] * (g[0] * d[1] - g[1] * d[0]);
+  double norm2 = 0;
+  for (int i = 0; i < 6; ++i) norm2 += delta[i] * delta[i];
+  return (geo + ext + pull) / norm2;
+}
+
 // H = ½⟨IΩ, Ω⟩ − ⟨μ, Γ⟩.
 template <typename T>
 T Energy(const Body& body, const T* x) {

@@ -255,10 +255,12 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "ln|delta(t)| for the same tangent vector, |delta(0)| = 1, from t = 0 (no transient)."},
     {"sample_megno", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
      "mean exponential growth of nearby orbits", "",
-     "The time-averaged MEGNO <Y>(T) of Cincotta and Simo (2000) in its discrete form over the "
-     "accepted steps, t from 0: Y(t_n) = (2/t_n) sum_{k<=n} t_k ln(|delta_k|/|delta_{k-1}|), "
-     "<Y>(t_n) = (1/t_n) sum_{k<=n} h_k Y(t_k). Tends to 2 on quasi-periodic orbits, 0 on "
-     "stable isochronous periodic ones, grows like mle T / 2 on chaotic ones."},
+     "The time-averaged MEGNO <Y>(T) of Cincotta and Simo (2000), t from 0, L = ln|delta|: "
+     "Y(t) = (2/t) int_0^t s dL(s), <Y>(T) = (1/T) int_0^T Y(s) ds, integrated over the "
+     "accepted steps by the two-point Hermite rule (L and its rate L' = <delta, delta'>/|delta|^2 "
+     "at both ends of each step), fourth order for any step sequence, so adaptive steps carry "
+     "no bias. Tends to 2 on quasi-periodic orbits, 0 on stable isochronous periodic ones, "
+     "grows like mle T / 2 on chaotic ones."},
     {"sample_rqa_det", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
      "RQA determinism", "",
      "Recurrence quantification (Marwan et al., Phys. Rep. 438, 2007) of the states (Omega, "

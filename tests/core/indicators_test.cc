@@ -63,20 +63,23 @@ TEST_P(IntegrableTopTest, MleFallsLikeLogTOverTAndMegnoTendsToTwo) {
   // t ∈ [100, T] allows |ln b| up to ½ ln 100 = 2.3 (a chaotic orbit, λ ≈ 0.13,
   // leaves it by t = 100: ln|δ| ≈ 13). ⟨Y⟩ → 2 like (ln T)/T; by T = 1000 it
   // is within 0.1.
+  // Both with fixed steps and with rkf78's adaptive ones.
   const IntegrableTop& top = GetParam();
-  IndicatorOptions options = Options("mle,megno", "lie_poisson4", 1000);
-  options.record_history = true;
-  IndicatorEngine engine(options);
-  const IndicatorReport r = engine.Run(top.body, InitialState());
-  ASSERT_TRUE(r.ok()) << r.failure;
-  for (const LyapunovSample& s : r.history) {
-    if (s.t < 100) continue;
-    const double ratio = s.log_growth / std::log(s.t);
-    ASSERT_GT(ratio, 0.5) << top.name << " at t = " << s.t;
-    ASSERT_LT(ratio, 1.5) << top.name << " at t = " << s.t;
+  for (const char* integrator : {"lie_poisson4", "rkf78"}) {
+    IndicatorOptions options = Options("mle,megno", integrator, 1000);
+    options.record_history = true;
+    IndicatorEngine engine(options);
+    const IndicatorReport r = engine.Run(top.body, InitialState());
+    ASSERT_TRUE(r.ok()) << r.failure;
+    for (const LyapunovSample& s : r.history) {
+      if (s.t < 100) continue;
+      const double ratio = s.log_growth / std::log(s.t);
+      ASSERT_GT(ratio, 0.5) << top.name << " " << integrator << " at t = " << s.t;
+      ASSERT_LT(ratio, 1.5) << top.name << " " << integrator << " at t = " << s.t;
+    }
+    EXPECT_NEAR(r.megno, 2.0, 0.1) << top.name << " " << integrator;
+    EXPECT_LT(r.mle, 1.5 * std::log(1000.0) / 1000.0) << top.name << " " << integrator;
   }
-  EXPECT_NEAR(r.megno, 2.0, 0.1) << top.name;
-  EXPECT_LT(r.mle, 1.5 * std::log(1000.0) / 1000.0) << top.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Tops, IntegrableTopTest,
@@ -115,16 +118,19 @@ TEST(ChaoticOrbit, MegnoGrowsLikeHalfLambdaTOverTenThousandTimeUnits) {
   // against λT/2 ≈ 65 (T = 10³) and ≈ 650 (T = 10⁴): ±20 % is ample. Over
   // 10⁴ time units |δ| would reach e^1300, far past overflow, without the
   // renormalisation every τ = 1.
-  for (double end : {1e3, 1e4}) {
-    IndicatorOptions options = Options("mle,megno,fli", "lie_poisson4", end);
-    options.integrator.dt = 0.02;
-    IndicatorEngine engine(options);
-    const IndicatorReport r = engine.Run(kChaoticBody, InitialState());
-    ASSERT_TRUE(r.ok()) << r.failure;
-    ASSERT_TRUE(std::isfinite(r.megno) && std::isfinite(r.fli));
-    EXPECT_NEAR(r.megno / (r.mle * end / 2), 1.0, 0.2) << "T = " << end;
-    // FLI is the running maximum of ln|δ| ≈ λT.
-    EXPECT_NEAR(r.fli / (r.mle * end), 1.0, 0.1) << "T = " << end;
+  // Fixed steps and rkf78's adaptive ones alike.
+  for (const char* integrator : {"lie_poisson4", "rkf78"}) {
+    for (double end : {1e3, 1e4}) {
+      IndicatorOptions options = Options("mle,megno,fli", integrator, end);
+      options.integrator.dt = 0.02;
+      IndicatorEngine engine(options);
+      const IndicatorReport r = engine.Run(kChaoticBody, InitialState());
+      ASSERT_TRUE(r.ok()) << r.failure;
+      ASSERT_TRUE(std::isfinite(r.megno) && std::isfinite(r.fli));
+      EXPECT_NEAR(r.megno / (r.mle * end / 2), 1.0, 0.2) << integrator << " T = " << end;
+      // FLI is the running maximum of ln|δ| ≈ λT.
+      EXPECT_NEAR(r.fli / (r.mle * end), 1.0, 0.1) << integrator << " T = " << end;
+    }
   }
 }
 
@@ -156,6 +162,36 @@ TEST(ChaoticOrbit, RungeKuttaSpectrumSumsToZeroWithinItsTolerance) {
   ASSERT_TRUE(r.ok()) << r.failure;
   const auto& l = r.lyapunov_spectrum;
   EXPECT_LT(std::abs(std::accumulate(l.begin(), l.end(), 0.0)), 1e-8);
+}
+
+TEST(Megno, AdaptiveStepsAgreeWithTheFixedStepReference) {
+  // A Kovalevskaya torus, T = 200: ⟨Y⟩ from rkf78's adaptive steps against
+  // the 6th-order splitting at dt = 0.002 (its tangent map is the flow's to
+  // O(dt⁶), the MEGNO rule fourth order in dt: ~1e-10 off). The old
+  // right-end sum put rkf78 3.8e-3 above this reference, and the splitting
+  // itself 3e-4 above at dt = 0.01. Now the bound is the integrators' own
+  // accuracy: the rkf78 tangent is good to rtol = 1e-10 per step, which
+  // accumulated linearly over at most T/0.02 = 10⁴ steps is 1e-6 in ln|δ|,
+  // so in Y and ⟨Y⟩ (measured: 1.2e-9 for rkf78, 4e-10 for dopri5). The
+  // atlas's default, lie_poisson4 at dt = 0.02, is fourth order in both the
+  // orbit and the rule: 6e-9 measured (the old sum: 7.4e-4).
+  const Body body{{2, 2, 1}, {1, 0, 0}};
+  const State x0 = MakeState({0.3, 0.2, 0.5}, Vec3(0.6, 0, 0.8));
+  auto megno = [&](const std::string& integrator, double dt) {
+    IndicatorOptions options = Options("megno", integrator, 200);
+    options.integrator.dt = dt;
+    options.integrator.rtol = 1e-10;
+    options.integrator.atol = 1e-12;
+    IndicatorEngine engine(options);
+    const IndicatorReport r = engine.Run(body, x0);
+    EXPECT_TRUE(r.ok()) << r.failure;
+    return r.megno;
+  };
+  const double reference = megno("lie_poisson6", 0.002);
+  EXPECT_NEAR(megno("rkf78", 0.01), reference, 1e-6);
+  EXPECT_NEAR(megno("dopri5", 0.01), reference, 1e-6);
+  EXPECT_NEAR(megno("lie_poisson6", 0.01), reference, 1e-6);
+  EXPECT_NEAR(megno("lie_poisson4", 0.02), reference, 1e-6);
 }
 
 TEST(IndicatorEngine, SelectionDoesNotChangeTheFixedStepOrbit) {

@@ -68,9 +68,9 @@ TEST(LyapunovSpectrum, MaximalExponentAloneEqualsTheFirstOfTheSpectrum) {
 }
 
 // e^{λh} times a rotation of three planes: every vector grows exactly like
-// e^{λt}, so the discrete MEGNO has a closed form. With t_k = kh:
-//   Y(t_n) = (2/t_n) Σ t_k λh = λh(n+1) = λ(t_n + h),
-//   ⟨Y⟩(t_n) = (1/t_n) Σ h λ(t_k + h) = λ(t_n + 3h)/2.
+// e^{λt}, L = λt, so Y(t) = (2/t)∫₀ᵗ λs ds = λt and ⟨Y⟩(t) = λt/2. The
+// step rule is exact for linear L even without the rates. (The right-end sum
+// of the old code gave λ(t + h) and λ(t + 3h)/2.)
 Eigen::MatrixXd IsotropicGrowth(double lambda, double h) {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kDim, kDim);
   for (int plane = 0; plane < 3; ++plane) {
@@ -92,8 +92,8 @@ TEST(Megno, ExponentialGrowthOverTenThousandTimeUnitsStaysFinite) {
   // Each step adds ln e^{λh} = 0.1 up to a rounding of 1e-16: relative 1e-10 is ample.
   EXPECT_NEAR(r.mle, lambda, 1e-10);
   EXPECT_NEAR(r.fli, lambda * end, 1e-10 * end);
-  EXPECT_NEAR(r.megno_y, lambda * (end + kStep), 1e-10 * end);
-  EXPECT_NEAR(r.megno, lambda * (end + 3 * kStep) / 2, 1e-10 * end);
+  EXPECT_NEAR(r.megno_y, lambda * end, 1e-10 * end);
+  EXPECT_NEAR(r.megno, lambda * end / 2, 1e-10 * end);
 }
 
 TEST(Megno, LinearGrowthTendsToTwo) {
@@ -106,6 +106,92 @@ TEST(Megno, LinearGrowthTendsToTwo) {
   const LyapunovResult r = RunTangentMap(Apply(shear), 2, kStep, 100000, LyapunovOptions());
   EXPECT_NEAR(r.mle * end, std::log(std::hypot(1 + end, 1.0) / std::sqrt(2.0)), 1e-9);
   EXPECT_LT(std::abs(r.megno - 2), 2 * std::log(end) * std::log(end) / end);
+}
+
+// The shear flow δ' = Nδ, N = [[0, 1], [0, 0]] (a torus flow with
+// action-dependent frequency), from δ(0) = (1, 1)/√2: |δ|² = ((1 + t)² + 1)/2
+// and L' = (1 + t)/((1 + t)² + 1). With u = 1 + s,
+//   ∫ s L' ds = ∫ (u − 1)u/(u² + 1) du = u − ½ ln(u² + 1) − atan u,
+// so S(t) = ∫₀ᵗ s dL = t − ½ ln(((1 + t)² + 1)/2) − atan(1 + t) + π/4 and
+// Y = 2S/t exactly; ⟨Y⟩(T) = (1/T)∫₀ᵀ Y by Simpson's rule on 2·10⁵ panels
+// (error ~h⁴·max|Y⁽⁴⁾| ≈ 1e-19). The steps are deliberately uneven, from
+// 0.02 to 0.3 in a golden-ratio sequence, each the exact map [[1, h], [0, 1]],
+// renormalised at the first step past every whole time unit.
+double ShearS(double t) {
+  return t - 0.5 * std::log(((1 + t) * (1 + t) + 1) / 2) - std::atan(1 + t) + std::atan(1.0);
+}
+
+struct UnevenMegno {
+  double end, megno_y, megno, old_megno;
+};
+
+UnevenMegno ShearMegnoOnUnevenSteps(bool with_rates) {
+  LyapunovAccumulator accumulator;
+  Eigen::MatrixXd tangents(2, 1);
+  accumulator.Start(LyapunovOptions(), tangents);
+  auto rate = [&] {
+    const Eigen::Vector2d d = tangents.col(0);
+    return with_rates ? d[0] * d[1] / d.squaredNorm() : LyapunovAccumulator::kUnknownRate;
+  };
+  accumulator.SetStartRate(rate());
+  // The right-end sum of the old code, kept alongside for contrast.
+  double old_sum = 0, old_integral = 0, log_norm = std::log(tangents.norm());
+  double t = 0;
+  for (int k = 0; t < 100; ++k) {
+    const double h = 0.02 + 0.28 * std::fmod(0.6180339887498949 * k, 1.0);
+    Eigen::Matrix2d map;
+    map << 1, h, 0, 1;
+    tangents = map * tangents;
+    const double before = std::floor(t);
+    t += h;
+    accumulator.ObserveStep(t, h, tangents, rate());
+    const double now = std::log(tangents.norm());
+    old_sum += t * (now - log_norm);
+    old_integral += h * 2 * old_sum / t;
+    log_norm = now;
+    if (std::floor(t) > before) {
+      accumulator.Renormalize(t, tangents);
+      log_norm = 0;
+    }
+  }
+  const LyapunovResult r = accumulator.Finish(t, tangents);
+  return {t, r.megno_y, r.megno, old_integral / t};
+}
+
+double ShearMeanMegno(double end) {
+  const int panels = 200000;
+  const double h = end / panels;
+  double sum = 0;
+  for (int i = 0; i <= panels; ++i) {
+    const double s = i * h;
+    const double y = s == 0 ? 0.0 : 2 * ShearS(s) / s;
+    sum += (i == 0 || i == panels ? 1 : i % 2 == 1 ? 4 : 2) * y;
+  }
+  return sum * h / 3 / end;
+}
+
+TEST(Megno, ExactForUnevenStepsOnTheShearFlow) {
+  const UnevenMegno m = ShearMegnoOnUnevenSteps(true);
+  const double reference = ShearMeanMegno(m.end);
+  // Fourth order: the Hermite rule's error per step is h⁵|L⁽⁴⁾|/720, with
+  // L⁽⁴⁾ = −6(u⁴ − 6u² + 1)/(u² + 1)⁴ (u = 1 + t): ≤ 1.5 and integrable, so
+  // summed with h ≤ 0.3 the error in S is ≤ 0.3⁴/720·∫|L⁽⁴⁾| ≈ 1e-5; in
+  // Y(T) = 2S/T ≤ 2e-7, and in ⟨Y⟩ (the error of Y(t) is 2δS/t) ≤
+  // 2δS(1 + ln T)/T ≈ 1.1e-6. The old right-end sum misses by more than 1e-3
+  // on the same steps.
+  EXPECT_NEAR(m.megno_y, 2 * ShearS(m.end) / m.end, 2e-7);
+  EXPECT_NEAR(m.megno, reference, 1.1e-6);
+  EXPECT_GT(std::abs(m.old_megno - reference), 1e-3);
+}
+
+TEST(Megno, WithoutRatesTheRuleIsSecondOrder) {
+  // No L' from the caller (a bare map): midpoint and trapezoid, error per
+  // step h³|L''|/12, summed ≤ 0.3²/12·∫|L''| ≈ 7.5e-3 in S (∫|L''| ≈ 1), so
+  // ≤ 2δS(1 + ln T)/T ≈ 8e-4 in ⟨Y⟩ (1.1e-4 measured; the old sum 2.3e-2).
+  const UnevenMegno m = ShearMegnoOnUnevenSteps(false);
+  const double reference = ShearMeanMegno(m.end);
+  EXPECT_LT(std::abs(m.megno - reference), 1e-3);
+  EXPECT_LT(std::abs(m.megno - reference), std::abs(m.old_megno - reference));
 }
 
 TEST(Lyapunov, TransientOnlyDelaysTheMeasurement) {
