@@ -1,6 +1,6 @@
 // Balanced states of the heavy top and the truth about each of them.
 //
-// The paper's balance (SPEC §2.2, paper §B3) asks for Ω0, Γ0 with
+// The paper's balance (paper §B3; docs/model.md, "Balance") asks for Ω0, Γ0 with
 //
 //   K_geo(Ω0) + K_ext(Γ0) = 0,   |Γ0| = 1,
 //
@@ -40,7 +40,7 @@ namespace atlas {
 // The one residual of every balance problem, for ceres::AutoDiffCostFunction
 // with parameter blocks Ω (3) and Γ (3, on ceres::SphereManifold<3>):
 //
-//   r[0..2] = (K_geo(Ω) + K_ext(Γ)) / ω_ref²     the balance (SPEC §1)
+//   r[0..2] = (K_geo(Ω) + K_ext(Γ)) / ω_ref²     the balance (docs/model.md)
 //   r[3..5] = staude_weight · (Γ × Ω) / ω_ref     a permanent rotation (0 = off)
 //   r[6]    = energy_weight · (H(Ω, Γ) − h) / E   the energy level (0 = off)
 //

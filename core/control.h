@@ -1,4 +1,4 @@
-// Curvature-driven control of the heavy top (paper §C1–C3, SPEC §6).
+// Curvature-driven control of the heavy top (paper §C1–C3; docs/model.md).
 //
 // The controlled Euler–Poisson system is Ω' = K_geo(Ω) + K_ext(Γ) + K_c(u),
 // Γ' = Γ × Ω, with K_c(u) = I⁻¹u (core/model.h). GCCT splits a torque by the
@@ -39,7 +39,7 @@
 
 namespace atlas {
 
-// The manoeuvre of SPEC §6: from the Staude rotation at θ0 to the one at
+// The benchmark manoeuvre (docs/model.md): from the Staude rotation at θ0 to the one at
 // θ0 + δ in time T.
 struct ControlManoeuvre {
   Body body{Vec3(2, 2, 1), Vec3(1, 0, 0)};
@@ -247,7 +247,7 @@ struct ControlRun {
 ControlRun SimulateControlled(const ControlManoeuvre& manoeuvre, const Controller* controller,
                               const State* start = nullptr);
 
-// The metrics of SPEC §6, from a run on the evaluation grid (trapezoidal
+// The benchmark metrics (docs/model.md), from a run on the evaluation grid (trapezoidal
 // quadrature; u' by differences of successive u_n).
 struct ControlMetrics {
   double terminal_error = 0;            // ‖x(T) − x_fam(θ1)‖ (Euclidean, R⁶)

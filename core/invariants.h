@@ -36,7 +36,7 @@ enum class Invariant {
 // casimir and area, kEuler for euler).
 IntegrableCase CaseOf(Invariant invariant);
 
-// Every invariant, in the order of SPEC §1.
+// Every invariant, in the order of docs/model.md ("First integrals").
 std::span<const Invariant> AllInvariants();
 std::string_view InvariantName(Invariant invariant);
 

@@ -1,5 +1,5 @@
 // Milnor's curvatures of the left-invariant metric ⟨X, Y⟩ = XᵀIY on
-// su(2) = (R³, ×) (J. Milnor, Adv. Math. 21, 1976, §4; SPEC §2.4):
+// su(2) = (R³, ×) (J. Milnor, Adv. Math. 21, 1976, §4; docs/model.md):
 //
 //   λ_i = I_i / √(I1 I2 I3),   m_i = ½(λ1+λ2+λ3) − λ_i,
 //   r1 = 2 m2 m3, r2 = 2 m1 m3, r3 = 2 m1 m2 (principal Ricci curvatures),

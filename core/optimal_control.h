@@ -1,4 +1,4 @@
-// The minimum-effort control of the GCCT benchmark (SPEC §6), by direct
+// The minimum-effort control of the GCCT benchmark (docs/model.md), by direct
 // multiple shooting solved with Ceres.
 //
 //   minimise  ∫₀ᵀ |u|² dt   subject to  x' = f(x, u),  x(0) = x_fam(θ0),  x(T) = x_fam(θ1).

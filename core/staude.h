@@ -1,7 +1,7 @@
 // Staude's permanent rotations of the heavy top, all of them, with their
 // linear stability: at one energy level, and as the whole one-parameter family.
 //
-// A Staude rotation keeps Γ fixed in the body with Ω = ωΓ (SPEC §2.2). The
+// A Staude rotation keeps Γ fixed in the body with Ω = ωΓ (docs/model.md). The
 // balance (ω²IΓ + μ) × Γ = 0 then says ω²IΓ + μ = κΓ, i.e. (with λ = κ/ω²)
 //
 //   μ = −ω² (I − λ) Γ.                                                   (★)

@@ -1,5 +1,5 @@
 // `atlas balance` as a user meets it: one-line errors, nothing on stdout for
-// bad input, and the JSON contract of SPEC §5.
+// bad input, and the JSON fields README.md documents.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -120,7 +120,7 @@ TEST(BalanceCli, FamilyCsvHasEveryBranchOfTheKovalevskayaCone) {
   while (std::getline(in, line)) ++rows;
   // μ = e1 has one pole (λ = I1 = I2 = 2): pencil branches (−∞, 2) and (2, ∞)
   // (the axis e1, Γ = ∓e1); e3 ⊥ μ adds the eigenspace branch λ = I3 = 1 with
-  // σ = ±1 (SPEC §6, θ ≷ 0): 4 branches × 400 points (FamilyOptions default).
+  // σ = ±1 (θ ≷ 0, the benchmark family): 4 branches × 400 points (FamilyOptions default).
   EXPECT_EQ(rows, 4 * 400);
   const nlohmann::json out = nlohmann::json::parse(r.out);
   EXPECT_TRUE(out.at("stability_changes").is_array());

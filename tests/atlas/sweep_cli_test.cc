@@ -1,5 +1,5 @@
-// The sweep's subcommands (run, plan, merge, render, figures) hold to SPEC
-// §5's contract for bad input: one line "atlas: error: …" naming the culprit,
+// The sweep's subcommands (run, plan, merge, render, figures) hold to the
+// interface contract for bad input: one line "atlas: error: …" naming the culprit,
 // a non-zero exit, nothing on stdout. Every case fails before any cell is
 // computed, so the whole test takes well under a second.
 #include <filesystem>

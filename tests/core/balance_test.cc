@@ -1,4 +1,4 @@
-// The balance solver and its classification (SPEC §2.2), the leaf spectrum.
+// The balance solver and its classification (docs/model.md, "Balance"), the leaf spectrum.
 #include "core/balance.h"
 
 #include <algorithm>
@@ -14,7 +14,7 @@
 namespace atlas {
 namespace {
 
-const Body kKovalevskaya{{2, 2, 1}, {1, 0, 0}};  // SPEC §2.1: the (2,2,1) regime
+const Body kKovalevskaya{{2, 2, 1}, {1, 0, 0}};  // the (2,2,1) Kovalevskaya top
 
 TEST(Balance, ExplicitNonParallelSolutionIsInstantaneousAndDrifts) {
   // Γ = −e3: K_ext = I⁻¹(e1 × −e3) = (0, ½, 0); K_geo(Ω) = (½ω2ω3, −½ω3ω1, 0)
@@ -156,7 +156,7 @@ TEST(LeafSpectrum, SymmetricHangingTopIsStableThoughItsPairsCollide) {
 }
 
 TEST(LeafSpectrum, IsTheFullJacobianSpectrumWithoutTheTwoCasimirZeros) {
-  // A Staude rotation of the (2,2,1) top (SPEC §6, θ = 30°): the 6×6
+  // A Staude rotation of the (2,2,1) top (the benchmark's θ = 30°): the 6×6
   // spectrum must be the leaf's four eigenvalues and two zeros.
   const double theta = M_PI / 6, rho = 1.0 / std::sqrt(std::cos(theta));
   const Vec3 e(std::cos(theta), 0, std::sin(theta));

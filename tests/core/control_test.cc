@@ -1,5 +1,5 @@
 // The controlled system, the curvature split, the family reference and the
-// GCCT and baseline laws (SPEC §6, paper §C1–C3).
+// GCCT and baseline laws (paper §C1–C3; docs/model.md).
 #include "core/control.h"
 
 #include <cmath>
@@ -15,7 +15,7 @@ namespace atlas {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-const Body kBenchmarkBody{{2, 2, 1}, {1, 0, 0}};  // SPEC §6
+const Body kBenchmarkBody{{2, 2, 1}, {1, 0, 0}};  // the benchmark body (docs/model.md)
 
 ControlManoeuvre Manoeuvre(double delta_deg) {
   ControlManoeuvre m;
@@ -63,7 +63,7 @@ TEST(StaudeFamily, IsBalancedAndStationary) {
     EXPECT_LT(x.tail<3>().cross(x.head<3>()).norm(), 1e-15) << theta_deg;  // Γ ∥ Ω
     EXPECT_DOUBLE_EQ(x.tail<3>().norm(), 1.0);
   }
-  // θ = 60°: cos θ = ½, ρ = √2 (the formula of SPEC §6).
+  // θ = 60°: cos θ = ½, ρ = √2 (the benchmark's Staude family).
   EXPECT_NEAR(FamilyOmega(kBenchmarkBody, 60 * kDegree).norm(), std::sqrt(2.0), 1e-15);
 }
 
@@ -181,7 +181,7 @@ TEST(ControlManoeuvre, RejectsBodiesWithoutTheFamilyAndBadAngles) {
 
 class ControlBenchmark : public ::testing::TestWithParam<double> {};
 
-// SPEC §6's acceptance: every method within 1e-3 of the target at T.
+// The benchmark's acceptance: every method within 1e-3 of the target at T.
 TEST_P(ControlBenchmark, GcctReachesTheTarget) {
   const ControlManoeuvre m = Manoeuvre(GetParam());
   const GcctController gcct(m);

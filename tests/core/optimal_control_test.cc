@@ -1,4 +1,4 @@
-// The minimum-effort control of the GCCT benchmark (SPEC §6) by multiple
+// The minimum-effort control of the GCCT benchmark (docs/model.md) by multiple
 // shooting in Ceres: optimality, arrival, mesh independence, and the
 // comparison with GCCT and the baseline.
 #include "core/optimal_control.h"

@@ -1,5 +1,5 @@
 // Staude's permanent rotations: completeness at an energy, the analytic
-// family of SPEC §6, the cone, Maievskii's threshold, degenerate bodies.
+// family of the control benchmark, the cone, Maievskii's threshold, degenerate bodies.
 #include "core/staude.h"
 
 #include <cmath>
@@ -12,9 +12,9 @@
 namespace atlas {
 namespace {
 
-const Body kKovalevskaya{{2, 2, 1}, {1, 0, 0}};  // SPEC §2.1 and §6
+const Body kKovalevskaya{{2, 2, 1}, {1, 0, 0}};  // the Kovalevskaya top of the control benchmark
 
-// Rotations of the (2,2,1) top at energy h, counted by hand from SPEC §6
+// Rotations of the (2,2,1) top at energy h, counted by hand from the benchmark's family
 // and the axis e1 (Γ = ±e1, Ω = ω e1, H = ω² ∓ 1): the tilted family has
 // H = s/2 + 3/(2s), s = ω² = 1/cos θ ≥ 1 (two θ = ±θ0 and two senses each).
 struct HandCount {
@@ -37,8 +37,8 @@ TEST(StaudeAtEnergy, KovalevskayaRotationsAreSpecFamilyOrAxisE1) {
       const Vec3& g = r.gamma;
       const bool about_e1 = std::abs(g[1]) < 1e-12 && std::abs(g[2]) < 1e-12 &&
                             r.omega.cross(Vec3::UnitX()).norm() < 1e-12;
-      // SPEC §6: Γ = −(cos θ, 0, sin θ), Ω = ±ρ(cos θ, 0, sin θ), ρ = 1/√cos θ;
-      // the − sense is the time reversal of SPEC's, also a permanent rotation.
+      // The benchmark family: Γ = −(cos θ, 0, sin θ), Ω = ±ρ(cos θ, 0, sin θ), ρ = 1/√cos θ;
+      // the − sense is the time reversal of that one, also a permanent rotation.
       const double cos_theta = -g[0];
       const bool on_family = std::abs(g[1]) < 1e-12 && cos_theta > 0 &&
                              std::abs(r.omega.norm() - 1 / std::sqrt(cos_theta)) < 1e-10 &&
@@ -207,7 +207,7 @@ namespace {
 TEST(StaudeContinuation, KovalevskayaTiltedFamilyChangesStabilityAtItsEnergyMinimum) {
   // Along a family of relative equilibria dH = ω d⟨IΩ,Γ⟩, so where H is
   // extremal the leaf spectrum has a zero eigenvalue and may change type.
-  // SPEC §6: H(s) = s/2 + 3/(2s), s = ω² = 1/cos θ, extremal at s = √3.
+  // On that family H(s) = s/2 + 3/(2s), s = ω² = 1/cos θ, extremal at s = √3.
   const StaudeFamily family = ContinueStaudeFamily(kKovalevskaya, {});
   int tilted = 0;
   for (const StabilityChange& change : family.changes) {
