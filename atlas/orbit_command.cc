@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "atlas/command.h"
 #include "core/indicators.h"
@@ -12,6 +13,7 @@
 #include "core/staude.h"
 #include "sweep/cell.h"
 #include "sweep/config.h"
+#include "sweep/orbit_series.h"
 #if ATLAS_WITH_RENDER
 #include "draw/font.h"
 #include "draw/offscreen_context.h"
@@ -35,6 +37,10 @@ struct OrbitArguments {
   // A sweep config whose ensemble's integrator, steps, time and indicator
   // options replace the flags above (a sample of a result, repeated).
   std::string config;
+  // The time series, to FILE.nc or FILE.csv (sweep/orbit_series.h), every
+  // accepted step or one per output_interval.
+  std::string output;
+  double output_interval = 0.0;
 };
 
 // Γ(t) on the Poisson sphere with the Staude axes of the body at the orbit's
@@ -96,6 +102,19 @@ int RunOrbit(const OrbitArguments& args) {
   }
   if (!options.IsValid(&error)) throw UsageError(error);
   const double time = options.indicators.time;
+  if (!args.output.empty()) {
+    const auto ends_with = [&](const std::string& end) {
+      return args.output.size() > end.size() &&
+             args.output.compare(args.output.size() - end.size(), end.size(), end) == 0;
+    };
+    if (!ends_with(".nc") && !ends_with(".csv")) {
+      throw UsageError("--output: " + args.output + " must end in .nc (netCDF) or .csv");
+    }
+    if (!std::isfinite(args.output_interval) || args.output_interval < 0) {
+      throw UsageError("--output-interval: must be finite and non-negative");
+    }
+    options.indicators.record_history = true;  // the renormalisation series
+  }
 
   // For --plot: Γ at every step, thinned to at most kMaxPlotPoints.
   const State x0 = MakeState(omega, gamma);
@@ -107,15 +126,32 @@ int RunOrbit(const OrbitArguments& args) {
     stride = std::max(1L, steps / static_cast<long>(kMaxPlotPoints));
     gamma_path.push_back(gamma);
   }
-  const StepObserver sample_gamma = [&](const Orbit& o, double) {
-    if (++step % stride == 0) gamma_path.push_back(o.x.tail<3>());
+  OrbitSeriesRecorder recorder(body, x0, args.output_interval);
+  const StepObserver record = recorder.Observer();
+  const StepObserver observe = [&](const Orbit& o, double h) {
+    if (!args.plot.empty() && ++step % stride == 0) gamma_path.push_back(o.x.tail<3>());
+    if (!args.output.empty()) record(o, h);
   };
-  const OrbitAnalysis orbit =
-      AnalyseOrbit(body, x0, options, args.plot.empty() ? nullptr : &sample_gamma);
+  const bool observing = !args.plot.empty() || !args.output.empty();
+  const OrbitAnalysis orbit = AnalyseOrbit(body, x0, options, observing ? &observe : nullptr);
   if (!orbit.ok()) throw std::runtime_error("the orbit failed: " + orbit.failure);
 
   if (!args.plot.empty()) PlotPoissonSphere(args.plot, body, x0, gamma_path);
-  std::cout << (args.json ? orbit.ToJson() + "\n" : orbit.FullReport());
+  if (!args.output.empty()) {
+    recorder.Finish(orbit.indicators.history);
+    WriteOrbitSeries(args.output, recorder.series(),
+                     {{"title", "one orbit of the heavy rigid body (atlas orbit)"},
+                      {"source", "atlas " ATLAS_VERSION},
+                      {"regime", orbit.regime},
+                      {"inputs", orbit.InputsJson()}});
+  }
+  if (args.json) {
+    nlohmann::json out = nlohmann::json::parse(orbit.ToJson());
+    out["version"] = ATLAS_VERSION;
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << orbit.FullReport();
+  }
   return 0;
 }
 
@@ -140,7 +176,16 @@ Runner AddOrbitCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--atol", args->integrator.atol, "Absolute tolerance (adaptive)")
       ->capture_default_str();
-  sub->add_flag("--json", args->json, "Print one JSON object");
+  sub->add_flag("--json", args->json,
+                "Print one JSON object: \"inputs\" (every input, enough to run it again), "
+                "\"version\" and the results");
+  sub->add_option("--output", args->output,
+                  "Write the time series (t, omega, gamma, energy and Casimirs with their errors; "
+                  "ln|delta|, MEGNO Y and <Y> at every renormalisation) to FILE.nc (netCDF-4, CF) "
+                  "or FILE.csv (and FILE.renormalization.csv)");
+  sub->add_option("--output-interval", args->output_interval,
+                  "Keep one step per this much time in --output (0: every step)")
+      ->capture_default_str();
   sub->add_option("--plot", args->plot,
                   "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE.png");
   IndicatorOptions& ind = args->indicator_options;
@@ -165,6 +210,15 @@ Runner AddOrbitCommand(CLI::App& app) {
       "RQA: fixed threshold instead of a target rate");
   sub->add_option("--theiler", ind.rqa.theiler_window, "RQA: Theiler window w (|i-j| < w left out)")
       ->capture_default_str();
+  sub->add_option("--rqa-min-diagonal", ind.rqa.min_diagonal,
+                  "RQA: shortest diagonal line of DET, l_mean, entr (samples)")
+      ->capture_default_str();
+  sub->add_option("--rqa-min-vertical", ind.rqa.min_vertical,
+                  "RQA: shortest vertical line of LAM, TT (samples)")
+      ->capture_default_str();
+  sub->add_option("--rqa-min-white", ind.rqa.min_white,
+                  "RQA: shortest white vertical line counted by rte (samples)")
+      ->capture_default_str();
   sub->add_option("--gali-k", ind.gali.k, "GALI_k: number of deviation vectors, 2 to 4")
       ->capture_default_str();
   sub->add_option("--gali-threshold", ind.gali.threshold, "GALI_k below this counts as aligned")
@@ -177,7 +231,8 @@ Runner AddOrbitCommand(CLI::App& app) {
                       "omega_0 and gamma_0 it repeats that sample bit for bit");
   for (const char* flag : {"--time", "--integrator", "--dt", "--rtol", "--atol", "--indicators",
                            "--tau", "--transient", "--rqa-interval", "--rqa-rate", "--rqa-epsilon",
-                           "--theiler", "--gali-k", "--gali-threshold"}) {
+                           "--theiler", "--rqa-min-diagonal", "--rqa-min-vertical",
+                           "--rqa-min-white", "--gali-k", "--gali-threshold"}) {
     config->excludes(flag);
   }
   return [args] { return RunOrbit(*args); };

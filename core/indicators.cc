@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -294,6 +295,13 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     if (want.Has(Indicator::kMle)) report.mle = r.mle;
     if (want.Has(Indicator::kSpectrum)) {
       std::copy(r.exponents.begin(), r.exponents.end(), report.lyapunov_spectrum.begin());
+      // Descending: at finite T the QR's columns need not come out in order
+      // (the four near-zero exponents least of all).
+      auto& spectrum = report.lyapunov_spectrum;
+      if (std::all_of(spectrum.begin(), spectrum.end(),
+                      [](double l) { return std::isfinite(l); })) {
+        std::sort(spectrum.begin(), spectrum.end(), std::greater<double>());
+      }
     }
     if (want.Has(Indicator::kFli)) report.fli = r.fli;
     if (want.Has(Indicator::kMegno)) {

@@ -1,5 +1,5 @@
 // The indicator engine: one pass along one trajectory of the Euler–Poisson
-// flow computes the chaos indicators of SPEC §3 — the maximal Lyapunov
+// flow computes the chaos indicators (docs/output-columns.md) — the maximal Lyapunov
 // exponent, the spectrum of 6 exponents, FLI, MEGNO (core/lyapunov.h, from
 // the integrator's exact tangent map), GALI_k (core/gali.h, opt-in) and RQA
 // on the sampled states (Ω, Γ) (core/rqa.h) — and only those that were asked
@@ -105,6 +105,12 @@ struct IndicatorReport {
 
   IndicatorSet computed = IndicatorSet::None();
   double mle = kNaN;
+  // Sorted descending. It tends to (λ, 0, 0, 0, 0, −λ) as T → ∞: on each
+  // symplectic leaf (the Casimirs |Γ|², ⟨IΩ, Γ⟩ fixed, 4 dimensions) the
+  // exponents come in pairs ±, the flow and the energy give a pair of
+  // zeros, and the two directions across the leaves give two more. mle
+  // above is Benettin's column-0 growth, one of these six (the first once
+  // the spectrum has converged).
   std::array<double, kStateDimension> lyapunov_spectrum = {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   double fli = kNaN;
   double megno = kNaN;    // ⟨Y⟩(T), the time-averaged MEGNO

@@ -21,6 +21,39 @@ nlohmann::json StateJson(const State& x) {
   return {{"omega", Vec3Json(x.head<3>())}, {"gamma", Vec3Json(x.tail<3>())}};
 }
 
+nlohmann::json InputsObject(const OrbitAnalysis& a) {
+  const IndicatorOptions& o = a.options.indicators;
+  const bool fixed = o.rqa.threshold == RqaOptions::Threshold::kFixed;
+  return {
+      {"inertia", Vec3Json(a.body.inertia)},
+      {"mu", Vec3Json(a.body.mu)},
+      {"omega_0", Vec3Json(a.initial_state.head<3>())},
+      {"gamma_0", Vec3Json(a.initial_state.tail<3>())},
+      {"time", o.time},
+      {"integrator",
+       {{"name", o.integrator.name},
+        {"dt", o.integrator.dt},
+        {"rtol", o.integrator.rtol},
+        {"atol", o.integrator.atol}}},
+      {"indicators", IndicatorListString(o.indicators)},
+      {"renormalization_interval", o.renormalization_interval},
+      {"transient", o.transient},
+      {"rqa",
+       {{"threshold", fixed ? "fixed" : "recurrence_rate"},
+        {"epsilon", fixed ? nlohmann::json(o.rqa.epsilon) : nlohmann::json(nullptr)},
+        {"recurrence_rate",
+         fixed ? nlohmann::json(nullptr) : nlohmann::json(o.rqa.recurrence_rate)},
+        {"theiler_window", o.rqa.theiler_window},
+        {"min_diagonal", o.rqa.min_diagonal},
+        {"min_vertical", o.rqa.min_vertical},
+        {"min_white", o.rqa.min_white},
+        {"sample_interval", o.rqa.sample_interval},
+        {"max_samples", o.rqa.max_samples}}},
+      {"gali", {{"k", o.gali.k}, {"threshold", o.gali.threshold}}},
+      {"case_tolerance", a.options.case_tolerance},
+  };
+}
+
 }  // namespace
 
 bool OrbitOptions::IsValid(std::string* error) const {
@@ -47,6 +80,7 @@ OrbitAnalysis AnalyseOrbit(const Body& body, const State& x0, const OrbitOptions
   OrbitAnalysis result;
   result.body = body;
   result.initial_state = x0;
+  result.options = options;
   result.regime = std::string(Regime(body, options.case_tolerance));
   result.integrator = options.indicators.integrator.name;
   result.time = options.indicators.time;
@@ -144,8 +178,11 @@ std::string OrbitAnalysis::FullReport() const {
   return out;
 }
 
+std::string OrbitAnalysis::InputsJson() const { return InputsObject(*this).dump(2); }
+
 std::string OrbitAnalysis::ToJson() const {
   nlohmann::json out;
+  out["inputs"] = InputsObject(*this);
   out["regime"] = regime;
   out["integrator"] = integrator;
   out["time"] = time;

@@ -42,6 +42,7 @@ struct OrbitOptions {
 struct OrbitAnalysis {
   Body body;
   State initial_state = State::Zero();
+  OrbitOptions options;    // as given: with body and initial_state, all the run's inputs
   std::string regime;      // Regime(body): "kovalevskaya", "generic", …
   std::string integrator;  // its name
   double time = 0.0;       // T asked for
@@ -56,7 +57,11 @@ struct OrbitAnalysis {
   std::string BriefReport() const;
   // The report of `atlas orbit`: final state, the invariant table, the indicators.
   std::string FullReport() const;
-  // The object of `atlas orbit --json` (indented by 2).
+  // The inputs, as the object "inputs" of ToJson: inertia, mu, omega_0,
+  // gamma_0, time, the integrator (name, dt, rtol, atol), the indicators and
+  // every setting of theirs, case_tolerance — enough to run the orbit again.
+  std::string InputsJson() const;
+  // The object of `atlas orbit --json` (indented by 2): "inputs" and the results.
   std::string ToJson() const;
 };
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sweep/cell.h"
+#include "sweep/netcdf_io.h"
 #include "sweep/result.h"
 #include "sweep/tiles.h"
 
@@ -20,11 +21,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kChunkValues = std::size_t{1} << 20;
 constexpr int kDeflateLevel = 4;
 
-void Check(int status, const std::string& path, const std::string& what) {
-  if (status != NC_NOERR) {
-    throw std::runtime_error(path + ": " + what + ": " + nc_strerror(status));
-  }
-}
+using netcdf::Check;
+using netcdf::PutText;
 
 bool IsInteger(ValueType type) { return type != ValueType::kFloat64; }
 
@@ -54,12 +52,6 @@ std::vector<int> DimensionsOf(const ColumnDescriptor& c, const Dimensions& d) {
   }
   if (c.components > 1) dims.push_back(d.component);
   return dims;
-}
-
-void PutText(int ncid, int varid, const char* name, std::string_view text,
-             const std::string& path) {
-  Check(nc_put_att_text(ncid, varid, name, text.size(), text.data()), path,
-        std::string("attribute ") + name);
 }
 
 }  // namespace

@@ -42,3 +42,9 @@ set(ATLAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with xarray and netCDF4
 add_test(NAME AtlasNc.XarrayReadsTheValuesOfTheCsv
   COMMAND ${CMAKE_COMMAND} -E env ATLAS=$<TARGET_FILE:atlas> PYTHON=${ATLAS_PYTHON}
     bash ${PROJECT_SOURCE_DIR}/tests/atlas/check_atlas_nc.sh ${CMAKE_CURRENT_BINARY_DIR}/atlas-nc-check)
+
+# atlas orbit --output read as a user reads it: xarray against the CSV and
+# against the JSON of the same run (tools/check_orbit_output.py).
+add_test(NAME AtlasOrbit.OutputReadByXarrayMatchesCsvAndJson
+  COMMAND ${ATLAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_orbit_output.py $<TARGET_FILE:atlas>
+    ${CMAKE_CURRENT_BINARY_DIR}/orbit-output-check)

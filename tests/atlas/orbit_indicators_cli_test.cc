@@ -1,4 +1,4 @@
-// `atlas orbit` with the chaos indicators: the JSON fields of SPEC §5, the
+// `atlas orbit` with the chaos indicators: the fields of its JSON, the
 // --indicators selection, and one-line errors for bad indicator settings.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "tests/atlas/run_atlas.h"
 
@@ -70,6 +71,71 @@ TEST(OrbitIndicatorsCli, SelectionDoesNotChangeTheOrbit) {
   const auto a = nlohmann::json::parse(all.out), m = nlohmann::json::parse(mle.out);
   EXPECT_EQ(a["final_state"], m["final_state"]);
   EXPECT_NEAR(a["mle"].get<double>(), m["mle"].get<double>(), 1e-10);
+}
+
+TEST(OrbitIndicatorsCli, SpectrumIsSortedDescending) {
+  // A generic body at T = 20: the QR's columns come out as 0.0552, 0.0514,
+  // -0.0062, 0.0135, … (the third and fourth out of order) before sorting.
+  const Result r = RunAtlas(
+      "orbit --inertia 1,1.7,0.6 --mu 0.3,-0.2,0.9 --omega 0.3,0.2,0.5 --gamma 0.6,0,0.8 "
+      "--time 20 --indicators lyapunov_spectrum,mle --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  const std::vector<double> spectrum = out["lyapunov_spectrum"].get<std::vector<double>>();
+  ASSERT_EQ(spectrum.size(), 6u);
+  EXPECT_TRUE(std::is_sorted(spectrum.rbegin(), spectrum.rend())) << out["lyapunov_spectrum"];
+  // The MLE (Benettin's column 0) is one of the six, to the bit.
+  EXPECT_NE(std::find(spectrum.begin(), spectrum.end(), out["mle"].get<double>()), spectrum.end());
+}
+
+TEST(OrbitIndicatorsCli, JsonInputsRunTheOrbitAgain) {
+  // Every option away from its default: a command line built from the
+  // JSON's "inputs" alone must give the same JSON, every bit of it.
+  const Result first = RunAtlas(
+      "orbit --inertia 1,2,3 --mu 1,1,1 --omega 0.5,0.3,0.8 --gamma 0.3,0.5,-0.8 --time 30 "
+      "--integrator dopri5 --dt 0.02 --rtol 1e-9 --atol 1e-11 --tau 0.5 --transient 2 "
+      "--indicators mle,fli,megno,rqa,gali --rqa-interval 0.2 --rqa-epsilon 0.3 --theiler 3 "
+      "--rqa-min-diagonal 7 --rqa-min-vertical 3 --rqa-min-white 4 --gali-k 3 "
+      "--gali-threshold 1e-10 --json");
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto out = nlohmann::json::parse(first.out);
+  const auto& in = out["inputs"];
+  auto vec = [](const nlohmann::json& v) {
+    char text[100];
+    std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g", v[0].get<double>(), v[1].get<double>(),
+                  v[2].get<double>());
+    return std::string(text);
+  };
+  auto number = [](const nlohmann::json& v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", v.get<double>());
+    return std::string(text);
+  };
+  ASSERT_EQ(in["rqa"]["threshold"], "fixed");
+  const std::string again =
+      "orbit --inertia " + vec(in["inertia"]) + " --mu " + vec(in["mu"]) + " --omega " +
+      vec(in["omega_0"]) + " --gamma " + vec(in["gamma_0"]) + " --time " + number(in["time"]) +
+      " --integrator " + in["integrator"]["name"].get<std::string>() + " --dt " +
+      number(in["integrator"]["dt"]) + " --rtol " + number(in["integrator"]["rtol"]) + " --atol " +
+      number(in["integrator"]["atol"]) + " --tau " + number(in["renormalization_interval"]) +
+      " --transient " + number(in["transient"]) + " --indicators " +
+      in["indicators"].get<std::string>() + " --rqa-interval " +
+      number(in["rqa"]["sample_interval"]) + " --rqa-epsilon " + number(in["rqa"]["epsilon"]) +
+      " --theiler " + std::to_string(in["rqa"]["theiler_window"].get<int>()) +
+      " --rqa-min-diagonal " + std::to_string(in["rqa"]["min_diagonal"].get<int>()) +
+      " --rqa-min-vertical " + std::to_string(in["rqa"]["min_vertical"].get<int>()) +
+      " --rqa-min-white " + std::to_string(in["rqa"]["min_white"].get<int>()) + " --gali-k " +
+      std::to_string(in["gali"]["k"].get<int>()) + " --gali-threshold " +
+      number(in["gali"]["threshold"]) + " --json";
+  const Result second = RunAtlas(again);
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_EQ(second.out, first.out) << again;
+  // And the echo is the input, not a default: T, τ and k as given above.
+  EXPECT_EQ(in["time"], 30.0);
+  EXPECT_EQ(in["renormalization_interval"], 0.5);
+  EXPECT_EQ(in["gali"]["k"], 3);
+  EXPECT_EQ(in["rqa"]["min_white"], 4);
+  EXPECT_EQ(out["version"].get<std::string>().empty(), false);
 }
 
 TEST(OrbitIndicatorsCli, BadIndicatorSettingsGiveOneLineErrors) {

@@ -83,6 +83,7 @@ TEST(OrbitSampleCli, ConfigRepeatsEverySampleOfASweepBitForBit) {
           EXPECT_EQ(Number(o["megno"]), sample(Col("sample_megno"))) << where;
           EXPECT_EQ(Number(o["rqa"]["det"]), sample(Col("sample_rqa_det"))) << where;
           EXPECT_EQ(Number(o["rqa"]["lam"]), sample(Col("sample_rqa_lam"))) << where;
+          EXPECT_EQ(Number(o["rqa"]["rte"]), sample(Col("sample_rqa_rte"))) << where;
           EXPECT_EQ(Number(o["invariants"]["energy"]["max_abs_drift"]),
                     sample(Col("sample_energy_drift")))
               << where;
