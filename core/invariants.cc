@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace atlas {
 namespace {
@@ -127,7 +128,12 @@ void InvariantMonitor::Observe(const State& x) {
 }
 
 bool IsPhysical(const Vec3& I) {
-  return I[0] <= I[1] + I[2] && I[1] <= I[0] + I[2] && I[2] <= I[0] + I[1];
+  // A body on the boundary I_i = I_j + I_k (a flat one) is physical, but its
+  // moments are decimals rounded to doubles (½ ulp each) and the sum rounds
+  // once more: together ≤ ε·ΣI off, so the boundary is allowed 4ε·ΣI.
+  const double slack = 4 * std::numeric_limits<double>::epsilon() * (I[0] + I[1] + I[2]);
+  return I[0] <= I[1] + I[2] + slack && I[1] <= I[0] + I[2] + slack &&
+         I[2] <= I[0] + I[1] + slack;
 }
 
 }  // namespace atlas

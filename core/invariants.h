@@ -74,7 +74,9 @@ class InvariantMonitor {
   std::vector<CaseFrame> frames_;  // per track: the frame its integral is evaluated in
 };
 
-// Real bodies satisfy the triangle inequality I_i ≤ I_j + I_k.
+// Real bodies satisfy the triangle inequality I_i ≤ I_j + I_k, the boundary
+// (flat bodies) included: within 4ε·ΣI, so that a body meant to be on it,
+// such as (1, 0.3, 0.7), is not lost to the rounding of its moments.
 bool IsPhysical(const Vec3& inertia);
 
 }  // namespace atlas

@@ -10,6 +10,7 @@
 #include "core/invariants.h"
 #include "core/milnor.h"
 #include "core/staude.h"
+#include "sweep/grid.h"
 #include "sweep/rng.h"
 
 namespace atlas {
@@ -20,15 +21,10 @@ namespace {
 // a row mean the surface is a sliver too thin to sample.
 constexpr int kMaxDrawAttempts = 10000;
 
-double Centre(const std::array<double, 2>& range, int n, int k) {
-  if (n == 1) return 0.5 * (range[0] + range[1]);
-  return range[0] + (range[1] - range[0]) * k / (n - 1);
-}
-
 }  // namespace
 
-double GridX(const SweepConfig& config, int i) { return Centre(config.x, config.nx, i); }
-double GridY(const SweepConfig& config, int j) { return Centre(config.y, config.ny, j); }
+double GridX(const SweepConfig& config, int i) { return GridCentre(config.x, config.nx, i); }
+double GridY(const SweepConfig& config, int j) { return GridCentre(config.y, config.ny, j); }
 
 Body CellBody(const SweepConfig& config, int panel, int i, int j) {
   Body body;

@@ -1,7 +1,7 @@
 // One cell of the atlas: a body I = I1·(1, x, y) with one panel's μ, its
 // analytic layers (regime, physical region, Milnor curvature), its balance
 // layer (Staude rotations at the ensemble's energy) and the indicators of an
-// ensemble of orbits on the energy surface (SPEC §4, §5).
+// ensemble of orbits on the energy surface (docs/model.md).
 //
 // A CellEvaluator owns everything that is expensive to build (the
 // integrator, the indicator engine), so each thread builds one and evaluates
@@ -32,7 +32,7 @@
 
 namespace atlas {
 
-// Cell centres span the configured ranges (SPEC §5: "cell centres span it").
+// Cell centres span the configured ranges, exactly (sweep/grid.h).
 double GridX(const SweepConfig& config, int i);
 double GridY(const SweepConfig& config, int j);
 Body CellBody(const SweepConfig& config, int panel, int i, int j);

@@ -147,13 +147,16 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "Index (from 0) of the cell along y."},
     {"x", ValueType::kFloat64, Extent::kAlongX, 1, Layer::kCell, "1", "inertia ratio I2/I1", "",
      "x = I2/I1 at the cell centre; the centres span grid.x: x_i = x_min + (x_max - x_min) i / "
-     "(nx - 1), the midpoint if nx = 1. The cell's body is I = I1 (1, x, y)."},
+     "(nx - 1), the midpoint if nx = 1, computed exactly from the decimals grid.x is written in "
+     "and rounded once: a centre that is a decimal number is exactly that number's double "
+     "(x_9 = 1 on the default grid, so ds.sel(x=1.0) finds it). The cell's body is "
+     "I = I1 (1, x, y)."},
     {"y", ValueType::kFloat64, Extent::kAlongY, 1, Layer::kCell, "1", "inertia ratio I3/I1", "",
      "y = I3/I1 at the cell centre, spanning grid.y likewise."},
     {"physical", ValueType::kInt32, Extent::kCell, 1, Layer::kCell, "1",
      "body obeys the triangle inequality", "",
      "1 where I obeys the triangle inequality I_i <= I_j + I_k (x + y >= 1 and |x - y| <= 1), "
-     "else 0."},
+     "the boundary included (within 4 eps (I1 + I2 + I3), the rounding of the moments), else 0."},
     {"regime", ValueType::kCategory, Extent::kCell, 1, Layer::kCell, "", "integrable case", "",
      "The integrable case the body (I, mu) is, recognised with a relative tolerance of 1e-9 on "
      "the ratios, or generic.",

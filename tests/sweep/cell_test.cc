@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/invariants.h"
 #include "core/model.h"
 
 namespace atlas {
@@ -14,11 +15,37 @@ TEST(Grid, CellCentresSpanTheRanges) {
   SweepConfig config;  // x ∈ [0.1, 3.0] in 30 cells: steps of 0.1
   EXPECT_EQ(GridX(config, 0), 0.1);
   EXPECT_EQ(GridX(config, config.nx - 1), 3.0);
-  EXPECT_NEAR(GridX(config, 9), 1.0, 1e-15);  // the Lagrange line
-  EXPECT_NEAR(GridY(config, 9), 0.5, 1e-15);  // y = 0.05 + 9·0.05: Kovalevskaya
+  EXPECT_EQ(GridX(config, 9), 1.0);  // the Lagrange line, exactly
+  EXPECT_EQ(GridY(config, 9), 0.5);  // y = 0.05 + 9·0.05: Kovalevskaya
+  EXPECT_EQ(GridY(config, 4), 0.25);  // Goryachev–Chaplygin
   const Body body = CellBody(config, 0, 9, 9);
-  EXPECT_NEAR(body.inertia[1], 1.0, 1e-15);
+  EXPECT_EQ(body.inertia, Vec3(1.0, 1.0, 0.5));
   EXPECT_EQ(body.mu, config.mu[0]);
+}
+
+// The default grid's x_i = (i + 1)/10, y_j = (j + 1)/20, so in integers
+// X = 10x = i + 1, Y = 20y = j + 1 the triangle inequality reads
+// 2X + Y ≥ 20 and |Y − 2X| ≤ 20, with equality on the boundary. Counted by
+// hand: x + y = 1 at X = 1…9 (9 cells), y − x = 1 at X = 1…10 (10),
+// x − y = 1 at X = 11…30 (20): 39 cells, all physical, and every cell
+// agrees with the integer test (the old centres and the strict comparison
+// lost 7 of the 39 to rounding).
+TEST(Grid, BoundaryCellsOfTheDefaultGridArePhysical) {
+  SweepConfig config;
+  ASSERT_EQ(config.nx, 30);
+  ASSERT_EQ(config.ny, 40);
+  int boundary = 0;
+  for (int i = 0; i < config.nx; ++i) {
+    for (int j = 0; j < config.ny; ++j) {
+      const int X = i + 1, Y = j + 1;
+      const bool on = 2 * X + Y == 20 || Y - 2 * X == 20 || 2 * X - Y == 20;
+      const bool inside = 2 * X + Y > 20 && std::abs(Y - 2 * X) < 20;
+      boundary += on ? 1 : 0;
+      EXPECT_EQ(IsPhysical(CellBody(config, 0, i, j).inertia), on || inside)
+          << "x = " << GridX(config, i) << ", y = " << GridY(config, j);
+    }
+  }
+  EXPECT_EQ(boundary, 39);
 }
 
 // Every sample lies on H = h with |Γ| = 1; here h = 0.2 < |μ| = 1, so part
@@ -36,7 +63,7 @@ TEST(DrawSample, LandsOnTheEnergySurface) {
   }
 }
 
-// Ricci of I = (1, 1, 0.5) by SPEC §2.4: √(I1I2I3) = √0.5, m1 = m2 = I3/(2√0.5)
+// Ricci of I = (1, 1, 0.5) by Milnor's formulas (core/milnor.h): √(I1I2I3) = √0.5, m1 = m2 = I3/(2√0.5)
 // = 0.5/√2, m3 = (2 − 0.5)/(2√0.5) = 1.5/√2; r1 = 2m2m3 = 0.75, r2 = 0.75,
 // r3 = 2m1m2 = 0.25, S = 1.75.
 TEST(CellEvaluator, AnalyticLayerAtTheKovalevskayaPoint) {
