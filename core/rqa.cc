@@ -7,6 +7,10 @@
 #include <limits>
 #include <stdexcept>
 
+#if defined(__x86_64__) || defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 namespace atlas {
 namespace {
 
@@ -22,6 +26,9 @@ constexpr std::size_t kMaxCandidates = std::size_t{1} << 16;
 constexpr std::int64_t kBracketMinPairs = std::int64_t{1} << 14;
 constexpr std::int64_t kMinSampledPairs = std::int64_t{1} << 12;
 constexpr std::int64_t kMaxSampledPairs = std::int64_t{1} << 16;
+// The pairs inside the bracket are split into this many buckets by value
+// before the selection (SelectFromBracket).
+constexpr int kBuckets = 1 << 12;
 
 // Steele, Lea & Flood's SplitMix64 (OOPSLA 2014): a fixed sequence of pairs to sample.
 struct SplitMix64 {
@@ -102,24 +109,154 @@ void CountRuns(const std::uint64_t* row, int words, int band, std::int64_t* blac
   }
 }
 
-// Sets bit j of `row` for every j in [begin, n) with recurrent(j), one word
-// at a time (j increasing, so side effects of `recurrent` keep that order);
-// returns how many bits it set.
-template <typename Recurrent>
-std::int64_t SetRowBits(std::uint64_t* row, int begin, int n, Recurrent&& recurrent) {
-  std::int64_t set = 0;
-  for (int j = begin; j < n;) {
-    const int word = j / kWordBits;
-    const int end = std::min(n, (word + 1) * kWordBits);
-    std::uint64_t bits = 0;
-    for (; j < end; ++j) bits |= static_cast<std::uint64_t>(recurrent(j)) << (j % kWordBits);
-    row[word] |= bits;
-    set += std::popcount(bits);
+// The squared distances from point i to the 64 points of word `word`
+// (columns 64·word … 64·word + 63), each the sum over the coordinates in
+// order of (x_j − x_i)²: the same operations in the same order in every pass,
+// every instruction set and the scalar RecomputeSquaredDistance, so the
+// selected ε² is bitwise the value every pair is compared against. No fused
+// multiply-add (the build compiles with -ffp-contract=off). The padding
+// columns after n hold NaN, so their distances compare false.
+inline void WordSquaredDistances(const double* coordinates, std::size_t stride, int dim, int i,
+                                 int word, double* out) {
+  const std::size_t first = static_cast<std::size_t>(word) * kWordBits;
+  const double* x = coordinates + first;
+  const double xi = coordinates[i];
+  for (int k = 0; k < kWordBits; ++k) {
+    const double t = x[k] - xi;
+    out[k] = t * t;
   }
-  return set;
+  for (int c = 1; c < dim; ++c) {
+    const double* xc = coordinates + c * stride + first;
+    const double xci = coordinates[c * stride + i];
+    for (int k = 0; k < kWordBits; ++k) {
+      const double t = xc[k] - xci;
+      out[k] += t * t;
+    }
+  }
+}
+
+double RecomputeSquaredDistance(const double* coordinates, std::size_t stride, int dim, int i,
+                                int j) {
+  double t = coordinates[j] - coordinates[i];
+  double d = t * t;
+  for (int c = 1; c < dim; ++c) {
+    t = coordinates[c * stride + j] - coordinates[c * stride + i];
+    d += t * t;
+  }
+  return d;
+}
+
+// Rows classified together by one call of ClassifyRows.
+constexpr int kRowBlock = 8;
+
+// One instance of core/rqa_row_kernel.inc per instruction set, each in its
+// own namespace (internal linkage: nothing compiled for a wider set can be
+// linked in place of the baseline).
+namespace baseline {
+#if defined(__SSE2__)
+using Vector = __m128d;
+constexpr int kLanes = 2;
+inline Vector Load(const double* p) { return _mm_loadu_pd(p); }
+inline Vector Broadcast(double x) { return _mm_set1_pd(x); }
+inline Vector Sub(Vector a, Vector b) { return _mm_sub_pd(a, b); }
+inline Vector Mul(Vector a, Vector b) { return _mm_mul_pd(a, b); }
+inline Vector Add(Vector a, Vector b) { return _mm_add_pd(a, b); }
+inline unsigned LessMask(Vector a, Vector b) { return _mm_movemask_pd(_mm_cmplt_pd(a, b)); }
+inline unsigned LessEqualMask(Vector a, Vector b) { return _mm_movemask_pd(_mm_cmple_pd(a, b)); }
+#else
+using Vector = double;
+constexpr int kLanes = 1;
+inline Vector Load(const double* p) { return *p; }
+inline Vector Broadcast(double x) { return x; }
+inline Vector Sub(Vector a, Vector b) { return a - b; }
+inline Vector Mul(Vector a, Vector b) { return a * b; }
+inline Vector Add(Vector a, Vector b) { return a + b; }
+inline unsigned LessMask(Vector a, Vector b) { return a < b; }
+inline unsigned LessEqualMask(Vector a, Vector b) { return a <= b; }
+#endif
+#include "core/rqa_row_kernel.inc"
+}  // namespace baseline
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ATLAS_RQA_X86_LEVELS 1
+#pragma GCC push_options
+#pragma GCC target("avx2,popcnt")
+namespace avx2 {
+using Vector = __m256d;
+constexpr int kLanes = 4;
+inline Vector Load(const double* p) { return _mm256_loadu_pd(p); }
+inline Vector Broadcast(double x) { return _mm256_set1_pd(x); }
+inline Vector Sub(Vector a, Vector b) { return _mm256_sub_pd(a, b); }
+inline Vector Mul(Vector a, Vector b) { return _mm256_mul_pd(a, b); }
+inline Vector Add(Vector a, Vector b) { return _mm256_add_pd(a, b); }
+inline unsigned LessMask(Vector a, Vector b) {
+  return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LT_OQ));
+}
+inline unsigned LessEqualMask(Vector a, Vector b) {
+  return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ));
+}
+#include "core/rqa_row_kernel.inc"
+}  // namespace avx2
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f,popcnt")
+namespace avx512 {
+using Vector = __m512d;
+constexpr int kLanes = 8;
+inline Vector Load(const double* p) { return _mm512_loadu_pd(p); }
+inline Vector Broadcast(double x) { return _mm512_set1_pd(x); }
+inline Vector Sub(Vector a, Vector b) { return _mm512_sub_pd(a, b); }
+inline Vector Mul(Vector a, Vector b) { return _mm512_mul_pd(a, b); }
+inline Vector Add(Vector a, Vector b) { return _mm512_add_pd(a, b); }
+inline unsigned LessMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+inline unsigned LessEqualMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+#include "core/rqa_row_kernel.inc"
+}  // namespace avx512
+#pragma GCC pop_options
+#endif
+
+using ClassifyRowsFunction = void (*)(const double*, std::size_t, int, int, int, int, int,
+                                      double, double, std::uint64_t* const*,
+                                      std::uint64_t* const*, std::int64_t*);
+
+// The row classifier of a level, or null where this CPU or build lacks it.
+ClassifyRowsFunction ClassifierOf(RqaKernelLevel level) {
+  switch (level) {
+    case RqaKernelLevel::kBaseline:
+      return baseline::ClassifyRows;
+#ifdef ATLAS_RQA_X86_LEVELS
+    case RqaKernelLevel::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") ? avx2::ClassifyRows
+                                                                                : nullptr;
+    case RqaKernelLevel::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt")
+                 ? avx512::ClassifyRows
+                 : nullptr;
+#endif
+    default:
+      return nullptr;
+  }
 }
 
 }  // namespace
+
+bool RqaKernelLevelAvailable(RqaKernelLevel level) { return ClassifierOf(level) != nullptr; }
+
+RqaKernelLevel BestRqaKernelLevel() {
+  for (RqaKernelLevel level : {RqaKernelLevel::kAvx512, RqaKernelLevel::kAvx2}) {
+    if (RqaKernelLevelAvailable(level)) return level;
+  }
+  return RqaKernelLevel::kBaseline;
+}
+
+RqaAnalyzer::RqaAnalyzer() : RqaAnalyzer(BestRqaKernelLevel()) {}
+
+RqaAnalyzer::RqaAnalyzer(RqaKernelLevel level) : level_(level), classify_(ClassifierOf(level)) {
+  if (classify_ == nullptr) {
+    throw std::invalid_argument("rqa: this CPU cannot run the requested kernel level");
+  }
+}
 
 bool RqaOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& message) {
@@ -294,29 +431,49 @@ void RqaAnalyzer::LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   if (dim_ < 1 || n_ < 2)
     throw std::invalid_argument("rqa: need at least 2 points of dimension ≥ 1");
   if (!points.allFinite()) throw std::invalid_argument("rqa: the points must be finite");
-  coordinates_.resize(static_cast<std::size_t>(dim_) * n_);
+  // Each coordinate padded to whole words with NaN: a padding column's
+  // distance is NaN and compares false with every bound.
+  stride_ = static_cast<std::size_t>(WordsFor(n_)) * kWordBits;
+  coordinates_.assign(static_cast<std::size_t>(dim_) * stride_,
+                      std::numeric_limits<double>::quiet_NaN());
   for (int c = 0; c < dim_; ++c) {
-    for (int j = 0; j < n_; ++j) coordinates_[static_cast<std::size_t>(c) * n_ + j] = points(c, j);
+    for (int j = 0; j < n_; ++j) coordinates_[c * stride_ + j] = points(c, j);
   }
-  distances_.resize(n_);
+  below_.resize(static_cast<std::size_t>(kRowBlock) * WordsFor(n_));
+  not_above_.resize(static_cast<std::size_t>(kRowBlock) * WordsFor(n_));
 }
 
-void RqaAnalyzer::SquaredDistancesFrom(int i, int begin) {
-  double* d = distances_.data();
-  // The same operations in the same order in every pass, so that the selected
-  // ε² is bit-identical to the value compared against when building R.
-  const double* x = coordinates_.data();
-  const double xi = x[i];
-  for (int j = begin; j < n_; ++j) {
-    const double t = x[j] - xi;
-    d[j] = t * t;
+int RqaAnalyzer::ClassifyBlock(int i0, int rows, int w, double low, double high,
+                               std::uint64_t* const* below, std::uint64_t* const* not_above,
+                               std::int64_t* below_counts) {
+  const int first_word = (i0 + w) / kWordBits;
+  classify_(coordinates_.data(), stride_, dim_, i0, rows, first_word, WordsFor(n_), low, high,
+            below, not_above, below_counts);
+  // Each row's columns before its i + w are not admissible: cleared.
+  for (int r = 0; r < rows; ++r) {
+    const int begin = i0 + r + w;
+    for (int word = first_word; word <= begin / kWordBits; ++word) {
+      const int columns = std::min(begin - word * kWordBits, kWordBits);  // cleared in this word
+      const std::uint64_t cleared = columns == kWordBits ? ~0ull : (1ull << columns) - 1;
+      below_counts[r] -= std::popcount(below[r][word] & cleared);
+      below[r][word] &= ~cleared;
+      not_above[r][word] &= ~cleared;
+    }
   }
-  for (int c = 1; c < dim_; ++c) {
-    const double* xc = coordinates_.data() + static_cast<std::size_t>(c) * n_;
-    const double xci = xc[i];
-    for (int j = begin; j < n_; ++j) {
-      const double t = xc[j] - xci;
-      d[j] += t * t;
+  return first_word;
+}
+
+double RqaAnalyzer::SquaredDistance(int i, int j) const {
+  return RecomputeSquaredDistance(coordinates_.data(), stride_, dim_, i, j);
+}
+
+template <typename Visit>
+void RqaAnalyzer::ForEachInside(int i, int first_word, const std::uint64_t* below,
+                                const std::uint64_t* not_above, Visit&& visit) const {
+  for (int w = first_word; w < WordsFor(n_); ++w) {
+    for (std::uint64_t in = not_above[w] & ~below[w]; in != 0; in &= in - 1) {
+      const int j = w * kWordBits + std::countr_zero(in);
+      visit(j, SquaredDistance(i, j));
     }
   }
 }
@@ -324,7 +481,7 @@ void RqaAnalyzer::SquaredDistancesFrom(int i, int begin) {
 double RqaAnalyzer::RecurrenceRateThreshold(const Eigen::Ref<const Eigen::MatrixXd>& points,
                                             double rate, int theiler_window) {
   LoadPoints(points);
-  return std::sqrt(SquaredThresholdForRate(rate, theiler_window));
+  return std::sqrt(SquaredThresholdForRate(rate, theiler_window, true));
 }
 
 std::int64_t RqaAnalyzer::TargetRank(double rate, int w, std::int64_t* m) const {
@@ -350,11 +507,7 @@ bool RqaAnalyzer::SampledBracket(int w, std::int64_t m, std::int64_t rank, doubl
       i = index();
       j = index();
     } while (std::abs(i - j) < w);
-    d = 0;
-    for (int c = 0; c < dim_; ++c) {
-      const double* x = coordinates_.data() + static_cast<std::size_t>(c) * n_;
-      d += (x[j] - x[i]) * (x[j] - x[i]);
-    }
+    d = SquaredDistance(std::min(i, j), std::max(i, j));
   }
   // The sample's count below the true quantile is binomial(S, q): ±6σ (plus
   // one for rounding) misses with probability ~1e-9, and a miss only costs
@@ -382,30 +535,35 @@ std::size_t RqaAnalyzer::BracketCap(std::int64_t m) {
   return std::max<std::size_t>(kMaxCandidates, static_cast<std::size_t>(m / 64));
 }
 
-double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
+double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window, bool try_bracket) {
   const int w = std::max(theiler_window, 1);
   std::int64_t m = 0;
   std::int64_t rank = TargetRank(rate, w, &m);
 
   double low = 0, high = 0;
-  if (SampledBracket(w, m, rank, &low, &high)) {
+  if (try_bracket && SampledBracket(w, m, rank, &low, &high)) {
     // One pass: count the distances below the bracket, keep those inside.
     const std::size_t cap = BracketCap(m);
     candidates_.clear();
     std::int64_t below = 0;
-    bool crowded = false;
-    for (int i = 0; i + w < n_ && !crowded; ++i) {
-      SquaredDistancesFrom(i, i + w);
-      for (int j = i + w; j < n_; ++j) {
-        const double d = distances_[j];
-        if (d < low) {
-          ++below;
-        } else if (d <= high) {
-          candidates_.push_back(d);
-        }
+    for (int i0 = 0; i0 + w < n_ && candidates_.size() <= cap; i0 += kRowBlock) {
+      const int rows = std::min(kRowBlock, n_ - w - i0);
+      std::uint64_t* below_rows[kRowBlock];
+      std::uint64_t* not_above_rows[kRowBlock];
+      for (int r = 0; r < rows; ++r) {
+        below_rows[r] = below_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
+        not_above_rows[r] = not_above_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
       }
-      crowded = candidates_.size() > cap;  // ties crowd the bracket: take the radix route
+      std::int64_t counts[kRowBlock];
+      const int first_word = ClassifyBlock(i0, rows, w, low, high, below_rows, not_above_rows, counts);
+      for (int r = 0; r < rows; ++r) {
+        below += counts[r];
+        ForEachInside(i0 + r, first_word, below_rows[r], not_above_rows[r],
+                      [&](int, double d) { candidates_.push_back(d); });
+      }
     }
+    // Ties crowd the bracket (more than `cap` inside): the radix route.
+    const bool crowded = candidates_.size() > cap;
     const auto inside = static_cast<std::int64_t>(candidates_.size());
     if (!crowded && rank >= below && rank < below + inside) {
       std::nth_element(candidates_.begin(), candidates_.begin() + (rank - below),
@@ -421,10 +579,16 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   int known = 0;
   std::int64_t count = m;
   auto matches = [&](std::uint64_t bits) { return known == 0 || (bits >> (64 - known)) == prefix; };
+  alignas(64) double row[kWordBits];
   auto for_each_distance = [&](auto&& visit) {
     for (int i = 0; i + w < n_; ++i) {
-      SquaredDistancesFrom(i, i + w);
-      for (int j = i + w; j < n_; ++j) visit(distances_[j]);
+      for (int j = i + w; j < n_;) {
+        const int word = j / kWordBits;
+        WordSquaredDistances(coordinates_.data(), stride_, dim_, i, word, row);
+        for (const int end = std::min(n_, (word + 1) * kWordBits); j < end; ++j) {
+          visit(row[j % kWordBits]);
+        }
+      }
     }
   };
   histogram_.resize(std::size_t{1} << kRadixBits);
@@ -455,6 +619,33 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window) {
   return std::bit_cast<double>(prefix);
 }
 
+double RqaAnalyzer::SelectFromBracket(double low, double high, std::int64_t rank) {
+  // The candidates into kBuckets equal parts of [low, high] by a map that
+  // never decreases with d (each step rounds monotonically), so the bucket
+  // where the counts pass `rank` holds the answer, and only it is selected.
+  const double scale = kBuckets / (high - low);
+  if (!(std::isfinite(scale) && scale > 0)) {  // an open or empty bracket: select directly
+    selection_ = candidates_;
+    std::nth_element(selection_.begin(), selection_.begin() + rank, selection_.end());
+    return selection_[rank];
+  }
+  auto bucket = [&](double d) {
+    return std::min(static_cast<int>((d - low) * scale), kBuckets - 1);  // d ≥ low: ≥ 0
+  };
+  histogram_.assign(kBuckets, 0);
+  for (double d : candidates_) ++histogram_[bucket(d)];
+  int target = 0;
+  while (rank >= static_cast<std::int64_t>(histogram_[target])) {
+    rank -= static_cast<std::int64_t>(histogram_[target++]);
+  }
+  selection_.clear();
+  for (double d : candidates_) {
+    if (bucket(d) == target) selection_.push_back(d);
+  }
+  std::nth_element(selection_.begin(), selection_.begin() + rank, selection_.end());
+  return selection_[rank];
+}
+
 bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
                                     double* epsilon2) {
   const int w = std::max(theiler_window, 1);
@@ -469,24 +660,31 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
   bracket_pairs_.clear();
   matrix->Resize(n_);
   std::int64_t below = 0;
-  const double* d = distances_.data();
-  for (int i = 0; i + w < n_; ++i) {
-    SquaredDistancesFrom(i, i + w);
-    below += SetRowBits(matrix->Row(i), i + w, n_, [&](int j) {
-      if (d[j] >= low && d[j] <= high) {
-        candidates_.push_back(d[j]);
+  for (int i0 = 0; i0 + w < n_; i0 += kRowBlock) {
+    const int rows = std::min(kRowBlock, n_ - w - i0);
+    // The pairs below the bracket go straight into the rows.
+    std::uint64_t* below_rows[kRowBlock];
+    std::uint64_t* not_above_rows[kRowBlock];
+    for (int r = 0; r < rows; ++r) {
+      below_rows[r] = matrix->Row(i0 + r);
+      not_above_rows[r] = not_above_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
+    }
+    std::int64_t counts[kRowBlock];
+    const int first_word = ClassifyBlock(i0, rows, w, low, high, below_rows, not_above_rows, counts);
+    for (int r = 0; r < rows; ++r) {
+      const int i = i0 + r;
+      below += counts[r];
+      ForEachInside(i, first_word, below_rows[r], not_above_rows[r], [&](int j, double d) {
+        candidates_.push_back(d);
         bracket_pairs_.push_back((static_cast<std::uint64_t>(i) << 32) |
                                  static_cast<std::uint32_t>(j));
-      }
-      return d[j] < low;
-    });
+      });
+    }
     if (candidates_.size() > cap) return false;
   }
   const auto inside = static_cast<std::int64_t>(candidates_.size());
   if (rank < below || rank >= below + inside) return false;
-  selection_ = candidates_;
-  std::nth_element(selection_.begin(), selection_.begin() + (rank - below), selection_.end());
-  *epsilon2 = selection_[rank - below];
+  *epsilon2 = SelectFromBracket(low, high, rank - below);
   for (std::size_t p = 0; p < bracket_pairs_.size(); ++p) {
     if (candidates_[p] <= *epsilon2) {
       const int i = static_cast<int>(bracket_pairs_[p] >> 32);
@@ -508,10 +706,16 @@ void RqaAnalyzer::BuildMatrixFromSquared(double epsilon2, int theiler_window,
                                          RecurrenceMatrix* matrix) {
   const int w = std::max(theiler_window, 1);
   matrix->Resize(n_);
-  const double* d = distances_.data();
-  for (int i = 0; i + w < n_; ++i) {
-    SquaredDistancesFrom(i, i + w);
-    SetRowBits(matrix->Row(i), i + w, n_, [&](int j) { return d[j] <= epsilon2; });
+  for (int i0 = 0; i0 + w < n_; i0 += kRowBlock) {
+    const int rows = std::min(kRowBlock, n_ - w - i0);
+    std::uint64_t* below_rows[kRowBlock];
+    std::uint64_t* matrix_rows[kRowBlock];
+    for (int r = 0; r < rows; ++r) {
+      below_rows[r] = below_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
+      matrix_rows[r] = matrix->Row(i0 + r);
+    }
+    std::int64_t counts[kRowBlock];
+    ClassifyBlock(i0, rows, w, epsilon2, epsilon2, below_rows, matrix_rows, counts);
   }
   matrix->SymmetrizeFromUpper();
 }
@@ -526,7 +730,8 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
   double epsilon2 = options.epsilon * options.epsilon;
   if (options.threshold == RqaOptions::Threshold::kRecurrenceRate) {
     if (!BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_, &epsilon2)) {
-      epsilon2 = SquaredThresholdForRate(options.recurrence_rate, options.theiler_window);
+      // The same bracket would miss again: straight to the radix selection.
+      epsilon2 = SquaredThresholdForRate(options.recurrence_rate, options.theiler_window, false);
       BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
     }
   } else {

@@ -29,13 +29,22 @@
 //
 // The threshold is either a fixed ε or the ε that gives a target recurrence
 // rate: the ⌈rate · M⌉-th smallest of the M admissible pairwise distances,
-// exactly, without storing the M distances: from M/32 (at most 2¹⁶) sampled
-// pairs a bracket that holds the quantile with probability 1 − 1e-9, then
-// the one pass that builds the matrix sets the pairs below the bracket and
-// keeps the ~1 % inside (distance and index) for std::nth_element, which
-// fixes ε and their bits. Should the bracket miss or be crowded by ties, a
-// radix selection over the distances' bit patterns, 16 bits per pass
-// (memory O(n + 2¹⁶)), then a separate build.
+// exactly — bitwise the value a full sort of the M distances puts there —
+// without storing or sorting them: from M/32 (at most 2¹⁶) sampled pairs a
+// bracket that holds the quantile with probability 1 − 1e-9, then the one
+// pass that builds the matrix sets the pairs below the bracket and keeps the
+// ~1 % inside (distance and index) for std::nth_element, which fixes ε and
+// their bits. Should the bracket miss or be crowded by ties, a radix
+// selection over the distances' bit patterns, 16 bits per pass (memory
+// O(n + 2¹⁶)), then a separate build.
+//
+// The pass works a 64-bit word of the matrix at a time: the 64 squared
+// distances of a row's word are summed coordinate by coordinate in
+// vectorised loops (AVX-512, AVX2 or baseline x86-64, picked at run time,
+// the same bits on each: RqaKernelLevel), compared with the bracket's two
+// bounds, and the comparisons packed into two words; only the ~1 % of pairs
+// inside the bracket are visited one by one (their distance recomputed, to
+// the bit, by the same sums).
 //
 // The matrix is a bit matrix, one bit per pair (n²/8 bytes, rows padded to
 // 64-bit words), and the three histograms are counted in one pass over its rows
@@ -160,10 +169,23 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
 RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical,
                       int min_white);
 
+// The instruction sets the pairwise-distance kernel of RqaAnalyzer is
+// compiled for. The best one the CPU has is used; each gives the same bits
+// (the same sums in the same order, no fused multiply-add, then exact
+// comparisons), which the tests check by forcing every level present.
+enum class RqaKernelLevel { kBaseline, kAvx2, kAvx512 };
+bool RqaKernelLevelAvailable(RqaKernelLevel level);
+RqaKernelLevel BestRqaKernelLevel();
+
 // Builds matrices and selects thresholds with buffers kept between calls, so
 // that a sweep thread allocates once. Not thread-safe: one per thread.
 class RqaAnalyzer {
  public:
+  RqaAnalyzer();  // BestRqaKernelLevel()
+  // Throws std::invalid_argument if this CPU lacks `level`.
+  explicit RqaAnalyzer(RqaKernelLevel level);
+  RqaKernelLevel kernel_level() const { return level_; }
+
   // points: d × n, one column per sample (d ≥ 1, n ≥ 2). `options` must be
   // valid; sample_interval and max_samples are not used here.
   RqaResult Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points, const RqaOptions& options);
@@ -182,27 +204,47 @@ class RqaAnalyzer {
   const RecurrenceLines& lines() const { return lines_; }
 
  private:
-  // Copies the points into coordinate-major storage (each coordinate contiguous).
+  // Copies the points into coordinate-major storage, each coordinate
+  // contiguous and padded to whole words with NaN.
   void LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points);
-  // distances_[j] = ‖x_i − x_j‖² for j in [begin, n).
-  void SquaredDistancesFrom(int i, int begin);
+  // Rows i0 … i0 + rows − 1 (rows ≤ 8) against two bounds of ε²: bit j of
+  // below[r] is d_ij² < low, of not_above[r] d_ij² ≤ high, i = i0 + r, for
+  // the admissible columns j ≥ i + w, zero before, in the words from the one
+  // returned to the row's end; below_counts[r] counts the bits of below[r].
+  int ClassifyBlock(int i0, int rows, int w, double low, double high,
+                    std::uint64_t* const* below, std::uint64_t* const* not_above,
+                    std::int64_t* below_counts);
+  // d_ij², bitwise the value ClassifyBlock compares.
+  double SquaredDistance(int i, int j) const;
+  // visit(j, d_ij²) for the pairs of a classified row with low ≤ d² ≤ high.
+  template <typename Visit>
+  void ForEachInside(int i, int first_word, const std::uint64_t* below,
+                     const std::uint64_t* not_above, Visit&& visit) const;
   // On the loaded points: the 0-based rank of the target ε² among the m
-  // admissible pairs, ε² itself, and R from ε².
+  // admissible pairs, ε² itself (from the sampled bracket first, when
+  // try_bracket), and R from ε².
   std::int64_t TargetRank(double rate, int w, std::int64_t* m) const;
-  double SquaredThresholdForRate(double rate, int theiler_window);
+  double SquaredThresholdForRate(double rate, int theiler_window, bool try_bracket);
   void BuildMatrixFromSquared(double epsilon2, int theiler_window, RecurrenceMatrix* matrix);
   // A bracket [low, high] of ε² from sampled pairs (false if m is small).
   bool SampledBracket(int w, std::int64_t m, std::int64_t rank, double* low, double* high);
   static std::size_t BracketCap(std::int64_t m);
+  // The rank-th smallest (0-based) of candidates_, all in [low, high].
+  double SelectFromBracket(double low, double high, std::int64_t rank);
   // R at a target rate in one pass: bits below the bracket set at once, the
   // pairs inside kept until ε² is selected. False if the bracket missed.
   bool BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
                          double* epsilon2);
 
+  RqaKernelLevel level_;
+  // The row classifier compiled for level_ (core/rqa_row_kernel.inc).
+  void (*classify_)(const double*, std::size_t, int, int, int, int, int, double, double,
+                    std::uint64_t* const*, std::uint64_t* const*, std::int64_t*);
   int n_ = 0;
   int dim_ = 0;
-  std::vector<double> coordinates_;  // dim_ × n_, coordinate-major
-  std::vector<double> distances_;    // one row of squared distances
+  std::size_t stride_ = 0;           // n_ rounded up to whole words
+  std::vector<double> coordinates_;  // dim_ × stride_, coordinate-major
+  std::vector<std::uint64_t> below_, not_above_;  // a block of rows' comparisons
   std::vector<std::uint64_t> histogram_;
   std::vector<double> candidates_;
   std::vector<double> selection_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -264,6 +265,16 @@ TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
   }
 }
 
+// The kernel levels this CPU runs (the baseline at least).
+std::vector<RqaKernelLevel> AvailableLevels() {
+  std::vector<RqaKernelLevel> levels;
+  for (RqaKernelLevel level :
+       {RqaKernelLevel::kBaseline, RqaKernelLevel::kAvx2, RqaKernelLevel::kAvx512}) {
+    if (RqaKernelLevelAvailable(level)) levels.push_back(level);
+  }
+  return levels;
+}
+
 // ‖x_i − x_j‖² summed over the coordinates in order, as the analyzer does,
 // so that the k-th smallest is bitwise the analyzer's ε².
 double OrderedSquaredDistance(const Eigen::MatrixXd& points, int i, int j) {
@@ -276,7 +287,9 @@ double OrderedSquaredDistance(const Eigen::MatrixXd& points, int i, int j) {
 }
 
 // Every admissible pair of the target-rate matrix is R_ij = [d_ij² ≤ ε²] with
-// ε² the sorted k-th smallest, nothing inside the window.
+// ε² the k-th smallest of a full sort of every admissible d_ij², bitwise
+// (ε = √ε², correctly rounded, so equal ε² give equal ε), nothing inside the
+// window; on the kernel of every instruction set this CPU has.
 void ExpectMatrixAtSortedQuantile(const Eigen::MatrixXd& points, double rate, int w) {
   const int n = static_cast<int>(points.cols());
   std::vector<double> d;
@@ -284,22 +297,25 @@ void ExpectMatrixAtSortedQuantile(const Eigen::MatrixXd& points, double rate, in
     for (int j = i + w; j < n; ++j) d.push_back(OrderedSquaredDistance(points, i, j));
   }
   std::sort(d.begin(), d.end());
-  const double e2 =
-      d[static_cast<std::size_t>(std::ceil(rate * static_cast<double>(d.size()))) - 1];
+  const auto k = static_cast<std::size_t>(std::ceil(rate * static_cast<double>(d.size())));
+  const double e2 = d[std::max<std::size_t>(k, 1) - 1];
   RqaOptions options;
   options.recurrence_rate = rate;
   options.theiler_window = w;
-  RqaAnalyzer analyzer;
-  const RqaResult r = analyzer.Analyze(points, options);
-  EXPECT_EQ(r.epsilon, std::sqrt(e2));
-  int mismatches = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const bool expected = std::abs(i - j) >= w && OrderedSquaredDistance(points, i, j) <= e2;
-      mismatches += analyzer.matrix().Get(i, j) != expected;
+  for (RqaKernelLevel level : AvailableLevels()) {
+    RqaAnalyzer analyzer(level);
+    const RqaResult r = analyzer.Analyze(points, options);
+    EXPECT_EQ(r.epsilon, std::sqrt(e2)) << "level " << static_cast<int>(level);
+    EXPECT_EQ(analyzer.RecurrenceRateThreshold(points, rate, w), std::sqrt(e2));
+    int mismatches = 0;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const bool expected = std::abs(i - j) >= w && OrderedSquaredDistance(points, i, j) <= e2;
+        mismatches += analyzer.matrix().Get(i, j) != expected;
+      }
     }
+    EXPECT_EQ(mismatches, 0) << "level " << static_cast<int>(level);
   }
-  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(Rqa, TargetRateMatrixIsTheSortedQuantileThreshold) {
@@ -310,6 +326,71 @@ TEST(Rqa, TargetRateMatrixIsTheSortedQuantileThreshold) {
   Eigen::MatrixXd lattice(3, 600);
   for (int j = 0; j < 600; ++j) lattice.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
   ExpectMatrixAtSortedQuantile(lattice, 0.05, 1);
+}
+
+TEST(Rqa, TargetRateThresholdIsTheFullSortOnRandomPoints) {
+  // n = 100 (4 500 to 4 950 pairs, below the bracket's 2¹⁴: radix selection
+  // alone), 333 and 1000 (not multiples of 64: partial last words; through the
+  // sampled bracket); the windows of the old and the new default; the rates
+  // 1/M (k = 1, the smallest distance), 5 %, 50 % and 1 (the largest).
+  for (int n : {100, 333, 1000}) {
+    const Eigen::MatrixXd points = RandomPoints(6, n, 40 + n);
+    for (int w : {1, 5}) {
+      for (double rate : {1e-9, 0.05, 0.5, 1.0}) {
+        SCOPED_TRACE(testing::Message() << "n = " << n << ", w = " << w << ", rate = " << rate);
+        ExpectMatrixAtSortedQuantile(points, rate, w);
+      }
+    }
+  }
+}
+
+TEST(Rqa, TargetRateThresholdIsTheFullSortWithTies) {
+  const int n = 700;  // 244 650 pairs at w = 1: the bracket is tried first
+  // Every point the same: all distances 0, so ε = 0 and every admissible pair recurs.
+  ExpectMatrixAtSortedQuantile(Eigen::MatrixXd::Constant(6, n, 0.25), 0.05, 1);
+  // Two clusters of coincident points: the distances are 0 and 3 only, and
+  // the 5 % quantile (below the half of the pairs within a cluster) is 0.
+  Eigen::MatrixXd clusters(3, n);
+  for (int j = 0; j < n; ++j) clusters.col(j).setConstant(j % 2);
+  ExpectMatrixAtSortedQuantile(clusters, 0.05, 1);
+  ExpectMatrixAtSortedQuantile(clusters, 0.7, 1);  // above the ~50 % zeros: ε² = 3
+  // Each random point three times in a row: a third of the pairs near the
+  // window are exact zeros, the rest continuous — ties at 0, none above.
+  const Eigen::MatrixXd random = RandomPoints(6, n / 3 + 1, 9);
+  Eigen::MatrixXd repeated(6, n);
+  for (int j = 0; j < n; ++j) repeated.col(j) = random.col(j / 3);
+  for (double rate : {1e-4, 0.05}) ExpectMatrixAtSortedQuantile(repeated, rate, 1);
+}
+
+// Every kernel level builds the same fixed-ε matrix, word for word, and the
+// same RQA, as the baseline one.
+TEST(Rqa, EveryKernelLevelGivesTheSameBits) {
+  const Eigen::MatrixXd points = RandomPoints(6, 1000, 77);
+  RqaAnalyzer baseline(RqaKernelLevel::kBaseline);
+  RecurrenceMatrix expected;
+  baseline.BuildMatrix(points, 0.5, 3, &expected);
+  const RqaResult expected_rqa = baseline.Analyze(points, RqaOptions());
+  for (RqaKernelLevel level : AvailableLevels()) {
+    RqaAnalyzer analyzer(level);
+    EXPECT_EQ(analyzer.kernel_level(), level);
+    RecurrenceMatrix matrix;
+    analyzer.BuildMatrix(points, 0.5, 3, &matrix);
+    ASSERT_EQ(matrix.bytes(), expected.bytes());
+    EXPECT_EQ(std::memcmp(matrix.Row(0), expected.Row(0), matrix.bytes()), 0)
+        << "level " << static_cast<int>(level);
+    const RqaResult r = analyzer.Analyze(points, RqaOptions());
+    EXPECT_EQ(r.epsilon, expected_rqa.epsilon);
+    EXPECT_EQ(analyzer.lines().diagonal, baseline.lines().diagonal);
+    EXPECT_EQ(analyzer.lines().vertical, baseline.lines().vertical);
+    EXPECT_EQ(analyzer.lines().white, baseline.lines().white);
+  }
+  // The baseline is always there, and a level the CPU lacks is refused.
+  EXPECT_TRUE(RqaKernelLevelAvailable(RqaKernelLevel::kBaseline));
+  for (RqaKernelLevel level : {RqaKernelLevel::kAvx2, RqaKernelLevel::kAvx512}) {
+    if (!RqaKernelLevelAvailable(level)) {
+      EXPECT_THROW(RqaAnalyzer{level}, std::invalid_argument);
+    }
+  }
 }
 
 TEST(Rqa, TargetRateIsMetWithoutTies) {
