@@ -81,6 +81,13 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
   options.rqa.min_vertical = config.rqa_min_vertical;
   options.rqa.min_white = config.rqa_min_white;
   options.rqa.sample_interval = config.rqa_sample_interval;
+  if (config.gali_layer) {
+    // Its own k tangent vectors: the fixed-step orbit and the other
+    // indicators are the same bits with the layer on or off.
+    options.indicators.Add(Indicator::kGali);
+    options.gali.k = config.gali_k;
+    options.gali.threshold = config.gali_threshold;
+  }
   return options;
 }
 
@@ -214,6 +221,10 @@ void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, C
     cell->SetSample(Col("sample_rqa_det"), sample, report.rqa.det);
     cell->SetSample(Col("sample_rqa_lam"), sample, report.rqa.lam);
     cell->SetSample(Col("sample_rqa_rte"), sample, report.rqa.rte);
+    if (c.gali_layer) {
+      cell->SetSample(Col("sample_gali"), sample, report.gali.gali);
+      cell->SetSample(Col("sample_gali_alignment_time"), sample, report.gali.alignment_time);
+    }
   }
 }
 
@@ -280,6 +291,20 @@ void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
   cell->Set(Col("energy_drift_max"), worst_drift);
   if (!config.indicator_layer) return;
   cell->Set(Col("chaotic_fraction"), static_cast<double>(chaotic) / ok);
+  if (config.gali_layer) {
+    // Aligned: GALI_k fell below indicators.gali_threshold by T, i.e. its
+    // alignment time is before the end of the orbit.
+    int aligned = 0;
+    double time_sum = 0.0;
+    for (int s = 0; s < cell->samples(); ++s) {
+      if (cell->GetSample(Col("sample_status"), s) != ok_code) continue;
+      const double t = cell->GetSample(Col("sample_gali_alignment_time"), s);
+      time_sum += t;
+      if (t < config.time) ++aligned;
+    }
+    cell->Set(Col("gali_aligned_fraction"), static_cast<double>(aligned) / ok);
+    cell->Set(Col("gali_alignment_time_mean"), time_sum / ok);
+  }
 
   std::vector<double> values;
   for (const Reduction& r : kReductions) {
@@ -306,6 +331,7 @@ std::string LayerState(const SweepConfig& config, const std::string& layer) {
   if (layer == "analytic") return config.analytic_layer ? "on" : "off";
   if (layer == "balance") return config.balance_layer ? "on" : "off";
   if (layer == "indicators") return config.indicator_layer ? "on" : "off";
+  if (layer == "gali") return config.gali_layer ? "on" : "off";
   return "unknown";
 }
 

@@ -269,12 +269,16 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(
       IntKey("indicators", "rqa_min_vertical", &SweepConfig::rqa_min_vertical, 1, 100000));
   schema.push_back(IntKey("indicators", "rqa_min_white", &SweepConfig::rqa_min_white, 1, 100000));
+  schema.push_back(IntKey("indicators", "gali_k", &SweepConfig::gali_k, 2, 4));
+  schema.push_back(
+      DoubleKey("indicators", "gali_threshold", &SweepConfig::gali_threshold, 0.0, true));
 
   schema.push_back(IntKey("balance", "starts", &SweepConfig::balance_starts, 0, 100000));
 
   schema.push_back(BoolKey("layers", "analytic", &SweepConfig::analytic_layer));
   schema.push_back(BoolKey("layers", "balance", &SweepConfig::balance_layer));
   schema.push_back(BoolKey("layers", "indicators", &SweepConfig::indicator_layer));
+  schema.push_back(BoolKey("layers", "gali", &SweepConfig::gali_layer));
 
   schema.push_back(IntKey("sweep", "tile", &SweepConfig::tile, 1, 4096));
   return schema;
@@ -300,6 +304,13 @@ std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
   }
   if (c.transient >= c.time) {
     return KeyProblem{"indicators.transient", "must be shorter than integration.time"};
+  }
+  if (c.gali_threshold >= 1.0) {
+    return KeyProblem{"indicators.gali_threshold", "must be < 1 (GALI_k lies in [0, 1])"};
+  }
+  if (c.gali_layer && !c.indicator_layer) {
+    return KeyProblem{"layers.gali",
+                      "needs layers.indicators = true (GALI rides on the indicators' orbit)"};
   }
   // The energy surface H = h must meet every panel: a sample needs
   // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ > 0 for some Γ, i.e. h > −|μ|.

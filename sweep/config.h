@@ -1,6 +1,7 @@
-// The sweep's configuration: a TOML file with the keys of SPEC §5 and the
-// few more the sweep needs, each documented in data/config.md beside the
-// default config data/default.toml (which is compiled into the binary).
+// The sweep's configuration: a TOML file with the keys of `atlas run`
+// (grid, ensemble, integration, indicators, balance, layers, sweep), each
+// documented in data/config.md beside the default config data/default.toml
+// (which is compiled into the binary).
 //
 // Every key has a default; a file sets any subset, `--set key=value`
 // overrides any key after the file. Unknown keys, wrong types and values out
@@ -65,6 +66,8 @@ struct SweepConfig {
   int rqa_min_diagonal = 100;         // l_min of det, in samples
   int rqa_min_vertical = 10;          // v_min of lam, in samples
   int rqa_min_white = 20;             // t_min of rte (recurrence times), in samples
+  int gali_k = 2;                     // GALI_k of the gali layer: k deviation vectors, 2..4
+  double gali_threshold = 1e-12;      // GALI_k below this counts as aligned (chaotic)
 
   // [balance]
   int balance_starts = 4;  // Ceres starts cross-checking the Staude count (0 = none)
@@ -73,6 +76,7 @@ struct SweepConfig {
   bool analytic_layer = true;
   bool balance_layer = true;
   bool indicator_layer = true;
+  bool gali_layer = false;  // GALI_k on the indicators' trajectory (needs indicator_layer)
 
   // [sweep]
   int tile = 4;  // a tile is tile × tile cells of one panel

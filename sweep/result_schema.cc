@@ -346,6 +346,8 @@ std::string_view LayerName(Layer layer) {
       return "ensemble";
     case Layer::kIndicators:
       return "indicators";
+    case Layer::kGali:
+      return "gali";
   }
   return "?";
 }

@@ -56,6 +56,7 @@ enum class Layer : std::uint8_t {
   kBalance,     // Staude rotations ([layers] balance)
   kEnsemble,    // the integration of the samples: always
   kIndicators,  // MLE, FLI, MEGNO, RQA ([layers] indicators)
+  kGali,        // GALI_k on the indicators' orbit ([layers] gali, off by default)
 };
 
 // A value of a category or a bit of a flag mask, with what it means.
@@ -234,6 +235,14 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism"),
     ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity"),
     ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy"),
+    {"gali_aligned_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
+     "fraction of samples aligned by GALI", "",
+     "Share of the ok samples whose GALI_k fell below indicators.gali_threshold before T "
+     "(sample_gali_alignment_time < T): GALI's chaotic fraction. Missing unless layers.gali."},
+    {"gali_alignment_time_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
+     "mean GALI alignment time", "",
+     "Mean of sample_gali_alignment_time" ATLAS_OK_SAMPLES ", per model time unit: short for "
+     "chaotic ensembles, T for regular ones."},
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
@@ -285,6 +294,17 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "window: times to return to the eps-ball), t_min = indicators.rqa_min_white (0 without "
      "such lines). Few distinct return times, a quasi-periodic orbit, give a low value; a "
      "broad spread, a chaotic one, a high value."},
+    {"sample_gali", ValueType::kFloat64, Extent::kSample, 1, Layer::kGali, "1",
+     "generalised alignment index GALI_k at T", "",
+     "GALI_k of Skokos, Bountis and Antonopoulos (Physica D 231, 2007), k = indicators.gali_k: "
+     "the volume spanned by k unit deviation vectors started orthonormal on the symplectic "
+     "leaf's tangent space and carried by the same tangent map, normalised every tau. On the "
+     "leaf (2 degrees of freedom) chaotic orbits give GALI_2 ~ t exp(-mle t), regular ones "
+     "GALI_2 ~ const, GALI_3 ~ t^-2, GALI_4 ~ t^-4. Near 1e-16 it is at round-off."},
+    {"sample_gali_alignment_time", ValueType::kFloat64, Extent::kSample, 1, Layer::kGali, "1",
+     "GALI alignment time", "",
+     "The first renormalisation time at which GALI_k < indicators.gali_threshold, or T if it "
+     "never fell below (ChaosTools' convention: the last time of its series)."},
     {"sample_energy_drift", ValueType::kFloat64, Extent::kSample, 1, Layer::kEnsemble, "1",
      "energy drift of the orbit", "",
      "max over the accepted steps of |H(t) - H(0)|, H = <I Omega, Omega>/2 - <mu, Gamma>: the "

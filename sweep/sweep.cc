@@ -116,7 +116,8 @@ nlohmann::json BuildInfo(const std::string& version, const World& world) {
 nlohmann::json LayersJson(const SweepConfig& config) {
   return {{"analytic", LayerState(config, "analytic")},
           {"balance", LayerState(config, "balance")},
-          {"indicators", LayerState(config, "indicators")}};
+          {"indicators", LayerState(config, "indicators")},
+          {"gali", LayerState(config, "gali")}};
 }
 
 // --- Assembly of the result from the tiles. -------------------------------
