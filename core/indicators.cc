@@ -131,6 +131,32 @@ bool IndicatorOptions::IsValid(std::string* error) const {
   return false;
 }
 
+IndicatorSeries IndicatorReport::Series() const {
+  IndicatorSeries s;
+  // The Lyapunov and GALI samples share their times (the same renormalisations).
+  const std::size_t n = std::max(history.size(), gali.history.size());
+  auto column = [&](bool computed, auto value) {
+    std::vector<double> out(n, kNaN);
+    if (computed) {
+      for (std::size_t k = 0; k < n; ++k) out[k] = value(k);
+    }
+    return out;
+  };
+  const bool lyapunov = history.size() == n && n > 0;
+  s.t = column(true, [&](std::size_t k) { return lyapunov ? history[k].t : gali.history[k].t; });
+  s.mle = column(lyapunov && computed.Has(Indicator::kMle),
+                 [&](std::size_t k) { return history[k].mle; });
+  s.fli = column(lyapunov && computed.Has(Indicator::kFli),
+                 [&](std::size_t k) { return history[k].fli; });
+  s.megno = column(lyapunov && computed.Has(Indicator::kMegno),
+                   [&](std::size_t k) { return history[k].mean_megno; });
+  s.megno_y = column(lyapunov && computed.Has(Indicator::kMegno),
+                     [&](std::size_t k) { return history[k].megno; });
+  s.gali = column(gali.history.size() == n && computed.Has(Indicator::kGali),
+                  [&](std::size_t k) { return gali.history[k].gali; });
+  return s;
+}
+
 IndicatorEngine::IndicatorEngine(const IndicatorOptions& options) : options_(options) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);

@@ -100,6 +100,22 @@ struct IndicatorOptions {
 
 inline constexpr int kStateDimension = 6;
 
+// The convergence of the indicators along one orbit: their values at every
+// renormalisation t_k = kτ < T and at T, each the value a run ending at t_k
+// would report (the last entry is the report's own, bit for bit). Columns of
+// indicators not computed are NaN; the MLE is NaN within the transient.
+// Recorded when IndicatorOptions::record_history is set (empty otherwise).
+struct IndicatorSeries {
+  std::vector<double> t;
+  std::vector<double> mle;      // Benettin's running estimate
+  std::vector<double> fli;      // sup ln |δ| so far
+  std::vector<double> megno;    // ⟨Y⟩(t), the time-averaged MEGNO
+  std::vector<double> megno_y;  // Y(t)
+  std::vector<double> gali;     // GALI_k(t)
+
+  std::size_t size() const { return t.size(); }
+};
+
 struct IndicatorReport {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -125,6 +141,8 @@ struct IndicatorReport {
   std::string failure;  // empty, or why the orbit stopped (blow-up, non-finite state)
 
   bool ok() const { return failure.empty(); }
+  // The history as columns (IndicatorSeries above).
+  IndicatorSeries Series() const;
 };
 
 class IndicatorEngine {

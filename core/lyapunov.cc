@@ -142,8 +142,11 @@ void LyapunovAccumulator::Renormalize(double t, Eigen::Ref<Eigen::MatrixXd> tang
     measure_start_ = t;
   }
   if (options_.record_history) {
-    const double elapsed = t - t0_;
-    history_.push_back({t, log_growth_, megno_y_, elapsed > 0 ? megno_integral_ / elapsed : 0.0});
+    // As Finish would report them at t (⟨Y⟩ over the same span, last_t_).
+    const double elapsed = last_t_ - t0_;
+    const double mle = measuring_ && t > measure_start_ ? log_sums_(0) / (t - measure_start_) : kNaN;
+    history_.push_back(
+        {t, log_growth_, megno_y_, elapsed > 0 ? megno_integral_ / elapsed : 0.0, mle, fli_});
   }
 }
 
@@ -167,7 +170,8 @@ LyapunovResult LyapunovAccumulator::Finish(
   result.megno = elapsed > 0 ? megno_integral_ / elapsed : 0.0;
   result.history = history_;
   if (options_.record_history && (history_.empty() || history_.back().t < t)) {
-    result.history.push_back({t, log_growth_ + logs(0), result.megno_y, result.megno});
+    result.history.push_back(
+        {t, log_growth_ + logs(0), result.megno_y, result.megno, result.mle, result.fli});
   }
   return result;
 }

@@ -66,11 +66,15 @@ struct LyapunovOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The indicators as they stand at one renormalisation (or at the end): the
+// convergence series. Each is the value a run ending at t would report.
 struct LyapunovSample {
   double t;           // time of the renormalisation
   double log_growth;  // ln |δ(t)| of column 0, |δ(0)| = 1
   double megno;       // Y(t)
   double mean_megno;  // ⟨Y⟩(t)
+  double mle;         // Benettin's estimate Σ ln |R_00| / (t − t_tr); NaN until past the transient
+  double fli;         // sup_{s ≤ t} ln |δ(s)|
 };
 
 struct LyapunovResult {

@@ -14,6 +14,10 @@
 //   if (orbit.ok()) std::puts(orbit.BriefReport().c_str());
 //   // kovalevskaya, lie_poisson6, T = 100: mle 1.2e-02 fli 4.2 megno 2.01, max drift 3e-13
 //
+// With options.indicators.record_history set, orbit.indicators.Series() is
+// the convergence of the indicators: MLE(t), FLI(t), MEGNO(t) (and GALI(t))
+// at every renormalisation and at T, the last entry the reported value.
+//
 // The numbers depend only on (body, x0, options): `atlas orbit`, `atlas
 // section`, the sweep's cells and the Python module all call this engine,
 // and for the same options they give the same bits.
