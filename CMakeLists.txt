@@ -45,6 +45,19 @@ find_package(MPI COMPONENTS CXX)
 include(CMakeDependentOption)
 cmake_dependent_option(ATLAS_MPI "Spread sweep tiles over MPI ranks" ON "MPI_CXX_FOUND" OFF)
 
+# The Python module (python/): on when pybind11 and a Python with its headers
+# are found. Debian's /usr/bin/python3 is the one with python3-numpy (a
+# python3 earlier on PATH, e.g. pyenv's, may have no NumPy).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.10 CONFIG QUIET)
+endif()
+cmake_dependent_option(ATLAS_PYTHON_MODULE "Build the Python module curvature_atlas" ON
+  "Python3_FOUND;pybind11_FOUND" OFF)
+
 add_subdirectory(core)
 add_subdirectory(sweep)
 if(ATLAS_RENDER)
@@ -52,6 +65,9 @@ if(ATLAS_RENDER)
   add_subdirectory(figures)
 endif()
 add_subdirectory(atlas)
+if(ATLAS_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 include(cmake/package.cmake)  # cmake --install: CurvatureAtlas::core and its config
 
 if(ATLAS_TESTS)

@@ -21,6 +21,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET GLOBAL netcdf)
 
 add_library(atlas_sweep STATIC ${sweep_sources} ${CMAKE_CURRENT_BINARY_DIR}/default_config.cc)
+# Position-independent, as atlas_core: the Python module links it.
+set_target_properties(atlas_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(atlas_sweep
   PUBLIC atlas_core nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX Boost::headers PkgConfig::NETCDF)

@@ -48,3 +48,13 @@ add_test(NAME AtlasNc.XarrayReadsTheValuesOfTheCsv
 add_test(NAME AtlasOrbit.OutputReadByXarrayMatchesCsvAndJson
   COMMAND ${ATLAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_orbit_output.py $<TARGET_FILE:atlas>
     ${CMAKE_CURRENT_BINARY_DIR}/orbit-output-check)
+
+# The Python module against the commands (tests/python): the same bits as
+# atlas orbit, atlas section, atlas balance and atlas run, from the build tree.
+if(ATLAS_PYTHON_MODULE)
+  add_test(NAME Python.ModuleReproducesTheCommands
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+      ATLAS=$<TARGET_FILE:atlas> ${Python3_EXECUTABLE} -m unittest discover -v
+      -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.ModuleReproducesTheCommands PROPERTIES TIMEOUT 300)
+endif()

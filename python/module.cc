@@ -1,0 +1,531 @@
+// curvature_atlas._core: the Python face of the core and the sweep's cell,
+// built with pybind11 (Debian pybind11-dev) over the same library calls as
+// the atlas commands, so that for the same inputs it returns the same bits:
+//
+//   orbit(...)            AnalyseOrbit, as `atlas orbit` (plus the trajectory
+//                         and the convergence series as NumPy arrays)
+//   section(...)          ComputeSection, as `atlas section`
+//   staude_rotations(...) StaudeRotationsAtEnergy, the balance layer's count
+//   cell(...)             CellEvaluator::Evaluate, one cell of `atlas run`
+//
+// The Python package (curvature_atlas/__init__.py) re-exports these and adds
+// load(), which opens a finished result. Options are keyword arguments with
+// the commands' defaults; bad values raise ValueError with the commands'
+// one-line reasons.
+#include <pybind11/complex.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/balance.h"
+#include "core/indicators.h"
+#include "core/integrator.h"
+#include "core/invariants.h"
+#include "core/model.h"
+#include "core/orbit_analysis.h"
+#include "core/poincare.h"
+#include "core/staude.h"
+#include "sweep/cell.h"
+#include "sweep/config.h"
+#include "sweep/result_schema.h"
+#include "sweep/section.h"
+
+namespace py = pybind11;
+
+namespace atlas {
+namespace {
+
+using Array = py::array_t<double>;
+
+Array Vector(const std::vector<double>& values) {
+  Array out(static_cast<py::ssize_t>(values.size()));
+  auto view = out.mutable_unchecked<1>();
+  for (std::size_t k = 0; k < values.size(); ++k) view(k) = values[k];
+  return out;
+}
+
+// Rows of three: Ω or Γ of a list of states, shape (n, 3).
+Array Rows(const std::vector<Vec3>& rows) {
+  Array out({static_cast<py::ssize_t>(rows.size()), py::ssize_t{3}});
+  auto view = out.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (int c = 0; c < 3; ++c) view(k, c) = rows[k][c];
+  }
+  return out;
+}
+
+Array Vec3Array(const Vec3& v) { return Vector({v[0], v[1], v[2]}); }
+
+Vec3 ToVec3(const std::vector<double>& v, const char* name) {
+  if (v.size() != 3) {
+    throw py::value_error(std::string(name) + ": expected 3 numbers, got " +
+                          std::to_string(v.size()));
+  }
+  return {v[0], v[1], v[2]};
+}
+
+py::object NumberOrNone(double value) {
+  return std::isfinite(value) ? py::object(py::float_(value)) : py::object(py::none());
+}
+
+py::dict StateDict(const State& x) {
+  py::dict d;
+  d["omega"] = Vec3Array(x.head<3>());
+  d["gamma"] = Vec3Array(x.tail<3>());
+  return d;
+}
+
+IntegratorOptions IntegratorFrom(const std::string& name, double dt, double rtol, double atol) {
+  IntegratorOptions options;
+  options.name = name;
+  options.dt = dt;
+  options.rtol = rtol;
+  options.atol = atol;
+  std::string error;
+  if (!options.IsValid(&error)) throw py::value_error("integrator: " + error);
+  return options;
+}
+
+IndicatorSet Indicators(const std::string& list) {
+  IndicatorSet set;
+  std::string error;
+  if (!ParseIndicatorList(list, &set, &error)) throw py::value_error("indicators: " + error);
+  return set;
+}
+
+// --- orbit ------------------------------------------------------------------
+
+py::dict IndicatorDict(const IndicatorReport& r) {
+  py::dict d;
+  d["indicators"] = IndicatorListString(r.computed);
+  d["mle"] = NumberOrNone(r.mle);
+  d["fli"] = NumberOrNone(r.fli);
+  d["megno"] = NumberOrNone(r.megno);
+  d["megno_y"] = NumberOrNone(r.megno_y);
+  d["lyapunov_spectrum"] = py::none();
+  if (r.computed.Has(Indicator::kSpectrum)) {
+    d["lyapunov_spectrum"] =
+        Vector(std::vector<double>(r.lyapunov_spectrum.begin(), r.lyapunov_spectrum.end()));
+  }
+  d["gali"] = py::none();
+  if (r.computed.Has(Indicator::kGali)) {
+    py::dict g;
+    g["k"] = r.gali.k;
+    g["value"] = r.gali.gali;
+    g["aligned"] = r.gali.aligned;
+    g["alignment_time"] = r.gali.alignment_time;
+    g["threshold"] = r.gali.threshold;
+    d["gali"] = g;
+  }
+  d["rqa"] = py::none();
+  if (r.computed.Has(Indicator::kRqa)) {
+    py::dict q;
+    q["rr"] = r.rqa.rr;
+    q["det"] = r.rqa.det;
+    q["lam"] = r.rqa.lam;
+    q["l_mean"] = r.rqa.l_mean;
+    q["l_max"] = r.rqa.l_max;
+    q["entr"] = r.rqa.entr;
+    q["tt"] = r.rqa.tt;
+    q["epsilon"] = r.rqa.epsilon;
+    q["samples"] = r.rqa.samples;
+    q["sample_interval"] = r.rqa_sample_interval;
+    d["rqa"] = q;
+  }
+  return d;
+}
+
+py::dict SeriesDict(const IndicatorSeries& s) {
+  py::dict d;
+  d["t"] = Vector(s.t);
+  d["mle"] = Vector(s.mle);
+  d["fli"] = Vector(s.fli);
+  d["megno"] = Vector(s.megno);
+  d["megno_y"] = Vector(s.megno_y);
+  d["gali"] = Vector(s.gali);
+  return d;
+}
+
+py::dict OrbitCall(const Body& body, const std::vector<double>& omega,
+               const std::vector<double>& gamma, double time, const std::string& integrator,
+               double dt, double rtol, double atol, const std::string& indicators, double tau,
+               double transient, double rqa_interval, double rqa_rate, int theiler, int gali_k,
+               double gali_threshold, long trajectory_every, bool series) {
+  std::string error;
+  if (!body.IsValid(&error)) throw py::value_error("body: " + error);
+  const Vec3 g = UnitFieldDirection(ToVec3(gamma, "gamma"));
+  if (!(g.norm() > 0)) throw py::value_error("gamma: the field direction must not be zero");
+  if (trajectory_every < 0) throw py::value_error("trajectory_every: must be >= 0");
+  OrbitOptions options;
+  IndicatorOptions& ind = options.indicators;
+  ind.indicators = Indicators(indicators);
+  ind.integrator = IntegratorFrom(integrator, dt, rtol, atol);
+  ind.time = time;
+  ind.renormalization_interval = tau;
+  ind.transient = transient;
+  ind.rqa.sample_interval = rqa_interval;
+  ind.rqa.recurrence_rate = rqa_rate;
+  ind.rqa.theiler_window = theiler;
+  ind.gali.k = gali_k;
+  ind.gali.threshold = gali_threshold;
+  ind.record_history = series;  // only records: no value changes
+  if (!options.IsValid(&error)) throw py::value_error(error);
+
+  const State x0 = MakeState(ToVec3(omega, "omega"), g);
+  // The trajectory: x0, then every trajectory_every-th accepted step.
+  std::vector<double> times;
+  std::vector<Vec3> omegas, gammas;
+  long step = 0;
+  const StepObserver record = [&](const atlas::Orbit& o, double) {
+    if (++step % trajectory_every != 0) return;
+    times.push_back(o.t);
+    omegas.push_back(o.x.head<3>());
+    gammas.push_back(o.x.tail<3>());
+  };
+  if (trajectory_every > 0) {
+    times.push_back(0.0);
+    omegas.push_back(x0.head<3>());
+    gammas.push_back(x0.tail<3>());
+  }
+  OrbitAnalysis orbit;
+  {
+    py::gil_scoped_release release;
+    orbit = AnalyseOrbit(body, x0, options, trajectory_every > 0 ? &record : nullptr);
+  }
+
+  py::dict d = IndicatorDict(orbit.indicators);
+  d["regime"] = orbit.regime;
+  d["integrator"] = orbit.integrator;
+  d["time"] = orbit.time;
+  d["failure"] = orbit.ok() ? py::object(py::none()) : py::object(py::str(orbit.failure));
+  d["initial_state"] = StateDict(orbit.initial_state);
+  d["final_state"] = StateDict(orbit.final_state);
+  py::dict invariants;
+  for (const auto& track : orbit.invariants) {
+    py::dict t;
+    t["initial"] = track.initial;
+    t["final"] = track.final;
+    t["max_abs_drift"] = track.max_abs_drift;
+    invariants[py::str(std::string(InvariantName(track.invariant)))] = t;
+  }
+  d["invariants"] = invariants;
+  py::dict trajectory;
+  trajectory["t"] = Vector(times);
+  trajectory["omega"] = Rows(omegas);
+  trajectory["gamma"] = Rows(gammas);
+  d["trajectory"] = trajectory;
+  d["series"] = SeriesDict(orbit.indicators.Series());
+  d["json"] = orbit.ToJson();  // the very text of `atlas orbit --json`
+  d["report"] = orbit.FullReport();
+  return d;
+}
+
+// --- Staude rotations -----------------------------------------------------
+
+py::list StaudeRotationsCall(const Body& body, double energy, int starts, std::uint64_t seed) {
+  std::string error;
+  if (!body.IsValid(&error)) throw py::value_error("body: " + error);
+  if (!std::isfinite(energy)) throw py::value_error("energy: must be finite");
+  if (starts < 0) throw py::value_error("starts: must be >= 0");
+  StaudeOptions options;
+  options.num_starts = starts;
+  options.seed = seed;
+  StaudeSearch search;
+  {
+    py::gil_scoped_release release;
+    search = StaudeRotationsAtEnergy(body, energy, options);
+  }
+  py::list out;
+  for (const StaudeRotation& r : search.rotations) {
+    py::dict d;
+    d["omega"] = Vec3Array(r.omega);
+    d["gamma"] = Vec3Array(r.gamma);
+    d["energy"] = r.energy;
+    d["area"] = r.area;
+    d["branch"] = r.branch;
+    d["parameter"] = r.parameter;
+    d["equilibrium"] = r.equilibrium;
+    d["representative"] = r.representative;
+    d["cone_residual"] = r.cone_residual;
+    d["balance_residual"] = r.balance_residual;
+    py::array_t<std::complex<double>> eigenvalues(4);
+    auto view = eigenvalues.mutable_unchecked<1>();
+    for (int k = 0; k < 4; ++k) view(k) = r.spectrum.eigenvalues[k];
+    d["eigenvalues"] = eigenvalues;
+    d["verdict"] = std::string(SpectralVerdictName(r.spectrum.verdict));
+    d["stable"] = r.spectrum.stable();
+    out.append(d);
+  }
+  return out;
+}
+
+// --- section ----------------------------------------------------------------
+
+py::dict SectionDict(const SectionResult& section) {
+  std::vector<double> sample, index, t;
+  std::vector<Vec3> omega, gamma;
+  py::list orbits;
+  for (const SectionOrbit& o : section.orbits) {
+    for (std::size_t k = 0; k < o.crossings.size(); ++k) {
+      sample.push_back(o.sample);
+      index.push_back(static_cast<double>(k));
+      t.push_back(o.crossings[k].t);
+      omega.push_back(o.crossings[k].x.head<3>());
+      gamma.push_back(o.crossings[k].x.tail<3>());
+    }
+    py::dict d = IndicatorDict(o.orbit.indicators);
+    d["sample"] = o.sample;
+    d["on_surface"] = o.on_surface;
+    d["initial_state"] = StateDict(o.orbit.initial_state);
+    d["final_state"] = StateDict(o.orbit.final_state);
+    d["crossings"] = static_cast<int>(o.crossings.size());
+    d["failed_crossings"] = o.failed_crossings;
+    d["failure"] = o.orbit.ok() ? py::object(py::none()) : py::object(py::str(o.orbit.failure));
+    orbits.append(d);
+  }
+  py::dict out;
+  py::dict crossings;
+  crossings["sample"] = py::array_t<int>(py::cast(std::vector<int>(sample.begin(), sample.end())));
+  crossings["index"] = py::array_t<int>(py::cast(std::vector<int>(index.begin(), index.end())));
+  crossings["t"] = Vector(t);
+  crossings["omega"] = Rows(omega);
+  crossings["gamma"] = Rows(gamma);
+  out["crossings"] = crossings;
+  out["orbits"] = orbits;
+  out["energy"] = section.options.energy;
+  out["inertia"] = Vec3Array(section.options.body.inertia);
+  out["mu"] = Vec3Array(section.options.body.mu);
+  out["csv"] = section.ToCsv();  // the very text of `atlas section --csv`
+  out["report"] = section.BriefReport();
+  return out;
+}
+
+py::dict SectionCall(const Body& body, double energy, int samples, std::uint64_t seed,
+                 std::pair<int, int> cell, double time, const std::string& integrator, double dt,
+                 double rtol, double atol, const std::string& indicators, double tau,
+                 const std::vector<double>& normal, double offset, const std::string& direction) {
+  SectionOptions options;
+  options.body = body;
+  options.energy = energy;
+  options.samples = samples;
+  options.seed = seed;
+  if (cell.first < 0 || cell.second < 0) throw py::value_error("cell: expected i, j >= 0");
+  options.cell_i = cell.first;
+  options.cell_j = cell.second;
+  IndicatorOptions& ind = options.orbit.indicators;
+  ind.indicators = Indicators(indicators);
+  ind.integrator = IntegratorFrom(integrator, dt, rtol, atol);
+  ind.time = time;
+  ind.renormalization_interval = tau;
+  if (normal.size() != 6) throw py::value_error("normal: expected 6 numbers (n1, ..., n6)");
+  for (int k = 0; k < 6; ++k) options.plane.normal[k] = normal[k];
+  options.plane.offset = offset;
+  if (!ParseDirection(direction, &options.plane.direction)) {
+    throw py::value_error("direction: expected increasing, decreasing or both, got '" +
+                          direction + "'");
+  }
+  std::string error;
+  if (!options.IsValid(&error)) throw py::value_error(error);
+  SectionResult section;
+  {
+    py::gil_scoped_release release;
+    section = ComputeSection(options);
+  }
+  return SectionDict(section);
+}
+
+// --- one cell of a sweep ----------------------------------------------------
+
+SweepConfig ConfigFrom(const std::string& path, const std::vector<std::string>& set) {
+  SweepConfig config;
+  std::string source, error;
+  if (!LoadSweepConfigFile(path, set, &config, &source, &error)) throw py::value_error(error);
+  return config;
+}
+
+void CheckCell(const SweepConfig& config, int panel, int i, int j) {
+  if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
+      j < 0 || j >= config.ny) {
+    throw py::value_error("cell (panel " + std::to_string(panel) + ", i " + std::to_string(i) +
+                          ", j " + std::to_string(j) + ") is outside the grid (" +
+                          std::to_string(config.mu.size()) + " panels, " +
+                          std::to_string(config.nx) + " x " + std::to_string(config.ny) + ")");
+  }
+}
+
+py::object ColumnValue(const ColumnDescriptor& c, double value) {
+  if (c.type == ValueType::kCategory) {
+    const ColumnId id{static_cast<int>(&c - kResultColumns)};
+    return py::str(std::string(CategoryMeaning(id, value)));
+  }
+  return py::float_(value);
+}
+
+py::dict CellCall(int panel, int i, int j, const std::string& config_path,
+              const std::vector<std::string>& set) {
+  const SweepConfig config = ConfigFrom(config_path, set);
+  CheckCell(config, panel, i, j);
+  CellResult cell;
+  {
+    py::gil_scoped_release release;
+    CellEvaluator evaluator(config);
+    cell = evaluator.Evaluate(panel, i, j);
+  }
+  py::dict values, samples;
+  for (int k = 0; k < kResultColumnCount; ++k) {
+    const ColumnDescriptor& c = kResultColumns[k];
+    const ColumnId id{k};
+    if (IsPerSample(c)) {
+      Array a = c.components == 1 ? Array(cell.samples())
+                                  : Array({py::ssize_t{cell.samples()}, py::ssize_t{c.components}});
+      double* data = a.mutable_data();
+      for (int s = 0; s < cell.samples(); ++s) {
+        for (int m = 0; m < c.components; ++m) {
+          data[s * c.components + m] = cell.GetSample(id, s, m);
+        }
+      }
+      samples[py::str(std::string(c.name))] = a;
+    } else if (c.components == 1) {
+      values[py::str(std::string(c.name))] = ColumnValue(c, cell.Get(id));
+    } else {
+      std::vector<double> v(c.components);
+      for (int m = 0; m < c.components; ++m) v[m] = cell.Get(id, m);
+      values[py::str(std::string(c.name))] = Vector(v);
+    }
+  }
+  values["status"] = StatusText(cell);
+  py::dict out;
+  out["values"] = values;
+  out["samples"] = samples;
+  out["csv_row"] = FormatCsvRow(cell);  // the cell's row of atlas.csv
+  out["csv_header"] = CsvHeader();
+  return out;
+}
+
+py::dict CellSectionCall(int panel, int i, int j, const std::string& config_path,
+                     const std::vector<std::string>& set) {
+  const SweepConfig config = ConfigFrom(config_path, set);
+  CheckCell(config, panel, i, j);
+  const SectionOptions options = SectionOptionsForCell(config, panel, i, j);
+  SectionResult section;
+  {
+    py::gil_scoped_release release;
+    section = ComputeSection(options);
+  }
+  return SectionDict(section);
+}
+
+py::list SchemaCall() {
+  py::list out;
+  for (const ColumnDescriptor& c : kResultColumns) {
+    py::dict d;
+    d["name"] = std::string(c.name);
+    d["type"] = std::string(ValueTypeName(c.type));
+    d["extent"] = std::string(ExtentName(c.extent));
+    d["components"] = c.components;
+    d["layer"] = std::string(LayerName(c.layer));
+    d["units"] = std::string(c.units);
+    d["long_name"] = std::string(c.long_name);
+    d["description"] = std::string(c.description);
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace
+}  // namespace atlas
+
+PYBIND11_MODULE(_core, m) {
+  using namespace atlas;
+  m.doc() = "Curvature Atlas: heavy rigid-body dynamics on SU(2), the core as a Python module";
+  m.attr("__version__") = ATLAS_VERSION;
+
+  py::class_<Body>(m, "Body", "A heavy rigid body: principal moments I and the moment arm mu.")
+      .def(py::init([](const std::vector<double>& inertia, const std::vector<double>& mu) {
+             Body body{ToVec3(inertia, "inertia"), ToVec3(mu, "mu")};
+             std::string error;
+             if (!body.IsValid(&error)) throw py::value_error("body: " + error);
+             return body;
+           }),
+           py::arg("inertia"), py::arg("mu") = std::vector<double>{0, 0, 0})
+      .def_property_readonly("inertia", [](const Body& b) { return Vec3Array(b.inertia); })
+      .def_property_readonly("mu", [](const Body& b) { return Vec3Array(b.mu); })
+      .def(
+          "regime",
+          [](const Body& b, double tolerance) { return std::string(Regime(b, tolerance)); },
+          py::arg("tolerance") = kDefaultCaseTolerance,
+          "The integrable case the body is in: generic, euler, lagrange, kovalevskaya, ...")
+      .def(
+          "energy",
+          [](const Body& b, const std::vector<double>& omega, const std::vector<double>& gamma) {
+            const State x = MakeState(ToVec3(omega, "omega"), ToVec3(gamma, "gamma"));
+            return Energy(b, x.data());
+          },
+          py::arg("omega"), py::arg("gamma"), "H = <I omega, omega>/2 - <mu, gamma>")
+      .def("__repr__", [](const Body& b) {
+        return "Body(inertia=[" + std::to_string(b.inertia[0]) + ", " +
+               std::to_string(b.inertia[1]) + ", " + std::to_string(b.inertia[2]) + "], mu=[" +
+               std::to_string(b.mu[0]) + ", " + std::to_string(b.mu[1]) + ", " +
+               std::to_string(b.mu[2]) + "])";
+      });
+
+  m.def("integrators", [] {
+    py::list out;
+    for (const IntegratorInfo& info : IntegratorTable()) {
+      py::dict d;
+      d["name"] = std::string(info.name);
+      d["order"] = info.order;
+      d["adaptive"] = info.adaptive;
+      d["description"] = std::string(info.description);
+      out.append(d);
+    }
+    return out;
+  });
+
+  const IndicatorOptions ind;  // the defaults of `atlas orbit`
+  m.def("orbit", &OrbitCall, py::arg("body"), py::arg("omega"), py::arg("gamma"),
+        py::arg("time") = 10.0, py::arg("integrator") = ind.integrator.name,
+        py::arg("dt") = ind.integrator.dt, py::arg("rtol") = ind.integrator.rtol,
+        py::arg("atol") = ind.integrator.atol, py::arg("indicators") = "all",
+        py::arg("tau") = ind.renormalization_interval, py::arg("transient") = ind.transient,
+        py::arg("rqa_interval") = ind.rqa.sample_interval,
+        py::arg("rqa_rate") = ind.rqa.recurrence_rate, py::arg("theiler") = ind.rqa.theiler_window,
+        py::arg("gali_k") = ind.gali.k, py::arg("gali_threshold") = ind.gali.threshold,
+        py::arg("trajectory_every") = 1, py::arg("series") = true,
+        "Integrates one orbit as `atlas orbit` does: its indicators, invariants, the trajectory "
+        "(t, omega, gamma at every trajectory_every-th step; 0: none) and the convergence series "
+        "(mle, fli, megno, gali at every renormalisation), as NumPy arrays.");
+
+  m.def("staude_rotations", &StaudeRotationsCall, py::arg("body"), py::arg("energy"),
+        py::arg("starts") = StaudeOptions{}.num_starts, py::arg("seed") = 1,
+        "Every Staude (permanent) rotation at H = energy with its stability on the leaf.");
+
+  const SectionOptions section;
+  const IndicatorOptions& sind = section.orbit.indicators;
+  m.def("section", &SectionCall, py::arg("body"), py::arg("energy") = section.energy,
+        py::arg("samples") = section.samples, py::arg("seed") = section.seed,
+        py::arg("cell") = std::pair<int, int>{0, 0}, py::arg("time") = sind.time,
+        py::arg("integrator") = sind.integrator.name, py::arg("dt") = sind.integrator.dt,
+        py::arg("rtol") = sind.integrator.rtol, py::arg("atol") = sind.integrator.atol,
+        py::arg("indicators") = "mle,fli", py::arg("tau") = sind.renormalization_interval,
+        py::arg("normal") = std::vector<double>{0, 0, 0, 0, 0, 1}, py::arg("offset") = 0.0,
+        py::arg("direction") = "increasing",
+        "The Poincare section of an ensemble on one energy surface, as `atlas section`.");
+
+  m.def("cell", &CellCall, py::arg("panel"), py::arg("i"), py::arg("j"), py::arg("config") = "",
+        py::arg("set") = std::vector<std::string>{},
+        "One cell of `atlas run` (config: a TOML file, '' the default; set: key=value "
+        "overrides): its columns and per-sample values, and its atlas.csv row.");
+
+  m.def("cell_section", &CellSectionCall, py::arg("panel"), py::arg("i"), py::arg("j"),
+        py::arg("config") = "", py::arg("set") = std::vector<std::string>{},
+        "The Poincare section of the orbits of one cell, with the cell's very indicators.");
+
+  m.def("schema", &SchemaCall, "The columns of a result: name, extent, layer, units, description.");
+}

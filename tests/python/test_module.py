@@ -1,0 +1,195 @@
+"""The Python module against the commands: same inputs, same bits.
+
+Run by ctest with PYTHONPATH at the build tree's python/ and ATLAS the atlas
+binary (tests/CMakeLists.txt); by hand:
+
+  PYTHONPATH=build/python ATLAS=build/bin/atlas /usr/bin/python3 -m unittest \
+      discover -s tests/python
+"""
+import csv
+import io
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import curvature_atlas as ca
+
+ATLAS = os.environ.get("ATLAS", "build/bin/atlas")
+
+
+def run(*args):
+    return subprocess.run([ATLAS, *args], check=True, capture_output=True, text=True).stdout
+
+
+def joined(v):
+    return ",".join(repr(float(x)) for x in v)
+
+
+# A tiny sweep: 2 x 2 cells of one panel, 2 samples, T = 20 (a few seconds).
+SWEEP = ["--set", "grid.nx=2", "--set", "grid.ny=2", "--set", "ensemble.samples=2",
+         "--set", "integration.time=20", "--set", "sweep.tile=1", "--set", "body.mu=[[0,0,1]]"]
+
+
+class OrbitTest(unittest.TestCase):
+    CASES = [
+        # (inertia, mu, omega, gamma, time, integrator, indicators)
+        ([2, 2, 1], [1, 0, 0], [0.3, 0.2, 0.5], [0.6, 0, 0.8], 50, "lie_poisson4", "all"),
+        ([1, 2, 3], [1, 1, 1], [0.5, 0.3, 0.8], [0.3, 0.5, -0.8], 40, "dopri5", "all,gali"),
+        ([1, 1, 1.5], [0, 0, 1], [0.2, 0.1, 1.0], [0.1, 0.2, 0.97], 30, "lie_poisson6",
+         "mle,megno"),
+    ]
+
+    def test_reproduces_atlas_orbit_json_exactly(self):
+        for inertia, mu, omega, gamma, time, integrator, indicators in self.CASES:
+            with self.subTest(integrator=integrator):
+                body = ca.Body(inertia, mu)
+                o = ca.orbit(body, omega, gamma, time=time, integrator=integrator,
+                             indicators=indicators)
+                text = run("orbit", "--inertia", joined(inertia), "--mu", joined(mu),
+                           "--omega", joined(omega), "--gamma", joined(gamma), "--time",
+                           repr(float(time)), "--integrator", integrator, "--indicators",
+                           indicators, "--json")
+                # The same object, every number the same double (the
+                # command adds its version).
+                want = json.loads(text)
+                want.pop("version", None)
+                self.assertEqual(json.loads(o["json"]), want)
+                # And the module's own fields carry those doubles.
+                for name in ("mle", "fli", "megno"):
+                    self.assertEqual(o[name], want[name], name)
+                np.testing.assert_array_equal(o["final_state"]["omega"],
+                                              want["final_state"]["omega"])
+                np.testing.assert_array_equal(o["final_state"]["gamma"],
+                                              want["final_state"]["gamma"])
+                if want["lyapunov_spectrum"] is not None:
+                    np.testing.assert_array_equal(o["lyapunov_spectrum"],
+                                                  want["lyapunov_spectrum"])
+                if want["gali"] is not None:
+                    self.assertEqual(o["gali"]["value"], want["gali"]["value"])
+
+    def test_trajectory_and_series(self):
+        body = ca.Body([2, 2, 1], [1, 0, 0])
+        o = ca.orbit(body, [0.3, 0.2, 0.5], [0.6, 0, 0.8], time=10, dt=0.01)
+        tr = o["trajectory"]
+        # x0 and the N = T/dt = 1000 accepted steps of lie_poisson4.
+        self.assertEqual(tr["t"].shape, (1001,))
+        self.assertEqual(tr["omega"].shape, (1001, 3))
+        self.assertEqual(tr["t"][0], 0.0)
+        self.assertAlmostEqual(tr["t"][-1], 10.0, places=12)
+        # The last step is the final state, bit for bit.
+        np.testing.assert_array_equal(tr["omega"][-1], o["final_state"]["omega"])
+        np.testing.assert_array_equal(tr["gamma"][-1], o["final_state"]["gamma"])
+        # |Gamma| = 1 is a Casimir: kept to round-off along the whole trajectory.
+        self.assertLess(np.max(np.abs(np.linalg.norm(tr["gamma"], axis=1) - 1)), 1e-13)
+        # Thinned: every 10th step, the same states.
+        thin = ca.orbit(body, [0.3, 0.2, 0.5], [0.6, 0, 0.8], time=10, trajectory_every=10)
+        np.testing.assert_array_equal(thin["trajectory"]["gamma"], tr["gamma"][::10])
+        # Series: one entry per renormalisation (tau = 1) up to T; its last
+        # entries are the reported values.
+        s = o["series"]
+        self.assertEqual(s["t"].shape, (10,))
+        self.assertEqual(s["mle"][-1], o["mle"])
+        self.assertEqual(s["fli"][-1], o["fli"])
+        self.assertEqual(s["megno"][-1], o["megno"])
+        self.assertTrue(np.all(np.isnan(s["gali"])))  # not asked for
+
+    def test_bad_input_is_a_value_error(self):
+        body = ca.Body([1, 2, 3], [0, 0, 1])
+        with self.assertRaisesRegex(ValueError, "unknown indicator"):
+            ca.orbit(body, [1, 0, 0], [0, 0, 1], indicators="lyap")
+        with self.assertRaisesRegex(ValueError, "integrator"):
+            ca.orbit(body, [1, 0, 0], [0, 0, 1], integrator="euler")
+        with self.assertRaisesRegex(ValueError, "body"):
+            ca.Body([1, -2, 3])
+
+
+class SectionTest(unittest.TestCase):
+    def test_reproduces_atlas_section_csv_exactly(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "section.csv")
+            run("section", "--inertia", "2,2,1", "--mu", "1,0,0", "--energy", "1.5",
+                "--samples", "3", "--time", "60", "--csv", path)
+            with open(path) as f:
+                text = f.read()
+        s = ca.section(ca.Body([2, 2, 1], [1, 0, 0]), energy=1.5, samples=3, time=60)
+        self.assertEqual(s["csv"], text)
+        rows = list(csv.DictReader(io.StringIO(text)))
+        c = s["crossings"]
+        self.assertEqual(len(rows), len(c["t"]))
+        self.assertGreater(len(rows), 0)
+        for k, row in enumerate(rows):
+            self.assertEqual(float(row["t"]), c["t"][k])
+            for m in range(3):
+                self.assertEqual(float(row[f"omega_{m + 1}"]), c["omega"][k, m])
+                self.assertEqual(float(row[f"gamma_{m + 1}"]), c["gamma"][k, m])
+        # On the plane Gamma_3 = 0 to round-off.
+        self.assertLess(np.max(np.abs(c["gamma"][:, 2])), 1e-14)
+
+
+class StaudeTest(unittest.TestCase):
+    def test_rotations_are_those_of_atlas_balance(self):
+        body = ca.Body([1, 1.6, 2.3], [0.3, 0.2, 0.9])
+        rotations = ca.staude_rotations(body, 1.0)
+        want = json.loads(run("balance", "--inertia", "1,1.6,2.3", "--mu", "0.3,0.2,0.9",
+                              "--energy", "1.0", "--json"))
+        self.assertGreater(len(rotations), 0)
+        # atlas balance lists the Staude rotations at H = h first, in order.
+        for r, s in zip(rotations, want["solutions"]):
+            np.testing.assert_array_equal(r["omega"], s["omega"])
+            np.testing.assert_array_equal(r["gamma"], s["gamma"])
+            self.assertAlmostEqual(r["energy"], 1.0, places=10)
+
+
+class CellTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        cls.out = os.path.join(cls.tmp, "atlas")
+        run("run", "--out", cls.out, "--threads", "1", "--no-render", *SWEEP)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def test_cell_is_its_row_of_atlas_csv(self):
+        with open(os.path.join(self.out, "atlas.csv")) as f:
+            lines = f.read().splitlines()
+        sets = [s for s in SWEEP if s != "--set"]
+        for panel, i, j in ((0, 0, 0), (0, 1, 1)):
+            with self.subTest(i=i, j=j):
+                c = ca.cell(panel, i, j, set=sets)
+                self.assertEqual(c["csv_header"], lines[0])
+                row = lines[1 + j * 2 + i]  # rows in (panel, j, i) order, nx = 2
+                self.assertEqual(c["csv_row"], row)
+                values = dict(zip(lines[0].split(","), row.split(",")))
+                self.assertEqual(c["values"]["mle_mean"], float(values["mle_mean"]))
+                self.assertEqual(c["samples"]["sample_mle"].shape, (2,))
+
+    def test_load_gives_xarray_or_the_csv(self):
+        ds = ca.load(self.out)
+        c = ca.cell(0, 1, 0, set=[s for s in SWEEP if s != "--set"])
+        self.assertEqual(float(ds.mle_mean.isel(panel=0, y=0, x=1)), c["values"]["mle_mean"])
+        np.testing.assert_array_equal(ds.sample_mle.isel(panel=0, y=0, x=1).values,
+                                      c["samples"]["sample_mle"])
+        # Without atlas.nc: the CSV's columns as arrays.
+        with tempfile.TemporaryDirectory() as tmp:
+            shutil.copy(os.path.join(self.out, "atlas.csv"), tmp)
+            table = ca.load(tmp)
+            self.assertEqual(table["mle_mean"].shape, (4,))
+            self.assertEqual(table["mle_mean"][1], c["values"]["mle_mean"])
+
+    def test_cell_section_has_the_cells_mles(self):
+        sets = [s for s in SWEEP if s != "--set"]
+        c = ca.cell(0, 1, 1, set=sets)
+        s = ca.cell_section(0, 1, 1, set=sets)
+        mles = np.array([o["mle"] for o in s["orbits"]])
+        np.testing.assert_array_equal(mles, c["samples"]["sample_mle"])
+
+
+if __name__ == "__main__":
+    unittest.main()
