@@ -16,8 +16,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ATLAS_WERROR "Treat compiler warnings as errors (CI)" OFF)
-option(ATLAS_TESTS "Build the GoogleTest suites" ON)
-option(ATLAS_BENCHMARKS "Build the Google Benchmark executables" ON)
+# Tests and benchmarks need packages the program does not (GTest, Google
+# Benchmark): AUTO builds them when their package is installed, ON requires
+# it (`make test`, `make bench`), OFF never builds them.
+set(ATLAS_TESTS AUTO CACHE STRING "Build the GoogleTest suites: AUTO, ON or OFF")
+set(ATLAS_BENCHMARKS AUTO CACHE STRING "Build the Google Benchmark executables: AUTO, ON or OFF")
+set_property(CACHE ATLAS_TESTS PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE ATLAS_BENCHMARKS PROPERTY STRINGS AUTO ON OFF)
 # Off: core, sweep, the CLI and their tests build without any GL, cairo,
 # FreeType or libpng package; the commands that draw say so and fail.
 option(ATLAS_RENDER "Draw the figures (draw/ and figures/)" ON)
@@ -70,10 +75,31 @@ if(ATLAS_PYTHON_MODULE)
 endif()
 include(cmake/package.cmake)  # cmake --install: CurvatureAtlas::core and its config
 
-if(ATLAS_TESTS)
+# AUTO, ON or OFF (see above) → whether `package` is found and used.
+function(atlas_optional_package switch package result)
+  if(${switch} STREQUAL "OFF")
+    set(found OFF)
+  elseif(${switch} STREQUAL "ON")
+    find_package(${package} REQUIRED)
+    set(found ON)
+  else()
+    find_package(${package} QUIET)
+    set(found ${${package}_FOUND})
+    if(NOT found)
+      message(STATUS "${package} not found: ${switch} is off (install it, or -D${switch}=ON)")
+    endif()
+  endif()
+  set(${result} ${found} PARENT_SCOPE)
+  # Recorded for the Makefile, which reconfigures `make test` only when needed.
+  set(${switch}_ENABLED ${found} CACHE INTERNAL "")
+endfunction()
+
+atlas_optional_package(ATLAS_TESTS GTest tests_enabled)
+if(tests_enabled)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(ATLAS_BENCHMARKS)
+atlas_optional_package(ATLAS_BENCHMARKS benchmark benchmarks_enabled)
+if(benchmarks_enabled)
   add_subdirectory(bench)
 endif()

@@ -1,5 +1,11 @@
-# The user's entry points. `make atlas` and `make test` each install what is
-# missing, configure a Release build in build/, build, and run.
+# The user's entry points. Each installs what it is missing (tools/install-deps,
+# silent when everything is there), configures a Release build in build/ if
+# there is none, builds what it needs, and runs.
+#
+#   make atlas           the program only (no test or benchmark package needed),
+#                        then the default atlas into out/atlas/
+#   make test            the program and the test suites, then every test
+#   make bench           the benchmarks, then runs them
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -15,13 +21,28 @@ deps:
 configure: deps
 	@test -f $(BUILD)/CMakeCache.txt || cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
 
-atlas: all
-	$(BUILD)/bin/atlas run --out out/atlas
+# `ATLAS_<X>_ENABLED` in the cache says whether the last configure found the
+# package; reconfigure (with the switch ON, so a missing package is an error)
+# only when it did not.
+define enable
+	@grep -q '^$(1)_ENABLED:INTERNAL=ON' $(BUILD)/CMakeCache.txt || \
+	  cmake -S . -B $(BUILD) -D$(1)=ON $(CMAKE_FLAGS) >/dev/null
+endef
 
-test: all
+atlas: configure
+	cmake --build $(BUILD) -j $(JOBS) --target atlas
+	$(BUILD)/bin/atlas run --out out/atlas --force
+
+test: configure
+	@tools/install-deps test
+	$(call enable,ATLAS_TESTS)
+	cmake --build $(BUILD) -j $(JOBS)
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-bench: all
+bench: configure
+	@tools/install-deps bench
+	$(call enable,ATLAS_BENCHMARKS)
+	cmake --build $(BUILD) -j $(JOBS) --target atlas_bench
 	$(BUILD)/bin/atlas_bench
 
 clean:

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #include "core/control_benchmark.h"
 #if ATLAS_WITH_RENDER
 #include "figures/control_chart.h"
@@ -33,7 +34,7 @@ void WritePlot(const ControlBenchmark& benchmark, const std::string& path) {
     for (const ControlMethodResult& m : c.methods) column.methods.push_back({m.name, m.run});
   }
   WriteControlChart(path, chart,
-                    {{"Software", "atlas " ATLAS_VERSION}, {"Title", "GCCT benchmark"}});
+                    {{"Software", SoftwareName()}, {"Title", "GCCT benchmark"}});
 #else
   (void)benchmark, (void)path;
 #endif

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #include "sweep/sweep.h"
 
 namespace atlas::cli {
@@ -21,7 +22,7 @@ Runner AddMergeCommand(CLI::App& app) {
   sub->add_flag("--no-render", args->no_render, "Write atlas.csv and manifest.json only, no PNGs");
   return [args]() -> int {
     try {
-      MergeShards(args->shard_dirs, args->out_dir, ATLAS_VERSION);
+      MergeShards(args->shard_dirs, args->out_dir, VersionString());
     } catch (const std::runtime_error& e) {
       throw UsageError(e.what());
     }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #if ATLAS_WITH_RENDER
 #include "draw/render_error.h"
 #include "figures/atlas_figure.h"
@@ -34,7 +35,7 @@ int RunRender(const RenderArguments& args) {
   std::string error;
   if (!options.panel.IsValid(&error)) throw UsageError("render: " + error);
   if (options.columns < 1) throw UsageError("render: --columns must be at least 1");
-  options.metadata = ProvenanceText("atlas " ATLAS_VERSION, ConfigDigestOf(dir));
+  options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
   try {
     const AtlasRenderSummary summary = RenderAtlasDirectory(dir, options);
     for (const std::string& layer : summary.skipped_layers) {

@@ -1,6 +1,5 @@
 # Google Benchmark executables; each compares against a baseline measured in
 # the same binary.
-find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 if(bench_sources)
   add_executable(atlas_bench ${bench_sources})

@@ -1,7 +1,6 @@
 # One GoogleTest executable per library folder, mirroring the source layout.
 # Only the command-line suite (tests/atlas) runs the atlas binary and depends
 # on it; the library suites build and run without it.
-find_package(GTest REQUIRED)
 include(GoogleTest)
 
 function(atlas_test_suite name)
@@ -58,3 +57,12 @@ if(ATLAS_PYTHON_MODULE)
       -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.ModuleReproducesTheCommands PROPERTIES TIMEOUT 300)
 endif()
+
+# The build's own scripts and the files a user cites.
+add_test(NAME Tools.GitVersionDegradesWithoutGit
+  COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/git_version_test
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/git_version_test.cmake)
+add_test(NAME Tools.CitationVersionIsTheProjectVersion
+  COMMAND ${CMAKE_COMMAND} -DCITATION=${PROJECT_SOURCE_DIR}/CITATION.cff
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/citation_test.cmake)
