@@ -7,6 +7,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -24,9 +25,6 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// The exit status of a run that stopped on a signal and can be resumed.
-inline constexpr int kExitResumable = 75;  // EX_TEMPFAIL
 
 using Runner = std::function<int()>;
 
@@ -46,6 +44,20 @@ Runner AddSectionCommand(CLI::App& app);
 // atlas.csv and manifest.json are already safe on disk, and `atlas render
 // DIR` can try again.
 void RenderFinishedResult(const std::string& dir);
+
+// The command line as main received it, for messages that tell the user what
+// to type next (the resume hint of an interrupted run).
+void SetInvocation(int argc, char** argv);
+const std::vector<std::string>& Invocation();
+
+// `text` on one line: control characters (a newline in a file name or in a
+// parser's quote of binary input) shown as \xNN, so that an error is always
+// exactly one line.
+std::string OneLine(std::string_view text);
+
+// `text` as one word for a POSIX shell: unchanged when it is made only of
+// characters no shell treats specially, else in single quotes.
+std::string ShellQuote(const std::string& text);
 
 // "1,2,3" → (1, 2, 3); anything but three finite comma-separated numbers is a
 // UsageError naming the option.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #if ATLAS_WITH_RENDER
 #include "draw/render_error.h"
 #include "figures/atlas_figure.h"
@@ -56,9 +57,12 @@ std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
   options.out_dir = dir.string();
   // A finished earlier run of this same config is reused as it is.
   options.resume = std::filesystem::exists(dir);
+  // DIR is this command's own scratch: an earlier version's built-in sweep
+  // there is replaced, not refused.
+  options.force = true;
   options.progress = false;
   options.config_source = "(built-in Figure 1 sweep)";
-  options.version = ATLAS_VERSION;
+  options.version = VersionString();
   const RunSummary summary = RunSweep(config, options);
   if (!summary.complete) throw std::runtime_error("the Figure 1 sweep did not complete");
   return dir;
@@ -66,12 +70,13 @@ std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
 
 int RunFigures(const FiguresArguments& args) {
   const std::filesystem::path out(args.out);
-  std::filesystem::create_directories(out);
+  // Validated before anything is written.
   if (!args.from.empty()) {
     VerifiedResult verified;
     std::string problem;
     if (!VerifyResult(args.from, &verified, &problem)) throw UsageError("--from: " + problem);
   }
+  std::filesystem::create_directories(out);
   WriteFileAtomically((out / "table_a7.md").string(), TableA7Markdown());
   WriteFileAtomically((out / "table_a7.tex").string(), TableA7Latex());
 
@@ -87,7 +92,7 @@ int RunFigures(const FiguresArguments& args) {
     const Font font;
     auto context = CreateOffscreenContext();
     const RenderedPanel figure = RenderFigure1(*context, font, &mle->second, FormatMu(panel.mu));
-    std::vector<PngText> text = ProvenanceText("atlas " ATLAS_VERSION, ConfigDigestOf(result));
+    std::vector<PngText> text = ProvenanceText(SoftwareName(), ConfigDigestOf(result));
     text.push_back({"Title", "Figure 1 (regenerated)"});
     text.push_back({"Source", (result / "atlas.csv").string()});
     WritePngAtomically(out / "figure1.png", figure.image, text);

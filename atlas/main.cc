@@ -1,15 +1,59 @@
 // atlas: the geometric atlas of heavy rigid-body dynamics on SU(2).
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <sstream>
 #include <vector>
 
+#include <glog/logging.h>
+
 #include "atlas/command.h"
+#include "atlas/version.h"
 #include "core/integrator.h"
 
 namespace atlas::cli {
+namespace {
+
+std::vector<std::string>& InvocationStorage() {
+  static std::vector<std::string> words;
+  return words;
+}
+
+}  // namespace
+
+void SetInvocation(int argc, char** argv) {
+  InvocationStorage().assign(argv, argv + argc);
+}
+
+const std::vector<std::string>& Invocation() { return InvocationStorage(); }
+
+std::string ShellQuote(const std::string& text) {
+  const bool plain = !text.empty() && text.find_first_not_of(
+                                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_-+=./,:@%") == std::string::npos;
+  if (plain) return text;
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string OneLine(std::string_view text) {
+  std::string line;
+  for (char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+      line += escaped;
+    } else {
+      line += c;
+    }
+  }
+  return line;
+}
 
 std::vector<double> ParseNumbers(const std::string& text, const std::string& option, int count,
                                  const std::string& form) {
@@ -17,15 +61,21 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
   std::stringstream stream(text);
   std::string item;
   while (std::getline(stream, item, ',')) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) {
+    // strtod, not stod: stod throws the same out_of_range for an overflow
+    // and for a subnormal result, and neither is "not a number".
+    const char* begin = item.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(begin, &end);
+    if (end == nullptr || end == begin || *end != '\0') {
       throw UsageError(option + ": '" + item + "' is not a number (expected " + form + ")");
+    }
+    if (errno == ERANGE && std::fabs(value) > 1) {
+      throw UsageError(option + ": '" + item + "' is out of range (beyond +-1.8e308)");
+    }
+    if (errno == ERANGE || std::fpclassify(value) == FP_SUBNORMAL) {
+      throw UsageError(option + ": '" + item +
+                       "' is subnormal (nonzero but below 2.2e-308 in magnitude)");
     }
     values.push_back(RequireFinite(value, option));
   }
@@ -42,7 +92,8 @@ Vec3 ParseVec3(const std::string& text, const std::string& option) {
 }
 
 double RequireFinite(double value, const std::string& option) {
-  if (!std::isfinite(value)) throw UsageError(option + ": must be finite");
+  if (std::isnan(value)) throw UsageError(option + ": must be a number, got nan");
+  if (std::isinf(value)) throw UsageError(option + ": must be finite, got " + (value > 0 ? "inf" : "-inf"));
   return value;
 }
 
@@ -57,12 +108,26 @@ void PrintIntegratorTable() {
   }
 }
 
+// Ceres logs through glog: uninitialised, glog prints its warnings and the
+// solver's "Terminating: …" lines to stderr, into batch logs, past --quiet;
+// initialised with its defaults it would write log files to /tmp. Here it
+// logs to stderr only, and only fatal errors unless --verbose.
+void InitSolverLogging(const char* argv0, bool verbose) {
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = verbose ? google::GLOG_INFO : google::GLOG_FATAL;
+  if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging(argv0);
+}
+
 int Main(int argc, char** argv) {
+  SetInvocation(argc, argv);
+  InitSolverLogging(argv[0], false);
   CLI::App app{"Curvature Atlas: heavy rigid-body dynamics on SU(2) over the inertia plane"};
   app.require_subcommand(0, 1);
-  bool list_integrators = false;
+  app.fallthrough();  // --verbose after the subcommand too
+  bool list_integrators = false, verbose = false;
   app.add_flag("--list-integrators", list_integrators, "Print the integrator table and exit");
-  app.set_version_flag("--version", "atlas " ATLAS_VERSION);
+  app.add_flag("--verbose", verbose, "Also print the solvers' own log (Ceres, via glog)");
+  app.set_version_flag("--version", "atlas " + VersionString());
 
   std::vector<std::pair<CLI::App*, Runner>> commands;
   auto add = [&](Runner (*adder)(CLI::App&)) {
@@ -90,9 +155,10 @@ int Main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "atlas: error: %s\n", e.what());
+    std::fprintf(stderr, "atlas: error: %s\n", OneLine(e.what()).c_str());
     return 2;
   }
+  if (verbose) InitSolverLogging(argv[0], true);
   if (list_integrators) {
     PrintIntegratorTable();
     return 0;
@@ -111,7 +177,7 @@ int main(int argc, char** argv) {
   try {
     return atlas::cli::Main(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "atlas: error: %s\n", e.what());
+    std::fprintf(stderr, "atlas: error: %s\n", atlas::cli::OneLine(e.what()).c_str());
     return 1;
   }
 }

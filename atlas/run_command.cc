@@ -1,16 +1,23 @@
-// `atlas run [CONFIG.toml] [--out DIR] [--threads N] [--resume] [--shard K/N]
-//            [--set key=value]...`: the sweep (SPEC §5).
+// `atlas run [CONFIG.toml] [--out DIR] [--threads N] [--resume] [--force]
+//            [--shard K/N] [--set key=value]...`: the sweep.
+#include <omp.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #if ATLAS_WITH_RENDER
 #include "figures/atlas_figure.h"
 #include "figures/provenance.h"
 #endif
 #include "sweep/config.h"
 #include "sweep/mpi_world.h"
+#include "sweep/run_directory.h"
+#include "sweep/stop_signal.h"
 #include "sweep/sweep.h"
 
 namespace atlas::cli {
@@ -42,7 +49,7 @@ void RenderFinishedResult(const std::string& dir) {
 #else
   try {
     AtlasRenderOptions options;
-    options.metadata = ProvenanceText("atlas " ATLAS_VERSION, ConfigDigestOf(dir));
+    options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
     RenderAtlasDirectory(dir, options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "atlas: warning: %s: drawing the figures failed (%s); retry with "
@@ -53,13 +60,53 @@ void RenderFinishedResult(const std::string& dir) {
 
 namespace {
 
-// The file (or the embedded default) plus --set; config errors name file,
-// line and key.
-SweepConfig LoadConfigOrThrow(const std::string& path, const std::vector<std::string>& overrides,
-                              std::string* source) {
+// Beyond one thread per core, threads only share the cores, and each holds
+// its own integrators and RQA buffers; OpenMP itself crashes when asked for
+// tens of thousands. Eight per core leaves room for oversubscribing on
+// purpose.
+constexpr int kMaxThreadsPerCore = 8;
+
+// The thread count a run will use, or a UsageError saying why not.
+void CheckThreads(int requested) {
+  if (requested < 0) throw UsageError("--threads: must be >= 0");
+  const int cores = omp_get_num_procs();
+  const int most = std::max(kMaxThreadsPerCore, kMaxThreadsPerCore * cores);
+  const int threads = requested > 0 ? requested : omp_get_max_threads();
+  if (threads > most) {
+    const std::string what = requested > 0 ? "--threads " + std::to_string(requested)
+                                           : "OMP_NUM_THREADS=" + std::to_string(threads);
+    throw UsageError(what + ": at most " + std::to_string(most) + " threads (" +
+                     std::to_string(kMaxThreadsPerCore) + " per core of the " +
+                     std::to_string(cores) +
+                     " here); more only share the cores, each with its own memory");
+  }
+}
+
+// The command that continues this run: the same words, --resume added,
+// --force dropped (DIR is this run's now).
+std::string ResumeCommand() {
+  std::vector<std::string> words = Invocation();
+  if (words.empty()) words = {"atlas", "run"};
+  words.erase(std::remove(words.begin() + 1, words.end(), std::string("--force")), words.end());
+  if (std::find(words.begin() + 1, words.end(), std::string("--resume")) == words.end()) {
+    words.push_back("--resume");
+  }
+  std::string line;
+  for (const std::string& word : words) line += (line.empty() ? "" : " ") + ShellQuote(word);
+  return line;
+}
+
+// CONFIG (or the embedded default) plus --set; with --resume and no CONFIG,
+// the config of DIR's own run. Errors name file, line and key.
+SweepConfig LoadRunConfig(const std::string& path, const RunOptions& options,
+                          const std::vector<std::string>& overrides, std::string* source) {
   SweepConfig config;
   std::string error;
-  if (!LoadSweepConfigFile(path, overrides, &config, source, &error)) throw UsageError(error);
+  const bool loaded =
+      path.empty() && options.resume
+          ? LoadDirectoryConfig(options.out_dir, overrides, &config, source, &error)
+          : LoadSweepConfigFile(path, overrides, &config, source, &error);
+  if (!loaded) throw UsageError(error);
   return config;
 }
 
@@ -76,44 +123,67 @@ Runner AddRunCommand(CLI::App& app) {
     bool no_render = false;
   };
   auto args = std::make_shared<Args>();
-  sub->add_option("CONFIG", args->config_path, "Sweep config (TOML); see data/config.md");
+  sub->add_option("CONFIG", args->config_path,
+                  "Sweep config (TOML), see data/config.md; none: the embedded default, or with "
+                  "--resume the config of the run in --out");
   sub->add_option("--out", args->options.out_dir, "Result directory")->capture_default_str();
   sub->add_option("--threads", args->options.threads, "OpenMP threads per rank (0: all cores)");
   sub->add_flag("--resume", args->options.resume,
-                "Reuse the verified tiles of an interrupted run in --out");
+                "Continue the run in --out: reuse its verified tiles (and, with no CONFIG, its "
+                "config)");
+  sub->add_flag("--force", args->options.force,
+                "Write into --out even if it holds another config's result (which is removed) "
+                "or files no run writes (which are kept)");
   sub->add_option("--shard", args->shard, "Compute share K of N (1 <= K <= N) for a job array");
   sub->add_option("--set", args->overrides, "Override a config key, e.g. --set grid.nx=16");
   sub->add_flag("--keep-tiles", args->options.keep_tiles,
                 "Keep DIR/tiles after the result is written");
-  sub->add_flag("--quiet", args->quiet, "No progress on stderr");
+  sub->add_option("--grace", args->options.stop_grace_seconds,
+                  "After SIGINT/SIGTERM, the longest wait in seconds for the tiles in flight "
+                  "before exiting 75 anyway")
+      ->capture_default_str();
+  sub->add_flag("--quiet", args->quiet, "No progress or resume notes on stderr");
   sub->add_flag("--no-render", args->no_render, "Write atlas.csv and manifest.json only, no PNGs");
   return [args]() -> int {
-    std::string source;
-    const SweepConfig config = LoadConfigOrThrow(args->config_path, args->overrides, &source);
+    // From the first instant, a signal exits 75 with the resume hint (every
+    // file is written atomically); MPI's start-up may install handlers of
+    // its own, so they are installed again after it.
+    InstallStopHandlers();
+    World& world = World::Get();
+    InstallStopHandlers();
     RunOptions options = args->options;
     if (!args->shard.empty()) ParseShard(args->shard, &options.shard, &options.shard_count);
-    if (options.threads < 0) throw UsageError("--threads: must be >= 0");
+    CheckThreads(options.threads);
+    if (!(options.stop_grace_seconds >= 0) || options.stop_grace_seconds > 86400) {
+      throw UsageError("--grace: must be between 0 and 86400 seconds");
+    }
+    const std::string resume_hint = "continue with `" + ResumeCommand() + "`";
+    SetStopMessage("atlas: interrupted; " + resume_hint);
+    std::string source;
+    const SweepConfig config =
+        LoadRunConfig(args->config_path, options, args->overrides, &source);
     options.config_source = source;
-    options.version = ATLAS_VERSION;
+    options.version = VersionString();
     options.progress = !args->quiet;
-    World& world = World::Get();
+    std::string error;
+    if (!options.IsValid(&error)) throw UsageError(error);
     RunSummary summary;
+    DirectoryLock::Handle lock;  // held through the drawing of the figures
     try {
+      if (world.IsRoot()) lock = DirectoryLock::Acquire(options.out_dir);
       summary = RunSweep(config, options);
     } catch (const std::exception& e) {
       if (world.size() > 1) {
-        std::fprintf(stderr, "atlas: error: %s\n", e.what());
+        std::fprintf(stderr, "atlas: error: %s\n", OneLine(e.what()).c_str());
         world.Abort(1);
       }
       throw;
     }
     if (summary.interrupted) {
       if (world.IsRoot()) {
-        std::fprintf(stderr,
-                     "atlas: interrupted with %d of %d tiles done; continue with "
-                     "`atlas run … --out %s --resume`\n",
+        std::fprintf(stderr, "atlas: interrupted with %d of %d tiles done; %s\n",
                      summary.tiles_reused + summary.tiles_computed, summary.tiles_total,
-                     options.out_dir.c_str());
+                     resume_hint.c_str());
       }
       return kExitResumable;
     }

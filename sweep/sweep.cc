@@ -8,13 +8,13 @@
 #include <boost/version.hpp>
 #include <ceres/version.h>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -25,6 +25,8 @@
 #include "sweep/mpi_world.h"
 #include "sweep/progress.h"
 #include "sweep/result.h"
+#include "sweep/run_directory.h"
+#include "sweep/stop_signal.h"
 #include "sweep/tiles.h"
 
 #ifndef ATLAS_COMPILER_FLAGS
@@ -46,37 +48,6 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
-
-// --- Signals: finish the tile in flight, write it, stop. -------------------
-
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = OnStopSignal;
-    // One-shot: the first signal finishes the tiles in flight; a second one
-    // (an impatient Ctrl-C) kills at once, which is safe because every file
-    // is written atomically and --resume picks up the finished tiles.
-    action.sa_flags = SA_RESETHAND;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  bool stopped() const { return g_stop_signal != 0; }
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // --- Manifest pieces. ------------------------------------------------------
 
@@ -168,6 +139,20 @@ void Say(const World& world, const std::string& line) {
   if (world.IsRoot()) std::fprintf(stderr, "atlas: %s\n", line.c_str());
 }
 
+// Prepares DIR for a run that writes its result there (rank 0, DIR locked):
+// refuses a DIR holding anything but this run's result unless forced, and
+// removes what a killed run left half-written.
+void PrepareRunDirectory(const SweepConfig& config, const RunOptions& options) {
+  const std::string& dir = options.out_dir;
+  const std::string foreign =
+      ForeignContents(dir, config, options.shard, options.shard_count);
+  if (!foreign.empty()) {
+    if (!options.force) throw std::runtime_error(foreign);
+    RemoveResultEntries(dir);
+  }
+  RemoveStaleTemporaries(dir);
+}
+
 // A finished result with this config needs no work; one that fails its
 // verification is said so and computed again.
 bool AlreadyComplete(const World& world, const std::string& dir, std::uint64_t hash) {
@@ -233,17 +218,10 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   // Rank 0 prepares DIR and decides what is left to do.
   std::vector<int> todo;
   int complete_flag = 0;
+  DirectoryLock::Handle lock;
   if (world.IsRoot()) {
-    fs::create_directories(dir + "/tiles");
-    // Temporaries of tiles that a killed run never renamed into place.
-    for (const auto& entry : fs::directory_iterator(dir + "/tiles")) {
-      if (entry.path().filename().string().find(".tmp.") != std::string::npos) {
-        fs::remove(entry.path());
-      }
-    }
-    if (!options.resume) {
-      for (const auto& entry : fs::directory_iterator(dir + "/tiles")) fs::remove(entry.path());
-    }
+    lock = DirectoryLock::Acquire(dir);
+    PrepareRunDirectory(config, options);
     if (options.resume && !sharded && AlreadyComplete(world, dir, hash)) {
       complete_flag = 1;
     } else {
@@ -255,7 +233,10 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
         fs::remove(dir + "/" + name);
       }
       fs::remove_all(dir + "/panels");
+      // config.toml first: it is what marks DIR as this config's run.
       WriteFileAtomically(dir + "/config.toml", CanonicalToml(config));
+      if (!options.resume) fs::remove_all(dir + "/tiles");
+      fs::create_directories(dir + "/tiles");
       std::map<std::string, int> reasons;
       for (int t : shard_tiles) {
         TileData tile;
@@ -266,11 +247,13 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
         }
         if (options.resume) {
           ++reasons[reason];
-          if (reason != "missing") Say(world, "recomputing tile " + std::to_string(t) + " (" + reason + ")");
+          if (reason != "missing" && options.progress) {
+            Say(world, "recomputing tile " + std::to_string(t) + " (" + reason + ")");
+          }
         }
         todo.push_back(t);
       }
-      if (options.resume) {
+      if (options.resume && options.progress) {
         Say(world, "resuming: " + std::to_string(summary.tiles_reused) + " of " +
                        std::to_string(shard_tiles.size()) + " tiles reused");
       }
@@ -279,7 +262,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   std::vector<int> flags{complete_flag, summary.tiles_reused};
   world.Broadcast(&flags);
   if (flags[0] != 0) {
-    Say(world, dir + " is already complete");
+    if (options.progress) Say(world, dir + " is already complete");
     summary.complete = true;
     summary.tiles_reused = summary.tiles_total;
     return summary;
@@ -296,8 +279,12 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     }
   }
 
-  // The work: every thread of every rank claims the next tile.
-  StopSignals signals;
+  // The work: every thread of every rank claims the next tile. A signal
+  // stops the claiming; the tiles in flight finish within the grace period.
+  if (!StopHandlersInstalled()) InstallStopHandlers();
+  ExitIfStopRequested();
+  std::optional<StopModeScope> finishing;
+  finishing.emplace(StopMode::kFinishInFlight, options.stop_grace_seconds);
   Progress progress(shard_cells, done_before, options.progress && world.IsRoot());
   SharedCounter counter(world);
   std::atomic<int> computed{0};
@@ -346,8 +333,13 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       record_failure(e);
     }
     if (distributed) {
-      while (evaluator && !signals.stopped() && !failed) {
+      while (evaluator && !failed) {
         try {
+          if (StopRequested()) {
+            // Hand out the rest at once, so that every rank stops claiming.
+            counter.FetchAdd(0, todo_count);
+            break;
+          }
           const std::int64_t k = counter.FetchAdd(0, 1);
           if (k >= todo_count) break;
           compute_tile(*evaluator, todo[static_cast<std::size_t>(k)]);
@@ -358,7 +350,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     } else {
 #pragma omp for schedule(dynamic, 1)
       for (int k = 0; k < todo_count; ++k) {
-        if (!evaluator || signals.stopped() || failed) continue;  // finish the tiles in flight only
+        if (!evaluator || StopRequested() || failed) continue;  // finish the tiles in flight only
         try {
           compute_tile(*evaluator, todo[static_cast<std::size_t>(k)]);
         } catch (const std::exception& e) {
@@ -374,10 +366,17 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     }
     throw std::runtime_error(failure);
   }
-  const bool interrupted = world.AnyOf(signals.stopped());
+  const bool interrupted = world.AnyOf(StopRequested());
   summary.tiles_computed = static_cast<int>(world.Sum(computed.load()));
   progress.Finish(done_before + counter.Read(1));
   world.Barrier();
+  finishing.reset();  // from here on a signal stops at once: every write is atomic
+  if (interrupted) {
+    // The result is assembled by the run that resumes this one.
+    summary.interrupted = true;
+    summary.wall_seconds = Since(start);
+    return summary;
+  }
 
   // Rank 0 writes the result once every tile is there.
   int complete = 0;
@@ -432,14 +431,11 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
         complete = 1;
       }
     }
-    if (!complete && !interrupted) {
-      throw std::runtime_error("the result is incomplete: " + problem);
-    }
+    if (!complete) throw std::runtime_error("the result is incomplete: " + problem);
   }
   std::vector<int> complete_flags{complete};
   world.Broadcast(&complete_flags);
   summary.complete = complete_flags[0] != 0;
-  summary.interrupted = interrupted && !summary.complete;
   summary.wall_seconds = Since(start);
   return summary;
 }

@@ -14,7 +14,7 @@
 //   atlas::RunOptions options;
 //   options.out_dir = "out/atlas";
 //   atlas::RunSummary summary = atlas::RunSweep(config, options);
-//   if (summary.interrupted) return atlas::cli::kExitResumable;
+//   if (summary.interrupted) return atlas::kExitResumable;
 //
 // A shard (--shard K/N) computes the tiles t with t mod N = K − 1 and writes
 // DIR/shard.json instead of the CSV; MergeShards joins N shards.
@@ -33,6 +33,8 @@ struct RunOptions {
   std::string out_dir = "out/atlas";
   int threads = 0;          // OpenMP threads per rank; 0 = OpenMP's default
   bool resume = false;      // reuse verified tiles of DIR; else start afresh
+  bool force = false;       // write into a DIR holding another result or foreign files
+  double stop_grace_seconds = 20;  // after a signal, the wait for the tiles in flight
   bool keep_tiles = false;  // keep DIR/tiles after the result is written
   int shard = 1;            // this job's share K of N (1 ≤ K ≤ N)
   int shard_count = 1;
@@ -54,8 +56,12 @@ struct RunSummary {
   double wall_seconds = 0;
 };
 
-// Runs (or resumes) the sweep. Collective over MPI ranks. Throws
-// std::runtime_error on I/O failures.
+// Runs (or resumes) the sweep. Collective over MPI ranks. Locks DIR for the
+// process (sweep/run_directory.h) and refuses a DIR that holds anything but
+// this config's result unless options.force. Throws std::runtime_error on
+// I/O failures. SIGINT/SIGTERM stop it (sweep/stop_signal.h): the tiles in
+// flight finish and it returns with `interrupted`; the result is assembled
+// by the run that resumes it.
 RunSummary RunSweep(const SweepConfig& config, const RunOptions& options);
 
 // Joins the shard directories into `out_dir` (atlas.csv, manifest.json,

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -171,15 +172,24 @@ TEST(AtlasRun, TerminatedRunSaysResumableAndResumes) {
   ExpectSameNetcdfData(out);
 }
 
-// --resume with another config over a finished result: the old atlas.csv and
-// manifest.json go at once, so an interrupted run does not leave another
-// config's result in DIR looking like its own.
-TEST(AtlasRun, ResumeWithAnotherConfigRemovesTheOldResult) {
+// Another config over a finished result is refused, --resume or not, and
+// leaves the result as it was; --force replaces it, and the old atlas.csv and
+// manifest.json go at once, so that an interrupted forced run does not leave
+// another config's result in DIR looking like its own.
+TEST(AtlasRun, AnotherConfigOverAResultIsRefusedUnlessForced) {
   const fs::path out = Scratch() / "stale";
   ReferenceCsv();  // Scratch()/reference holds a finished result
   fs::copy(Scratch() / "reference", out, fs::copy_options::recursive);
   ASSERT_TRUE(fs::exists(out / "atlas.csv"));
-  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1", "--resume", "--set", "ensemble.seed=9"}),
+  for (const char* resume : {"--resume", "--keep-tiles"}) {
+    EXPECT_EQ(RunAtlas(RunArgs(out, {resume, "--set", "ensemble.seed=9"}), "stale-refused"), 1);
+    const std::string log = Slurp(Scratch() / "stale-refused.log");
+    EXPECT_NE(log.find("holds the result of another config"), std::string::npos) << log;
+    EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+    EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  }
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1", "--resume", "--force", "--set",
+                                        "ensemble.seed=9"}),
                           Scratch() / "stale.log");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (TileFiles(out) < 1 && std::chrono::steady_clock::now() < deadline) {
@@ -191,6 +201,73 @@ TEST(AtlasRun, ResumeWithAnotherConfigRemovesTheOldResult) {
   EXPECT_FALSE(fs::exists(out / "manifest.json"));
 }
 
+// Waits until `out` holds at least `tiles` tiles (or a minute passed).
+void WaitForTiles(const fs::path& out, int tiles) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TileFiles(out) < tiles && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+// The interruption names the command that continues the run, word for word,
+// and that command (run by a shell, as the user would paste it) finishes it.
+// It resumes DIR's own config: a plain `--out DIR --resume` does too.
+TEST(AtlasRun, InterruptionPrintsTheRealResumeCommandWhichFinishesTheRun) {
+  const fs::path out = Scratch() / "hint dir";  // a space: the hint must quote it
+  std::vector<std::string> args = RunArgs(out, {"--threads", "1"});
+  const pid_t pid = Spawn(args, Scratch() / "hint.log");
+  WaitForTiles(out, 2);
+  ::kill(pid, SIGTERM);
+  ASSERT_EQ(Wait(pid), 75);
+  const std::string log = Slurp(Scratch() / "hint.log");
+  const std::size_t open = log.find("continue with `"), close = log.rfind('`');
+  ASSERT_NE(open, std::string::npos) << log;
+  const std::string command = log.substr(open + 15, close - open - 15);
+  EXPECT_EQ(command.find("…"), std::string::npos);
+  EXPECT_EQ(command.rfind(ATLAS_BINARY, 0), 0u) << command;  // argv[0] as it was given
+  const std::string quoted_out = std::string(1, '\'').append(out.string()).append(1, '\'');
+  EXPECT_NE(command.find(quoted_out), std::string::npos) << command;
+  EXPECT_NE(command.find(" --resume"), std::string::npos) << command;
+  ASSERT_EQ(std::system((command + " 2>/dev/null").c_str()), 0) << command;
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+}
+
+TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
+  const fs::path out = Scratch() / "own-config";
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / "own-config.log");
+  WaitForTiles(out, 2);
+  ::kill(pid, SIGTERM);
+  ASSERT_EQ(Wait(pid), 75);
+  const std::string config = Slurp(out / "config.toml");
+  // No CONFIG and no --set: the embedded default would be another config.
+  ASSERT_EQ(RunAtlas({"run", "--out", out.string(), "--resume", "--quiet", "--no-render"},
+                     "own-config-resume"),
+            0)
+      << Slurp(Scratch() / "own-config-resume.log");
+  EXPECT_EQ(Slurp(out / "config.toml"), config);
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  // A directory with no run in it: refused in one line, nothing written.
+  const fs::path empty = Scratch() / "no-run-here";
+  EXPECT_EQ(RunAtlas({"run", "--out", empty.string(), "--resume"}, "no-run"), 1);
+  EXPECT_EQ(Slurp(Scratch() / "no-run.log"),
+            "atlas: error: " + empty.string() +
+                " holds no run to resume (no config.toml); give the CONFIG to start one\n");
+  EXPECT_FALSE(fs::exists(empty));
+}
+
+TEST(AtlasRun, ASecondWriterIsRefusedInOneLine) {
+  const fs::path out = Scratch() / "locked";
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / "locked.log");
+  WaitForTiles(out, 1);
+  EXPECT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "second-writer"), 1);
+  const std::string log = Slurp(Scratch() / "second-writer.log");
+  EXPECT_EQ(log, "atlas: error: " + out.string() + " is in use by another atlas process (pid " +
+                     std::to_string(pid) +
+                     "); wait for it to finish or write into another directory\n");
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 75);
+}
+
 TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   const fs::path out = Scratch() / "corrupt";
   ASSERT_EQ(RunAtlas(RunArgs(out, {"--keep-tiles"}), "corrupt"), 0);
@@ -200,7 +277,10 @@ TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   text[text.size() / 2] ^= 1;  // one flipped bit in a row
   std::ofstream(tile, std::ios::binary) << text;
   fs::remove(out / "atlas.csv");
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "corrupt-resume"), 0);
+  // Without --quiet, which also silences the notes on reused and recomputed tiles.
+  std::vector<std::string> args = RunArgs(out, {"--resume"});
+  args.erase(std::find(args.begin(), args.end(), "--quiet"));
+  ASSERT_EQ(RunAtlas(args, "corrupt-resume"), 0);
   EXPECT_NE(Slurp(Scratch() / "corrupt-resume.log").find("recomputing tile 5 (checksum mismatch)"),
             std::string::npos);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
