@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/orbit_analysis.h"
@@ -64,7 +65,7 @@ void PlotPoissonSphere(const std::string& path, const Body& body, const State& x
   auto context = CreateOffscreenContext();
   const Font font;
   WritePngAtomically(path, RenderPoissonSphere(*context, font, data),
-                     ProvenanceText("atlas " ATLAS_VERSION, "none (atlas orbit)"));
+                     ProvenanceText(SoftwareName(), "none (atlas orbit)"));
 #else
   (void)path, (void)body, (void)x0, (void)gamma;
 #endif
@@ -102,6 +103,14 @@ int RunOrbit(const OrbitArguments& args) {
   }
   if (!options.IsValid(&error)) throw UsageError(error);
   const double time = options.indicators.time;
+  const double dt = options.indicators.integrator.dt;
+  if (!(time / dt <= kMaxOrbitSteps)) {
+    char message[160];
+    std::snprintf(message, sizeof message,
+                  "--dt: --time %g / --dt %g is %.3g steps, more than %.3g per orbit", time, dt,
+                  time / dt, kMaxOrbitSteps);
+    throw UsageError(message);
+  }
   if (!args.output.empty()) {
     const auto ends_with = [&](const std::string& end) {
       return args.output.size() > end.size() &&

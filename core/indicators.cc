@@ -310,7 +310,9 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   }
   report.time = t;
   report.final_state = orbit.x;
-  if (sampling && samples <= options_.rqa.theiler_window) {
+  // Only when nothing failed before: a blown-up orbit has few samples too,
+  // and its own failure is the one worth reporting.
+  if (report.ok() && sampling && samples <= options_.rqa.theiler_window) {
     report.failure =
         "rqa: " + std::to_string(samples) + " samples leave no pair outside the Theiler window";
   }

@@ -84,11 +84,20 @@ class Integrator {
   virtual void Reset() {}
 };
 
+// The most steps one orbit may ask for (span/dt): more is a typo in dt or
+// the time (orbit --dt 1e-18 would be 10¹⁹ steps), which the command line
+// and the sweep config refuse before integrating.
+inline constexpr double kMaxOrbitSteps = 1e9;
+
 // The fixed-step methods' schedule: n = ⌈span/dt⌉ equal steps of span/n (at
 // least one). The 1e-12 keeps span = k·dt to k steps despite rounding of the
 // quotient. Everything that must reproduce a fixed-step orbit uses this.
+// The count saturates instead of overflowing the cast (undefined behaviour
+// beyond long's range, and in practice one step of length span).
 inline long FixedStepCount(double span, double dt) {
-  return std::max(1L, static_cast<long>(std::ceil(span / dt * (1 - 1e-12))));
+  const double steps = std::ceil(span / dt * (1 - 1e-12));
+  if (!(steps < 9.0e18)) return steps > 0 ? 9'000'000'000'000'000'000L : 1L;
+  return std::max(1L, static_cast<long>(steps));
 }
 
 struct IntegratorInfo {

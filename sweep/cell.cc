@@ -204,8 +204,14 @@ void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, C
   } else {
     Orbit orbit(*x0);
     engines_->integrator->Reset();
-    engines_->integrator->Advance(body, orbit, c.time, &observer);
-    orbit_ok = orbit.x.allFinite();
+    try {
+      engines_->integrator->Advance(body, orbit, c.time, &observer);
+      orbit_ok = orbit.x.allFinite();
+    } catch (const std::runtime_error&) {
+      // An adaptive method's step-size underflow: this sample blew up, as
+      // the indicator engine reports it; the sweep goes on.
+      orbit_ok = false;
+    }
   }
   cell->SetSample(Col("sample_energy_drift"), sample,
                   finite ? drift : std::numeric_limits<double>::quiet_NaN());

@@ -1,8 +1,15 @@
 #include "sweep/config.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -24,6 +31,9 @@ namespace {
 struct KeyProblem {
   std::string key;
   std::string message;
+  // A problem of two keys (time and dt) names this one instead of `key`
+  // when it was set later (see LoadSweepConfig).
+  std::string other_key = "";
 };
 
 using Reader = std::function<bool(const toml::node&, SweepConfig&, std::string*)>;
@@ -70,8 +80,16 @@ bool ReadNumber(const toml::node& node, double* out, std::string* why) {
     *why = "expected a number, got " + TypeName(node);
     return false;
   }
-  if (!std::isfinite(*value)) {
-    *why = "must be finite";
+  if (std::isnan(*value)) {
+    *why = "must be a number, got nan";
+    return false;
+  }
+  if (std::isinf(*value)) {
+    *why = std::string("must be finite, got ") + (*value > 0 ? "inf" : "-inf");
+    return false;
+  }
+  if (std::fpclassify(*value) == FP_SUBNORMAL) {
+    *why = "is subnormal (nonzero but below 2.2e-308 in magnitude), got " + FormatDouble(*value);
     return false;
   }
   *out = *value;
@@ -294,7 +312,52 @@ std::string Where(std::string_view source, const toml::source_region& region) {
   return std::string(source) + ":" + std::to_string(region.begin.line);
 }
 
+// "1.6e+19" style, for limits and sizes in messages.
+std::string Approx(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+// The size of a sweep, checked before anything is allocated or written: its
+// tiles are numbered with ints and are files of one directory, its cells are
+// rows of atlas.csv, and its orbits are integrated in steps of dt.
+std::optional<KeyProblem> SizeProblem(const SweepConfig& c) {
+  const double panels = static_cast<double>(c.mu.size());
+  const double tiles = panels * std::ceil(static_cast<double>(c.nx) / c.tile) *
+                       std::ceil(static_cast<double>(c.ny) / c.tile);
+  if (tiles > static_cast<double>(kMaxSweepTiles)) {
+    return KeyProblem{"sweep.tile", "the sweep would have " + Approx(tiles) +
+                                        " tiles, more than the " + Approx(kMaxSweepTiles) +
+                                        " a result directory holds; raise sweep.tile or lower "
+                                        "grid.nx, grid.ny"};
+  }
+  const double cells = panels * c.nx * c.ny;
+  if (cells > static_cast<double>(kMaxSweepCells)) {
+    return KeyProblem{"grid.nx", "the sweep would have " + Approx(cells) +
+                                     " cells (panels x nx x ny), more than " +
+                                     Approx(kMaxSweepCells) + " (the rows of atlas.csv)"};
+  }
+  const double steps = c.time / c.dt;
+  if (!(steps <= kMaxOrbitSteps)) {
+    return KeyProblem{"integration.dt",
+                      "time/dt = " + Approx(steps) + " steps per orbit, more than " +
+                          Approx(kMaxOrbitSteps),
+                      "integration.time"};
+  }
+  const double work = cells * c.samples * std::max(1.0, steps);
+  if (!(work <= kMaxSweepSteps)) {
+    return KeyProblem{"integration.time",
+                      "the sweep would take " + Approx(work) +
+                          " orbit steps (cells x samples x time/dt), more than " +
+                          Approx(kMaxSweepSteps) + " (CPU-years)",
+                      "grid.nx"};
+  }
+  return std::nullopt;
+}
+
 std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
+  if (std::optional<KeyProblem> problem = SizeProblem(c)) return problem;
   if (c.rqa_recurrence_rate > 1.0) {
     return KeyProblem{"indicators.rqa_recurrence_rate", "must be <= 1"};
   }
@@ -367,13 +430,32 @@ bool ApplyTable(const toml::table& root, std::string_view source, SweepConfig* c
   return true;
 }
 
+// toml++ says a float it cannot hold "could not be interpreted as a value";
+// when the quoted text is a number beyond a double's range, say so.
+std::string ExplainParseError(std::string_view description) {
+  const std::size_t open = description.find('\'');
+  const std::size_t close = open == std::string_view::npos ? open : description.find('\'', open + 1);
+  if (description.find("floating-point") == std::string_view::npos || close == std::string_view::npos) {
+    return std::string(description);
+  }
+  std::string token(description.substr(open + 1, close - open - 1));
+  token.erase(std::remove(token.begin(), token.end(), '_'), token.end());  // TOML's 1_000
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(token.c_str(), &end);
+  if (end == token.c_str() || *end != '\0' || errno != ERANGE) return std::string(description);
+  return "'" + std::string(description.substr(open + 1, close - open - 1)) +
+         (std::fabs(value) > 1 ? "' is out of range (beyond +-1.8e308)"
+                               : "' is subnormal (nonzero but below 2.2e-308 in magnitude)");
+}
+
 bool ParseDocument(std::string_view text, std::string_view source, toml::table* table,
                    std::string* error) {
   try {
     *table = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     *error = std::string(source) + ":" + std::to_string(e.source().begin.line) + ": " +
-             std::string(e.description());
+             ExplainParseError(e.description());
     return false;
   }
   return true;
@@ -416,6 +498,11 @@ bool LoadSweepConfig(std::string_view text, std::string_view source,
     toml::table override_table;
     std::string why;
     if (!ParseDocument(key + " = " + value, label, &override_table, &why)) {
+      if (why.find("out of range") != std::string::npos ||
+          why.find("subnormal") != std::string::npos) {
+        *error = label + ": " + why.substr(why.find(": ") + 2);
+        return false;
+      }
       // A bare word is a string: `--set integration.integrator=dopri5`.
       std::string quoted = "\"";
       for (char ch : value) {
@@ -431,6 +518,16 @@ bool LoadSweepConfig(std::string_view text, std::string_view source,
     if (!ApplyTable(override_table, label, &result, &where, error)) return false;
   }
   if (std::optional<KeyProblem> problem = CrossKeyProblem(result)) {
+    // Of two keys, name the one set last: by --set rather than the file,
+    // by the file rather than the default.
+    auto rank = [&](const std::string& key) {
+      auto found = where.find(key);
+      if (found == where.end()) return 0;
+      return found->second.rfind("--set ", 0) == 0 ? 2 : 1;
+    };
+    if (!problem->other_key.empty() && rank(problem->other_key) > rank(problem->key)) {
+      problem->key = problem->other_key;
+    }
     auto found = where.find(problem->key);
     const std::string location =
         found != where.end() ? found->second : std::string(source) + " (default value)";
@@ -441,6 +538,56 @@ bool LoadSweepConfig(std::string_view text, std::string_view source,
   return true;
 }
 
+namespace {
+
+bool ReadConfigText(const std::string& path, std::string* text, std::string* error) {
+  // Non-blocking, so that a FIFO cannot hang the open; then only a regular
+  // file is read: a directory reads as empty text (the all-defaults config
+  // under the directory's name), a FIFO blocks for ever, /dev/zero never ends.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    *error = path + ": cannot read the config file (" + std::strerror(errno) + ")";
+    return false;
+  }
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    const bool directory = S_ISDIR(info.st_mode);
+    ::close(fd);
+    *error = path + (directory ? ": is a directory, not a config file"
+                               : ": is not a regular file (a config is a TOML file)");
+    return false;
+  }
+  if (info.st_size > kMaxConfigBytes) {
+    ::close(fd);
+    *error = path + ": " + std::to_string(info.st_size) + " bytes is too big for a config (at most " +
+             std::to_string(kMaxConfigBytes) + ")";
+    return false;
+  }
+  text->clear();
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      *error = path + ": cannot read the config file (" + std::strerror(errno) + ")";
+      ::close(fd);
+      return false;
+    }
+    if (n == 0) break;
+    text->append(buffer, static_cast<std::size_t>(n));
+    if (text->size() > static_cast<std::size_t>(kMaxConfigBytes)) {  // it grew while read
+      *error = path + ": too big for a config (at most " + std::to_string(kMaxConfigBytes) +
+               " bytes)";
+      ::close(fd);
+      return false;
+    }
+  }
+  ::close(fd);
+  return true;
+}
+
+}  // namespace
+
 bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>& overrides,
                          SweepConfig* config, std::string* source, std::string* error) {
   std::string text;
@@ -449,25 +596,7 @@ bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>
     text = std::string(DefaultConfigText());
   } else {
     *source = path;
-    // A directory opens as an ifstream on Linux and reads as empty text, which
-    // would silently be the all-defaults config.
-    std::error_code ignored;
-    if (std::filesystem::is_directory(path, ignored)) {
-      *error = path + ": is a directory, not a config file";
-      return false;
-    }
-    std::ifstream file(path, std::ios::binary);
-    if (!file) {
-      *error = path + ": cannot read the config file";
-      return false;
-    }
-    std::stringstream buffer;
-    buffer << file.rdbuf();
-    if (file.bad()) {
-      *error = path + ": cannot read the config file";
-      return false;
-    }
-    text = buffer.str();
+    if (!ReadConfigText(path, &text, error)) return false;
   }
   return LoadSweepConfig(text, *source, overrides, config, error);
 }

@@ -88,6 +88,19 @@ struct SweepConfig {
   bool IsValid(std::string* error) const;
 };
 
+// The largest sweep a config may ask for. Tiles are numbered with ints and
+// each is a file in DIR/tiles; cells are rows of atlas.csv; an orbit of more
+// steps than kMaxOrbitSteps (core/integrator.h), or a sweep of more orbit
+// steps than kMaxSweepSteps, is a typo in dt, time or samples, not a plan:
+// a step of the default integrator with its tangent vector costs 1–2 µs
+// (`atlas plan`), so 10¹⁴ steps are 3–6 CPU-years, 4000 times the
+// publication atlas (data/publication.toml, 2.4·10¹⁰ steps).
+inline constexpr std::int64_t kMaxSweepTiles = std::int64_t{1} << 24;
+inline constexpr std::int64_t kMaxSweepCells = (std::int64_t{1} << 31) - 1;
+inline constexpr double kMaxSweepSteps = 1e14;
+// A config is a few hundred bytes; more than this is not one.
+inline constexpr std::int64_t kMaxConfigBytes = 1 << 20;
+
 // Parses `text` (named `source` in errors), applies the overrides
 // ("key=value", value in TOML syntax; a bare word is taken as a string) and
 // validates. False with a one-line error naming source, line and key.
@@ -97,7 +110,8 @@ bool LoadSweepConfig(std::string_view text, std::string_view source,
 
 // Reads the file at `path` (empty: the embedded default config, named
 // "(embedded default)" in errors and manifests), then as LoadSweepConfig.
-// `source` receives the name used.
+// `source` receives the name used. Only a regular file of at most
+// kMaxConfigBytes is read (not a directory, FIFO or device).
 bool LoadSweepConfigFile(const std::string& path, const std::vector<std::string>& overrides,
                          SweepConfig* config, std::string* source, std::string* error);
 

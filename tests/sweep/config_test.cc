@@ -1,5 +1,9 @@
 #include "sweep/config.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -95,7 +99,67 @@ TEST(SweepConfig, MissingFileIsRejectedWithItsPath) {
   SweepConfig config;
   std::string source, error;
   EXPECT_FALSE(LoadSweepConfigFile("/nonexistent/atlas.toml", {}, &config, &source, &error));
-  EXPECT_EQ(error, "/nonexistent/atlas.toml: cannot read the config file");
+  EXPECT_EQ(error, "/nonexistent/atlas.toml: cannot read the config file (No such file or directory)");
+}
+
+// Only a regular file is read: a FIFO would block the open for ever,
+// /dev/zero would be read until memory runs out, a directory reads as empty.
+TEST(SweepConfig, OnlyARegularFileOfBoundedSizeIsRead) {
+  SweepConfig config;
+  std::string source, error;
+  EXPECT_FALSE(LoadSweepConfigFile("/dev/zero", {}, &config, &source, &error));
+  EXPECT_EQ(error, "/dev/zero: is not a regular file (a config is a TOML file)");
+  EXPECT_FALSE(LoadSweepConfigFile("/", {}, &config, &source, &error));
+  EXPECT_EQ(error, "/: is a directory, not a config file");
+  const std::string big = ::testing::TempDir() + "/big-" + std::to_string(::getpid()) + ".toml";
+  {
+    std::ofstream file(big);
+    file << "# " << std::string(kMaxConfigBytes, 'x') << "\n";  // a comment one byte too many
+  }
+  EXPECT_FALSE(LoadSweepConfigFile(big, {}, &config, &source, &error));
+  EXPECT_NE(error.find("is too big for a config"), std::string::npos) << error;
+  std::remove(big.c_str());
+}
+
+// A sweep whose tiles would not fit the int numbering, whose orbits ask for
+// more steps than any plan would, or that would take CPU-years, is refused
+// before anything is allocated, naming the key to change.
+TEST(SweepConfig, SweepsBeyondTheLimitsAreRefusedNamingTheKey) {
+  // 2 panels × (2^20)² cells in tiles of 1: 2.2e12 tiles (the int tile
+  // numbering overflowed: SIGFPE, `plan` said 0 tiles).
+  EXPECT_NE(LoadError("[grid]\nnx = 1048576\nny = 1048576\n[sweep]\ntile = 1\n")
+                .find("key 'sweep.tile': the sweep would have 2.2e+12 tiles"),
+            std::string::npos);
+  // T/dt = 100/1e-18 = 1e20 steps (the step count's cast overflowed).
+  EXPECT_NE(LoadError("[integration]\ndt = 1e-18\n").find("key 'integration.dt': time/dt = 1e+20"),
+            std::string::npos);
+  // The later of time and dt is named: here time, set by --set.
+  EXPECT_NE(LoadError("", {"integration.time=1e12"}).find("key 'integration.time'"),
+            std::string::npos);
+  // 2 × 30 × 40 cells × 2^20 samples × 1000/0.02 steps = 1.26e14 > 1e14 steps.
+  EXPECT_NE(LoadError("[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000\n")
+                .find("the sweep would take 1.26e+14 orbit steps"),
+            std::string::npos);
+  // The publication atlas is far inside: 3 × 128 × 96 × 16 × 40000 = 2.4e10 steps.
+  SweepConfig config;
+  std::string source, error;
+  EXPECT_TRUE(LoadSweepConfigFile(std::string(ATLAS_SOURCE_DIR) + "/data/publication.toml", {},
+                                  &config, &source, &error))
+      << error;
+}
+
+// Numbers a double cannot hold are named for what they are, not "not a number".
+TEST(SweepConfig, OutOfRangeSubnormalAndNanNumbersAreNamed) {
+  EXPECT_EQ(LoadError("[integration]\ndt = 1e400\n"),
+            "test.toml:2: '1e400' is out of range (beyond +-1.8e308)");
+  EXPECT_NE(LoadError("", {"integration.dt=-1e400"}).find("--set integration.dt=-1e400: "),
+            std::string::npos);
+  EXPECT_NE(LoadError("", {"integration.dt=-1e400"}).find("is out of range"), std::string::npos);
+  EXPECT_NE(LoadError("[integration]\ndt = 1e-310\n").find("is subnormal"), std::string::npos);
+  EXPECT_EQ(LoadError("[integration]\ndt = nan\n"),
+            "test.toml:2: key 'integration.dt': must be a number, got nan");
+  EXPECT_EQ(LoadError("[integration]\ntime = -inf\n"),
+            "test.toml:2: key 'integration.time': must be finite, got -inf");
 }
 
 TEST(SweepConfig, EveryKeyIsDocumented) {
