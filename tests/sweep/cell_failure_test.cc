@@ -1,0 +1,50 @@
+// A sample whose integration fails is a blown-up sample of its cell, never
+// the end of the sweep, whichever layers are on.
+#include <gtest/gtest.h>
+
+#include "core/indicators.h"
+#include "sweep/cell.h"
+
+namespace atlas {
+namespace {
+
+// dopri5 asked for a relative and absolute error of 1e-300 per step shrinks
+// its step below what t + h can represent at once: "step size underflow".
+SweepConfig UnreachableTolerance() {
+  SweepConfig config;
+  config.integrator = "dopri5";
+  config.rtol = config.atol = 1e-300;
+  config.time = 10;
+  config.samples = 2;
+  config.balance_layer = false;
+  return config;
+}
+
+TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOffIsABlownUpSample) {
+  SweepConfig config = UnreachableTolerance();
+  config.indicator_layer = false;
+  CellEvaluator evaluator(config);
+  CellResult cell;
+  ASSERT_NO_THROW(cell = evaluator.Evaluate(0, 3, 5));  // it threw and ended the sweep
+  EXPECT_EQ(cell.status, "balance:off;indicators:off;blowup:2/2");
+  EXPECT_TRUE(std::isnan(cell.energy_drift_max));  // no sample left to measure
+}
+
+TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOnIsABlownUpSample) {
+  CellEvaluator evaluator(UnreachableTolerance());
+  const CellResult cell = evaluator.Evaluate(0, 3, 5);
+  EXPECT_EQ(cell.status, "balance:off;blowup:2/2");
+}
+
+// The orbit's own failure is reported, not the RQA's complaint that the
+// orbit it never finished left too few samples.
+TEST(CellFailure, TheOrbitsFailureIsNotOverwrittenByTheRqas) {
+  const SweepConfig config = UnreachableTolerance();
+  IndicatorEngine engine(EnsembleIndicatorOptions(config));
+  const Body body = CellBody(config, 0, 3, 5);
+  const IndicatorReport report = engine.Run(body, *DrawSample(config, body, 3, 5, 0));
+  EXPECT_NE(report.failure.find("step size underflow"), std::string::npos) << report.failure;
+}
+
+}  // namespace
+}  // namespace atlas
