@@ -26,6 +26,7 @@
 #include "sweep/progress.h"
 #include "sweep/result.h"
 #include "sweep/run_directory.h"
+#include "sweep/shard_record.h"
 #include "sweep/stop_signal.h"
 #include "sweep/tiles.h"
 
@@ -262,7 +263,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   std::vector<int> flags{complete_flag, summary.tiles_reused};
   world.Broadcast(&flags);
   if (flags[0] != 0) {
-    if (options.progress) Say(world, dir + " is already complete");
+    Say(world, dir + " is already complete");  // why nothing happens, even with --quiet
     summary.complete = true;
     summary.tiles_reused = summary.tiles_total;
     return summary;
@@ -443,31 +444,27 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
                  const std::string& version) {
   if (shard_dirs.empty()) throw std::runtime_error("merge: no shard directories given");
-  std::vector<nlohmann::json> shards;
-  for (const std::string& dir : shard_dirs) {
-    std::ifstream file(dir + "/shard.json");
-    if (!file) throw std::runtime_error(dir + ": no shard.json (not a finished shard)");
-    try {
-      shards.push_back(nlohmann::json::parse(file));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(dir + "/shard.json: " + e.what());
-    }
+  // Every key checked before it is used (sweep/shard_record.h).
+  std::vector<ShardRecord> shards(shard_dirs.size());
+  for (std::size_t k = 0; k < shard_dirs.size(); ++k) {
+    std::string problem;
+    if (!ReadShardRecord(shard_dirs[k], &shards[k], &problem)) throw std::runtime_error(problem);
   }
-  const std::string hash = shards[0].value("config_hash", std::string());
-  const int count = shards[0]["shard"].value("count", 0);
+  const std::string hash = shards[0].config_hash;
+  const int count = shards[0].count;
   std::map<int, std::string> dir_of_shard;
   for (std::size_t k = 0; k < shards.size(); ++k) {
-    const nlohmann::json& shard = shards[k];
-    if (shard.value("config_hash", std::string()) != hash) {
+    const ShardRecord& shard = shards[k];
+    if (shard.config_hash != hash) {
       throw std::runtime_error(shard_dirs[k] + ": comes from another configuration than " +
                                shard_dirs[0]);
     }
-    if (shard["shard"].value("count", 0) != count) {
+    if (shard.count != count) {
       throw std::runtime_error(shard_dirs[k] + ": belongs to a split into " +
-                               std::to_string(shard["shard"].value("count", 0)) +
-                               " shards, not " + std::to_string(count));
+                               std::to_string(shard.count) + " shards, not " +
+                               std::to_string(count));
     }
-    const int index = shard["shard"].value("index", 0);
+    const int index = shard.index;
     if (!dir_of_shard.emplace(index, shard_dirs[k]).second) {
       throw std::runtime_error(shard_dirs[k] + ": shard " + std::to_string(index) +
                                " given twice (also " + dir_of_shard[index] + ")");
@@ -481,7 +478,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   }
   SweepConfig config;
   std::string error;
-  if (!LoadSweepConfig(shards[0].value("config_toml", std::string()), shard_dirs[0] + "/shard.json",
+  if (!LoadSweepConfig(shards[0].config_toml, shard_dirs[0] + "/shard.json",
                        {}, &config, &error)) {
     throw std::runtime_error(error);
   }
@@ -507,7 +504,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   manifest["config"] = ConfigJson(config);
   manifest["config_toml"] = CanonicalToml(config);
   manifest["config_hash"] = hash;
-  manifest["config_source"] = shards[0].value("config_source", std::string());
+  manifest["config_source"] = shards[0].config_source;
   manifest["seed"] = config.seed;
   manifest["chaos_threshold"] = config.chaos_threshold;
   manifest["layers"] = LayersJson(config);
@@ -516,14 +513,14 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   manifest["merged_from"] = nlohmann::json::array();
   double wall = 0;
   for (int index = 1; index <= count; ++index) {
-    const nlohmann::json& shard = shards[static_cast<std::size_t>(
+    const ShardRecord& shard = shards[static_cast<std::size_t>(
         std::find(shard_dirs.begin(), shard_dirs.end(), dir_of_shard[index]) - shard_dirs.begin())];
     manifest["merged_from"].push_back({{"dir", dir_of_shard[index]},
                                        {"shard", index},
-                                       {"threads", shard.value("threads", 0)},
-                                       {"ranks", shard.value("ranks", 0)},
-                                       {"timings", shard.value("timings", nlohmann::json())}});
-    wall = std::max(wall, shard["timings"].value("wall_seconds", 0.0));
+                                       {"threads", shard.threads},
+                                       {"ranks", shard.ranks},
+                                       {"timings", shard.timings}});
+    wall = std::max(wall, shard.timings["wall_seconds"].get<double>());
   }
   manifest["shards"] = count;
   std::string problem;
