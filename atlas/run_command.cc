@@ -134,7 +134,8 @@ Runner AddRunCommand(CLI::App& app) {
   sub->add_flag("--force", args->options.force,
                 "Write into --out even if it holds another config's result (which is removed) "
                 "or files no run writes (which are kept)");
-  sub->add_option("--shard", args->shard, "Compute share K of N (1 <= K <= N) for a job array");
+  CLI::Option* shard_option = sub->add_option(
+      "--shard", args->shard, "Compute share K of N (1 <= K <= N) for a job array");
   sub->add_option("--set", args->overrides, "Override a config key, e.g. --set grid.nx=16");
   sub->add_flag("--keep-tiles", args->options.keep_tiles,
                 "Keep DIR/tiles after the result is written");
@@ -144,7 +145,7 @@ Runner AddRunCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "No progress or resume notes on stderr");
   sub->add_flag("--no-render", args->no_render, "Write atlas.csv and manifest.json only, no PNGs");
-  return [args]() -> int {
+  return [args, shard_option]() -> int {
     // From the first instant, a signal exits 75 with the resume hint (every
     // file is written atomically); MPI's start-up may install handlers of
     // its own, so they are installed again after it.
@@ -152,7 +153,8 @@ Runner AddRunCommand(CLI::App& app) {
     World& world = World::Get();
     InstallStopHandlers();
     RunOptions options = args->options;
-    if (!args->shard.empty()) ParseShard(args->shard, &options.shard, &options.shard_count);
+    // Given at all, it must be K/N: an empty --shard '' is no shard of anything.
+    if (shard_option->count() > 0) ParseShard(args->shard, &options.shard, &options.shard_count);
     CheckThreads(options.threads);
     if (!(options.stop_grace_seconds >= 0) || options.stop_grace_seconds > 86400) {
       throw UsageError("--grace: must be between 0 and 86400 seconds");
@@ -170,7 +172,13 @@ Runner AddRunCommand(CLI::App& app) {
     RunSummary summary;
     DirectoryLock::Handle lock;  // held through the drawing of the figures
     try {
-      if (world.IsRoot()) lock = DirectoryLock::Acquire(options.out_dir);
+      if (world.IsRoot()) {
+        // Refused before the lock file is created: a refusal writes nothing.
+        const std::string foreign =
+            ForeignContents(options.out_dir, config, options.shard, options.shard_count);
+        if (!foreign.empty() && !options.force) throw UsageError(foreign);
+        lock = DirectoryLock::Acquire(options.out_dir);
+      }
       summary = RunSweep(config, options);
     } catch (const std::exception& e) {
       if (world.size() > 1) {

@@ -34,10 +34,15 @@ inline std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
 }
 
-inline Result RunAtlas(const std::string& arguments) {
+// `atlas ARGUMENTS` through the shell (ARGUMENTS is shell text), in the
+// working directory `cwd` if one is given, with `environment` ("NAME=value
+// …") added.
+inline Result RunAtlas(const std::string& arguments, const std::string& cwd = "",
+                       const std::string& environment = "") {
   const std::string out = TempPath("atlas.out"), err = TempPath("atlas.err");
-  const std::string command =
-      std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" + err;
+  const std::string command = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + environment + " " +
+                              std::string(ATLAS_BINARY) + " " + arguments + " >" + out + " 2>" +
+                              err;
   const int raw = std::system(command.c_str());
   return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
 }
