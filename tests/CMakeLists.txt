@@ -22,9 +22,13 @@ if(ATLAS_RENDER)
   atlas_test_suite(figures atlas_figures atlas_sweep)
 endif()
 atlas_test_suite(atlas nlohmann_json::nlohmann_json atlas_sweep)
+# The fault suite's full disk where no tmpfs can be mounted (LD_PRELOAD).
+add_library(full_disk_shim MODULE atlas/full_disk_shim.cc)
+target_link_libraries(full_disk_shim PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(atlas_tests PRIVATE ATLAS_BINARY="$<TARGET_FILE:atlas>"
-  ATLAS_WITH_RENDER=$<BOOL:${ATLAS_RENDER}>)
-add_dependencies(atlas_tests atlas)
+  ATLAS_WITH_RENDER=$<BOOL:${ATLAS_RENDER}>
+  ATLAS_FULL_DISK_SHIM="$<TARGET_FILE:full_disk_shim>")
+add_dependencies(atlas_tests atlas full_disk_shim)
 
 # The C++ package: install into a scratch prefix, build examples/consumer
 # against it and run it (tests/package/build_consumer.cmake).
@@ -66,3 +70,7 @@ add_test(NAME Tools.GitVersionDegradesWithoutGit
 add_test(NAME Tools.CitationVersionIsTheProjectVersion
   COMMAND ${CMAKE_COMMAND} -DCITATION=${PROJECT_SOURCE_DIR}/CITATION.cff
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/citation_test.cmake)
+# The Slurm job-array example, run with SLURM_* set and srun/scontrol stubbed.
+add_test(NAME Cluster.SlurmArrayScriptShardsRequeuesAndResumes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/atlas_array_test.sh $<TARGET_FILE:atlas>
+          ${PROJECT_SOURCE_DIR})

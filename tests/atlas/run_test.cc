@@ -16,82 +16,24 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/atlas/sweep_harness.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using atlas::testing::RunAtlas;
+using atlas::testing::Scratch;
+using atlas::testing::Slurp;
+using atlas::testing::Spawn;
+using atlas::testing::TileFiles;
+using atlas::testing::Wait;
+using atlas::testing::WaitForTiles;
 
 // A small sweep: 2 panels × 6 × 6 cells in tiles of 2 = 18 tiles, each
 // tile's orbits long enough (T = 60) that a kill lands mid-run.
 const std::vector<std::string> kSmall = {
     "--quiet", "--no-render",          "--set", "grid.nx=6",          "--set", "grid.ny=6",
     "--set", "sweep.tile=2",     "--set", "ensemble.samples=2", "--set", "integration.time=60"};
-
-// A scratch directory per test process, removed when the process ends.
-struct ScratchDir {
-  ScratchDir() : path(fs::temp_directory_path() / ("atlas-sweep-test-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  fs::path path;
-};
-
-fs::path Scratch() {
-  static const ScratchDir scratch;
-  return scratch.path;
-}
-
-// Starts the binary (or `mpirun … binary`) with `args`; stderr goes to
-// `log`. Returns the child's pid.
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, bool mpi = false) {
-  std::vector<std::string> argv;
-  if (mpi) argv = {"mpirun", "--oversubscribe", "-np", "2"};
-  argv.push_back(ATLAS_BINARY);
-  argv.insert(argv.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::FILE* err = std::fopen(log.c_str(), "w");
-    if (err) ::dup2(::fileno(err), STDERR_FILENO);
-    if (mpi) {
-      ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-      ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-    }
-    std::vector<char*> c_argv;
-    for (std::string& a : argv) c_argv.push_back(a.data());
-    c_argv.push_back(nullptr);
-    ::execvp(c_argv[0], c_argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
-}
-
-int RunAtlas(const std::vector<std::string>& args, const std::string& name, bool mpi = false) {
-  return Wait(Spawn(args, Scratch() / (name + ".log"), mpi));
-}
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(file), {});
-}
-
-int TileFiles(const fs::path& dir) {
-  int n = 0;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir / "tiles", ec)) {
-    if (entry.path().extension() == ".bin") ++n;
-  }
-  return n;
-}
 
 // `atlas run --out DIR` with the small sweep and `more`.
 std::vector<std::string> RunArgs(const fs::path& out, const std::vector<std::string>& more = {}) {
@@ -201,13 +143,6 @@ TEST(AtlasRun, AnotherConfigOverAResultIsRefusedUnlessForced) {
   EXPECT_FALSE(fs::exists(out / "manifest.json"));
 }
 
-// Waits until `out` holds at least `tiles` tiles (or a minute passed).
-void WaitForTiles(const fs::path& out, int tiles) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (TileFiles(out) < tiles && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-}
 
 // The interruption names the command that continues the run, word for word,
 // and that command (run by a shell, as the user would paste it) finishes it.
@@ -257,9 +192,14 @@ TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
 
 TEST(AtlasRun, ASecondWriterIsRefusedInOneLine) {
   const fs::path out = Scratch() / "locked";
-  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / "locked.log");
+  // Orbits ten times as long as the small sweep's: the first run is still
+  // at work when the second comes.
+  const std::vector<std::string> slow = {"--threads", "1", "--set", "integration.time=600"};
+  const pid_t pid = Spawn(RunArgs(out, slow), Scratch() / "locked.log");
   WaitForTiles(out, 1);
-  EXPECT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "second-writer"), 1);
+  std::vector<std::string> second = RunArgs(out, slow);
+  second.push_back("--resume");
+  EXPECT_EQ(RunAtlas(second, "second-writer"), 1);
   const std::string log = Slurp(Scratch() / "second-writer.log");
   EXPECT_EQ(log, "atlas: error: " + out.string() + " is in use by another atlas process (pid " +
                      std::to_string(pid) +

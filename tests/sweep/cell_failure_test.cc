@@ -2,6 +2,8 @@
 // the end of the sweep, whichever layers are on.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/indicators.h"
 #include "sweep/cell.h"
 
@@ -26,14 +28,15 @@ TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOffIsABlownUpSample) {
   CellEvaluator evaluator(config);
   CellResult cell;
   ASSERT_NO_THROW(cell = evaluator.Evaluate(0, 3, 5));  // it threw and ended the sweep
-  EXPECT_EQ(cell.status, "balance:off;indicators:off;blowup:2/2");
-  EXPECT_TRUE(std::isnan(cell.energy_drift_max));  // no sample left to measure
+  EXPECT_EQ(StatusText(cell), "balance:off;indicators:off;blowup:2/2");
+  EXPECT_EQ(cell.Get(Col("n_blowup")), 2);
+  EXPECT_TRUE(std::isnan(cell.Get(Col("energy_drift_max"))));  // no sample left to measure
 }
 
 TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOnIsABlownUpSample) {
   CellEvaluator evaluator(UnreachableTolerance());
   const CellResult cell = evaluator.Evaluate(0, 3, 5);
-  EXPECT_EQ(cell.status, "balance:off;blowup:2/2");
+  EXPECT_EQ(StatusText(cell), "balance:off;blowup:2/2");
 }
 
 // The orbit's own failure is reported, not the RQA's complaint that the

@@ -1,0 +1,472 @@
+// The fault suite: a run must survive what happens to long runs — a full
+// disk, damaged, deleted and foreign tiles, SIGKILL and SIGTERM at any
+// moment, a stop that must not wait for ever — and, once the fault is gone,
+// resume to the very bytes of an undisturbed run. Each test counts the
+// faults it injected and the ones survived with identical bytes.
+//
+// Every delay is drawn from a fixed-seed generator, so a failure replays.
+#include <gtest/gtest.h>
+#include <sys/statvfs.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sweep/tiles.h"
+#include "tests/atlas/sweep_harness.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using atlas::testing::RunAtlas;
+using atlas::testing::Scratch;
+using atlas::testing::Slurp;
+using atlas::testing::Spawn;
+using atlas::testing::Temporaries;
+using atlas::testing::TileFiles;
+using atlas::testing::Wait;
+using atlas::testing::WaitForStopHandler;
+using Clock = std::chrono::steady_clock;
+
+// The sweep of these tests, as a file (a --resume without CONFIG resumes
+// DIR's own config, which a run killed in its first instant has not
+// written): 2 panels × 6 × 6 cells in tiles of 2 = 18 tiles, orbits of
+// T = 60, about a second on 2 cores.
+fs::path SmallConfig() {
+  static const fs::path path = [] {
+    const fs::path file = Scratch() / "small.toml";
+    std::ofstream(file) << "[grid]\nnx = 6\nny = 6\n[ensemble]\nsamples = 2\n"
+                           "[integration]\ntime = 60.0\n[sweep]\ntile = 2\n";
+    return file;
+  }();
+  return path;
+}
+
+constexpr int kTiles = 18;
+
+// `atlas run small.toml --out DIR --resume` and `more`; --resume on an empty
+// DIR is a fresh run, so one command serves every attempt.
+std::vector<std::string> Args(const fs::path& out, const std::vector<std::string>& more = {}) {
+  std::vector<std::string> args = {
+      "run", SmallConfig().string(), "--out", out.string(), "--resume", "--quiet"};
+#if !ATLAS_WITH_RENDER
+  args.push_back("--no-render");
+#endif
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+struct Reference {
+  std::string csv;
+  double seconds = 0;  // of the whole run, drawing included
+};
+
+// The undisturbed run, once per test process.
+const Reference& Undisturbed() {
+  static const Reference reference = [] {
+    Reference r;
+    const Clock::time_point start = Clock::now();
+    EXPECT_EQ(RunAtlas(Args(Scratch() / "reference"), "reference"), 0);
+    r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    r.csv = Slurp(Scratch() / "reference" / "atlas.csv");
+    EXPECT_FALSE(r.csv.empty());
+    return r;
+  }();
+  return reference;
+}
+
+void SleepMilliseconds(long ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
+
+void Report(const char* what, int injected, int survived) {
+  ::testing::Test::RecordProperty("faults_injected", injected);
+  ::testing::Test::RecordProperty("faults_survived", survived);
+  std::printf("%s: %d faults injected, %d survived with identical bytes\n", what, injected,
+              survived);
+}
+
+// --- Damaged tiles -----------------------------------------------------
+
+using Damage = std::function<void(const fs::path& dir, const fs::path& other)>;
+
+void Rewrite(const fs::path& path, const std::function<void(std::string&)>& edit) {
+  std::string bytes = Slurp(path);
+  edit(bytes);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// Each kind of damage to tile 5 (or to all of them), found through the tile
+// API (TilePath), so that the test follows the tile format.
+TEST(Fault, DamagedDeletedAndForeignTilesAreRecomputed) {
+  const std::string& reference = Undisturbed().csv;
+  const fs::path base = Scratch() / "damage-base", other = Scratch() / "damage-other";
+  ASSERT_EQ(RunAtlas(Args(base, {"--keep-tiles", "--no-render"}), "damage-base"), 0);
+  ASSERT_EQ(RunAtlas(Args(other, {"--keep-tiles", "--no-render", "--set", "ensemble.seed=9"}),
+                     "damage-other"),
+            0);
+  auto tile = [](const fs::path& dir, int t) { return fs::path(atlas::TilePath(dir.string(), t)); };
+  struct Kind {
+    const char* name;
+    Damage damage;
+    int reused;  // tiles the resume may reuse
+  };
+  const std::vector<Kind> kinds = {
+      {"one bit flipped",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b[b.size() / 2] ^= 1; });
+       },
+       kTiles - 1},
+      {"checksum altered",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b.back() ^= 0x40; });
+       },
+       kTiles - 1},
+      {"format tag altered",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b[0] ^= 0x20; });
+       },
+       kTiles - 1},
+      {"truncated to half",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b.resize(b.size() / 2); });
+       },
+       kTiles - 1},
+      {"one byte short",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b.pop_back(); });
+       },
+       kTiles - 1},
+      {"one byte too many",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b.push_back('\n'); });
+       },
+       kTiles - 1},
+      {"emptied",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) { b.clear(); });
+       },
+       kTiles - 1},
+      {"random bytes",
+       [&](const fs::path& d, const fs::path&) {
+         Rewrite(tile(d, 5), [](std::string& b) {
+           std::mt19937 bits(5);  // fixed: the same garbage every run
+           for (char& c : b) c = static_cast<char>(bits());
+         });
+       },
+       kTiles - 1},
+      {"another tile's file",
+       [&](const fs::path& d, const fs::path&) {
+         fs::copy_file(tile(d, 6), tile(d, 5), fs::copy_options::overwrite_existing);
+       },
+       kTiles - 1},
+      {"another config's tile",
+       [&](const fs::path& d, const fs::path& o) {
+         fs::copy_file(tile(o, 5), tile(d, 5), fs::copy_options::overwrite_existing);
+       },
+       kTiles - 1},
+      {"deleted", [&](const fs::path& d, const fs::path&) { fs::remove(tile(d, 5)); }, kTiles - 1},
+      {"deleted, a torn temporary beside it",
+       [&](const fs::path& d, const fs::path&) {
+         const std::string bytes = Slurp(tile(d, 5));
+         fs::remove(tile(d, 5));
+         std::ofstream(tile(d, 5).string() + ".tmp.99999.0", std::ios::binary)
+             << bytes.substr(0, bytes.size() / 3);
+       },
+       kTiles - 1},
+      {"every tile deleted",
+       [&](const fs::path& d, const fs::path&) { fs::remove_all(d / "tiles"); }, 0},
+  };
+  int survived = 0;
+  for (const Kind& kind : kinds) {
+    const fs::path dir = Scratch() / ("damage-" + std::to_string(&kind - kinds.data()));
+    fs::copy(base, dir, fs::copy_options::recursive);
+    // Not finished: the state of a run interrupted after its last tile.
+    fs::remove(dir / "manifest.json");
+    fs::remove(dir / "atlas.csv");
+    kind.damage(dir, other);
+    std::vector<std::string> args = Args(dir, {"--no-render"});
+    args.erase(std::find(args.begin(), args.end(), "--quiet"));  // the notes are the evidence
+    const int status = RunAtlas(args, "damage-resume");
+    const std::string log = Slurp(Scratch() / "damage-resume.log");
+    EXPECT_EQ(status, 0) << kind.name << ": " << log;
+    const bool same = Slurp(dir / "atlas.csv") == reference;
+    EXPECT_TRUE(same) << kind.name;
+    const std::string reused = "resuming: " + std::to_string(kind.reused) + " of " +
+                               std::to_string(kTiles) + " tiles reused";
+    EXPECT_NE(log.find(reused), std::string::npos) << kind.name << ": " << log;
+    if (kind.reused == kTiles - 1 && !std::string(kind.name).starts_with("deleted")) {
+      EXPECT_NE(log.find("recomputing tile 5 ("), std::string::npos) << kind.name << ": " << log;
+    }
+    EXPECT_TRUE(Temporaries(dir).empty()) << kind.name;
+    if (status == 0 && same) ++survived;
+  }
+  Report("damaged tiles", static_cast<int>(kinds.size()), survived);
+  EXPECT_EQ(survived, static_cast<int>(kinds.size()));
+}
+
+// --- Signals -------------------------------------------------------------
+
+// SIGKILL at seeded random moments over the whole run (start-up, tiles,
+// assembly, drawing), each followed by a resume that is killed in turn,
+// until one finishes: the bytes are the undisturbed run's, and nothing
+// half-written is left.
+TEST(Fault, KilledAtRandomMomentsResumesToTheSameBytes) {
+  const Reference& reference = Undisturbed();
+  const fs::path dir = Scratch() / "killed";
+  std::mt19937 rng(20261215);
+  const long span_ms = static_cast<long>(1200 * reference.seconds);  // a little past the end
+  constexpr int kKills = 12;
+  int kills = 0, finished_before_kill = 0;
+  for (int attempt = 0; attempt < kKills; ++attempt) {
+    const pid_t pid = Spawn(Args(dir), Scratch() / "killed.log");
+    SleepMilliseconds(static_cast<long>(rng() % static_cast<unsigned>(span_ms)));
+    ::kill(pid, SIGKILL);
+    const int status = Wait(pid);
+    if (status == 128 + SIGKILL) {
+      ++kills;
+    } else {
+      EXPECT_EQ(status, 0) << Slurp(Scratch() / "killed.log");
+      ++finished_before_kill;
+      fs::remove_all(dir);  // start again: the kills are the point
+    }
+  }
+  ASSERT_EQ(RunAtlas(Args(dir), "killed-final"), 0) << Slurp(Scratch() / "killed-final.log");
+  const bool same = Slurp(dir / "atlas.csv") == reference.csv;
+  EXPECT_TRUE(same);
+  EXPECT_TRUE(Temporaries(dir).empty());
+#if ATLAS_WITH_RENDER
+  EXPECT_TRUE(fs::exists(dir / "atlas.png"));
+#endif
+  EXPECT_GE(kills, kKills / 2) << "most kills should land before the run ends";
+  std::printf("(%d runs finished before their kill and started over)\n", finished_before_kill);
+  Report("SIGKILL at random moments", kills, same ? kills : 0);
+}
+
+// SIGTERM at seeded random moments once the run has begun: always 75 (or 0
+// had it finished), never 143 or 1; each stop resumes.
+TEST(Fault, TerminatedAtRandomMomentsExits75AndResumesToTheSameBytes) {
+  const Reference& reference = Undisturbed();
+  const fs::path dir = Scratch() / "terminated";
+  std::mt19937 rng(75);
+  const long span_ms = static_cast<long>(1000 * reference.seconds);
+  constexpr int kSignals = 8;
+  int stops = 0, others = 0;
+  for (int attempt = 0; attempt < kSignals; ++attempt) {
+    const pid_t pid = Spawn(Args(dir), Scratch() / "terminated.log");
+    WaitForStopHandler(pid);
+    SleepMilliseconds(static_cast<long>(rng() % static_cast<unsigned>(span_ms)));
+    ::kill(pid, SIGTERM);
+    const int status = Wait(pid);
+    const std::string log = Slurp(Scratch() / "terminated.log");
+    if (status == 75) {
+      ++stops;
+      EXPECT_NE(log.find("continue with `"), std::string::npos) << log;
+    } else {
+      EXPECT_EQ(status, 0) << "a SIGTERM must give 75: " << log;
+      ++others;
+      fs::remove_all(dir);
+    }
+  }
+  ASSERT_EQ(RunAtlas(Args(dir), "terminated-final"), 0);
+  const bool same = Slurp(dir / "atlas.csv") == reference.csv;
+  EXPECT_TRUE(same);
+  EXPECT_TRUE(Temporaries(dir).empty());
+  EXPECT_EQ(stops + others, kSignals);
+  Report("SIGTERM at random moments", stops, same ? stops : 0);
+}
+
+// A tile that takes far longer than the grace period: the stop waits for
+// it at most --grace seconds, then exits 75 anyway.
+TEST(Fault, TheWaitForTilesInFlightIsBoundedByTheGrace) {
+  const fs::path dir = Scratch() / "grace";
+  // One tile of 4 cells × 16 orbits of T = 4000: tens of seconds.
+  const pid_t pid = Spawn({"run",        "--out",
+                           dir.string(), "--threads",
+                           "1",          "--grace",
+                           "1",          "--no-render",
+                           "--set",      "grid.nx=2",
+                           "--set",      "grid.ny=2",
+                           "--set",      "body.mu=[[1,0,0]]",
+                           "--set",      "ensemble.samples=16",
+                           "--set",      "integration.time=4000",
+                           "--set",      "layers.balance=false"},
+                          Scratch() / "grace.log");
+  WaitForStopHandler(pid);
+  SleepMilliseconds(500);  // into the tile
+  const Clock::time_point signalled = Clock::now();
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 75) << Slurp(Scratch() / "grace.log");
+  const double waited = std::chrono::duration<double>(Clock::now() - signalled).count();
+  EXPECT_LT(waited, 6.0);  // 1 s of grace and a loaded machine's slack, not the tile's time
+  EXPECT_NE(Slurp(Scratch() / "grace.log").find("continue with `"), std::string::npos);
+  EXPECT_EQ(TileFiles(dir), 0);  // the tile in flight was dropped, not half-written
+}
+
+// Under mpirun a stop is SIGUSR1 (mpirun forwards it; on SIGTERM it ends the
+// ranks itself and exits 1): every rank stops, mpirun exits 75, and the
+// resume gives the same bytes.
+TEST(Fault, TwoRanksStopOnSigusr1With75AndResume) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  const Reference& reference = Undisturbed();
+  if (Slurp(Scratch() / "reference" / "manifest.json").find("\"mpi\": \"not built\"") !=
+      std::string::npos) {
+    GTEST_SKIP() << "atlas built without MPI";
+  }
+  const fs::path dir = Scratch() / "ranks";
+  std::vector<std::string> args = Args(dir, {"--threads", "1", "--no-render"});
+  const pid_t pid = Spawn(args, Scratch() / "ranks.log", /*mpi=*/true);
+  atlas::testing::WaitForTiles(dir, 2);
+  ::kill(pid, SIGUSR1);
+  EXPECT_EQ(Wait(pid), 75) << Slurp(Scratch() / "ranks.log");
+  EXPECT_FALSE(fs::exists(dir / "atlas.csv"));
+  ASSERT_EQ(RunAtlas(args, "ranks-resume", /*mpi=*/true), 0)
+      << Slurp(Scratch() / "ranks-resume.log");
+  EXPECT_EQ(Slurp(dir / "atlas.csv"), reference.csv);
+}
+
+// What a run killed while writing outside tiles/ leaves (the result's and
+// the figures' temporaries) is gone after the next run.
+TEST(Fault, TemporariesOfAKilledRunAreRemovedByTheNext) {
+  const Reference& reference = Undisturbed();
+  const fs::path dir = Scratch() / "temporaries";
+  const pid_t pid = Spawn(Args(dir, {"--threads", "1"}), Scratch() / "temporaries.log");
+  atlas::testing::WaitForTiles(dir, 3);
+  ::kill(pid, SIGKILL);
+  Wait(pid);
+  fs::create_directories(dir / "panels");
+  for (const char* name :
+       {"atlas.csv.tmp.4242.0", "manifest.json.tmp.4242.1", "config.toml.tmp.4242.2",
+        ".atlas.png.Ab12Cd", "panels/.mle.png.Zz9Zz9"}) {
+    std::ofstream(dir / name) << "half";
+  }
+  ASSERT_EQ(Temporaries(dir).size(), 5u);
+  ASSERT_EQ(RunAtlas(Args(dir), "temporaries-resume"), 0);
+  EXPECT_TRUE(Temporaries(dir).empty());
+  EXPECT_EQ(Slurp(dir / "atlas.csv"), reference.csv);
+}
+
+// --- A full disk ---------------------------------------------------------
+
+// The disk that fills up: a tmpfs of the given size where root may mount one
+// (a real file system's ENOSPC, metadata included), else the LD_PRELOAD
+// shim that fails writes after a byte budget (tests/atlas/full_disk_shim.cc).
+class FullDisk {
+ public:
+  explicit FullDisk(const fs::path& mount_point) : point_(mount_point) {
+    fs::create_directories(point_);
+    const char* forced = std::getenv("ATLAS_TEST_FULL_DISK");  // "shim" to test the shim here
+    tmpfs_ = ::geteuid() == 0 && !(forced && std::string(forced) == "shim") && Mount("size=64m") &&
+             Unmount();
+  }
+  ~FullDisk() {
+    if (mounted_) Unmount();
+  }
+  bool tmpfs() const { return tmpfs_; }
+  const fs::path& dir() const { return point_; }
+
+  // Room for `bytes` from now on; the environment of the run that fills it.
+  // Whatever an earlier run left there is gone first.
+  std::vector<std::string> Limit(long long bytes) {
+    if (mounted_) Unmount();
+    fs::remove_all(point_);
+    fs::create_directories(point_);
+    if (tmpfs_) {
+      const long long kib = std::max(4LL, bytes / 1024);  // tmpfs counts whole 4 KiB pages
+      EXPECT_TRUE(Mount("size=" + std::to_string(kib) + "k"));
+      return {};
+    }
+    return {"LD_PRELOAD=" ATLAS_FULL_DISK_SHIM, "ATLAS_FULL_DISK_DIR=" + point_.string(),
+            "ATLAS_FULL_DISK_BYTES=" + std::to_string(bytes)};
+  }
+  // Space is back: the files stay where they are.
+  void Lift() {
+    if (tmpfs_) {
+      EXPECT_EQ(std::system(("mount -o remount,size=64m '" + point_.string() + "'").c_str()), 0);
+    }
+  }
+  // Bytes in use below the mount point (what a run needs).
+  long long Used() const {
+    if (tmpfs_) {
+      struct statvfs info {};
+      ::statvfs(point_.c_str(), &info);
+      return static_cast<long long>(info.f_blocks - info.f_bfree) * info.f_frsize;
+    }
+    long long bytes = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(point_)) {
+      if (entry.is_regular_file()) bytes += static_cast<long long>(entry.file_size());
+    }
+    return bytes;
+  }
+  bool Mount(const std::string& options) {
+    mounted_ = std::system(("mount -t tmpfs -o " + options + " atlas-full-disk '" +
+                            point_.string() + "' 2>/dev/null")
+                               .c_str()) == 0;
+    return mounted_;
+  }
+  bool Unmount() {
+    mounted_ = false;
+    return std::system(("umount '" + point_.string() + "' 2>/dev/null").c_str()) == 0;
+  }
+
+ private:
+  fs::path point_;
+  bool tmpfs_ = false, mounted_ = false;
+};
+
+TEST(Fault, AFullDiskFailsCleanlyAndResumesToTheSameBytes) {
+  const Reference& reference = Undisturbed();
+  FullDisk disk(Scratch() / "disk");
+  std::printf("full disk by %s\n", disk.tmpfs() ? "a tmpfs" : "the LD_PRELOAD shim");
+  // What a whole run needs there: tiles kept, so that every byte ever
+  // written is counted.
+  disk.Limit(64LL << 20);
+  const fs::path out = disk.dir() / "out";
+  ASSERT_EQ(RunAtlas(Args(out, {"--keep-tiles"}), "disk-measure"), 0);
+  const long long needed = disk.Used();
+  ASSERT_GT(needed, 0);
+  // From a disk that is full at once to one that almost suffices.
+  const std::vector<double> fractions = {0.0, 0.05, 0.15, 0.3, 0.5, 0.7, 0.85, 0.97};
+  int survived = 0;
+  for (double fraction : fractions) {
+    const long long bytes = static_cast<long long>(fraction * static_cast<double>(needed));
+    const std::vector<std::string> environment = disk.Limit(bytes);
+    const pid_t pid = Spawn(Args(out), Scratch() / "disk.log", false, environment);
+    const int status = Wait(pid);
+    const std::string log = Slurp(Scratch() / "disk.log");
+    // Failed cleanly: one error line (or, when only the drawing failed, a
+    // warning and a finished result), never a crash.
+    const long errors = std::count(log.begin(), log.end(), '\n');
+    if (status != 0) {
+      EXPECT_EQ(status, 1) << fraction << ": " << log;
+      EXPECT_EQ(log.rfind("atlas: error: ", 0), 0u) << fraction << ": " << log;
+      EXPECT_EQ(errors, 1) << fraction << ": " << log;
+      EXPECT_NE(log.find("No space left on device"), std::string::npos) << fraction << ": " << log;
+    }
+    if (fraction < 0.5) {  // half the room cannot hold the run: it must have hit the wall
+      const bool hit = log.find("No space left on device") != std::string::npos ||
+                       log.find("drawing the figures failed") != std::string::npos;
+      EXPECT_TRUE(hit) << fraction << ": " << log;
+    }
+    if (fs::exists(out / "manifest.json")) {  // a finished result is the right one
+      EXPECT_EQ(Slurp(out / "atlas.csv"), reference.csv) << fraction;
+    }
+    disk.Lift();
+    const int resumed = RunAtlas(Args(out), "disk-resume");
+    const bool same = Slurp(out / "atlas.csv") == reference.csv;
+    EXPECT_EQ(resumed, 0) << fraction << ": " << Slurp(Scratch() / "disk-resume.log");
+    EXPECT_TRUE(same) << fraction;
+    EXPECT_TRUE(Temporaries(out).empty()) << fraction;
+    if (resumed == 0 && same) ++survived;
+  }
+  Report("full disk", static_cast<int>(fractions.size()), survived);
+  EXPECT_EQ(survived, static_cast<int>(fractions.size()));
+}
+
+}  // namespace

@@ -1,0 +1,146 @@
+// Drives the atlas binary as users and batch systems do, for the sweep and
+// fault tests: spawn it (or `mpirun … atlas`), signal it, wait for it, and
+// look at what it left in its result directory.
+#ifndef ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
+#define ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace atlas::testing {
+
+namespace fs = std::filesystem;
+
+// A scratch directory per test process, removed when the process ends.
+struct ScratchDir {
+  ScratchDir()
+      : path(fs::temp_directory_path() / ("atlas-sweep-test-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+inline fs::path Scratch() {
+  static const ScratchDir scratch;
+  return scratch.path;
+}
+
+// Starts the binary (or `mpirun … binary`) with `args`; stderr goes to
+// `log`. Returns the child's pid.
+inline pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, bool mpi = false,
+                   const std::vector<std::string>& environment = {}) {
+  std::vector<std::string> argv;
+  if (mpi) argv = {"mpirun", "--oversubscribe", "-np", "2"};
+  argv.push_back(ATLAS_BINARY);
+  argv.insert(argv.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::FILE* err = std::fopen(log.c_str(), "w");
+    if (err) ::dup2(::fileno(err), STDERR_FILENO);
+    if (mpi) {
+      ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+      ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    }
+    for (const std::string& assignment : environment) {
+      const std::size_t equals = assignment.find('=');
+      ::setenv(assignment.substr(0, equals).c_str(), assignment.substr(equals + 1).c_str(), 1);
+    }
+    std::vector<char*> c_argv;
+    for (std::string& a : argv) c_argv.push_back(a.data());
+    c_argv.push_back(nullptr);
+    ::execvp(c_argv[0], c_argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The exit status, or 128 + the signal that ended the process.
+inline int Wait(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
+inline int RunAtlas(const std::vector<std::string>& args, const std::string& name,
+                    bool mpi = false) {
+  return Wait(Spawn(args, Scratch() / (name + ".log"), mpi));
+}
+
+inline std::string Slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(file), {});
+}
+
+// How many finished tiles DIR/tiles holds.
+inline int TileFiles(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir / "tiles", ec)) {
+    if (entry.path().extension() == ".bin") ++n;
+  }
+  return n;
+}
+
+// Waits until `out` holds at least `tiles` tiles (or a minute passed).
+inline void WaitForTiles(const fs::path& out, int tiles) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TileFiles(out) < tiles && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+// Waits until process `pid` catches SIGTERM (its handler is installed: the
+// dynamic loader has done its work and the run has begun), or has exited.
+inline void WaitForStopHandler(pid_t pid) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const std::string status_path = "/proc/" + std::to_string(pid) + "/status";
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream status(status_path);
+    std::string line;
+    bool alive = false;
+    while (std::getline(status, line)) {
+      if (line.rfind("State:", 0) == 0) alive = line.find('Z') == std::string::npos;
+      if (line.rfind("SigCgt:", 0) == 0) {
+        const unsigned long long caught = std::stoull(line.substr(7), nullptr, 16);
+        if (caught & (1ull << (SIGTERM - 1))) return;
+      }
+    }
+    if (!alive) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+// The files a killed run may leave behind: AtomicFile's NAME.tmp.* and the
+// PNG writer's .NAME.png.XXXXXX.
+inline std::vector<std::string> Temporaries(const fs::path& dir) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& entry : fs::recursive_directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos ||
+        (name[0] == '.' && name.find(".png.") != std::string::npos)) {
+      found.push_back(entry.path().string());
+    }
+  }
+  return found;
+}
+
+}  // namespace atlas::testing
+
+#endif  // ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
