@@ -320,8 +320,8 @@ TEST(BadInput, RunCommandLinesAreRefusedInOneLine) {
 
 TEST(BadInput, OrbitAndBalanceCommandLinesAreRefusedInOneLine) {
   const std::vector<Case> table = {
-      {"orbit --inertia 1,2", "--inertia: expected three"},
-      {"orbit --inertia 1,2,3,4", "--inertia: expected three"},
+      {"orbit --inertia 1,2", "--inertia: expected 3 comma-separated"},
+      {"orbit --inertia 1,2,3,4", "--inertia: expected 3 comma-separated"},
       {"orbit --inertia 1,2,", "--inertia"},
       {"orbit --inertia 1,,2", "--inertia: '' is not a number"},
       {"orbit --inertia a,b,c", "--inertia: 'a' is not a number"},
@@ -330,7 +330,7 @@ TEST(BadInput, OrbitAndBalanceCommandLinesAreRefusedInOneLine) {
       {"orbit --inertia nan,1,1", "--inertia: must be a number, got nan"},
       {"orbit --inertia 0,1,1", "inertia"},
       {"orbit --inertia -1,1,1", "inertia"},
-      {"orbit --mu 1,2", "--mu: expected three"},
+      {"orbit --mu 1,2", "--mu: expected 3 comma-separated"},
       {"orbit --omega inf,0,0", "--omega: must be finite, got inf"},
       {"orbit --gamma 0,0,0", "--gamma: the field direction must not be zero"},
       {"orbit --dt 1e-18", "--dt: --time 10 / --dt 1e-18 is 1e+19 steps"},
@@ -345,7 +345,7 @@ TEST(BadInput, OrbitAndBalanceCommandLinesAreRefusedInOneLine) {
       {"orbit --indicators bogus", "--indicators"},
       {"orbit --rqa-rate 2", "rqa"},
       {"orbit --time abc", "--time"},
-      {"balance --inertia 1,1 --mu 1,0,0", "--inertia: expected three"},
+      {"balance --inertia 1,1 --mu 1,0,0", "--inertia: expected 3 comma-separated"},
       {"balance --inertia 1,2,3 --mu a,0,0", "--mu: 'a' is not a number"},
       {"balance --inertia 1,2,3 --mu 1,0,0 --energy nan", "--energy"},
       {"balance --inertia 1,2,3 --mu 1,0,0 --energy inf", "--energy"},
