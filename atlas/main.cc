@@ -178,6 +178,11 @@ int main(int argc, char** argv) {
     return atlas::cli::Main(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "atlas: error: %s\n", atlas::cli::OneLine(e.what()).c_str());
-    return 1;
+    // Out without the exit handlers: the unwinding has removed every
+    // temporary and every result is committed atomically, so they have
+    // nothing left to do, and HDF5's (Debian 12's 1.10) crashes on a file
+    // whose close failed, as a netCDF-4 file's does on a full disk.
+    std::fflush(nullptr);
+    std::_Exit(1);
   }
 }

@@ -8,6 +8,8 @@
 
 #include <netcdf.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -15,10 +17,20 @@
 namespace atlas::netcdf {
 
 // Throws std::runtime_error "PATH: WHAT: netCDF's message" unless NC_NOERR.
+// HDF5 reports a failed write as "NetCDF: HDF error"; the system's reason (a
+// full disk, a quota) is then in errno, added in brackets; errno is cleared
+// after every call that succeeds so that a stale reason is never blamed.
 inline void Check(int status, const std::string& path, const std::string& what) {
+  const int reason = errno;
   if (status != NC_NOERR) {
-    throw std::runtime_error(path + ": " + what + ": " + nc_strerror(status));
+    std::string message = path + ": " + what + ": " + nc_strerror(status);
+    if (reason == ENOSPC || reason == EDQUOT || reason == EFBIG || reason == EIO ||
+        reason == EROFS) {
+      message += std::string(" (") + std::strerror(reason) + ")";
+    }
+    throw std::runtime_error(message);
   }
+  errno = 0;
 }
 
 inline void PutText(int ncid, int varid, const char* name, std::string_view text,

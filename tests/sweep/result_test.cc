@@ -203,19 +203,24 @@ TEST(Result, AtlasNcMustHoldTheConfigsGrid) {
   fs::remove_all(elsewhere);
 }
 
-// A 712-byte file whose manifest claims 2 panels of 2²⁰ × 2²⁰ cells: refused
-// before anything is allocated for them.
+// A 712-byte file whose manifest claims a panel of 2¹⁵ × 2¹⁵ cells: refused
+// before anything is allocated for them. (The largest grid a config may ask
+// for: 2³⁰ cells is within the 2³¹ - 1 rows of atlas.csv, 64 tiles of 4096²
+// within a directory's tiles, and 100 steps per orbit keeps the work far
+// below CPU-years; a bigger claim is refused by the config reader first.)
 TEST(Result, AHugeGridInASmallFileIsRefusedBeforeAllocating) {
   const fs::path dir = FreshDirectory("huge");
   SweepConfig config = SmallConfig();
-  config.nx = config.ny = 1 << 20;
+  config.nx = config.ny = 1 << 15;
+  config.tile = 4096;
+  config.dt = config.time / 100;
   const std::string csv(712, 'x');
   WriteHandMadeResult(dir, config, csv);
   try {
     LoadResult(dir.string());
     FAIL() << "no ResultError";
   } catch (const ResultError& e) {
-    EXPECT_NE(std::string(e.what()).find("712 bytes cannot hold the 1099511627776 cells"),
+    EXPECT_NE(std::string(e.what()).find("712 bytes cannot hold the 1073741824 cells"),
               std::string::npos)
         << e.what();
   }
