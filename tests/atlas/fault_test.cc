@@ -222,9 +222,13 @@ TEST(Fault, KilledAtRandomMomentsResumesToTheSameBytes) {
   const fs::path dir = Scratch() / "killed";
   std::mt19937 rng(20261215);
   const long span_ms = static_cast<long>(1200 * reference.seconds);  // a little past the end
+  // A resume has less left to do than the undisturbed run, so some runs
+  // finish before their kill (more when the machine is idle): attempts go
+  // on until kKills kills have landed, with a bound in case none can.
   constexpr int kKills = 12;
+  constexpr int kMaxAttempts = 4 * kKills;
   int kills = 0, finished_before_kill = 0;
-  for (int attempt = 0; attempt < kKills; ++attempt) {
+  for (int attempt = 0; kills < kKills && attempt < kMaxAttempts; ++attempt) {
     const pid_t pid = Spawn(Args(dir), Scratch() / "killed.log");
     SleepMilliseconds(static_cast<long>(rng() % static_cast<unsigned>(span_ms)));
     ::kill(pid, SIGKILL);
@@ -244,7 +248,7 @@ TEST(Fault, KilledAtRandomMomentsResumesToTheSameBytes) {
 #if ATLAS_WITH_RENDER
   EXPECT_TRUE(fs::exists(dir / "atlas.png"));
 #endif
-  EXPECT_GE(kills, kKills / 2) << "most kills should land before the run ends";
+  EXPECT_EQ(kills, kKills) << "the kills should land before the runs end";
   std::printf("(%d runs finished before their kill and started over)\n", finished_before_kill);
   Report("SIGKILL at random moments", kills, same ? kills : 0);
 }
