@@ -58,6 +58,9 @@ std::string OneLine(std::string_view text);
 // `text` as one word for a POSIX shell: unchanged when it is made only of
 // characters no shell treats specially, else in single quotes.
 std::string ShellQuote(const std::string& text);
+// A --plot FILE must name a figure format by its extension (.png, .pdf,
+// .svg) and the binary must draw at all; else a UsageError, before any work.
+void CheckPlotPath(const std::string& path);
 
 // "1,2,3" → (1, 2, 3); anything but three finite comma-separated numbers is a
 // UsageError naming the option.

@@ -12,7 +12,9 @@
 #include "atlas/version.h"
 #include "core/control_benchmark.h"
 #if ATLAS_WITH_RENDER
+#include "draw/figure_file.h"
 #include "figures/control_chart.h"
+#include "figures/provenance.h"
 #endif
 
 namespace atlas::cli {
@@ -33,17 +35,17 @@ void WritePlot(const ControlBenchmark& benchmark, const std::string& path) {
     column.manoeuvre = c.manoeuvre;
     for (const ControlMethodResult& m : c.methods) column.methods.push_back({m.name, m.run});
   }
-  WriteControlChart(path, chart,
-                    {{"Software", SoftwareName()}, {"Title", "GCCT benchmark"}});
+  FigureFileOptions file;
+  file.metadata = ProvenanceText(SoftwareName(), "none (atlas control)");
+  file.metadata.push_back({"Title", "GCCT benchmark"});
+  WriteFigure(path, DrawControlChart(std::make_shared<const Font>(), chart), file);
 #else
   (void)benchmark, (void)path;
 #endif
 }
 
 int RunControl(ControlArguments args) {
-  if (!args.plot.empty() && !ATLAS_WITH_RENDER) {
-    throw UsageError("--plot: this atlas was built without rendering (ATLAS_RENDER=OFF)");
-  }
+  if (!args.plot.empty()) CheckPlotPath(args.plot);
   if (args.delta_deg.has_value()) args.options.deltas_deg = {*args.delta_deg};
   std::string error;
   if (!args.options.IsValid(&error)) throw UsageError(error);
@@ -65,7 +67,7 @@ Runner AddControlCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->add_option("--plot", args->plot,
-                  "Also draw u, kinetic energy and balance residual against t to FILE.png");
+                  "Also draw u, kinetic energy and balance residual against t to FILE (.png, .pdf or .svg)");
   return [args] { return RunControl(*args); };
 }
 

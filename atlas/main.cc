@@ -13,6 +13,10 @@
 #include "atlas/command.h"
 #include "atlas/version.h"
 #include "core/integrator.h"
+#if ATLAS_WITH_RENDER
+#include "draw/figure_file.h"
+#include "draw/render_error.h"
+#endif
 
 namespace atlas::cli {
 namespace {
@@ -89,6 +93,18 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
 Vec3 ParseVec3(const std::string& text, const std::string& option) {
   const std::vector<double> values = ParseNumbers(text, option, 3, "x,y,z");
   return Vec3(values[0], values[1], values[2]);
+}
+
+void CheckPlotPath(const std::string& path) {
+#if ATLAS_WITH_RENDER
+  try {
+    FigureFormatOf(path);
+  } catch (const RenderError& e) {
+    throw UsageError(std::string("--plot: ") + e.what());
+  }
+#else
+  throw UsageError("--plot " + path + ": this atlas was built without rendering (ATLAS_RENDER=OFF)");
+#endif
 }
 
 double RequireFinite(double value, const std::string& option) {

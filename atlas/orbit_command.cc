@@ -16,9 +16,8 @@
 #include "sweep/config.h"
 #include "sweep/orbit_series.h"
 #if ATLAS_WITH_RENDER
+#include "draw/figure_file.h"
 #include "draw/font.h"
-#include "draw/offscreen_context.h"
-#include "draw/png_io.h"
 #include "figures/provenance.h"
 #include "figures/sphere_plot.h"
 #endif
@@ -31,7 +30,7 @@ struct OrbitArguments {
   double time = 10.0;
   IntegratorOptions integrator;
   bool json = false;
-  std::string plot;  // PNG of Γ(t) on the Poisson sphere, if set
+  std::string plot;  // Γ(t) on the Poisson sphere, if set (.png, .pdf, .svg)
   // Chaos indicators (core/indicators.h): which ones, and their settings.
   std::string indicators = "all";
   IndicatorOptions indicator_options;
@@ -47,7 +46,7 @@ struct OrbitArguments {
 // Γ(t) on the Poisson sphere with the Staude axes of the body at the orbit's
 // energy (the directions Γ of the permanent rotations, docs/model.md).
 void PlotPoissonSphere(const std::string& path, const Body& body, const State& x0,
-                       const std::vector<Vec3>& gamma) {
+                       const std::vector<Vec3>& gamma, double duration) {
 #if ATLAS_WITH_RENDER
   SpherePlotData data;
   data.gamma = gamma;
@@ -62,19 +61,18 @@ void PlotPoissonSphere(const std::string& path, const Body& body, const State& x
                 body.inertia[0], body.inertia[1], body.inertia[2], body.mu[0], body.mu[1],
                 body.mu[2], energy);
   data.title = title;
-  auto context = CreateOffscreenContext();
-  const Font font;
-  WritePngAtomically(path, RenderPoissonSphere(*context, font, data),
-                     ProvenanceText(SoftwareName(), "none (atlas orbit)"));
+  data.duration = duration;
+  FigureFileOptions file;
+  file.metadata = ProvenanceText(SoftwareName(), "none (atlas orbit)");
+  file.metadata.push_back({"Title", data.title});
+  WriteFigure(path, DrawPoissonSphere(std::make_shared<const Font>(), data), file);
 #else
-  (void)path, (void)body, (void)x0, (void)gamma;
+  (void)path, (void)body, (void)x0, (void)gamma, (void)duration;
 #endif
 }
 
 int RunOrbit(const OrbitArguments& args) {
-  if (!args.plot.empty() && !ATLAS_WITH_RENDER) {
-    throw UsageError("--plot: this atlas was built without rendering (ATLAS_RENDER=OFF)");
-  }
+  if (!args.plot.empty()) CheckPlotPath(args.plot);
   Body body{ParseVec3(args.inertia, "--inertia"), ParseVec3(args.mu, "--mu")};
   std::string error;
   if (!body.IsValid(&error)) throw UsageError(error);
@@ -145,7 +143,7 @@ int RunOrbit(const OrbitArguments& args) {
   const OrbitAnalysis orbit = AnalyseOrbit(body, x0, options, observing ? &observe : nullptr);
   if (!orbit.ok()) throw std::runtime_error("the orbit failed: " + orbit.failure);
 
-  if (!args.plot.empty()) PlotPoissonSphere(args.plot, body, x0, gamma_path);
+  if (!args.plot.empty()) PlotPoissonSphere(args.plot, body, x0, gamma_path, time);
   if (!args.output.empty()) {
     recorder.Finish(orbit.indicators.history);
     WriteOrbitSeries(args.output, recorder.series(),
@@ -196,7 +194,7 @@ Runner AddOrbitCommand(CLI::App& app) {
                   "Keep one step per this much time in --output (0: every step)")
       ->capture_default_str();
   sub->add_option("--plot", args->plot,
-                  "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE.png");
+                  "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE (.png, .pdf or .svg)");
   IndicatorOptions& ind = args->indicator_options;
   sub->add_option("--indicators", args->indicators,
                   "Comma-separated: mle,lyapunov_spectrum,fli,megno,rqa,gali or all (all five "

@@ -1,5 +1,7 @@
-// atlas render DIR: redraw the atlas figures of a finished result, verified
-// against its manifest, without recomputing anything.
+// atlas render DIR [--set render.key=value]...: redraw the figures of a
+// finished result, verified against its manifest, without recomputing
+// anything; --set changes how they are drawn (the [render] keys of
+// data/config.md).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -16,8 +18,7 @@ namespace {
 
 struct RenderArguments {
   std::string dir;
-  int columns = 3;
-  int width = PanelOptions{}.width, height = PanelOptions{}.height;
+  std::vector<std::string> overrides;
 };
 
 int RunRender(const RenderArguments& args) {
@@ -29,21 +30,22 @@ int RunRender(const RenderArguments& args) {
     throw UsageError("render: '" + args.dir + "' holds no finished result (no manifest.json; run " +
                      "`atlas run --out " + args.dir + "` first)");
   }
-  AtlasRenderOptions options;
-  options.columns = args.columns;
-  options.panel = PanelOptionsForSize(args.width, args.height);
-  std::string error;
-  if (!options.panel.IsValid(&error)) throw UsageError("render: " + error);
-  if (options.columns < 1) throw UsageError("render: --columns must be at least 1");
-  options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
+  for (const std::string& assignment : args.overrides) {
+    if (assignment.rfind("render.", 0) != 0) {
+      throw UsageError("render: --set " + assignment +
+                       ": only [render] keys change a finished result's figures");
+    }
+  }
   try {
+    AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir, args.overrides);
+    options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
     const AtlasRenderSummary summary = RenderAtlasDirectory(dir, options);
     for (const std::string& layer : summary.skipped_layers) {
       std::fprintf(stderr, "atlas: note: layer %s was not computed in this result; no panel\n",
                    layer.c_str());
     }
-    std::printf("wrote %s and %zu panels in %s\n", summary.written.back().c_str(),
-                summary.written.size() - 1, (dir / "panels").c_str());
+    std::printf("wrote %zu files: %s and the panels in %s\n", summary.written.size(),
+                summary.written.back().c_str(), (dir / "panels").c_str());
   } catch (const RenderError& e) {
     throw std::runtime_error(std::string("render: ") + e.what());
   }
@@ -56,9 +58,8 @@ Runner AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArguments>();
   CLI::App* sub = app.add_subcommand("render", "Draw the figures of a finished result");
   sub->add_option("DIR", args->dir, "Finished result directory (atlas.csv, manifest.json)")->required();
-  sub->add_option("--columns", args->columns, "Panels per row of atlas.png")->capture_default_str();
-  sub->add_option("--width", args->width, "Width of one panel in pixels")->capture_default_str();
-  sub->add_option("--height", args->height, "Height of one panel in pixels")->capture_default_str();
+  sub->add_option("--set", args->overrides,
+                  "Override a [render] key, e.g. --set render.width=180mm (see data/config.md)");
   return [args]() { return RunRender(*args); };
 }
 

@@ -48,7 +48,7 @@ void RenderFinishedResult(const std::string& dir) {
                dir.c_str());
 #else
   try {
-    AtlasRenderOptions options;
+    AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir);
     options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
     RenderAtlasDirectory(dir, options);
   } catch (const std::exception& e) {

@@ -50,9 +50,32 @@ out vec4 f_colour;
 void main() { f_colour = vec4(u_colour.rgb, u_colour.a * texture(u_coverage, v_uv).r); }
 )";
 
+// An RGBA image, straight alpha, sampled nearest.
+constexpr const char* kImageFragmentShader = R"(#version 330 core
+uniform sampler2D u_image;
+in vec2 v_uv;
+out vec4 f_colour;
+void main() { f_colour = texture(u_image, v_uv); }
+)";
+
 struct FlatVertex {
   float x, y, r, g, b, a;
 };
+
+}  // namespace
+
+namespace {
+
+// The six (x, y, u, v) vertices of a textured quad over `box`; texture row 0
+// is the bitmap's top row. Vertical: turned 90° anticlockwise, the bitmap's
+// top-left corner at the box's bottom-left.
+void TexturedQuad(const Rect& box, bool vertical, float quad[6][4]) {
+  const float x0 = box.x, y0 = box.y, x1 = box.right(), y1 = box.bottom();
+  const float upright[4][4] = {{x0, y0, 0, 0}, {x1, y0, 1, 0}, {x1, y1, 1, 1}, {x0, y1, 0, 1}};
+  const float turned[4][4] = {{x0, y1, 0, 0}, {x0, y0, 1, 0}, {x1, y0, 1, 1}, {x1, y1, 0, 1}};
+  const int order[6] = {0, 1, 2, 0, 2, 3};
+  for (int k = 0; k < 6; ++k) std::copy_n((vertical ? turned : upright)[order[k]], 4, quad[k]);
+}
 
 }  // namespace
 
@@ -62,7 +85,7 @@ struct Canvas::Impl {
   internal::GlApi gl;
   GLuint multisample_fbo = 0, resolve_fbo = 0;
   GLuint colour_rb = 0, depth_rb = 0, resolve_rb = 0;
-  GLuint flat_program = 0, text_program = 0;
+  GLuint flat_program = 0, text_program = 0, image_program = 0;
   GLuint flat_vao = 0, flat_vbo = 0, text_vao = 0, text_vbo = 0, texture = 0;
 
   GLuint Compile(GLenum kind, const char* source) {
@@ -108,10 +131,31 @@ struct Canvas::Impl {
     if (text_vao != 0) gl.DeleteVertexArrays(1, &text_vao);
     if (flat_program != 0) gl.DeleteProgram(flat_program);
     if (text_program != 0) gl.DeleteProgram(text_program);
+    if (image_program != 0) gl.DeleteProgram(image_program);
     GLuint buffers[] = {colour_rb, depth_rb, resolve_rb};
     gl.DeleteRenderbuffers(3, buffers);
     GLuint framebuffers[] = {multisample_fbo, resolve_fbo};
     gl.DeleteFramebuffers(2, framebuffers);
+  }
+
+  // Uploads a w × h texture (nearest sampling) and draws it over `box` with
+  // the program in use.
+  void DrawTexture(GLint internal_format, GLenum format, int w, int h, const void* pixels,
+                   const Rect& box, bool vertical) {
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, texture);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, internal_format, w, h, 0, format, GL_UNSIGNED_BYTE, pixels);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    float quad[6][4];
+    TexturedQuad(box, vertical, quad);
+    gl.BindVertexArray(text_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, text_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, sizeof(quad), quad, GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, 6);
   }
 
   void DrawFlat(const std::vector<FlatVertex>& vertices) {
@@ -151,7 +195,8 @@ Canvas::Canvas(OffscreenContext& context, int width, int height, int samples)
   gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, width, height);
   gl.GenFramebuffers(1, &impl_->multisample_fbo);
   gl.BindFramebuffer(GL_FRAMEBUFFER, impl_->multisample_fbo);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, impl_->colour_rb);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                             impl_->colour_rb);
   gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, impl_->depth_rb);
   if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     impl_->Release();
@@ -172,16 +217,20 @@ Canvas::Canvas(OffscreenContext& context, int width, int height, int samples)
   try {
     impl_->flat_program = impl_->Link(kFlatVertexShader, kFlatFragmentShader);
     impl_->text_program = impl_->Link(kTextVertexShader, kTextFragmentShader);
+    impl_->image_program = impl_->Link(kTextVertexShader, kImageFragmentShader);
   } catch (...) {
     impl_->Release();
     throw;
   }
-  for (GLuint program : {impl_->flat_program, impl_->text_program}) {
+  for (GLuint program : {impl_->flat_program, impl_->text_program, impl_->image_program}) {
     gl.UseProgram(program);
     gl.Uniform2f(gl.GetUniformLocation(program, "u_size"), static_cast<float>(width),
                  static_cast<float>(height));
   }
+  gl.UseProgram(impl_->text_program);
   gl.Uniform1i(gl.GetUniformLocation(impl_->text_program, "u_coverage"), 0);
+  gl.UseProgram(impl_->image_program);
+  gl.Uniform1i(gl.GetUniformLocation(impl_->image_program, "u_image"), 0);
 
   gl.GenVertexArrays(1, &impl_->flat_vao);
   gl.BindVertexArray(impl_->flat_vao);
@@ -224,7 +273,8 @@ void Canvas::Clear(const Colour& colour) {
 void Canvas::FillTriangles(std::span<const Point> vertices, const Colour& colour) {
   std::vector<FlatVertex> data;
   data.reserve(vertices.size());
-  for (const Point& p : vertices) data.push_back({p.x, p.y, colour.r, colour.g, colour.b, colour.a});
+  for (const Point& p : vertices)
+    data.push_back({p.x, p.y, colour.r, colour.g, colour.b, colour.a});
   impl_->DrawFlat(data);
 }
 
@@ -243,7 +293,8 @@ void Canvas::FillTriangles(std::span<const Point> vertices, std::span<const Colo
 }
 
 void Canvas::FillRect(const Rect& r, const Colour& colour) {
-  const Point corners[] = {{r.x, r.y}, {r.right(), r.y}, {r.right(), r.bottom()}, {r.x, r.bottom()}};
+  const Point corners[] = {
+      {r.x, r.y}, {r.right(), r.y}, {r.right(), r.bottom()}, {r.x, r.bottom()}};
   FillConvexPolygon(corners, colour);
 }
 
@@ -344,83 +395,27 @@ void Canvas::StrokeLine(Point a, Point b, float width, const Colour& colour,
   StrokePolyline(points, width, colour, dash);
 }
 
-void Canvas::StrokeRect(const Rect& r, float width, const Colour& colour) {
-  const float h = width / 2;
-  FillRect({r.x - h, r.y - h, r.width + width, width}, colour);
-  FillRect({r.x - h, r.bottom() - h, r.width + width, width}, colour);
-  FillRect({r.x - h, r.y + h, width, r.height - width}, colour);
-  FillRect({r.right() - h, r.y + h, width, r.height - width}, colour);
-}
-
-namespace {
-
-// The box of a bitmap `w` wide with `h` rows (baseline `baseline` rows down)
-// aligned on `anchor`, snapped to whole pixels so that texels land on pixels.
-Rect AlignBox(int w, int h, int baseline, Point anchor, const TextStyle& style) {
-  // Offsets along the text's own direction (u) and across it (v, downwards).
-  float du = 0, dv = 0;
-  switch (style.h_align) {
-    case HAlign::kLeft: du = 0; break;
-    case HAlign::kCenter: du = w / 2.0f; break;
-    case HAlign::kRight: du = static_cast<float>(w); break;
-  }
-  switch (style.v_align) {
-    case VAlign::kTop: dv = 0; break;
-    case VAlign::kMiddle: dv = h / 2.0f; break;
-    case VAlign::kBaseline: dv = static_cast<float>(baseline); break;
-    case VAlign::kBottom: dv = static_cast<float>(h); break;
-  }
-  if (!style.vertical) {
-    return {std::round(anchor.x - du), std::round(anchor.y - dv), static_cast<float>(w),
-            static_cast<float>(h)};
-  }
-  // Rotated anticlockwise: the text runs upwards, its top faces left.
-  return {std::round(anchor.x - dv), std::round(anchor.y - (w - du)), static_cast<float>(h),
-          static_cast<float>(w)};
-}
-
-}  // namespace
-
-Rect Canvas::TextBox(const Font& font, std::string_view text, Point anchor,
-                     const TextStyle& style) const {
-  const TextBitmap bitmap = font.Rasterize(text, style.pixel_size);
-  return AlignBox(bitmap.width, bitmap.height, bitmap.baseline, anchor, style);
-}
-
-Rect Canvas::DrawText(const Font& font, std::string_view text, Point anchor,
-                      const TextStyle& style) {
-  const TextBitmap bitmap = font.Rasterize(text, style.pixel_size);
-  const Rect box = AlignBox(bitmap.width, bitmap.height, bitmap.baseline, anchor, style);
+void Canvas::DrawCoverage(const TextBitmap& bitmap, Point top_left, const Colour& colour,
+                          bool vertical) {
+  if (bitmap.width <= 0 || bitmap.height <= 0) return;
+  const Point p{std::round(top_left.x), std::round(top_left.y)};
+  const Rect box =
+      vertical
+          ? Rect{p.x, p.y, static_cast<float>(bitmap.height), static_cast<float>(bitmap.width)}
+          : Rect{p.x, p.y, static_cast<float>(bitmap.width), static_cast<float>(bitmap.height)};
   internal::GlApi& gl = impl_->gl;
-  gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_2D, impl_->texture);
-  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, bitmap.width, bitmap.height, 0, GL_RED, GL_UNSIGNED_BYTE,
-                bitmap.coverage.data());
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  // (x, y, u, v) of the corners: texture row 0 is the bitmap's top row.
-  float quad[6][4];
-  const float x0 = box.x, y0 = box.y, x1 = box.right(), y1 = box.bottom();
-  if (!style.vertical) {
-    const float corners[4][4] = {{x0, y0, 0, 0}, {x1, y0, 1, 0}, {x1, y1, 1, 1}, {x0, y1, 0, 1}};
-    const int order[6] = {0, 1, 2, 0, 2, 3};
-    for (int k = 0; k < 6; ++k) std::copy_n(corners[order[k]], 4, quad[k]);
-  } else {
-    const float corners[4][4] = {{x0, y1, 0, 0}, {x0, y0, 1, 0}, {x1, y0, 1, 1}, {x1, y1, 0, 1}};
-    const int order[6] = {0, 1, 2, 0, 2, 3};
-    for (int k = 0; k < 6; ++k) std::copy_n(corners[order[k]], 4, quad[k]);
-  }
   gl.UseProgram(impl_->text_program);
-  gl.Uniform4f(gl.GetUniformLocation(impl_->text_program, "u_colour"), style.colour.r,
-               style.colour.g, style.colour.b, style.colour.a);
-  gl.BindVertexArray(impl_->text_vao);
-  gl.BindBuffer(GL_ARRAY_BUFFER, impl_->text_vbo);
-  gl.BufferData(GL_ARRAY_BUFFER, sizeof(quad), quad, GL_STREAM_DRAW);
-  gl.DrawArrays(GL_TRIANGLES, 0, 6);
-  return box;
+  gl.Uniform4f(gl.GetUniformLocation(impl_->text_program, "u_colour"), colour.r, colour.g, colour.b,
+               colour.a);
+  impl_->DrawTexture(GL_R8, GL_RED, bitmap.width, bitmap.height, bitmap.coverage.data(), box,
+                     vertical);
+}
+
+void Canvas::DrawImage(const Image& image, const Rect& dest) {
+  if (image.empty()) return;
+  impl_->gl.UseProgram(impl_->image_program);
+  impl_->DrawTexture(GL_RGBA8, GL_RGBA, image.width(), image.height(), image.bytes().data(), dest,
+                     false);
 }
 
 Image Canvas::ReadImage() {

@@ -32,8 +32,7 @@ Rgb Colormap::Map(double t) const {
 
 const Colormap& Viridis() {
   // Failed cells in a saturated red: viridis has no red in its gamut.
-  static const Colormap map("viridis",
-                            "van der Walt & Smith, matplotlib viridis table (2015, CC0)",
+  static const Colormap map("viridis", "van der Walt & Smith, matplotlib viridis table (2015, CC0)",
                             internal::kViridisTable, Rgb{0.86f, 0.08f, 0.24f});
   return map;
 }
@@ -45,6 +44,15 @@ const Colormap& CoolWarm() {
                             "Moreland, Diverging Color Maps for Scientific Visualization (2009)",
                             internal::kCoolWarmTable, Rgb{0.10f, 0.75f, 0.20f});
   return map;
+}
+
+std::vector<const Colormap*> Colormaps() { return {&Viridis(), &CoolWarm()}; }
+
+const Colormap* FindColormap(std::string_view name) {
+  for (const Colormap* map : Colormaps()) {
+    if (map->name() == name) return map;
+  }
+  return nullptr;
 }
 
 }  // namespace atlas

@@ -15,6 +15,7 @@
 #include <array>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "draw/image.h"
 
@@ -49,6 +50,10 @@ class Colormap {
 
 const Colormap& Viridis();
 const Colormap& CoolWarm();
+
+// Every colour map by name ("viridis", "cool-warm"), and the one named, or null.
+std::vector<const Colormap*> Colormaps();
+const Colormap* FindColormap(std::string_view name);
 
 }  // namespace atlas
 

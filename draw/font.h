@@ -1,14 +1,14 @@
-// Text rasterised with FreeType into anti-aliased 8-bit coverage bitmaps.
-// Strings are UTF-8, so Greek letters and Unicode subscripts (Ω, Γ, μ, I₂/I₁)
-// come straight from the font; DejaVu Sans (fonts-dejavu-core) has them all.
-// Pen positions are rounded to whole pixels and pairs are kerned where the
-// font has a kerning table. Every bitmap of one size has the same height
-// (the font's ascender to descender), so labels of one size line up whatever
-// their letters.
+// Text through FreeType: a line laid out once, resolution-independent, then
+// drawn by any backend at any scale. Layout uses the font's design metrics
+// (unhinted advances and kerning), so a line is exactly as wide in the PNG at
+// 300 dpi as in the PDF: a label placed clear of another in points stays
+// clear in every output. Strings are UTF-8; DejaVu Sans (fonts-dejavu-core)
+// has every Greek letter, subscript and sign the figures use (Ω Γ μ ⟨λ⟩ I₂/I₁ −).
 //
-//   atlas::Font font;                                  // DejaVu Sans
-//   atlas::TextBitmap label = font.Rasterize("I₃/I₁", 16);
-//   // label.coverage[y * label.width + x] ∈ 0…255
+//   auto font = std::make_shared<const atlas::Font>();   // DejaVu Sans
+//   atlas::TextRun run = font->Layout("I₃/I₁", 8.0);     // 8 pt
+//   double width_pt = run.advance;
+//   atlas::TextBitmap bitmap = font->Rasterize(run, 300.0 / 72, 0.0);   // at 300 dpi
 #ifndef ATLAS_DRAW_FONT_H_
 #define ATLAS_DRAW_FONT_H_
 
@@ -18,13 +18,37 @@
 #include <string_view>
 #include <vector>
 
+struct FT_FaceRec_;  // FreeType's face, for the vector backend
+
 namespace atlas {
 
 inline constexpr const char* kDefaultFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
+// One glyph of a line: the font's glyph index and its pen position.
+struct PlacedGlyph {
+  unsigned index = 0;
+  double x = 0;  // from the line's origin, in the units of the size
+};
+
+// A line of text at one size (any unit: points in a Drawing). The line's box
+// runs from the origin on the baseline to `advance` along it, and from
+// `ascent` above the baseline to `descent` below it — the font's ascender and
+// descender, the same for every line of this size, so labels line up
+// whatever their letters.
+struct TextRun {
+  std::string text;
+  double size = 0;
+  double advance = 0;
+  double ascent = 0, descent = 0;
+  std::vector<PlacedGlyph> glyphs;
+  double height() const { return ascent + descent; }
+};
+
+// An 8-bit coverage raster of a line; the line's origin (baseline start) is
+// at pixel position (origin_x, origin_y) of the bitmap.
 struct TextBitmap {
   int width = 0, height = 0;
-  int baseline = 0;                    // rows from the top to the baseline
+  int origin_x = 0, origin_y = 0;
   std::vector<std::uint8_t> coverage;  // width × height, rows top first
 };
 
@@ -39,11 +63,23 @@ class Font {
 
   const std::string& path() const { return path_; }
 
-  // `text` at `pixel_size` (the em height in pixels). Throws RenderError for
-  // invalid UTF-8 or a character the font has no glyph for.
-  TextBitmap Rasterize(std::string_view text, int pixel_size) const;
-  // Width in pixels of Rasterize(text, pixel_size), without drawing.
-  int MeasureWidth(std::string_view text, int pixel_size) const;
+  // `text` at `size`. Throws RenderError for invalid UTF-8 or a character
+  // the font has no glyph for (naming it, e.g. U+E000).
+  TextRun Layout(std::string_view text, double size) const;
+  double MeasureWidth(std::string_view text, double size) const {
+    return Layout(text, size).advance;
+  }
+
+  // The run drawn at `scale` pixels per unit of its size, anti-aliased, with
+  // the origin `subpixel_x` ∈ [0, 1) of a pixel right of pixel origin_x, so
+  // that every glyph lands where the layout put it. Light hinting (vertical
+  // only) keeps small text crisp without moving anything sideways.
+  TextBitmap Rasterize(const TextRun& run, double scale, double subpixel_x = 0) const;
+
+  // A FreeType face of this font for backends that draw the glyphs
+  // themselves (cairo), separate from the one the raster uses; it lives as
+  // long as the Font. Not thread-safe, like the rest of the class.
+  FT_FaceRec_* face() const;
 
  private:
   struct Impl;

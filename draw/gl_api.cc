@@ -7,9 +7,9 @@
 namespace atlas::internal {
 
 GlApi::GlApi(const OffscreenContext& context) {
-#define ATLAS_GL_LOAD(upper, name)                                                  \
+#define ATLAS_GL_LOAD(upper, name)                                                 \
   name = reinterpret_cast<PFNGL##upper##PROC>(context.GetProcAddress("gl" #name)); \
-  if (name == nullptr) {                                                            \
+  if (name == nullptr) {                                                           \
     throw RenderError("GL context: the driver has no gl" #name);                   \
   }
   ATLAS_GL_FUNCTIONS(ATLAS_GL_LOAD)

@@ -1,16 +1,16 @@
 #include "draw/png_io.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <png.h>
-#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
+#include "draw/atomic_file.h"
 #include "draw/render_error.h"
 
 namespace atlas {
@@ -37,11 +37,18 @@ bool IsAscii(const std::string& text) {
   return true;
 }
 
+void AppendBytes(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<std::string*>(png_get_io_ptr(png))
+      ->append(reinterpret_cast<const char*>(data), length);
+}
+
+void NoFlush(png_structp) {}
+
 // The libpng calls proper. Only raw pointers and trivially destructible
 // locals live here, so that the longjmp out of libpng on an error skips no
 // destructor and clobbers nothing the caller still needs.
-bool EncodeRows(std::FILE* file, int width, int height, png_bytep* rows, png_text* chunks,
-                int chunk_count, PngErrorSink* sink) {
+bool EncodeRows(std::string* out, int width, int height, png_bytep* rows, png_text* chunks,
+                int chunk_count, png_uint_32 pixels_per_metre, PngErrorSink* sink) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink, OnPngError, OnPngWarning);
   if (png == nullptr) return false;
   png_infop info = png_create_info_struct(png);
@@ -49,9 +56,12 @@ bool EncodeRows(std::FILE* file, int width, int height, png_bytep* rows, png_tex
     png_destroy_write_struct(&png, &info);
     return false;
   }
-  png_init_io(png, file);
+  png_set_write_fn(png, out, AppendBytes, NoFlush);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (pixels_per_metre > 0) {
+    png_set_pHYs(png, info, pixels_per_metre, pixels_per_metre, PNG_RESOLUTION_METER);
+  }
   if (chunk_count > 0) png_set_text(png, info, chunks, chunk_count);
   png_write_info(png, info);
   png_write_image(png, rows);
@@ -60,37 +70,10 @@ bool EncodeRows(std::FILE* file, int width, int height, png_bytep* rows, png_tex
   return true;
 }
 
-bool EncodePng(std::FILE* file, const Image& image, const std::vector<PngText>& text,
-               std::string* error) {
-  std::vector<png_bytep> rows(image.height());
-  for (int y = 0; y < image.height(); ++y) {
-    rows[y] = const_cast<png_bytep>(&image.bytes()[static_cast<std::size_t>(y) * image.width() * 4]);
-  }
-  std::vector<png_text> chunks(text.size());
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    std::memset(&chunks[k], 0, sizeof(png_text));
-    const bool ascii = IsAscii(text[k].value);
-    chunks[k].compression = ascii ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
-    chunks[k].key = const_cast<png_charp>(text[k].key.c_str());
-    chunks[k].text = const_cast<png_charp>(text[k].value.c_str());
-    if (ascii) {
-      chunks[k].text_length = text[k].value.size();
-    } else {
-      chunks[k].itxt_length = text[k].value.size();
-    }
-  }
-  PngErrorSink sink;
-  if (!EncodeRows(file, image.width(), image.height(), rows.data(), chunks.data(),
-                  static_cast<int>(chunks.size()), &sink)) {
-    *error = std::string("libpng: ") + sink.message;
-    return false;
-  }
-  return true;
-}
-
 // What DecodeRows hands back; the caller frees both buffers.
 struct DecodedPng {
   int width = 0, height = 0;
+  png_uint_32 pixels_per_metre = 0;
   png_bytep pixels = nullptr;  // malloc'ed width × height × 4
   png_bytep* rows = nullptr;   // malloc'ed row pointers into `pixels`
 };
@@ -114,8 +97,13 @@ bool DecodeRows(std::FILE* file, DecodedPng* out, void (*on_text)(void*, const p
   png_read_update_info(png, info);
   out->width = static_cast<int>(png_get_image_width(png, info));
   out->height = static_cast<int>(png_get_image_height(png, info));
-  out->pixels = static_cast<png_bytep>(
-      std::malloc(static_cast<std::size_t>(out->width) * out->height * 4));
+  png_uint_32 res_x = 0, res_y = 0;
+  int unit = 0;
+  if (png_get_pHYs(png, info, &res_x, &res_y, &unit) != 0 && unit == PNG_RESOLUTION_METER) {
+    out->pixels_per_metre = res_x;
+  }
+  out->pixels =
+      static_cast<png_bytep>(std::malloc(static_cast<std::size_t>(out->width) * out->height * 4));
   out->rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * out->height));
   if (out->pixels == nullptr || out->rows == nullptr) png_error(png, "out of memory");
   for (int y = 0; y < out->height; ++y) {
@@ -136,26 +124,12 @@ void AppendText(void* sink, const png_text& chunk) {
   static_cast<std::vector<PngText>*>(sink)->push_back({chunk.key, std::string(chunk.text, length)});
 }
 
-bool DecodePng(std::FILE* file, PngFile* out, std::string* error) {
-  PngErrorSink sink;
-  DecodedPng decoded;
-  const bool ok = DecodeRows(file, &decoded, AppendText, &out->text, &sink);
-  if (ok) {
-    out->image = Image(decoded.width, decoded.height);
-    std::memcpy(out->image.bytes().data(), decoded.pixels, out->image.bytes().size());
-  } else {
-    *error = std::string("libpng: ") + sink.message;
-  }
-  std::free(decoded.pixels);
-  std::free(decoded.rows);
-  return ok;
-}
-
 }  // namespace
 
 void WritePngAtomically(const std::filesystem::path& path, const Image& image,
-                        const std::vector<PngText>& text) {
+                        const std::vector<PngText>& text, double dpi) {
   if (image.empty()) throw RenderError(path.string() + ": refusing to write an empty image");
+  if (dpi < 0 || !std::isfinite(dpi)) throw RenderError(path.string() + ": dpi must be >= 0");
   for (const PngText& chunk : text) {
     // PNG spec §11.3.4: a keyword is 1–79 printable Latin-1 characters.
     const bool printable = std::all_of(chunk.key.begin(), chunk.key.end(), [](char c) {
@@ -167,67 +141,50 @@ void WritePngAtomically(const std::filesystem::path& path, const Image& image,
                         "' is not 1-79 printable characters");
     }
   }
-  const std::filesystem::path directory =
-      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string name = ".";
-  name += path.filename().string();
-  name += ".XXXXXX";
-  std::string pattern = (directory / name).string();
-  const int fd = mkstemp(pattern.data());
-  if (fd < 0) {
-    throw RenderError(path.string() + ": cannot create a temporary file in '" +
-                      directory.string() + "': " + std::strerror(errno));
+  std::vector<png_bytep> rows(image.height());
+  for (int y = 0; y < image.height(); ++y) {
+    rows[y] =
+        const_cast<png_bytep>(&image.bytes()[static_cast<std::size_t>(y) * image.width() * 4]);
   }
-  const std::string temporary = pattern;
-  // mkstemp makes the file 0600; give it the mode a plain create would have.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  std::FILE* file = fdopen(fd, "wb");
-  std::string error;
-  bool ok = file != nullptr;
-  if (!ok) error = std::string("fdopen: ") + std::strerror(errno);
-  if (ok) ok = EncodePng(file, image, text, &error);
-  if (ok && std::fflush(file) != 0) {
-    ok = false;
-    error = std::string("write: ") + std::strerror(errno);
-  }
-  if (ok && fsync(fileno(file)) != 0) {
-    ok = false;
-    error = std::string("fsync: ") + std::strerror(errno);
-  }
-  if (file != nullptr) {
-    if (std::fclose(file) != 0 && ok) {
-      ok = false;
-      error = std::string("close: ") + std::strerror(errno);
+  std::vector<png_text> chunks(text.size());
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    std::memset(&chunks[k], 0, sizeof(png_text));
+    const bool ascii = IsAscii(text[k].value);
+    chunks[k].compression = ascii ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
+    chunks[k].key = const_cast<png_charp>(text[k].key.c_str());
+    chunks[k].text = const_cast<png_charp>(text[k].value.c_str());
+    if (ascii) {
+      chunks[k].text_length = text[k].value.size();
+    } else {
+      chunks[k].itxt_length = text[k].value.size();
     }
-  } else {
-    ::close(fd);
   }
-  if (ok && std::rename(temporary.c_str(), path.c_str()) != 0) {
-    ok = false;
-    error = std::string("rename: ") + std::strerror(errno);
+  const auto pixels_per_metre = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
+  std::string bytes;
+  PngErrorSink sink;
+  if (!EncodeRows(&bytes, image.width(), image.height(), rows.data(), chunks.data(),
+                  static_cast<int>(chunks.size()), pixels_per_metre, &sink)) {
+    throw RenderError(path.string() + ": libpng: " + sink.message);
   }
-  if (!ok) {
-    std::remove(temporary.c_str());
-    throw RenderError(path.string() + ": " + error);
-  }
-  // Make the rename itself durable.
-  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY);
-  if (directory_fd >= 0) {
-    fsync(directory_fd);
-    ::close(directory_fd);
-  }
+  WriteBytesAtomically(path, bytes);
 }
 
 PngFile ReadPng(const std::filesystem::path& path) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) throw RenderError(path.string() + ": " + std::strerror(errno));
   PngFile result;
-  std::string error;
-  const bool ok = DecodePng(file, &result, &error);
+  PngErrorSink sink;
+  DecodedPng decoded;
+  const bool ok = DecodeRows(file, &decoded, AppendText, &result.text, &sink);
   std::fclose(file);
-  if (!ok) throw RenderError(path.string() + ": " + error);
+  if (ok) {
+    result.image = Image(decoded.width, decoded.height);
+    std::memcpy(result.image.bytes().data(), decoded.pixels, result.image.bytes().size());
+    result.dpi = decoded.pixels_per_metre * 0.0254;
+  }
+  std::free(decoded.pixels);
+  std::free(decoded.rows);
+  if (!ok) throw RenderError(path.string() + ": libpng: " + sink.message);
   return result;
 }
 

@@ -1,14 +1,14 @@
 #include "figures/atlas_figure.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <set>
 
 #include "draw/render_error.h"
+#include "figures/integrable_overlays.h"
+#include "sweep/config.h"
 
 namespace atlas {
 
@@ -17,23 +17,21 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const AtlasLayer kLayers[] = {
-    {"mle_mean", "indicators", "Maximal Lyapunov exponent", "mean MLE \u27e8\u03bb\u27e9 (1/t)",
-     ColourScale::kSequential, 0.0, kNaN, false, 0},
+    {"mle_mean", "indicators", "Largest Lyapunov exponent", "mean MLE \u27e8\u03bb\u27e9 (1/t)",
+     LayerValues::kContinuous, kNaN, kNaN},
     {"chaotic_fraction", "indicators", "Chaotic fraction", "fraction of chaotic samples",
-     ColourScale::kSequential, 0.0, 1.0, false, 0},
+     LayerValues::kFraction, 0.0, 1.0},
     {"megno_mean", "indicators", "MEGNO", "mean \u27e8Y\u27e9 (2: quasi-periodic)",
-     ColourScale::kSequential, 0.0, kNaN, false, 0},
+     LayerValues::kContinuous, kNaN, kNaN},
     // Of the RQA measures the recurrence-time entropy separates regular from
     // chaotic orbits best (docs/rqa-study.md): about 2 nats on regular
     // cells, 4 to 5 on chaotic ones; 0 is an orbit with one return time.
-    {"rqa_rte", "indicators", "RQA recurrence-time entropy", "RTE (nats; high: chaotic)",
-     ColourScale::kSequential, 0.0, kNaN, false, 0},
+    {"rqa_rte", "indicators", "Recurrence-time entropy", "RQA RTE (nats; high: chaotic)",
+     LayerValues::kContinuous, kNaN, kNaN},
     {"n_staude_stable", "balance", "Stable Staude rotations", "number of stable rotations",
-     ColourScale::kSequential, 0.0, kNaN, true, 0},
-    // S = 3/2 for the sphere and reaches −160 at (0.05, 0.05): an asinh
-    // scale with a unit linear part shows both.
-    {"scalar_curvature", "analytic", "Milnor scalar curvature", "S (units of 1/I\u2081, asinh scale)",
-     ColourScale::kDiverging, kNaN, kNaN, false, 1.0},
+     LayerValues::kInteger, kNaN, kNaN},
+    {"scalar_curvature", "analytic", "Milnor scalar curvature", "S (units of 1/I\u2081)",
+     LayerValues::kContinuous, kNaN, kNaN},
 };
 
 // The schema column a layer draws (every AtlasLayer names one).
@@ -93,6 +91,7 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           if (HasFlag(status, off)) continue;
           computed = true;
           double v = result.Get(column, panel, i, j);
+          if (layer.values == LayerValues::kInteger && v < 0) v = kNaN;  // −1: the count is absent
           field.Set(i, j, v);
           const bool dynamical = layer.group != "analytic";
           if (!std::isfinite(v) || (dynamical && FailedCell(status))) field.MarkFailed(i, j);
@@ -113,62 +112,230 @@ std::vector<AtlasPanelData> ReadAtlasResult(const std::filesystem::path& dir) {
   }
 }
 
-AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
-                                        const AtlasRenderOptions& options) {
-  std::string error;
-  if (!options.panel.IsValid(&error)) throw RenderError(error);
-  if (options.columns < 1) throw RenderError("atlas figure: columns must be at least 1");
-  const std::vector<AtlasPanelData> panels = ReadAtlasResult(dir);
-  // Font and context first: a missing font or GL fails before any file.
-  const Font font;
-  std::unique_ptr<OffscreenContext> context = CreateOffscreenContext();
-  std::filesystem::create_directories(dir / "panels");
+bool AtlasFigureOptions::IsValid(std::string* error) const {
+  if (!(width_pt >= 144 && width_pt <= 2880)) {
+    *error = "atlas figure: width must lie in 2…40 in";
+    return false;
+  }
+  if (!(dpi >= 30 && dpi <= 2400)) {
+    *error = "atlas figure: dpi must lie in 30…2400";
+    return false;
+  }
+  if (columns < 1 || columns > 12) {
+    *error = "atlas figure: columns must lie in 1…12";
+    return false;
+  }
+  if (formats.empty()) {
+    *error = "atlas figure: no output format";
+    return false;
+  }
+  for (const std::string& layer : layers) {
+    const bool known = std::any_of(std::begin(kLayers), std::end(kLayers),
+                                   [&](const AtlasLayer& l) { return l.column == layer; });
+    if (!known) {
+      *error = "atlas figure: unknown layer '" + layer + "'";
+      return false;
+    }
+  }
+  return true;
+}
 
-  AtlasRenderSummary summary;
-  std::vector<Image> images;
+AtlasFigureOptions AtlasFigureOptionsFromResult(const std::filesystem::path& dir,
+                                                const std::vector<std::string>& overrides) {
+  AtlasFigureOptions options;
+  const std::filesystem::path path = dir / "config.toml";
+  SweepConfig config;
+  std::string source, error;
+  if (!std::filesystem::exists(path)) {
+    if (!LoadSweepConfig("", "(defaults)", overrides, &config, &error)) throw RenderError(error);
+  } else if (!LoadSweepConfigFile(path.string(), overrides, &config, &source, &error)) {
+    throw RenderError(error);
+  }
+  options.I1 = config.I1;
+  options.samples = config.samples;
+  const RenderSettings& r = config.render;
+  options.width_pt = r.width_pt;
+  options.dpi = r.dpi;
+  options.columns = r.columns;
+  options.layers = r.layers;
+  options.formats.clear();
+  for (const std::string& f : r.formats) options.formats.push_back(*ParseFigureFormat(f));
+  options.percentiles = r.percentiles;
+  options.limits = r.limits;
+  options.colormaps = r.colormaps;
+  return options;
+}
+
+namespace {
+
+constexpr double kFigurePad = 4;  // pt around the composed figure
+
+std::string PanelLetter(std::size_t k) {
+  std::string letter;
+  for (std::size_t n = k + 1; n > 0; n = (n - 1) / 26)
+    letter.insert(letter.begin(), static_cast<char>('a' + (n - 1) % 26));
+  return "(" + letter + ")";
+}
+
+}  // namespace
+
+AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
+                               const AtlasFigureOptions& options,
+                               const std::shared_ptr<const Font>& font) {
+  std::string error;
+  if (!options.IsValid(&error)) throw RenderError(error);
+  std::vector<const AtlasLayer*> layers;
+  for (const AtlasLayer& layer : kLayers) {
+    if (options.layers.empty()) layers.push_back(&layer);
+  }
+  for (const std::string& name : options.layers) {
+    for (const AtlasLayer& layer : kLayers) {
+      if (layer.column == name) layers.push_back(&layer);
+    }
+  }
+  const double column_width = (options.width_pt - 2 * kFigurePad) / options.columns;
+  PanelOptions panel_options;
+  panel_options.width = column_width;
+  AtlasFigure figure;
   std::set<std::string> drawn;
   std::string mus;
   for (const AtlasPanelData& data : panels) {
     mus += (mus.empty() ? "" : "; ") + FormatMu(data.mu);
-    for (const AtlasLayer& layer : kLayers) {
-      const auto found = data.layers.find(layer.column);
+    const std::vector<PlaneOverlay> overlays = IntegrableOverlays(options.I1, data.mu);
+    for (const AtlasLayer* layer : layers) {
+      const auto found = data.layers.find(layer->column);
       if (found == data.layers.end()) continue;
-      drawn.insert(std::string(layer.column));
+      drawn.insert(std::string(layer->column));
       PanelSpec spec;
-      spec.title = std::string(layer.title) + ", " + FormatMu(data.mu);
-      spec.colourbar_label = std::string(layer.colourbar_label);
-      spec.scale = layer.scale;
-      spec.integer_values = layer.integer_values;
-      spec.asinh_scale = layer.asinh_scale;
-      if (layer.group == "analytic") {
-        spec.nonphysical_legend = "non-physical: Ricci signature (+,\u2212,\u2212)";
+      spec.title = std::string(layer->title) + ", " + FormatMu(data.mu);
+      spec.colourbar_label = std::string(layer->colourbar_label);
+      spec.scale.values = layer->values;
+      spec.scale.samples = options.samples;
+      spec.scale.percentiles = options.percentiles;
+      if (std::isfinite(layer->natural_min)) {
+        spec.scale.natural_limits = std::make_pair(layer->natural_min, layer->natural_max);
       }
-      if (std::isfinite(layer.fixed_min)) spec.value_min = layer.fixed_min;
-      if (std::isfinite(layer.fixed_max)) spec.value_max = layer.fixed_max;
-      RenderedPanel rendered = RenderPanel(*context, font, found->second, spec, options.panel);
-      std::vector<PngText> text = options.metadata;
-      text.push_back({"Title", spec.title});
-      const std::filesystem::path path =
-          dir / "panels" / (std::string(layer.column) + "_" + std::to_string(data.panel) + ".png");
-      WritePngAtomically(path, rendered.image, text);
-      summary.written.push_back(path);
-      images.push_back(std::move(rendered.image));
+      const std::string column(layer->column);
+      if (auto l = options.limits.find(column); l != options.limits.end())
+        spec.scale.limits = l->second;
+      if (auto c = options.colormaps.find(column); c != options.colormaps.end())
+        spec.scale.colormap = c->second;
+      spec.overlays = overlays;
+      PanelOptions in_grid = panel_options;
+      in_grid.legend = false;  // the figure has one legend for all
+      PanelSpec lettered = spec;
+      lettered.title = PanelLetter(figure.panels.size()) + " " + spec.title;
+      figure.panels.push_back({column, data.panel, data.mu,
+                               DrawPanel(font, found->second, spec, panel_options),
+                               DrawPanel(font, found->second, lettered, in_grid).drawing});
     }
   }
-  for (const AtlasLayer& layer : kLayers) {
-    if (!drawn.contains(std::string(layer.column))) {
-      summary.skipped_layers.push_back(std::string(layer.column));
+  for (const AtlasLayer* layer : layers) {
+    if (!drawn.contains(std::string(layer->column))) {
+      figure.skipped_layers.push_back(std::string(layer->column));
     }
   }
-  if (images.empty()) {
-    throw RenderError(dir.string() + ": no layer was computed; nothing to draw");
-  }
+  if (figure.panels.empty())
+    throw RenderError("atlas figure: no layer was computed; nothing to draw");
+
+  // The grid: rows as tall as their tallest panel, a title over it, one
+  // legend under it for what occurs anywhere (each panel keeps none).
   const std::string title = "Curvature atlas over (I\u2082/I\u2081, I\u2083/I\u2081): " + mus;
-  const Image grid = ComposeGrid(*context, font, images, options.columns, title);
-  std::vector<PngText> text = options.metadata;
-  text.push_back({"Title", title});
-  WritePngAtomically(dir / "atlas.png", grid, text);
-  summary.written.push_back(dir / "atlas.png");
+  double title_size = 9;
+  while (title_size > 7 &&
+         font->MeasureWidth(title, title_size) > options.width_pt - 2 * kFigurePad) {
+    title_size -= 0.25;
+  }
+  const double title_h = font->Layout("Ag", title_size).height() + 3;
+  std::vector<double> row_heights;
+  for (std::size_t k = 0; k < figure.panels.size(); ++k) {
+    const std::size_t row = k / options.columns;
+    if (row_heights.size() <= row) row_heights.push_back(0);
+    row_heights[row] = std::max(row_heights[row], figure.panels[k].in_grid.height());
+  }
+  std::vector<LegendEntry> legend;
+  int failed = 0;
+  for (const AtlasPanelFigure& p : figure.panels) {
+    for (const LegendEntry& e : p.figure.layout.legend) {
+      if (e.kind == LegendEntry::Kind::kSwatch) continue;  // failures: counted below
+      if (std::find(legend.begin(), legend.end(), e) == legend.end()) legend.push_back(e);
+    }
+    failed += p.figure.layout.failed_cells;
+  }
+  if (failed > 0) {
+    legend.push_back({LegendEntry::Kind::kSwatch,
+                      "failed cells (" + std::to_string(failed) + " over all panels)",
+                      Colour(Viridis().failed_colour()), ""});
+  }
+  const double legend_size = 7;
+  const double legend_h =
+      LegendHeight(*font, legend, options.width_pt - 2 * kFigurePad, legend_size);
+  double height = kFigurePad + title_h;
+  for (double h : row_heights) height += h;
+  height += (legend_h > 0 ? legend_h + 3 : 0) + kFigurePad;
+  figure.drawing = Drawing(options.width_pt, height);
+  figure.drawing.FillRect({0, 0, static_cast<float>(options.width_pt), static_cast<float>(height)},
+                          kWhite);
+  figure.drawing.DrawText(
+      font, title, {static_cast<float>(options.width_pt / 2), static_cast<float>(kFigurePad)},
+      {.size = title_size, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
+  double y = kFigurePad + title_h;
+  for (std::size_t k = 0; k < figure.panels.size(); ++k) {
+    const std::size_t row = k / options.columns, column = k % options.columns;
+    if (column == 0 && row > 0) y += row_heights[row - 1];
+    const Point at{static_cast<float>(kFigurePad + column * column_width), static_cast<float>(y)};
+    figure.drawing.Append(figure.panels[k].in_grid, at);
+  }
+  y += row_heights.back();
+  if (legend_h > 0) {
+    DrawLegend(
+        figure.drawing, font, legend,
+        {static_cast<float>(kFigurePad), static_cast<float>(y + 3),
+         static_cast<float>(options.width_pt - 2 * kFigurePad), static_cast<float>(legend_h)},
+        legend_size);
+  }
+  return figure;
+}
+
+AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
+                                        const AtlasFigureOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw RenderError(error);
+  const std::vector<AtlasPanelData> panels = ReadAtlasResult(dir);
+  // Font and context first: a missing font or GL fails before any file.
+  const auto font = std::make_shared<const Font>();
+  std::unique_ptr<OffscreenContext> context;
+  if (std::find(options.formats.begin(), options.formats.end(), FigureFormat::kPng) !=
+      options.formats.end()) {
+    context = CreateOffscreenContext();
+  }
+  const AtlasFigure figure = ComposeAtlasFigure(panels, options, font);
+  std::filesystem::create_directories(dir / "panels");
+  AtlasRenderSummary summary;
+  summary.skipped_layers = figure.skipped_layers;
+  FigureFileOptions file;
+  file.dpi = options.dpi;
+  file.context = context.get();
+  auto write_all = [&](const std::filesystem::path& stem, const Drawing& drawing,
+                       const std::string& title) {
+    file.metadata = options.metadata;
+    file.metadata.push_back({"Title", title});
+    for (FigureFormat format : options.formats) {
+      // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "." + name.
+      std::filesystem::path path = stem;
+      path += ".";
+      path += std::string(FigureFormatName(format));
+      WriteFigure(path, drawing, file);
+      summary.written.push_back(path);
+    }
+  };
+  for (const AtlasPanelFigure& p : figure.panels) {
+    // Each panel on its own, with its own legend.
+    write_all(dir / "panels" / (p.layer + "_" + std::to_string(p.panel)), p.figure.drawing,
+              p.layer + ", " + FormatMu(p.mu));
+  }
+  write_all(dir / "atlas", figure.drawing,
+            "Curvature atlas: " + std::to_string(figure.panels.size()) + " panels");
   return summary;
 }
 

@@ -1,32 +1,40 @@
-// The atlas figure from a finished result: reads DIR through the sweep's
-// typed, verified result (sweep/result.h LoadResult) and draws one panel per layer and per μ panel — maximal
-// Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy, stable
-// Staude rotations and the Milnor scalar curvature (diverging, its sign
-// change being the Ricci-signature boundary) — as DIR/panels/<layer>_<panel>.png
-// and all of them in a grid as DIR/atlas.png. Nothing is recomputed.
+// The atlas figure from a finished result: reads it through the verified
+// typed reader (sweep/result.h: LoadResult, which refuses a result whose
+// rows do not match its manifest) and DIR/config.toml's [render] settings,
+// and draws one panel per layer and per μ panel —
+// maximal Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy,
+// stable Staude rotations and the Milnor scalar curvature — each with the
+// integrable loci of its (I1, μ) from core/integrable_cases.h and nothing
+// else, as DIR/panels/<layer>_<panel>.<format> and all of them in one figure
+// DIR/atlas.<format> (PNG, PDF, SVG from the same drawing). Nothing is
+// recomputed.
 //
-// The status column's bits say which layer groups were switched off (their
-// panels are left out when off in every cell); any other reason (a blow-up,
-// samples off the energy surface, …) marks the cell failed in the dynamical
-// layers, drawn in the failed colour. A non-finite value in a computed layer
-// is a failure too.
+// The status flags say which layer groups were not computed (their panels
+// are left out); any other flag (a blow-up, samples off the energy surface,
+// …) marks the cell failed in the dynamical layers, drawn in the failed
+// colour. A non-finite value in a computed layer is a failure too.
 //
-//   atlas::AtlasRenderOptions options;
-//   options.metadata = {{"Software", "atlas 0.1.0"}, {"Command line", "atlas render out"}};
+//   atlas::AtlasFigureOptions options;        // 7 in wide, 300 dpi, PNG + PDF + SVG
+//   options.metadata = {{"Software", "atlas 0.1.0"}};
 //   atlas::AtlasRenderSummary summary = atlas::RenderAtlasDirectory("out/atlas", options);
 #ifndef ATLAS_FIGURES_ATLAS_FIGURE_H_
 #define ATLAS_FIGURES_ATLAS_FIGURE_H_
 
+#include <array>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/model.h"
-#include "figures/panel.h"
+#include "draw/drawing.h"
+#include "draw/figure_file.h"
 #include "draw/png_io.h"
+#include "figures/panel.h"
 #include "sweep/result.h"
 
 namespace atlas {
@@ -35,12 +43,10 @@ namespace atlas {
 struct AtlasLayer {
   std::string_view column;           // e.g. "mle_mean"; also the panel file's stem
   std::string_view group;            // the status group: "indicators", "balance", "analytic"
-  std::string_view title;            // "Maximal Lyapunov exponent"
+  std::string_view title;            // "Largest Lyapunov exponent"
   std::string_view colourbar_label;  // quantity and units
-  ColourScale scale;
-  double fixed_min, fixed_max;       // NaN: from the data
-  bool integer_values;
-  double asinh_scale;                // > 0: asinh colour scale (PanelSpec::asinh_scale)
+  LayerValues values;
+  double natural_min, natural_max;  // NaN: robust percentiles of the data
 };
 
 // The layers in the order they are drawn.
@@ -52,30 +58,67 @@ struct AtlasPanelData {
   std::map<std::string, ScalarField, std::less<>> layers;  // by column; computed layers only
 };
 
-// The drawable layers of each panel of a result.
+// The panels of a loaded result: one field per computed layer.
 std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result);
 
-// LoadResult(dir) and AtlasPanels; a result that is missing or fails its
-// verification is a RenderError with LoadResult's one-line reason.
+// LoadResult(dir) and AtlasPanels; throws RenderError with the reader's
+// reason (a missing, altered or foreign result names the file).
 std::vector<AtlasPanelData> ReadAtlasResult(const std::filesystem::path& dir);
 
-struct AtlasRenderOptions {
-  PanelOptions panel;
-  int columns = 3;                 // panels per row of atlas.png
-  std::vector<PngText> metadata;   // added to every PNG (Software, Config digest, …)
+// How the figure is drawn: the [render] table of the config.
+struct AtlasFigureOptions {
+  double width_pt = 504;            // the whole figure: 7 in
+  double dpi = 300;                 // PNG
+  int columns = 3;                  // panels per row
+  std::vector<std::string> layers;  // columns to draw, in order; empty: every layer
+  std::vector<FigureFormat> formats{FigureFormat::kPng, FigureFormat::kPdf, FigureFormat::kSvg};
+  std::array<double, 2> percentiles{2, 98};
+  std::map<std::string, std::pair<double, double>> limits;  // by column
+  std::map<std::string, std::string> colormaps;             // by column
+  int samples = 0;                // ensemble size n (chaotic_fraction takes k/n); 0: continuous
+  double I1 = 1.0;                // the body family I = I1·(1, x, y)
+  std::vector<PngText> metadata;  // added to every file (Software, Config digest, …)
+
+  bool IsValid(std::string* error) const;
 };
 
+// The options of DIR/config.toml's [render] table, I1 and ensemble size,
+// after `overrides` ("render.width=180mm", as `--set`); defaults where DIR
+// has no config.toml. Throws RenderError naming the file, line and key.
+AtlasFigureOptions AtlasFigureOptionsFromResult(const std::filesystem::path& dir,
+                                                const std::vector<std::string>& overrides = {});
+
+// One panel of the atlas as drawn, with what it shows.
+struct AtlasPanelFigure {
+  std::string layer;  // column
+  int panel = 0;
+  Vec3 mu = Vec3::Zero();
+  PanelFigure figure;     // on its own, with its legend
+  Drawing in_grid{1, 1};  // as in the composed figure, without
+};
+
+struct AtlasFigure {
+  std::vector<AtlasPanelFigure> panels;     // in drawing order
+  Drawing drawing{1, 1};                    // all of them, with a title and one legend
+  std::vector<std::string> skipped_layers;  // asked for but not computed in this result
+};
+
+// Composes the figure (nothing written). Throws RenderError.
+AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
+                               const AtlasFigureOptions& options,
+                               const std::shared_ptr<const Font>& font);
+
 struct AtlasRenderSummary {
-  std::vector<std::filesystem::path> written;  // atlas.png last
+  std::vector<std::filesystem::path> written;  // the atlas files last
   std::vector<std::string> skipped_layers;     // not computed in this result
 };
 
-// Renders the result in DIR into DIR/atlas.png and DIR/panels/. Throws
-// RenderError; files already written stay whole (each PNG is atomic).
+// Renders the result in DIR into DIR/atlas.<format> and DIR/panels/. Throws
+// RenderError; files already written stay whole (each file is atomic).
 AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
-                                        const AtlasRenderOptions& options = {});
+                                        const AtlasFigureOptions& options = {});
 
-// "μ = (1, 0, 0)": shortest round-trip decimal per component.
+// "μ = (1, 0, 0)": shortest round-trip decimal per component, true minus signs.
 std::string FormatMu(const Vec3& mu);
 
 }  // namespace atlas

@@ -28,6 +28,20 @@ int ScalarField::FailedCount() const {
   return static_cast<int>(std::count(failed.begin(), failed.end(), std::uint8_t{1}));
 }
 
+std::vector<double> ScalarField::PhysicalValues() const {
+  std::vector<double> out;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      // The triangle inequality with the cell-centre rounding forgiven: the
+      // boundary cells x + y = 1 belong to the physical region.
+      const double cx = x(i), cy = y(j), slack = 1e-9;
+      const bool physical = cx + cy >= 1 - slack && std::abs(cx - cy) <= 1 + slack;
+      if (physical && std::isfinite(value(i, j)) && !is_failed(i, j)) out.push_back(value(i, j));
+    }
+  }
+  return out;
+}
+
 bool ScalarField::IsValid(std::string* error) const {
   if (nx < 1 || ny < 1) {
     *error = "field: needs at least one cell per axis, got " + std::to_string(nx) + "×" +
@@ -50,51 +64,29 @@ bool ScalarField::IsValid(std::string* error) const {
 }
 
 bool PanelOptions::IsValid(std::string* error) const {
-  if (width < 320 || height < 260) {
-    *error = "panel: " + std::to_string(width) + "×" + std::to_string(height) +
-             " is too small to hold axes, colour bar and legend (at least 320×260)";
+  if (!(width >= 120 && width <= 2000)) {
+    *error = "panel: " + std::to_string(width) +
+             " pt is not a usable width (120…2000 pt; 168 pt is a third of 7 in)";
     return false;
   }
-  for (int size : {title_px, label_px, tick_px, annotation_px}) {
-    if (size < 6 || size > 96) {
-      *error = "panel: text sizes must lie in 6…96 pixels";
+  for (double size : {title_pt, label_pt, tick_pt, annotation_pt}) {
+    if (!(size >= 5 && size <= 48)) {
+      *error = "panel: text sizes must lie in 5…48 pt";
       return false;
     }
   }
-  if (hatch_spacing_px < 0 || samples < 0) {
-    *error = "panel: hatch spacing and samples must not be negative";
+  if (!(hatch_spacing >= 0)) {
+    *error = "panel: the hatch spacing must not be negative";
     return false;
   }
   return true;
 }
 
-PanelOptions PanelOptionsForSize(int width, int height) {
-  PanelOptions options;
-  const double scale = std::min(static_cast<double>(width) / options.width,
-                                static_cast<double>(height) / options.height);
-  for (int* size : {&options.title_px, &options.label_px, &options.tick_px, &options.annotation_px}) {
-    *size = std::max(8, static_cast<int>(std::lround(*size * scale)));
-  }
-  options.hatch_spacing_px = std::max(5, static_cast<int>(std::lround(options.hatch_spacing_px * scale)));
-  options.width = width;
-  options.height = height;
-  return options;
-}
-
-Point PanelLayout::DataToPixel(double x, double y) const {
+Point PanelLayout::DataToPoint(double x, double y) const {
   const double u = (x - axis_x_min) / (axis_x_max - axis_x_min);
   const double v = (y - axis_y_min) / (axis_y_max - axis_y_min);
   return {static_cast<float>(plot.x + u * plot.width),
           static_cast<float>(plot.bottom() - v * plot.height)};
-}
-
-double PanelLayout::Normalise(double value) const {
-  if (!(value_max > value_min)) return 0.5;
-  if (asinh_scale > 0) {
-    const double lo = std::asinh(value_min / asinh_scale), hi = std::asinh(value_max / asinh_scale);
-    return std::clamp((std::asinh(value / asinh_scale) - lo) / (hi - lo), 0.0, 1.0);
-  }
-  return std::clamp((value - value_min) / (value_max - value_min), 0.0, 1.0);
 }
 
 std::vector<double> NiceTicks(double lo, double hi, int target) {
@@ -115,21 +107,46 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
 }
 
 std::string FormatTick(double value, double step) {
-  const int decimals = step > 0 ? std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))) : 2;
+  const int decimals =
+      step > 0 ? std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))) : 2;
   char text[64];
   std::snprintf(text, sizeof(text), "%.*f", decimals, std::abs(value));
   const bool negative = value < 0 && std::string(text).find_first_not_of("0.") != std::string::npos;
   return negative ? std::string("\u2212") + text : std::string(text);
 }
 
+AxisTicks MakeAxisTicks(double lo, double hi, int target) {
+  AxisTicks ticks;
+  ticks.values = NiceTicks(lo, hi, target);
+  double largest = 0;
+  for (double v : ticks.values) largest = std::max(largest, std::abs(v));
+  const int exponent = largest > 0 ? static_cast<int>(std::floor(std::log10(largest))) : 0;
+  const bool scaled = largest > 0 && (exponent < -3 || exponent >= 4);
+  const double unit = scaled ? std::pow(10.0, exponent) : 1.0;
+  const double step = ticks.values.size() > 1 ? (ticks.values[1] - ticks.values[0]) / unit : 1;
+  for (double v : ticks.values) ticks.labels.push_back(FormatTick(v / unit, step));
+  if (scaled) {
+    const char* digits[] = {"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074",
+                            "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
+    std::string power;
+    for (char c : std::to_string(std::abs(exponent))) power += digits[c - '0'];
+    ticks.factor = "\u00d710" + std::string(exponent < 0 ? "\u207b" : "") + power;
+  }
+  return ticks;
+}
+
 namespace {
 
-constexpr float kPad = 10;
-constexpr float kTickLength = 5;
 const Colour kInk{0.08f, 0.08f, 0.08f, 1};
-const Colour kLabelBackground{1, 1, 1, 0.82f};
-const Colour kHatch{0.2f, 0.2f, 0.2f, 0.55f};
+const Colour kLabelBackground{1, 1, 1, 0.85f};
+const Colour kHatch{0.25f, 0.25f, 0.25f, 0.6f};
 const Colour kBoundary{0.2f, 0.2f, 0.2f, 0.9f};
+constexpr float kWashAlpha = 0.72f;  // the non-physical wash: white at this opacity
+constexpr float kTick = 2.5f;        // tick length, pt
+constexpr float kThin = 0.5f;        // frame and tick width, pt
+constexpr float kGap = 2.0f;         // between a tick and its label, pt
+
+double Step(const std::vector<double>& ticks) { return ticks.size() > 1 ? ticks[1] - ticks[0] : 1; }
 
 // A half-plane a·x + b·y ≤ c.
 struct HalfPlane {
@@ -157,11 +174,34 @@ std::vector<DataPoint> ClipToHalfPlane(const std::vector<DataPoint>& polygon, co
   return out;
 }
 
+// The part of the line a·x + b·y = c inside [x0, x1] × [y0, y1], if any.
+std::optional<std::pair<DataPoint, DataPoint>> ClipLineToBox(double a, double b, double c,
+                                                             double x0, double x1, double y0,
+                                                             double y1) {
+  // A point on the line and its direction (−b, a); Liang–Barsky in t.
+  const double norm2 = a * a + b * b;
+  if (!(norm2 > 0)) return std::nullopt;
+  const DataPoint p{a * c / norm2, b * c / norm2};
+  const double dx = -b, dy = a;
+  double t0 = -std::numeric_limits<double>::infinity(), t1 = -t0;
+  auto clip = [&](double d, double lo, double hi, double start) {
+    if (d == 0) return start >= lo && start <= hi;
+    double ta = (lo - start) / d, tb = (hi - start) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    return t0 <= t1;
+  };
+  if (!clip(dx, x0, x1, p.x) || !clip(dy, y0, y1, p.y) || !(t1 > t0)) return std::nullopt;
+  return std::make_pair(DataPoint{p.x + t0 * dx, p.y + t0 * dy},
+                        DataPoint{p.x + t1 * dx, p.y + t1 * dy});
+}
+
 // The part of the line p0 + t·d inside a convex polygon (Cyrus–Beck), as
 // parameters [t0, t1]; empty if it misses.
 std::optional<std::pair<float, float>> ClipLineToConvex(Point p0, Point d,
-                                                        const std::vector<Point>& polygon,
-                                                        float t0, float t1) {
+                                                        const std::vector<Point>& polygon, float t0,
+                                                        float t1) {
   Point centroid{0, 0};
   for (const Point& p : polygon) {
     centroid.x += p.x / polygon.size();
@@ -189,40 +229,193 @@ std::optional<std::pair<float, float>> ClipLineToConvex(Point p0, Point d,
   return std::make_pair(t0, t1);
 }
 
-int TextHeight(const Font& font, int pixel_size) { return font.Rasterize("Ag", pixel_size).height; }
-
-// Largest size ≤ `pixel_size` at which `text` fits in `width` pixels.
-int FitSize(const Font& font, const std::string& text, int pixel_size, float width) {
-  int size = pixel_size;
-  while (size > 8 && font.MeasureWidth(text, size) > width) --size;
-  return size;
+// Hatch lines x + y = c ("/" on the page) through a convex polygon.
+void Hatch(Drawing& drawing, const std::vector<Point>& polygon, float spacing, float width) {
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (const Point& p : polygon) {
+    lo = std::min(lo, p.x + p.y);
+    hi = std::max(hi, p.x + p.y);
+  }
+  for (float c = std::ceil(lo / spacing) * spacing; c <= hi; c += spacing) {
+    const Point p0{c, 0}, d{1, -1};
+    const auto span = ClipLineToConvex(p0, d, polygon, -1e6f, 1e6f);
+    if (!span) continue;
+    drawing.StrokeLine({p0.x + span->first * d.x, p0.y + span->first * d.y},
+                       {p0.x + span->second * d.x, p0.y + span->second * d.y}, width, kHatch);
+  }
 }
+
+void HatchedSwatch(Drawing& drawing, const Rect& s, const Colour& under) {
+  drawing.FillRect(s, under);
+  drawing.FillRect(s, {1, 1, 1, kWashAlpha});
+  Hatch(drawing, {{s.x, s.y}, {s.right(), s.y}, {s.right(), s.bottom()}, {s.x, s.bottom()}},
+        std::max(1.6f, s.width / 3), 0.35f);
+}
+
+const float kDash[] = {3.0f, 1.6f};
+
+}  // namespace
+
+void DrawMarker(Drawing& drawing, const std::string& name, Point at, float size) {
+  const float r = size / 2, rim = 0.6f;
+  if (name == "spherical") {
+    drawing.FillCircle(at, r + rim, kWhite);
+    drawing.FillCircle(at, r, kInk);
+    drawing.FillCircle(at, r * 0.45f, kWhite);
+    return;
+  }
+  std::vector<Point> shape;
+  if (name == "kovalevskaya") {
+    const float d = r * 1.25f;  // a diamond looks smaller than a square of its width
+    shape = {{at.x, at.y - d}, {at.x + d, at.y}, {at.x, at.y + d}, {at.x - d, at.y}};
+  } else if (name == "goryachev_chaplygin") {
+    const float s = r * 0.9f;
+    shape = {
+        {at.x - s, at.y - s}, {at.x + s, at.y - s}, {at.x + s, at.y + s}, {at.x - s, at.y + s}};
+  } else {
+    const float s = r * 1.15f;
+    shape = {{at.x, at.y - s}, {at.x + s, at.y + 0.8f * s}, {at.x - s, at.y + 0.8f * s}};
+  }
+  // The rim: the shape grown by `rim` about its centroid.
+  Point centroid{0, 0};
+  for (const Point& p : shape) {
+    centroid.x += p.x / shape.size();
+    centroid.y += p.y / shape.size();
+  }
+  std::vector<Point> grown;
+  for (const Point& p : shape) {
+    const float dx = p.x - centroid.x, dy = p.y - centroid.y, l = std::hypot(dx, dy);
+    const float k = l > 0 ? (l + 1.6f * rim) / l : 1;
+    grown.push_back({centroid.x + k * dx, centroid.y + k * dy});
+  }
+  drawing.FillConvexPolygon(grown, kWhite);
+  drawing.FillConvexPolygon(shape, kInk);
+}
+
+namespace {
+
+constexpr float kSwatch = 6.0f;     // legend symbol box, pt
+constexpr float kSymbolGap = 2.5f;  // symbol to its text
+constexpr float kEntryGap = 7.0f;   // between entries
+
+float EntryWidth(const Font& font, const LegendEntry& e, double size) {
+  const float symbol = e.kind == LegendEntry::Kind::kLine ? 2.2f * kSwatch : kSwatch;
+  return symbol + kSymbolGap + static_cast<float>(font.MeasureWidth(e.label, size));
+}
+
+// Entries in rows that fit `width`: their indices per row.
+std::vector<std::vector<std::size_t>> FlowRows(const Font& font,
+                                               const std::vector<LegendEntry>& entries,
+                                               double width, double size) {
+  std::vector<std::vector<std::size_t>> rows;
+  float used = 0;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const float w = EntryWidth(font, entries[k], size);
+    if (rows.empty() || used + kEntryGap + w > width) {
+      rows.push_back({});
+      used = w;
+    } else {
+      used += kEntryGap + w;
+    }
+    rows.back().push_back(k);
+  }
+  return rows;
+}
+
+}  // namespace
+
+double LegendHeight(const Font& font, const std::vector<LegendEntry>& entries, double width,
+                    double size) {
+  if (entries.empty()) return 0;
+  const double line = font.Layout("Ag", size).height() + 1.5;
+  return FlowRows(font, entries, width, size).size() * line;
+}
+
+std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const Font>& font,
+                                   const std::vector<LegendEntry>& entries, const Rect& area,
+                                   double size) {
+  std::vector<PlacedText> texts;
+  const double line = font->Layout("Ag", size).height() + 1.5;
+  const auto rows = FlowRows(*font, entries, area.width, size);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    float total = 0;
+    for (std::size_t k : rows[r]) total += EntryWidth(*font, entries[k], size) + kEntryGap;
+    total -= kEntryGap;
+    float x = area.x + (area.width - total) / 2;
+    const float mid = static_cast<float>(area.y + r * line + line / 2);
+    for (std::size_t k : rows[r]) {
+      const LegendEntry& e = entries[k];
+      const Rect swatch{x, mid - kSwatch / 2, kSwatch, kSwatch};
+      float symbol = kSwatch;
+      switch (e.kind) {
+        case LegendEntry::Kind::kSwatch:
+          drawing.FillRect(swatch, e.colour);
+          drawing.StrokeRect(swatch, 0.4f, kInk);
+          break;
+        case LegendEntry::Kind::kHatchedSwatch:
+          HatchedSwatch(drawing, swatch, e.colour);
+          drawing.StrokeRect(swatch, 0.4f, kInk);
+          break;
+        case LegendEntry::Kind::kMarker:
+          DrawMarker(drawing, e.marker, {x + kSwatch / 2, mid}, 4.2f);
+          break;
+        case LegendEntry::Kind::kLine:
+          symbol = 2.2f * kSwatch;
+          drawing.StrokeLine({x, mid}, {x + symbol, mid}, 2.2f, {1, 1, 1, 0.8f});
+          drawing.StrokeLine({x, mid}, {x + symbol, mid}, 0.9f, kInk, kDash);
+          break;
+      }
+      const TextStyle style{.size = size, .colour = kInk, .v_align = VAlign::kMiddle};
+      const Rect box = drawing.DrawText(font, e.label, {x + symbol + kSymbolGap, mid}, style);
+      texts.push_back({e.label, box, size});
+      x = box.right() + kEntryGap;
+    }
+  }
+  return texts;
+}
+
+namespace {
 
 class PanelPainter {
  public:
-  PanelPainter(Canvas& canvas, const Font& font, const ScalarField& field, const PanelSpec& spec,
-               const PanelOptions& options)
-      : canvas_(canvas), font_(font), field_(field), spec_(spec), options_(options) {}
+  PanelPainter(const std::shared_ptr<const Font>& font, const ScalarField& field,
+               const PanelSpec& spec, const PanelOptions& options)
+      : font_(font), field_(field), spec_(spec), options_(options), drawing_(options.width, 1) {}
 
-  PanelLayout Paint() {
+  PanelFigure Paint() {
     ComputeLayout();
-    canvas_.Clear(kWhite);
+    drawing_ = Drawing(layout_.width, layout_.height);
+    drawing_.FillRect({0, 0, static_cast<float>(layout_.width), static_cast<float>(layout_.height)},
+                      kWhite);
     DrawCells();
     if (options_.shade_nonphysical) DrawNonPhysical();
-    if (options_.paper_overlays) DrawOverlays();
+    DrawOverlays();
+    DrawGuidesAndRegion();
     DrawAxes();
     if (has_values_) DrawColourbar();
-    DrawLegend();
+    if (options_.legend && !layout_.legend.empty()) {
+      for (PlacedText& t :
+           DrawLegend(drawing_, font_, layout_.legend, legend_area_, options_.annotation_pt)) {
+        layout_.texts.push_back(std::move(t));
+      }
+    }
     DrawTitle();
-    return layout_;
+    return {std::move(drawing_), std::move(layout_)};
   }
 
  private:
   Rect Text(const std::string& text, Point anchor, const TextStyle& style, bool overlay = false) {
-    const Rect box = canvas_.DrawText(font_, text, anchor, style);
-    layout_.texts.push_back({text, box});
-    if (overlay) layout_.overlay_labels.push_back({text, box});
+    const Rect box = drawing_.DrawText(font_, text, anchor, style);
+    layout_.texts.push_back({text, box, style.size});
+    if (overlay) layout_.overlay_labels.push_back({text, box, style.size});
     return box;
+  }
+
+  double LineHeight(double size) const { return font_->Layout("Ag", size).height(); }
+
+  bool InAxes(double x, double y) const {
+    return x >= layout_.axis_x_min && x <= layout_.axis_x_max && y >= layout_.axis_y_min &&
+           y <= layout_.axis_y_max;
   }
 
   void ComputeLayout() {
@@ -231,155 +424,82 @@ class PanelPainter {
     layout_.axis_x_max = field_.x_max + dx / 2;
     layout_.axis_y_min = field_.y_min - dy / 2;
     layout_.axis_y_max = field_.y_max + dy / 2;
-
-    // The colour scale from the finite values (or the spec's limits).
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (double v : field_.values) {
-      if (std::isfinite(v)) {
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-    }
-    has_values_ = std::isfinite(lo);
-    if (!has_values_) lo = hi = 0;
-    if (spec_.scale == ColourScale::kDiverging) {
-      const double limit = std::max(std::abs(lo), std::abs(hi));
-      lo = -limit;
-      hi = limit;
-    }
-    if (spec_.value_min) lo = *spec_.value_min;
-    if (spec_.value_max) hi = *spec_.value_max;
-    if (!(hi > lo)) {  // a constant field: centre it in a unit range
-      const double centre = lo;
-      lo = centre - 0.5;
-      hi = centre + 0.5;
-    }
-    layout_.value_min = lo;
-    layout_.value_max = hi;
-    layout_.asinh_scale = spec_.asinh_scale;
-    colourbar_ticks_ = spec_.asinh_scale > 0 ? AsinhTickCandidates(lo, hi) : NiceTicks(lo, hi, 6);
-    if (spec_.integer_values) {
-      std::erase_if(colourbar_ticks_, [](double t) { return t != std::round(t); });
-    }
+    layout_.failed_cells = field_.FailedCount();
+    const std::vector<double> physical = field_.PhysicalValues();
+    has_values_ = std::any_of(field_.values.begin(), field_.values.end(),
+                              [](double v) { return std::isfinite(v); });
+    layout_.scale = ChooseColourScale(physical, spec_.scale);
 
     const float width = static_cast<float>(options_.width);
-    const float height = static_cast<float>(options_.height);
-    title_px_ = FitSize(font_, spec_.title, options_.title_px, width - 2 * kPad);
-    const float title_h = static_cast<float>(TextHeight(font_, title_px_));
-    const float label_h = static_cast<float>(TextHeight(font_, options_.label_px));
-    const float tick_h = static_cast<float>(TextHeight(font_, options_.tick_px));
-    const float legend_h = static_cast<float>(TextHeight(font_, options_.annotation_px));
-
-    x_ticks_ = NiceTicks(layout_.axis_x_min, layout_.axis_x_max, 6);
-    y_ticks_ = NiceTicks(layout_.axis_y_min, layout_.axis_y_max, 5);
+    const float pad = 3;
+    const float title_h = static_cast<float>(LineHeight(options_.title_pt));
+    const float tick_h = static_cast<float>(LineHeight(options_.tick_pt));
+    const float label_h = static_cast<float>(LineHeight(options_.label_pt));
+    x_ticks_ = NiceTicks(layout_.axis_x_min, layout_.axis_x_max,
+                         std::max(2, static_cast<int>(width / 24)));
+    // The y ticks' widest label sets the left margin.
     float y_tick_w = 0;
-    for (double t : y_ticks_) {
-      y_tick_w = std::max(y_tick_w, static_cast<float>(font_.MeasureWidth(
-                                        FormatTick(t, Step(y_ticks_)), options_.tick_px)));
+    std::vector<double> y_try = NiceTicks(layout_.axis_y_min, layout_.axis_y_max, 6);
+    for (double t : y_try) {
+      y_tick_w = std::max(y_tick_w, static_cast<float>(font_->MeasureWidth(
+                                        FormatTick(t, Step(y_try)), options_.tick_pt)));
     }
-    float cb_tick_w = 0;
+    const float left = pad + label_h + kGap + y_tick_w + kGap + kTick;
+    // Half the widest x tick label may stick out right of the plot.
+    float x_tick_half = 0;
+    for (double t : x_ticks_) {
+      x_tick_half =
+          std::max(x_tick_half, 0.5f * static_cast<float>(font_->MeasureWidth(
+                                           FormatTick(t, Step(x_ticks_)), options_.tick_pt)));
+    }
+    const float right = std::max(pad + 1, x_tick_half + 1);
+    const float plot_w = width - left - right;
+    if (plot_w < 60) {
+      throw RenderError("panel: " + std::to_string(options_.width) +
+                        " pt leaves no room for the plot at these text sizes; widen the figure "
+                        "or use fewer columns");
+    }
+    // Equal scales on both axes (the triangle's edges at 45°), within
+    // limits that keep a tall or flat grid readable.
+    const double aspect = std::clamp(
+        (layout_.axis_y_max - layout_.axis_y_min) / (layout_.axis_x_max - layout_.axis_x_min), 0.45,
+        1.3);
+    const float plot_h = static_cast<float>(plot_w * aspect);
+    const float top = pad + title_h + 2.5f;
+    layout_.plot = {left, top, plot_w, plot_h};
+    y_ticks_ = NiceTicks(layout_.axis_y_min, layout_.axis_y_max,
+                         std::max(2, static_cast<int>(plot_h / 16)));
+
+    float y = top + plot_h + kTick + kGap + tick_h + 1.5f + label_h;  // below the x label
     if (has_values_) {
-      for (double t : colourbar_ticks_) {
-        cb_tick_w = std::max(cb_tick_w, static_cast<float>(font_.MeasureWidth(
-                                            ColourbarTickLabel(t), options_.tick_px)));
+      y += 4;
+      layout_.colourbar = {left + 4, y, plot_w - 8, 4.5f};
+      y += 4.5f + kTick + kGap + tick_h + 1.5f;
+      colourbar_label_ = spec_.colourbar_label;
+      if (!layout_.scale.note.empty()) colourbar_label_ += " (" + layout_.scale.note + ")";
+      colourbar_label_size_ = options_.annotation_pt;
+      if (font_->MeasureWidth(colourbar_label_, colourbar_label_size_) > plot_w) {
+        // The note on a line of its own.
+        colourbar_two_lines_ = true;
+        y += static_cast<float>(LineHeight(colourbar_label_size_));
       }
+      colourbar_label_y_ = y;
+      y += static_cast<float>(LineHeight(colourbar_label_size_));
     }
-
-    colourbar_width_ = static_cast<float>(std::max(12, options_.tick_px));
-    const float left = kPad + label_h + 8 + y_tick_w + kTickLength + 4;
-    const float right = has_values_
-                            ? width - (kPad + label_h + 8 + cb_tick_w + kTickLength + 4 + colourbar_width_ + 18)
-                            : width - kPad - 12;
-    const float top = kPad + title_h + 12;
-    const float bottom = height - (kPad + legend_h + 10 + label_h + 6 + tick_h + kTickLength + 4);
-    layout_.plot = {std::round(left), std::round(top), std::round(right - left),
-                    std::round(bottom - top)};
-    if (has_values_) {
-      layout_.colourbar = {layout_.plot.right() + 18, layout_.plot.y, colourbar_width_,
-                           layout_.plot.height};
+    BuildLegend();
+    if (options_.legend && !layout_.legend.empty()) {
+      y += 3;
+      const float h = static_cast<float>(
+          LegendHeight(*font_, layout_.legend, width - 2 * pad, options_.annotation_pt));
+      legend_area_ = {pad, y, width - 2 * pad, h};
+      y += h;
     }
-    tick_h_ = tick_h;
-    label_h_ = label_h;
+    layout_.width = options_.width;
+    layout_.height = y + pad;
   }
 
-  static double Step(const std::vector<double>& ticks) {
-    if (ticks.size() < 2) return 1.0;
-    double step = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 1; k < ticks.size(); ++k) step = std::min(step, ticks[k] - ticks[k - 1]);
-    return step;
-  }
-
-  // Linear ticks share one step's decimals; asinh ticks each show their own.
-  std::string ColourbarTickLabel(double t) const {
-    if (spec_.asinh_scale > 0) return FormatTick(t, t == 0 ? 1.0 : std::abs(t));
-    return FormatTick(t, Step(colourbar_ticks_));
-  }
-
-  // 0 and ±{1, 2, 5}·10^k within [lo, hi]: the candidates of an asinh scale.
-  static std::vector<double> AsinhTickCandidates(double lo, double hi) {
-    std::vector<double> ticks;
-    if (lo <= 0 && hi >= 0) ticks.push_back(0);
-    const double top = std::max(std::abs(lo), std::abs(hi));
-    for (double decade = 1e-3; decade <= top; decade *= 10) {
-      for (double m : {1.0, 2.0, 5.0}) {
-        for (double v : {m * decade, -m * decade}) {
-          if (v >= lo && v <= hi) ticks.push_back(v);
-        }
-      }
-    }
-    std::sort(ticks.begin(), ticks.end());
-    return ticks;
-  }
-
-  // Keeps the ticks nearest zero first, dropping any closer than a label's
-  // height plus 4 px to one already kept, so that no two labels touch.
-  void ThinAsinhTicks(const Rect& bar) {
-    std::vector<double> by_size = colourbar_ticks_;
-    std::stable_sort(by_size.begin(), by_size.end(),
-                     [](double a, double b) { return std::abs(a) < std::abs(b); });
-    std::vector<double> kept;
-    for (double t : by_size) {
-      const double py = layout_.Normalise(t) * bar.height;
-      bool clear = true;
-      for (double k : kept) clear = clear && std::abs(layout_.Normalise(k) * bar.height - py) >= tick_h_ + 4;
-      if (clear) kept.push_back(t);
-    }
-    std::sort(kept.begin(), kept.end());
-    colourbar_ticks_ = kept;
-  }
-
-  Colour CellColour(int i, int j) const {
-    const Colormap& map = spec_.scale == ColourScale::kDiverging ? CoolWarm() : Viridis();
-    if (field_.is_failed(i, j)) return Colour(map.failed_colour());
-    return Colour(map.Map(layout_.Normalise(field_.value(i, j))));
-  }
-
-  void DrawCells() {
-    // Shared edges, computed once, so that neighbouring cells meet exactly.
-    std::vector<float> xs(field_.nx + 1), ys(field_.ny + 1);
-    for (int i = 0; i <= field_.nx; ++i) {
-      xs[i] = layout_.DataToPixel(layout_.axis_x_min + i * field_.dx(), 0).x;
-    }
-    for (int j = 0; j <= field_.ny; ++j) {
-      ys[j] = layout_.DataToPixel(0, layout_.axis_y_min + j * field_.dy()).y;
-    }
-    std::vector<Point> vertices;
-    std::vector<Colour> colours;
-    for (int j = 0; j < field_.ny; ++j) {
-      for (int i = 0; i < field_.nx; ++i) {
-        if (!field_.is_failed(i, j) && !std::isfinite(field_.value(i, j))) continue;
-        const Colour c = CellColour(i, j);
-        const Point a{xs[i], ys[j + 1]}, b{xs[i + 1], ys[j + 1]}, d{xs[i + 1], ys[j]}, e{xs[i], ys[j]};
-        vertices.insert(vertices.end(), {a, b, d, a, d, e});
-        colours.insert(colours.end(), 6, c);
-      }
-    }
-    canvas_.FillTriangles(vertices, colours);
-  }
-
-  // The three half-planes where a triangle inequality fails, clipped to the
-  // plot: x + y < 1 (I1 > I2 + I3), y − x > 1 (I3 > I1 + I2), x − y > 1
-  // (I2 > I1 + I3).
+  // The polygons where a triangle inequality fails, clipped to the axes:
+  // x + y < 1 (I1 > I2 + I3), y − x > 1 (I3 > I1 + I2), x − y > 1 (I2 > I1 + I3).
   std::vector<std::vector<Point>> NonPhysicalPolygons() const {
     const std::vector<DataPoint> plot = {{layout_.axis_x_min, layout_.axis_y_min},
                                          {layout_.axis_x_max, layout_.axis_y_min},
@@ -390,318 +510,333 @@ class PanelPainter {
     for (const HalfPlane& h : regions) {
       const std::vector<DataPoint> clipped = ClipToHalfPlane(plot, h);
       if (clipped.size() < 3) continue;
-      std::vector<Point> pixels;
-      for (const DataPoint& p : clipped) pixels.push_back(layout_.DataToPixel(p.x, p.y));
-      polygons.push_back(std::move(pixels));
+      std::vector<Point> points;
+      for (const DataPoint& p : clipped) points.push_back(layout_.DataToPoint(p.x, p.y));
+      polygons.push_back(std::move(points));
     }
     return polygons;
   }
 
-  void Hatch(const std::vector<Point>& polygon, float spacing) {
-    // Lines x + y = c ("/" on screen), every `spacing` pixels of c.
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (const Point& p : polygon) {
-      lo = std::min(lo, p.x + p.y);
-      hi = std::max(hi, p.x + p.y);
+  void BuildLegend() {
+    // Overlays first, one entry per name, in the order given.
+    for (const PlaneOverlay& o : spec_.overlays) {
+      if (!OverlayVisible(o)) continue;
+      LegendEntry e;
+      e.label = o.label;
+      e.marker = o.name;
+      e.kind = o.kind == PlaneOverlay::Kind::kLine ? LegendEntry::Kind::kLine
+                                                   : LegendEntry::Kind::kMarker;
+      if (o.kind == PlaneOverlay::Kind::kPlane) continue;  // written in the plot instead
+      if (std::find(layout_.legend.begin(), layout_.legend.end(), e) == layout_.legend.end()) {
+        layout_.legend.push_back(e);
+      }
     }
-    for (float c = std::ceil(lo / spacing) * spacing; c <= hi; c += spacing) {
-      const Point p0{c, 0}, d{1, -1};
-      const auto span = ClipLineToConvex(p0, d, polygon, -1e6f, 1e6f);
-      if (!span) continue;
-      canvas_.StrokeLine({p0.x + span->first * d.x, p0.y + span->first * d.y},
-                         {p0.x + span->second * d.x, p0.y + span->second * d.y}, 1.0f, kHatch);
+    layout_.nonphysical_visible = options_.shade_nonphysical && !NonPhysicalPolygons().empty();
+    if (layout_.nonphysical_visible) {
+      layout_.legend.push_back({LegendEntry::Kind::kHatchedSwatch, spec_.nonphysical_legend,
+                                Colour(layout_.scale.map->Map(0.5)), ""});
     }
+    if (layout_.failed_cells > 0) {
+      layout_.legend.push_back({LegendEntry::Kind::kSwatch,
+                                "failed cells (" + std::to_string(layout_.failed_cells) + ")",
+                                Colour(layout_.scale.map->failed_colour()), ""});
+    }
+  }
+
+  bool OverlayVisible(const PlaneOverlay& o) const {
+    switch (o.kind) {
+      case PlaneOverlay::Kind::kPoint:
+        return InAxes(o.x, o.y);
+      case PlaneOverlay::Kind::kLine:
+        return ClipLineToBox(o.a, o.b, o.c, layout_.axis_x_min, layout_.axis_x_max,
+                             layout_.axis_y_min, layout_.axis_y_max)
+            .has_value();
+      case PlaneOverlay::Kind::kPlane:
+        return true;
+    }
+    return false;
+  }
+
+  void DrawCells() {
+    // One pixel per cell, row 0 the top (j = ny − 1); NaN cells transparent.
+    auto image = std::make_shared<Image>(field_.nx, field_.ny, Rgba8{255, 255, 255, 0});
+    for (int j = 0; j < field_.ny; ++j) {
+      for (int i = 0; i < field_.nx; ++i) {
+        const double v = field_.value(i, j);
+        const int row = field_.ny - 1 - j;
+        if (field_.is_failed(i, j)) {
+          image->Set(i, row, ToRgba8(layout_.scale.map->failed_colour()));
+        } else if (std::isfinite(v)) {
+          image->Set(i, row, ToRgba8(layout_.scale.ColourOf(v)));
+        }
+      }
+    }
+    drawing_.DrawImage(image, layout_.plot);
   }
 
   void DrawNonPhysical() {
     for (const std::vector<Point>& polygon : NonPhysicalPolygons()) {
-      canvas_.FillConvexPolygon(polygon, {1, 1, 1, kNonPhysicalWashAlpha});
-      if (options_.hatch_spacing_px > 0) Hatch(polygon, static_cast<float>(options_.hatch_spacing_px));
+      drawing_.FillConvexPolygon(polygon, {1, 1, 1, kWashAlpha});
+      if (options_.hatch_spacing > 0) {
+        Hatch(drawing_, polygon, static_cast<float>(options_.hatch_spacing), 0.35f);
+      }
     }
     // The boundary lines themselves: x + y = 1 and |x − y| = 1.
-    const double x0 = layout_.axis_x_min, x1 = layout_.axis_x_max;
-    const struct {
-      double slope, intercept;
-    } boundaries[] = {{-1, 1}, {1, 1}, {1, -1}};
+    const struct { double a, b, c; } boundaries[] = {{1, 1, 1}, {1, -1, 1}, {1, -1, -1}};
     for (const auto& line : boundaries) {
-      const Point a = layout_.DataToPixel(x0, line.slope * x0 + line.intercept);
-      const Point b = layout_.DataToPixel(x1, line.slope * x1 + line.intercept);
-      const std::vector<Point> plot = {{layout_.plot.x, layout_.plot.y},
-                                       {layout_.plot.right(), layout_.plot.y},
-                                       {layout_.plot.right(), layout_.plot.bottom()},
-                                       {layout_.plot.x, layout_.plot.bottom()}};
-      const Point d{b.x - a.x, b.y - a.y};
-      const auto span = ClipLineToConvex(a, d, plot, 0, 1);
-      if (!span) continue;
-      canvas_.StrokeLine({a.x + span->first * d.x, a.y + span->first * d.y},
-                         {a.x + span->second * d.x, a.y + span->second * d.y}, 1.3f, kBoundary);
+      const auto segment =
+          ClipLineToBox(line.a, line.b, line.c, layout_.axis_x_min, layout_.axis_x_max,
+                        layout_.axis_y_min, layout_.axis_y_max);
+      if (!segment) continue;
+      drawing_.StrokeLine(layout_.DataToPoint(segment->first.x, segment->first.y),
+                          layout_.DataToPoint(segment->second.x, segment->second.y), 0.6f,
+                          kBoundary);
     }
   }
 
-  bool InPlot(double x, double y) const {
-    return x >= layout_.axis_x_min && x <= layout_.axis_x_max && y >= layout_.axis_y_min &&
-           y <= layout_.axis_y_max;
+  void OverlayLine(Point a, Point b, std::span<const float> dash) {
+    drawing_.StrokeLine(a, b, 2.2f, {1, 1, 1, 0.8f}, dash);
+    drawing_.StrokeLine(a, b, 0.9f, kInk, dash);
   }
 
-  // A line drawn twice: a light halo for dark backgrounds, then the ink.
-  void OverlayLine(Point a, Point b, std::span<const float> dash) {
-    canvas_.StrokeLine(a, b, 3.6f, {1, 1, 1, 0.75f}, dash);
-    canvas_.StrokeLine(a, b, 1.6f, kInk, dash);
+  void DrawOverlays() {
+    const float marker = 4.2f;  // pt across
+    // Lines under points.
+    for (const PlaneOverlay& o : spec_.overlays) {
+      if (o.kind != PlaneOverlay::Kind::kLine) continue;
+      const auto segment = ClipLineToBox(o.a, o.b, o.c, layout_.axis_x_min, layout_.axis_x_max,
+                                         layout_.axis_y_min, layout_.axis_y_max);
+      if (!segment) continue;
+      OverlayLine(layout_.DataToPoint(segment->first.x, segment->first.y),
+                  layout_.DataToPoint(segment->second.x, segment->second.y), kDash);
+      layout_.overlays.push_back(
+          {o, segment->first.x, segment->first.y, segment->second.x, segment->second.y});
+    }
+    for (const PlaneOverlay& o : spec_.overlays) {
+      if (o.kind != PlaneOverlay::Kind::kPoint || !InAxes(o.x, o.y)) continue;
+      const Point p = layout_.DataToPoint(o.x, o.y);
+      DrawMarker(drawing_, o.name, p, marker);
+      taken_.push_back({p.x - marker, p.y - marker, 2 * marker, 2 * marker});
+      layout_.overlays.push_back({o, o.x, o.y, o.x, o.y});
+    }
+    for (const PlaneOverlay& o : spec_.overlays) {
+      if (o.kind != PlaneOverlay::Kind::kPlane) continue;
+      // The whole plane: said in the plot's top-left corner.
+      const Rect& plot = layout_.plot;
+      PlaceLabel(o.label,
+                 {{{plot.x + 3, plot.y + 3},
+                   {.size = options_.annotation_pt, .colour = kInk, .v_align = VAlign::kTop}}});
+      layout_.overlays.push_back(
+          {o, layout_.axis_x_min, layout_.axis_y_min, layout_.axis_x_max, layout_.axis_y_max});
+    }
   }
 
   // Places `text` at the first candidate anchor whose box stays inside the
-  // plot and clear of every label and marker placed so far.
-  // If none fits at the annotation size, smaller sizes are tried down to 60 %
-  // of it (and 8 px) before giving up.
-  void PlaceLabel(const std::string& text, const std::vector<std::pair<Point, TextStyle>>& candidates) {
-    const int smallest = std::max(8, static_cast<int>(0.6 * options_.annotation_px));
-    for (int size = options_.annotation_px; size >= smallest; --size) {
+  // plot and clear of every label and marker placed so far. If none fits at
+  // the annotation size, sizes down to 6 pt are tried before giving up.
+  void PlaceLabel(const std::string& text,
+                  const std::vector<std::pair<Point, TextStyle>>& candidates) {
+    for (double size = options_.annotation_pt; size >= 6 - 1e-9; size -= 0.5) {
       for (auto [anchor, style] : candidates) {
-        style.pixel_size = size;
-        const Rect box = canvas_.TextBox(font_, text, anchor, style).Inflated(2);
-        if (!layout_.plot.Inflated(-1).Encloses(box)) continue;
+        style.size = size;
+        const Rect box = Drawing::TextBox(*font_, text, anchor, style).Inflated(0.8f);
+        if (!layout_.plot.Inflated(-0.5f).Encloses(box)) continue;
         bool clear = true;
         for (const Rect& taken : taken_) clear = clear && !taken.Intersects(box);
         if (!clear) continue;
-        canvas_.FillRect(box, kLabelBackground);
+        drawing_.FillRect(box, kLabelBackground);
         Text(text, anchor, style, /*overlay=*/true);
         taken_.push_back(box);
         return;
       }
     }
-    throw RenderError("panel: no room for the label '" + text + "'; enlarge the panel");
+    throw RenderError("panel: no room for the label '" + text + "'; widen the figure");
   }
 
-  void DrawOverlays() {
-    const float dotted[] = {1.6f, 3.2f};
-    const float dashed[] = {8.0f, 4.0f};
+  void DrawGuidesAndRegion() {
+    const float dotted[] = {0.8f, 1.6f};
     const Rect& plot = layout_.plot;
-    const int size = options_.annotation_px;
-    // The paper's dotted lines (Figure 1) where only x = 1 is integrable.
-    struct Ratio {
-      double y;
-      const char* label;
+    auto style = [&](HAlign h, VAlign v) {
+      return TextStyle{.size = options_.annotation_pt, .colour = kInk, .h_align = h, .v_align = v};
     };
-    const Ratio ratios[] = {{0.5, "I\u2083 = I\u2081/2"}, {0.25, "I\u2083 = I\u2081/4"}};
-    for (const Ratio& r : ratios) {
-      if (!InPlot(layout_.axis_x_min, r.y)) continue;
-      const float py = layout_.DataToPixel(0, r.y).y;
+    std::vector<const GuideLine*> shown;
+    for (const GuideLine& g : spec_.guides) {
+      if (!InAxes(layout_.axis_x_min, g.y)) continue;
+      const float py = layout_.DataToPoint(0, g.y).y;
       OverlayLine({plot.x, py}, {plot.right(), py}, dotted);
+      shown.push_back(&g);
     }
-    const bool lagrange = InPlot(1.0, layout_.axis_y_min);
-    const float px1 = layout_.DataToPixel(1.0, 0).x;
-    if (lagrange) OverlayLine({px1, plot.y}, {px1, plot.bottom()}, dashed);
-
-    struct Marker {
-      double x, y;
-      const char* label;
-    };
-    const Marker markers[] = {{1.0, 1.0, "spherical (1,1,1)"},
-                              {1.0, 0.5, "Kovalevskaya (2,2,1)"},
-                              {1.0, 0.25, "Goryachev\u2013Chaplygin (4,4,1)"}};
-    std::vector<const Marker*> shown;
-    for (const Marker& m : markers) {
-      if (!InPlot(m.x, m.y)) continue;
-      const Point p = layout_.DataToPixel(m.x, m.y);
-      // Marker radii follow the annotation size: 6 and 4.2 px at 15 px.
-      const float outer = 0.4f * size, inner = 0.28f * size;
-      canvas_.FillCircle(p, outer, kWhite);
-      canvas_.FillCircle(p, inner, kInk);
-      taken_.push_back({p.x - outer, p.y - outer, 2 * outer, 2 * outer});
-      shown.push_back(&m);
+    for (const GuideLine* g : shown) {
+      const float py = layout_.DataToPoint(0, g->y).y;
+      PlaceLabel(g->label, {{{plot.right() - 2, py - 1.5f}, style(HAlign::kRight, VAlign::kBottom)},
+                            {{plot.right() - 2, py + 1.5f}, style(HAlign::kRight, VAlign::kTop)},
+                            {{plot.x + 2, py - 1.5f}, style(HAlign::kLeft, VAlign::kBottom)},
+                            {{plot.x + 2, py + 1.5f}, style(HAlign::kLeft, VAlign::kTop)}});
     }
-    auto style = [size](HAlign h, VAlign v) {
-      return TextStyle{.pixel_size = size, .colour = kInk, .h_align = h, .v_align = v};
-    };
-    for (const Marker* m : shown) {
-      const Point p = layout_.DataToPixel(m->x, m->y);
-      const float d = 0.4f * size + 4;  // clear of the marker and its backing
-      PlaceLabel(m->label, {{{p.x + d, p.y - 4}, style(HAlign::kLeft, VAlign::kBottom)},
-                            {{p.x + d, p.y + 4}, style(HAlign::kLeft, VAlign::kTop)},
-                            {{p.x - d, p.y - 4}, style(HAlign::kRight, VAlign::kBottom)},
-                            {{p.x - d, p.y + 4}, style(HAlign::kRight, VAlign::kTop)}});
-    }
-    for (const Ratio& r : ratios) {
-      if (!InPlot(layout_.axis_x_min, r.y)) continue;
-      const float py = layout_.DataToPixel(0, r.y).y;
-      PlaceLabel(r.label, {{{plot.right() - 6, py - 4}, style(HAlign::kRight, VAlign::kBottom)},
-                           {{plot.right() - 6, py + 4}, style(HAlign::kRight, VAlign::kTop)},
-                           {{plot.x + 6, py - 4}, style(HAlign::kLeft, VAlign::kBottom)},
-                           {{plot.x + 6, py + 4}, style(HAlign::kLeft, VAlign::kTop)}});
-    }
-    if (lagrange) {
-      const std::string label = "Lagrange (I\u2082 = I\u2081)";
-      PlaceLabel(label, {{{px1 + 6, plot.y + 6}, style(HAlign::kLeft, VAlign::kTop)},
-                         {{px1 - 6, plot.y + 6}, style(HAlign::kRight, VAlign::kTop)},
-                         {{px1 + 6, plot.bottom() - 6}, style(HAlign::kLeft, VAlign::kBottom)}});
-    }
-    if (options_.region_label && InPlot(2.0, 1.6)) {
-      const Point p = layout_.DataToPixel(2.0, 1.6);
-      PlaceLabel("generic anisotropic", {{p, style(HAlign::kCenter, VAlign::kMiddle)}});
+    if (!spec_.region_label.empty() && InAxes(spec_.region_x, spec_.region_y)) {
+      const Point p = layout_.DataToPoint(spec_.region_x, spec_.region_y);
+      PlaceLabel(spec_.region_label, {{p, style(HAlign::kCenter, VAlign::kMiddle)}});
     }
   }
 
   void DrawAxes() {
     const Rect& plot = layout_.plot;
-    canvas_.StrokeRect(plot, 1.2f, kInk);
-    const TextStyle tick_style{.pixel_size = options_.tick_px, .colour = kInk};
+    drawing_.StrokeRect(plot, kThin, kInk);
+    const TextStyle tick{.size = options_.tick_pt, .colour = kInk};
     for (double t : x_ticks_) {
-      const float px = layout_.DataToPixel(t, 0).x;
-      canvas_.StrokeLine({px, plot.bottom()}, {px, plot.bottom() + kTickLength}, 1.2f, kInk);
-      TextStyle s = tick_style;
+      const float px = layout_.DataToPoint(t, 0).x;
+      drawing_.StrokeLine({px, plot.bottom()}, {px, plot.bottom() + kTick}, kThin, kInk);
+      TextStyle s = tick;
       s.h_align = HAlign::kCenter;
       s.v_align = VAlign::kTop;
-      Text(FormatTick(t, Step(x_ticks_)), {px, plot.bottom() + kTickLength + 3}, s);
+      Text(FormatTick(t, Step(x_ticks_)), {px, plot.bottom() + kTick + kGap}, s);
     }
     for (double t : y_ticks_) {
-      const float py = layout_.DataToPixel(0, t).y;
-      canvas_.StrokeLine({plot.x - kTickLength, py}, {plot.x, py}, 1.2f, kInk);
-      TextStyle s = tick_style;
+      const float py = layout_.DataToPoint(0, t).y;
+      drawing_.StrokeLine({plot.x - kTick, py}, {plot.x, py}, kThin, kInk);
+      TextStyle s = tick;
       s.h_align = HAlign::kRight;
       s.v_align = VAlign::kMiddle;
-      Text(FormatTick(t, Step(y_ticks_)), {plot.x - kTickLength - 4, py}, s);
+      Text(FormatTick(t, Step(y_ticks_)), {plot.x - kTick - kGap, py}, s);
     }
-    const TextStyle label{.pixel_size = options_.label_px, .colour = kInk,
-                          .h_align = HAlign::kCenter, .v_align = VAlign::kTop};
-    Text("I\u2082/I\u2081", {plot.x + plot.width / 2, plot.bottom() + kTickLength + 4 + tick_h_ + 5},
+    const float tick_h = static_cast<float>(LineHeight(options_.tick_pt));
+    const TextStyle label{.size = options_.label_pt,
+                          .colour = kInk,
+                          .h_align = HAlign::kCenter,
+                          .v_align = VAlign::kTop};
+    // Ratios of moments of inertia: dimensionless.
+    Text("I\u2082/I\u2081", {plot.x + plot.width / 2, plot.bottom() + kTick + kGap + tick_h + 1.5f},
          label);
     TextStyle y_label = label;
     y_label.vertical = true;
-    Text("I\u2083/I\u2081", {kPad, plot.y + plot.height / 2}, y_label);
+    Text("I\u2083/I\u2081", {3, plot.y + plot.height / 2}, y_label);
   }
 
   void DrawColourbar() {
     const Rect& bar = layout_.colourbar;
-    const Colormap& map = spec_.scale == ColourScale::kDiverging ? CoolWarm() : Viridis();
-    std::vector<Point> vertices;
-    std::vector<Colour> colours;
-    const int rows = static_cast<int>(bar.height);
-    for (int k = 0; k < rows; ++k) {
-      // Row k from the bottom shows the colour of its centre's value.
-      const double t = (k + 0.5) / rows;
-      const Colour c(map.Map(t));
-      const float y1 = bar.bottom() - k, y0 = y1 - 1;
-      const Point a{bar.x, y1}, b{bar.right(), y1}, d{bar.right(), y0}, e{bar.x, y0};
-      vertices.insert(vertices.end(), {a, b, d, a, d, e});
-      colours.insert(colours.end(), 6, c);
+    const ColourScale& scale = layout_.scale;
+    const TextStyle tick{.size = options_.tick_pt,
+                         .colour = kInk,
+                         .h_align = HAlign::kCenter,
+                         .v_align = VAlign::kTop};
+    const float label_y = bar.bottom() + kTick + kGap;
+    if (scale.discrete) {
+      const int n = static_cast<int>(scale.levels.size());
+      auto image = std::make_shared<Image>(n, 1);
+      for (int k = 0; k < n; ++k) image->Set(k, 0, ToRgba8(scale.ColourOf(scale.levels[k])));
+      drawing_.DrawImage(image, bar);
+      const float block = bar.width / n;
+      // Label every level, or every second, third, … where they would crowd.
+      float widest = 0;
+      std::vector<std::string> labels;
+      const double step = scale.levels.size() > 1 ? scale.levels[1] - scale.levels[0] : 1;
+      for (double v : scale.levels) {
+        labels.push_back(FormatLevel(v, step));
+        widest =
+            std::max(widest, static_cast<float>(font_->MeasureWidth(labels.back(), tick.size)));
+      }
+      const int every = std::max(1, static_cast<int>(std::ceil((widest + 3) / block)));
+      for (int k = 0; k < n; k += every) {
+        const float px = bar.x + (k + 0.5f) * block;
+        drawing_.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
+        Text(labels[k], {px, label_y}, tick);
+      }
+      for (int k = 1; k < n; ++k) {
+        drawing_.StrokeLine({bar.x + k * block, bar.y}, {bar.x + k * block, bar.bottom()}, 0.3f,
+                            kWhite);
+      }
+    } else {
+      constexpr int kSteps = 256;
+      auto image = std::make_shared<Image>(kSteps, 1);
+      for (int k = 0; k < kSteps; ++k) {
+        image->Set(k, 0, ToRgba8(scale.map->Map((k + 0.5) / kSteps)));
+      }
+      drawing_.DrawImage(image, bar);
+      // Pointed tips where physical cells lie beyond the limits.
+      const float tip = 3.5f;
+      if (scale.clipped_low) {
+        const Point t[] = {
+            {bar.x, bar.y}, {bar.x, bar.bottom()}, {bar.x - tip, bar.y + bar.height / 2}};
+        drawing_.FillConvexPolygon(t, Colour(scale.map->Map(0)));
+      }
+      if (scale.clipped_high) {
+        const Point t[] = {{bar.right(), bar.y},
+                           {bar.right() + tip, bar.y + bar.height / 2},
+                           {bar.right(), bar.bottom()}};
+        drawing_.FillConvexPolygon(t, Colour(scale.map->Map(1)));
+      }
+      std::vector<double> ticks =
+          NiceTicks(scale.lo, scale.hi, std::max(2, static_cast<int>(bar.width / 22)));
+      float last_right = -1e9f;
+      for (double t : ticks) {
+        const float px = static_cast<float>(bar.x + scale.Position(t) * bar.width);
+        const std::string text = FormatTick(t, Step(ticks));
+        const Rect box = Drawing::TextBox(*font_, text, {px, label_y}, tick);
+        if (box.x < last_right + 2) continue;  // thinned where they would touch
+        drawing_.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
+        last_right = Text(text, {px, label_y}, tick).right();
+      }
     }
-    canvas_.FillTriangles(vertices, colours);
-    canvas_.StrokeRect(bar, 1.0f, kInk);
-    float label_x = bar.right() + kTickLength + 4;
-    const TextStyle tick{.pixel_size = options_.tick_px, .colour = kInk,
-                         .h_align = HAlign::kLeft, .v_align = VAlign::kMiddle};
-    if (spec_.asinh_scale > 0) ThinAsinhTicks(bar);
-    for (double t : colourbar_ticks_) {
-      const float py = static_cast<float>(bar.bottom() - layout_.Normalise(t) * bar.height);
-      canvas_.StrokeLine({bar.right(), py}, {bar.right() + kTickLength, py}, 1.0f, kInk);
-      const Rect box = Text(ColourbarTickLabel(t), {bar.right() + kTickLength + 3, py}, tick);
-      label_x = std::max(label_x, box.right());
+    drawing_.StrokeRect(bar, 0.4f, kInk);
+    const TextStyle label{.size = colourbar_label_size_,
+                          .colour = kInk,
+                          .h_align = HAlign::kCenter,
+                          .v_align = VAlign::kTop};
+    const float cx = layout_.plot.x + layout_.plot.width / 2;
+    if (colourbar_two_lines_) {
+      const float line = static_cast<float>(LineHeight(colourbar_label_size_));
+      Text(spec_.colourbar_label, {cx, colourbar_label_y_ - line}, label);
+      Text("(" + scale.note + ")", {cx, colourbar_label_y_}, label);
+    } else {
+      Text(colourbar_label_, {cx, colourbar_label_y_}, label);
     }
-    const int size = FitSize(font_, spec_.colourbar_label, options_.label_px, bar.height);
-    const TextStyle label{.pixel_size = size, .colour = kInk, .h_align = HAlign::kCenter,
-                          .v_align = VAlign::kTop, .vertical = true};
-    Text(spec_.colourbar_label, {label_x + 7, bar.y + bar.height / 2}, label);
   }
 
-  void DrawLegend() {
-    const Colormap& map = spec_.scale == ColourScale::kDiverging ? CoolWarm() : Viridis();
-    const int size = options_.annotation_px;
-    const float swatch = static_cast<float>(std::round(size * 0.95));
-    const std::string failed = "failed cell (" + std::to_string(field_.FailedCount()) + ")";
-    const std::string& nonphysical = spec_.nonphysical_legend;
-    const float gap = 8, between = 26;
-    float total = swatch + gap + font_.MeasureWidth(failed, size);
-    if (options_.shade_nonphysical) total += between + swatch + gap + font_.MeasureWidth(nonphysical, size);
-    const float y = static_cast<float>(options_.height) - kPad - TextHeight(font_, size);
-    float x = std::round(static_cast<float>(options_.width) / 2 - total / 2);
-    const float swatch_y = y + std::round((TextHeight(font_, size) - swatch) / 2);
-    const TextStyle style{.pixel_size = size, .colour = kInk, .h_align = HAlign::kLeft,
-                          .v_align = VAlign::kTop};
-    canvas_.FillRect({x, swatch_y, swatch, swatch}, Colour(map.failed_colour()));
-    canvas_.StrokeRect({x, swatch_y, swatch, swatch}, 1.0f, kInk);
-    x += swatch + gap;
-    x = Text(failed, {x, y}, style).right() + between;
-    if (options_.shade_nonphysical) {
-      const Rect s{x, swatch_y, swatch, swatch};
-      canvas_.FillRect(s, Colour(map.Map(0.5)));
-      canvas_.FillRect(s, {1, 1, 1, kNonPhysicalWashAlpha});
-      if (options_.hatch_spacing_px > 0) {
-        Hatch({{s.x, s.y}, {s.right(), s.y}, {s.right(), s.bottom()}, {s.x, s.bottom()}},
-              std::max(4.0f, static_cast<float>(options_.hatch_spacing_px) * 0.6f));
-      }
-      canvas_.StrokeRect(s, 1.0f, kInk);
-      Text(nonphysical, {x + swatch + gap, y}, style);
+  static std::string FormatLevel(double v, double step) {
+    if (step >= 1 - 1e-12) return FormatTick(v, 1);
+    // k/n as the shortest decimal that reads back to it, at most 3 places.
+    for (int decimals = 0; decimals <= 3; ++decimals) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.*f", decimals, v);
+      if (std::abs(std::atof(text) - v) < 1e-9)
+        return text[0] == '-' ? "\u2212" + std::string(text + 1) : text;
     }
+    return FormatTick(v, 0.001);
   }
 
   void DrawTitle() {
-    const TextStyle style{.pixel_size = title_px_, .colour = kInk, .h_align = HAlign::kCenter,
-                          .v_align = VAlign::kTop};
-    Text(spec_.title, {static_cast<float>(options_.width) / 2, kPad}, style);
+    const float width = static_cast<float>(layout_.width);
+    double size = options_.title_pt;
+    while (size > 6 && font_->MeasureWidth(spec_.title, size) > width - 6) size -= 0.25;
+    const TextStyle style{
+        .size = size, .colour = kInk, .h_align = HAlign::kCenter, .v_align = VAlign::kTop};
+    Text(spec_.title, {width / 2, 3}, style);
   }
 
-  Canvas& canvas_;
-  const Font& font_;
+  std::shared_ptr<const Font> font_;
   const ScalarField& field_;
   const PanelSpec& spec_;
   const PanelOptions& options_;
+  Drawing drawing_;
   PanelLayout layout_;
   bool has_values_ = false;
-  int title_px_ = 0;
-  float tick_h_ = 0, label_h_ = 0, colourbar_width_ = 16;
-  std::vector<double> x_ticks_, y_ticks_, colourbar_ticks_;
+  std::string colourbar_label_;
+  double colourbar_label_size_ = 7;
+  bool colourbar_two_lines_ = false;
+  float colourbar_label_y_ = 0;
+  Rect legend_area_;
+  std::vector<double> x_ticks_, y_ticks_;
   std::vector<Rect> taken_;  // overlay labels and markers placed so far
 };
 
 }  // namespace
 
-PanelLayout DrawPanel(Canvas& canvas, const Font& font, const ScalarField& field,
+PanelFigure DrawPanel(const std::shared_ptr<const Font>& font, const ScalarField& field,
                       const PanelSpec& spec, const PanelOptions& options) {
   std::string error;
   if (!field.IsValid(&error) || !options.IsValid(&error)) throw RenderError(error);
-  if (canvas.width() != options.width || canvas.height() != options.height) {
-    throw RenderError("panel: the canvas is not options.width × options.height");
-  }
-  return PanelPainter(canvas, font, field, spec, options).Paint();
-}
-
-RenderedPanel RenderPanel(OffscreenContext& context, const Font& font, const ScalarField& field,
-                          const PanelSpec& spec, const PanelOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw RenderError(error);
-  Canvas canvas(context, options.width, options.height, options.samples);
-  RenderedPanel panel;
-  panel.layout = DrawPanel(canvas, font, field, spec, options);
-  panel.image = canvas.ReadImage();
-  return panel;
-}
-
-Image ComposeGrid(OffscreenContext& context, const Font& font, const std::vector<Image>& panels,
-                  int columns, const std::string& title) {
-  if (panels.empty() || columns < 1) throw RenderError("grid: no panels to compose");
-  const int w = panels[0].width(), h = panels[0].height();
-  for (const Image& p : panels) {
-    if (p.width() != w || p.height() != h) throw RenderError("grid: panels differ in size");
-  }
-  columns = std::min<int>(columns, static_cast<int>(panels.size()));
-  const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
-  const int title_px = 24;
-  const int strip = TextHeight(font, title_px) + 20;
-  Image grid(columns * w, strip + rows * h);
-  {
-    Canvas canvas(context, grid.width(), strip);
-    canvas.Clear(kWhite);
-    const int size = FitSize(font, title, title_px, grid.width() - 2 * kPad);
-    canvas.DrawText(font, title, {grid.width() / 2.0f, 10},
-                    {.pixel_size = size, .colour = kInk, .h_align = HAlign::kCenter,
-                     .v_align = VAlign::kTop});
-    grid.Blit(canvas.ReadImage(), 0, 0);
-  }
-  for (std::size_t k = 0; k < panels.size(); ++k) {
-    const int row = static_cast<int>(k) / columns, column = static_cast<int>(k) % columns;
-    grid.Blit(panels[k], column * w, strip + row * h);
-  }
-  return grid;
+  if (!font) throw RenderError("panel: no font");
+  return PanelPainter(font, field, spec, options).Paint();
 }
 
 }  // namespace atlas

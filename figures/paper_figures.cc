@@ -5,6 +5,13 @@
 #include <limits>
 
 #include "core/milnor.h"
+#include "draw/atomic_file.h"
+#include "draw/render_error.h"
+#include "figures/atlas_figure.h"
+#include "figures/integrable_overlays.h"
+#include "figures/provenance.h"
+#include "sweep/config.h"
+#include "sweep/sweep.h"
 
 namespace atlas {
 
@@ -39,7 +46,7 @@ std::string LatexFraction(double c) {
   return sign + "\\tfrac{" + text.substr(0, slash) + "}{" + text.substr(slash + 1) + "}";
 }
 
-// The K_geo coefficients ((I2−I3)/I1, (I3−I1)/I2, (I1−I2)/I3) of SPEC §1.
+// The K_geo coefficients ((I2−I3)/I1, (I3−I1)/I2, (I1−I2)/I3) in physical units.
 Vec3 KGeoCoefficients(const Vec3& I) {
   return Vec3((I[1] - I[2]) / I[0], (I[2] - I[0]) / I[1], (I[0] - I[1]) / I[2]);
 }
@@ -53,8 +60,10 @@ void SymmetricKGeo(const Vec3& I, RegimeRow* row) {
     row->kgeo_latex = "$0$ ($K_{\\mathrm{geo}}\\equiv 0$)";
     return;
   }
-  row->kgeo_text = FormatFraction(c) + "\u00b7(\u03c9\u2082\u03c9\u2083, \u2212\u03c9\u2081\u03c9\u2083, 0)";
-  row->kgeo_latex = std::string("$") + LatexFraction(c) + "\\,(\\omega_2\\omega_3,\\,-\\omega_1\\omega_3,\\,0)$";
+  row->kgeo_text =
+      FormatFraction(c) + "\u00b7(\u03c9\u2082\u03c9\u2083, \u2212\u03c9\u2081\u03c9\u2083, 0)";
+  row->kgeo_latex =
+      std::string("$") + LatexFraction(c) + "\\,(\\omega_2\\omega_3,\\,-\\omega_1\\omega_3,\\,0)$";
 }
 
 std::string Signature(const Vec3& inertia) { return ComputeMilnorCurvature(inertia).signature; }
@@ -66,13 +75,26 @@ std::string Ratios(const Vec3& I) {
 // Markdown and LaTeX differ only in a few symbols.
 std::string ToLatexText(std::string text) {
   const std::pair<const char*, const char*> replacements[] = {
-      {"\u2212", "$-$"},       {"\u03bc", "$\\mu$"},    {"\u2225", "$\\parallel$"},
-      {"\u22a5", "$\\perp$"},  {"\u27e8", "$\\langle$"}, {"\u27e9", "$\\rangle$"},
-      {"\u0393", "$\\Gamma$"}, {"\u03a9", "$\\Omega$"},  {"\u2081", "$_1$"},
-      {"\u2082", "$_2$"},      {"\u2083", "$_3$"},      {"\u2013", "--"},
-      {"\u2192", "$\\to$"},    {"\u2260", "$\\neq$"},   {"\u2264", "$\\le$"},
-      {"<", "$<$"},            {">", "$>$"},            {"\u03c9", "$\\omega$"},
-      {"\u00a7", "\\S{}"},        {"\u2019", "'"},
+      {"\u2212", "$-$"},
+      {"\u03bc", "$\\mu$"},
+      {"\u2225", "$\\parallel$"},
+      {"\u22a5", "$\\perp$"},
+      {"\u27e8", "$\\langle$"},
+      {"\u27e9", "$\\rangle$"},
+      {"\u0393", "$\\Gamma$"},
+      {"\u03a9", "$\\Omega$"},
+      {"\u2081", "$_1$"},
+      {"\u2082", "$_2$"},
+      {"\u2083", "$_3$"},
+      {"\u2013", "--"},
+      {"\u2192", "$\\to$"},
+      {"\u2260", "$\\neq$"},
+      {"\u2264", "$\\le$"},
+      {"<", "$<$"},
+      {">", "$>$"},
+      {"\u03c9", "$\\omega$"},
+      {"\u00a7", "\\S{}"},
+      {"\u2019", "'"},
   };
   for (const auto& [from, to] : replacements) {
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
@@ -88,8 +110,10 @@ std::string ToLatexText(std::string text) {
 std::vector<RegimeRow> TableA7() {
   std::vector<RegimeRow> rows;
   {
-    RegimeRow r{.regime = "Spherical", .pattern_text = "I\u2081 = I\u2082 = I\u2083",
-                .pattern_latex = "$I_1=I_2=I_3$", .inertia = Vec3(1, 1, 1)};
+    RegimeRow r{.regime = "Spherical",
+                .pattern_text = "I\u2081 = I\u2082 = I\u2083",
+                .pattern_latex = "$I_1=I_2=I_3$",
+                .inertia = Vec3(1, 1, 1)};
     SymmetricKGeo(r.inertia, &r);
     r.signature = Signature(r.inertia);
     r.integrable = "for every \u03bc (symmetric about the axis of \u03bc)";
@@ -97,41 +121,52 @@ std::vector<RegimeRow> TableA7() {
   }
   {
     // A family: its signature changes along it, so three bodies are shown.
-    RegimeRow r{.regime = "Lagrange", .pattern_text = "I\u2081 = I\u2082 \u2260 I\u2083",
-                .pattern_latex = "$I_1=I_2\\neq I_3$", .inertia = Vec3(1, 1, 1.5)};
+    RegimeRow r{.regime = "Lagrange",
+                .pattern_text = "I\u2081 = I\u2082 \u2260 I\u2083",
+                .pattern_latex = "$I_1=I_2\\neq I_3$",
+                .inertia = Vec3(1, 1, 1.5)};
     r.ratios = "(1, I\u2083/I\u2081)";
-    r.kgeo_text = "(1 \u2212 I\u2083/I\u2081)\u00b7(\u03c9\u2082\u03c9\u2083, \u2212\u03c9\u2081\u03c9\u2083, 0)";
+    r.kgeo_text =
+        "(1 \u2212 I\u2083/I\u2081)\u00b7(\u03c9\u2082\u03c9\u2083, "
+        "\u2212\u03c9\u2081\u03c9\u2083, 0)";
     r.kgeo_latex = "$(1-I_3/I_1)\\,(\\omega_2\\omega_3,\\,-\\omega_1\\omega_3,\\,0)$";
     r.signature = Signature(Vec3(1, 1, 1.5)) + " for I\u2083 < 2I\u2081, " +
-                  Signature(Vec3(1, 1, 2)) + " at I\u2083 = 2I\u2081, " +
-                  Signature(Vec3(1, 1, 3)) + " for I\u2083 > 2I\u2081";
+                  Signature(Vec3(1, 1, 2)) + " at I\u2083 = 2I\u2081, " + Signature(Vec3(1, 1, 3)) +
+                  " for I\u2083 > 2I\u2081";
     r.integrable = "when \u03bc \u2225 e\u2083 (\u03c9\u2083 conserved)";
     rows.push_back(r);
   }
   {
-    RegimeRow r{.regime = "Kovalevskaya = (2,2,1)", .pattern_text = "I\u2081 = I\u2082 = 2I\u2083",
-                .pattern_latex = "$I_1=I_2=2I_3$", .inertia = Vec3(2, 2, 1)};
+    RegimeRow r{.regime = "Kovalevskaya = (2,2,1)",
+                .pattern_text = "I\u2081 = I\u2082 = 2I\u2083",
+                .pattern_latex = "$I_1=I_2=2I_3$",
+                .inertia = Vec3(2, 2, 1)};
     SymmetricKGeo(r.inertia, &r);
     r.signature = Signature(r.inertia);
     r.integrable =
         "when \u03bc \u22a5 e\u2083 (Kovalevskaya\u2019s integral); pure precession only on the "
-        "Staude rotations (SPEC \u00a72.2)";
+        "Staude rotations";
     rows.push_back(r);
   }
   {
-    RegimeRow r{.regime = "Goryachev\u2013Chaplygin", .pattern_text = "I\u2081 = I\u2082 = 4I\u2083",
-                .pattern_latex = "$I_1=I_2=4I_3$", .inertia = Vec3(4, 4, 1)};
+    RegimeRow r{.regime = "Goryachev\u2013Chaplygin",
+                .pattern_text = "I\u2081 = I\u2082 = 4I\u2083",
+                .pattern_latex = "$I_1=I_2=4I_3$",
+                .inertia = Vec3(4, 4, 1)};
     SymmetricKGeo(r.inertia, &r);
     r.signature = Signature(r.inertia);
     r.integrable = "when \u03bc \u22a5 e\u2083, on the level \u27e8I\u03a9, \u0393\u27e9 = 0 only";
     rows.push_back(r);
   }
   {
-    RegimeRow r{.regime = "Generic anisotropic", .pattern_text = "I\u2081, I\u2082, I\u2083 distinct",
-                .pattern_latex = "$I_1,I_2,I_3$ distinct", .inertia = Vec3(1, 1.5, 0.8)};
+    RegimeRow r{.regime = "Generic anisotropic",
+                .pattern_text = "I\u2081, I\u2082, I\u2083 distinct",
+                .pattern_latex = "$I_1,I_2,I_3$ distinct",
+                .inertia = Vec3(1, 1.5, 0.8)};
     r.ratios = "(x, y)";
-    r.kgeo_text = "((I\u2082\u2212I\u2083)/I\u2081 \u03c9\u2082\u03c9\u2083, (I\u2083\u2212I\u2081)/I\u2082 "
-                  "\u03c9\u2083\u03c9\u2081, (I\u2081\u2212I\u2082)/I\u2083 \u03c9\u2081\u03c9\u2082)";
+    r.kgeo_text =
+        "((I\u2082\u2212I\u2083)/I\u2081 \u03c9\u2082\u03c9\u2083, (I\u2083\u2212I\u2081)/I\u2082 "
+        "\u03c9\u2083\u03c9\u2081, (I\u2081\u2212I\u2082)/I\u2083 \u03c9\u2081\u03c9\u2082)";
     r.kgeo_latex =
         "$(\\tfrac{I_2-I_3}{I_1}\\omega_2\\omega_3,\\,\\tfrac{I_3-I_1}{I_2}\\omega_3\\omega_1,\\,"
         "\\tfrac{I_1-I_2}{I_3}\\omega_1\\omega_2)$";
@@ -157,7 +192,7 @@ std::string TableA7Markdown() {
            " | " + r.signature + " | " + r.integrable + " |\n";
   }
   out +=
-      "\nK_geo in physical units (SPEC \u00a71), not the paper\u2019s normalised coefficients. "
+      "\nK_geo in physical units, not the paper\u2019s normalised coefficients. "
       "Signatures from Milnor\u2019s principal Ricci curvatures, signs in descending order. "
       "The paper\u2019s (2,2,1) row is the Kovalevskaya body (I\u2081:I\u2082:I\u2083 = 2:2:1).\n";
   return out;
@@ -169,29 +204,118 @@ std::string TableA7Latex() {
       "Regime & Inertia pattern & $(I_2/I_1, I_3/I_1)$ & $K_{\\mathrm{geo}}$ (physical) & "
       "Ricci signature & Integrable \\\\\n\\hline\n";
   for (const RegimeRow& r : TableA7()) {
-    out += ToLatexText(r.regime) + " & " + r.pattern_latex + " & " + ToLatexText(r.ratios) +
-           " & " + r.kgeo_latex + " & " + ToLatexText(r.signature) + " & " +
-           ToLatexText(r.integrable) + " \\\\\n";
+    out += ToLatexText(r.regime) + " & " + r.pattern_latex + " & " + ToLatexText(r.ratios) + " & " +
+           r.kgeo_latex + " & " + ToLatexText(r.signature) + " & " + ToLatexText(r.integrable) +
+           " \\\\\n";
   }
   out += "\\hline\n\\end{tabular}\n";
   return out;
 }
 
-RenderedPanel RenderFigure1(OffscreenContext& context, const Font& font, const ScalarField* mle,
-                            const std::string& mu_text, const PanelOptions& options) {
-  PanelOptions figure = options;
-  figure.region_label = true;
+void WriteTableA7(const std::filesystem::path& dir) {
+  WriteBytesAtomically(dir / "table_a7.md", TableA7Markdown());
+  WriteBytesAtomically(dir / "table_a7.tex", TableA7Latex());
+}
+
+PanelFigure DrawFigure1(const std::shared_ptr<const Font>& font, const ScalarField* mle, double I1,
+                        const Vec3& mu, double width_pt) {
   PanelSpec spec;
   spec.colourbar_label = "mean MLE \u27e8\u03bb\u27e9 (1/t)";
-  spec.value_min = 0.0;
+  spec.overlays = IntegrableOverlays(I1, mu);
+  spec.guides = {{0.5, "I\u2083 = I\u2081/2"}, {0.25, "I\u2083 = I\u2081/4"}};
+  spec.region_label = "generic anisotropic";
+  spec.region_x = 2.1;
+  spec.region_y = 1.55;
+  PanelOptions options;
+  options.width = width_pt;
   if (mle != nullptr) {
-    spec.title = "Curvature atlas over the computed MLE, " + mu_text;
-    return RenderPanel(context, font, *mle, spec, figure);
+    spec.title = "Curvature atlas over the computed MLE, " + FormatMu(mu);
+    return DrawPanel(font, *mle, spec, options);
   }
-  spec.title = "Schematic curvature atlas (no MLE layer)";
-  const ScalarField blank = ScalarField::Filled(
-      60, 40, {0.05, 3.0}, {0.05, 2.0}, std::numeric_limits<double>::quiet_NaN());
-  return RenderPanel(context, font, blank, spec, figure);
+  spec.title = "Schematic curvature atlas (no MLE layer), " + FormatMu(mu);
+  const ScalarField blank = ScalarField::Filled(60, 40, {0.05, 3.0}, {0.05, 2.0},
+                                                std::numeric_limits<double>::quiet_NaN());
+  return DrawPanel(font, blank, spec, options);
+}
+
+namespace {
+
+// The small built-in sweep behind Figure 1: one μ in the equatorial plane
+// (the Kovalevskaya and Goryachev–Chaplygin points are integrable there),
+// a coarse grid and short orbits: about 15 s of CPU on one core.
+constexpr const char* kFigure1Sweep = R"(
+[grid]
+x = [0.05, 3.0]
+y = [0.05, 2.0]
+nx = 36
+ny = 24
+[body]
+mu = [[1.0, 0.0, 0.0]]
+[ensemble]
+samples = 3
+[integration]
+time = 60.0
+[layers]
+balance = false
+)";
+
+std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir,
+                                      const std::string& version) {
+  SweepConfig config;
+  std::string error;
+  if (!LoadSweepConfig(kFigure1Sweep, "(built-in Figure 1 sweep)", {}, &config, &error)) {
+    throw std::runtime_error(error);
+  }
+  RunOptions options;
+  options.out_dir = dir.string();
+  // A finished earlier run of this same config is reused as it is.
+  options.resume = std::filesystem::exists(dir);
+  // DIR is this command's own scratch: an earlier version's built-in sweep
+  // there is replaced, not refused.
+  options.force = true;
+  options.progress = false;
+  options.config_source = "(built-in Figure 1 sweep)";
+  options.version = version;
+  const RunSummary summary = RunSweep(config, options);
+  if (!summary.complete) throw std::runtime_error("the Figure 1 sweep did not complete");
+  return dir;
+}
+
+}  // namespace
+
+Figure1Result RegenerateFigure1(const Figure1Options& options) {
+  if (!options.from.empty() && !std::filesystem::exists(options.from / "atlas.csv")) {
+    throw RenderError("--from: '" + options.from.string() + "' holds no atlas.csv");
+  }
+  if (options.formats.empty()) throw RenderError("Figure 1: no output format");
+  std::filesystem::create_directories(options.out_dir);
+  Figure1Result result;
+  result.source = options.from.empty()
+                      ? RunFigure1Sweep(options.out_dir / "figure1_sweep", options.version)
+                      : options.from;
+  const std::vector<AtlasPanelData> panels = ReadAtlasResult(result.source);
+  const AtlasPanelData& panel = panels.front();
+  const auto mle = panel.layers.find("mle_mean");
+  if (mle == panel.layers.end()) {
+    throw RenderError("--from: '" + result.source.string() + "' has no MLE layer (indicators off)");
+  }
+  result.mu = panel.mu;
+  const AtlasFigureOptions settings = AtlasFigureOptionsFromResult(result.source);
+  const auto font = std::make_shared<const Font>();
+  result.figure = DrawFigure1(font, &mle->second, settings.I1, panel.mu, options.width_pt);
+  FigureFileOptions file;
+  file.dpi = options.dpi;
+  file.metadata = options.metadata;
+  file.metadata.push_back({"Config digest", ConfigDigestOf(result.source)});
+  file.metadata.push_back({"Title", "Figure 1 (regenerated)"});
+  file.metadata.push_back({"Source", (result.source / "atlas.csv").string()});
+  for (FigureFormat format : options.formats) {
+    const std::filesystem::path path =
+        options.out_dir / ("figure1." + std::string(FigureFormatName(format)));
+    WriteFigure(path, result.figure.drawing, file);
+    result.written.push_back(path);
+  }
+  return result;
 }
 
 }  // namespace atlas

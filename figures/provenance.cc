@@ -2,7 +2,6 @@
 
 #include <fstream>
 #include <iterator>
-
 #include <nlohmann/json.hpp>
 
 namespace atlas {
@@ -31,7 +30,8 @@ std::string CommandLine() {
 }
 
 std::vector<PngText> ProvenanceText(const std::string& software, const std::string& config_digest) {
-  return {{"Software", software}, {"Config digest", config_digest}, {"Command line", CommandLine()}};
+  return {
+      {"Software", software}, {"Config digest", config_digest}, {"Command line", CommandLine()}};
 }
 
 }  // namespace atlas

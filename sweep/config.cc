@@ -184,6 +184,217 @@ KeySpec RangeKey(std::string table, std::string name, std::array<double, 2> Swee
   return {table, name, read, write};
 }
 
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char ch : text) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+bool Known(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+// An array of distinct strings, each one of `allowed`.
+bool ReadNameList(const toml::node& node, const std::vector<std::string>& allowed,
+                  std::vector<std::string>* out, std::string* why) {
+  const auto* array = node.as_array();
+  if (array == nullptr || array->empty()) {
+    *why = "expected a non-empty array of names, got " +
+           (array ? std::string("an empty array") : TypeName(node));
+    return false;
+  }
+  std::vector<std::string> names;
+  for (const toml::node& item : *array) {
+    const auto* name = item.as_string();
+    if (name == nullptr) {
+      *why = "expected names (strings), got " + TypeName(item);
+      return false;
+    }
+    if (!Known(allowed, name->get())) {
+      *why = "unknown name '" + name->get() + "' (known: " + JoinNames(allowed) + ")";
+      return false;
+    }
+    if (Known(names, name->get())) {
+      *why = "'" + name->get() + "' is listed twice";
+      return false;
+    }
+    names.push_back(name->get());
+  }
+  *out = names;
+  return true;
+}
+
+std::string WriteNameList(const std::vector<std::string>& names) {
+  std::string text = "[";
+  for (std::size_t k = 0; k < names.size(); ++k) text += (k ? ", " : "") + Quoted(names[k]);
+  return text + "]";
+}
+
+// A figure width: a number and its unit, "7in", "180mm", "18cm" or "504pt".
+bool ParseLength(const std::string& text, double* points) {
+  const std::pair<const char*, double> units[] = {{"in", 72.0}, {"mm", 72.0 / 25.4},
+                                                  {"cm", 72.0 / 2.54}, {"pt", 1.0}};
+  for (const auto& [unit, scale] : units) {
+    const std::size_t n = std::string(unit).size();
+    if (text.size() <= n || text.compare(text.size() - n, n, unit) != 0) continue;
+    const std::string number = text.substr(0, text.size() - n);
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(number, &used);
+    } catch (const std::exception&) {
+      return false;
+    }
+    if (used != number.size() || !std::isfinite(value)) return false;
+    *points = value * scale;
+    return true;
+  }
+  return false;
+}
+
+KeySpec RenderIntKey(std::string name, int RenderSettings::*member, std::int64_t lower,
+                     std::int64_t upper) {
+  Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
+    const auto* integer = node.as_integer();
+    if (integer == nullptr || integer->get() < lower || integer->get() > upper) {
+      *why = "expected an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
+      return false;
+    }
+    c.render.*member = static_cast<int>(integer->get());
+    return true;
+  };
+  Writer write = [=](const SweepConfig& c) { return std::to_string(c.render.*member); };
+  return {"render", name, read, write};
+}
+
+std::vector<KeySpec> RenderSchema() {
+  std::vector<KeySpec> schema;
+  schema.push_back(
+      {"render", "width",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* text = node.as_string();
+         double points = 0;
+         if (text == nullptr || !ParseLength(text->get(), &points)) {
+           *why = "expected a length such as \"7in\", \"180mm\", \"18cm\" or \"504pt\"";
+           return false;
+         }
+         if (!(points >= 144 && points <= 2880)) {
+           *why = "must lie in 2…40 in, got " + text->get();
+           return false;
+         }
+         c.render.width = text->get();
+         c.render.width_pt = points;
+         return true;
+       },
+       [](const SweepConfig& c) { return Quoted(c.render.width); }});
+  schema.push_back(RenderIntKey("dpi", &RenderSettings::dpi, 30, 2400));
+  schema.push_back(RenderIntKey("columns", &RenderSettings::columns, 1, 12));
+  schema.push_back({"render", "layers",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      return ReadNameList(node, DrawableLayers(), &c.render.layers, why);
+                    },
+                    [](const SweepConfig& c) { return WriteNameList(c.render.layers); }});
+  schema.push_back({"render", "formats",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      return ReadNameList(node, {"png", "pdf", "svg"}, &c.render.formats, why);
+                    },
+                    [](const SweepConfig& c) { return WriteNameList(c.render.formats); }});
+  schema.push_back(
+      {"render", "percentiles",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* array = node.as_array();
+         std::array<double, 2> p{};
+         if (array == nullptr || array->size() != 2 || !ReadNumber(*array->get(0), &p[0], why) ||
+             !ReadNumber(*array->get(1), &p[1], why) || !(p[0] >= 0 && p[0] < p[1] && p[1] <= 100)) {
+           *why = "expected [low, high] with 0 <= low < high <= 100";
+           return false;
+         }
+         c.render.percentiles = p;
+         return true;
+       },
+       [](const SweepConfig& c) {
+         return "[" + FormatDouble(c.render.percentiles[0]) + ", " +
+                FormatDouble(c.render.percentiles[1]) + "]";
+       }});
+  schema.push_back(
+      {"render", "limits",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* table = node.as_table();
+         if (table == nullptr) {
+           *why = "expected a table of layer = [low, high], got " + TypeName(node);
+           return false;
+         }
+         std::map<std::string, std::pair<double, double>> limits;
+         for (auto&& [key, value] : *table) {
+           const std::string layer(key.str());
+           const auto* array = value.as_array();
+           double lo = 0, hi = 0;
+           if (!Known(DrawableLayers(), layer)) {
+             *why = "unknown layer '" + layer + "' (known: " + JoinNames(DrawableLayers()) + ")";
+             return false;
+           }
+           if (array == nullptr || array->size() != 2 || !ReadNumber(*array->get(0), &lo, why) ||
+               !ReadNumber(*array->get(1), &hi, why) || !(lo < hi)) {
+             *why = layer + ": expected [low, high] with low < high";
+             return false;
+           }
+           limits[layer] = {lo, hi};
+         }
+         c.render.limits = limits;
+         return true;
+       },
+       [](const SweepConfig& c) {
+         std::string text = "{";
+         for (const auto& [layer, l] : c.render.limits) {
+           text += (text.size() > 1 ? ", " : " ") + layer + " = [" + FormatDouble(l.first) + ", " +
+                   FormatDouble(l.second) + "]";
+         }
+         return text + (text.size() > 1 ? " }" : "}");
+       }});
+  schema.push_back(
+      {"render", "colormaps",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         const auto* table = node.as_table();
+         if (table == nullptr) {
+           *why = "expected a table of layer = \"colour map\", got " + TypeName(node);
+           return false;
+         }
+         std::map<std::string, std::string> maps;
+         for (auto&& [key, value] : *table) {
+           const std::string layer(key.str());
+           const auto* name = value.as_string();
+           if (!Known(DrawableLayers(), layer)) {
+             *why = "unknown layer '" + layer + "' (known: " + JoinNames(DrawableLayers()) + ")";
+             return false;
+           }
+           if (name == nullptr || !Known(ColormapNames(), name->get())) {
+             *why = layer + ": expected one of " + JoinNames(ColormapNames());
+             return false;
+           }
+           maps[layer] = name->get();
+         }
+         c.render.colormaps = maps;
+         return true;
+       },
+       [](const SweepConfig& c) {
+         std::string text = "{";
+         for (const auto& [layer, map] : c.render.colormaps) {
+           text += (text.size() > 1 ? ", " : " ") + layer + " = " + Quoted(map);
+         }
+         return text + (text.size() > 1 ? " }" : "}");
+       }});
+  return schema;
+}
+
 std::vector<KeySpec> BuildSchema() {
   std::vector<KeySpec> schema;
   schema.push_back(RangeKey("grid", "x", &SweepConfig::x));
@@ -299,6 +510,7 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(BoolKey("layers", "gali", &SweepConfig::gali_layer));
 
   schema.push_back(IntKey("sweep", "tile", &SweepConfig::tile, 1, 4096));
+  for (KeySpec& spec : RenderSchema()) schema.push_back(std::move(spec));
   return schema;
 }
 
@@ -615,8 +827,17 @@ std::string CanonicalToml(const SweepConfig& config) {
 }
 
 std::uint64_t ConfigHash(const SweepConfig& config) {
-  return Fnv1a64(CanonicalToml(config));
+  // The [render] table is last and changes no result: cut it off.
+  const std::string text = CanonicalToml(config);
+  return Fnv1a64(text.substr(0, text.find("\n[render]\n")));
 }
+
+std::vector<std::string> DrawableLayers() {
+  return {"mle_mean",    "chaotic_fraction", "megno_mean",
+          "rqa_rte",     "n_staude_stable",  "scalar_curvature"};
+}
+
+std::vector<std::string> ColormapNames() { return {"viridis", "cool-warm"}; }
 
 std::vector<std::string> ConfigKeys() {
   std::vector<std::string> keys;

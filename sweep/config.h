@@ -20,13 +20,35 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
 #include "core/model.h"
 
 namespace atlas {
+
+// The layers the figures can draw (columns of atlas.csv), and the colour
+// maps they have (figures/ checks that both lists match what it draws).
+std::vector<std::string> DrawableLayers();
+std::vector<std::string> ColormapNames();
+
+// [render] — how the figures are drawn (figures/atlas_figure.h). These keys
+// change no result: they are left out of the config hash, so a finished
+// result can be redrawn with other settings (`atlas render DIR --set ...`).
+struct RenderSettings {
+  std::string width = "7in";  // the figure's width with its unit: in, mm, cm or pt
+  double width_pt = 504;      // the same in points (1/72 in)
+  int dpi = 300;              // of the PNGs
+  int columns = 3;            // panels per row
+  std::vector<std::string> layers = DrawableLayers();  // drawn, in this order
+  std::vector<std::string> formats{"png", "pdf", "svg"};
+  std::array<double, 2> percentiles{2, 98};  // robust colour limits of the physical cells
+  std::map<std::string, std::pair<double, double>> limits;  // layer → [lo, hi]
+  std::map<std::string, std::string> colormaps;             // layer → colour map
+};
 
 struct SweepConfig {
   // [grid] — cell centres span the ranges: x_i = x0 + (x1 − x0)·i/(nx − 1).
@@ -81,6 +103,9 @@ struct SweepConfig {
   // [sweep]
   int tile = 4;  // a tile is tile × tile cells of one panel
 
+  // [render]
+  RenderSettings render;
+
   // The number of cells of the whole sweep (panels × nx × ny).
   std::int64_t CellCount() const;
 
@@ -122,7 +147,8 @@ std::string_view DefaultConfigText();
 // same config.
 std::string CanonicalToml(const SweepConfig& config);
 
-// FNV-1a 64 of CanonicalToml: the identity of the run's results.
+// FNV-1a 64 of CanonicalToml without the [render] table: the identity of
+// the run's results.
 std::uint64_t ConfigHash(const SweepConfig& config);
 
 // The dotted names of every key, in canonical order.

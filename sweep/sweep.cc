@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "core/integrable_cases.h"
 #include "sweep/cell.h"
 #include "sweep/mpi_world.h"
 #include "sweep/progress.h"
@@ -83,6 +84,39 @@ nlohmann::json BuildInfo(const std::string& version, const World& world) {
       {"openmp", std::to_string(_OPENMP)},
       {"mpi", world.LibraryVersion()}};
   return info;
+}
+
+// Per panel its μ and the integrable loci of its bodies I1·(1, x, y) (core/
+// integrable_cases.h): what the figures mark, so scripts can check them.
+nlohmann::json PanelsJson(const SweepConfig& config) {
+  nlohmann::json panels = nlohmann::json::array();
+  for (std::size_t p = 0; p < config.mu.size(); ++p) {
+    nlohmann::json loci = nlohmann::json::array();
+    for (const IntegrableLocus& locus : IntegrableLoci(config.I1, config.mu[p])) {
+      nlohmann::json entry = {{"name", locus.name}, {"label", locus.label}};
+      switch (locus.kind) {
+        case IntegrableLocus::Kind::kPoint:
+          entry["kind"] = "point";
+          entry["x"] = locus.x;
+          entry["y"] = locus.y;
+          break;
+        case IntegrableLocus::Kind::kLine:
+          entry["kind"] = "line";  // a·x + b·y = c
+          entry["a"] = locus.a;
+          entry["b"] = locus.b;
+          entry["c"] = locus.c;
+          break;
+        case IntegrableLocus::Kind::kPlane:
+          entry["kind"] = "plane";
+          break;
+      }
+      if (locus.needs_zero_area) entry["needs_zero_area"] = true;
+      loci.push_back(entry);
+    }
+    const Vec3& mu = config.mu[p];
+    panels.push_back({{"panel", p}, {"mu", {mu[0], mu[1], mu[2]}}, {"integrable_loci", loci}});
+  }
+  return panels;
 }
 
 nlohmann::json LayersJson(const SweepConfig& config) {
@@ -391,6 +425,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     manifest["seed"] = config.seed;
     manifest["chaos_threshold"] = config.chaos_threshold;
     manifest["layers"] = LayersJson(config);
+    manifest["panels"] = PanelsJson(config);
     manifest["threads"] = summary.threads;
     manifest["ranks"] = summary.ranks;
     manifest["cells"] = config.CellCount();
@@ -508,6 +543,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   manifest["seed"] = config.seed;
   manifest["chaos_threshold"] = config.chaos_threshold;
   manifest["layers"] = LayersJson(config);
+  manifest["panels"] = PanelsJson(config);
   manifest["tiles"] = layout.count();
   manifest["columns"] = CsvHeader();
   manifest["merged_from"] = nlohmann::json::array();

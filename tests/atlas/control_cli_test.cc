@@ -15,6 +15,7 @@ namespace {
 using atlas::testing::Result;
 using atlas::testing::RunAtlas;
 using atlas::testing::Slurp;
+using atlas::testing::ExpectOneLineError;
 using atlas::testing::TempPath;
 
 TEST(ControlCli, JsonHasEveryMethodAndMetricAndAllArrive) {
@@ -55,6 +56,11 @@ TEST(ControlCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
 }
 
 TEST(ControlCli, PlotWritesAPng) {
+  if (!ATLAS_WITH_RENDER) {
+    ExpectOneLineError("control --delta 10 --plot " + TempPath("c.png"), "without rendering");
+    return;
+  }
+  ExpectOneLineError("control --delta 10 --plot " + TempPath("c.txt"), "unknown figure format '.txt'");
   const std::string path = TempPath("control_plot.png");
   const Result r = RunAtlas("control --delta 10 --intervals 40 --plot " + path);
   ASSERT_EQ(r.status, 0) << r.err;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,6 +16,7 @@ namespace {
 using atlas::testing::Result;
 using atlas::testing::RunAtlas;
 using atlas::testing::Slurp;
+using atlas::testing::ExpectOneLineError;
 using atlas::testing::TempPath;
 
 TEST(OrbitCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
@@ -81,6 +83,7 @@ TEST(OrbitCli, RecognisesCasesInPermutedAxesAndConservesTheirIntegrals) {
 }
 
 TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
+  if (!ATLAS_WITH_RENDER) GTEST_SKIP() << "built without rendering; see PlotWithoutRenderingIsAnError";
   const std::string png = TempPath("orbit_plot.png");
   const Result r = RunAtlas(
       "orbit --inertia 2,2,1 --mu 1,0,0 --omega 0.3,0.2,1 --gamma 0.6,0,-0.8 --time 5 "
@@ -88,8 +91,9 @@ TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
       png);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string bytes = Slurp(png);
-  // The PNG signature, then IHDR: width and height big-endian at bytes 16–23,
-  // 640 × 640 being the sphere plot's default size.
+  // The PNG signature, then IHDR: width and height big-endian at bytes 16–23:
+  // the plot is 252 pt (3.5 in) wide, 1050 px at 300 dpi, and a little taller
+  // than wide for its time colour bar.
   ASSERT_GT(bytes.size(), 24u);
   EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   auto be32 = [&](int at) {
@@ -98,9 +102,30 @@ TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
            (static_cast<unsigned char>(bytes[at + 2]) << 8) |
            static_cast<unsigned char>(bytes[at + 3]);
   };
-  EXPECT_EQ(be32(16), 640);
-  EXPECT_EQ(be32(20), 640);
+  EXPECT_EQ(be32(16), 1050);
+  EXPECT_GT(be32(20), 1050);
   std::remove(png.c_str());
+}
+
+TEST(OrbitCli, PlotFormatFollowsTheExtension) {
+  const std::string orbit =
+      "orbit --inertia 2,2,1 --mu 1,0,0 --omega 0.3,0.2,1 --gamma 0.6,0,-0.8 --time 2 --plot ";
+  if (!ATLAS_WITH_RENDER) {
+    ExpectOneLineError(orbit + TempPath("p.svg"), "without rendering");
+    return;
+  }
+  for (const char* ext : {"svg", "pdf"}) {
+    const std::string path = TempPath(std::string("orbit_plot.") + ext);
+    const Result r = RunAtlas(orbit + path);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string bytes = Slurp(path);
+    EXPECT_NE(bytes.find(ext == std::string("svg") ? "<svg" : "%PDF-"), std::string::npos) << ext;
+    std::remove(path.c_str());
+  }
+  // An extension that names no format: one line, before any work, no file.
+  const std::string jpg = TempPath("orbit_plot.jpg");
+  ExpectOneLineError(orbit + jpg, "unknown figure format '.jpg'");
+  EXPECT_FALSE(std::filesystem::exists(jpg));
 }
 
 TEST(OrbitCli, ListsIntegrators) {

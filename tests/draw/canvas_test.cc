@@ -1,8 +1,8 @@
 #include "draw/canvas.h"
 
-#include <cstdlib>
-
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include "draw/render_error.h"
 
@@ -63,46 +63,54 @@ TEST_F(CanvasTest, HalfCoveredEdgePixelBlendsHalfway) {
   EXPECT_EQ(image.At(3, 6).r, 255);
 }
 
-TEST_F(CanvasTest, TextInkLiesInsideItsBox) {
-  Canvas canvas(*gl_, 240, 80);
+TEST_F(CanvasTest, CoverageBitmapBlendsItsColourByCoverage) {
+  Canvas canvas(*gl_, 16, 16);
   canvas.Clear(kWhite);
-  const Rect box = canvas.DrawText(font_, "Kovalevskaya (2,2,1)", {20, 50}, {.pixel_size = 16});
-  EXPECT_EQ(box.x, 20);  // left-aligned on the anchor
+  // A 3 × 2 bitmap: full, half and no coverage on the top row.
+  TextBitmap bitmap;
+  bitmap.width = 3;
+  bitmap.height = 2;
+  bitmap.coverage = {255, 128, 0, 255, 255, 255};
+  canvas.DrawCoverage(bitmap, {5, 7}, kBlack, false);
   const Image image = canvas.ReadImage();
-  int ink_inside = 0;
-  for (int y = 0; y < image.height(); ++y) {
-    for (int x = 0; x < image.width(); ++x) {
-      const bool inside = box.Contains({x + 0.5f, y + 0.5f});
-      if (!IsWhite(image.At(x, y))) {
-        EXPECT_TRUE(inside) << "ink outside the text box at " << x << "," << y;
-        ++ink_inside;
-      }
-    }
-  }
-  EXPECT_GT(ink_inside, 150);  // twenty glyphs at 16 px leave plenty of ink
+  EXPECT_EQ(image.At(5, 7).r, 0);                      // full: black
+  EXPECT_NEAR(image.At(6, 7).r, 127, kByteTolerance);  // 255·(1 − 128/255) = 127
+  EXPECT_EQ(image.At(7, 7).r, 255);                    // none: the white underneath
+  EXPECT_EQ(image.At(7, 8).r, 0);
+  EXPECT_EQ(image.At(8, 7).r, 255);  // outside the bitmap
 }
 
-TEST_F(CanvasTest, VerticalTextRunsUpwardsInATransposedBox) {
-  Canvas canvas(*gl_, 80, 200);
+TEST_F(CanvasTest, VerticalCoverageIsTurnedAnticlockwise) {
+  Canvas canvas(*gl_, 16, 16);
   canvas.Clear(kWhite);
-  const TextStyle across{.pixel_size = 16, .h_align = HAlign::kCenter, .v_align = VAlign::kMiddle};
-  TextStyle up = across;
-  up.vertical = true;
-  const Rect flat = canvas.TextBox(font_, "I\u2083/I\u2081", {40, 100}, across);
-  const Rect box = canvas.DrawText(font_, "I\u2083/I\u2081", {40, 100}, up);
-  EXPECT_EQ(box.width, flat.height);
-  EXPECT_EQ(box.height, flat.width);
-  // Centred on the anchor within half a pixel of rounding.
-  EXPECT_NEAR(box.x + box.width / 2, 40, 0.5 + 1e-6);
-  EXPECT_NEAR(box.y + box.height / 2, 100, 0.5 + 1e-6);
-  // "I" comes first and so sits at the bottom: the lowest ink row belongs to
-  // a tall stroke, and ink exists in the bottom quarter of the box.
+  // One covered pixel at the bitmap's top-left (its first column, the start
+  // of a line of text): turned anticlockwise it lands at the box's
+  // bottom-left, so reading upwards starts at the bottom.
+  TextBitmap bitmap;
+  bitmap.width = 4;
+  bitmap.height = 2;
+  bitmap.coverage = {255, 0, 0, 0, 0, 0, 0, 0};
+  canvas.DrawCoverage(bitmap, {3, 5}, kBlack, true);  // box 2 wide, 4 tall
   const Image image = canvas.ReadImage();
-  int bottom_ink = 0;
-  for (int y = static_cast<int>(box.bottom() - box.height / 4); y < box.bottom(); ++y) {
-    for (int x = static_cast<int>(box.x); x < box.right(); ++x) bottom_ink += !IsWhite(image.At(x, y));
+  EXPECT_EQ(image.At(3, 8).r, 0);
+  for (auto [x, y] : {std::pair{3, 5}, {4, 5}, {4, 8}, {3, 6}}) {
+    EXPECT_EQ(image.At(x, y).r, 255) << x << "," << y;
   }
-  EXPECT_GT(bottom_ink, 5);
+}
+
+TEST_F(CanvasTest, ImageIsStretchedWithSharpCells) {
+  Canvas canvas(*gl_, 40, 20);
+  canvas.Clear(kWhite);
+  Image cells(2, 1);
+  cells.Set(0, 0, {255, 0, 0, 255});
+  cells.Set(1, 0, {0, 0, 255, 255});
+  canvas.DrawImage(cells, {0, 0, 40, 20});  // each cell 20 × 20 pixels
+  const Image image = canvas.ReadImage();
+  // Nearest-neighbour: pure colours right up to the cell edge at x = 20.
+  EXPECT_EQ(image.At(19, 10), (Rgba8{255, 0, 0, 255}));
+  EXPECT_EQ(image.At(20, 10), (Rgba8{0, 0, 255, 255}));
+  EXPECT_EQ(image.At(0, 0), (Rgba8{255, 0, 0, 255}));
+  EXPECT_EQ(image.At(39, 19), (Rgba8{0, 0, 255, 255}));
 }
 
 TEST_F(CanvasTest, BadSizeIsAClearError) {

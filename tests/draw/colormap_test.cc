@@ -1,8 +1,8 @@
 #include "draw/colormap.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace atlas {
 namespace {
@@ -10,7 +10,9 @@ namespace {
 // Relative luminance of an sRGB colour (IEC 61966-2-1 decoding, Rec. 709
 // weights): a proxy for the lightness a reader sees.
 double Luminance(const Rgb& c) {
-  auto linear = [](double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
+  auto linear = [](double v) {
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
   return 0.2126 * linear(c.r) + 0.7152 * linear(c.g) + 0.0722 * linear(c.b);
 }
 

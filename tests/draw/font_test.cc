@@ -1,12 +1,11 @@
 #include "draw/font.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "draw/render_error.h"
 
@@ -14,8 +13,8 @@ namespace atlas {
 namespace {
 
 int Ink(const TextBitmap& b) {
-  return static_cast<int>(std::count_if(b.coverage.begin(), b.coverage.end(),
-                                        [](std::uint8_t c) { return c > 0; }));
+  return static_cast<int>(
+      std::count_if(b.coverage.begin(), b.coverage.end(), [](std::uint8_t c) { return c > 0; }));
 }
 
 TEST(Font, MissingFontIsAClearError) {
@@ -42,13 +41,14 @@ TEST(Font, NonFontFileIsAClearError) {
   std::filesystem::remove(path);
 }
 
-TEST(Font, DrawsGreekLettersAndSubscripts) {
+TEST(Font, DrawsGreekLettersSubscriptsAndTheMinusSign) {
   const Font font;
-  // Each of these must have its own glyph with ink: Ω Γ μ λ ⟨ ⟩ and the
-  // subscripts ₁ ₂ ₃ used in the axis labels.
-  for (const char* text : {"\u03a9", "\u0393", "\u03bc", "\u03bb", "\u27e8", "\u27e9", "\u2081",
-                           "\u2082", "\u2083", "\u2212"}) {
-    const TextBitmap b = font.Rasterize(text, 20);
+  // Each of these must have its own glyph with ink: Ω Γ μ λ ⟨ ⟩ δ θ, the
+  // subscripts ₀ ₁ ₂ ₃, the minus sign, the en dash and the superscript ².
+  for (const char* text :
+       {"\u03a9", "\u0393", "\u03bc", "\u03bb", "\u27e8", "\u27e9", "\u03b4", "\u03b8", "\u2080",
+        "\u2081", "\u2082", "\u2083", "\u2212", "\u2013", "\u00b2"}) {
+    const TextBitmap b = font.Rasterize(font.Layout(text, 20), 1.0);
     EXPECT_GT(Ink(b), 5) << text;
   }
 }
@@ -56,33 +56,68 @@ TEST(Font, DrawsGreekLettersAndSubscripts) {
 TEST(Font, AntiAliasedCoverageHasIntermediateLevels) {
   // Anti-aliasing means edge pixels are partly covered: some coverage values
   // lie strictly between 0 and 255.
-  const TextBitmap b = Font().Rasterize("I\u2083/I\u2081 Kovalevskaya", 16);
+  const Font font;
+  const TextBitmap b = font.Rasterize(font.Layout("I\u2083/I\u2081 Kovalevskaya", 16), 1.0);
   const int partial = static_cast<int>(std::count_if(
       b.coverage.begin(), b.coverage.end(), [](std::uint8_t c) { return c > 20 && c < 235; }));
   EXPECT_GT(partial, 20);
 }
 
-TEST(Font, LineHeightDoesNotDependOnTheLetters) {
+TEST(Font, LayoutIsResolutionFreeAndLinearInSize) {
   const Font font;
-  // One size, one box height and baseline, so labels line up.
-  const TextBitmap a = font.Rasterize("a", 15), g = font.Rasterize("\u03a9g\u2083", 15);
-  EXPECT_EQ(a.height, g.height);
-  EXPECT_EQ(a.baseline, g.baseline);
-  // Wider text is wider: "aaaa" spans four times the width of "a", within
-  // ±1 px per glyph (each advance is rounded to whole pixels): ±4.
-  EXPECT_NEAR(font.MeasureWidth("aaaa", 15), 4 * font.MeasureWidth("a", 15), 4);
+  // One size, one ascent and descent whatever the letters, so labels line up.
+  const TextRun a = font.Layout("a", 7), g = font.Layout("\u03a9g\u2083", 7);
+  EXPECT_EQ(a.ascent, g.ascent);
+  EXPECT_EQ(a.descent, g.descent);
+  // Design-unit advances: "aaaa" is exactly four "a" (no kerning between
+  // equal letters in DejaVu Sans), and twice the size is twice as wide.
+  EXPECT_DOUBLE_EQ(font.MeasureWidth("aaaa", 7), 4 * font.MeasureWidth("a", 7));
+  EXPECT_DOUBLE_EQ(font.MeasureWidth("I\u2082/I\u2081", 14),
+                   2 * font.MeasureWidth("I\u2082/I\u2081", 7));
+  // DejaVu Sans: ascender 1901, descender −483 of 2048 units per em.
+  EXPECT_NEAR(a.ascent, 7.0 * 1901 / 2048, 1e-12);
+  EXPECT_NEAR(a.descent, 7.0 * 483 / 2048, 1e-12);
+}
+
+TEST(Font, RasterInkFollowsTheLayoutAtEveryScale) {
+  const Font font;
+  const TextRun run = font.Layout("Kovalevskaya", 7);
+  // The ink's extent in points, at 72, 300 and 600 dpi.
+  std::vector<std::pair<double, double>> extents;
+  for (double scale : {1.0, 300.0 / 72, 600.0 / 72}) {
+    const TextBitmap b = font.Rasterize(run, scale);
+    int left = b.width, right = 0;
+    for (int y = 0; y < b.height; ++y) {
+      for (int x = 0; x < b.width; ++x) {
+        if (b.coverage[static_cast<std::size_t>(y) * b.width + x] > 0) {
+          left = std::min(left, x);
+          right = std::max(right, x + 1);
+        }
+      }
+    }
+    // Within the line's box (less its outer side bearings): never wider.
+    EXPECT_LE((right - left) / scale, run.advance + 1 / scale) << scale;
+    extents.push_back({(left - b.origin_x) / scale, (right - b.origin_x) / scale});
+  }
+  // Glyphs land where the layout put them whatever the resolution: the ink
+  // starts and ends at the same place in points, within a pixel of 72 dpi
+  // (anti-aliased edges) of the finest raster.
+  for (const auto& [left, right] : extents) {
+    EXPECT_NEAR(left, extents.back().first, 1.0);
+    EXPECT_NEAR(right, extents.back().second, 1.0);
+  }
 }
 
 TEST(Font, MissingGlyphAndBadUtf8AreClearErrors) {
   const Font font;
   try {
-    font.Rasterize("x\ue000y", 12);  // a private-use code point: no glyph
+    font.Layout("x\ue000y", 12);  // a private-use code point: no glyph
     FAIL() << "expected a RenderError";
   } catch (const RenderError& e) {
     EXPECT_NE(std::string(e.what()).find("U+E000"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(font.Rasterize("bad \xff byte", 12), RenderError);
-  EXPECT_THROW(font.Rasterize("cut \xce", 12), RenderError);  // a lead byte without its tail
+  EXPECT_THROW(font.Layout("bad \xff byte", 12), RenderError);
+  EXPECT_THROW(font.Layout("cut \xce", 12), RenderError);  // a lead byte without its tail
 }
 
 }  // namespace

@@ -1,16 +1,14 @@
 #include "draw/png_io.h"
 
+#include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <csignal>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-
-#include <gtest/gtest.h>
 
 #include "draw/render_error.h"
 
@@ -20,8 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("atlas_render_" + name + "_" +
-                                                    std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("atlas_render_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -41,8 +39,9 @@ Image Pattern() {
   Image image(7, 5);
   for (int y = 0; y < 5; ++y) {
     for (int x = 0; x < 7; ++x) {
-      image.Set(x, y, {static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(50 * y),
-                       static_cast<std::uint8_t>(x * y), static_cast<std::uint8_t>(255 - 3 * x)});
+      image.Set(x, y,
+                {static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(50 * y),
+                 static_cast<std::uint8_t>(x * y), static_cast<std::uint8_t>(255 - 3 * x)});
     }
   }
   return image;
@@ -72,6 +71,17 @@ TEST(PngIo, RoundTripsPixelsAndTextChunks) {
   EXPECT_EQ(fs::status(dir / "q.png").permissions() & fs::perms::all,
             fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
                 fs::perms::others_read);
+  fs::remove_all(dir);
+}
+
+TEST(PngIo, PhysChunkRecordsTheResolution) {
+  const fs::path dir = FreshDirectory("phys");
+  WritePngAtomically(dir / "300.png", Pattern(), {}, 300);
+  // 300 dpi = 300/0.0254 = 11811.02 px/m, stored as the integer 11811:
+  // back as 11811 × 0.0254 = 299.9994 dpi.
+  EXPECT_NEAR(ReadPng(dir / "300.png").dpi, 300, 1e-3);
+  WritePngAtomically(dir / "none.png", Pattern());
+  EXPECT_EQ(ReadPng(dir / "none.png").dpi, 0);  // no pHYs chunk
   fs::remove_all(dir);
 }
 
@@ -118,7 +128,8 @@ TEST(PngIo, FailedWriteLeavesNoPartialFileAndKeepsTheOldOne) {
       message = e.what();
     }
   }
-  EXPECT_NE(message.find(target.string()), std::string::npos) << "no error, or unnamed: " << message;
+  EXPECT_NE(message.find(target.string()), std::string::npos)
+      << "no error, or unnamed: " << message;
   EXPECT_EQ(Slurp(target), before);  // the old file, byte for byte
   EXPECT_EQ(EntriesIn(dir), 1);      // and no temporary beside it
   fs::remove_all(dir);

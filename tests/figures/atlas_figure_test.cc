@@ -6,11 +6,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "draw/raster.h"
 #include "draw/render_error.h"
+#include "sweep/config.h"
 #include "sweep/result.h"
+#include "sweep/sweep.h"
+#include "tests/draw/page_compare.h"
+#include "tests/figures/drawing_texts.h"
 
 namespace atlas {
 namespace {
@@ -27,7 +34,7 @@ fs::path FreshDirectory(const std::string& name) {
   return dir;
 }
 
-// Milnor's scalar curvature of I = (1, x, y) (SPEC §2.4), written out here
+// Milnor's scalar curvature of I = (1, x, y), written out here
 // independently of core/milnor.
 double Scalar(double x, double y) {
   const double root = std::sqrt(x * y);
@@ -135,48 +142,129 @@ TEST(AtlasResult, AnAlteredResultIsRefusedNamingTheFile) {
   fs::remove_all(dir);
 }
 
-TEST(AtlasFigure, RendersEveryComputedLayerAndTheGridWithProvenance) {
+TEST(AtlasFigure, RendersEveryComputedLayerInEveryFormatWithProvenance) {
   const fs::path dir = FreshDirectory("render");
   WriteResult(dir);
-  AtlasRenderOptions options;
+  AtlasFigureOptions options;
+  options.dpi =
+      200;  // hatch lines 0.35 pt = 1 px: thinner and readers draw hairlines their own way
   options.metadata = {{"Software", "atlas test"}, {"Config digest", "abc123"}};
   const AtlasRenderSummary summary = RenderAtlasDirectory(dir, options);
-  // 2 panels × 5 computed layers, then atlas.png.
-  ASSERT_EQ(summary.written.size(), 11u);
+  // 2 panels × 5 computed layers, then the atlas, each as PNG, PDF, SVG.
+  ASSERT_EQ(summary.written.size(), 33u);
   EXPECT_EQ(summary.skipped_layers, std::vector<std::string>{"n_staude_stable"});
-  EXPECT_TRUE(fs::exists(dir / "panels" / "mle_mean_0.png"));
-  EXPECT_TRUE(fs::exists(dir / "panels" / "scalar_curvature_1.png"));
-  EXPECT_EQ(summary.written.back(), dir / "atlas.png");
+  for (const char* ext : {".png", ".pdf", ".svg"}) {
+    EXPECT_TRUE(fs::exists(dir / "panels" / ("mle_mean_0" + std::string(ext))));
+    EXPECT_TRUE(fs::exists(dir / "panels" / ("scalar_curvature_1" + std::string(ext))));
+  }
+  EXPECT_EQ(summary.written.back(), dir / "atlas.svg");
 
-  // The panel file is exactly what RenderPanel draws for the CSV's field.
+  // The panel file is exactly what DrawPanel draws for the CSV's field.
   const PngFile panel = ReadPng(dir / "panels" / "mle_mean_0.png");
   const std::vector<AtlasPanelData> data = ReadAtlasResult(dir);
+  const AtlasFigure figure = ComposeAtlasFigure(data, options, std::make_shared<const Font>());
   auto gl = CreateOffscreenContext();
-  const Font font;
-  PanelSpec spec;
-  spec.title = "Maximal Lyapunov exponent, \u03bc = (1, 0, 0)";
-  spec.colourbar_label = std::string(AtlasLayers()[0].colourbar_label);
-  spec.value_min = 0.0;
-  const RenderedPanel direct = RenderPanel(*gl, font, data[0].layers.at("mle_mean"), spec);
-  EXPECT_EQ(panel.image.bytes(), direct.image.bytes());
-  EXPECT_EQ(panel.text.size(), 3u);  // the two given, and the title
+  EXPECT_EQ(panel.image.bytes(),
+            RasterizeDrawing(*gl, figure.panels[0].figure.drawing, 200).bytes());
+  EXPECT_NEAR(panel.dpi, 200, 1e-3);
+  ASSERT_GE(panel.text.size(), 3u);  // the two given, the title, the renderer
   EXPECT_EQ(panel.text[1], (PngText{"Config digest", "abc123"}));
-  EXPECT_EQ(panel.text[2].value, spec.title);
+  EXPECT_EQ(panel.text[2], (PngText{"Title", "mle_mean, \u03bc = (1, 0, 0)"}));
 
-  // atlas.png: 3 columns of panels, ⌈10/3⌉ = 4 rows under a title strip.
-  const int w = PanelOptions{}.width, h = PanelOptions{}.height;
-  const PngFile grid = ReadPng(dir / "atlas.png");
-  EXPECT_EQ(grid.image.width(), 3 * w);
-  EXPECT_GT(grid.image.height(), 4 * h);
-  EXPECT_LT(grid.image.height(), 4 * h + 80);
-  const int strip = grid.image.height() - 4 * h;
-  // The first panel sits unchanged in the grid's top-left corner.
-  for (int y : {0, 100, 300, h - 1}) {
-    for (int x : {0, 150, 400, w - 1}) {
-      EXPECT_EQ(grid.image.At(x, strip + y), panel.image.At(x, y)) << x << "," << y;
-    }
+  // The whole figure is 7 in wide: 504 pt at 200 dpi is 1400 px.
+  const PngFile atlas = ReadPng(dir / "atlas.png");
+  EXPECT_EQ(atlas.image.width(), 1400);
+  EXPECT_NEAR(figure.drawing.height() * 200 / 72, atlas.image.height(), 1);
+  // Its PDF and SVG, rasterised by poppler and librsvg, are the same page
+  // (the tolerances and their reasons: tests/draw/page_compare.h).
+  for (const char* ext : {"pdf", "svg"}) {
+    const Image page = testing::RasterisePage(dir / ("atlas." + std::string(ext)), 200);
+    const testing::PageDifference d = testing::ComparePages(atlas.image, page);
+    EXPECT_TRUE(testing::WithinPageTolerance(d)) << ext;
+    std::printf("atlas.%s vs atlas.png at 200 dpi: mean |d| %.3f, %.4f over 64, worst block %.1f\n",
+                ext, d.mean_abs, d.fraction_over, d.worst_block);
   }
   fs::remove_all(dir);
+}
+
+TEST(AtlasFigure, TextIsAtLeast7PointsAtSevenInchesAndPanelsAreLettered) {
+  const fs::path dir = FreshDirectory("text");
+  WriteResult(dir);
+  const std::vector<AtlasPanelData> data = ReadAtlasResult(dir);
+  const AtlasFigure figure = ComposeAtlasFigure(data, {}, std::make_shared<const Font>());
+  ASSERT_EQ(figure.panels.size(), 10u);
+  for (const testing::DrawnText& t : testing::TextsOf(figure.drawing)) {
+    // Every tick label, axis label, legend entry: 7 pt or more in print.
+    EXPECT_GE(t.size, 7.0 - 1e-9) << t.text;
+  }
+  EXPECT_TRUE(
+      testing::HasText(figure.drawing, "(a) Largest Lyapunov exponent, \u03bc = (1, 0, 0)"));
+  // The panel files carry no letter.
+  EXPECT_TRUE(testing::HasText(figure.panels[0].figure.drawing,
+                               "Largest Lyapunov exponent, \u03bc = (1, 0, 0)"));
+  // One blown-up cell: the figure's legend says so, once.
+  EXPECT_TRUE(testing::HasText(figure.drawing, "failed cells (5 over all panels)"));
+  fs::remove_all(dir);
+}
+
+TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
+  // A real (tiny, analytic-only) sweep: manifest.json names per panel the
+  // integrable loci of its μ, and the figure draws exactly those that fall in
+  // its plot — same names, kinds and coordinates.
+  const fs::path dir = FreshDirectory("manifest");
+  SweepConfig config;
+  std::string error;
+  ASSERT_TRUE(LoadSweepConfig(
+      "", "test",
+      {"grid.x=[0.25,2.0]", "grid.y=[0.25,2.0]", "grid.nx=8", "grid.ny=8", "layers.balance=false",
+       "layers.indicators=false", "body.mu=[[1.0,0.0,0.0],[0.0,0.0,1.0]]"},
+      &config, &error))
+      << error;
+  RunOptions run;
+  run.out_dir = (dir / "result").string();
+  run.progress = false;
+  run.version = "test";
+  ASSERT_TRUE(RunSweep(config, run).complete);
+  std::ifstream in(dir / "result" / "manifest.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  const std::vector<AtlasPanelData> data = ReadAtlasResult(dir / "result");
+  AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
+  const AtlasFigure figure = ComposeAtlasFigure(data, options, std::make_shared<const Font>());
+  ASSERT_EQ(manifest["panels"].size(), 2u);
+  for (const AtlasPanelFigure& p : figure.panels) {
+    const PanelLayout& l = p.figure.layout;
+    std::multiset<std::string> listed_in_range, drawn;
+    for (const nlohmann::json& locus : manifest["panels"][p.panel]["integrable_loci"]) {
+      const std::string kind = locus["kind"];
+      if (kind == "point") {
+        const double x = locus["x"], y = locus["y"];
+        if (x < l.axis_x_min || x > l.axis_x_max || y < l.axis_y_min || y > l.axis_y_max) continue;
+        listed_in_range.insert(locus["name"].get<std::string>() + " point " + std::to_string(x) +
+                               " " + std::to_string(y));
+      } else {
+        // Every line of these families crosses [0.25, 2]²: x = 1, y = 1 or y = x.
+        listed_in_range.insert(locus["name"].get<std::string>() + " " + kind);
+      }
+    }
+    for (const DrawnOverlay& d : l.overlays) {
+      const PlaneOverlay& o = d.overlay;
+      drawn.insert(o.kind == PlaneOverlay::Kind::kPoint
+                       ? o.name + " point " + std::to_string(o.x) + " " + std::to_string(o.y)
+                       : o.name + (o.kind == PlaneOverlay::Kind::kLine ? " line" : " plane"));
+    }
+    EXPECT_EQ(drawn, listed_in_range) << "panel " << p.panel;
+    EXPECT_FALSE(drawn.empty());
+  }
+  fs::remove_all(dir);
+}
+
+TEST(AtlasFigure, TheConfigsLayersAreTheOnesTheFigureDraws) {
+  // render.layers is checked against sweep's DrawableLayers() (the sweep
+  // knows nothing of figures/); a layer added or renamed on one side only
+  // would be refused by the config or silently never drawn.
+  std::vector<std::string> drawn;
+  for (const AtlasLayer& layer : AtlasLayers()) drawn.emplace_back(layer.column);
+  EXPECT_EQ(DrawableLayers(), drawn);
 }
 
 TEST(AtlasFigure, MissingResultIsAClearErrorAndWritesNothing) {

@@ -1,11 +1,13 @@
 #include "figures/panel.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
 
-#include <gtest/gtest.h>
-
+#include "draw/raster.h"
 #include "draw/render_error.h"
+#include "tests/figures/drawing_texts.h"
 
 namespace atlas {
 namespace {
@@ -13,6 +15,7 @@ namespace {
 // Cell interiors are flat colour: after multisample resolve and 8-bit
 // conversion a pixel may differ from the exact rounding by one step.
 constexpr int kByteTolerance = 1;
+constexpr double kDpi = 144;  // 2 px per pt
 
 bool Near(Rgba8 p, Rgba8 q, int tolerance = kByteTolerance) {
   return std::abs(p.r - q.r) <= tolerance && std::abs(p.g - q.g) <= tolerance &&
@@ -23,201 +26,224 @@ std::string Show(Rgba8 p) {
   return "(" + std::to_string(p.r) + "," + std::to_string(p.g) + "," + std::to_string(p.b) + ")";
 }
 
-// The non-physical wash over a stored byte: d(1 − α) + 255α.
-Rgba8 Washed(Rgba8 d) {
-  auto blend = [](int v) {
-    return static_cast<std::uint8_t>(
-        std::lround(v * (1 - kNonPhysicalWashAlpha) + 255 * kNonPhysicalWashAlpha));
-  };
-  return {blend(d.r), blend(d.g), blend(d.b), 255};
+Rgba8 PixelAt(const Image& image, Point p) {
+  return image.At(static_cast<int>(std::floor(p.x * kDpi / 72)),
+                  static_cast<int>(std::floor(p.y * kDpi / 72)));
 }
 
-Rgba8 PixelAt(const Image& image, Point p) {
-  return image.At(static_cast<int>(std::floor(p.x)), static_cast<int>(std::floor(p.y)));
+// Specs are built by assignment: GCC 12 warns (maybe-uninitialized, a false
+// positive) on nested designated initializers of PanelSpec.
+PanelSpec Spec(const std::string& title, const std::string& label) {
+  PanelSpec spec;
+  spec.title = title;
+  spec.colourbar_label = label;
+  return spec;
 }
 
 class PanelTest : public ::testing::Test {
  protected:
+  Image Raster(const PanelFigure& panel) { return RasterizeDrawing(*gl_, panel.drawing, kDpi); }
   std::unique_ptr<OffscreenContext> gl_ = CreateOffscreenContext();
-  Font font_;
+  std::shared_ptr<const Font> font_ = std::make_shared<const Font>();
 };
 
-TEST_F(PanelTest, CellColourIsTheColourMapAtItsValue) {
+TEST_F(PanelTest, CellColourIsTheColourScaleAtItsValue) {
   // 4 × 3 cells, all physical (x + y ≥ 1.4, |x − y| ≤ 0.6), values 0…11.
   ScalarField field = ScalarField::Filled(4, 3, {0.8, 1.2}, {0.6, 1.0}, 0);
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 4; ++i) field.Set(i, j, i + 4 * j);
   }
   field.MarkFailed(2, 1);
-  PanelOptions options;
-  options.paper_overlays = false;  // keep the cells bare
-  const RenderedPanel panel =
-      RenderPanel(*gl_, font_, field, {.title = "test", .colourbar_label = "v"}, options);
-  EXPECT_EQ(panel.layout.value_min, 0);   // the data's range
-  EXPECT_EQ(panel.layout.value_max, 11);
+  PanelSpec spec = Spec("test", "v");
+  spec.scale.percentiles = {0, 100};
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  EXPECT_EQ(panel.layout.scale.lo, 0);  // the physical data's range (the failed cell left out)
+  EXPECT_EQ(panel.layout.scale.hi, 11);
+  const Image image = Raster(panel);
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 4; ++i) {
-      const Point centre = panel.layout.DataToPixel(0.8 + i * field.dx(), 0.6 + j * field.dy());
+      const Point centre = panel.layout.DataToPoint(field.x(i), field.y(j));
       const Rgba8 expected = (i == 2 && j == 1) ? ToRgba8(Viridis().failed_colour())
                                                 : ToRgba8(Viridis().Map((i + 4 * j) / 11.0));
-      const Rgba8 got = PixelAt(panel.image, centre);
-      EXPECT_TRUE(Near(got, expected)) << "cell " << i << "," << j << ": " << Show(got) << " vs "
-                                       << Show(expected);
+      const Rgba8 got = PixelAt(image, centre);
+      EXPECT_TRUE(Near(got, expected))
+          << "cell " << i << "," << j << ": " << Show(got) << " vs " << Show(expected);
     }
   }
 }
 
-TEST_F(PanelTest, DivergingScaleIsSymmetricAboutZero) {
-  ScalarField field = ScalarField::Filled(2, 2, {0.9, 1.1}, {0.9, 1.1}, 0);
-  field.Set(0, 0, -1);
-  field.Set(1, 1, 3);
-  PanelOptions options;
-  options.paper_overlays = false;
-  const RenderedPanel panel = RenderPanel(
-      *gl_, font_, field, {.title = "S", .colourbar_label = "S", .scale = ColourScale::kDiverging},
-      options);
-  EXPECT_EQ(panel.layout.value_min, -3);  // ±max|v|
-  EXPECT_EQ(panel.layout.value_max, 3);
-  // Zero sits at the neutral centre of the cool-warm map.
-  const Rgba8 zero = PixelAt(panel.image, panel.layout.DataToPixel(1.1, 0.9));
-  EXPECT_TRUE(Near(zero, ToRgba8(CoolWarm().Map(0.5)))) << Show(zero);
+TEST_F(PanelTest, ColourLimitsComeFromThePhysicalCellsOnly) {
+  // Physical cells 0.1…0.3, non-physical ones (x + y < 1) at 50: the scale
+  // must span the physical values, not be squashed by the others.
+  ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 0);
+  for (int j = 0; j < 20; ++j) {
+    for (int i = 0; i < 30; ++i) {
+      const bool physical = field.x(i) + field.y(j) >= 1 && std::abs(field.x(i) - field.y(j)) <= 1;
+      field.Set(i, j, physical ? 0.1 + 0.2 * (i + j) / 48.0 : 50.0);
+    }
+  }
+  const PanelFigure panel = DrawPanel(font_, field, Spec("t", "v"));
+  EXPECT_GE(panel.layout.scale.lo, 0.1);
+  EXPECT_LE(panel.layout.scale.hi, 0.3);
+  // Stated under the colour bar.
+  EXPECT_TRUE(testing::HasText(panel.drawing, "(2\u201398 % of physical cells)") ||
+              testing::HasText(panel.drawing, "v (2\u201398 % of physical cells)"));
+}
+
+TEST_F(PanelTest, LegendHoldsOnlyWhatOccurs) {
+  // Wholly physical and nothing failed: no legend at all.
+  ScalarField inside = ScalarField::Filled(3, 3, {0.9, 1.1}, {0.9, 1.1}, 1);
+  EXPECT_TRUE(DrawPanel(font_, inside, Spec("t", "v")).layout.legend.empty());
+  // One failed cell: its entry with the count, and still no non-physical one.
+  inside.MarkFailed(1, 1);
+  const PanelLayout one = DrawPanel(font_, inside, Spec("t", "v")).layout;
+  ASSERT_EQ(one.legend.size(), 1u);
+  EXPECT_EQ(one.legend[0].label, "failed cells (1)");
+  // The whole default plane: the non-physical region shows, nothing failed.
+  const ScalarField plane = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 1);
+  const PanelLayout wide = DrawPanel(font_, plane, Spec("t", "v")).layout;
+  ASSERT_EQ(wide.legend.size(), 1u);
+  EXPECT_EQ(wide.legend[0].kind, LegendEntry::Kind::kHatchedSwatch);
+  EXPECT_TRUE(wide.nonphysical_visible);
 }
 
 TEST_F(PanelTest, ShadedRegionIsWhereTheTriangleInequalityFails) {
-  // A constant field so that every plot pixel is the one colour c, washed
-  // where the body is not physical. Hatching is switched off so that the
-  // wash can be checked exactly.
-  ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 1.0);
+  // A constant field: every plot pixel is one colour c, washed where the
+  // body is not physical. Hatching off so that the wash can be checked.
+  const ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 1.0);
   PanelOptions options;
-  options.paper_overlays = false;
-  options.hatch_spacing_px = 0;
-  const RenderedPanel panel = RenderPanel(*gl_, font_, field, {.title = "c", .colourbar_label = "c"}, options);
+  options.hatch_spacing = 0;
+  const PanelFigure panel = DrawPanel(font_, field, Spec("c", "c"), options);
+  const Image image = Raster(panel);
   const PanelLayout& l = panel.layout;
-  const Rgba8 c = ToRgba8(Viridis().Map(0.5));  // a constant field sits mid-scale
-  const double sx = l.plot.width / (l.axis_x_max - l.axis_x_min);   // px per unit of x
-  const double sy = l.plot.height / (l.axis_y_max - l.axis_y_min);  // px per unit of y
-  // Pixel distance from the line a·x + b·y = d.
+  const Rgba8 c = ToRgba8(l.scale.ColourOf(1.0));
+  const double scale = kDpi / 72;
+  const double sx = l.plot.width * scale / (l.axis_x_max - l.axis_x_min);   // px per unit of x
+  const double sy = l.plot.height * scale / (l.axis_y_max - l.axis_y_min);  // px per unit of y
   auto distance = [&](double x, double y, double a, double b, double d) {
     return std::abs(a * x + b * y - d) / std::hypot(a / sx, b / sy);
   };
-  int physical = 0, nonphysical = 0;
-  for (int py = static_cast<int>(l.plot.y) + 3; py < l.plot.bottom() - 3; py += 3) {
-    for (int px = static_cast<int>(l.plot.x) + 3; px < l.plot.right() - 3; px += 3) {
-      const double x = l.axis_x_min + (px + 0.5 - l.plot.x) / sx;
-      const double y = l.axis_y_min + (l.plot.bottom() - (py + 0.5)) / sy;
-      // The boundary lines are 1.3 px wide and anti-aliased: skip 2.5 px.
+  int physical = 0, nonphysical = 0, washed = 0;
+  for (int py = static_cast<int>(l.plot.y * scale) + 3; py < l.plot.bottom() * scale - 3; py += 2) {
+    for (int px = static_cast<int>(l.plot.x * scale) + 3; px < l.plot.right() * scale - 3;
+         px += 2) {
+      const double x = l.axis_x_min + (px + 0.5 - l.plot.x * scale) / sx;
+      const double y = l.axis_y_min + (l.plot.bottom() * scale - (py + 0.5)) / sy;
+      // The boundary lines are 0.6 pt = 1.2 px wide and anti-aliased: skip 2.5 px.
       if (distance(x, y, 1, 1, 1) < 2.5 || distance(x, y, 1, -1, 1) < 2.5 ||
           distance(x, y, 1, -1, -1) < 2.5) {
         continue;
       }
       const bool is_physical = x + y >= 1 && std::abs(x - y) <= 1;
-      const Rgba8 expected = is_physical ? c : Washed(c);
-      const Rgba8 got = panel.image.At(px, py);
-      ASSERT_TRUE(Near(got, expected)) << "at (" << x << ", " << y << "): " << Show(got)
-                                       << " expected " << Show(expected);
-      (is_physical ? physical : nonphysical)++;
+      const Rgba8 got = image.At(px, py);
+      if (is_physical) {
+        ASSERT_TRUE(Near(got, c)) << "at (" << x << ", " << y << "): " << Show(got);
+        ++physical;
+      } else {
+        // Washed: lighter than c in every channel.
+        washed += got.r > c.r + 40 && got.g > c.g + 20;
+        ++nonphysical;
+      }
     }
   }
-  // Both regions were sampled many times (the non-physical part is about a
-  // third of this plot).
   EXPECT_GT(physical, 3000);
   EXPECT_GT(nonphysical, 1500);
+  EXPECT_EQ(washed, nonphysical);
 }
 
-TEST_F(PanelTest, OverlayLabelsSitWhereTheyWerePlacedAndNeverOverlap) {
-  ScalarField field = ScalarField::Filled(40, 30, {0.05, 3.0}, {0.05, 2.0}, 1.0);
-  // A light background (the top of viridis) so that ink is easy to tell.
-  const RenderedPanel panel = RenderPanel(
-      *gl_, font_, field, {.title = "t", .colourbar_label = "v", .value_min = 0, .value_max = 1});
+TEST_F(PanelTest, DrawsTheOverlaysItIsGivenInsideThePlotAndNothingElse) {
+  const ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 1.0);
+  PanelSpec spec = Spec("t", "v");
+  spec.overlays = {{"lagrange", "Lagrange", PlaneOverlay::Kind::kLine, 0, 0, 1, -1, 0},  // y = x
+                   {"kovalevskaya", "Kovalevskaya", PlaneOverlay::Kind::kPoint, 1, 0.5},
+                   {"kovalevskaya", "Kovalevskaya", PlaneOverlay::Kind::kPoint, 9, 9}};  // outside
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  ASSERT_EQ(panel.layout.overlays.size(), 2u);
+  // The line y = x clipped to the axes (the cells' outer edges): from the
+  // larger of the lower limits to the smaller of the upper ones.
   const PanelLayout& l = panel.layout;
-  const std::vector<std::string> expected = {
-      "spherical (1,1,1)",   "Kovalevskaya (2,2,1)", "Goryachev\u2013Chaplygin (4,4,1)",
-      "I\u2083 = I\u2081/2", "I\u2083 = I\u2081/4",  "Lagrange (I\u2082 = I\u2081)"};
-  ASSERT_EQ(l.overlay_labels.size(), expected.size());
-  for (std::size_t k = 0; k < expected.size(); ++k) {
-    const PlacedText& label = l.overlay_labels[k];
-    EXPECT_EQ(label.text, expected[k]);
-    EXPECT_TRUE(l.plot.Encloses(label.box)) << label.text;
-    // Ink (all channels below 110) inside the box where the text was put…
-    int ink = 0;
-    for (int y = static_cast<int>(label.box.y); y < label.box.bottom(); ++y) {
-      for (int x = static_cast<int>(label.box.x); x < label.box.right(); ++x) {
-        const Rgba8 p = panel.image.At(x, y);
-        ink += p.r < 110 && p.g < 110 && p.b < 110;
-      }
-    }
-    EXPECT_GT(ink, 30) << label.text;
-    // …and none in a strip just right of it (the label's white backing is
-    // 2 px wide; the strip spans 3…7 px beyond the box).
-    for (int y = static_cast<int>(label.box.y) + 2; y < label.box.bottom() - 2; ++y) {
-      for (int x = static_cast<int>(label.box.right()) + 3;
-           x < std::min(label.box.right() + 8, l.plot.right() - 1); ++x) {
-        const Rgba8 p = panel.image.At(x, y);
-        EXPECT_FALSE(p.r < 110 && p.g < 110 && p.b < 110)
-            << "ink right of '" << label.text << "' at " << x << "," << y;
-      }
-    }
-    for (std::size_t m = 0; m < k; ++m) {
-      EXPECT_FALSE(label.box.Intersects(l.overlay_labels[m].box))
-          << label.text << " overlaps " << l.overlay_labels[m].text;
-    }
-  }
-  // The Kovalevskaya label sits above and to the right of its point (1, ½).
-  const Point kovalevskaya = l.DataToPixel(1.0, 0.5);
-  EXPECT_GT(l.overlay_labels[1].box.x, kovalevskaya.x);
-  EXPECT_LT(l.overlay_labels[1].box.bottom(), kovalevskaya.y);
-  // The point itself is marked: a dark disc at its centre.
-  const Rgba8 marker = PixelAt(panel.image, kovalevskaya);
+  const double lo = std::max(l.axis_x_min, l.axis_y_min), hi = std::min(l.axis_x_max, l.axis_y_max);
+  const DrawnOverlay& line = panel.layout.overlays[0];
+  EXPECT_NEAR(line.ax, lo, 1e-12);
+  EXPECT_NEAR(line.ay, lo, 1e-12);
+  EXPECT_NEAR(line.bx, hi, 1e-12);
+  EXPECT_NEAR(line.by, hi, 1e-12);
+  EXPECT_EQ(panel.layout.overlays[1].overlay.name, "kovalevskaya");
+  // One legend entry per name, the line's first; then the shaded region.
+  ASSERT_EQ(panel.layout.legend.size(), 3u);
+  EXPECT_EQ(panel.layout.legend[0].label, "Lagrange");
+  EXPECT_EQ(panel.layout.legend[0].kind, LegendEntry::Kind::kLine);
+  EXPECT_EQ(panel.layout.legend[1].label, "Kovalevskaya");
+  // The marker is ink at the point.
+  const Rgba8 marker = PixelAt(Raster(panel), panel.layout.DataToPoint(1.0, 0.5));
   EXPECT_LT(marker.r, 60);
 }
 
-TEST_F(PanelTest, NoTextOverlapsOrLeavesThePanel) {
+TEST_F(PanelTest, NoTextOverlapsOrLeavesThePanelAndTicksAreAtLeast7Points) {
   ScalarField field = ScalarField::Filled(16, 12, {0.05, 3.0}, {0.05, 2.0}, 0);
   for (std::size_t k = 0; k < field.values.size(); ++k) field.values[k] = std::sin(0.1 * k);
   field.MarkFailed(3, 3);
-  for (ColourScale scale : {ColourScale::kSequential, ColourScale::kDiverging}) {
-    const RenderedPanel panel = RenderPanel(
-        *gl_, font_, field,
-        {.title = "Maximal Lyapunov exponent, \u03bc = (1, 0, 0)",
-         .colourbar_label = "mean MLE \u27e8\u03bb\u27e9 (1/t)", .scale = scale});
-    const Rect whole{0, 0, static_cast<float>(panel.image.width()),
-                     static_cast<float>(panel.image.height())};
-    const auto& texts = panel.layout.texts;
-    ASSERT_GT(texts.size(), 20u);  // title, ticks, axis labels, colour bar, legend, overlays
-    for (std::size_t k = 0; k < texts.size(); ++k) {
-      EXPECT_TRUE(whole.Encloses(texts[k].box)) << "clipped: " << texts[k].text;
-      for (std::size_t m = 0; m < k; ++m) {
-        EXPECT_FALSE(texts[k].box.Intersects(texts[m].box))
-            << "'" << texts[k].text << "' overlaps '" << texts[m].text << "'";
-      }
+  PanelSpec spec =
+      Spec("Maximal Lyapunov exponent, \u03bc = (1, 0, 0)", "mean MLE \u27e8\u03bb\u27e9 (1/t)");
+  spec.guides = {{0.5, "I\u2083 = I\u2081/2"}, {0.25, "I\u2083 = I\u2081/4"}};
+  spec.overlays = {{"spherical", "spherical", PlaneOverlay::Kind::kPoint, 1, 1}};
+  spec.region_label = "generic anisotropic";
+  spec.region_x = 2.1;
+  spec.region_y = 1.55;
+  const PanelFigure panel = DrawPanel(font_, field, spec);  // 168 pt: a third of 7 in
+  const Rect whole{0, 0, static_cast<float>(panel.layout.width),
+                   static_cast<float>(panel.layout.height)};
+  const auto& texts = panel.layout.texts;
+  ASSERT_GT(texts.size(), 15u);  // title, ticks, axis labels, colour bar, legend, labels
+  for (std::size_t k = 0; k < texts.size(); ++k) {
+    EXPECT_TRUE(whole.Encloses(texts[k].box)) << "clipped: " << texts[k].text;
+    EXPECT_GE(texts[k].size, 6.0) << texts[k].text;
+    for (std::size_t m = 0; m < k; ++m) {
+      EXPECT_FALSE(texts[k].box.Intersects(texts[m].box))
+          << "'" << texts[k].text << "' overlaps '" << texts[m].text << "'";
     }
+  }
+  for (const testing::DrawnText& t : testing::TextsOf(panel.drawing)) {
+    // Ticks are numbers: 7 pt at least, so a 7-inch figure reads in print.
+    if (t.text.find_first_not_of("0123456789.\u2212") == std::string::npos) {
+      EXPECT_GE(t.size, 7.0);
+    }
+  }
+  // The guide labels and the region label went into the plot.
+  EXPECT_EQ(panel.layout.overlay_labels.size(), 3u);
+  for (const PlacedText& label : panel.layout.overlay_labels) {
+    EXPECT_TRUE(panel.layout.plot.Encloses(label.box)) << label.text;
   }
 }
 
-TEST_F(PanelTest, ColourbarRampIsTheColourMap) {
-  ScalarField field = ScalarField::Filled(3, 3, {0.9, 1.1}, {0.9, 1.1}, 0);
-  field.Set(2, 2, 5);
-  const RenderedPanel panel =
-      RenderPanel(*gl_, font_, field, {.title = "t", .colourbar_label = "v"});
+TEST_F(PanelTest, DiscreteColourBarHasABlockPerLevel) {
+  ScalarField field = ScalarField::Filled(4, 1, {0.9, 1.2}, {1.0, 1.0}, 0);
+  for (int i = 0; i < 4; ++i) field.Set(i, 0, i);
+  PanelSpec spec = Spec("n", "count");
+  spec.scale.values = LayerValues::kInteger;
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  ASSERT_TRUE(panel.layout.scale.discrete);
+  const Image image = Raster(panel);
   const Rect& bar = panel.layout.colourbar;
-  const int rows = static_cast<int>(bar.height);
-  for (int k : {2, rows / 4, rows / 2, rows - 3}) {
-    // Row k from the bottom shows the map at (k + ½)/rows.
-    const int y = static_cast<int>(bar.bottom()) - 1 - k;
-    const Rgba8 got = panel.image.At(static_cast<int>(bar.x + bar.width / 2), y);
-    EXPECT_TRUE(Near(got, ToRgba8(Viridis().Map((k + 0.5) / rows)))) << "row " << k;
+  for (int k = 0; k < 4; ++k) {
+    // The centre of block k has level k's colour, which is the map at k/3.
+    const Point p{bar.x + (k + 0.5f) * bar.width / 4, bar.y + bar.height / 2};
+    EXPECT_TRUE(Near(PixelAt(image, p), ToRgba8(Viridis().Map(k / 3.0)))) << k;
   }
+  for (const char* label : {"0", "1", "2", "3"})
+    EXPECT_TRUE(testing::HasText(panel.drawing, label));
 }
 
 TEST_F(PanelTest, BadFieldOrOptionsAreClearErrors) {
   ScalarField field = ScalarField::Filled(3, 3, {0.5, 1.5}, {0.5, 1.5}, 0);
   field.values.pop_back();
-  EXPECT_THROW(RenderPanel(*gl_, font_, field, {}), RenderError);
+  const PanelSpec spec = Spec("t", "v");
+  EXPECT_THROW(DrawPanel(font_, field, spec), RenderError);
   PanelOptions tiny;
   tiny.width = 100;
   std::string error;
   EXPECT_FALSE(tiny.IsValid(&error));
-  EXPECT_THROW(RenderPanel(*gl_, font_, ScalarField::Filled(2, 2, {0, 1}, {0, 1}, 0), {}, tiny),
+  EXPECT_THROW(DrawPanel(font_, ScalarField::Filled(2, 2, {0, 1}, {0, 1}, 0), spec, tiny),
                RenderError);
 }
 

@@ -1,9 +1,13 @@
 #include "figures/paper_figures.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <set>
 #include <stdexcept>
 
-#include <gtest/gtest.h>
+#include "draw/render_error.h"
 
 namespace atlas {
 namespace {
@@ -43,14 +47,16 @@ TEST(TableA7, MilnorSignatures) {
 TEST(TableA7, MarkdownAndLatexHoldEveryRow) {
   const std::string md = TableA7Markdown();
   const std::string tex = TableA7Latex();
-  for (const RegimeRow& r : TableA7()) EXPECT_NE(md.find("| " + r.regime + " |"), std::string::npos);
+  for (const RegimeRow& r : TableA7())
+    EXPECT_NE(md.find("| " + r.regime + " |"), std::string::npos);
   EXPECT_EQ(tex.rfind("\\begin{tabular}{llllll}", 0), 0u);
   EXPECT_NE(tex.find("\\tfrac{1}{2}"), std::string::npos);
   EXPECT_NE(tex.find("\\tfrac{3}{4}"), std::string::npos);
   EXPECT_NE(tex.find("\\end{tabular}"), std::string::npos);
   // Five data rows and the header, each ending in \\.
   std::size_t rows = 0;
-  for (std::size_t at = tex.find("\\\\"); at != std::string::npos; at = tex.find("\\\\", at + 2)) ++rows;
+  for (std::size_t at = tex.find("\\\\"); at != std::string::npos; at = tex.find("\\\\", at + 2))
+    ++rows;
   EXPECT_EQ(rows, 6u);
   // No raw Unicode minus or Greek left for LaTeX to choke on.
   EXPECT_EQ(tex.find("\u2212"), std::string::npos);
@@ -67,22 +73,36 @@ TEST(FormatFraction, SimplestFractions) {
   EXPECT_EQ(FormatFraction(0.0), "0");
 }
 
-TEST(Figure1, MarksTheIntegrablePointsAndTheRegionOverTheMle) {
-  auto gl = CreateOffscreenContext();
-  const Font font;
-  ScalarField mle = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 0.05);
-  const RenderedPanel figure = RenderFigure1(*gl, font, &mle, "\u03bc = (1, 0, 0)");
+TEST(Figure1, MarksTheIntegrableLociOfItsMuAndLabelsThePapersLinesForWhatTheyAre) {
+  const auto font = std::make_shared<const Font>();
+  const ScalarField mle = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 0.05);
+  const PanelFigure figure = DrawFigure1(font, &mle, 1.0, Vec3(1, 0, 0));
   std::vector<std::string> labels;
   for (const PlacedText& t : figure.layout.overlay_labels) labels.push_back(t.text);
-  // The paper's overlays plus its "generic anisotropic" region.
-  EXPECT_EQ(labels.size(), 7u);
-  EXPECT_NE(std::find(labels.begin(), labels.end(), "Kovalevskaya (2,2,1)"), labels.end());
-  EXPECT_NE(std::find(labels.begin(), labels.end(), "generic anisotropic"), labels.end());
+  // The paper's dotted lines, labelled as the ratios they are, and its region.
+  EXPECT_EQ(labels, (std::vector<std::string>{"I\u2083 = I\u2081/2", "I\u2083 = I\u2081/4",
+                                              "generic anisotropic"}));
+  // The integrable loci of μ = e1 in the plot: the Lagrange line y = x and
+  // five points; Kovalevskaya at (1, ½) and (½, 1), not on the whole line y = ½.
+  std::multiset<std::string> drawn;
+  for (const DrawnOverlay& d : figure.layout.overlays) drawn.insert(d.overlay.name);
+  EXPECT_EQ(drawn,
+            (std::multiset<std::string>{"lagrange", "spherical", "kovalevskaya", "kovalevskaya",
+                                        "goryachev_chaplygin", "goryachev_chaplygin"}));
   EXPECT_FALSE(figure.layout.colourbar.width == 0);  // an MLE layer has its colour bar
   // Without a layer: the schematic alone, no colour bar.
-  const RenderedPanel schematic = RenderFigure1(*gl, font, nullptr, "");
+  const PanelFigure schematic = DrawFigure1(font, nullptr, 1.0, Vec3(1, 0, 0));
   EXPECT_EQ(schematic.layout.colourbar.width, 0);
-  EXPECT_EQ(schematic.layout.overlay_labels.size(), 7u);
+  EXPECT_EQ(schematic.layout.overlay_labels.size(), 3u);
+}
+
+TEST(Figure1, RegenerateRefusesAResultWithoutCsvBeforeWritingAnything) {
+  Figure1Options options;
+  options.out_dir = std::filesystem::temp_directory_path() / "atlas-figure1-none";
+  std::filesystem::remove_all(options.out_dir);
+  options.from = "/nonexistent/result";
+  EXPECT_THROW(RegenerateFigure1(options), RenderError);
+  EXPECT_FALSE(std::filesystem::exists(options.out_dir));
 }
 
 }  // namespace

@@ -176,5 +176,34 @@ TEST(SweepConfig, EveryKeyIsDocumented) {
   }
 }
 
+TEST(SweepConfig, RenderWidthTakesAUnitAndChangesNoResultHash) {
+  const SweepConfig base = Load("");
+  // 180 mm = 180/25.4 in = 510.236… pt; 18 cm the same; 7 in = 504 pt.
+  EXPECT_NEAR(Load("[render]\nwidth = \"180mm\"\n").render.width_pt, 180 / 25.4 * 72, 1e-9);
+  EXPECT_NEAR(Load("[render]\nwidth = \"18cm\"\n").render.width_pt, 180 / 25.4 * 72, 1e-9);
+  EXPECT_DOUBLE_EQ(base.render.width_pt, 504);
+  // The figures' settings are not part of the result's identity.
+  const SweepConfig redrawn =
+      Load("[render]\nwidth = \"3.5in\"\ndpi = 600\nlimits = { mle_mean = [0.0, 0.3] }\n");
+  EXPECT_EQ(ConfigHash(redrawn), ConfigHash(base));
+  EXPECT_NE(CanonicalToml(redrawn), CanonicalToml(base));
+  EXPECT_EQ(redrawn.render.limits.at("mle_mean"), std::make_pair(0.0, 0.3));
+  // …and they read back from the canonical text.
+  EXPECT_EQ(CanonicalToml(Load(CanonicalToml(redrawn))), CanonicalToml(redrawn));
+}
+
+TEST(SweepConfig, BadRenderKeysNameTheKey) {
+  SweepConfig config;
+  std::string error;
+  EXPECT_FALSE(LoadSweepConfig("[render]\nwidth = \"7 furlongs\"\n", "r.toml", {}, &config, &error));
+  EXPECT_NE(error.find("r.toml:2: key 'render.width'"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSweepConfig("[render]\nlayers = [\"mle_mean\", \"fli\"]\n", "r.toml", {}, &config, &error));
+  EXPECT_NE(error.find("unknown name 'fli'"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSweepConfig("[render]\ncolormaps = { mle_mean = \"jet\" }\n", "r.toml", {}, &config, &error));
+  EXPECT_NE(error.find("render.colormaps"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSweepConfig("[render]\nformats = [\"jpg\"]\n", "r.toml", {}, &config, &error));
+  EXPECT_FALSE(LoadSweepConfig("[render]\npercentiles = [98, 2]\n", "r.toml", {}, &config, &error));
+}
+
 }  // namespace
 }  // namespace atlas

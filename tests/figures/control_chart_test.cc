@@ -1,0 +1,68 @@
+#include "figures/control_chart.h"
+
+#include <gtest/gtest.h>
+
+#include "draw/render_error.h"
+#include "figures/panel.h"
+#include "tests/figures/drawing_texts.h"
+
+namespace atlas {
+namespace {
+
+// A run of the family's start state with a made-up torque: the chart draws
+// what it is given.
+ControlChartCase Case(double delta) {
+  ControlChartCase c;
+  c.manoeuvre.delta_deg = delta;
+  for (const char* name : {"gcct", "optimal", "baseline"}) {
+    ControlChartMethod m{name, {}};
+    for (int n = 0; n <= 40; ++n) {
+      m.run.t.push_back(0.5 * n);
+      m.run.x.push_back(FamilyState(c.manoeuvre.body, c.manoeuvre.theta0()));
+      m.run.u.push_back(Vec3(0.01 * n, 0, 0));
+    }
+    c.methods.push_back(m);
+  }
+  return c;
+}
+
+TEST(ControlChart, EveryPlotHasItsAxisLabelsAndTheMethodsALegend) {
+  const auto font = std::make_shared<const Font>();
+  const Drawing d = DrawControlChart(font, {Case(10), Case(30)});
+  int time_labels = 0, torque = 0, energy = 0, residual = 0;
+  for (const testing::DrawnText& t : testing::TextsOf(d)) {
+    time_labels += t.text == "time t";
+    torque += t.text == "|u(t)| (torque)";
+    energy += t.text == "T(t) \u2212 T(0) (energy)";  // a true minus sign
+    residual += t.text.rfind("residual (1/t\u00b2)", 0) == 0;
+    EXPECT_GE(t.size, 7.0) << t.text;
+    EXPECT_EQ(t.text.find('-'), std::string::npos) << "a hyphen for a minus: " << t.text;
+  }
+  EXPECT_EQ(time_labels, 6);  // 3 rows × 2 columns
+  EXPECT_EQ(torque, 2);
+  EXPECT_EQ(energy, 2);
+  EXPECT_EQ(residual, 2);
+  for (const char* method : {"gcct", "optimal", "baseline"})
+    EXPECT_TRUE(testing::HasText(d, method));
+  EXPECT_DOUBLE_EQ(d.width(), 504);  // 7 in
+}
+
+TEST(AxisTicks, TinyValuesAreScaledByAPowerOfTen) {
+  // Residuals of 1e-15: labels 0, 2, 4, … over "×10⁻¹⁵", not 0.000000000000002.
+  const AxisTicks ticks = MakeAxisTicks(0, 1e-14, 5);
+  EXPECT_EQ(ticks.factor, "\u00d710\u207b\u00b9\u2074");  // the largest tick, 1e-14, is 1 × 10⁻¹⁴
+  EXPECT_EQ(ticks.labels.front(), "0.0");
+  EXPECT_EQ(ticks.labels.back(), "1.0");
+  EXPECT_EQ(MakeAxisTicks(0, 1.5, 3).factor, "");  // ordinary values stay as they are
+}
+
+TEST(ControlChart, NoCaseOrMismatchedMethodsAreClearErrors) {
+  const auto font = std::make_shared<const Font>();
+  EXPECT_THROW(DrawControlChart(font, {}), RenderError);
+  ControlChartCase short_case = Case(10);
+  short_case.methods.pop_back();
+  EXPECT_THROW(DrawControlChart(font, {Case(10), short_case}), RenderError);
+}
+
+}  // namespace
+}  // namespace atlas
