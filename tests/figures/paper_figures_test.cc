@@ -22,7 +22,7 @@ const RegimeRow& Row(const std::vector<RegimeRow>& rows, const std::string& name
 TEST(TableA7, PhysicalKGeoCoefficients) {
   const std::vector<RegimeRow> rows = TableA7();
   ASSERT_EQ(rows.size(), 5u);  // the paper's five rows, (2,2,1) merged into Kovalevskaya, + generic
-  // (1 − I3/I1) with I3/I1 = ½ and ¼ (SPEC §2.5): ½ and ¾, not the paper's
+  // (1 − I3/I1) with I3/I1 = ½ and ¼ (docs/model.md, Curvature form): ½ and ¾, not the paper's
   // normalised 1 and 2.
   EXPECT_EQ(Row(rows, "Kovalevskaya = (2,2,1)").kgeo_text.rfind("1/2\u00b7", 0), 0u);
   EXPECT_EQ(Row(rows, "Goryachev\u2013Chaplygin").kgeo_text.rfind("3/4\u00b7", 0), 0u);
