@@ -241,12 +241,14 @@ TEST(AtlasRun, ResumeOverATruncatedResultComputesItAgain) {
       << log;
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
   ExpectSameNetcdfData(out);
-  // And render refuses such a file with one line naming it.
+  // And render refuses such a file with one line naming it (a build
+  // without rendering refuses every render with one line saying so).
   std::ofstream(out / "atlas.csv", std::ios::binary) << csv.substr(0, 100);
   EXPECT_EQ(RunAtlas({"render", out.string()}, "truncated-render"), 1);
   const std::string render_log = Slurp(Scratch() / "truncated-render.log");
   EXPECT_EQ(std::count(render_log.begin(), render_log.end(), '\n'), 1) << render_log;
-  EXPECT_NE(render_log.find((out / "atlas.csv").string()), std::string::npos) << render_log;
+  const std::string named = ATLAS_WITH_RENDER ? (out / "atlas.csv").string() : "without rendering";
+  EXPECT_NE(render_log.find(named), std::string::npos) << render_log;
 }
 
 TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {

@@ -54,12 +54,20 @@ TEST(SweepCli, MergeRejectsADirectoryThatIsNoShard) {
 
 TEST(SweepCli, RenderRejectsADirectoryWithoutResult) {
   const std::string dir = EmptyDirectory();
+  if (!ATLAS_WITH_RENDER) {
+    ExpectOneLineError("render " + dir, "without rendering");
+    return;
+  }
   ExpectOneLineError("render " + dir, "no finished result");
   ExpectOneLineError("render /nonexistent/result", "not a directory");
 }
 
 TEST(SweepCli, FiguresRejectsBadInput) {
   const std::string file = RegularFile();
+  if (!ATLAS_WITH_RENDER) {
+    ExpectOneLineError("figures --out " + TempPath("figures"), "without rendering");
+    return;
+  }
   ExpectOneLineError("figures --out " + TempPath("figures") + " --from " + EmptyDirectory(),
                      "--from");
   ExpectOneLineError("figures --out " + file + "/figures", file);
