@@ -42,14 +42,16 @@ ColumnId LayerColumn(std::string_view name) {
   throw RenderError("atlas figure: no result column '" + std::string(name) + "'");
 }
 
-// A status reason other than a layer switched off: the cell's dynamical
-// values are not to be trusted.
-bool FailedCell(double status) {
-  for (const FlagMeaning& flag : kStatusFlags) {
-    const std::string_view m = flag.meaning;
-    const bool off = m.size() > 4 && m.substr(m.size() - 4) == "_off";
-    if (!off && HasFlag(status, m)) return true;
-  }
+// Whether the cell's value in a layer of `group` is not to be trusted, by
+// the status flags that bear on that group: a sample that blew up or found
+// no point of the energy surface spoils the ensemble's indicators; a Staude
+// rotation of undecided stability is left out of n_staude_stable, so the
+// count is only a lower bound there. The Staude rotations come from the body
+// alone (no sample spoils them), balance_unmatched_starts is a note (those
+// rotations are counted), and the analytic layer has no failure.
+bool FailedCell(double status, std::string_view group) {
+  if (group == "indicators") return HasFlag(status, "blowup") || HasFlag(status, "off_surface");
+  if (group == "balance") return HasFlag(status, "balance_undecided_stability");
   return false;
 }
 
@@ -93,8 +95,7 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           double v = result.Get(column, panel, i, j);
           if (layer.values == LayerValues::kInteger && v < 0) v = kNaN;  // −1: the count is absent
           field.Set(i, j, v);
-          const bool dynamical = layer.group != "analytic";
-          if (!std::isfinite(v) || (dynamical && FailedCell(status))) field.MarkFailed(i, j);
+          if (!std::isfinite(v) || FailedCell(status, layer.group)) field.MarkFailed(i, j);
         }
       }
       if (computed) data.layers.emplace(std::string(layer.column), std::move(field));

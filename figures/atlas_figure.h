@@ -10,9 +10,10 @@
 // recomputed.
 //
 // The status flags say which layer groups were not computed (their panels
-// are left out); any other flag (a blow-up, samples off the energy surface,
-// …) marks the cell failed in the dynamical layers, drawn in the failed
-// colour. A non-finite value in a computed layer is a failure too.
+// are left out); a blow-up or samples off the energy surface mark the cell
+// failed in the indicator layers, and Staude rotations of undecided stability
+// in the n_staude_stable layer (there the count is only a lower bound), drawn
+// in the failed colour. A non-finite value in a computed layer is a failure too.
 //
 //   atlas::AtlasFigureOptions options;        // 7 in wide, 300 dpi, PNG + PDF + SVG
 //   options.metadata = {{"Software", "atlas 0.1.0"}};

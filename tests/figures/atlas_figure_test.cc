@@ -120,6 +120,62 @@ TEST(AtlasResult, ReadsPanelsLayersValuesAndFailures) {
   fs::remove_all(dir);
 }
 
+TEST(AtlasResult, AFlagFailsOnlyTheLayersItBearsOn) {
+  // One cell of each status flag that is not a layer switched off, on a
+  // 4 × 1 grid with every layer computed: blowup and off_surface spoil the
+  // indicators only; undecided stability leaves n_staude_stable a lower
+  // bound (failed there only); unmatched starts is a note and fails nothing.
+  const fs::path dir = FreshDirectory("flags");
+  SweepConfig config;
+  config.x = {0.5, 1.25};
+  config.y = {0.5, 0.5};
+  config.nx = 4;
+  config.ny = 1;
+  config.mu = {Vec3(1, 0, 0)};
+  ResultWriter writer(dir.string(), config);
+  const char* flags[] = {"blowup", "off_surface", "balance_undecided_stability",
+                         "balance_unmatched_starts"};
+  for (int i = 0; i < 4; ++i) {
+    CellResult cell(config.samples);
+    cell.Set(Col("panel"), 0);
+    for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, config.mu[0][k]);
+    cell.Set(Col("i"), i);
+    cell.Set(Col("j"), 0);
+    cell.Set(Col("x"), 0.5 + 0.25 * i);
+    cell.Set(Col("y"), 0.5);
+    cell.Set(Col("physical"), 1);
+    cell.Set(Col("regime"), 0);
+    cell.Set(Col("scalar_curvature"), Scalar(0.5 + 0.25 * i, 0.5));
+    cell.Set(Col("mle_mean"), 0.5);
+    cell.Set(Col("chaotic_fraction"), 0.5);
+    cell.Set(Col("megno_mean"), 0.5);
+    cell.Set(Col("rqa_rte"), 0.5);
+    cell.Set(Col("n_staude"), 4);
+    cell.Set(Col("n_staude_stable"), 2);
+    cell.Set(Col("n_ok"), 4);
+    cell.Set(Col("status"), FlagBit(Col("status"), flags[i]));
+    writer.Append(cell);
+  }
+  writer.Commit({{"version", "test"}});
+  const std::vector<AtlasPanelData> panels = ReadAtlasResult(dir);
+  ASSERT_EQ(panels.size(), 1u);
+  const auto& layers = panels[0].layers;
+  for (const char* c : {"mle_mean", "chaotic_fraction", "megno_mean", "rqa_rte"}) {
+    const ScalarField& f = layers.at(c);
+    EXPECT_TRUE(f.is_failed(0, 0)) << c;   // blowup
+    EXPECT_TRUE(f.is_failed(1, 0)) << c;   // off_surface
+    EXPECT_FALSE(f.is_failed(2, 0)) << c;  // undecided stability: a balance matter
+    EXPECT_FALSE(f.is_failed(3, 0)) << c;  // unmatched starts: a note
+  }
+  const ScalarField& staude = layers.at("n_staude_stable");
+  EXPECT_FALSE(staude.is_failed(0, 0));
+  EXPECT_FALSE(staude.is_failed(1, 0));
+  EXPECT_TRUE(staude.is_failed(2, 0));
+  EXPECT_FALSE(staude.is_failed(3, 0));
+  EXPECT_EQ(layers.at("scalar_curvature").FailedCount(), 0);
+  fs::remove_all(dir);
+}
+
 // One byte of atlas.csv changed after the run: the figure is not drawn from
 // it, and the error names the file.
 TEST(AtlasResult, AnAlteredResultIsRefusedNamingTheFile) {
