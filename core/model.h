@@ -1,5 +1,5 @@
 // The heavy rigid body on SU(2): the Euler–Poisson equations in the body
-// frame, in the curvature form of SPEC §1 (paper §B1, physical units).
+// frame, in the curvature form of docs/model.md (paper §B1, physical units).
 //
 //   I Ω' = IΩ × Ω + μ × Γ + u,    Γ' = Γ × Ω,    q' = ½ q ⊗ (0, Ω)
 //   Ω'   = K_geo(Ω) + K_ext(Γ) + K_c(u)

@@ -1,6 +1,6 @@
 // The atlas sweep: every cell of every panel, computed tile by tile over
 // OpenMP threads and MPI ranks, checkpointed, resumable, and bitwise
-// reproducible (SPEC §4, §5).
+// reproducible (README.md, "Sweeps").
 //
 // A result directory DIR holds, while the run is under way, DIR/tiles/ (one
 // checksummed file per finished tile, see sweep/tiles.h) and DIR/config.toml

@@ -47,7 +47,7 @@ inline Result RunAtlas(const std::string& arguments, const std::string& cwd = ""
   return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
 }
 
-// SPEC §5's contract for bad input: non-zero exit, nothing on stdout, and
+// The contract for bad input: non-zero exit, nothing on stdout, and
 // exactly one line on stderr, "atlas: error: …", that names `named`.
 inline void ExpectOneLineError(const std::string& arguments, const std::string& named) {
   const Result r = RunAtlas(arguments);
