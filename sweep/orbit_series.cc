@@ -61,8 +61,8 @@ constexpr SeriesColumn kStateColumns[] = {
 
 const LyapunovSample& R(const OrbitSeries& s, std::size_t row) { return s.renormalizations[row]; }
 
-// The renormalisation series, on the dimension t_renormalization. MLE(t) and
-// FLI(t) join here as rows once LyapunovSample carries them.
+// The renormalisation series, on the dimension t_renormalization: the
+// indicators' convergence, one LyapunovSample per renormalisation and at T.
 constexpr SeriesColumn kRenormalizationColumns[] = {
     {"t_renormalization", 1, "1", "time of the renormalisation",
      "Every renormalisation interval tau of the tangent vector, and T.",
@@ -78,6 +78,15 @@ constexpr SeriesColumn kRenormalizationColumns[] = {
      "<Y>(t) = (1/t) int_0^t Y(s) ds, the value atlas orbit reports as megno at t = T (-> 2 on "
      "quasi-periodic orbits, grows like lambda t / 2 on chaotic ones).",
      [](const OrbitSeries& s, std::size_t r, int) { return R(s, r).mean_megno; }},
+    {"mle", 1, "1", "finite-time maximal Lyapunov exponent",
+     "Benettin's estimate at t: the sum of ln|delta| over the renormalisations after the "
+     "transient divided by (t - transient), per model time unit; nan inside the transient; at "
+     "t = T the value atlas orbit reports as mle.",
+     [](const OrbitSeries& s, std::size_t r, int) { return R(s, r).mle; }},
+    {"fli", 1, "1", "fast Lyapunov indicator up to t",
+     "sup over the accepted steps s <= t of ln|delta(s)|, |delta(0)| = 1 (Froeschle, Lega & "
+     "Gonczi 1997); at t = T the value atlas orbit reports as fli.",
+     [](const OrbitSeries& s, std::size_t r, int) { return R(s, r).fli; }},
 };
 
 // A temporary beside `path`, renamed onto it by Commit, removed otherwise.

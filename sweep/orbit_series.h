@@ -23,8 +23,8 @@
 //
 // In Python: xr.open_dataset("orbit.nc").energy_error.plot().
 //
-// The convergence series of MLE(t) and FLI(t) themselves are not in
-// LyapunovSample yet; when they are, each is one row of kRenormalizationColumns
+// The renormalisation series holds the convergence of the indicators: ln|δ|,
+// MEGNO Y and ⟨Y⟩, MLE(t) and FLI(t), one row each of kRenormalizationColumns
 // (sweep/orbit_series.cc).
 #ifndef ATLAS_SWEEP_ORBIT_SERIES_H_
 #define ATLAS_SWEEP_ORBIT_SERIES_H_

@@ -76,7 +76,7 @@ def check(atlas, directory):
             expect(np.array_equal(state[f"{vector}_{k + 1}"], ds[vector].values[:, k]),
                    f"orbit.csv {vector}_{k + 1} != orbit.nc")
     renormalization = read_csv(os.path.join(directory, "orbit.renormalization.csv"))
-    for name in ("t_renormalization", "ln_tangent_growth", "megno_y", "megno"):
+    for name in ("t_renormalization", "ln_tangent_growth", "megno_y", "megno", "mle", "fli"):
         expect(np.array_equal(renormalization[name], ds[name].values),
                f"orbit.renormalization.csv {name} != orbit.nc")
 
@@ -101,6 +101,10 @@ def check(atlas, directory):
     expect(ds.megno.values[-1] == report["megno"], "megno(T) != the reported MEGNO")
     expect(ds.ln_tangent_growth.values[-1] / t_r[-1] == report["mle"],
            "ln|delta(T)| / T != the reported MLE")
+    # MLE(t) and FLI(t) end at the reported values; FLI is a running sup, so never decreases.
+    expect(ds.mle.values[-1] == report["mle"], "mle(T) != the reported MLE")
+    expect(ds.fli.values[-1] == report["fli"], "fli(T) != the reported FLI")
+    expect(bool(np.all(np.diff(ds.fli.values) >= 0)), "fli(t) decreases")
 
     thinned_path = os.path.join(directory, "thinned.nc")
     expect(run(atlas, "--output", thinned_path, "--output-interval", "0.5") == report,
