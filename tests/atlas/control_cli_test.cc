@@ -1,4 +1,4 @@
-// atlas control as a user meets it: the JSON contract of SPEC §6, one-line
+// atlas control as a user meets it: the JSON fields README.md documents, one-line
 // errors with nothing on stdout, and the PNG of --plot.
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ TEST(ControlCli, JsonHasEveryMethodAndMetricAndAllArrive) {
       EXPECT_GE(m[key].get<double>(), 0.0)
           << method << "." << key;  // norms and integrals of squares
     }
-    EXPECT_LT(m["terminal_error"].get<double>(), 1e-3) << method;  // SPEC §6's arrival
+    EXPECT_LT(m["terminal_error"].get<double>(), 1e-3) << method;  // the benchmark's arrival tolerance
     // Every method ends on the target, so its kinetic-energy excursion is at
     // least the change the target imposes, ½(sec θ + cos θ) from 20° to 30°.
     EXPECT_GE(m["kinetic_energy_deviation"].get<double>(),

@@ -1,5 +1,5 @@
 // The command line as a user meets it: exit status, one-line errors on
-// stderr, nothing on stdout for bad input, and the JSON contract of SPEC §5.
+// stderr, nothing on stdout for bad input, and the JSON fields README.md documents.
 #include <gtest/gtest.h>
 
 #include <algorithm>
