@@ -14,6 +14,7 @@
 
 #include "sweep/cell.h"
 #include "sweep/netcdf_result.h"
+#include "sweep/run_directory.h"
 #include "sweep/tiles.h"
 
 namespace atlas {
@@ -166,7 +167,7 @@ ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
   fs::create_directories(dir);
   // First the manifest: from here on DIR holds no result until Commit.
   if (fs::remove(dir + "/manifest.json")) SyncDirectory(dir);
-  fs::remove(dir + "/atlas.png");
+  for (const char* name : kAtlasFigureFiles) fs::remove(dir + "/" + name);
   fs::remove_all(dir + "/panels");
   files_ = std::make_unique<Files>(dir, config);
   files_->pending = CsvHeader() + "\n";

@@ -64,6 +64,10 @@ inline constexpr const char* kLockFileName = ".atlas.lock";
 // The names a result directory may hold (files and folders), lock included.
 const std::vector<std::string>& ResultEntries();
 
+// The atlas figure in every format the render layer writes beside the data
+// (panels/ holds the panels): removed with the rest of a stale result.
+inline constexpr const char* kAtlasFigureFiles[] = {"atlas.png", "atlas.pdf", "atlas.svg"};
+
 // Why DIR is not (or not only) a result of this run, in one sentence naming
 // DIR and what is in the way; empty when DIR is absent, empty, or holds only
 // result entries of `config`. A shard (K of N, N > 1) also refuses another

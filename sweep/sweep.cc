@@ -264,9 +264,10 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       // that could be taken for it (the figures included): not even on
       // --resume, where it would be another config's result until this run
       // completes, and for ever if it is interrupted.
-      for (const char* name : {"atlas.csv", "manifest.json", "shard.json", "atlas.png"}) {
+      for (const char* name : {"atlas.csv", "manifest.json", "shard.json"}) {
         fs::remove(dir + "/" + name);
       }
+      for (const char* name : kAtlasFigureFiles) fs::remove(dir + "/" + name);
       fs::remove_all(dir + "/panels");
       // config.toml first: it is what marks DIR as this config's run.
       WriteFileAtomically(dir + "/config.toml", CanonicalToml(config));
