@@ -54,6 +54,42 @@ nlohmann::json InputsObject(const OrbitAnalysis& a) {
   };
 }
 
+nlohmann::json IndicatorFields(const IndicatorReport& r) {
+  nlohmann::json out;
+  out["indicators"] = IndicatorListString(r.computed);
+  out["mle"] = NumberOrNull(r.mle);
+  out["lyapunov_spectrum"] = nullptr;
+  if (r.computed.Has(Indicator::kSpectrum)) {
+    out["lyapunov_spectrum"] = nlohmann::json::array();
+    for (double l : r.lyapunov_spectrum) out["lyapunov_spectrum"].push_back(NumberOrNull(l));
+  }
+  out["fli"] = NumberOrNull(r.fli);
+  out["megno"] = NumberOrNull(r.megno);
+  out["gali"] = nullptr;
+  if (r.computed.Has(Indicator::kGali)) {
+    out["gali"] = {{"k", r.gali.k},
+                   {"value", r.gali.gali},
+                   {"aligned", r.gali.aligned},
+                   {"alignment_time", r.gali.alignment_time},
+                   {"threshold", r.gali.threshold}};
+  }
+  out["rqa"] = nullptr;
+  if (r.computed.Has(Indicator::kRqa)) {
+    out["rqa"] = {{"rr", r.rqa.rr},
+                  {"det", r.rqa.det},
+                  {"lam", r.rqa.lam},
+                  {"l_mean", r.rqa.l_mean},
+                  {"l_max", r.rqa.l_max},
+                  {"entr", r.rqa.entr},
+                  {"tt", r.rqa.tt},
+                  {"rte", r.rqa.rte},
+                  {"epsilon", r.rqa.epsilon},
+                  {"samples", r.rqa.samples},
+                  {"sample_interval", r.rqa_sample_interval}};
+  }
+  return out;
+}
+
 }  // namespace
 
 bool OrbitOptions::IsValid(std::string* error) const {
@@ -194,40 +230,12 @@ std::string OrbitAnalysis::ToJson() const {
   out["initial_state"] = StateJson(initial_state);
   out["final_state"] = StateJson(final_state);
   if (!ok()) out["failure"] = failure;
-  // The indicator fields; the ones not computed are null.
-  const IndicatorReport& r = indicators;
-  out["indicators"] = IndicatorListString(r.computed);
-  out["mle"] = NumberOrNull(r.mle);
-  out["lyapunov_spectrum"] = nullptr;
-  if (r.computed.Has(Indicator::kSpectrum)) {
-    out["lyapunov_spectrum"] = nlohmann::json::array();
-    for (double l : r.lyapunov_spectrum) out["lyapunov_spectrum"].push_back(NumberOrNull(l));
-  }
-  out["fli"] = NumberOrNull(r.fli);
-  out["megno"] = NumberOrNull(r.megno);
-  out["gali"] = nullptr;
-  if (r.computed.Has(Indicator::kGali)) {
-    out["gali"] = {{"k", r.gali.k},
-                   {"value", r.gali.gali},
-                   {"aligned", r.gali.aligned},
-                   {"alignment_time", r.gali.alignment_time},
-                   {"threshold", r.gali.threshold}};
-  }
-  out["rqa"] = nullptr;
-  if (r.computed.Has(Indicator::kRqa)) {
-    out["rqa"] = {{"rr", r.rqa.rr},
-                  {"det", r.rqa.det},
-                  {"lam", r.rqa.lam},
-                  {"l_mean", r.rqa.l_mean},
-                  {"l_max", r.rqa.l_max},
-                  {"entr", r.rqa.entr},
-                  {"tt", r.rqa.tt},
-                  {"rte", r.rqa.rte},
-                  {"epsilon", r.rqa.epsilon},
-                  {"samples", r.rqa.samples},
-                  {"sample_interval", r.rqa_sample_interval}};
-  }
+  out.update(IndicatorFields(indicators));
   return out.dump(2);
+}
+
+std::string IndicatorReportJson(const IndicatorReport& report) {
+  return IndicatorFields(report).dump();
 }
 
 }  // namespace atlas

@@ -69,6 +69,11 @@ struct OrbitAnalysis {
   std::string ToJson() const;
 };
 
+// The indicator fields of `atlas orbit --json` as one JSON object (indicators,
+// mle, lyapunov_spectrum, fli, megno, gali, rqa); those not computed are null.
+// ToJson embeds exactly these, so that every caller reports the same fields.
+std::string IndicatorReportJson(const IndicatorReport& report);
+
 // Integrates x0 for options.indicators.time. Invalid options throw
 // std::invalid_argument (with IsValid's reason); a failing orbit (blow-up)
 // is reported in `failure`. The optional observer sees every accepted step

@@ -101,43 +101,15 @@ IndicatorSet Indicators(const std::string& list) {
 
 // --- orbit ------------------------------------------------------------------
 
+// The fields of `atlas orbit --json` (one source: IndicatorReportJson), the
+// spectrum as a NumPy array, and megno_y, which only the module returns.
 py::dict IndicatorDict(const IndicatorReport& r) {
-  py::dict d;
-  d["indicators"] = IndicatorListString(r.computed);
-  d["mle"] = NumberOrNone(r.mle);
-  d["fli"] = NumberOrNone(r.fli);
-  d["megno"] = NumberOrNone(r.megno);
-  d["megno_y"] = NumberOrNone(r.megno_y);
-  d["lyapunov_spectrum"] = py::none();
+  py::dict d = py::module_::import("json").attr("loads")(IndicatorReportJson(r));
   if (r.computed.Has(Indicator::kSpectrum)) {
     d["lyapunov_spectrum"] =
         Vector(std::vector<double>(r.lyapunov_spectrum.begin(), r.lyapunov_spectrum.end()));
   }
-  d["gali"] = py::none();
-  if (r.computed.Has(Indicator::kGali)) {
-    py::dict g;
-    g["k"] = r.gali.k;
-    g["value"] = r.gali.gali;
-    g["aligned"] = r.gali.aligned;
-    g["alignment_time"] = r.gali.alignment_time;
-    g["threshold"] = r.gali.threshold;
-    d["gali"] = g;
-  }
-  d["rqa"] = py::none();
-  if (r.computed.Has(Indicator::kRqa)) {
-    py::dict q;
-    q["rr"] = r.rqa.rr;
-    q["det"] = r.rqa.det;
-    q["lam"] = r.rqa.lam;
-    q["l_mean"] = r.rqa.l_mean;
-    q["l_max"] = r.rqa.l_max;
-    q["entr"] = r.rqa.entr;
-    q["tt"] = r.rqa.tt;
-    q["epsilon"] = r.rqa.epsilon;
-    q["samples"] = r.rqa.samples;
-    q["sample_interval"] = r.rqa_sample_interval;
-    d["rqa"] = q;
-  }
+  d["megno_y"] = NumberOrNone(r.megno_y);
   return d;
 }
 

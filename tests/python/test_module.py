@@ -69,8 +69,10 @@ class OrbitTest(unittest.TestCase):
                 if want["lyapunov_spectrum"] is not None:
                     np.testing.assert_array_equal(o["lyapunov_spectrum"],
                                                   want["lyapunov_spectrum"])
-                if want["gali"] is not None:
-                    self.assertEqual(o["gali"]["value"], want["gali"]["value"])
+                # The dicts of GALI and RQA are those of the command, every
+                # field (rte included) the same double.
+                self.assertEqual(o["gali"], want["gali"])
+                self.assertEqual(o["rqa"], want["rqa"])
 
     def test_trajectory_and_series(self):
         body = ca.Body([2, 2, 1], [1, 0, 0])
