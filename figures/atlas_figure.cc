@@ -55,6 +55,13 @@ bool FailedCell(double status, std::string_view group) {
   return false;
 }
 
+// What FailedCell's mark means in the legend. An undecided rotation is no
+// failure: it sits where the linearisation is degenerate, e.g. on the lines
+// where the rotation about μ changes stability (docs/model.md).
+std::string FailedLabel(std::string_view group) {
+  return group == "balance" ? "stability undecided" : "failed cells";
+}
+
 }  // namespace
 
 std::span<const AtlasLayer> AtlasLayers() { return kLayers; }
@@ -87,6 +94,7 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
       const ColumnId column = LayerColumn(layer.column);
       bool computed = false;
       ScalarField field = blank;
+      field.failed_label = FailedLabel(layer.group);
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
           const double status = result.Get(Col("status"), panel, i, j);
@@ -255,17 +263,23 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
     row_heights[row] = std::max(row_heights[row], figure.panels[k].in_grid.height());
   }
   std::vector<LegendEntry> legend;
-  int failed = 0;
+  std::vector<std::pair<std::string, int>> marked;  // per failed_label, in order of appearance
   for (const AtlasPanelFigure& p : figure.panels) {
     for (const LegendEntry& e : p.figure.layout.legend) {
-      if (e.kind == LegendEntry::Kind::kSwatch) continue;  // failures: counted below
+      if (e.kind == LegendEntry::Kind::kSwatch) continue;  // marked cells: counted below
       if (std::find(legend.begin(), legend.end(), e) == legend.end()) legend.push_back(e);
     }
-    failed += p.figure.layout.failed_cells;
+    if (p.figure.layout.failed_cells == 0) continue;
+    auto found = std::find_if(marked.begin(), marked.end(), [&](const auto& m) {
+      return m.first == p.figure.layout.failed_label;
+    });
+    if (found == marked.end())
+      found = marked.insert(marked.end(), {p.figure.layout.failed_label, 0});
+    found->second += p.figure.layout.failed_cells;
   }
-  if (failed > 0) {
+  for (const auto& [label, count] : marked) {
     legend.push_back({LegendEntry::Kind::kSwatch,
-                      "failed cells (" + std::to_string(failed) + " over all panels)",
+                      label + " (" + std::to_string(count) + " over all panels)",
                       Colour(Viridis().failed_colour()), ""});
   }
   const double legend_size = 7;

@@ -425,6 +425,7 @@ class PanelPainter {
     layout_.axis_y_min = field_.y_min - dy / 2;
     layout_.axis_y_max = field_.y_max + dy / 2;
     layout_.failed_cells = field_.FailedCount();
+    layout_.failed_label = field_.failed_label;
     const std::vector<double> physical = field_.PhysicalValues();
     has_values_ = std::any_of(field_.values.begin(), field_.values.end(),
                               [](double v) { return std::isfinite(v); });
@@ -537,9 +538,10 @@ class PanelPainter {
                                 Colour(layout_.scale.map->Map(0.5)), ""});
     }
     if (layout_.failed_cells > 0) {
-      layout_.legend.push_back({LegendEntry::Kind::kSwatch,
-                                "failed cells (" + std::to_string(layout_.failed_cells) + ")",
-                                Colour(layout_.scale.map->failed_colour()), ""});
+      layout_.legend.push_back(
+          {LegendEntry::Kind::kSwatch,
+           layout_.failed_label + " (" + std::to_string(layout_.failed_cells) + ")",
+           Colour(layout_.scale.map->failed_colour()), ""});
     }
   }
 

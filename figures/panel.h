@@ -44,7 +44,10 @@ struct ScalarField {
   int nx = 0, ny = 0;
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
   std::vector<double> values;        // j·nx + i
-  std::vector<std::uint8_t> failed;  // j·nx + i; 1 = the cell's samples failed
+  std::vector<std::uint8_t> failed;  // j·nx + i; 1 = the cell's value is not to be trusted
+  // What a marked cell means, as the legend says it: a failure of the
+  // samples, or (a count of stable rotations) a lower bound.
+  std::string failed_label = "failed cells";
 
   static ScalarField Filled(int nx, int ny, std::pair<double, double> x,
                             std::pair<double, double> y, double value);
@@ -140,6 +143,7 @@ struct PanelLayout {
   std::vector<DrawnOverlay> overlays;      // the overlays inside the plot, as drawn
   std::vector<LegendEntry> legend;         // what occurs in this panel
   int failed_cells = 0;
+  std::string failed_label;  // the field's: what the failed colour means here
   bool nonphysical_visible = false;
 
   Point DataToPoint(double x, double y) const;

@@ -267,6 +267,43 @@ TEST(LeafSpectrum, HamiltonianHopfThresholdIsUndecidedNotGuessed) {
   EXPECT_GT(end / half, 1.2);  // and it does grow: secular, not bounded
 }
 
+TEST(LeafSpectrum, RotationAboutMuChangesStabilityWhereTheLeafDeterminantVanishes) {
+  // The hanging rotation Ω = ωe1, Γ = +e1 of I = (1, x, y), μ = e1 (m = 1)
+  // at the default atlas's energy h = ½ω² − m = 1.5, so ω² = 5. With Γ = +e1
+  // the derivation above gives B = [[ω(y−1)/x, −1/x], [−1, ω]],
+  // C = [[ω(1−x)/y, 1/y], [1, −ω]]: det B·det C = (5(y−1) − 1)(5(x−1) − 1)/(xy)
+  // vanishes on the lines x = 1.2 and y = 1.2, where a pair z = λ² passes
+  // through 0 and stability changes. The atlas's cell centres x = 1.2 sit on
+  // it: a double zero (a Jordan block, tr BC ≠ 0) that no rounding can
+  // place on either side, hence undecided there, decided beside it.
+  const double omega = std::sqrt(5.0);
+  const State hanging = MakeState({omega, 0, 0}, {1, 0, 0});
+  // The verdict from the closed form: stable iff both z are real and < 0.
+  auto predicted = [omega](double x, double y) {
+    const double b11 = omega * (y - 1) / x, b12 = -1 / x, b21 = -1, b22 = omega;
+    const double c11 = omega * (1 - x) / y, c12 = 1 / y, c21 = 1, c22 = -omega;
+    const double p11 = b11 * c11 + b12 * c21, p12 = b11 * c12 + b12 * c22;
+    const double p21 = b21 * c11 + b22 * c21, p22 = b21 * c12 + b22 * c22;
+    const double tr = p11 + p22, det = p11 * p22 - p12 * p21;
+    const bool stable = tr * tr >= 4 * det && det > 0 && tr < 0;
+    return stable ? SpectralVerdict::kStable : SpectralVerdict::kUnstable;
+  };
+  for (double y : {0.5, 1.5}) {
+    for (double x : {1.19, 1.21}) {  // 0.01 off the line: resolved
+      const SpectralVerdict v = LinearStabilityOnLeaf({{1, x, y}, {1, 0, 0}}, hanging).verdict;
+      EXPECT_EQ(v, predicted(x, y)) << x << ", " << y;
+    }
+    // Across the line the verdict flips, whichever side is stable.
+    EXPECT_NE(predicted(1.19, y), predicted(1.21, y)) << y;
+    const LeafSpectrum on = LinearStabilityOnLeaf({{1, 1.2, y}, {1, 0, 0}}, hanging);
+    EXPECT_EQ(on.verdict, SpectralVerdict::kUndecided) << y;
+    EXPECT_EQ(on.structure, SpectrumStructure::kDefective) << y;
+  }
+  // The same on the line y = 1.2 (the body with its axes e2, e3 swapped).
+  EXPECT_EQ(LinearStabilityOnLeaf({{1, 0.5, 1.2}, {1, 0, 0}}, hanging).verdict,
+            SpectralVerdict::kUndecided);
+}
+
 TEST(LeafSpectrum, SymmetryZeroPairOfTiltedLagrangeRotationsIsExact) {
   // Every tilted permanent rotation of a Lagrange top lies on a circle of
   // them (turns about the axis e3) on its own leaf: an exact zero pair, so

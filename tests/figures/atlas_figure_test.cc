@@ -173,6 +173,13 @@ TEST(AtlasResult, AFlagFailsOnlyTheLayersItBearsOn) {
   EXPECT_TRUE(staude.is_failed(2, 0));
   EXPECT_FALSE(staude.is_failed(3, 0));
   EXPECT_EQ(layers.at("scalar_curvature").FailedCount(), 0);
+  // The legend names the two meanings apart: 2 flagged cells in each of the
+  // 4 indicator layers fail; the undecided cell is a lower bound, no failure.
+  EXPECT_EQ(layers.at("mle_mean").failed_label, "failed cells");
+  EXPECT_EQ(staude.failed_label, "stability undecided");
+  const AtlasFigure figure = ComposeAtlasFigure(panels, {}, std::make_shared<const Font>());
+  EXPECT_TRUE(testing::HasText(figure.drawing, "failed cells (8 over all panels)"));
+  EXPECT_TRUE(testing::HasText(figure.drawing, "stability undecided (1 over all panels)"));
   fs::remove_all(dir);
 }
 
