@@ -6,11 +6,12 @@
 #                        then the default atlas into out/atlas/
 #   make test            the program and the test suites, then every test
 #   make bench           the benchmarks, then runs them
+#   make section-figures the README's Poincaré sections into data/figures/
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure atlas test bench clean
+.PHONY: all deps configure atlas test bench section-figures clean
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -44,6 +45,10 @@ bench: configure
 	$(call enable,ATLAS_BENCHMARKS)
 	cmake --build $(BUILD) -j $(JOBS) --target atlas_bench
 	$(BUILD)/bin/atlas_bench
+
+section-figures: configure
+	cmake --build $(BUILD) -j $(JOBS) --target atlas
+	tools/section-figures $(BUILD)/bin/atlas data/figures
 
 clean:
 	rm -rf $(BUILD)

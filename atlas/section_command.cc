@@ -1,13 +1,24 @@
 // atlas section: the Poincaré section of an ensemble of orbits on one energy
-// surface of one body (sweep/section.h), as a table, JSON or CSV.
+// surface of one body (sweep/section.h), as a table, JSON, CSV or netCDF,
+// and drawn as a figure (figures/section_figure.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "atlas/command.h"
+#include "atlas/version.h"
 #include "sweep/section.h"
 #include "sweep/tiles.h"
+#if ATLAS_WITH_RENDER
+#include "draw/figure_file.h"
+#include "draw/font.h"
+#include "draw/render_error.h"
+#include "figures/provenance.h"
+#include "figures/section_figure.h"
+#endif
 
 namespace atlas::cli {
 namespace {
@@ -20,11 +31,61 @@ struct SectionArguments {
   std::string normal = "0,0,0,0,0,1";
   std::string direction = "increasing";
   std::string csv;
+  std::string output;  // FILE.nc
+  double area = 0;     // ⟨IΩ, Γ⟩ of every orbit, if --area is given
+  const CLI::Option* area_option = nullptr;
+  std::string figure;  // FILE.png, .pdf or .svg
+  std::string colour = "mle";
+  std::string projection = "phi,m_3";
   bool json = false;
 };
 
+bool EndsWith(const std::string& text, const std::string& end) {
+  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+#if ATLAS_WITH_RENDER
+SectionFigureOptions FigureOptions(const SectionArguments& args) {
+  SectionFigureOptions options;
+  const std::optional<SectionColouring> colour = ParseSectionColouring(args.colour);
+  if (!colour) {
+    throw UsageError("--colour: expected orbit, mle or fli, got '" + args.colour + "'");
+  }
+  options.colour_by = *colour;
+  const std::size_t comma = args.projection.find(',');
+  if (comma == std::string::npos) {
+    throw UsageError("--projection: expected two coordinates X,Y, got '" + args.projection + "'");
+  }
+  options.x = args.projection.substr(0, comma);
+  options.y = args.projection.substr(comma + 1);
+  std::string error;
+  if (!options.IsValid(&error)) throw UsageError("--projection: " + error);
+  return options;
+}
+#endif
+
 int RunSection(SectionArguments args) {
+  if (!args.output.empty() && !EndsWith(args.output, ".nc")) {
+    throw UsageError("--output: the file must end in .nc (netCDF-4), got '" + args.output + "'");
+  }
+#if ATLAS_WITH_RENDER
+  SectionFigureOptions figure;
+  if (!args.figure.empty()) {
+    try {
+      FigureFormatOf(args.figure);
+    } catch (const RenderError& e) {
+      throw UsageError(std::string("--figure: ") + e.what());
+    }
+    figure = FigureOptions(args);
+  }
+#else
+  if (!args.figure.empty()) {
+    throw UsageError("--figure " + args.figure +
+                     ": this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  }
+#endif
   SectionOptions& options = args.options;
+  if (args.area_option->count() > 0) options.area = RequireFinite(args.area, "--area");
   options.body = {ParseVec3(args.inertia, "--inertia"), ParseVec3(args.mu, "--mu")};
   std::string error;
   if (!options.body.IsValid(&error)) throw UsageError("--inertia/--mu: " + error);
@@ -48,7 +109,33 @@ int RunSection(SectionArguments args) {
   if (!options.IsValid(&error)) throw UsageError(error);
 
   const SectionResult section = ComputeSection(options);
+  if (options.area && std::none_of(section.orbits.begin(), section.orbits.end(),
+                                   [](const SectionOrbit& o) { return o.on_surface; })) {
+    char text[96];
+    std::snprintf(text, sizeof text, "%g", *options.area);
+    throw UsageError(std::string("--area ") + text + ": no draw of the energy surface H = h " +
+                     "has <I omega, gamma> = " + text + " (|area| too large for this energy)");
+  }
+  // The figure is drawn before anything is written: a section it cannot
+  // draw (no crossing) leaves no file behind.
+#if ATLAS_WITH_RENDER
+  std::optional<Drawing> drawing;
+  if (!args.figure.empty()) {
+    drawing = DrawSectionFigure(std::make_shared<const Font>(), section, figure).drawing;
+  }
+#endif
   if (!args.csv.empty()) WriteFileAtomically(args.csv, section.ToCsv());
+  if (!args.output.empty()) {
+    WriteSectionNetcdf(args.output, section, {{"source", "atlas " ATLAS_VERSION}});
+  }
+#if ATLAS_WITH_RENDER
+  if (drawing) {
+    FigureFileOptions file;
+    file.metadata = ProvenanceText(SoftwareName(), "none (atlas section)");
+    file.metadata.push_back({"Title", "Poincare section (atlas section)"});
+    WriteFigure(args.figure, *drawing, file);
+  }
+#endif
   std::cout << (args.json ? section.ToJson() + "\n" : section.FullReport());
   return 0;
 }
@@ -91,7 +178,22 @@ Runner AddSectionCommand(CLI::App& app) {
   sub->add_option("--direction", args->direction,
                   "Crossings counted: increasing (<n, x'> > 0), decreasing or both")
       ->capture_default_str();
+  args->area_option =
+      sub->add_option("--area", args->area,
+                      "Put every orbit on the leaf <I omega, gamma> = L (one 2-degree-of-freedom "
+                      "system; default: the sweep's draws, whose areas differ)");
   sub->add_option("--csv", args->csv, "Write every crossing to FILE.csv");
+  sub->add_option("--output", args->output,
+                  "Write the section to FILE.nc (netCDF-4: crossings, orbits, their MLE and FLI)");
+  sub->add_option("--figure", args->figure, "Draw the section to FILE.png, .pdf or .svg");
+  sub->add_option("--colour", args->colour,
+                  "The figure's colours: mle or fli (of each orbit, on a colour bar) or orbit "
+                  "(one colour each)")
+      ->capture_default_str();
+  sub->add_option("--projection", args->projection,
+                  "The figure's axes X,Y: phi (azimuth of gamma), m_1..m_3 (I omega), "
+                  "omega_1..omega_3, gamma_1..gamma_3")
+      ->capture_default_str();
   sub->add_flag("--json", args->json, "Print one JSON object (orbits, no crossings)");
   return [args] { return RunSection(*args); };
 }

@@ -376,6 +376,90 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
 
 namespace {
 
+std::string FormatLevel(double v, double step) {
+  if (step >= 1 - 1e-12) return FormatTick(v, 1);
+  // k/n as the shortest decimal that reads back to it, at most 3 places.
+  for (int decimals = 0; decimals <= 3; ++decimals) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*f", decimals, v);
+    if (std::abs(std::atof(text) - v) < 1e-9)
+      return text[0] == '-' ? "\u2212" + std::string(text + 1) : text;
+  }
+  return FormatTick(v, 0.001);
+}
+
+}  // namespace
+
+std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<const Font>& font,
+                                      const ColourScale& scale, const Rect& bar, double tick_pt) {
+  std::vector<PlacedText> texts;
+  const TextStyle tick{
+      .size = tick_pt, .colour = kInk, .h_align = HAlign::kCenter, .v_align = VAlign::kTop};
+  const float label_y = bar.bottom() + kTick + kGap;
+  if (scale.discrete) {
+    const int n = static_cast<int>(scale.levels.size());
+    auto image = std::make_shared<Image>(n, 1);
+    for (int k = 0; k < n; ++k) image->Set(k, 0, ToRgba8(scale.ColourOf(scale.levels[k])));
+    drawing.DrawImage(image, bar);
+    const float block = bar.width / n;
+    // Label every level, or every second, third, … where they would crowd.
+    float widest = 0;
+    std::vector<std::string> labels;
+    const double step = scale.levels.size() > 1 ? scale.levels[1] - scale.levels[0] : 1;
+    for (double v : scale.levels) {
+      labels.push_back(FormatLevel(v, step));
+      widest = std::max(widest, static_cast<float>(font->MeasureWidth(labels.back(), tick.size)));
+    }
+    const int every = std::max(1, static_cast<int>(std::ceil((widest + 3) / block)));
+    for (int k = 0; k < n; k += every) {
+      const float px = bar.x + (k + 0.5f) * block;
+      drawing.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
+      texts.push_back(
+          {labels[k], drawing.DrawText(font, labels[k], {px, label_y}, tick), tick.size});
+    }
+    for (int k = 1; k < n; ++k) {
+      drawing.StrokeLine({bar.x + k * block, bar.y}, {bar.x + k * block, bar.bottom()}, 0.3f,
+                         kWhite);
+    }
+  } else {
+    constexpr int kSteps = 256;
+    auto image = std::make_shared<Image>(kSteps, 1);
+    for (int k = 0; k < kSteps; ++k) {
+      image->Set(k, 0, ToRgba8(scale.map->Map((k + 0.5) / kSteps)));
+    }
+    drawing.DrawImage(image, bar);
+    // Pointed tips where physical cells lie beyond the limits.
+    const float tip = 3.5f;
+    if (scale.clipped_low) {
+      const Point t[] = {
+          {bar.x, bar.y}, {bar.x, bar.bottom()}, {bar.x - tip, bar.y + bar.height / 2}};
+      drawing.FillConvexPolygon(t, Colour(scale.map->Map(0)));
+    }
+    if (scale.clipped_high) {
+      const Point t[] = {{bar.right(), bar.y},
+                         {bar.right() + tip, bar.y + bar.height / 2},
+                         {bar.right(), bar.bottom()}};
+      drawing.FillConvexPolygon(t, Colour(scale.map->Map(1)));
+    }
+    std::vector<double> ticks =
+        NiceTicks(scale.lo, scale.hi, std::max(2, static_cast<int>(bar.width / 22)));
+    float last_right = -1e9f;
+    for (double t : ticks) {
+      const float px = static_cast<float>(bar.x + scale.Position(t) * bar.width);
+      const std::string text = FormatTick(t, Step(ticks));
+      const Rect box = Drawing::TextBox(*font, text, {px, label_y}, tick);
+      if (box.x < last_right + 2) continue;  // thinned where they would touch
+      drawing.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
+      texts.push_back({text, drawing.DrawText(font, text, {px, label_y}, tick), tick.size});
+      last_right = texts.back().box.right();
+    }
+  }
+  drawing.StrokeRect(bar, 0.4f, kInk);
+  return texts;
+}
+
+namespace {
+
 class PanelPainter {
  public:
   PanelPainter(const std::shared_ptr<const Font>& font, const ScalarField& field,
@@ -717,69 +801,9 @@ class PanelPainter {
   void DrawColourbar() {
     const Rect& bar = layout_.colourbar;
     const ColourScale& scale = layout_.scale;
-    const TextStyle tick{.size = options_.tick_pt,
-                         .colour = kInk,
-                         .h_align = HAlign::kCenter,
-                         .v_align = VAlign::kTop};
-    const float label_y = bar.bottom() + kTick + kGap;
-    if (scale.discrete) {
-      const int n = static_cast<int>(scale.levels.size());
-      auto image = std::make_shared<Image>(n, 1);
-      for (int k = 0; k < n; ++k) image->Set(k, 0, ToRgba8(scale.ColourOf(scale.levels[k])));
-      drawing_.DrawImage(image, bar);
-      const float block = bar.width / n;
-      // Label every level, or every second, third, … where they would crowd.
-      float widest = 0;
-      std::vector<std::string> labels;
-      const double step = scale.levels.size() > 1 ? scale.levels[1] - scale.levels[0] : 1;
-      for (double v : scale.levels) {
-        labels.push_back(FormatLevel(v, step));
-        widest =
-            std::max(widest, static_cast<float>(font_->MeasureWidth(labels.back(), tick.size)));
-      }
-      const int every = std::max(1, static_cast<int>(std::ceil((widest + 3) / block)));
-      for (int k = 0; k < n; k += every) {
-        const float px = bar.x + (k + 0.5f) * block;
-        drawing_.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
-        Text(labels[k], {px, label_y}, tick);
-      }
-      for (int k = 1; k < n; ++k) {
-        drawing_.StrokeLine({bar.x + k * block, bar.y}, {bar.x + k * block, bar.bottom()}, 0.3f,
-                            kWhite);
-      }
-    } else {
-      constexpr int kSteps = 256;
-      auto image = std::make_shared<Image>(kSteps, 1);
-      for (int k = 0; k < kSteps; ++k) {
-        image->Set(k, 0, ToRgba8(scale.map->Map((k + 0.5) / kSteps)));
-      }
-      drawing_.DrawImage(image, bar);
-      // Pointed tips where physical cells lie beyond the limits.
-      const float tip = 3.5f;
-      if (scale.clipped_low) {
-        const Point t[] = {
-            {bar.x, bar.y}, {bar.x, bar.bottom()}, {bar.x - tip, bar.y + bar.height / 2}};
-        drawing_.FillConvexPolygon(t, Colour(scale.map->Map(0)));
-      }
-      if (scale.clipped_high) {
-        const Point t[] = {{bar.right(), bar.y},
-                           {bar.right() + tip, bar.y + bar.height / 2},
-                           {bar.right(), bar.bottom()}};
-        drawing_.FillConvexPolygon(t, Colour(scale.map->Map(1)));
-      }
-      std::vector<double> ticks =
-          NiceTicks(scale.lo, scale.hi, std::max(2, static_cast<int>(bar.width / 22)));
-      float last_right = -1e9f;
-      for (double t : ticks) {
-        const float px = static_cast<float>(bar.x + scale.Position(t) * bar.width);
-        const std::string text = FormatTick(t, Step(ticks));
-        const Rect box = Drawing::TextBox(*font_, text, {px, label_y}, tick);
-        if (box.x < last_right + 2) continue;  // thinned where they would touch
-        drawing_.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
-        last_right = Text(text, {px, label_y}, tick).right();
-      }
+    for (PlacedText& t : DrawColourBar(drawing_, font_, scale, bar, options_.tick_pt)) {
+      layout_.texts.push_back(std::move(t));
     }
-    drawing_.StrokeRect(bar, 0.4f, kInk);
     const TextStyle label{.size = colourbar_label_size_,
                           .colour = kInk,
                           .h_align = HAlign::kCenter,
@@ -792,18 +816,6 @@ class PanelPainter {
     } else {
       Text(colourbar_label_, {cx, colourbar_label_y_}, label);
     }
-  }
-
-  static std::string FormatLevel(double v, double step) {
-    if (step >= 1 - 1e-12) return FormatTick(v, 1);
-    // k/n as the shortest decimal that reads back to it, at most 3 places.
-    for (int decimals = 0; decimals <= 3; ++decimals) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.*f", decimals, v);
-      if (std::abs(std::atof(text) - v) < 1e-9)
-        return text[0] == '-' ? "\u2212" + std::string(text + 1) : text;
-    }
-    return FormatTick(v, 0.001);
   }
 
   void DrawTitle() {

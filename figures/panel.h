@@ -167,6 +167,13 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
                                    const std::vector<LegendEntry>& entries, const Rect& area,
                                    double size);
 
+// A horizontal colour bar: `scale` as a ramp (continuous, with pointed tips
+// where values lie beyond its limits) or as blocks, one per level, in `bar`;
+// ticks under it with labels at `tick_pt`, thinned where they would touch.
+// Returns the labels drawn. The caller writes the bar's own label.
+std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<const Font>& font,
+                                      const ColourScale& scale, const Rect& bar, double tick_pt);
+
 // The symbol of an overlay name: spherical ○, kovalevskaya ◆, goryachev_chaplygin ■,
 // others ▲; drawn centred on `at`, `size` points across, white-rimmed.
 void DrawMarker(Drawing& drawing, const std::string& name, Point at, float size);

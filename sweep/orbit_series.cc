@@ -1,13 +1,11 @@
 #include "sweep/orbit_series.h"
 
 #include <netcdf.h>
-#include <unistd.h>
 
-#include <cstdio>
-#include <filesystem>
 #include <stdexcept>
 
 #include "sweep/netcdf_io.h"
+#include "sweep/tiles.h"
 
 #ifndef ATLAS_GIT_COMMIT
 #define ATLAS_GIT_COMMIT "unknown"
@@ -18,18 +16,8 @@ namespace {
 
 using netcdf::Check;
 using netcdf::PutText;
-
-// A variable of the file: its name (and CSV column), components (3: one
-// CSV column per component, name_1 … name_3), CF units and long name, the
-// definition, and its value at a row.
-struct SeriesColumn {
-  const char* name;
-  int components;
-  const char* units;
-  const char* long_name;
-  const char* comment;
-  double (*value)(const OrbitSeries& s, std::size_t row, int component);
-};
+// A variable of the file (and a CSV column): sweep/netcdf_io.h.
+using SeriesColumn = netcdf::Column<OrbitSeries>;
 
 const OrbitSeries::Point& P(const OrbitSeries& s, std::size_t row) { return s.points[row]; }
 
@@ -89,135 +77,32 @@ constexpr SeriesColumn kRenormalizationColumns[] = {
      [](const OrbitSeries& s, std::size_t r, int) { return R(s, r).fli; }},
 };
 
-// A temporary beside `path`, renamed onto it by Commit, removed otherwise.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path)
-      : path_(std::move(path)), temporary_(path_ + ".tmp" + std::to_string(::getpid())) {}
-  ~AtomicFile() {
-    if (!committed_) std::remove(temporary_.c_str());
-  }
-  const std::string& temporary() const { return temporary_; }
-  void Commit() {
-    std::error_code error;
-    std::filesystem::rename(temporary_, path_, error);
-    if (error) throw std::runtime_error(path_ + ": cannot write: " + error.message());
-    committed_ = true;
-  }
-
- private:
-  std::string path_, temporary_;
-  bool committed_ = false;
-};
-
-template <std::size_t N>
-void WriteCsv(const std::string& path, const OrbitSeries& s, std::size_t rows,
-              const SeriesColumn (&columns)[N]) {
-  AtomicFile file(path);
-  std::FILE* out = std::fopen(file.temporary().c_str(), "w");
-  if (out == nullptr) throw std::runtime_error(path + ": cannot create");
-  const char* separator = "";
-  for (const SeriesColumn& c : columns) {
-    for (int k = 0; k < c.components; ++k) {
-      if (c.components == 1) {
-        std::fprintf(out, "%s%s", separator, c.name);
-      } else {
-        std::fprintf(out, "%s%s_%d", separator, c.name, k + 1);
-      }
-      separator = ",";
-    }
-  }
-  std::fputc('\n', out);
-  for (std::size_t r = 0; r < rows; ++r) {
-    separator = "";
-    for (const SeriesColumn& c : columns) {
-      for (int k = 0; k < c.components; ++k) {
-        std::fprintf(out, "%s%.17g", separator, c.value(s, r, k));
-        separator = ",";
-      }
-    }
-    std::fputc('\n', out);
-  }
-  const bool ok = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !ok) throw std::runtime_error(path + ": cannot write");
-  file.Commit();
-}
-
-// The variables of one dimension `dim` (named as the first column, its
-// coordinate), then their values once the file is in data mode.
-template <std::size_t N>
-std::vector<int> DefineVariables(int ncid, int dim, int component_dim,
-                                 const SeriesColumn (&columns)[N], const std::string& path) {
-  std::vector<int> varids;
-  for (const SeriesColumn& c : columns) {
-    const int dims[2] = {dim, component_dim};
-    int varid = -1;
-    Check(nc_def_var(ncid, c.name, NC_DOUBLE, c.components > 1 ? 2 : 1, dims, &varid), path,
-          std::string("variable ") + c.name);
-    Check(nc_def_var_deflate(ncid, varid, 1, 1, 4), path, std::string("deflate of ") + c.name);
-    PutText(ncid, varid, "units", c.units, path);
-    PutText(ncid, varid, "long_name", c.long_name, path);
-    PutText(ncid, varid, "comment", c.comment, path);
-    varids.push_back(varid);
-  }
-  return varids;
-}
-
-template <std::size_t N>
-void PutVariables(int ncid, const std::vector<int>& varids, const OrbitSeries& s, std::size_t rows,
-                  const SeriesColumn (&columns)[N], const std::string& path) {
-  std::vector<double> values;
-  for (std::size_t n = 0; n < N; ++n) {
-    const SeriesColumn& c = columns[n];
-    values.clear();
-    for (std::size_t r = 0; r < rows; ++r) {
-      for (int k = 0; k < c.components; ++k) values.push_back(c.value(s, r, k));
-    }
-    if (rows > 0) Check(nc_put_var_double(ncid, varids[n], values.data()), path, c.name);
-  }
-}
-
 void WriteNetcdf(const std::string& path, const OrbitSeries& s,
                  const std::vector<std::pair<std::string, std::string>>& attributes) {
-  AtomicFile file(path);
-  int ncid = -1;
-  Check(nc_create(file.temporary().c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid), path, "cannot create");
-  struct Closer {
-    int& id;
-    ~Closer() {
-      if (id >= 0) nc_close(id);
-    }
-  } closer{ncid};
-  int time_dim = -1, renormalization_dim = -1, component_dim = -1, component_var = -1;
+  netcdf::AtomicNetcdf file(path);
+  const int ncid = file.id();
+  int time_dim = -1, renormalization_dim = -1;
   Check(nc_def_dim(ncid, "t", s.points.size(), &time_dim), path, "dimension t");
-  Check(nc_def_dim(ncid, "component", 3, &component_dim), path, "dimension component");
-  Check(nc_def_var(ncid, "component", NC_INT, 1, &component_dim, &component_var), path,
-        "variable component");
-  PutText(ncid, component_var, "long_name", "vector component in the body frame (1, 2, 3)", path);
-  PutText(ncid, component_var, "units", "1", path);
+  const netcdf::ComponentDimension components = netcdf::DefineComponents(ncid, path);
   const std::vector<int> state_vars =
-      DefineVariables(ncid, time_dim, component_dim, kStateColumns, path);
+      netcdf::DefineColumns<OrbitSeries>(ncid, time_dim, components.dim, kStateColumns, path);
   std::vector<int> renormalization_vars;
   if (!s.renormalizations.empty()) {
     Check(nc_def_dim(ncid, "t_renormalization", s.renormalizations.size(), &renormalization_dim),
           path, "dimension t_renormalization");
-    renormalization_vars =
-        DefineVariables(ncid, renormalization_dim, component_dim, kRenormalizationColumns, path);
+    renormalization_vars = netcdf::DefineColumns<OrbitSeries>(
+        ncid, renormalization_dim, components.dim, kRenormalizationColumns, path);
   }
   PutText(ncid, NC_GLOBAL, "Conventions", "CF-1.8", path);
   PutText(ncid, NC_GLOBAL, "git_commit", ATLAS_GIT_COMMIT, path);
   for (const auto& [name, text] : attributes) PutText(ncid, NC_GLOBAL, name.c_str(), text, path);
   Check(nc_enddef(ncid), path, "cannot define");
-  const int components[3] = {1, 2, 3};
-  Check(nc_put_var_int(ncid, component_var, components), path, "component");
-  PutVariables(ncid, state_vars, s, s.points.size(), kStateColumns, path);
+  netcdf::PutComponents(ncid, components, path);
+  netcdf::PutColumns<OrbitSeries>(ncid, state_vars, s, s.points.size(), kStateColumns, path);
   if (!s.renormalizations.empty()) {
-    PutVariables(ncid, renormalization_vars, s, s.renormalizations.size(), kRenormalizationColumns,
-                 path);
+    netcdf::PutColumns<OrbitSeries>(ncid, renormalization_vars, s, s.renormalizations.size(),
+                                    kRenormalizationColumns, path);
   }
-  const int id = ncid;
-  ncid = -1;
-  Check(nc_close(id), path, "cannot close");
   file.Commit();
 }
 
@@ -268,10 +153,12 @@ void WriteOrbitSeries(const std::string& path, const OrbitSeries& series,
   if (EndsWith(path, ".nc")) {
     WriteNetcdf(path, series, attributes);
   } else if (EndsWith(path, ".csv")) {
-    WriteCsv(path, series, series.points.size(), kStateColumns);
+    WriteFileAtomically(
+        path, netcdf::ColumnsCsv<OrbitSeries>(series, series.points.size(), kStateColumns));
     if (!series.renormalizations.empty()) {
-      WriteCsv(RenormalizationCsvPath(path), series, series.renormalizations.size(),
-               kRenormalizationColumns);
+      WriteFileAtomically(RenormalizationCsvPath(path),
+                          netcdf::ColumnsCsv<OrbitSeries>(series, series.renormalizations.size(),
+                                                          kRenormalizationColumns));
     }
   } else {
     throw std::runtime_error(path + ": the output must end in .nc (netCDF) or .csv");

@@ -16,11 +16,25 @@
 // SectionOptionsForCell gives the options that reproduce the orbits of one
 // atlas cell (its body, energy, seed, samples and indicator settings), so
 // that the section of a cell comes with the very MLEs the cell averaged.
+//
+// The sweep's draws differ in the area integral ℓ = ⟨IΩ, Γ⟩, a Casimir: each
+// orbit lives on its own symplectic leaf, and their sections are slices of
+// different 2-degree-of-freedom systems. With `area` set every draw is put
+// on the leaf ℓ = area (same Γ, and Ω moved within the energy surface), and
+// the section of the ensemble is the Poincaré map of one system: a regular
+// orbit traces a closed curve, a chaotic one fills an area of it. On the
+// default plane Γ₃ = 0 that map is area-preserving in the coordinates
+// (φ, M₃): φ = atan2(Γ₂, Γ₁), the azimuth of Γ in the plane, and M₃ = I₃Ω₃,
+// its conjugate momentum (the momentum of rotations about e₃, which on
+// Γ₃ = 0 carries no term in ℓ) — the projection the figure draws by default.
 #ifndef ATLAS_SWEEP_SECTION_H_
 #define ATLAS_SWEEP_SECTION_H_
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/orbit_analysis.h"
@@ -37,6 +51,8 @@ struct SectionOptions {
   int cell_i = 0, cell_j = 0;  // the sampler's stream: (seed, i, j, sample) as in cell (i, j)
   OrbitOptions orbit = DefaultOrbitOptions();  // indicators, integrator, time T
   SectionPlane plane;                          // default Γ₃ = 0, Γ̇₃ > 0
+  // ℓ = ⟨IΩ, Γ⟩ of every orbit; unset: the sweep's draws, as they come.
+  std::optional<double> area;
 
   // MLE and FLI (the colours of the figure) over T = 500 with the sweep's
   // default integrator, lie_poisson4 at dt = 0.01.
@@ -73,6 +89,36 @@ struct SectionResult {
 // Throws std::invalid_argument with IsValid's reason. Failing orbits are
 // kept, with their `failure`.
 SectionResult ComputeSection(const SectionOptions& options);
+
+// The draw of `sample` on the leaf ⟨IΩ, Γ⟩ = ℓ and the energy surface H = h:
+// the sampler's Γ and direction d of Ω (stream (seed, i, j, sample)), then,
+// in the kinetic metric ⟨a, b⟩_I = ⟨Ia, b⟩, Ω = (ℓ/|Γ|²_I) Γ + w with w
+// along d's part I-orthogonal to Γ and |w|²_I = 2(h + ⟨μ, Γ⟩) − ℓ²/|Γ|²_I;
+// a draw where that is negative (no such Ω at this Γ) is redrawn, as the
+// sweep redraws one off the energy surface. Nothing after 10⁴ attempts.
+std::optional<State> DrawSampleOnLeaf(const SectionOptions& options, int sample, double area);
+
+// Writes the section to `path` as netCDF-4, atomically: dimensions crossing
+// (every crossing, orbit by orbit), orbit (one per sample) and component;
+// per crossing its orbit (`sample`), crossing_number, t, omega and gamma; per
+// orbit its initial and final state, invariants, crossing_count (a CF
+// contiguous ragged array: crossings of orbit k follow those of orbit k − 1),
+// mle, fli and megno; the body, energy, plane, sampler and integrator as
+// global attributes. `attributes` (name, text) are added to them. Throws
+// std::runtime_error naming the file; nothing is left half-written.
+void WriteSectionNetcdf(const std::string& path, const SectionResult& section,
+                        const std::vector<std::pair<std::string, std::string>>& attributes = {});
+
+// A coordinate of a crossing, for the figure: a component of Ω, Γ or the
+// angular momentum M = IΩ, or the azimuth φ = atan2(Γ₂, Γ₁).
+struct SectionCoordinate {
+  std::string_view name;   // "phi", "m_3", "omega_1", "gamma_2", …
+  std::string_view label;  // the axis label, with units: "M₃ = I₃Ω₃"
+  double (*value)(const Body& body, const State& x);
+};
+std::span<const SectionCoordinate> SectionCoordinates();
+// Nothing for an unknown name.
+const SectionCoordinate* FindSectionCoordinate(std::string_view name);
 
 // The options that redo cell (panel, i, j) of a sweep: its body, energy,
 // seed, sample count, integrator and the sweep's indicator settings.

@@ -52,6 +52,11 @@ add_test(NAME AtlasOrbit.OutputReadByXarrayMatchesCsvAndJson
   COMMAND ${ATLAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_orbit_output.py $<TARGET_FILE:atlas>
     ${CMAKE_CURRENT_BINARY_DIR}/orbit-output-check)
 
+# atlas section --output read by xarray: against the CSV and atlas orbit.
+add_test(NAME AtlasSection.OutputReadByXarrayMatchesCsvAndAtlasOrbit
+  COMMAND ${ATLAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_section_output.py
+    $<TARGET_FILE:atlas> ${CMAKE_CURRENT_BINARY_DIR}/section-output-check)
+
 # The Python module against the commands (tests/python): the same bits as
 # atlas orbit, atlas section, atlas balance and atlas run, from the build tree.
 if(ATLAS_PYTHON_MODULE)
@@ -60,6 +65,14 @@ if(ATLAS_PYTHON_MODULE)
       ATLAS=$<TARGET_FILE:atlas> ${Python3_EXECUTABLE} -m unittest discover -v
       -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.ModuleReproducesTheCommands PROPERTIES TIMEOUT 300)
+  # Installed into a scratch prefix and imported from there; the example
+  # and the README's session run against that copy.
+  add_test(NAME Python.InstalledPackageRunsTheExampleAndTheReadmeSession
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_package.sh ${CMAKE_BINARY_DIR}
+      ${CMAKE_BINARY_DIR}/python-install-test ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+  # Both install this build: one at a time (install_manifest.txt is shared).
+  set_tests_properties(Python.InstalledPackageRunsTheExampleAndTheReadmeSession
+    Package.ConsumerBuildsAgainstInstall PROPERTIES RESOURCE_LOCK cmake_install)
 endif()
 
 # The build's own scripts and the files a user cites.

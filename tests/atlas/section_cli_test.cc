@@ -73,15 +73,25 @@ TEST(SectionCli, CsvHoldsEveryCrossing) {
 
 TEST(SectionCli, BadInputGivesOneLineErrors) {
   const std::pair<const char*, const char*> cases[] = {
-      {"section --normal 0,0,0,0,0,0", "normal"},
-      {"section --normal 0,0,1", "--normal"},
-      {"section --direction sideways", "--direction"},
-      {"section --cell -1,0", "--cell"},
-      {"section --energy -2", "energy"},  // below −|μ| = −1
-      {"section --samples 0", "samples"},
-      {"section --time 0", "time"},
-      {"section --indicators chaos", "chaos"},
-      {"section --inertia 1,0,1", "--inertia"},
+    {"section --normal 0,0,0,0,0,0", "normal"},
+    {"section --normal 0,0,1", "--normal"},
+    {"section --direction sideways", "--direction"},
+    {"section --cell -1,0", "--cell"},
+    {"section --energy -2", "energy"},  // below −|μ| = −1
+    {"section --samples 0", "samples"},
+    {"section --time 0", "time"},
+    {"section --indicators chaos", "chaos"},
+    {"section --inertia 1,0,1", "--inertia"},
+    {"section --area nan", "--area"},
+    {"section --area 50 --time 5", "--area"},  // ℓ² > 2K·|Γ|²_I ≤ 2·2.5·2 at every Γ
+    {"section --output section.csv", "--output"},
+#if ATLAS_WITH_RENDER
+    {"section --figure section.jpg", "--figure"},
+    {"section --figure section.png --colour rainbow", "--colour"},
+    {"section --figure section.png --projection phi", "--projection"},
+    {"section --figure section.png --projection phi,theta", "theta"},
+    {"section --figure section.png --time 5 --offset 2", "no orbit crossed"},
+#endif
   };
   for (const auto& [arguments, named] : cases) {
     atlas::testing::ExpectOneLineError(arguments, named);

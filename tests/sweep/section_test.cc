@@ -1,11 +1,16 @@
 #include "sweep/section.h"
 
 #include <gtest/gtest.h>
+#include <netcdf.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
+#include "core/invariants.h"
 #include "sweep/cell.h"
 
 namespace atlas {
@@ -93,6 +98,105 @@ TEST(Section, CsvHasARowPerCrossing) {
   EXPECT_GT(rows, 10);  // 3 orbits × 60 time units, Γ turning every few
 }
 
+TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheSweepsGamma) {
+  // Ω = (ℓ/|Γ|²_I) Γ + w, w ⊥_I Γ: ⟨IΩ, Γ⟩ = ℓ and ½⟨IΩ, Ω⟩ = h + ⟨μ, Γ⟩,
+  // both to a few ulp of the terms (|ℓ|, |h| ≲ 2 here: 1e-14 is ~50 ulp).
+  SectionOptions options = Small({{1, 1.6, 2.3}, {0.3, 0.2, 0.9}});
+  options.energy = 0.5;
+  SweepConfig sampler;
+  sampler.energy = options.energy;
+  sampler.seed = options.seed;
+  for (double area : {0.0, 0.3, -1.1}) {
+    for (int sample = 0; sample < 8; ++sample) {
+      const std::optional<State> x = DrawSampleOnLeaf(options, sample, area);
+      ASSERT_TRUE(x);
+      const Vec3 omega = x->head<3>(), gamma = x->tail<3>();
+      EXPECT_NEAR(options.body.inertia.cwiseProduct(omega).dot(gamma), area, 1e-14);
+      EXPECT_NEAR(Energy(options.body, x->data()), options.energy, 1e-14);
+      EXPECT_NEAR(gamma.norm(), 1.0, 1e-15);
+      // Where the sweep's first draw fits the leaf, Γ is the sweep's Γ.
+      const std::optional<State> sweep = DrawSample(sampler, options.body, 0, 0, sample);
+      const Vec3 g = sweep->tail<3>();
+      const double across2 = 2 * (options.energy + options.body.mu.dot(g)) -
+                             area * area / g.dot(options.body.inertia.cwiseProduct(g));
+      if (across2 > 0) {
+        EXPECT_EQ(gamma, g) << sample;
+      }
+    }
+  }
+  // ℓ² beyond 2K·|Γ|²_I everywhere (K ≤ h + |μ| ≈ 1.47, |Γ|²_I ≤ 2.3): no draw.
+  EXPECT_FALSE(DrawSampleOnLeaf(options, 0, 10.0));
+}
+
+TEST(Section, KovalevskayaCrossingsLieOnTheLevelCurveOfItsIntegral) {
+  // The Kovalevskaya integral k is conserved along every orbit of the top,
+  // so each orbit's crossings lie on one curve k = k(0) of the section: k at
+  // every crossing equals k at t = 0 to the integrator's error: lie_poisson4
+  // at dt = 0.01 over T = 200 keeps k to < 2e-9 of its size (measured on
+  // these orbits); 1e-7 leaves a factor 50 and is still 5 orders below the
+  // spread of k between the orbits (checked last).
+  SectionOptions options = Small({{2, 2, 1}, {1, 0, 0}});
+  options.area = 0.0;
+  options.orbit.indicators.time = 200;
+  const SectionResult section = ComputeSection(options);
+  std::vector<double> levels;
+  for (const SectionOrbit& orbit : section.orbits) {
+    ASSERT_GT(orbit.crossings.size(), 10u);
+    const double k0 =
+        EvaluateInvariant(Invariant::kKovalevskaya, options.body, orbit.orbit.initial_state);
+    for (const SectionCrossing& c : orbit.crossings) {
+      EXPECT_NEAR(EvaluateInvariant(Invariant::kKovalevskaya, options.body, c.x), k0,
+                  1e-7 * std::abs(k0));
+      // The area, a Casimir, is kept by the Lie–Poisson splitting up to the
+      // round-off of 2·10⁴ steps (~1e-12 here): 1e-9.
+      EXPECT_NEAR(options.body.inertia.cwiseProduct(c.x.head<3>()).dot(c.x.tail<3>()), 0, 1e-9);
+    }
+    levels.push_back(k0);
+  }
+  std::sort(levels.begin(), levels.end());
+  EXPECT_GT(levels.back() - levels.front(), 1e-2 * std::abs(levels.back()));
+}
+
+TEST(SectionNetcdf, IsWrittenWholeWithEveryCrossingAndNothingElse) {
+  const SectionResult section = ComputeSection(Small({{2, 2, 1}, {1, 0, 0}}));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("section_nc_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "s.nc").string();
+  WriteSectionNetcdf(path, section, {{"source", "test"}});
+  // Only the file: the temporary was renamed onto it.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  int ncid = -1, dim = -1, var = -1;
+  ASSERT_EQ(nc_open(path.c_str(), NC_NOWRITE, &ncid), NC_NOERR);
+  std::size_t crossings = 0, orbits = 0;
+  ASSERT_EQ(nc_inq_dimid(ncid, "crossing", &dim), NC_NOERR);
+  nc_inq_dimlen(ncid, dim, &crossings);
+  ASSERT_EQ(nc_inq_dimid(ncid, "orbit", &dim), NC_NOERR);
+  nc_inq_dimlen(ncid, dim, &orbits);
+  EXPECT_EQ(crossings, static_cast<std::size_t>(section.CrossingCount()));
+  EXPECT_EQ(orbits, 3u);
+  std::vector<double> t(crossings);
+  ASSERT_EQ(nc_inq_varid(ncid, "t", &var), NC_NOERR);
+  nc_get_var_double(ncid, var, t.data());
+  EXPECT_EQ(t.back(), section.orbits.back().crossings.back().t);
+  double mle[3];
+  ASSERT_EQ(nc_inq_varid(ncid, "mle", &var), NC_NOERR);
+  nc_get_var_double(ncid, var, mle);
+  EXPECT_EQ(mle[1], section.orbits[1].orbit.indicators.mle);
+  nc_close(ncid);
+  // A directory that does not exist: one error naming the file, no file.
+  const std::string bad = (dir / "missing" / "s.nc").string();
+  try {
+    WriteSectionNetcdf(bad, section);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SectionOptions, RejectsBadValues) {
   SectionOptions options;
   std::string error;
@@ -107,6 +211,10 @@ TEST(SectionOptions, RejectsBadValues) {
   options.plane.normal.setZero();
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("normal"), std::string::npos) << error;
+  options = SectionOptions();
+  options.area = NAN;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("area"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+#include "sweep/netcdf_io.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace atlas::netcdf {
+
+AtomicNetcdf::AtomicNetcdf(std::string path)
+    : path_(std::move(path)), temporary_(path_ + ".tmp." + std::to_string(::getpid())) {
+  Check(nc_create(temporary_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_), path_, "cannot create");
+}
+
+AtomicNetcdf::~AtomicNetcdf() {
+  if (ncid_ >= 0) nc_close(ncid_);
+  if (!temporary_.empty()) std::remove(temporary_.c_str());
+}
+
+void AtomicNetcdf::Commit() {
+  const int id = ncid_;
+  ncid_ = -1;
+  Check(nc_close(id), path_, "cannot close");
+  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error(path_ + ": cannot write: " + std::strerror(errno));
+  }
+  temporary_.clear();
+}
+
+ComponentDimension DefineComponents(int ncid, const std::string& path) {
+  ComponentDimension c;
+  Check(nc_def_dim(ncid, "component", 3, &c.dim), path, "dimension component");
+  Check(nc_def_var(ncid, "component", NC_INT, 1, &c.dim, &c.var), path, "variable component");
+  PutText(ncid, c.var, "long_name", "vector component in the body frame (1, 2, 3)", path);
+  PutText(ncid, c.var, "units", "1", path);
+  return c;
+}
+
+void PutComponents(int ncid, const ComponentDimension& components, const std::string& path) {
+  const int values[3] = {1, 2, 3};
+  Check(nc_put_var_int(ncid, components.var, values), path, "component");
+}
+
+}  // namespace atlas::netcdf
