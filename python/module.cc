@@ -125,10 +125,10 @@ py::dict SeriesDict(const IndicatorSeries& s) {
 }
 
 py::dict OrbitCall(const Body& body, const std::vector<double>& omega,
-               const std::vector<double>& gamma, double time, const std::string& integrator,
-               double dt, double rtol, double atol, const std::string& indicators, double tau,
-               double transient, double rqa_interval, double rqa_rate, int theiler, int gali_k,
-               double gali_threshold, long trajectory_every, bool series) {
+                   const std::vector<double>& gamma, double time, const std::string& integrator,
+                   double dt, double rtol, double atol, const std::string& indicators, double tau,
+                   double transient, double rqa_interval, double rqa_rate, int theiler, int gali_k,
+                   double gali_threshold, long trajectory_every, bool series) {
   std::string error;
   if (!body.IsValid(&error)) throw py::value_error("body: " + error);
   const Vec3 g = UnitFieldDirection(ToVec3(gamma, "gamma"));
@@ -279,12 +279,14 @@ py::dict SectionDict(const SectionResult& section) {
 }
 
 py::dict SectionCall(const Body& body, double energy, int samples, std::uint64_t seed,
-                 std::pair<int, int> cell, double time, const std::string& integrator, double dt,
-                 double rtol, double atol, const std::string& indicators, double tau,
-                 const std::vector<double>& normal, double offset, const std::string& direction) {
+                     std::pair<int, int> cell, double time, const std::string& integrator,
+                     double dt, double rtol, double atol, const std::string& indicators, double tau,
+                     const std::vector<double>& normal, double offset, const std::string& direction,
+                     std::optional<double> area) {
   SectionOptions options;
   options.body = body;
   options.energy = energy;
+  options.area = area;
   options.samples = samples;
   options.seed = seed;
   if (cell.first < 0 || cell.second < 0) throw py::value_error("cell: expected i, j >= 0");
@@ -299,8 +301,8 @@ py::dict SectionCall(const Body& body, double energy, int samples, std::uint64_t
   for (int k = 0; k < 6; ++k) options.plane.normal[k] = normal[k];
   options.plane.offset = offset;
   if (!ParseDirection(direction, &options.plane.direction)) {
-    throw py::value_error("direction: expected increasing, decreasing or both, got '" +
-                          direction + "'");
+    throw py::value_error("direction: expected increasing, decreasing or both, got '" + direction +
+                          "'");
   }
   std::string error;
   if (!options.IsValid(&error)) throw py::value_error(error);
@@ -340,7 +342,7 @@ py::object ColumnValue(const ColumnDescriptor& c, double value) {
 }
 
 py::dict CellCall(int panel, int i, int j, const std::string& config_path,
-              const std::vector<std::string>& set) {
+                  const std::vector<std::string>& set) {
   const SweepConfig config = ConfigFrom(config_path, set);
   CheckCell(config, panel, i, j);
   CellResult cell;
@@ -381,7 +383,7 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
 }
 
 py::dict CellSectionCall(int panel, int i, int j, const std::string& config_path,
-                     const std::vector<std::string>& set) {
+                         const std::vector<std::string>& set) {
   const SweepConfig config = ConfigFrom(config_path, set);
   CheckCell(config, panel, i, j);
   const SectionOptions options = SectionOptionsForCell(config, panel, i, j);
@@ -487,8 +489,9 @@ PYBIND11_MODULE(_core, m) {
         py::arg("rtol") = sind.integrator.rtol, py::arg("atol") = sind.integrator.atol,
         py::arg("indicators") = "mle,fli", py::arg("tau") = sind.renormalization_interval,
         py::arg("normal") = std::vector<double>{0, 0, 0, 0, 0, 1}, py::arg("offset") = 0.0,
-        py::arg("direction") = "increasing",
-        "The Poincare section of an ensemble on one energy surface, as `atlas section`.");
+        py::arg("direction") = "increasing", py::arg("area") = py::none(),
+        "The Poincare section of an ensemble on one energy surface, as `atlas section` "
+        "(area: every orbit on the leaf <I omega, gamma> = area, as --area).");
 
   m.def("cell", &CellCall, py::arg("panel"), py::arg("i"), py::arg("j"), py::arg("config") = "",
         py::arg("set") = std::vector<std::string>{},

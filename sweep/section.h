@@ -25,8 +25,8 @@
 // orbit traces a closed curve, a chaotic one fills an area of it. On the
 // default plane Γ₃ = 0 that map is area-preserving in the coordinates
 // (φ, M₃): φ = atan2(Γ₂, Γ₁), the azimuth of Γ in the plane, and M₃ = I₃Ω₃,
-// its conjugate momentum (the momentum of rotations about e₃, which on
-// Γ₃ = 0 carries no term in ℓ) — the projection the figure draws by default.
+// the generator of rotations about e₃, so {φ, M₃} = 1 (docs/sections.md) —
+// the projection the figure draws by default.
 #ifndef ATLAS_SWEEP_SECTION_H_
 #define ATLAS_SWEEP_SECTION_H_
 

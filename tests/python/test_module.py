@@ -132,6 +132,25 @@ class SectionTest(unittest.TestCase):
         # On the plane Gamma_3 = 0 to round-off.
         self.assertLess(np.max(np.abs(c["gamma"][:, 2])), 1e-14)
 
+    def test_on_one_leaf_reproduces_atlas_section_area(self):
+        # --area and area= draw the same orbits on the leaf <I omega, gamma> = 0.3:
+        # the same CSV text, and every orbit's area is 0.3 to round-off.
+        body = ["--inertia", "1,1.6,2.3", "--mu", "0.3,0.2,0.9", "--energy", "0.5"]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "section.csv")
+            run("section", *body, "--samples", "3", "--time", "60", "--area", "0.3",
+                "--csv", path)
+            with open(path) as f:
+                text = f.read()
+        top = ca.Body([1, 1.6, 2.3], [0.3, 0.2, 0.9])
+        s = ca.section(top, energy=0.5, samples=3, time=60, area=0.3)
+        self.assertEqual(s["csv"], text)
+        self.assertNotEqual(ca.section(top, energy=0.5, samples=3, time=60)["csv"], text)
+        inertia = np.array([1, 1.6, 2.3])
+        for orbit in s["orbits"]:
+            omega, gamma = orbit["initial_state"]["omega"], orbit["initial_state"]["gamma"]
+            self.assertLess(abs(np.dot(inertia * omega, gamma) - 0.3), 1e-14)
+
 
 class StaudeTest(unittest.TestCase):
     def test_rotations_are_those_of_atlas_balance(self):
