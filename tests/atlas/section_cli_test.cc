@@ -71,6 +71,36 @@ TEST(SectionCli, CsvHoldsEveryCrossing) {
   std::remove(csv.c_str());
 }
 
+#if ATLAS_WITH_RENDER
+// The PNG's IHDR width and height (big-endian, bytes 16..23 of the file).
+std::pair<unsigned, unsigned> PngSize(const std::string& bytes) {
+  auto word = [&](int at) {
+    unsigned v = 0;
+    for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  return {word(16), word(20)};
+}
+
+TEST(SectionCli, FigureIsOneColumnAtThreeHundredDpiAndVectorsToo) {
+  // 252 pt (3.5 in, one column) at 300 dpi: 252 · 300 / 72 = 1050 px wide.
+  const std::string png = TempPath("section.png"), pdf = TempPath("section.pdf"),
+                    svg = TempPath("section.svg");
+  const std::string run = "section --samples 2 --time 40 --area 0 --colour orbit --figure ";
+  for (const std::string& path : {png, pdf, svg}) {
+    const Result r = RunAtlas(run + path);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const std::string bytes = Slurp(png);
+  ASSERT_GT(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  EXPECT_EQ(PngSize(bytes).first, 1050u);
+  EXPECT_EQ(Slurp(pdf).substr(0, 5), "%PDF-");
+  EXPECT_NE(Slurp(svg).find("<svg"), std::string::npos);
+  for (const std::string& path : {png, pdf, svg}) std::remove(path.c_str());
+}
+#endif
+
 TEST(SectionCli, BadInputGivesOneLineErrors) {
   const std::pair<const char*, const char*> cases[] = {
     {"section --normal 0,0,0,0,0,0", "normal"},
