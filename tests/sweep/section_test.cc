@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/integrator.h"
 #include "core/invariants.h"
 #include "sweep/cell.h"
 
@@ -155,6 +156,81 @@ TEST(Section, KovalevskayaCrossingsLieOnTheLevelCurveOfItsIntegral) {
   }
   std::sort(levels.begin(), levels.end());
   EXPECT_GT(levels.back() - levels.front(), 1e-2 * std::abs(levels.back()));
+}
+
+// The state of the leaf ⟨IΩ, Γ⟩ = 0 and energy h on the section Γ₃ = 0,
+// crossing upwards, at (φ, M₃): Γ = (cos φ, sin φ, 0), and with M = IΩ,
+// (M₁, M₂) = τ(−sin φ, cos φ) (⊥ Γ: area 0) with ½(M₁²/I₁ + M₂²/I₂) the
+// kinetic energy left; of the two signs of τ the one with dΓ₃/dt > 0.
+State OnSection(const Body& body, double h, double phi, double m3) {
+  const Vec3& I = body.inertia;
+  const double c = std::cos(phi), s = std::sin(phi);
+  const Vec3 gamma(c, s, 0);
+  const double kinetic = h + body.mu.dot(gamma) - 0.5 * m3 * m3 / I[2];
+  const double tau = std::sqrt(kinetic / (0.5 * (s * s / I[0] + c * c / I[1])));
+  for (double sign : {1.0, -1.0}) {
+    const State x =
+        MakeState(Vec3(-sign * tau * s / I[0], sign * tau * c / I[1], m3 / I[2]), gamma);
+    State dx;
+    EulerPoissonRhs(body, x.data(), dx.data());
+    if (dx[5] > 0) return x;
+  }
+  ADD_FAILURE() << "no upward crossing at phi " << phi << ", M3 " << m3;
+  return State::Zero();
+}
+
+// The section map: the next upward crossing of Γ₃ = 0 (rkf78, tolerances
+// 1e-13), in the coordinates (x, y) of the figure.
+std::pair<double, double> NextCrossing(const Body& body, const State& x0, const char* x,
+                                       const char* y) {
+  IntegratorOptions options;
+  options.name = "rkf78";
+  options.rtol = 1e-13;
+  options.atol = 1e-13;
+  std::string error;
+  const auto integrator = MakeIntegrator(options, &error);
+  SectionRecorder recorder(body, SectionPlane());
+  recorder.Start(x0);
+  const StepObserver observer = recorder.Observer();
+  Orbit orbit(x0);
+  // The start is on the plane: a "crossing" at t ≈ 0 is the start itself.
+  while (recorder.crossings().empty() || recorder.crossings().back().t < 1e-6) {
+    integrator->Advance(body, orbit, 1.0, &observer);
+    if (orbit.t > 1000) break;
+  }
+  const State& c = recorder.crossings().back().x;
+  return {FindSectionCoordinate(x)->value(body, c), FindSectionCoordinate(y)->value(body, c)};
+}
+
+TEST(Section, MapPreservesAreaInPhiAndM3) {
+  // The figure's default coordinates are canonical on Γ₃ = 0: the section
+  // map of one leaf has Jacobian determinant 1 in (φ, M₃). A triangle of
+  // side ε = 1e-5 around a point keeps its area up to the map's curvature
+  // times ε (measured: 1.2e-4 at worst at these points) and the integration
+  // error over ε (1e-13/1e-5): within 1e-3. The same map in (Γ₁, M₃) scales
+  // areas by |sin φ'/sin φ| (measured: 2.6, 0.076 and 0.31 here), off 1 by
+  // far more than 5 %: the test tells canonical coordinates from others.
+  const Body body{{1, 1.6, 2.3}, {0.3, 0.2, 0.9}};  // generic: no symmetry helps
+  const double h = 0.5, eps = 1e-5;
+  const std::pair<double, double> starts[] = {{0.3, 0.2}, {-2.0, 0.0}, {2.2, -0.5}};
+  for (const auto& [phi, m3] : starts) {
+    const std::pair<double, double> corners[3] = {{phi, m3}, {phi + eps, m3}, {phi, m3 + eps}};
+    std::pair<double, double> image[3], other[3];
+    for (int k = 0; k < 3; ++k) {
+      const State x = OnSection(body, h, corners[k].first, corners[k].second);
+      image[k] = NextCrossing(body, x, "phi", "m_3");
+      other[k] = NextCrossing(body, x, "gamma_1", "m_3");
+    }
+    auto area = [](const std::pair<double, double>* p) {
+      const double ax = std::remainder(p[1].first - p[0].first, 2 * M_PI);
+      const double bx = std::remainder(p[2].first - p[0].first, 2 * M_PI);
+      return std::abs(ax * (p[2].second - p[0].second) - bx * (p[1].second - p[0].second));
+    };
+    EXPECT_NEAR(area(image) / (eps * eps), 1.0, 1e-3) << phi << ", " << m3;
+    // In (Γ₁, M₃) the start triangle has area |sin φ| ε².
+    const double ratio = area(other) / (std::abs(std::sin(phi)) * eps * eps);
+    EXPECT_GT(std::abs(ratio - 1.0), 0.05) << phi << ", " << m3;
+  }
 }
 
 TEST(SectionNetcdf, IsWrittenWholeWithEveryCrossingAndNothingElse) {
