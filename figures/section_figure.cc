@@ -55,11 +55,14 @@ Axis ValueAxis(double lo, double hi, int target) {
   return a;
 }
 
-std::string Capitalised(std::string_view text) {
-  std::string out(text);
-  if (!out.empty() && out[0] >= 'a' && out[0] <= 'z') out[0] = static_cast<char>(out[0] - 32);
-  for (char& c : out) c = c == '_' ? ' ' : c;
-  return out;
+// The integrable case in the title (core/integrable_cases.h's names).
+std::string CaseTitle(std::string_view regime) {
+  if (regime == "kovalevskaya") return "Kovalevskaya top";
+  if (regime == "lagrange") return "Lagrange top";
+  if (regime == "goryachev_chaplygin") return "Goryachev\u2013Chaplygin top";
+  if (regime == "euler") return "Euler top (\u03bc = 0)";
+  if (regime == "spherical") return "spherical top";
+  return std::string(regime);
 }
 
 bool IsDefaultPlane(const SectionPlane& plane) {
@@ -224,7 +227,7 @@ SectionFigure DrawSectionFigure(const std::shared_ptr<const Font>& font,
   // Title: the plane and the body's case; subtitle: the body, energy, leaf.
   const std::string regime(Regime(body));
   std::string title = "Poincar\u00e9 section " + PlaneTitle(section.options.plane);
-  if (regime != "generic") title += ": " + Capitalised(regime) + " top";
+  if (regime != "generic") title += ": " + CaseTitle(regime);
   double title_size = options.title_pt;
   while (title_size > 6 && font->MeasureWidth(title, title_size) > width - 6) title_size -= 0.25;
   d.DrawText(
