@@ -116,10 +116,11 @@ double RequireFinite(double value, const std::string& option) {
 namespace {
 
 void PrintIntegratorTable() {
-  std::printf("%-14s %-6s %-9s %s\n", "name", "order", "stepping", "description");
+  std::printf("%-14s %-6s %-9s %-8s %s\n", "name", "order", "stepping", "batched", "description");
   for (const IntegratorInfo& info : IntegratorTable()) {
-    std::printf("%-14.*s %-6d %-9s %.*s\n", static_cast<int>(info.name.size()), info.name.data(),
-                info.order, info.adaptive ? "adaptive" : "fixed",
+    std::printf("%-14.*s %-6d %-9s %-8s %.*s\n", static_cast<int>(info.name.size()),
+                info.name.data(), info.order, info.adaptive ? "adaptive" : "fixed",
+                info.batch_plan != nullptr ? "yes" : "no",
                 static_cast<int>(info.description.size()), info.description.data());
   }
 }

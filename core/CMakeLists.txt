@@ -13,3 +13,23 @@ set_target_properties(atlas_core PROPERTIES EXPORT_NAME core
 target_link_libraries(atlas_core
   PUBLIC Eigen3::Eigen
   PRIVATE Boost::headers Ceres::ceres nlohmann_json::nlohmann_json)
+
+# The batched kernel, one copy per instruction-set level (core/batch.h picks
+# the best the CPU runs). Each copy keeps the project's -ffp-contract=off, so
+# every level computes the same bits. Off x86-64 only the portable copy is built.
+set(atlas_batch_levels baseline)
+set(atlas_batch_flags_baseline "")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  list(APPEND atlas_batch_levels avx2 avx512)
+  set(atlas_batch_flags_avx2 -mavx2)
+  set(atlas_batch_flags_avx512 -mavx512f -mavx512dq -mavx512vl)
+endif()
+foreach(level IN LISTS atlas_batch_levels)
+  add_library(atlas_batch_${level} OBJECT isa/batch_kernels.cc)
+  target_include_directories(atlas_batch_${level} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(atlas_batch_${level} PRIVATE ATLAS_BATCH_LEVEL=batch_${level})
+  target_compile_options(atlas_batch_${level} PRIVATE ${atlas_batch_flags_${level}})
+  target_sources(atlas_core PRIVATE $<TARGET_OBJECTS:atlas_batch_${level}>)
+  string(TOUPPER ${level} level_upper)
+  target_compile_definitions(atlas_core PRIVATE ATLAS_BATCH_HAS_${level_upper}=1)
+endforeach()

@@ -38,6 +38,17 @@ std::string Trim(std::string_view text) {
 
 }  // namespace
 
+namespace internal {
+
+std::string NonFiniteMessage(double t, bool with_tangents) {
+  std::ostringstream message;
+  message << "non-finite state or tangent at t = " << t
+          << (with_tangents ? " (blown up, or τ too long for the growth)" : " (blown up)");
+  return message.str();
+}
+
+}  // namespace internal
+
 std::string_view IndicatorName(Indicator indicator) {
   switch (indicator) {
     case Indicator::kMle:
@@ -162,17 +173,39 @@ IndicatorEngine::IndicatorEngine(const IndicatorOptions& options) : options_(opt
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
   integrator_ = MakeIntegrator(options_.integrator, &error);
   if (!integrator_) throw std::invalid_argument("integrator: " + error);
-  for (const IntegratorInfo& info : IntegratorTable()) {
-    if (info.name == options_.integrator.name) fixed_step_ = !info.adaptive;
-  }
+  const IntegratorInfo* info = FindIntegrator(options_.integrator.name);
+  fixed_step_ = !info->adaptive;
+  batch_plan_ = info->batch_plan;
 }
 
 IndicatorEngine::~IndicatorEngine() = default;
 IndicatorEngine::IndicatorEngine(IndicatorEngine&&) noexcept = default;
 IndicatorEngine& IndicatorEngine::operator=(IndicatorEngine&&) noexcept = default;
 
+IndicatorEngine::Schedule IndicatorEngine::FixedScheduleOf() const {
+  // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
+  // steps and are the same whatever is selected, so is the orbit.
+  const FixedSchedule fixed = FixedSchedule::Over(options_.time, options_.integrator.dt);
+  Schedule s;
+  s.steps = fixed.steps;
+  s.h = fixed.h;
+  s.renormalize_every = internal::StepsPerEvent(options_.renormalization_interval, s.h);
+  s.transient_step = internal::TransientEndStep(options_.transient, s.h);
+  s.sample_every = internal::StepsPerEvent(options_.rqa.sample_interval, s.h);
+  if (s.steps / s.sample_every + 1 > options_.rqa.max_samples) {
+    s.sample_every = (s.steps + options_.rqa.max_samples - 2) / (options_.rqa.max_samples - 1);
+  }
+  s.sample_count = s.steps / s.sample_every + 1;
+  s.sample_interval = static_cast<double>(s.sample_every) * s.h;
+  return s;
+}
+
 IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
                                      const StepObserver* observer) {
+  // GALI's k extra columns run through the Integrator interface.
+  if (batch_plan_ != nullptr && !options_.indicators.Has(Indicator::kGali)) {
+    return RunSplitting(body, x0, observer);
+  }
   const IndicatorSet want = options_.indicators;
   const double end = options_.time;
   // The spectrum needs the whole frame; MLE, FLI and MEGNO share its column 0.
@@ -213,56 +246,52 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   };
   // FLI and MEGNO need every step; the exponents only the renormalisations.
   const bool watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
+  const bool energy = std::isfinite(options_.energy_reference);
+  IndicatorReport report;
+  double drift = 0.0;
   const StepObserver inner = [&](const Orbit& o, double h) {
     if (watch_steps) {
       lyapunov_.ObserveStep(o.t, h, lyapunov_vectors(o.tangents),
                             TangentLogRate(body, o.x.data(), o.tangents.col(0).data()));
     }
+    if (energy) {
+      const double e = Energy(body, o.x.data());
+      if (!std::isfinite(e)) report.energy_finite = false;
+      drift = std::fmax(drift, std::fabs(e - options_.energy_reference));
+    }
     if (observer != nullptr) (*observer)(o, h);
   };
-  const StepObserver* per_step = watch_steps || observer != nullptr ? &inner : nullptr;
-  IndicatorReport report;
+  const StepObserver* per_step = watch_steps || energy || observer != nullptr ? &inner : nullptr;
   auto finite = [&](double t) {
     if (orbit.x.allFinite() && orbit.tangents.allFinite()) return true;
-    std::ostringstream message;
-    message << "non-finite state or tangent at t = " << t
-            << (vectors > 0 ? " (blown up, or τ too long for the growth)" : " (blown up)");
-    report.failure = message.str();
+    report.failure = internal::NonFiniteMessage(t, vectors > 0);
     return false;
   };
 
   double t = 0.0;
   SampleGrid grid{0, 0.0};
   if (fixed_step_) {
-    // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
-    // steps and are the same whatever is selected, so is the orbit.
-    const long steps = FixedStepCount(end, options_.integrator.dt);
-    const double h = end / static_cast<double>(steps);
-    const long renormalize_every = internal::StepsPerEvent(options_.renormalization_interval, h);
-    const long transient_step = internal::TransientEndStep(options_.transient, h);
-    long sample_every = internal::StepsPerEvent(options_.rqa.sample_interval, h);
-    if (steps / sample_every + 1 > options_.rqa.max_samples) {
-      sample_every = (steps + options_.rqa.max_samples - 2) / (options_.rqa.max_samples - 1);
-    }
-    grid = {steps / sample_every + 1, static_cast<double>(sample_every) * h};
+    const Schedule schedule = FixedScheduleOf();
+    const long steps = schedule.steps, sample_every = schedule.sample_every;
+    const double h = schedule.h;
+    grid = {schedule.sample_count, schedule.sample_interval};
     if (sampling) samples_.resize(kStateDimension, grid.count);
     take_sample();
     try {
       long n = 0;
       while (n < steps) {
         // The next event: a renormalisation, the end of the transient, a sample, or N.
-        long next = std::min(steps, (n / renormalize_every + 1) * renormalize_every);
+        long next =
+            std::min(steps, (n / schedule.renormalize_every + 1) * schedule.renormalize_every);
         next = std::min(next, (n / sample_every + 1) * sample_every);
-        if (transient_step > n) next = std::min(next, transient_step);
-        // next − n whole steps: Advance divides the span into ⌈span/dt⌉ = next − n
-        // steps, since h ≤ dt and h > dt (1 − 1/N).
-        integrator_->Advance(body, orbit,
-                             static_cast<double>(next) * h - static_cast<double>(n) * h, per_step);
+        if (schedule.transient_step > n) next = std::min(next, schedule.transient_step);
+        integrator_->AdvanceSteps(body, orbit, FixedSchedule{next - n, h}, per_step);
         n = next;
         orbit.t = static_cast<double>(n) * h;
         if (!finite(orbit.t)) break;
         if (n % sample_every == 0) take_sample();
-        const bool renormalize = n % renormalize_every == 0 || n == transient_step;
+        const bool renormalize =
+            n % schedule.renormalize_every == 0 || n == schedule.transient_step;
         if (renormalize && n < steps) renormalize_all(orbit.t);
       }
     } catch (const std::runtime_error& e) {
@@ -310,6 +339,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   }
   report.time = t;
   report.final_state = orbit.x;
+  if (energy) report.energy_drift = drift;
   // Only when nothing failed before: a blown-up orbit has few samples too,
   // and its own failure is the one worth reporting.
   if (report.ok() && sampling && samples <= options_.rqa.theiler_window) {

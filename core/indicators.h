@@ -30,10 +30,12 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/batch.h"
 #include "core/gali.h"
 #include "core/integrator.h"
 #include "core/lyapunov.h"
@@ -94,6 +96,9 @@ struct IndicatorOptions {
   bool record_history = false;            // Lyapunov and GALI samples at every renormalisation
   RqaOptions rqa;                         // threshold, window, Δs, cap on samples
   GaliOptions gali;                       // k and the alignment threshold (record_history above)
+  // Finite: also track max over the steps of |H(x_n) − energy_reference|
+  // (IndicatorReport::energy_drift), in the same pass.
+  double energy_reference = std::numeric_limits<double>::quiet_NaN();
 
   bool IsValid(std::string* error) const;
 };
@@ -136,6 +141,9 @@ struct IndicatorReport {
   GaliResult gali;                   // k = 0 unless computed
   std::vector<LyapunovSample> history;
 
+  double energy_drift = kNaN;  // max |H(x_n) − energy_reference| over the steps, if asked
+  bool energy_finite = true;   // false if H(x_n) was ever non-finite
+
   double time = 0.0;  // how far the orbit was integrated
   State final_state = State::Zero();
   std::string failure;  // empty, or why the orbit stopped (blow-up, non-finite state)
@@ -158,17 +166,47 @@ class IndicatorEngine {
   // the orbit are reported in `failure`, not thrown.
   IndicatorReport Run(const Body& body, const State& x0, const StepObserver* observer = nullptr);
 
+  // Several orbits of one body: one report per x0, each bitwise the report
+  // of Run(body, x0). With a splitting integrator and no spectrum or history
+  // (Batchable), the orbits run in SIMD lockstep on the batched kernel
+  // (core/batch.h) at the options' level; otherwise, or with batching off,
+  // one by one.
+  std::vector<IndicatorReport> RunBatch(const Body& body, std::span<const State> x0s,
+                                        const BatchOptions& batch = {});
+  bool Batchable() const;
+
   const IndicatorOptions& options() const { return options_; }
 
  private:
+  // The fixed-step schedule of a run and its events, in whole steps.
+  struct Schedule {
+    long steps = 0;  // N = ⌈T/dt⌉
+    double h = 0;    // T/N
+    long renormalize_every = 1, transient_step = 0, sample_every = 1;
+    long sample_count = 0;       // RQA samples at 0, Δs, …, ≤ T
+    double sample_interval = 0;  // Δs rounded to whole steps (wider if capped)
+  };
+  Schedule FixedScheduleOf() const;
+  IndicatorReport RunSplitting(const Body& body, const State& x0, const StepObserver* observer);
+
   IndicatorOptions options_;
   std::unique_ptr<Integrator> integrator_;
   bool fixed_step_ = false;
+  // The splitting kernel's plan of a body (scalar run and batch), or null: the
+  // method runs through the Integrator interface.
+  splitting::SplitPlan (*batch_plan_)(const Body&) = nullptr;
   LyapunovAccumulator lyapunov_;
   GaliAccumulator gali_;
   RqaAnalyzer rqa_;
   Eigen::Matrix<double, kStateDimension, Eigen::Dynamic> samples_;
 };
+
+namespace internal {
+
+// "non-finite state or tangent at t = …" with the likely cause.
+std::string NonFiniteMessage(double t, bool with_tangents);
+
+}  // namespace internal
 
 }  // namespace atlas
 

@@ -10,18 +10,38 @@
 namespace atlas {
 namespace {
 
+template <RungeKuttaMethod kMethod>
+std::unique_ptr<Integrator> MakeRungeKutta(const IntegratorOptions& options) {
+  return MakeRungeKuttaIntegrator(kMethod, options);
+}
+
+template <int kOrder>
+std::unique_ptr<Integrator> MakeLiePoisson(const IntegratorOptions& options) {
+  return MakeLiePoissonIntegrator(kOrder, options.dt);
+}
+
+template <int kOrder>
+splitting::SplitPlan LiePoissonPlan(const Body& body) {
+  return SplitPlanFor(body, kOrder);
+}
+
+// The registry: name, order, stepping, description, scalar and batched entry.
 constexpr std::array<IntegratorInfo, 6> kTable = {{
-    {"dopri5", 5, true,
-     "odeint Dormand-Prince 5(4), adaptive (rtol, atol): reference accuracy at moderate cost"},
-    {"rkf78", 8, true,
-     "odeint Fehlberg 7(8), adaptive (rtol, atol): reference accuracy for tight tolerances"},
-    {"rk4", 4, false, "odeint classical Runge-Kutta 4, fixed step dt: the textbook baseline"},
+    {"dopri5", 5, true, "odeint Dormand–Prince 5(4), adaptive (rtol, atol): reference accuracy",
+     &MakeRungeKutta<RungeKuttaMethod::kDopri5>, nullptr},
+    {"rkf78", 8, true, "odeint Fehlberg 7(8), adaptive (rtol, atol): tight tolerances",
+     &MakeRungeKutta<RungeKuttaMethod::kFehlberg78>, nullptr},
+    {"rk4", 4, false, "odeint classical Runge–Kutta 4, fixed step dt: the textbook baseline",
+     &MakeRungeKutta<RungeKuttaMethod::kRk4>, nullptr},
     {"lie_poisson2", 2, false,
-     "Lie-Poisson splitting, Strang composition: keeps |Gamma| and the area to round-off"},
+     "Lie–Poisson splitting, Strang composition: keeps |Γ| and the area to round-off",
+     &MakeLiePoisson<2>, &LiePoissonPlan<2>},
     {"lie_poisson4", 4, false,
-     "Lie-Poisson splitting, Yoshida triple jump: the default for long sweeps"},
+     "Lie–Poisson splitting, Yoshida triple jump: the default for long sweeps", &MakeLiePoisson<4>,
+     &LiePoissonPlan<4>},
     {"lie_poisson6", 6, false,
-     "Lie-Poisson splitting, Yoshida 7-stage composition: high accuracy at fixed step"},
+     "Lie–Poisson splitting, Yoshida 7-stage composition: high accuracy at fixed step",
+     &MakeLiePoisson<6>, &LiePoissonPlan<6>},
 }};
 
 }  // namespace
@@ -31,9 +51,7 @@ Orbit::Orbit(const State& x0, int num_tangents, bool track_attitude_)
 
 bool IntegratorOptions::IsValid(std::string* error) const {
   std::ostringstream message;
-  bool known = false;
-  for (const IntegratorInfo& info : kTable) known |= info.name == name;
-  if (!known) {
+  if (FindIntegrator(name) == nullptr) {
     message << "unknown integrator '" << name << "' (see atlas --list-integrators)";
   } else if (!std::isfinite(dt) || !(dt > 0)) {
     message << "dt = " << dt << " must be positive and finite";
@@ -49,16 +67,16 @@ bool IntegratorOptions::IsValid(std::string* error) const {
 
 std::span<const IntegratorInfo> IntegratorTable() { return kTable; }
 
-std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options,
-                                           std::string* error) {
+const IntegratorInfo* FindIntegrator(std::string_view name) {
+  for (const IntegratorInfo& info : kTable) {
+    if (info.name == name) return &info;
+  }
+  return nullptr;
+}
+
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options, std::string* error) {
   if (!options.IsValid(error)) return nullptr;
-  const std::string_view name = options.name;
-  if (name == "dopri5") return MakeRungeKuttaIntegrator(RungeKuttaMethod::kDopri5, options);
-  if (name == "rkf78") return MakeRungeKuttaIntegrator(RungeKuttaMethod::kFehlberg78, options);
-  if (name == "rk4") return MakeRungeKuttaIntegrator(RungeKuttaMethod::kRk4, options);
-  if (name == "lie_poisson2") return MakeLiePoissonIntegrator(2, options.dt);
-  if (name == "lie_poisson4") return MakeLiePoissonIntegrator(4, options.dt);
-  return MakeLiePoissonIntegrator(6, options.dt);
+  return FindIntegrator(options.name)->make(options);
 }
 
 }  // namespace atlas

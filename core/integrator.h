@@ -16,9 +16,9 @@
 //   atlas::Orbit orbit(x0, /*num_tangents=*/1);
 //   integrator->Advance(body, orbit, 100.0);   // t = 0 → 100, tangents too
 //
-// Batches: the splitting's substeps are written on plain scalars, branch-free
-// per orbit, so that a structure-of-arrays kernel can advance many orbits in
-// lockstep with the same arithmetic (see core/lie_poisson.h).
+// Batches: the splitting's substeps are written once, templated on the lane
+// type, so that the batched kernel (core/batch.h) advances many orbits in
+// SIMD lockstep with the scalar path's arithmetic, bit for bit.
 #ifndef ATLAS_CORE_INTEGRATOR_H_
 #define ATLAS_CORE_INTEGRATOR_H_
 
@@ -63,6 +63,50 @@ struct IntegratorOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The most steps one orbit may ask for (span/dt): more is a typo in dt or
+// the time (orbit --dt 1e-18 would be 10¹⁹ steps), which the command line
+// and the sweep config refuse before integrating.
+inline constexpr double kMaxOrbitSteps = 1e9;
+
+// The fixed-step methods' schedule: n = ⌈span/dt⌉ equal steps of span/n (at
+// least one). The 1e-12 keeps span = k·dt to k steps despite rounding of the
+// quotient. Everything that must reproduce a fixed-step orbit uses this
+// (through FixedSchedule). The count saturates instead of overflowing the
+// cast (undefined behaviour beyond long's range, and in practice one step of
+// length span).
+inline long FixedStepCount(double span, double dt) {
+  const double steps = std::ceil(span / dt * (1 - 1e-12));
+  if (!(steps < 9.0e18)) return steps > 0 ? 9'000'000'000'000'000'000L : 1L;
+  return std::max(1L, static_cast<long>(steps));
+}
+
+// The one fixed-step schedule of a span: `steps` equal steps of `h`. Step n
+// ends at t0 + n·h (the product, not a running sum, so no rounding piles up).
+struct FixedSchedule {
+  long steps = 0;
+  double h = 0.0;
+
+  static FixedSchedule Over(double span, double dt) {
+    const long n = FixedStepCount(span, dt);
+    return {n, span / static_cast<double>(n)};
+  }
+  double TimeAt(double t0, long n) const { return t0 + static_cast<double>(n) * h; }
+};
+
+// The fixed-step driver, as odeint's integrate_n_steps: takes the schedule's
+// steps with `step(h)` and calls `observe(n)` after step n = 1 … steps; an
+// observer returning false stops the run (a blown-up orbit). Returns the
+// steps taken. Every fixed-step consumer (the integrators' Advance, the
+// indicator engine, the batch) runs its loop through this.
+template <typename Stepper, typename Observer>
+long IntegrateNSteps(const FixedSchedule& schedule, Stepper&& step, Observer&& observe) {
+  for (long n = 1; n <= schedule.steps; ++n) {
+    step(schedule.h);
+    if (!observe(n)) return n;
+  }
+  return schedule.steps;
+}
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -75,40 +119,44 @@ class Integrator {
   virtual void do_step(const Body& body, Orbit& orbit, double dt) = 0;
 
   // Advances the orbit by exactly `span` ≥ 0. Fixed-step methods take
-  // n = ⌈span/dt⌉ equal steps; adaptive ones control the error and land on
-  // t + span. The observer, if any, sees every accepted step.
+  // the steps of FixedSchedule::Over(span, dt); adaptive ones control the
+  // error and land on t + span. The observer, if any, sees every accepted step.
   virtual void Advance(const Body& body, Orbit& orbit, double span,
                        const StepObserver* observer = nullptr) = 0;
+
+  // Fixed-step methods: the schedule's steps, exactly (the caller owns the
+  // schedule, e.g. the indicator engine between its events). Adaptive
+  // methods throw std::logic_error.
+  virtual void AdvanceSteps(const Body& body, Orbit& orbit, const FixedSchedule& schedule,
+                            const StepObserver* observer = nullptr) = 0;
 
   // Forgets per-orbit state (the adaptive step size) before a new orbit.
   virtual void Reset() {}
 };
 
-// The most steps one orbit may ask for (span/dt): more is a typo in dt or
-// the time (orbit --dt 1e-18 would be 10¹⁹ steps), which the command line
-// and the sweep config refuse before integrating.
-inline constexpr double kMaxOrbitSteps = 1e9;
+namespace splitting {
+struct SplitPlan;  // core/splitting_kernel.h
+}  // namespace splitting
 
-// The fixed-step methods' schedule: n = ⌈span/dt⌉ equal steps of span/n (at
-// least one). The 1e-12 keeps span = k·dt to k steps despite rounding of the
-// quotient. Everything that must reproduce a fixed-step orbit uses this.
-// The count saturates instead of overflowing the cast (undefined behaviour
-// beyond long's range, and in practice one step of length span).
-inline long FixedStepCount(double span, double dt) {
-  const double steps = std::ceil(span / dt * (1 - 1e-12));
-  if (!(steps < 9.0e18)) return steps > 0 ? 9'000'000'000'000'000'000L : 1L;
-  return std::max(1L, static_cast<long>(steps));
-}
-
+// One row of the registry of integrators (as REBOUND's integrator table):
+// everything the rest of the program knows of a method comes from here.
 struct IntegratorInfo {
   std::string_view name;
   int order;
   bool adaptive;
   std::string_view description;
+  // The scalar entry: the integrator of valid options.
+  std::unique_ptr<Integrator> (*make)(const IntegratorOptions& options);
+  // The batched entry: the batched kernel's plan of a body (core/batch.h),
+  // or null for a method the kernel does not run.
+  splitting::SplitPlan (*batch_plan)(const Body& body);
 };
 
 // Every integrator, each with its one-line description.
 std::span<const IntegratorInfo> IntegratorTable();
+
+// The row of that name, or null.
+const IntegratorInfo* FindIntegrator(std::string_view name);
 
 // Null, with a one-line reason in `error`, if the options are not valid.
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options,

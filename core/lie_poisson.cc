@@ -4,10 +4,12 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace atlas {
 namespace {
 
+namespace sp = splitting;
 using Quat = Eigen::Quaterniond;
 
 // Yoshida's triple jump: w1 = 1/(2 − 2^{1/3}), w0 = 1 − 2w1.
@@ -20,271 +22,176 @@ constexpr double kW1 = -1.17767998417887, kW2 = 0.235573213359357, kW3 = 0.78451
 constexpr double kW0 = 1.0 - 2.0 * (kW1 + kW2 + kW3);
 constexpr std::array<double, 7> kOrder6 = {kW3, kW2, kW1, kW0, kW1, kW2, kW3};
 
-// sin θ and cos θ: for the small angles of a step (|θ| < 1/4) by their Taylor
-// polynomials, whose first omitted terms are below 1e-19, several times
-// cheaper than a library call; otherwise by the library.
-struct SinCos {
-  double sin, cos;
-};
+// The attitude q ← q ⊗ turn of every rotation substep (the scalar path only).
+struct QuaternionAttitude {
+  static constexpr bool kTracked = true;
+  bool enabled = false;
+  Quat q = Quat::Identity();
 
-// Taylor coefficients (−1)ⁿ/(2n+1)! of sin θ/θ and (−1)ⁿ/(2n)! of cos θ in θ²,
-// evaluated by Horner's rule with multiplications only.
-constexpr double kSinSeries[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880,
-                                 -1.0 / 39916800, 1.0 / 6227020800.0};
-constexpr double kCosSeries[] = {1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320,
-                                 -1.0 / 3628800, 1.0 / 479001600.0};
-
-template <std::size_t N>
-double Horner(const double (&coefficients)[N], double x) {
-  double sum = coefficients[N - 1];
-  for (std::size_t k = N - 1; k-- > 0;) sum = sum * x + coefficients[k];
-  return sum;
-}
-
-SinCos SinCosOf(double theta) {
-  if (std::abs(theta) >= 0.25) return {std::sin(theta), std::cos(theta)};
-  const double t2 = theta * theta;
-  return {theta * Horner(kSinSeries, t2), Horner(kCosSeries, t2)};
-}
-
-// The splitting works on M = IΩ; tangents are (δM, δΓ).
-struct SplitState {
-  Vec3 m, gamma;
-  Quat q;
-  bool attitude;
-  Tangents tangents;
-};
-
-// Coefficients of the rotation v ↦ v + s (v × a) + c (a(a·v) − φ²v), φ = |a|,
-// the flow of v' = v × w for time 1 with a = w, and of its derivative in a:
-// s = sin φ/φ, c = (1 − cos φ)/φ², s'(φ)/φ and c'(φ)/φ.
-struct RotationCoefficients {
-  double s, c, ds, dc;
-};
-
-RotationCoefficients CoefficientsOf(double phi) {
-  const double p2 = phi * phi;
-  RotationCoefficients k;
-  if (phi < 0.25) {
-    // Taylor series in φ²; the first omitted term is below 1e-16 relative at 0.25.
-    // s'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+1)!,  c'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+2)!.
-    constexpr double kS[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880,
-                             -1.0 / 39916800};
-    constexpr double kC[] = {0.5, -1.0 / 24, 1.0 / 720, -1.0 / 40320, 1.0 / 3628800,
-                             -1.0 / 479001600.0};
-    constexpr double kDs[] = {-1.0 / 3, 1.0 / 30, -1.0 / 840, 1.0 / 45360, -1.0 / 3991680};
-    constexpr double kDc[] = {-1.0 / 12, 1.0 / 180, -1.0 / 6720, 1.0 / 453600,
-                              -1.0 / 47900160};
-    k.s = Horner(kS, p2);
-    k.c = Horner(kC, p2);
-    k.ds = Horner(kDs, p2);
-    k.dc = Horner(kDc, p2);
-  } else {
-    const double sin_phi = std::sin(phi), cos_phi = std::cos(phi);
-    const double half = std::sin(0.5 * phi) / (0.5 * phi);
-    k.s = sin_phi / phi;
-    k.c = 0.5 * half * half;  // (1 − cos φ)/φ² = 2 sin²(φ/2)/φ², without cancellation
-    k.ds = (phi * cos_phi - sin_phi) / (p2 * phi);
-    k.dc = (phi * sin_phi - 2 * (1 - cos_phi)) / (p2 * p2);
+  // A rotation by θ about body axis i: q ⊗ (cos θ/2, sin θ/2 e_i).
+  void TurnAboutAxis(int i, double theta) {
+    if (!enabled) return;
+    double s, c;
+    sp::AngleSinCos(0.5 * theta, &s, &c);
+    Quat turn(c, 0, 0, 0);
+    turn.vec()[i] = s;
+    q = q * turn;
   }
-  return k;
-}
-
-Vec3 Rotate(const RotationCoefficients& k, const Vec3& a, double phi2, const Vec3& v) {
-  return v + k.s * v.cross(a) + k.c * (a * a.dot(v) - phi2 * v);
-}
-
-// Γ' = Γ × Ω with Ω = h c_i M_i e_i constant; also M' = M × Ω.
-class AxisRotation {
- public:
-  AxisRotation(int axis, double coefficient) : i_(axis), j_((axis + 1) % 3), k_((axis + 2) % 3),
-                                               coefficient_(coefficient) {}
-
-  void Apply(SplitState& s, double h) const {
-    if (coefficient_ == 0) return;
-    const double rate = h * coefficient_;
-    const double theta = rate * s.m[i_];
-    const SinCos trig = SinCosOf(theta);
-    const double c = trig.cos, sn = trig.sin;
-    // (v × e_i)_j = v_k and (v × e_i)_k = −v_j: v_j ← c v_j + s v_k, v_k ← c v_k − s v_j.
-    auto rotate = [&](Vec3& v) {
-      const double vj = v[j_], vk = v[k_];
-      v[j_] = c * vj + sn * vk;
-      v[k_] = c * vk - sn * vj;
-    };
-    rotate(s.m);
-    rotate(s.gamma);
-    for (int t = 0; t < s.tangents.cols(); ++t) {
-      auto column = s.tangents.col(t);
-      Vec3 dm = column.head<3>(), dg = column.tail<3>();
-      const double dtheta = rate * dm[i_];
-      rotate(dm);
-      rotate(dg);
-      // ∂v'/∂θ = (v'_k, −v'_j) in the (j, k) plane.
-      dm[j_] += dtheta * s.m[k_];
-      dm[k_] -= dtheta * s.m[j_];
-      dg[j_] += dtheta * s.gamma[k_];
-      dg[k_] -= dtheta * s.gamma[j_];
-      column << dm, dg;
-    }
-    if (s.attitude) {
-      const SinCos half = SinCosOf(0.5 * theta);
-      Quat turn(half.cos, 0, 0, 0);
-      turn.vec()[i_] = half.sin;
-      s.q = s.q * turn;
-    }
+  // q ⊗ exp(a/2) = q ⊗ (cos(φ/2), sin(φ/2)/φ · a), φ = |a|.
+  void TurnAbout(const double* a, double phi, double phi2) {
+    if (!enabled) return;
+    double s, c;
+    sp::AngleSinCos(0.5 * phi, &s, &c);
+    const double half_sinc = phi < 1e-8 ? 0.5 * (1 - phi2 / 24) : s / phi;
+    Quat turn;
+    turn.w() = c;
+    turn.vec() = half_sinc * Vec3(a[0], a[1], a[2]);
+    q = q * turn;
   }
-
- private:
-  int i_, j_, k_;
-  double coefficient_;
 };
 
-// Γ' = Γ × M/I_a with M fixed: a rotation of Γ about M by the angle h|M|/I_a.
-class FreeRotation {
- public:
-  explicit FreeRotation(double inertia) : inverse_inertia_(1.0 / inertia) {}
-
-  void Apply(SplitState& s, double h) const {
-    const double rate = h * inverse_inertia_;
-    const Vec3 a = rate * s.m;
-    const double phi2 = a.squaredNorm(), phi = std::sqrt(phi2);
-    const RotationCoefficients k = CoefficientsOf(phi);
-    const Vec3 gamma = s.gamma;
-    s.gamma = Rotate(k, a, phi2, gamma);
-    for (int t = 0; t < s.tangents.cols(); ++t) {
-      auto column = s.tangents.col(t);
-      const Vec3 da = rate * column.head<3>();
-      const Vec3 dg = column.tail<3>();
-      const double a_da = a.dot(da);
-      // d/da of the rotation formula, applied to δa.
-      const Vec3 from_axis = k.s * gamma.cross(da) + k.ds * a_da * gamma.cross(a) +
-                             k.c * (da * a.dot(gamma) + a * gamma.dot(da) - 2 * a_da * gamma) +
-                             k.dc * a_da * (a * a.dot(gamma) - phi2 * gamma);
-      column.tail<3>() = Rotate(k, a, phi2, dg) + from_axis;
-    }
-    if (s.attitude) {
-      // q ← q ⊗ exp(a/2) = q ⊗ (cos(φ/2), sin(φ/2)/φ · a).
-      const double half_sinc = phi < 1e-8 ? 0.5 * (1 - phi2 / 24) : std::sin(0.5 * phi) / phi;
-      Quat turn;
-      turn.w() = std::cos(0.5 * phi);
-      turn.vec() = half_sinc * a;
-      s.q = s.q * turn;
-    }
-  }
-
- private:
-  double inverse_inertia_;
+// The orbit on M = IΩ while it is integrated; tangents are (δM, δΓ).
+struct ScalarState {
+  double m[3], g[3];
+  std::vector<sp::Tangent<double>> tangents;
+  QuaternionAttitude attitude;
 };
 
 class LiePoissonIntegrator final : public Integrator {
  public:
   LiePoissonIntegrator(int order, double dt)
-      : order_(order), dt_(dt), weights_(LiePoissonWeights(order)),
-        name_("lie_poisson" + std::to_string(order)) {}
+      : order_(order), dt_(dt), name_("lie_poisson" + std::to_string(order)) {}
 
   std::string_view name() const override { return name_; }
   int order() const override { return order_; }
 
   void do_step(const Body& body, Orbit& orbit, double dt) override {
     Prepare(body);
-    SplitState s = Load(body, orbit);
-    Step(body, s, dt);
-    Store(body, s, orbit);
+    Load(orbit);
+    sp::WithAxes(plan_, [&](auto axes) {
+      sp::Step<decltype(axes)>(plan_, dt, s_.m, s_.g, s_.tangents, s_.attitude);
+    });
+    Store(orbit);
     orbit.t += dt;
   }
 
-  void Advance(const Body& body, Orbit& orbit, double span,
-               const StepObserver* observer) override {
+  void Advance(const Body& body, Orbit& orbit, double span, const StepObserver* observer) override {
     if (span <= 0) return;
-    const long steps = FixedStepCount(span, dt_);
-    const double h = span / steps;
     const double t0 = orbit.t;
-    Prepare(body);
-    SplitState s = Load(body, orbit);
-    for (long n = 1; n <= steps; ++n) {
-      Step(body, s, h);
-      if (observer != nullptr) {
-        Store(body, s, orbit);
-        orbit.t = t0 + n * h;
-        (*observer)(orbit, h);
-      }
-    }
-    Store(body, s, orbit);
+    AdvanceSteps(body, orbit, FixedSchedule::Over(span, dt_), observer);
     orbit.t = t0 + span;
   }
 
+  void AdvanceSteps(const Body& body, Orbit& orbit, const FixedSchedule& schedule,
+                    const StepObserver* observer) override {
+    const double t0 = orbit.t;
+    Prepare(body);
+    Load(orbit);
+    sp::WithAxes(plan_, [&](auto axes) {
+      IntegrateNSteps(
+          schedule,
+          [&](double h) {
+            sp::Step<decltype(axes)>(plan_, h, s_.m, s_.g, s_.tangents, s_.attitude);
+          },
+          [&](long n) {
+            if (observer != nullptr) {
+              Store(orbit);
+              orbit.t = schedule.TimeAt(t0, n);
+              (*observer)(orbit, schedule.h);
+            }
+            return true;
+          });
+    });
+    Store(orbit);
+    orbit.t = schedule.TimeAt(t0, schedule.steps);
+  }
+
  private:
-  SplitState Load(const Body& body, const Orbit& orbit) const {
-    SplitState s{body.inertia.cwiseProduct(orbit.x.head<3>()), orbit.x.tail<3>(), orbit.q,
-                 orbit.track_attitude, orbit.tangents};
-    s.tangents.topRows<3>() = body.inertia.asDiagonal() * s.tangents.topRows<3>();
-    return s;
-  }
-
-  void Store(const Body& body, const SplitState& s, Orbit& orbit) const {
-    orbit.x << s.m.cwiseQuotient(body.inertia), s.gamma;
-    orbit.q = s.q;
-    orbit.tangents.topRows<3>() = body.inertia.cwiseInverse().asDiagonal() * s.tangents.topRows<3>();
-    orbit.tangents.bottomRows<3>() = s.tangents.bottomRows<3>();
-  }
-
-  // The composition Π S2(w_s h) with adjacent half kicks merged.
-  // Needs Prepare(body) first.
-  void Step(const Body& body, SplitState& s, double h) {
-    double pending_kick = 0.5 * weights_[0] * h;
-    for (std::size_t stage = 0; stage < weights_.size(); ++stage) {
-      const double w = weights_[stage] * h;
-      Kick(body, s, pending_kick);
-      axis_j_->Apply(s, 0.5 * w);
-      axis_k_->Apply(s, w);
-      axis_j_->Apply(s, 0.5 * w);
-      free_->Apply(s, w);
-      const double next = stage + 1 < weights_.size() ? weights_[stage + 1] * h : 0.0;
-      pending_kick = 0.5 * (w + next);
+  // M = IΩ and δM = I δΩ, component by component.
+  void Load(const Orbit& orbit) {
+    for (int i = 0; i < 3; ++i) {
+      s_.m[i] = body_inertia_[i] * orbit.x[i];
+      s_.g[i] = orbit.x[3 + i];
     }
-    Kick(body, s, pending_kick);
+    s_.tangents.resize(orbit.tangents.cols());
+    for (int t = 0; t < orbit.tangents.cols(); ++t) {
+      for (int i = 0; i < 3; ++i) {
+        s_.tangents[t].dm[i] = body_inertia_[i] * orbit.tangents(i, t);
+        s_.tangents[t].dg[i] = orbit.tangents(3 + i, t);
+      }
+    }
+    s_.attitude.enabled = orbit.track_attitude;
+    s_.attitude.q = orbit.q;
   }
 
-  static void Kick(const Body& body, SplitState& s, double h) {
-    s.m += h * body.mu.cross(s.gamma);
-    for (int t = 0; t < s.tangents.cols(); ++t) {
-      s.tangents.col(t).head<3>() += h * body.mu.cross(Vec3(s.tangents.col(t).tail<3>()));
+  // Ω = M/I and δΩ = I⁻¹ δM (the latter with the reciprocal, as the batch).
+  void Store(Orbit& orbit) const {
+    for (int i = 0; i < 3; ++i) {
+      orbit.x[i] = s_.m[i] / body_inertia_[i];
+      orbit.x[3 + i] = s_.g[i];
     }
+    for (int t = 0; t < orbit.tangents.cols(); ++t) {
+      for (int i = 0; i < 3; ++i) {
+        orbit.tangents(i, t) = plan_.inverse_inertia[i] * s_.tangents[t].dm[i];
+        orbit.tangents(3 + i, t) = s_.tangents[t].dg[i];
+      }
+    }
+    if (orbit.track_attitude) orbit.q = s_.attitude.q;
   }
 
   // The split of T depends on the body only; rebuilt when the body changes.
   void Prepare(const Body& body) {
-    if (free_ && body.inertia == prepared_for_) return;
-    prepared_for_ = body.inertia;
-    std::array<int, 3> axes = {0, 1, 2};
-    std::sort(axes.begin(), axes.end(),
-              [&](int p, int q) { return body.inertia[p] < body.inertia[q]; });
-    const int a = axes[1], j = axes[0], k = axes[2];
-    auto coefficient = [&](int i) { return 1.0 / body.inertia[i] - 1.0 / body.inertia[a]; };
-    free_ = std::make_unique<FreeRotation>(body.inertia[a]);
-    axis_j_ = std::make_unique<AxisRotation>(j, coefficient(j));
-    axis_k_ = std::make_unique<AxisRotation>(k, coefficient(k));
+    if (prepared_ && body.inertia == body_inertia_ && body.mu == body_mu_) return;
+    prepared_ = true;
+    body_inertia_ = body.inertia;
+    body_mu_ = body.mu;
+    plan_ = SplitPlanFor(body, order_);
   }
 
   int order_;
   double dt_;
-  std::span<const double> weights_;
   std::string name_;
-  Vec3 prepared_for_ = Vec3::Zero();
-  std::unique_ptr<FreeRotation> free_;
-  std::unique_ptr<AxisRotation> axis_j_, axis_k_;
+  bool prepared_ = false;
+  Vec3 body_inertia_ = Vec3::Ones(), body_mu_ = Vec3::Zero();
+  sp::SplitPlan plan_;
+  ScalarState s_;
 };
 
 }  // namespace
 
 std::span<const double> LiePoissonWeights(int order) {
   switch (order) {
-    case 2: return kOrder2;
-    case 4: return kOrder4;
-    case 6: return kOrder6;
+    case 2:
+      return kOrder2;
+    case 4:
+      return kOrder4;
+    case 6:
+      return kOrder6;
   }
   return {};
+}
+
+splitting::SplitPlan SplitPlanFor(const Body& body, int order) {
+  sp::SplitPlan plan;
+  std::array<int, 3> axes = {0, 1, 2};
+  std::sort(axes.begin(), axes.end(),
+            [&](int p, int q) { return body.inertia[p] < body.inertia[q]; });
+  plan.free_axis = axes[1];
+  plan.axis_j = axes[0];
+  plan.axis_k = axes[2];
+  const double inverse_a = 1.0 / body.inertia[plan.free_axis];
+  plan.inverse_inertia_a = inverse_a;
+  plan.coefficient_j = 1.0 / body.inertia[plan.axis_j] - inverse_a;
+  plan.coefficient_k = 1.0 / body.inertia[plan.axis_k] - inverse_a;
+  for (int i = 0; i < 3; ++i) {
+    plan.mu[i] = body.mu[i];
+    plan.inertia[i] = body.inertia[i];
+    plan.inverse_inertia[i] = 1.0 / body.inertia[i];
+  }
+  const std::span<const double> weights = LiePoissonWeights(order);
+  plan.num_weights = static_cast<int>(weights.size());
+  std::copy(weights.begin(), weights.end(), plan.weights);
+  return plan;
 }
 
 std::unique_ptr<Integrator> MakeLiePoissonIntegrator(int order, double dt) {

@@ -22,6 +22,11 @@
 //
 // Tangent vectors are propagated by the exact derivative of each substep, so
 // the tangent map is the derivative of the discrete map itself.
+//
+// The substeps are written once, templated on the lane type, in
+// core/splitting_kernel.h: this scalar integrator and the batched kernel
+// (core/batch.h) run the same operations, so an orbit is bitwise the same
+// integrated alone or in a batch.
 #ifndef ATLAS_CORE_LIE_POISSON_H_
 #define ATLAS_CORE_LIE_POISSON_H_
 
@@ -30,11 +35,15 @@
 #include <vector>
 
 #include "core/integrator.h"
+#include "core/splitting_kernel.h"
 
 namespace atlas {
 
 // Weights of S2 in the symmetric composition of the given order (2, 4 or 6).
 std::span<const double> LiePoissonWeights(int order);
+
+// The kernel's view of a body and a composition of the given order.
+splitting::SplitPlan SplitPlanFor(const Body& body, int order);
 
 std::unique_ptr<Integrator> MakeLiePoissonIntegrator(int order, double dt);
 

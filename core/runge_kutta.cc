@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <boost/numeric/odeint.hpp>
@@ -94,21 +96,30 @@ class FixedRungeKutta final : public Integrator {
   void Advance(const Body& body, Orbit& orbit, double span,
                const StepObserver* observer) override {
     if (span <= 0) return;
-    const long steps = FixedStepCount(span, dt_);
-    const double h = span / steps, t0 = orbit.t;
+    const double t0 = orbit.t;
+    AdvanceSteps(body, orbit, FixedSchedule::Over(span, dt_), observer);
+    orbit.t = t0 + span;
+  }
+
+  void AdvanceSteps(const Body& body, Orbit& orbit, const FixedSchedule& schedule,
+                    const StepObserver* observer) override {
+    const double t0 = orbit.t;
     const AugmentedSystem system{&body, LayoutOf(orbit)};
     Pack(orbit, buffer_);
-    for (long n = 1; n <= steps; ++n) {
-      stepper_.do_step(system, buffer_, t0 + (n - 1) * h, h);
-      if (orbit.track_attitude || observer != nullptr) {
-        Unpack(buffer_, orbit);  // projects q to unit length
-        if (orbit.track_attitude) Pack(orbit, buffer_);
-        orbit.t = t0 + n * h;
-        if (observer != nullptr) (*observer)(orbit, h);
-      }
-    }
+    IntegrateNSteps(
+        schedule,
+        [&](double h) { stepper_.do_step(system, buffer_, orbit.t, h); },
+        [&](long n) {
+          orbit.t = schedule.TimeAt(t0, n);
+          if (orbit.track_attitude || observer != nullptr) {
+            Unpack(buffer_, orbit);  // projects q to unit length
+            if (orbit.track_attitude) Pack(orbit, buffer_);
+            if (observer != nullptr) (*observer)(orbit, schedule.h);
+          }
+          return true;
+        });
     Unpack(buffer_, orbit);
-    orbit.t = t0 + span;
+    orbit.t = schedule.TimeAt(t0, schedule.steps);
   }
 
  private:
@@ -127,6 +138,10 @@ class AdaptiveRungeKutta final : public Integrator {
   std::string_view name() const override { return name_; }
   int order() const override { return order_; }
   void Reset() override { dt_ = 0; }
+
+  void AdvanceSteps(const Body&, Orbit&, const FixedSchedule&, const StepObserver*) override {
+    throw std::logic_error(std::string(name_) + " is adaptive: it has no fixed schedule");
+  }
 
   void do_step(const Body& body, Orbit& orbit, double dt) override {
     Pack(orbit, buffer_);

@@ -1,7 +1,9 @@
 #include "core/integrator.h"
 
 #include <cmath>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,6 +41,32 @@ TEST(IntegratorTable, ListsEveryMethodWithItsDescription) {
     EXPECT_EQ(Make(std::string(info.name))->order(), info.order);
   }
   EXPECT_EQ(names, expected);
+}
+
+TEST(IntegratorTable, ReadmeTableIsTheRegistry) {
+  // README.md's "## Integrators" table repeats the registry row by row
+  // (name, order, stepping, batched, description); it must not drift.
+  std::ifstream readme(std::string(ATLAS_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(readme) << "README.md not found";
+  std::vector<std::string> rows;
+  std::string line;
+  bool in_section = false;
+  while (std::getline(readme, line)) {
+    if (line.rfind("## ", 0) == 0) in_section = line == "## Integrators";
+    if (in_section && line.rfind("| `", 0) == 0) rows.push_back(line);
+  }
+  std::vector<std::string> expected;
+  for (const IntegratorInfo& info : IntegratorTable()) {
+    std::string description;
+    for (char c : info.description) {
+      if (c == '|') description += '\\';  // a literal | in a Markdown cell
+      description += c;
+    }
+    expected.push_back("| `" + std::string(info.name) + "` | " + std::to_string(info.order) +
+                       " | " + (info.adaptive ? "adaptive" : "fixed") + " | " +
+                       (info.batch_plan != nullptr ? "yes" : "no") + " | " + description + " |");
+  }
+  EXPECT_EQ(rows, expected);
 }
 
 TEST(IntegratorOptions, RejectsBadValues) {

@@ -1,0 +1,151 @@
+#include "core/batch.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "core/batch_internal.h"
+#include "core/lane_buffers.h"
+#include "core/lie_poisson.h"
+
+namespace atlas {
+namespace {
+
+constexpr IsaLevel kLevels[] = {IsaLevel::kBaseline, IsaLevel::kAvx2, IsaLevel::kAvx512};
+
+}  // namespace
+
+namespace internal {
+
+const BatchKernel* KernelOf(IsaLevel level) {
+  switch (level) {
+    case IsaLevel::kBaseline:
+      return &batch_baseline::kKernel;
+    case IsaLevel::kAvx2:
+#if defined(ATLAS_BATCH_HAS_AVX2)
+      if (__builtin_cpu_supports("avx2")) return &batch_avx2::kKernel;
+#endif
+      return nullptr;
+    case IsaLevel::kAvx512:
+#if defined(ATLAS_BATCH_HAS_AVX512)
+      if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+          __builtin_cpu_supports("avx512vl")) {
+        return &batch_avx512::kKernel;
+      }
+#endif
+      return nullptr;
+  }
+  return nullptr;
+}
+
+}  // namespace internal
+
+std::string_view IsaLevelName(IsaLevel level) {
+  switch (level) {
+    case IsaLevel::kBaseline:
+      return "baseline";
+    case IsaLevel::kAvx2:
+      return "avx2";
+    case IsaLevel::kAvx512:
+      return "avx512";
+  }
+  return "";
+}
+
+bool IsaLevelAvailable(IsaLevel level) { return internal::KernelOf(level) != nullptr; }
+
+std::vector<IsaLevel> AvailableIsaLevels() {
+  std::vector<IsaLevel> levels;
+  for (IsaLevel level : kLevels) {
+    if (IsaLevelAvailable(level)) levels.push_back(level);
+  }
+  return levels;
+}
+
+IsaLevel BestIsaLevel() {
+  static const IsaLevel best = AvailableIsaLevels().back();
+  return best;
+}
+
+int BatchLanes(IsaLevel level) {
+  const internal::BatchKernel* kernel = internal::KernelOf(level);
+  return kernel != nullptr ? kernel->lanes : 0;
+}
+
+bool BatchOptions::FromEnvironment(BatchOptions* options, std::string* error) {
+  const char* value = std::getenv("ATLAS_BATCH");
+  BatchOptions parsed;
+  const std::string text = value != nullptr ? value : "";
+  if (text.empty() || text == "auto") {
+    *options = parsed;
+    return true;
+  }
+  if (text == "off") {
+    parsed.enabled = false;
+    *options = parsed;
+    return true;
+  }
+  for (IsaLevel level : kLevels) {
+    if (text != IsaLevelName(level)) continue;
+    if (!IsaLevelAvailable(level)) {
+      if (error != nullptr) {
+        *error = "ATLAS_BATCH=" + text + ": this binary or this CPU has no " + text + " kernel";
+      }
+      return false;
+    }
+    parsed.level = level;
+    *options = parsed;
+    return true;
+  }
+  if (error != nullptr) {
+    *error = "ATLAS_BATCH=" + text + ": expected auto, off, baseline, avx2 or avx512";
+  }
+  return false;
+}
+
+void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbits, double span,
+                  IsaLevel level) {
+  const internal::BatchKernel* kernel = internal::KernelOf(level);
+  if (kernel == nullptr) {
+    throw std::invalid_argument("AdvanceBatch: level " + std::string(IsaLevelName(level)) +
+                                " is not available");
+  }
+  if (span <= 0 || orbits.empty()) return;
+  // The indicator run with nothing to watch and no events but the last step.
+  const FixedSchedule schedule = FixedSchedule::Over(span, dt);
+  splitting::LaneJob job;
+  job.plan = SplitPlanFor(body, order);
+  job.steps = schedule.steps;
+  job.h = schedule.h;
+  job.renormalize_every = job.sample_every = schedule.steps + 1;
+  const int w = kernel->lanes;
+  internal::LaneBuffers buffers(w, 0, false);
+  std::vector<double> tangent0(6 * w), final_tangent(6 * w);
+  buffers.group.tangent0 = tangent0.data();
+  buffers.group.final_tangent = final_tangent.data();
+  for (std::size_t first = 0; first < orbits.size(); first += w) {
+    const int count = static_cast<int>(std::min<std::size_t>(w, orbits.size() - first));
+    std::fill(buffers.x0.begin(), buffers.x0.end(), 0.0);
+    std::fill(tangent0.begin(), tangent0.end(), 0.0);
+    for (int l = 0; l < w; ++l) {
+      buffers.live[l] = l < count;
+      if (l >= count) continue;
+      const Orbit& o = orbits[first + l];
+      for (int c = 0; c < 6; ++c) {
+        buffers.x0[c * w + l] = o.x[c];
+        if (o.tangents.cols() > 0) tangent0[c * w + l] = o.tangents(c, 0);
+      }
+    }
+    kernel->run(job, buffers.group);
+    for (int l = 0; l < count; ++l) {
+      Orbit& o = orbits[first + l];
+      for (int c = 0; c < 6; ++c) {
+        o.x[c] = buffers.final_x[c * w + l];
+        if (o.tangents.cols() > 0) o.tangents(c, 0) = final_tangent[c * w + l];
+      }
+      o.t += span;
+    }
+  }
+}
+
+}  // namespace atlas

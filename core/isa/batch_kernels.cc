@@ -1,0 +1,57 @@
+// The batched kernel of one instruction-set level: compiled once per level
+// (core/CMakeLists.txt sets ATLAS_BATCH_LEVEL and the -m flags; every level
+// keeps -ffp-contract=off), each copy's templates in its own namespace (see
+// core/lanes.h). The lane type: P native vectors per value, enough
+// independent chains to hide the latency of a step (P measured on the
+// development machine: 2 × 8 lanes for AVX-512, 4 × 4 for AVX2, 4 × 2 for
+// the SSE2 baseline).
+#include <array>
+
+#include "core/batch_internal.h"
+#include "core/lane_math.h"
+#include "core/lanes.h"
+#include "core/orbit_lanes.h"
+#include "core/splitting_kernel.h"
+
+#ifndef ATLAS_BATCH_LEVEL
+#error "ATLAS_BATCH_LEVEL names the level (batch_baseline, batch_avx2, batch_avx512)"
+#endif
+
+namespace atlas::internal::ATLAS_BATCH_LEVEL {
+namespace {
+
+namespace sp = splitting;
+#if defined(__AVX512F__)
+using Lane = lanes::Lanes<lanes::Vector8, 2>;
+#elif defined(__AVX2__)
+using Lane = lanes::Lanes<lanes::Vector4, 4>;
+#else
+using Lane = lanes::Lanes<lanes::Vector2, 4>;
+#endif
+constexpr int kLanes = Lane::kWidth;
+
+// flatten: the whole step, with every substep and its sine and cosine,
+// inlined into one loop whose state stays in registers.
+__attribute__((flatten)) void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
+  std::array<sp::Tangent<Lane>, 1> tangents;
+  sp::NoLaneHooks hooks;
+  sp::WithAxes(job.plan,
+               [&](auto axes) { sp::RunLanes<decltype(axes), Lane>(job, group, tangents, hooks); });
+}
+
+void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) {
+  for (long k = 0; k + kLanes <= n; k += kLanes) {
+    const Lane v = Lane::Load(x + k);
+    Lane s, c;
+    lanes::SinCos(v, &s, &c);
+    s.Store(sin_x + k);
+    c.Store(cos_x + k);
+    lanes::Log(v).Store(log_x + k);
+  }
+}
+
+}  // namespace
+
+extern const BatchKernel kKernel = {kLanes, &RunGroup, &Math};
+
+}  // namespace atlas::internal::ATLAS_BATCH_LEVEL

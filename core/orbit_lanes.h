@@ -1,0 +1,314 @@
+// The fixed-step indicator run of the splitting, written once for a lane
+// type T: T = double is the scalar IndicatorEngine (`atlas orbit`), T =
+// lanes::Lanes<…> the batch of `atlas run` (core/batch.h). One driver owns
+// the schedule (n = 1 … N steps of h = T/N) and, after every step, updates
+// what the run watches: FLI and MEGNO from ln |δ| (core/lyapunov.h's
+// TangentGrowth), the energy drift; at the events — a renormalisation every
+// `renormalize_every` steps and at the end of the transient, an RQA sample
+// every `sample_every` steps, and N — it checks the state, samples and
+// renormalises. Everything a lane computes depends on that lane's input
+// only, with the same operations as the scalar run, so a batch lane is
+// bitwise the scalar run of its initial condition.
+//
+// An orbit that becomes non-finite (at an event, as the scalar engine sees
+// it) is recorded there — its time, state and samples so far — and the lane
+// is parked on a harmless state for the rest of the batch; so are the lanes
+// a group has no orbit for (`live` = 0). The scalar run stops instead.
+#ifndef ATLAS_CORE_ORBIT_LANES_H_
+#define ATLAS_CORE_ORBIT_LANES_H_
+
+#include <array>
+#include <cmath>
+
+#include "core/lane_math.h"
+#include "core/lanes.h"
+#include "core/splitting_kernel.h"
+#include "core/tangent_growth.h"
+
+namespace atlas::splitting {
+
+// What every lane of a run shares.
+struct LaneJob {
+  SplitPlan plan;
+  long steps = 0;  // N
+  double h = 0;    // T/N
+  long renormalize_every = 1;
+  long transient_step = 0;  // 0: no transient
+  double transient = 0;     // its time, for the start of the measurement
+  long sample_every = 1;
+  bool tangents = false;     // accumulate ln |δ| at the renormalisations (MLE)
+  bool watch_steps = false;  // FLI and MEGNO: ln |δ| after every step
+  bool sampling = false;     // (Ω, Γ) at t = 0 and every sample_every steps
+  bool energy = false;       // max over the steps of |H − energy_reference|
+  double energy_reference = 0;
+  double initial_tangent[6] = {1, 0, 0, 0, 0, 0};  // δ(0) = (δΩ, δΓ), unit
+};
+
+// The inputs and outputs of one group of W lanes, structure of arrays:
+// component c of lane l at [c·W + l].
+struct LaneGroup {
+  const double* x0 = nullptr;           // [6][W] (Ω, Γ)
+  const double* tangent0 = nullptr;     // [6][W] each lane's δ(0), or null: job.initial_tangent
+  const unsigned char* live = nullptr;  // [W]: 0 = no orbit in this lane
+  double* samples = nullptr;            // [sample][6][W], if sampling
+  // Per lane, at T or at the event where the lane's orbit failed:
+  double* final_x = nullptr;               // [6][W]
+  double* final_tangent = nullptr;         // [6][W] δ = (δΩ, δΓ), if not null
+  double* time = nullptr;                  // [W]
+  long* failed_at = nullptr;               // [W]: the step of the failing event, or −1
+  long* samples_taken = nullptr;           // [W]
+  double* log_sum = nullptr;               // [W] Σ ln |δ| at the measured renormalisations
+  double* log_final = nullptr;             // [W] ln |δ(T)| since the last renormalisation
+  double* fli = nullptr;                   // [W]
+  double* megno_y = nullptr;               // [W] Y(T)
+  double* megno_integral = nullptr;        // [W] Σ h Y(t_k)
+  double* energy_drift = nullptr;          // [W]
+  unsigned char* energy_finite = nullptr;  // [W]
+  // The same for every lane (the schedule's):
+  bool measuring = false;
+  double measure_start = 0;
+};
+
+// The scalar engine's extras (more tangent vectors, history, a step
+// observer); the batch has none.
+struct NoLaneHooks {
+  static constexpr bool kActive = false;
+};
+
+inline namespace ATLAS_LANES_ISA {
+namespace lanes_internal {
+
+template <typename T>
+T LoadLanes(const double* p) {
+  if constexpr (lanes::kWidthOf<T> == 1) {
+    return *p;
+  } else {
+    return T::Load(p);
+  }
+}
+
+template <typename T>
+void StoreLanes(const T& v, double* p) {
+  if constexpr (lanes::kWidthOf<T> == 1) {
+    *p = v;
+  } else {
+    v.Store(p);
+  }
+}
+
+// H = ½⟨IΩ, Ω⟩ − ⟨μ, Γ⟩ summed in the order of model.h's Energy.
+template <typename T>
+T EnergyOf(const SplitPlan& plan, const T* omega, const T* g) {
+  T kinetic = 0.0, potential = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    kinetic = kinetic + plan.inertia[i] * omega[i] * omega[i];
+    potential = potential + plan.mu[i] * g[i];
+  }
+  return 0.5 * kinetic - potential;
+}
+
+}  // namespace lanes_internal
+
+template <typename Axes, typename T, typename Tangents, typename Hooks>
+void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hooks) {
+  using lanes_internal::LoadLanes;
+  using lanes_internal::StoreLanes;
+  using M = lanes::Mask<T>;
+  constexpr int W = lanes::kWidthOf<T>;
+  const SplitPlan& plan = job.plan;
+  NoAttitude none;
+
+  // M = IΩ; the first tangent is δ(0) = (I δΩ(0), δΓ(0)), the others the hooks'.
+  T m[3], g[3];
+  for (int i = 0; i < 3; ++i) {
+    m[i] = plan.inertia[i] * LoadLanes<T>(out.x0 + i * W);
+    g[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
+    if (out.tangent0 != nullptr) {
+      tangents[0].dm[i] = plan.inertia[i] * LoadLanes<T>(out.tangent0 + i * W);
+      tangents[0].dg[i] = LoadLanes<T>(out.tangent0 + (3 + i) * W);
+    } else {
+      tangents[0].dm[i] = T(plan.inertia[i] * job.initial_tangent[i]);
+      tangents[0].dg[i] = T(job.initial_tangent[3 + i]);
+    }
+  }
+  // Lanes without an orbit, and failed ones, turn slowly about e3 forever.
+  M dead = M(false);
+  if constexpr (W > 1) {
+    for (int l = 0; l < W; ++l) {
+      if (!out.live[l]) dead.set_lane(l, true);
+    }
+  }
+  auto park = [&] {
+    if constexpr (W > 1) {
+      for (int i = 0; i < 3; ++i) {
+        const double unit = i == 2 ? 1.0 : 0.0;
+        m[i] = lanes::Select(dead, T(0.0), m[i]);
+        g[i] = lanes::Select(dead, T(unit), g[i]);
+        for (auto& d : tangents) {
+          d.dm[i] = lanes::Select(dead, T(0.0), d.dm[i]);
+          d.dg[i] = lanes::Select(dead, T(unit), d.dg[i]);
+        }
+      }
+    }
+  };
+  park();
+
+  TangentGrowth<T> growth;
+  T log_sum = 0.0;
+  bool measuring = !(job.transient > 0);
+  double measure_start = 0.0;
+  T drift = 0.0;
+  M energy_bad = M(false);
+  long samples = 0;
+  auto store_sample = [&](const T* omega, const T* gamma) {
+    double* at = out.samples + samples * 6 * W;
+    for (int i = 0; i < 3; ++i) {
+      StoreLanes(omega[i], at + i * W);
+      StoreLanes(gamma[i], at + (3 + i) * W);
+    }
+    ++samples;
+  };
+  if (job.sampling) {
+    T omega0[3], gamma0[3];
+    for (int i = 0; i < 3; ++i) {
+      omega0[i] = LoadLanes<T>(out.x0 + i * W);
+      gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
+    }
+    store_sample(omega0, gamma0);
+  }
+  for (int l = 0; l < W; ++l) out.failed_at[l] = -1;
+
+  // Ω = M/I, δΩ = I⁻¹ δM and |δ| of the first tangent.
+  auto omega_of = [&](T* omega) {
+    for (int i = 0; i < 3; ++i) omega[i] = m[i] / plan.inertia[i];
+  };
+  auto tangent_norm = [&](const Tangent<T>& d) {
+    const T delta[6] = {plan.inverse_inertia[0] * d.dm[0],
+                        plan.inverse_inertia[1] * d.dm[1],
+                        plan.inverse_inertia[2] * d.dm[2],
+                        d.dg[0],
+                        d.dg[1],
+                        d.dg[2]};
+    return SequentialNorm<T>(6, [&](int i) { return delta[i]; });
+  };
+  // Lane l's state (and first tangent) where it ended.
+  auto record_end = [&](int l, double t, const T* omega) {
+    out.time[l] = t;
+    out.samples_taken[l] = samples;
+    for (int i = 0; i < 3; ++i) {
+      out.final_x[i * W + l] = lanes::LaneOf(omega[i], l);
+      out.final_x[(3 + i) * W + l] = lanes::LaneOf(g[i], l);
+      if (out.final_tangent != nullptr) {
+        out.final_tangent[i * W + l] =
+            lanes::LaneOf(T(plan.inverse_inertia[i] * tangents[0].dm[i]), l);
+        out.final_tangent[(3 + i) * W + l] = lanes::LaneOf(tangents[0].dg[i], l);
+      }
+    }
+  };
+  // Records lane l's orbit as failed at step n.
+  auto record_failure = [&](int l, long n, double t, const T* omega) {
+    out.failed_at[l] = n;
+    record_end(l, t, omega);
+  };
+
+  const long steps = job.steps;
+  const double h = job.h;
+  bool stopped = false;
+  for (long n = 1; n <= steps && !stopped; ++n) {
+    Step<Axes>(plan, h, m, g, tangents, none);
+    const double t = static_cast<double>(n) * h;
+    if (job.watch_steps) growth.Observe(lanes::Log(tangent_norm(tangents[0])), t, h);
+    if (job.energy) {
+      T omega[3];
+      omega_of(omega);
+      const T e = lanes_internal::EnergyOf(plan, omega, g);
+      const T d = lanes::Abs(e - job.energy_reference);
+      drift = lanes::Select(d > drift, d, drift);  // std::fmax: a NaN d leaves it
+      energy_bad = energy_bad | !lanes::IsFinite(e);
+    }
+    if constexpr (Hooks::kActive) hooks.OnStep(n, t, h, m, g, tangents);
+
+    const bool sample = n % job.sample_every == 0;
+    const bool renormalize = n % job.renormalize_every == 0 || n == job.transient_step;
+    if (!(sample || renormalize || n == steps)) continue;
+    // An event: the orbit must be finite here (state, and the tangents that are watched).
+    T omega[3];
+    omega_of(omega);
+    M finite = lanes::IsFinite(omega[0]);
+    for (int i = 0; i < 3; ++i) {
+      finite = finite & lanes::IsFinite(omega[i]) & lanes::IsFinite(g[i]);
+    }
+    if (job.tangents || job.watch_steps) {
+      for (const auto& d : tangents) {
+        for (int i = 0; i < 3; ++i) {
+          finite = finite & lanes::IsFinite(plan.inverse_inertia[i] * d.dm[i]) &
+                   lanes::IsFinite(d.dg[i]);
+        }
+      }
+    }
+    if constexpr (W == 1) {
+      if (!finite) {
+        record_failure(0, n, t, omega);
+        stopped = true;
+        break;
+      }
+    } else {
+      const M failing = (!finite) & (!dead);
+      if (lanes::AnyOf(failing)) {
+        for (int l = 0; l < W; ++l) {
+          if (lanes::LaneOf(failing, l)) record_failure(l, n, t, omega);
+        }
+        dead = dead | failing;
+        park();
+        omega_of(omega);
+      }
+    }
+    if (sample && job.sampling) store_sample(omega, g);
+    if (renormalize && n < steps) {
+      // Column 0 as a single vector (LyapunovAccumulator's QrLogs); the
+      // hooks orthonormalise the others. Without tangents to measure, the
+      // carried one is only kept bounded.
+      const T norm = tangent_norm(tangents[0]);
+      for (int i = 0; i < 3; ++i) {
+        tangents[0].dm[i] = tangents[0].dm[i] / norm;
+        tangents[0].dg[i] = tangents[0].dg[i] / norm;
+      }
+      if (job.tangents) {
+        const T log_norm = lanes::Log(norm);
+        growth.Renormalized(log_norm);
+        const bool accumulate = measuring;
+        if (accumulate) {
+          log_sum = log_sum + log_norm;
+        } else if (growth_internal::TransientReached(t, job.transient)) {
+          measuring = true;  // the growth up to here was the transient's
+          measure_start = t;
+        }
+        if constexpr (Hooks::kActive) hooks.OnRenormalize(t, m, g, tangents, growth, accumulate);
+      }
+    }
+  }
+
+  // What the lanes reached (a failed lane keeps what record_failure wrote).
+  T omega[3];
+  omega_of(omega);
+  const T log_final = job.tangents ? lanes::Log(tangent_norm(tangents[0])) : T(0.0);
+  const double end = static_cast<double>(steps) * h;
+  for (int l = 0; l < W; ++l) {
+    if (out.failed_at[l] < 0) record_end(l, end, omega);
+  }
+  StoreLanes(log_sum, out.log_sum);
+  StoreLanes(log_final, out.log_final);
+  StoreLanes(growth.fli, out.fli);
+  StoreLanes(growth.megno_y, out.megno_y);
+  StoreLanes(growth.megno_integral, out.megno_integral);
+  StoreLanes(drift, out.energy_drift);
+  for (int l = 0; l < W; ++l) out.energy_finite[l] = !lanes::LaneOf(energy_bad, l);
+  out.measuring = measuring;
+  out.measure_start = measure_start;
+  if constexpr (Hooks::kActive) hooks.OnFinish(m, g, tangents);
+}
+
+}  // namespace ATLAS_LANES_ISA
+}  // namespace atlas::splitting
+
+#endif  // ATLAS_CORE_ORBIT_LANES_H_

@@ -1,0 +1,207 @@
+#include "core/batch.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/indicators.h"
+#include "core/integrator.h"
+
+namespace atlas {
+namespace {
+
+// Bitwise equality of doubles (NaN included), with a message naming the place.
+void ExpectSameBits(double a, double b, const std::string& where) {
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b))
+      << where << ": " << a << " vs " << b;
+}
+
+// Initial conditions of one body: the first few are ordinary, one spins fast
+// enough (|Ω| ~ 40) that its rotation angles exceed 1/4 per substep, so its
+// lanes take the general sine and cosine while the others take the series.
+std::vector<State> Ensemble(int count) {
+  std::vector<State> x0;
+  for (int k = 0; k < count; ++k) {
+    const double a = 0.37 * k + 0.1;
+    const Vec3 gamma = Vec3(std::cos(a), std::sin(a), 0.3 * std::cos(2 * a)).normalized();
+    const double speed = k % 5 == 3 ? 40.0 : 0.4 + 0.05 * k;
+    x0.push_back(MakeState(speed * Vec3(std::sin(1.3 * a), 0.5, std::cos(0.7 * a)), gamma));
+  }
+  return x0;
+}
+
+const Body kGeneric{{1.0, 1.7, 0.6}, {0.3, -0.2, 0.9}};
+const Body kSymmetric{{2.0, 2.0, 1.0}, {1.0, 0.0, 0.0}};   // c_j = 0: one rotation skipped
+const Body kThinDisc{{1.0, 0.05, 1.02}, {0.0, 0.0, 1.0}};  // I2 tiny: large angles
+
+struct BatchCase {
+  std::string name;
+  Body body;
+  int order;
+};
+
+class AdvanceBatchTest : public ::testing::TestWithParam<BatchCase> {};
+
+TEST_P(AdvanceBatchTest, EveryLevelAndWidthEqualsTheScalarIntegratorBitForBit) {
+  const BatchCase& c = GetParam();
+  auto scalar =
+      MakeIntegrator({"lie_poisson" + std::to_string(c.order), 0.01, 1e-10, 1e-12}, nullptr);
+  // 1, a partial group, one group of 16 exactly, and more than two groups.
+  for (int count : {1, 5, 16, 37}) {
+    std::vector<Orbit> expected;
+    for (const State& x0 : Ensemble(count)) {
+      Orbit o(x0, 1);
+      o.tangents.col(0) << 1, -0.5, 0.25, 0.1, 0.2, -0.3;
+      expected.push_back(o);
+    }
+    std::vector<Orbit> start = expected;
+    for (Orbit& o : expected) scalar->Advance(c.body, o, 20.0);  // 2000 steps
+    for (IsaLevel level : AvailableIsaLevels()) {
+      std::vector<Orbit> batch = start;
+      AdvanceBatch(c.body, c.order, 0.01, batch, 20.0, level);
+      for (int k = 0; k < count; ++k) {
+        const std::string where = c.name + " " + std::string(IsaLevelName(level)) +
+                                  " n=" + std::to_string(count) + " orbit " + std::to_string(k);
+        for (int i = 0; i < 6; ++i) {
+          ExpectSameBits(batch[k].x[i], expected[k].x[i], where + " x");
+          ExpectSameBits(batch[k].tangents(i, 0), expected[k].tangents(i, 0), where + " δ");
+        }
+        EXPECT_EQ(batch[k].t, expected[k].t);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bodies, AdvanceBatchTest,
+                         ::testing::Values(BatchCase{"generic2", kGeneric, 2},
+                                           BatchCase{"generic4", kGeneric, 4},
+                                           BatchCase{"generic6", kGeneric, 6},
+                                           BatchCase{"symmetric4", kSymmetric, 4},
+                                           BatchCase{"thin_disc4", kThinDisc, 4}),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(BatchLevels, BaselineIsAlwaysThereAndLanesAreWholeVectors) {
+  const std::vector<IsaLevel> levels = AvailableIsaLevels();
+  ASSERT_FALSE(levels.empty());
+  EXPECT_EQ(levels.front(), IsaLevel::kBaseline);
+  EXPECT_EQ(BestIsaLevel(), levels.back());
+  // Native widths: 2 doubles (SSE2), 4 (AVX2), 8 (AVX-512).
+  const int width[] = {2, 4, 8};
+  for (IsaLevel level : levels) {
+    EXPECT_EQ(BatchLanes(level) % width[static_cast<int>(level)], 0) << IsaLevelName(level);
+  }
+}
+
+TEST(BatchOptions, ReadsTheEnvironment) {
+  BatchOptions options;
+  std::string error;
+  ::setenv("ATLAS_BATCH", "off", 1);
+  ASSERT_TRUE(BatchOptions::FromEnvironment(&options, &error)) << error;
+  EXPECT_FALSE(options.enabled);
+  ::setenv("ATLAS_BATCH", "baseline", 1);
+  ASSERT_TRUE(BatchOptions::FromEnvironment(&options, &error)) << error;
+  EXPECT_TRUE(options.enabled);
+  EXPECT_EQ(options.ResolvedLevel(), IsaLevel::kBaseline);
+  ::setenv("ATLAS_BATCH", "sse9", 1);
+  EXPECT_FALSE(BatchOptions::FromEnvironment(&options, &error));
+  EXPECT_NE(error.find("ATLAS_BATCH=sse9"), std::string::npos) << error;
+  ::unsetenv("ATLAS_BATCH");
+  ASSERT_TRUE(BatchOptions::FromEnvironment(&options, &error));
+  EXPECT_TRUE(options.enabled);
+  EXPECT_EQ(options.ResolvedLevel(), BestIsaLevel());
+}
+
+// Every field the sweep reads from a report, bit for bit.
+void ExpectSameReport(const IndicatorReport& a, const IndicatorReport& b,
+                      const std::string& where) {
+  EXPECT_EQ(a.failure, b.failure) << where;
+  ExpectSameBits(a.time, b.time, where + " time");
+  for (int i = 0; i < 6; ++i) ExpectSameBits(a.final_state[i], b.final_state[i], where + " x(T)");
+  if (!a.ok() || !b.ok()) return;
+  ExpectSameBits(a.mle, b.mle, where + " mle");
+  ExpectSameBits(a.fli, b.fli, where + " fli");
+  ExpectSameBits(a.megno, b.megno, where + " megno");
+  ExpectSameBits(a.megno_y, b.megno_y, where + " megno_y");
+  ExpectSameBits(a.energy_drift, b.energy_drift, where + " energy drift");
+  EXPECT_EQ(a.energy_finite, b.energy_finite) << where;
+  EXPECT_EQ(a.rqa.samples, b.rqa.samples) << where;
+  ExpectSameBits(a.rqa.epsilon, b.rqa.epsilon, where + " rqa ε");
+  ExpectSameBits(a.rqa.rr, b.rqa.rr, where + " rqa rr");
+  ExpectSameBits(a.rqa.det, b.rqa.det, where + " rqa det");
+  ExpectSameBits(a.rqa.lam, b.rqa.lam, where + " rqa lam");
+}
+
+struct EngineCase {
+  std::string name;
+  std::string indicators;
+  double transient;
+};
+
+class RunBatchTest : public ::testing::TestWithParam<EngineCase> {};
+
+TEST_P(RunBatchTest, EveryLevelEqualsTheScalarEngineMaskedAndBlownUpLanesIncluded) {
+  const EngineCase& c = GetParam();
+  IndicatorOptions options;
+  std::string error;
+  ASSERT_TRUE(ParseIndicatorList(c.indicators, &options.indicators, &error)) << error;
+  options.time = 30;  // 1500 steps of 0.02, 30 renormalisations, 151 RQA samples
+  options.integrator.dt = 0.02;
+  options.transient = c.transient;
+  options.rqa.sample_interval = 0.2;
+  options.energy_reference = 1.5;
+  IndicatorEngine engine(options);
+  ASSERT_TRUE(engine.Batchable());
+  std::vector<State> x0 = Ensemble(19);  // a full group of 16 and 3 in a masked one
+  // Orbits that fail: a NaN from the start (the first event) and one so fast
+  // (|Ω| ~ 1e154) that its energy overflows and the state turns non-finite.
+  x0[2][4] = NAN;
+  x0[17] = MakeState({1e154, 2e154, -1e154}, {0, 0.6, 0.8});
+  std::vector<IndicatorReport> expected;
+  for (const State& x : x0) expected.push_back(engine.Run(kGeneric, x));
+  EXPECT_FALSE(expected[2].ok());
+  EXPECT_FALSE(expected[17].ok());
+  EXPECT_TRUE(expected[0].ok()) << expected[0].failure;
+  for (IsaLevel level : AvailableIsaLevels()) {
+    BatchOptions batch;
+    batch.level = level;
+    for (int count : {1, 3, 19}) {
+      const std::vector<IndicatorReport> reports =
+          engine.RunBatch(kGeneric, std::span<const State>(x0.data(), count), batch);
+      ASSERT_EQ(reports.size(), static_cast<std::size_t>(count));
+      for (int k = 0; k < count; ++k) {
+        ExpectSameReport(reports[k], expected[k],
+                         c.name + " " + std::string(IsaLevelName(level)) +
+                             " n=" + std::to_string(count) + " orbit " + std::to_string(k));
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Selections, RunBatchTest,
+                         ::testing::Values(EngineCase{"sweep", "mle,fli,megno,rqa", 0.0},
+                                           EngineCase{"transient", "mle,megno", 5.0},
+                                           EngineCase{"rqa_only", "rqa", 0.0},
+                                           EngineCase{"fli_only", "fli", 0.0}),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(RunBatch, BatchingOffOrUnbatchableRunsOneByOne) {
+  IndicatorOptions options;  // all indicators: the spectrum is not batchable
+  options.time = 5;
+  IndicatorEngine engine(options);
+  EXPECT_FALSE(engine.Batchable());
+  const std::vector<State> x0 = Ensemble(3);
+  const std::vector<IndicatorReport> reports = engine.RunBatch(kGeneric, x0);
+  for (int k = 0; k < 3; ++k) {
+    const IndicatorReport alone = engine.Run(kGeneric, x0[k]);
+    ExpectSameReport(reports[k], alone, "unbatchable orbit " + std::to_string(k));
+    EXPECT_EQ(reports[k].lyapunov_spectrum, alone.lyapunov_spectrum);
+  }
+}
+
+}  // namespace
+}  // namespace atlas
