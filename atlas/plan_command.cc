@@ -1,15 +1,81 @@
-// `atlas plan [CONFIG.toml] [--set key=value]... [--cells N] [--threads N]`:
-// a dry run that counts cells and tiles and estimates the CPU time by timing
-// a few cells.
+// `atlas plan [CONFIG.toml] [--set key=value]... [--cells N] [--threads N]
+//  [--array-cpus N] [--time-limit D-HH:MM:SS]`: a dry run that counts cells
+// and tiles, estimates the CPU time by timing a few cells on the thread's
+// CPU clock, and with --array-cpus suggests a Slurm job array for it.
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "atlas/command.h"
 #include "sweep/config.h"
 #include "sweep/sweep.h"
 
 namespace atlas::cli {
+namespace {
+
+// Slurm's time formats: "M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S".
+double ParseSlurmTime(const std::string& text) {
+  const UsageError bad("--time-limit: '" + text +
+                       "' is not a Slurm time (e.g. 02:00:00, 90 or 1-12:00:00)");
+  std::size_t at = 0;
+  double days = 0;
+  const std::size_t dash = text.find('-');
+  std::vector<double> parts;
+  auto number = [&](const std::string& field) {
+    std::size_t used = 0;
+    long value = -1;
+    try {
+      value = std::stol(field, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != field.size() || field.empty() || value < 0) throw bad;
+    return static_cast<double>(value);
+  };
+  if (dash != std::string::npos) {
+    days = number(text.substr(0, dash));
+    at = dash + 1;
+  }
+  const std::string rest = text.substr(at);
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t colon = rest.find(':', begin);
+    parts.push_back(number(rest.substr(begin, colon == std::string::npos ? colon : colon - begin)));
+    if (colon == std::string::npos) break;
+    begin = colon + 1;
+  }
+  if (parts.size() > 3) throw bad;
+  double seconds = 0;
+  if (dash != std::string::npos) {  // D-H[:M[:S]]
+    const double scale[] = {3600, 60, 1};
+    for (std::size_t k = 0; k < parts.size(); ++k) seconds += parts[k] * scale[k];
+  } else if (parts.size() == 1) {  // M
+    seconds = 60 * parts[0];
+  } else if (parts.size() == 2) {  // M:S
+    seconds = 60 * parts[0] + parts[1];
+  } else {  // H:M:S
+    seconds = 3600 * parts[0] + 60 * parts[1] + parts[2];
+  }
+  seconds += 86400 * days;
+  if (!(seconds > 0)) throw UsageError("--time-limit: must be positive");
+  return seconds;
+}
+
+std::string SlurmTime(double seconds) {
+  const long s = static_cast<long>(std::ceil(seconds));
+  char text[32];
+  if (s >= 86400) {
+    std::snprintf(text, sizeof text, "%ld-%02ld:%02ld:%02ld", s / 86400, s % 86400 / 3600,
+                  s % 3600 / 60, s % 60);
+  } else {
+    std::snprintf(text, sizeof text, "%02ld:%02ld:%02ld", s / 3600, s % 3600 / 60, s % 60);
+  }
+  return text;
+}
+
+}  // namespace
 
 Runner AddPlanCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("plan", "Estimate cells, tiles and CPU time of a sweep");
@@ -18,15 +84,24 @@ Runner AddPlanCommand(CLI::App& app) {
     std::vector<std::string> overrides;
     int timed_cells = 6;
     int threads = 0;
+    int array_cpus = 0;
+    std::string time_limit = "02:00:00";
   };
   auto args = std::make_shared<Args>();
   sub->add_option("CONFIG", args->config_path, "Sweep config (TOML); none: the embedded default");
   sub->add_option("--set", args->overrides, "Override a config key, e.g. --set grid.nx=16");
   sub->add_option("--cells", args->timed_cells, "How many cells to time")->capture_default_str();
   sub->add_option("--threads", args->threads, "Threads to assume for the wall time (0: all cores)");
+  sub->add_option("--array-cpus", args->array_cpus,
+                  "Suggest a Slurm job array of tasks with this many CPUs each");
+  sub->add_option("--time-limit", args->time_limit,
+                  "The array's per-task time limit (Slurm format)")
+      ->capture_default_str();
   return [args]() -> int {
     if (args->timed_cells < 1) throw UsageError("--cells: must be >= 1");
     if (args->threads < 0) throw UsageError("--threads: must be >= 0");
+    if (args->array_cpus < 0) throw UsageError("--array-cpus: must be >= 0 (0: no array)");
+    const double time_limit = ParseSlurmTime(args->time_limit);
     SweepConfig config;
     std::string source, error;
     if (!LoadSweepConfigFile(args->config_path, args->overrides, &config, &source, &error)) {
@@ -41,10 +116,19 @@ Runner AddPlanCommand(CLI::App& app) {
     std::printf("tiles          %d (%d x %d cells)\n", plan.tiles, config.tile, config.tile);
     std::printf("orbits         %lld (%d per cell, T = %g)\n",
                 static_cast<long long>(plan.cells) * config.samples, config.samples, config.time);
-    std::printf("per cell       %.4g s (mean of %d timed cells)\n", plan.seconds_per_cell,
+    std::printf("per cell       %.4g s CPU (mean of %d timed cells)\n", plan.seconds_per_cell,
                 plan.timed_cells);
     std::printf("cpu time       %.4g s\n", plan.cpu_seconds);
     std::printf("wall time      %.4g s on %d thread(s)\n", plan.cpu_seconds / threads, threads);
+    if (args->array_cpus > 0) {
+      const SlurmArrayPlan array = SuggestSlurmArray(plan, args->array_cpus, time_limit);
+      std::printf("slurm array    --array=1-%d --cpus-per-task=%d --time=%s\n", array.shards,
+                  array.cpus_per_task, SlurmTime(array.time_limit_seconds).c_str());
+      std::printf(
+          "               %d shard(s) of about %.4g s wall each (limit: 1.5x that + 60 s)%s\n",
+          array.shards, array.wall_seconds_per_shard,
+          array.fits ? "" : "; does NOT fit the time limit even at one tile per shard");
+    }
     return 0;
   };
 }

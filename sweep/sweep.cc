@@ -51,6 +51,14 @@ double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// CPU time of the calling thread: what a cell costs, whatever else the
+// machine runs (a wall clock counts the other processes' turns too).
+double ThreadCpuSeconds() {
+  timespec now;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
 // --- Manifest pieces. ------------------------------------------------------
 
 
@@ -586,14 +594,39 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
     const double s = timed_cells == 1 ? 0.5 : static_cast<double>(k) / (timed_cells - 1);
     const int i = static_cast<int>(s * (config.nx - 1) + 0.5);
     const int j = static_cast<int>(s * (config.ny - 1) + 0.5);
-    const Clock::time_point start = Clock::now();
+    const double start = ThreadCpuSeconds();
     evaluator.Evaluate(k % plan.panels, i, j);
-    seconds += Since(start);
+    seconds += ThreadCpuSeconds() - start;
   }
   plan.timed_cells = timed_cells;
   plan.seconds_per_cell = seconds / timed_cells;
   plan.cpu_seconds = plan.seconds_per_cell * static_cast<double>(plan.cells);
   return plan;
+}
+
+SlurmArrayPlan SuggestSlurmArray(const PlanEstimate& plan, int cpus_per_task,
+                                 double time_limit_seconds) {
+  SlurmArrayPlan array;
+  array.cpus_per_task = cpus_per_task;
+  // A task's wall time: its tiles (shard K takes the tiles t ≡ K − 1 mod N)
+  // in rounds of `cpus_per_task` threads; kSafety covers the estimate's
+  // spread over the grid, kStartup loading and the last tiles' writes.
+  constexpr double kSafety = 1.5, kStartup = 60.0;
+  const long tiles = std::max(plan.tiles, 1);
+  const double per_tile = plan.cpu_seconds / static_cast<double>(tiles);
+  auto wall = [&](long shards) {
+    const long tiles_per_shard = (tiles + shards - 1) / shards;
+    return per_tile * static_cast<double>((tiles_per_shard + cpus_per_task - 1) / cpus_per_task);
+  };
+  long shards = 1;
+  while (shards < tiles && kSafety * wall(shards) + kStartup > time_limit_seconds) ++shards;
+  array.shards = static_cast<int>(shards);
+  array.wall_seconds_per_shard = wall(shards);
+  const double needed = kSafety * array.wall_seconds_per_shard + kStartup;
+  array.fits = needed <= time_limit_seconds;
+  // The limit to ask for: the margin over the estimate, in whole minutes.
+  array.time_limit_seconds = std::min(time_limit_seconds, 60.0 * std::ceil(needed / 60.0));
+  return array;
 }
 
 }  // namespace atlas

@@ -75,12 +75,24 @@ struct PlanEstimate {
   int tiles = 0;
   int panels = 0;
   int timed_cells = 0;          // cells evaluated to time the estimate
-  double seconds_per_cell = 0;  // their mean CPU time
+  double seconds_per_cell = 0;  // their mean CPU time (the thread's CPU clock, not the wall)
   double cpu_seconds = 0;       // cells · seconds_per_cell
 };
 
 // Times `timed_cells` cells spread over the grid and panels and extrapolates.
 PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells = 6);
+
+// A Slurm job array for the plan (data/atlas-array.slurm): tasks of
+// `cpus_per_task` threads, each within `time_limit_seconds`.
+struct SlurmArrayPlan {
+  int cpus_per_task = 0;
+  int shards = 0;                     // --array=1-shards, one --shard K/shards each
+  double wall_seconds_per_shard = 0;  // the estimate, before the safety margin
+  double time_limit_seconds = 0;      // --time to ask for: 1.5 × the estimate + 60 s, ≤ the limit
+  bool fits = false;  // false: even one tile per shard may exceed the limit
+};
+SlurmArrayPlan SuggestSlurmArray(const PlanEstimate& plan, int cpus_per_task,
+                                 double time_limit_seconds);
 
 }  // namespace atlas
 
