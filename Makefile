@@ -40,11 +40,13 @@ test: configure
 	cmake --build $(BUILD) -j $(JOBS)
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# The integrator, indicator, RQA and cell benchmarks and the publication
+# plan, as one table of medians and ratios from the same run.
 bench: configure
 	@tools/install-deps bench
 	$(call enable,ATLAS_BENCHMARKS)
-	cmake --build $(BUILD) -j $(JOBS) --target atlas_bench
-	$(BUILD)/bin/atlas_bench
+	cmake --build $(BUILD) -j $(JOBS) --target atlas_bench atlas
+	/usr/bin/python3 bench/ratio_table.py --build $(BUILD)
 
 section-figures: configure
 	cmake --build $(BUILD) -j $(JOBS) --target atlas

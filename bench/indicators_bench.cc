@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/batch.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/rqa.h"
@@ -39,6 +40,50 @@ void BM_IndicatorEngineMle(benchmark::State& state) {
       1e5 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_IndicatorEngineMle)->Unit(benchmark::kMillisecond);
+
+// The sweep's selection (MLE, FLI, MEGNO, RQA at a 5 % rate, energy drift)
+// on 16 orbits of the chaotic body, T = 200 at dt = 0.01 (2·10⁴ steps, 1001
+// samples each): one by one through the scalar engine (level −1) or as one
+// batch at a level. ns_per_orbit_step: the whole engine, RQA included.
+void BM_IndicatorEnsemble(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  IndicatorOptions options;
+  options.indicators =
+      IndicatorSet::None().Add(Indicator::kMle).Add(Indicator::kFli).Add(Indicator::kMegno).Add(
+          Indicator::kRqa);
+  options.time = 200;
+  options.rqa.sample_interval = 0.2;
+  options.energy_reference = 1.0;
+  IndicatorEngine engine(options);
+  std::vector<State> x0;
+  for (int k = 0; k < 16; ++k) {
+    x0.push_back(MakeState({0.5 + 0.01 * k, 0.3, 0.8}, Vec3(0.3, 0.5, -0.8).normalized()));
+  }
+  BatchOptions batch;
+  batch.enabled = level >= 0;
+  if (level >= 0) {
+    batch.level = static_cast<IsaLevel>(level);
+    if (!IsaLevelAvailable(*batch.level)) {
+      state.SkipWithError("level not available on this CPU");
+      return;
+    }
+  }
+  double mle = 0;
+  for (auto _ : state) {
+    const std::vector<IndicatorReport> reports = engine.RunBatch(kBody, x0, batch);
+    mle = reports[0].mle;
+    benchmark::DoNotOptimize(mle);
+  }
+  state.counters["mle"] = mle;
+  state.counters["ns_per_orbit_step"] = benchmark::Counter(
+      16 * 2e4 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_IndicatorEnsemble)
+    ->Arg(-1)
+    ->Arg(static_cast<int>(IsaLevel::kBaseline))
+    ->Arg(static_cast<int>(IsaLevel::kAvx2))
+    ->Arg(static_cast<int>(IsaLevel::kAvx512))
+    ->Unit(benchmark::kMillisecond);
 
 // The straightforward Benettin loop: advance τ = 1, normalise, sum ln |δ|.
 void BM_PlainBenettinMle(benchmark::State& state) {
