@@ -53,7 +53,7 @@ void BM_IndicatorEnsemble(benchmark::State& state) {
           Indicator::kRqa);
   options.time = 200;
   options.rqa.sample_interval = 0.2;
-  options.energy_reference = 1.0;
+  options.energy_drift = true;
   IndicatorEngine engine(options);
   std::vector<State> x0;
   for (int k = 0; k < 16; ++k) {

@@ -246,7 +246,8 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   };
   // FLI and MEGNO need every step; the exponents only the renormalisations.
   const bool watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
-  const bool energy = std::isfinite(options_.energy_reference);
+  const bool energy = options_.energy_drift;
+  const double energy0 = Energy(body, x0.data());
   IndicatorReport report;
   double drift = 0.0;
   const StepObserver inner = [&](const Orbit& o, double h) {
@@ -257,7 +258,7 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
     if (energy) {
       const double e = Energy(body, o.x.data());
       if (!std::isfinite(e)) report.energy_finite = false;
-      drift = std::fmax(drift, std::fabs(e - options_.energy_reference));
+      drift = std::fmax(drift, std::fabs(e - energy0));
     }
     if (observer != nullptr) (*observer)(o, h);
   };

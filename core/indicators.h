@@ -96,9 +96,9 @@ struct IndicatorOptions {
   bool record_history = false;            // Lyapunov and GALI samples at every renormalisation
   RqaOptions rqa;                         // threshold, window, Δs, cap on samples
   GaliOptions gali;                       // k and the alignment threshold (record_history above)
-  // Finite: also track max over the steps of |H(x_n) − energy_reference|
-  // (IndicatorReport::energy_drift), in the same pass.
-  double energy_reference = std::numeric_limits<double>::quiet_NaN();
+  // Also track the integration's energy error max over the steps of
+  // |H(x_n) − H(x_0)| (IndicatorReport::energy_drift), in the same pass.
+  bool energy_drift = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -141,7 +141,7 @@ struct IndicatorReport {
   GaliResult gali;                   // k = 0 unless computed
   std::vector<LyapunovSample> history;
 
-  double energy_drift = kNaN;  // max |H(x_n) − energy_reference| over the steps, if asked
+  double energy_drift = kNaN;  // max |H(x_n) − H(x_0)| over the steps, if asked
   bool energy_finite = true;   // false if H(x_n) was ever non-finite
 
   double time = 0.0;  // how far the orbit was integrated

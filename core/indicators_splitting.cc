@@ -129,8 +129,7 @@ sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, lo
   job.tangents = want.NeedsTangents();
   job.watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   job.sampling = want.Has(Indicator::kRqa);
-  job.energy = std::isfinite(options.energy_reference);
-  job.energy_reference = job.energy ? options.energy_reference : 0.0;
+  job.energy = options.energy_drift;
   for (int i = 0; i < 6; ++i) job.initial_tangent[i] = frame(i, 0);
   return job;
 }

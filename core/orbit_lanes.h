@@ -39,8 +39,7 @@ struct LaneJob {
   bool tangents = false;     // accumulate ln |δ| at the renormalisations (MLE)
   bool watch_steps = false;  // FLI and MEGNO: ln |δ| after every step
   bool sampling = false;     // (Ω, Γ) at t = 0 and every sample_every steps
-  bool energy = false;       // max over the steps of |H − energy_reference|
-  double energy_reference = 0;
+  bool energy = false;       // max over the steps of |H(x_n) − H(x_0)|
   double initial_tangent[6] = {1, 0, 0, 0, 0, 0};  // δ(0) = (δΩ, δΓ), unit
 };
 
@@ -153,6 +152,16 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
   };
   park();
 
+  // H(x_0) per lane, from the initial condition as given (model.h's Energy).
+  T energy0 = 0.0;
+  if (job.energy) {
+    T omega0[3], gamma0[3];
+    for (int i = 0; i < 3; ++i) {
+      omega0[i] = LoadLanes<T>(out.x0 + i * W);
+      gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
+    }
+    energy0 = lanes_internal::EnergyOf(plan, omega0, gamma0);
+  }
   TangentGrowth<T> growth;
   T log_sum = 0.0;
   bool measuring = !(job.transient > 0);
@@ -222,9 +231,10 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
       T omega[3];
       omega_of(omega);
       const T e = lanes_internal::EnergyOf(plan, omega, g);
-      const T d = lanes::Abs(e - job.energy_reference);
-      drift = lanes::Select(d > drift, d, drift);  // std::fmax: a NaN d leaves it
-      energy_bad = energy_bad | !lanes::IsFinite(e);
+      const T d = lanes::Abs(e - energy0);
+      // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
+      drift = lanes::Select((d > drift) & !dead, d, drift);
+      energy_bad = energy_bad | (!lanes::IsFinite(e) & !dead);
     }
     if constexpr (Hooks::kActive) hooks.OnStep(n, t, h, m, g, tangents);
 

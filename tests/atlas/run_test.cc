@@ -97,6 +97,52 @@ TEST(AtlasRun, KilledMidwayThenResumedGivesTheSameBytes) {
   ExpectSameNetcdfData(out);
 }
 
+// `ATLAS_BATCH=value atlas run` of a sweep whose cells hold a full batch
+// group of 16 orbits and a partial one (18 samples); its exit status.
+int RunWithBatch(const std::string& value, const fs::path& out) {
+  const std::string command = "ATLAS_BATCH=" + value + " " + std::string(ATLAS_BINARY) +
+                              " run --out " + out.string() +
+                              " --quiet --no-render --threads 1 --set grid.nx=3 --set grid.ny=3"
+                              " --set sweep.tile=2 --set ensemble.samples=18"
+                              " --set integration.time=20 2>" +
+                              out.string() + ".log";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+TEST(AtlasRun, EveryBatchLevelGivesTheBytesOfOrbitsRunOneByOne) {
+  // The ensemble in SIMD lockstep (each level this CPU runs) and one orbit
+  // at a time by the scalar engine: atlas.csv byte for byte the same.
+  const fs::path off = Scratch() / "batch-off";
+  ASSERT_EQ(RunWithBatch("off", off), 0) << Slurp(off.string() + ".log");
+  const std::string expected = Slurp(off / "atlas.csv");
+  ASSERT_FALSE(expected.empty());
+  int levels = 0;
+  for (const std::string level : {"baseline", "avx2", "avx512", "auto"}) {
+    const fs::path out = Scratch() / ("batch-" + level);
+    const int status = RunWithBatch(level, out);
+    if (status != 0) {
+      // Only a level this machine lacks may refuse, with its one-line reason.
+      EXPECT_NE(Slurp(out.string() + ".log").find("ATLAS_BATCH=" + level + ": this binary or this CPU has no"),
+                std::string::npos)
+          << level << ": " << Slurp(out.string() + ".log");
+      continue;
+    }
+    ++levels;
+    EXPECT_EQ(Slurp(out / "atlas.csv"), expected) << "ATLAS_BATCH=" << level;
+  }
+  EXPECT_GE(levels, 2);  // the baseline and auto run everywhere
+}
+
+TEST(AtlasRun, UnknownBatchValueIsOneLineError) {
+  const fs::path out = Scratch() / "batch-bogus";
+  EXPECT_NE(RunWithBatch("sse9", out), 0);
+  const std::string log = Slurp(out.string() + ".log");
+  EXPECT_EQ(log.rfind("atlas: error: ATLAS_BATCH=sse9: expected auto, off, baseline", 0), 0) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  EXPECT_FALSE(fs::exists(out / "atlas.csv"));
+}
+
 // SIGTERM (a batch system's warning) finishes the tile in flight and exits
 // with 75, EX_TEMPFAIL: resumable.
 TEST(AtlasRun, TerminatedRunSaysResumableAndResumes) {

@@ -122,13 +122,14 @@ void ExpectSameReport(const IndicatorReport& a, const IndicatorReport& b,
   EXPECT_EQ(a.failure, b.failure) << where;
   ExpectSameBits(a.time, b.time, where + " time");
   for (int i = 0; i < 6; ++i) ExpectSameBits(a.final_state[i], b.final_state[i], where + " x(T)");
+  // The drift up to the failure, too: a parked lane must not add to it.
+  ExpectSameBits(a.energy_drift, b.energy_drift, where + " energy drift");
+  EXPECT_EQ(a.energy_finite, b.energy_finite) << where;
   if (!a.ok() || !b.ok()) return;
   ExpectSameBits(a.mle, b.mle, where + " mle");
   ExpectSameBits(a.fli, b.fli, where + " fli");
   ExpectSameBits(a.megno, b.megno, where + " megno");
   ExpectSameBits(a.megno_y, b.megno_y, where + " megno_y");
-  ExpectSameBits(a.energy_drift, b.energy_drift, where + " energy drift");
-  EXPECT_EQ(a.energy_finite, b.energy_finite) << where;
   EXPECT_EQ(a.rqa.samples, b.rqa.samples) << where;
   ExpectSameBits(a.rqa.epsilon, b.rqa.epsilon, where + " rqa ε");
   ExpectSameBits(a.rqa.rr, b.rqa.rr, where + " rqa rr");
@@ -153,7 +154,7 @@ TEST_P(RunBatchTest, EveryLevelEqualsTheScalarEngineMaskedAndBlownUpLanesInclude
   options.integrator.dt = 0.02;
   options.transient = c.transient;
   options.rqa.sample_interval = 0.2;
-  options.energy_reference = 1.5;
+  options.energy_drift = true;
   IndicatorEngine engine(options);
   ASSERT_TRUE(engine.Batchable());
   std::vector<State> x0 = Ensemble(19);  // a full group of 16 and 3 in a masked one
