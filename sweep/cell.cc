@@ -95,13 +95,20 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
 struct CellEvaluator::Engines {
   std::unique_ptr<Integrator> integrator;       // drift-only orbits (indicators off)
   std::unique_ptr<IndicatorEngine> indicators;  // owns its own integrator
+  BatchOptions batch;                           // the ensemble in SIMD lockstep, or one by one
 };
 
 CellEvaluator::CellEvaluator(const SweepConfig& config)
     : config_(config), engines_(std::make_unique<Engines>()) {
   if (config.indicator_layer) {
+    std::string error;
+    if (!BatchOptions::FromEnvironment(&engines_->batch, &error)) throw std::runtime_error(error);
+    // The engine tracks the energy drift in the same pass (batch lanes too):
+    // the integration's error |H(t) − H(0)|, as `atlas orbit` reports it.
+    IndicatorOptions options = EnsembleIndicatorOptions(config);
+    options.energy_drift = true;
     try {
-      engines_->indicators = std::make_unique<IndicatorEngine>(EnsembleIndicatorOptions(config));
+      engines_->indicators = std::make_unique<IndicatorEngine>(options);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string("indicators: ") + e.what());
     }
@@ -164,29 +171,74 @@ CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
   if (!c.indicator_layer) flag("indicators_off");
   cell.Set(Col("status"), status);
 
-  for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, i, j, sample, &cell);
+  if (engines_->indicators) {
+    // The ensemble's orbits as one batch: each report is bitwise the one of
+    // Run(body, x0) alone (IndicatorEngine::RunBatch), so the row does not
+    // depend on the batching.
+    std::vector<State> x0s;
+    std::vector<int> drawn;
+    for (int sample = 0; sample < c.samples; ++sample) {
+      const std::optional<State> x0 = StartSample(body, i, j, sample, &cell);
+      if (!x0) continue;
+      x0s.push_back(*x0);
+      drawn.push_back(sample);
+    }
+    const std::vector<IndicatorReport> reports =
+        engines_->indicators->RunBatch(body, x0s, engines_->batch);
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      RecordSample(drawn[k], reports[k], &cell);
+    }
+  } else {
+    for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, i, j, sample, &cell);
+  }
   SummarizeEnsemble(c, &cell);
   return cell;
 }
 
-void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell) {
-  const SweepConfig& c = config_;
-  auto set_status = [&](std::string_view status) {
-    cell->SetSample(Col("sample_status"), sample, CategoryCode(Col("sample_status"), status));
-  };
-  const std::optional<State> x0 = DrawSample(c, body, i, j, sample);
+std::optional<State> CellEvaluator::StartSample(const Body& body, int i, int j, int sample,
+                                                CellResult* cell) const {
+  const std::optional<State> x0 = DrawSample(config_, body, i, j, sample);
   if (!x0) {
-    set_status("off_surface");
-    return;
+    cell->SetSample(Col("sample_status"), sample, CategoryCode(Col("sample_status"), "off_surface"));
+    return x0;
   }
   for (int k = 0; k < 3; ++k) {
     cell->SetSample(Col("omega_0"), sample, k, (*x0)[k]);
     cell->SetSample(Col("gamma_0"), sample, k, (*x0)[3 + k]);
   }
-  // One pass per orbit gives the indicators, and the observer the energy
-  // drift, in the same integration.
-  // The drift is the integration's error, |H(t) − H(0)|, as `atlas orbit`
-  // reports it (H(0) differs from h by the sampler's rounding).
+  return x0;
+}
+
+void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
+                                 CellResult* cell) const {
+  const bool finite = report.energy_finite;
+  const double drift = report.energy_drift;
+  cell->SetSample(Col("sample_energy_drift"), sample,
+                  finite ? drift : std::numeric_limits<double>::quiet_NaN());
+  const bool orbit_ok = report.ok() && std::isfinite(report.mle) &&
+                        std::isfinite(report.megno) && std::isfinite(report.fli);
+  const bool ok = orbit_ok && finite && drift <= config_.blowup_energy_drift;
+  cell->SetSample(Col("sample_status"), sample,
+                  CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));
+  if (!ok) return;
+  cell->SetSample(Col("sample_mle"), sample, report.mle);
+  cell->SetSample(Col("sample_fli"), sample, report.fli);
+  cell->SetSample(Col("sample_megno"), sample, report.megno);
+  cell->SetSample(Col("sample_rqa_det"), sample, report.rqa.det);
+  cell->SetSample(Col("sample_rqa_lam"), sample, report.rqa.lam);
+  cell->SetSample(Col("sample_rqa_rte"), sample, report.rqa.rte);
+  if (config_.gali_layer) {
+    cell->SetSample(Col("sample_gali"), sample, report.gali.gali);
+    cell->SetSample(Col("sample_gali_alignment_time"), sample, report.gali.alignment_time);
+  }
+}
+
+void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell) {
+  const SweepConfig& c = config_;
+  const std::optional<State> x0 = StartSample(body, i, j, sample, cell);
+  if (!x0) return;
+  // The indicators off: the orbit for its energy drift alone, |H(t) − H(0)|
+  // as with them (H(0) differs from h by the sampler's rounding).
   double drift = 0.0;
   bool finite = true;
   const double h = Energy(body, x0->data());
@@ -195,43 +247,22 @@ void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, C
     if (!std::isfinite(e)) finite = false;
     drift = std::fmax(drift, std::fabs(e - h));
   };
+  Orbit orbit(*x0);
+  engines_->integrator->Reset();
   bool orbit_ok = true;
-  IndicatorReport report;
-  if (engines_->indicators) {
-    report = engines_->indicators->Run(body, *x0, &observer);
-    orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
-               std::isfinite(report.fli);
-  } else {
-    Orbit orbit(*x0);
-    engines_->integrator->Reset();
-    try {
-      engines_->integrator->Advance(body, orbit, c.time, &observer);
-      orbit_ok = orbit.x.allFinite();
-    } catch (const std::runtime_error&) {
-      // An adaptive method's step-size underflow: this sample blew up, as
-      // the indicator engine reports it; the sweep goes on.
-      orbit_ok = false;
-    }
+  try {
+    engines_->integrator->Advance(body, orbit, c.time, &observer);
+    orbit_ok = orbit.x.allFinite();
+  } catch (const std::runtime_error&) {
+    // An adaptive method's step-size underflow: this sample blew up, as
+    // the indicator engine reports it; the sweep goes on.
+    orbit_ok = false;
   }
   cell->SetSample(Col("sample_energy_drift"), sample,
                   finite ? drift : std::numeric_limits<double>::quiet_NaN());
-  if (!orbit_ok || !finite || !(drift <= c.blowup_energy_drift)) {
-    set_status("blowup");
-    return;
-  }
-  set_status("ok");
-  if (engines_->indicators) {
-    cell->SetSample(Col("sample_mle"), sample, report.mle);
-    cell->SetSample(Col("sample_fli"), sample, report.fli);
-    cell->SetSample(Col("sample_megno"), sample, report.megno);
-    cell->SetSample(Col("sample_rqa_det"), sample, report.rqa.det);
-    cell->SetSample(Col("sample_rqa_lam"), sample, report.rqa.lam);
-    cell->SetSample(Col("sample_rqa_rte"), sample, report.rqa.rte);
-    if (c.gali_layer) {
-      cell->SetSample(Col("sample_gali"), sample, report.gali.gali);
-      cell->SetSample(Col("sample_gali_alignment_time"), sample, report.gali.alignment_time);
-    }
-  }
+  const bool ok = orbit_ok && finite && drift <= c.blowup_energy_drift;
+  cell->SetSample(Col("sample_status"), sample,
+                  CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));
 }
 
 namespace {

@@ -65,8 +65,12 @@ class CellEvaluator {
   CellResult Evaluate(int panel, int i, int j);
 
  private:
-  // Sample s of the cell: its initial condition, status, indicators and
-  // energy drift, into the per-sample columns of `cell`.
+  // Sample s's initial condition into `cell` (or its status off_surface: none).
+  std::optional<State> StartSample(const Body& body, int i, int j, int sample,
+                                   CellResult* cell) const;
+  // Sample s's status, indicators and energy drift from its report.
+  void RecordSample(int sample, const IndicatorReport& report, CellResult* cell) const;
+  // Sample s with the indicators off: its status and energy drift.
   void EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell);
 
   struct Engines;
