@@ -4,6 +4,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc
 if(bench_sources)
   add_executable(atlas_bench ${bench_sources})
   target_link_libraries(atlas_bench PRIVATE atlas_core atlas_sweep Boost::headers benchmark::benchmark_main)
+  target_compile_definitions(atlas_bench PRIVATE ATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # The RQA study (docs/rqa-study.md): labels orbits of the atlas by long MLE /

@@ -5,6 +5,7 @@
 // bench/sweep_scaling.sh, which drives the binary.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -57,5 +58,25 @@ void BM_DefaultCell(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(0, 21, 29));
 }
 BENCHMARK(BM_DefaultCell)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// One cell of data/publication.toml (16 orbits of T = 400, every layer),
+// the same cell as above: 0 = the orbits one by one (ATLAS_BATCH=off),
+// 1 = the ensemble as one batch at the best level. Same bytes, see
+// tests/atlas/run_test.cc.
+void BM_PublicationCell(benchmark::State& state) {
+  atlas::SweepConfig config;
+  std::string source, error;
+  if (!atlas::LoadSweepConfigFile(ATLAS_SOURCE_DIR "/data/publication.toml", {}, &config, &source,
+                                  &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  if (state.range(0) == 0) ::setenv("ATLAS_BATCH", "off", 1);
+  atlas::CellEvaluator evaluator(config);  // reads ATLAS_BATCH
+  ::unsetenv("ATLAS_BATCH");
+  const int i = config.nx * 21 / 30, j = config.ny * 29 / 40;  // the default cell's place
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(0, i, j));
+}
+BENCHMARK(BM_PublicationCell)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -233,8 +233,9 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
       const T e = lanes_internal::EnergyOf(plan, omega, g);
       const T d = lanes::Abs(e - energy0);
       // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
-      drift = lanes::Select((d > drift) & !dead, d, drift);
-      energy_bad = energy_bad | (!lanes::IsFinite(e) & !dead);
+      const M alive = !dead;
+      drift = lanes::Select((d > drift) & alive, d, drift);
+      energy_bad = energy_bad | ((!lanes::IsFinite(e)) & alive);
     }
     if constexpr (Hooks::kActive) hooks.OnStep(n, t, h, m, g, tangents);
 
