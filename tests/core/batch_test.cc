@@ -135,6 +135,7 @@ void ExpectSameReport(const IndicatorReport& a, const IndicatorReport& b,
   ExpectSameBits(a.rqa.rr, b.rqa.rr, where + " rqa rr");
   ExpectSameBits(a.rqa.det, b.rqa.det, where + " rqa det");
   ExpectSameBits(a.rqa.lam, b.rqa.lam, where + " rqa lam");
+  ExpectSameBits(a.rqa.rte, b.rqa.rte, where + " rqa rte");
 }
 
 struct EngineCase {
