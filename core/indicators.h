@@ -187,6 +187,8 @@ class IndicatorEngine {
     double sample_interval = 0;  // Δs rounded to whole steps (wider if capped)
   };
   Schedule FixedScheduleOf() const;
+  // Through the Integrator interface (any method; GALI's extra columns).
+  IndicatorReport RunGeneric(const Body& body, const State& x0, const StepObserver* observer);
   IndicatorReport RunSplitting(const Body& body, const State& x0, const StepObserver* observer);
 
   IndicatorOptions options_;
