@@ -106,6 +106,25 @@ T EnergyOf(const SplitPlan& plan, const T* omega, const T* g) {
   return 0.5 * kinetic - potential;
 }
 
+// d/dt ln|δ| = ⟨δ, Jδ⟩/⟨δ, δ⟩ at (Ω, Γ), δ = (δΩ, δΓ): model.h's
+// TangentLogRate, operation for operation.
+template <typename T>
+T LogRateOf(const SplitPlan& plan, const T* w, const T* g, const T* delta) {
+  const double I1 = plan.inertia[0], I2 = plan.inertia[1], I3 = plan.inertia[2];
+  const double a1 = (I2 - I3) / I1, a2 = (I3 - I1) / I2, a3 = (I1 - I2) / I3;
+  const T *d = delta, *e = delta + 3;
+  const double* m = plan.mu;
+  const T geo = a1 * d[0] * (w[2] * d[1] + w[1] * d[2]) + a2 * d[1] * (w[2] * d[0] + w[0] * d[2]) +
+                a3 * d[2] * (w[1] * d[0] + w[0] * d[1]);
+  const T ext = d[0] * (m[1] * e[2] - m[2] * e[1]) / I1 + d[1] * (m[2] * e[0] - m[0] * e[2]) / I2 +
+                d[2] * (m[0] * e[1] - m[1] * e[0]) / I3;
+  const T pull = e[0] * (g[1] * d[2] - g[2] * d[1]) + e[1] * (g[2] * d[0] - g[0] * d[2]) +
+                 e[2] * (g[0] * d[1] - g[1] * d[0]);
+  T norm2 = 0.0;
+  for (int i = 0; i < 6; ++i) norm2 = norm2 + delta[i] * delta[i];
+  return (geo + ext + pull) / norm2;
+}
+
 }  // namespace lanes_internal
 
 template <typename Axes, typename T, typename Tangents, typename Hooks>
@@ -191,15 +210,25 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
   auto omega_of = [&](T* omega) {
     for (int i = 0; i < 3; ++i) omega[i] = m[i] / plan.inertia[i];
   };
+  auto omega_form = [&](const Tangent<T>& d, T* delta) {
+    for (int i = 0; i < 3; ++i) {
+      delta[i] = plan.inverse_inertia[i] * d.dm[i];
+      delta[3 + i] = d.dg[i];
+    }
+  };
   auto tangent_norm = [&](const Tangent<T>& d) {
-    const T delta[6] = {plan.inverse_inertia[0] * d.dm[0],
-                        plan.inverse_inertia[1] * d.dm[1],
-                        plan.inverse_inertia[2] * d.dm[2],
-                        d.dg[0],
-                        d.dg[1],
-                        d.dg[2]};
+    T delta[6];
+    omega_form(d, delta);
     return SequentialNorm<T>(6, [&](int i) { return delta[i]; });
   };
+  // L' of the first tangent (for MEGNO's Hermite rule).
+  auto log_rate = [&] {
+    T omega[3], delta[6];
+    omega_of(omega);
+    omega_form(tangents[0], delta);
+    return lanes_internal::LogRateOf(plan, omega, g, delta);
+  };
+  if (job.watch_steps) growth.SetStartRate(log_rate());
   // Lane l's state (and first tangent) where it ended.
   auto record_end = [&](int l, double t, const T* omega) {
     out.time[l] = t;
@@ -226,7 +255,7 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
   for (long n = 1; n <= steps && !stopped; ++n) {
     Step<Axes>(plan, h, m, g, tangents, none);
     const double t = static_cast<double>(n) * h;
-    if (job.watch_steps) growth.Observe(lanes::Log(tangent_norm(tangents[0])), t, h);
+    if (job.watch_steps) growth.Observe(lanes::Log(tangent_norm(tangents[0])), t, h, log_rate());
     if (job.energy) {
       T omega[3];
       omega_of(omega);

@@ -27,25 +27,47 @@ T SequentialNorm(int d, Component&& component) {
 }
 
 // FLI and MEGNO of column 0 along the steps, written once for plain doubles
-// and for batch lanes (T = lanes::Lanes<…>), see LyapunovAccumulator.
+// and for batch lanes (T = lanes::Lanes<…>): the arithmetic of
+// LyapunovAccumulator (core/lyapunov.h), MEGNO by the two-point Hermite rule
+// on s dL and on Y with the rates L' at both ends of each step.
 template <typename T>
 struct TangentGrowth {
   T log_growth = 0.0;    // ln |δ| of column 0 at the last renormalisation, |δ(0)| = 1
   T log_previous = 0.0;  // ln |δ_{k−1}| relative to the last renormalisation
   T fli = 0.0;           // ln |δ(0)| = 0 is part of the supremum
-  T megno_sum = 0.0;     // Σ t_k ln(|δ_k| / |δ_{k−1}|)
-  T megno_y = 0.0;
-  T megno_integral = 0.0;  // Σ h_k Y(t_k)
+  T megno_sum = 0.0;     // ∫₀ᵗ s dL
+  T megno_y = 0.0;       // Y(t)
+  T megno_integral = 0.0;  // ∫₀ᵗ Y ds
+  T log_rate = 0.0;        // L'(t)
+  T megno_y_rate = 0.0;    // Y'(t)
 
-  // After a step of length h that ends `elapsed` after the start, with ln |δ_k|.
-  void Observe(const T& log_norm, double elapsed, double h) {
-    const T increment = log_norm - log_previous;  // ln(|δ_k| / |δ_{k−1}|)
+  // L' of column 0 at the start (Y(t) = L'(0)·t + O(t²) near 0).
+  void SetStartRate(const T& rate) {
+    log_rate = rate;
+    megno_y_rate = rate;
+  }
+
+  // After a step of length h that ends `elapsed` after the start, with
+  // ln |δ_k| and L' there (a non-finite correction is dropped, as the
+  // accumulator does).
+  void Observe(const T& log_norm, double elapsed, double h, const T& rate) {
+    const T increment = log_norm - log_previous;  // ΔL = ln(|δ_k| / |δ_{k−1}|)
     log_previous = log_norm;
     const T growth = log_growth + log_norm;
     fli = lanes::Select(fli < growth, growth, fli);  // std::max(fli, growth)
-    megno_sum = megno_sum + elapsed * increment;
-    megno_y = 2.0 * megno_sum / elapsed;
-    megno_integral = megno_integral + h * megno_y;
+    const double b = elapsed, a = b - h, h2 = h * h / 12;
+    const T s_correction = h2 * (log_rate - rate);
+    megno_sum = megno_sum + (0.5 * (a + b) * increment -
+                             lanes::Select(lanes::IsFinite(s_correction), s_correction, T(0.0)));
+    const T y_a = megno_y;
+    megno_y = 2.0 * megno_sum / b;
+    const T y_rate = 2.0 * rate - megno_y / b;
+    const T y_correction = h2 * (megno_y_rate - y_rate);
+    megno_integral =
+        megno_integral + (0.5 * h * (y_a + megno_y) +
+                          lanes::Select(lanes::IsFinite(y_correction), y_correction, T(0.0)));
+    log_rate = rate;
+    megno_y_rate = y_rate;
   }
   // At a renormalisation of column 0, whose norm had logarithm `log_norm`.
   void Renormalized(const T& log_norm) {
