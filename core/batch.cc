@@ -9,12 +9,6 @@
 #include "core/lie_poisson.h"
 
 namespace atlas {
-namespace {
-
-constexpr IsaLevel kLevels[] = {IsaLevel::kBaseline, IsaLevel::kAvx2, IsaLevel::kAvx512};
-
-}  // namespace
-
 namespace internal {
 
 const BatchKernel* KernelOf(IsaLevel level) {
@@ -23,15 +17,12 @@ const BatchKernel* KernelOf(IsaLevel level) {
       return &batch_baseline::kKernel;
     case IsaLevel::kAvx2:
 #if defined(ATLAS_BATCH_HAS_AVX2)
-      if (__builtin_cpu_supports("avx2")) return &batch_avx2::kKernel;
+      if (CpuRunsIsaLevel(level)) return &batch_avx2::kKernel;
 #endif
       return nullptr;
     case IsaLevel::kAvx512:
 #if defined(ATLAS_BATCH_HAS_AVX512)
-      if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-          __builtin_cpu_supports("avx512vl")) {
-        return &batch_avx512::kKernel;
-      }
+      if (CpuRunsIsaLevel(level)) return &batch_avx512::kKernel;
 #endif
       return nullptr;
   }
@@ -40,23 +31,11 @@ const BatchKernel* KernelOf(IsaLevel level) {
 
 }  // namespace internal
 
-std::string_view IsaLevelName(IsaLevel level) {
-  switch (level) {
-    case IsaLevel::kBaseline:
-      return "baseline";
-    case IsaLevel::kAvx2:
-      return "avx2";
-    case IsaLevel::kAvx512:
-      return "avx512";
-  }
-  return "";
-}
-
 bool IsaLevelAvailable(IsaLevel level) { return internal::KernelOf(level) != nullptr; }
 
 std::vector<IsaLevel> AvailableIsaLevels() {
   std::vector<IsaLevel> levels;
-  for (IsaLevel level : kLevels) {
+  for (IsaLevel level : kIsaLevels) {
     if (IsaLevelAvailable(level)) levels.push_back(level);
   }
   return levels;
@@ -85,15 +64,14 @@ bool BatchOptions::FromEnvironment(BatchOptions* options, std::string* error) {
     *options = parsed;
     return true;
   }
-  for (IsaLevel level : kLevels) {
-    if (text != IsaLevelName(level)) continue;
-    if (!IsaLevelAvailable(level)) {
+  if (const std::optional<IsaLevel> level = IsaLevelNamed(text)) {
+    if (!IsaLevelAvailable(*level)) {
       if (error != nullptr) {
         *error = "ATLAS_BATCH=" + text + ": this binary or this CPU has no " + text + " kernel";
       }
       return false;
     }
-    parsed.level = level;
+    parsed.level = *level;
     *options = parsed;
     return true;
   }
@@ -118,6 +96,7 @@ void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbit
   job.steps = schedule.steps;
   job.h = schedule.h;
   job.renormalize_every = job.sample_every = schedule.steps + 1;
+  job.engine_segments = false;  // the integrator's Advance: every step span/N
   const int w = kernel->lanes;
   internal::LaneBuffers buffers(w, 0, false);
   std::vector<double> tangent0(6 * w), final_tangent(6 * w);

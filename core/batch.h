@@ -1,12 +1,14 @@
 // The batched kernel: W orbits of one body advanced by the Lie–Poisson
 // splitting in SIMD lockstep, structure of arrays, with their tangent
-// vectors. The substeps (core/splitting_kernel.h) and the indicator run
-// (core/orbit_lanes.h) are written once, templated on the lane type, and
-// this binary holds one copy per instruction-set level — the x86-64
-// baseline (SSE2), AVX2 and AVX-512 — picking the best the CPU runs. Every
-// level uses the same IEEE operations in the same order (no FMA contraction,
-// correctly rounded √, sine, cosine and logarithm of core/lane_math.h), so an
-// orbit's result is bitwise the same whether it was integrated alone (the
+// vectors. The substeps (core/splitting_kernel.h) are written once,
+// templated on the lane type, for the scalar integrator and the batch; the
+// batch's indicator run (core/orbit_lanes.h) repeats the scalar engine's
+// arithmetic (core/indicators.cc) operation for operation. This binary holds
+// one copy per instruction-set level — the x86-64 baseline (SSE2), AVX2 and
+// AVX-512 — picking the best the CPU runs. Every level uses the same IEEE
+// operations in the same order (no FMA contraction, correctly rounded √, the
+// C library's sine, cosine and logarithm lane by lane: core/lane_math.h), so
+// an orbit's result is bitwise the same whether it was integrated alone (the
 // scalar path, `atlas orbit`) or in a batch (`atlas run`), whatever the
 // batch width, its position in the batch and the level.
 //
@@ -28,16 +30,13 @@
 #include <vector>
 
 #include "core/integrator.h"
+#include "core/isa_level.h"
 #include "core/model.h"
 
 namespace atlas {
 
-enum class IsaLevel { kBaseline = 0, kAvx2 = 1, kAvx512 = 2 };
-
-// "baseline", "avx2", "avx512".
-std::string_view IsaLevelName(IsaLevel level);
-
-// Whether this binary holds the level's kernel and this CPU runs it.
+// Whether this binary holds the level's batched kernel (core/isa_level.h)
+// and this CPU runs it.
 bool IsaLevelAvailable(IsaLevel level);
 
 // The available levels, lowest first (the baseline is always there).

@@ -202,36 +202,6 @@ IndicatorEngine::Schedule IndicatorEngine::FixedScheduleOf() const {
 
 IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
                                      const StepObserver* observer) {
-  if (batch_plan_ == nullptr) return RunGeneric(body, x0, observer);
-  const IndicatorSet want = options_.indicators;
-  if (!want.Has(Indicator::kGali)) return RunSplitting(body, x0, observer);
-  // GALI's k extra columns run through the Integrator interface, in a pass
-  // of their own: the rest comes from the splitting kernel, so that adding
-  // GALI changes no bit of it (nor of the sweep's batch).
-  IndicatorSet rest = IndicatorSet::None();
-  for (Indicator i : kAllIndicators) {
-    if (i != Indicator::kGali && want.Has(i)) rest.Add(i);
-  }
-  if (rest.empty()) return RunGeneric(body, x0, observer);
-  const IndicatorOptions all = options_;
-  struct Restore {
-    IndicatorOptions& options;
-    const IndicatorOptions& saved;
-    ~Restore() { options = saved; }
-  } restore{options_, all};
-  options_.indicators = rest;
-  IndicatorReport report = RunSplitting(body, x0, observer);
-  options_.indicators = IndicatorSet::None().Add(Indicator::kGali);
-  options_.energy_drift = false;
-  const IndicatorReport gali = RunGeneric(body, x0, nullptr);
-  report.gali = gali.gali;
-  if (report.ok() && !gali.ok()) report.failure = gali.failure;
-  if (report.ok()) report.computed = want;
-  return report;
-}
-
-IndicatorReport IndicatorEngine::RunGeneric(const Body& body, const State& x0,
-                                            const StepObserver* observer) {
   const IndicatorSet want = options_.indicators;
   const double end = options_.time;
   // The spectrum needs the whole frame; MLE, FLI and MEGNO share its column 0.
@@ -312,7 +282,11 @@ IndicatorReport IndicatorEngine::RunGeneric(const Body& body, const State& x0,
             std::min(steps, (n / schedule.renormalize_every + 1) * schedule.renormalize_every);
         next = std::min(next, (n / sample_every + 1) * sample_every);
         if (schedule.transient_step > n) next = std::min(next, schedule.transient_step);
-        integrator_->AdvanceSteps(body, orbit, FixedSchedule{next - n, h}, per_step);
+        // next − n whole steps: Advance divides the span into ⌈span/dt⌉ = next − n
+        // steps, since h ≤ dt and h > dt (1 − 1/N). The batch (RunBatch)
+        // repeats exactly this schedule, rounding included.
+        integrator_->Advance(body, orbit,
+                             static_cast<double>(next) * h - static_cast<double>(n) * h, per_step);
         n = next;
         orbit.t = static_cast<double>(n) * h;
         if (!finite(orbit.t)) break;

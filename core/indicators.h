@@ -167,7 +167,7 @@ class IndicatorEngine {
   IndicatorReport Run(const Body& body, const State& x0, const StepObserver* observer = nullptr);
 
   // Several orbits of one body: one report per x0, each bitwise the report
-  // of Run(body, x0). With a splitting integrator and no spectrum or history
+  // of Run(body, x0). With a splitting integrator and no spectrum, GALI or history
   // (Batchable), the orbits run in SIMD lockstep on the batched kernel
   // (core/batch.h) at the options' level; otherwise, or with batching off,
   // one by one.
@@ -187,15 +187,12 @@ class IndicatorEngine {
     double sample_interval = 0;  // Δs rounded to whole steps (wider if capped)
   };
   Schedule FixedScheduleOf() const;
-  // Through the Integrator interface (any method; GALI's extra columns).
-  IndicatorReport RunGeneric(const Body& body, const State& x0, const StepObserver* observer);
-  IndicatorReport RunSplitting(const Body& body, const State& x0, const StepObserver* observer);
 
   IndicatorOptions options_;
   std::unique_ptr<Integrator> integrator_;
   bool fixed_step_ = false;
-  // The splitting kernel's plan of a body (scalar run and batch), or null: the
-  // method runs through the Integrator interface.
+  // The splitting kernel's plan of a body (the batch), or null: a method the
+  // batched kernel does not run.
   splitting::SplitPlan (*batch_plan_)(const Body&) = nullptr;
   LyapunovAccumulator lyapunov_;
   GaliAccumulator gali_;

@@ -33,6 +33,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/fixed_steps.h"
 #include "core/model.h"
 
 namespace atlas {
@@ -67,18 +68,6 @@ struct IntegratorOptions {
 // the time (orbit --dt 1e-18 would be 10¹⁹ steps), which the command line
 // and the sweep config refuse before integrating.
 inline constexpr double kMaxOrbitSteps = 1e9;
-
-// The fixed-step methods' schedule: n = ⌈span/dt⌉ equal steps of span/n (at
-// least one). The 1e-12 keeps span = k·dt to k steps despite rounding of the
-// quotient. Everything that must reproduce a fixed-step orbit uses this
-// (through FixedSchedule). The count saturates instead of overflowing the
-// cast (undefined behaviour beyond long's range, and in practice one step of
-// length span).
-inline long FixedStepCount(double span, double dt) {
-  const double steps = std::ceil(span / dt * (1 - 1e-12));
-  if (!(steps < 9.0e18)) return steps > 0 ? 9'000'000'000'000'000'000L : 1L;
-  return std::max(1L, static_cast<long>(steps));
-}
 
 // The one fixed-step schedule of a span: `steps` equal steps of `h`. Step n
 // ends at t0 + n·h (the product, not a running sum, so no rounding piles up).

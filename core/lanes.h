@@ -9,9 +9,9 @@
 // the same order. IEEE +, −, ×, ÷ and √ are correctly rounded, so lane k of
 // the batch is bitwise the scalar result for the same input — on every
 // instruction-set level — as long as nothing contracts a·b + c into an FMA
-// (the project builds with -ffp-contract=off) and no library function with
-// level-dependent code (std::sin, std::log) is called; core/lane_math.h
-// provides sine, cosine and the logarithm in plain arithmetic for that.
+// (the project builds with -ffp-contract=off); core/lane_math.h gives the
+// C library's sine, cosine and logarithm lane by lane, with the scalar
+// calls' bits.
 //
 //   using T = atlas::lanes::Lanes<atlas::lanes::Vector4, 2>;   // 8 lanes
 //   T x = T::Load(values);              // values[0..7]

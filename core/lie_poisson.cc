@@ -40,11 +40,9 @@ struct QuaternionAttitude {
   // q ⊗ exp(a/2) = q ⊗ (cos(φ/2), sin(φ/2)/φ · a), φ = |a|.
   void TurnAbout(const double* a, double phi, double phi2) {
     if (!enabled) return;
-    double s, c;
-    sp::AngleSinCos(0.5 * phi, &s, &c);
-    const double half_sinc = phi < 1e-8 ? 0.5 * (1 - phi2 / 24) : s / phi;
+    const double half_sinc = phi < 1e-8 ? 0.5 * (1 - phi2 / 24) : std::sin(0.5 * phi) / phi;
     Quat turn;
-    turn.w() = c;
+    turn.w() = std::cos(0.5 * phi);
     turn.vec() = half_sinc * Vec3(a[0], a[1], a[2]);
     q = q * turn;
   }

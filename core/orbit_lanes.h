@@ -1,25 +1,27 @@
-// The fixed-step indicator run of the splitting, written once for a lane
-// type T: T = double is the scalar IndicatorEngine (`atlas orbit`), T =
-// lanes::Lanes<…> the batch of `atlas run` (core/batch.h). One driver owns
-// the schedule (n = 1 … N steps of h = T/N) and, after every step, updates
-// what the run watches: FLI and MEGNO from ln |δ| (core/lyapunov.h's
-// TangentGrowth), the energy drift; at the events — a renormalisation every
-// `renormalize_every` steps and at the end of the transient, an RQA sample
-// every `sample_every` steps, and N — it checks the state, samples and
-// renormalises. Everything a lane computes depends on that lane's input
-// only, with the same operations as the scalar run, so a batch lane is
-// bitwise the scalar run of its initial condition.
-//
+// The fixed-step indicator run of the splitting for batch lanes
+// (T = lanes::Lanes<…>, the batch of `atlas run`, core/batch.h): the scalar
+// IndicatorEngine::Run (core/indicators.cc, `atlas orbit`) repeated lane-wise
+// operation for operation. The same schedule of N steps of h = T/N with its
+// events — a renormalisation every `renormalize_every` steps and at the end
+// of the transient, an RQA sample every `sample_every` steps, and N — taken
+// as the engine takes them: one integrator call per span between events,
+// with the hand-over of (Ω, δΩ) at each (see RunLanes). After every step it
+// updates FLI and MEGNO from ln |δ| (core/tangent_growth.h) and the energy
+// drift; at the events it checks the state, samples and renormalises.
+// Everything a lane computes depends on that lane's input only, so a batch
+// lane is bitwise the scalar run of its initial condition.//
 // An orbit that becomes non-finite (at an event, as the scalar engine sees
 // it) is recorded there — its time, state and samples so far — and the lane
 // is parked on a harmless state for the rest of the batch; so are the lanes
-// a group has no orbit for (`live` = 0). The scalar run stops instead.
+// a group has no orbit for (`live` = 0). The scalar engine stops instead.
 #ifndef ATLAS_CORE_ORBIT_LANES_H_
 #define ATLAS_CORE_ORBIT_LANES_H_
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "core/fixed_steps.h"
 #include "core/lane_math.h"
 #include "core/lanes.h"
 #include "core/splitting_kernel.h"
@@ -41,6 +43,10 @@ struct LaneJob {
   bool sampling = false;     // (Ω, Γ) at t = 0 and every sample_every steps
   bool energy = false;       // max over the steps of |H(x_n) − H(x_0)|
   double initial_tangent[6] = {1, 0, 0, 0, 0, 0};  // δ(0) = (δΩ, δΓ), unit
+  // The engine's segments between events (see RunLanes), of steps ≤ dt; or
+  // (AdvanceBatch, as the integrator's Advance) every step h.
+  bool engine_segments = true;
+  double dt = 0;
 };
 
 // The inputs and outputs of one group of W lanes, structure of arrays:
@@ -66,13 +72,9 @@ struct LaneGroup {
   // The same for every lane (the schedule's):
   bool measuring = false;
   double measure_start = 0;
+  double last_step_time = 0;  // the time of the last step taken
 };
 
-// The scalar engine's extras (more tangent vectors, history, a step
-// observer); the batch has none.
-struct NoLaneHooks {
-  static constexpr bool kActive = false;
-};
 
 inline namespace ATLAS_LANES_ISA {
 namespace lanes_internal {
@@ -127,8 +129,8 @@ T LogRateOf(const SplitPlan& plan, const T* w, const T* g, const T* delta) {
 
 }  // namespace lanes_internal
 
-template <typename Axes, typename T, typename Tangents, typename Hooks>
-void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hooks) {
+template <typename Axes, typename T, typename Tangents>
+void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
   using lanes_internal::LoadLanes;
   using lanes_internal::StoreLanes;
   using M = lanes::Mask<T>;
@@ -219,7 +221,7 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
   auto tangent_norm = [&](const Tangent<T>& d) {
     T delta[6];
     omega_form(d, delta);
-    return SequentialNorm<T>(6, [&](int i) { return delta[i]; });
+    return PairedNorm6(delta);
   };
   // L' of the first tangent (for MEGNO's Hermite rule).
   auto log_rate = [&] {
@@ -228,67 +230,108 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
     omega_form(tangents[0], delta);
     return lanes_internal::LogRateOf(plan, omega, g, delta);
   };
-  if (job.watch_steps) growth.SetStartRate(log_rate());
-  // Lane l's state (and first tangent) where it ended.
-  auto record_end = [&](int l, double t, const T* omega) {
+  if (job.watch_steps) {
+    // L'(0) from the initial condition and δ(0) as given, as the engine's Start.
+    T omega0[3], gamma0[3], delta0[6];
+    for (int i = 0; i < 3; ++i) {
+      omega0[i] = LoadLanes<T>(out.x0 + i * W);
+      gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
+    }
+    for (int i = 0; i < 6; ++i) {
+      delta0[i] = out.tangent0 != nullptr ? LoadLanes<T>(out.tangent0 + i * W)
+                                          : T(job.initial_tangent[i]);
+    }
+    growth.SetStartRate(lanes_internal::LogRateOf(plan, omega0, gamma0, delta0));
+  }
+  // What the integrator last handed over (Store): Ω = M/I and the first
+  // tangent as (δΩ, δΓ) = (I⁻¹δM, δΓ). The engine measures, samples and
+  // reports these, not M and δM.
+  T omega[3], stored[6];
+  auto store = [&] {
+    omega_of(omega);
+    omega_form(tangents[0], stored);
+  };
+  store();
+  // Lane l's state (and first tangent) where it ended: the last hand-over.
+  auto record_end = [&](int l, double t) {
     out.time[l] = t;
     out.samples_taken[l] = samples;
     for (int i = 0; i < 3; ++i) {
       out.final_x[i * W + l] = lanes::LaneOf(omega[i], l);
       out.final_x[(3 + i) * W + l] = lanes::LaneOf(g[i], l);
-      if (out.final_tangent != nullptr) {
-        out.final_tangent[i * W + l] =
-            lanes::LaneOf(T(plan.inverse_inertia[i] * tangents[0].dm[i]), l);
-        out.final_tangent[(3 + i) * W + l] = lanes::LaneOf(tangents[0].dg[i], l);
-      }
+    }
+    if (out.final_tangent != nullptr) {
+      for (int i = 0; i < 6; ++i) out.final_tangent[i * W + l] = lanes::LaneOf(stored[i], l);
     }
   };
   // Records lane l's orbit as failed at step n.
-  auto record_failure = [&](int l, long n, double t, const T* omega) {
+  auto record_failure = [&](int l, long n, double t) {
     out.failed_at[l] = n;
-    record_end(l, t, omega);
+    record_end(l, t);
   };
 
   const long steps = job.steps;
   const double h = job.h;
   bool stopped = false;
-  for (long n = 1; n <= steps && !stopped; ++n) {
-    Step<Axes>(plan, h, m, g, tangents, none);
-    const double t = static_cast<double>(n) * h;
-    if (job.watch_steps) growth.Observe(lanes::Log(tangent_norm(tangents[0])), t, h, log_rate());
-    if (job.energy) {
-      T omega[3];
-      omega_of(omega);
-      const T e = lanes_internal::EnergyOf(plan, omega, g);
-      const T d = lanes::Abs(e - energy0);
-      // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
-      const M alive = !dead;
-      drift = lanes::Select((d > drift) & alive, d, drift);
-      energy_bad = energy_bad | ((!lanes::IsFinite(e)) & alive);
+  double last_step_time = 0.0;  // where MEGNO's ⟨Y⟩ ends
+  // The schedule of the engine (core/indicators.cc): from event to event —
+  // a renormalisation, the end of the transient, a sample, N — one call of
+  // the integrator's Advance over the span n_next·h − n·h, i.e. that span's
+  // ⌈span/dt⌉ steps of span/⌈span/dt⌉ (within an ulp of h, not always h),
+  // with the step times n·h + k·h_seg; at each event the integrator hands
+  // over (Ω, δΩ) = (M/I, I⁻¹δM) and takes back (IΩ, IδΩ), rounded both ways.
+  long n = 0;
+  while (n < steps && !stopped) {
+    long next = std::min(steps, (n / job.renormalize_every + 1) * job.renormalize_every);
+    next = std::min(next, (n / job.sample_every + 1) * job.sample_every);
+    if (job.transient_step > n) next = std::min(next, job.transient_step);
+    const double t0 = static_cast<double>(n) * h;
+    long segment_steps = next - n;
+    double step = h;
+    if (job.engine_segments) {
+      const double span = static_cast<double>(next) * h - t0;
+      segment_steps = FixedStepCount(span, job.dt);
+      step = span / static_cast<double>(segment_steps);
     }
-    if constexpr (Hooks::kActive) hooks.OnStep(n, t, h, m, g, tangents);
-
+    for (long k = 1; k <= segment_steps; ++k) {
+      Step<Axes>(plan, step, m, g, tangents, none);
+      const double t = t0 + static_cast<double>(k) * step;
+      last_step_time = t;
+      if (job.watch_steps) {
+        growth.Observe(lanes::LibmLog(tangent_norm(tangents[0])), t, step, log_rate());
+      }
+      if (job.energy) {
+        T omega[3];
+        omega_of(omega);
+        const T e = lanes_internal::EnergyOf(plan, omega, g);
+        const T d = lanes::Abs(e - energy0);
+        // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
+        const M alive = !dead;
+        drift = lanes::Select((d > drift) & alive, d, drift);
+        energy_bad = energy_bad | ((!lanes::IsFinite(e)) & alive);
+      }
+    }
+    n = next;
+    const double t = static_cast<double>(n) * h;
+    // The hand-over to the engine (Store) and back (the next Advance's Load).
+    store();
+    for (int i = 0; i < 3; ++i) {
+      m[i] = plan.inertia[i] * omega[i];
+      tangents[0].dm[i] = plan.inertia[i] * stored[i];
+    }
     const bool sample = n % job.sample_every == 0;
     const bool renormalize = n % job.renormalize_every == 0 || n == job.transient_step;
-    if (!(sample || renormalize || n == steps)) continue;
     // An event: the orbit must be finite here (state, and the tangents that are watched).
-    T omega[3];
-    omega_of(omega);
     M finite = lanes::IsFinite(omega[0]);
     for (int i = 0; i < 3; ++i) {
       finite = finite & lanes::IsFinite(omega[i]) & lanes::IsFinite(g[i]);
     }
     if (job.tangents || job.watch_steps) {
-      for (const auto& d : tangents) {
-        for (int i = 0; i < 3; ++i) {
-          finite = finite & lanes::IsFinite(plan.inverse_inertia[i] * d.dm[i]) &
-                   lanes::IsFinite(d.dg[i]);
-        }
-      }
+      for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(stored[i]);
     }
     if constexpr (W == 1) {
       if (!finite) {
-        record_failure(0, n, t, omega);
+        record_failure(0, n, t);
         stopped = true;
         break;
       }
@@ -296,45 +339,48 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
       const M failing = (!finite) & (!dead);
       if (lanes::AnyOf(failing)) {
         for (int l = 0; l < W; ++l) {
-          if (lanes::LaneOf(failing, l)) record_failure(l, n, t, omega);
+          if (lanes::LaneOf(failing, l)) record_failure(l, n, t);
         }
         dead = dead | failing;
         park();
-        omega_of(omega);
+        // The parked lanes' hand-over too (the live ones keep theirs), so
+        // that no NaN sends the group down the general sine's path.
+        T parked_omega[3], parked[6];
+        omega_of(parked_omega);
+        omega_form(tangents[0], parked);
+        for (int i = 0; i < 3; ++i) omega[i] = lanes::Select(dead, parked_omega[i], omega[i]);
+        for (int i = 0; i < 6; ++i) stored[i] = lanes::Select(dead, parked[i], stored[i]);
       }
     }
     if (sample && job.sampling) store_sample(omega, g);
     if (renormalize && n < steps) {
-      // Column 0 as a single vector (LyapunovAccumulator's QrLogs); the
-      // hooks orthonormalise the others. Without tangents to measure, the
-      // carried one is only kept bounded.
-      const T norm = tangent_norm(tangents[0]);
+      // Column 0 as LyapunovAccumulator::Renormalize does it, on (δΩ, δΓ):
+      // δ ← δ/|δ|. Without tangents to measure, the carried one is only kept
+      // bounded.
+      const T norm = PairedNorm6(stored);
       for (int i = 0; i < 3; ++i) {
-        tangents[0].dm[i] = tangents[0].dm[i] / norm;
-        tangents[0].dg[i] = tangents[0].dg[i] / norm;
+        tangents[0].dm[i] = plan.inertia[i] * (stored[i] / norm);
+        tangents[0].dg[i] = stored[3 + i] / norm;
       }
       if (job.tangents) {
-        const T log_norm = lanes::Log(norm);
+        const T log_norm = lanes::LibmLog(norm);
         growth.Renormalized(log_norm);
-        const bool accumulate = measuring;
-        if (accumulate) {
+        if (measuring) {
           log_sum = log_sum + log_norm;
         } else if (growth_internal::TransientReached(t, job.transient)) {
           measuring = true;  // the growth up to here was the transient's
           measure_start = t;
         }
-        if constexpr (Hooks::kActive) hooks.OnRenormalize(t, m, g, tangents, growth, accumulate);
       }
     }
   }
 
-  // What the lanes reached (a failed lane keeps what record_failure wrote).
-  T omega[3];
-  omega_of(omega);
-  const T log_final = job.tangents ? lanes::Log(tangent_norm(tangents[0])) : T(0.0);
+  // What the lanes reached at the last hand-over (a failed lane keeps what
+  // record_failure wrote).
+  const T log_final = job.tangents ? lanes::LibmLog(PairedNorm6(stored)) : T(0.0);
   const double end = static_cast<double>(steps) * h;
   for (int l = 0; l < W; ++l) {
-    if (out.failed_at[l] < 0) record_end(l, end, omega);
+    if (out.failed_at[l] < 0) record_end(l, end);
   }
   StoreLanes(log_sum, out.log_sum);
   StoreLanes(log_final, out.log_final);
@@ -345,7 +391,7 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents, Hooks& hoo
   for (int l = 0; l < W; ++l) out.energy_finite[l] = !lanes::LaneOf(energy_bad, l);
   out.measuring = measuring;
   out.measure_start = measure_start;
-  if constexpr (Hooks::kActive) hooks.OnFinish(m, g, tangents);
+  out.last_step_time = last_step_time;
 }
 
 }  // namespace ATLAS_LANES_ISA

@@ -221,18 +221,15 @@ using ClassifyRowsFunction = void (*)(const double*, std::size_t, int, int, int,
                                       std::uint64_t* const*, std::int64_t*);
 
 // The row classifier of a level, or null where this CPU or build lacks it.
-ClassifyRowsFunction ClassifierOf(RqaKernelLevel level) {
+ClassifyRowsFunction ClassifierOf(IsaLevel level) {
   switch (level) {
-    case RqaKernelLevel::kBaseline:
+    case IsaLevel::kBaseline:
       return baseline::ClassifyRows;
 #ifdef ATLAS_RQA_X86_LEVELS
-    case RqaKernelLevel::kAvx2:
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") ? avx2::ClassifyRows
-                                                                                : nullptr;
-    case RqaKernelLevel::kAvx512:
-      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt")
-                 ? avx512::ClassifyRows
-                 : nullptr;
+    case IsaLevel::kAvx2:
+      return CpuRunsIsaLevel(level) ? avx2::ClassifyRows : nullptr;
+    case IsaLevel::kAvx512:
+      return CpuRunsIsaLevel(level) ? avx512::ClassifyRows : nullptr;
 #endif
     default:
       return nullptr;
@@ -241,18 +238,18 @@ ClassifyRowsFunction ClassifierOf(RqaKernelLevel level) {
 
 }  // namespace
 
-bool RqaKernelLevelAvailable(RqaKernelLevel level) { return ClassifierOf(level) != nullptr; }
+bool RqaLevelAvailable(IsaLevel level) { return ClassifierOf(level) != nullptr; }
 
-RqaKernelLevel BestRqaKernelLevel() {
-  for (RqaKernelLevel level : {RqaKernelLevel::kAvx512, RqaKernelLevel::kAvx2}) {
-    if (RqaKernelLevelAvailable(level)) return level;
+IsaLevel BestRqaLevel() {
+  for (IsaLevel level : {IsaLevel::kAvx512, IsaLevel::kAvx2}) {
+    if (RqaLevelAvailable(level)) return level;
   }
-  return RqaKernelLevel::kBaseline;
+  return IsaLevel::kBaseline;
 }
 
-RqaAnalyzer::RqaAnalyzer() : RqaAnalyzer(BestRqaKernelLevel()) {}
+RqaAnalyzer::RqaAnalyzer() : RqaAnalyzer(BestRqaLevel()) {}
 
-RqaAnalyzer::RqaAnalyzer(RqaKernelLevel level) : level_(level), classify_(ClassifierOf(level)) {
+RqaAnalyzer::RqaAnalyzer(IsaLevel level) : level_(level), classify_(ClassifierOf(level)) {
   if (classify_ == nullptr) {
     throw std::invalid_argument("rqa: this CPU cannot run the requested kernel level");
   }

@@ -41,7 +41,7 @@
 // The pass works a 64-bit word of the matrix at a time: the 64 squared
 // distances of a row's word are summed coordinate by coordinate in
 // vectorised loops (AVX-512, AVX2 or baseline x86-64, picked at run time,
-// the same bits on each: RqaKernelLevel), compared with the bracket's two
+// the same bits on each: core/isa_level.h), compared with the bracket's two
 // bounds, and the comparisons packed into two words; only the ~1 % of pairs
 // inside the bracket are visited one by one (their distance recomputed, to
 // the bit, by the same sums).
@@ -63,6 +63,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "core/isa_level.h"
 
 namespace atlas {
 
@@ -169,22 +171,22 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
 RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical,
                       int min_white);
 
-// The instruction sets the pairwise-distance kernel of RqaAnalyzer is
-// compiled for. The best one the CPU has is used; each gives the same bits
-// (the same sums in the same order, no fused multiply-add, then exact
-// comparisons), which the tests check by forcing every level present.
-enum class RqaKernelLevel { kBaseline, kAvx2, kAvx512 };
-bool RqaKernelLevelAvailable(RqaKernelLevel level);
-RqaKernelLevel BestRqaKernelLevel();
+// The instruction-set levels (core/isa_level.h) the pairwise-distance
+// kernel of RqaAnalyzer is compiled for. The best one the CPU has is used;
+// each gives the same bits (the same sums in the same order, no fused
+// multiply-add, then exact comparisons), which the tests check by forcing
+// every level present.
+bool RqaLevelAvailable(IsaLevel level);
+IsaLevel BestRqaLevel();
 
 // Builds matrices and selects thresholds with buffers kept between calls, so
 // that a sweep thread allocates once. Not thread-safe: one per thread.
 class RqaAnalyzer {
  public:
-  RqaAnalyzer();  // BestRqaKernelLevel()
+  RqaAnalyzer();  // BestRqaLevel()
   // Throws std::invalid_argument if this CPU lacks `level`.
-  explicit RqaAnalyzer(RqaKernelLevel level);
-  RqaKernelLevel kernel_level() const { return level_; }
+  explicit RqaAnalyzer(IsaLevel level);
+  IsaLevel kernel_level() const { return level_; }
 
   // points: d × n, one column per sample (d ≥ 1, n ≥ 2). `options` must be
   // valid; sample_interval and max_samples are not used here.
@@ -236,7 +238,7 @@ class RqaAnalyzer {
   bool BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
                          double* epsilon2);
 
-  RqaKernelLevel level_;
+  IsaLevel level_;
   // The row classifier compiled for level_ (core/rqa_row_kernel.inc).
   void (*classify_)(const double*, std::size_t, int, int, int, int, int, double, double,
                     std::uint64_t* const*, std::uint64_t* const*, std::int64_t*);

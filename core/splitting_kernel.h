@@ -19,8 +19,9 @@
 //
 // Branches are per body (which axis is the middle one, a zero coefficient)
 // or per batch (`AnyOf`): an angle of |θ| < 1/4 takes the Taylor series, a
-// larger one the range-reduced SinCos of core/lane_math.h, and a batch whose
-// lanes disagree computes both and selects lane by lane.
+// larger one the C library's sine and cosine lane by lane (core/lane_math.h's
+// LibmSinCos: the scalar integrator's bits, as before the batch existed), and
+// a batch whose lanes disagree computes both and selects lane by lane.
 #ifndef ATLAS_CORE_SPLITTING_KERNEL_H_
 #define ATLAS_CORE_SPLITTING_KERNEL_H_
 
@@ -113,7 +114,7 @@ void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
     s = theta * Horner(kSin, t2);
     c = Horner(kCos, t2);
   } else {
-    lanes::SinCos(theta, &s, &c);
+    lanes::LibmSinCos(theta, &s, &c);
     if (AnyOf(small)) {
       const T t2 = theta * theta;
       s = Select(small, theta * Horner(kSin, t2), s);
@@ -148,9 +149,9 @@ RotationCoefficients<T> CoefficientsOf(const T& phi) {
                                    Horner(kDc, p2)};
   };
   auto closed_form = [&] {
-    T sin_phi, cos_phi, sin_half, cos_half;
-    lanes::SinCos(phi, &sin_phi, &cos_phi);
-    lanes::SinCos(0.5 * phi, &sin_half, &cos_half);
+    T sin_phi, cos_phi;
+    lanes::LibmSinCos(phi, &sin_phi, &cos_phi);
+    const T sin_half = lanes::EachLane(T(0.5 * phi), [](double v) { return std::sin(v); });
     const T half = sin_half / (0.5 * phi);
     RotationCoefficients<T> k;
     k.s = sin_phi / phi;

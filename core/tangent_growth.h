@@ -1,8 +1,9 @@
-// The per-step arithmetic of the tangent-space indicators (core/lyapunov.h)
-// that the scalar accumulator and the batch lanes (core/orbit_lanes.h)
-// share, written once for a lane type T (double, or lanes::Lanes<…>): the
-// norm of a tangent vector, and FLI and MEGNO from its logarithm. Kept free
-// of Eigen so that the per-level batch translation units stay light.
+// The per-step arithmetic of the tangent-space indicators for the batch
+// lanes (core/orbit_lanes.h), written for a lane type T (double, or
+// lanes::Lanes<…>): the norm of a tangent vector, and FLI and MEGNO from its
+// logarithm, LyapunovAccumulator's (core/lyapunov.cc) operation for
+// operation, so that a lane has the engine's bits. Kept free of Eigen so
+// that the per-level batch translation units stay light.
 #ifndef ATLAS_CORE_TANGENT_GROWTH_H_
 #define ATLAS_CORE_TANGENT_GROWTH_H_
 
@@ -16,14 +17,15 @@ namespace atlas {
 // (see core/lanes.h).
 inline namespace ATLAS_LANES_ISA {
 
-// |v| of a d-vector as every engine computes it: √(((v0² + v1²) + v2²) + …),
-// the squares summed in index order, so that a batch lane (core/batch.h)
-// and the scalar accumulator get the same bits.
-template <typename T, typename Component>
-T SequentialNorm(int d, Component&& component) {
-  T sum = component(0) * component(0);
-  for (int i = 1; i < d; ++i) sum = sum + component(i) * component(i);
-  return lanes::Sqrt(sum);
+// |v| of a 6-vector as the engine's Eigen computes v.norm() (its 2-lane
+// packets, which the project's x86-64 and NEON builds use):
+// √(((v0² + v2²) + v4²) + ((v1² + v3²) + v5²)), so that a batch lane
+// (core/batch.h) gets the bits of LyapunovAccumulator (core/lyapunov.cc).
+template <typename T>
+T PairedNorm6(const T* v) {
+  const T even = (v[0] * v[0] + v[2] * v[2]) + v[4] * v[4];
+  const T odd = (v[1] * v[1] + v[3] * v[3]) + v[5] * v[5];
+  return lanes::Sqrt(even + odd);
 }
 
 // FLI and MEGNO of column 0 along the steps, written once for plain doubles

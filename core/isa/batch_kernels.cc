@@ -34,19 +34,18 @@ constexpr int kLanes = Lane::kWidth;
 // inlined into one loop whose state stays in registers.
 __attribute__((flatten)) void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
   std::array<sp::Tangent<Lane>, 1> tangents;
-  sp::NoLaneHooks hooks;
   sp::WithAxes(job.plan,
-               [&](auto axes) { sp::RunLanes<decltype(axes), Lane>(job, group, tangents, hooks); });
+               [&](auto axes) { sp::RunLanes<decltype(axes), Lane>(job, group, tangents); });
 }
 
 void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) {
   for (long k = 0; k + kLanes <= n; k += kLanes) {
     const Lane v = Lane::Load(x + k);
     Lane s, c;
-    lanes::SinCos(v, &s, &c);
+    lanes::LibmSinCos(v, &s, &c);
     s.Store(sin_x + k);
     c.Store(cos_x + k);
-    lanes::Log(v).Store(log_x + k);
+    lanes::LibmLog(v).Store(log_x + k);
   }
 }
 

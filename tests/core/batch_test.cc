@@ -160,13 +160,17 @@ TEST_P(RunBatchTest, EveryLevelEqualsTheScalarEngineMaskedAndBlownUpLanesInclude
   ASSERT_TRUE(engine.Batchable());
   std::vector<State> x0 = Ensemble(19);  // a full group of 16 and 3 in a masked one
   // Orbits that fail: a NaN from the start (the first event) and one so fast
-  // (|Ω| ~ 1e154) that its energy overflows and the state turns non-finite.
+  // (|Ω| ~ 1e154) that its energy overflows, and with tangents their growth
+  // too (the rotations keep the state itself finite).
   x0[2][4] = NAN;
   x0[17] = MakeState({1e154, 2e154, -1e154}, {0, 0.6, 0.8});
   std::vector<IndicatorReport> expected;
   for (const State& x : x0) expected.push_back(engine.Run(kGeneric, x));
   EXPECT_FALSE(expected[2].ok());
-  EXPECT_FALSE(expected[17].ok());
+  EXPECT_FALSE(expected[17].energy_finite);
+  if (options.indicators.NeedsTangents()) {
+    EXPECT_FALSE(expected[17].ok());
+  }
   EXPECT_TRUE(expected[0].ok()) << expected[0].failure;
   for (IsaLevel level : AvailableIsaLevels()) {
     BatchOptions batch;

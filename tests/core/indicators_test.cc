@@ -196,17 +196,15 @@ TEST(Megno, AdaptiveStepsAgreeWithTheFixedStepReference) {
 
 TEST(IndicatorEngine, SelectionDoesNotChangeTheFixedStepOrbit) {
   // The schedule of advances is the same whatever is selected, so a
-  // fixed-step orbit is bitwise the same; and column 0 of the six-vector
-  // frame is renormalised exactly as a single vector is (the QR only
-  // orthonormalises the others against it), so the MLE of one vector is
-  // bitwise the first exponent of six, even on a chaotic orbit (the tangents
-  // do not feed back into the state).
+  // fixed-step orbit is bitwise the same and the MLE of one vector equals the
+  // first column of the six-vector frame up to the QR's round-off, even on a
+  // chaotic orbit (the tangents do not feed back into the state).
   IndicatorEngine all(Options("all", "lie_poisson4", 300));
   IndicatorEngine mle(Options("mle", "lie_poisson4", 300));
   const IndicatorReport a = all.Run(kChaoticBody, InitialState());
   const IndicatorReport m = mle.Run(kChaoticBody, InitialState());
   EXPECT_EQ(a.final_state, m.final_state);
-  EXPECT_EQ(a.mle, m.mle);
+  EXPECT_NEAR(a.mle, m.mle, 1e-10);
   EXPECT_EQ(a.mle, a.lyapunov_spectrum[0]);
   EXPECT_TRUE(std::isnan(m.fli) && std::isnan(m.megno) && std::isnan(m.lyapunov_spectrum[0]));
   EXPECT_EQ(m.rqa.samples, 0);

@@ -266,11 +266,10 @@ TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
 }
 
 // The kernel levels this CPU runs (the baseline at least).
-std::vector<RqaKernelLevel> AvailableLevels() {
-  std::vector<RqaKernelLevel> levels;
-  for (RqaKernelLevel level :
-       {RqaKernelLevel::kBaseline, RqaKernelLevel::kAvx2, RqaKernelLevel::kAvx512}) {
-    if (RqaKernelLevelAvailable(level)) levels.push_back(level);
+std::vector<IsaLevel> AvailableLevels() {
+  std::vector<IsaLevel> levels;
+  for (IsaLevel level : kIsaLevels) {
+    if (RqaLevelAvailable(level)) levels.push_back(level);
   }
   return levels;
 }
@@ -302,7 +301,7 @@ void ExpectMatrixAtSortedQuantile(const Eigen::MatrixXd& points, double rate, in
   RqaOptions options;
   options.recurrence_rate = rate;
   options.theiler_window = w;
-  for (RqaKernelLevel level : AvailableLevels()) {
+  for (IsaLevel level : AvailableLevels()) {
     RqaAnalyzer analyzer(level);
     const RqaResult r = analyzer.Analyze(points, options);
     EXPECT_EQ(r.epsilon, std::sqrt(e2)) << "level " << static_cast<int>(level);
@@ -366,11 +365,11 @@ TEST(Rqa, TargetRateThresholdIsTheFullSortWithTies) {
 // same RQA, as the baseline one.
 TEST(Rqa, EveryKernelLevelGivesTheSameBits) {
   const Eigen::MatrixXd points = RandomPoints(6, 1000, 77);
-  RqaAnalyzer baseline(RqaKernelLevel::kBaseline);
+  RqaAnalyzer baseline(IsaLevel::kBaseline);
   RecurrenceMatrix expected;
   baseline.BuildMatrix(points, 0.5, 3, &expected);
   const RqaResult expected_rqa = baseline.Analyze(points, RqaOptions());
-  for (RqaKernelLevel level : AvailableLevels()) {
+  for (IsaLevel level : AvailableLevels()) {
     RqaAnalyzer analyzer(level);
     EXPECT_EQ(analyzer.kernel_level(), level);
     RecurrenceMatrix matrix;
@@ -385,9 +384,9 @@ TEST(Rqa, EveryKernelLevelGivesTheSameBits) {
     EXPECT_EQ(analyzer.lines().white, baseline.lines().white);
   }
   // The baseline is always there, and a level the CPU lacks is refused.
-  EXPECT_TRUE(RqaKernelLevelAvailable(RqaKernelLevel::kBaseline));
-  for (RqaKernelLevel level : {RqaKernelLevel::kAvx2, RqaKernelLevel::kAvx512}) {
-    if (!RqaKernelLevelAvailable(level)) {
+  EXPECT_TRUE(RqaLevelAvailable(IsaLevel::kBaseline));
+  for (IsaLevel level : {IsaLevel::kAvx2, IsaLevel::kAvx512}) {
+    if (!RqaLevelAvailable(level)) {
       EXPECT_THROW(RqaAnalyzer{level}, std::invalid_argument);
     }
   }
