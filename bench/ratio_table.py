@@ -18,7 +18,7 @@ import sys
 import tempfile
 
 FILTER = ("PlainOdeintRk4|BM_Integrator/lie_poisson[246]_one_tangent|BM_Integrator/rk4_one_tangent"
-          "|BM_Batched/.*one_tangent|BM_IndicatorEnsemble|BM_RqaBitMatrixTargetRate/10000"
+          "|BM_Batched/.*one_tangent|BM_IndicatorEnsemble|BM_RqaTargetRate/10000"
           "|BM_DefaultCell/0|BM_PublicationCell")
 LEVELS = ["baseline", "avx2", "avx512"]
 
@@ -110,7 +110,7 @@ def main():
         if b is not None:
             step_row("indicator engine, 16 orbits, batched %s" % level, b,
                      ns(engine_scalar) if engine_scalar else None)
-    rqa = get("BM_RqaBitMatrixTargetRate/10000")
+    rqa = get("BM_RqaTargetRate/10000")
     if rqa:
         lines.append("| RQA, n = 10⁴, target rate 5 %% (rqa's benchmark) | %.1f ms | | |" % ms(rqa))
     cell = get("BM_DefaultCell/0")
