@@ -27,11 +27,31 @@ set_property(CACHE ATLAS_BENCHMARKS PROPERTY STRINGS AUTO ON OFF)
 # FreeType or libpng package; the commands that draw say so and fail.
 option(ATLAS_RENDER "Draw the figures (draw/ and figures/)" ON)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer over everything built
+# (`make test-sanitize`: a Debug build by clang in build-sanitize/). With
+# clang the same build carries the libFuzzer harnesses of fuzz/, so the
+# libraries are instrumented for their coverage too.
+option(ATLAS_SANITIZE "Build with AddressSanitizer and UBSan (and, with clang, the fuzzers)" OFF)
+
 # Results must be bitwise reproducible across thread counts, ranks and
 # resumes: no contraction into FMA, no fast-math, baseline ISA.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 if(ATLAS_WERROR)
   add_compile_options(-Werror)
+endif()
+if(ATLAS_SANITIZE)
+  # -O1: ASan's advice, several times faster than -O0 with exact stacks;
+  # line tables are all a report needs and compile a fifth faster than -g.
+  # Every UB finding is an error (no recover), so the test that meets it fails.
+  # tools/ubsan-ignore.txt exempts checks inside third-party headers only.
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all
+                 -fno-omit-frame-pointer)
+  add_compile_options(${sanitizers} -O1 -gline-tables-only
+                      -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tools/ubsan-ignore.txt)
+  add_link_options(${sanitizers})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -98,6 +118,9 @@ atlas_optional_package(ATLAS_TESTS GTest tests_enabled)
 if(tests_enabled)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ATLAS_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_subdirectory(fuzz)
 endif()
 atlas_optional_package(ATLAS_BENCHMARKS benchmark benchmarks_enabled)
 if(benchmarks_enabled)

@@ -7,11 +7,17 @@
 #   make test            the program and the test suites, then every test
 #   make bench           the benchmarks, then runs them
 #   make section-figures the README's Poincaré sections into data/figures/
+#   make test-sanitize   the library and command-line suites under AddressSanitizer
+#                        and UBSan, built by clang in build-sanitize/ (Debug)
+#   make fuzz            the libFuzzer harnesses of the config and tile readers,
+#                        FUZZ_SECONDS each (built in build-sanitize/)
 BUILD ?= build
+SANITIZE_BUILD ?= build-sanitize
+FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure atlas test bench section-figures clean
+.PHONY: all deps configure atlas test bench section-figures sanitize-configure test-sanitize fuzz clean
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -52,5 +58,44 @@ section-figures: configure
 	cmake --build $(BUILD) -j $(JOBS) --target atlas
 	tools/section-figures $(BUILD)/bin/atlas data/figures
 
+# The sanitizers' own build: Debug at -O1 by clang (which also builds the
+# fuzzers), without rendering (Mesa and its LLVM are not ours to check), no
+# benchmarks or Python module. It builds and runs only the library suites
+# and the command-line suite; of that, not the fault tests that kill runs
+# at random moments and the cluster script (minutes each under ASan; the
+# code they drive, atomic commits and resume, is run by AtlasRun.*). A
+# sanitizer report anywhere, in a test or in an atlas it runs, fails.
+SANITIZE_TARGETS := core_tests sweep_tests atlas_tests
+SANITIZE_LABELS := ^(core|sweep|atlas)$$
+SANITIZE_EXCLUDE := ^Fault\.
+SANITIZE_REPORTS = $(CURDIR)/$(SANITIZE_BUILD)/sanitizer-reports
+ASAN_BASE := detect_leaks=1:strict_string_checks=1:check_initialization_order=1
+UBSAN_BASE := print_stacktrace=1:halt_on_error=1
+LSAN_ENV := LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp:print_suppressions=0
+
+sanitize-configure:
+	@tools/install-deps sanitize
+	@test -f $(SANITIZE_BUILD)/CMakeCache.txt || \
+	  cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++-14 \
+	    -DATLAS_SANITIZE=ON -DATLAS_TESTS=ON -DATLAS_BENCHMARKS=OFF -DATLAS_RENDER=OFF \
+	    -DATLAS_PYTHON_MODULE=OFF $(CMAKE_FLAGS) >/dev/null
+
+# Each process writes its report to its own file under SANITIZE_REPORTS
+# (a test may expect its atlas to fail, and would not notice a report on
+# its stderr); any file there fails the run.
+test-sanitize: sanitize-configure
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(SANITIZE_TARGETS)
+	rm -rf $(SANITIZE_REPORTS) && mkdir -p $(SANITIZE_REPORTS)
+	ASAN_OPTIONS=$(ASAN_BASE):log_path=$(SANITIZE_REPORTS)/asan \
+	  UBSAN_OPTIONS=$(UBSAN_BASE):log_path=$(SANITIZE_REPORTS)/ubsan $(LSAN_ENV) \
+	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) \
+	    -L '$(SANITIZE_LABELS)' -E '$(SANITIZE_EXCLUDE)'; status=$$?; \
+	if [ -n "$$(ls -A $(SANITIZE_REPORTS))" ]; then head -n 80 $(SANITIZE_REPORTS)/*; \
+	  echo "test-sanitize: sanitizer reports in $(SANITIZE_REPORTS)" >&2; exit 1; fi; exit $$status
+
+fuzz: sanitize-configure
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target config_fuzzer tile_fuzzer
+	ASAN_OPTIONS=$(ASAN_BASE) UBSAN_OPTIONS=$(UBSAN_BASE) $(LSAN_ENV) tools/run-fuzzers $(SANITIZE_BUILD)/bin $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD)
