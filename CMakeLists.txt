@@ -29,8 +29,7 @@ option(ATLAS_RENDER "Draw the figures (draw/ and figures/)" ON)
 
 # AddressSanitizer and UndefinedBehaviorSanitizer over everything built
 # (`make test-sanitize`: a Debug build by clang in build-sanitize/). With
-# clang the same build carries the libFuzzer harnesses of fuzz/, so the
-# libraries are instrumented for their coverage too.
+# clang the same build carries the libFuzzer harnesses of fuzz/.
 option(ATLAS_SANITIZE "Build with AddressSanitizer and UBSan (and, with clang, the fuzzers)" OFF)
 
 # Results must be bitwise reproducible across thread counts, ranks and
@@ -42,16 +41,16 @@ endif()
 if(ATLAS_SANITIZE)
   # -O1: ASan's advice, several times faster than -O0 with exact stacks;
   # line tables are all a report needs and compile a fifth faster than -g.
-  # Every UB finding is an error (no recover), so the test that meets it fails.
-  # tools/ubsan-ignore.txt exempts checks inside third-party headers only.
+  # Eigen's own coefficient asserts off (ASan checks every access): with
+  # them the numerical suites run a hundred times slower than Release.
+  # Every UB finding is an error (no recover), so the test that meets it
+  # fails; tools/ubsan-ignore.txt exempts checks inside third-party headers.
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all
                  -fno-omit-frame-pointer)
   add_compile_options(${sanitizers} -O1 -gline-tables-only
                       -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tools/ubsan-ignore.txt)
+  add_compile_definitions(EIGEN_NO_DEBUG)
   add_link_options(${sanitizers})
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    add_compile_options(-fsanitize=fuzzer-no-link)
-  endif()
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

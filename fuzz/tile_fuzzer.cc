@@ -59,6 +59,7 @@ void Read(const std::string& bytes, int index, const atlas::TileRect& rect, std:
   } else if (reason.empty()) {
     __builtin_trap();  // a refusal says why
   }
+  std::remove(Path().c_str());
 }
 
 }  // namespace
