@@ -384,4 +384,38 @@ TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
   EXPECT_NE(out.find("(mean of 1 timed cells)"), std::string::npos) << out;
 }
 
+// stdout and stderr of `atlas ARGS`, and its exit status.
+std::string PlanOutput(const std::string& args, int* status) {
+  const std::string command = std::string(ATLAS_BINARY) + " " + args + " 2>&1";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  char buffer[512];
+  while (pipe != nullptr && std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  const int raw = pipe != nullptr ? ::pclose(pipe) : -1;
+  *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
+  return out;
+}
+
+TEST(AtlasPlan, SuggestsASlurmArrayThatFitsTheTimeLimit) {
+  // 8 tiles of a short sweep fit one task of 2 CPUs within a day: one
+  // shard, and a time limit in whole minutes (at least the 60 s of startup).
+  int status = 0;
+  const std::string out =
+      PlanOutput("plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20"
+                 " --set ensemble.samples=2 --cells 1 --array-cpus 2 --time-limit 1-00:00:00",
+                 &status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("slurm array    --array=1-1 --cpus-per-task=2 --time=00:0"), std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("does NOT fit"), std::string::npos) << out;
+}
+
+TEST(AtlasPlan, BadTimeLimitIsOneLineError) {
+  int status = 0;
+  const std::string out = PlanOutput("plan --cells 1 --array-cpus 2 --time-limit 1:2:3:4", &status);
+  EXPECT_NE(status, 0);
+  EXPECT_EQ(out.rfind("atlas: error: --time-limit: '1:2:3:4' is not a Slurm time", 0), 0) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+}
+
 }  // namespace
