@@ -62,14 +62,14 @@ struct SweepConfig {
   std::vector<Vec3> mu{Vec3(1, 0, 0), Vec3(0, 0, 1)};
 
   // [ensemble] — samples on the energy surface H = energy.
-  int samples = 4;
+  int samples = 16;
   double energy = 1.5;
   std::uint64_t seed = 1;
 
   // [integration]
   std::string integrator = "lie_poisson4";
   double dt = 0.02;
-  double time = 100.0;
+  double time = 200.0;
   double rtol = 1e-10;
   double atol = 1e-12;
   // A sample whose |H(t) − h| exceeds this (or whose state stops being

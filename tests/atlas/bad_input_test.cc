@@ -189,7 +189,7 @@ TEST(BadInput, ConfigFilesAreRefusedInOneLine) {
       {"run c.toml --out out", "key 'integration.time': time/dt = 5e+13 steps per orbit", C,
        "[integration]\ntime = 1e12\n"},
       {"run c.toml --out out", "key 'integration.dt': time/dt = 1e+20 steps per orbit", C,
-       "[integration]\ndt = 1e-18\n"},
+       "[integration]\ntime = 100.0\ndt = 1e-18\n"},
       {"run c.toml --out out", "the sweep would take 1.26e+14 orbit steps", C,
        "[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000.0\n"},
       {"plan c.toml", "the sweep would have 2.2e+12 tiles", C,

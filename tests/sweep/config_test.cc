@@ -131,7 +131,8 @@ TEST(SweepConfig, SweepsBeyondTheLimitsAreRefusedNamingTheKey) {
                 .find("key 'sweep.tile': the sweep would have 2.2e+12 tiles"),
             std::string::npos);
   // T/dt = 100/1e-18 = 1e20 steps (the step count's cast overflowed).
-  EXPECT_NE(LoadError("[integration]\ndt = 1e-18\n").find("key 'integration.dt': time/dt = 1e+20"),
+  EXPECT_NE(LoadError("[integration]\ntime = 100.0\ndt = 1e-18\n")
+                .find("key 'integration.dt': time/dt = 1e+20"),
             std::string::npos);
   // The later of time and dt is named: here time, set by --set.
   EXPECT_NE(LoadError("", {"integration.time=1e12"}).find("key 'integration.time'"),
