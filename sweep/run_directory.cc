@@ -43,15 +43,16 @@ std::string ReadSmallFile(const fs::path& path) {
   return text;
 }
 
-// Temporaries of AtomicFile (NAME.tmp.PID.SERIAL) and of the PNG writer
-// (.NAME.png.XXXXXX, mkstemp's six characters).
+// Temporaries of AtomicFile (NAME.tmp.PID.SERIAL) and of the figure writer
+// (.NAME.EXT.XXXXXX for EXT png, pdf or svg, mkstemp's six characters).
 bool IsTemporary(const std::string& name) {
   if (name.find(".tmp.") != std::string::npos) return true;
-  constexpr std::size_t kRandom = 6;  // mkstemp's XXXXXX
-  const std::string png = ".png.";
-  if (name.size() < 1 + 1 + png.size() + kRandom || name[0] != '.') return false;
+  constexpr std::size_t kRandom = 6;     // mkstemp's XXXXXX
+  constexpr std::size_t kDotExtDot = 5;  // ".png."
+  if (name.size() < 1 + 1 + kDotExtDot + kRandom || name[0] != '.') return false;
   const std::size_t suffix = name.size() - kRandom;
-  return name.compare(suffix - png.size(), png.size(), png) == 0 &&
+  const std::string ext = name.substr(suffix - kDotExtDot, kDotExtDot);
+  return (ext == ".png." || ext == ".pdf." || ext == ".svg.") &&
          std::all_of(name.begin() + static_cast<std::ptrdiff_t>(suffix), name.end(),
                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; });
 }

@@ -76,8 +76,8 @@ inline constexpr const char* kAtlasFigureFiles[] = {"atlas.png", "atlas.pdf", "a
 std::string ForeignContents(const std::string& dir, const SweepConfig& config, int shard = 1,
                             int shard_count = 1);
 
-// Removes the temporaries of atomic writes (`NAME.tmp.*`, and the PNG
-// writer's `.NAME.png.XXXXXX`) in DIR, DIR/tiles and DIR/panels. Call only
+// Removes the temporaries of atomic writes (`NAME.tmp.*`, and the figure
+// writer's `.NAME.png.XXXXXX`, `.pdf.`, `.svg.`) in DIR, DIR/tiles and DIR/panels. Call only
 // with DIR locked. Returns how many it removed.
 int RemoveStaleTemporaries(const std::string& dir);
 

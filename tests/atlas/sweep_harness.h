@@ -127,14 +127,16 @@ inline void WaitForStopHandler(pid_t pid) {
 }
 
 // The files a killed run may leave behind: AtomicFile's NAME.tmp.* and the
-// PNG writer's .NAME.png.XXXXXX.
+// figure writer's .NAME.{png,pdf,svg}.XXXXXX.
 inline std::vector<std::string> Temporaries(const fs::path& dir) {
   std::vector<std::string> found;
   std::error_code ec;
   for (const auto& entry : fs::recursive_directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.find(".tmp.") != std::string::npos ||
-        (name[0] == '.' && name.find(".png.") != std::string::npos)) {
+        (name[0] == '.' &&
+         (name.find(".png.") != std::string::npos || name.find(".pdf.") != std::string::npos ||
+          name.find(".svg.") != std::string::npos))) {
       found.push_back(entry.path().string());
     }
   }

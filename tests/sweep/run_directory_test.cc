@@ -142,8 +142,12 @@ TEST_F(RunDirectoryTest, StaleTemporariesGoAndEverythingElseStays) {
   Write("panels/mle_mean.png", "kept");
   Write("panels/.mle_mean.png.Ab12Cd", "");  // mkstemp's temporary of the PNG writer
   Write(".atlas.png.Zz9999", "");
+  Write(".atlas.pdf.Qw3rty", "");  // the same writer's PDF and SVG (a kill mid-figure)
+  Write(".atlas.svg.a1B2c3", "");
   Write("notes.png.txt", "kept: not a temporary");
-  EXPECT_EQ(RemoveStaleTemporaries(dir_), 5);
+  Write(".atlas.pdf.short", "kept: five characters, not mkstemp's six");
+  EXPECT_EQ(RemoveStaleTemporaries(dir_), 7);  // 3 .tmp., 2 PNG, the PDF and the SVG
+  EXPECT_TRUE(Exists(".atlas.pdf.short"));
   EXPECT_TRUE(Exists("atlas.csv"));
   EXPECT_TRUE(Exists("tiles/tile-000003.csv"));
   EXPECT_TRUE(Exists("panels/mle_mean.png"));
