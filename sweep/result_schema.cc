@@ -69,7 +69,9 @@ bool ValidCode(const ColumnDescriptor& c, std::int32_t code) {
     for (const FlagMeaning& f : c.flags) all |= f.value;
     return code >= 0 && (code & ~all) == 0;
   }
-  return true;
+  // A plain integer: what ToInt32 encodes, so whatever is decoded encodes
+  // again (INT32_MIN, below the missing value, is no value).
+  return code > kMissingInt32;
 }
 
 // Calls f(descriptor, slot span) for every column of the given storage in

@@ -101,6 +101,20 @@ TEST(ResultSchema, CodecRefusesValuesOutsideTheirType) {
   offset = 0;
   EXPECT_FALSE(DecodeCell(bytes.substr(0, 10), &offset, 1, &back, &error));
   EXPECT_EQ(error, "truncated cell");
+  // INT32_MIN (bytes 00 00 00 80) as the panel, the int32 at byte 0: below
+  // the missing value, so no encodable integer. The tile fuzzer found a
+  // decoder that took it and an encoder that then threw on it.
+  bytes[56] = 0;
+  bytes[0] = bytes[1] = bytes[2] = 0;
+  bytes[3] = static_cast<char>(0x80);
+  offset = 0;
+  EXPECT_FALSE(DecodeCell(bytes, &offset, 1, &back, &error));
+  EXPECT_NE(error.find("'panel'"), std::string::npos) << error;
+  // One above it is the missing value and decodes to NaN.
+  bytes[0] = 1;
+  offset = 0;
+  ASSERT_TRUE(DecodeCell(bytes, &offset, 1, &back, &error)) << error;
+  EXPECT_TRUE(std::isnan(back.Get(Col("panel"))));
 }
 
 TEST(ResultSchema, StatusTextListsTheReasonsWithTheirCounts) {
