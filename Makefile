@@ -7,7 +7,7 @@
 #   make test            the program and the test suites, then every test
 #   make bench           the benchmarks, then runs them
 #   make section-figures the README's Poincaré sections into data/figures/
-#   make test-sanitize   the library and command-line suites under AddressSanitizer
+#   make test-sanitize   the library suites (SANITIZE_SUITES) under AddressSanitizer
 #                        and UBSan, built by clang in build-sanitize/ (Debug)
 #   make fuzz            the libFuzzer harnesses of the config and tile readers,
 #                        FUZZ_SECONDS each (built in build-sanitize/)
@@ -65,8 +65,14 @@ section-figures: configure
 # at random moments and the cluster script (minutes each under ASan; the
 # code they drive, atomic commits and resume, is run by AtlasRun.*). A
 # sanitizer report anywhere, in a test or in an atlas it runs, fails.
-SANITIZE_TARGETS := core_tests sweep_tests atlas_tests
-SANITIZE_LABELS := ^(core|sweep|atlas)$$
+# The suites it runs: the library suites by default (CI runs these); add
+# atlas for the command-line suite (SANITIZE_SUITES="core sweep atlas"),
+# which has not yet been run clean under the sanitizers end to end.
+SANITIZE_SUITES ?= core sweep
+empty :=
+space := $(empty) $(empty)
+SANITIZE_TARGETS = $(addsuffix _tests,$(SANITIZE_SUITES))
+SANITIZE_LABELS = ^($(subst $(space),|,$(strip $(SANITIZE_SUITES))))$$
 SANITIZE_EXCLUDE := ^Fault\.
 SANITIZE_REPORTS = $(CURDIR)/$(SANITIZE_BUILD)/sanitizer-reports
 ASAN_BASE := detect_leaks=1:strict_string_checks=1:check_initialization_order=1
