@@ -123,6 +123,23 @@ class Integrator {
   virtual void Reset() {}
 };
 
+// A fixed-step method: Advance is its own schedule over the span.
+class FixedStepIntegrator : public Integrator {
+ public:
+  explicit FixedStepIntegrator(double dt) : dt_(dt) {}
+
+  void Advance(const Body& body, Orbit& orbit, double span,
+               const StepObserver* observer = nullptr) final {
+    if (span <= 0) return;
+    const double t0 = orbit.t;
+    AdvanceSteps(body, orbit, FixedSchedule::Over(span, dt_), observer);
+    orbit.t = t0 + span;  // exactly, not the sum of the steps
+  }
+
+ protected:
+  double dt_;
+};
+
 namespace splitting {
 struct SplitPlan;  // core/splitting_kernel.h
 }  // namespace splitting

@@ -55,10 +55,10 @@ struct ScalarState {
   QuaternionAttitude attitude;
 };
 
-class LiePoissonIntegrator final : public Integrator {
+class LiePoissonIntegrator final : public FixedStepIntegrator {
  public:
   LiePoissonIntegrator(int order, double dt)
-      : order_(order), dt_(dt), name_("lie_poisson" + std::to_string(order)) {}
+      : FixedStepIntegrator(dt), order_(order), name_("lie_poisson" + std::to_string(order)) {}
 
   std::string_view name() const override { return name_; }
   int order() const override { return order_; }
@@ -71,13 +71,6 @@ class LiePoissonIntegrator final : public Integrator {
     });
     Store(orbit);
     orbit.t += dt;
-  }
-
-  void Advance(const Body& body, Orbit& orbit, double span, const StepObserver* observer) override {
-    if (span <= 0) return;
-    const double t0 = orbit.t;
-    AdvanceSteps(body, orbit, FixedSchedule::Over(span, dt_), observer);
-    orbit.t = t0 + span;
   }
 
   void AdvanceSteps(const Body& body, Orbit& orbit, const FixedSchedule& schedule,
@@ -147,7 +140,6 @@ class LiePoissonIntegrator final : public Integrator {
   }
 
   int order_;
-  double dt_;
   std::string name_;
   bool prepared_ = false;
   Vec3 body_inertia_ = Vec3::Ones(), body_mu_ = Vec3::Zero();

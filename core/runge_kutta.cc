@@ -80,9 +80,9 @@ void Unpack(const Buffer& buffer, Orbit& orbit) {
   std::copy(buffer.begin() + layout.tangent_offset(), buffer.end(), orbit.tangents.data());
 }
 
-class FixedRungeKutta final : public Integrator {
+class FixedRungeKutta final : public FixedStepIntegrator {
  public:
-  explicit FixedRungeKutta(double dt) : dt_(dt) {}
+  explicit FixedRungeKutta(double dt) : FixedStepIntegrator(dt) {}
   std::string_view name() const override { return "rk4"; }
   int order() const override { return 4; }
 
@@ -91,14 +91,6 @@ class FixedRungeKutta final : public Integrator {
     stepper_.do_step(AugmentedSystem{&body, LayoutOf(orbit)}, buffer_, orbit.t, dt);
     Unpack(buffer_, orbit);
     orbit.t += dt;
-  }
-
-  void Advance(const Body& body, Orbit& orbit, double span,
-               const StepObserver* observer) override {
-    if (span <= 0) return;
-    const double t0 = orbit.t;
-    AdvanceSteps(body, orbit, FixedSchedule::Over(span, dt_), observer);
-    orbit.t = t0 + span;
   }
 
   void AdvanceSteps(const Body& body, Orbit& orbit, const FixedSchedule& schedule,
@@ -123,7 +115,6 @@ class FixedRungeKutta final : public Integrator {
   }
 
  private:
-  double dt_;
   odeint::runge_kutta4<Buffer> stepper_;
   Buffer buffer_;
 };
