@@ -12,6 +12,7 @@
 //   build/bin/atlas_bench --benchmark_filter=Rqa --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one command line)
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -156,15 +157,97 @@ void BM_RqaNaiveTargetRate(benchmark::State& state) {
 BENCHMARK(BM_RqaNaiveTargetRate)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 
+// The line count as it was before it read the upper triangle alone, the
+// baseline of BM_RqaStageLines and part of PreviousTargetRate: the full
+// symmetric matrix, row by row, three masked row copies (the Theiler band
+// cleared), the diagonals' starts and ends from the rows shifted by one bit,
+// the vertical and white lines as the runs of each full row (= column).
+RecurrenceLines FullMatrixLines(const RecurrenceMatrix& matrix, int w) {
+  const int n = matrix.size();
+  const int words = matrix.words_per_row();
+  RecurrenceLines lines;
+  lines.diagonal.assign(n + 1, 0);
+  lines.vertical.assign(n + 1, 0);
+  lines.white.assign(n + 1, 0);
+  const std::int64_t off_window = std::max(n - w, 0);
+  lines.admissible_pairs = off_window * (off_window + 1) / 2;
+  auto clear_bits = [](std::uint64_t* row, int begin, int end) {
+    for (int c = begin; c < end; ++c) row[c / 64] &= ~(std::uint64_t{1} << (c % 64));
+  };
+  std::vector<std::uint64_t> buffer(3 * static_cast<std::size_t>(words), 0);
+  std::uint64_t* previous = buffer.data();
+  std::uint64_t* current = previous + words;
+  std::uint64_t* next = current + words;
+  auto load = [&](int i, std::uint64_t* out) {
+    std::copy(matrix.Row(i), matrix.Row(i) + words, out);
+    clear_bits(out, std::max(i - w + 1, 0), std::min(i + w, n));
+  };
+  load(0, next);
+  std::vector<int> start_row(n, 0);
+  for (int i = 0; i < n; ++i) {
+    std::swap(previous, current);
+    std::swap(current, next);
+    if (i + 1 < n) {
+      load(i + 1, next);
+    } else {
+      std::fill(next, next + words, 0);
+    }
+    // Runs of the full row i (= column i); a gap across the band is not a white line.
+    int start = 0, last_end = -1;
+    for (int wd = 0; wd < words; ++wd) {
+      const std::uint64_t word = current[wd];
+      if (word == 0) continue;
+      const std::uint64_t carry_in = wd > 0 ? current[wd - 1] >> 63 : 0;
+      const std::uint64_t carry_out = wd + 1 < words ? current[wd + 1] << 63 : 0;
+      std::uint64_t starts = word & ~((word << 1) | carry_in);
+      std::uint64_t ends = word & ~((word >> 1) | carry_out);
+      while ((starts | ends) != 0) {
+        const int s = starts != 0 ? std::countr_zero(starts) : 64;
+        const int e = ends != 0 ? std::countr_zero(ends) : 64;
+        if (s <= e) {
+          start = wd * 64 + s;
+          if (last_end >= 0 && !(last_end <= i && i < start)) ++lines.white[start - last_end];
+          starts &= starts - 1;
+        } else {
+          last_end = wd * 64 + e + 1;
+          ++lines.vertical[last_end - start];
+          ends &= ends - 1;
+        }
+      }
+    }
+    if (i + 1 >= n) continue;
+    for (int wd = (i + 1) / 64; wd < words; ++wd) {
+      const std::uint64_t upper = wd == (i + 1) / 64 ? ~0ull << ((i + 1) % 64) : ~0ull;
+      const std::uint64_t here = current[wd] & upper;
+      if (here == 0) continue;
+      const std::uint64_t before = (previous[wd] << 1) | (wd > 0 ? previous[wd - 1] >> 63 : 0);
+      const std::uint64_t after = (next[wd] >> 1) | (wd + 1 < words ? next[wd + 1] << 63 : 0);
+      const std::uint64_t starts = here & ~before;
+      const std::uint64_t ends = here & ~after;
+      lines.recurrences += std::popcount(here);
+      lines.diagonal[1] += std::popcount(starts & ends);
+      for (std::uint64_t b = starts & ~ends; b != 0; b &= b - 1) {
+        start_row[wd * 64 + std::countr_zero(b) - i] = i;
+      }
+      for (std::uint64_t e = ends & ~starts; e != 0; e &= e - 1) {
+        ++lines.diagonal[i - start_row[wd * 64 + std::countr_zero(e) - i] + 1];
+      }
+    }
+  }
+  return lines;
+}
+
 // The target-rate RQA as it was before the word kernel, the baseline of
 // BM_RqaTargetRate: a bracket of ε² from sampled pairs (as the analyzer
 // does, ±6σ of the binomial count around the quantile), then per row the
 // squared distances into a buffer and one branch per pair — below the
 // bracket set the bit, inside keep the distance and the pair — then
-// nth_element over the pairs kept, their bits, and the same symmetrisation
-// and line count.
+// nth_element over the pairs kept, their bits, the symmetrisation and the
+// full-matrix line count (FullMatrixLines).
 class PreviousTargetRate {
  public:
+  const RecurrenceLines& lines() const { return lines_; }
+
   RqaResult Analyze(const Eigen::MatrixXd& points, const RqaOptions& options) {
     const int dim = static_cast<int>(points.rows());
     const int n = static_cast<int>(points.cols());
@@ -235,7 +318,7 @@ class PreviousTargetRate {
       }
     }
     matrix_.SymmetrizeFromUpper();
-    CountRecurrenceLines(matrix_, w, &lines_);
+    lines_ = FullMatrixLines(matrix_, w);
     RqaResult r = RqaMeasures(lines_, options.min_diagonal, options.min_vertical,
                               options.min_white);
     r.epsilon = std::sqrt(epsilon2);
@@ -249,9 +332,16 @@ class PreviousTargetRate {
   RecurrenceLines lines_;
 };
 
+// Every output, bit for bit.
 bool SameResult(const RqaResult& a, const RqaResult& b) {
-  return a.epsilon == b.epsilon && a.rr == b.rr && a.det == b.det && a.lam == b.lam &&
-         a.rte == b.rte && a.l_max == b.l_max && a.entr == b.entr && a.tt == b.tt;
+  return a.samples == b.samples && a.epsilon == b.epsilon && a.rr == b.rr && a.det == b.det &&
+         a.l_mean == b.l_mean && a.l_max == b.l_max && a.entr == b.entr && a.lam == b.lam &&
+         a.tt == b.tt && a.rte == b.rte;
+}
+
+bool SameLines(const RecurrenceLines& a, const RecurrenceLines& b) {
+  return a.diagonal == b.diagonal && a.vertical == b.vertical && a.white == b.white &&
+         a.recurrences == b.recurrences && a.admissible_pairs == b.admissible_pairs;
 }
 
 // The default RQA (target rate 5 %, w = 5, the study's line minima).
@@ -264,7 +354,9 @@ void BM_RqaTargetRate(benchmark::State& state) {
     r = analyzer.Analyze(points, options);
     benchmark::DoNotOptimize(r);
   }
-  if (!SameResult(r, PreviousTargetRate().Analyze(points, options))) {
+  PreviousTargetRate previous;
+  if (!SameResult(r, previous.Analyze(points, options)) ||
+      !SameLines(analyzer.lines(), previous.lines())) {
     state.SkipWithError("the target-rate RQA differs from the previous implementation");
   }
   state.counters["det"] = r.det;
@@ -316,8 +408,21 @@ void BM_RqaStageLines(benchmark::State& state) {
     CountRecurrenceLines(matrix, 5, &lines);
     benchmark::DoNotOptimize(lines.recurrences);
   }
+  if (!SameLines(lines, FullMatrixLines(matrix, 5))) {
+    state.SkipWithError("the upper-triangle count differs from the full-matrix one");
+  }
 }
 BENCHMARK(BM_RqaStageLines)->Unit(benchmark::kMillisecond);
+
+// Its baseline: the full-matrix count (the matrix symmetric, as BuildMatrix leaves it).
+void BM_RqaStageLinesFullMatrix(benchmark::State& state) {
+  const Eigen::MatrixXd points = SampledStates(10000);
+  RqaAnalyzer analyzer;
+  RecurrenceMatrix matrix;
+  analyzer.BuildMatrix(points, analyzer.RecurrenceRateThreshold(points, 0.05, 5), 5, &matrix);
+  for (auto _ : state) benchmark::DoNotOptimize(FullMatrixLines(matrix, 5).recurrences);
+}
+BENCHMARK(BM_RqaStageLinesFullMatrix)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace atlas

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #if defined(__x86_64__) || defined(__SSE2__)
@@ -62,53 +63,6 @@ void TransposeBitBlock(std::uint64_t a[kWordBits]) {
   }
 }
 
-// Clears the bits [begin, end) of a word array.
-void ClearBits(std::uint64_t* words, int begin, int end) {
-  for (int c = begin; c < end;) {
-    const int word = c / kWordBits;
-    const int first = c % kWordBits;
-    const int last = std::min(end - word * kWordBits, kWordBits);  // exclusive
-    const std::uint64_t high = last == kWordBits ? ~0ull : (1ull << last) - 1;
-    words[word] &= ~(high & (~0ull << first));
-    c = word * kWordBits + last;
-  }
-}
-
-// Adds the runs of consecutive ones of a row to `black` and the runs of
-// zeros between two of them to `white` — except the gap that holds column
-// `band`: the Theiler band around the line of identity is cleared and cut out
-// of the column, so a gap across it is not a white line. Runs may cross word
-// boundaries; the padding after the last column is zero. Starts and ends of
-// runs are word operations (a start is a one after a zero, an end a one
-// before a zero); only they are visited.
-void CountRuns(const std::uint64_t* row, int words, int band, std::int64_t* black,
-               std::int64_t* white) {
-  int start = 0;      // first column of the run of ones in progress
-  int last_end = -1;  // one past the last finished run of ones; −1: none yet
-  for (int w = 0; w < words; ++w) {
-    const std::uint64_t word = row[w];
-    if (word == 0) continue;
-    const std::uint64_t carry_in = w > 0 ? row[w - 1] >> 63 : 0;
-    const std::uint64_t carry_out = w + 1 < words ? row[w + 1] << 63 : 0;
-    std::uint64_t starts = word & ~((word << 1) | carry_in);
-    std::uint64_t ends = word & ~((word >> 1) | carry_out);
-    const int base = w * kWordBits;
-    while ((starts | ends) != 0) {
-      const int s = starts != 0 ? std::countr_zero(starts) : kWordBits;
-      const int e = ends != 0 ? std::countr_zero(ends) : kWordBits;
-      if (s <= e) {  // a run of one bit starts and ends at the same column: start first
-        start = base + s;
-        if (last_end >= 0 && !(last_end <= band && band < start)) ++white[start - last_end];
-        starts &= starts - 1;
-      } else {
-        last_end = base + e + 1;
-        ++black[last_end - start];
-        ends &= ends - 1;
-      }
-    }
-  }
-}
-
 // The squared distances from point i to the 64 points of word `word`
 // (columns 64·word … 64·word + 63), each the sum over the coordinates in
 // order of (x_j − x_i)²: the same operations in the same order in every pass,
@@ -149,6 +103,13 @@ double RecomputeSquaredDistance(const double* coordinates, std::size_t stride, i
 // Rows classified together by one call of ClassifyRows.
 constexpr int kRowBlock = 8;
 
+// Where ClassifyRows appends the pairs inside a bracket: d² and (i << 32) | j.
+struct InsidePairs {
+  double* distances;
+  std::uint64_t* pairs;
+  std::size_t count;
+};
+
 // One instance of core/rqa_row_kernel.inc per instruction set, each in its
 // own namespace (internal linkage: nothing compiled for a wider set can be
 // linked in place of the baseline).
@@ -157,6 +118,7 @@ namespace baseline {
 using Vector = __m128d;
 constexpr int kLanes = 2;
 inline Vector Load(const double* p) { return _mm_loadu_pd(p); }
+inline void Store(double* p, Vector v) { _mm_storeu_pd(p, v); }
 inline Vector Broadcast(double x) { return _mm_set1_pd(x); }
 inline Vector Sub(Vector a, Vector b) { return _mm_sub_pd(a, b); }
 inline Vector Mul(Vector a, Vector b) { return _mm_mul_pd(a, b); }
@@ -167,6 +129,7 @@ inline unsigned LessEqualMask(Vector a, Vector b) { return _mm_movemask_pd(_mm_c
 using Vector = double;
 constexpr int kLanes = 1;
 inline Vector Load(const double* p) { return *p; }
+inline void Store(double* p, Vector v) { *p = v; }
 inline Vector Broadcast(double x) { return x; }
 inline Vector Sub(Vector a, Vector b) { return a - b; }
 inline Vector Mul(Vector a, Vector b) { return a * b; }
@@ -175,6 +138,7 @@ inline unsigned LessMask(Vector a, Vector b) { return a < b; }
 inline unsigned LessEqualMask(Vector a, Vector b) { return a <= b; }
 #endif
 #include "core/rqa_row_kernel.inc"
+#include "core/rqa_line_kernel.inc"
 }  // namespace baseline
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -185,6 +149,7 @@ namespace avx2 {
 using Vector = __m256d;
 constexpr int kLanes = 4;
 inline Vector Load(const double* p) { return _mm256_loadu_pd(p); }
+inline void Store(double* p, Vector v) { _mm256_storeu_pd(p, v); }
 inline Vector Broadcast(double x) { return _mm256_set1_pd(x); }
 inline Vector Sub(Vector a, Vector b) { return _mm256_sub_pd(a, b); }
 inline Vector Mul(Vector a, Vector b) { return _mm256_mul_pd(a, b); }
@@ -196,6 +161,7 @@ inline unsigned LessEqualMask(Vector a, Vector b) {
   return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ));
 }
 #include "core/rqa_row_kernel.inc"
+#include "core/rqa_line_kernel.inc"
 }  // namespace avx2
 #pragma GCC pop_options
 
@@ -205,6 +171,7 @@ namespace avx512 {
 using Vector = __m512d;
 constexpr int kLanes = 8;
 inline Vector Load(const double* p) { return _mm512_loadu_pd(p); }
+inline void Store(double* p, Vector v) { _mm512_storeu_pd(p, v); }
 inline Vector Broadcast(double x) { return _mm512_set1_pd(x); }
 inline Vector Sub(Vector a, Vector b) { return _mm512_sub_pd(a, b); }
 inline Vector Mul(Vector a, Vector b) { return _mm512_mul_pd(a, b); }
@@ -212,24 +179,44 @@ inline Vector Add(Vector a, Vector b) { return _mm512_add_pd(a, b); }
 inline unsigned LessMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
 inline unsigned LessEqualMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
 #include "core/rqa_row_kernel.inc"
+#include "core/rqa_line_kernel.inc"
 }  // namespace avx512
 #pragma GCC pop_options
 #endif
 
-using ClassifyRowsFunction = void (*)(const double*, std::size_t, int, int, int, int, int,
+using ClassifyRowsFunction = void (*)(const double*, std::size_t, int, int, int, int, int, int,
                                       double, double, std::uint64_t* const*,
-                                      std::uint64_t* const*, std::int64_t*);
+                                      std::uint64_t* const*, std::int64_t*, InsidePairs*);
+using CountUpperLinesFunction = void (*)(const std::uint64_t*, std::size_t, int, int,
+                                         std::int64_t*, std::int64_t*, std::int64_t*, int*, int*,
+                                         int*, std::int64_t*);
 
-// The row classifier of a level, or null where this CPU or build lacks it.
-ClassifyRowsFunction ClassifierOf(IsaLevel level) {
+}  // namespace
+
+// The kernels of one instruction-set level.
+struct internal::RqaKernels {
+  ClassifyRowsFunction classify_rows;
+  CountUpperLinesFunction count_upper_lines;
+};
+
+namespace {
+
+constexpr internal::RqaKernels kBaselineKernels{baseline::ClassifyRows, baseline::CountUpperLines};
+#ifdef ATLAS_RQA_X86_LEVELS
+constexpr internal::RqaKernels kAvx2Kernels{avx2::ClassifyRows, avx2::CountUpperLines};
+constexpr internal::RqaKernels kAvx512Kernels{avx512::ClassifyRows, avx512::CountUpperLines};
+#endif
+
+// The kernels of a level, or null where this CPU or build lacks it.
+const internal::RqaKernels* KernelsOf(IsaLevel level) {
   switch (level) {
     case IsaLevel::kBaseline:
-      return baseline::ClassifyRows;
+      return &kBaselineKernels;
 #ifdef ATLAS_RQA_X86_LEVELS
     case IsaLevel::kAvx2:
-      return CpuRunsIsaLevel(level) ? avx2::ClassifyRows : nullptr;
+      return CpuRunsIsaLevel(level) ? &kAvx2Kernels : nullptr;
     case IsaLevel::kAvx512:
-      return CpuRunsIsaLevel(level) ? avx512::ClassifyRows : nullptr;
+      return CpuRunsIsaLevel(level) ? &kAvx512Kernels : nullptr;
 #endif
     default:
       return nullptr;
@@ -238,7 +225,7 @@ ClassifyRowsFunction ClassifierOf(IsaLevel level) {
 
 }  // namespace
 
-bool RqaLevelAvailable(IsaLevel level) { return ClassifierOf(level) != nullptr; }
+bool RqaLevelAvailable(IsaLevel level) { return KernelsOf(level) != nullptr; }
 
 IsaLevel BestRqaLevel() {
   for (IsaLevel level : {IsaLevel::kAvx512, IsaLevel::kAvx2}) {
@@ -249,8 +236,8 @@ IsaLevel BestRqaLevel() {
 
 RqaAnalyzer::RqaAnalyzer() : RqaAnalyzer(BestRqaLevel()) {}
 
-RqaAnalyzer::RqaAnalyzer(IsaLevel level) : level_(level), classify_(ClassifierOf(level)) {
-  if (classify_ == nullptr) {
+RqaAnalyzer::RqaAnalyzer(IsaLevel level) : level_(level), kernels_(KernelsOf(level)) {
+  if (kernels_ == nullptr) {
     throw std::invalid_argument("rqa: this CPU cannot run the requested kernel level");
   }
 }
@@ -281,10 +268,15 @@ bool RqaOptions::IsValid(std::string* error) const {
 }
 
 void RecurrenceMatrix::Resize(int n) {
+  ResizeForOverwrite(n);
+  std::fill(bits_.begin(), bits_.end(), 0);
+}
+
+void RecurrenceMatrix::ResizeForOverwrite(int n) {
   n_ = n;
   words_per_row_ = WordsFor(n);
   // Rows padded to a multiple of 64 so that SymmetrizeFromUpper works on whole blocks.
-  bits_.assign(static_cast<std::size_t>(words_per_row_) * kWordBits * words_per_row_, 0);
+  bits_.resize(static_cast<std::size_t>(words_per_row_) * kWordBits * words_per_row_);
 }
 
 void RecurrenceMatrix::SymmetrizeFromUpper() {
@@ -302,10 +294,13 @@ void RecurrenceMatrix::SymmetrizeFromUpper() {
   }
 }
 
-void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
-                          RecurrenceLines* lines) {
+namespace {
+
+// The histograms of `matrix` by the kernels' CountUpperLines; `scratch` is
+// resized to its 3n ints.
+void CountLinesWith(const internal::RqaKernels& kernels, const RecurrenceMatrix& matrix,
+                    int theiler_window, RecurrenceLines* lines, std::vector<int>* scratch) {
   const int n = matrix.size();
-  const int words = matrix.words_per_row();
   const int w = std::max(theiler_window, 1);
   lines->diagonal.assign(n + 1, 0);
   lines->vertical.assign(n + 1, 0);
@@ -314,56 +309,28 @@ void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
   const std::int64_t off_window = std::max(n - w, 0);
   lines->admissible_pairs = off_window * (off_window + 1) / 2;  // Σ_{k=w}^{n−1} (n − k)
   if (n == 0) return;
+  scratch->resize(3 * static_cast<std::size_t>(n));
+  int* s = scratch->data();
+  kernels.count_upper_lines(matrix.Row(0), static_cast<std::size_t>(matrix.words_per_row()), n,
+                            w, lines->diagonal.data(), lines->vertical.data(),
+                            lines->white.data(), s, s + n, s + 2 * n, &lines->recurrences);
+}
 
-  // Masked copies of rows i−1, i, i+1: the Theiler band |c − i| < w cleared.
-  std::vector<std::uint64_t> buffer(3 * static_cast<std::size_t>(words), 0);
-  std::uint64_t* previous = buffer.data();
-  std::uint64_t* current = previous + words;
-  std::uint64_t* next = current + words;
-  auto load = [&](int i, std::uint64_t* out) {
-    std::memcpy(out, matrix.Row(i), sizeof(std::uint64_t) * words);
-    ClearBits(out, std::max(i - w + 1, 0), std::min(i + w, n));
-  };
-  load(0, next);
-  // start_row[k]: the row where the line now running on diagonal j − i = k began.
-  std::vector<int> start_row(n, 0);
-  std::int64_t* diagonal = lines->diagonal.data();
+}  // namespace
 
-  for (int i = 0; i < n; ++i) {
-    std::swap(previous, current);  // previous ← row i−1 (still zero for i = 0)
-    std::swap(current, next);      // current ← row i
-    if (i + 1 < n) {
-      load(i + 1, next);
-    } else {
-      std::fill(next, next + words, 0);
-    }
+void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
+                          RecurrenceLines* lines) {
+  CountRecurrenceLines(matrix, theiler_window, BestRqaLevel(), lines);
+}
 
-    CountRuns(current, words, i, lines->vertical.data(), lines->white.data());
-
-    // Upper triangle: columns j > i (the band has removed j < i + w).
-    const int first = i + 1;
-    if (first >= n) continue;
-    for (int wd = first / kWordBits; wd < words; ++wd) {
-      const std::uint64_t upper = wd == first / kWordBits ? ~0ull << (first % kWordBits) : ~0ull;
-      const std::uint64_t here = current[wd] & upper;
-      if (here == 0) continue;
-      // Bit j of `before` is R_{i−1, j−1}, of `after` R_{i+1, j+1}.
-      const std::uint64_t before = (previous[wd] << 1) | (wd > 0 ? previous[wd - 1] >> 63 : 0);
-      const std::uint64_t after = (next[wd] >> 1) | (wd + 1 < words ? next[wd + 1] << 63 : 0);
-      const std::uint64_t starts = here & ~before;
-      const std::uint64_t ends = here & ~after;
-      lines->recurrences += std::popcount(here);
-      diagonal[1] += std::popcount(starts & ends);  // isolated points
-      for (std::uint64_t s = starts & ~ends; s != 0; s &= s - 1) {
-        const int j = wd * kWordBits + std::countr_zero(s);
-        start_row[j - i] = i;
-      }
-      for (std::uint64_t e = ends & ~starts; e != 0; e &= e - 1) {
-        const int j = wd * kWordBits + std::countr_zero(e);
-        ++diagonal[i - start_row[j - i] + 1];
-      }
-    }
+void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window, IsaLevel level,
+                          RecurrenceLines* lines) {
+  const internal::RqaKernels* kernels = KernelsOf(level);
+  if (kernels == nullptr) {
+    throw std::invalid_argument("rqa: this CPU cannot run the requested kernel level");
   }
+  std::vector<int> scratch;
+  CountLinesWith(*kernels, matrix, theiler_window, lines, &scratch);
 }
 
 RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_vertical,
@@ -436,43 +403,41 @@ void RqaAnalyzer::LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   for (int c = 0; c < dim_; ++c) {
     for (int j = 0; j < n_; ++j) coordinates_[c * stride_ + j] = points(c, j);
   }
-  below_.resize(static_cast<std::size_t>(kRowBlock) * WordsFor(n_));
-  not_above_.resize(static_cast<std::size_t>(kRowBlock) * WordsFor(n_));
 }
 
 int RqaAnalyzer::ClassifyBlock(int i0, int rows, int w, double low, double high,
                                std::uint64_t* const* below, std::uint64_t* const* not_above,
-                               std::int64_t* below_counts) {
+                               std::int64_t* below_counts, bool keep_inside) {
   const int first_word = (i0 + w) / kWordBits;
-  classify_(coordinates_.data(), stride_, dim_, i0, rows, first_word, WordsFor(n_), low, high,
-            below, not_above, below_counts);
-  // Each row's columns before its i + w are not admissible: cleared.
-  for (int r = 0; r < rows; ++r) {
-    const int begin = i0 + r + w;
-    for (int word = first_word; word <= begin / kWordBits; ++word) {
-      const int columns = std::min(begin - word * kWordBits, kWordBits);  // cleared in this word
-      const std::uint64_t cleared = columns == kWordBits ? ~0ull : (1ull << columns) - 1;
-      below_counts[r] -= std::popcount(below[r][word] & cleared);
-      below[r][word] &= ~cleared;
-      not_above[r][word] &= ~cleared;
-    }
+  InsidePairs inside{nullptr, nullptr, inside_count_};
+  if (keep_inside) {
+    // Room for every pair of the block.
+    ReserveInside(inside_count_ + static_cast<std::size_t>(rows) * kWordBits *
+                                      static_cast<std::size_t>(WordsFor(n_) - first_word));
+    inside.distances = inside_distances_.get();
+    inside.pairs = inside_pairs_.get();
   }
+  kernels_->classify_rows(coordinates_.data(), stride_, dim_, i0, rows, w, first_word,
+                          WordsFor(n_), low, high, below, not_above, below_counts,
+                          keep_inside ? &inside : nullptr);
+  inside_count_ = inside.count;
   return first_word;
+}
+
+void RqaAnalyzer::ReserveInside(std::size_t count) {
+  if (count <= inside_capacity_) return;
+  const std::size_t capacity = std::max(count, 2 * inside_capacity_);
+  auto distances = std::make_unique_for_overwrite<double[]>(capacity);
+  auto pairs = std::make_unique_for_overwrite<std::uint64_t[]>(capacity);
+  std::copy_n(inside_distances_.get(), inside_count_, distances.get());
+  std::copy_n(inside_pairs_.get(), inside_count_, pairs.get());
+  inside_distances_ = std::move(distances);
+  inside_pairs_ = std::move(pairs);
+  inside_capacity_ = capacity;
 }
 
 double RqaAnalyzer::SquaredDistance(int i, int j) const {
   return RecomputeSquaredDistance(coordinates_.data(), stride_, dim_, i, j);
-}
-
-template <typename Visit>
-void RqaAnalyzer::ForEachInside(int i, int first_word, const std::uint64_t* below,
-                                const std::uint64_t* not_above, Visit&& visit) const {
-  for (int w = first_word; w < WordsFor(n_); ++w) {
-    for (std::uint64_t in = not_above[w] & ~below[w]; in != 0; in &= in - 1) {
-      const int j = w * kWordBits + std::countr_zero(in);
-      visit(j, SquaredDistance(i, j));
-    }
-  }
 }
 
 double RqaAnalyzer::RecurrenceRateThreshold(const Eigen::Ref<const Eigen::MatrixXd>& points,
@@ -541,31 +506,21 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window, boo
   if (try_bracket && SampledBracket(w, m, rank, &low, &high)) {
     // One pass: count the distances below the bracket, keep those inside.
     const std::size_t cap = BracketCap(m);
-    candidates_.clear();
+    inside_count_ = 0;
     std::int64_t below = 0;
-    for (int i0 = 0; i0 + w < n_ && candidates_.size() <= cap; i0 += kRowBlock) {
+    for (int i0 = 0; i0 + w < n_ && inside_count_ <= cap; i0 += kRowBlock) {
       const int rows = std::min(kRowBlock, n_ - w - i0);
-      std::uint64_t* below_rows[kRowBlock];
-      std::uint64_t* not_above_rows[kRowBlock];
-      for (int r = 0; r < rows; ++r) {
-        below_rows[r] = below_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
-        not_above_rows[r] = not_above_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
-      }
       std::int64_t counts[kRowBlock];
-      const int first_word = ClassifyBlock(i0, rows, w, low, high, below_rows, not_above_rows, counts);
-      for (int r = 0; r < rows; ++r) {
-        below += counts[r];
-        ForEachInside(i0 + r, first_word, below_rows[r], not_above_rows[r],
-                      [&](int, double d) { candidates_.push_back(d); });
-      }
+      ClassifyBlock(i0, rows, w, low, high, nullptr, nullptr, counts, true);
+      for (int r = 0; r < rows; ++r) below += counts[r];
     }
     // Ties crowd the bracket (more than `cap` inside): the radix route.
-    const bool crowded = candidates_.size() > cap;
-    const auto inside = static_cast<std::int64_t>(candidates_.size());
+    const bool crowded = inside_count_ > cap;
+    const auto inside = static_cast<std::int64_t>(inside_count_);
     if (!crowded && rank >= below && rank < below + inside) {
-      std::nth_element(candidates_.begin(), candidates_.begin() + (rank - below),
-                       candidates_.end());
-      return candidates_[rank - below];
+      double* values = inside_distances_.get();
+      std::nth_element(values, values + (rank - below), values + inside);
+      return values[rank - below];
     }
   }
 
@@ -617,12 +572,14 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window, boo
 }
 
 double RqaAnalyzer::SelectFromBracket(double low, double high, std::int64_t rank) {
-  // The candidates into kBuckets equal parts of [low, high] by a map that
+  // The pairs inside into kBuckets equal parts of [low, high] by a map that
   // never decreases with d (each step rounds monotonically), so the bucket
   // where the counts pass `rank` holds the answer, and only it is selected.
+  const double* values = inside_distances_.get();
+  const std::size_t count = inside_count_;
   const double scale = kBuckets / (high - low);
   if (!(std::isfinite(scale) && scale > 0)) {  // an open or empty bracket: select directly
-    selection_ = candidates_;
+    selection_.assign(values, values + count);
     std::nth_element(selection_.begin(), selection_.begin() + rank, selection_.end());
     return selection_[rank];
   }
@@ -630,14 +587,14 @@ double RqaAnalyzer::SelectFromBracket(double low, double high, std::int64_t rank
     return std::min(static_cast<int>((d - low) * scale), kBuckets - 1);  // d ≥ low: ≥ 0
   };
   histogram_.assign(kBuckets, 0);
-  for (double d : candidates_) ++histogram_[bucket(d)];
+  for (std::size_t p = 0; p < count; ++p) ++histogram_[bucket(values[p])];
   int target = 0;
   while (rank >= static_cast<std::int64_t>(histogram_[target])) {
     rank -= static_cast<std::int64_t>(histogram_[target++]);
   }
   selection_.clear();
-  for (double d : candidates_) {
-    if (bucket(d) == target) selection_.push_back(d);
+  for (std::size_t p = 0; p < count; ++p) {
+    if (bucket(values[p]) == target) selection_.push_back(values[p]);
   }
   std::nth_element(selection_.begin(), selection_.begin() + rank, selection_.end());
   return selection_[rank];
@@ -652,69 +609,77 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
   if (!SampledBracket(w, m, rank, &low, &high)) return false;
   // One pass: below the bracket a pair is a recurrence whatever ε is; inside
   // it, the pair and its distance wait for the exact ε; above, it is not.
+  // Only the upper triangle is built (every word of it written: no clear).
   const std::size_t cap = BracketCap(m);
-  candidates_.clear();
-  bracket_pairs_.clear();
-  matrix->Resize(n_);
+  inside_count_ = 0;
+  matrix->ResizeForOverwrite(n_);
   std::int64_t below = 0;
   for (int i0 = 0; i0 + w < n_; i0 += kRowBlock) {
     const int rows = std::min(kRowBlock, n_ - w - i0);
     // The pairs below the bracket go straight into the rows.
     std::uint64_t* below_rows[kRowBlock];
-    std::uint64_t* not_above_rows[kRowBlock];
-    for (int r = 0; r < rows; ++r) {
-      below_rows[r] = matrix->Row(i0 + r);
-      not_above_rows[r] = not_above_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
-    }
+    for (int r = 0; r < rows; ++r) below_rows[r] = matrix->Row(i0 + r);
     std::int64_t counts[kRowBlock];
-    const int first_word = ClassifyBlock(i0, rows, w, low, high, below_rows, not_above_rows, counts);
-    for (int r = 0; r < rows; ++r) {
-      const int i = i0 + r;
-      below += counts[r];
-      ForEachInside(i, first_word, below_rows[r], not_above_rows[r], [&](int j, double d) {
-        candidates_.push_back(d);
-        bracket_pairs_.push_back((static_cast<std::uint64_t>(i) << 32) |
-                                 static_cast<std::uint32_t>(j));
-      });
-    }
-    if (candidates_.size() > cap) return false;
+    ClassifyBlock(i0, rows, w, low, high, below_rows, nullptr, counts, true);
+    for (int r = 0; r < rows; ++r) below += counts[r];
+    if (inside_count_ > cap) return false;
   }
-  const auto inside = static_cast<std::int64_t>(candidates_.size());
+  const auto inside = static_cast<std::int64_t>(inside_count_);
   if (rank < below || rank >= below + inside) return false;
   *epsilon2 = SelectFromBracket(low, high, rank - below);
-  for (std::size_t p = 0; p < bracket_pairs_.size(); ++p) {
-    if (candidates_[p] <= *epsilon2) {
-      const int i = static_cast<int>(bracket_pairs_[p] >> 32);
-      const int j = static_cast<int>(bracket_pairs_[p] & 0xFFFFFFFFu);
+  const double* distances = inside_distances_.get();
+  const std::uint64_t* pairs = inside_pairs_.get();
+  for (std::size_t p = 0; p < inside_count_; ++p) {
+    if (distances[p] <= *epsilon2) {
+      const int i = static_cast<int>(pairs[p] >> 32);
+      const int j = static_cast<int>(pairs[p] & 0xFFFFFFFFu);
       matrix->Row(i)[j / kWordBits] |= std::uint64_t{1} << (j % kWordBits);
     }
   }
-  matrix->SymmetrizeFromUpper();
   return true;
 }
 
 void RqaAnalyzer::BuildMatrix(const Eigen::Ref<const Eigen::MatrixXd>& points, double epsilon,
                               int theiler_window, RecurrenceMatrix* matrix) {
   LoadPoints(points);
-  BuildMatrixFromSquared(epsilon * epsilon, theiler_window, matrix);
+  BuildUpperFromSquared(epsilon * epsilon, theiler_window, matrix);
+  CompleteLowerTriangle(theiler_window, matrix);
 }
 
-void RqaAnalyzer::BuildMatrixFromSquared(double epsilon2, int theiler_window,
-                                         RecurrenceMatrix* matrix) {
+void RqaAnalyzer::BuildUpperFromSquared(double epsilon2, int theiler_window,
+                                        RecurrenceMatrix* matrix) {
   const int w = std::max(theiler_window, 1);
-  matrix->Resize(n_);
+  matrix->ResizeForOverwrite(n_);
   for (int i0 = 0; i0 + w < n_; i0 += kRowBlock) {
     const int rows = std::min(kRowBlock, n_ - w - i0);
-    std::uint64_t* below_rows[kRowBlock];
     std::uint64_t* matrix_rows[kRowBlock];
-    for (int r = 0; r < rows; ++r) {
-      below_rows[r] = below_.data() + static_cast<std::size_t>(r) * WordsFor(n_);
-      matrix_rows[r] = matrix->Row(i0 + r);
-    }
+    for (int r = 0; r < rows; ++r) matrix_rows[r] = matrix->Row(i0 + r);
     std::int64_t counts[kRowBlock];
-    ClassifyBlock(i0, rows, w, epsilon2, epsilon2, below_rows, matrix_rows, counts);
+    ClassifyBlock(i0, rows, w, epsilon2, epsilon2, nullptr, matrix_rows, counts, false);
+  }
+}
+
+void RqaAnalyzer::CompleteLowerTriangle(int theiler_window, RecurrenceMatrix* matrix) {
+  // Zero what the build may not have written — the words of row i before
+  // (i + w)/64 (from there on it wrote them, zero before column i + w),
+  // every row without an admissible pair and the padding rows — then mirror.
+  const int n = matrix->size();
+  const int w = std::max(theiler_window, 1);
+  const int words = matrix->words_per_row();
+  for (int i = 0; i < words * kWordBits; ++i) {
+    std::uint64_t* row = matrix->Row(i);
+    const int written_from = i + w < n ? (i + w) / kWordBits : words;
+    std::fill(row, row + written_from, 0);
   }
   matrix->SymmetrizeFromUpper();
+}
+
+const RecurrenceMatrix& RqaAnalyzer::matrix() {
+  if (!matrix_complete_) {
+    CompleteLowerTriangle(matrix_window_, &matrix_);
+    matrix_complete_ = true;
+  }
+  return matrix_;
 }
 
 RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
@@ -729,12 +694,15 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
     if (!BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_, &epsilon2)) {
       // The same bracket would miss again: straight to the radix selection.
       epsilon2 = SquaredThresholdForRate(options.recurrence_rate, options.theiler_window, false);
-      BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
+      BuildUpperFromSquared(epsilon2, options.theiler_window, &matrix_);
     }
   } else {
-    BuildMatrixFromSquared(epsilon2, options.theiler_window, &matrix_);
+    BuildUpperFromSquared(epsilon2, options.theiler_window, &matrix_);
   }
-  CountRecurrenceLines(matrix_, options.theiler_window, &lines_);
+  // The lines from the upper triangle; the lower one is only filled in if matrix() asks.
+  matrix_complete_ = false;
+  matrix_window_ = options.theiler_window;
+  CountLinesWith(*kernels_, matrix_, options.theiler_window, &lines_, &line_scratch_);
   RqaResult result =
       RqaMeasures(lines_, options.min_diagonal, options.min_vertical, options.min_white);
   result.epsilon = options.threshold == RqaOptions::Threshold::kRecurrenceRate ? std::sqrt(epsilon2)

@@ -44,11 +44,14 @@
 // the same bits on each: core/isa_level.h), compared with the bracket's two
 // bounds, and the comparisons packed into two words; only the ~1 % of pairs
 // inside the bracket are visited one by one (their distance recomputed, to
-// the bit, by the same sums).
+// the bit, by the same vector sums).
 //
 // The matrix is a bit matrix, one bit per pair (n²/8 bytes, rows padded to
-// 64-bit words), and the three histograms are counted in one pass over its rows
-// with word operations (see CountRecurrenceLines).
+// 64-bit words). Only its upper triangle is built, word by word with nothing
+// cleared first, and the three histograms are counted from it in one pass
+// over its rows with word operations (see CountRecurrenceLines): by symmetry
+// it holds every line, so the lower triangle is never built unless asked for
+// (RqaAnalyzer::matrix).
 //
 //   atlas::RqaOptions options;                 // target rr 5 %, w = 5
 //   atlas::RqaAnalyzer analyzer;               // reusable buffers, one per thread
@@ -59,6 +62,7 @@
 #define ATLAS_CORE_RQA_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,6 +71,10 @@
 #include "core/isa_level.h"
 
 namespace atlas {
+
+namespace internal {
+struct RqaKernels;  // the kernels of one instruction-set level (core/rqa.cc)
+}  // namespace internal
 
 struct RqaOptions {
   enum class Threshold {
@@ -116,6 +124,9 @@ class RecurrenceMatrix {
 
   // n×n, all zero; keeps the allocation when it shrinks.
   void Resize(int n);
+  // n×n with the words left as they were (new ones zero): for a builder
+  // that writes every word it or a reader will read.
+  void ResizeForOverwrite(int n);
   int size() const { return n_; }
   int words_per_row() const { return words_per_row_; }
   std::size_t bytes() const { return bits_.size() * sizeof(std::uint64_t); }
@@ -159,12 +170,19 @@ struct RecurrenceLines {
   std::int64_t admissible_pairs = 0;  // pairs i < j with j − i ≥ w
 };
 
-// One pass over the rows. A diagonal line through (i, j) starts where
-// R_{i−1,j−1} = 0 and ends where R_{i+1,j+1} = 0: both are word operations on
-// the rows i−1, i, i+1 shifted by one bit, and only starts and ends touch the
-// per-diagonal start row. Vertical lines of column j are the runs of row j
-// (R is symmetric), read a word at a time.
+// One pass over the rows of the upper triangle, j ≥ i + w: nothing else of
+// the matrix is read (the rest may hold anything), since by symmetry it
+// holds every line: a column of the full matrix is, above the band, a
+// column of the upper triangle and, below it, a row. A line through (i, j)
+// starts where its predecessor is 0 (R_{i−1,j−1} on a diagonal, R_{i−1,j} in
+// a column, R_{i,j−1} in a row) and ends where its successor is: word
+// operations on the rows i−1, i, i+1, shifted by one bit for the diagonals;
+// only starts and ends are visited (core/rqa_line_kernel.inc). The level's
+// build uses its popcount instruction; every level counts the same.
 void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window,
+                          RecurrenceLines* lines);  // BestRqaLevel()
+// Throws std::invalid_argument if this CPU lacks `level`.
+void CountRecurrenceLines(const RecurrenceMatrix& matrix, int theiler_window, IsaLevel level,
                           RecurrenceLines* lines);
 
 // The measures of the header comment from the histograms.
@@ -172,7 +190,7 @@ RqaResult RqaMeasures(const RecurrenceLines& lines, int min_diagonal, int min_ve
                       int min_white);
 
 // The instruction-set levels (core/isa_level.h) the pairwise-distance
-// kernel of RqaAnalyzer is compiled for. The best one the CPU has is used;
+// kernel of RqaAnalyzer and the line count are compiled for. The best one the CPU has is used;
 // each gives the same bits (the same sums in the same order, no fused
 // multiply-add, then exact comparisons), which the tests check by forcing
 // every level present.
@@ -201,7 +219,10 @@ class RqaAnalyzer {
   void BuildMatrix(const Eigen::Ref<const Eigen::MatrixXd>& points, double epsilon,
                    int theiler_window, RecurrenceMatrix* matrix);
 
-  const RecurrenceMatrix& matrix() const { return matrix_; }
+  // The matrix of the last Analyze or BuildMatrix. Analyze builds and counts
+  // the upper triangle only; the first call after it mirrors it into the
+  // lower one (n²/8 bytes of transposition that the analysis itself skips).
+  const RecurrenceMatrix& matrix();
   // The line histograms of the last Analyze.
   const RecurrenceLines& lines() const { return lines_; }
 
@@ -212,46 +233,55 @@ class RqaAnalyzer {
   // Rows i0 … i0 + rows − 1 (rows ≤ 8) against two bounds of ε²: bit j of
   // below[r] is d_ij² < low, of not_above[r] d_ij² ≤ high, i = i0 + r, for
   // the admissible columns j ≥ i + w, zero before, in the words from the one
-  // returned to the row's end; below_counts[r] counts the bits of below[r].
+  // returned to the row's end (either may be null: not stored);
+  // below_counts[r] counts the bits of below[r]. With keep_inside, the pairs
+  // with low ≤ d² ≤ high are appended to inside_distances_ / inside_pairs_.
   int ClassifyBlock(int i0, int rows, int w, double low, double high,
                     std::uint64_t* const* below, std::uint64_t* const* not_above,
-                    std::int64_t* below_counts);
+                    std::int64_t* below_counts, bool keep_inside);
+  // Room for `count` pairs inside the bracket (the first inside_count_ kept).
+  void ReserveInside(std::size_t count);
   // d_ij², bitwise the value ClassifyBlock compares.
   double SquaredDistance(int i, int j) const;
-  // visit(j, d_ij²) for the pairs of a classified row with low ≤ d² ≤ high.
-  template <typename Visit>
-  void ForEachInside(int i, int first_word, const std::uint64_t* below,
-                     const std::uint64_t* not_above, Visit&& visit) const;
   // On the loaded points: the 0-based rank of the target ε² among the m
   // admissible pairs, ε² itself (from the sampled bracket first, when
   // try_bracket), and R from ε².
   std::int64_t TargetRank(double rate, int w, std::int64_t* m) const;
   double SquaredThresholdForRate(double rate, int theiler_window, bool try_bracket);
-  void BuildMatrixFromSquared(double epsilon2, int theiler_window, RecurrenceMatrix* matrix);
+  // The upper triangle of R from ε²: every word of row i from (i + w)/64 on
+  // written, rows without an admissible pair and the lower triangle not.
+  void BuildUpperFromSquared(double epsilon2, int theiler_window, RecurrenceMatrix* matrix);
+  // Zeroes what the upper build left unwritten, then mirrors the upper triangle.
+  static void CompleteLowerTriangle(int theiler_window, RecurrenceMatrix* matrix);
   // A bracket [low, high] of ε² from sampled pairs (false if m is small).
   bool SampledBracket(int w, std::int64_t m, std::int64_t rank, double* low, double* high);
   static std::size_t BracketCap(std::int64_t m);
-  // The rank-th smallest (0-based) of candidates_, all in [low, high].
+  // The rank-th smallest (0-based) of the inside_count_ pairs' distances, all in [low, high].
   double SelectFromBracket(double low, double high, std::int64_t rank);
-  // R at a target rate in one pass: bits below the bracket set at once, the
-  // pairs inside kept until ε² is selected. False if the bracket missed.
+  // R's upper triangle at a target rate in one pass: bits below the bracket
+  // set at once, the pairs inside kept until ε² is selected. False if the
+  // bracket missed.
   bool BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
                          double* epsilon2);
 
   IsaLevel level_;
-  // The row classifier compiled for level_ (core/rqa_row_kernel.inc).
-  void (*classify_)(const double*, std::size_t, int, int, int, int, int, double, double,
-                    std::uint64_t* const*, std::uint64_t* const*, std::int64_t*);
+  const internal::RqaKernels* kernels_;  // compiled for level_ (core/rqa.cc)
   int n_ = 0;
   int dim_ = 0;
   std::size_t stride_ = 0;           // n_ rounded up to whole words
   std::vector<double> coordinates_;  // dim_ × stride_, coordinate-major
-  std::vector<std::uint64_t> below_, not_above_;  // a block of rows' comparisons
   std::vector<std::uint64_t> histogram_;
-  std::vector<double> candidates_;
+  std::vector<double> candidates_;  // the sampled distances, the radix selection's survivors
   std::vector<double> selection_;
-  std::vector<std::uint64_t> bracket_pairs_;  // (i << 32) | j of the pairs inside the bracket
+  // The pairs inside the bracket: d² and (i << 32) | j, inside_count_ of them.
+  std::unique_ptr<double[]> inside_distances_;
+  std::unique_ptr<std::uint64_t[]> inside_pairs_;
+  std::size_t inside_count_ = 0;
+  std::size_t inside_capacity_ = 0;
+  std::vector<int> line_scratch_;
   RecurrenceMatrix matrix_;
+  bool matrix_complete_ = true;  // false: only its upper triangle is built
+  int matrix_window_ = 1;
   RecurrenceLines lines_;
 };
 

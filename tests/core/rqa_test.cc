@@ -194,6 +194,15 @@ RecurrenceLines NaiveLines(const RecurrenceMatrix& m, int w) {
   return lines;
 }
 
+// Every histogram and count the same.
+void ExpectSameLines(const RecurrenceLines& a, const RecurrenceLines& b) {
+  EXPECT_EQ(a.recurrences, b.recurrences);
+  EXPECT_EQ(a.admissible_pairs, b.admissible_pairs);
+  EXPECT_EQ(a.diagonal, b.diagonal);
+  EXPECT_EQ(a.vertical, b.vertical);
+  EXPECT_EQ(a.white, b.white);
+}
+
 TEST(RecurrenceLines, WordParallelCountEqualsNaiveCount) {
   // A smooth curve (long lines, runs across words) plus noise (short ones).
   const int n = 300;
@@ -210,14 +219,117 @@ TEST(RecurrenceLines, WordParallelCountEqualsNaiveCount) {
     RecurrenceLines fast;
     CountRecurrenceLines(matrix, w, &fast);
     const RecurrenceLines naive = NaiveLines(matrix, w);
-    EXPECT_EQ(fast.recurrences, naive.recurrences) << "w = " << w;
-    EXPECT_EQ(fast.admissible_pairs, naive.admissible_pairs) << "w = " << w;
-    EXPECT_EQ(fast.diagonal, naive.diagonal) << "w = " << w;
-    EXPECT_EQ(fast.vertical, naive.vertical) << "w = " << w;
-    EXPECT_EQ(fast.white, naive.white) << "w = " << w;
+    SCOPED_TRACE(testing::Message() << "w = " << w);
+    ExpectSameLines(fast, naive);
     EXPECT_GT(*std::max_element(fast.vertical.begin() + 2, fast.vertical.end()), 0);
     EXPECT_GT(*std::max_element(fast.white.begin() + 64, fast.white.end()), 0);  // across words
   }
+}
+
+// The kernel levels this CPU runs (the baseline at least).
+std::vector<IsaLevel> AvailableLevels() {
+  std::vector<IsaLevel> levels;
+  for (IsaLevel level : kIsaLevels) {
+    if (RqaLevelAvailable(level)) levels.push_back(level);
+  }
+  return levels;
+}
+
+// A symmetric n×n matrix with each pair i < j recurrent with probability
+// `density` (the diagonal set too: it must be ignored).
+RecurrenceMatrix RandomSymmetricMatrix(int n, double density, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  RecurrenceMatrix matrix(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      if (i == j || Uniform(engine) < density) matrix.Set(i, j);
+    }
+  }
+  return matrix;
+}
+
+TEST(RecurrenceLines, UpperTriangleCountEqualsFullMatrixCountOnEveryLevel) {
+  // The count reads only j ≥ i + w; NaiveLines walks every column of the
+  // full matrix. Sizes around the word (63, 64, 65, 130) and a single pair
+  // (2); densities none, sparse, half, all (every admissible pair recurs:
+  // each diagonal k one line of length n − k); windows 1, 3, 64 and one
+  // larger than n (no admissible pair: every histogram empty).
+  for (int n : {2, 5, 63, 64, 65, 130, 200}) {
+    for (double density : {0.0, 0.05, 0.5, 1.0}) {
+      const RecurrenceMatrix matrix = RandomSymmetricMatrix(n, density, 100 + n);
+      for (int w : {1, 3, 64, n + 1}) {
+        const RecurrenceLines naive = NaiveLines(matrix, std::min(w, n));
+        for (IsaLevel level : AvailableLevels()) {
+          SCOPED_TRACE(testing::Message() << "n = " << n << ", density = " << density
+                                          << ", w = " << w << ", level "
+                                          << IsaLevelName(level));
+          RecurrenceLines fast;
+          CountRecurrenceLines(matrix, w, level, &fast);
+          if (w > n) {
+            // No pair outside the window: n + 1 zero bins each.
+            EXPECT_EQ(fast.recurrences, 0);
+            EXPECT_EQ(fast.admissible_pairs, 0);
+            EXPECT_EQ(fast.diagonal, std::vector<std::int64_t>(n + 1, 0));
+            EXPECT_EQ(fast.vertical, std::vector<std::int64_t>(n + 1, 0));
+            EXPECT_EQ(fast.white, std::vector<std::int64_t>(n + 1, 0));
+          } else {
+            ExpectSameLines(fast, naive);
+          }
+          if (density == 1.0 && w == 1) {
+            // All recurrent: diagonal k = 1 … n − 1 is one line of length n − k.
+            for (int l = 1; l < n; ++l) EXPECT_EQ(fast.diagonal[l], 1) << "l = " << l;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(RecurrenceLines, LowerTriangleAndBandAreNotRead) {
+  // The same upper triangle with garbage below it and inside the band:
+  // the same histograms, on every level.
+  const int n = 150, w = 3;
+  const RecurrenceMatrix clean = RandomSymmetricMatrix(n, 0.3, 5);
+  RecurrenceMatrix dirty = clean;
+  std::mt19937_64 engine(6);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < i + w && j < n; ++j) {
+      if (Uniform(engine) < 0.5) dirty.Row(i)[j / 64] ^= std::uint64_t{1} << (j % 64);
+    }
+  }
+  for (IsaLevel level : AvailableLevels()) {
+    RecurrenceLines expected, lines;
+    CountRecurrenceLines(clean, w, level, &expected);
+    CountRecurrenceLines(dirty, w, level, &lines);
+    ExpectSameLines(lines, expected);
+  }
+}
+
+TEST(Rqa, ReusedAnalyzerGivesTheFreshResult) {
+  // Analyze builds only the upper triangle and clears nothing: a smaller
+  // analysis after a larger one (the old rows' words still there) must give
+  // what a fresh analyzer gives, and matrix() the same complete symmetric
+  // matrix (checked pair by pair against the distances in
+  // ExpectMatrixAtSortedQuantile below).
+  const Eigen::MatrixXd large = RandomPoints(6, 1000, 31);
+  const Eigen::MatrixXd small = RandomPoints(6, 333, 32);
+  RqaOptions options;
+  options.theiler_window = 2;
+  RqaAnalyzer reused;
+  reused.Analyze(large, options);
+  const RqaResult r = reused.Analyze(small, options);
+  RqaAnalyzer fresh;
+  const RqaResult expected = fresh.Analyze(small, options);
+  EXPECT_EQ(r.epsilon, expected.epsilon);
+  ExpectSameLines(reused.lines(), fresh.lines());
+  const RecurrenceMatrix& m = reused.matrix();
+  const RecurrenceMatrix& built = fresh.matrix();
+  ASSERT_EQ(m.size(), 333);
+  int mismatches = 0;
+  for (int i = 0; i < 333; ++i) {
+    for (int j = 0; j < 333; ++j) mismatches += m.Get(i, j) != built.Get(i, j);
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 // The k-th smallest admissible distance by sorting all of them.
@@ -263,15 +375,6 @@ TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
           << "n = " << n << ", rate = " << rate;
     }
   }
-}
-
-// The kernel levels this CPU runs (the baseline at least).
-std::vector<IsaLevel> AvailableLevels() {
-  std::vector<IsaLevel> levels;
-  for (IsaLevel level : kIsaLevels) {
-    if (RqaLevelAvailable(level)) levels.push_back(level);
-  }
-  return levels;
 }
 
 // ‖x_i − x_j‖² summed over the coordinates in order, as the analyzer does,
