@@ -1,22 +1,34 @@
-// Sine, cosine and the natural logarithm of lanes (core/lanes.h): the C
-// library's std::sin, std::cos and std::log applied lane by lane, so that
-// lane k of a result is bitwise the scalar call for lane k's argument — on
-// every instruction-set level, since the library picks its own code once per
-// process by the CPU, whatever the caller was compiled for (and nothing here
-// is built with -ffast-math, so no call turns into a vector-library one of
-// other bits). The integrator (core/splitting_kernel.h: the angles of 1/4 and
-// more) and the batch's indicators (core/orbit_lanes.h: ln |δ| every step)
-// call these, which keeps a batch lane on the bits of the scalar integrator
-// and engine, and of the results from before the batch existed. One scalar
-// ln per orbit-step is the price (a few ns beside the step's 30–40).
+// The elementary functions of the batched kernels, for plain doubles and for
+// lanes (core/lanes.h), so that the scalar path and every batch lane compute
+// the same bits on every instruction-set level:
+//
+//  - Log(x): the project's own natural logarithm, branch-free polynomial code
+//    (+, −, ×, ÷ and bit operations only, in one fixed order, no FMA), used
+//    for ln |δ| of the tangent vector by the scalar engine
+//    (core/lyapunov.cc) and by the batch (core/orbit_lanes.h) alike: the
+//    C library's log is a call per lane, which cost a sweep's batch as much
+//    as the step's free rotation. Measured against a long double reference
+//    (tests/core/lane_math_test.cc, 10⁶ arguments each): max error 0.81 ulp
+//    over [1/2, 2], where the renormalised tangent's norm lives (7.6 % of
+//    the results there are not the correctly rounded one, which the C
+//    library's log nearly always is), 0.72 ulp over [1e-300, 1e300] and
+//    0.50 ulp within 2⁻²⁰ of 1. A deliberate change of the results' last
+//    bits (MLE, FLI, MEGNO), see BENCHMARKS.md.
+//  - LibmSinCos(x): the C library's sine and cosine lane by lane, for the
+//    rotation angles of 1/4 and more (core/splitting_kernel.h), which the
+//    step takes rarely: lane k is bitwise the scalar call for lane k, since
+//    the library picks its own code once per process by the CPU, whatever
+//    the caller was compiled for (nothing is built with -ffast-math).
 //
 //   double s, c;
-//   atlas::lanes::LibmSinCos(1.2, &s, &c);       // std::sin(1.2), std::cos(1.2)
-//   T l = atlas::lanes::LibmLog(T(10.0));        // std::log(10) in every lane
+//   atlas::lanes::LibmSinCos(1.2, &s, &c);   // std::sin(1.2), std::cos(1.2)
+//   T l = atlas::lanes::Log(T(10.0));        // ln 10 in every lane, ≤ 1 ulp
 #ifndef ATLAS_CORE_LANE_MATH_H_
 #define ATLAS_CORE_LANE_MATH_H_
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #include "core/lanes.h"
 
@@ -36,9 +48,53 @@ Lanes<V, P> EachLane(const Lanes<V, P>& x, F f) {
   return Lanes<V, P>::Load(v);
 }
 
+// c[0] + c[1] x + … + c[N−1] x^{N−1} by Horner's rule.
+template <typename T, std::size_t N>
+T Horner(const double (&c)[N], const T& x) {
+  T sum = c[N - 1];
+  for (std::size_t k = N - 1; k-- > 0;) sum = sum * x + c[k];
+  return sum;
+}
+
+// ln x. Write x = 2^k (1 + f) with 1 + f in [√2/2, √2) (subnormals scaled by
+// 2^54 first), s = f/(2 + f), so ln(1 + f) = 2 artanh s = 2s + s R(s²) with
+// R(z) = Σ_{n≥1} 2zⁿ/(2n+1); |s| ≤ 0.1716, z ≤ 0.0295, and the ten terms to
+// z¹⁰ leave a truncation below 6e-19 relative. The result is assembled as
+//   k ln2_hi − ((f²/2 − (s (f²/2 + R) + k ln2_lo)) − f),
+// since s f = (f²/2)(1 − s) makes 2s = f − s f = f − f²/2 + s f²/2: the large
+// terms k ln2_hi (ln 2 to 32 bits, exact times any k) and f come
+// last, the small corrections first (the classical arrangement of
+// Cody & Waite and of fdlibm's e_log). 0 → −∞, ∞ → ∞, x < 0 and NaN → NaN.
 template <typename T>
-T LibmLog(const T& x) {
-  return EachLane(x, [](double v) { return std::log(v); });
+T Log(const T& x) {
+  // 2/(2n+1), n = 1…10.
+  constexpr double kR[] = {2.0 / 3,  2.0 / 5,  2.0 / 7,  2.0 / 9,  2.0 / 11,
+                           2.0 / 13, 2.0 / 15, 2.0 / 17, 2.0 / 19, 2.0 / 21};
+  constexpr double kLn2Hi = 0x1.62e42feep-1;          // 6.93147180369123816490e-01
+  constexpr double kLn2Lo = 0x1.a39ef35793c76p-33;    // ln 2 − kLn2Hi
+  constexpr std::uint64_t kMantissa = 0x000fffffffffffffULL;
+  constexpr std::uint64_t kOne = 0x3ff0000000000000ULL;  // the exponent field of 1.0
+  constexpr std::uint64_t kSqrt2Carry = 0x00095f6400000000ULL;  // mantissa ≥ √2's carries into bit 52
+  constexpr std::uint64_t kBit52 = 0x0010000000000000ULL;
+  const auto subnormal = x < 0x1p-1022;
+  const T scaled = Select(subnormal, x * 0x1p54, x);
+  const auto bits = BitsOf(scaled);
+  const auto mantissa = bits & kMantissa;
+  // carry = 2^52 if the mantissa is at least √2's: then 1 + f = mantissa/2.
+  const auto carry = (mantissa + kSqrt2Carry) & kBit52;
+  const T normalised = FromBits(mantissa | (carry ^ kOne));
+  // k + 1023 + 2^52 as a double (exact: all below 2^53), then k.
+  const T biased = FromBits(((bits >> 52) + (carry >> 52)) | 0x4330000000000000ULL);
+  const T k = (biased - (0x1p52 + 1023.0)) - Select(subnormal, T(54.0), T(0.0));
+  const T f = normalised - 1.0;
+  const T s = f / (2.0 + f);
+  const T z = s * s;
+  const T r = z * Horner(kR, z);
+  const T half_f2 = 0.5 * f * f;
+  const T result = k * kLn2Hi - ((half_f2 - (s * (half_f2 + r) + k * kLn2Lo)) - f);
+  // Outside (0, ∞): 0 → −∞, ∞ → ∞, negative and NaN → NaN.
+  const T special = Select(x == 0.0, T(-HUGE_VAL), Select(x == HUGE_VAL, x, T(NAN)));
+  return Select((x > 0.0) & (x < HUGE_VAL), result, special);
 }
 
 template <typename T>

@@ -168,6 +168,26 @@ struct LaneBits {
     for (int p = 0; p < P; ++p) r.b[p] = x.b[p] | y;
     return r;
   }
+  friend LaneBits operator^(const LaneBits& x, std::uint64_t y) {
+    LaneBits r;
+    for (int p = 0; p < P; ++p) r.b[p] = x.b[p] ^ y;
+    return r;
+  }
+  friend LaneBits operator+(const LaneBits& x, std::uint64_t y) {
+    LaneBits r;
+    for (int p = 0; p < P; ++p) r.b[p] = x.b[p] + y;
+    return r;
+  }
+  friend LaneBits operator+(const LaneBits& x, const LaneBits& y) {
+    LaneBits r;
+    for (int p = 0; p < P; ++p) r.b[p] = x.b[p] + y.b[p];
+    return r;
+  }
+  friend LaneBits operator|(const LaneBits& x, const LaneBits& y) {
+    LaneBits r;
+    for (int p = 0; p < P; ++p) r.b[p] = x.b[p] | y.b[p];
+    return r;
+  }
   friend LaneBits operator>>(const LaneBits& x, int s) {
     LaneBits r;
     for (int p = 0; p < P; ++p) r.b[p] = x.b[p] >> s;

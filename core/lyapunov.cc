@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/lane_math.h"
+
 namespace atlas {
 namespace {
 
@@ -18,13 +20,13 @@ void QrLogs(Eigen::HouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Ei
   logs.resize(k);
   if (k == 1) {
     const double norm = a.col(0).norm();
-    logs(0) = std::log(norm);
+    logs(0) = lanes::Log(norm);
     if (frame != nullptr) *frame = a / norm;
     return;
   }
   qr.compute(a);
   const Eigen::MatrixXd& r = qr.matrixQR();  // R in the upper triangle
-  for (Eigen::Index i = 0; i < k; ++i) logs(i) = std::log(std::abs(r(i, i)));
+  for (Eigen::Index i = 0; i < k; ++i) logs(i) = lanes::Log(std::abs(r(i, i)));
   if (frame != nullptr) {
     *frame = qr.householderQ() * Eigen::MatrixXd::Identity(a.rows(), k);
     for (Eigen::Index i = 0; i < k; ++i) {
@@ -111,7 +113,7 @@ void LyapunovAccumulator::SetStartRate(double log_rate) {
 void LyapunovAccumulator::ObserveStep(double t, double h,
                                       const Eigen::Ref<const Eigen::MatrixXd>& tangents,
                                       double log_rate) {
-  const double log_norm = std::log(tangents.col(0).norm());
+  const double log_norm = lanes::Log(tangents.col(0).norm());
   const double increment = log_norm - log_previous_;  // ΔL = ln(|δ_k| / |δ_{k−1}|)
   log_previous_ = log_norm;
   fli_ = std::max(fli_, log_growth_ + log_norm);

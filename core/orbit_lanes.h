@@ -298,7 +298,7 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
       const double t = t0 + static_cast<double>(k) * step;
       last_step_time = t;
       if (job.watch_steps) {
-        growth.Observe(lanes::LibmLog(tangent_norm(tangents[0])), t, step, log_rate());
+        growth.Observe(lanes::Log(tangent_norm(tangents[0])), t, step, log_rate());
       }
       if (job.energy) {
         T omega[3];
@@ -363,7 +363,7 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
         tangents[0].dg[i] = stored[3 + i] / norm;
       }
       if (job.tangents) {
-        const T log_norm = lanes::LibmLog(norm);
+        const T log_norm = lanes::Log(norm);
         growth.Renormalized(log_norm);
         if (measuring) {
           log_sum = log_sum + log_norm;
@@ -377,7 +377,7 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
 
   // What the lanes reached at the last hand-over (a failed lane keeps what
   // record_failure wrote).
-  const T log_final = job.tangents ? lanes::LibmLog(PairedNorm6(stored)) : T(0.0);
+  const T log_final = job.tangents ? lanes::Log(PairedNorm6(stored)) : T(0.0);
   const double end = static_cast<double>(steps) * h;
   for (int l = 0; l < W; ++l) {
     if (out.failed_at[l] < 0) record_end(l, end);

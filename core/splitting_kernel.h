@@ -84,24 +84,13 @@ struct NoAttitude {
   void TurnAbout(const double*, double, double) {}
 };
 
-namespace kernel_internal {
-
-template <typename T, std::size_t N>
-T Horner(const double (&c)[N], const T& x) {
-  T sum = c[N - 1];
-  for (std::size_t k = N - 1; k-- > 0;) sum = sum * x + c[k];
-  return sum;
-}
-
-}  // namespace kernel_internal
-
 // sin θ and cos θ of a rotation angle: for the small angles of a step
 // (|θ| < 1/4) by their Taylor polynomials in θ² to θ¹³ and θ¹² (the first
 // omitted terms are below 1e-19), several times cheaper than the general
 // function, which takes the other lanes.
 template <typename T>
 void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
-  using kernel_internal::Horner;
+  using lanes::Horner;
   // (−1)ⁿ/(2n+1)! of sin θ/θ and (−1)ⁿ/(2n)! of cos θ, in θ².
   constexpr double kSin[] = {1.0,          -1.0 / 6,        1.0 / 120,         -1.0 / 5040,
                              1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800.0};
@@ -135,7 +124,7 @@ struct RotationCoefficients {
 
 template <typename T>
 RotationCoefficients<T> CoefficientsOf(const T& phi) {
-  using kernel_internal::Horner;
+  using lanes::Horner;
   // Taylor series in φ²; the first omitted term is below 1e-16 relative at 0.25.
   // s'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+1)!,  c'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+2)!.
   constexpr double kS[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800};

@@ -45,7 +45,7 @@ void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) 
     lanes::LibmSinCos(v, &s, &c);
     s.Store(sin_x + k);
     c.Store(cos_x + k);
-    lanes::LibmLog(v).Store(log_x + k);
+    lanes::Log(v).Store(log_x + k);
   }
 }
 

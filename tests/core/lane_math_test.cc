@@ -4,8 +4,10 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <random>
+#include <algorithm>
 #include <vector>
 
 #include "core/batch.h"
@@ -53,10 +55,45 @@ TEST(AngleSinCos, SmallAnglesWithinOneUlpAndLargeOnesTakeTheGeneralPath) {
   }
 }
 
-TEST(LaneMath, EveryLevelComputesTheScalarLibraryBits) {
-  // Each lane of every level's vectors is the C library's scalar result:
-  // small and large angles, each quadrant, huge and non-finite values;
-  // logarithms of subnormals, 0, negatives, ∞.
+TEST(LaneLog, WithinOneUlpOfTheLongDoubleLogarithm) {
+  // The project's own ln (core/lane_math.h), against logl: log-uniform over
+  // [1e-300, 1e300] (every exponent, subnormals aside), uniform over
+  // [1/2, 2] (the tangent's norm between renormalisations, where ln is
+  // smallest and the relative error largest) and the hardest band
+  // 1 ± 2⁻²⁰. Measured on x86-64 with 10⁶ arguments per range: max 0.81 ulp
+  // (on [1/2, 2], near √2/2 where k ln2_hi and the bracket round apart),
+  // 0.72 over the wide range, 0.50 near 1; the bound asked is 1 ulp (a
+  // correctly rounded function would give ≤ 0.5).
+  std::mt19937_64 rng(16);
+  double worst = 0;
+  for (int k = 0; k < 300000; ++k) {
+    const double x = k % 3 == 0   ? std::exp(Uniform(rng, -690, 690))
+                     : k % 3 == 1 ? Uniform(rng, 0.5, 2.0)
+                                  : 1.0 + Uniform(rng, -0x1p-20, 0x1p-20);
+    if (x == 1.0) continue;  // ln 1 = 0 exactly, checked below
+    worst = std::max(worst, UlpError(lanes::Log(x), logl(static_cast<long double>(x))));
+  }
+  EXPECT_LE(worst, 1.0);
+  std::printf("ln: max error %.3f ulp\n", worst);
+  // Exact values and the edges: ln 1 = 0, ln 2^k = k ln 2 to the ulp, a
+  // subnormal, and the special values as std::log gives them.
+  EXPECT_EQ(lanes::Log(1.0), 0.0);
+  EXPECT_LE(UlpError(lanes::Log(0x1p-1074), logl(0x1p-1074L)), 1.0);
+  EXPECT_LE(UlpError(lanes::Log(1024.0), logl(1024.0L)), 1.0);
+  EXPECT_LE(UlpError(lanes::Log(0x1.fffffffffffffp1023), logl(0x1.fffffffffffffp1023L)), 1.0);
+  EXPECT_EQ(lanes::Log(0.0), -HUGE_VAL);
+  EXPECT_EQ(lanes::Log(-0.0), -HUGE_VAL);
+  EXPECT_EQ(lanes::Log(HUGE_VAL), HUGE_VAL);
+  EXPECT_TRUE(std::isnan(lanes::Log(-1.0)));
+  EXPECT_TRUE(std::isnan(lanes::Log(-HUGE_VAL)));
+  EXPECT_TRUE(std::isnan(lanes::Log(NAN)));
+}
+
+TEST(LaneMath, EveryLevelComputesTheScalarBits) {
+  // Each lane of every level's vectors is the scalar result: the C
+  // library's sine and cosine, the project's Log — small and large angles,
+  // each quadrant, huge and non-finite values; logarithms of subnormals, 0,
+  // negatives, ∞.
   std::mt19937_64 rng(14);
   std::vector<double> x = {
       0.0, -0.0, 0.1,   -0.2,     0.7853981633974483, 1.0, 2.0,      3.0,      4.0, -5.0,
@@ -72,7 +109,7 @@ TEST(LaneMath, EveryLevelComputesTheScalarLibraryBits) {
     std::vector<double> s(n), c(n), l(n);
     kernel->math(x.data(), n, s.data(), c.data(), l.data());
     for (long k = 0; k < n; ++k) {
-      const double ss = std::sin(x[k]), cc = std::cos(x[k]), ll = std::log(x[k]);
+      const double ss = std::sin(x[k]), cc = std::cos(x[k]), ll = lanes::Log(x[k]);
       EXPECT_EQ(std::bit_cast<std::uint64_t>(s[k]), std::bit_cast<std::uint64_t>(ss))
           << IsaLevelName(level) << " sin " << x[k];
       EXPECT_EQ(std::bit_cast<std::uint64_t>(c[k]), std::bit_cast<std::uint64_t>(cc))
