@@ -7,7 +7,8 @@
 // one copy per instruction-set level — the x86-64 baseline (SSE2), AVX2 and
 // AVX-512 — picking the best the CPU runs. Every level uses the same IEEE
 // operations in the same order (no FMA contraction, correctly rounded √, the
-// C library's sine, cosine and logarithm lane by lane: core/lane_math.h), so
+// C library's sine and cosine lane by lane, the project's own logarithm:
+// core/lane_math.h), so
 // an orbit's result is bitwise the same whether it was integrated alone (the
 // scalar path, `atlas orbit`) or in a batch (`atlas run`), whatever the
 // batch width, its position in the batch and the level.

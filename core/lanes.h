@@ -10,8 +10,8 @@
 // the batch is bitwise the scalar result for the same input — on every
 // instruction-set level — as long as nothing contracts a·b + c into an FMA
 // (the project builds with -ffp-contract=off); core/lane_math.h gives the
-// C library's sine, cosine and logarithm lane by lane, with the scalar
-// calls' bits.
+// C library's sine and cosine lane by lane, with the scalar calls' bits,
+// and the project's own logarithm, written on these primitives.
 //
 //   using T = atlas::lanes::Lanes<atlas::lanes::Vector4, 2>;   // 8 lanes
 //   T x = T::Load(values);              // values[0..7]
