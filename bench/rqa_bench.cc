@@ -364,6 +364,26 @@ void BM_RqaTargetRate(benchmark::State& state) {
 }
 BENCHMARK(BM_RqaTargetRate)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
+// The same analysis with the row kernel's distance bound switched off
+// (every pair computed): the baseline of the bound alone.
+void BM_RqaTargetRateUnbounded(benchmark::State& state) {
+  const Eigen::MatrixXd points = SampledStates(static_cast<int>(state.range(0)));
+  const RqaOptions options;
+  RqaAnalyzer analyzer, bounded;
+  analyzer.set_distance_bounds(false);
+  RqaResult r;
+  for (auto _ : state) {
+    r = analyzer.Analyze(points, options);
+    benchmark::DoNotOptimize(r);
+  }
+  if (!SameResult(r, bounded.Analyze(points, options)) ||
+      !SameLines(analyzer.lines(), bounded.lines())) {
+    state.SkipWithError("the bound changed the result");
+  }
+  state.counters["skipped"] = static_cast<double>(bounded.skipped_lane_groups());
+}
+BENCHMARK(BM_RqaTargetRateUnbounded)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
 void BM_RqaTargetRatePrevious(benchmark::State& state) {
   const Eigen::MatrixXd points = SampledStates(static_cast<int>(state.range(0)));
   const RqaOptions options;

@@ -110,6 +110,25 @@ struct InsidePairs {
   std::size_t count;
 };
 
+// The points in groups of kGroupPoints consecutive ones (group a: points
+// 4a … 4a + 3), each with a centre c_a and a radius R_a ≥ ‖x_j − c_a‖ for
+// its points. By the triangle inequality every pair (i, j) of groups a, b
+// has ‖x_i − x_j‖ ≥ ‖c_a − c_b‖ − R_a − R_b, so where that exceeds
+// √high (by kSkipMargin, far beyond the few ulps of rounding in any of these
+// sums) every computed d_ij² exceeds `high`: ClassifyRows writes those bits
+// zero without computing them. The bits are those of the full computation;
+// only the work changes. Along a sampled orbit consecutive points are close,
+// and at a 5 % recurrence rate most groups are far apart.
+constexpr int kGroupPoints = 4;
+constexpr double kSkipMargin = 1e-8;
+struct SkipBounds {
+  const double* centers;  // dim × stride, coordinate-major, NaN where a group has no point
+  std::size_t stride;
+  const double* radii;
+  double reach;           // √high · (1 + kSkipMargin)
+  std::int64_t skipped;   // column groups of kLanes columns (all rows of a block) skipped
+};
+
 // One instance of core/rqa_row_kernel.inc per instruction set, each in its
 // own namespace (internal linkage: nothing compiled for a wider set can be
 // linked in place of the baseline).
@@ -186,7 +205,8 @@ inline unsigned LessEqualMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a,
 
 using ClassifyRowsFunction = void (*)(const double*, std::size_t, int, int, int, int, int, int,
                                       double, double, std::uint64_t* const*,
-                                      std::uint64_t* const*, std::int64_t*, InsidePairs*);
+                                      std::uint64_t* const*, std::int64_t*, InsidePairs*,
+                                      SkipBounds*);
 using CountUpperLinesFunction = void (*)(const std::uint64_t*, std::size_t, int, int,
                                          std::int64_t*, std::int64_t*, std::int64_t*, int*, int*,
                                          int*, std::int64_t*);
@@ -395,6 +415,7 @@ void RqaAnalyzer::LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   if (dim_ < 1 || n_ < 2)
     throw std::invalid_argument("rqa: need at least 2 points of dimension ≥ 1");
   if (!points.allFinite()) throw std::invalid_argument("rqa: the points must be finite");
+  skipped_lane_groups_ = 0;
   // Each coordinate padded to whole words with NaN: a padding column's
   // distance is NaN and compares false with every bound.
   stride_ = static_cast<std::size_t>(WordsFor(n_)) * kWordBits;
@@ -402,6 +423,35 @@ void RqaAnalyzer::LoadPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
                       std::numeric_limits<double>::quiet_NaN());
   for (int c = 0; c < dim_; ++c) {
     for (int j = 0; j < n_; ++j) coordinates_[c * stride_ + j] = points(c, j);
+  }
+  // The groups of SkipBounds: centre the middle of the group's bounding box,
+  // radius the largest distance to it, enlarged by the margin (relative,
+  // for rounding) and 1e-150 (absolute, for squares that underflow). Only
+  // for coordinates below 1e100, where no square or sum overflows.
+  const double largest = points.cwiseAbs().maxCoeff();
+  bounds_usable_ = largest < 1e100;
+  const std::size_t groups = stride_ / kGroupPoints;
+  group_centers_.assign(static_cast<std::size_t>(dim_) * groups,
+                        std::numeric_limits<double>::quiet_NaN());
+  group_radii_.assign(groups, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t a = 0; a * kGroupPoints < static_cast<std::size_t>(n_); ++a) {
+    const int first = static_cast<int>(a) * kGroupPoints;
+    const int last = std::min(first + kGroupPoints, n_);  // exclusive
+    for (int c = 0; c < dim_; ++c) {
+      const double* x = coordinates_.data() + c * stride_;
+      const auto [low, high] = std::minmax_element(x + first, x + last);
+      group_centers_[c * groups + a] = *low + (*high - *low) / 2;
+    }
+    double radius2 = 0;
+    for (int j = first; j < last; ++j) {
+      double r2 = 0;
+      for (int c = 0; c < dim_; ++c) {
+        const double t = coordinates_[c * stride_ + j] - group_centers_[c * groups + a];
+        r2 += t * t;
+      }
+      radius2 = std::max(radius2, r2);
+    }
+    group_radii_[a] = std::sqrt(radius2) * (1 + kSkipMargin) + 1e-150;
   }
 }
 
@@ -417,10 +467,16 @@ int RqaAnalyzer::ClassifyBlock(int i0, int rows, int w, double low, double high,
     inside.distances = inside_distances_.get();
     inside.pairs = inside_pairs_.get();
   }
+  // The bounds where √high is a normal number whose square is far from
+  // overflow (an open bracket, high = ∞, has none).
+  SkipBounds bounds{group_centers_.data(), stride_ / kGroupPoints, group_radii_.data(),
+                    std::sqrt(high) * (1 + kSkipMargin), 0};
+  const bool bounded = distance_bounds_ && bounds_usable_ && high >= 1e-200 && high <= 1e200;
   kernels_->classify_rows(coordinates_.data(), stride_, dim_, i0, rows, w, first_word,
                           WordsFor(n_), low, high, below, not_above, below_counts,
-                          keep_inside ? &inside : nullptr);
+                          keep_inside ? &inside : nullptr, bounded ? &bounds : nullptr);
   inside_count_ = inside.count;
+  skipped_lane_groups_ += bounds.skipped;
   return first_word;
 }
 
@@ -518,9 +574,7 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window, boo
     const bool crowded = inside_count_ > cap;
     const auto inside = static_cast<std::int64_t>(inside_count_);
     if (!crowded && rank >= below && rank < below + inside) {
-      double* values = inside_distances_.get();
-      std::nth_element(values, values + (rank - below), values + inside);
-      return values[rank - below];
+      return SelectFromBracket(low, high, rank - below);
     }
   }
 
@@ -627,13 +681,18 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
   const auto inside = static_cast<std::int64_t>(inside_count_);
   if (rank < below || rank >= below + inside) return false;
   *epsilon2 = SelectFromBracket(low, high, rank - below);
+  // Locals: a store into the matrix's words could otherwise alias the counts.
   const double* distances = inside_distances_.get();
   const std::uint64_t* pairs = inside_pairs_.get();
-  for (std::size_t p = 0; p < inside_count_; ++p) {
-    if (distances[p] <= *epsilon2) {
-      const int i = static_cast<int>(pairs[p] >> 32);
-      const int j = static_cast<int>(pairs[p] & 0xFFFFFFFFu);
-      matrix->Row(i)[j / kWordBits] |= std::uint64_t{1} << (j % kWordBits);
+  const std::size_t count = inside_count_;
+  const double threshold = *epsilon2;
+  std::uint64_t* bits = matrix->Row(0);
+  const auto words = static_cast<std::size_t>(matrix->words_per_row());
+  for (std::size_t p = 0; p < count; ++p) {
+    if (distances[p] <= threshold) {
+      const std::size_t i = pairs[p] >> 32;
+      const std::size_t j = pairs[p] & 0xFFFFFFFFu;
+      bits[i * words + j / kWordBits] |= std::uint64_t{1} << (j % kWordBits);
     }
   }
   return true;

@@ -223,6 +223,15 @@ class RqaAnalyzer {
   // the upper triangle only; the first call after it mirrors it into the
   // lower one (n²/8 bytes of transposition that the analysis itself skips).
   const RecurrenceMatrix& matrix();
+
+  // Whether the row kernel skips the groups of columns that a bound from
+  // the triangle inequality puts above the threshold (on by default). The
+  // bits are the same either way — the switch is for the tests and the
+  // benchmark that compare the two.
+  void set_distance_bounds(bool on) { distance_bounds_ = on; }
+  // Groups of SIMD lanes × the 8 rows of a block that the bound skipped
+  // in the last Analyze, BuildMatrix or RecurrenceRateThreshold.
+  std::int64_t skipped_lane_groups() const { return skipped_lane_groups_; }
   // The line histograms of the last Analyze.
   const RecurrenceLines& lines() const { return lines_; }
 
@@ -279,6 +288,12 @@ class RqaAnalyzer {
   std::size_t inside_count_ = 0;
   std::size_t inside_capacity_ = 0;
   std::vector<int> line_scratch_;
+  // Groups of 4 consecutive points: centres (dim_ × stride_/4) and radii.
+  std::vector<double> group_centers_;
+  std::vector<double> group_radii_;
+  bool bounds_usable_ = false;  // the coordinates small enough for the bound's arithmetic
+  bool distance_bounds_ = true;
+  std::int64_t skipped_lane_groups_ = 0;
   RecurrenceMatrix matrix_;
   bool matrix_complete_ = true;  // false: only its upper triangle is built
   int matrix_window_ = 1;

@@ -9,6 +9,24 @@
 // under a `#pragma GCC target` of that instruction set. No header guard: it
 // is meant to be included more than once.
 //
+// Bit u of the result: column group u0 + u (kGroupPoints columns) lies
+// farther than bounds.reach from row group a, with the margins of
+// SkipBounds (rqa.cc), for the kLanes groups from u0 (NaN compares false:
+// no skip).
+inline unsigned FarGroups(const SkipBounds& bounds, int dim, int a, int u0) {
+  const double* c = bounds.centers;
+  const Vector t0 = Sub(Load(c + u0), Broadcast(c[a]));
+  Vector d2 = Mul(t0, t0);
+  for (int k = 1; k < dim; ++k) {
+    const double* ck = c + static_cast<std::size_t>(k) * bounds.stride;
+    const Vector t = Sub(Load(ck + u0), Broadcast(ck[a]));
+    d2 = Add(d2, Mul(t, t));
+  }
+  const Vector s = Add(Load(bounds.radii + u0), Broadcast(bounds.radii[a] + bounds.reach));
+  return LessMask(Mul(Mul(s, s), Broadcast(1 + kSkipMargin)),
+                  Mul(d2, Broadcast(1 - kSkipMargin)));
+}
+
 // Rows i0 … i0 + rows − 1 (rows ≤ kRowBlock) of the upper triangle, words
 // [first_word, words), compared with two bounds: bit j of below[r][w] is
 // d_ij² < low, of not_above[r][w] d_ij² ≤ high, i = i0 + r, for the
@@ -24,44 +42,29 @@
 // admissible pair with low ≤ d² ≤ high is appended to it, its d² and
 // (i << 32) | j (AppendInside), so that only the ~1 % of pairs inside a
 // bracket are touched one by one; `inside` must have room for
-// rows · 64 · (words − first_word) more pairs (InsidePairs: rqa.cc).
+// rows · 64 · (words − first_word) more pairs (InsidePairs: rqa.cc). With
+// `bounds` non-null, the lanes whose every pair with the block's rows is
+// provably above `high` (SkipBounds) are not computed: their bits are zero,
+// as the computation would have made them.
 
 // The pairs of word `w` of rows i0 + r with bit j of in[r] set, appended to
-// `inside` with their d², recomputed a group of kLanes columns at a time by
-// the very operations of ClassifyRows (so to the bit the value it compared).
+// `inside` with their d² as ClassifyRows computed them (distances[r][j]).
 // Out of line and after the word's masks are stored: it runs for a few per
 // cent of the words, and the hot loop keeps its registers (every vector
 // register is caller-saved, so a call inside it would spill them).
-[[gnu::noinline]] void AppendInside(const double* coordinates, std::size_t stride, int dim,
-                                    int i0, int rows, int w, const std::uint64_t* in,
-                                    InsidePairs* inside) {
-  constexpr std::uint64_t kGroupMask = (std::uint64_t{1} << kLanes) - 1;
-  double* distances = inside->distances;
-  std::uint64_t* pairs = inside->pairs;
+[[gnu::noinline]] void AppendInside(const double (*distances)[kWordBits], int i0, int rows, int w,
+                                    const std::uint64_t* in, InsidePairs* inside) {
+  double* out_distances = inside->distances;
+  std::uint64_t* out_pairs = inside->pairs;
   std::size_t count = inside->count;
   for (int r = 0; r < rows; ++r) {
-    for (std::uint64_t left = in[r]; left != 0;) {
-      const int first = __builtin_ctzll(left) / kLanes * kLanes;  // the group's first lane
-      unsigned group = static_cast<unsigned>((left >> first) & kGroupMask);
-      left &= ~(kGroupMask << first);
-      const double* x = coordinates + static_cast<std::size_t>(w) * kWordBits + first;
-      Vector t = Sub(Load(x), Broadcast(coordinates[i0 + r]));
-      Vector d = Mul(t, t);
-      for (int c = 1; c < dim; ++c) {
-        const std::size_t offset = c * stride;
-        t = Sub(Load(x + offset), Broadcast(coordinates[offset + i0 + r]));
-        d = Add(d, Mul(t, t));
-      }
-      alignas(64) double lanes[kLanes];
-      Store(lanes, d);
-      const std::uint64_t pair = (static_cast<std::uint64_t>(i0 + r) << 32) |
-                                 static_cast<std::uint64_t>(w * kWordBits + first);
-      for (; group != 0; group &= group - 1) {
-        const int lane = __builtin_ctz(group);
-        distances[count] = lanes[lane];
-        pairs[count] = pair + static_cast<std::uint64_t>(lane);
-        ++count;
-      }
+    const std::uint64_t row = (static_cast<std::uint64_t>(i0 + r) << 32) |
+                              static_cast<std::uint64_t>(w * kWordBits);
+    for (std::uint64_t left = in[r]; left != 0; left &= left - 1) {
+      const int lane = __builtin_ctzll(left);
+      out_distances[count] = distances[r][lane];
+      out_pairs[count] = row + static_cast<std::uint64_t>(lane);
+      ++count;
     }
   }
   inside->count = count;
@@ -70,8 +73,13 @@
 void ClassifyRows(const double* coordinates, std::size_t stride, int dim, int i0, int rows,
                   int window, int first_word, int words, double low, double high,
                   std::uint64_t* const* below, std::uint64_t* const* not_above,
-                  std::int64_t* counts, InsidePairs* inside) {
+                  std::int64_t* counts, InsidePairs* inside, SkipBounds* bounds) {
   constexpr int kGroups = kWordBits / kLanes;
+  constexpr int kUnitsPerWord = kWordBits / kGroupPoints;
+  // The kernel groups of lanes of a word cover these column groups.
+  constexpr int kUnitsPerLaneGroup = kLanes >= kGroupPoints ? kLanes / kGroupPoints : 1;
+  static_assert(kRowBlock == 2 * kGroupPoints, "a block of rows is two groups");
+  std::int64_t skipped = 0;
   const Vector low_v = Broadcast(low), high_v = Broadcast(high);
   for (int r = 0; r < rows; ++r) counts[r] = 0;
   for (int w = first_word; w < words; ++w) {
@@ -81,8 +89,23 @@ void ClassifyRows(const double* coordinates, std::size_t stride, int dim, int i0
       const int skip = i0 + r + window - w * kWordBits;  // columns of this word before i + window
       admissible[r] = skip <= 0 ? ~0ull : skip >= kWordBits ? 0 : ~0ull << skip;
     }
+    // far: bit u set where column group u of this word is beyond reach of both row groups.
+    unsigned far = 0;
+    if (bounds != nullptr) {
+      const int a = i0 / kGroupPoints;
+      for (int u = 0; u < kUnitsPerWord; u += kLanes) {
+        const int u0 = w * kUnitsPerWord + u;
+        far |= (FarGroups(*bounds, dim, a, u0) & FarGroups(*bounds, dim, a + 1, u0)) << u;
+      }
+    }
     std::uint64_t below_bits[kRowBlock] = {}, not_above_bits[kRowBlock] = {};
+    alignas(64) double distances[kRowBlock][kWordBits];  // this word's d², for AppendInside
     for (int g = 0; g < kGroups; ++g) {
+      const unsigned units = ((1u << kUnitsPerLaneGroup) - 1) << (g * kLanes / kGroupPoints);
+      if ((far & units) == units) {
+        ++skipped;
+        continue;
+      }
       const double* x = coordinates + static_cast<std::size_t>(w) * kWordBits + g * kLanes;
       Vector d[kRowBlock];
       const Vector x0 = Load(x);
@@ -97,6 +120,9 @@ void ClassifyRows(const double* coordinates, std::size_t stride, int dim, int i0
           const Vector t = Sub(xc, Broadcast(coordinates[offset + i0 + (r < rows ? r : 0)]));
           d[r] = Add(d[r], Mul(t, t));
         }
+      }
+      if (inside != nullptr) {
+        for (int r = 0; r < kRowBlock; ++r) Store(&distances[r][g * kLanes], d[r]);
       }
       for (int r = 0; r < kRowBlock; ++r) {
         below_bits[r] |= static_cast<std::uint64_t>(LessMask(d[r], low_v)) << (g * kLanes);
@@ -116,7 +142,8 @@ void ClassifyRows(const double* coordinates, std::size_t stride, int dim, int i0
       any_inside |= in[r];
     }
     if (inside != nullptr && any_inside != 0) {
-      AppendInside(coordinates, stride, dim, i0, rows, w, in, inside);
+      AppendInside(distances, i0, rows, w, in, inside);
     }
   }
+  if (bounds != nullptr) bounds->skipped += skipped;
 }

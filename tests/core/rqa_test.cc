@@ -495,6 +495,82 @@ TEST(Rqa, EveryKernelLevelGivesTheSameBits) {
   }
 }
 
+// The analyses with and without the row kernel's distance bound: the same
+// matrix words, histograms and measures, on every level, at the target rate
+// and at a fixed ε. Returns the lane groups the bound skipped.
+std::int64_t ExpectBoundChangesNothing(const Eigen::MatrixXd& points, const RqaOptions& options) {
+  std::int64_t skipped = -1;
+  for (IsaLevel level : AvailableLevels()) {
+    SCOPED_TRACE(testing::Message() << "level " << IsaLevelName(level));
+    RqaAnalyzer bounded(level), unbounded(level);
+    unbounded.set_distance_bounds(false);
+    const RqaResult a = bounded.Analyze(points, options);
+    const RqaResult b = unbounded.Analyze(points, options);
+    EXPECT_EQ(unbounded.skipped_lane_groups(), 0);
+    skipped = bounded.skipped_lane_groups();
+    EXPECT_EQ(a.epsilon, b.epsilon);
+    EXPECT_EQ(a.rr, b.rr);
+    EXPECT_EQ(a.det, b.det);
+    EXPECT_EQ(a.lam, b.lam);
+    EXPECT_EQ(a.rte, b.rte);
+    ExpectSameLines(bounded.lines(), unbounded.lines());
+    const RecurrenceMatrix& ma = bounded.matrix();
+    const RecurrenceMatrix& mb = unbounded.matrix();
+    EXPECT_TRUE(ma.bytes() == mb.bytes() && std::memcmp(ma.Row(0), mb.Row(0), ma.bytes()) == 0);
+    RecurrenceMatrix fa, fb;
+    bounded.BuildMatrix(points, a.epsilon, options.theiler_window, &fa);
+    unbounded.BuildMatrix(points, a.epsilon, options.theiler_window, &fb);
+    EXPECT_TRUE(fa.bytes() == fb.bytes() && std::memcmp(fa.Row(0), fb.Row(0), fa.bytes()) == 0);
+  }
+  return skipped;
+}
+
+// A smooth quasi-periodic curve in R^6 sampled finely: consecutive points
+// are close, most groups of them far from each other — where the bound skips.
+Eigen::MatrixXd SmoothCurve(int n, double scale) {
+  Eigen::MatrixXd points(6, n);
+  const double omega[6] = {1.0, std::sqrt(2.0), std::sqrt(3.0), std::sqrt(5.0), 0.5, 0.7};
+  for (int j = 0; j < n; ++j) {
+    for (int c = 0; c < 6; ++c) points(c, j) = scale * std::sin(0.05 * omega[c] * j + c);
+  }
+  return points;
+}
+
+TEST(Rqa, DistanceBoundChangesNoBit) {
+  RqaOptions options;  // the defaults: rate 5 %, w = 5
+  // n = 2000 (not a multiple of 64: a partial last word and group). Lane
+  // groups of the target-rate pass: Σ over 250 blocks of the words from the
+  // block's first on, times 64/lanes; the bound must skip some of them, or
+  // this test would not test it.
+  EXPECT_GT(ExpectBoundChangesNothing(SmoothCurve(2001, 1.0), options), 1000);
+  // Far from 1 in scale: with 1e90 the bound still applies (coordinates
+  // below 1e100); with 1e-120 (ε² below 1e-200) and 1e120 it must step
+  // aside, and the bits stay those of the full computation.
+  EXPECT_GT(ExpectBoundChangesNothing(SmoothCurve(1000, 1e90), options), 0);
+  EXPECT_EQ(ExpectBoundChangesNothing(SmoothCurve(1000, 1e-120), options), 0);
+  EXPECT_EQ(ExpectBoundChangesNothing(SmoothCurve(1000, 1e120), options), 0);
+  // A walk on the integer lattice, one unit step per sample: every squared
+  // distance an integer, so many pairs lie exactly at ε² and groups right at
+  // the bound's edge; the walk turns every 5 steps, so it comes back near itself.
+  Eigen::MatrixXd walk(3, 1500);
+  int x[3] = {0, 0, 0};
+  for (int j = 0; j < 1500; ++j) {
+    const int axis = (j / 5) % 3;
+    x[axis] += ((j / 15) % 4 < 2) ? 1 : -1;
+    walk.col(j) << x[0], x[1], x[2];
+  }
+  for (double rate : {0.02, 0.05, 0.2}) {
+    options.recurrence_rate = rate;
+    ExpectBoundChangesNothing(walk, options);
+  }
+  options = RqaOptions();
+  options.threshold = RqaOptions::Threshold::kFixed;
+  for (double epsilon : {1.0, 2.0, 3.0}) {  // ε² = 1, 4, 9: integers, ties at ε
+    options.epsilon = epsilon;
+    ExpectBoundChangesNothing(walk, options);
+  }
+}
+
 TEST(Rqa, TargetRateIsMetWithoutTies) {
   const Eigen::MatrixXd points = RandomPoints(6, 500, 5);
   RqaOptions options;  // 5 % target
