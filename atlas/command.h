@@ -62,6 +62,13 @@ std::string ShellQuote(const std::string& text);
 // .svg) and the binary must draw at all; else a UsageError, before any work.
 void CheckPlotPath(const std::string& path);
 
+#if !ATLAS_WITH_RENDER
+// The stand-in for a drawing subcommand in a build without rendering: it
+// takes any arguments and refuses with one line saying so.
+Runner AddCommandBuiltWithoutRendering(CLI::App& app, const std::string& name,
+                                       const std::string& description);
+#endif
+
 // "1,2,3" → (1, 2, 3); anything but three finite comma-separated numbers is a
 // UsageError naming the option.
 Vec3 ParseVec3(const std::string& text, const std::string& option);

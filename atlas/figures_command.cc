@@ -69,12 +69,8 @@ Runner AddFiguresCommand(CLI::App& app) {
 namespace atlas::cli {
 
 Runner AddFiguresCommand(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand(
-      "figures", "Regenerate the paper's Figure 1 and Table A7 (not built: ATLAS_RENDER=OFF)");
-  sub->allow_extras();
-  return []() -> int {
-    throw UsageError("figures: this atlas was built without rendering (ATLAS_RENDER=OFF)");
-  };
+  return AddCommandBuiltWithoutRendering(app, "figures", 
+                                          "Regenerate the paper's Figure 1 and Table A7");
 }
 
 }  // namespace atlas::cli

@@ -107,6 +107,20 @@ void CheckPlotPath(const std::string& path) {
 #endif
 }
 
+#if !ATLAS_WITH_RENDER
+Runner AddCommandBuiltWithoutRendering(CLI::App& app, const std::string& name,
+                                       const std::string& description) {
+  CLI::App* sub = app.add_subcommand(name, description + " (not built: ATLAS_RENDER=OFF)");
+  // Every argument is the stand-in's own: falling through to the parent,
+  // DIR would be refused as "not expected" instead of saying why.
+  sub->fallthrough(false);
+  sub->allow_extras();
+  return [name]() -> int {
+    throw UsageError(name + ": this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  };
+}
+#endif
+
 double RequireFinite(double value, const std::string& option) {
   if (std::isnan(value)) throw UsageError(option + ": must be a number, got nan");
   if (std::isinf(value)) throw UsageError(option + ": must be finite, got " + (value > 0 ? "inf" : "-inf"));

@@ -70,12 +70,7 @@ Runner AddRenderCommand(CLI::App& app) {
 namespace atlas::cli {
 
 Runner AddRenderCommand(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand(
-      "render", "Draw the figures of a finished result (not built: ATLAS_RENDER=OFF)");
-  sub->allow_extras();
-  return []() -> int {
-    throw UsageError("render: this atlas was built without rendering (ATLAS_RENDER=OFF)");
-  };
+  return AddCommandBuiltWithoutRendering(app, "render", "Draw the figures of a finished result");
 }
 
 }  // namespace atlas::cli

@@ -356,6 +356,11 @@ TEST(BadInput, OrbitAndBalanceCommandLinesAreRefusedInOneLine) {
 
 TEST(BadInput, PlanMergeRenderAndFiguresAreRefusedInOneLine) {
   const Input S = Input::kShard;
+  // A build without rendering refuses render and figures before it looks
+  // at their arguments, with one line that says so.
+  const auto drawn = [](const char* named) {
+    return ATLAS_WITH_RENDER ? std::string(named) : std::string("built without rendering");
+  };
   const std::string tiles = R"({"index": 1, "count": 2, "tiles": [0, 2]})";
   const std::vector<Case> table = {
       {"plan --cells 0", "--cells: must be >= 1"},
@@ -382,11 +387,11 @@ TEST(BadInput, PlanMergeRenderAndFiguresAreRefusedInOneLine) {
       {"merge shard --out merged", "shard.json: not JSON", S, "{\"shard\": "},
       {"merge shard --out merged", "shard.json: not JSON", S, Garbage()},
       {"merge shard --out merged", "shard 2/2 is missing", S, ShardJson(tiles)},
-      {"render missing", "render: 'missing' is not a directory"},
-      {"render empty", "'empty' holds no finished result", Input::kEmptyDir},
-      {"render file", "file", Input::kFile},
-      {"figures --from empty --out figs", "--from", Input::kEmptyDir},
-      {"figures --out file/figs", "file", Input::kFile},
+      {"render missing", drawn("render: 'missing' is not a directory")},
+      {"render empty", drawn("'empty' holds no finished result"), Input::kEmptyDir},
+      {"render file", drawn("file"), Input::kFile},
+      {"figures --from empty --out figs", drawn("--from"), Input::kEmptyDir},
+      {"figures --out file/figs", drawn("file"), Input::kFile},
   };
   EXPECT_EQ(RunTable("other", table), static_cast<int>(table.size()));
 }
