@@ -65,19 +65,19 @@ section-figures: configure
 # at random moments and the cluster script (minutes each under ASan; the
 # code they drive, atomic commits and resume, is run by AtlasRun.*). A
 # sanitizer report anywhere, in a test or in an atlas it runs, fails.
-# The suites it runs: the library suites by default (CI runs these); add
-# atlas for the command-line suite (SANITIZE_SUITES="core sweep atlas"),
-# which has not yet been run clean under the sanitizers end to end.
-SANITIZE_SUITES ?= core sweep
+# The suites it runs: by default (and in CI) the library suites and the
+# command-line suite; SANITIZE_SUITES="core" runs one.
+SANITIZE_SUITES ?= core sweep atlas
 empty :=
 space := $(empty) $(empty)
-SANITIZE_TARGETS = $(addsuffix _tests,$(SANITIZE_SUITES))
+SANITIZE_TARGETS = $(addsuffix _tests,$(SANITIZE_SUITES)) keep_modules_shim
 SANITIZE_LABELS = ^($(subst $(space),|,$(strip $(SANITIZE_SUITES))))$$
 SANITIZE_EXCLUDE := ^Fault\.
 SANITIZE_REPORTS = $(CURDIR)/$(SANITIZE_BUILD)/sanitizer-reports
 ASAN_BASE := detect_leaks=1:strict_string_checks=1:check_initialization_order=1
 UBSAN_BASE := print_stacktrace=1:halt_on_error=1
 LSAN_ENV := LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp:print_suppressions=0
+KEEP_MODULES := LD_PRELOAD=$(CURDIR)/$(SANITIZE_BUILD)/tests/libkeep_modules_shim.so
 
 sanitize-configure:
 	@tools/install-deps sanitize
@@ -93,7 +93,7 @@ test-sanitize: sanitize-configure
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(SANITIZE_TARGETS)
 	rm -rf $(SANITIZE_REPORTS) && mkdir -p $(SANITIZE_REPORTS)
 	ASAN_OPTIONS=$(ASAN_BASE):log_path=$(SANITIZE_REPORTS)/asan \
-	  UBSAN_OPTIONS=$(UBSAN_BASE):log_path=$(SANITIZE_REPORTS)/ubsan $(LSAN_ENV) \
+	  UBSAN_OPTIONS=$(UBSAN_BASE):log_path=$(SANITIZE_REPORTS)/ubsan $(LSAN_ENV) $(KEEP_MODULES) \
 	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) \
 	    -L '$(SANITIZE_LABELS)' -E '$(SANITIZE_EXCLUDE)'; status=$$?; \
 	if [ -n "$$(ls -A $(SANITIZE_REPORTS))" ]; then head -n 80 $(SANITIZE_REPORTS)/*; \

@@ -30,6 +30,11 @@ target_compile_definitions(atlas_tests PRIVATE ATLAS_BINARY="$<TARGET_FILE:atlas
   ATLAS_WITH_RENDER=$<BOOL:${ATLAS_RENDER}>
   ATLAS_FULL_DISK_SHIM="$<TARGET_FILE:full_disk_shim>")
 add_dependencies(atlas_tests atlas full_disk_shim)
+if(ATLAS_SANITIZE)
+  add_library(keep_modules_shim MODULE atlas/keep_modules_shim.cc)
+  set_property(TARGET keep_modules_shim PROPERTY COMPILE_OPTIONS -O1)
+  set_property(TARGET keep_modules_shim PROPERTY LINK_OPTIONS "")
+endif()
 
 # The C++ package: install into a scratch prefix, build examples/consumer
 # against it and run it (tests/package/build_consumer.cmake).
