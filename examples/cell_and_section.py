@@ -10,8 +10,8 @@ and the convergence of one orbit's indicators.
   PYTHONPATH=build/python /usr/bin/python3 examples/cell_and_section.py [OUT_DIR]
 
 writes OUT_DIR/section.csv (one row per crossing) and, with matplotlib,
-OUT_DIR/section.png. Shorter orbits than the atlas's (T = 100 there) keep it
-to seconds: pass --full for the atlas's own settings.
+OUT_DIR/section.png. Fewer and shorter orbits than the atlas's keep it to
+seconds: pass --full for the atlas's own settings.
 """
 import os
 import sys
@@ -33,15 +33,20 @@ v = cell["values"]
 print(f"cell x = {v['x']:g}, y = {v['y']:g}: regime {v['regime']}, status {v['status']}")
 print(f"  mle_mean {v['mle_mean']:.4g}, megno_mean {v['megno_mean']:.4g}, "
       f"chaotic_fraction {v['chaotic_fraction']:g}")
+# The Kovalevskaya top is integrable: every orbit is regular. Its finite-time
+# MLE decays only as ~ ln(T)/T, so at a short T some samples may still lie
+# above the chaos threshold (0.1) and the fraction is not 0; MEGNO, near 2,
+# already says regular. With --full (the atlas's T) the fraction is 0.
+T = cell["integration"]["time"]
+print(f"  (T = {T:g}: ln(T)/T = {np.log(T) / T:.3f})")
 # The same row `atlas run` writes to atlas.csv, byte for byte:
 print("  atlas.csv row:", cell["csv_row"][:72], "...")
 
 # %% One of its orbits, again with the orbit call: the same MLE, bit for bit.
 s0 = cell["samples"]
 body = ca.Body([1.0, v["x"], v["y"]], v["mu"])
-time = 100.0 if "--full" in sys.argv else 40.0
-o = ca.orbit(body, s0["omega_0"][0], s0["gamma_0"][0], time=time, integrator="lie_poisson4",
-             dt=0.02, indicators="mle,fli,megno,rqa")
+o = ca.orbit(body, s0["omega_0"][0], s0["gamma_0"][0], **cell["integration"],
+             indicators="mle,fli,megno,rqa")
 assert o["mle"] == s0["sample_mle"][0], (o["mle"], s0["sample_mle"][0])
 print(f"sample 0 again: mle {o['mle']:.6g} (the cell's {s0['sample_mle'][0]:.6g})")
 

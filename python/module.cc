@@ -379,6 +379,12 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
   out["samples"] = samples;
   out["csv_row"] = FormatCsvRow(cell);  // the cell's row of atlas.csv
   out["csv_header"] = CsvHeader();
+  // What ca.orbit needs to integrate one of its samples again.
+  py::dict integration;
+  integration["integrator"] = config.integrator;
+  integration["dt"] = config.dt;
+  integration["time"] = config.time;
+  out["integration"] = integration;
   return out;
 }
 

@@ -190,6 +190,10 @@ class CellTest(unittest.TestCase):
                 values = dict(zip(lines[0].split(","), row.split(",")))
                 self.assertEqual(c["values"]["mle_mean"], float(values["mle_mean"]))
                 self.assertEqual(c["samples"]["sample_mle"].shape, (2,))
+                # integration.time=20 from SWEEP; integrator and dt the defaults.
+                self.assertEqual(c["integration"]["time"], 20.0)
+                self.assertEqual(c["integration"]["integrator"], "lie_poisson4")
+                self.assertEqual(c["integration"]["dt"], 0.02)
 
     def test_load_gives_xarray_or_the_csv(self):
         ds = ca.load(self.out)
