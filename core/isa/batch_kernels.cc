@@ -3,8 +3,10 @@
 // keeps -ffp-contract=off), each copy's templates in its own namespace (see
 // core/lanes.h). The lane type: P native vectors per value, enough
 // independent chains to hide the latency of a step (P measured on the
-// development machine: 2 × 8 lanes for AVX-512, 4 × 4 for AVX2, 4 × 2 for
-// the SSE2 baseline).
+// development machine: 2 × 8 lanes for AVX-512, 2 × 4 for AVX2 — 4 × 4 spilt
+// the 16 ymm registers and was 1.25× slower on lie_poisson4 —, 4 × 2 for the
+// SSE2 baseline; at AVX-512, 1 × 8, 3 × 8 and 4 × 8 were 1.4×, 1.06× and
+// 1.4× slower per orbit-step than 2 × 8).
 #include <array>
 
 #include "core/batch_internal.h"
@@ -24,7 +26,7 @@ namespace sp = splitting;
 #if defined(__AVX512F__)
 using Lane = lanes::Lanes<lanes::Vector8, 2>;
 #elif defined(__AVX2__)
-using Lane = lanes::Lanes<lanes::Vector4, 4>;
+using Lane = lanes::Lanes<lanes::Vector4, 2>;
 #else
 using Lane = lanes::Lanes<lanes::Vector2, 4>;
 #endif
