@@ -82,7 +82,7 @@ Runner AddPlanCommand(CLI::App& app) {
   struct Args {
     std::string config_path;
     std::vector<std::string> overrides;
-    int timed_cells = 6;
+    int timed_cells = 16;
     int threads = 0;
     int array_cpus = 0;
     std::string time_limit = "02:00:00";

@@ -7,7 +7,7 @@ benchmarks with repetitions, takes the median CPU figures, runs
 all come from this same run (the machine is shared: absolute times drift,
 ratios measured together hold). BENCHMARKS.md quotes its output.
 
-  /usr/bin/python3 bench/ratio_table.py [--build build] [--repetitions 5] [--plan-cells 6]
+  /usr/bin/python3 bench/ratio_table.py [--build build] [--repetitions 5] [--plan-cells 16]
 """
 import argparse
 import json
@@ -65,7 +65,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", default="build")
     parser.add_argument("--repetitions", type=int, default=5)
-    parser.add_argument("--plan-cells", type=int, default=6)
+    parser.add_argument("--plan-cells", type=int, default=16)
     args = parser.parse_args()
     bench = os.path.join(args.build, "bin", "atlas_bench")
     atlas = os.path.join(args.build, "bin", "atlas")

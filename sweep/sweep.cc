@@ -8,6 +8,7 @@
 #include <boost/version.hpp>
 #include <ceres/version.h>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -586,14 +587,20 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
   plan.tiles = TileLayout(config).count();
   plan.panels = static_cast<int>(config.mu.size());
   CellEvaluator evaluator(config);
-  // Cells on a diagonal of the grid, cycling through the panels: the cost
-  // varies with (x, y) (orbits near the integrable lines are cheap for the
-  // adaptive methods, the balance solve varies), so one corner is not enough.
+  // Cells spread evenly over the plane, cycling through the panels: the cost
+  // varies with (x, y) (non-physical cells cost nothing, small inertia ratios
+  // turn the rotations' angles large, the balance solve varies). The points
+  // are Roberts' R2 sequence, (½ + k·a₁, ½ + k·a₂) mod 1 with a₁ = 1/g,
+  // a₂ = 1/g², g the plastic number: any prefix covers the square evenly,
+  // where a diagonal sampled mostly the corners and overestimated the
+  // publication sweep by 1.6–1.9× against two of its shards run.
+  constexpr double kPlastic = 1.32471795724474602596;
+  constexpr double a1 = 1.0 / kPlastic, a2 = 1.0 / (kPlastic * kPlastic);
   double seconds = 0;
   for (int k = 0; k < timed_cells; ++k) {
-    const double s = timed_cells == 1 ? 0.5 : static_cast<double>(k) / (timed_cells - 1);
-    const int i = static_cast<int>(s * (config.nx - 1) + 0.5);
-    const int j = static_cast<int>(s * (config.ny - 1) + 0.5);
+    const double u = std::fmod(0.5 + k * a1, 1.0), v = std::fmod(0.5 + k * a2, 1.0);
+    const int i = std::min(config.nx - 1, static_cast<int>(u * config.nx));
+    const int j = std::min(config.ny - 1, static_cast<int>(v * config.ny));
     const double start = ThreadCpuSeconds();
     evaluator.Evaluate(k % plan.panels, i, j);
     seconds += ThreadCpuSeconds() - start;
