@@ -368,22 +368,6 @@ TEST(AtlasRun, BadConfigIsOneLineNamingFileLineAndKey) {
 
 namespace {
 
-// 2 panels × 6 × 6 cells = 72; tiles of 4 → ⌈6/4⌉² = 4 per panel, 8 in all.
-TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
-  const std::string command = std::string(ATLAS_BINARY) +
-                              " plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 "
-                              "--set integration.time=20 --cells 1 2>&1";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
-  EXPECT_EQ(::pclose(pipe), 0) << out;
-  EXPECT_NE(out.find("cells          72 (6 x 6 per panel)"), std::string::npos) << out;
-  EXPECT_NE(out.find("tiles          8 (4 x 4 cells)"), std::string::npos) << out;
-  EXPECT_NE(out.find("(mean of 1 timed cells)"), std::string::npos) << out;
-}
-
 // stdout and stderr of `atlas ARGS`, and its exit status.
 std::string PlanOutput(const std::string& args, int* status) {
   const std::string command = std::string(ATLAS_BINARY) + " " + args + " 2>&1";
@@ -394,6 +378,18 @@ std::string PlanOutput(const std::string& args, int* status) {
   const int raw = pipe != nullptr ? ::pclose(pipe) : -1;
   *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
   return out;
+}
+
+// 2 panels × 6 × 6 cells = 72; tiles of 4 → ⌈6/4⌉² = 4 per panel, 8 in all.
+TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
+  int status = 0;
+  const std::string out = PlanOutput(
+      "plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20 --cells 1",
+      &status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("cells          72 (6 x 6 per panel)"), std::string::npos) << out;
+  EXPECT_NE(out.find("tiles          8 (4 x 4 cells)"), std::string::npos) << out;
+  EXPECT_NE(out.find("(mean of 1 timed cells)"), std::string::npos) << out;
 }
 
 TEST(AtlasPlan, SuggestsASlurmArrayThatFitsTheTimeLimit) {
