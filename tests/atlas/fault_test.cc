@@ -26,7 +26,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using atlas::testing::RunAtlas;
+using atlas::testing::RunLogged;
 using atlas::testing::Scratch;
 using atlas::testing::Slurp;
 using atlas::testing::Spawn;
@@ -74,7 +74,7 @@ const Reference& Undisturbed() {
   static const Reference reference = [] {
     Reference r;
     const Clock::time_point start = Clock::now();
-    EXPECT_EQ(RunAtlas(Args(Scratch() / "reference"), "reference"), 0);
+    EXPECT_EQ(RunLogged(Args(Scratch() / "reference"), "reference"), 0);
     r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     r.csv = Slurp(Scratch() / "reference" / "atlas.csv");
     EXPECT_FALSE(r.csv.empty());
@@ -107,8 +107,8 @@ void Rewrite(const fs::path& path, const std::function<void(std::string&)>& edit
 TEST(Fault, DamagedDeletedAndForeignTilesAreRecomputed) {
   const std::string& reference = Undisturbed().csv;
   const fs::path base = Scratch() / "damage-base", other = Scratch() / "damage-other";
-  ASSERT_EQ(RunAtlas(Args(base, {"--keep-tiles", "--no-render"}), "damage-base"), 0);
-  ASSERT_EQ(RunAtlas(Args(other, {"--keep-tiles", "--no-render", "--set", "ensemble.seed=9"}),
+  ASSERT_EQ(RunLogged(Args(base, {"--keep-tiles", "--no-render"}), "damage-base"), 0);
+  ASSERT_EQ(RunLogged(Args(other, {"--keep-tiles", "--no-render", "--set", "ensemble.seed=9"}),
                      "damage-other"),
             0);
   auto tile = [](const fs::path& dir, int t) { return fs::path(atlas::TilePath(dir.string(), t)); };
@@ -193,7 +193,7 @@ TEST(Fault, DamagedDeletedAndForeignTilesAreRecomputed) {
     kind.damage(dir, other);
     std::vector<std::string> args = Args(dir, {"--no-render"});
     args.erase(std::find(args.begin(), args.end(), "--quiet"));  // the notes are the evidence
-    const int status = RunAtlas(args, "damage-resume");
+    const int status = RunLogged(args, "damage-resume");
     const std::string log = Slurp(Scratch() / "damage-resume.log");
     EXPECT_EQ(status, 0) << kind.name << ": " << log;
     const bool same = Slurp(dir / "atlas.csv") == reference;
@@ -241,7 +241,7 @@ TEST(Fault, KilledAtRandomMomentsResumesToTheSameBytes) {
       fs::remove_all(dir);  // start again: the kills are the point
     }
   }
-  ASSERT_EQ(RunAtlas(Args(dir), "killed-final"), 0) << Slurp(Scratch() / "killed-final.log");
+  ASSERT_EQ(RunLogged(Args(dir), "killed-final"), 0) << Slurp(Scratch() / "killed-final.log");
   const bool same = Slurp(dir / "atlas.csv") == reference.csv;
   EXPECT_TRUE(same);
   EXPECT_TRUE(Temporaries(dir).empty());
@@ -278,7 +278,7 @@ TEST(Fault, TerminatedAtRandomMomentsExits75AndResumesToTheSameBytes) {
       fs::remove_all(dir);
     }
   }
-  ASSERT_EQ(RunAtlas(Args(dir), "terminated-final"), 0);
+  ASSERT_EQ(RunLogged(Args(dir), "terminated-final"), 0);
   const bool same = Slurp(dir / "atlas.csv") == reference.csv;
   EXPECT_TRUE(same);
   EXPECT_TRUE(Temporaries(dir).empty());
@@ -330,7 +330,7 @@ TEST(Fault, TwoRanksStopOnSigusr1With75AndResume) {
   ::kill(pid, SIGUSR1);
   EXPECT_EQ(Wait(pid), 75) << Slurp(Scratch() / "ranks.log");
   EXPECT_FALSE(fs::exists(dir / "atlas.csv"));
-  ASSERT_EQ(RunAtlas(args, "ranks-resume", /*mpi=*/true), 0)
+  ASSERT_EQ(RunLogged(args, "ranks-resume", /*mpi=*/true), 0)
       << Slurp(Scratch() / "ranks-resume.log");
   EXPECT_EQ(Slurp(dir / "atlas.csv"), reference.csv);
 }
@@ -351,7 +351,7 @@ TEST(Fault, TemporariesOfAKilledRunAreRemovedByTheNext) {
     std::ofstream(dir / name) << "half";
   }
   ASSERT_EQ(Temporaries(dir).size(), 5u);
-  ASSERT_EQ(RunAtlas(Args(dir), "temporaries-resume"), 0);
+  ASSERT_EQ(RunLogged(Args(dir), "temporaries-resume"), 0);
   EXPECT_TRUE(Temporaries(dir).empty());
   EXPECT_EQ(Slurp(dir / "atlas.csv"), reference.csv);
 }
@@ -432,7 +432,7 @@ TEST(Fault, AFullDiskFailsCleanlyAndResumesToTheSameBytes) {
   // written is counted.
   disk.Limit(64LL << 20);
   const fs::path out = disk.dir() / "out";
-  ASSERT_EQ(RunAtlas(Args(out, {"--keep-tiles"}), "disk-measure"), 0);
+  ASSERT_EQ(RunLogged(Args(out, {"--keep-tiles"}), "disk-measure"), 0);
   const long long needed = disk.Used();
   ASSERT_GT(needed, 0);
   // From a disk that is full at once to one that almost suffices.
@@ -462,7 +462,7 @@ TEST(Fault, AFullDiskFailsCleanlyAndResumesToTheSameBytes) {
       EXPECT_EQ(Slurp(out / "atlas.csv"), reference.csv) << fraction;
     }
     disk.Lift();
-    const int resumed = RunAtlas(Args(out), "disk-resume");
+    const int resumed = RunLogged(Args(out), "disk-resume");
     const bool same = Slurp(out / "atlas.csv") == reference.csv;
     EXPECT_EQ(resumed, 0) << fraction << ": " << Slurp(Scratch() / "disk-resume.log");
     EXPECT_TRUE(same) << fraction;

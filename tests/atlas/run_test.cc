@@ -21,7 +21,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using atlas::testing::ExpectOneLineError;
 using atlas::testing::RunAtlas;
+using atlas::testing::RunLogged;
 using atlas::testing::Scratch;
 using atlas::testing::Slurp;
 using atlas::testing::Spawn;
@@ -47,7 +49,7 @@ std::vector<std::string> RunArgs(const fs::path& out, const std::vector<std::str
 const std::string& ReferenceCsv() {
   static const std::string csv = [] {
     const fs::path out = Scratch() / "reference";
-    EXPECT_EQ(RunAtlas(RunArgs(out, {"--threads", "1"}), "reference"), 0);
+    EXPECT_EQ(RunLogged(RunArgs(out, {"--threads", "1"}), "reference"), 0);
     return Slurp(out / "atlas.csv");
   }();
   return csv;
@@ -73,7 +75,7 @@ TEST(AtlasRun, ReferenceHasEveryCell) {
 
 TEST(AtlasRun, TwoThreadsGiveTheSameBytesAsOne) {
   const fs::path out = Scratch() / "two-threads";
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "2"}), "two-threads"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--threads", "2"}), "two-threads"), 0);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
   ExpectSameNetcdfData(out);
 }
@@ -92,7 +94,7 @@ TEST(AtlasRun, KilledMidwayThenResumedGivesTheSameBytes) {
   EXPECT_GE(done, 3);
   EXPECT_LT(done, 18) << "the run finished before the kill; make the tiles slower";
   EXPECT_FALSE(fs::exists(out / "atlas.csv"));
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "2", "--resume"}), "killed-resume"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--threads", "2", "--resume"}), "killed-resume"), 0);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
   ExpectSameNetcdfData(out);
 }
@@ -155,7 +157,7 @@ TEST(AtlasRun, TerminatedRunSaysResumableAndResumes) {
   ::kill(pid, SIGTERM);
   EXPECT_EQ(Wait(pid), 75);
   EXPECT_FALSE(fs::exists(out / "atlas.csv"));
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "terminated-resume"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--resume"}), "terminated-resume"), 0);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
   ExpectSameNetcdfData(out);
 }
@@ -170,7 +172,7 @@ TEST(AtlasRun, AnotherConfigOverAResultIsRefusedUnlessForced) {
   fs::copy(Scratch() / "reference", out, fs::copy_options::recursive);
   ASSERT_TRUE(fs::exists(out / "atlas.csv"));
   for (const char* resume : {"--resume", "--keep-tiles"}) {
-    EXPECT_EQ(RunAtlas(RunArgs(out, {resume, "--set", "ensemble.seed=9"}), "stale-refused"), 1);
+    EXPECT_EQ(RunLogged(RunArgs(out, {resume, "--set", "ensemble.seed=9"}), "stale-refused"), 1);
     const std::string log = Slurp(Scratch() / "stale-refused.log");
     EXPECT_NE(log.find("holds the result of another config"), std::string::npos) << log;
     EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
@@ -221,7 +223,7 @@ TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
   ASSERT_EQ(Wait(pid), 75);
   const std::string config = Slurp(out / "config.toml");
   // No CONFIG and no --set: the embedded default would be another config.
-  ASSERT_EQ(RunAtlas({"run", "--out", out.string(), "--resume", "--quiet", "--no-render"},
+  ASSERT_EQ(RunLogged({"run", "--out", out.string(), "--resume", "--quiet", "--no-render"},
                      "own-config-resume"),
             0)
       << Slurp(Scratch() / "own-config-resume.log");
@@ -229,7 +231,7 @@ TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
   // A directory with no run in it: refused in one line, nothing written.
   const fs::path empty = Scratch() / "no-run-here";
-  EXPECT_EQ(RunAtlas({"run", "--out", empty.string(), "--resume"}, "no-run"), 1);
+  EXPECT_EQ(RunLogged({"run", "--out", empty.string(), "--resume"}, "no-run"), 1);
   EXPECT_EQ(Slurp(Scratch() / "no-run.log"),
             "atlas: error: " + empty.string() +
                 " holds no run to resume (no config.toml); give the CONFIG to start one\n");
@@ -245,7 +247,7 @@ TEST(AtlasRun, ASecondWriterIsRefusedInOneLine) {
   WaitForTiles(out, 1);
   std::vector<std::string> second = RunArgs(out, slow);
   second.push_back("--resume");
-  EXPECT_EQ(RunAtlas(second, "second-writer"), 1);
+  EXPECT_EQ(RunLogged(second, "second-writer"), 1);
   const std::string log = Slurp(Scratch() / "second-writer.log");
   EXPECT_EQ(log, "atlas: error: " + out.string() + " is in use by another atlas process (pid " +
                      std::to_string(pid) +
@@ -256,7 +258,7 @@ TEST(AtlasRun, ASecondWriterIsRefusedInOneLine) {
 
 TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   const fs::path out = Scratch() / "corrupt";
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--keep-tiles"}), "corrupt"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--keep-tiles"}), "corrupt"), 0);
   const fs::path tile = out / "tiles" / "tile-000005.bin";
   std::string text = Slurp(tile);
   ASSERT_FALSE(text.empty());
@@ -266,7 +268,7 @@ TEST(AtlasRun, CorruptTileIsDetectedAndRecomputed) {
   // Without --quiet, which also silences the notes on reused and recomputed tiles.
   std::vector<std::string> args = RunArgs(out, {"--resume"});
   args.erase(std::find(args.begin(), args.end(), "--quiet"));
-  ASSERT_EQ(RunAtlas(args, "corrupt-resume"), 0);
+  ASSERT_EQ(RunLogged(args, "corrupt-resume"), 0);
   EXPECT_NE(Slurp(Scratch() / "corrupt-resume.log").find("recomputing tile 5 (checksum mismatch)"),
             std::string::npos);
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
@@ -281,7 +283,7 @@ TEST(AtlasRun, ResumeOverATruncatedResultComputesItAgain) {
   fs::copy(Scratch() / "reference", out, fs::copy_options::recursive);
   const std::string csv = Slurp(out / "atlas.csv");
   std::ofstream(out / "atlas.csv", std::ios::binary) << csv.substr(0, csv.size() / 2);
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--resume"}), "truncated"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--resume"}), "truncated"), 0);
   const std::string log = Slurp(Scratch() / "truncated.log");
   EXPECT_NE(log.find("(truncated or replaced); computing the result again"), std::string::npos)
       << log;
@@ -290,7 +292,7 @@ TEST(AtlasRun, ResumeOverATruncatedResultComputesItAgain) {
   // And render refuses such a file with one line naming it (a build
   // without rendering refuses every render with one line saying so).
   std::ofstream(out / "atlas.csv", std::ios::binary) << csv.substr(0, 100);
-  EXPECT_EQ(RunAtlas({"render", out.string()}, "truncated-render"), 1);
+  EXPECT_EQ(RunLogged({"render", out.string()}, "truncated-render"), 1);
   const std::string render_log = Slurp(Scratch() / "truncated-render.log");
   EXPECT_EQ(std::count(render_log.begin(), render_log.end(), '\n'), 1) << render_log;
   const std::string named = ATLAS_WITH_RENDER ? (out / "atlas.csv").string() : "without rendering";
@@ -299,12 +301,12 @@ TEST(AtlasRun, ResumeOverATruncatedResultComputesItAgain) {
 
 TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   const fs::path a = Scratch() / "shard-1", b = Scratch() / "shard-2", c = Scratch() / "shard-3";
-  ASSERT_EQ(RunAtlas(RunArgs(a, {"--shard", "1/3"}), "shard-1"), 0);
-  ASSERT_EQ(RunAtlas(RunArgs(b, {"--shard", "2/3"}), "shard-2"), 0);
-  ASSERT_EQ(RunAtlas(RunArgs(c, {"--shard", "3/3"}), "shard-3"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(a, {"--shard", "1/3"}), "shard-1"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(b, {"--shard", "2/3"}), "shard-2"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(c, {"--shard", "3/3"}), "shard-3"), 0);
   EXPECT_FALSE(fs::exists(a / "atlas.csv"));  // a shard alone is not a result
   const fs::path merged = Scratch() / "merged";
-  ASSERT_EQ(RunAtlas({"merge", c.string(), a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge"),
+  ASSERT_EQ(RunLogged({"merge", c.string(), a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge"),
             0);
   EXPECT_EQ(Slurp(merged / "atlas.csv"), ReferenceCsv());
   ExpectSameNetcdfData(merged);
@@ -312,9 +314,9 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   // Merged again into a directory holding another config's result: that
   // result is replaced whole (manifest included), and the old one's figures go.
   const fs::path over = Scratch() / "merged-over";
-  ASSERT_EQ(RunAtlas(RunArgs(over, {"--set", "ensemble.seed=7"}), "merged-over-run"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(over, {"--set", "ensemble.seed=7"}), "merged-over-run"), 0);
   std::ofstream(over / "atlas.png") << "the old result's figure";
-  ASSERT_EQ(RunAtlas({"merge", a.string(), b.string(), c.string(), "--out", over.string(),
+  ASSERT_EQ(RunLogged({"merge", a.string(), b.string(), c.string(), "--out", over.string(),
                       "--no-render"},
                      "merge-over"),
             0);
@@ -322,18 +324,18 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   EXPECT_EQ(Slurp(over / "manifest.json").find("\"seed\": 7"), std::string::npos);
   EXPECT_FALSE(fs::exists(over / "atlas.png"));
   // --resume with the shards' config calls it complete; it is.
-  ASSERT_EQ(RunAtlas(RunArgs(over, {"--resume"}), "merge-over-resume"), 0);
+  ASSERT_EQ(RunLogged(RunArgs(over, {"--resume"}), "merge-over-resume"), 0);
   EXPECT_NE(Slurp(Scratch() / "merge-over-resume.log").find("already complete"),
             std::string::npos);
 
   // Refused: a missing shard, and a shard of another configuration.
-  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge-incomplete"),
+  EXPECT_EQ(RunLogged({"merge", a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge-incomplete"),
             1);
   EXPECT_NE(Slurp(Scratch() / "merge-incomplete.log").find("shard 3/3 is missing"),
             std::string::npos);
   const fs::path other = Scratch() / "shard-3-other";
-  ASSERT_EQ(RunAtlas(RunArgs(other, {"--shard", "3/3", "--set", "ensemble.seed=9"}), "shard-other"), 0);
-  EXPECT_EQ(RunAtlas({"merge", a.string(), b.string(), other.string(), "--out", merged.string(), "--no-render"},
+  ASSERT_EQ(RunLogged(RunArgs(other, {"--shard", "3/3", "--set", "ensemble.seed=9"}), "shard-other"), 0);
+  EXPECT_EQ(RunLogged({"merge", a.string(), b.string(), other.string(), "--out", merged.string(), "--no-render"},
                 "merge-mismatch"),
             1);
   EXPECT_NE(Slurp(Scratch() / "merge-mismatch.log").find("another configuration"),
@@ -348,7 +350,7 @@ TEST(AtlasRun, TwoMpiRanksGiveTheSameBytesAsOne) {
     GTEST_SKIP() << "atlas built without MPI";
   }
   const fs::path out = Scratch() / "mpi";
-  ASSERT_EQ(RunAtlas(RunArgs(out, {"--threads", "1"}), "mpi", /*mpi=*/true), 0)
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--threads", "1"}), "mpi", /*mpi=*/true), 0)
       << Slurp(Scratch() / "mpi.log");
   EXPECT_EQ(Slurp(out / "atlas.csv"), reference);
   ExpectSameNetcdfData(out);
@@ -358,35 +360,17 @@ TEST(AtlasRun, TwoMpiRanksGiveTheSameBytesAsOne) {
 TEST(AtlasRun, BadConfigIsOneLineNamingFileLineAndKey) {
   const fs::path config = Scratch() / "bad.toml";
   std::ofstream(config) << "[grid]\nnx = 4\n[ensemble]\nsamples = -1\n";
-  EXPECT_EQ(RunAtlas({"run", config.string(), "--out", (Scratch() / "bad").string()}, "bad"), 1);
+  EXPECT_EQ(RunLogged({"run", config.string(), "--out", (Scratch() / "bad").string()}, "bad"), 1);
   EXPECT_EQ(Slurp(Scratch() / "bad.log"),
             "atlas: error: " + config.string() +
                 ":4: key 'ensemble.samples': must be in [1, 1048576], got -1\n");
 }
 
-}  // namespace
-
-namespace {
-
-// stdout and stderr of `atlas ARGS`, and its exit status.
-std::string PlanOutput(const std::string& args, int* status) {
-  const std::string command = std::string(ATLAS_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  char buffer[512];
-  while (pipe != nullptr && std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
-  const int raw = pipe != nullptr ? ::pclose(pipe) : -1;
-  *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-  return out;
-}
-
 // 2 panels × 6 × 6 cells = 72; tiles of 4 → ⌈6/4⌉² = 4 per panel, 8 in all.
 TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
-  int status = 0;
-  const std::string out = PlanOutput(
-      "plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20 --cells 1",
-      &status);
-  EXPECT_EQ(status, 0) << out;
+  const auto [status, out, err] = RunAtlas(
+      "plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20 --cells 1");
+  EXPECT_EQ(status, 0) << err;
   EXPECT_NE(out.find("cells          72 (6 x 6 per panel)"), std::string::npos) << out;
   EXPECT_NE(out.find("tiles          8 (4 x 4 cells)"), std::string::npos) << out;
   EXPECT_NE(out.find("(mean of 1 timed cells)"), std::string::npos) << out;
@@ -395,23 +379,18 @@ TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
 TEST(AtlasPlan, SuggestsASlurmArrayThatFitsTheTimeLimit) {
   // 8 tiles of a short sweep fit one task of 2 CPUs within a day: one
   // shard, and a time limit in whole minutes (at least the 60 s of startup).
-  int status = 0;
-  const std::string out =
-      PlanOutput("plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20"
-                 " --set ensemble.samples=2 --cells 1 --array-cpus 2 --time-limit 1-00:00:00",
-                 &status);
-  EXPECT_EQ(status, 0) << out;
+  const auto [status, out, err] =
+      RunAtlas("plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20"
+               " --set ensemble.samples=2 --cells 1 --array-cpus 2 --time-limit 1-00:00:00");
+  EXPECT_EQ(status, 0) << err;
   EXPECT_NE(out.find("slurm array    --array=1-1 --cpus-per-task=2 --time=00:0"), std::string::npos)
       << out;
   EXPECT_EQ(out.find("does NOT fit"), std::string::npos) << out;
 }
 
 TEST(AtlasPlan, BadTimeLimitIsOneLineError) {
-  int status = 0;
-  const std::string out = PlanOutput("plan --cells 1 --array-cpus 2 --time-limit 1:2:3:4", &status);
-  EXPECT_NE(status, 0);
-  EXPECT_EQ(out.rfind("atlas: error: --time-limit: '1:2:3:4' is not a Slurm time", 0), 0) << out;
-  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  ExpectOneLineError("plan --cells 1 --array-cpus 2 --time-limit 1:2:3:4",
+                     "--time-limit: '1:2:3:4' is not a Slurm time");
 }
 
 }  // namespace

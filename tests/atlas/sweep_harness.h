@@ -1,6 +1,7 @@
 // Drives the atlas binary as users and batch systems do, for the sweep and
 // fault tests: spawn it (or `mpirun … atlas`), signal it, wait for it, and
-// look at what it left in its result directory.
+// look at what it left in its result directory. Builds on run_atlas.h, the
+// command-line tests' runner.
 #ifndef ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
 #define ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
 
@@ -16,6 +17,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "tests/atlas/run_atlas.h"
 
 namespace atlas::testing {
 
@@ -77,14 +80,11 @@ inline int Wait(pid_t pid) {
   return 128 + WTERMSIG(status);
 }
 
-inline int RunAtlas(const std::vector<std::string>& args, const std::string& name,
-                    bool mpi = false) {
+// Runs the binary with `args` to its end, its stderr in Scratch()/NAME.log;
+// returns the exit status (run_atlas.h's RunAtlas takes shell text instead).
+inline int RunLogged(const std::vector<std::string>& args, const std::string& name,
+                     bool mpi = false) {
   return Wait(Spawn(args, Scratch() / (name + ".log"), mpi));
-}
-
-inline std::string Slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(file), {});
 }
 
 // How many finished tiles DIR/tiles holds.
