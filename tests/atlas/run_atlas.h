@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -15,6 +16,8 @@
 #include <gtest/gtest.h>
 
 namespace atlas::testing {
+
+namespace fs = std::filesystem;
 
 struct Result {
   int status;
@@ -28,11 +31,29 @@ inline std::string Slurp(const std::string& path) {
   return text.str();
 }
 
-// A path in the test's temporary directory; ctest runs test cases in
-// parallel processes, so the pid keeps their files apart.
-inline std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
+// A scratch directory per test process, removed when the process ends:
+// ctest runs test cases in parallel processes, so the pid keeps their files
+// apart, and nothing is left in the temporary directory after the suite.
+struct ScratchDir {
+  ScratchDir()
+      : path(fs::temp_directory_path() / ("atlas-cli-test-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+inline fs::path Scratch() {
+  static const ScratchDir scratch;
+  return scratch.path;
 }
+
+// A path in the test process's scratch directory.
+inline std::string TempPath(const std::string& name) { return (Scratch() / name).string(); }
 
 // `atlas ARGUMENTS` through the shell (ARGUMENTS is shell text), in the
 // working directory `cwd` if one is given, with `environment` ("NAME=value

@@ -22,26 +22,6 @@
 
 namespace atlas::testing {
 
-namespace fs = std::filesystem;
-
-// A scratch directory per test process, removed when the process ends.
-struct ScratchDir {
-  ScratchDir()
-      : path(fs::temp_directory_path() / ("atlas-sweep-test-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  fs::path path;
-};
-
-inline fs::path Scratch() {
-  static const ScratchDir scratch;
-  return scratch.path;
-}
 
 // Starts the binary (or `mpirun … binary`) with `args`; stderr goes to
 // `log`. Returns the child's pid.
