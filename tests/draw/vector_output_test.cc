@@ -18,10 +18,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The test process's scratch directory, removed when the process ends.
 fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("atlas-vector-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  struct Dir {
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+    fs::path path = fs::temp_directory_path() / ("atlas-vector-" + std::to_string(::getpid()));
+  };
+  static const Dir dir;
+  return dir.path / name;
 }
 
 std::string Slurp(const fs::path& path) {
