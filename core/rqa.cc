@@ -104,11 +104,29 @@ double RecomputeSquaredDistance(const double* coordinates, std::size_t stride, i
 constexpr int kRowBlock = 8;
 
 // Where ClassifyRows appends the pairs inside a bracket: d² and (i << 32) | j.
+// AppendInside hands them out kAppendLanes columns at a time, and may write
+// that many slots past the last pair.
+constexpr int kAppendLanes = 8;
 struct InsidePairs {
   double* distances;
   std::uint64_t* pairs;
   std::size_t count;
 };
+
+// The row kernel's AppendLanes where a level has no compress instruction:
+// appends the lanes of `mask` (bit k: lane k of kAppendLanes) of d, with
+// the pair index first_pair + k, to out_*; returns their number. It may
+// write all kAppendLanes slots (the room has that much slack).
+inline int AppendLanesOneByOne(const double* d, std::uint64_t first_pair, unsigned mask,
+                               double* out_d, std::uint64_t* out_p) {
+  int count = 0;
+  for (; mask != 0; mask &= mask - 1, ++count) {
+    const int lane = __builtin_ctz(mask);
+    out_d[count] = d[lane];
+    out_p[count] = first_pair + static_cast<std::uint64_t>(lane);
+  }
+  return count;
+}
 
 // The points in groups of kGroupPoints consecutive ones (group a: points
 // 4a … 4a + 3), each with a centre c_a and a radius R_a ≥ ‖x_j − c_a‖ for
@@ -156,6 +174,7 @@ inline Vector Add(Vector a, Vector b) { return a + b; }
 inline unsigned LessMask(Vector a, Vector b) { return a < b; }
 inline unsigned LessEqualMask(Vector a, Vector b) { return a <= b; }
 #endif
+inline constexpr auto& AppendLanes = AppendLanesOneByOne;
 #include "core/rqa_row_kernel.inc"
 #include "core/rqa_line_kernel.inc"
 }  // namespace baseline
@@ -179,6 +198,7 @@ inline unsigned LessMask(Vector a, Vector b) {
 inline unsigned LessEqualMask(Vector a, Vector b) {
   return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ));
 }
+inline constexpr auto& AppendLanes = AppendLanesOneByOne;
 #include "core/rqa_row_kernel.inc"
 #include "core/rqa_line_kernel.inc"
 }  // namespace avx2
@@ -197,6 +217,17 @@ inline Vector Mul(Vector a, Vector b) { return _mm512_mul_pd(a, b); }
 inline Vector Add(Vector a, Vector b) { return _mm512_add_pd(a, b); }
 inline unsigned LessMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
 inline unsigned LessEqualMask(Vector a, Vector b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+// AppendLanes (see the baseline's) by compressing the 8 lanes in registers
+// and storing all 8: no loop over the bits.
+inline int AppendLanes(const double* d, std::uint64_t first_pair, unsigned mask, double* out_d,
+                       std::uint64_t* out_p) {
+  const auto k = static_cast<__mmask8>(mask);
+  _mm512_storeu_pd(out_d, _mm512_maskz_compress_pd(k, _mm512_loadu_pd(d)));
+  const __m512i pairs = _mm512_add_epi64(_mm512_set1_epi64(static_cast<long long>(first_pair)),
+                                         _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0));
+  _mm512_storeu_si512(out_p, _mm512_maskz_compress_epi64(k, pairs));
+  return __builtin_popcount(mask);
+}
 #include "core/rqa_row_kernel.inc"
 #include "core/rqa_line_kernel.inc"
 }  // namespace avx512
@@ -461,11 +492,16 @@ int RqaAnalyzer::ClassifyBlock(int i0, int rows, int w, double low, double high,
   const int first_word = (i0 + w) / kWordBits;
   InsidePairs inside{nullptr, nullptr, inside_count_};
   if (keep_inside) {
-    // Room for every pair of the block.
-    ReserveInside(inside_count_ + static_cast<std::size_t>(rows) * kWordBits *
-                                      static_cast<std::size_t>(WordsFor(n_) - first_word));
-    inside.distances = inside_distances_.get();
-    inside.pairs = inside_pairs_.get();
+    // Room for every pair of the block, and AppendInside's slack.
+    const std::size_t room = inside_count_ + kAppendLanes +
+                             static_cast<std::size_t>(rows) * kWordBits *
+                                 static_cast<std::size_t>(WordsFor(n_) - first_word);
+    if (inside_distances_.size() < room) {
+      inside_distances_.resize(room);
+      inside_pairs_.resize(room);
+    }
+    inside.distances = inside_distances_.data();
+    inside.pairs = inside_pairs_.data();
   }
   // The bounds where √high is a normal number whose square is far from
   // overflow (an open bracket, high = ∞, has none).
@@ -478,18 +514,6 @@ int RqaAnalyzer::ClassifyBlock(int i0, int rows, int w, double low, double high,
   inside_count_ = inside.count;
   skipped_lane_groups_ += bounds.skipped;
   return first_word;
-}
-
-void RqaAnalyzer::ReserveInside(std::size_t count) {
-  if (count <= inside_capacity_) return;
-  const std::size_t capacity = std::max(count, 2 * inside_capacity_);
-  auto distances = std::make_unique_for_overwrite<double[]>(capacity);
-  auto pairs = std::make_unique_for_overwrite<std::uint64_t[]>(capacity);
-  std::copy_n(inside_distances_.get(), inside_count_, distances.get());
-  std::copy_n(inside_pairs_.get(), inside_count_, pairs.get());
-  inside_distances_ = std::move(distances);
-  inside_pairs_ = std::move(pairs);
-  inside_capacity_ = capacity;
 }
 
 double RqaAnalyzer::SquaredDistance(int i, int j) const {
@@ -629,7 +653,7 @@ double RqaAnalyzer::SelectFromBracket(double low, double high, std::int64_t rank
   // The pairs inside into kBuckets equal parts of [low, high] by a map that
   // never decreases with d (each step rounds monotonically), so the bucket
   // where the counts pass `rank` holds the answer, and only it is selected.
-  const double* values = inside_distances_.get();
+  const double* values = inside_distances_.data();
   const std::size_t count = inside_count_;
   const double scale = kBuckets / (high - low);
   if (!(std::isfinite(scale) && scale > 0)) {  // an open or empty bracket: select directly
@@ -682,18 +706,18 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
   if (rank < below || rank >= below + inside) return false;
   *epsilon2 = SelectFromBracket(low, high, rank - below);
   // Locals: a store into the matrix's words could otherwise alias the counts.
-  const double* distances = inside_distances_.get();
-  const std::uint64_t* pairs = inside_pairs_.get();
+  const double* distances = inside_distances_.data();
+  const std::uint64_t* pairs = inside_pairs_.data();
   const std::size_t count = inside_count_;
   const double threshold = *epsilon2;
   std::uint64_t* bits = matrix->Row(0);
   const auto words = static_cast<std::size_t>(matrix->words_per_row());
+  // Without a branch: about half the pairs inside fall below ε², in no
+  // predictable order, so a branch would miss on every other pair.
   for (std::size_t p = 0; p < count; ++p) {
-    if (distances[p] <= threshold) {
-      const std::size_t i = pairs[p] >> 32;
-      const std::size_t j = pairs[p] & 0xFFFFFFFFu;
-      bits[i * words + j / kWordBits] |= std::uint64_t{1} << (j % kWordBits);
-    }
+    const std::size_t i = pairs[p] >> 32;
+    const std::size_t j = pairs[p] & 0xFFFFFFFFu;
+    bits[i * words + j / kWordBits] |= std::uint64_t{distances[p] <= threshold} << (j % kWordBits);
   }
   return true;
 }

@@ -63,7 +63,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -74,6 +76,30 @@ namespace atlas {
 
 namespace internal {
 struct RqaKernels;  // the kernels of one instruction-set level (core/rqa.cc)
+
+// std::allocator whose value-less construct() default-initialises: a
+// vector of doubles grown by resize() leaves the new elements unwritten, as
+// make_unique_for_overwrite does.
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <typename U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <typename T>
+using UninitializedVector = std::vector<T, DefaultInitAllocator<T>>;
 }  // namespace internal
 
 struct RqaOptions {
@@ -245,11 +271,8 @@ class RqaAnalyzer {
   // returned to the row's end (either may be null: not stored);
   // below_counts[r] counts the bits of below[r]. With keep_inside, the pairs
   // with low ≤ d² ≤ high are appended to inside_distances_ / inside_pairs_.
-  int ClassifyBlock(int i0, int rows, int w, double low, double high,
-                    std::uint64_t* const* below, std::uint64_t* const* not_above,
-                    std::int64_t* below_counts, bool keep_inside);
-  // Room for `count` pairs inside the bracket (the first inside_count_ kept).
-  void ReserveInside(std::size_t count);
+  int ClassifyBlock(int i0, int rows, int w, double low, double high, std::uint64_t* const* below,
+                    std::uint64_t* const* not_above, std::int64_t* below_counts, bool keep_inside);
   // d_ij², bitwise the value ClassifyBlock compares.
   double SquaredDistance(int i, int j) const;
   // On the loaded points: the 0-based rank of the target ε² among the m
@@ -282,11 +305,12 @@ class RqaAnalyzer {
   std::vector<std::uint64_t> histogram_;
   std::vector<double> candidates_;  // the sampled distances, the radix selection's survivors
   std::vector<double> selection_;
-  // The pairs inside the bracket: d² and (i << 32) | j, inside_count_ of them.
-  std::unique_ptr<double[]> inside_distances_;
-  std::unique_ptr<std::uint64_t[]> inside_pairs_;
+  // The pairs inside the bracket: d² and (i << 32) | j, the first
+  // inside_count_ of them (the size is the room ClassifyBlock made; growing
+  // it leaves the new slots unwritten, a pass's worth of stores saved).
+  internal::UninitializedVector<double> inside_distances_;
+  internal::UninitializedVector<std::uint64_t> inside_pairs_;
   std::size_t inside_count_ = 0;
-  std::size_t inside_capacity_ = 0;
   std::vector<int> line_scratch_;
   // Groups of 4 consecutive points: centres (dim_ × stride_/4) and radii.
   std::vector<double> group_centers_;

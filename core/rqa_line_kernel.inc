@@ -80,15 +80,20 @@ void CountUpperLines(const std::uint64_t* bits, std::size_t words_per_row, int n
       const std::uint64_t carry_out = masked(current, begin, wd + 1) << 63;
       std::uint64_t starts = here & ~((here << 1) | carry_in);
       std::uint64_t ends = here & ~((here >> 1) | carry_out);
-      while ((starts | ends) != 0) {
-        const int s = starts != 0 ? __builtin_ctzll(starts) : kWordBits;
-        const int e = ends != 0 ? __builtin_ctzll(ends) : kWordBits;
-        if (s <= e) {
-          run_start = base + s;
-          if (run_end >= 0) ++white[run_start - run_end];
-          starts &= starts - 1;
-        } else {
-          run_end = base + e + 1;
+      // The runs alternate start, end, start, end … in column order, so no
+      // comparison orders them: a word that begins inside a run (bit 0 and
+      // the carry set) first ends it, then each start is followed by its
+      // end unless that lies in a later word.
+      if ((here & carry_in) != 0 && ends != 0) {
+        run_end = base + __builtin_ctzll(ends) + 1;
+        ++vertical[run_end - run_start];
+        ends &= ends - 1;
+      }
+      for (; starts != 0; starts &= starts - 1) {
+        run_start = base + __builtin_ctzll(starts);
+        if (run_end >= 0) ++white[run_start - run_end];
+        if (ends != 0) {
+          run_end = base + __builtin_ctzll(ends) + 1;
           ++vertical[run_end - run_start];
           ends &= ends - 1;
         }

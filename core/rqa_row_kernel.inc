@@ -41,30 +41,34 @@ inline unsigned FarGroups(const SkipBounds& bounds, int dim, int a, int u0) {
 // not_above may be null (not stored). With `inside` non-null, every
 // admissible pair with low ≤ d² ≤ high is appended to it, its d² and
 // (i << 32) | j (AppendInside), so that only the ~1 % of pairs inside a
-// bracket are touched one by one; `inside` must have room for
-// rows · 64 · (words − first_word) more pairs (InsidePairs: rqa.cc). With
+// bracket are touched; `inside` must have room for rows · 64 ·
+// (words − first_word) + kAppendLanes more pairs (InsidePairs: rqa.cc). With
 // `bounds` non-null, the lanes whose every pair with the block's rows is
 // provably above `high` (SkipBounds) are not computed: their bits are zero,
 // as the computation would have made them.
 
 // The pairs of word `w` of rows i0 + r with bit j of in[r] set, appended to
-// `inside` with their d² as ClassifyRows computed them (distances[r][j]).
-// Out of line and after the word's masks are stored: it runs for a few per
-// cent of the words, and the hot loop keeps its registers (every vector
-// register is caller-saved, so a call inside it would spill them).
+// `inside` with their d² as ClassifyRows computed them (distances[r][j]),
+// kAppendLanes columns at a time by the level's AppendLanes. Out of line
+// and after the word's masks are stored: it runs for a few per cent of the
+// words, and the hot loop keeps its registers (every vector register is
+// caller-saved, so a call inside it would spill them).
 [[gnu::noinline]] void AppendInside(const double (*distances)[kWordBits], int i0, int rows, int w,
                                     const std::uint64_t* in, InsidePairs* inside) {
+  constexpr std::uint64_t kChunk = (std::uint64_t{1} << kAppendLanes) - 1;
   double* out_distances = inside->distances;
   std::uint64_t* out_pairs = inside->pairs;
   std::size_t count = inside->count;
   for (int r = 0; r < rows; ++r) {
     const std::uint64_t row = (static_cast<std::uint64_t>(i0 + r) << 32) |
                               static_cast<std::uint64_t>(w * kWordBits);
-    for (std::uint64_t left = in[r]; left != 0; left &= left - 1) {
-      const int lane = __builtin_ctzll(left);
-      out_distances[count] = distances[r][lane];
-      out_pairs[count] = row + static_cast<std::uint64_t>(lane);
-      ++count;
+    // Only the chunks with a pair inside.
+    for (std::uint64_t left = in[r]; left != 0;) {
+      const int first = __builtin_ctzll(left) / kAppendLanes * kAppendLanes;
+      count += AppendLanes(&distances[r][first], row + static_cast<std::uint64_t>(first),
+                           static_cast<unsigned>((left >> first) & kChunk), out_distances + count,
+                           out_pairs + count);
+      left &= ~(kChunk << first);
     }
   }
   inside->count = count;
