@@ -26,6 +26,7 @@
 #ifndef ATLAS_CORE_LANE_MATH_H_
 #define ATLAS_CORE_LANE_MATH_H_
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -48,12 +49,58 @@ Lanes<V, P> EachLane(const Lanes<V, P>& x, F f) {
   return Lanes<V, P>::Load(v);
 }
 
-// c[0] + c[1] x + … + c[N−1] x^{N−1} by Horner's rule.
+// c[0] + c[1] x + … + c[N−1] x^{N−1} by Horner's rule: N − 1 multiplies
+// and adds, all in one dependency chain.
 template <typename T, std::size_t N>
 T Horner(const double (&c)[N], const T& x) {
   T sum = c[N - 1];
   for (std::size_t k = N - 1; k-- > 0;) sum = sum * x + c[k];
   return sum;
+}
+
+// Σ_{i<L} c[B+i] x^i, split at the largest power of two below L:
+// low + high · x^half, x^(2^l) = powers[l].
+template <std::size_t B, std::size_t L, typename T, std::size_t N>
+T EstrinPart(const double (&c)[N], const T* powers) {
+  if constexpr (L == 1) {
+    return T(c[B]);
+  } else if constexpr (L == 2) {
+    return c[B] + c[B + 1] * powers[0];
+  } else {
+    constexpr std::size_t half = std::bit_floor(L - 1);
+    constexpr int level = std::countr_zero(half);
+    return EstrinPart<B, half>(c, powers) + EstrinPart<B + half, L - half>(c, powers) * powers[level];
+  }
+}
+
+// The polynomial of Horner above by Estrin's scheme: pairs c[2i] + c[2i+1] x,
+// then pairs of those in x², then in x⁴, …; a chain of ⌈log₂ N⌉
+// multiply-adds instead of N − 1, for ⌈log₂ N⌉ − 1 more multiplies (the
+// powers of x, which polynomials in the same x share: the compiler computes
+// them once). Its rounding is Horner's only where the leading term
+// dominates, hence SmallTail below for the step's series
+// (core/splitting_kernel.h), whose Horner chains were the batched step's
+// latency.
+template <typename T, std::size_t N>
+T Estrin(const double (&c)[N], const T& x) {
+  static_assert(N >= 1);
+  constexpr int levels = N <= 2 ? 1 : std::countr_zero(std::bit_floor(N - 1)) + 1;
+  T powers[levels];
+  powers[0] = x;
+  for (int l = 1; l < levels; ++l) powers[l] = powers[l - 1] * powers[l - 1];
+  return EstrinPart<0, N>(c, powers);
+}
+
+// c[0] + x · (c[1] + c[2] x + …), the bracket by Estrin's scheme: for a
+// series whose terms fall fast (|x| small), the bracket's rounding errors
+// are scaled by x, so the result is c[0] + tail rounded once, as accurate
+// as Horner's, with the chain of Estrin's.
+template <typename T, std::size_t N>
+T SmallTail(const double (&c)[N], const T& x) {
+  static_assert(N >= 2);
+  double tail[N - 1];
+  for (std::size_t i = 1; i < N; ++i) tail[i - 1] = c[i];
+  return c[0] + x * Estrin(tail, x);
 }
 
 // ln x. Write x = 2^k (1 + f) with 1 + f in [√2/2, √2) (subnormals scaled by

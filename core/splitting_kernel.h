@@ -87,27 +87,29 @@ struct NoAttitude {
 // sin θ and cos θ of a rotation angle: for the small angles of a step
 // (|θ| < 1/4) by their Taylor polynomials in θ² to θ¹³ and θ¹² (the first
 // omitted terms are below 1e-19), several times cheaper than the general
-// function, which takes the other lanes.
+// function, which takes the other lanes. sin θ = θ + θ³ B(θ²) and
+// cos θ = 1 + θ² C(θ²), the brackets by Estrin's scheme (lane_math.h): their
+// rounding is scaled by θ² ≤ 1/16, the large term is added last.
 template <typename T>
 void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
-  using lanes::Horner;
-  // (−1)ⁿ/(2n+1)! of sin θ/θ and (−1)ⁿ/(2n)! of cos θ, in θ².
-  constexpr double kSin[] = {1.0,          -1.0 / 6,        1.0 / 120,         -1.0 / 5040,
-                             1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800.0};
+  using lanes::SmallTail;
+  // (−1)ⁿ/(2n+1)!, n ≥ 1, of sin θ's bracket and (−1)ⁿ/(2n)! of cos θ, in θ².
+  constexpr double kSinTail[] = {-1.0 / 6,        1.0 / 120,         -1.0 / 5040, 1.0 / 362880,
+                                 -1.0 / 39916800, 1.0 / 6227020800.0};
   constexpr double kCos[] = {1.0,         -1.0 / 2,       1.0 / 24,         -1.0 / 720,
                              1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600.0};
   const auto small = lanes::Abs(theta) < 0.25;
   T s, c;
   if (AllOf(small)) {
     const T t2 = theta * theta;
-    s = theta * Horner(kSin, t2);
-    c = Horner(kCos, t2);
+    s = theta + (theta * t2) * lanes::Estrin(kSinTail, t2);
+    c = SmallTail(kCos, t2);
   } else {
     lanes::LibmSinCos(theta, &s, &c);
     if (AnyOf(small)) {
       const T t2 = theta * theta;
-      s = Select(small, theta * Horner(kSin, t2), s);
-      c = Select(small, Horner(kCos, t2), c);
+      s = Select(small, theta + (theta * t2) * lanes::Estrin(kSinTail, t2), s);
+      c = Select(small, SmallTail(kCos, t2), c);
     }
   }
   *sin_theta = s;
@@ -124,7 +126,7 @@ struct RotationCoefficients {
 
 template <typename T>
 RotationCoefficients<T> CoefficientsOf(const T& phi) {
-  using lanes::Horner;
+  using lanes::SmallTail;
   // Taylor series in φ²; the first omitted term is below 1e-16 relative at 0.25.
   // s'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+1)!,  c'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+2)!.
   constexpr double kS[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800};
@@ -134,8 +136,8 @@ RotationCoefficients<T> CoefficientsOf(const T& phi) {
   constexpr double kDc[] = {-1.0 / 12, 1.0 / 180, -1.0 / 6720, 1.0 / 453600, -1.0 / 47900160};
   const T p2 = phi * phi;
   auto series = [&] {
-    return RotationCoefficients<T>{Horner(kS, p2), Horner(kC, p2), Horner(kDs, p2),
-                                   Horner(kDc, p2)};
+    return RotationCoefficients<T>{SmallTail(kS, p2), SmallTail(kC, p2), SmallTail(kDs, p2),
+                                   SmallTail(kDc, p2)};
   };
   auto closed_form = [&] {
     T sin_phi, cos_phi;
@@ -177,24 +179,27 @@ T Dot(const T* a, const T* b) {
   return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
 }
 
-// v + s (v × a) + c (a(a·v) − φ²v).
+// v + s w + w × (c a) given w = v × a: the rotation formula, since
+// (v × a) × a = a(a·v) − φ²v (15 multiplies with w, instead of 21).
 template <typename T>
-void Rotate(const RotationCoefficients<T>& k, const T* a, const T& phi2, const T* v, T* out) {
-  T cross[3];
-  Cross(v, a, cross);
-  const T dot = Dot(a, v);
-  for (int i = 0; i < 3; ++i) out[i] = (v[i] + k.s * cross[i]) + k.c * (a[i] * dot - phi2 * v[i]);
+void Rotate(const T& s, const T* c_a, const T* v, const T* w, T* out) {
+  T turn[3];
+  Cross(w, c_a, turn);
+  for (int i = 0; i < 3; ++i) out[i] = (v[i] + s * w[i]) + turn[i];
 }
 
-// V: M += h μ × Γ (and δM += h μ × δΓ); Γ is unchanged.
+// V: M += (hμ) × Γ (and δM += (hμ) × δΓ); Γ is unchanged. h is folded
+// into μ once (three multiplies of doubles) rather than into each lane's
+// torque.
 template <typename T, typename Tangents>
 void Kick(const SplitPlan& plan, double h, T* m, const T* g, Tangents& tangents) {
-  T torque[3];
-  Cross(plan.mu, g, torque);
-  for (int i = 0; i < 3; ++i) m[i] = m[i] + h * torque[i];
+  const double h_mu[3] = {h * plan.mu[0], h * plan.mu[1], h * plan.mu[2]};
+  T impulse[3];
+  Cross(h_mu, g, impulse);
+  for (int i = 0; i < 3; ++i) m[i] = m[i] + impulse[i];
   for (auto& d : tangents) {
-    Cross(plan.mu, d.dg, torque);
-    for (int i = 0; i < 3; ++i) d.dm[i] = d.dm[i] + h * torque[i];
+    Cross(h_mu, d.dg, impulse);
+    for (int i = 0; i < 3; ++i) d.dm[i] = d.dm[i] + impulse[i];
   }
 }
 
@@ -240,26 +245,35 @@ void FreeRotation(double inverse_inertia, double h, const T* m, T* g, Tangents& 
   const T phi2 = (a[0] * a[0] + a[1] * a[1]) + a[2] * a[2];
   const T phi = Sqrt(phi2);
   const RotationCoefficients<T> k = CoefficientsOf(phi);
+  const T c_a[3] = {k.c * a[0], k.c * a[1], k.c * a[2]};
   const T gamma[3] = {g[0], g[1], g[2]};
-  Rotate(k, a, phi2, gamma, g);
+  T g_cross_a[3];
+  Cross(gamma, a, g_cross_a);
+  Rotate(k.s, c_a, gamma, g_cross_a, g);
   if (!tangents.empty()) {
-    T g_cross_a[3];
-    Cross(gamma, a, g_cross_a);
     const T a_g = Dot(a, gamma);
+    const T c_a_g = k.c * a_g;
     for (auto& d : tangents) {
       const T da[3] = {rate * d.dm[0], rate * d.dm[1], rate * d.dm[2]};
       const T a_da = Dot(a, da);
       const T g_da = Dot(gamma, da);
       T g_cross_da[3];
       Cross(gamma, da, g_cross_da);
-      // d/da of the rotation formula, applied to δa.
-      const T ds_a_da = k.ds * a_da, twice_a_da = 2.0 * a_da, dc_a_da = k.dc * a_da;
-      T rotated[3];
-      Rotate(k, a, phi2, d.dg, rotated);
+      // The derivative of the rotation formula in a, applied to δa:
+      //   s (γ × δa) + s'/φ (a·δa)(γ × a) + c (δa (a·γ) + a (γ·δa) − 2(a·δa) γ)
+      //   + c'/φ (a·δa)(a (a·γ) − φ²γ),
+      // gathered by vector: the γ terms' factor −(a·δa)(2c + φ² c'/φ) is
+      // −(a·δa) s, since φ² c'/φ = s − 2c; the a terms' is
+      // c (γ·δa) + c'/φ (a·δa)(a·γ). 20 multiplies instead of 30.
+      const T ds_a_da = k.ds * a_da;
+      const T along_a = k.c * g_da + (k.dc * a_da) * a_g;
+      T dg_cross_a[3], rotated[3];
+      Cross(d.dg, a, dg_cross_a);
+      Rotate(k.s, c_a, d.dg, dg_cross_a, rotated);
       for (int i = 0; i < 3; ++i) {
-        const T from_axis = ((k.s * g_cross_da[i] + ds_a_da * g_cross_a[i]) +
-                             k.c * ((da[i] * a_g + a[i] * g_da) - twice_a_da * gamma[i])) +
-                            dc_a_da * (a[i] * a_g - phi2 * gamma[i]);
+        const T from_axis = ((k.s * (g_cross_da[i] - a_da * gamma[i]) + ds_a_da * g_cross_a[i]) +
+                             c_a_g * da[i]) +
+                            along_a * a[i];
         d.dg[i] = rotated[i] + from_axis;
       }
     }
