@@ -238,9 +238,10 @@ RecurrenceLines FullMatrixLines(const RecurrenceMatrix& matrix, int w) {
 }
 
 // The target-rate RQA as it was before the word kernel, the baseline of
-// BM_RqaTargetRate: a bracket of ε² from sampled pairs (as the analyzer
-// does, ±6σ of the binomial count around the quantile), then per row the
-// squared distances into a buffer and one branch per pair — below the
+// BM_RqaTargetRate: a bracket of ε² from sampled pairs (±6σ of the
+// binomial count around the quantile, as the analyzer had it before it
+// narrowed to ±4σ), then per row the squared distances into a buffer and
+// one branch per pair — below the
 // bracket set the bit, inside keep the distance and the pair — then
 // nth_element over the pairs kept, their bits, the symmetrisation and the
 // full-matrix line count (FullMatrixLines).

@@ -551,12 +551,16 @@ bool RqaAnalyzer::SampledBracket(int w, std::int64_t m, std::int64_t rank, doubl
     } while (std::abs(i - j) < w);
     d = SquaredDistance(std::min(i, j), std::max(i, j));
   }
-  // The sample's count below the true quantile is binomial(S, q): ±6σ (plus
-  // one for rounding) misses with probability ~1e-9, and a miss only costs
-  // the fallback.
+  // The sample's count below the true quantile is binomial(S, q): ±4σ (plus
+  // one for rounding) misses with probability ~6e-5, and a miss only costs
+  // time, never a bit — the radix fallback's few passes over the pairs. Its
+  // expected share (6e-5 × some ten passes) is far below what the narrower
+  // bracket saves against ±6σ: a third of the pairs inside (1 % of M at a
+  // 5 % rate and S = 2¹⁶, now 0.7 %), whose keeping, selecting and setting
+  // was a sixth of the analysis at n = 10⁴.
   const double s = static_cast<double>(samples);
   const double q = static_cast<double>(rank) / static_cast<double>(m);
-  const double spread = 6 * std::sqrt(s * q * (1 - q)) + 1;
+  const double spread = 4 * std::sqrt(s * q * (1 - q)) + 1;
   const auto low_rank = static_cast<std::int64_t>(std::floor(s * q - spread));
   const auto high_rank = static_cast<std::int64_t>(std::ceil(s * q + spread));
   *low = -1.0;  // below every distance

@@ -31,9 +31,9 @@
 // rate: the ⌈rate · M⌉-th smallest of the M admissible pairwise distances,
 // exactly — bitwise the value a full sort of the M distances puts there —
 // without storing or sorting them: from M/32 (at most 2¹⁶) sampled pairs a
-// bracket that holds the quantile with probability 1 − 1e-9, then the one
+// bracket that holds the quantile with probability 1 − 6e-5, then the one
 // pass that builds the matrix sets the pairs below the bracket and keeps the
-// ~1 % inside (distance and index) for std::nth_element, which fixes ε and
+// ~0.7 % inside (distance and index) for std::nth_element, which fixes ε and
 // their bits. Should the bracket miss or be crowded by ties, a radix
 // selection over the distances' bit patterns, 16 bits per pass (memory
 // O(n + 2¹⁶)), then a separate build.
@@ -42,7 +42,7 @@
 // distances of a row's word are summed coordinate by coordinate in
 // vectorised loops (AVX-512, AVX2 or baseline x86-64, picked at run time,
 // the same bits on each: core/isa_level.h), compared with the bracket's two
-// bounds, and the comparisons packed into two words; only the ~1 % of pairs
+// bounds, and the comparisons packed into two words; only the < 1 % of pairs
 // inside the bracket are visited one by one (their distance recomputed, to
 // the bit, by the same vector sums).
 //

@@ -40,7 +40,7 @@ inline unsigned FarGroups(const SkipBounds& bounds, int dim, int a, int u0) {
 // single row). counts[r] gets the number of bits of below[r]. below and
 // not_above may be null (not stored). With `inside` non-null, every
 // admissible pair with low ≤ d² ≤ high is appended to it, its d² and
-// (i << 32) | j (AppendInside), so that only the ~1 % of pairs inside a
+// (i << 32) | j (AppendInside), so that only the < 1 % of pairs inside a
 // bracket are touched; `inside` must have room for rows · 64 ·
 // (words − first_word) + kAppendLanes more pairs (InsidePairs: rqa.cc). With
 // `bounds` non-null, the lanes whose every pair with the block's rows is

@@ -285,6 +285,44 @@ TEST(RecurrenceLines, UpperTriangleCountEqualsFullMatrixCountOnEveryLevel) {
   }
 }
 
+TEST(RecurrenceLines, RowRunsAcrossWordEdgesCountedByHand) {
+  // Row 0 alone (and its mirror, column 0), w = 1, runs placed at the word
+  // edges the row count handles apart: [62, 63] ends on a word's last bit
+  // (64 clear), [128, 135] starts on a word's first bit (127 clear),
+  // [192, 290] covers word 3 whole (no start or end in it) and ends in
+  // word 4, where [293, 295] starts after it.
+  const int n = 300;
+  RecurrenceMatrix matrix(n);
+  const int runs[][2] = {{62, 63}, {128, 135}, {192, 290}, {293, 295}};
+  for (const auto& run : runs) {
+    for (int j = run[0]; j <= run[1]; ++j) matrix.Set(0, j);
+  }
+  for (IsaLevel level : AvailableLevels()) {
+    SCOPED_TRACE(testing::Message() << "level " << IsaLevelName(level));
+    RecurrenceLines lines;
+    CountRecurrenceLines(matrix, 1, level, &lines);
+    ExpectSameLines(lines, NaiveLines(matrix, 1));
+    // 2 + 8 + 99 + 3 = 112 recurrences, each alone on its diagonal and in its column j.
+    EXPECT_EQ(lines.recurrences, 112);
+    EXPECT_EQ(lines.diagonal[1], 112);
+    // Column 0's runs (row 0 mirrored): one line each of 2, 3, 8 and 99; the
+    // 112 columns j hold one point each.
+    EXPECT_EQ(lines.vertical[1], 112);
+    EXPECT_EQ(lines.vertical[2], 1);
+    EXPECT_EQ(lines.vertical[3], 1);
+    EXPECT_EQ(lines.vertical[8], 1);
+    EXPECT_EQ(lines.vertical[99], 1);
+    // Its gaps between runs: 64 … 127 (64), 136 … 191 (56), 291 … 292 (2);
+    // the one from the band to 62 and the one after 295 are open, not counted.
+    EXPECT_EQ(lines.white[64], 1);
+    EXPECT_EQ(lines.white[56], 1);
+    EXPECT_EQ(lines.white[2], 1);
+    std::int64_t white_lines = 0;
+    for (std::int64_t count : lines.white) white_lines += count;
+    EXPECT_EQ(white_lines, 3);
+  }
+}
+
 TEST(RecurrenceLines, LowerTriangleAndBandAreNotRead) {
   // The same upper triangle with garbage below it and inside the band:
   // the same histograms, on every level.
