@@ -10,8 +10,7 @@
 // the batch is bitwise the scalar result for the same input — on every
 // instruction-set level — as long as nothing contracts a·b + c into an FMA
 // (the project builds with -ffp-contract=off); core/lane_math.h gives the
-// C library's sine and cosine lane by lane, with the scalar calls' bits,
-// and the project's own logarithm, written on these primitives.
+// project's own sine, cosine and logarithm, written on these primitives.
 //
 //   using T = atlas::lanes::Lanes<atlas::lanes::Vector4, 2>;   // 8 lanes
 //   T x = T::Load(values);              // values[0..7]
@@ -193,6 +192,16 @@ struct LaneBits {
     for (int p = 0; p < P; ++p) r.b[p] = x.b[p] >> s;
     return r;
   }
+  friend LaneBits operator<<(const LaneBits& x, int s) {
+    LaneBits r;
+    for (int p = 0; p < P; ++p) r.b[p] = x.b[p] << s;
+    return r;
+  }
+  friend LaneBits operator^(const LaneBits& x, const LaneBits& y) {
+    LaneBits r;
+    for (int p = 0; p < P; ++p) r.b[p] = x.b[p] ^ y.b[p];
+    return r;
+  }
 };
 
 template <typename V, int P>
@@ -284,6 +293,7 @@ inline std::uint64_t BitsOf(double x) { return std::bit_cast<std::uint64_t>(x); 
 inline double FromBits(std::uint64_t b) { return std::bit_cast<double>(b); }
 // x ≠ x is the NaN test; |x| < ∞ excludes ±∞ and NaN.
 inline bool IsFinite(double x) { return std::fabs(x) < HUGE_VAL; }
+inline bool NonZero(std::uint64_t b) { return b != 0; }
 
 template <typename V, int P>
 Lanes<V, P> Sqrt(const Lanes<V, P>& x) {
@@ -327,6 +337,13 @@ bool AllOf(const LaneMask<V, P>& m) {
 template <typename V, int P>
 LaneMask<V, P> IsFinite(const Lanes<V, P>& x) {
   return Abs(x) < HUGE_VAL;
+}
+// Lanes whose bits are not all zero.
+template <typename V, int P>
+LaneMask<V, P> NonZero(const LaneBits<V, P>& b) {
+  LaneMask<V, P> r;
+  for (int p = 0; p < P; ++p) r.m[p] = b.b[p] != 0;
+  return r;
 }
 
 // The mask type of a lane type: bool for double.

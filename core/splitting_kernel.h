@@ -19,9 +19,9 @@
 //
 // Branches are per body (which axis is the middle one, a zero coefficient)
 // or per batch (`AnyOf`): an angle of |θ| < 1/4 takes the Taylor series, a
-// larger one the C library's sine and cosine lane by lane (core/lane_math.h's
-// LibmSinCos: the scalar integrator's bits, as before the batch existed), and
-// a batch whose lanes disagree computes both and selects lane by lane.
+// larger one the project's vectorised sine and cosine (core/lane_math.h's
+// SinCos, the same bits for double and lanes), and a batch whose lanes
+// disagree computes both and selects lane by lane.
 #ifndef ATLAS_CORE_SPLITTING_KERNEL_H_
 #define ATLAS_CORE_SPLITTING_KERNEL_H_
 
@@ -94,8 +94,8 @@ template <typename T>
 void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
   using lanes::SmallTail;
   // (−1)ⁿ/(2n+1)!, n ≥ 1, of sin θ's bracket and (−1)ⁿ/(2n)! of cos θ, in θ².
-  constexpr double kSinTail[] = {-1.0 / 6,        1.0 / 120,         -1.0 / 5040, 1.0 / 362880,
-                                 -1.0 / 39916800, 1.0 / 6227020800.0};
+  constexpr double kSinTail[] = {-1.0 / 6,     1.0 / 120,       -1.0 / 5040,
+                                 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800.0};
   constexpr double kCos[] = {1.0,         -1.0 / 2,       1.0 / 24,         -1.0 / 720,
                              1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600.0};
   const auto small = lanes::Abs(theta) < 0.25;
@@ -105,7 +105,7 @@ void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
     s = theta + (theta * t2) * lanes::Estrin(kSinTail, t2);
     c = SmallTail(kCos, t2);
   } else {
-    lanes::LibmSinCos(theta, &s, &c);
+    lanes::SinCos(theta, &s, &c);
     if (AnyOf(small)) {
       const T t2 = theta * theta;
       s = Select(small, theta + (theta * t2) * lanes::Estrin(kSinTail, t2), s);
@@ -140,9 +140,9 @@ RotationCoefficients<T> CoefficientsOf(const T& phi) {
                                    SmallTail(kDc, p2)};
   };
   auto closed_form = [&] {
-    T sin_phi, cos_phi;
-    lanes::LibmSinCos(phi, &sin_phi, &cos_phi);
-    const T sin_half = lanes::EachLane(T(0.5 * phi), [](double v) { return std::sin(v); });
+    T sin_phi, cos_phi, sin_half, cos_half;
+    lanes::SinCos(phi, &sin_phi, &cos_phi);
+    lanes::SinCos(T(0.5 * phi), &sin_half, &cos_half);
     const T half = sin_half / (0.5 * phi);
     RotationCoefficients<T> k;
     k.s = sin_phi / phi;
@@ -271,9 +271,9 @@ void FreeRotation(double inverse_inertia, double h, const T* m, T* g, Tangents& 
       Cross(d.dg, a, dg_cross_a);
       Rotate(k.s, c_a, d.dg, dg_cross_a, rotated);
       for (int i = 0; i < 3; ++i) {
-        const T from_axis = ((k.s * (g_cross_da[i] - a_da * gamma[i]) + ds_a_da * g_cross_a[i]) +
-                             c_a_g * da[i]) +
-                            along_a * a[i];
+        const T from_axis =
+            ((k.s * (g_cross_da[i] - a_da * gamma[i]) + ds_a_da * g_cross_a[i]) + c_a_g * da[i]) +
+            along_a * a[i];
         d.dg[i] = rotated[i] + from_axis;
       }
     }

@@ -44,7 +44,7 @@ void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) 
   for (long k = 0; k + kLanes <= n; k += kLanes) {
     const Lane v = Lane::Load(x + k);
     Lane s, c;
-    lanes::LibmSinCos(v, &s, &c);
+    lanes::SinCos(v, &s, &c);
     s.Store(sin_x + k);
     c.Store(cos_x + k);
     lanes::Log(v).Store(log_x + k);
