@@ -22,7 +22,6 @@
 
 namespace atlas::testing {
 
-
 // Starts the binary (or `mpirun … binary`) with `args`; stderr goes to
 // `log`. Returns the child's pid.
 inline pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, bool mpi = false,
