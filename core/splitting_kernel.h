@@ -98,22 +98,20 @@ void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
                                  1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800.0};
   constexpr double kCos[] = {1.0,         -1.0 / 2,       1.0 / 24,         -1.0 / 720,
                              1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600.0};
-  const auto small = lanes::Abs(theta) < 0.25;
-  T s, c;
-  if (AllOf(small)) {
+  auto series = [&](T* s, T* c) {
     const T t2 = theta * theta;
-    s = theta + (theta * t2) * lanes::Estrin(kSinTail, t2);
-    c = SmallTail(kCos, t2);
-  } else {
-    lanes::SinCos(theta, &s, &c);
-    if (AnyOf(small)) {
-      const T t2 = theta * theta;
-      s = Select(small, theta + (theta * t2) * lanes::Estrin(kSinTail, t2), s);
-      c = Select(small, SmallTail(kCos, t2), c);
-    }
+    *s = theta + (theta * t2) * lanes::Estrin(kSinTail, t2);
+    *c = SmallTail(kCos, t2);
+  };
+  const auto small = lanes::Abs(theta) < 0.25;
+  if (AllOf(small)) return series(sin_theta, cos_theta);
+  lanes::SinCos(theta, sin_theta, cos_theta);
+  if (AnyOf(small)) {
+    T s, c;
+    series(&s, &c);
+    *sin_theta = Select(small, s, *sin_theta);
+    *cos_theta = Select(small, c, *cos_theta);
   }
-  *sin_theta = s;
-  *cos_theta = c;
 }
 
 // Coefficients of the rotation v ↦ v + s (v × a) + c (a(a·v) − φ²v), φ = |a|

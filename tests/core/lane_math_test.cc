@@ -6,7 +6,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
+#include <string>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -46,7 +47,7 @@ TEST(AngleSinCos, SmallAnglesWithinOneUlpAndLargeOnesAreTheProjectsSinCos) {
                       UlpError(c, cosl(static_cast<long double>(theta)))});
   }
   EXPECT_LE(worst, 1.0);
-  std::printf("small-angle sin/cos: max error %.3f ulp\n", worst);
+  ::testing::Test::RecordProperty("max_ulp", std::to_string(worst));
   for (double theta : {0.25, -0.3, 2.0, 1e3}) {
     double s, c, gs, gc;
     splitting::AngleSinCos(theta, &s, &c);
@@ -90,9 +91,13 @@ TEST(LaneSinCos, WithinOneUlpOfTheLongDoubleSineAndCosine) {
   }
   const double worst_direct = WorstSinCosUlp(direct), worst_medium = WorstSinCosUlp(medium),
                worst_large = WorstSinCosUlp(large), worst_near = WorstSinCosUlp(near_axes);
-  std::printf(
-      "sin/cos: max error %.3f ulp direct, %.3f |x| <= 10, %.3f |x| <= 1e5, %.3f near k pi/2\n",
-      worst_direct, worst_medium, worst_large, worst_near);
+  // Kept in the test's XML report (--gtest_output=xml), not printed.
+  for (const auto& [range, worst] : {std::pair{"max_ulp_direct", worst_direct},
+                                     {"max_ulp_medium", worst_medium},
+                                     {"max_ulp_large", worst_large},
+                                     {"max_ulp_near_axes", worst_near}}) {
+    ::testing::Test::RecordProperty(range, std::to_string(worst));
+  }
   EXPECT_LE(worst_direct, 1.0);
   EXPECT_LE(worst_medium, 1.0);
   EXPECT_LE(worst_large, 1.0);
@@ -163,7 +168,7 @@ TEST(LaneLog, WithinOneUlpOfTheLongDoubleLogarithm) {
     worst = std::max(worst, UlpError(lanes::Log(x), logl(static_cast<long double>(x))));
   }
   EXPECT_LE(worst, 1.0);
-  std::printf("ln: max error %.3f ulp\n", worst);
+  ::testing::Test::RecordProperty("max_ulp", std::to_string(worst));
   // Exact values and the edges: ln 1 = 0, ln 2^k = k ln 2 to the ulp, a
   // subnormal, and the special values as std::log gives them.
   EXPECT_EQ(lanes::Log(1.0), 0.0);
