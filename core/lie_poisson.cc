@@ -181,6 +181,14 @@ splitting::SplitPlan SplitPlanFor(const Body& body, int order) {
   const std::span<const double> weights = LiePoissonWeights(order);
   plan.num_weights = static_cast<int>(weights.size());
   std::copy(weights.begin(), weights.end(), plan.weights);
+  double largest_weight = 0, weight_total = 0;
+  for (double w : weights) {
+    largest_weight = std::max(largest_weight, std::fabs(w));
+    weight_total += std::fabs(w);
+  }
+  plan.angle_rate = largest_weight * std::max({0.5 * std::fabs(plan.coefficient_j),
+                                               std::fabs(plan.coefficient_k), inverse_a});
+  plan.kick_reach = weight_total * body.mu.norm();
   return plan;
 }
 

@@ -26,6 +26,7 @@
 #define ATLAS_CORE_SPLITTING_KERNEL_H_
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "core/lane_math.h"
@@ -49,7 +50,18 @@ struct SplitPlan {
   double inverse_inertia[3] = {1, 1, 1};  // 1.0/I_i, for δΩ = I⁻¹ δM
   int num_weights = 1;                    // stages of the symmetric composition
   double weights[7] = {1};                // Yoshida's weights of S2
+  // For the bound on a step's angles (SmallAngles): the largest rate of a
+  // substep's angle per unit |M| and h, max_s |w_s| · max(|c_j|/2, |c_k|,
+  // 1/I_a), and the kicks' total per unit h times |μ|, Σ_s |w_s| · |μ|.
+  // The defaults admit no bound.
+  double angle_rate = HUGE_VAL;
+  double kick_reach = HUGE_VAL;
 };
+
+// Which branch of the angle functions a substep takes: per batch, by the
+// angles it meets (kAny), or the Taylor series alone, when the whole step's
+// angles are known to be small in every lane (kSmall, see SmallAngles).
+enum class Angles { kAny, kSmall };
 
 // One tangent vector (δM, δΓ).
 template <typename T>
@@ -90,7 +102,7 @@ struct NoAttitude {
 // function, which takes the other lanes. sin θ = θ + θ³ B(θ²) and
 // cos θ = 1 + θ² C(θ²), the brackets by Estrin's scheme (lane_math.h): their
 // rounding is scaled by θ² ≤ 1/16, the large term is added last.
-template <typename T>
+template <Angles kAngles = Angles::kAny, typename T>
 void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
   using lanes::SmallTail;
   // (−1)ⁿ/(2n+1)!, n ≥ 1, of sin θ's bracket and (−1)ⁿ/(2n)! of cos θ, in θ².
@@ -103,6 +115,7 @@ void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
     *s = theta + (theta * t2) * lanes::Estrin(kSinTail, t2);
     *c = SmallTail(kCos, t2);
   };
+  if constexpr (kAngles == Angles::kSmall) return series(sin_theta, cos_theta);
   const auto small = lanes::Abs(theta) < 0.25;
   if (AllOf(small)) return series(sin_theta, cos_theta);
   lanes::SinCos(theta, sin_theta, cos_theta);
@@ -122,7 +135,7 @@ struct RotationCoefficients {
   T s, c, ds, dc;
 };
 
-template <typename T>
+template <Angles kAngles, typename T>
 RotationCoefficients<T> CoefficientsOf(const T& phi) {
   using lanes::SmallTail;
   // Taylor series in φ²; the first omitted term is below 1e-16 relative at 0.25.
@@ -149,6 +162,7 @@ RotationCoefficients<T> CoefficientsOf(const T& phi) {
     k.dc = (phi * sin_phi - 2.0 * (1.0 - cos_phi)) / (p2 * p2);
     return k;
   };
+  if constexpr (kAngles == Angles::kSmall) return series();
   const auto small = phi < 0.25;
   if (AllOf(small)) return series();
   RotationCoefficients<T> k = closed_form();
@@ -203,7 +217,7 @@ void Kick(const SplitPlan& plan, double h, T* m, const T* g, Tangents& tangents)
 
 // c_i M_i²/2: Γ' = Γ × Ω and M' = M × Ω with Ω = h c_i M_i e_i constant, a
 // rotation by θ = h c_i M_i in the (j, k) plane of axis i.
-template <int i, typename T, typename Tangents, typename Attitude>
+template <int i, Angles kAngles, typename T, typename Tangents, typename Attitude>
 void AxisRotation(double coefficient, double h, T* m, T* g, Tangents& tangents,
                   Attitude& attitude) {
   if (coefficient == 0) return;
@@ -211,7 +225,7 @@ void AxisRotation(double coefficient, double h, T* m, T* g, Tangents& tangents,
   const double rate = h * coefficient;
   const T theta = rate * m[i];
   T sn, c;
-  AngleSinCos(theta, &sn, &c);
+  AngleSinCos<kAngles>(theta, &sn, &c);
   // (v × e_i)_j = v_k and (v × e_i)_k = −v_j: v_j ← c v_j + s v_k, v_k ← c v_k − s v_j.
   auto rotate = [&](T* v) {
     const T vj = v[j], vk = v[k];
@@ -235,14 +249,14 @@ void AxisRotation(double coefficient, double h, T* m, T* g, Tangents& tangents,
 
 // |M|²/(2I_a): Γ' = Γ × M/I_a with M fixed, a rotation of Γ about M by the
 // angle h|M|/I_a; δΓ gets the rotation's derivative in M applied to δM.
-template <typename T, typename Tangents, typename Attitude>
+template <Angles kAngles, typename T, typename Tangents, typename Attitude>
 void FreeRotation(double inverse_inertia, double h, const T* m, T* g, Tangents& tangents,
                   Attitude& attitude) {
   const double rate = h * inverse_inertia;
   const T a[3] = {rate * m[0], rate * m[1], rate * m[2]};
   const T phi2 = (a[0] * a[0] + a[1] * a[1]) + a[2] * a[2];
   const T phi = Sqrt(phi2);
-  const RotationCoefficients<T> k = CoefficientsOf(phi);
+  const RotationCoefficients<T> k = CoefficientsOf<kAngles>(phi);
   const T c_a[3] = {k.c * a[0], k.c * a[1], k.c * a[2]};
   const T gamma[3] = {g[0], g[1], g[2]};
   T g_cross_a[3];
@@ -298,23 +312,49 @@ decltype(auto) WithAxes(const SplitPlan& plan, F&& f) {
   }
 }
 
+// Whether every angle of a step of h from (M, Γ) stays below 1/4, in each
+// lane: the rotations keep |M| and |Γ| and a kick of k adds at most
+// |k||μ||Γ| to |M|, so every angle is at most
+// h·angle_rate·(|M| + h·kick_reach·|Γ|), whose square is at most twice
+// (h·angle_rate)²(|M|² + (h·kick_reach)²|Γ|²). Tested against 0.24², so that
+// the rounding of the bound and of the step (relative 1e-15) cannot matter.
+// Lanes that fail it, and non-finite ones, take the per-substep choice.
+template <typename T>
+auto SmallAngles(const SplitPlan& plan, double h, const T* m, const T* g) {
+  const double rate = h * plan.angle_rate, reach = h * plan.kick_reach;
+  const T bound2 = (2.0 * rate * rate) * (Dot(m, m) + (reach * reach) * Dot(g, g));
+  return bound2 < 0.0576;
+}
+
 // The composition Π S2(w_s h), S2(h) = K(h/2) G_j(h/2) G_k(h) G_j(h/2) F(h)
 // K(h/2), with adjacent half kicks merged.
-template <typename AxesJK, typename T, typename Tangents, typename Attitude>
-void Step(const SplitPlan& plan, double h, T* m, T* g, Tangents& tangents, Attitude& attitude) {
+template <typename AxesJK, Angles kAngles, typename T, typename Tangents, typename Attitude>
+void Stages(const SplitPlan& plan, double h, T* m, T* g, Tangents& tangents, Attitude& attitude) {
   constexpr int j = AxesJK::j, k = AxesJK::k;
   double pending_kick = 0.5 * plan.weights[0] * h;
   for (int stage = 0; stage < plan.num_weights; ++stage) {
     const double w = plan.weights[stage] * h;
     Kick(plan, pending_kick, m, g, tangents);
-    AxisRotation<j>(plan.coefficient_j, 0.5 * w, m, g, tangents, attitude);
-    AxisRotation<k>(plan.coefficient_k, w, m, g, tangents, attitude);
-    AxisRotation<j>(plan.coefficient_j, 0.5 * w, m, g, tangents, attitude);
-    FreeRotation(plan.inverse_inertia_a, w, m, g, tangents, attitude);
+    AxisRotation<j, kAngles>(plan.coefficient_j, 0.5 * w, m, g, tangents, attitude);
+    AxisRotation<k, kAngles>(plan.coefficient_k, w, m, g, tangents, attitude);
+    AxisRotation<j, kAngles>(plan.coefficient_j, 0.5 * w, m, g, tangents, attitude);
+    FreeRotation<kAngles>(plan.inverse_inertia_a, w, m, g, tangents, attitude);
     const double next = stage + 1 < plan.num_weights ? plan.weights[stage + 1] * h : 0.0;
     pending_kick = 0.5 * (w + next);
   }
   Kick(plan, pending_kick, m, g, tangents);
+}
+
+// One step: the series alone when the bound admits it in every lane (the
+// same bits the per-substep choice would give, without its tests and
+// branches inside the chain of substeps), else the per-substep choice.
+template <typename AxesJK, typename T, typename Tangents, typename Attitude>
+void Step(const SplitPlan& plan, double h, T* m, T* g, Tangents& tangents, Attitude& attitude) {
+  if (AllOf(SmallAngles(plan, h, m, g))) {
+    Stages<AxesJK, Angles::kSmall>(plan, h, m, g, tangents, attitude);
+  } else {
+    Stages<AxesJK, Angles::kAny>(plan, h, m, g, tangents, attitude);
+  }
 }
 
 template <typename AxesJK, typename T, int K>
