@@ -129,14 +129,16 @@ void AngleSinCos(const T& theta, T* sin_theta, T* cos_theta) {
 
 // Coefficients of the rotation v ↦ v + s (v × a) + c (a(a·v) − φ²v), φ = |a|
 // (the flow of v' = v × a for time 1), and of its derivative in a:
-// s = sin φ/φ, c = (1 − cos φ)/φ², s'(φ)/φ and c'(φ)/φ.
+// s = sin φ/φ, c = (1 − cos φ)/φ², s'(φ)/φ and c'(φ)/φ. φ² is a·a as
+// computed, rounded once, not the square of its rounded root: the series,
+// in φ², then need no √, whose latency sat in the chain of substeps.
 template <typename T>
 struct RotationCoefficients {
   T s, c, ds, dc;
 };
 
 template <Angles kAngles, typename T>
-RotationCoefficients<T> CoefficientsOf(const T& phi) {
+RotationCoefficients<T> CoefficientsOf(const T& phi, const T& p2) {
   using lanes::SmallTail;
   // Taylor series in φ²; the first omitted term is below 1e-16 relative at 0.25.
   // s'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+1)!,  c'/φ = Σ_{n≥1} (−1)ⁿ 2n φ^{2n−2}/(2n+2)!.
@@ -145,7 +147,6 @@ RotationCoefficients<T> CoefficientsOf(const T& phi) {
                            -1.0 / 40320, 1.0 / 3628800, -1.0 / 479001600.0};
   constexpr double kDs[] = {-1.0 / 3, 1.0 / 30, -1.0 / 840, 1.0 / 45360, -1.0 / 3991680};
   constexpr double kDc[] = {-1.0 / 12, 1.0 / 180, -1.0 / 6720, 1.0 / 453600, -1.0 / 47900160};
-  const T p2 = phi * phi;
   auto series = [&] {
     return RotationCoefficients<T>{SmallTail(kS, p2), SmallTail(kC, p2), SmallTail(kDs, p2),
                                    SmallTail(kDc, p2)};
@@ -256,7 +257,7 @@ void FreeRotation(double inverse_inertia, double h, const T* m, T* g, Tangents& 
   const T a[3] = {rate * m[0], rate * m[1], rate * m[2]};
   const T phi2 = (a[0] * a[0] + a[1] * a[1]) + a[2] * a[2];
   const T phi = Sqrt(phi2);
-  const RotationCoefficients<T> k = CoefficientsOf<kAngles>(phi);
+  const RotationCoefficients<T> k = CoefficientsOf<kAngles>(phi, phi2);
   const T c_a[3] = {k.c * a[0], k.c * a[1], k.c * a[2]};
   const T gamma[3] = {g[0], g[1], g[2]};
   T g_cross_a[3];
