@@ -7,7 +7,8 @@
 //   kept and labelled as such;
 // and the batched kernel (core/batch.h): a group of orbits of one body in
 // SIMD lockstep, one tangent each, at every instruction-set level this CPU
-// runs. Counter ns_per_orbit_step: CPU ns per step of one orbit.
+// runs. Counter ns_per_orbit_step: CPU ns per step of one orbit; and the
+// core's clock measured the same way (BM_ClockDependentAdds).
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -141,6 +142,31 @@ void BM_PlainOdeintRk4VectorFormer(benchmark::State& state) {
   SetStepCounter(state, static_cast<double>(state.iterations()) * kStepsPerIteration);
 }
 BENCHMARK(BM_PlainOdeintRk4VectorFormer);
+
+// The core's clock while the benchmarks run: a chain of dependent integer
+// adds, one per cycle on every x86-64 core since the P6, so adds per ns is
+// GHz. Beside the ns above it shows a slow host as one (counter ghz), and
+// turns ns into cycles per orbit-step (`make bench` prints both).
+void BM_ClockDependentAdds(benchmark::State& state) {
+#if defined(__x86_64__)
+  constexpr long kAdds = 1 << 24;
+  long x = 0;
+  for (auto _ : state) {
+    for (long i = 0; i < kAdds; i += 8) {
+      asm volatile(
+          "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+          "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0"
+          : "+r"(x));
+    }
+  }
+  benchmark::DoNotOptimize(x);
+  state.counters["ghz"] = benchmark::Counter(static_cast<double>(state.iterations()) * kAdds * 1e-9,
+                                             benchmark::Counter::kIsRate);
+#else
+  state.SkipWithError("the dependent-add clock is written for x86-64");
+#endif
+}
+BENCHMARK(BM_ClockDependentAdds);
 
 #define ATLAS_INTEGRATOR_BENCHMARKS(name)                                     \
   BENCHMARK_CAPTURE(BM_Integrator, name##_no_tangent, std::string(#name), 0); \

@@ -17,7 +17,7 @@ import subprocess
 import sys
 import tempfile
 
-FILTER = ("PlainOdeintRk4|BM_Integrator/lie_poisson[246]_one_tangent|BM_Integrator/rk4_one_tangent"
+FILTER = ("ClockDependentAdds|PlainOdeintRk4|BM_Integrator/lie_poisson[246]_one_tangent|BM_Integrator/rk4_one_tangent"
           "|BM_Batched/.*one_tangent|BM_IndicatorEnsemble|BM_RqaTargetRate/10000"
           "|BM_DefaultCell/0|BM_PublicationCell")
 LEVELS = ["baseline", "avx2", "avx512"]
@@ -73,10 +73,15 @@ def main():
     get = lambda name: m.get(name)
 
     fair = get("BM_PlainOdeintRk4Array")
+    clock = get("BM_ClockDependentAdds")
+    ghz = clock["ghz"] if clock else None
     lines = []
     lines.append("Benchmarks: median of %d repetitions, CPU time, one run (%s, %s CPUs, %s MHz)"
                  % (args.repetitions, context.get("host_name", "?"), context.get("num_cpus", "?"),
                     context.get("mhz_per_cpu", "?")))
+    if ghz:
+        lines.append("Core clock measured in the run (dependent integer adds): %.2f GHz; "
+                     "cycles = ns × GHz" % ghz)
     lines.append("")
     lines.append("| what | median | × fair baseline | scalar ÷ batched |")
     lines.append("|---|---:|---:|---:|")
@@ -89,7 +94,9 @@ def main():
         value = ns(b)
         versus = "%.2f" % (value / base) if base else ""
         speedup = "%.1f×" % (scalar / value) if scalar else ""
-        lines.append("| %s | %.1f ns/orbit-step | %s | %s |" % (label, value, versus, speedup))
+        cycles = " (%.0f cycles)" % (value * ghz) if ghz else ""
+        lines.append("| %s | %.1f ns/orbit-step%s | %s | %s |"
+                     % (label, value, cycles, versus, speedup))
 
     step_row("fair baseline: odeint runge_kutta4, std::array<double, 6>, 1/I precomputed", fair)
     step_row("former baseline: odeint runge_kutta4, std::vector<double>",
