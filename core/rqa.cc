@@ -523,7 +523,8 @@ double RqaAnalyzer::SquaredDistance(int i, int j) const {
 double RqaAnalyzer::RecurrenceRateThreshold(const Eigen::Ref<const Eigen::MatrixXd>& points,
                                             double rate, int theiler_window) {
   LoadPoints(points);
-  return std::sqrt(SquaredThresholdForRate(rate, theiler_window, true));
+  threshold_route_ = ThresholdRoute::kRadix;  // unless a bracket is tried
+  return std::sqrt(SquaredThresholdForRate(rate, theiler_window, sampled_bracket_));
 }
 
 std::int64_t RqaAnalyzer::TargetRank(double rate, int w, std::int64_t* m) const {
@@ -602,8 +603,10 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window, boo
     const bool crowded = inside_count_ > cap;
     const auto inside = static_cast<std::int64_t>(inside_count_);
     if (!crowded && rank >= below && rank < below + inside) {
+      threshold_route_ = ThresholdRoute::kBracket;
       return SelectFromBracket(low, high, rank - below);
     }
+    threshold_route_ = crowded ? ThresholdRoute::kCrowded : ThresholdRoute::kMissed;
   }
 
   // Radix selection on the 64-bit patterns, most significant 16 bits first:
@@ -704,10 +707,17 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
     std::int64_t counts[kRowBlock];
     ClassifyBlock(i0, rows, w, low, high, below_rows, nullptr, counts, true);
     for (int r = 0; r < rows; ++r) below += counts[r];
-    if (inside_count_ > cap) return false;
+    if (inside_count_ > cap) {
+      threshold_route_ = ThresholdRoute::kCrowded;
+      return false;
+    }
   }
   const auto inside = static_cast<std::int64_t>(inside_count_);
-  if (rank < below || rank >= below + inside) return false;
+  if (rank < below || rank >= below + inside) {
+    threshold_route_ = ThresholdRoute::kMissed;
+    return false;
+  }
+  threshold_route_ = ThresholdRoute::kBracket;
   *epsilon2 = SelectFromBracket(low, high, rank - below);
   // Locals: a store into the matrix's words could otherwise alias the counts.
   const double* distances = inside_distances_.data();
@@ -777,9 +787,13 @@ RqaResult RqaAnalyzer::Analyze(const Eigen::Ref<const Eigen::MatrixXd>& points,
   }
   // The selected ε² is compared as it is: squaring a square root could move it by an ulp.
   double epsilon2 = options.epsilon * options.epsilon;
+  threshold_route_ = ThresholdRoute::kFixed;
   if (options.threshold == RqaOptions::Threshold::kRecurrenceRate) {
-    if (!BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_, &epsilon2)) {
-      // The same bracket would miss again: straight to the radix selection.
+    threshold_route_ = ThresholdRoute::kRadix;  // unless a bracket is tried
+    if (!sampled_bracket_ ||
+        !BuildMatrixAtRate(options.recurrence_rate, options.theiler_window, &matrix_, &epsilon2)) {
+      // No bracket (switched off, too few pairs), or one crowded or missed
+      // that would be so again: straight to the radix selection.
       epsilon2 = SquaredThresholdForRate(options.recurrence_rate, options.theiler_window, false);
       BuildUpperFromSquared(epsilon2, options.theiler_window, &matrix_);
     }

@@ -261,6 +261,21 @@ class RqaAnalyzer {
   // The line histograms of the last Analyze.
   const RecurrenceLines& lines() const { return lines_; }
 
+  // Whether a target rate's ε is first sought in a bracket from sampled
+  // pairs (on by default); off, by the radix selection alone. The bits are
+  // the same either way — the switch is for the tests that compare the two.
+  void set_sampled_bracket(bool on) { sampled_bracket_ = on; }
+  // How the last Analyze or RecurrenceRateThreshold found ε: a crowded or
+  // missed bracket costs the radix selection's passes (time, never a bit).
+  enum class ThresholdRoute {
+    kFixed,    // a fixed ε: nothing selected
+    kRadix,    // the radix selection alone: fewer than 2¹⁴ pairs, or the bracket off
+    kBracket,  // the sampled bracket held ε: one pass
+    kCrowded,  // ties put more pairs inside the bracket than it keeps
+    kMissed,   // ε outside the bracket (continuous distances: p ≈ 4e-5 to 6e-5)
+  };
+  ThresholdRoute threshold_route() const { return threshold_route_; }
+
  private:
   // Copies the points into coordinate-major storage, each coordinate
   // contiguous and padded to whole words with NaN.
@@ -291,8 +306,8 @@ class RqaAnalyzer {
   // The rank-th smallest (0-based) of the inside_count_ pairs' distances, all in [low, high].
   double SelectFromBracket(double low, double high, std::int64_t rank);
   // R's upper triangle at a target rate in one pass: bits below the bracket
-  // set at once, the pairs inside kept until ε² is selected. False if the
-  // bracket missed.
+  // set at once, the pairs inside kept until ε² is selected. False if there
+  // is no bracket, or it was crowded or missed (threshold_route_ says which).
   bool BuildMatrixAtRate(double rate, int theiler_window, RecurrenceMatrix* matrix,
                          double* epsilon2);
 
@@ -317,6 +332,8 @@ class RqaAnalyzer {
   std::vector<double> group_radii_;
   bool bounds_usable_ = false;  // the coordinates small enough for the bound's arithmetic
   bool distance_bounds_ = true;
+  bool sampled_bracket_ = true;
+  ThresholdRoute threshold_route_ = ThresholdRoute::kFixed;
   std::int64_t skipped_lane_groups_ = 0;
   RecurrenceMatrix matrix_;
   bool matrix_complete_ = true;  // false: only its upper triangle is built

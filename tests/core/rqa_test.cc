@@ -502,6 +502,41 @@ TEST(Rqa, TargetRateThresholdIsTheFullSortWithTies) {
   for (double rate : {1e-4, 0.05}) ExpectMatrixAtSortedQuantile(repeated, rate, 1);
 }
 
+// How each ordinary analysis reports the way it found ε
+// (RqaAnalyzer::threshold_route); a miss is MissedBracketGivesTheExactAnalysis's.
+TEST(Rqa, ThresholdRouteNamesThePathTaken) {
+  using Route = RqaAnalyzer::ThresholdRoute;
+  RqaOptions options;  // rate 5 %, w = 5
+  RqaAnalyzer analyzer;
+  // n = 1000: 495 510 continuous distances, whose bracket holds ε (for all
+  // but ~5e-5 of the seeds; this one, any, is among them): the one pass.
+  const Eigen::MatrixXd points = RandomPoints(6, 1000, 41);
+  analyzer.Analyze(points, options);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kBracket);
+  analyzer.RecurrenceRateThreshold(points, options.recurrence_rate, options.theiler_window);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kBracket);
+  // The bracket switched off: the same points by the radix selection alone.
+  analyzer.set_sampled_bracket(false);
+  analyzer.Analyze(points, options);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kRadix);
+  analyzer.set_sampled_bracket(true);
+  // n = 100: 95·96/2 = 4 560 pairs, below the bracket's 2¹⁴: no sample is drawn.
+  analyzer.Analyze(RandomPoints(6, 100, 41), options);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kRadix);
+  // The lattice of ResolvesMassiveTies at n = 1000, w = 1: its ties put more
+  // pairs inside the bracket than the 2¹⁶ it keeps (at n = 600 and 700 they fit).
+  Eigen::MatrixXd lattice(3, 1000);
+  for (int j = 0; j < 1000; ++j) lattice.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
+  options.theiler_window = 1;
+  analyzer.Analyze(lattice, options);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kCrowded);
+  analyzer.RecurrenceRateThreshold(lattice, options.recurrence_rate, options.theiler_window);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kCrowded);
+  options.threshold = RqaOptions::Threshold::kFixed;
+  analyzer.Analyze(lattice, options);
+  EXPECT_EQ(analyzer.threshold_route(), Route::kFixed);
+}
+
 // Every kernel level builds the same fixed-ε matrix, word for word, and the
 // same RQA, as the baseline one.
 TEST(Rqa, EveryKernelLevelGivesTheSameBits) {
