@@ -1,6 +1,7 @@
 #include "core/rqa.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -535,6 +536,68 @@ TEST(Rqa, ThresholdRouteNamesThePathTaken) {
   options.threshold = RqaOptions::Threshold::kFixed;
   analyzer.Analyze(lattice, options);
   EXPECT_EQ(analyzer.threshold_route(), Route::kFixed);
+}
+
+// Every field of two results the same, the doubles bit for bit.
+void ExpectSameBits(const RqaResult& a, const RqaResult& b) {
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.l_max, b.l_max);
+  for (double RqaResult::*field :
+       {&RqaResult::epsilon, &RqaResult::rr, &RqaResult::det, &RqaResult::l_mean, &RqaResult::entr,
+        &RqaResult::lam, &RqaResult::tt, &RqaResult::rte}) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.*field), std::bit_cast<std::uint64_t>(b.*field));
+  }
+}
+
+// The sampled bracket missing ε on continuous distances — the fallback as
+// it happens in the atlas, not forced by ties — gives the exact analysis:
+// ε the full sort's quantile and every measure, line and matrix bit that of
+// the analysis with the bracket switched off.
+TEST(Rqa, MissedBracketGivesTheExactAnalysis) {
+  using Route = RqaAnalyzer::ThresholdRoute;
+  RqaOptions options;  // the atlas's rate 5 % and window w = 5
+  // l_min = v_min = 2: random points have no lines of the defaults' 100 and
+  // 10, and det, l_mean, entr, lam, tt would all be 0, comparing nothing.
+  options.min_diagonal = options.min_vertical = 2;
+  // n − w = 181: M = 181·182/2 = 16 471 pairs, the fewest above the
+  // bracket's 2¹⁴ = 16 384, so its sample is the smallest, S = 2¹² = 4 096,
+  // and an analysis the cheapest (~90 µs here, most of it in that sample).
+  const int n = 181 + options.theiler_window;
+  // On the circle recurrences are pairwise independent (RandomCirclePoints),
+  // so the sample's count below ε² is binomial(S, q), q = 823/M (rank
+  // ⌈0.05 M⌉ − 1 = 823), and the bracket, sample ranks ⌊Sq − 4σ − 1⌋ = 147
+  // to ⌈Sq + 4σ + 1⌉ = 262, misses with P(X ≤ 147) + P(X ≥ 263) = 8.1e-6 +
+  // 3.3e-5 = 4.1e-5 per cloud (6e-5 at the largest S): 400 000 clouds find
+  // none with probability (1 − 4.1e-5)^400 000 = e^−16 ≈ 1e-7. The search
+  // stops at the first miss (seed 7 770 of this sequence, under a second;
+  // the whole limit, ~40 s, only if a change of the sample moved it out).
+  constexpr std::uint64_t kSeeds = 400000;
+  RqaAnalyzer analyzer;
+  RqaResult missed;
+  std::uint64_t seed = 0;
+  for (; seed < kSeeds; ++seed) {
+    missed = analyzer.Analyze(RandomCirclePoints(n, seed), options);
+    if (analyzer.threshold_route() != Route::kBracket) break;  // the one pass until then
+  }
+  ASSERT_LT(seed, kSeeds) << "the bracket held on every cloud";
+  ASSERT_EQ(analyzer.threshold_route(), Route::kMissed);  // no ties to crowd it
+  const Eigen::MatrixXd points = RandomCirclePoints(n, seed);
+  RqaAnalyzer exact;
+  exact.set_sampled_bracket(false);
+  const RqaResult expected = exact.Analyze(points, options);
+  EXPECT_EQ(exact.threshold_route(), Route::kRadix);
+  ExpectSameBits(missed, expected);
+  ExpectSameLines(analyzer.lines(), exact.lines());
+  const RecurrenceMatrix& m = analyzer.matrix();
+  const RecurrenceMatrix& built = exact.matrix();
+  EXPECT_TRUE(m.bytes() == built.bytes() && std::memcmp(m.Row(0), built.Row(0), m.bytes()) == 0);
+  // The threshold alone tries the same bracket: missed too, the same ε.
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(analyzer.RecurrenceRateThreshold(
+                points, options.recurrence_rate, options.theiler_window)),
+            std::bit_cast<std::uint64_t>(missed.epsilon));
+  EXPECT_EQ(analyzer.threshold_route(), Route::kMissed);
+  // And ε and the matrix those of the full sort, on every kernel level.
+  ExpectMatrixAtSortedQuantile(points, options.recurrence_rate, options.theiler_window);
 }
 
 // Every kernel level builds the same fixed-ε matrix, word for word, and the
