@@ -403,15 +403,23 @@ TEST(RecurrenceRateThreshold, EqualsTheSortedQuantile) {
 
 TEST(RecurrenceRateThreshold, ResolvesMassiveTies) {
   // Integer points of a 3×3×3 lattice repeated: only a handful of distinct
-  // distances, so every radix bin stays crowded and the selection runs
-  // through all 64 bits (n = 700), or the bracket is crowded (n = 1000).
+  // distances. With the bracket off, every radix bin stays crowded and the
+  // selection runs through all 64 bits; with it on, the ties crowd the
+  // bracket at n = 1000 (at n = 700 it still holds ε: the route says which).
+  using Route = RqaAnalyzer::ThresholdRoute;
   for (int n : {700, 1000}) {
     Eigen::MatrixXd points(3, n);
     for (int j = 0; j < n; ++j) points.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
-    RqaAnalyzer analyzer;
-    for (double rate : {0.05, 0.3}) {
-      EXPECT_EQ(analyzer.RecurrenceRateThreshold(points, rate, 1), SortedThreshold(points, rate, 1))
-          << "n = " << n << ", rate = " << rate;
+    for (bool bracket : {true, false}) {
+      RqaAnalyzer analyzer;
+      analyzer.set_sampled_bracket(bracket);
+      for (double rate : {0.05, 0.3}) {
+        EXPECT_EQ(analyzer.RecurrenceRateThreshold(points, rate, 1),
+                  SortedThreshold(points, rate, 1))
+            << "n = " << n << ", rate = " << rate << ", bracket " << bracket;
+        const Route want = !bracket ? Route::kRadix : n == 1000 ? Route::kCrowded : Route::kBracket;
+        EXPECT_EQ(analyzer.threshold_route(), want) << "n = " << n << ", rate = " << rate;
+      }
     }
   }
 }
@@ -462,11 +470,17 @@ void ExpectMatrixAtSortedQuantile(const Eigen::MatrixXd& points, double rate, in
 TEST(Rqa, TargetRateMatrixIsTheSortedQuantileThreshold) {
   // n = 600: 179 101 pairs, built in one pass around the sampled bracket.
   ExpectMatrixAtSortedQuantile(RandomPoints(6, 600, 23), 0.05, 2);
-  // Lattice points: ties crowd the bracket, so the radix selection and a
-  // separate build take over; the matrix must be the same function of ε.
-  Eigen::MatrixXd lattice(3, 600);
-  for (int j = 0; j < 600; ++j) lattice.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
-  ExpectMatrixAtSortedQuantile(lattice, 0.05, 1);
+  // Lattice points: at n = 1000 ties crowd the bracket (at 600 it still
+  // holds), so the radix selection and a separate build take over; the
+  // matrix must be the same function of ε.
+  Eigen::MatrixXd lattice(3, 1000);
+  for (int j = 0; j < 1000; ++j) lattice.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
+  RqaAnalyzer analyzer;
+  RqaOptions options;
+  options.theiler_window = 1;
+  analyzer.Analyze(lattice, options);
+  EXPECT_EQ(analyzer.threshold_route(), RqaAnalyzer::ThresholdRoute::kCrowded);
+  ExpectMatrixAtSortedQuantile(lattice, options.recurrence_rate, 1);
 }
 
 TEST(Rqa, TargetRateThresholdIsTheFullSortOnRandomPoints) {
