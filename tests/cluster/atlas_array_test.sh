@@ -46,20 +46,22 @@ echo "\$*" >>"$WORK/scontrol.log"
 EOF
 chmod +x "$WORK/bin/srun" "$WORK/bin/scontrol"
 
-# A small sweep in the submit directory: 1 panel of 4 x 6 cells in tiles of 2
-# = 6 tiles, 2 per shard; orbits long enough (T = 600, about half a second
-# per tile) that a signal sent when a shard's first tile appears lands while its
-# second is being computed.
+# A small sweep in the submit directory: 1 panel of 4 x 12 cells in tiles of
+# 2 = 12 tiles, 4 per shard; orbits long enough (T = 1500: 0.3 s per tile on
+# the 2-core development machine, 0.1 s at T = 600 once the batched kernel
+# came) that a signal sent when a shard's first tile appears lands while the
+# other three, about a second, are still to be computed: the poll below
+# takes 0.1 s, and a loaded machine delays the signal further.
 cat >"$WORK/submit/data/small.toml" <<'EOF'
 [grid]
 nx = 4
-ny = 6
+ny = 12
 [body]
 mu = [[1.0, 0.0, 0.0]]
 [ensemble]
 samples = 2
 [integration]
-time = 600.0
+time = 1500.0
 [layers]
 balance = false
 [sweep]
