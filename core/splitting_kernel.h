@@ -17,11 +17,13 @@
 // registers, not an array indexed at run time: worth 1.35× on the scalar
 // path and more on the batch.
 //
-// Branches are per body (which axis is the middle one, a zero coefficient)
-// or per batch (`AnyOf`): an angle of |θ| < 1/4 takes the Taylor series, a
-// larger one the project's vectorised sine and cosine (core/lane_math.h's
-// SinCos, the same bits for double and lanes), and a batch whose lanes
-// disagree computes both and selects lane by lane.
+// Branches are per body (which axis is the middle one, a zero coefficient),
+// per step or per batch (`AnyOf`): an angle of |θ| < 1/4 takes the Taylor
+// series, a larger one the project's vectorised sine and cosine
+// (core/lane_math.h's SinCos, the same bits for double and lanes), and a
+// batch whose lanes disagree computes both and selects lane by lane. A step
+// whose angles are all bounded below 1/4 beforehand (SmallAngles) runs the
+// series alone, without the per-substep tests.
 #ifndef ATLAS_CORE_SPLITTING_KERNEL_H_
 #define ATLAS_CORE_SPLITTING_KERNEL_H_
 

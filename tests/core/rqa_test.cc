@@ -471,16 +471,11 @@ TEST(Rqa, TargetRateMatrixIsTheSortedQuantileThreshold) {
   // n = 600: 179 101 pairs, built in one pass around the sampled bracket.
   ExpectMatrixAtSortedQuantile(RandomPoints(6, 600, 23), 0.05, 2);
   // Lattice points: at n = 1000 ties crowd the bracket (at 600 it still
-  // holds), so the radix selection and a separate build take over; the
-  // matrix must be the same function of ε.
+  // holds; ThresholdRouteNamesThePathTaken), so the radix selection and a
+  // separate build take over; the matrix must be the same function of ε.
   Eigen::MatrixXd lattice(3, 1000);
   for (int j = 0; j < 1000; ++j) lattice.col(j) << j % 3, (j / 3) % 3, (j / 9) % 3;
-  RqaAnalyzer analyzer;
-  RqaOptions options;
-  options.theiler_window = 1;
-  analyzer.Analyze(lattice, options);
-  EXPECT_EQ(analyzer.threshold_route(), RqaAnalyzer::ThresholdRoute::kCrowded);
-  ExpectMatrixAtSortedQuantile(lattice, options.recurrence_rate, 1);
+  ExpectMatrixAtSortedQuantile(lattice, 0.05, 1);
 }
 
 TEST(Rqa, TargetRateThresholdIsTheFullSortOnRandomPoints) {
