@@ -578,6 +578,15 @@ bool RqaAnalyzer::SampledBracket(int w, std::int64_t m, std::int64_t rank, doubl
   return true;
 }
 
+RqaAnalyzer::ThresholdRoute RqaAnalyzer::BracketRoute(std::size_t cap, std::int64_t rank,
+                                                      std::int64_t below) const {
+  // Ties crowd the bracket (more than `cap` inside): the radix route.
+  if (inside_count_ > cap) return ThresholdRoute::kCrowded;
+  const auto inside = static_cast<std::int64_t>(inside_count_);
+  return rank >= below && rank < below + inside ? ThresholdRoute::kBracket
+                                                : ThresholdRoute::kMissed;
+}
+
 std::size_t RqaAnalyzer::BracketCap(std::int64_t m) {
   return std::max<std::size_t>(kMaxCandidates, static_cast<std::size_t>(m / 64));
 }
@@ -599,14 +608,10 @@ double RqaAnalyzer::SquaredThresholdForRate(double rate, int theiler_window, boo
       ClassifyBlock(i0, rows, w, low, high, nullptr, nullptr, counts, true);
       for (int r = 0; r < rows; ++r) below += counts[r];
     }
-    // Ties crowd the bracket (more than `cap` inside): the radix route.
-    const bool crowded = inside_count_ > cap;
-    const auto inside = static_cast<std::int64_t>(inside_count_);
-    if (!crowded && rank >= below && rank < below + inside) {
-      threshold_route_ = ThresholdRoute::kBracket;
+    threshold_route_ = BracketRoute(cap, rank, below);
+    if (threshold_route_ == ThresholdRoute::kBracket) {
       return SelectFromBracket(low, high, rank - below);
     }
-    threshold_route_ = crowded ? ThresholdRoute::kCrowded : ThresholdRoute::kMissed;
   }
 
   // Radix selection on the 64-bit patterns, most significant 16 bits first:
@@ -699,7 +704,7 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
   inside_count_ = 0;
   matrix->ResizeForOverwrite(n_);
   std::int64_t below = 0;
-  for (int i0 = 0; i0 + w < n_; i0 += kRowBlock) {
+  for (int i0 = 0; i0 + w < n_ && inside_count_ <= cap; i0 += kRowBlock) {
     const int rows = std::min(kRowBlock, n_ - w - i0);
     // The pairs below the bracket go straight into the rows.
     std::uint64_t* below_rows[kRowBlock];
@@ -707,17 +712,9 @@ bool RqaAnalyzer::BuildMatrixAtRate(double rate, int theiler_window, RecurrenceM
     std::int64_t counts[kRowBlock];
     ClassifyBlock(i0, rows, w, low, high, below_rows, nullptr, counts, true);
     for (int r = 0; r < rows; ++r) below += counts[r];
-    if (inside_count_ > cap) {
-      threshold_route_ = ThresholdRoute::kCrowded;
-      return false;
-    }
   }
-  const auto inside = static_cast<std::int64_t>(inside_count_);
-  if (rank < below || rank >= below + inside) {
-    threshold_route_ = ThresholdRoute::kMissed;
-    return false;
-  }
-  threshold_route_ = ThresholdRoute::kBracket;
+  threshold_route_ = BracketRoute(cap, rank, below);
+  if (threshold_route_ != ThresholdRoute::kBracket) return false;
   *epsilon2 = SelectFromBracket(low, high, rank - below);
   // Locals: a store into the matrix's words could otherwise alias the counts.
   const double* distances = inside_distances_.data();

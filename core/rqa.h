@@ -303,6 +303,10 @@ class RqaAnalyzer {
   // A bracket [low, high] of ε² from sampled pairs (false if m is small).
   bool SampledBracket(int w, std::int64_t m, std::int64_t rank, double* low, double* high);
   static std::size_t BracketCap(std::int64_t m);
+  // After a pass over the bracket (`below` pairs under it, inside_count_ in
+  // it, at most `cap` kept): kBracket if those inside hold the rank-th
+  // distance, else kCrowded or kMissed.
+  ThresholdRoute BracketRoute(std::size_t cap, std::int64_t rank, std::int64_t below) const;
   // The rank-th smallest (0-based) of the inside_count_ pairs' distances, all in [low, high].
   double SelectFromBracket(double low, double high, std::int64_t rank);
   // R's upper triangle at a target rate in one pass: bits below the bracket
