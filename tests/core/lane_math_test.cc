@@ -14,15 +14,12 @@
 #include "core/batch.h"
 #include "core/batch_internal.h"
 #include "core/splitting_kernel.h"
+#include "tests/core/uniform.h"
 
 namespace atlas {
 namespace {
 
-// Uniform in [lo, hi) from the generator's bits (our own transform, the same
-// on every standard library).
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1p-53);
-}
+using testing::Uniform;
 
 // |got − want| in units of the last place of want (long double reference:
 // 64-bit significand, 11 bits beyond double, so the reference's own error is

@@ -12,13 +12,12 @@
 #include <gtest/gtest.h>
 
 #include "core/indicators.h"
+#include "tests/core/uniform.h"
 
 namespace atlas {
 namespace {
 
-// Uniform in [0, 1) from the 53 high bits (std::mt19937_64 is specified
-// exactly by the standard; its distributions are not).
-double Uniform(std::mt19937_64& engine) { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
+using testing::Uniform;
 
 Eigen::MatrixXd RandomPoints(int dim, int n, std::uint64_t seed) {
   std::mt19937_64 engine(seed);
@@ -220,7 +219,7 @@ TEST(RecurrenceLines, WordParallelCountEqualsNaiveCount) {
     RecurrenceLines fast;
     CountRecurrenceLines(matrix, w, &fast);
     const RecurrenceLines naive = NaiveLines(matrix, w);
-    SCOPED_TRACE(testing::Message() << "w = " << w);
+    SCOPED_TRACE(::testing::Message() << "w = " << w);
     ExpectSameLines(fast, naive);
     EXPECT_GT(*std::max_element(fast.vertical.begin() + 2, fast.vertical.end()), 0);
     EXPECT_GT(*std::max_element(fast.white.begin() + 64, fast.white.end()), 0);  // across words
@@ -261,9 +260,8 @@ TEST(RecurrenceLines, UpperTriangleCountEqualsFullMatrixCountOnEveryLevel) {
       for (int w : {1, 3, 64, n + 1}) {
         const RecurrenceLines naive = NaiveLines(matrix, std::min(w, n));
         for (IsaLevel level : AvailableLevels()) {
-          SCOPED_TRACE(testing::Message() << "n = " << n << ", density = " << density
-                                          << ", w = " << w << ", level "
-                                          << IsaLevelName(level));
+          SCOPED_TRACE(::testing::Message() << "n = " << n << ", density = " << density
+                                            << ", w = " << w << ", level " << IsaLevelName(level));
           RecurrenceLines fast;
           CountRecurrenceLines(matrix, w, level, &fast);
           if (w > n) {
@@ -299,7 +297,7 @@ TEST(RecurrenceLines, RowRunsAcrossWordEdgesCountedByHand) {
     for (int j = run[0]; j <= run[1]; ++j) matrix.Set(0, j);
   }
   for (IsaLevel level : AvailableLevels()) {
-    SCOPED_TRACE(testing::Message() << "level " << IsaLevelName(level));
+    SCOPED_TRACE(::testing::Message() << "level " << IsaLevelName(level));
     RecurrenceLines lines;
     CountRecurrenceLines(matrix, 1, level, &lines);
     ExpectSameLines(lines, NaiveLines(matrix, 1));
@@ -487,7 +485,7 @@ TEST(Rqa, TargetRateThresholdIsTheFullSortOnRandomPoints) {
     const Eigen::MatrixXd points = RandomPoints(6, n, 40 + n);
     for (int w : {1, 5}) {
       for (double rate : {1e-9, 0.05, 0.5, 1.0}) {
-        SCOPED_TRACE(testing::Message() << "n = " << n << ", w = " << w << ", rate = " << rate);
+        SCOPED_TRACE(::testing::Message() << "n = " << n << ", w = " << w << ", rate = " << rate);
         ExpectMatrixAtSortedQuantile(points, rate, w);
       }
     }
@@ -558,6 +556,12 @@ void ExpectSameBits(const RqaResult& a, const RqaResult& b) {
   }
 }
 
+// The same matrix, word for word.
+void ExpectSameMatrix(const RecurrenceMatrix& a, const RecurrenceMatrix& b) {
+  ASSERT_EQ(a.bytes(), b.bytes());
+  EXPECT_EQ(std::memcmp(a.Row(0), b.Row(0), a.bytes()), 0);
+}
+
 // The sampled bracket missing ε on continuous distances — the fallback as
 // it happens in the atlas, not forced by ties — gives the exact analysis:
 // ε the full sort's quantile and every measure, line and matrix bit that of
@@ -597,9 +601,7 @@ TEST(Rqa, MissedBracketGivesTheExactAnalysis) {
   EXPECT_EQ(exact.threshold_route(), Route::kRadix);
   ExpectSameBits(missed, expected);
   ExpectSameLines(analyzer.lines(), exact.lines());
-  const RecurrenceMatrix& m = analyzer.matrix();
-  const RecurrenceMatrix& built = exact.matrix();
-  EXPECT_TRUE(m.bytes() == built.bytes() && std::memcmp(m.Row(0), built.Row(0), m.bytes()) == 0);
+  ExpectSameMatrix(analyzer.matrix(), exact.matrix());
   // The threshold alone tries the same bracket: missed too, the same ε.
   EXPECT_EQ(std::bit_cast<std::uint64_t>(analyzer.RecurrenceRateThreshold(
                 points, options.recurrence_rate, options.theiler_window)),
@@ -646,26 +648,20 @@ TEST(Rqa, EveryKernelLevelGivesTheSameBits) {
 std::int64_t ExpectBoundChangesNothing(const Eigen::MatrixXd& points, const RqaOptions& options) {
   std::int64_t skipped = -1;
   for (IsaLevel level : AvailableLevels()) {
-    SCOPED_TRACE(testing::Message() << "level " << IsaLevelName(level));
+    SCOPED_TRACE(::testing::Message() << "level " << IsaLevelName(level));
     RqaAnalyzer bounded(level), unbounded(level);
     unbounded.set_distance_bounds(false);
     const RqaResult a = bounded.Analyze(points, options);
     const RqaResult b = unbounded.Analyze(points, options);
     EXPECT_EQ(unbounded.skipped_lane_groups(), 0);
     skipped = bounded.skipped_lane_groups();
-    EXPECT_EQ(a.epsilon, b.epsilon);
-    EXPECT_EQ(a.rr, b.rr);
-    EXPECT_EQ(a.det, b.det);
-    EXPECT_EQ(a.lam, b.lam);
-    EXPECT_EQ(a.rte, b.rte);
+    ExpectSameBits(a, b);
     ExpectSameLines(bounded.lines(), unbounded.lines());
-    const RecurrenceMatrix& ma = bounded.matrix();
-    const RecurrenceMatrix& mb = unbounded.matrix();
-    EXPECT_TRUE(ma.bytes() == mb.bytes() && std::memcmp(ma.Row(0), mb.Row(0), ma.bytes()) == 0);
+    ExpectSameMatrix(bounded.matrix(), unbounded.matrix());
     RecurrenceMatrix fa, fb;
     bounded.BuildMatrix(points, a.epsilon, options.theiler_window, &fa);
     unbounded.BuildMatrix(points, a.epsilon, options.theiler_window, &fb);
-    EXPECT_TRUE(fa.bytes() == fb.bytes() && std::memcmp(fa.Row(0), fb.Row(0), fa.bytes()) == 0);
+    ExpectSameMatrix(fa, fb);
   }
   return skipped;
 }

@@ -8,10 +8,12 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <span>
 #include <utility>
 
 #include "core/lie_poisson.h"
 #include "core/model.h"
+#include "tests/core/uniform.h"
 
 namespace atlas {
 namespace {
@@ -27,18 +29,17 @@ struct LargestAngle {
   void TurnAbout(const double*, double phi, double) { largest = std::max(largest, phi); }
 };
 
-// Uniform in [lo, hi) from the generator's bits.
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1p-53);
-}
+using testing::Uniform;
 
 struct StepResult {
   double x[12];  // M, Γ, δM, δΓ
 };
 
-template <sp::Angles kAngles, typename Attitude>
+// One step from (M, Γ) with a fixed tangent: by Step (the bound's choice)
+// if `bounded`, else by the stages choosing substep by substep.
+template <typename Attitude>
 StepResult Take(const sp::SplitPlan& plan, double h, const double* m0, const double* g0,
-                Attitude& attitude, bool checked) {
+                Attitude& attitude, bool bounded) {
   double m[3] = {m0[0], m0[1], m0[2]}, g[3] = {g0[0], g0[1], g0[2]};
   std::array<sp::Tangent<double>, 1> tangents;
   for (int i = 0; i < 3; ++i) {
@@ -46,10 +47,10 @@ StepResult Take(const sp::SplitPlan& plan, double h, const double* m0, const dou
     tangents[0].dg[i] = 0.7 - i;
   }
   sp::WithAxes(plan, [&](auto axes) {
-    if (checked) {
+    if (bounded) {
       sp::Step<decltype(axes)>(plan, h, m, g, tangents, attitude);
     } else {
-      sp::Stages<decltype(axes), kAngles>(plan, h, m, g, tangents, attitude);
+      sp::Stages<decltype(axes), sp::Angles::kAny>(plan, h, m, g, tangents, attitude);
     }
   });
   StepResult r;
@@ -90,9 +91,10 @@ TEST(SmallAngles, AdmitsOnlyStepsWhoseEveryAngleIsBelowAQuarterAndChangesNoBit) 
     const double norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     for (double& gi : g) gi /= norm;
 
-    LargestAngle per_substep, checked;
-    const StepResult want = Take<sp::Angles::kAny>(plan, h, m, g, per_substep, false);
-    const StepResult got = Take<sp::Angles::kAny>(plan, h, m, g, checked, true);
+    LargestAngle per_substep;
+    sp::NoAttitude none;
+    const StepResult want = Take(plan, h, m, g, per_substep, false);
+    const StepResult got = Take(plan, h, m, g, none, true);
     for (int i = 0; i < 12; ++i) {
       ASSERT_EQ(std::bit_cast<std::uint64_t>(got.x[i]), std::bit_cast<std::uint64_t>(want.x[i]))
           << "sample " << k << ", component " << i;
@@ -113,8 +115,10 @@ TEST(SmallAngles, AdmitsOnlyStepsWhoseEveryAngleIsBelowAQuarterAndChangesNoBit) 
   EXPECT_GT(admitted, 5000);
   EXPECT_GT(admitted_near, 100);
   EXPECT_GT(large, 2000);
-  // The bound is at most √2·(1 + reach)·(largest rate)/(rate met), loose by
-  // design; it still admits most small steps.
+  // The bound is loose by design (√2 from the sum of squares, the largest
+  // rate of any substep for each, the kicks' whole reach), but not so loose
+  // that it refuses most steps whose angles are small: else it would buy
+  // nothing.
   EXPECT_LT(refused_small, admitted);
 }
 
@@ -127,9 +131,12 @@ TEST(SmallAngles, ThresholdOfTheGenericBodyByHand) {
   // 2 (0.0170241)² (|M|² + 0.0427066²) < 0.24² ⇔ |M| < 9.9684.
   const Body body{{1.0, 1.7, 0.6}, {0.3, -0.2, 0.9}};
   const sp::SplitPlan plan = SplitPlanFor(body, 4);
-  EXPECT_NEAR(plan.angle_rate, 1.7024143839193153, 1e-15);
-  EXPECT_NEAR(plan.kick_reach, (2 * 1.3512071919596578 + 1.7024143839193153) * std::sqrt(0.94),
-              1e-14);
+  const std::span<const double> w = LiePoissonWeights(4);  // (w₁, w₂, w₁), w₂ < 0
+  // |w₂| · 1/I_a with I_a = 1: the weight itself, exactly.
+  EXPECT_EQ(plan.angle_rate, -w[1]);
+  // Within 4 ulps: the sum of |w_s| in another order, and |μ| as
+  // √(0.09 + 0.04 + 0.81) rather than √0.94, round differently.
+  EXPECT_DOUBLE_EQ(plan.kick_reach, (2 * w[0] - w[1]) * std::sqrt(0.94));
   const double g[3] = {0.0, 0.6, 0.8};
   for (auto [size, admitted] : {std::pair{9.96, true}, std::pair{9.98, false}}) {
     const double m[3] = {0.0, 0.0, size};
