@@ -17,7 +17,8 @@ import subprocess
 import sys
 import tempfile
 
-FILTER = ("ClockDependentAdds|PlainOdeintRk4|BM_Integrator/lie_poisson[246]_one_tangent|BM_Integrator/rk4_one_tangent"
+FILTER = ("ClockDependentAdds|PlainOdeintRk4"
+          "|BM_Integrator/lie_poisson[246]_one_tangent|BM_Integrator/rk4_one_tangent"
           "|BM_Batched/.*one_tangent|BM_IndicatorEnsemble|BM_RqaTargetRate/10000"
           "|BM_DefaultCell/0|BM_PublicationCell")
 LEVELS = ["baseline", "avx2", "avx512"]
