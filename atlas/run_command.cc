@@ -147,8 +147,11 @@ Runner AddRunCommand(CLI::App& app) {
   sub->add_flag("--no-render", args->no_render, "Write atlas.csv and manifest.json only, no PNGs");
   return [args, shard_option]() -> int {
     // From the first instant, a signal exits 75 with the resume hint (every
-    // file is written atomically); MPI's start-up may install handlers of
-    // its own, so they are installed again after it.
+    // file is written atomically): the hint is set before the handlers that
+    // print it; MPI's start-up may install handlers of its own, so they are
+    // installed again after it.
+    const std::string resume_hint = "continue with `" + ResumeCommand() + "`";
+    SetStopMessage("atlas: interrupted; " + resume_hint);
     InstallStopHandlers();
     World& world = World::Get();
     InstallStopHandlers();
@@ -159,8 +162,6 @@ Runner AddRunCommand(CLI::App& app) {
     if (!(options.stop_grace_seconds >= 0) || options.stop_grace_seconds > 86400) {
       throw UsageError("--grace: must be between 0 and 86400 seconds");
     }
-    const std::string resume_hint = "continue with `" + ResumeCommand() + "`";
-    SetStopMessage("atlas: interrupted; " + resume_hint);
     std::string source;
     const SweepConfig config =
         LoadRunConfig(args->config_path, options, args->overrides, &source);

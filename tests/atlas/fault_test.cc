@@ -253,8 +253,12 @@ TEST(Fault, KilledAtRandomMomentsResumesToTheSameBytes) {
   Report("SIGKILL at random moments", kills, same ? kills : 0);
 }
 
-// SIGTERM at seeded random moments once the run has begun: always 75 (or 0
-// had it finished), never 143 or 1; each stop resumes.
+// SIGTERM at seeded random moments once the run has begun: always 75 with
+// the resume hint (or 0 had it finished), never 143 or 1; each stop resumes.
+// The first lands the instant the handler is there, during MPI's start-up
+// (where the hint used to be set only later: a stop there exited 75 without
+// it, seen once in CI; this attempt did not hit that window in two runs of
+// the old binary, so it guards the earliest moment, not that race).
 TEST(Fault, TerminatedAtRandomMomentsExits75AndResumesToTheSameBytes) {
   const Reference& reference = Undisturbed();
   const fs::path dir = Scratch() / "terminated";
@@ -265,7 +269,8 @@ TEST(Fault, TerminatedAtRandomMomentsExits75AndResumesToTheSameBytes) {
   for (int attempt = 0; attempt < kSignals; ++attempt) {
     const pid_t pid = Spawn(Args(dir), Scratch() / "terminated.log");
     WaitForStopHandler(pid);
-    SleepMilliseconds(static_cast<long>(rng() % static_cast<unsigned>(span_ms)));
+    const long delay_ms = static_cast<long>(rng() % static_cast<unsigned>(span_ms));
+    SleepMilliseconds(attempt == 0 ? 0 : delay_ms);
     ::kill(pid, SIGTERM);
     const int status = Wait(pid);
     const std::string log = Slurp(Scratch() / "terminated.log");
