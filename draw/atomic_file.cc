@@ -17,15 +17,6 @@ namespace {
 // The set this thread's writes go into, if any.
 thread_local AtomicFileSet* active_set = nullptr;
 
-// Makes the renames into `directory` durable.
-void SyncDirectory(const std::filesystem::path& directory) {
-  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (directory_fd >= 0) {
-    ::fsync(directory_fd);
-    ::close(directory_fd);
-  }
-}
-
 std::filesystem::path DirectoryOf(const std::filesystem::path& path) {
   return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
 }

@@ -157,4 +157,12 @@ void MakeOwnDirectory(const fs::path& dir) {
   if (std::string why = WhyNotOwnDirectory(dir); !why.empty()) throw std::runtime_error(why);
 }
 
+void SyncDirectory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
 }  // namespace atlas

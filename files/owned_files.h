@@ -23,7 +23,8 @@
 // Writing. Every directory a command writes into (DIR, DIR/tiles,
 // DIR/panels) goes through MakeOwnDirectory: created if missing, refused if
 // it is a symbolic link (the files would land in another directory) or not
-// a directory.
+// a directory. Every writer that renames a file into place then calls
+// SyncDirectory on its directory, which makes the rename durable.
 #ifndef ATLAS_FILES_OWNED_FILES_H_
 #define ATLAS_FILES_OWNED_FILES_H_
 
@@ -90,6 +91,11 @@ void MakeOwnDirectory(const std::filesystem::path& dir);
 // Empty when `dir` is absent or a directory that is not a symbolic link;
 // else one sentence saying why nothing may be written into it.
 std::string WhyNotOwnDirectory(const std::filesystem::path& dir);
+
+// fsync of the directory `dir` itself, after a rename into it: only then
+// does the rename survive a crash. Best effort: a directory that cannot be
+// opened is left as it is (the rename itself has happened).
+void SyncDirectory(const std::filesystem::path& dir);
 
 }  // namespace atlas
 

@@ -30,14 +30,6 @@ constexpr const char* kNetcdfName = "atlas.nc";
 // Buffered writes: the CSV goes out in pieces of about this size.
 constexpr std::size_t kWriteChunk = 1 << 20;
 
-void SyncDirectory(const std::string& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 // Size and FNV-1a 64 of the regular file `path`, read in pieces and never
 // beyond one byte past `max_bytes` (what its manifest says it holds); false
 // with why if it cannot be read.

@@ -178,7 +178,9 @@ double TileFileBytes(double cells, int samples) {
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   temporary_ = TemporaryPathFor(path).string();
-  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // A new file or none: never through a link (or onto a file) planted at
+  // the temporary's predictable name, whose target would be truncated.
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(SystemError("cannot create a temporary for", path_));
 }
 
@@ -220,12 +222,7 @@ void AtomicFile::Commit() {
   }
   // The rename itself is durable only once the directory is synced.
   const std::size_t slash = path_.rfind('/');
-  const std::string dir = slash == std::string::npos ? "." : path_.substr(0, slash);
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
+  SyncDirectory(slash == std::string::npos ? "." : path_.substr(0, slash));
 }
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {
