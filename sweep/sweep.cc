@@ -243,12 +243,20 @@ class OutputDirectory {
   void Keep() { kept_ = true; }
 
  private:
+  // Refuses what ForeignContents finds, unless forced; --force never
+  // overrides a --out that is not a directory of its own (a file, a link)
+  // or whose tiles/ or panels/ is a symbolic link (the result would be
+  // written through it). The causes are tested here, not read from the
+  // message: a user's file may be named "symbolic link notes.txt".
   void CheckContents(const SweepConfig& config, bool force) const {
     const std::string foreign = ForeignContents(dir_, config);
-    if (!foreign.empty() && (!force || foreign.find("is not a directory") != std::string::npos ||
-                             foreign.find("symbolic link") != std::string::npos)) {
-      throw std::runtime_error(foreign);
+    if (foreign.empty()) return;
+    bool forceable = WhyNotOwnDirectory(dir_).empty();
+    for (const char* folder : {"tiles", "panels"}) {
+      std::error_code error;
+      forceable = forceable && !fs::is_symlink(fs::symlink_status(fs::path(dir_) / folder, error));
     }
+    if (!force || !forceable) throw std::runtime_error(foreign);
   }
   void Discard() {
     if (!created_) return;

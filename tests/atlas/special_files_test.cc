@@ -240,6 +240,20 @@ TEST(SpecialFiles, MergeFollowsRunsRulesForItsOut) {
          fs::create_directory_symlink("elsewhere", d / "M");
        },
        "merge S1 S2 --out M --no-render", "is a symbolic link", "elsewhere/atlas.csv"},
+      // What --force does not override (the result would go through a link).
+      {"--out is a symbolic link, forced",
+       [](const fs::path& d) {
+         fs::create_directories(d / "elsewhere");
+         fs::create_directory_symlink("elsewhere", d / "M");
+       },
+       "merge S1 S2 --out M --no-render --force", "is a symbolic link", "elsewhere/atlas.csv"},
+      {"--out's panels/ is a symbolic link, forced",
+       [](const fs::path& d) {
+         fs::create_directories(d / "elsewhere");
+         fs::create_directories(d / "M");
+         fs::create_directory_symlink("../elsewhere", d / "M" / "panels");
+       },
+       "merge S1 S2 --out M --no-render --force", "'panels (a symbolic link)'", "M/atlas.csv"},
       {"a tile of a shard is missing",
        [](const fs::path& d) { fs::remove(d / "S2" / "tiles" / "tile-000005.bin"); },
        "merge S1 S2 --out M --no-render", "tile 5", "M"},
@@ -280,17 +294,22 @@ TEST(SpecialFiles, MergeFollowsRunsRulesForItsOut) {
   }
 
   // With --force: the user's files stay, the result is the undisturbed run's.
+  // Two of them are named with the words of the refusals --force cannot
+  // override (a link, not a directory): the names are not the causes.
   CopyBase(dir);
   fs::create_directories(dir / "M" / "tiles");
-  std::ofstream(dir / "M" / "notes.tmp.txt") << "mine";
-  std::ofstream(dir / "M" / "tiles" / ".photo.png.ABC123") << "mine";
+  const std::vector<std::string> users = {"notes.tmp.txt", "tiles/.photo.png.ABC123",
+                                          "symbolic link notes.txt", "is not a directory.txt"};
+  for (const std::string& name : users) std::ofstream(dir / "M" / name) << "mine";
   const atlas::testing::Result forced =
       RunAtlas("merge S1 S2 --out M --no-render --force", dir.string());
   ++counts.tried;
   EXPECT_EQ(forced.status, 0) << forced.err;
-  const bool survived = forced.status == 0 && Slurp(dir / "M" / "atlas.csv") == base.csv &&
-                        Slurp(dir / "M" / "notes.tmp.txt") == "mine" &&
-                        Slurp(dir / "M" / "tiles" / ".photo.png.ABC123") == "mine";
+  bool survived = forced.status == 0 && Slurp(dir / "M" / "atlas.csv") == base.csv;
+  for (const std::string& name : users) {
+    EXPECT_EQ(Slurp(dir / "M" / name), "mine") << name;
+    survived = survived && Slurp(dir / "M" / name) == "mine";
+  }
   EXPECT_TRUE(survived);
   counts.survived += survived ? 1 : 0;
   // …and a resume of the shard's config there is already complete with it.
