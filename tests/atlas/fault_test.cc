@@ -370,8 +370,11 @@ TEST(Fault, TwoRanksStopOnSigusr1With75AndResume) {
 
 // What a run killed while writing outside tiles/ leaves (the result's and
 // the figures' temporaries, named as every writer names them) is gone after
-// the next run, and only that: files of the user's whose names merely look
-// like temporaries, put beside them under --force, are still there.
+// the next run, a plain resume: --force would remove the ones in tiles/ and
+// panels/ with the old result whether or not the stale temporaries are
+// removed. (That the user's look-alikes survive is
+// SpecialFiles.UsersFilesThatLookLikeTemporariesSurviveARun's and
+// RunDirectoryTest's.)
 TEST(Fault, TemporariesOfAKilledRunAreRemovedByTheNext) {
   const Reference& reference = Undisturbed();
   const fs::path dir = Scratch() / "temporaries";
@@ -384,23 +387,15 @@ TEST(Fault, TemporariesOfAKilledRunAreRemovedByTheNext) {
                            "panels/mle_mean_0.png", "tiles/tile-000017.bin"}) {
     std::ofstream(atlas::TemporaryPathFor(dir / name)) << "half";
   }
-  // The old rules' temporaries (NAME.tmp.*, .NAME.png.XXXXXX) are names a
-  // user may choose: they must survive.
-  const std::vector<std::string> users = {"notes.tmp.txt", ".photo.png.ABC123", "tiles/draft.tmp.1",
-                                          "panels/.mle.png.Zz9Zz9"};
-  for (const std::string& name : users) std::ofstream(dir / name) << "mine";
-  ASSERT_GE(Temporaries(dir).size(), 6u);  // and any the kill itself left
-  ASSERT_EQ(RunLogged(Args(dir, {"--force"}), "temporaries-resume"), 0)
+  const std::size_t planted = Temporaries(dir).size();
+  ASSERT_GE(planted, 6u);  // the six above, and any the kill itself left
+  ASSERT_EQ(RunLogged(Args(dir), "temporaries-resume"), 0)
       << Slurp(Scratch() / "temporaries-resume.log");
   EXPECT_TRUE(Temporaries(dir).empty());
-  EXPECT_EQ(Slurp(dir / "atlas.csv"), reference.csv);
-  int survived = 0;
-  for (const std::string& name : users) {
-    const bool kept = Slurp(dir / name) == "mine";
-    EXPECT_TRUE(kept) << name;
-    survived += kept ? 1 : 0;
-  }
-  Report("foreign files beside temporaries", static_cast<int>(users.size()), survived);
+  const bool same = Slurp(dir / "atlas.csv") == reference.csv;
+  EXPECT_TRUE(same);
+  Report("temporaries of a killed run", static_cast<int>(planted),
+         same && Temporaries(dir).empty() ? static_cast<int>(planted) : 0);
 }
 
 // --- A full disk ---------------------------------------------------------
