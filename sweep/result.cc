@@ -142,11 +142,13 @@ std::string UtcNow() {
 // A temporary's name, and the file removed with it unless cleared: a member
 // that is gone even when a later member's constructor fails (nc_create on a
 // full disk leaves a file behind), where the owner's destructor never runs.
+// Removed once: Remove clears the name.
 struct TemporaryName {
   std::string path;
   ~TemporaryName() { Remove(); }
   void Remove() {
     if (!path.empty()) ::unlink(path.c_str());
+    path.clear();
   }
 };
 
