@@ -151,8 +151,7 @@ int RunTable(const std::string& name, const std::vector<Case>& table, double max
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const bool in_time = max_seconds == 0 || seconds < max_seconds;
     EXPECT_TRUE(in_time) << c.arguments << ": refused after " << seconds << " s";
-    const bool one_line = r.err.rfind("atlas: error: ", 0) == 0 &&
-                          std::count(r.err.begin(), r.err.end(), '\n') == 1 && r.err.back() == '\n';
+    const bool one_line = atlas::testing::IsOneLineError(r.err);
     const bool named = r.err.find(c.named) != std::string::npos;
     const bool unchanged = Snapshot(dir) == before;
     EXPECT_NE(r.status, 0) << c.arguments;

@@ -50,8 +50,7 @@ TEST(ControlCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
     const Result r = RunAtlas(arguments);
     EXPECT_NE(r.status, 0) << arguments;
     EXPECT_TRUE(r.out.empty()) << arguments;
-    EXPECT_EQ(r.err.rfind("atlas: error: ", 0), 0u) << arguments << ": " << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << arguments << ": " << r.err;  // one line
+    EXPECT_TRUE(atlas::testing::IsOneLineError(r.err)) << arguments << ": " << r.err;
   }
 }
 

@@ -27,6 +27,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using atlas::testing::IsOneLineError;
 using atlas::testing::RunLogged;
 using atlas::testing::Scratch;
 using atlas::testing::Slurp;
@@ -488,15 +489,13 @@ TEST(Fault, AFullDiskFailsCleanlyAndResumesToTheSameBytes) {
     const std::string log = Slurp(Scratch() / "disk.log");
     // Failed cleanly: one error line (or, when only the drawing failed, a
     // warning and a finished result), never a crash.
-    const long errors = std::count(log.begin(), log.end(), '\n');
     // The wall, hit while writing, or foreseen: a disk with less room than
     // the run's planned bytes (statvfs) is refused before anything is written.
     const bool full = log.find("No space left on device") != std::string::npos ||
                       log.find("free on its file system") != std::string::npos;
     if (status != 0) {
       EXPECT_EQ(status, 1) << fraction << ": " << log;
-      EXPECT_EQ(log.rfind("atlas: error: ", 0), 0u) << fraction << ": " << log;
-      EXPECT_EQ(errors, 1) << fraction << ": " << log;
+      EXPECT_TRUE(IsOneLineError(log)) << fraction << ": " << log;
       EXPECT_TRUE(full) << fraction << ": " << log;
     }
     if (fraction < 0.5) {  // half the room cannot hold the run: it must have hit the wall
@@ -551,8 +550,7 @@ TEST(Fault, AMergeOnAFullDiskLeavesNothingAndSucceedsOnceThereIsRoom) {
     const std::string log = Slurp(Scratch() / "merge-disk.log");
     bool clean = true;
     if (status != 0) {
-      clean = status == 1 && log.rfind("atlas: error: ", 0) == 0 &&
-              std::count(log.begin(), log.end(), '\n') == 1 &&
+      clean = status == 1 && IsOneLineError(log) &&
               log.find("No space left on device") != std::string::npos && !fs::exists(out);
       EXPECT_TRUE(clean) << fraction << ": status " << status << ", exists " << fs::exists(out)
                          << ", " << log;
@@ -600,8 +598,7 @@ TEST(Fault, FiguresOnAFullDiskWriteTheWholeSetOrNone) {
     EXPECT_TRUE(whole_or_none) << fraction << ": status " << status << ", " << present << " files, "
                                << log;
     if (status != 0) {
-      EXPECT_EQ(log.rfind("atlas: error: ", 0), 0u) << fraction << ": " << log;
-      EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << fraction << ": " << log;
+      EXPECT_TRUE(IsOneLineError(log)) << fraction << ": " << log;
     }
     EXPECT_TRUE(Temporaries(disk.dir()).empty()) << fraction;
     disk.Lift();

@@ -68,14 +68,20 @@ inline Result RunAtlas(const std::string& arguments, const std::string& cwd = ""
   return {WEXITSTATUS(raw), Slurp(out), Slurp(err)};
 }
 
+// True when `err` is exactly one line, "atlas: error: …\n": what the
+// program writes to stderr when it refuses.
+inline bool IsOneLineError(const std::string& err) {
+  return err.rfind("atlas: error: ", 0) == 0 && std::count(err.begin(), err.end(), '\n') == 1 &&
+         err.back() == '\n';
+}
+
 // The contract for bad input: non-zero exit, nothing on stdout, and
 // exactly one line on stderr, "atlas: error: …", that names `named`.
 inline void ExpectOneLineError(const std::string& arguments, const std::string& named) {
   const Result r = RunAtlas(arguments);
   EXPECT_NE(r.status, 0) << arguments;
   EXPECT_TRUE(r.out.empty()) << arguments << ": " << r.out;
-  EXPECT_EQ(r.err.rfind("atlas: error: ", 0), 0u) << arguments << ": " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << arguments << ": " << r.err;
+  EXPECT_TRUE(IsOneLineError(r.err)) << arguments << ": " << r.err;
   EXPECT_NE(r.err.find(named), std::string::npos) << arguments << ": " << r.err;
 }
 

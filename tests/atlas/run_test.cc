@@ -141,8 +141,8 @@ TEST(AtlasRun, UnknownBatchValueIsOneLineError) {
   const fs::path out = Scratch() / "batch-bogus";
   EXPECT_NE(RunWithBatch("sse9", out), 0);
   const std::string log = Slurp(out.string() + ".log");
+  EXPECT_TRUE(atlas::testing::IsOneLineError(log)) << log;
   EXPECT_EQ(log.rfind("atlas: error: ATLAS_BATCH=sse9: expected auto, off, baseline", 0), 0) << log;
-  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
   EXPECT_FALSE(fs::exists(out / "atlas.csv"));
 }
 

@@ -83,8 +83,7 @@ void CopyBase(const fs::path& dir) {
 }
 
 bool OneLineError(const atlas::testing::Result& r) {
-  return r.status != 0 && r.out.empty() && r.err.rfind("atlas: error: ", 0) == 0 &&
-         std::count(r.err.begin(), r.err.end(), '\n') == 1 && r.err.back() == '\n';
+  return r.status != 0 && r.out.empty() && atlas::testing::IsOneLineError(r.err);
 }
 
 struct Counts {

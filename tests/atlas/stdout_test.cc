@@ -52,8 +52,7 @@ TEST(Stdout, EveryCommandThatPrintsFailsWhenStdoutFails) {
       const Outcome r = RunWithStdout(command, redirection);
       ++tried;
       const std::string expected = "atlas: error: cannot write to standard output (";
-      const bool one_line =
-          r.err.rfind(expected, 0) == 0 && std::count(r.err.begin(), r.err.end(), '\n') == 1;
+      const bool one_line = atlas::testing::IsOneLineError(r.err) && r.err.rfind(expected, 0) == 0;
       EXPECT_NE(r.status, 0) << command << " " << redirection;
       EXPECT_TRUE(one_line) << command << " " << redirection << ": " << r.err;
       // The reason, where stdio kept it; "write error" where an earlier
