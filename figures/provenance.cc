@@ -5,15 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "files/owned_files.h"
-#include "sweep/shard_record.h"
+#include "sweep/result.h"
 
 namespace atlas {
 
 std::string ConfigDigestOf(const std::filesystem::path& result_dir) {
   std::string text, error;
-  if (!ReadRegularFile((result_dir / "manifest.json").string(), kMaxShardRecordBytes, &text,
-                       &error)) {
-    return "unknown (no manifest.json)";
+  if (!ReadRegularFile((result_dir / "manifest.json").string(), kMaxManifestBytes, &text, &error)) {
+    return "unknown (" + error + ")";
   }
   try {
     const nlohmann::json manifest = nlohmann::json::parse(text);

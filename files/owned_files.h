@@ -18,7 +18,8 @@
 // caller's format implies (a file growing while read is cut off there):
 //
 //   std::string text, error;
-//   if (!atlas::ReadRegularFile("out/manifest.json", kMaxManifestBytes, &text, &error)) …
+//   // atlas::kMaxManifestBytes: sweep/result.h
+//   if (!atlas::ReadRegularFile("out/manifest.json", atlas::kMaxManifestBytes, &text, &error)) …
 //
 // Writing. Every directory a command writes into (DIR, DIR/tiles,
 // DIR/panels) goes through MakeOwnDirectory: created if missing, refused if

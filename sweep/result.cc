@@ -16,7 +16,6 @@
 #include "sweep/cell.h"
 #include "sweep/netcdf_result.h"
 #include "sweep/run_directory.h"
-#include "sweep/shard_record.h"
 #include "sweep/tiles.h"
 
 namespace atlas {
@@ -281,7 +280,7 @@ bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* p
     if (manifest_file.missing()) *problem = manifest_path + ": missing (not a finished result)";
     return false;
   }
-  if (!manifest_file.ReadAll(kMaxShardRecordBytes, &manifest_text, problem)) return false;
+  if (!manifest_file.ReadAll(kMaxManifestBytes, &manifest_text, problem)) return false;
   VerifiedResult verified;
   try {
     verified.manifest = nlohmann::json::parse(manifest_text);

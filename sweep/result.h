@@ -99,6 +99,12 @@ class ResultWriter {
   std::unique_ptr<Files> files_;
 };
 
+// The most bytes a manifest.json is read to (a manifest holds a shard
+// record's keys and a merge's timings of its shards, far below it): a shard
+// record's bound, kMaxShardRecordBytes (sweep/run_directory.cc, which reads
+// either file with one bound, asserts that the two are equal).
+inline constexpr std::uint64_t kMaxManifestBytes = std::uint64_t{1} << 28;
+
 // What VerifyResult found.
 struct VerifiedResult {
   SweepConfig config;

@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "files/owned_files.h"
+#include "sweep/result.h"
 #include "sweep/shard_record.h"
 #include "sweep/tiles.h"
 
@@ -63,10 +64,12 @@ std::string ListNames(const std::vector<std::string>& names) {
   return text;
 }
 
-// The config hash a finished file (manifest.json, shard.json) names.
+// The config hash a finished file (manifest.json, shard.json) names, each
+// read to the one bound of both.
+static_assert(kMaxManifestBytes == kMaxShardRecordBytes);
 std::string RecordedHash(const fs::path& path) {
   std::string text, error;
-  if (!ReadRegularFile(path.string(), kMaxShardRecordBytes, &text, &error)) return "";
+  if (!ReadRegularFile(path.string(), kMaxManifestBytes, &text, &error)) return "";
   try {
     const nlohmann::json json = nlohmann::json::parse(text);
     if (json.is_object() && json.contains("config_hash") && json["config_hash"].is_string()) {

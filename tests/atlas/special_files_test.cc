@@ -311,7 +311,6 @@ TEST(SpecialFiles, MergeFollowsRunsRulesForItsOut) {
   }
   EXPECT_TRUE(survived);
   counts.survived += survived ? 1 : 0;
-  // …and a resume of the shard's config there is already complete with it.
   fs::remove_all(dir);
   counts.Print("merge's --out");
   EXPECT_EQ(counts.refused + counts.survived, counts.tried);
