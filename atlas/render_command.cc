@@ -12,6 +12,7 @@
 #include "draw/render_error.h"
 #include "figures/atlas_figure.h"
 #include "figures/provenance.h"
+#include "files/owned_files.h"
 #include "sweep/run_directory.h"
 
 namespace atlas::cli {
@@ -31,9 +32,11 @@ int RunRender(const RenderArguments& args) {
     throw UsageError("render: '" + args.dir + "' holds no finished result (no manifest.json; run " +
                      "`atlas run --out " + args.dir + "` first)");
   }
-  if (!std::filesystem::is_regular_file(dir / "manifest.json")) {
-    throw UsageError("render: " + (dir / "manifest.json").string() +
-                     ": is not a file (a finished result's manifest is one)");
+  // Refused by the open helper's rule (and in its words) before the lock
+  // file is made: a directory that holds no readable manifest is left as it
+  // was.
+  if (std::string why; !IsReadableRegularFile((dir / "manifest.json").string(), &why)) {
+    throw UsageError("render: " + why);
   }
   for (const std::string& assignment : args.overrides) {
     if (assignment.rfind("render.", 0) != 0) {

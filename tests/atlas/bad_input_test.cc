@@ -435,8 +435,9 @@ TEST(BadInput, PlanMergeRenderAndFiguresAreRefusedInOneLine) {
       {"render empty", drawn("'empty' holds no finished result"), Input::kEmptyDir},
       {"render file", drawn("file"), Input::kFile},
       // It said "basic_filebuf::underflow error reading the file: Is a
-      // directory", naming no file.
-      {"render result", drawn("render: result/manifest.json: is not a file"), Input::kManifestDir},
+      // directory", naming no file; now the open helper's refusal.
+      {"render result", drawn("render: result/manifest.json: is a directory, not a regular file"),
+       Input::kManifestDir},
       {"figures --from empty --out figs", drawn("--from"), Input::kEmptyDir},
       {"figures --out file/figs", drawn("file"), Input::kFile},
   };

@@ -178,9 +178,11 @@ TEST(SpecialFiles, EveryReaderRefusesInOneLineOrRecomputesWithoutBlocking) {
           reader.may_recompute && r.status == 0 && Slurp(dir / "D" / "atlas.csv") == base.csv;
       EXPECT_TRUE(refused || survived) << what << ": status " << r.status << ", " << r.err;
       if (refused && !reader.may_recompute) {
-        // It names the file it refused.
+        // It names the file it refused, in the open helper's words (no
+        // reader's own check of the file's kind comes first).
         const std::string name = fs::path(reader.target).filename().string();
         EXPECT_NE(r.err.find(name), std::string::npos) << what << ": " << r.err;
+        EXPECT_NE(r.err.find(specials[k].refusal), std::string::npos) << what << ": " << r.err;
       }
       if (!reader.not_created.empty()) {
         EXPECT_FALSE(fs::exists(dir / reader.not_created)) << what;
