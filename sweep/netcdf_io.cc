@@ -16,8 +16,11 @@ AtomicNetcdf::AtomicNetcdf(std::string path)
   if (!directory.empty() && !std::filesystem::is_directory(directory, unknown)) {
     throw std::runtime_error(path_ + ": cannot create: no directory '" + directory.string() + "'");
   }
-  const int status = nc_create(temporary_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_);
-  if (status != NC_NOERR) {
+  // NC_NOCLOBBER creates exclusively (HDF5's H5F_ACC_EXCL, O_CREAT|O_EXCL),
+  // so a file or link someone planted at the temporary's predictable name is
+  // refused, not followed and truncated; it is not ours to remove.
+  const int status = nc_create(temporary_.c_str(), NC_NETCDF4 | NC_NOCLOBBER, &ncid_);
+  if (status != NC_NOERR && status != NC_EEXIST) {
     // A failed create (a full disk) may leave the file, and no destructor
     // runs for a constructor that throws.
     const int reason = errno;

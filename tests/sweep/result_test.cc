@@ -7,11 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include "files/owned_files.h"
 #include "sweep/cell.h"
+#include "sweep/netcdf_io.h"
 #include "sweep/tiles.h"
+#include "tests/sweep/planted_link.h"
 
 namespace atlas {
 namespace {
@@ -252,6 +255,21 @@ TEST(Result, AWriterStartedOverAResultLeavesNoResultUntilItCommits) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     EXPECT_FALSE(IsTemporaryName(entry.path().filename().string())) << entry.path();
   }
+  fs::remove_all(dir);
+}
+
+// atlas.nc's temporary is created exclusively: a link planted at its
+// predictable name is refused, not followed, and its target keeps its bytes
+// (with NC_CLOBBER, HDF5 truncated the target through the link).
+TEST(Result, ALinkAtTheNetcdfTemporarysNameIsNotFollowed) {
+  const fs::path dir = FreshDirectory("planted");
+  const fs::path target = dir / "someone-elses-file";
+  std::ofstream(target) << "theirs";
+  const fs::path planted = testing::PlantLinkAtNextTemporary(dir / "atlas.nc", target);
+  EXPECT_THROW(netcdf::AtomicNetcdf file((dir / "atlas.nc").string()), std::runtime_error);
+  EXPECT_TRUE(fs::is_symlink(planted));  // not ours to remove
+  EXPECT_EQ(Slurp(target), "theirs");
+  EXPECT_FALSE(fs::exists(dir / "atlas.nc"));
   fs::remove_all(dir);
 }
 

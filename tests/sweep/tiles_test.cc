@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "files/owned_files.h"
+#include "tests/sweep/planted_link.h"
 
 namespace atlas {
 namespace {
@@ -116,24 +116,13 @@ TEST_F(TileFileTest, UncommittedWriteLeavesTheOldFileAndNoTemporary) {
   EXPECT_EQ(entries, 1);
 }
 
-// A link planted at the temporary's predictable name (".atlas-tmp.PID.N.",
-// N this process's next serial) is not followed: the write is refused and
-// the link's target keeps its bytes (opened with O_TRUNC, the temporary
-// truncated it through the link).
+// A link planted at the temporary's predictable name is not followed: the
+// write is refused and the link's target keeps its bytes (opened with
+// O_TRUNC, the temporary truncated it through the link).
 TEST_F(TileFileTest, ALinkAtTheTemporarysNameIsNotFollowed) {
   const fs::path target = dir_ / "someone-elses-file";
   std::ofstream(target) << "theirs";
-  // TemporaryPathFor's names differ only in the serial, one more per call.
-  const std::string probe = TemporaryPathFor(path_).filename().string();
-  const std::string prefix = std::string(kTemporaryMarker) + std::to_string(::getpid()) + ".";
-  ASSERT_EQ(probe.rfind(prefix, 0), 0u) << probe;
-  const std::size_t serial_end = probe.find('.', prefix.size());
-  ASSERT_NE(serial_end, std::string::npos) << probe;
-  const unsigned long next =
-      std::stoul(probe.substr(prefix.size(), serial_end - prefix.size())) + 1;
-  const fs::path planted =
-      fs::path(path_).parent_path() / (prefix + std::to_string(next) + probe.substr(serial_end));
-  fs::create_symlink(target, planted);
+  const fs::path planted = testing::PlantLinkAtNextTemporary(path_, target);
   EXPECT_THROW(AtomicFile file(path_), std::runtime_error);
   EXPECT_TRUE(fs::is_symlink(planted));  // not ours to remove
   std::ifstream in(target);
