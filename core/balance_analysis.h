@@ -29,10 +29,6 @@
 
 namespace atlas {
 
-// The most seeded starts of one balance search (also the sweep's
-// balance.starts): each start is a Ceres solve and a drift integration.
-inline constexpr int kMaxBalanceStarts = 100000;
-
 struct BalanceAnalysisOptions {
   std::optional<double> energy;  // if set: every Staude rotation at H = h, and H = h on the solve
   int starts = 32;               // seeded Ceres starts of the balance, ≥ 1

@@ -343,6 +343,10 @@ StaudePoint EvaluateStaudeBranch(const Body& body, const StaudeBranch& branch,
 
 bool StaudeOptions::IsValid(std::string* error) const {
   if (num_starts < 0) return Fail(error, "num_starts must be non-negative");
+  if (num_starts > kMaxBalanceStarts) {
+    return Fail(error, "num_starts = " + std::to_string(num_starts) + " is more than the " +
+                           std::to_string(kMaxBalanceStarts) + " of one search");
+  }
   if (samples_per_branch < 8) return Fail(error, "samples_per_branch must be at least 8");
   for (double value : {dedup_tolerance, accept_tolerance, equilibrium_tolerance,
                        stability_tolerance}) {

@@ -106,6 +106,11 @@ struct StaudeRotation {
   LeafSpectrum spectrum;
 };
 
+// The most seeded starts of one search: of a Staude search (num_starts
+// below), of atlas balance (BalanceAnalysisOptions::starts, each also a drift
+// integration) and of the sweep's balance.starts. Each start is a Ceres solve.
+inline constexpr int kMaxBalanceStarts = 100000;
+
 struct StaudeOptions {
   int num_starts = 16;           // seeded Ceres starts of the cross-check (0 = none)
   std::uint64_t seed = 1;

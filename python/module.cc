@@ -247,14 +247,10 @@ py::list StaudeRotationsCall(const Body& body, double energy, int starts, std::u
   std::string error;
   if (!body.IsValid(&error)) throw py::value_error("body: " + error);
   if (!std::isfinite(energy)) throw py::value_error("energy: must be finite");
-  if (starts < 0) throw py::value_error("starts: must be >= 0");
-  if (starts > kMaxBalanceStarts) {
-    throw py::value_error("balance: starts = " + std::to_string(starts) + " is more than the " +
-                          std::to_string(kMaxBalanceStarts) + " of one search");
-  }
   StaudeOptions options;
   options.num_starts = starts;
   options.seed = seed;
+  if (!options.IsValid(&error)) throw py::value_error(error);  // the bound on starts among them
   StaudeSearch search;
   {
     py::gil_scoped_release release;

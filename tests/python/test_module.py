@@ -303,11 +303,19 @@ class LimitsTest(unittest.TestCase):
                          "body: " + cli_error("orbit", "--inertia", "1e308,1e308,1e308"))
 
     def test_staude_rotations_refuse_the_starts_atlas_balance_refuses(self):
-        # 10^6 starts: past the 10^5 Ceres solves of one search.
-        self.assertRefusedAsTheCommand(
-            lambda: ca.staude_rotations(ca.Body([1, 2, 3], [0, 0, 1]), 1.0, starts=10**6),
-            "balance", "--inertia", "1,2,3", "--mu", "0,0,1", "--energy", "1",
-            "--starts", "1000000")
+        # 10^6 starts: past the 10^5 Ceres solves of one search (kMaxBalanceStarts,
+        # the one bound of StaudeOptions::IsValid and of atlas balance --starts).
+        body = ca.Body([1, 2, 3], [0, 0, 1])
+        with self.assertRaisesRegex(
+                ValueError, "^num_starts = 1000000 is more than the 100000 of one search$"):
+            ca.staude_rotations(body, 1.0, starts=10**6)
+        self.assertEqual(
+            cli_error("balance", "--inertia", "1,2,3", "--mu", "0,0,1", "--energy", "1",
+                      "--starts", "1000000"),
+            "balance: starts = 1000000 is more than the 100000 of one search")
+        # -1: below the 0 starts (the 1-D count alone) the search allows.
+        with self.assertRaisesRegex(ValueError, "^num_starts must be non-negative$"):
+            ca.staude_rotations(body, 1.0, starts=-1)
 
     def test_section_refuses_what_atlas_section_refuses(self):
         top = ca.Body([2, 2, 1], [1, 0, 0])
