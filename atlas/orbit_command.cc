@@ -89,15 +89,6 @@ int RunOrbit(const OrbitArguments& args) {
       throw UsageError("--time: must be finite and non-negative");
     }
     if (!args.integrator.IsValid(&error)) throw UsageError("--integrator: " + error);
-    // A step past the end leaves the orbit one step and the indicators
-    // (RQA first) too few samples: the step is the problem, not RQA.
-    if (args.time > 0 && args.integrator.dt > args.time) {
-      char message[160];
-      std::snprintf(message, sizeof message,
-                    "--dt: %g is longer than the orbit (--time %g); take --dt below --time",
-                    args.integrator.dt, args.time);
-      throw UsageError(message);
-    }
     options.indicators = args.indicator_options;
     if (!ParseIndicatorList(args.indicators, &options.indicators.indicators, &error)) {
       throw UsageError("--indicators: " + error);

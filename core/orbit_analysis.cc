@@ -106,6 +106,18 @@ bool OrbitOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "orbit: " + why;
     return false;
   }
+  // A step past the end leaves the orbit one step and the indicators (RQA
+  // first) too few samples: the step is the problem, not RQA.
+  if (indicators.integrator.IsValid(nullptr) && indicators.integrator.dt > indicators.time) {
+    if (error != nullptr) {
+      char message[160];
+      std::snprintf(message, sizeof message,
+                    "orbit: dt = %g is longer than the orbit (time %g); take dt below time",
+                    indicators.integrator.dt, indicators.time);
+      *error = message;
+    }
+    return false;
+  }
   return indicators.IsValid(error);
 }
 

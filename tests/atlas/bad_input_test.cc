@@ -353,7 +353,7 @@ TEST(BadInput, OrbitAndBalanceCommandLinesAreRefusedInOneLine) {
       {"orbit --output missing/o.nc", "missing/o.nc: cannot create: no directory 'missing'"},
       {"orbit --output missing/o.csv", "cannot create a temporary for missing/o.csv: No such file"},
       // One step past the end left RQA two samples, and the error blamed it.
-      {"orbit --dt 100 --time 1", "--dt: 100 is longer than the orbit (--time 1)"},
+      {"orbit --dt 100 --time 1", "orbit: dt = 100 is longer than the orbit (time 1)"},
       {"orbit --dt 0", "dt"},
       {"orbit --dt -1", "dt"},
       {"orbit --dt nan", "dt"},

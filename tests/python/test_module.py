@@ -292,6 +292,12 @@ class LimitsTest(unittest.TestCase):
         self.assertRefusedAsTheCommand(
             lambda: ca.orbit(body, [1, 0, 0], [0, 0, 1], time=1e15),
             "orbit", "--inertia", "1,2,3", "--mu", "0,0,1", "--time", "1e15")
+        # dt = 100 past the end of an orbit of time 1: one step, too few
+        # samples for the indicators, and RQA was blamed (OrbitOptions::IsValid
+        # now names the step, for both).
+        self.assertRefusedAsTheCommand(
+            lambda: ca.orbit(body, [1, 0, 0], [0, 0, 1], time=1, dt=100),
+            "orbit", "--inertia", "1,2,3", "--mu", "0,0,1", "--time", "1", "--dt", "100")
 
     def test_body_refuses_non_finite_and_overflowing_moments(self):
         with self.assertRaisesRegex(ValueError, "inertia: must be a number, got nan"):
