@@ -164,11 +164,13 @@ Runner AddPlanCommand(CLI::App& app) {
     std::printf("wall time      %.4g s on %d thread(s)\n", plan.cpu_seconds / threads, threads);
     const StoragePlan storage = PlanStorage(config);
     constexpr double kMiB = 1 << 20;
-    std::printf("memory         %.4g MiB per thread (a tile of %d cells x %.4g KiB at %d "
-                "samples: %.4g MiB; the assembly's band of tiles: %.4g MiB)\n",
-                storage.per_thread_bytes / kMiB, config.tile * config.tile,
-                storage.cell_bytes / 1024, config.samples, storage.tile_bytes / kMiB,
-                storage.assembly_bytes / kMiB);
+    std::printf(
+        "memory         %.4g MiB on %d thread(s) (a tile of %d x %d cells x %.4g KiB at "
+        "%d samples: %.4g MiB per thread; then the assembly's band of %d x %d cells: "
+        "%.4g MiB)\n",
+        storage.PeakBytes(threads) / kMiB, threads, storage.tile_ni, storage.tile_nj,
+        storage.cell_bytes / 1024, config.samples, storage.tile_bytes / kMiB, config.nx,
+        storage.band_nj, storage.assembly_bytes / kMiB);
     std::printf("disk           %.4g MiB (tiles %.4g MiB, atlas.csv and atlas.nc at most %.4g "
                 "MiB)\n",
                 (storage.tiles_disk_bytes + storage.result_disk_bytes) / kMiB,

@@ -183,8 +183,7 @@ Runner AddRunCommand(CLI::App& app) {
     std::string error;
     if (!options.IsValid(&error)) throw UsageError(error);
     // What does not fit in memory or on disk is refused before it starts.
-    const std::string storage = StorageProblem(
-        config, options.threads > 0 ? options.threads : omp_get_max_threads(), options.out_dir);
+    const std::string storage = StorageProblem(config, options);
     if (!storage.empty()) throw UsageError(storage);
     RunSummary summary;
     DirectoryLock::Handle lock;  // held through the drawing of the figures

@@ -111,7 +111,8 @@ struct SweepConfig {
   // [sweep]
   int tile = 4;  // a tile is tile × tile cells of one panel
   // The most memory one thread of `atlas run` may plan to hold (its tile's
-  // cells and the assembly of the result): "auto" (0 bytes here) for the
+  // cells; the assembly's band of the result, held once the tiles are done,
+  // within the threads' budgets together): "auto" (0 bytes here) for the
   // available memory divided by the threads, or a size such as "2GiB". It
   // changes no result: it is left out of the config hash.
   std::string max_memory = "auto";

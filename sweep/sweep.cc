@@ -301,6 +301,8 @@ int DefaultThreads(const World& world) {
 
 }  // namespace
 
+int RunThreads(int requested) { return requested > 0 ? requested : DefaultThreads(World::Get()); }
+
 bool RunOptions::IsValid(std::string* error) const {
   if (out_dir.empty()) {
     *error = "--out: must name a directory";
@@ -335,7 +337,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   RunSummary summary;
   summary.tiles_total = static_cast<int>(shard_tiles.size());
   summary.ranks = world.size();
-  summary.threads = options.threads > 0 ? options.threads : DefaultThreads(world);
+  summary.threads = RunThreads(options.threads);
 
   // Rank 0 prepares DIR and decides what is left to do.
   std::vector<int> todo;
@@ -694,25 +696,48 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
   return plan;
 }
 
-StoragePlan PlanStorage(const SweepConfig& config) {
+double StoragePlan::PeakBytes(int threads) const {
+  return std::max(std::max(1, threads) * tile_bytes, assembly_bytes);
+}
+
+StoragePlan PlanStorage(const SweepConfig& config, const RunOptions& run) {
   StoragePlan plan;
   const TileLayout layout(config);
+  const bool sharded = run.shard_count > 1;
   plan.cell_bytes = static_cast<double>(EncodedCellSize(config.samples));
-  const double tile_cells = static_cast<double>(config.tile) * config.tile;
-  plan.tile_bytes = tile_cells * plan.cell_bytes;
-  // A band: a row of tiles across the panel, read (encoded) and decoded.
-  plan.assembly_bytes = static_cast<double>(layout.tiles_x()) * plan.tile_bytes;
-  plan.per_thread_bytes = plan.tile_bytes + plan.assembly_bytes;
-  const double cells = static_cast<double>(config.CellCount());
-  plan.tiles_disk_bytes =
-      static_cast<double>(layout.count()) * TileFileBytes(0, config.samples) +
-      cells * plan.cell_bytes;
+  // Tile 0 is the largest (only the last column and row are clipped), its
+  // band of tiles across the panel the tallest.
+  const TileRect first = layout.Rect(0);
+  plan.tile_ni = first.ni;
+  plan.tile_nj = first.nj;
+  plan.tile_bytes = static_cast<double>(first.cells()) * plan.cell_bytes;
+  plan.band_nj = first.nj;
+  if (!sharded) {
+    double band_cells = 0;
+    for (int tx = 0; tx < layout.tiles_x(); ++tx) band_cells += layout.Rect(tx).cells();
+    plan.assembly_bytes = band_cells * plan.cell_bytes;
+  }
+  // The shard's tiles; on --resume not those already there whole (a tile of
+  // the right size that fails its checksum is replaced by one of the same
+  // size). A resumed run whose result is complete writes nothing at all,
+  // yet is planned as if its tiles were to be written again.
+  for (int t : ShardTiles(layout, run.shard, run.shard_count)) {
+    const double bytes = TileFileBytes(layout.Rect(t).cells(), config.samples);
+    if (run.resume) {
+      std::error_code ec;
+      const auto size = fs::file_size(TilePath(run.out_dir, t), ec);
+      if (!ec && static_cast<double>(size) == bytes) continue;
+    }
+    plan.tiles_disk_bytes += bytes;
+  }
+  if (sharded) return plan;  // a shard writes shard.json, not the result
   // atlas.csv: every per-cell value as %.17g and a comma (at most 25
   // characters); atlas.nc: every value of every cell, before deflation.
   double csv_row = 0;
   for (const ColumnDescriptor& c : kResultColumns) {
     if (!IsPerSample(c)) csv_row += 25.0 * c.components;
   }
+  const double cells = static_cast<double>(config.CellCount());
   plan.result_disk_bytes = cells * (csv_row + 2 * plan.cell_bytes);
   return plan;
 }
@@ -757,23 +782,32 @@ std::string Bytes(double bytes) {
 
 }  // namespace
 
-std::string StorageProblem(const SweepConfig& config, int threads, const std::string& dir) {
-  const StoragePlan plan = PlanStorage(config);
+std::string StorageProblem(const SweepConfig& config, const RunOptions& options) {
+  const StoragePlan plan = PlanStorage(config, options);
+  const int threads = std::max(1, RunThreads(options.threads));
   double budget = config.max_memory_bytes;
   std::string whence = "sweep.max_memory = " + config.max_memory;
   if (budget == 0) {
     const double available = AvailableMemoryBytes();
-    budget = available / std::max(1, threads);
+    budget = available / threads;
     whence = "sweep.max_memory = auto: the available " + Bytes(available) + " / " +
-             std::to_string(std::max(1, threads)) + " thread(s)";
+             std::to_string(threads) + " thread(s)";
   }
-  if (budget > 0 && plan.per_thread_bytes > budget) {
-    return "sweep.max_memory: a thread would hold " + Bytes(plan.per_thread_bytes) +
-           " (a tile of " + std::to_string(config.tile) + " x " + std::to_string(config.tile) +
-           " cells of " + Bytes(plan.cell_bytes) + " at " + std::to_string(config.samples) +
-           " samples, and the assembly's band of tiles), more than " + Bytes(budget) + " (" +
-           whence + "); lower sweep.tile or ensemble.samples";
+  const std::string lower = "; lower sweep.tile or ensemble.samples";
+  if (budget > 0 && plan.tile_bytes > budget) {
+    return "sweep.max_memory: a thread would hold " + Bytes(plan.tile_bytes) + " (a tile of " +
+           std::to_string(plan.tile_ni) + " x " + std::to_string(plan.tile_nj) + " cells of " +
+           Bytes(plan.cell_bytes) + " at " + std::to_string(config.samples) +
+           " samples), more than " + Bytes(budget) + " (" + whence + ")" + lower;
   }
+  // The band is held once the threads are done: within their budgets together.
+  if (budget > 0 && plan.assembly_bytes > threads * budget) {
+    return "sweep.max_memory: the assembly of the result would hold " + Bytes(plan.assembly_bytes) +
+           " (a band of " + std::to_string(config.nx) + " x " + std::to_string(plan.band_nj) +
+           " cells across a panel), more than " + std::to_string(threads) + " x " + Bytes(budget) +
+           " (" + whence + ")" + lower;
+  }
+  const std::string& dir = options.out_dir;
   const double needed = plan.tiles_disk_bytes + plan.result_disk_bytes;
   const double free = FreeDiskBytes(dir);
   if (free > 0 && needed > free) {

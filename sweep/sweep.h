@@ -92,19 +92,33 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells = 6);
 // `--signal=B:TERM@120` stops atlas: a task's limit must leave it.
 constexpr double kSlurmSignalLead = 120.0;
 
-// What a run holds in memory and writes to disk, planned from the config
-// alone (no cell is computed): a thread holds its tile's cells (and their
-// encoding), rank 0 then one band of tiles across a panel while it writes
-// the result; DIR receives every tile, then atlas.csv and atlas.nc.
+// The OpenMP threads per rank of a run asking for `requested` (0: the
+// default, OpenMP's, except that ranks sharing a node share its cores):
+// what RunSweep uses, and what its storage is planned for.
+int RunThreads(int requested);
+
+// What a run holds in memory and writes to disk, planned from the config and
+// the tile layout alone (no cell is computed). Its two phases are apart: each
+// thread holds one tile's cells while it computes it (tiles at the grid's
+// edges are clipped to it); once every tile is done, rank 0 alone holds one
+// band of tiles across a panel while it writes the result. DIR receives the
+// run's tiles (its shard's; on --resume those not there yet), then, unless
+// the run is a shard, atlas.csv and atlas.nc.
 struct StoragePlan {
-  double cell_bytes = 0;        // one cell encoded (sweep/result_schema.h) at the config's samples
-  double tile_bytes = 0;        // a thread's tile: tile² cells
-  double assembly_bytes = 0;    // the band of tiles the assembly of the result holds
-  double per_thread_bytes = 0;  // tile_bytes + assembly_bytes
-  double tiles_disk_bytes = 0;  // DIR/tiles, every tile file
-  double result_disk_bytes = 0;  // atlas.csv and atlas.nc (undeflated: at most this)
+  double cell_bytes = 0;         // one cell encoded (sweep/result_schema.h) at the config's samples
+  int tile_ni = 0, tile_nj = 0;  // the largest tile: min(tile, nx) x min(tile, ny) cells
+  double tile_bytes = 0;         // what a thread holds: the largest tile's cells
+  int band_nj = 0;               // the tallest band: nx x band_nj cells
+  double assembly_bytes = 0;     // the band rank 0 holds to write the result (0 for a shard)
+  double tiles_disk_bytes = 0;   // the tile files the run writes into DIR/tiles
+  double result_disk_bytes = 0;  // atlas.csv and atlas.nc (undeflated: at most this; 0 for a shard)
+
+  // The most the run holds at once on `threads` threads: the tiles in
+  // flight, or later the band.
+  double PeakBytes(int threads) const;
 };
-StoragePlan PlanStorage(const SweepConfig& config);
+// `run` gives the shard, --resume and DIR (the defaults: a whole run afresh).
+StoragePlan PlanStorage(const SweepConfig& config, const RunOptions& run = RunOptions());
 
 // The available memory of the machine (/proc/meminfo MemAvailable) and the
 // free space of the file system `dir` is (or would be) on, in bytes; 0 where
@@ -112,11 +126,12 @@ StoragePlan PlanStorage(const SweepConfig& config);
 double AvailableMemoryBytes();
 double FreeDiskBytes(const std::string& dir);
 
-// Empty when a run of `config` with `threads` threads into `dir` fits:
-// its memory per thread within sweep.max_memory (or, for "auto", the
-// available memory over the threads), its bytes within the free space of
-// DIR's file system. Else the one-line reason naming the limit.
-std::string StorageProblem(const SweepConfig& config, int threads, const std::string& dir);
+// Empty when the run `options` of `config` fits (on RunThreads(options.threads)
+// threads): each thread's tile within sweep.max_memory (or, for "auto", the
+// available memory over the threads), the assembly's band within the threads'
+// budgets together, its bytes within the free space of DIR's file system.
+// Else the one-line reason naming the limit.
+std::string StorageProblem(const SweepConfig& config, const RunOptions& options);
 
 // A Slurm job array for the plan (data/atlas-array.slurm): tasks of
 // `cpus_per_task` threads, each within `time_limit_seconds`.

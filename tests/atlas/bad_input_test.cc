@@ -478,11 +478,18 @@ TEST(BoundedWork, WorkPastTheLimitsIsRefusedBeforeAnyStep) {
       {"orbit --output o.csv --output-interval 1e-300",
        "--output-interval: 1e-300 is shorter than one step (dt = 0.01)"},
       // run: memory per thread past sweep.max_memory (a tile of 64 x 64
-      // cells of kilobytes each is megabytes), and past the available memory
-      // (a tile of 4096 x 4096 cells of 1024 samples is terabytes).
-      {"run " + small + " --set sweep.tile=64 --set sweep.max_memory=1MiB",
+      // cells of 2.5 KiB at 16 samples is 10 MiB, on a grid of 1024 x 1024
+      // that holds whole tiles: 2 panels x 2^20 cells x 16 samples x 200 /
+      // 0.02 steps = 3.4e11 orbit steps, genuine work within the 1e14), and
+      // past the available memory (a tile of 4096 x 4096 cells of 128.5 KiB
+      // at 1024 samples is 2 TiB; one panel of that grid, T = 2 of 100
+      // steps: 1.7e12 orbit steps).
+      {"run --set grid.nx=1024 --set grid.ny=1024 --set sweep.tile=64 --set "
+       "sweep.max_memory=1MiB --out out --no-render",
        "sweep.max_memory: a thread would hold"},
-      {"run " + small + " --set sweep.tile=4096 --set ensemble.samples=1024",
+      {"run --set grid.nx=4096 --set grid.ny=4096 --set 'body.mu=[[1,0,0]]' --set "
+       "sweep.tile=4096 --set ensemble.samples=1024 --set integration.time=2 --out out "
+       "--no-render",
        "sweep.max_memory = auto: the available"},
       // Disk: 2^20 x 2047 cells (2.1e9) of one sample are terabytes (more
       // than any test machine's free space), but 2e11 steps (T = 2), and in

@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
 #include "sweep/result_schema.h"
 #include "sweep/sweep.h"
 #include "sweep/tiles.h"
@@ -38,30 +43,120 @@ TEST(SuggestSlurmArray, SaysWhenEvenOneTilePerShardDoesNotFit) {
   EXPECT_FALSE(array.fits);
 }
 
+// The tile files of the run, counted one by one from the layout's rects.
+double TileFilesBytes(const SweepConfig& config, const std::vector<int>& tiles) {
+  const TileLayout layout(config);
+  double bytes = 0;
+  for (int t : tiles) bytes += TileFileBytes(layout.Rect(t).cells(), config.samples);
+  return bytes;
+}
+
+std::vector<int> AllTiles(const SweepConfig& config) {
+  std::vector<int> tiles(static_cast<std::size_t>(TileLayout(config).count()));
+  for (std::size_t t = 0; t < tiles.size(); ++t) tiles[t] = static_cast<int>(t);
+  return tiles;
+}
+
 TEST(PlanStorage, TileCellsTimesTheEncodedCellAndTheAssemblysBand) {
   SweepConfig config;  // 2 panels x 30 x 40 cells, tiles of 4 x 4, 16 samples
   const StoragePlan plan = PlanStorage(config);
   const double cell = static_cast<double>(EncodedCellSize(16));
   EXPECT_EQ(plan.cell_bytes, cell);
-  EXPECT_EQ(plan.tile_bytes, 16 * cell);             // 4 x 4 cells
-  EXPECT_EQ(plan.assembly_bytes, 8 * 16 * cell);     // ceil(30 / 4) = 8 tiles across a panel
-  EXPECT_EQ(plan.per_thread_bytes, 9 * 16 * cell);
-  // 160 tiles (2 x 8 x 10), each a file of its header, cells and checksum.
-  EXPECT_EQ(plan.tiles_disk_bytes, 160 * TileFileBytes(0, 16) + 2400 * cell);
+  EXPECT_EQ(plan.tile_bytes, 16 * cell);          // 4 x 4 cells
+  EXPECT_EQ(plan.assembly_bytes, 30 * 4 * cell);  // a band: nx = 30 across, 4 rows
+  // The tiles in flight on 8 threads (8 x 16 cells) outweigh the band (120).
+  EXPECT_EQ(plan.PeakBytes(8), 8 * 16 * cell);
+  EXPECT_EQ(plan.PeakBytes(1), 30 * 4 * cell);
+  // 160 tiles (2 x 8 x 10), the column at i = 28 two cells wide.
+  EXPECT_EQ(plan.tiles_disk_bytes, TileFilesBytes(config, AllTiles(config)));
   EXPECT_GT(plan.result_disk_bytes, 2400 * 2 * cell);  // atlas.nc, and atlas.csv beside
+}
+
+TEST(PlanStorage, TilesAreClippedToTheGrid) {
+  SweepConfig config;
+  config.nx = config.ny = 2;
+  config.tile = 4096;  // one tile per panel, of the grid's 2 x 2 cells (not 4096²)
+  const StoragePlan plan = PlanStorage(config);
+  const double cell = static_cast<double>(EncodedCellSize(config.samples));
+  EXPECT_EQ(plan.tile_ni, 2);
+  EXPECT_EQ(plan.tile_nj, 2);
+  EXPECT_EQ(plan.tile_bytes, 4 * cell);
+  EXPECT_EQ(plan.assembly_bytes, 4 * cell);  // the band is the one tile
+  EXPECT_EQ(plan.tiles_disk_bytes, 2 * TileFileBytes(4, config.samples));  // 2 panels
+}
+
+TEST(PlanStorage, AShardWritesItsTilesAndNoResult) {
+  SweepConfig config;  // 160 tiles
+  RunOptions shard;
+  shard.shard = 2;
+  shard.shard_count = 3;  // tiles 1, 4, 7, …, 157: 53 of them
+  const StoragePlan plan = PlanStorage(config, shard);
+  std::vector<int> tiles;
+  for (int t = 1; t < 160; t += 3) tiles.push_back(t);
+  ASSERT_EQ(tiles.size(), 53u);
+  EXPECT_EQ(plan.tiles_disk_bytes, TileFilesBytes(config, tiles));
+  EXPECT_EQ(plan.result_disk_bytes, 0);
+  EXPECT_EQ(plan.assembly_bytes, 0);  // no band: merge assembles the result
+}
+
+TEST(PlanStorage, AResumedRunCountsOnlyTheTilesNotThereYet) {
+  SweepConfig config;
+  config.mu = {config.mu[0]};  // 80 tiles of one panel
+  RunOptions resume;
+  resume.resume = true;
+  resume.out_dir = ::testing::TempDir() + "/plan_storage_resume";
+  std::filesystem::remove_all(resume.out_dir);
+  std::filesystem::create_directories(resume.out_dir + "/tiles");
+  // Tile 0 whole (its size: TileFileBytes of 16 cells), tile 1 truncated to 1 byte.
+  std::ofstream(TilePath(resume.out_dir, 0), std::ios::binary)
+      << std::string(static_cast<std::size_t>(TileFileBytes(16, config.samples)), 'x');
+  std::ofstream(TilePath(resume.out_dir, 1), std::ios::binary) << "x";
+  std::vector<int> missing = AllTiles(config);
+  missing.erase(missing.begin());  // all but tile 0
+  EXPECT_EQ(PlanStorage(config, resume).tiles_disk_bytes, TileFilesBytes(config, missing));
+  resume.resume = false;  // afresh: every tile again
+  EXPECT_EQ(PlanStorage(config, resume).tiles_disk_bytes, TileFilesBytes(config, AllTiles(config)));
+  std::filesystem::remove_all(resume.out_dir);
 }
 
 TEST(StorageProblem, RefusesMemoryPastTheBudgetNamingTheKey) {
   SweepConfig config;
-  config.tile = 64;  // 4096 cells of 16 samples: far more than 1 MiB
+  config.nx = config.ny = 64;
+  config.tile = 64;  // 64 x 64 = 4096 cells of 16 samples (kilobytes each): megabytes
   config.max_memory = "1MiB";
   config.max_memory_bytes = 1 << 20;
-  const std::string problem = StorageProblem(config, 1, ::testing::TempDir());
+  RunOptions options;
+  options.threads = 1;
+  options.out_dir = ::testing::TempDir();
+  ASSERT_GT(PlanStorage(config).tile_bytes, 1 << 20);
+  const std::string problem = StorageProblem(config, options);
   EXPECT_EQ(problem.rfind("sweep.max_memory: a thread would hold ", 0), 0u) << problem;
+  EXPECT_NE(problem.find("(a tile of 64 x 64 cells"), std::string::npos) << problem;
   EXPECT_NE(problem.find("more than 1 MiB (sweep.max_memory = 1MiB)"), std::string::npos)
       << problem;
-  config.tile = 4;  // the default: 9 x 16 cells, kilobytes each
-  EXPECT_EQ(StorageProblem(config, 1, ::testing::TempDir()), "");
+  config.tile = 4;  // the default: 16 cells a tile, a band of 64 x 4, kilobytes each
+  EXPECT_EQ(StorageProblem(config, options), "");
+}
+
+TEST(StorageProblem, RefusesABandPastTheThreadsBudgetsTogether) {
+  SweepConfig config;
+  config.max_memory = "1MiB";
+  config.max_memory_bytes = 1 << 20;
+  config.ny = 1;
+  config.tile = 1;  // tiles of 1 cell; the band: nx cells of one row
+  const double cell = static_cast<double>(EncodedCellSize(config.samples));
+  // A band of 1.5 MiB: past one thread's 1 MiB, within two threads' 2 MiB.
+  config.nx = static_cast<int>(1.5 * (1 << 20) / cell);
+  RunOptions options;
+  options.out_dir = ::testing::TempDir();
+  options.threads = 1;
+  const std::string problem = StorageProblem(config, options);
+  EXPECT_EQ(problem.rfind("sweep.max_memory: the assembly of the result would hold ", 0), 0u)
+      << problem;
+  EXPECT_NE(problem.find("more than 1 x 1 MiB (sweep.max_memory = 1MiB)"), std::string::npos)
+      << problem;
+  options.threads = 2;
+  EXPECT_EQ(StorageProblem(config, options), "");
 }
 
 }  // namespace
