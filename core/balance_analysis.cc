@@ -76,11 +76,10 @@ bool BalanceAnalysisOptions::IsValid(std::string* error) const {
     return fail("drift_time must be finite and non-negative");
   }
   if (!integrator.IsValid(&inner)) return fail("integrator: " + inner);
-  // Each start's drift is one orbit of drift_time.
-  if (!CheckOrbitSteps(drift_time, integrator.dt, &inner) ||
-      !CheckCommandSteps(starts, "starts", drift_time, integrator.dt, &inner)) {
-    return fail("drift: " + inner);
-  }
+  // Each start's drift is one orbit of drift_time; the starts together stay
+  // within kMaxCommandSteps: at most 10^5 orbits of at most 10^9 steps.
+  static_assert(kMaxBalanceStarts * kMaxOrbitSteps <= kMaxCommandSteps);
+  if (!CheckOrbitSteps(drift_time, integrator.dt, &inner)) return fail("drift: " + inner);
   return true;
 }
 
