@@ -51,16 +51,11 @@ constexpr std::array<IntegratorInfo, 6> kTable = {{
 Orbit::Orbit(const State& x0, int num_tangents, bool track_attitude_)
     : x(x0), track_attitude(track_attitude_), tangents(Tangents::Zero(6, num_tangents)) {}
 
-namespace {
-
-// "1e+19" style, for step counts and limits in messages.
 std::string Approx(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3g", value);
   return text;
 }
-
-}  // namespace
 
 bool CheckOrbitSteps(double time, double dt, std::string* error) {
   const double steps = time / dt;

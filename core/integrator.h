@@ -75,6 +75,10 @@ struct IntegratorOptions {
 inline constexpr double kMaxOrbitSteps = 1e9;
 inline constexpr double kMaxCommandSteps = 1e14;
 
+// "1e+19" style (three significant digits), for step counts, limits and
+// sizes in messages.
+std::string Approx(double value);
+
 // True when one orbit of `time` in steps of `dt` is within kMaxOrbitSteps;
 // else false with the one-line reason naming the limit, e.g. "time / dt =
 // 10 / 1e-18 = 1e+19 steps, more than the 1e+09 of one orbit".

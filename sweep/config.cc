@@ -618,13 +618,6 @@ std::string NearestKey(const std::string& dotted) {
   return nearest;
 }
 
-// "1.6e+19" style, for limits and sizes in messages.
-std::string Approx(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
-}
-
 // The size of a sweep, checked before anything is allocated or written: its
 // tiles are numbered with ints and are files of one directory, its cells are
 // rows of atlas.csv, and its orbits are integrated in steps of dt.
@@ -644,20 +637,12 @@ std::optional<KeyProblem> SizeProblem(const SweepConfig& c) {
                                      " cells (panels x nx x ny), more than " +
                                      Approx(kMaxSweepCells) + " (the rows of atlas.csv)"};
   }
-  const double steps = c.time / c.dt;
-  if (!(steps <= kMaxOrbitSteps)) {
-    return KeyProblem{"integration.dt",
-                      "time/dt = " + Approx(steps) + " steps per orbit, more than " +
-                          Approx(kMaxOrbitSteps),
-                      "integration.time"};
+  std::string why;
+  if (!CheckOrbitSteps(c.time, c.dt, &why)) {
+    return KeyProblem{"integration.dt", why, "integration.time"};
   }
-  const double work = cells * c.samples * std::max(1.0, steps);
-  if (!(work <= kMaxSweepSteps)) {
-    return KeyProblem{"integration.time",
-                      "the sweep would take " + Approx(work) +
-                          " orbit steps (cells x samples x time/dt), more than " +
-                          Approx(kMaxSweepSteps) + " (CPU-years)",
-                      "grid.nx"};
+  if (!CheckCommandSteps(cells * c.samples, "cells x samples", c.time, c.dt, &why)) {
+    return KeyProblem{"integration.time", why, "grid.nx"};
   }
   return std::nullopt;
 }

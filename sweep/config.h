@@ -130,14 +130,14 @@ struct SweepConfig {
 
 // The largest sweep a config may ask for. Tiles are numbered with ints and
 // each is a file in DIR/tiles; cells are rows of atlas.csv; an orbit of more
-// steps than kMaxOrbitSteps (core/integrator.h), or a sweep of more orbit
-// steps than kMaxSweepSteps, is a typo in dt, time or samples, not a plan:
-// a step of the default integrator with its tangent vector costs 1–2 µs
-// (`atlas plan`), so 10¹⁴ steps are 3–6 CPU-years, 4000 times the
-// publication atlas (data/publication.toml, 2.4·10¹⁰ steps).
+// steps than kMaxOrbitSteps, or a sweep of more orbit steps than
+// kMaxCommandSteps (both core/integrator.h, whose checks SweepConfig uses),
+// is a typo in dt, time or samples, not a plan: a step of the default
+// integrator with its tangent vector costs 1–2 µs (`atlas plan`), so 10¹⁴
+// steps are 3–6 CPU-years, 4000 times the publication atlas
+// (data/publication.toml, 2.4·10¹⁰ steps).
 inline constexpr std::int64_t kMaxSweepTiles = std::int64_t{1} << 24;
 inline constexpr std::int64_t kMaxSweepCells = (std::int64_t{1} << 31) - 1;
-inline constexpr double kMaxSweepSteps = kMaxCommandSteps;
 // The most samples of one cell's ensemble (and of one `atlas section`).
 inline constexpr int kMaxSamples = 1 << 20;
 // A config is a few hundred bytes; more than this is not one.

@@ -196,12 +196,18 @@ TEST(BadInput, ConfigFilesAreRefusedInOneLine) {
        "[grid]\nnx = 1048576\nny = 1048576\n[sweep]\ntile = 1\n"},
       {"run c.toml --out out", "key 'grid.nx': the sweep would have 1.1e+12 cells", C,
        "[grid]\nnx = 1048576\nny = 1048576\n[body]\nmu = [[1, 0, 0]]\n[sweep]\ntile = 4096\n"},
-      {"run c.toml --out out", "key 'integration.time': time/dt = 5e+13 steps per orbit", C,
-       "[integration]\ntime = 1e12\n"},
-      {"run c.toml --out out", "key 'integration.dt': time/dt = 1e+20 steps per orbit", C,
-       "[integration]\ntime = 100.0\ndt = 1e-18\n"},
-      {"run c.toml --out out", "the sweep would take 1.26e+14 orbit steps", C,
-       "[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000.0\n"},
+      {"run c.toml --out out",
+       "key 'integration.time': time / dt = 1e+12 / 0.02 = 5e+13 steps, more than the 1e+09 of one "
+       "orbit",
+       C, "[integration]\ntime = 1e12\n"},
+      {"run c.toml --out out",
+       "key 'integration.dt': time / dt = 100 / 1e-18 = 1e+20 steps, more than the 1e+09 of one "
+       "orbit",
+       C, "[integration]\ntime = 100.0\ndt = 1e-18\n"},
+      {"run c.toml --out out",
+       "key 'integration.time': cells x samples x time / dt = 2.52e+09 x 5e+04 = 1.26e+14 orbit "
+       "steps, more than the 1e+14 of one computation (CPU-years)",
+       C, "[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000.0\n"},
       {"plan c.toml", "the sweep would have 2.2e+12 tiles", C,
        "[grid]\nnx = 1048576\nny = 1048576\n[sweep]\ntile = 1\n"},
       // Wrong types.
@@ -315,7 +321,7 @@ TEST(BadInput, RunCommandLinesAreRefusedInOneLine) {
       {run + " --set integration.dt=nan", "must be a number, got nan"},
       {run + " --set integration.time=inf", "must be finite, got inf"},
       {run + " --set grid.nx=1e400", "'1e400' is out of range"},
-      {run + " --set integration.dt=1e-18", "steps per orbit"},
+      {run + " --set integration.dt=1e-18", "steps, more than the 1e+09 of one orbit"},
       {run + " --set 'body.mu=[[1,0,0],[0,1]]'", "panel 1: expected [m1, m2, m3]"},
       {run + " --grace -1", "--grace: must be between 0 and 86400"},
       {run + " --grace nan", "--grace"},

@@ -204,14 +204,15 @@ TEST(SweepConfig, SweepsBeyondTheLimitsAreRefusedNamingTheKey) {
             std::string::npos);
   // T/dt = 100/1e-18 = 1e20 steps (the step count's cast overflowed).
   EXPECT_NE(LoadError("[integration]\ntime = 100.0\ndt = 1e-18\n")
-                .find("key 'integration.dt': time/dt = 1e+20"),
+                .find("key 'integration.dt': time / dt = 100 / 1e-18 = 1e+20 steps"),
             std::string::npos);
   // The later of time and dt is named: here time, set by --set.
   EXPECT_NE(LoadError("", {"integration.time=1e12"}).find("key 'integration.time'"),
             std::string::npos);
   // 2 × 30 × 40 cells × 2^20 samples × 1000/0.02 steps = 1.26e14 > 1e14 steps.
   EXPECT_NE(LoadError("[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000\n")
-                .find("the sweep would take 1.26e+14 orbit steps"),
+                .find("key 'integration.time': cells x samples x time / dt = 2.52e+09 x 5e+04 = "
+                      "1.26e+14 orbit steps"),
             std::string::npos);
   // The publication atlas is far inside: 3 × 119 × 79 × 16 × 40000 = 1.8e10 steps.
   SweepConfig config;
