@@ -1,7 +1,6 @@
 // `atlas run [CONFIG.toml] [--out DIR] [--threads N] [--resume] [--force]
 //            [--shard K/N] [--set key=value]...`: the sweep.
 #include <omp.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -64,15 +63,6 @@ void RenderFinishedResult(const std::string& dir) {
 
 namespace {
 
-// The CPUs this process may run on: its affinity mask, which Slurm's
-// --cpus-per-task, taskset and mpirun's binding narrow (not the machine's).
-int AvailableCpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return std::max(1, omp_get_num_procs());
-  return std::max(1, CPU_COUNT(&set));
-}
-
 // The thread count a run will use: --threads (0: OMP_NUM_THREADS or all the
 // CPUs), at most one per CPU this process may run on. More would only share
 // those CPUs, each with its own integrators and RQA buffers: a job step that
@@ -80,7 +70,10 @@ int AvailableCpus() {
 // what it has, saying so in one line, rather than failing.
 int ThreadsToUse(int requested) {
   if (requested < 0) throw UsageError("--threads: must be >= 0");
-  const int available = AvailableCpus();
+  // The CPUs this process may run on: omp_get_num_procs counts (in libgomp)
+  // its affinity mask, which Slurm's --cpus-per-task, taskset and mpirun's
+  // binding narrow, not the machine's CPUs; as `atlas plan` counts them.
+  const int available = std::max(1, omp_get_num_procs());
   const int threads = requested > 0 ? requested : omp_get_max_threads();
   if (threads <= available) return requested;
   const std::string what = requested > 0 ? "--threads " + std::to_string(requested)
