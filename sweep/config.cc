@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
@@ -199,6 +200,24 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return text;
 }
 
+// A string that must be one of `allowed`: else "expected <expected>, got
+// <type>" or "unknown <what> 'n' (known: ...)".
+bool ReadChoice(const toml::node& node, const std::vector<std::string>& allowed,
+                const std::string& what, const std::string& expected, std::string* out,
+                std::string* why) {
+  const auto* name = node.as_string();
+  if (name == nullptr) {
+    *why = "expected " + expected + ", got " + TypeName(node);
+    return false;
+  }
+  if (!Known(allowed, name->get())) {
+    *why = "unknown " + what + " '" + name->get() + "' (known: " + JoinNames(allowed) + ")";
+    return false;
+  }
+  *out = name->get();
+  return true;
+}
+
 // An array of distinct strings, each one of `allowed`.
 bool ReadNameList(const toml::node& node, const std::vector<std::string>& allowed,
                   std::vector<std::string>* out, std::string* why) {
@@ -210,20 +229,13 @@ bool ReadNameList(const toml::node& node, const std::vector<std::string>& allowe
   }
   std::vector<std::string> names;
   for (const toml::node& item : *array) {
-    const auto* name = item.as_string();
-    if (name == nullptr) {
-      *why = "expected names (strings), got " + TypeName(item);
+    std::string name;
+    if (!ReadChoice(item, allowed, "name", "names (strings)", &name, why)) return false;
+    if (Known(names, name)) {
+      *why = "'" + name + "' is listed twice";
       return false;
     }
-    if (!Known(allowed, name->get())) {
-      *why = "unknown name '" + name->get() + "' (known: " + JoinNames(allowed) + ")";
-      return false;
-    }
-    if (Known(names, name->get())) {
-      *why = "'" + name->get() + "' is listed twice";
-      return false;
-    }
-    names.push_back(name->get());
+    names.push_back(name);
   }
   *out = names;
   return true;
@@ -235,26 +247,34 @@ std::string WriteNameList(const std::vector<std::string>& names) {
   return text + "]";
 }
 
-// A figure width: a number and its unit, "7in", "180mm", "18cm" or "504pt".
-bool ParseLength(const std::string& text, double* points) {
-  const std::pair<const char*, double> units[] = {{"in", 72.0}, {"mm", 72.0 / 25.4},
-                                                  {"cm", 72.0 / 2.54}, {"pt", 1.0}};
+// A number and its unit, scaled: the first of `units` that ends `text`
+// must follow a number that takes all the rest and is finite (the product
+// may not be). `range_error`: strtod said ERANGE (an underflow, say).
+bool ParseWithUnit(const std::string& text,
+                   std::initializer_list<std::pair<const char*, double>> units, double* value,
+                   bool* range_error) {
   for (const auto& [unit, scale] : units) {
     const std::size_t n = std::string(unit).size();
     if (text.size() <= n || text.compare(text.size() - n, n, unit) != 0) continue;
     const std::string number = text.substr(0, text.size() - n);
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(number, &used);
-    } catch (const std::exception&) {
-      return false;
-    }
-    if (used != number.size() || !std::isfinite(value)) return false;
-    *points = value * scale;
+    char* end = nullptr;
+    errno = 0;
+    const double parsed = std::strtod(number.c_str(), &end);
+    *range_error = errno == ERANGE;
+    if (end == number.c_str() || *end != '\0' || !std::isfinite(parsed)) return false;
+    *value = parsed * scale;
     return true;
   }
   return false;
+}
+
+// A figure width: a number and its unit, "7in", "180mm", "18cm" or "504pt"
+// (within the doubles' normal range, as std::stod reads it).
+bool ParseLength(const std::string& text, double* points) {
+  bool range_error = false;
+  return ParseWithUnit(text, {{"in", 72.0}, {"mm", 72.0 / 25.4}, {"cm", 72.0 / 2.54}, {"pt", 1.0}},
+                       points, &range_error) &&
+         !range_error;
 }
 
 // "auto" (0) or a size in bytes with a binary unit: "512MiB", "2GiB", "1.5TiB".
@@ -263,20 +283,15 @@ bool ParseMemorySize(const std::string& text, double* bytes) {
     *bytes = 0;
     return true;
   }
-  const std::pair<const char*, double> units[] = {
-      {"KiB", 1024.0}, {"MiB", 1048576.0}, {"GiB", 1073741824.0}, {"TiB", 1099511627776.0},
-      {"B", 1.0}};
-  for (const auto& [unit, scale] : units) {
-    const std::size_t n = std::string(unit).size();
-    if (text.size() <= n || text.compare(text.size() - n, n, unit) != 0) continue;
-    const std::string number = text.substr(0, text.size() - n);
-    char* end = nullptr;
-    const double value = std::strtod(number.c_str(), &end);
-    if (end == number.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0)) return false;
-    *bytes = value * scale;
-    return std::isfinite(*bytes);
-  }
-  return false;
+  bool range_error = false;  // a subnormal size is refused as below 1MiB
+  return ParseWithUnit(text,
+                       {{"KiB", 1024.0},
+                        {"MiB", 1048576.0},
+                        {"GiB", 1073741824.0},
+                        {"TiB", 1099511627776.0},
+                        {"B", 1.0}},
+                       bytes, &range_error) &&
+         *bytes > 0 && std::isfinite(*bytes);
 }
 
 KeySpec RenderIntKey(std::string name, int RenderSettings::*member, std::int64_t lower,
@@ -476,18 +491,11 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(
       {"ensemble", "measure",
        [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* name = node.as_string();
-         if (name == nullptr) {
-           *why = "expected a string, got " + TypeName(node);
+         std::string name;
+         if (!ReadChoice(node, EnsembleMeasureNames(), "measure", "a string", &name, why)) {
            return false;
          }
-         const std::optional<EnsembleMeasure> measure = EnsembleMeasureFromName(name->get());
-         if (!measure) {
-           *why = "unknown measure '" + name->get() +
-                  "' (known: " + JoinNames(EnsembleMeasureNames()) + ")";
-           return false;
-         }
-         c.measure = *measure;
+         c.measure = *EnsembleMeasureFromName(name);
          return true;
        },
        [](const SweepConfig& c) { return Quoted(std::string(EnsembleMeasureName(c.measure))); }});
@@ -501,26 +509,15 @@ std::vector<KeySpec> BuildSchema() {
                     },
                     [](const SweepConfig& c) { return c.area ? FormatDouble(*c.area) : ""; }});
 
-  schema.push_back(
-      {"integration", "integrator",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* name = node.as_string();
-         if (name == nullptr) {
-           *why = "expected a string, got " + TypeName(node);
-           return false;
-         }
-         std::string known;
-         for (const IntegratorInfo& info : IntegratorTable()) {
-           if (info.name == name->get()) {
-             c.integrator = name->get();
-             return true;
-           }
-           known += (known.empty() ? "" : ", ") + std::string(info.name);
-         }
-         *why = "unknown integrator '" + name->get() + "' (known: " + known + ")";
-         return false;
-       },
-       [](const SweepConfig& c) { return "\"" + c.integrator + "\""; }});
+  schema.push_back({"integration", "integrator",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      std::vector<std::string> known;
+                      for (const IntegratorInfo& info : IntegratorTable()) {
+                        known.emplace_back(info.name);
+                      }
+                      return ReadChoice(node, known, "integrator", "a string", &c.integrator, why);
+                    },
+                    [](const SweepConfig& c) { return "\"" + c.integrator + "\""; }});
   schema.push_back(DoubleKey("integration", "dt", &SweepConfig::dt, 0.0, true));
   schema.push_back(DoubleKey("integration", "time", &SweepConfig::time, 0.0, true));
   schema.push_back(DoubleKey("integration", "rtol", &SweepConfig::rtol, 0.0, true));
