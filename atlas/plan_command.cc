@@ -141,11 +141,8 @@ Runner AddPlanCommand(CLI::App& app) {
       throw UsageError("--cell-seconds: must be between 0 and 1e6 (0: time cells)");
     }
     const bool given = args->cell_seconds > 0;
-    PlanEstimate plan = EstimatePlan(config, given ? 0 : args->timed_cells);
-    if (given) {
-      plan.seconds_per_cell = args->cell_seconds;
-      plan.cpu_seconds = args->cell_seconds * static_cast<double>(plan.cells);
-    }
+    const PlanEstimate plan =
+        given ? EstimatePlan(config, args->cell_seconds) : EstimatePlan(config, args->timed_cells);
     const int threads = args->threads > 0 ? args->threads : omp_get_num_procs();
     std::printf("config         %s\n", source.c_str());
     std::printf("panels         %d\n", plan.panels);

@@ -666,11 +666,18 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   out.Keep();
 }
 
-PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
+PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell) {
   PlanEstimate plan;
   plan.cells = config.CellCount();
   plan.tiles = TileLayout(config).count();
   plan.panels = static_cast<int>(config.mu.size());
+  plan.seconds_per_cell = seconds_per_cell;
+  plan.cpu_seconds = seconds_per_cell * static_cast<double>(plan.cells);
+  return plan;
+}
+
+PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
+  const int panels = static_cast<int>(config.mu.size());
   CellEvaluator evaluator(config);
   // Cells spread evenly over the plane, cycling through the panels: the cost
   // varies with (x, y) (non-physical cells cost nothing, small inertia ratios
@@ -687,12 +694,11 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
     const int i = std::min(config.nx - 1, static_cast<int>(u * config.nx));
     const int j = std::min(config.ny - 1, static_cast<int>(v * config.ny));
     const double start = ThreadCpuSeconds();
-    evaluator.Evaluate(k % plan.panels, i, j);
+    evaluator.Evaluate(k % panels, i, j);
     seconds += ThreadCpuSeconds() - start;
   }
+  PlanEstimate plan = EstimatePlan(config, timed_cells > 0 ? seconds / timed_cells : 0.0);
   plan.timed_cells = timed_cells;
-  plan.seconds_per_cell = timed_cells > 0 ? seconds / timed_cells : 0;
-  plan.cpu_seconds = plan.seconds_per_cell * static_cast<double>(plan.cells);
   return plan;
 }
 

@@ -87,6 +87,9 @@ struct PlanEstimate {
 // Times `timed_cells` cells spread over the grid and panels and extrapolates
 // (none: only the counts, seconds_per_cell 0).
 PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells = 6);
+// The same with the CPU time of a cell given (measured elsewhere): no cell is
+// computed, timed_cells is 0.
+PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell);
 
 // How long before its time limit data/atlas-array.slurm's
 // `--signal=B:TERM@120` stops atlas: a task's limit must leave it.
