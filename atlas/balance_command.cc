@@ -11,6 +11,7 @@
 
 #include "atlas/command.h"
 #include "core/balance_analysis.h"
+#include "sweep/tiles.h"
 
 namespace atlas::cli {
 namespace {
@@ -47,9 +48,8 @@ int RunBalance(const BalanceArguments& args) {
   // The work limits (starts, the drift's steps) before any start is solved.
   if (!options.IsValid(&error)) throw UsageError(error);
   const BalanceAnalysis balance = AnalyseBalance(body, options);
-  if (balance.family && !WriteStaudeFamilyCsv(*balance.family, args.family_csv, &error)) {
-    throw UsageError(error);
-  }
+  // Whole or not at all: a failed write leaves no half-written family.
+  if (balance.family) WriteFileAtomically(args.family_csv, StaudeFamilyCsv(*balance.family));
   if (args.json) {
     nlohmann::json out = nlohmann::json::parse(balance.ToJson());
     if (balance.family) out["family_csv"] = args.family_csv;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -555,33 +554,27 @@ StaudeFamily ContinueStaudeFamily(const Body& body, const FamilyOptions& options
   return family;
 }
 
-bool WriteStaudeFamilyCsv(const StaudeFamily& family, const std::string& path,
-                          std::string* error) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!file) return Fail(error, path + ": cannot open for writing");
-  std::fprintf(file.get(),
-               "branch,type,parameter,omega,omega_1,omega_2,omega_3,gamma_1,gamma_2,gamma_3,"
-               "energy,area,stable,max_abs_real_eigenvalue,verdict,structure\n");
+std::string StaudeFamilyCsv(const StaudeFamily& family) {
+  std::string csv =
+      "branch,type,parameter,omega,omega_1,omega_2,omega_3,gamma_1,gamma_2,gamma_3,"
+      "energy,area,stable,max_abs_real_eigenvalue,verdict,structure\n";
+  char row[512];  // 11 numbers of at most 24 characters and four short names
   for (const FamilyPoint& p : family.points) {
     const StaudeBranch& branch = family.branches[p.branch];
     const Vec3 omega = p.point.omega * p.point.gamma;
     const char* stable = p.verdict == SpectralVerdict::kStable     ? "1"
                          : p.verdict == SpectralVerdict::kUnstable ? "0"
                                                                    : "";
-    std::fprintf(file.get(),
-                 "%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%s,%s\n",
-                 p.branch, branch.type == StaudeBranchType::kPencil ? "pencil" : "eigenspace",
-                 p.parameter, p.point.omega, omega[0], omega[1], omega[2], p.point.gamma[0],
-                 p.point.gamma[1], p.point.gamma[2], p.point.energy, p.area, stable,
-                 p.max_abs_real, SpectralVerdictName(p.verdict).data(),
-                 SpectrumStructureName(p.structure).data());
+    std::snprintf(
+        row, sizeof row,
+        "%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%s,%s\n",
+        p.branch, branch.type == StaudeBranchType::kPencil ? "pencil" : "eigenspace", p.parameter,
+        p.point.omega, omega[0], omega[1], omega[2], p.point.gamma[0], p.point.gamma[1],
+        p.point.gamma[2], p.point.energy, p.area, stable, p.max_abs_real,
+        SpectralVerdictName(p.verdict).data(), SpectrumStructureName(p.structure).data());
+    csv += row;
   }
-  const bool write_failed = std::ferror(file.get()) != 0;
-  // fclose flushes the last buffer, so a full disk may show only here.
-  if (std::fclose(file.release()) != 0 || write_failed) {
-    return Fail(error, path + ": write failed");
-  }
-  return true;
+  return csv;
 }
 
 }  // namespace atlas

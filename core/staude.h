@@ -183,11 +183,10 @@ struct StaudeFamily {
 // the decided points on either side).
 StaudeFamily ContinueStaudeFamily(const Body& body, const FamilyOptions& options);
 
-// Writes the family as CSV (header row; one row per point; `stable` is 1, 0,
-// or empty where undecided, `verdict` and `structure` name them). False, with
-// the reason, if the file cannot be written.
-bool WriteStaudeFamilyCsv(const StaudeFamily& family, const std::string& path,
-                          std::string* error);
+// The family as CSV: a header row, then one row per point; `stable` is 1, 0,
+// or empty where undecided, `verdict` and `structure` name them. The caller
+// writes it (atlas balance --family, atomically).
+std::string StaudeFamilyCsv(const StaudeFamily& family);
 
 }  // namespace atlas
 

@@ -259,18 +259,12 @@ TEST(StaudeContinuation, EveryFamilyPointIsAStaudeRotation) {
   }
 }
 
-TEST(StaudeContinuation, CsvWriteToAFullDiskIsAnError) {
-  // /dev/full accepts fopen and buffered writes and fails every flush with
-  // ENOSPC. An empty family writes only the header line (~130 bytes), which
-  // stays in stdio's buffer until fclose: only a checked fclose reports it.
-  if (std::FILE* probe = std::fopen("/dev/full", "w")) {
-    std::fclose(probe);
-  } else {
-    GTEST_SKIP() << "no /dev/full";
-  }
-  std::string error;
-  EXPECT_FALSE(WriteStaudeFamilyCsv(StaudeFamily{}, "/dev/full", &error));
-  EXPECT_NE(error.find("write failed"), std::string::npos) << error;
+TEST(StaudeContinuation, CsvOfAnEmptyFamilyIsItsHeaderLine) {
+  // 16 columns (branch … structure), one line, nothing else.
+  const std::string csv = StaudeFamilyCsv(StaudeFamily{});
+  EXPECT_EQ(csv,
+            "branch,type,parameter,omega,omega_1,omega_2,omega_3,gamma_1,gamma_2,gamma_3,"
+            "energy,area,stable,max_abs_real_eigenvalue,verdict,structure\n");
 }
 
 }  // namespace
