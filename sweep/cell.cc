@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -267,35 +268,48 @@ double Quantile(const std::vector<double>& sorted, double q) {
   return t >= 0.5 ? b - diff * (1 - t) : a + diff * t;
 }
 
-// An indicator: its per-sample column, the column of its mean and those of
-// its spread.
+// An indicator: its per-sample column, the column of its mean, those of its
+// spread and those of its mean's interval: the standard error `se` where its
+// values are not skewed, the bootstrap bounds `lower` and `upper` where they
+// are (the other unset).
 struct Reduction {
   ColumnId sample, mean, std, q1, median, q3;
+  std::optional<ColumnId> se, lower, upper;
 };
 constexpr Reduction kReductions[] = {
     {Col("sample_mle"), Col("mle_mean"), Col("mle_std"), Col("mle_q1"), Col("mle_median"),
-     Col("mle_q3")},
+     Col("mle_q3"), std::nullopt, Col("mle_mean_lower"), Col("mle_mean_upper")},
     {Col("sample_megno"), Col("megno_mean"), Col("megno_std"), Col("megno_q1"), Col("megno_median"),
-     Col("megno_q3")},
+     Col("megno_q3"), std::nullopt, Col("megno_mean_lower"), Col("megno_mean_upper")},
     {Col("sample_fli"), Col("fli_mean"), Col("fli_std"), Col("fli_q1"), Col("fli_median"),
-     Col("fli_q3")},
+     Col("fli_q3"), std::nullopt, Col("fli_mean_lower"), Col("fli_mean_upper")},
     {Col("sample_rqa_det"), Col("rqa_det"), Col("rqa_det_std"), Col("rqa_det_q1"),
-     Col("rqa_det_median"), Col("rqa_det_q3")},
+     Col("rqa_det_median"), Col("rqa_det_q3"), Col("rqa_det_se"), std::nullopt, std::nullopt},
     {Col("sample_rqa_lam"), Col("rqa_lam"), Col("rqa_lam_std"), Col("rqa_lam_q1"),
-     Col("rqa_lam_median"), Col("rqa_lam_q3")},
+     Col("rqa_lam_median"), Col("rqa_lam_q3"), Col("rqa_lam_se"), std::nullopt, std::nullopt},
     {Col("sample_rqa_rte"), Col("rqa_rte"), Col("rqa_rte_std"), Col("rqa_rte_q1"),
-     Col("rqa_rte_median"), Col("rqa_rte_q3")},
+     Col("rqa_rte_median"), Col("rqa_rte_q3"), Col("rqa_rte_se"), std::nullopt, std::nullopt},
 };
+// Which interval a mean has is the schema row's `skewed`.
+static_assert(std::ranges::none_of(kReductions, [](const Reduction& r) {
+  return r.sample.descriptor().skewed ? r.se || !r.lower || !r.upper : !r.se || r.lower || r.upper;
+}));
+// The schema's descriptions of the bootstrap bounds say B = 1999, ranks 50 and 1950.
+static_assert(kBootstrapResamples == 1999 && kBootstrapLowerRank == 50 &&
+              kBootstrapUpperRank == 1950);
 
-// The ok samples' values of a per-sample column, in sample order.
-std::vector<double> OkValues(const CellResult& cell, ColumnId column) {
-  const int ok_code = CategoryCode(Col("sample_status"), "ok");
-  std::vector<double> values;
-  for (int s = 0; s < cell.samples(); ++s) {
-    if (cell.GetSample(Col("sample_status"), s) != ok_code) continue;
-    values.push_back(cell.GetSample(column, s));
-  }
-  return values;
+// The mean of `values` (their sum in their order over their count) and
+// Σ (x − x̄)² in the same order.
+struct Moments {
+  double mean, squares;
+};
+Moments MomentsOf(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / static_cast<double>(values.size());
+  double squares = 0.0;
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return {mean, squares};
 }
 
 // The interval of a fraction `count`/`ok`: its Wilson bounds.
@@ -305,62 +319,18 @@ void SetFractionInterval(int count, int ok, ColumnId lower, ColumnId upper, Cell
   cell->Set(upper, wilson.upper);
 }
 
-// A mean whose interval is its standard error (its indicator not skewed),
-// and one whose interval is a bootstrap one (skewed).
-struct StandardErrorColumns {
-  ColumnId sample, mean, se;
-};
-struct BootstrapColumns {
-  ColumnId sample, mean, lower, upper;
-};
-constexpr StandardErrorColumns kStandardErrors[] = {
-    {Col("sample_rqa_det"), Col("rqa_det"), Col("rqa_det_se")},
-    {Col("sample_rqa_lam"), Col("rqa_lam"), Col("rqa_lam_se")},
-    {Col("sample_rqa_rte"), Col("rqa_rte"), Col("rqa_rte_se")},
-    {Col("sample_gali_alignment_time"), Col("gali_alignment_time_mean"),
-     Col("gali_alignment_time_mean_se")},
-};
-constexpr BootstrapColumns kBootstraps[] = {
-    {Col("sample_mle"), Col("mle_mean"), Col("mle_mean_lower"), Col("mle_mean_upper")},
-    {Col("sample_megno"), Col("megno_mean"), Col("megno_mean_lower"), Col("megno_mean_upper")},
-    {Col("sample_fli"), Col("fli_mean"), Col("fli_mean_lower"), Col("fli_mean_upper")},
-};
-// Which table a mean is in is the schema row's `skewed`.
-static_assert(std::ranges::none_of(kStandardErrors,
-                                   [](const auto& m) { return m.sample.descriptor().skewed; }));
-static_assert(std::ranges::all_of(kBootstraps,
-                                  [](const auto& m) { return m.sample.descriptor().skewed; }));
-// The schema's descriptions of the bootstrap bounds say B = 1999, ranks 50 and 1950.
-static_assert(kBootstrapResamples == 1999 && kBootstrapLowerRank == 50 &&
-              kBootstrapUpperRank == 1950);
-
-// The interval of every mean of the cell: set after the means themselves,
-// from the ok values of each per-sample column (a layer that is off: none).
-void SetMeanIntervals(const SweepConfig& config, CellResult* cell) {
-  auto layer_on = [&](ColumnId sample) {
-    return sample.descriptor().layer != Layer::kGali || config.gali_layer;
-  };
-  for (const StandardErrorColumns& m : kStandardErrors) {
-    if (!layer_on(m.sample)) continue;
-    cell->Set(m.se, StandardErrorOfMean(OkValues(*cell, m.sample), cell->Get(m.mean)));
-  }
-  const double ok = cell->Get(Col("n_ok"));
-  if (!(ok >= 2)) return;  // one value has no spread to resample
+// The one set of bootstrap resamples of the cell's `ok` values (ok ≥ 2),
+// keyed by its panel, i and j.
+BootstrapResamples CellResamples(const SweepConfig& config, const CellResult& cell, int ok) {
   for (ColumnId index : {Col("panel"), Col("i"), Col("j")}) {
-    if (std::isnan(cell->Get(index))) {
+    if (std::isnan(cell.Get(index))) {
       throw std::logic_error(
           "SummarizeEnsemble: the cell has no panel, i and j to key its bootstrap");
     }
   }
-  // One set of resamples for every skewed mean of the cell.
-  const BootstrapResamples resamples(config.seed, static_cast<int>(cell->Get(Col("panel"))),
-                                     static_cast<int>(cell->Get(Col("i"))),
-                                     static_cast<int>(cell->Get(Col("j"))), static_cast<int>(ok));
-  for (const BootstrapColumns& m : kBootstraps) {
-    const Interval bootstrap = BootstrapMeanInterval(OkValues(*cell, m.sample), resamples);
-    cell->Set(m.lower, bootstrap.lower);
-    cell->Set(m.upper, bootstrap.upper);
-  }
+  return BootstrapResamples(config.seed, static_cast<int>(cell.Get(Col("panel"))),
+                            static_cast<int>(cell.Get(Col("i"))),
+                            static_cast<int>(cell.Get(Col("j"))), ok);
 }
 
 }  // namespace
@@ -368,12 +338,13 @@ void SetMeanIntervals(const SweepConfig& config, CellResult* cell) {
 void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
   const int ok_code = CategoryCode(Col("sample_status"), "ok");
   const int blowup_code = CategoryCode(Col("sample_status"), "blowup");
-  int ok = 0, blown_up = 0, off_surface = 0, chaotic = 0;
+  std::vector<int> ok_samples;  // in sample order
+  int blown_up = 0, off_surface = 0, chaotic = 0;
   double worst_drift = 0.0;
   for (int s = 0; s < cell->samples(); ++s) {
     const double status = cell->GetSample(Col("sample_status"), s);
     if (status == ok_code) {
-      ++ok;
+      ok_samples.push_back(s);
       worst_drift = std::fmax(worst_drift, cell->GetSample(Col("sample_energy_drift"), s));
       if (cell->GetSample(Col("sample_mle"), s) > config.chaos_threshold) ++chaotic;
     } else if (status == blowup_code) {
@@ -382,6 +353,7 @@ void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
       ++off_surface;
     }
   }
+  const int ok = static_cast<int>(ok_samples.size());
   cell->Set(Col("n_ok"), ok);
   cell->Set(Col("n_blowup"), blown_up);
   cell->Set(Col("n_off_surface"), off_surface);
@@ -392,41 +364,49 @@ void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
   if (ok == 0) return;
   cell->Set(Col("energy_drift_max"), worst_drift);
   if (!config.indicator_layer) return;
+  // The ok samples' values of a per-sample column, in sample order.
+  auto ok_values = [&](ColumnId column) {
+    std::vector<double> values;
+    values.reserve(ok_samples.size());
+    for (int s : ok_samples) values.push_back(cell->GetSample(column, s));
+    return values;
+  };
   cell->Set(Col("chaotic_fraction"), static_cast<double>(chaotic) / ok);
   SetFractionInterval(chaotic, ok, Col("chaotic_fraction_lower"), Col("chaotic_fraction_upper"),
                       cell);
   if (config.gali_layer) {
     // Aligned: GALI_k fell below indicators.gali_threshold by T, as the
     // engine saw it (an alignment time of T is also a sample never aligned).
-    int aligned = 0;
-    double time_sum = 0.0;
-    for (int s = 0; s < cell->samples(); ++s) {
-      if (cell->GetSample(Col("sample_status"), s) != ok_code) continue;
-      const double t = cell->GetSample(Col("sample_gali_alignment_time"), s);
-      time_sum += t;
-      if (cell->GetSample(Col("sample_gali_aligned"), s) == 1) ++aligned;
-    }
+    const std::vector<double> aligned_flags = ok_values(Col("sample_gali_aligned"));
+    const int aligned = static_cast<int>(std::ranges::count(aligned_flags, 1.0));
     cell->Set(Col("gali_aligned_fraction"), static_cast<double>(aligned) / ok);
     SetFractionInterval(aligned, ok, Col("gali_aligned_fraction_lower"),
                         Col("gali_aligned_fraction_upper"), cell);
-    cell->Set(Col("gali_alignment_time_mean"), time_sum / ok);
+    const Moments time = MomentsOf(ok_values(Col("sample_gali_alignment_time")));
+    cell->Set(Col("gali_alignment_time_mean"), time.mean);
+    cell->Set(Col("gali_alignment_time_mean_se"), StandardErrorOfMean(time.squares, ok));
   }
 
+  // One set of resamples for every skewed mean of the cell; one value has no
+  // spread to resample.
+  const std::optional<BootstrapResamples> resamples =
+      ok >= 2 ? std::optional(CellResamples(config, *cell, ok)) : std::nullopt;
   for (const Reduction& r : kReductions) {
-    std::vector<double> values = OkValues(*cell, r.sample);
-    double sum = 0.0;
-    for (double v : values) sum += v;
-    const double mean = sum / ok;
-    double squares = 0.0;
-    for (double v : values) squares += (v - mean) * (v - mean);
+    std::vector<double> values = ok_values(r.sample);
+    const Moments moments = MomentsOf(values);
+    cell->Set(r.mean, moments.mean);
+    cell->Set(r.std, std::sqrt(moments.squares / ok));
+    if (r.se) cell->Set(*r.se, StandardErrorOfMean(moments.squares, ok));
+    if (r.lower && resamples) {  // in sample order, before the sort
+      const Interval bootstrap = BootstrapMeanInterval(values, *resamples);
+      cell->Set(*r.lower, bootstrap.lower);
+      cell->Set(*r.upper, bootstrap.upper);
+    }
     std::sort(values.begin(), values.end());
-    cell->Set(r.mean, mean);
-    cell->Set(r.std, std::sqrt(squares / ok));
     cell->Set(r.q1, Quantile(values, 0.25));
     cell->Set(r.median, Quantile(values, 0.5));
     cell->Set(r.q3, Quantile(values, 0.75));
   }
-  SetMeanIntervals(config, cell);
 }
 
 std::string LayerState(const SweepConfig& config, const std::string& layer) {

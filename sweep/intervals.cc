@@ -24,11 +24,8 @@ Interval WilsonInterval(int successes, int trials) {
           successes == trials ? 1.0 : (centre + half) / (n + z2)};
 }
 
-double StandardErrorOfMean(std::span<const double> values, double mean) {
-  const std::size_t n = values.size();
+double StandardErrorOfMean(double squares, int n) {
   if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-  double squares = 0.0;
-  for (double v : values) squares += (v - mean) * (v - mean);
   return std::sqrt(squares / static_cast<double>(n - 1) / static_cast<double>(n));
 }
 

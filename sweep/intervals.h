@@ -55,9 +55,9 @@ struct Interval {
 // leave a few ulps.
 Interval WilsonInterval(int successes, int trials);
 
-// s/√n with s² = Σ (x − mean)²/(n − 1), summed in the order given; NaN for
-// fewer than 2 values.
-double StandardErrorOfMean(std::span<const double> values, double mean);
+// s/√n with s² = squares/(n − 1), from `squares` = Σ (x − x̄)² of n values;
+// NaN for n < 2.
+double StandardErrorOfMean(double squares, int n);
 
 // The kBootstrapResamples resamples of n values of cell (panel, i, j): the
 // k-th index of resample b is the (b·n + k)-th index of

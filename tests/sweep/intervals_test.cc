@@ -69,9 +69,8 @@ TEST(WilsonInterval, RefusesCountsOutsideTheTrials) {
 // s² = 5/3, SE = √(5/3/4) = √(5/12) = 0.6454972243679028 (40 digits agree);
 // within 2 ulps (two roundings before the root, which halves them).
 TEST(StandardErrorOfMean, OfOneToFourByHand) {
-  const std::vector<double> values{4, 1, 2, 3};
-  EXPECT_NEAR(StandardErrorOfMean(values, 2.5), 0.6454972243679028, 2 * kEps);
-  EXPECT_TRUE(std::isnan(StandardErrorOfMean(std::vector<double>{1.0}, 1.0)));  // no spread of one
+  EXPECT_NEAR(StandardErrorOfMean(5.0, 4), 0.6454972243679028, 2 * kEps);
+  EXPECT_TRUE(std::isnan(StandardErrorOfMean(0.0, 1)));  // no spread of one
 }
 
 // The documented layout: key (seed low word, seed high word), counter
