@@ -15,8 +15,9 @@
 // The result is typed by the schema (sweep/result_schema.h). Evaluation is
 // in two steps kept apart: the ensemble's orbits fill the per-sample columns
 // (EvaluateSample, one orbit each), then SummarizeEnsemble reduces them to the
-// per-cell columns (means, spread, counts, status), a pure function of the
-// per-sample values. Layers switched off in [layers] leave their columns
+// per-cell columns (means, spread, intervals, counts, status), a pure
+// function of the per-sample values and, through the bootstrap's stream, of
+// (seed, panel, i, j). Layers switched off in [layers] leave their columns
 // missing (NaN) and say so in `status`.
 #ifndef ATLAS_SWEEP_CELL_H_
 #define ATLAS_SWEEP_CELL_H_
@@ -55,9 +56,16 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
 
 // The per-cell columns of the ensemble from its per-sample columns: n_ok,
 // n_blowup, n_off_surface, the means (summed in sample order), the chaotic
-// fraction, energy_drift_max, the spread, and the blowup / off_surface bits
-// of the status. Missing where no sample is ok (the indicator columns also
-// where the indicator layer is off).
+// and GALI-aligned fractions, energy_drift_max, the spread, the 95 %
+// intervals (sweep/intervals.h: Wilson for the fractions, the standard error
+// of a mean whose values are not skewed, the bootstrap bounds of a skewed
+// one), and the blowup / off_surface bits of the status. Missing where no
+// sample is ok (the indicator columns also where the indicator layer is off,
+// the standard errors and bootstrap bounds where fewer than 2 are). The
+// bootstrap is keyed by (config.seed, panel, i, j), so the result depends on
+// them too, not on the per-sample values alone: the cell's panel, i and j
+// columns must be set (std::logic_error otherwise, where there is a
+// bootstrap to draw).
 void SummarizeEnsemble(const SweepConfig& config, CellResult* cell);
 
 class CellEvaluator {
