@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -319,18 +320,19 @@ void SetFractionInterval(int count, int ok, ColumnId lower, ColumnId upper, Cell
   cell->Set(upper, wilson.upper);
 }
 
-// The one set of bootstrap resamples of the cell's `ok` values (ok ≥ 2),
-// keyed by its panel, i and j.
-BootstrapResamples CellResamples(const SweepConfig& config, const CellResult& cell, int ok) {
+// The bootstrap intervals of the means of `columns` (the cell's ok values of
+// each, n ≥ 2, in sample order), keyed by its panel, i and j.
+std::vector<Interval> CellBootstrap(const SweepConfig& config, const CellResult& cell,
+                                    std::span<const std::vector<double>> columns) {
   for (ColumnId index : {Col("panel"), Col("i"), Col("j")}) {
     if (std::isnan(cell.Get(index))) {
       throw std::logic_error(
           "SummarizeEnsemble: the cell has no panel, i and j to key its bootstrap");
     }
   }
-  return BootstrapResamples(config.seed, static_cast<int>(cell.Get(Col("panel"))),
-                            static_cast<int>(cell.Get(Col("i"))),
-                            static_cast<int>(cell.Get(Col("j"))), ok);
+  return BootstrapMeanIntervals(config.seed, static_cast<int>(cell.Get(Col("panel"))),
+                                static_cast<int>(cell.Get(Col("i"))),
+                                static_cast<int>(cell.Get(Col("j"))), columns);
 }
 
 }  // namespace
@@ -387,25 +389,29 @@ void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
     cell->Set(Col("gali_alignment_time_mean_se"), StandardErrorOfMean(time.squares, ok));
   }
 
-  // One set of resamples for every skewed mean of the cell; one value has no
-  // spread to resample.
-  const std::optional<BootstrapResamples> resamples =
-      ok >= 2 ? std::optional(CellResamples(config, *cell, ok)) : std::nullopt;
+  std::vector<const Reduction*> skewed;
+  std::vector<std::vector<double>> skewed_values;  // in sample order, for the bootstrap
   for (const Reduction& r : kReductions) {
     std::vector<double> values = ok_values(r.sample);
     const Moments moments = MomentsOf(values);
     cell->Set(r.mean, moments.mean);
     cell->Set(r.std, std::sqrt(moments.squares / ok));
     if (r.se) cell->Set(*r.se, StandardErrorOfMean(moments.squares, ok));
-    if (r.lower && resamples) {  // in sample order, before the sort
-      const Interval bootstrap = BootstrapMeanInterval(values, *resamples);
-      cell->Set(*r.lower, bootstrap.lower);
-      cell->Set(*r.upper, bootstrap.upper);
+    if (r.lower) {
+      skewed.push_back(&r);
+      skewed_values.push_back(values);  // before the sort
     }
     std::sort(values.begin(), values.end());
     cell->Set(r.q1, Quantile(values, 0.25));
     cell->Set(r.median, Quantile(values, 0.5));
     cell->Set(r.q3, Quantile(values, 0.75));
+  }
+  if (ok < 2) return;  // one value has no spread to resample
+  // One set of resamples for every skewed mean of the cell.
+  const std::vector<Interval> bootstraps = CellBootstrap(config, *cell, skewed_values);
+  for (std::size_t k = 0; k < skewed.size(); ++k) {
+    cell->Set(*skewed[k]->lower, bootstraps[k].lower);
+    cell->Set(*skewed[k]->upper, bootstraps[k].upper);
   }
 }
 

@@ -29,41 +29,47 @@ double StandardErrorOfMean(double squares, int n) {
   return std::sqrt(squares / static_cast<double>(n - 1) / static_cast<double>(n));
 }
 
-BootstrapResamples::BootstrapResamples(std::uint64_t seed, int panel, int i, int j, int n) : n_(n) {
-  if (n < 1 || panel < 0 || i < 0 || j < 0) {
-    throw std::logic_error("BootstrapResamples: no resamples of " + std::to_string(n) +
+std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, int panel, int i, int j,
+                                             std::span<const std::vector<double>> columns) {
+  const std::size_t n = columns.empty() ? 0 : columns[0].size();
+  if (n < 2 || panel < 0 || i < 0 || j < 0) {
+    throw std::logic_error("BootstrapMeanIntervals: no resamples of " + std::to_string(n) +
                            " values of cell (" + std::to_string(panel) + ", " + std::to_string(i) +
                            ", " + std::to_string(j) + ")");
   }
+  for (const std::vector<double>& values : columns) {
+    if (values.size() != n) {
+      throw std::logic_error("BootstrapMeanIntervals: columns of " + std::to_string(n) + " and " +
+                             std::to_string(values.size()) + " values");
+    }
+  }
   BootstrapStream stream(seed, static_cast<std::uint32_t>(panel), static_cast<std::uint32_t>(i),
                          static_cast<std::uint32_t>(j));
-  indices_.resize(static_cast<std::size_t>(kBootstrapResamples) * static_cast<std::size_t>(n));
-  for (std::uint32_t& index : indices_) index = stream.NextIndex(static_cast<std::uint32_t>(n));
-}
-
-std::span<const std::uint32_t> BootstrapResamples::Resample(int b) const {
-  return std::span<const std::uint32_t>(indices_).subspan(
-      static_cast<std::size_t>(b) * static_cast<std::size_t>(n_), static_cast<std::size_t>(n_));
-}
-
-Interval BootstrapMeanInterval(std::span<const double> values,
-                               const BootstrapResamples& resamples) {
-  if (values.size() != static_cast<std::size_t>(resamples.n()) || values.size() < 2) {
-    throw std::logic_error("BootstrapMeanInterval: " + std::to_string(values.size()) +
-                           " values, resamples of " + std::to_string(resamples.n()));
+  const std::size_t resamples = kBootstrapResamples;
+  std::vector<double> means(columns.size() * resamples);  // column-major
+  std::vector<double> sums(columns.size());
+  for (std::size_t b = 0; b < resamples; ++b) {
+    std::fill(sums.begin(), sums.end(), 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t index = stream.NextIndex(static_cast<std::uint32_t>(n));
+      for (std::size_t c = 0; c < columns.size(); ++c) sums[c] += columns[c][index];
+    }
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      means[c * resamples + b] = sums[c] / static_cast<double>(n);
+    }
   }
-  std::vector<double> means(kBootstrapResamples);
-  for (int b = 0; b < kBootstrapResamples; ++b) {
-    double sum = 0.0;
-    for (std::uint32_t index : resamples.Resample(b)) sum += values[index];
-    means[static_cast<std::size_t>(b)] = sum / resamples.n();
+  std::vector<Interval> intervals;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    // Two selections instead of a sort: the order statistics are the same.
+    const auto first = means.begin() + static_cast<std::ptrdiff_t>(c * resamples);
+    const auto last = first + static_cast<std::ptrdiff_t>(resamples);
+    const auto lower = first + (kBootstrapLowerRank - 1);
+    const auto upper = first + (kBootstrapUpperRank - 1);
+    std::nth_element(first, lower, last);
+    std::nth_element(lower + 1, upper, last);
+    intervals.push_back({*lower, *upper});
   }
-  // Two selections instead of a sort: the order statistics are the same.
-  const auto lower = means.begin() + (kBootstrapLowerRank - 1);
-  const auto upper = means.begin() + (kBootstrapUpperRank - 1);
-  std::nth_element(means.begin(), lower, means.end());
-  std::nth_element(lower + 1, upper, means.end());
-  return {*lower, *upper};
+  return intervals;
 }
 
 }  // namespace atlas

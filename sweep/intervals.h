@@ -20,8 +20,9 @@
 // thread, rank, shard or resume.
 //
 //   atlas::Interval w = atlas::WilsonInterval(3, 16);  // [0.0659…, 0.4301…]
-//   atlas::BootstrapResamples resamples(/*seed=*/1, /*panel=*/0, /*i=*/3, /*j=*/4, /*n=*/16);
-//   atlas::Interval b = atlas::BootstrapMeanInterval(mle_values, resamples);
+//   const std::vector<std::vector<double>> columns{mle_values, fli_values};
+//   std::vector<atlas::Interval> b =
+//       atlas::BootstrapMeanIntervals(/*seed=*/1, /*panel=*/0, /*i=*/3, /*j=*/4, columns);
 #ifndef ATLAS_SWEEP_INTERVALS_H_
 #define ATLAS_SWEEP_INTERVALS_H_
 
@@ -59,27 +60,16 @@ Interval WilsonInterval(int successes, int trials);
 // NaN for n < 2.
 double StandardErrorOfMean(double squares, int n);
 
-// The kBootstrapResamples resamples of n values of cell (panel, i, j): the
-// k-th index of resample b is the (b·n + k)-th index of
-// BootstrapStream(seed, panel, i, j).NextIndex(n).
-class BootstrapResamples {
- public:
-  BootstrapResamples(std::uint64_t seed, int panel, int i, int j, int n);
-
-  int n() const { return n_; }
-  // Resample b's n indices.
-  std::span<const std::uint32_t> Resample(int b) const;
-
- private:
-  int n_;
-  std::vector<std::uint32_t> indices_;  // kBootstrapResamples × n, resample-major
-};
-
-// The percentile interval of the mean of `values` (n of them, the
-// resamples' n ≥ 2): each resample's mean, its values summed in index order
-// and divided by n, and the kBootstrapLowerRank-th smallest and
-// kBootstrapUpperRank-th smallest of those means.
-Interval BootstrapMeanInterval(std::span<const double> values, const BootstrapResamples& resamples);
+// The percentile intervals of the means of `columns`, each the n ≥ 2 values
+// of the same samples of cell (panel, i, j), from one set of
+// kBootstrapResamples resamples: the k-th index of resample b is the
+// (b·n + k)-th BootstrapStream(seed, panel, i, j).NextIndex(n), for every
+// column alike. A resample's mean is its values summed in index order over
+// n; a column's interval is the kBootstrapLowerRank-th and
+// kBootstrapUpperRank-th smallest of its resamples' means. One interval per
+// column, in order.
+std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, int panel, int i, int j,
+                                             std::span<const std::vector<double>> columns);
 
 }  // namespace atlas
 

@@ -116,36 +116,56 @@ TEST(BootstrapStream, IndicesAreUniformByPearsonsChiSquare) {
   EXPECT_LT(chi2, 37.70);
 }
 
-// The interval recomputed here from the stream itself: the resamples drawn
-// resample by resample, each mean summed in draw order, all of them sorted
-// (not selected), the 50th smallest and the 50th largest: the same bits.
-TEST(BootstrapMeanInterval, IsTheRankedResampledMeansOfTheStream) {
+// The intervals recomputed here from the stream itself: the resamples drawn
+// resample by resample, the k-th index of each taken by both columns, each
+// mean summed in draw order, all of them sorted (not selected), the 50th
+// smallest and the 50th largest: the same bits.
+TEST(BootstrapMeanIntervals, AreTheRankedResampledMeansOfTheStream) {
   const std::vector<double> values{0.02, 0.03, 0.025, 0.31, 0.018, 0.027, 0.29, 0.022};
+  // A second column of the same 8 samples: its own values, the same resamples.
+  const std::vector<double> other{5.1, 4.9, 5.3, 12.0, 5.0, 4.8, 11.5, 5.2};
   const int n = static_cast<int>(values.size());
   BootstrapStream stream(11, 1, 5, 6);
-  std::vector<double> means;
+  std::vector<double> means, other_means;
   for (int b = 0; b < 1999; ++b) {  // B = 1999 resamples
-    double sum = 0;
-    for (int k = 0; k < n; ++k) sum += values[stream.NextIndex(n)];
+    double sum = 0, other_sum = 0;
+    for (int k = 0; k < n; ++k) {
+      const std::uint32_t index = stream.NextIndex(n);
+      sum += values[index];
+      other_sum += other[index];
+    }
     means.push_back(sum / n);
+    other_means.push_back(other_sum / n);
   }
   std::sort(means.begin(), means.end());
-  const Interval got = BootstrapMeanInterval(values, BootstrapResamples(11, 1, 5, 6, n));
-  EXPECT_EQ(got.lower, means[49]);    // rank 50 = (1999 + 1)·0.025
-  EXPECT_EQ(got.upper, means[1949]);  // rank 1950: the 50th largest
+  std::sort(other_means.begin(), other_means.end());
+  const std::vector<std::vector<double>> columns{values, other};
+  const std::vector<Interval> got = BootstrapMeanIntervals(11, 1, 5, 6, columns);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].lower, means[49]);    // rank 50 = (1999 + 1)·0.025
+  EXPECT_EQ(got[0].upper, means[1949]);  // rank 1950: the 50th largest
+  EXPECT_EQ(got[1].lower, other_means[49]);
+  EXPECT_EQ(got[1].upper, other_means[1949]);
+  // A column alone draws the same resamples as beside another.
+  const std::vector<std::vector<double>> alone{values};
+  const std::vector<Interval> single = BootstrapMeanIntervals(11, 1, 5, 6, alone);
+  EXPECT_EQ(single[0].lower, got[0].lower);
+  EXPECT_EQ(single[0].upper, got[0].upper);
   // Every resampled mean lies within the values' range, and this skewed set's
   // interval is skewed too: longer above its mean than below.
   const double mean = 0.742 / 8;  // Σ values = 0.742
-  EXPECT_GE(got.lower, 0.018);
-  EXPECT_LE(got.upper, 0.31);
-  EXPECT_GT(got.upper - mean, mean - got.lower);
+  EXPECT_GE(got[0].lower, 0.018);
+  EXPECT_LE(got[0].upper, 0.31);
+  EXPECT_GT(got[0].upper - mean, mean - got[0].lower);
 }
 
-TEST(BootstrapMeanInterval, RefusesValuesThatAreNotTheResamplesOnes) {
-  const std::vector<double> three{1, 2, 3};
-  EXPECT_THROW(BootstrapMeanInterval(three, BootstrapResamples(1, 0, 0, 0, 4)), std::logic_error);
-  const std::vector<double> one{1};
-  EXPECT_THROW(BootstrapMeanInterval(one, BootstrapResamples(1, 0, 0, 0, 1)), std::logic_error);
+TEST(BootstrapMeanIntervals, RefusesColumnsOfUnequalOrTooFewValues) {
+  const std::vector<std::vector<double>> unequal{{1, 2, 3, 4}, {1, 2, 3}};
+  EXPECT_THROW(BootstrapMeanIntervals(1, 0, 0, 0, unequal), std::logic_error);
+  const std::vector<std::vector<double>> one{{1}};  // one value has no spread to resample
+  EXPECT_THROW(BootstrapMeanIntervals(1, 0, 0, 0, one), std::logic_error);
+  const std::vector<std::vector<double>> four{{1, 2, 3, 4}};
+  EXPECT_THROW(BootstrapMeanIntervals(1, 0, -1, 0, four), std::logic_error);  // no such cell
 }
 
 }  // namespace
