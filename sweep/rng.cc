@@ -43,36 +43,26 @@ Vec3 SphereFromUniforms(double u_z, double u_phi) {
   return Vec3(rho * std::cos(phi), rho * std::sin(phi), z);
 }
 
-namespace {
+PhiloxWordStream::PhiloxWordStream(std::uint64_t seed, std::uint32_t c0, std::uint32_t c1,
+                                   std::uint32_t c2)
+    // The 64-bit seed as the two words of the key, the low word first.
+    : key_{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)},
+      counter_{c0, c1, c2, 0} {}
 
-// One block of the stream at `counter` as two 64-bit words: (c0, c1) and
-// (c2, c3) of the Philox output, the first word high.
-std::array<std::uint64_t, 2> BlockWords(const PhiloxCounter& counter, const PhiloxKey& key) {
-  const PhiloxCounter block = Philox4x32(counter, key);
-  return {(static_cast<std::uint64_t>(block[0]) << 32) | block[1],
-          (static_cast<std::uint64_t>(block[2]) << 32) | block[3]};
-}
-
-// A 64-bit seed as the two words of the key, the low word first.
-PhiloxKey KeyOf(std::uint64_t seed) {
-  return {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)};
-}
-
-}  // namespace
-
-SampleStream::SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j,
-                           std::uint32_t sample)
-    : key_(KeyOf(seed)), counter_{i, j, sample, 0} {}
-
-double SampleStream::NextUniform() {
+std::uint64_t PhiloxWordStream::NextWord() {
   if (buffered_ == 0) {
-    const std::array<std::uint64_t, 2> words = BlockWords(counter_, key_);
+    const PhiloxCounter block = Philox4x32(counter_, key_);
     ++counter_[3];
-    buffer_ = {UnitInterval(words[0]), UnitInterval(words[1])};
+    buffer_ = {(static_cast<std::uint64_t>(block[0]) << 32) | block[1],
+               (static_cast<std::uint64_t>(block[2]) << 32) | block[3]};
     buffered_ = 2;
   }
   return buffer_[2 - buffered_--];
 }
+
+SampleStream::SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j,
+                           std::uint32_t sample)
+    : words_(seed, i, j, sample) {}
 
 Vec3 SampleStream::NextOnSphere() {
   const double u_z = NextUniform();
@@ -82,16 +72,10 @@ Vec3 SampleStream::NextOnSphere() {
 
 BootstrapStream::BootstrapStream(std::uint64_t seed, std::uint32_t panel, std::uint32_t i,
                                  std::uint32_t j)
-    : key_(KeyOf(seed)), counter_{i, j, kBootstrapStreamBase + panel, 0} {}
+    : words_(seed, i, j, kBootstrapStreamBase + panel) {}
 
 std::uint32_t BootstrapStream::NextIndex(std::uint32_t n) {
-  if (buffered_ == 0) {
-    buffer_ = BlockWords(counter_, key_);
-    ++counter_[3];
-    buffered_ = 2;
-  }
-  const std::uint64_t word = buffer_[2 - buffered_--];
-  return static_cast<std::uint32_t>((static_cast<unsigned __int128>(word) * n) >> 64);
+  return static_cast<std::uint32_t>((static_cast<unsigned __int128>(words_.NextWord()) * n) >> 64);
 }
 
 }  // namespace atlas

@@ -42,20 +42,34 @@ inline double UnitInterval(std::uint64_t bits) {
 // (√(1−z²) cos φ, √(1−z²) sin φ, z). Two uniforms in, no rejection.
 Vec3 SphereFromUniforms(double u_z, double u_phi);
 
-// The stream of one ensemble sample: key = seed, counter = (i, j, sample, n)
-// with n counting the blocks drawn so far. Each block gives two doubles.
-class SampleStream {
+// The 64-bit words of the Philox blocks at key = seed and counter = (c0, c1,
+// c2, n), n counting the blocks drawn so far: each block gives two words,
+// (c0, c1) of its output then (c2, c3), the first 32-bit word high.
+class PhiloxWordStream {
  public:
-  SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j, std::uint32_t sample);
+  PhiloxWordStream(std::uint64_t seed, std::uint32_t c0, std::uint32_t c1, std::uint32_t c2);
 
-  double NextUniform();   // in [0, 1)
-  Vec3 NextOnSphere();    // uniform on S²
+  std::uint64_t NextWord();
 
  private:
   PhiloxKey key_;
   PhiloxCounter counter_;
-  std::array<double, 2> buffer_{};
+  std::array<std::uint64_t, 2> buffer_{};
   int buffered_ = 0;
+};
+
+// The stream of one ensemble sample: key = seed, counter = (i, j, sample, n)
+// with n counting the blocks drawn so far. Each block gives two doubles,
+// UnitInterval of each word.
+class SampleStream {
+ public:
+  SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j, std::uint32_t sample);
+
+  double NextUniform() { return UnitInterval(words_.NextWord()); }  // in [0, 1)
+  Vec3 NextOnSphere();                                              // uniform on S²
+
+ private:
+  PhiloxWordStream words_;
 };
 
 // The third counter word of a cell's bootstrap stream is this plus the panel.
@@ -78,10 +92,7 @@ class BootstrapStream {
   std::uint32_t NextIndex(std::uint32_t n);
 
  private:
-  PhiloxKey key_;
-  PhiloxCounter counter_;
-  std::array<std::uint64_t, 2> buffer_{};
-  int buffered_ = 0;
+  PhiloxWordStream words_;
 };
 
 }  // namespace atlas
