@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "draw/render_error.h"
@@ -130,6 +131,11 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
       ScalarField field = blank;
       field.failed_label = FailedLabel(layer.group);
       SetThreshold(layer, config, &field);
+      // The interval's columns, looked up once: a layer with a threshold has them.
+      const std::optional<ColumnId> lower_column =
+          field.threshold ? std::optional(LayerColumn(layer.interval_lower)) : std::nullopt;
+      const std::optional<ColumnId> upper_column =
+          field.threshold ? std::optional(LayerColumn(layer.interval_upper)) : std::nullopt;
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
           const double status = result.Get(Col("status"), panel, i, j);
@@ -142,8 +148,8 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           if (field.threshold) {
             // Missing bounds (fewer than 2 ok samples) contain nothing.
             const double t = *field.threshold;
-            const double lower = result.Get(LayerColumn(layer.interval_lower), panel, i, j);
-            const double upper = result.Get(LayerColumn(layer.interval_upper), panel, i, j);
+            const double lower = result.Get(*lower_column, panel, i, j);
+            const double upper = result.Get(*upper_column, panel, i, j);
             if (lower <= t && t <= upper) {
               field.straddles[static_cast<std::size_t>(j) * nx + i] = 1;
             }
