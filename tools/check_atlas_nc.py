@@ -93,9 +93,14 @@ def check_intervals(ds, ok):
     n = ds.n_ok.values.astype(float)
     fractions = {"chaotic_fraction": (ds.sample_mle.where(ok) > threshold).sum("sample").values}
     if "gali_aligned_fraction" in ds and np.isfinite(ds.gali_aligned_fraction.values).any():
-        fractions["gali_aligned_fraction"] = np.rint(ds.gali_aligned_fraction.values * n)
+        fractions["gali_aligned_fraction"] = (
+            (ds.sample_gali_aligned.where(ok) == 1).sum("sample").values)
     for name, k in fractions.items():
         present = np.isfinite(ds[name].values)
+        # The count of the samples over n_ok: one correctly rounded division
+        # of two integers here as in the engine, so the same bits.
+        if not np.array_equal(ds[name].values[present], k[present] / n[present]):
+            raise Problem(f"{name} is not the count of its ok samples over n_ok")
         centre = k + Z * Z / 2
         half = Z * np.sqrt(k * (n - k) / n + Z * Z / 4)
         for bound, want in (("lower", np.where(k == 0, 0.0, (centre - half) / (n + Z * Z))),
