@@ -10,22 +10,51 @@ namespace {
 
 constexpr std::string_view kMeasureNames[] = {"microcanonical", "leaf", "legacy"};
 
-// The sampler the atlas used before the invariant ones: Γ uniform on S², Ω = |Ω| d
-// with d uniform on S² and |Ω| = √(2(h + ⟨μ,Γ⟩)/⟨Id,d⟩), so that H = h; Γ
-// and d drawn again while h + ⟨μ,Γ⟩ ≤ 0. Its arithmetic is that of the old
-// DrawSample, operation for operation: old results reproduce bit for bit.
-std::optional<State> DrawLegacy(const Body& body, double energy, SampleStream& stream) {
+// The sampler the atlas used before the invariant ones: Γ and a direction d,
+// each uniform on S², drawn again while h + ⟨μ,Γ⟩ ≤ 0 or `place` finds no
+// state at them; `place(Γ, d, K)`, K = h + ⟨μ,Γ⟩ > 0, gives the draw's state
+// or nothing.
+template <class Place>
+std::optional<State> DrawLegacyPlaced(const Body& body, double energy, SampleStream& stream,
+                                      Place place) {
   for (int attempt = 0; attempt < kMaxDrawAttempts; ++attempt) {
     const Vec3 gamma = stream.NextOnSphere();
     const Vec3 direction = stream.NextOnSphere();
     // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ on the energy surface H = h.
     const double kinetic = energy + body.mu.dot(gamma);
     if (!(kinetic > 0)) continue;
-    const double inertia_along = direction.dot(body.inertia.cwiseProduct(direction));
-    const double speed = std::sqrt(2.0 * kinetic / inertia_along);
-    return MakeState(speed * direction, gamma);
+    if (std::optional<State> x = place(gamma, direction, kinetic)) return x;
   }
   return std::nullopt;
+}
+
+// The legacy sampler itself: Ω = |Ω| d with |Ω| = √(2(h + ⟨μ,Γ⟩)/⟨Id,d⟩),
+// so that H = h. Its arithmetic is that of the old DrawSample, operation for
+// operation: old results reproduce bit for bit.
+std::optional<State> DrawLegacy(const Body& body, double energy, SampleStream& stream) {
+  return DrawLegacyPlaced(
+      body, energy, stream, [&](const Vec3& gamma, const Vec3& direction, double kinetic) {
+        const double inertia_along = direction.dot(body.inertia.cwiseProduct(direction));
+        const double speed = std::sqrt(2.0 * kinetic / inertia_along);
+        return std::optional<State>(MakeState(speed * direction, gamma));
+      });
+}
+
+// The plane ⟨M,Γ⟩ = ℓ at Γ (|Γ| = 1) where the kinetic energy is K =
+// h + ⟨μ,Γ⟩: its least kinetic energy is ℓ²/(2⟨IΓ,Γ⟩), at M* = ℓ IΓ/⟨IΓ,Γ⟩,
+// and `spare` is what is left of K above it (negative: the leaf misses the
+// energy surface at this Γ).
+struct LeafPlane {
+  Vec3 inertia_gamma;  // IΓ
+  double g;            // ⟨IΓ,Γ⟩
+  double spare;        // K − ℓ²/(2⟨IΓ,Γ⟩)
+};
+LeafPlane LeafPlaneAt(const Body& body, double kinetic, double area, const Vec3& gamma) {
+  LeafPlane plane;
+  plane.inertia_gamma = body.inertia.cwiseProduct(gamma);
+  plane.g = gamma.dot(plane.inertia_gamma);
+  plane.spare = kinetic - area * area / (2.0 * plane.g);
+  return plane;
 }
 
 // The leaf measure by rejection from Γ uniform on S²: accept with
@@ -124,11 +153,10 @@ State MicrocanonicalState(const Body& body, double energy, const std::array<doub
 std::optional<State> LeafStateAt(const Body& body, double energy, double area, const Vec3& gamma,
                                  double u_angle) {
   const Vec3& inertia = body.inertia;
-  const Vec3 inertia_gamma = inertia.cwiseProduct(gamma);
-  const double g = gamma.dot(inertia_gamma);  // ⟨IΓ,Γ⟩
-  // The least kinetic energy of the plane ⟨M,Γ⟩ = ℓ is ℓ²/(2⟨IΓ,Γ⟩), at
-  // M* = ℓ IΓ/⟨IΓ,Γ⟩; about M* the plane's kinetic energy is ½⟨I⁻¹v,v⟩.
-  const double spare = energy + body.mu.dot(gamma) - area * area / (2.0 * g);  // ½|w|²
+  // About M* the plane's kinetic energy is ½⟨I⁻¹v,v⟩: ½|w|² = spare.
+  const LeafPlane plane = LeafPlaneAt(body, energy + body.mu.dot(gamma), area, gamma);
+  const Vec3& inertia_gamma = plane.inertia_gamma;
+  const double g = plane.g, spare = plane.spare;
   if (!(spare >= 0)) return std::nullopt;
   // The plane's metric ⟨I⁻¹v,v⟩ in the frame (e_a, e_b) of Γ^⊥ is G = L Lᵀ
   // (Cholesky); v = c_a e_a + c_b e_b with Lᵀc = w makes ½⟨I⁻¹v,v⟩ = ½|w|².
@@ -146,6 +174,24 @@ std::optional<State> LeafStateAt(const Body& body, double energy, double area, c
   const double c_a = (radius * std::cos(psi) - l_ba * c_b) / l_aa;
   const Vec3 m = (area / g) * inertia_gamma + c_a * e[0] + c_b * e[1];
   return MakeState(m.cwiseProduct(inverse), gamma);
+}
+
+std::optional<State> DrawLegacyOnLeaf(const Body& body, double energy, double area,
+                                      std::uint64_t seed, int i, int j, int sample) {
+  SampleStream stream(seed, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j),
+                      static_cast<std::uint32_t>(sample));
+  return DrawLegacyPlaced(
+      body, energy, stream,
+      [&](const Vec3& gamma, const Vec3& direction, double kinetic) -> std::optional<State> {
+        const LeafPlane plane = LeafPlaneAt(body, kinetic, area, gamma);
+        if (!(plane.spare >= 0)) return std::nullopt;
+        // w: d's part I-orthogonal to Γ, scaled to |w|²_I = 2·spare.
+        const Vec3 w = direction - (direction.dot(plane.inertia_gamma) / plane.g) * gamma;
+        const double w_norm2 = w.dot(body.inertia.cwiseProduct(w));  // |w|²_I before the scaling
+        if (!(w_norm2 > 0)) return std::nullopt;
+        return MakeState((area / plane.g) * gamma + std::sqrt(2.0 * plane.spare / w_norm2) * w,
+                         gamma);
+      });
 }
 
 std::optional<State> EnsembleSampler::Draw(const Body& body, std::uint64_t seed, int i, int j,

@@ -72,6 +72,18 @@ State MicrocanonicalState(const Body& body, double energy, const std::array<doub
 std::optional<State> LeafStateAt(const Body& body, double energy, double area, const Vec3& gamma,
                                  double u_angle);
 
+// The legacy sampler's draw of `sample` of cell (i, j) moved onto the leaf
+// ⟨M, Γ⟩ = ℓ (`area`) of H = h, as `atlas section --area` takes it whatever
+// the measure but "leaf": the legacy draw's Γ and direction d of Ω, then, in
+// the kinetic metric ⟨a, b⟩_I = ⟨Ia, b⟩, Ω = (ℓ/|Γ|²_I) Γ + w with w along
+// d's part I-orthogonal to Γ and |w|²_I = 2(h + ⟨μ, Γ⟩) − ℓ²/|Γ|²_I. A draw
+// where that is negative (the leaf misses H = h at this Γ) is drawn again, as
+// one with h + ⟨μ, Γ⟩ ≤ 0 is, so Γ is the legacy sweep's wherever its draw
+// fits the leaf. Not the leaf's invariant measure (that is "leaf"). Nothing
+// after kMaxDrawAttempts draws.
+std::optional<State> DrawLegacyOnLeaf(const Body& body, double energy, double area,
+                                      std::uint64_t seed, int i, int j, int sample);
+
 // An orthonormal pair (a, b) completing the unit vector `axis` to a
 // right-handed frame (a, b, axis), a fixed function of the axis.
 std::array<Vec3, 2> CompleteFrame(const Vec3& axis);

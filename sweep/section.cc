@@ -10,7 +10,6 @@
 #include "core/report_format.h"
 #include "sweep/cell.h"
 #include "sweep/netcdf_io.h"
-#include "sweep/rng.h"
 
 #ifndef ATLAS_GIT_COMMIT
 #define ATLAS_GIT_COMMIT "unknown"
@@ -88,26 +87,6 @@ bool SectionOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::optional<State> DrawSampleOnLeaf(const SectionOptions& options, int sample, double area) {
-  // As the legacy sampler (sweep/sampler.cc) draws: Γ, then the direction of Ω.
-  const Vec3& inertia = options.body.inertia;
-  SampleStream stream(options.seed, static_cast<std::uint32_t>(options.cell_i),
-                      static_cast<std::uint32_t>(options.cell_j),
-                      static_cast<std::uint32_t>(sample));
-  for (int attempt = 0; attempt < kMaxDrawAttempts; ++attempt) {
-    const Vec3 gamma = stream.NextOnSphere();
-    const Vec3 direction = stream.NextOnSphere();
-    const double kinetic = options.energy + options.body.mu.dot(gamma);
-    const double gamma_norm2 = gamma.dot(inertia.cwiseProduct(gamma));  // |Γ|²_I
-    const double across2 = 2.0 * kinetic - area * area / gamma_norm2;   // |w|²_I
-    const Vec3 w = direction - (direction.dot(inertia.cwiseProduct(gamma)) / gamma_norm2) * gamma;
-    const double w_norm2 = w.dot(inertia.cwiseProduct(w));
-    if (!(kinetic > 0) || !(across2 >= 0) || !(w_norm2 > 0)) continue;
-    return MakeState((area / gamma_norm2) * gamma + std::sqrt(across2 / w_norm2) * w, gamma);
-  }
-  return std::nullopt;
-}
-
 SectionResult ComputeSection(const SectionOptions& options, const StepObserver* also_observe) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
@@ -126,7 +105,8 @@ SectionResult ComputeSection(const SectionOptions& options, const StepObserver* 
     orbit.sample = sample;
     const std::optional<State> x0 =
         moved_onto_leaf
-            ? DrawSampleOnLeaf(options, sample, *options.area)
+            ? DrawLegacyOnLeaf(options.body, options.energy, *options.area, options.seed,
+                               options.cell_i, options.cell_j, sample)
             : sampler.Draw(options.body, options.seed, options.cell_i, options.cell_j, sample);
     if (x0) {
       orbit.on_surface = true;

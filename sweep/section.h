@@ -19,9 +19,12 @@
 //
 // The sweep's draws differ in the area integral ℓ = ⟨IΩ, Γ⟩, a Casimir: each
 // orbit lives on its own symplectic leaf, and their sections are slices of
-// different 2-degree-of-freedom systems. With `area` set every draw is put
-// on the leaf ℓ = area (same Γ, and Ω moved within the energy surface), and
-// the section of the ensemble is the Poincaré map of one system: a regular
+// different 2-degree-of-freedom systems. With `area` set the orbits start on
+// the leaf ℓ = area, and the section of the ensemble is the Poincaré map of
+// one system. With the measure "leaf" they are its draws (the leaf's
+// invariant measure); with any other measure they are not that measure's
+// draws but the LEGACY sampler's, moved onto the leaf (DrawLegacyOnLeaf: the
+// legacy sweep's Γ, and Ω moved within the energy surface). A regular
 // orbit traces a closed curve, a chaotic one fills an area of it. On the
 // default plane Γ₃ = 0 that map is area-preserving in the coordinates
 // (φ, M₃): φ = atan2(Γ₂, Γ₁), the azimuth of Γ in the plane, and M₃ = I₃Ω₃,
@@ -56,8 +59,8 @@ struct SectionOptions {
   OrbitOptions orbit = DefaultOrbitOptions();  // indicators, integrator, time T
   SectionPlane plane;                          // default Γ₃ = 0, Γ̇₃ > 0
   // ℓ = ⟨IΩ, Γ⟩ of every orbit; unset: the sweep's draws, as they come.
-  // Set with a measure other than kLeaf: those draws moved onto the leaf
-  // (DrawSampleOnLeaf).
+  // Set with a measure other than kLeaf: not that measure's draws but the
+  // legacy sampler's, moved onto the leaf (DrawLegacyOnLeaf, sweep/sampler.h).
   std::optional<double> area;
 
   // MLE and FLI (the colours of the figure) over T = 500 with the sweep's
@@ -98,14 +101,6 @@ struct SectionResult {
 // throws leaves the computation).
 SectionResult ComputeSection(const SectionOptions& options,
                              const StepObserver* also_observe = nullptr);
-
-// The draw of `sample` on the leaf ⟨IΩ, Γ⟩ = ℓ and the energy surface H = h:
-// the legacy sampler's Γ and direction d of Ω (stream (seed, i, j, sample)), then,
-// in the kinetic metric ⟨a, b⟩_I = ⟨Ia, b⟩, Ω = (ℓ/|Γ|²_I) Γ + w with w
-// along d's part I-orthogonal to Γ and |w|²_I = 2(h + ⟨μ, Γ⟩) − ℓ²/|Γ|²_I;
-// a draw where that is negative (no such Ω at this Γ) is redrawn, as the
-// sweep redraws one off the energy surface. Nothing after 10⁴ attempts.
-std::optional<State> DrawSampleOnLeaf(const SectionOptions& options, int sample, double area);
 
 // Writes the section to `path` as netCDF-4, atomically: dimensions crossing
 // (every crossing, orbit by orbit), orbit (one per sample) and component;

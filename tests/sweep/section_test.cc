@@ -103,7 +103,7 @@ TEST(Section, CsvHasARowPerCrossing) {
   EXPECT_GT(rows, 10);  // 3 orbits × 60 time units, Γ turning every few
 }
 
-TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheSweepsGamma) {
+TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheLegacySweepsGamma) {
   // Ω = (ℓ/|Γ|²_I) Γ + w, w ⊥_I Γ: ⟨IΩ, Γ⟩ = ℓ and ½⟨IΩ, Ω⟩ = h + ⟨μ, Γ⟩,
   // both to a few ulp of the terms (|ℓ|, |h| ≲ 2 here: 1e-14 is ~50 ulp).
   SectionOptions options = Small({{1, 1.6, 2.3}, {0.3, 0.2, 0.9}});
@@ -111,10 +111,14 @@ TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheSweepsGamma) {
   SweepConfig sampler;
   sampler.energy = options.energy;
   sampler.seed = options.seed;
-  sampler.measure = EnsembleMeasure::kLegacy;  // the draws that DrawSampleOnLeaf moves
+  sampler.measure = EnsembleMeasure::kLegacy;  // the draws that DrawLegacyOnLeaf moves
+  auto on_leaf = [&](int sample, double area) {
+    return DrawLegacyOnLeaf(options.body, options.energy, area, options.seed, options.cell_i,
+                            options.cell_j, sample);
+  };
   for (double area : {0.0, 0.3, -1.1}) {
     for (int sample = 0; sample < 8; ++sample) {
-      const std::optional<State> x = DrawSampleOnLeaf(options, sample, area);
+      const std::optional<State> x = on_leaf(sample, area);
       ASSERT_TRUE(x);
       const Vec3 omega = x->head<3>(), gamma = x->tail<3>();
       EXPECT_NEAR(options.body.inertia.cwiseProduct(omega).dot(gamma), area, 1e-14);
@@ -131,7 +135,17 @@ TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheSweepsGamma) {
     }
   }
   // ℓ² beyond 2K·|Γ|²_I everywhere (K ≤ h + |μ| ≈ 1.47, |Γ|²_I ≤ 2.3): no draw.
-  EXPECT_FALSE(DrawSampleOnLeaf(options, 0, 10.0));
+  EXPECT_FALSE(on_leaf(0, 10.0));
+  // With --area and a measure other than "leaf" (here the default,
+  // microcanonical) the section's orbits start from these legacy draws moved
+  // onto the leaf, not from that measure's draws.
+  options.area = 0.3;
+  ASSERT_EQ(options.measure, EnsembleMeasure::kMicrocanonical);
+  const SectionResult section = ComputeSection(options);
+  for (const SectionOrbit& orbit : section.orbits) {
+    ASSERT_TRUE(orbit.on_surface);
+    EXPECT_EQ(orbit.orbit.initial_state, *on_leaf(orbit.sample, 0.3)) << orbit.sample;
+  }
 }
 
 TEST(Section, KovalevskayaCrossingsLieOnTheLevelCurveOfItsIntegral) {
