@@ -112,8 +112,10 @@ State MicrocanonicalState(const Body& body, double energy, const std::array<doub
   // the energy surface's area over each Γ (docs/model.md). With K = h + c s
   // (the kinetic energy) its CDF is (K^{3/2} − b^{3/2})/(a^{3/2} − b^{3/2}),
   // a = h + c and b = h + c s_min, so K = (b^{3/2} + u (a^{3/2} − b^{3/2}))^{2/3}.
-  // Written as below, K and 1 ± s keep their relative precision everywhere:
-  // K − b near s_min, and the whole range when c ≪ h.
+  // Written as below, K and 1 + s keep their relative precision everywhere:
+  // K − b near s_min, and the whole range when c ≪ h. 1 − s does not: it is
+  // a difference, (a − K)/c or 2 − (1 + s), that cancels as u → 1 (s → 1),
+  // to an absolute precision of about an ulp of a/c or of 2.
   Vec3 gamma;
   double kinetic = h;  // K
   if (c == 0) {

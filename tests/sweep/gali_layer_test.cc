@@ -64,7 +64,10 @@ TEST(GaliLayer, AddsItsColumnsAndChangesNothingElse) {
 TEST(GaliLayer, CountsTheEnginesAlignedFlagNotTheAlignmentTime) {
   // Hand-set samples at T = 59: aligned at T itself (alignment time T, as
   // for a sample never aligned), aligned at t = 20 and risen again (GALI_k(T)
-  // = 0.5), never aligned, and aligned but blown up (not ok: not counted).
+  // = 0.5), never aligned (GALI_k(T) = 0.5 too, above the 1e-12 threshold, as
+  // the engine would leave it), and aligned but blown up (not ok: not
+  // counted). Counting alignment times < T would give 1/3 (sample 1), and
+  // counting GALI_k(T) < 1e-12 also 1/3 (sample 0): only the flag gives 2/3.
   SweepConfig config;
   config.samples = 4;
   config.time = 59;
@@ -84,7 +87,7 @@ TEST(GaliLayer, CountsTheEnginesAlignedFlagNotTheAlignmentTime) {
                        Col("sample_rqa_det"), Col("sample_rqa_lam"), Col("sample_rqa_rte")}) {
       cell.SetSample(c, s, 0.0);
     }
-    cell.SetSample(Col("sample_gali"), s, s == 1 ? 0.5 : 1e-13);
+    cell.SetSample(Col("sample_gali"), s, s == 1 || s == 2 ? 0.5 : 1e-13);
     cell.SetSample(Col("sample_gali_alignment_time"), s, alignment_time[s]);
     cell.SetSample(Col("sample_gali_aligned"), s, aligned[s]);
   }

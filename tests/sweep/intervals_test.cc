@@ -83,8 +83,8 @@ TEST(BootstrapStream, IsThePhiloxBlockOfItsDocumentedCounter) {
     for (int half = 0; half < 2; ++half) {
       const std::uint64_t w =
           (static_cast<std::uint64_t>(words[2 * half]) << 32) | words[2 * half + 1];
-      const auto expected =
-          static_cast<std::uint32_t>((static_cast<unsigned __int128>(w) * 16) >> 64);
+      // ⌊w·16/2⁶⁴⌋ = ⌊w/2⁶⁰⌋: the word's top 4 bits.
+      const auto expected = static_cast<std::uint32_t>(w >> 60);
       EXPECT_EQ(stream.NextIndex(16), expected) << block << " " << half;
     }
   }

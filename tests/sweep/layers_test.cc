@@ -56,12 +56,13 @@ TEST(CellLayers, LagrangeLineIsRegular) {
 }
 
 // I = (1, 2.2, 1.5) with μ = e1 is far from every integrable case. Chaos:
-// MLE above the default threshold 0.1 (about four times the regular bound)
-// in every sample, and MEGNO far above 2 (it grows like λT/2 ≈ 15 here).
-// Its phase space is mixed: of the 4 microcanonical draws, 3 are chaotic
-// (MLE 0.14–0.19) and sample 0 lies on a regular island (MLE 0.030, within
-// the regular bound; MEGNO 3.1). The legacy draws of this cell happened to
-// be all chaotic.
+// the mean MLE above the default threshold 0.1 (about four times the regular
+// bound), and the mean MEGNO far above 2 (it grows like λT/2 ≈ 15 on a
+// chaotic orbit). Not in every sample: its phase space is mixed, and of the
+// 4 microcanonical draws 3 are chaotic (MLE 0.14–0.19, above the threshold:
+// chaotic fraction 3/4 = 0.75) and sample 0 lies on a regular island (MLE
+// 0.030, within the regular bound; MEGNO 3.1). The legacy draws of this cell
+// happened to be all chaotic.
 TEST(CellLayers, GenericCellIsChaotic) {
   const CellResult cell = EvaluateAt(2.2, 1.5, Vec3(1, 0, 0));
   EXPECT_EQ(std::string(CategoryMeaning(Col("regime"), cell.Get(Col("regime")))), "generic");

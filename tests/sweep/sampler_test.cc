@@ -91,6 +91,10 @@ TEST(MicrocanonicalSampler, StatesLieOnTheEnergySurface) {
       const std::optional<State> x = sampler.Draw(body, 7, 2, 3, sample);
       ASSERT_TRUE(x) << c.energy;
       const Vec3 gamma = x->tail<3>();
+      // |Γ| = 1 to 4ε: Γ = s μ̂ + ρ(cos φ a + sin φ b) takes some ten roundings
+      // of ε/2 into |Γ|² (μ̂ and the frame (a, b) normalised, ρ² = (1 + s)(1 − s),
+      // the root, cos and sin, the products and sums) and the norm six more
+      // (three squares, two sums, the root): ~8ε in |Γ|², half of it in |Γ|.
       EXPECT_NEAR(gamma.norm(), 1.0, 4 * kEpsilon);
       EXPECT_NEAR(Energy(body, x->data()), c.energy, RoundOff(c.energy, body)) << c.energy;
       EXPECT_GE(c.energy + body.mu.dot(gamma), -RoundOff(c.energy, body));
@@ -155,6 +159,10 @@ TEST(MicrocanonicalSampler, UsesTheSameFourUniformsAtEveryEnergy) {
       ASSERT_GT(kinetic, 0.05) << energy;
       EXPECT_LT((n - *first_n).norm(), 1e-13) << energy;
       const double azimuth = std::atan2(gamma[2], gamma[1]);  // about μ̂ = e₁, frame (e₂, e₃)
+      // The frame (e₂, e₃) is exact, so Γ₂ = ρ cos φ and Γ₃ = ρ sin φ to one
+      // rounding each: φ = 2πu, cos, sin, the products, atan2 and the
+      // difference here are each about an ulp of 2π (8.9e-16), ≲ 1e-14 in
+      // all; 1e-12 leaves a hundredfold margin for the libm's cos, sin, atan2.
       EXPECT_NEAR(std::remainder(azimuth - 2 * std::numbers::pi * u[1], 2 * std::numbers::pi), 0,
                   1e-12);
     }
@@ -178,13 +186,18 @@ TEST(LeafSampler, StatesLieOnTheLeafAndTheEnergySurface) {
       const std::optional<State> x = sampler.Draw(body, 1, 0, 0, sample);
       ASSERT_TRUE(x) << area;
       const Vec3 omega = x->head<3>(), gamma = x->tail<3>();
+      // |Γ| = 1 to 4ε: Γ = (ρ cos φ, ρ sin φ, z) with z = 2u − 1 exact and
+      // ρ² = 1 − z² to an absolute ε (two roundings), the root, cos or sin and
+      // the product ~2ε in each of Γ₁, Γ₂ (4ε in their squares), the norm
+      // six roundings more: ~8ε in |Γ|², half of it in |Γ|.
       EXPECT_NEAR(gamma.norm(), 1.0, 4 * kEpsilon);
       // ⟨M,Γ⟩ = ℓ and H = h to round-off of terms ≲ 2.
       EXPECT_NEAR(body.inertia.cwiseProduct(omega).dot(gamma), area, 32 * kEpsilon) << area;
       EXPECT_NEAR(Energy(body, x->data()), 0.5, RoundOff(0.5, body)) << area;
     }
   }
-  // ℓ² > 2(h + |μ|)·I_max = 2 · 1.5 · 1.7 ≈ 5.1 everywhere: no Γ is in the region.
+  // ℓ² = 2.3² = 5.29 > 2(h + |μ|)·I_max = 2 · (0.5 + 0.97) · 1.7 ≈ 5.0
+  // (|μ| = √0.94 ≈ 0.97): no Γ is in the region.
   const EnsembleSampler beyond{EnsembleMeasure::kLeaf, 0.5, 2.3};
   EXPECT_FALSE(beyond.Draw(body, 1, 0, 0, 0));
 }
@@ -256,6 +269,13 @@ TEST(LegacySampler, GivesTheBitsOfTheOldDrawSample) {
 // path). Each KS test is one-sample and two-sided at α = 0.01, against the
 // law the sampler draws from, at t = 0 (the draw) and at t = T (the flow).
 // An invariant sampler passes at both; one the flow does not keep fails at T.
+// α = 0.01, not 0.05: the seed is fixed, so each outcome is too, but 14
+// tests here must pass (p > α), and with another seed or stream a correct
+// sampler would fail one of them with a chance 1 − (1 − α)¹⁴: 13 % at 0.01,
+// 51 % at 0.05; the samplers the flow does not keep stay far below it at T
+// (p = 2e-27 and 4e-5 at this seed). Every p-value is recorded in the test
+// report (RecordProperty p_height_0, p_n1_T, …; --gtest_output=xml), so a
+// pass near α shows.
 
 constexpr int kSamples = 3000;
 constexpr double kAlpha = 0.01;
