@@ -1,19 +1,24 @@
 #include "core/indicators.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
 namespace atlas {
 namespace {
 
-constexpr Indicator kAllIndicators[] = {Indicator::kMle,   Indicator::kSpectrum, Indicator::kFli,
-                                        Indicator::kMegno, Indicator::kRqa,      Indicator::kGali};
-
-// Times of events agree within this much (t = n·τ against sums of spans).
-double Slack(double t) { return 1e-9 * std::max(1.0, std::abs(t)); }
+// Row i is Indicator i: IndicatorSet and IndicatorName index the table.
+constexpr bool RowsInOrder() {
+  for (int i = 0; i < kIndicatorCount; ++i) {
+    if (static_cast<int>(kIndicatorTable[i].id) != i) return false;
+  }
+  return true;
+}
+static_assert(RowsInOrder());
 
 // Samples at 0, Δs, 2Δs, … ≤ T; beyond the cap, Δs widens so that n = cap.
 struct SampleGrid {
@@ -50,21 +55,7 @@ std::string NonFiniteMessage(double t, bool with_tangents) {
 }  // namespace internal
 
 std::string_view IndicatorName(Indicator indicator) {
-  switch (indicator) {
-    case Indicator::kMle:
-      return "mle";
-    case Indicator::kSpectrum:
-      return "lyapunov_spectrum";
-    case Indicator::kFli:
-      return "fli";
-    case Indicator::kMegno:
-      return "megno";
-    case Indicator::kRqa:
-      return "rqa";
-    case Indicator::kGali:
-      return "gali";
-  }
-  return "";
+  return kIndicatorTable[static_cast<int>(indicator)].name;
 }
 
 bool ParseIndicatorList(std::string_view list, IndicatorSet* set, std::string* error) {
@@ -82,19 +73,20 @@ bool ParseIndicatorList(std::string_view list, IndicatorSet* set, std::string* e
       parsed.Add(Indicator::kSpectrum);
       known = true;
     }
-    for (Indicator indicator : kAllIndicators) {
-      if (name == IndicatorName(indicator)) {
-        parsed.Add(indicator);
+    for (const IndicatorInfo& row : kIndicatorTable) {
+      if (name == row.name) {
+        parsed.Add(row.id);
         known = true;
       }
     }
     if (!known) {
       if (error != nullptr) {
+        std::string names;
+        for (const IndicatorInfo& row : kIndicatorTable) names += std::string(row.name) + ", ";
         *error = (name.empty() ? std::string("empty indicator name")
                                : "unknown indicator '" + name + "'") +
-                 " in '" + std::string(list) +
-                 "' (expected a comma-separated list of mle, lyapunov_spectrum, fli, megno, rqa, "
-                 "gali, all)";
+                 " in '" + std::string(list) + "' (expected a comma-separated list of " + names +
+                 "all)";
       }
       return false;
     }
@@ -107,10 +99,10 @@ bool ParseIndicatorList(std::string_view list, IndicatorSet* set, std::string* e
 
 std::string IndicatorListString(const IndicatorSet& set) {
   std::string out;
-  for (Indicator indicator : kAllIndicators) {
-    if (!set.Has(indicator)) continue;
+  for (const IndicatorInfo& row : kIndicatorTable) {
+    if (!set.Has(row.id)) continue;
     if (!out.empty()) out += ',';
-    out += IndicatorName(indicator);
+    out += row.name;
   }
   return out;
 }
@@ -168,6 +160,242 @@ IndicatorSeries IndicatorReport::Series() const {
   return s;
 }
 
+IndicatorEngine::Schedule IndicatorEngine::FixedScheduleOf() const {
+  // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
+  // steps and are the same whatever is selected, so is the orbit.
+  const FixedSchedule fixed = FixedSchedule::Over(options_.time, options_.integrator.dt);
+  Schedule s;
+  EventGrid& g = s.grid;
+  g.steps = fixed.steps;
+  s.h = fixed.h;
+  g.renormalize_every = internal::StepsPerEvent(options_.renormalization_interval, s.h);
+  g.transient_step = internal::TransientEndStep(options_.transient, s.h);
+  g.sample_every = internal::StepsPerEvent(options_.rqa.sample_interval, s.h);
+  if (g.steps / g.sample_every + 1 > options_.rqa.max_samples) {
+    g.sample_every = (g.steps + options_.rqa.max_samples - 2) / (options_.rqa.max_samples - 1);
+  }
+  s.sample_count = g.steps / g.sample_every + 1;
+  s.sample_interval = static_cast<double>(g.sample_every) * s.h;
+  return s;
+}
+
+namespace internal {
+
+// What the observers of one run share.
+struct RunContext {
+  const IndicatorOptions& options;
+  const Body& body;
+  Orbit& orbit;
+  long sample_count;       // RQA samples the grid holds (at 0, Δs, …)
+  double sample_interval;  // their Δs
+  RqaAnalyzer& rqa;
+  Eigen::Matrix<double, kStateDimension, Eigen::Dynamic>& samples;
+};
+
+// One indicator's lifecycle along a run: Start at t = 0 on its own tangent
+// columns, Step after every accepted step (if it watches them), Event at
+// every event of the grid (core/event_driver.h), Finish into the report.
+// Each observer owns its columns and its state, so none changes another's
+// bits.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // Whether the options select it, and the tangent columns it then needs.
+  virtual bool Selected(const IndicatorOptions& options) const = 0;
+  virtual int Tangents(const IndicatorOptions&) const { return 0; }
+  virtual bool WatchesSteps(const IndicatorOptions&) const { return false; }
+  virtual void Start(RunContext& run, int first_column) = 0;
+  virtual void Step(const RunContext&, const Orbit&, double) {}
+  virtual void Event(RunContext&, const GridEvent&) {}
+  // At the end (report->time); a failed run leaves the report as it is,
+  // except what an observer reports whatever happened (the energy drift).
+  virtual void Finish(RunContext& run, IndicatorReport* report) = 0;
+};
+
+}  // namespace internal
+
+namespace {
+
+using internal::RunContext;
+
+bool AnyLyapunov(const IndicatorSet& want) {
+  return want.Has(Indicator::kSpectrum) || want.Has(Indicator::kMle) || want.Has(Indicator::kFli) ||
+         want.Has(Indicator::kMegno);
+}
+
+// MLE, the spectrum, FLI and MEGNO (rows kMle … kMegno): the spectrum needs
+// the whole frame; MLE, FLI and MEGNO share its column 0.
+class LyapunovObserver final : public internal::RunObserver {
+ public:
+  bool Selected(const IndicatorOptions& o) const override { return AnyLyapunov(o.indicators); }
+  int Tangents(const IndicatorOptions& o) const override {
+    return o.indicators.Has(Indicator::kSpectrum) ? kStateDimension : 1;
+  }
+  // FLI and MEGNO need every step; the exponents only the renormalisations.
+  bool WatchesSteps(const IndicatorOptions& o) const override {
+    return o.indicators.Has(Indicator::kFli) || o.indicators.Has(Indicator::kMegno);
+  }
+  void Start(RunContext& run, int first_column) override {
+    first_ = first_column;
+    vectors_ = Tangents(run.options);
+    LyapunovOptions options;
+    options.num_exponents = vectors_;
+    options.renormalization_interval = run.options.renormalization_interval;
+    options.transient = run.options.transient;
+    options.record_history = run.options.record_history;
+    accumulator_.Start(options, Columns(run.orbit), 0.0);
+    accumulator_.SetStartRate(
+        TangentLogRate(run.body, run.orbit.x.data(), run.orbit.tangents.col(first_).data()));
+  }
+  void Step(const RunContext& run, const Orbit& o, double h) override {
+    accumulator_.ObserveStep(o.t, h, o.tangents.middleCols(first_, vectors_),
+                             TangentLogRate(run.body, o.x.data(), o.tangents.col(first_).data()));
+  }
+  void Event(RunContext& run, const GridEvent& e) override {
+    if (e.renormalize) accumulator_.Renormalize(e.t, Columns(run.orbit));
+  }
+  void Finish(RunContext& run, IndicatorReport* report) override;
+
+ private:
+  Eigen::Ref<Eigen::MatrixXd> Columns(Orbit& orbit) {
+    return orbit.tangents.middleCols(first_, vectors_);
+  }
+
+  LyapunovAccumulator accumulator_;
+  int first_ = 0, vectors_ = 0;
+};
+
+void LyapunovObserver::Finish(RunContext& run, IndicatorReport* report) {
+  if (!report->ok()) return;
+  const IndicatorSet want = run.options.indicators;
+  const LyapunovResult r = accumulator_.Finish(report->time, Columns(run.orbit));
+  if (want.Has(Indicator::kMle)) report->mle = r.mle;
+  if (want.Has(Indicator::kSpectrum)) {
+    std::copy(r.exponents.begin(), r.exponents.end(), report->lyapunov_spectrum.begin());
+    // Descending: at finite T the QR's columns need not come out in order
+    // (the four near-zero exponents least of all).
+    auto& spectrum = report->lyapunov_spectrum;
+    if (std::all_of(spectrum.begin(), spectrum.end(), [](double l) { return std::isfinite(l); })) {
+      std::sort(spectrum.begin(), spectrum.end(), std::greater<double>());
+    }
+  }
+  if (want.Has(Indicator::kFli)) report->fli = r.fli;
+  if (want.Has(Indicator::kMegno)) {
+    report->megno = r.megno;
+    report->megno_y = r.megno_y;
+  }
+  report->history = r.history;
+}
+
+// GALI_k on k vectors of its own: the tangent map acts on each column alone,
+// so they change nothing of the others.
+class GaliObserver final : public internal::RunObserver {
+ public:
+  bool Selected(const IndicatorOptions& o) const override {
+    return o.indicators.Has(Indicator::kGali);
+  }
+  int Tangents(const IndicatorOptions& o) const override { return o.gali.k; }
+  void Start(RunContext& run, int first_column) override {
+    first_ = first_column;
+    GaliOptions options = run.options.gali;
+    options.record_history = run.options.record_history;
+    accumulator_.Start(options, run.body, run.orbit.x, Columns(run), 0.0);
+  }
+  void Event(RunContext& run, const GridEvent& e) override {
+    if (e.renormalize) accumulator_.Renormalize(e.t, Columns(run));
+  }
+  void Finish(RunContext& run, IndicatorReport* report) override {
+    if (report->ok()) report->gali = accumulator_.Finish(report->time, Columns(run));
+  }
+
+ private:
+  Eigen::Ref<Eigen::MatrixXd> Columns(RunContext& run) {
+    return run.orbit.tangents.middleCols(first_, run.options.gali.k);
+  }
+
+  GaliAccumulator accumulator_;
+  int first_ = 0;
+};
+
+// RQA's samples of (Ω, Γ) at 0, Δs, …, and their analysis at the end.
+class SampleObserver final : public internal::RunObserver {
+ public:
+  bool Selected(const IndicatorOptions& o) const override {
+    return o.indicators.Has(Indicator::kRqa);
+  }
+  void Start(RunContext& run, int) override {
+    run.samples.resize(kStateDimension, run.sample_count);
+    taken_ = 0;
+    Take(run);
+  }
+  void Event(RunContext& run, const GridEvent& e) override {
+    if (e.sample) Take(run);
+  }
+  void Finish(RunContext& run, IndicatorReport* report) override;
+
+ private:
+  void Take(RunContext& run) { run.samples.col(taken_++) = run.orbit.x; }
+
+  long taken_ = 0;
+};
+
+void SampleObserver::Finish(RunContext& run, IndicatorReport* report) {
+  // Only when nothing failed before: a blown-up orbit has few samples too,
+  // and its own failure is the one worth reporting.
+  if (!report->ok()) return;
+  if (taken_ <= run.options.rqa.theiler_window) {
+    report->failure =
+        "rqa: " + std::to_string(taken_) + " samples leave no pair outside the Theiler window";
+    return;
+  }
+  report->rqa = run.rqa.Analyze(run.samples.leftCols(taken_), run.options.rqa);
+  report->rqa_sample_interval = run.sample_interval;
+}
+
+// max over the steps of |H(x_n) − H(x_0)| (IndicatorOptions::energy_drift).
+class EnergyObserver final : public internal::RunObserver {
+ public:
+  bool Selected(const IndicatorOptions& o) const override { return o.energy_drift; }
+  bool WatchesSteps(const IndicatorOptions&) const override { return true; }
+  void Start(RunContext& run, int) override {
+    energy0_ = Energy(run.body, run.orbit.x.data());
+    drift_ = 0.0;
+    finite_ = true;
+  }
+  void Step(const RunContext& run, const Orbit& o, double) override {
+    const double e = Energy(run.body, o.x.data());
+    if (!std::isfinite(e)) finite_ = false;
+    drift_ = std::fmax(drift_, std::fabs(e - energy0_));
+  }
+  void Finish(RunContext&, IndicatorReport* report) override {
+    report->energy_drift = drift_;
+    report->energy_finite = finite_;
+  }
+
+ private:
+  double energy0_ = 0, drift_ = 0;
+  bool finite_ = true;
+};
+
+}  // namespace
+
+namespace internal {
+
+// The engine's observers, in the order of Finish: the energy drift whatever
+// happened, the samples' check before any indicator is reported; tangent
+// columns are handed out in this order too.
+struct RunObservers {
+  EnergyObserver energy;
+  SampleObserver samples;
+  LyapunovObserver lyapunov;
+  GaliObserver gali;
+
+  static constexpr std::size_t kCount = 4;
+  std::array<RunObserver*, kCount> All() { return {&energy, &samples, &lyapunov, &gali}; }
+};
+
+}  // namespace internal
+
 IndicatorEngine::IndicatorEngine(const IndicatorOptions& options) : options_(options) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
@@ -176,205 +404,111 @@ IndicatorEngine::IndicatorEngine(const IndicatorOptions& options) : options_(opt
   const IntegratorInfo* info = FindIntegrator(options_.integrator.name);
   fixed_step_ = !info->adaptive;
   batch_plan_ = info->batch_plan;
+  observers_ = std::make_unique<internal::RunObservers>();
 }
 
 IndicatorEngine::~IndicatorEngine() = default;
 IndicatorEngine::IndicatorEngine(IndicatorEngine&&) noexcept = default;
 IndicatorEngine& IndicatorEngine::operator=(IndicatorEngine&&) noexcept = default;
 
-IndicatorEngine::Schedule IndicatorEngine::FixedScheduleOf() const {
-  // One step h = T/N throughout (N = ⌈T/dt⌉); the events fall on whole
-  // steps and are the same whatever is selected, so is the orbit.
-  const FixedSchedule fixed = FixedSchedule::Over(options_.time, options_.integrator.dt);
-  Schedule s;
-  s.steps = fixed.steps;
-  s.h = fixed.h;
-  s.renormalize_every = internal::StepsPerEvent(options_.renormalization_interval, s.h);
-  s.transient_step = internal::TransientEndStep(options_.transient, s.h);
-  s.sample_every = internal::StepsPerEvent(options_.rqa.sample_interval, s.h);
-  if (s.steps / s.sample_every + 1 > options_.rqa.max_samples) {
-    s.sample_every = (s.steps + options_.rqa.max_samples - 2) / (options_.rqa.max_samples - 1);
+namespace {
+
+// One orbit on the engine's integrator, as a lane of the event driver
+// (core/event_driver.h): it advances between events and hands each event to
+// the selected observers.
+class ScalarLane {
+ public:
+  ScalarLane(Integrator& integrator, RunContext& run, std::span<internal::RunObserver*> active,
+             const StepObserver* per_step, bool with_tangents, IndicatorReport* report)
+      : integrator_(integrator),
+        run_(run),
+        active_(active),
+        per_step_(per_step),
+        with_tangents_(with_tangents),
+        report_(report) {}
+
+  // next − n whole steps: Advance divides the span into ⌈span/dt⌉ = next − n
+  // steps, since h ≤ dt and h > dt (1 − 1/N). The batch lanes
+  // (core/orbit_lanes.h) repeat exactly this, rounding included.
+  void Advance(long n, long next) {
+    integrator_.Advance(run_.body, run_.orbit,
+                        static_cast<double>(next) * h_ - static_cast<double>(n) * h_, per_step_);
   }
-  s.sample_count = s.steps / s.sample_every + 1;
-  s.sample_interval = static_cast<double>(s.sample_every) * s.h;
-  return s;
-}
+  void AdvanceTo(double t, double next) {
+    integrator_.Advance(run_.body, run_.orbit, next - t, per_step_);
+  }
+  bool Event(const GridEvent& e) {
+    event_time_ = run_.orbit.t = e.t;
+    if (!run_.orbit.x.allFinite() || !run_.orbit.tangents.allFinite()) {
+      report_->failure = internal::NonFiniteMessage(e.t, with_tangents_);
+      return false;
+    }
+    for (internal::RunObserver* o : active_) o->Event(run_, e);
+    return true;
+  }
+
+  double h_ = 0;           // the fixed grid's step
+  double event_time_ = 0;  // the last event reached
+
+ private:
+  Integrator& integrator_;
+  RunContext& run_;
+  std::span<internal::RunObserver*> active_;
+  const StepObserver* per_step_;
+  bool with_tangents_;
+  IndicatorReport* report_;
+};
+
+}  // namespace
 
 IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
                                      const StepObserver* observer) {
-  const IndicatorSet want = options_.indicators;
-  const double end = options_.time;
-  // The spectrum needs the whole frame; MLE, FLI and MEGNO share its column 0.
-  // GALI's k vectors follow in columns of their own: the tangent map acts on
-  // each column alone, so they change nothing of the others.
-  const bool lyapunov = want.Has(Indicator::kSpectrum) || want.Has(Indicator::kMle) ||
-                        want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
-  const int vectors = want.Has(Indicator::kSpectrum) ? kStateDimension : lyapunov ? 1 : 0;
-  const int gali_vectors = want.Has(Indicator::kGali) ? options_.gali.k : 0;
+  std::array<internal::RunObserver*, internal::RunObservers::kCount> active{}, stepping{};
+  std::size_t num_active = 0, num_stepping = 0;
+  int columns = 0, lyapunov_columns = 0;
+  for (internal::RunObserver* o : observers_->All()) {
+    if (!o->Selected(options_)) continue;
+    active[num_active++] = o;
+    if (o->WatchesSteps(options_)) stepping[num_stepping++] = o;
+    columns += o->Tangents(options_);
+    if (o == &observers_->lyapunov) lyapunov_columns = o->Tangents(options_);
+  }
+  const Schedule fixed = fixed_step_ ? FixedScheduleOf() : Schedule{};
+  const SampleGrid grid = fixed_step_ ? SampleGrid{fixed.sample_count, fixed.sample_interval}
+                                      : SampleGridFor(options_.time, options_.rqa);
   integrator_->Reset();
-  Orbit orbit(x0, vectors + gali_vectors);
-  auto lyapunov_vectors = [&](auto& tangents) { return tangents.leftCols(vectors); };
-  auto gali_columns = [&](auto& tangents) { return tangents.rightCols(gali_vectors); };
-  if (vectors > 0) {
-    LyapunovOptions lyapunov_options;
-    lyapunov_options.num_exponents = vectors;
-    lyapunov_options.renormalization_interval = options_.renormalization_interval;
-    lyapunov_options.transient = options_.transient;
-    lyapunov_options.record_history = options_.record_history;
-    lyapunov_.Start(lyapunov_options, lyapunov_vectors(orbit.tangents), 0.0);
-    lyapunov_.SetStartRate(TangentLogRate(body, orbit.x.data(), orbit.tangents.col(0).data()));
+  Orbit orbit(x0, columns);
+  RunContext run{options_, body, orbit, grid.count, grid.interval, rqa_, samples_};
+  int first = 0;
+  for (std::size_t k = 0; k < num_active; ++k) {
+    active[k]->Start(run, first);
+    first += active[k]->Tangents(options_);
   }
-  if (gali_vectors > 0) {
-    GaliOptions gali_options = options_.gali;
-    gali_options.record_history = options_.record_history;
-    gali_.Start(gali_options, body, x0, gali_columns(orbit.tangents), 0.0);
-  }
-  // Every τ (not at T, where Finish takes the last growth).
-  auto renormalize_all = [&](double at) {
-    if (vectors > 0) lyapunov_.Renormalize(at, lyapunov_vectors(orbit.tangents));
-    if (gali_vectors > 0) gali_.Renormalize(at, gali_columns(orbit.tangents));
-  };
-  const bool sampling = want.Has(Indicator::kRqa);
-  long samples = 0;
-  auto take_sample = [&] {
-    if (sampling) samples_.col(samples) = orbit.x;
-    ++samples;
-  };
-  // FLI and MEGNO need every step; the exponents only the renormalisations.
-  const bool watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
-  const bool energy = options_.energy_drift;
-  const double energy0 = Energy(body, x0.data());
-  IndicatorReport report;
-  double drift = 0.0;
   const StepObserver inner = [&](const Orbit& o, double h) {
-    if (watch_steps) {
-      lyapunov_.ObserveStep(o.t, h, lyapunov_vectors(o.tangents),
-                            TangentLogRate(body, o.x.data(), o.tangents.col(0).data()));
-    }
-    if (energy) {
-      const double e = Energy(body, o.x.data());
-      if (!std::isfinite(e)) report.energy_finite = false;
-      drift = std::fmax(drift, std::fabs(e - energy0));
-    }
+    for (std::size_t k = 0; k < num_stepping; ++k) stepping[k]->Step(run, o, h);
     if (observer != nullptr) (*observer)(o, h);
   };
-  const StepObserver* per_step = watch_steps || energy || observer != nullptr ? &inner : nullptr;
-  auto finite = [&](double t) {
-    if (orbit.x.allFinite() && orbit.tangents.allFinite()) return true;
-    report.failure = internal::NonFiniteMessage(t, vectors > 0);
-    return false;
-  };
-
-  double t = 0.0;
-  SampleGrid grid{0, 0.0};
-  if (fixed_step_) {
-    const Schedule schedule = FixedScheduleOf();
-    const long steps = schedule.steps, sample_every = schedule.sample_every;
-    const double h = schedule.h;
-    grid = {schedule.sample_count, schedule.sample_interval};
-    if (sampling) samples_.resize(kStateDimension, grid.count);
-    take_sample();
-    try {
-      long n = 0;
-      while (n < steps) {
-        // The next event: a renormalisation, the end of the transient, a sample, or N.
-        long next =
-            std::min(steps, (n / schedule.renormalize_every + 1) * schedule.renormalize_every);
-        next = std::min(next, (n / sample_every + 1) * sample_every);
-        if (schedule.transient_step > n) next = std::min(next, schedule.transient_step);
-        // next − n whole steps: Advance divides the span into ⌈span/dt⌉ = next − n
-        // steps, since h ≤ dt and h > dt (1 − 1/N). The batch (RunBatch)
-        // repeats exactly this schedule, rounding included.
-        integrator_->Advance(body, orbit,
-                             static_cast<double>(next) * h - static_cast<double>(n) * h, per_step);
-        n = next;
-        orbit.t = static_cast<double>(n) * h;
-        if (!finite(orbit.t)) break;
-        if (n % sample_every == 0) take_sample();
-        const bool renormalize =
-            n % schedule.renormalize_every == 0 || n == schedule.transient_step;
-        if (renormalize && n < steps) renormalize_all(orbit.t);
-      }
-    } catch (const std::runtime_error& e) {
-      report.failure = e.what();
+  IndicatorReport report;
+  ScalarLane lane(*integrator_, run, std::span(active.data(), num_active),
+                  num_stepping > 0 || observer != nullptr ? &inner : nullptr, lyapunov_columns > 0,
+                  &report);
+  try {
+    if (fixed_step_) {
+      lane.h_ = fixed.h;
+      DriveFixed(fixed.grid, fixed.h, lane);
+    } else {
+      DriveAdaptive({options_.time, options_.renormalization_interval, options_.transient,
+                     grid.count, grid.interval},
+                    lane);
     }
-    t = orbit.t;
-  } else {
-    // Adaptive: advance from event to event (multiples of τ and Δs, the end
-    // of the transient, T), landing on each.
-    const double tau = options_.renormalization_interval;
-    grid = SampleGridFor(end, options_.rqa);
-    if (sampling) samples_.resize(kStateDimension, grid.count);
-    take_sample();
-    long next_renormalization = 1;  // at next_renormalization · τ
-    bool transient_pending = options_.transient > 0;
-    try {
-      while (end - t > Slack(end)) {
-        double next = std::min(end, static_cast<double>(next_renormalization) * tau);
-        if (transient_pending) next = std::min(next, options_.transient);
-        if (samples < grid.count) {
-          next = std::min(next, static_cast<double>(samples) * grid.interval);
-        }
-        integrator_->Advance(body, orbit, next - t, per_step);
-        t = orbit.t = next;  // the event's own time, free of summed rounding
-        if (!finite(t)) break;
-        const double slack = Slack(t);
-        if (samples < grid.count && static_cast<double>(samples) * grid.interval <= t + slack) {
-          take_sample();
-        }
-        bool renormalize = false;
-        if (static_cast<double>(next_renormalization) * tau <= t + slack) {
-          renormalize = true;
-          ++next_renormalization;
-        }
-        if (transient_pending && options_.transient <= t + slack) {
-          renormalize = true;
-          transient_pending = false;
-        }
-        // At T itself Finish takes the last growth without renormalising.
-        if (renormalize && end - t > slack) renormalize_all(t);
-      }
-    } catch (const std::runtime_error& e) {
-      report.failure = e.what();
-    }
+  } catch (const std::runtime_error& e) {
+    report.failure = e.what();
   }
-  report.time = t;
+  // A fixed-step run ends where its orbit is; an adaptive one at its last event.
+  report.time = fixed_step_ ? orbit.t : lane.event_time_;
   report.final_state = orbit.x;
-  if (energy) report.energy_drift = drift;
-  // Only when nothing failed before: a blown-up orbit has few samples too,
-  // and its own failure is the one worth reporting.
-  if (report.ok() && sampling && samples <= options_.rqa.theiler_window) {
-    report.failure =
-        "rqa: " + std::to_string(samples) + " samples leave no pair outside the Theiler window";
-  }
-  if (!report.ok()) return report;
-
-  if (vectors > 0) {
-    const LyapunovResult r = lyapunov_.Finish(t, lyapunov_vectors(orbit.tangents));
-    if (want.Has(Indicator::kMle)) report.mle = r.mle;
-    if (want.Has(Indicator::kSpectrum)) {
-      std::copy(r.exponents.begin(), r.exponents.end(), report.lyapunov_spectrum.begin());
-      // Descending: at finite T the QR's columns need not come out in order
-      // (the four near-zero exponents least of all).
-      auto& spectrum = report.lyapunov_spectrum;
-      if (std::all_of(spectrum.begin(), spectrum.end(),
-                      [](double l) { return std::isfinite(l); })) {
-        std::sort(spectrum.begin(), spectrum.end(), std::greater<double>());
-      }
-    }
-    if (want.Has(Indicator::kFli)) report.fli = r.fli;
-    if (want.Has(Indicator::kMegno)) {
-      report.megno = r.megno;
-      report.megno_y = r.megno_y;
-    }
-    report.history = r.history;
-  }
-  if (gali_vectors > 0) report.gali = gali_.Finish(t, gali_columns(orbit.tangents));
-  if (want.Has(Indicator::kRqa)) {
-    report.rqa = rqa_.Analyze(samples_.leftCols(samples), options_.rqa);
-    report.rqa_sample_interval = grid.interval;
-  }
-  report.computed = want;
+  for (std::size_t k = 0; k < num_active; ++k) active[k]->Finish(run, &report);
+  if (report.ok()) report.computed = options_.indicators;
   return report;
 }
 

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/batch.h"
+#include "core/event_driver.h"
 #include "core/gali.h"
 #include "core/integrator.h"
 #include "core/lyapunov.h"
@@ -43,37 +44,73 @@
 #include "core/rqa.h"
 
 namespace atlas {
+namespace internal {
+struct RunObservers;
+}  // namespace internal
 
-enum class Indicator : unsigned {
-  kMle = 1u << 0,
-  kSpectrum = 1u << 1,
-  kFli = 1u << 2,
-  kMegno = 1u << 3,
-  kRqa = 1u << 4,
-  kGali = 1u << 5,  // not in All(): it costs k more tangent vectors
+// The indicators, in the order of their registry rows (kIndicatorTable).
+enum class Indicator : int { kMle, kSpectrum, kFli, kMegno, kRqa, kGali };
+inline constexpr int kIndicatorCount = 6;
+
+// One indicator's registry row: all that the engine, the command line and
+// `atlas orbit --json` need to know of it. The engine's observer of each
+// (core/indicators.cc) is bound to its row there.
+struct IndicatorInfo {
+  Indicator id;
+  std::string_view name;  // in --indicators and `atlas orbit --json`'s "indicators"
+  bool in_all;            // part of "all" (and of the default set)
+  // Tangent vectors it needs: 0 none, −1 GaliOptions::k of its own; MLE,
+  // FLI and MEGNO share the one vector of Benettin's column 0, which the
+  // spectrum's 6 include.
+  int tangents;
+  bool batched;                  // the batch lanes (core/orbit_lanes.h) compute it too
+  std::string_view config_keys;  // the IndicatorOptions fields it reads
+  std::string_view columns;      // its keys in `atlas orbit --json`
 };
+
+inline constexpr std::array<IndicatorInfo, kIndicatorCount> kIndicatorTable = {{
+    {Indicator::kMle, "mle", true, 1, true, "renormalization_interval, transient", "mle"},
+    {Indicator::kSpectrum, "lyapunov_spectrum", true, 6, false,
+     "renormalization_interval, transient", "lyapunov_spectrum"},
+    {Indicator::kFli, "fli", true, 1, true, "renormalization_interval", "fli"},
+    {Indicator::kMegno, "megno", true, 1, true, "renormalization_interval", "megno, megno_y"},
+    {Indicator::kRqa, "rqa", true, 0, true, "rqa", "rqa"},
+    // Not in All(): it costs k more tangent vectors.
+    {Indicator::kGali, "gali", false, -1, false, "gali", "gali"},
+}};
 
 // A set of indicators; the names are those of `atlas orbit --json`.
 class IndicatorSet {
  public:
-  constexpr IndicatorSet() = default;  // All()
-  // The five of `atlas orbit --json`'s contract: MLE, spectrum, FLI, MEGNO, RQA.
-  static constexpr IndicatorSet All() { return IndicatorSet(0x1Fu); }
-  static constexpr IndicatorSet None() { return IndicatorSet(0u); }
+  constexpr IndicatorSet() : on_(AllOn()) {}  // All()
+  // The rows in "all": for `atlas orbit --json`'s contract MLE, spectrum, FLI, MEGNO, RQA.
+  static constexpr IndicatorSet All() { return IndicatorSet(AllOn()); }
+  static constexpr IndicatorSet None() { return IndicatorSet(Flags{}); }
 
-  constexpr bool Has(Indicator i) const { return (bits_ & static_cast<unsigned>(i)) != 0; }
+  constexpr bool Has(Indicator i) const { return on_[static_cast<int>(i)]; }
   constexpr IndicatorSet& Add(Indicator i) {
-    bits_ |= static_cast<unsigned>(i);
+    on_[static_cast<int>(i)] = true;
     return *this;
   }
-  constexpr bool empty() const { return bits_ == 0; }
-  // True if any indicator needs tangent vectors (all but RQA).
-  constexpr bool NeedsTangents() const { return (bits_ & 0x2Fu) != 0; }
+  constexpr bool empty() const { return on_ == Flags{}; }
+  // True if any indicator needs tangent vectors (its row's `tangents`).
+  constexpr bool NeedsTangents() const {
+    for (const IndicatorInfo& row : kIndicatorTable) {
+      if (Has(row.id) && row.tangents != 0) return true;
+    }
+    return false;
+  }
   constexpr bool operator==(const IndicatorSet&) const = default;
 
  private:
-  constexpr explicit IndicatorSet(unsigned bits) : bits_(bits) {}
-  unsigned bits_ = 0x1Fu;
+  using Flags = std::array<bool, kIndicatorCount>;
+  static constexpr Flags AllOn() {
+    Flags on{};
+    for (const IndicatorInfo& row : kIndicatorTable) on[static_cast<int>(row.id)] = row.in_all;
+    return on;
+  }
+  constexpr explicit IndicatorSet(Flags on) : on_(on) {}
+  Flags on_;
 };
 
 // "mle", "lyapunov_spectrum" (or "spectrum"), "fli", "megno", "rqa", "gali";
@@ -167,10 +204,10 @@ class IndicatorEngine {
   IndicatorReport Run(const Body& body, const State& x0, const StepObserver* observer = nullptr);
 
   // Several orbits of one body: one report per x0, each bitwise the report
-  // of Run(body, x0). With a splitting integrator and no spectrum, GALI or history
-  // (Batchable), the orbits run in SIMD lockstep on the batched kernel
-  // (core/batch.h) at the options' level; otherwise, or with batching off,
-  // one by one.
+  // of Run(body, x0). With a splitting integrator, no history and only
+  // indicators whose row is `batched` (Batchable), the orbits run in SIMD
+  // lockstep on the batched kernel (core/batch.h) at the options' level;
+  // otherwise, or with batching off, one by one.
   std::vector<IndicatorReport> RunBatch(const Body& body, std::span<const State> x0s,
                                         const BatchOptions& batch = {});
   bool Batchable() const;
@@ -180,9 +217,8 @@ class IndicatorEngine {
  private:
   // The fixed-step schedule of a run and its events, in whole steps.
   struct Schedule {
-    long steps = 0;  // N = ⌈T/dt⌉
+    EventGrid grid;  // N = ⌈T/dt⌉ steps and the events among them
     double h = 0;    // T/N
-    long renormalize_every = 1, transient_step = 0, sample_every = 1;
     long sample_count = 0;       // RQA samples at 0, Δs, …, ≤ T
     double sample_interval = 0;  // Δs rounded to whole steps (wider if capped)
   };
@@ -194,8 +230,9 @@ class IndicatorEngine {
   // The splitting kernel's plan of a body (the batch), or null: a method the
   // batched kernel does not run.
   splitting::SplitPlan (*batch_plan_)(const Body&) = nullptr;
-  LyapunovAccumulator lyapunov_;
-  GaliAccumulator gali_;
+  // The observers of the selected indicators (core/indicators.cc), built
+  // once and started afresh by every run.
+  std::unique_ptr<internal::RunObservers> observers_;
   RqaAnalyzer rqa_;
   Eigen::Matrix<double, kStateDimension, Eigen::Dynamic> samples_;
 };

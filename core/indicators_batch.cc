@@ -18,8 +18,11 @@
 namespace atlas {
 
 bool IndicatorEngine::Batchable() const {
-  return batch_plan_ != nullptr && !options_.indicators.Has(Indicator::kSpectrum) &&
-         !options_.indicators.Has(Indicator::kGali) && !options_.record_history;
+  if (batch_plan_ == nullptr || options_.record_history) return false;
+  for (const IndicatorInfo& row : kIndicatorTable) {
+    if (options_.indicators.Has(row.id) && !row.batched) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -27,20 +30,19 @@ namespace {
 namespace sp = splitting;
 
 // The job of a batch of the engine's options.
-sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, long steps, double h,
-                  long renormalize_every, long transient_step, long sample_every,
-                  const Eigen::MatrixXd& frame) {
+sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, const EventGrid& grid,
+                  double h, const Eigen::MatrixXd& frame) {
   const IndicatorSet want = options.indicators;
   sp::LaneJob job;
   job.plan = plan;
-  job.steps = steps;
+  job.steps = grid.steps;
   job.h = h;
   job.dt = options.integrator.dt;
   job.engine_segments = true;
-  job.renormalize_every = renormalize_every;
-  job.transient_step = transient_step;
+  job.renormalize_every = grid.renormalize_every;
+  job.transient_step = grid.transient_step;
   job.transient = options.transient;
-  job.sample_every = sample_every;
+  job.sample_every = grid.sample_every;
   job.tangents = want.NeedsTangents();
   job.watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   job.sampling = want.Has(Indicator::kRqa);
@@ -113,10 +115,8 @@ std::vector<IndicatorReport> IndicatorEngine::RunBatch(const Body& body, std::sp
   const Schedule s = FixedScheduleOf();
   // The initial frame of Run: LyapunovAccumulator::Start's column 0.
   Eigen::MatrixXd frame(kStateDimension, 1);
-  LyapunovOptions lyapunov;
-  lyapunov_.Start(lyapunov, frame, 0.0);
-  const sp::LaneJob job = JobOf(batch_plan_(body), options_, s.steps, s.h, s.renormalize_every,
-                                s.transient_step, s.sample_every, frame);
+  LyapunovAccumulator().Start(LyapunovOptions(), frame, 0.0);
+  const sp::LaneJob job = JobOf(batch_plan_(body), options_, s.grid, s.h, frame);
   const int w = kernel->lanes;
   internal::LaneBuffers buffers(w, s.sample_count, job.sampling);
   for (std::size_t first = 0; first < x0s.size(); first += w) {
