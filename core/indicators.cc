@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/lane_math.h"
+
 namespace atlas {
 namespace {
 
@@ -352,6 +354,62 @@ void SampleObserver::Finish(RunContext& run, IndicatorReport* report) {
   report->rqa_sample_interval = run.sample_interval;
 }
 
+// The part of δ across the flow f(x): δ − (⟨δ, f⟩/⟨f, f⟩) f (δ itself at
+// an equilibrium, f = 0).
+Eigen::Matrix<double, 6, 1> AcrossFlow(const Body& body, const State& x,
+                                       const Eigen::Matrix<double, 6, 1>& delta) {
+  Eigen::Matrix<double, 6, 1> f;
+  EulerPoissonRhs(body, x.data(), f.data());
+  const double ff = f.squaredNorm();
+  if (!(ff > 0)) return delta;
+  return delta - (delta.dot(f) / ff) * f;
+}
+
+// OFLI (Fouchard, Lega, Froeschlé & Froeschlé 2002, Celest. Mech. Dyn.
+// Astron. 83, 205): sup over the steps of ln |δ⊥|, δ⊥ the part of a tangent
+// vector across the flow, on a vector of its own. It starts as the unit
+// vector across the flow nearest a coordinate axis: e_k, k the component of
+// least |f_k(x0)|, less its part along f, normalised; so OFLI(0) = 0.
+// Renormalised at the events like the others, its growth carried along.
+class OfliObserver final : public internal::RunObserver {
+ public:
+  bool Selected(const IndicatorOptions& o) const override {
+    return o.indicators.Has(Indicator::kOfli);
+  }
+  int Tangents(const IndicatorOptions&) const override { return 1; }
+  bool WatchesSteps(const IndicatorOptions&) const override { return true; }
+  void Start(RunContext& run, int first_column) override {
+    column_ = first_column;
+    log_growth_ = 0.0;
+    ofli_ = 0.0;
+    Eigen::Matrix<double, 6, 1> f;
+    EulerPoissonRhs(run.body, run.orbit.x.data(), f.data());
+    Eigen::Index k = 0;
+    f.cwiseAbs().minCoeff(&k);
+    run.orbit.tangents.col(column_) =
+        AcrossFlow(run.body, run.orbit.x, Eigen::Matrix<double, 6, 1>::Unit(k)).normalized();
+  }
+  void Step(const RunContext& run, const Orbit& o, double) override {
+    const double across = AcrossFlow(run.body, o.x, o.tangents.col(column_)).norm();
+    ofli_ = std::max(ofli_, log_growth_ + lanes::Log(across));
+  }
+  void Event(RunContext& run, const GridEvent& e) override {
+    if (!e.renormalize) return;
+    auto delta = run.orbit.tangents.col(column_);
+    const double norm = delta.norm();
+    delta /= norm;
+    log_growth_ += lanes::Log(norm);
+  }
+  void Finish(RunContext&, IndicatorReport* report) override {
+    if (report->ok()) report->ofli = ofli_;
+  }
+
+ private:
+  int column_ = 0;
+  double log_growth_ = 0.0;  // Σ ln |δ| at the renormalisations so far
+  double ofli_ = 0.0;
+};
+
 // max over the steps of |H(x_n) − H(x_0)| (IndicatorOptions::energy_drift).
 class EnergyObserver final : public internal::RunObserver {
  public:
@@ -389,9 +447,10 @@ struct RunObservers {
   SampleObserver samples;
   LyapunovObserver lyapunov;
   GaliObserver gali;
+  OfliObserver ofli;
 
-  static constexpr std::size_t kCount = 4;
-  std::array<RunObserver*, kCount> All() { return {&energy, &samples, &lyapunov, &gali}; }
+  static constexpr std::size_t kCount = 5;
+  std::array<RunObserver*, kCount> All() { return {&energy, &samples, &lyapunov, &gali, &ofli}; }
 };
 
 }  // namespace internal

@@ -49,8 +49,8 @@ struct RunObservers;
 }  // namespace internal
 
 // The indicators, in the order of their registry rows (kIndicatorTable).
-enum class Indicator : int { kMle, kSpectrum, kFli, kMegno, kRqa, kGali };
-inline constexpr int kIndicatorCount = 6;
+enum class Indicator : int { kMle, kSpectrum, kFli, kMegno, kRqa, kGali, kOfli };
+inline constexpr int kIndicatorCount = 7;
 
 // One indicator's registry row: all that the engine, the command line and
 // `atlas orbit --json` need to know of it. The engine's observer of each
@@ -77,6 +77,8 @@ inline constexpr std::array<IndicatorInfo, kIndicatorCount> kIndicatorTable = {{
     {Indicator::kRqa, "rqa", true, 0, true, "rqa", "rqa"},
     // Not in All(): it costs k more tangent vectors.
     {Indicator::kGali, "gali", false, -1, false, "gali", "gali"},
+    // Not in All(): opt-in, a vector of its own.
+    {Indicator::kOfli, "ofli", false, 1, false, "renormalization_interval", "ofli"},
 }};
 
 // A set of indicators; the names are those of `atlas orbit --json`.
@@ -113,8 +115,8 @@ class IndicatorSet {
   Flags on_;
 };
 
-// "mle", "lyapunov_spectrum" (or "spectrum"), "fli", "megno", "rqa", "gali";
-// "all" is All() (add ",gali" for GALI as well).
+// "mle", "lyapunov_spectrum" (or "spectrum"), "fli", "megno", "rqa", "gali",
+// "ofli"; "all" is All() (add ",gali" or ",ofli" for those as well).
 std::string_view IndicatorName(Indicator indicator);
 
 // A comma-separated list of the names above, e.g. "mle,rqa". False, with a
@@ -171,6 +173,7 @@ struct IndicatorReport {
   // the spectrum has converged).
   std::array<double, kStateDimension> lyapunov_spectrum = {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   double fli = kNaN;
+  double ofli = kNaN;     // OFLI, sup ln |δ⊥| over the steps
   double megno = kNaN;    // ⟨Y⟩(T), the time-averaged MEGNO
   double megno_y = kNaN;  // Y(T)
   RqaResult rqa;

@@ -64,6 +64,8 @@ nlohmann::json IndicatorFields(const IndicatorReport& r) {
     for (double l : r.lyapunov_spectrum) out["lyapunov_spectrum"].push_back(NumberOrNull(l));
   }
   out["fli"] = NumberOrNull(r.fli);
+  // Opt-in and newer than the contract above: present only when asked for.
+  if (r.computed.Has(Indicator::kOfli)) out["ofli"] = NumberOrNull(r.ofli);
   out["megno"] = NumberOrNull(r.megno);
   out["megno_y"] = NumberOrNull(r.megno_y);
   out["gali"] = nullptr;
@@ -177,6 +179,7 @@ std::string OrbitAnalysis::BriefReport() const {
   };
   number(Indicator::kMle, "mle", r.mle);
   number(Indicator::kFli, "fli", r.fli);
+  number(Indicator::kOfli, "ofli", r.ofli);
   number(Indicator::kMegno, "megno", r.megno);
   if (r.computed.Has(Indicator::kGali)) {
     AppendFormat(&out, "%s gali_%d %.3g", separator, r.gali.k, r.gali.gali);
@@ -218,6 +221,7 @@ std::string OrbitAnalysis::FullReport() const {
     AppendFormat(&out, "\n");
   }
   if (r.computed.Has(Indicator::kFli)) AppendFormat(&out, "fli         % .6e\n", r.fli);
+  if (r.computed.Has(Indicator::kOfli)) AppendFormat(&out, "ofli        % .6e\n", r.ofli);
   if (r.computed.Has(Indicator::kMegno)) AppendFormat(&out, "megno       % .6e  (<Y>)\n", r.megno);
   if (r.computed.Has(Indicator::kGali)) {
     AppendFormat(&out, "gali_%d      % .6e  (%s at t = %g)\n", r.gali.k, r.gali.gali,
