@@ -19,52 +19,38 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-const AtlasLayer kLayers[] = {
-    {"mle_mean", "indicators", "Largest Lyapunov exponent", "mean MLE \u27e8\u03bb\u27e9 (1/t)",
-     LayerValues::kContinuous, kNaN, kNaN, "mle_mean_lower", "mle_mean_upper",
-     LayerThreshold::kChaosThreshold},
-    {"chaotic_fraction", "indicators", "Chaotic fraction", "fraction of chaotic samples",
-     LayerValues::kFraction, 0.0, 1.0, "chaotic_fraction_lower", "chaotic_fraction_upper",
-     LayerThreshold::kHalf},
-    {"megno_mean", "indicators", "MEGNO", "mean \u27e8Y\u27e9 (2: quasi-periodic)",
-     LayerValues::kContinuous, kNaN, kNaN},
-    // Of the RQA measures the recurrence-time entropy separates regular from
-    // chaotic orbits best (docs/rqa-study.md): about 2 nats on regular
-    // cells, 4 to 5 on chaotic ones; 0 is an orbit with one return time.
-    {"rqa_rte", "indicators", "Recurrence-time entropy", "RQA RTE (nats; high: chaotic)",
-     LayerValues::kContinuous, kNaN, kNaN},
-    {"n_staude_stable", "balance", "Stable Staude rotations", "number of stable rotations",
-     LayerValues::kInteger, kNaN, kNaN},
-    {"scalar_curvature", "analytic", "Milnor scalar curvature", "S (units of 1/I\u2081)",
-     LayerValues::kContinuous, kNaN, kNaN},
-};
-
-// The schema column a layer draws (every AtlasLayer names one).
-ColumnId LayerColumn(std::string_view name) {
-  for (int k = 0; k < kResultColumnCount; ++k) {
-    if (kResultColumns[k].name == name) return ColumnId{k};
+// Whether the layer was computed in the cell: each switchable layer group
+// says so in the status (`<group>_off`), but GALI, off by default, only in
+// the config; the cell and the ensemble always are.
+bool Computed(Layer group, double status, const SweepConfig& config) {
+  switch (group) {
+    case Layer::kCell:
+    case Layer::kEnsemble:
+      return true;
+    case Layer::kGali:
+      return config.gali_layer && !HasFlag(status, "indicators_off");
+    default:
+      return !HasFlag(status, std::string(LayerName(group)) + "_off");
   }
-  throw RenderError("atlas figure: no result column '" + std::string(name) + "'");
 }
 
-// Whether the cell's value in a layer of `group` is not to be trusted, by
-// the status flags that bear on that group: a sample that blew up or found
-// no point of the energy surface spoils the ensemble's indicators; a Staude
-// rotation of undecided stability is left out of n_staude_stable, so the
-// count is only a lower bound there. The Staude rotations come from the body
-// alone (no sample spoils them), balance_unmatched_starts is a note (those
-// rotations are counted), and the analytic layer has no failure.
-bool FailedCell(double status, std::string_view group) {
-  if (group == "indicators") return HasFlag(status, "blowup") || HasFlag(status, "off_surface");
-  if (group == "balance") return HasFlag(status, "balance_undecided_stability");
-  return false;
+// Whether the cell's value is not to be trusted: a sample that blew up or
+// found no point of the energy surface spoils the ensemble's indicators and
+// GALI (the counts and drift of the ensemble count such samples, and the
+// Staude rotations come from the body alone); a row may name one more flag
+// (ColumnPlot::failed_by). The analytic layer has no failure.
+bool FailedCell(double status, const ColumnDescriptor& c) {
+  if ((c.layer == Layer::kIndicators || c.layer == Layer::kGali) &&
+      (HasFlag(status, "blowup") || HasFlag(status, "off_surface")))
+    return true;
+  return !c.plot.failed_by.empty() && HasFlag(status, c.plot.failed_by);
 }
 
-// What FailedCell's mark means in the legend. An undecided rotation is no
-// failure: it sits where the linearisation is degenerate, e.g. on the lines
-// where the rotation about μ changes stability (docs/model.md).
-std::string FailedLabel(std::string_view group) {
-  return group == "balance" ? "stability undecided" : "failed cells";
+// An interval column a row names (every name is a column of the table).
+ColumnId IntervalColumn(std::string_view name) {
+  const std::optional<ColumnId> column = FindColumn(name);
+  if (!column) throw RenderError("atlas figure: no result column '" + std::string(name) + "'");
+  return *column;
 }
 
 // The shortest decimal that reads back as `value` ("0.1", not 0.10000000000000001).
@@ -77,10 +63,10 @@ std::string ShortestDecimal(double value) {
   return text;
 }
 
-// Marks `field` with the threshold of `layer` in `config` (none: nothing),
+// Marks `field` with the threshold of `plot` in `config` (none: nothing),
 // its number and its name for the legend, no cell flagged yet.
-void SetThreshold(const AtlasLayer& layer, const SweepConfig& config, ScalarField* field) {
-  switch (layer.threshold) {
+void SetThreshold(const ColumnPlot& plot, const SweepConfig& config, ScalarField* field) {
+  switch (plot.threshold) {
     case LayerThreshold::kNone:
       return;
     case LayerThreshold::kChaosThreshold:
@@ -98,8 +84,6 @@ void SetThreshold(const AtlasLayer& layer, const SweepConfig& config, ScalarFiel
 }
 
 }  // namespace
-
-std::span<const AtlasLayer> AtlasLayers() { return kLayers; }
 
 std::string FormatMu(const Vec3& mu) {
   std::string text = "\u03bc = (";
@@ -124,27 +108,27 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
     AtlasPanelData data;
     data.panel = panel;
     data.mu = config.mu[static_cast<std::size_t>(panel)];
-    for (const AtlasLayer& layer : kLayers) {
-      const std::string off = std::string(layer.group) + "_off";
-      const ColumnId column = LayerColumn(layer.column);
+    for (const DrawableLayer& layer : DrawableLayers()) {
+      const ColumnDescriptor& c = layer.column.descriptor();
+      const bool count = layer.values() == LayerValues::kInteger;
       bool computed = false;
       ScalarField field = blank;
-      field.failed_label = FailedLabel(layer.group);
-      SetThreshold(layer, config, &field);
+      if (!c.plot.failed_label.empty()) field.failed_label = std::string(c.plot.failed_label);
+      SetThreshold(c.plot, config, &field);
       // The interval's columns, looked up once: a layer with a threshold has them.
       const std::optional<ColumnId> lower_column =
-          field.threshold ? std::optional(LayerColumn(layer.interval_lower)) : std::nullopt;
+          field.threshold ? std::optional(IntervalColumn(c.plot.interval_lower)) : std::nullopt;
       const std::optional<ColumnId> upper_column =
-          field.threshold ? std::optional(LayerColumn(layer.interval_upper)) : std::nullopt;
+          field.threshold ? std::optional(IntervalColumn(c.plot.interval_upper)) : std::nullopt;
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
           const double status = result.Get(Col("status"), panel, i, j);
-          if (HasFlag(status, off)) continue;
+          if (!Computed(c.layer, status, config)) continue;
           computed = true;
-          double v = result.Get(column, panel, i, j);
-          if (layer.values == LayerValues::kInteger && v < 0) v = kNaN;  // −1: the count is absent
+          double v = result.Get(layer.column, panel, i, j, layer.component);
+          if (count && v < 0) v = kNaN;  // −1: the count is absent
           field.Set(i, j, v);
-          if (!std::isfinite(v) || FailedCell(status, layer.group)) field.MarkFailed(i, j);
+          if (!std::isfinite(v) || FailedCell(status, c)) field.MarkFailed(i, j);
           if (field.threshold) {
             // Missing bounds (fewer than 2 ok samples) contain nothing.
             const double t = *field.threshold;
@@ -156,7 +140,7 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           }
         }
       }
-      if (computed) data.layers.emplace(std::string(layer.column), std::move(field));
+      if (computed) data.layers.emplace(layer.name, std::move(field));
     }
     panels.push_back(std::move(data));
   }
@@ -189,10 +173,9 @@ bool AtlasFigureOptions::IsValid(std::string* error) const {
     return false;
   }
   for (const std::string& layer : layers) {
-    const bool known = std::any_of(std::begin(kLayers), std::end(kLayers),
-                                   [&](const AtlasLayer& l) { return l.column == layer; });
-    if (!known) {
-      *error = "atlas figure: unknown layer '" + layer + "'";
+    std::string why;
+    if (!FindDrawableLayer(layer, &why)) {
+      *error = "atlas figure: " + why;
       return false;
     }
   }
@@ -243,15 +226,10 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
                                const std::shared_ptr<const Font>& font) {
   std::string error;
   if (!options.IsValid(&error)) throw RenderError(error);
-  std::vector<const AtlasLayer*> layers;
-  for (const AtlasLayer& layer : kLayers) {
-    if (options.layers.empty()) layers.push_back(&layer);
-  }
-  for (const std::string& name : options.layers) {
-    for (const AtlasLayer& layer : kLayers) {
-      if (layer.column == name) layers.push_back(&layer);
-    }
-  }
+  std::vector<DrawableLayer> layers;
+  std::string why;
+  for (const std::string& name : options.layers.empty() ? DefaultLayers() : options.layers)
+    layers.push_back(*FindDrawableLayer(name, &why));  // IsValid checked every name
   const double column_width = (options.width_pt - 2 * kFigurePad) / options.columns;
   PanelOptions panel_options;
   panel_options.width = column_width;
@@ -261,20 +239,19 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
   for (const AtlasPanelData& data : panels) {
     mus += (mus.empty() ? "" : "; ") + FormatMu(data.mu);
     const std::vector<PlaneOverlay> overlays = IntegrableOverlays(options.I1, data.mu);
-    for (const AtlasLayer* layer : layers) {
-      const auto found = data.layers.find(layer->column);
+    for (const DrawableLayer& layer : layers) {
+      const auto found = data.layers.find(layer.name);
       if (found == data.layers.end()) continue;
-      drawn.insert(std::string(layer->column));
+      drawn.insert(layer.name);
       PanelSpec spec;
-      spec.title = std::string(layer->title) + ", " + FormatMu(data.mu);
-      spec.colourbar_label = std::string(layer->colourbar_label);
-      spec.scale.values = layer->values;
+      spec.title = layer.Title() + ", " + FormatMu(data.mu);
+      spec.colourbar_label = layer.ColourBarLabel();
+      spec.scale.values = layer.values();
       spec.scale.samples = options.samples;
       spec.scale.percentiles = options.percentiles;
-      if (std::isfinite(layer->natural_min)) {
-        spec.scale.natural_limits = std::make_pair(layer->natural_min, layer->natural_max);
-      }
-      const std::string column(layer->column);
+      if (layer.column.descriptor().plot.unit_range)
+        spec.scale.natural_limits = std::pair{0.0, 1.0};
+      const std::string& column = layer.name;
       if (auto l = options.limits.find(column); l != options.limits.end())
         spec.scale.limits = l->second;
       if (auto c = options.colormaps.find(column); c != options.colormaps.end())
@@ -289,10 +266,8 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
                                DrawPanel(font, found->second, lettered, in_grid).drawing});
     }
   }
-  for (const AtlasLayer* layer : layers) {
-    if (!drawn.contains(std::string(layer->column))) {
-      figure.skipped_layers.push_back(std::string(layer->column));
-    }
+  for (const DrawableLayer& layer : layers) {
+    if (!drawn.contains(layer.name)) figure.skipped_layers.push_back(layer.name);
   }
   if (figure.panels.empty())
     throw RenderError("atlas figure: no layer was computed; nothing to draw");

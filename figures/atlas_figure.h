@@ -1,19 +1,24 @@
 // The atlas figure from a finished result: reads it through the verified
 // typed reader (sweep/result.h: LoadResult, which refuses a result whose
 // rows do not match its manifest) and DIR/config.toml's [render] settings,
-// and draws one panel per layer and per μ panel —
-// maximal Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy,
-// stable Staude rotations and the Milnor scalar curvature — each with the
+// and draws one panel per layer and per μ panel — by default the maximal
+// Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy,
+// stable Staude rotations and the Milnor scalar curvature (DefaultLayers),
+// and any drawable column of the result schema (DrawableLayers in
+// sweep/result_schema.h: every per-cell number) on request, with the title,
+// colour-bar label, unit and colour rule of its schema row — each with the
 // integrable loci of its (I1, μ) from core/integrable_cases.h and nothing
 // else, as DIR/panels/<layer>_<panel>.<format> and all of them in one figure
 // DIR/atlas.<format> (PNG, PDF, SVG from the same drawing). Nothing is
 // recomputed.
 //
 // The status flags say which layer groups were not computed (their panels
-// are left out); a blow-up or samples off the energy surface mark the cell
-// failed in the indicator layers, and Staude rotations of undecided stability
-// in the n_staude_stable layer (there the count is only a lower bound), drawn
-// in the failed colour. A non-finite value in a computed layer is a failure too.
+// are left out; GALI's, off by default, by the config); a blow-up or samples
+// off the energy surface mark the cell failed in the indicator and GALI
+// layers, and a row's own flag (ColumnPlot::failed_by: Staude rotations of
+// undecided stability in n_staude_stable, where the count is only a lower
+// bound) in its layer, drawn in the failed colour. A non-finite value in a
+// computed layer is a failure too.
 //
 //   atlas::AtlasFigureOptions options;        // 7 in wide, 300 dpi, PNG + PDF + SVG
 //   options.metadata = {{"Software", "atlas 0.1.0"}};
@@ -40,28 +45,6 @@
 
 namespace atlas {
 
-// The value a layer's colour bar marks, against which its cells' 95 %
-// intervals are read: the config's indicators.chaos_threshold (the MLE),
-// one half (a fraction: are most samples chaotic?), or none.
-enum class LayerThreshold { kNone, kChaosThreshold, kHalf };
-
-// One drawable layer of the atlas: its CSV column and how to show it.
-struct AtlasLayer {
-  std::string_view column;           // e.g. "mle_mean"; also the panel file's stem
-  std::string_view group;            // the status group: "indicators", "balance", "analytic"
-  std::string_view title;            // "Largest Lyapunov exponent"
-  std::string_view colourbar_label;  // quantity and units
-  LayerValues values;
-  double natural_min, natural_max;  // NaN: robust percentiles of the data
-  // The columns of the value's 95 % interval, hatched where it contains the
-  // threshold; empty: not drawn.
-  std::string_view interval_lower = {}, interval_upper = {};
-  LayerThreshold threshold = LayerThreshold::kNone;
-};
-
-// The layers in the order they are drawn.
-std::span<const AtlasLayer> AtlasLayers();
-
 struct AtlasPanelData {
   int panel = 0;
   Vec3 mu = Vec3::Zero();
@@ -80,7 +63,7 @@ struct AtlasFigureOptions {
   double width_pt = 504;            // the whole figure: 7 in
   double dpi = 300;                 // PNG
   int columns = 3;                  // panels per row
-  std::vector<std::string> layers;  // columns to draw, in order; empty: every layer
+  std::vector<std::string> layers;  // drawable columns, in order; empty: DefaultLayers()
   std::vector<FigureFormat> formats{FigureFormat::kPng, FigureFormat::kPdf, FigureFormat::kSvg};
   std::array<double, 2> percentiles{2, 98};
   std::map<std::string, std::pair<double, double>> limits;  // by column

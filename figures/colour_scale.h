@@ -28,14 +28,9 @@
 #include <vector>
 
 #include "draw/colormap.h"
+#include "sweep/result_schema.h"  // LayerValues: what a column's values are
 
 namespace atlas {
-
-enum class LayerValues {
-  kContinuous,
-  kInteger,   // counts
-  kFraction,  // k/n of an ensemble of n samples
-};
 
 struct ColourScaleSpec {
   LayerValues values = LayerValues::kContinuous;

@@ -19,6 +19,7 @@
 #include "core/integrator.h"
 #include "files/owned_files.h"
 #include "sweep/cell.h"
+#include "sweep/result_schema.h"
 #include "sweep/tiles.h"
 
 namespace atlas {
@@ -218,8 +219,9 @@ bool ReadChoice(const toml::node& node, const std::vector<std::string>& allowed,
   return true;
 }
 
-// An array of distinct strings, each one of `allowed`.
-bool ReadNameList(const toml::node& node, const std::vector<std::string>& allowed,
+// An array of distinct strings, each one that `known` accepts (else it says why).
+bool ReadNameList(const toml::node& node,
+                  const std::function<bool(const std::string&, std::string*)>& known,
                   std::vector<std::string>* out, std::string* why) {
   const auto* array = node.as_array();
   if (array == nullptr || array->empty()) {
@@ -229,16 +231,34 @@ bool ReadNameList(const toml::node& node, const std::vector<std::string>& allowe
   }
   std::vector<std::string> names;
   for (const toml::node& item : *array) {
-    std::string name;
-    if (!ReadChoice(item, allowed, "name", "names (strings)", &name, why)) return false;
-    if (Known(names, name)) {
-      *why = "'" + name + "' is listed twice";
+    const auto* name = item.as_string();
+    if (name == nullptr) {
+      *why = "expected names (strings), got " + TypeName(item);
       return false;
     }
-    names.push_back(name);
+    if (!known(name->get(), why)) return false;
+    if (Known(names, name->get())) {
+      *why = "'" + name->get() + "' is listed twice";
+      return false;
+    }
+    names.push_back(name->get());
   }
   *out = names;
   return true;
+}
+
+// One of `allowed`.
+std::function<bool(const std::string&, std::string*)> OneOf(std::vector<std::string> allowed) {
+  return [allowed = std::move(allowed)](const std::string& name, std::string* why) {
+    if (Known(allowed, name)) return true;
+    *why = "unknown name '" + name + "' (known: " + JoinNames(allowed) + ")";
+    return false;
+  };
+}
+
+// A layer the figures can draw: a drawable column of the result schema.
+bool DrawableName(const std::string& name, std::string* why) {
+  return FindDrawableLayer(name, why).has_value();
 }
 
 std::string WriteNameList(const std::vector<std::string>& names) {
@@ -333,14 +353,15 @@ std::vector<KeySpec> RenderSchema() {
   schema.push_back(RenderIntKey("columns", &RenderSettings::columns, 1, 12));
   schema.push_back({"render", "layers",
                     [](const toml::node& node, SweepConfig& c, std::string* why) {
-                      return ReadNameList(node, DrawableLayers(), &c.render.layers, why);
+                      return ReadNameList(node, DrawableName, &c.render.layers, why);
                     },
                     [](const SweepConfig& c) { return WriteNameList(c.render.layers); }});
-  schema.push_back({"render", "formats",
-                    [](const toml::node& node, SweepConfig& c, std::string* why) {
-                      return ReadNameList(node, {"png", "pdf", "svg"}, &c.render.formats, why);
-                    },
-                    [](const SweepConfig& c) { return WriteNameList(c.render.formats); }});
+  schema.push_back(
+      {"render", "formats",
+       [](const toml::node& node, SweepConfig& c, std::string* why) {
+         return ReadNameList(node, OneOf({"png", "pdf", "svg"}), &c.render.formats, why);
+       },
+       [](const SweepConfig& c) { return WriteNameList(c.render.formats); }});
   schema.push_back(
       {"render", "percentiles",
        [](const toml::node& node, SweepConfig& c, std::string* why) {
@@ -371,10 +392,7 @@ std::vector<KeySpec> RenderSchema() {
            const std::string layer(key.str());
            const auto* array = value.as_array();
            double lo = 0, hi = 0;
-           if (!Known(DrawableLayers(), layer)) {
-             *why = "unknown layer '" + layer + "' (known: " + JoinNames(DrawableLayers()) + ")";
-             return false;
-           }
+           if (!DrawableName(layer, why)) return false;
            if (array == nullptr || array->size() != 2 || !ReadNumber(*array->get(0), &lo, why) ||
                !ReadNumber(*array->get(1), &hi, why) || !(lo < hi)) {
              *why = layer + ": expected [low, high] with low < high";
@@ -405,10 +423,7 @@ std::vector<KeySpec> RenderSchema() {
          for (auto&& [key, value] : *table) {
            const std::string layer(key.str());
            const auto* name = value.as_string();
-           if (!Known(DrawableLayers(), layer)) {
-             *why = "unknown layer '" + layer + "' (known: " + JoinNames(DrawableLayers()) + ")";
-             return false;
-           }
+           if (!DrawableName(layer, why)) return false;
            if (name == nullptr || !Known(ColormapNames(), name->get())) {
              *why = layer + ": expected one of " + JoinNames(ColormapNames());
              return false;
@@ -915,7 +930,7 @@ std::uint64_t ConfigHash(const SweepConfig& config) {
   return Fnv1a64(text);
 }
 
-std::vector<std::string> DrawableLayers() {
+std::vector<std::string> DefaultLayers() {
   return {"mle_mean",    "chaotic_fraction", "megno_mean",
           "rqa_rte",     "n_staude_stable",  "scalar_curvature"};
 }

@@ -33,9 +33,11 @@
 
 namespace atlas {
 
-// The layers the figures can draw (columns of atlas.csv), and the colour
-// maps they have (figures/ checks that both lists match what it draws).
-std::vector<std::string> DrawableLayers();
+// The layers drawn unless render.layers says otherwise (any drawable column
+// of the result schema can be: DrawableLayers() in sweep/result_schema.h),
+// and the colour maps the figures have (figures/ checks that this list
+// matches what it draws).
+std::vector<std::string> DefaultLayers();
 std::vector<std::string> ColormapNames();
 
 // [render] — how the figures are drawn (figures/atlas_figure.h). These keys
@@ -46,7 +48,7 @@ struct RenderSettings {
   double width_pt = 504;      // the same in points (1/72 in)
   int dpi = 300;              // of the PNGs
   int columns = 3;            // panels per row
-  std::vector<std::string> layers = DrawableLayers();  // drawn, in this order
+  std::vector<std::string> layers = DefaultLayers();  // drawn, in this order
   std::vector<std::string> formats{"png", "pdf", "svg"};
   std::array<double, 2> percentiles{2, 98};  // robust colour limits of the physical cells
   std::map<std::string, std::pair<double, double>> limits;  // layer → [lo, hi]

@@ -336,6 +336,85 @@ std::string_view ExtentName(Extent extent) {
   return "?";
 }
 
+std::optional<ColumnId> FindColumn(std::string_view name) {
+  for (int k = 0; k < kResultColumnCount; ++k) {
+    if (kResultColumns[k].name == name) return ColumnId{k};
+  }
+  return std::nullopt;
+}
+
+LayerValues DrawableLayer::values() const {
+  const ColumnDescriptor& c = column.descriptor();
+  if (c.plot.values == LayerValues::kContinuous && c.type == ValueType::kInt32)
+    return LayerValues::kInteger;
+  return c.plot.values;
+}
+
+namespace {
+
+// A component's subscript in a title or label (columns have 1 or 3).
+std::string Subscript(int component) {
+  static constexpr const char* kDigits[] = {"\u2081", "\u2082", "\u2083"};
+  return kDigits[component];
+}
+
+}  // namespace
+
+std::string DrawableLayer::Title() const {
+  const ColumnDescriptor& c = column.descriptor();
+  std::string title(c.plot.title.empty() ? c.long_name : c.plot.title);
+  if (c.plot.title.empty() && !title.empty() && title[0] >= 'a' && title[0] <= 'z')
+    title[0] = static_cast<char>(title[0] - 'a' + 'A');
+  if (c.components > 1) title += " " + std::string(c.plot.label) + Subscript(component);
+  return title;
+}
+
+std::string DrawableLayer::ColourBarLabel() const {
+  const ColumnDescriptor& c = column.descriptor();
+  std::string label(c.plot.label.empty() ? c.long_name : c.plot.label);
+  if (c.components > 1) label += Subscript(component);
+  if (!c.plot.unit.empty()) label += " (" + std::string(c.plot.unit) + ")";
+  return label;
+}
+
+std::vector<DrawableLayer> DrawableLayers() {
+  std::vector<DrawableLayer> layers;
+  for (int k = 0; k < kResultColumnCount; ++k) {
+    const ColumnDescriptor& c = kResultColumns[k];
+    if (!IsDrawable(c)) continue;
+    for (int component = 0; component < c.components; ++component)
+      layers.push_back({ComponentName(c, component), ColumnId{k}, component});
+  }
+  return layers;
+}
+
+std::optional<DrawableLayer> FindDrawableLayer(std::string_view name, std::string* why) {
+  std::string drawable;
+  for (DrawableLayer& layer : DrawableLayers()) {
+    if (layer.name == name) return layer;
+    drawable += (drawable.empty() ? "" : ", ") + layer.name;
+  }
+  // What the column is, if the schema has it (by its row or CSV name).
+  std::string what = "no column of the result";
+  for (const ColumnDescriptor& c : kResultColumns) {
+    bool named = c.name == name;
+    for (int k = 0; k < c.components && !named; ++k) named = ComponentName(c, k) == name;
+    if (!named) continue;
+    if (c.extent == Extent::kSample) {
+      what = "a per-sample column (atlas.nc only)";
+    } else if (c.extent != Extent::kCell) {
+      what = c.type == ValueType::kFloat64 ? "a coordinate column" : "an index column";
+    } else if (!IsDrawable(c)) {
+      what = "a text column of atlas.csv";
+    } else {
+      what = "a column of " + std::to_string(c.components) + " components, drawn one by one";
+    }
+  }
+  *why = "'" + std::string(name) + "' is " + what +
+         ", not a drawable layer (drawable: " + drawable + ")";
+  return std::nullopt;
+}
+
 std::string_view LayerName(Layer layer) {
   switch (layer) {
     case Layer::kCell:
@@ -353,6 +432,35 @@ std::string_view LayerName(Layer layer) {
   }
   return "?";
 }
+
+namespace {
+
+// What the atlas draws of a drawable column, for its row of the reference;
+// `escape` makes its texts safe in a Markdown table.
+template <typename Escape>
+std::string LayerDocumentation(const ColumnDescriptor& c, const Escape& escape) {
+  const DrawableLayer layer{std::string(c.name), *FindColumn(c.name), 0};
+  std::string text = "*Atlas layer*: \"" + escape(layer.Title()) + "\", colour bar \"" +
+                     escape(layer.ColourBarLabel()) + "\"";
+  if (c.components > 1) text += " (one layer per component)";
+  switch (layer.values()) {
+    case LayerValues::kInteger:
+      text += ", levels: the integers";
+      break;
+    case LayerValues::kFraction:
+      text += ", levels: k/n, n = ensemble.samples";
+      break;
+    case LayerValues::kContinuous:
+      text += c.plot.unit_range ? ", continuous on [0, 1]" : ", continuous";
+      break;
+  }
+  if (c.plot.threshold == LayerThreshold::kChaosThreshold)
+    text += ", marks indicators.chaos_threshold";
+  if (c.plot.threshold == LayerThreshold::kHalf) text += ", marks one half";
+  return text + ".";
+}
+
+}  // namespace
 
 std::string SchemaMarkdown() {
   auto dims = [](const ColumnDescriptor& c) {
@@ -412,6 +520,12 @@ std::string SchemaMarkdown() {
       "value (a layer switched off in `[layers]` leaves its values missing). Time is in the "
       "model's unit, that of the equations with I and mu as configured (seconds for I in "
       "kg m^2 and mu in N m).\n\n"
+      "Every per-cell number (type `float64` or `int32` on `panel, y, x`; by component, as its "
+      "CSV columns) can be drawn as a layer of the atlas (`render.layers`, data/config.md), "
+      "with the title, colour-bar label and unit its row states under *Atlas layer*, and its "
+      "levels: a layer of levels (integers, or k/n of the ensemble) whose values all lie on "
+      "them gets a discrete colour bar (data/config.md, `[render]`). The index and coordinate "
+      "columns and the text columns (`regime`, `status`) cannot be drawn.\n\n"
       "| name | CSV columns | netCDF dimensions | type | layer | units | definition |\n"
       "|---|---|---|---|---|---|---|\n";
   for (const ColumnDescriptor& c : kResultColumns) {
@@ -429,6 +543,7 @@ std::string SchemaMarkdown() {
           " *Skewed*: a few chaotic samples lie far above the regular ones, so the "
           "interval of its mean is a bootstrap one.";
     }
+    if (IsDrawable(c)) definition += " " + LayerDocumentation(c, escape);
     md += "| `" + std::string(c.name) + "` | " + csv_names(c) + " | " + dims(c) + " | " +
           std::string(ValueTypeName(c.type)) + " | " + std::string(LayerName(c.layer)) + " | " +
           (c.units.empty() ? "—" : std::string(c.units)) + " | **" + escape(c.long_name) + ".** " +

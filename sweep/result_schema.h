@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <iterator>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -66,6 +67,37 @@ struct FlagMeaning {
   std::string_view description;  // for the docs
 };
 
+// What a per-cell column's values are on an atlas panel, which decides its
+// colour bar (figures/colour_scale.h): continuous, or levels — integers (a
+// count or a 0/1 flag: one block per integer) or k/n of the ensemble's n
+// samples (one block per k).
+enum class LayerValues : std::uint8_t { kContinuous, kInteger, kFraction };
+
+// The value a layer's colour bar marks, against which its cells' 95 %
+// intervals are read: indicators.chaos_threshold (the MLE), one half (a
+// fraction: are most samples chaotic?), or none.
+enum class LayerThreshold : std::uint8_t { kNone, kChaosThreshold, kHalf };
+
+// How a column is drawn as a layer of the atlas (figures/atlas_figure.h).
+// Which columns can be drawn follows from the row (IsDrawable); these say
+// only how. Every field has a default, so a row sets what differs.
+struct ColumnPlot {
+  std::string_view title = {};  // the panel's title; "": long_name, capitalised
+  std::string_view label = {};  // the colour bar's quantity; "": long_name
+  std::string_view unit = {};   // printed after the label in parentheses; "": none
+  // kContinuous is read as kInteger for an int32 column.
+  LayerValues values = LayerValues::kContinuous;
+  bool unit_range = false;  // natural limits [0, 1] (a fraction); else percentiles
+  // The columns of the value's 95 % interval, hatched where it contains the
+  // threshold; empty: none.
+  std::string_view interval_lower = {}, interval_upper = {};
+  LayerThreshold threshold = LayerThreshold::kNone;
+  // A status flag under which the cell's value is not to be trusted, and
+  // what the legend calls such cells (a blow-up or samples off the energy
+  // surface fail every indicator and GALI column without saying so here).
+  std::string_view failed_by = {}, failed_label = {};
+};
+
 struct ColumnDescriptor {
   std::string_view name;  // CSV header (name_1… for components) and netCDF variable
   ValueType type;
@@ -81,6 +113,7 @@ struct ColumnDescriptor {
   // long tail of chaotic samples far above the regular ones): its mean's
   // interval is a bootstrap one, not ± its standard error (sweep/intervals.h).
   bool skewed = false;
+  ColumnPlot plot = {};  // per-cell numbers only: how the atlas draws it
 };
 
 // What the regime column can say (core/invariants.h Regime).
@@ -122,6 +155,7 @@ inline constexpr FlagMeaning kSampleStatusFlags[] = {
 // A row's `flags` and `skewed` by name, for the rows that set `skewed`.
 inline constexpr std::span<const FlagMeaning> kNoFlags = {};
 inline constexpr bool kSkewed = true;
+inline constexpr bool kNotSkewed = false;
 
 // Definitions shared by several rows.
 #define ATLAS_OK_SAMPLES " over the ok samples (sample_status = ok)"
@@ -131,15 +165,28 @@ inline constexpr bool kSkewed = true;
 #define ATLAS_QUANTILE(which, of)                                                               \
   which " of " of ATLAS_OK_SAMPLES ", linearly interpolated between order statistics (numpy's " \
         "and xarray's default method): ds." of ".quantile(q, 'sample')."
-#define ATLAS_SPREAD(name, of, long)                                                          \
-  {name "_std", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",               \
-   "standard deviation of " long, "", ATLAS_STD(of)},                                         \
-      {name "_q1", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",            \
-       "first quartile of " long, "", ATLAS_QUANTILE("First quartile (q = 0.25)", of)},       \
-      {name "_median", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",        \
-       "median of " long, "", ATLAS_QUANTILE("Median (q = 0.5)", of)},                        \
-      {name "_q3", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",            \
-       "third quartile of " long, "", ATLAS_QUANTILE("Third quartile (q = 0.75)", of)}
+// A per-cell float64 column with its ColumnPlot `plot`.
+#define ATLAS_CELL_COLUMN(name, layer, long, description, plot)                               \
+  ColumnDescriptor {                                                                          \
+    name, ValueType::kFloat64, Extent::kCell, 1, layer, "1", long, "", description, kNoFlags, \
+        kNotSkewed, plot                                                                      \
+  }
+// `short` names the indicator in a panel's title and colour bar ("MLE"),
+// `unit_text` is its unit there ("" if none).
+#define ATLAS_SPREAD_PLOT(statistic, short, unit_text) \
+  ColumnPlot { .title = short " " statistic, .label = statistic " of " short, .unit = unit_text }
+#define ATLAS_SPREAD(name, of, long, short, unit)                                                  \
+  ATLAS_CELL_COLUMN(name "_std", Layer::kIndicators, "standard deviation of " long, ATLAS_STD(of), \
+                    ATLAS_SPREAD_PLOT("standard deviation", short, unit)),                         \
+      ATLAS_CELL_COLUMN(name "_q1", Layer::kIndicators, "first quartile of " long,                 \
+                        ATLAS_QUANTILE("First quartile (q = 0.25)", of),                           \
+                        ATLAS_SPREAD_PLOT("first quartile", short, unit)),                         \
+      ATLAS_CELL_COLUMN(name "_median", Layer::kIndicators, "median of " long,                     \
+                        ATLAS_QUANTILE("Median (q = 0.5)", of),                                    \
+                        ATLAS_SPREAD_PLOT("median", short, unit)),                                 \
+      ATLAS_CELL_COLUMN(name "_q3", Layer::kIndicators, "third quartile of " long,                 \
+                        ATLAS_QUANTILE("Third quartile (q = 0.75)", of),                           \
+                        ATLAS_SPREAD_PLOT("third quartile", short, unit))
 
 // The 95 % intervals of the estimates (sweep/intervals.h, docs/indicators.md).
 #define ATLAS_WILSON_LOWER(of)                           \
@@ -151,13 +198,14 @@ inline constexpr bool kSkewed = true;
 #define ATLAS_WILSON_UPPER                                                                    \
   "Upper bound of the same interval: (k + z^2/2 + z sqrt(k (n - k)/n + z^2/4)) / (n + z^2); " \
   "exactly 1 at k = n."
-#define ATLAS_INTERVAL_COLUMN(name, layer, long, description) \
-  { name, ValueType::kFloat64, Extent::kCell, 1, layer, "1", long, "", description }
-#define ATLAS_WILSON(of, layer, long)                                               \
-  ATLAS_INTERVAL_COLUMN(of "_lower", layer, "lower 95 % Wilson bound of " long,     \
-                        ATLAS_WILSON_LOWER(of)),                                    \
-      ATLAS_INTERVAL_COLUMN(of "_upper", layer, "upper 95 % Wilson bound of " long, \
-                            ATLAS_WILSON_UPPER)
+// A bound's panel: "<short> lower bound", its colour bar "<bound> (<unit>)".
+#define ATLAS_BOUND_PLOT(short, bound, unit_text, fraction) \
+  ColumnPlot { .title = short " " bound, .label = bound, .unit = unit_text, .unit_range = fraction }
+#define ATLAS_WILSON(of, layer, long, short)                                                   \
+  ATLAS_CELL_COLUMN(of "_lower", layer, "lower 95 % Wilson bound of " long,                    \
+                    ATLAS_WILSON_LOWER(of), ATLAS_BOUND_PLOT(short, "lower bound", "", true)), \
+      ATLAS_CELL_COLUMN(of "_upper", layer, "upper 95 % Wilson bound of " long,                \
+                        ATLAS_WILSON_UPPER, ATLAS_BOUND_PLOT(short, "upper bound", "", true))
 #define ATLAS_BOOTSTRAP_LOWER(of, sample)                                                      \
   "Lower bound of the 95 % percentile bootstrap interval of " of ", " sample                   \
   " being skewed: the 50th smallest of the means of B = 1999 resamples of its n_ok ok values " \
@@ -168,20 +216,23 @@ inline constexpr bool kSkewed = true;
 #define ATLAS_BOOTSTRAP_UPPER                                                       \
   "Upper bound of the same interval: the 50th largest of the 1999 resampled means " \
   "(quantile 0.975, method='inverted_cdf')."
-#define ATLAS_BOOTSTRAP(of, sample, long)                                                       \
-  ATLAS_INTERVAL_COLUMN(of "_lower", Layer::kIndicators, "lower 95 % bootstrap bound of " long, \
-                        ATLAS_BOOTSTRAP_LOWER(of, sample)),                                     \
-      ATLAS_INTERVAL_COLUMN(of "_upper", Layer::kIndicators,                                    \
-                            "upper 95 % bootstrap bound of " long, ATLAS_BOOTSTRAP_UPPER)
+#define ATLAS_BOOTSTRAP(of, sample, long, short, unit)                                          \
+  ATLAS_CELL_COLUMN(of "_lower", Layer::kIndicators, "lower 95 % bootstrap bound of " long,     \
+                    ATLAS_BOOTSTRAP_LOWER(of, sample),                                          \
+                    ATLAS_BOUND_PLOT(short, "lower bound", unit, false)),                       \
+      ATLAS_CELL_COLUMN(of "_upper", Layer::kIndicators, "upper 95 % bootstrap bound of " long, \
+                        ATLAS_BOOTSTRAP_UPPER,                                                  \
+                        ATLAS_BOUND_PLOT(short, "upper bound", unit, false))
 #define ATLAS_STANDARD_ERROR_OF(of, sample)                      \
   "Standard error of " of ": s / sqrt(n_ok), s^2 = sum (x - " of \
   ")^2 / (n_ok - 1) over the "                                   \
   "ok values x of " sample ": xarray's ds." sample               \
   ".std('sample', ddof=1) / sqrt(n_ok). "                        \
   "Missing where n_ok < 2."
-#define ATLAS_STANDARD_ERROR(of, sample, layer, long)               \
-  ATLAS_INTERVAL_COLUMN(of "_se", layer, "standard error of " long, \
-                        ATLAS_STANDARD_ERROR_OF(of, sample))
+#define ATLAS_STANDARD_ERROR(of, sample, layer, long, short, unit) \
+  ATLAS_CELL_COLUMN(of "_se", layer, "standard error of " long,    \
+                    ATLAS_STANDARD_ERROR_OF(of, sample),           \
+                    ATLAS_BOUND_PLOT(short, "standard error", unit, false))
 
 inline constexpr ColumnDescriptor kResultColumns[] = {
     // --- The cell: its place in the atlas and its body. The first 24 per-cell
@@ -207,7 +258,9 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"physical", ValueType::kInt32, Extent::kCell, 1, Layer::kCell, "1",
      "body obeys the triangle inequality", "",
      "1 where I obeys the triangle inequality I_i <= I_j + I_k (x + y >= 1 and |x - y| <= 1), "
-     "the boundary included (within 4 eps (I1 + I2 + I3), the rounding of the moments), else 0."},
+     "the boundary included (within 4 eps (I1 + I2 + I3), the rounding of the moments), else 0.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Physical bodies", .label = "1: triangle inequality holds"}},
     {"regime", ValueType::kCategory, Extent::kCell, 1, Layer::kCell, "", "integrable case", "",
      "The integrable case the body (I, mu) is, recognised with a relative tolerance of 1e-9 on "
      "the ratios, or generic.",
@@ -217,38 +270,72 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "(r1, r2, r3) of the left-invariant metric <X, Y> = X^T I Y on su(2) (Milnor 1976), in "
      "units of 1/I1: with l_i = I_i / sqrt(I1 I2 I3) and m_i = (l1 + l2 + l3)/2 - l_i, "
      "r1 = 2 m2 m3, r2 = 2 m1 m3, r3 = 2 m1 m2. The signature is (+,+,+) exactly on the "
-     "physical region, (+,0,0) on its boundary, (+,-,-) outside."},
+     "physical region, (+,0,0) on its boundary, (+,-,-) outside.",
+     // Drawn by component: "Ricci curvature r\u2081", "r\u2081 (units of 1/I\u2081)".
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Ricci curvature", .label = "r", .unit = "units of 1/I\u2081"}},
     {"scalar_curvature", ValueType::kFloat64, Extent::kCell, 1, Layer::kAnalytic, "1",
-     "Milnor scalar curvature", "", "S = r1 + r2 + r3, in units of 1/I1 (3/2 for the sphere)."},
+     "Milnor scalar curvature", "", "S = r1 + r2 + r3, in units of 1/I1 (3/2 for the sphere).",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Milnor scalar curvature", .label = "S", .unit = "units of 1/I\u2081"}},
     {"n_staude", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "number of Staude rotations at H = h", "",
      "Staude's permanent rotations (Omega = w e, Gamma = +-e, e on the cone det(e, Ie, mu) = 0) "
      "at the ensemble's energy h = ensemble.energy: both senses of rotation, equilibria "
-     "excluded, a symmetric continuum counted once by its representative."},
+     "excluded, a symmetric continuum counted once by its representative.",
+     kNoFlags, kNotSkewed, ColumnPlot{.title = "Staude rotations", .label = "number of rotations"}},
     {"n_staude_stable", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "number of spectrally stable Staude rotations", "",
      "Of n_staude, those spectrally stable on their symplectic leaf: every eigenvalue of the "
      "linearisation (the two Casimir zeros removed) on the imaginary axis, from its even "
      "characteristic polynomial. Rotations whose spectrum is a collision within its "
-     "resolution are not counted (n_staude_undecided)."},
+     "resolution are not counted (n_staude_undecided).",
+     // An undecided rotation is no failure: it sits where the linearisation
+     // is degenerate, e.g. on the lines where the rotation about mu changes
+     // stability (docs/model.md); the count is a lower bound there.
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Stable Staude rotations",
+                .label = "number of stable rotations",
+                .failed_by = "balance_undecided_stability",
+                .failed_label = "stability undecided"}},
     {"mle_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
      "mean maximal Lyapunov exponent", "",
-     "Mean of sample_mle" ATLAS_OK_SAMPLES ", per model time unit."},
+     "Mean of sample_mle" ATLAS_OK_SAMPLES ", per model time unit.", kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Largest Lyapunov exponent",
+                .label = "mean MLE \u27e8\u03bb\u27e9",
+                .unit = "1/t",
+                .interval_lower = "mle_mean_lower",
+                .interval_upper = "mle_mean_upper",
+                .threshold = LayerThreshold::kChaosThreshold}},
     {"chaotic_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
      "fraction of chaotic samples", "",
-     "Share of the ok samples whose sample_mle exceeds indicators.chaos_threshold."},
+     "Share of the ok samples whose sample_mle exceeds indicators.chaos_threshold.", kNoFlags,
+     kNotSkewed,
+     ColumnPlot{.title = "Chaotic fraction",
+                .values = LayerValues::kFraction,
+                .unit_range = true,
+                .interval_lower = "chaotic_fraction_lower",
+                .interval_upper = "chaotic_fraction_upper",
+                .threshold = LayerThreshold::kHalf}},
     {"megno_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1", "mean MEGNO", "",
-     "Mean of sample_megno" ATLAS_OK_SAMPLES "."},
+     "Mean of sample_megno" ATLAS_OK_SAMPLES ".", kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "MEGNO", .label = "mean \u27e8Y\u27e9 (2: quasi-periodic)"}},
     {"fli_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
-     "mean fast Lyapunov indicator", "", "Mean of sample_fli" ATLAS_OK_SAMPLES "."},
+     "mean fast Lyapunov indicator", "", "Mean of sample_fli" ATLAS_OK_SAMPLES ".", kNoFlags,
+     kNotSkewed, ColumnPlot{.title = "Fast Lyapunov indicator", .label = "mean FLI"}},
     {"rqa_det", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
-     "mean RQA determinism", "", "Mean of sample_rqa_det" ATLAS_OK_SAMPLES "."},
+     "mean RQA determinism", "", "Mean of sample_rqa_det" ATLAS_OK_SAMPLES ".", kNoFlags,
+     kNotSkewed, ColumnPlot{.title = "RQA determinism", .label = "mean RQA DET"}},
     {"rqa_lam", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
-     "mean RQA laminarity", "", "Mean of sample_rqa_lam" ATLAS_OK_SAMPLES "."},
+     "mean RQA laminarity", "", "Mean of sample_rqa_lam" ATLAS_OK_SAMPLES ".", kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "RQA laminarity", .label = "mean RQA LAM"}},
     {"energy_drift_max", ValueType::kFloat64, Extent::kCell, 1, Layer::kEnsemble, "1",
      "largest energy drift of the ensemble", "",
      "Largest sample_energy_drift" ATLAS_OK_SAMPLES ", in units of I1 per model time unit "
-     "squared."},
+     "squared.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{
+         .title = "Largest energy drift", .label = "max |H(t) \u2212 H(0)|", .unit = "energy"}},
     {"status", ValueType::kFlagMask, Extent::kCell, 1, Layer::kCell, "", "cell status",
      "status_flag",
      "ok, or the reasons, ';'-separated, in this order: analytic:off, balance:off, "
@@ -259,54 +346,77 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     // --- After the contract: the ensemble's counts and spread.
     {"n_ok", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1", "number of ok samples", "",
      "Samples whose orbit finished within the energy bound: the means and spreads are over "
-     "these."},
+     "these.",
+     kNoFlags, kNotSkewed, ColumnPlot{.title = "Ok samples", .label = "number of ok samples"}},
     {"n_blowup", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1",
-     "number of blown-up samples", "", "Samples with sample_status = blowup."},
+     "number of blown-up samples", "", "Samples with sample_status = blowup.", kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Blown-up samples"}},
     {"n_off_surface", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1",
-     "number of samples off the energy surface", "", "Samples with sample_status = off_surface."},
+     "number of samples off the energy surface", "", "Samples with sample_status = off_surface.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Samples off the surface", .label = "number off the surface"}},
     {"balance_unmatched_starts", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "Ceres starts that the one-dimensional count missed", "",
      "Distinct rotations the balance.starts seeded Ceres starts reached that were not among the "
      "roots of the one-dimensional count along Staude's cone even after a Newton polish, and "
      "that the polish took to round-off (0 when the two agree); they are counted in n_staude. "
      "A start that matches no root and does not polish to round-off stalled near one (where "
-     "branches of the family cross) and is dropped."},
+     "branches of the family cross) and is dropped.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Unmatched Ceres starts", .label = "number of starts"}},
     {"n_staude_undecided", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "Staude rotations of undecided stability", "",
      "Rotations among n_staude whose leaf spectrum is a collision within its resolution (a "
      "Hamiltonian-Hopf threshold, a fold of the family): neither stable nor unstable is "
-     "certain, so they are not counted in n_staude_stable."},
+     "certain, so they are not counted in n_staude_stable.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Undecided Staude rotations", .label = "number of undecided rotations"}},
     {"rqa_rte", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
      "mean RQA recurrence-time entropy", "",
      "Mean of sample_rqa_rte" ATLAS_OK_SAMPLES ": the RQA measure that separates regular from "
-     "chaotic orbits best (docs/rqa-study.md), low on regular cells, high on chaotic ones."},
-    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent"),
-    ATLAS_SPREAD("megno", "sample_megno", "MEGNO"),
-    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator"),
-    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism"),
-    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity"),
-    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy"),
-    ATLAS_WILSON("chaotic_fraction", Layer::kIndicators, "the chaotic fraction"),
-    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", "the mean MLE"),
-    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", "the mean MEGNO"),
-    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", "the mean FLI"),
+     "chaotic orbits best (docs/rqa-study.md), low on regular cells, high on chaotic ones.",
+     // About 2 nats on regular cells, 4 to 5 on chaotic ones; 0 is an orbit
+     // with one return time.
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Recurrence-time entropy", .label = "RQA RTE (nats; high: chaotic)"}},
+    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent", "MLE", "1/t"),
+    ATLAS_SPREAD("megno", "sample_megno", "MEGNO", "MEGNO", ""),
+    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator", "FLI", ""),
+    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism", "RQA DET", ""),
+    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity", "RQA LAM", ""),
+    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy", "RQA RTE", "nats"),
+    ATLAS_WILSON("chaotic_fraction", Layer::kIndicators, "the chaotic fraction",
+                 "Chaotic fraction"),
+    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", "the mean MLE", "Mean MLE", "1/t"),
+    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", "the mean MEGNO", "Mean MEGNO", ""),
+    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", "the mean FLI", "Mean FLI", ""),
     ATLAS_STANDARD_ERROR("rqa_det", "sample_rqa_det", Layer::kIndicators,
-                         "the mean RQA determinism"),
-    ATLAS_STANDARD_ERROR("rqa_lam", "sample_rqa_lam", Layer::kIndicators,
-                         "the mean RQA laminarity"),
+                         "the mean RQA determinism", "Mean RQA DET", ""),
+    ATLAS_STANDARD_ERROR("rqa_lam", "sample_rqa_lam", Layer::kIndicators, "the mean RQA laminarity",
+                         "Mean RQA LAM", ""),
     ATLAS_STANDARD_ERROR("rqa_rte", "sample_rqa_rte", Layer::kIndicators,
-                         "the mean RQA recurrence-time entropy"),
+                         "the mean RQA recurrence-time entropy", "Mean RQA RTE", "nats"),
     {"gali_aligned_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "fraction of samples aligned by GALI", "",
      "Share of the ok samples whose GALI_k fell below indicators.gali_threshold by T "
-     "(sample_gali_aligned = 1): GALI's chaotic fraction. Missing unless layers.gali."},
+     "(sample_gali_aligned = 1): GALI's chaotic fraction. Missing unless layers.gali.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "GALI aligned fraction",
+                .values = LayerValues::kFraction,
+                .unit_range = true,
+                .interval_lower = "gali_aligned_fraction_lower",
+                .interval_upper = "gali_aligned_fraction_upper",
+                .threshold = LayerThreshold::kHalf}},
     {"gali_alignment_time_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "mean GALI alignment time", "",
      "Mean of sample_gali_alignment_time" ATLAS_OK_SAMPLES ", per model time unit: short for "
-     "chaotic ensembles, T for regular ones."},
-    ATLAS_WILSON("gali_aligned_fraction", Layer::kGali, "the GALI aligned fraction"),
+     "chaotic ensembles, T for regular ones.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "GALI alignment time", .label = "mean alignment time", .unit = "t"}},
+    ATLAS_WILSON("gali_aligned_fraction", Layer::kGali, "the GALI aligned fraction",
+                 "GALI fraction"),
     ATLAS_STANDARD_ERROR("gali_alignment_time_mean", "sample_gali_alignment_time", Layer::kGali,
-                         "the mean GALI alignment time"),
+                         "the mean GALI alignment time", "GALI time", "t"),
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
@@ -398,8 +508,10 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
 #undef ATLAS_WILSON
 #undef ATLAS_WILSON_UPPER
 #undef ATLAS_WILSON_LOWER
-#undef ATLAS_INTERVAL_COLUMN
+#undef ATLAS_CELL_COLUMN
 #undef ATLAS_SPREAD
+#undef ATLAS_SPREAD_PLOT
+#undef ATLAS_BOUND_PLOT
 #undef ATLAS_QUANTILE
 #undef ATLAS_STD
 #undef ATLAS_OK_SAMPLES
@@ -419,6 +531,38 @@ consteval ColumnId Col(std::string_view name) {
   }
   throw "no such column in kResultColumns";
 }
+
+// The column called `name` at run time (a name read from a file or a
+// config); nullopt if the table has none.
+std::optional<ColumnId> FindColumn(std::string_view name);
+
+// The atlas draws a column as a layer (figures/atlas_figure.h) exactly when
+// its row is a per-cell number: Extent::kCell and kFloat64 or kInt32, each
+// component its own layer named as its CSV column (ricci_1). Nothing else
+// is: the indices and coordinates (panel, i, j, mu, x, y) are not per cell,
+// regime and status are text in atlas.csv (the regimes are drawn on every
+// panel as its integrable loci), and per-sample columns are in atlas.nc only.
+constexpr bool IsDrawable(const ColumnDescriptor& c) {
+  return c.extent == Extent::kCell &&
+         (c.type == ValueType::kFloat64 || c.type == ValueType::kInt32);
+}
+
+struct DrawableLayer {
+  std::string name;  // the CSV column: the row's name, or name_1… by component
+  ColumnId column;
+  int component = 0;
+  // The row's plot, kContinuous read as kInteger for an int32 column.
+  LayerValues values() const;
+  // The panel's title and the colour bar's label with its unit, from the row.
+  std::string Title() const;
+  std::string ColourBarLabel() const;
+};
+
+// Every drawable layer, in table order.
+std::vector<DrawableLayer> DrawableLayers();
+// The drawable layer called `name`; else nullopt and, in *why, one line that
+// says what the column is (if the schema has it) and lists the drawable ones.
+std::optional<DrawableLayer> FindDrawableLayer(std::string_view name, std::string* why);
 
 // Storage: the values of one cell are `cell slots` (per-panel and per-cell
 // columns, each component a slot, in table order) and `sample slots` per

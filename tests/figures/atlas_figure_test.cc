@@ -201,6 +201,12 @@ TEST(AtlasResult, AFlagFailsOnlyTheLayersItBearsOn) {
   EXPECT_TRUE(staude.is_failed(2, 0));
   EXPECT_FALSE(staude.is_failed(3, 0));
   EXPECT_EQ(layers.at("scalar_curvature").FailedCount(), 0);
+  // Of the newly drawable: the total count of rotations includes the
+  // undecided ones, so nothing fails it; the ensemble's own counts count the
+  // blown-up samples; GALI, off by default, is no layer of this result.
+  EXPECT_EQ(layers.at("n_staude").FailedCount(), 0);
+  EXPECT_EQ(layers.at("n_ok").FailedCount(), 0);
+  EXPECT_FALSE(layers.contains("gali_aligned_fraction"));
   // The legend names the two meanings apart: 2 flagged cells in each of the
   // 4 indicator layers fail; the undecided cell is a lower bound, no failure.
   EXPECT_EQ(layers.at("mle_mean").failed_label, "failed cells");
@@ -359,13 +365,79 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
   fs::remove_all(dir);
 }
 
-TEST(AtlasFigure, TheConfigsLayersAreTheOnesTheFigureDraws) {
-  // render.layers is checked against sweep's DrawableLayers() (the sweep
-  // knows nothing of figures/); a layer added or renamed on one side only
-  // would be refused by the config or silently never drawn.
-  std::vector<std::string> drawn;
-  for (const AtlasLayer& layer : AtlasLayers()) drawn.emplace_back(layer.column);
-  EXPECT_EQ(DrawableLayers(), drawn);
+TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
+  // A real sweep with every layer on, GALI too, small enough for a test: 2 μ
+  // panels of 4 × 3 cells in [0.6, 1.4]², all physical (x + y ≥ 1.2,
+  // |x − y| ≤ 0.8), 4 samples of T = 60 (300 RQA points, the 100 of
+  // rqa_min_diagonal fit), seed 1.
+  const fs::path dir = FreshDirectory("every_layer");
+  SweepConfig config;
+  std::string error;
+  ASSERT_TRUE(LoadSweepConfig("", "test",
+                              {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3",
+                               "ensemble.samples=4", "ensemble.seed=1", "integration.time=60",
+                               "layers.gali=true", "body.mu=[[1.0,0.0,0.0],[0.0,0.0,1.0]]"},
+                              &config, &error))
+      << error;
+  RunOptions run;
+  run.out_dir = (dir / "result").string();
+  run.progress = false;
+  run.version = "test";
+  ASSERT_TRUE(RunSweep(config, run).complete);
+  AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
+  const std::vector<DrawableLayer> layers = DrawableLayers();
+  options.layers.clear();  // not the default six: every one
+  for (const DrawableLayer& layer : layers) options.layers.push_back(layer.name);
+  const std::vector<AtlasPanelData> data = ReadAtlasResult(dir / "result");
+  const AtlasFigure figure = ComposeAtlasFigure(data, options, std::make_shared<const Font>());
+  EXPECT_TRUE(figure.skipped_layers.empty());
+  ASSERT_EQ(figure.panels.size(), 2 * layers.size());
+  int counts = 0, fractions = 0;
+  for (std::size_t k = 0; k < figure.panels.size(); ++k) {
+    const AtlasPanelFigure& p = figure.panels[k];
+    const DrawableLayer& layer = layers[k % layers.size()];  // the μ panels one after the other
+    ASSERT_EQ(p.layer, layer.name);
+    const PanelLayout& l = p.figure.layout;
+    // The title and the colour bar's label (and unit) are the schema row's.
+    EXPECT_TRUE(testing::HasText(p.figure.drawing, layer.Title() + ", " + FormatMu(p.mu)))
+        << layer.name;
+    bool labelled = false;
+    for (const testing::DrawnText& t : testing::TextsOf(p.figure.drawing))
+      labelled = labelled || t.text.rfind(layer.ColourBarLabel(), 0) == 0;
+    EXPECT_TRUE(labelled) << layer.name << ": no text starts with " << layer.ColourBarLabel();
+    // No text leaves the panel at the sides.
+    for (const PlacedText& t : l.texts) {
+      EXPECT_GE(t.box.x, 0) << layer.name << ": " << t.text;
+      EXPECT_LE(t.box.right(), l.width + 1e-3) << layer.name << ": " << t.text;
+    }
+    // A count's bar has one block per integer from its smallest to its
+    // largest value; every sample is ok here, so a fraction's values are
+    // k/4 and its bar has the 4 + 1 blocks k = 0…4.
+    const std::vector<double> values = data[p.panel].layers.at(layer.name).PhysicalValues();
+    if (values.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    if (layer.values() == LayerValues::kInteger) {
+      ++counts;
+      EXPECT_TRUE(l.scale.discrete) << layer.name;
+      EXPECT_EQ(l.scale.levels.size(), static_cast<std::size_t>(*hi - *lo + 1)) << layer.name;
+    } else if (layer.values() == LayerValues::kFraction) {
+      ++fractions;
+      EXPECT_TRUE(l.scale.discrete) << layer.name;
+      EXPECT_EQ(l.scale.levels.size(), 5u) << layer.name;
+    } else {
+      EXPECT_FALSE(l.scale.discrete) << layer.name;
+    }
+  }
+  // Each μ panel: the counts physical, n_staude, n_staude_stable, n_ok,
+  // n_blowup, n_off_surface, balance_unmatched_starts, n_staude_undecided;
+  // the fractions chaotic_fraction and gali_aligned_fraction.
+  EXPECT_EQ(counts, 2 * 8);
+  EXPECT_EQ(fractions, 2 * 2);
+  // Nothing else can be asked for.
+  options.layers = {"regime"};
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("'regime' is a text column of atlas.csv"), std::string::npos) << error;
+  fs::remove_all(dir);
 }
 
 TEST(AtlasFigure, MissingResultIsAClearErrorAndWritesNothing) {

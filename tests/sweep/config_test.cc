@@ -1,14 +1,15 @@
 #include "sweep/config.h"
 
-#include "sweep/tiles.h"  // Fnv1a64
-
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
 
-#include <gtest/gtest.h>
+#include "sweep/result_schema.h"  // CsvHeader
+#include "sweep/tiles.h"          // Fnv1a64
 
 namespace atlas {
 namespace {
@@ -300,11 +301,55 @@ TEST(SweepConfig, BadRenderKeysNameTheKey) {
   EXPECT_FALSE(LoadSweepConfig("[render]\nwidth = \"7 furlongs\"\n", "r.toml", {}, &config, &error));
   EXPECT_NE(error.find("r.toml:2: key 'render.width'"), std::string::npos) << error;
   EXPECT_FALSE(LoadSweepConfig("[render]\nlayers = [\"mle_mean\", \"fli\"]\n", "r.toml", {}, &config, &error));
-  EXPECT_NE(error.find("unknown name 'fli'"), std::string::npos) << error;
+  EXPECT_NE(error.find("'fli' is no column of the result, not a drawable layer"), std::string::npos)
+      << error;
   EXPECT_FALSE(LoadSweepConfig("[render]\ncolormaps = { mle_mean = \"jet\" }\n", "r.toml", {}, &config, &error));
   EXPECT_NE(error.find("render.colormaps"), std::string::npos) << error;
   EXPECT_FALSE(LoadSweepConfig("[render]\nformats = [\"jpg\"]\n", "r.toml", {}, &config, &error));
   EXPECT_FALSE(LoadSweepConfig("[render]\npercentiles = [98, 2]\n", "r.toml", {}, &config, &error));
+}
+
+TEST(SweepConfig, RenderLayersAreThePerCellNumbersOfTheSchema) {
+  // Every column of atlas.csv, tried as render.layers on its own: the ones
+  // refused are exactly the contract's index and coordinate columns (panel,
+  // mu, i, j, x, y: not per cell) and its text columns (regime and status),
+  // and each refusal is one line that lists exactly the ones accepted.
+  const std::string header = CsvHeader();
+  std::vector<std::string> accepted, refused, messages;
+  for (std::size_t at = 0; at <= header.size();) {
+    const std::size_t comma = std::min(header.find(',', at), header.size());
+    const std::string name = header.substr(at, comma - at);
+    at = comma + 1;
+    SweepConfig config;
+    std::string error;
+    if (LoadSweepConfig("", "test.toml", {"render.layers=[\"" + name + "\"]"}, &config, &error)) {
+      EXPECT_EQ(config.render.layers, std::vector<std::string>{name});
+      accepted.push_back(name);
+    } else {
+      refused.push_back(name);
+      messages.push_back(error);
+    }
+  }
+  EXPECT_EQ(refused, (std::vector<std::string>{"panel", "mu_1", "mu_2", "mu_3", "i", "j", "x", "y",
+                                               "regime", "status"}));
+  std::string list;
+  for (const std::string& name : accepted) list += (list.empty() ? "" : ", ") + name;
+  for (const std::string& message : messages) {
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find("(drawable: " + list + ")"), std::string::npos) << message;
+  }
+  // What each refused kind is called.
+  EXPECT_NE(messages[0].find("'panel' is an index column"), std::string::npos) << messages[0];
+  EXPECT_NE(messages[6].find("'x' is a coordinate column"), std::string::npos) << messages[6];
+  EXPECT_NE(messages[8].find("'regime' is a text column"), std::string::npos) << messages[8];
+  EXPECT_NE(LoadError("", {"render.layers=[\"sample_mle\"]"}).find("a per-sample column"),
+            std::string::npos);
+  // render.limits and render.colormaps name layers the same way.
+  EXPECT_NE(LoadError("[render]\nlimits = { x = [0.0, 1.0] }\n").find("'x' is a coordinate column"),
+            std::string::npos);
+  EXPECT_EQ(
+      Load("[render]\ncolormaps = { fli_mean = \"cool-warm\" }\n").render.colormaps.at("fli_mean"),
+      "cool-warm");
 }
 
 }  // namespace
