@@ -86,7 +86,7 @@ ColourScale ChooseColourScale(std::span<const double> physical_values,
       for (int k = 0; k <= spec.samples; ++k)
         levels.push_back(static_cast<double>(k) / spec.samples);
     }
-    if (!levels.empty() && static_cast<int>(levels.size()) <= spec.max_levels) {
+    if (!levels.empty()) {
       scale.discrete = true;
       scale.levels = levels;
       scale.lo = levels.front();

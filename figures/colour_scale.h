@@ -9,10 +9,13 @@
 //     colours; the colour bar then ends in a pointed tip on that side.
 //   - A diverging map (cool-warm, neutral at 0, symmetric ±L) only when the
 //     limits straddle zero, i.e. the data change sign; else sequential viridis.
-//   - Discrete colour bars for integer layers (Staude counts: one block per
-//     integer from the smallest to the largest physical value) and for
-//     fractions of an ensemble of n samples (chaotic_fraction takes k/n: one
-//     block per k), when every physical value is such a level.
+//   - One rule decides a discrete bar against a continuous one: a layer
+//     whose values are levels (LayerValues from its schema row: integers,
+//     such as counts and 0/1 flags, or k/n of an ensemble of n samples) gets
+//     one block per level — every integer from the smallest to the largest
+//     physical value, or k = 0…n — however many levels there are, when every
+//     physical value is a level and no limits are set; every other layer
+//     gets a continuous bar.
 //
 //   atlas::ColourScaleSpec spec{.values = atlas::LayerValues::kFraction, .samples = 4};
 //   atlas::ColourScale scale = atlas::ChooseColourScale(physical_values, spec);
@@ -41,8 +44,7 @@ struct ColourScaleSpec {
   std::optional<std::pair<double, double>> natural_limits{};
   std::string colormap{};  // "viridis", "cool-warm"; empty: by the data's sign
   std::array<double, 2> percentiles{2, 98};
-  int samples = 0;      // kFraction: n
-  int max_levels = 16;  // more levels than this: a continuous bar
+  int samples = 0;  // kFraction: n
 };
 
 struct ColourScale {

@@ -460,7 +460,9 @@ std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<co
       texts.push_back(
           {labels[k], drawing.DrawText(font, labels[k], {px, label_y}, tick), tick.size});
     }
-    for (int k = 1; k < n; ++k) {
+    // White rules between blocks, where a block is wide enough to keep its
+    // colour beside them (many levels: the blocks alone).
+    for (int k = 1; k < n && block >= 1; ++k) {
       drawing.StrokeLine({bar.x + k * block, bar.y}, {bar.x + k * block, bar.bottom()}, 0.3f,
                          kWhite);
     }

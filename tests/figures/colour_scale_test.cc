@@ -87,5 +87,28 @@ TEST(ColourScale, FractionsOfNSamplesGetNPlusOneBlocks) {
   EXPECT_EQ(c.note, "");
 }
 
+TEST(ColourScale, EveryLevelGetsItsBlockHoweverMany) {
+  // The default atlas's 16 samples per cell: the chaotic fraction takes
+  // k/16, k = 0…16, so 17 blocks (a cap of 16 levels made it continuous).
+  std::vector<double> sixteenths;
+  for (int k = 0; k <= 16; k += 2) sixteenths.push_back(k / 16.0);  // every level need not occur
+  const ColourScaleSpec fraction{
+      .values = LayerValues::kFraction, .natural_limits = std::make_pair(0.0, 1.0), .samples = 16};
+  const ColourScale f = ChooseColourScale(sixteenths, fraction);
+  ASSERT_TRUE(f.discrete);
+  ASSERT_EQ(f.levels.size(), 17u);
+  EXPECT_DOUBLE_EQ(f.levels[1], 1.0 / 16);
+  EXPECT_EQ(f.note, "of 16 samples per cell");
+  // A count from 0 to 40: 41 blocks, one per integer.
+  const ColourScale c =
+      ChooseColourScale(std::vector<double>{0, 40, 17}, {.values = LayerValues::kInteger});
+  ASSERT_TRUE(c.discrete);
+  EXPECT_EQ(c.levels.size(), 41u);
+  // Limits set in the config: continuous, as they say.
+  ColourScaleSpec limited = fraction;
+  limited.limits = std::make_pair(0.0, 0.5);
+  EXPECT_FALSE(ChooseColourScale(sixteenths, limited).discrete);
+}
+
 }  // namespace
 }  // namespace atlas
