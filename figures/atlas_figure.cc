@@ -269,8 +269,13 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
   for (const DrawableLayer& layer : layers) {
     if (!drawn.contains(layer.name)) figure.skipped_layers.push_back(layer.name);
   }
-  if (figure.panels.empty())
-    throw RenderError("atlas figure: no layer was computed; nothing to draw");
+  if (figure.panels.empty()) {
+    std::string asked;
+    for (const std::string& name : figure.skipped_layers)
+      asked += (asked.empty() ? "" : ", ") + name;
+    throw RenderError("atlas figure: no layer asked for was computed in this result (" + asked +
+                      "; their [layers] were off); nothing to draw");
+  }
 
   // The grid: rows as tall as their tallest panel, a title over it, one
   // legend under it for what occurs anywhere (each panel keeps none).

@@ -171,6 +171,12 @@ constexpr float kGap = 2.0f;         // between a tick and its label, pt
 
 double Step(const std::vector<double>& ticks) { return ticks.size() > 1 ? ticks[1] - ticks[0] : 1; }
 
+// The ticks of a continuous colour bar `width` points long; values below
+// 10⁻³ or from 10⁴ up are labelled over 10ⁿ, and the bar's label says so.
+AxisTicks ColourBarTicks(const ColourScale& scale, float width) {
+  return MakeAxisTicks(scale.lo, scale.hi, std::max(2, static_cast<int>(width / 22)));
+}
+
 // A half-plane a·x + b·y ≤ c.
 struct HalfPlane {
   double a, b, c;
@@ -486,12 +492,11 @@ std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<co
                          {bar.right(), bar.bottom()}};
       drawing.FillConvexPolygon(t, Colour(scale.map->Map(1)));
     }
-    std::vector<double> ticks =
-        NiceTicks(scale.lo, scale.hi, std::max(2, static_cast<int>(bar.width / 22)));
+    const AxisTicks ticks = ColourBarTicks(scale, bar.width);
     float last_right = -1e9f;
-    for (double t : ticks) {
-      const float px = static_cast<float>(bar.x + scale.Position(t) * bar.width);
-      const std::string text = FormatTick(t, Step(ticks));
+    for (std::size_t k = 0; k < ticks.values.size(); ++k) {
+      const float px = static_cast<float>(bar.x + scale.Position(ticks.values[k]) * bar.width);
+      const std::string& text = ticks.labels[k];
       const Rect box = Drawing::TextBox(*font, text, {px, label_y}, tick);
       if (box.x < last_right + 2) continue;  // thinned where they would touch
       drawing.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);
@@ -610,7 +615,12 @@ class PanelPainter {
       y += 4;
       layout_.colourbar = {left + 4, y, plot_w - 8, 4.5f};
       y += 4.5f + kTick + kGap + tick_h + 1.5f;
-      colourbar_label_ = spec_.colourbar_label;
+      colourbar_quantity_ = spec_.colourbar_label;
+      if (!layout_.scale.discrete) {
+        const std::string factor = ColourBarTicks(layout_.scale, layout_.colourbar.width).factor;
+        if (!factor.empty()) colourbar_quantity_ += " " + factor;
+      }
+      colourbar_label_ = colourbar_quantity_;
       if (!layout_.scale.note.empty()) colourbar_label_ += " (" + layout_.scale.note + ")";
       colourbar_label_size_ = options_.annotation_pt;
       if (font_->MeasureWidth(colourbar_label_, colourbar_label_size_) > plot_w) {
@@ -883,7 +893,7 @@ class PanelPainter {
     const float cx = layout_.plot.x + layout_.plot.width / 2;
     if (colourbar_two_lines_) {
       const float line = static_cast<float>(LineHeight(colourbar_label_size_));
-      Text(spec_.colourbar_label, {cx, colourbar_label_y_ - line}, label);
+      Text(colourbar_quantity_, {cx, colourbar_label_y_ - line}, label);
       Text("(" + scale.note + ")", {cx, colourbar_label_y_}, label);
     } else {
       Text(colourbar_label_, {cx, colourbar_label_y_}, label);
@@ -923,7 +933,8 @@ class PanelPainter {
   Drawing drawing_;
   PanelLayout layout_;
   bool has_values_ = false;
-  std::string colourbar_label_;
+  std::string colourbar_quantity_;  // the spec's label and the ticks' factor (×10ⁿ)
+  std::string colourbar_label_;     // with the note
   double colourbar_label_size_ = 7;
   bool colourbar_two_lines_ = false;
   float colourbar_label_y_ = 0;

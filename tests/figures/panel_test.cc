@@ -281,6 +281,21 @@ TEST_F(PanelTest, DiscreteColourBarHasABlockPerLevel) {
     EXPECT_TRUE(testing::HasText(panel.drawing, label));
 }
 
+TEST_F(PanelTest, TinyValuesAreLabelledOverAPowerOfTenOnTheColourBar) {
+  // An energy drift of 1e-7 to 6e-7 on 4 cells (x + y ≥ 1.9: all physical):
+  // the ticks read 1…6 and the label says ×10⁻⁷, not "0.0000001".
+  ScalarField field = ScalarField::Filled(4, 1, {0.9, 1.2}, {1.0, 1.0}, 0);
+  for (int i = 0; i < 4; ++i) field.Set(i, 0, 1e-7 * (1 + i * 5.0 / 3));
+  PanelSpec spec = Spec("drift", "max |H(t) \u2212 H(0)| (energy)");
+  spec.scale.natural_limits = std::make_pair(1e-7, 6e-7);  // fixed, so the ticks are known
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  EXPECT_TRUE(
+      testing::HasText(panel.drawing, "max |H(t) \u2212 H(0)| (energy) \u00d710\u207b\u2077"));
+  EXPECT_FALSE(testing::HasText(panel.drawing, "0.0000001"));
+  EXPECT_TRUE(testing::HasText(panel.drawing, "1"));
+  EXPECT_TRUE(testing::HasText(panel.drawing, "6"));
+}
+
 TEST_F(PanelTest, BadFieldOrOptionsAreClearErrors) {
   ScalarField field = ScalarField::Filled(3, 3, {0.5, 1.5}, {0.5, 1.5}, 0);
   field.values.pop_back();
