@@ -198,6 +198,14 @@ inline constexpr bool kNotSkewed = false;
 #define ATLAS_WILSON_UPPER                                                                    \
   "Upper bound of the same interval: (k + z^2/2 + z sqrt(k (n - k)/n + z^2/4)) / (n + z^2); " \
   "exactly 1 at k = n."
+// A fraction of the ensemble `of`: levels k/n on [0, 1], its Wilson
+// interval (of_lower, of_upper) read against one half.
+#define ATLAS_FRACTION_PLOT(title_text, of)                                    \
+  ColumnPlot {                                                                 \
+    .title = title_text, .values = LayerValues::kFraction, .unit_range = true, \
+    .interval_lower = of "_lower", .interval_upper = of "_upper",              \
+    .threshold = LayerThreshold::kHalf                                         \
+  }
 // A bound's panel: "<short> lower bound", its colour bar "<bound> (<unit>)".
 #define ATLAS_BOUND_PLOT(short, bound, unit_text, fraction) \
   ColumnPlot { .title = short " " bound, .label = bound, .unit = unit_text, .unit_range = fraction }
@@ -310,13 +318,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"chaotic_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
      "fraction of chaotic samples", "",
      "Share of the ok samples whose sample_mle exceeds indicators.chaos_threshold.", kNoFlags,
-     kNotSkewed,
-     ColumnPlot{.title = "Chaotic fraction",
-                .values = LayerValues::kFraction,
-                .unit_range = true,
-                .interval_lower = "chaotic_fraction_lower",
-                .interval_upper = "chaotic_fraction_upper",
-                .threshold = LayerThreshold::kHalf}},
+     kNotSkewed, ATLAS_FRACTION_PLOT("Chaotic fraction", "chaotic_fraction")},
     {"megno_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1", "mean MEGNO", "",
      "Mean of sample_megno" ATLAS_OK_SAMPLES ".", kNoFlags, kNotSkewed,
      ColumnPlot{.title = "MEGNO", .label = "mean \u27e8Y\u27e9 (2: quasi-periodic)"}},
@@ -400,13 +402,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "fraction of samples aligned by GALI", "",
      "Share of the ok samples whose GALI_k fell below indicators.gali_threshold by T "
      "(sample_gali_aligned = 1): GALI's chaotic fraction. Missing unless layers.gali.",
-     kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "GALI aligned fraction",
-                .values = LayerValues::kFraction,
-                .unit_range = true,
-                .interval_lower = "gali_aligned_fraction_lower",
-                .interval_upper = "gali_aligned_fraction_upper",
-                .threshold = LayerThreshold::kHalf}},
+     kNoFlags, kNotSkewed, ATLAS_FRACTION_PLOT("GALI aligned fraction", "gali_aligned_fraction")},
     {"gali_alignment_time_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "mean GALI alignment time", "",
      "Mean of sample_gali_alignment_time" ATLAS_OK_SAMPLES ", per model time unit: short for "
@@ -512,6 +508,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
 #undef ATLAS_SPREAD
 #undef ATLAS_SPREAD_PLOT
 #undef ATLAS_BOUND_PLOT
+#undef ATLAS_FRACTION_PLOT
 #undef ATLAS_QUANTILE
 #undef ATLAS_STD
 #undef ATLAS_OK_SAMPLES

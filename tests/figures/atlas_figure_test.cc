@@ -101,6 +101,22 @@ void WriteResult(const fs::path& dir) {
   writer.Commit({{"version", "test"}});
 }
 
+// A real sweep of the default config with `overrides`, on the panels μ = e1
+// and e3, into `out`; true if it completed.
+::testing::AssertionResult RunTestSweep(const fs::path& out, std::vector<std::string> overrides) {
+  overrides.push_back("body.mu=[[1.0,0.0,0.0],[0.0,0.0,1.0]]");
+  SweepConfig config;
+  std::string error;
+  if (!LoadSweepConfig("", "test", overrides, &config, &error))
+    return ::testing::AssertionFailure() << error;
+  RunOptions run;
+  run.out_dir = out.string();
+  run.progress = false;
+  run.version = "test";
+  if (!RunSweep(config, run).complete) return ::testing::AssertionFailure() << "incomplete";
+  return ::testing::AssertionSuccess();
+}
+
 TEST(AtlasResult, ReadsPanelsLayersValuesAndFailures) {
   const fs::path dir = FreshDirectory("read");
   WriteResult(dir);
@@ -319,19 +335,9 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
   // integrable loci of its μ, and the figure draws exactly those that fall in
   // its plot — same names, kinds and coordinates.
   const fs::path dir = FreshDirectory("manifest");
-  SweepConfig config;
-  std::string error;
-  ASSERT_TRUE(LoadSweepConfig(
-      "", "test",
-      {"grid.x=[0.25,2.0]", "grid.y=[0.25,2.0]", "grid.nx=8", "grid.ny=8", "layers.balance=false",
-       "layers.indicators=false", "body.mu=[[1.0,0.0,0.0],[0.0,0.0,1.0]]"},
-      &config, &error))
-      << error;
-  RunOptions run;
-  run.out_dir = (dir / "result").string();
-  run.progress = false;
-  run.version = "test";
-  ASSERT_TRUE(RunSweep(config, run).complete);
+  ASSERT_TRUE(RunTestSweep(dir / "result",
+                           {"grid.x=[0.25,2.0]", "grid.y=[0.25,2.0]", "grid.nx=8", "grid.ny=8",
+                            "layers.balance=false", "layers.indicators=false"}));
   std::ifstream in(dir / "result" / "manifest.json");
   const nlohmann::json manifest = nlohmann::json::parse(in);
   const std::vector<AtlasPanelData> data = ReadAtlasResult(dir / "result");
@@ -371,19 +377,10 @@ TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
   // |x − y| ≤ 0.8), 4 samples of T = 60 (300 RQA points, the 100 of
   // rqa_min_diagonal fit), seed 1.
   const fs::path dir = FreshDirectory("every_layer");
-  SweepConfig config;
+  ASSERT_TRUE(RunTestSweep(dir / "result", {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4",
+                                            "grid.ny=3", "ensemble.samples=4", "ensemble.seed=1",
+                                            "integration.time=60", "layers.gali=true"}));
   std::string error;
-  ASSERT_TRUE(LoadSweepConfig("", "test",
-                              {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3",
-                               "ensemble.samples=4", "ensemble.seed=1", "integration.time=60",
-                               "layers.gali=true", "body.mu=[[1.0,0.0,0.0],[0.0,0.0,1.0]]"},
-                              &config, &error))
-      << error;
-  RunOptions run;
-  run.out_dir = (dir / "result").string();
-  run.progress = false;
-  run.version = "test";
-  ASSERT_TRUE(RunSweep(config, run).complete);
   AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
   const std::vector<DrawableLayer> layers = DrawableLayers();
   options.layers.clear();  // not the default six: every one
