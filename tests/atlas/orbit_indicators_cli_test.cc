@@ -50,8 +50,9 @@ TEST(OrbitIndicatorsCli, JsonHasEveryIndicatorField) {
 
 // The fields docs/indicators.md promises for `atlas orbit --json`: the first
 // `code` of each table row of its section "The indicators in `atlas orbit
-// --json`", a dot naming a member of an object.
-std::vector<std::string> DocumentedJsonFields() {
+// --json`", a dot naming a member of an object. `opt_in` lists those whose
+// row says they are "present only when asked for" (OFLI): absent otherwise.
+std::vector<std::string> DocumentedJsonFields(std::vector<std::string>* opt_in) {
   std::istringstream doc(Slurp(std::string(ATLAS_SOURCE_DIR) + "/docs/indicators.md"));
   std::vector<std::string> fields;
   bool inside = false;
@@ -59,25 +60,31 @@ std::vector<std::string> DocumentedJsonFields() {
     if (line.rfind("## ", 0) == 0) inside = line == "## The indicators in `atlas orbit --json`";
     if (!inside || line.rfind("| `", 0) != 0) continue;
     fields.push_back(line.substr(3, line.find('`', 3) - 3));
+    if (line.find("present only when asked for") != std::string::npos) {
+      opt_in->push_back(fields.back());
+    }
   }
   return fields;
 }
 
 TEST(OrbitIndicatorsCli, JsonHasEveryFieldTheDocsPromise) {
-  const std::vector<std::string> fields = DocumentedJsonFields();
+  std::vector<std::string> opt_in;
+  const std::vector<std::string> fields = DocumentedJsonFields(&opt_in);
   ASSERT_FALSE(fields.empty()) << "docs/indicators.md: no table of the JSON's fields";
+  EXPECT_EQ(opt_in, std::vector<std::string>{"ofli"});  // the one opt-in indicator
   // Every indicator computed: every field a value, none null.
-  const Result all = RunAtlas(std::string(kChaotic) + " --time 50 --indicators all,gali");
+  const Result all = RunAtlas(std::string(kChaotic) + " --time 50 --indicators all,gali,ofli");
   ASSERT_EQ(all.status, 0) << all.err;
   const auto out = nlohmann::json::parse(all.out);
-  // Only MLE: the same fields present, the others' null.
+  // Only MLE: the same fields present but the opt-in ones, the others null.
   const Result one = RunAtlas(std::string(kChaotic) + " --time 50 --indicators mle");
   ASSERT_EQ(one.status, 0) << one.err;
   const auto mle_only = nlohmann::json::parse(one.out);
   for (const std::string& field : fields) {
     const std::string top = field.substr(0, field.find('.'));
     ASSERT_TRUE(out.contains(top)) << field;
-    EXPECT_TRUE(mle_only.contains(top)) << field;
+    const bool asked_only = std::find(opt_in.begin(), opt_in.end(), field) != opt_in.end();
+    EXPECT_EQ(mle_only.contains(top), !asked_only) << field;
     const nlohmann::json* value = &out[top];
     if (top != field) {
       ASSERT_TRUE(value->contains(field.substr(top.size() + 1))) << field;
