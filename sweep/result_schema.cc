@@ -365,7 +365,13 @@ std::string DrawableLayer::Title() const {
   std::string title(c.plot.title.empty() ? c.long_name : c.plot.title);
   if (c.plot.title.empty() && !title.empty() && title[0] >= 'a' && title[0] <= 'z')
     title[0] = static_cast<char>(title[0] - 'a' + 'A');
-  if (c.components > 1) title += " " + std::string(c.plot.label) + Subscript(component);
+  // Appended piece by piece: GCC 12 flags `" " + std::string(...)` with a
+  // false -Wrestrict (its bug 105329), an error under ATLAS_WERROR.
+  if (c.components > 1) {
+    title += ' ';
+    title += c.plot.label;
+    title += Subscript(component);
+  }
   return title;
 }
 
@@ -373,7 +379,11 @@ std::string DrawableLayer::ColourBarLabel() const {
   const ColumnDescriptor& c = column.descriptor();
   std::string label(c.plot.label.empty() ? c.long_name : c.plot.label);
   if (c.components > 1) label += Subscript(component);
-  if (!c.plot.unit.empty()) label += " (" + std::string(c.plot.unit) + ")";
+  if (!c.plot.unit.empty()) {
+    label += " (";
+    label += c.plot.unit;
+    label += ')';
+  }
   return label;
 }
 
