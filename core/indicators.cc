@@ -524,13 +524,12 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
                                      const StepObserver* observer) {
   std::array<internal::RunObserver*, internal::RunObservers::kCount> active{}, stepping{};
   std::size_t num_active = 0, num_stepping = 0;
-  int columns = 0, lyapunov_columns = 0;
+  int columns = 0;
   for (internal::RunObserver* o : observers_->All()) {
     if (!o->Selected(options_)) continue;
     active[num_active++] = o;
     if (o->WatchesSteps(options_)) stepping[num_stepping++] = o;
     columns += o->Tangents(options_);
-    if (o == &observers_->lyapunov) lyapunov_columns = o->Tangents(options_);
   }
   const Schedule fixed = fixed_step_ ? FixedScheduleOf() : Schedule{};
   const SampleGrid grid = fixed_step_ ? SampleGrid{fixed.sample_count, fixed.sample_interval}
@@ -549,8 +548,8 @@ IndicatorReport IndicatorEngine::Run(const Body& body, const State& x0,
   };
   IndicatorReport report;
   ScalarLane lane(*integrator_, run, std::span(active.data(), num_active),
-                  num_stepping > 0 || observer != nullptr ? &inner : nullptr, lyapunov_columns > 0,
-                  &report);
+                  num_stepping > 0 || observer != nullptr ? &inner : nullptr,
+                  AnyLyapunov(options_.indicators), &report);
   try {
     if (fixed_step_) {
       lane.h_ = fixed.h;

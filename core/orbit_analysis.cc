@@ -103,14 +103,14 @@ bool OrbitOptions::IsValid(std::string* error) const {
   if (indicators.time == 0) return indicators.integrator.IsValid(error);
   // The step count first: the indicators' schedules are sized by it.
   std::string why;
-  if (indicators.integrator.IsValid(nullptr) &&
-      !CheckOrbitSteps(indicators.time, indicators.integrator.dt, &why)) {
+  const bool integrator_valid = indicators.integrator.IsValid(nullptr);
+  if (integrator_valid && !CheckOrbitSteps(indicators.time, indicators.integrator.dt, &why)) {
     if (error != nullptr) *error = "orbit: " + why;
     return false;
   }
   // A step past the end leaves the orbit one step and the indicators (RQA
   // first) too few samples: the step is the problem, not RQA.
-  if (indicators.integrator.IsValid(nullptr) && indicators.integrator.dt > indicators.time) {
+  if (integrator_valid && indicators.integrator.dt > indicators.time) {
     if (error != nullptr) {
       char message[160];
       std::snprintf(message, sizeof message,
