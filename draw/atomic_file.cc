@@ -17,10 +17,6 @@ namespace {
 // The set this thread's writes go into, if any.
 thread_local AtomicFileSet* active_set = nullptr;
 
-std::filesystem::path DirectoryOf(const std::filesystem::path& path) {
-  return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-}
-
 }  // namespace
 
 void WriteBytesAtomically(const std::filesystem::path& path, std::string_view bytes) {

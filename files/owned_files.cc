@@ -157,6 +157,10 @@ void MakeOwnDirectory(const fs::path& dir) {
   if (std::string why = WhyNotOwnDirectory(dir); !why.empty()) throw std::runtime_error(why);
 }
 
+fs::path DirectoryOf(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
 void SyncDirectory(const fs::path& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd >= 0) {

@@ -93,6 +93,9 @@ void MakeOwnDirectory(const std::filesystem::path& dir);
 // else one sentence saying why nothing may be written into it.
 std::string WhyNotOwnDirectory(const std::filesystem::path& dir);
 
+// The directory that holds `path`: its parent, or "." for a bare name.
+std::filesystem::path DirectoryOf(const std::filesystem::path& path);
+
 // fsync of the directory `dir` itself, after a rename into it: only then
 // does the rename survive a crash. Best effort: a directory that cannot be
 // opened is left as it is (the rename itself has happened).

@@ -45,6 +45,7 @@ void AtomicNetcdf::Commit() {
     throw std::runtime_error(path_ + ": cannot write: " + std::strerror(errno));
   }
   temporary_.clear();
+  SyncDirectory(DirectoryOf(path_));  // the rename is durable only then
 }
 
 ComponentDimension DefineComponents(int ncid, const std::string& path) {

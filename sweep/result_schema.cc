@@ -399,8 +399,9 @@ std::vector<DrawableLayer> DrawableLayers() {
 }
 
 std::optional<DrawableLayer> FindDrawableLayer(std::string_view name, std::string* why) {
+  static const std::vector<DrawableLayer> kDrawable = DrawableLayers();  // fixed by the table
   std::string drawable;
-  for (DrawableLayer& layer : DrawableLayers()) {
+  for (const DrawableLayer& layer : kDrawable) {
     if (layer.name == name) return layer;
     drawable += (drawable.empty() ? "" : ", ") + layer.name;
   }

@@ -221,8 +221,7 @@ void AtomicFile::Commit() {
     throw std::runtime_error(message);
   }
   // The rename itself is durable only once the directory is synced.
-  const std::size_t slash = path_.rfind('/');
-  SyncDirectory(slash == std::string::npos ? "." : path_.substr(0, slash));
+  SyncDirectory(DirectoryOf(path_));
 }
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {
