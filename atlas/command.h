@@ -4,6 +4,7 @@
 #ifndef ATLAS_ATLAS_COMMAND_H_
 #define ATLAS_ATLAS_COMMAND_H_
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -12,8 +13,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/model.h"
 

@@ -66,8 +66,9 @@ Runner AddControlCommand(CLI::App& app) {
                   "Mesh intervals of the optimal control (divides 800)")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print one JSON object");
-  sub->add_option("--plot", args->plot,
-                  "Also draw u, kinetic energy and balance residual against t to FILE (.png, .pdf or .svg)");
+  sub->add_option(
+      "--plot", args->plot,
+      "Also draw u, kinetic energy and balance residual against t to FILE (.png, .pdf or .svg)");
   return [args] { return RunControl(*args); };
 }
 

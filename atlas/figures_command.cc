@@ -75,8 +75,8 @@ Runner AddFiguresCommand(CLI::App& app) {
 namespace atlas::cli {
 
 Runner AddFiguresCommand(CLI::App& app) {
-  return AddCommandBuiltWithoutRendering(app, "figures", 
-                                          "Regenerate the paper's Figure 1 and Table A7");
+  return AddCommandBuiltWithoutRendering(app, "figures",
+                                         "Regenerate the paper's Figure 1 and Table A7");
 }
 
 }  // namespace atlas::cli

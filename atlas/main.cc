@@ -30,9 +30,7 @@ std::vector<std::string>& InvocationStorage() {
 
 }  // namespace
 
-void SetInvocation(int argc, char** argv) {
-  InvocationStorage().assign(argv, argv + argc);
-}
+void SetInvocation(int argc, char** argv) { InvocationStorage().assign(argv, argv + argc); }
 
 const std::vector<std::string>& Invocation() { return InvocationStorage(); }
 
@@ -86,8 +84,8 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
     values.push_back(RequireFinite(value, option));
   }
   if (static_cast<int>(values.size()) != count || (!text.empty() && text.back() == ',')) {
-    throw UsageError(option + ": expected " + std::to_string(count) +
-                     " comma-separated numbers " + form + ", got '" + text + "'");
+    throw UsageError(option + ": expected " + std::to_string(count) + " comma-separated numbers " +
+                     form + ", got '" + text + "'");
   }
   return values;
 }
@@ -105,7 +103,8 @@ void CheckPlotPath(const std::string& path) {
     throw UsageError(std::string("--plot: ") + e.what());
   }
 #else
-  throw UsageError("--plot " + path + ": this atlas was built without rendering (ATLAS_RENDER=OFF)");
+  throw UsageError("--plot " + path +
+                   ": this atlas was built without rendering (ATLAS_RENDER=OFF)");
 #endif
 }
 

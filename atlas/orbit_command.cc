@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "atlas/command.h"
 #include "atlas/version.h"
@@ -217,8 +217,9 @@ Runner AddOrbitCommand(CLI::App& app) {
   sub->add_option("--output-interval", args->output_interval,
                   "Keep one step per this much time in --output (0: every step)")
       ->capture_default_str();
-  sub->add_option("--plot", args->plot,
-                  "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE (.png, .pdf or .svg)");
+  sub->add_option(
+      "--plot", args->plot,
+      "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE (.png, .pdf or .svg)");
   IndicatorOptions& ind = args->indicator_options;
   sub->add_option("--indicators", args->indicators,
                   "Comma-separated: mle,lyapunov_spectrum,fli,megno,rqa,gali or all (all five "

@@ -168,10 +168,11 @@ Runner AddPlanCommand(CLI::App& app) {
         storage.PeakBytes(threads) / kMiB, threads, storage.tile_ni, storage.tile_nj,
         storage.cell_bytes / 1024, config.samples, storage.tile_bytes / kMiB, config.nx,
         storage.band_nj, storage.assembly_bytes / kMiB);
-    std::printf("disk           %.4g MiB (tiles %.4g MiB, atlas.csv and atlas.nc at most %.4g "
-                "MiB)\n",
-                (storage.tiles_disk_bytes + storage.result_disk_bytes) / kMiB,
-                storage.tiles_disk_bytes / kMiB, storage.result_disk_bytes / kMiB);
+    std::printf(
+        "disk           %.4g MiB (tiles %.4g MiB, atlas.csv and atlas.nc at most %.4g "
+        "MiB)\n",
+        (storage.tiles_disk_bytes + storage.result_disk_bytes) / kMiB,
+        storage.tiles_disk_bytes / kMiB, storage.result_disk_bytes / kMiB);
     if (args->array_cpus > 0) {
       const SlurmArrayPlan array = SuggestSlurmArray(plan, args->array_cpus, time_limit);
       std::printf("slurm array    --array=1-%d --cpus-per-task=%d --time=%s\n", array.shards,

@@ -70,7 +70,8 @@ int RunRender(const RenderArguments& args) {
 Runner AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArguments>();
   CLI::App* sub = app.add_subcommand("render", "Draw the figures of a finished result");
-  sub->add_option("DIR", args->dir, "Finished result directory (atlas.csv, manifest.json)")->required();
+  sub->add_option("DIR", args->dir, "Finished result directory (atlas.csv, manifest.json)")
+      ->required();
   sub->add_option("--set", args->overrides,
                   "Override a [render] key, e.g. --set render.width=180mm (see data/config.md)");
   return [args]() { return RunRender(*args); };

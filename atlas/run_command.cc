@@ -55,8 +55,10 @@ void RenderFinishedResult(const std::string& dir) {
     options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
     RenderAtlasDirectory(dir, options);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "atlas: warning: %s: drawing the figures failed (%s); retry with "
-                 "`atlas render %s`\n", dir.c_str(), e.what(), dir.c_str());
+    std::fprintf(stderr,
+                 "atlas: warning: %s: drawing the figures failed (%s); retry with "
+                 "`atlas render %s`\n",
+                 dir.c_str(), e.what(), dir.c_str());
   }
 #endif
 }
@@ -105,10 +107,9 @@ SweepConfig LoadRunConfig(const std::string& path, const RunOptions& options,
                           const std::vector<std::string>& overrides, std::string* source) {
   SweepConfig config;
   std::string error;
-  const bool loaded =
-      path.empty() && options.resume
-          ? LoadDirectoryConfig(options.out_dir, overrides, &config, source, &error)
-          : LoadSweepConfigFile(path, overrides, &config, source, &error);
+  const bool loaded = path.empty() && options.resume
+                          ? LoadDirectoryConfig(options.out_dir, overrides, &config, source, &error)
+                          : LoadSweepConfigFile(path, overrides, &config, source, &error);
   if (!loaded) throw UsageError(error);
   return config;
 }
@@ -116,7 +117,8 @@ SweepConfig LoadRunConfig(const std::string& path, const RunOptions& options,
 }  // namespace
 
 Runner AddRunCommand(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("run", "Run the atlas sweep (no CONFIG: the embedded default)");
+  CLI::App* sub =
+      app.add_subcommand("run", "Run the atlas sweep (no CONFIG: the embedded default)");
   struct Args {
     std::string config_path;
     std::vector<std::string> overrides;
@@ -139,8 +141,8 @@ Runner AddRunCommand(CLI::App& app) {
   sub->add_flag("--force", args->options.force,
                 "Write into --out even if it holds another config's result (which is removed) "
                 "or files no run writes (which are kept)");
-  CLI::Option* shard_option = sub->add_option(
-      "--shard", args->shard, "Compute share K of N (1 <= K <= N) for a job array");
+  CLI::Option* shard_option =
+      sub->add_option("--shard", args->shard, "Compute share K of N (1 <= K <= N) for a job array");
   sub->add_option("--set", args->overrides, "Override a config key, e.g. --set grid.nx=16");
   sub->add_flag("--keep-tiles", args->options.keep_tiles,
                 "Keep DIR/tiles after the result is written");
@@ -168,8 +170,7 @@ Runner AddRunCommand(CLI::App& app) {
       throw UsageError("--grace: must be between 0 and 86400 seconds");
     }
     std::string source;
-    const SweepConfig config =
-        LoadRunConfig(args->config_path, options, args->overrides, &source);
+    const SweepConfig config = LoadRunConfig(args->config_path, options, args->overrides, &source);
     options.config_source = source;
     options.version = VersionString();
     options.progress = !args->quiet;
@@ -205,10 +206,12 @@ Runner AddRunCommand(CLI::App& app) {
       return kExitResumable;
     }
     if (world.IsRoot() && !args->quiet) {
-      std::fprintf(stderr, "atlas: %s: %d tiles (%d computed, %d reused) in %.1f s, %d thread(s) x %d rank(s)\n",
-                   options.shard_count > 1 ? ("shard " + args->shard).c_str() : "done",
-                   summary.tiles_total, summary.tiles_computed, summary.tiles_reused,
-                   summary.wall_seconds, summary.threads, summary.ranks);
+      std::fprintf(
+          stderr,
+          "atlas: %s: %d tiles (%d computed, %d reused) in %.1f s, %d thread(s) x %d rank(s)\n",
+          options.shard_count > 1 ? ("shard " + args->shard).c_str() : "done", summary.tiles_total,
+          summary.tiles_computed, summary.tiles_reused, summary.wall_seconds, summary.threads,
+          summary.ranks);
     }
     if (world.IsRoot() && options.shard_count == 1 && !args->no_render) {
       RenderFinishedResult(options.out_dir);

@@ -1,10 +1,10 @@
 // The Staude rotations of one sweep cell at one energy, beside the cell's
 // orbits (the baseline: 8 orbits × 200 time units, lie_poisson4 at dt 0.01
 // with one tangent vector, as the sweep integrates them for the MLE).
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <benchmark/benchmark.h>
 
 #include "core/balance.h"
 #include "core/integrator.h"

@@ -1,9 +1,9 @@
 // The cost of the three control methods of `atlas control` on the δ = 30° manoeuvre
 // (800 RK4 steps over T = 20). Baseline in the same binary: the uncontrolled
 // system on the same grid, i.e. the cost of the integration alone.
-#include <string>
-
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 #include "core/control.h"
 #include "core/optimal_control.h"

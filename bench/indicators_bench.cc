@@ -4,14 +4,14 @@
 //   T = 1000), against a bare Benettin loop on the same integrator
 //   (Advance τ = 1, normalise, sum the logs) and against the orbit alone;
 // (RQA of that orbit's states: bench/rqa_bench.cc.)
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "core/batch.h"
 #include "core/indicators.h"
@@ -48,9 +48,11 @@ BENCHMARK(BM_IndicatorEngineMle)->Unit(benchmark::kMillisecond);
 void BM_IndicatorEnsemble(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   IndicatorOptions options;
-  options.indicators =
-      IndicatorSet::None().Add(Indicator::kMle).Add(Indicator::kFli).Add(Indicator::kMegno).Add(
-          Indicator::kRqa);
+  options.indicators = IndicatorSet::None()
+                           .Add(Indicator::kMle)
+                           .Add(Indicator::kFli)
+                           .Add(Indicator::kMegno)
+                           .Add(Indicator::kRqa);
   options.time = 200;
   options.rqa.sample_interval = 0.2;
   options.energy_drift = true;

@@ -11,6 +11,8 @@
 //
 //   build/bin/atlas_bench --benchmark_filter=Rqa --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one command line)
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -19,8 +21,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "core/integrator.h"
 #include "core/rqa.h"
@@ -156,7 +156,6 @@ void BM_RqaNaiveTargetRate(benchmark::State& state) {
 }
 BENCHMARK(BM_RqaNaiveTargetRate)->Arg(1000)->Unit(benchmark::kMillisecond);
 
-
 // The line count as it was before it read the upper triangle alone, the
 // baseline of BM_RqaStageLines and part of PreviousTargetRate: the full
 // symmetric matrix, row by row, three masked row copies (the Theiler band
@@ -261,7 +260,8 @@ class PreviousTargetRate {
     const std::int64_t rank =
         std::max<std::int64_t>(
             static_cast<std::int64_t>(std::ceil(options.recurrence_rate * static_cast<double>(m))),
-            1) - 1;
+            1) -
+        1;
     // The bracket.
     const std::int64_t samples = std::clamp<std::int64_t>(m / 32, 1 << 12, 1 << 16);
     std::mt19937_64 engine(n);
@@ -274,8 +274,8 @@ class PreviousTargetRate {
     const double s = static_cast<double>(samples), q = static_cast<double>(rank) / m;
     const double spread = 6 * std::sqrt(s * q * (1 - q)) + 1;
     const auto low_rank = std::max<std::int64_t>(static_cast<std::int64_t>(s * q - spread), 0);
-    const auto high_rank = std::min<std::int64_t>(static_cast<std::int64_t>(s * q + spread),
-                                                  samples - 1);
+    const auto high_rank =
+        std::min<std::int64_t>(static_cast<std::int64_t>(s * q + spread), samples - 1);
     std::nth_element(sampled_.begin(), sampled_.begin() + low_rank, sampled_.end());
     const double low = sampled_[low_rank];
     std::nth_element(sampled_.begin(), sampled_.begin() + high_rank, sampled_.end());
@@ -315,13 +315,13 @@ class PreviousTargetRate {
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
       if (candidates_[p] <= epsilon2) {
         matrix_.Row(pairs_[p].first)[pairs_[p].second / 64] |= std::uint64_t{1}
-                                                                << (pairs_[p].second % 64);
+                                                               << (pairs_[p].second % 64);
       }
     }
     matrix_.SymmetrizeFromUpper();
     lines_ = FullMatrixLines(matrix_, w);
-    RqaResult r = RqaMeasures(lines_, options.min_diagonal, options.min_vertical,
-                              options.min_white);
+    RqaResult r =
+        RqaMeasures(lines_, options.min_diagonal, options.min_vertical, options.min_white);
     r.epsilon = std::sqrt(epsilon2);
     return r;
   }

@@ -3,13 +3,12 @@
 // the cost of one cell with every layer on and with each layer alone.
 // MPI ranks and memory against grid size are measured by
 // bench/sweep_scaling.sh, which drives the binary.
+#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "sweep/cell.h"
 #include "sweep/config.h"
@@ -31,9 +30,9 @@ atlas::SweepConfig BenchConfig() {
 void BM_SweepThreads(benchmark::State& state) {
   const atlas::SweepConfig config = BenchConfig();
   atlas::RunOptions options;
-  options.out_dir = (std::filesystem::temp_directory_path() /
-                     ("atlas-sweep-bench-" + std::to_string(::getpid())))
-                        .string();
+  options.out_dir =
+      (std::filesystem::temp_directory_path() / ("atlas-sweep-bench-" + std::to_string(::getpid())))
+          .string();
   options.threads = static_cast<int>(state.range(0));
   options.progress = false;
   for (auto _ : state) {

@@ -1,12 +1,11 @@
 #include "core/balance.h"
 
-#include <algorithm>
-#include <cmath>
-#include <sstream>
-
 #include <Eigen/Eigenvalues>  // SelfAdjointEigenSolver (symmetric: always converges)
 #include <Eigen/LU>           // the 4×4 determinant
 #include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
 
 #include "core/integrable_cases.h"
 
@@ -87,27 +86,36 @@ double BalanceResidualNorm(const Body& body, const Vec3& omega, const Vec3& gamm
 
 std::string_view SolutionKindName(SolutionKind kind) {
   switch (kind) {
-    case SolutionKind::kEquilibrium: return "equilibrium";
-    case SolutionKind::kStaude: return "staude";
-    case SolutionKind::kInstantaneous: return "instantaneous";
+    case SolutionKind::kEquilibrium:
+      return "equilibrium";
+    case SolutionKind::kStaude:
+      return "staude";
+    case SolutionKind::kInstantaneous:
+      return "instantaneous";
   }
   return "instantaneous";
 }
 
 std::string_view SpectralVerdictName(SpectralVerdict verdict) {
   switch (verdict) {
-    case SpectralVerdict::kStable: return "stable";
-    case SpectralVerdict::kUnstable: return "unstable";
-    case SpectralVerdict::kUndecided: return "undecided";
+    case SpectralVerdict::kStable:
+      return "stable";
+    case SpectralVerdict::kUnstable:
+      return "unstable";
+    case SpectralVerdict::kUndecided:
+      return "undecided";
   }
   return "undecided";
 }
 
 std::string_view SpectrumStructureName(SpectrumStructure structure) {
   switch (structure) {
-    case SpectrumStructure::kSimple: return "simple";
-    case SpectrumStructure::kSemisimple: return "semisimple";
-    case SpectrumStructure::kDefective: return "defective";
+    case SpectrumStructure::kSimple:
+      return "simple";
+    case SpectrumStructure::kSemisimple:
+      return "semisimple";
+    case SpectrumStructure::kDefective:
+      return "defective";
   }
   return "defective";
 }
@@ -150,7 +158,7 @@ LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tole
   const double beta = -0.5 * unit_squared.trace();
   const double gamma_coefficient = unit.determinant();
   double discriminant = beta * beta - 4.0 * gamma_coefficient;
-  const double collision_band = 4.0 * tolerance;  // |z1 − z2| = √|discriminant| below this
+  const double collision_band = 4.0 * tolerance;   // |z1 − z2| = √|discriminant| below this
   const double zero_band = tolerance * tolerance;  // |z| below this: |λ| ≤ tolerance
   if (spectrum.definite_energy && discriminant < 0) discriminant = 0;  // on the axis, proven
 
@@ -183,11 +191,12 @@ LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tole
             });
   spectrum.separation = HUGE_VAL;
   for (int i = 0; i < 4; ++i) {
-    spectrum.max_abs_real = std::max(spectrum.max_abs_real, std::abs(spectrum.eigenvalues[i].real()));
+    spectrum.max_abs_real =
+        std::max(spectrum.max_abs_real, std::abs(spectrum.eigenvalues[i].real()));
     for (int j = i + 1; j < 4; ++j) {
-      spectrum.separation = std::min(
-          spectrum.separation,
-          std::abs(spectrum.eigenvalues[i] - spectrum.eigenvalues[j]) / spectrum.scale);
+      spectrum.separation =
+          std::min(spectrum.separation,
+                   std::abs(spectrum.eigenvalues[i] - spectrum.eigenvalues[j]) / spectrum.scale);
     }
   }
 
@@ -196,21 +205,21 @@ LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tole
   // simple roots). A Jordan block leaves a residual of order 1 (entries of
   // A/‖A‖), a near-collision one of order |z1 − z2| ≤ 4·tolerance: √tolerance
   // separates them.
-  const bool zero_pair = symmetry_zero || std::abs(z[0]) <= zero_band || std::abs(z[1]) <= zero_band;
+  const bool zero_pair =
+      symmetry_zero || std::abs(z[0]) <= zero_band || std::abs(z[1]) <= zero_band;
   const double jordan_threshold = std::sqrt(tolerance);
   if (collision && !symmetry_zero) {
     const double z0 = -0.5 * beta;
-    const double residual =
-        std::abs(z0) <= zero_band
-            ? 1.0  // a quadruple zero of a non-zero A is nilpotent
-            : (unit_squared - z0 * Eigen::Matrix4d::Identity()).norm();
-    spectrum.structure =
-        residual > jordan_threshold ? SpectrumStructure::kDefective : SpectrumStructure::kSemisimple;
+    const double residual = std::abs(z0) <= zero_band
+                                ? 1.0  // a quadruple zero of a non-zero A is nilpotent
+                                : (unit_squared - z0 * Eigen::Matrix4d::Identity()).norm();
+    spectrum.structure = residual > jordan_threshold ? SpectrumStructure::kDefective
+                                                     : SpectrumStructure::kSemisimple;
   } else if (zero_pair) {
     const double other = std::abs(z[0]) <= std::abs(z[1]) ? z[1].real() : z[0].real();
     const double residual = (unit * (unit_squared - other * Eigen::Matrix4d::Identity())).norm();
-    spectrum.structure =
-        residual > jordan_threshold ? SpectrumStructure::kDefective : SpectrumStructure::kSemisimple;
+    spectrum.structure = residual > jordan_threshold ? SpectrumStructure::kDefective
+                                                     : SpectrumStructure::kSemisimple;
   }
 
   if (spectrum.definite_energy) {
@@ -218,8 +227,8 @@ LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tole
   } else if (spectrum.max_abs_real > tolerance * spectrum.scale) {
     spectrum.verdict = SpectralVerdict::kUnstable;
   } else if (symmetry_zero) {
-    spectrum.verdict = std::abs(z[1]) <= zero_band ? SpectralVerdict::kUndecided
-                                                   : SpectralVerdict::kStable;
+    spectrum.verdict =
+        std::abs(z[1]) <= zero_band ? SpectralVerdict::kUndecided : SpectralVerdict::kStable;
   } else if (collision || zero_pair) {
     spectrum.verdict = SpectralVerdict::kUndecided;
   } else {

@@ -123,8 +123,8 @@ std::string_view SpectrumStructureName(SpectrumStructure structure);  // "simple
 
 struct LeafSpectrum {
   std::array<std::complex<double>, 4> eigenvalues;  // sorted by (re, im)
-  double max_abs_real = 0.0;  // max |Re λ|
-  double scale = 0.0;         // ‖J|_T‖ (Frobenius), the spectral scale
+  double max_abs_real = 0.0;                        // max |Re λ|
+  double scale = 0.0;                               // ‖J|_T‖ (Frobenius), the spectral scale
   SpectralVerdict verdict = SpectralVerdict::kUndecided;
   SpectrumStructure structure = SpectrumStructure::kSimple;
   // min |λ_i − λ_j| / scale over i ≠ j: 0 at a collision; the eigenvalues'
@@ -157,11 +157,11 @@ LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x,
 struct BalancedSolution {
   Vec3 omega = Vec3::Zero();
   Vec3 gamma = Vec3::Zero();
-  double residual = 0.0;    // |K_geo(Ω) + K_ext(Γ)|
-  double energy = 0.0;      // H
+  double residual = 0.0;  // |K_geo(Ω) + K_ext(Γ)|
+  double energy = 0.0;    // H
   SolutionKind kind = SolutionKind::kInstantaneous;
   bool stationary = false;  // Ω(t) ≡ Ω0 for all t: kind is equilibrium or staude
-  double drift = 0.0;       // max ‖Ω(t) − Ω0‖ over the accepted steps of t ∈ [0, drift_time]
+  double drift = 0.0;  // max ‖Ω(t) − Ω0‖ over the accepted steps of t ∈ [0, drift_time]
   std::optional<LeafSpectrum> spectrum;  // stationary solutions only
   // One member of a continuum related by a symmetry of the body (μ = 0, or
   // I1 = I2 with μ ∥ e3 and the like): the rest are its rotations.
@@ -172,7 +172,7 @@ struct ClassifyOptions {
   // |Ω| ≤ kind_tolerance·ω_ref: an equilibrium; |Γ × Ω| ≤ kind_tolerance·|Ω|:
   // a Staude rotation. Solutions are polished to ~1e-12, so 1e-8 leaves room.
   double kind_tolerance = 1e-8;
-  double omega_ref = 1.0;   // frequency scale of the body, > 0 (BodyFrequencyScale)
+  double omega_ref = 1.0;    // frequency scale of the body, > 0 (BodyFrequencyScale)
   double drift_time = 10.0;  // integrate t ∈ [0, drift_time] for the drift, ≥ 0
   IntegratorOptions integrator = {.name = "dopri5"};
   double stability_tolerance = kDefaultStabilityTolerance;
@@ -190,23 +190,23 @@ BalancedSolution ClassifyBalanced(const Body& body, const Vec3& omega, const Vec
                                   const ClassifyOptions& options);
 
 struct BalanceOptions {
-  int num_starts = 32;         // seeded starts (≥ 1)
-  std::uint64_t seed = 1;      // starts are a pure function of (seed, start index)
+  int num_starts = 32;           // seeded starts (≥ 1)
+  std::uint64_t seed = 1;        // starts are a pure function of (seed, start index)
   std::optional<double> energy;  // if set, also ask H = energy
   // A start counts when the dimensionless residual rows (BalanceCostFunctor) are
   // all ≤ accept_tolerance after the solve.
   double accept_tolerance = 1e-10;
   // Two solutions are one when max_i |x_a,i − x_b,i| ≤ dedup_tolerance·(1 + |Ω_a|/ω_ref).
   double dedup_tolerance = 1e-7;
-  int max_iterations = 200;    // Levenberg–Marquardt iterations per start
-  ClassifyOptions classify;    // its omega_ref is set from the body
+  int max_iterations = 200;  // Levenberg–Marquardt iterations per start
+  ClassifyOptions classify;  // its omega_ref is set from the body
 
   bool IsValid(std::string* error) const;
 };
 
 struct BalanceResult {
   std::vector<BalancedSolution> solutions;  // distinct, in the order first found
-  int starts = 0;     // starts tried
+  int starts = 0;                           // starts tried
   int converged = 0;  // starts that reached a solution (before de-duplication)
 };
 
@@ -223,8 +223,8 @@ namespace internal {
 class StartStream {
  public:
   StartStream(std::uint64_t seed, std::uint64_t index);
-  double Uniform();   // [0, 1)
-  Vec3 OnSphere();    // uniform on S² (Archimedes: z uniform, azimuth uniform)
+  double Uniform();  // [0, 1)
+  Vec3 OnSphere();   // uniform on S² (Archimedes: z uniform, azimuth uniform)
 
  private:
   std::uint64_t state_;

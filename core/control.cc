@@ -1,5 +1,7 @@
 #include "core/control.h"
 
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -7,9 +9,6 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 
 namespace atlas {
 namespace {
@@ -74,8 +73,7 @@ Vec3 BalanceResidual(const Body& body, const State& x) {
   return ToVec3(geo) + ToVec3(ext);
 }
 
-CurvatureSplit SplitControl(const Body& body, const Vec3& omega, const Vec3& u,
-                            double tolerance) {
+CurvatureSplit SplitControl(const Body& body, const Vec3& omega, const Vec3& u, double tolerance) {
   double geo[3];
   KGeo(body, omega.data(), geo);
   const Vec3 k = ToVec3(geo);
@@ -102,7 +100,8 @@ double FamilyProfile::Theta(double t) const {
   // G(t) = ∫₀ᵗ g: τ(σ³ − σ⁴/2) on a ramp (σ the ramp's progress), τ/2 + (t − τ) cruising.
   if (t < tau) {
     const double sigma = t / tau;
-    return theta0 + cruise_rate * tau * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma);
+    return theta0 +
+           cruise_rate * tau * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma);
   }
   if (t <= arrival - tau) return theta0 + cruise_rate * (0.5 * tau + (t - tau));
   const double sigma = (arrival - t) / tau;
@@ -224,11 +223,12 @@ BaselineController::BaselineController(const ControlManoeuvre& manoeuvre,
   for (int i = 0; i < n; ++i) {
     const double theta = theta_min_ + (theta_max_ - theta_min_) * i / (n - 1);
     const Eigen::Matrix<double, 5, 6> p = ErrorCoordinates(theta);
-    const Eigen::MatrixXd a = p * EulerPoissonJacobian(body_, FamilyState(body_, theta)) * p.transpose();
+    const Eigen::MatrixXd a =
+        p * EulerPoissonJacobian(body_, FamilyState(body_, theta)) * p.transpose();
     const Eigen::MatrixXd k = LqrGain(a, p * b_full, q, r);
     if (k.size() != 15) {
-      throw std::runtime_error("baseline: no stabilising LQR gain at theta = " +
-                               std::to_string(theta) + " rad");
+      throw std::runtime_error(
+          "baseline: no stabilising LQR gain at theta = " + std::to_string(theta) + " rad");
     }
     gains_.push_back(Gain(k));
   }
@@ -283,8 +283,7 @@ Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
   const Eigen::MatrixXcd x1 = stable.topRows(n), x2 = stable.bottomRows(n);
   Eigen::MatrixXd p = (x2 * x1.inverse()).real();
   p = 0.5 * (p + p.transpose()).eval();
-  const Eigen::MatrixXd riccati =
-      a.transpose() * p + p * a - p * b * r_inv * b.transpose() * p + q;
+  const Eigen::MatrixXd riccati = a.transpose() * p + p * a - p * b * r_inv * b.transpose() * p + q;
   if (!(riccati.norm() <= 1e-8 * (1 + q.norm() + p.norm()))) return {};
   // The certificate that the gain stabilises, whatever the eigen-solve did
   // near the imaginary axis: with the Riccati equation, A_clᵀP + PA_cl = −W for
@@ -306,9 +305,8 @@ ControlRun SimulateControlled(const ControlManoeuvre& manoeuvre, const Controlle
   ControlRun run;
   State x = start != nullptr ? *start : FamilyState(body, manoeuvre.theta0());
   auto torque = [controller](double t, const double* state, double* u) {
-    const Vec3 value = controller != nullptr
-                           ? controller->Torque(t, Eigen::Map<const State>(state))
-                           : Vec3::Zero();
+    const Vec3 value = controller != nullptr ? controller->Torque(t, Eigen::Map<const State>(state))
+                                             : Vec3::Zero();
     for (int i = 0; i < 3; ++i) u[i] = value[i];
   };
   for (int n = 0;; ++n) {
@@ -347,7 +345,8 @@ ControlMetrics MeasureControl(const ControlManoeuvre& manoeuvre, const ControlRu
     m.peak_u = std::max(m.peak_u, std::sqrt(u2));
     m.kinetic_energy_deviation = std::max(
         m.kinetic_energy_deviation, std::abs(KineticEnergy(body, run.x[n].head<3>()) - kinetic0));
-    m.max_balance_residual = std::max(m.max_balance_residual, BalanceResidual(body, run.x[n]).norm());
+    m.max_balance_residual =
+        std::max(m.max_balance_residual, BalanceResidual(body, run.x[n]).norm());
   }
   return m;
 }

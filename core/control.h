@@ -29,11 +29,10 @@
 #ifndef ATLAS_CORE_CONTROL_H_
 #define ATLAS_CORE_CONTROL_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/model.h"
 
@@ -43,17 +42,17 @@ namespace atlas {
 // θ0 + δ in time T.
 struct ControlManoeuvre {
   Body body{Vec3(2, 2, 1), Vec3(1, 0, 0)};
-  double theta0_deg = 20.0;    // start on the family, degrees
-  double delta_deg = 30.0;     // rotation of the precession axis, degrees
-  double duration = 20.0;      // T
-  int steps = 800;             // RK4 steps of the evaluation, dt = T / steps
+  double theta0_deg = 20.0;  // start on the family, degrees
+  double delta_deg = 30.0;   // rotation of the precession axis, degrees
+  double duration = 20.0;    // T
+  int steps = 800;           // RK4 steps of the evaluation, dt = T / steps
 
   // False, with a one-line reason, unless the body has μ = (μ1 > 0, 0, 0) and
   // I1 > I3 (so that the family exists), |θ0|, |θ0 + δ| < 90°, T > 0, steps ≥ 1.
   bool IsValid(std::string* error) const;
 
-  double theta0() const;       // radians
-  double theta1() const;       // θ0 + δ, radians
+  double theta0() const;  // radians
+  double theta1() const;  // θ0 + δ, radians
   double dt() const { return duration / steps; }
 };
 
@@ -68,9 +67,9 @@ Vec3 FamilyOmegaDerivative(const Body& body, double theta);
 Vec3 BalanceResidual(const Body& body, const State& x);
 
 struct CurvatureSplit {
-  Vec3 pre = Vec3::Zero();   // K_c(pre) ∈ span{K_geo(Ω)}
-  Vec3 mix = Vec3::Zero();   // K_c(mix) ⊥_I K_geo(Ω)
-  bool degenerate = false;   // K_geo(Ω) ≈ 0: pre = 0, mix = u
+  Vec3 pre = Vec3::Zero();  // K_c(pre) ∈ span{K_geo(Ω)}
+  Vec3 mix = Vec3::Zero();  // K_c(mix) ⊥_I K_geo(Ω)
+  bool degenerate = false;  // K_geo(Ω) ≈ 0: pre = 0, mix = u
 };
 
 // u = pre + mix as in the header comment; degenerate when ⟨k, k⟩_I ≤
@@ -101,10 +100,10 @@ class ZeroController final : public Controller {
 // cruise rate is what the paper's "approximately constant u_mix" asks (on the
 // family u_mix ∝ θ', the pre channel ∝ θ'').
 struct FamilyProfile {
-  double theta0 = 0;      // radians
-  double delta = 0;       // radians
-  double arrival = 1;     // time at which θ reaches θ0 + δ
-  double ramp = 0.25;     // fraction of `arrival` spent in each ramp, (0, 0.5]
+  double theta0 = 0;   // radians
+  double delta = 0;    // radians
+  double arrival = 1;  // time at which θ reaches θ0 + δ
+  double ramp = 0.25;  // fraction of `arrival` spent in each ramp, (0, 0.5]
 
   double Theta(double t) const;
   double Rate(double t) const;
@@ -116,15 +115,15 @@ struct FamilyProfile {
 // u_ref = I(Ω_ref' − K_geo(Ω_ref) − K_ext(Γ_ref)) makes them a solution.
 struct FamilyReference {
   State x;
-  Vec3 omega_rate;   // Ω_ref'
-  Vec3 torque;       // u_ref
+  Vec3 omega_rate;  // Ω_ref'
+  Vec3 torque;      // u_ref
 };
 FamilyReference ReferenceAt(const Body& body, const FamilyProfile& profile, double t);
 
 struct GcctOptions {
-  double ramp = 0.25;             // FamilyProfile::ramp, arrival = T
-  double natural_frequency = 1.0; // ωn of the tracking feedback, 1/time
-  double damping = 1.0;           // ζ
+  double ramp = 0.25;              // FamilyProfile::ramp, arrival = T
+  double natural_frequency = 1.0;  // ωn of the tracking feedback, 1/time
+  double damping = 1.0;            // ζ
 
   bool IsValid(std::string* error) const;
 };

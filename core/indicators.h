@@ -220,8 +220,8 @@ class IndicatorEngine {
  private:
   // The fixed-step schedule of a run and its events, in whole steps.
   struct Schedule {
-    EventGrid grid;  // N = ⌈T/dt⌉ steps and the events among them
-    double h = 0;    // T/N
+    EventGrid grid;              // N = ⌈T/dt⌉ steps and the events among them
+    double h = 0;                // T/N
     long sample_count = 0;       // RQA samples at 0, Δs, …, ≤ T
     double sample_interval = 0;  // Δs rounded to whole steps (wider if capped)
   };

@@ -84,12 +84,18 @@ std::string EqualPairText(int c) {
 
 std::string_view IntegrableCaseName(IntegrableCase which) {
   switch (which) {
-    case IntegrableCase::kSpherical: return "spherical";
-    case IntegrableCase::kEuler: return "euler";
-    case IntegrableCase::kKovalevskaya: return "kovalevskaya";
-    case IntegrableCase::kGoryachevChaplygin: return "goryachev_chaplygin";
-    case IntegrableCase::kLagrange: return "lagrange";
-    case IntegrableCase::kGeneric: return "generic";
+    case IntegrableCase::kSpherical:
+      return "spherical";
+    case IntegrableCase::kEuler:
+      return "euler";
+    case IntegrableCase::kKovalevskaya:
+      return "kovalevskaya";
+    case IntegrableCase::kGoryachevChaplygin:
+      return "goryachev_chaplygin";
+    case IntegrableCase::kLagrange:
+      return "lagrange";
+    case IntegrableCase::kGeneric:
+      return "generic";
   }
   return "generic";
 }
@@ -116,8 +122,7 @@ std::optional<CaseFrame> FindCaseFrame(IntegrableCase which, const Body& body, d
   const EquatorialCase* equatorial = FindEquatorial(which);
   if (equatorial == nullptr) return std::nullopt;
   for (int c = 0; c < 3; ++c) {
-    if (!EquatorialRatio(I, c, equatorial->ratio, tolerance) ||
-        !MuNormalToAxis(mu, c, tolerance)) {
+    if (!EquatorialRatio(I, c, equatorial->ratio, tolerance) || !MuNormalToAxis(mu, c, tolerance)) {
       continue;
     }
     // Rotate about e_c so that μ's component in the e_a–e_b plane is on +e1
@@ -148,8 +153,10 @@ std::string_view Regime(const Body& body, double tolerance) {
 
 bool IntegrableLocus::Contains(double px, double py, double tolerance) const {
   switch (kind) {
-    case Kind::kPlane: return true;
-    case Kind::kPoint: return Near(px, x, tolerance) && Near(py, y, tolerance);
+    case Kind::kPlane:
+      return true;
+    case Kind::kPoint:
+      return Near(px, x, tolerance) && Near(py, y, tolerance);
     case Kind::kLine: {
       const double scale = std::max({std::abs(a * px), std::abs(b * py), std::abs(c)});
       return std::abs(a * px + b * py - c) <= tolerance * scale;
@@ -169,8 +176,8 @@ std::vector<IntegrableLocus> IntegrableLoci(double /*I1*/, const Vec3& mu, doubl
     return l;
   };
   std::vector<IntegrableLocus> loci;
-  IntegrableLocus spherical = locus(IntegrableCase::kSpherical,
-                                    "spherical (I\u2081 = I\u2082 = I\u2083)", Kind::kPoint);
+  IntegrableLocus spherical =
+      locus(IntegrableCase::kSpherical, "spherical (I\u2081 = I\u2082 = I\u2083)", Kind::kPoint);
   spherical.x = spherical.y = 1;
   loci.push_back(spherical);
   if (mu.isZero(0.0)) {
@@ -183,11 +190,10 @@ std::vector<IntegrableLocus> IntegrableLoci(double /*I1*/, const Vec3& mu, doubl
   for (const EquatorialCase& e : kEquatorialCases) {
     for (int c = 0; c < 3; ++c) {
       if (!MuNormalToAxis(mu, c, tolerance)) continue;
-      IntegrableLocus point = locus(
-          e.which,
-          std::string(e.label_name) + " (" + EqualPairText(c) + " = " +
-              (e.ratio == 2.0 ? "2" : "4") + "I" + Subscript(c) + ")",
-          Kind::kPoint);
+      IntegrableLocus point = locus(e.which,
+                                    std::string(e.label_name) + " (" + EqualPairText(c) + " = " +
+                                        (e.ratio == 2.0 ? "2" : "4") + "I" + Subscript(c) + ")",
+                                    Kind::kPoint);
       point.x = c == 0 ? e.ratio : (c == 1 ? 1 / e.ratio : 1.0);
       point.y = c == 0 ? e.ratio : (c == 1 ? 1.0 : 1 / e.ratio);
       point.needs_zero_area = e.which == IntegrableCase::kGoryachevChaplygin;

@@ -22,6 +22,8 @@
 #ifndef ATLAS_CORE_INTEGRATOR_H_
 #define ATLAS_CORE_INTEGRATOR_H_
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -29,9 +31,6 @@
 #include <span>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "core/fixed_steps.h"
 #include "core/model.h"
@@ -46,10 +45,10 @@ struct Orbit {
   explicit Orbit(const State& x0, int num_tangents = 0, bool track_attitude = false);
 
   double t = 0.0;
-  State x = State::Zero();          // (Ω, Γ)
-  bool track_attitude = false;      // integrate q as well
+  State x = State::Zero();                                // (Ω, Γ)
+  bool track_attitude = false;                            // integrate q as well
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // body → space, unit
-  Tangents tangents;                // δx, one column per tangent vector
+  Tangents tangents;                                      // δx, one column per tangent vector
 };
 
 // Called after every accepted step with the orbit and the step just taken.
@@ -184,8 +183,7 @@ std::span<const IntegratorInfo> IntegratorTable();
 const IntegratorInfo* FindIntegrator(std::string_view name);
 
 // Null, with a one-line reason in `error`, if the options are not valid.
-std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options,
-                                           std::string* error);
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options, std::string* error);
 
 }  // namespace atlas
 

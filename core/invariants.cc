@@ -8,10 +8,13 @@
 namespace atlas {
 namespace {
 
-constexpr std::array<Invariant, 7> kAll = {
-    Invariant::kEnergy,   Invariant::kCasimir,      Invariant::kArea,
-    Invariant::kEuler,    Invariant::kLagrange,     Invariant::kKovalevskaya,
-    Invariant::kGoryachevChaplygin};
+constexpr std::array<Invariant, 7> kAll = {Invariant::kEnergy,
+                                           Invariant::kCasimir,
+                                           Invariant::kArea,
+                                           Invariant::kEuler,
+                                           Invariant::kLagrange,
+                                           Invariant::kKovalevskaya,
+                                           Invariant::kGoryachevChaplygin};
 
 // The frame `invariant` is evaluated in for this body: its case's frame if the
 // body is that case, else the body frame with c = μ1 (μ3 for Lagrange).
@@ -28,16 +31,22 @@ double EvaluateInFrame(Invariant invariant, const Body& body, const CaseFrame& f
   const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
   const Vec3 m = body.inertia.cwiseProduct(omega);
   switch (invariant) {
-    case Invariant::kEnergy: return Energy(body, x.data());
-    case Invariant::kCasimir: return gamma.squaredNorm();
-    case Invariant::kArea: return m.dot(gamma);
-    case Invariant::kEuler: return m.squaredNorm();
-    default: break;
+    case Invariant::kEnergy:
+      return Energy(body, x.data());
+    case Invariant::kCasimir:
+      return gamma.squaredNorm();
+    case Invariant::kArea:
+      return m.dot(gamma);
+    case Invariant::kEuler:
+      return m.squaredNorm();
+    default:
+      break;
   }
   const Vec3 w = frame.rotation * omega, g = frame.rotation * gamma;
   const double c_over_i3 = frame.mu_on_axis / frame.inertia_3;
   switch (invariant) {
-    case Invariant::kLagrange: return w[2];
+    case Invariant::kLagrange:
+      return w[2];
     case Invariant::kKovalevskaya: {
       // ξ = (ω1 + iω2)² + (c/I3)(γ1 + iγ2); the integral is |ξ|².
       const double re = w[0] * w[0] - w[1] * w[1] + c_over_i3 * g[0];
@@ -46,7 +55,8 @@ double EvaluateInFrame(Invariant invariant, const Body& body, const CaseFrame& f
     }
     case Invariant::kGoryachevChaplygin:
       return w[2] * (w[0] * w[0] + w[1] * w[1]) + c_over_i3 * w[0] * g[2];
-    default: return 0;
+    default:
+      return 0;
   }
 }
 
@@ -56,29 +66,40 @@ std::span<const Invariant> AllInvariants() { return kAll; }
 
 std::string_view InvariantName(Invariant invariant) {
   switch (invariant) {
-    case Invariant::kEnergy: return "energy";
-    case Invariant::kCasimir: return "casimir";
-    case Invariant::kArea: return "area";
-    case Invariant::kEuler: return "euler";
-    case Invariant::kLagrange: return "lagrange";
-    case Invariant::kKovalevskaya: return "kovalevskaya";
-    case Invariant::kGoryachevChaplygin: return "goryachev_chaplygin";
+    case Invariant::kEnergy:
+      return "energy";
+    case Invariant::kCasimir:
+      return "casimir";
+    case Invariant::kArea:
+      return "area";
+    case Invariant::kEuler:
+      return "euler";
+    case Invariant::kLagrange:
+      return "lagrange";
+    case Invariant::kKovalevskaya:
+      return "kovalevskaya";
+    case Invariant::kGoryachevChaplygin:
+      return "goryachev_chaplygin";
   }
   return "?";
 }
 
 IntegrableCase CaseOf(Invariant invariant) {
   switch (invariant) {
-    case Invariant::kEuler: return IntegrableCase::kEuler;
-    case Invariant::kLagrange: return IntegrableCase::kLagrange;
-    case Invariant::kKovalevskaya: return IntegrableCase::kKovalevskaya;
-    case Invariant::kGoryachevChaplygin: return IntegrableCase::kGoryachevChaplygin;
-    default: return IntegrableCase::kGeneric;
+    case Invariant::kEuler:
+      return IntegrableCase::kEuler;
+    case Invariant::kLagrange:
+      return IntegrableCase::kLagrange;
+    case Invariant::kKovalevskaya:
+      return IntegrableCase::kKovalevskaya;
+    case Invariant::kGoryachevChaplygin:
+      return IntegrableCase::kGoryachevChaplygin;
+    default:
+      return IntegrableCase::kGeneric;
   }
 }
 
-double EvaluateInvariant(Invariant invariant, const Body& body, const State& x,
-                         double tolerance) {
+double EvaluateInvariant(Invariant invariant, const Body& body, const State& x, double tolerance) {
   return EvaluateInFrame(invariant, body, EvaluationFrame(invariant, body, tolerance), x);
 }
 
@@ -86,8 +107,10 @@ bool InvariantHolds(Invariant invariant, const Body& body, const State& x, doubl
   switch (invariant) {
     case Invariant::kEnergy:
     case Invariant::kCasimir:
-    case Invariant::kArea: return true;
-    case Invariant::kEuler: return body.mu.isZero(0.0);
+    case Invariant::kArea:
+      return true;
+    case Invariant::kEuler:
+      return body.mu.isZero(0.0);
     case Invariant::kLagrange:
     case Invariant::kKovalevskaya:
       return FindCaseFrame(CaseOf(invariant), body, tolerance).has_value();
@@ -132,8 +155,7 @@ bool IsPhysical(const Vec3& I) {
   // moments are decimals rounded to doubles (½ ulp each) and the sum rounds
   // once more: together ≤ ε·ΣI off, so the boundary is allowed 4ε·ΣI.
   const double slack = 4 * std::numeric_limits<double>::epsilon() * (I[0] + I[1] + I[2]);
-  return I[0] <= I[1] + I[2] + slack && I[1] <= I[0] + I[2] + slack &&
-         I[2] <= I[0] + I[1] + slack;
+  return I[0] <= I[1] + I[2] + slack && I[1] <= I[0] + I[2] + slack && I[2] <= I[0] + I[1] + slack;
 }
 
 }  // namespace atlas

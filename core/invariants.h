@@ -22,10 +22,10 @@
 namespace atlas {
 
 enum class Invariant {
-  kEnergy,             // H = ½⟨IΩ,Ω⟩ − ⟨μ,Γ⟩, always
-  kCasimir,            // ⟨Γ,Γ⟩, always
-  kArea,               // ⟨IΩ,Γ⟩, always
-  kEuler,              // ⟨IΩ,IΩ⟩, μ = 0
+  kEnergy,   // H = ½⟨IΩ,Ω⟩ − ⟨μ,Γ⟩, always
+  kCasimir,  // ⟨Γ,Γ⟩, always
+  kArea,     // ⟨IΩ,Γ⟩, always
+  kEuler,    // ⟨IΩ,IΩ⟩, μ = 0
   // In the case frame (primes dropped), with c = μ's component on e1:
   kLagrange,           // ω3, I1 = I2 and μ ∥ e3
   kKovalevskaya,       // |(ω1+iω2)² + (c/I3)(γ1+iγ2)|², I1 = I2 = 2I3, μ = (c,0,0)
@@ -63,8 +63,7 @@ class InvariantMonitor {
     double initial, final, max_abs_drift;
   };
 
-  InvariantMonitor(const Body& body, const State& x0,
-                   double tolerance = kDefaultCaseTolerance);
+  InvariantMonitor(const Body& body, const State& x0, double tolerance = kDefaultCaseTolerance);
   void Observe(const State& x);
   const std::vector<Track>& tracks() const { return tracks_; }
 

@@ -20,8 +20,7 @@ namespace atlas {
 enum class IsaLevel { kBaseline = 0, kAvx2 = 1, kAvx512 = 2 };
 
 // Lowest first.
-inline constexpr IsaLevel kIsaLevels[] = {IsaLevel::kBaseline, IsaLevel::kAvx2,
-                                          IsaLevel::kAvx512};
+inline constexpr IsaLevel kIsaLevels[] = {IsaLevel::kBaseline, IsaLevel::kAvx2, IsaLevel::kAvx512};
 
 // "baseline", "avx2", "avx512".
 std::string_view IsaLevelName(IsaLevel level);

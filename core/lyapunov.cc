@@ -126,7 +126,8 @@ void LyapunovAccumulator::ObserveStep(double t, double h,
   megno_y_ = 2 * megno_sum_ / b;
   const double y_rate = 2 * log_rate - megno_y_ / b;
   const double y_correction = h2 * (megno_y_rate_ - y_rate);
-  megno_integral_ += 0.5 * h * (y_a + megno_y_) + (std::isfinite(y_correction) ? y_correction : 0.0);
+  megno_integral_ +=
+      0.5 * h * (y_a + megno_y_) + (std::isfinite(y_correction) ? y_correction : 0.0);
   log_rate_ = log_rate;
   megno_y_rate_ = y_rate;
   last_t_ = t;
@@ -146,7 +147,8 @@ void LyapunovAccumulator::Renormalize(double t, Eigen::Ref<Eigen::MatrixXd> tang
   if (options_.record_history) {
     // As Finish would report them at t (⟨Y⟩ over the same span, last_t_).
     const double elapsed = last_t_ - t0_;
-    const double mle = measuring_ && t > measure_start_ ? log_sums_(0) / (t - measure_start_) : kNaN;
+    const double mle =
+        measuring_ && t > measure_start_ ? log_sums_(0) / (t - measure_start_) : kNaN;
     history_.push_back(
         {t, log_growth_, megno_y_, elapsed > 0 ? megno_integral_ / elapsed : 0.0, mle, fli_});
   }

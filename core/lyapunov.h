@@ -45,13 +45,12 @@
 #ifndef ATLAS_CORE_LYAPUNOV_H_
 #define ATLAS_CORE_LYAPUNOV_H_
 
+#include <Eigen/Core>
+#include <Eigen/QR>
 #include <functional>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/QR>
 
 namespace atlas {
 
@@ -73,8 +72,8 @@ struct LyapunovSample {
   double log_growth;  // ln |δ(t)| of column 0, |δ(0)| = 1
   double megno;       // Y(t)
   double mean_megno;  // ⟨Y⟩(t)
-  double mle;         // Benettin's estimate Σ ln |R_00| / (t − t_tr); NaN until past the transient
-  double fli;         // sup_{s ≤ t} ln |δ(s)|
+  double mle;  // Benettin's estimate Σ ln |R_00| / (t − t_tr); NaN until past the transient
+  double fli;  // sup_{s ≤ t} ln |δ(s)|
 };
 
 struct LyapunovResult {

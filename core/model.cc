@@ -8,9 +8,9 @@ namespace atlas {
 bool CheckFinite(double value, const std::string& name, std::string* error) {
   if (std::isfinite(value)) return true;
   if (error != nullptr) {
-    *error = name + (std::isnan(value) ? std::string(": must be a number, got nan")
-                                       : std::string(": must be finite, got ") +
-                                             (value > 0 ? "inf" : "-inf"));
+    *error = name + (std::isnan(value)
+                         ? std::string(": must be a number, got nan")
+                         : std::string(": must be finite, got ") + (value > 0 ? "inf" : "-inf"));
   }
   return false;
 }

@@ -16,10 +16,9 @@
 #ifndef ATLAS_CORE_MODEL_H_
 #define ATLAS_CORE_MODEL_H_
 
-#include <string>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products and quaternions
+#include <string>
 
 namespace atlas {
 
@@ -29,8 +28,8 @@ namespace atlas {
 bool CheckFinite(double value, const std::string& name, std::string* error);
 
 using Vec3 = Eigen::Vector3d;
-using State = Eigen::Matrix<double, 6, 1>;      // (ω1, ω2, ω3, γ1, γ2, γ3)
-using Jacobian = Eigen::Matrix<double, 6, 6>;   // ∂x'/∂x
+using State = Eigen::Matrix<double, 6, 1>;     // (ω1, ω2, ω3, γ1, γ2, γ3)
+using Jacobian = Eigen::Matrix<double, 6, 6>;  // ∂x'/∂x
 
 // The range of a body's principal moments (and the bound of |μ|'s
 // components): with I up to 10¹⁰⁰ and |Ω| up to 10¹⁰⁰ the energy ½⟨IΩ, Ω⟩
@@ -110,20 +109,32 @@ void EulerPoissonJacobian(const Body& body, const T* x, T* jac) {
   auto J = [jac](int r, int c) -> T& { return jac[6 * r + c]; };
   for (int k = 0; k < 36; ++k) jac[k] = T(0);
   const double a1 = (I2 - I3) / I1, a2 = (I3 - I1) / I2, a3 = (I1 - I2) / I3;
-  J(0, 1) = a1 * w[2];  J(0, 2) = a1 * w[1];
-  J(1, 0) = a2 * w[2];  J(1, 2) = a2 * w[0];
-  J(2, 0) = a3 * w[1];  J(2, 1) = a3 * w[0];
+  J(0, 1) = a1 * w[2];
+  J(0, 2) = a1 * w[1];
+  J(1, 0) = a2 * w[2];
+  J(1, 2) = a2 * w[0];
+  J(2, 0) = a3 * w[1];
+  J(2, 1) = a3 * w[0];
   // I⁻¹[μ]×, with [v]× y = v × y.
-  J(0, 4) = T(-m[2] / I1);  J(0, 5) = T(m[1] / I1);
-  J(1, 3) = T(m[2] / I2);   J(1, 5) = T(-m[0] / I2);
-  J(2, 3) = T(-m[1] / I3);  J(2, 4) = T(m[0] / I3);
+  J(0, 4) = T(-m[2] / I1);
+  J(0, 5) = T(m[1] / I1);
+  J(1, 3) = T(m[2] / I2);
+  J(1, 5) = T(-m[0] / I2);
+  J(2, 3) = T(-m[1] / I3);
+  J(2, 4) = T(m[0] / I3);
   // Γ' = Γ × Ω = [Γ]× Ω = −[Ω]× Γ.
-  J(3, 1) = -g[2];  J(3, 2) = g[1];
-  J(4, 0) = g[2];   J(4, 2) = -g[0];
-  J(5, 0) = -g[1];  J(5, 1) = g[0];
-  J(3, 4) = w[2];   J(3, 5) = -w[1];
-  J(4, 3) = -w[2];  J(4, 5) = w[0];
-  J(5, 3) = w[1];   J(5, 4) = -w[0];
+  J(3, 1) = -g[2];
+  J(3, 2) = g[1];
+  J(4, 0) = g[2];
+  J(4, 2) = -g[0];
+  J(5, 0) = -g[1];
+  J(5, 1) = g[0];
+  J(3, 4) = w[2];
+  J(3, 5) = -w[1];
+  J(4, 3) = -w[2];
+  J(4, 5) = w[0];
+  J(5, 3) = w[1];
+  J(5, 4) = -w[0];
 }
 
 inline Jacobian EulerPoissonJacobian(const Body& body, const State& x) {

@@ -1,12 +1,12 @@
 // Ceres lives only in this translation unit: its templates are heavy.
 #include "core/optimal_control.h"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
-
-#include <ceres/ceres.h>
 
 namespace atlas {
 namespace {
@@ -156,12 +156,9 @@ bool SolveMinimumEffort(const ControlManoeuvre& manoeuvre, const OptimalControlO
           states[k].data(), torques[k].data(), torques[k + 1].data(), states[k + 1].data());
     } else {
       const double theta1 = manoeuvre.theta1();
-      terminal = new TerminalResidual{flow,
-                                      FamilyState(body, theta1),
-                                      Vec3(0, 1, 0),
-                                      Vec3(std::sin(theta1), 0, -std::cos(theta1)),
-                                      sqrt_penalty,
-                                      {}};
+      terminal = new TerminalResidual{flow,          FamilyState(body, theta1),
+                                      Vec3(0, 1, 0), Vec3(std::sin(theta1), 0, -std::cos(theta1)),
+                                      sqrt_penalty,  {}};
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<TerminalResidual, 5, 6, 3, 3>(terminal), nullptr,
           states[k].data(), torques[k].data(), torques[k + 1].data());
@@ -237,7 +234,8 @@ bool SolveMinimumEffort(const ControlManoeuvre& manoeuvre, const OptimalControlO
     result->effort += h / 3.0 * (a.squaredNorm() + a.dot(b) + b.squaredNorm());
   }
   for (int k = 0; k <= n; ++k) result->torque_nodes.emplace_back(torques[k].data());
-  for (int k = 0; k < n; ++k) result->state_nodes.emplace_back(Eigen::Map<const State>(states[k].data()));
+  for (int k = 0; k < n; ++k)
+    result->state_nodes.emplace_back(Eigen::Map<const State>(states[k].data()));
   State last;
   terminal->flow.Propagate(states[n - 1].data(), torques[n - 1].data(), torques[n].data(),
                            last.data());

@@ -56,16 +56,16 @@ struct OptimalControlOptions {
 };
 
 struct OptimalControlResult {
-  bool converged = false;              // ‖c‖∞ ≤ constraint_tolerance
-  std::vector<Vec3> torque_nodes;      // u_0..u_N at t_k = k·T/N
-  std::vector<State> state_nodes;      // x_0..x_{N−1}, and x_N = Φ_{N−1}
-  double effort = 0;                   // the transcribed ∫|u|² dt
-  double kkt_stationarity = 0;         // ‖∇_z L‖∞ at the last inner minimum
-  double effort_gradient = 0;          // ‖∇_z ½∫|u|²‖∞ there, the scale of the former
-  double constraint_violation = 0;     // ‖c‖∞
+  bool converged = false;           // ‖c‖∞ ≤ constraint_tolerance
+  std::vector<Vec3> torque_nodes;   // u_0..u_N at t_k = k·T/N
+  std::vector<State> state_nodes;   // x_0..x_{N−1}, and x_N = Φ_{N−1}
+  double effort = 0;                // the transcribed ∫|u|² dt
+  double kkt_stationarity = 0;      // ‖∇_z L‖∞ at the last inner minimum
+  double effort_gradient = 0;       // ‖∇_z ½∫|u|²‖∞ there, the scale of the former
+  double constraint_violation = 0;  // ‖c‖∞
   int outer_iterations = 0;
-  int inner_iterations = 0;            // Levenberg–Marquardt iterations, all outer steps
-  std::string solver_report;           // Ceres BriefReport of the last inner solve
+  int inner_iterations = 0;   // Levenberg–Marquardt iterations, all outer steps
+  std::string solver_report;  // Ceres BriefReport of the last inner solve
 };
 
 // False (with a one-line reason) only for invalid input; a solve that stops

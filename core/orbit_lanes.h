@@ -75,7 +75,6 @@ struct LaneGroup {
   double last_step_time = 0;  // the time of the last step taken
 };
 
-
 inline namespace ATLAS_LANES_ISA {
 namespace lanes_internal {
 
@@ -238,8 +237,8 @@ void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
       gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
     }
     for (int i = 0; i < 6; ++i) {
-      delta0[i] = out.tangent0 != nullptr ? LoadLanes<T>(out.tangent0 + i * W)
-                                          : T(job.initial_tangent[i]);
+      delta0[i] =
+          out.tangent0 != nullptr ? LoadLanes<T>(out.tangent0 + i * W) : T(job.initial_tangent[i]);
     }
     growth.SetStartRate(lanes_internal::LogRateOf(plan, omega0, gamma0, delta0));
   }

@@ -143,8 +143,8 @@ struct SkipBounds {
   const double* centers;  // dim × stride, coordinate-major, NaN where a group has no point
   std::size_t stride;
   const double* radii;
-  double reach;           // √high · (1 + kSkipMargin)
-  std::int64_t skipped;   // column groups of kLanes columns (all rows of a block) skipped
+  double reach;          // √high · (1 + kSkipMargin)
+  std::int64_t skipped;  // column groups of kLanes columns (all rows of a block) skipped
 };
 
 // One instance of core/rqa_row_kernel.inc per instruction set, each in its
@@ -175,8 +175,8 @@ inline unsigned LessMask(Vector a, Vector b) { return a < b; }
 inline unsigned LessEqualMask(Vector a, Vector b) { return a <= b; }
 #endif
 inline constexpr auto& AppendLanes = AppendLanesOneByOne;
-#include "core/rqa_row_kernel.inc"
 #include "core/rqa_line_kernel.inc"
+#include "core/rqa_row_kernel.inc"
 }  // namespace baseline
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -199,8 +199,8 @@ inline unsigned LessEqualMask(Vector a, Vector b) {
   return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ));
 }
 inline constexpr auto& AppendLanes = AppendLanesOneByOne;
-#include "core/rqa_row_kernel.inc"
 #include "core/rqa_line_kernel.inc"
+#include "core/rqa_row_kernel.inc"
 }  // namespace avx2
 #pragma GCC pop_options
 
@@ -228,19 +228,18 @@ inline int AppendLanes(const double* d, std::uint64_t first_pair, unsigned mask,
   _mm512_storeu_si512(out_p, _mm512_maskz_compress_epi64(k, pairs));
   return __builtin_popcount(mask);
 }
-#include "core/rqa_row_kernel.inc"
 #include "core/rqa_line_kernel.inc"
+#include "core/rqa_row_kernel.inc"
 }  // namespace avx512
 #pragma GCC pop_options
 #endif
 
 using ClassifyRowsFunction = void (*)(const double*, std::size_t, int, int, int, int, int, int,
-                                      double, double, std::uint64_t* const*,
-                                      std::uint64_t* const*, std::int64_t*, InsidePairs*,
-                                      SkipBounds*);
-using CountUpperLinesFunction = void (*)(const std::uint64_t*, std::size_t, int, int,
-                                         std::int64_t*, std::int64_t*, std::int64_t*, int*, int*,
-                                         int*, std::int64_t*);
+                                      double, double, std::uint64_t* const*, std::uint64_t* const*,
+                                      std::int64_t*, InsidePairs*, SkipBounds*);
+using CountUpperLinesFunction = void (*)(const std::uint64_t*, std::size_t, int, int, std::int64_t*,
+                                         std::int64_t*, std::int64_t*, int*, int*, int*,
+                                         std::int64_t*);
 
 }  // namespace
 
@@ -362,9 +361,9 @@ void CountLinesWith(const internal::RqaKernels& kernels, const RecurrenceMatrix&
   if (n == 0) return;
   scratch->resize(3 * static_cast<std::size_t>(n));
   int* s = scratch->data();
-  kernels.count_upper_lines(matrix.Row(0), static_cast<std::size_t>(matrix.words_per_row()), n,
-                            w, lines->diagonal.data(), lines->vertical.data(),
-                            lines->white.data(), s, s + n, s + 2 * n, &lines->recurrences);
+  kernels.count_upper_lines(matrix.Row(0), static_cast<std::size_t>(matrix.words_per_row()), n, w,
+                            lines->diagonal.data(), lines->vertical.data(), lines->white.data(), s,
+                            s + n, s + 2 * n, &lines->recurrences);
 }
 
 }  // namespace
@@ -508,8 +507,8 @@ int RqaAnalyzer::ClassifyBlock(int i0, int rows, int w, double low, double high,
   SkipBounds bounds{group_centers_.data(), stride_ / kGroupPoints, group_radii_.data(),
                     std::sqrt(high) * (1 + kSkipMargin), 0};
   const bool bounded = distance_bounds_ && bounds_usable_ && high >= 1e-200 && high <= 1e200;
-  kernels_->classify_rows(coordinates_.data(), stride_, dim_, i0, rows, w, first_word,
-                          WordsFor(n_), low, high, below, not_above, below_counts,
+  kernels_->classify_rows(coordinates_.data(), stride_, dim_, i0, rows, w, first_word, WordsFor(n_),
+                          low, high, below, not_above, below_counts,
                           keep_inside ? &inside : nullptr, bounded ? &bounds : nullptr);
   inside_count_ = inside.count;
   skipped_lane_groups_ += bounds.skipped;

@@ -61,14 +61,13 @@
 #ifndef ATLAS_CORE_RQA_H_
 #define ATLAS_CORE_RQA_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <new>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/isa_level.h"
 

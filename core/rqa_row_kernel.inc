@@ -23,8 +23,7 @@ inline unsigned FarGroups(const SkipBounds& bounds, int dim, int a, int u0) {
     d2 = Add(d2, Mul(t, t));
   }
   const Vector s = Add(Load(bounds.radii + u0), Broadcast(bounds.radii[a] + bounds.reach));
-  return LessMask(Mul(Mul(s, s), Broadcast(1 + kSkipMargin)),
-                  Mul(d2, Broadcast(1 - kSkipMargin)));
+  return LessMask(Mul(Mul(s, s), Broadcast(1 + kSkipMargin)), Mul(d2, Broadcast(1 - kSkipMargin)));
 }
 
 // Rows i0 … i0 + rows − 1 (rows ≤ kRowBlock) of the upper triangle, words
@@ -60,8 +59,8 @@ inline unsigned FarGroups(const SkipBounds& bounds, int dim, int a, int u0) {
   std::uint64_t* out_pairs = inside->pairs;
   std::size_t count = inside->count;
   for (int r = 0; r < rows; ++r) {
-    const std::uint64_t row = (static_cast<std::uint64_t>(i0 + r) << 32) |
-                              static_cast<std::uint64_t>(w * kWordBits);
+    const std::uint64_t row =
+        (static_cast<std::uint64_t>(i0 + r) << 32) | static_cast<std::uint64_t>(w * kWordBits);
     // Only the chunks with a pair inside.
     for (std::uint64_t left = in[r]; left != 0;) {
       const int first = __builtin_ctzll(left) / kAppendLanes * kAppendLanes;

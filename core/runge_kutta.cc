@@ -1,13 +1,12 @@
 #include "core/runge_kutta.h"
 
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <boost/numeric/odeint.hpp>
 
 namespace atlas {
 namespace {
@@ -45,9 +44,9 @@ struct AugmentedSystem {
       EulerPoissonJacobian(*body, x.data(), jac.data());
       const int offset = layout.tangent_offset();
       Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> delta(x.data() + offset, 6,
-                                                                        layout.tangents);
+                                                                       layout.tangents);
       Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>> ddelta(dxdt.data() + offset, 6,
-                                                                   layout.tangents);
+                                                                  layout.tangents);
       ddelta.noalias() = jac * delta;
     }
   }
@@ -99,8 +98,7 @@ class FixedRungeKutta final : public FixedStepIntegrator {
     const AugmentedSystem system{&body, LayoutOf(orbit)};
     Pack(orbit, buffer_);
     IntegrateNSteps(
-        schedule,
-        [&](double h) { stepper_.do_step(system, buffer_, orbit.t, h); },
+        schedule, [&](double h) { stepper_.do_step(system, buffer_, orbit.t, h); },
         [&](long n) {
           orbit.t = schedule.TimeAt(t0, n);
           if (orbit.track_attitude || observer != nullptr) {
@@ -123,7 +121,9 @@ template <typename ErrorStepper>
 class AdaptiveRungeKutta final : public Integrator {
  public:
   AdaptiveRungeKutta(std::string_view name, int order, const IntegratorOptions& options)
-      : name_(name), order_(order), first_dt_(options.dt),
+      : name_(name),
+        order_(order),
+        first_dt_(options.dt),
         controlled_(odeint::make_controlled(options.atol, options.rtol, ErrorStepper())) {}
 
   std::string_view name() const override { return name_; }
@@ -142,8 +142,7 @@ class AdaptiveRungeKutta final : public Integrator {
     orbit.t += dt;
   }
 
-  void Advance(const Body& body, Orbit& orbit, double span,
-               const StepObserver* observer) override {
+  void Advance(const Body& body, Orbit& orbit, double span, const StepObserver* observer) override {
     if (span <= 0) return;
     const double t_end = orbit.t + span;
     const AugmentedSystem system{&body, LayoutOf(orbit)};
@@ -200,8 +199,8 @@ std::unique_ptr<Integrator> MakeRungeKuttaIntegrator(RungeKuttaMethod method,
     case RungeKuttaMethod::kRk4:
       return std::make_unique<FixedRungeKutta>(options.dt);
     case RungeKuttaMethod::kDopri5:
-      return std::make_unique<AdaptiveRungeKutta<odeint::runge_kutta_dopri5<Buffer>>>(
-          "dopri5", 5, options);
+      return std::make_unique<AdaptiveRungeKutta<odeint::runge_kutta_dopri5<Buffer>>>("dopri5", 5,
+                                                                                      options);
     case RungeKuttaMethod::kFehlberg78:
       return std::make_unique<AdaptiveRungeKutta<odeint::runge_kutta_fehlberg78<Buffer>>>(
           "rkf78", 8, options);

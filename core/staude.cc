@@ -1,14 +1,13 @@
 #include "core/staude.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <boost/math/tools/toms748_solve.hpp>
 
 namespace atlas {
 namespace {
@@ -120,8 +119,8 @@ double Root(F f, double a, double b, double fa, double fb) {
 
 // Roots u ∈ (0, 1) of H(λ(u)) = h on a pencil branch, counted between the
 // extrema of H (where it is monotone).
-std::vector<double> PencilRoots(const Body& body, const BranchMap& map, double h,
-                                int samples, double energy_ref) {
+std::vector<double> PencilRoots(const Body& body, const BranchMap& map, double h, int samples,
+                                double energy_ref) {
   auto g = [&](double u) {
     double energy;
     PencilEnergy(body, map.Parameter(u), &energy, nullptr);
@@ -299,8 +298,8 @@ std::vector<StaudeBranch> StaudeBranches(const Body& body) {
     branch.type = StaudeBranchType::kEigenspace;
     branch.eigenvalue = space.value;
     for (int i = 0; i < 3; ++i) {
-      const bool inside = std::find(space.indices.begin(), space.indices.end(), i) !=
-                          space.indices.end();
+      const bool inside =
+          std::find(space.indices.begin(), space.indices.end(), i) != space.indices.end();
       if (!inside && body.mu[i] != 0.0) branch.p[i] = body.mu[i] / (body.inertia[i] - space.value);
     }
     branch.lower = branch.p.norm();
@@ -317,8 +316,7 @@ std::vector<StaudeBranch> StaudeBranches(const Body& body) {
   return branches;
 }
 
-StaudePoint EvaluateStaudeBranch(const Body& body, const StaudeBranch& branch,
-                                 double parameter) {
+StaudePoint EvaluateStaudeBranch(const Body& body, const StaudeBranch& branch, double parameter) {
   StaudePoint point;
   if (branch.type == StaudeBranchType::kPencil) {
     Vec3 n = Vec3::Zero();
@@ -347,8 +345,8 @@ bool StaudeOptions::IsValid(std::string* error) const {
                            std::to_string(kMaxBalanceStarts) + " of one search");
   }
   if (samples_per_branch < 8) return Fail(error, "samples_per_branch must be at least 8");
-  for (double value : {dedup_tolerance, accept_tolerance, equilibrium_tolerance,
-                       stability_tolerance}) {
+  for (double value :
+       {dedup_tolerance, accept_tolerance, equilibrium_tolerance, stability_tolerance}) {
     if (!std::isfinite(value) || !(value > 0)) {
       return Fail(error, "StaudeOptions tolerances must be positive and finite");
     }
@@ -378,8 +376,8 @@ StaudeSearch StaudeRotationsAtEnergy(const Body& body, double h, const StaudeOpt
     const State x = MakeState(omega, gamma);
     if (find(x, options.dedup_tolerance) >= 0) return false;
     canonical.push_back(Canonical(spaces, x));
-    search.rotations.push_back(MakeRotation(body, omega, gamma, branch, parameter,
-                                            representative, options.stability_tolerance));
+    search.rotations.push_back(MakeRotation(body, omega, gamma, branch, parameter, representative,
+                                            options.stability_tolerance));
     return true;
   };
 
@@ -502,8 +500,8 @@ StaudeFamily ContinueStaudeFamily(const Body& body, const FamilyOptions& options
       out->point = EvaluateStaudeBranch(body, branch, out->parameter);
       const Vec3 omega = out->point.omega * out->point.gamma;
       out->area = body.inertia.cwiseProduct(omega).dot(out->point.gamma);
-      const LeafSpectrum spectrum = LinearStabilityOnLeaf(
-          body, MakeState(omega, out->point.gamma), options.stability_tolerance);
+      const LeafSpectrum spectrum = LinearStabilityOnLeaf(body, MakeState(omega, out->point.gamma),
+                                                          options.stability_tolerance);
       out->verdict = spectrum.verdict;
       out->structure = spectrum.structure;
       out->max_abs_real = spectrum.max_abs_real;

@@ -69,11 +69,11 @@ struct StaudeBranch {
   // kEigenspace: s = ω² ∈ (lower, upper = +∞).
   double lower = 0.0;
   double upper = 0.0;
-  double eigenvalue = 0.0;   // kEigenspace: I_v
-  Vec3 p = Vec3::Zero();     // kEigenspace: (I − I_v)⁺μ
-  Vec3 f = Vec3::Zero();     // kEigenspace: the unit direction in E
-  int sign = 1;              // kEigenspace: σ
-  bool continuum = false;    // dim E ≥ 2: f stands for a circle or sphere of directions
+  double eigenvalue = 0.0;  // kEigenspace: I_v
+  Vec3 p = Vec3::Zero();    // kEigenspace: (I − I_v)⁺μ
+  Vec3 f = Vec3::Zero();    // kEigenspace: the unit direction in E
+  int sign = 1;             // kEigenspace: σ
+  bool continuum = false;   // dim E ≥ 2: f stands for a circle or sphere of directions
 
   std::string Describe() const;  // e.g. "pencil lambda in (2, inf)"
 };
@@ -95,14 +95,14 @@ StaudePoint EvaluateStaudeBranch(const Body& body, const StaudeBranch& branch, d
 struct StaudeRotation {
   Vec3 omega = Vec3::Zero();
   Vec3 gamma = Vec3::Zero();
-  double energy = 0.0;           // H
-  double area = 0.0;             // ⟨IΩ, Γ⟩, the leaf
-  int branch = -1;               // index into StaudeBranches(body); −1 for an equilibrium
-  double parameter = 0.0;        // λ or s on that branch
-  bool equilibrium = false;      // Ω = 0
-  bool representative = false;   // one of a symmetric continuum
-  double cone_residual = 0.0;    // |det(Γ, IΓ, μ)| / (|IΓ| |μ|), 0 for μ = 0
-  double balance_residual = 0.0; // |K_geo(Ω) + K_ext(Γ)|
+  double energy = 0.0;            // H
+  double area = 0.0;              // ⟨IΩ, Γ⟩, the leaf
+  int branch = -1;                // index into StaudeBranches(body); −1 for an equilibrium
+  double parameter = 0.0;         // λ or s on that branch
+  bool equilibrium = false;       // Ω = 0
+  bool representative = false;    // one of a symmetric continuum
+  double cone_residual = 0.0;     // |det(Γ, IΓ, μ)| / (|IΓ| |μ|), 0 for μ = 0
+  double balance_residual = 0.0;  // |K_geo(Ω) + K_ext(Γ)|
   LeafSpectrum spectrum;
 };
 
@@ -112,9 +112,9 @@ struct StaudeRotation {
 inline constexpr int kMaxBalanceStarts = 100000;
 
 struct StaudeOptions {
-  int num_starts = 16;           // seeded Ceres starts of the cross-check (0 = none)
+  int num_starts = 16;  // seeded Ceres starts of the cross-check (0 = none)
   std::uint64_t seed = 1;
-  int samples_per_branch = 96;   // interior grid of the 1-D root count, plus 13 decades at each end
+  int samples_per_branch = 96;  // interior grid of the 1-D root count, plus 13 decades at each end
   // Same rotation when max_i |x_a,i − x_b,i| ≤ dedup_tolerance·(1 + |Ω|/ω_ref).
   double dedup_tolerance = 1e-7;
   double accept_tolerance = 1e-10;  // Ceres start accepted when every residual row is below
@@ -127,15 +127,15 @@ struct StaudeOptions {
 
 struct StaudeSearch {
   std::vector<StaudeRotation> rotations;  // all at H = h, both senses of rotation
-  int cone_roots = 0;          // rotations from the 1-D count (incl. equilibria)
-  int multistart_found = 0;    // distinct rotations the Ceres starts reached
+  int cone_roots = 0;                     // rotations from the 1-D count (incl. equilibria)
+  int multistart_found = 0;               // distinct rotations the Ceres starts reached
   // Of those, not among the cone roots even after a Newton polish, and roots
   // to round-off: rotations the 1-D count missed (then added).
   int multistart_unmatched = 0;
   // Starts Ceres accepted that matched no cone root and that Newton could not
   // polish to round-off: stalls near a root (a crossing of branches), dropped.
   int multistart_dropped = 0;
-  bool consistent = true;      // multistart_unmatched == 0
+  bool consistent = true;  // multistart_unmatched == 0
 };
 
 // All Staude rotations (and equilibria) with H = h. The body must be valid.
@@ -166,14 +166,14 @@ struct FamilyPoint {
 // the bisection: the change is there, within the resolution of the spectrum.
 struct StabilityChange {
   int branch = 0;
-  double parameter = 0.0;     // λ or s where the stability flips
+  double parameter = 0.0;  // λ or s where the stability flips
   StaudePoint point;
   bool stable_above = false;  // stable for parameters above the change
 };
 
 struct StaudeFamily {
   std::vector<StaudeBranch> branches;
-  std::vector<FamilyPoint> points;        // per branch, increasing parameter
+  std::vector<FamilyPoint> points;  // per branch, increasing parameter
   std::vector<StabilityChange> changes;
 };
 

@@ -34,11 +34,11 @@ T PairedNorm6(const T* v) {
 // on s dL and on Y with the rates L' at both ends of each step.
 template <typename T>
 struct TangentGrowth {
-  T log_growth = 0.0;    // ln |δ| of column 0 at the last renormalisation, |δ(0)| = 1
-  T log_previous = 0.0;  // ln |δ_{k−1}| relative to the last renormalisation
-  T fli = 0.0;           // ln |δ(0)| = 0 is part of the supremum
-  T megno_sum = 0.0;     // ∫₀ᵗ s dL
-  T megno_y = 0.0;       // Y(t)
+  T log_growth = 0.0;      // ln |δ| of column 0 at the last renormalisation, |δ(0)| = 1
+  T log_previous = 0.0;    // ln |δ_{k−1}| relative to the last renormalisation
+  T fli = 0.0;             // ln |δ(0)| = 0 is part of the supremum
+  T megno_sum = 0.0;       // ∫₀ᵗ s dL
+  T megno_y = 0.0;         // Y(t)
   T megno_integral = 0.0;  // ∫₀ᵗ Y ds
   T log_rate = 0.0;        // L'(t)
   T megno_y_rate = 0.0;    // Y'(t)

@@ -174,13 +174,13 @@ py::dict OrbitCall(const Body& body, const std::vector<double>& omega,
   ind.rqa.theiler_window = theiler;
   ind.gali.k = gali_k;
   ind.gali.threshold = gali_threshold;
-  ind.record_history = series;  // only records: no value changes
+  ind.record_history = series;                                 // only records: no value changes
   if (!options.IsValid(&error)) throw py::value_error(error);  // the step limit among them
   const double steps = time / dt;
   const long trajectory_every =
-      every ? *every
-            : std::max(1L, static_cast<long>(std::ceil(steps / kDefaultTrajectoryPoints)));
-  if (trajectory_every > 0 && steps / static_cast<double>(trajectory_every) > kMaxTrajectoryPoints) {
+      every ? *every : std::max(1L, static_cast<long>(std::ceil(steps / kDefaultTrajectoryPoints)));
+  if (trajectory_every > 0 &&
+      steps / static_cast<double>(trajectory_every) > kMaxTrajectoryPoints) {
     char message[200];
     std::snprintf(message, sizeof message,
                   "trajectory_every: %ld keeps %.3g points of the trajectory, more than %.3g; "

@@ -189,7 +189,8 @@ std::optional<State> CellEvaluator::StartSample(const Body& body, int i, int j, 
                                                 CellResult* cell) const {
   const std::optional<State> x0 = DrawSample(config_, body, i, j, sample);
   if (!x0) {
-    cell->SetSample(Col("sample_status"), sample, CategoryCode(Col("sample_status"), "off_surface"));
+    cell->SetSample(Col("sample_status"), sample,
+                    CategoryCode(Col("sample_status"), "off_surface"));
     return x0;
   }
   for (int k = 0; k < 3; ++k) {
@@ -205,8 +206,8 @@ void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
   const double drift = report.energy_drift;
   cell->SetSample(Col("sample_energy_drift"), sample,
                   finite ? drift : std::numeric_limits<double>::quiet_NaN());
-  const bool orbit_ok = report.ok() && std::isfinite(report.mle) &&
-                        std::isfinite(report.megno) && std::isfinite(report.fli);
+  const bool orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
+                        std::isfinite(report.fli);
   const bool ok = orbit_ok && finite && drift <= config_.blowup_energy_drift;
   cell->SetSample(Col("sample_status"), sample,
                   CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));

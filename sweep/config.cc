@@ -56,13 +56,20 @@ std::string FormatDouble(double value) {
 
 std::string TypeName(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date or time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
   }
 }
 
@@ -319,7 +326,8 @@ KeySpec RenderIntKey(std::string name, int RenderSettings::*member, std::int64_t
   Reader read = [=](const toml::node& node, SweepConfig& c, std::string* why) {
     const auto* integer = node.as_integer();
     if (integer == nullptr || integer->get() < lower || integer->get() > upper) {
-      *why = "expected an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
+      *why =
+          "expected an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
       return false;
     }
     c.render.*member = static_cast<int>(integer->get());
@@ -331,24 +339,24 @@ KeySpec RenderIntKey(std::string name, int RenderSettings::*member, std::int64_t
 
 std::vector<KeySpec> RenderSchema() {
   std::vector<KeySpec> schema;
-  schema.push_back(
-      {"render", "width",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* text = node.as_string();
-         double points = 0;
-         if (text == nullptr || !ParseLength(text->get(), &points)) {
-           *why = "expected a length such as \"7in\", \"180mm\", \"18cm\" or \"504pt\"";
-           return false;
-         }
-         if (!(points >= 144 && points <= 2880)) {
-           *why = "must lie in 2…40 in, got " + text->get();
-           return false;
-         }
-         c.render.width = text->get();
-         c.render.width_pt = points;
-         return true;
-       },
-       [](const SweepConfig& c) { return Quoted(c.render.width); }});
+  schema.push_back({"render", "width",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      const auto* text = node.as_string();
+                      double points = 0;
+                      if (text == nullptr || !ParseLength(text->get(), &points)) {
+                        *why =
+                            "expected a length such as \"7in\", \"180mm\", \"18cm\" or \"504pt\"";
+                        return false;
+                      }
+                      if (!(points >= 144 && points <= 2880)) {
+                        *why = "must lie in 2…40 in, got " + text->get();
+                        return false;
+                      }
+                      c.render.width = text->get();
+                      c.render.width_pt = points;
+                      return true;
+                    },
+                    [](const SweepConfig& c) { return Quoted(c.render.width); }});
   schema.push_back(RenderIntKey("dpi", &RenderSettings::dpi, 30, 2400));
   schema.push_back(RenderIntKey("columns", &RenderSettings::columns, 1, 12));
   schema.push_back({"render", "layers",
@@ -362,84 +370,84 @@ std::vector<KeySpec> RenderSchema() {
          return ReadNameList(node, OneOf({"png", "pdf", "svg"}), &c.render.formats, why);
        },
        [](const SweepConfig& c) { return WriteNameList(c.render.formats); }});
-  schema.push_back(
-      {"render", "percentiles",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* array = node.as_array();
-         std::array<double, 2> p{};
-         if (array == nullptr || array->size() != 2 || !ReadNumber(*array->get(0), &p[0], why) ||
-             !ReadNumber(*array->get(1), &p[1], why) || !(p[0] >= 0 && p[0] < p[1] && p[1] <= 100)) {
-           *why = "expected [low, high] with 0 <= low < high <= 100";
-           return false;
-         }
-         c.render.percentiles = p;
-         return true;
-       },
-       [](const SweepConfig& c) {
-         return "[" + FormatDouble(c.render.percentiles[0]) + ", " +
-                FormatDouble(c.render.percentiles[1]) + "]";
-       }});
-  schema.push_back(
-      {"render", "limits",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* table = node.as_table();
-         if (table == nullptr) {
-           *why = "expected a table of layer = [low, high], got " + TypeName(node);
-           return false;
-         }
-         std::map<std::string, std::pair<double, double>> limits;
-         for (auto&& [key, value] : *table) {
-           const std::string layer(key.str());
-           const auto* array = value.as_array();
-           double lo = 0, hi = 0;
-           if (!DrawableName(layer, why)) return false;
-           if (array == nullptr || array->size() != 2 || !ReadNumber(*array->get(0), &lo, why) ||
-               !ReadNumber(*array->get(1), &hi, why) || !(lo < hi)) {
-             *why = layer + ": expected [low, high] with low < high";
-             return false;
-           }
-           limits[layer] = {lo, hi};
-         }
-         c.render.limits = limits;
-         return true;
-       },
-       [](const SweepConfig& c) {
-         std::string text = "{";
-         for (const auto& [layer, l] : c.render.limits) {
-           text += (text.size() > 1 ? ", " : " ") + layer + " = [" + FormatDouble(l.first) + ", " +
-                   FormatDouble(l.second) + "]";
-         }
-         return text + (text.size() > 1 ? " }" : "}");
-       }});
-  schema.push_back(
-      {"render", "colormaps",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* table = node.as_table();
-         if (table == nullptr) {
-           *why = "expected a table of layer = \"colour map\", got " + TypeName(node);
-           return false;
-         }
-         std::map<std::string, std::string> maps;
-         for (auto&& [key, value] : *table) {
-           const std::string layer(key.str());
-           const auto* name = value.as_string();
-           if (!DrawableName(layer, why)) return false;
-           if (name == nullptr || !Known(ColormapNames(), name->get())) {
-             *why = layer + ": expected one of " + JoinNames(ColormapNames());
-             return false;
-           }
-           maps[layer] = name->get();
-         }
-         c.render.colormaps = maps;
-         return true;
-       },
-       [](const SweepConfig& c) {
-         std::string text = "{";
-         for (const auto& [layer, map] : c.render.colormaps) {
-           text += (text.size() > 1 ? ", " : " ") + layer + " = " + Quoted(map);
-         }
-         return text + (text.size() > 1 ? " }" : "}");
-       }});
+  schema.push_back({"render", "percentiles",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      const auto* array = node.as_array();
+                      std::array<double, 2> p{};
+                      if (array == nullptr || array->size() != 2 ||
+                          !ReadNumber(*array->get(0), &p[0], why) ||
+                          !ReadNumber(*array->get(1), &p[1], why) ||
+                          !(p[0] >= 0 && p[0] < p[1] && p[1] <= 100)) {
+                        *why = "expected [low, high] with 0 <= low < high <= 100";
+                        return false;
+                      }
+                      c.render.percentiles = p;
+                      return true;
+                    },
+                    [](const SweepConfig& c) {
+                      return "[" + FormatDouble(c.render.percentiles[0]) + ", " +
+                             FormatDouble(c.render.percentiles[1]) + "]";
+                    }});
+  schema.push_back({"render", "limits",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      const auto* table = node.as_table();
+                      if (table == nullptr) {
+                        *why = "expected a table of layer = [low, high], got " + TypeName(node);
+                        return false;
+                      }
+                      std::map<std::string, std::pair<double, double>> limits;
+                      for (auto&& [key, value] : *table) {
+                        const std::string layer(key.str());
+                        const auto* array = value.as_array();
+                        double lo = 0, hi = 0;
+                        if (!DrawableName(layer, why)) return false;
+                        if (array == nullptr || array->size() != 2 ||
+                            !ReadNumber(*array->get(0), &lo, why) ||
+                            !ReadNumber(*array->get(1), &hi, why) || !(lo < hi)) {
+                          *why = layer + ": expected [low, high] with low < high";
+                          return false;
+                        }
+                        limits[layer] = {lo, hi};
+                      }
+                      c.render.limits = limits;
+                      return true;
+                    },
+                    [](const SweepConfig& c) {
+                      std::string text = "{";
+                      for (const auto& [layer, l] : c.render.limits) {
+                        text += (text.size() > 1 ? ", " : " ") + layer + " = [" +
+                                FormatDouble(l.first) + ", " + FormatDouble(l.second) + "]";
+                      }
+                      return text + (text.size() > 1 ? " }" : "}");
+                    }});
+  schema.push_back({"render", "colormaps",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      const auto* table = node.as_table();
+                      if (table == nullptr) {
+                        *why = "expected a table of layer = \"colour map\", got " + TypeName(node);
+                        return false;
+                      }
+                      std::map<std::string, std::string> maps;
+                      for (auto&& [key, value] : *table) {
+                        const std::string layer(key.str());
+                        const auto* name = value.as_string();
+                        if (!DrawableName(layer, why)) return false;
+                        if (name == nullptr || !Known(ColormapNames(), name->get())) {
+                          *why = layer + ": expected one of " + JoinNames(ColormapNames());
+                          return false;
+                        }
+                        maps[layer] = name->get();
+                      }
+                      c.render.colormaps = maps;
+                      return true;
+                    },
+                    [](const SweepConfig& c) {
+                      std::string text = "{";
+                      for (const auto& [layer, map] : c.render.colormaps) {
+                        text += (text.size() > 1 ? ", " : " ") + layer + " = " + Quoted(map);
+                      }
+                      return text + (text.size() > 1 ? " }" : "}");
+                    }});
   return schema;
 }
 
@@ -451,58 +459,56 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(IntKey("grid", "ny", &SweepConfig::ny, 1, 1 << 20));
 
   schema.push_back(DoubleKey("body", "I1", &SweepConfig::I1, 0.0, true));
-  schema.push_back(
-      {"body", "mu",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* panels = node.as_array();
-         if (panels == nullptr || panels->empty()) {
-           *why = "expected a non-empty array of [m1, m2, m3] arrays, got " +
-                  (panels ? std::string("an empty array") : TypeName(node));
-           return false;
-         }
-         std::vector<Vec3> mu;
-         for (std::size_t p = 0; p < panels->size(); ++p) {
-           const auto* vector = panels->get(p)->as_array();
-           if (vector == nullptr || vector->size() != 3) {
-             *why = "panel " + std::to_string(p) + ": expected [m1, m2, m3]";
-             return false;
-           }
-           Vec3 m;
-           for (int k = 0; k < 3; ++k) {
-             if (!ReadNumber(*vector->get(k), &m[k], why)) {
-               *why = "panel " + std::to_string(p) + ": " + *why;
-               return false;
-             }
-           }
-           mu.push_back(m);
-         }
-         c.mu = mu;
-         return true;
-       },
-       [](const SweepConfig& c) {
-         std::string text = "[";
-         for (std::size_t p = 0; p < c.mu.size(); ++p) {
-           text += (p ? ", [" : "[") + FormatDouble(c.mu[p][0]) + ", " + FormatDouble(c.mu[p][1]) +
-                   ", " + FormatDouble(c.mu[p][2]) + "]";
-         }
-         return text + "]";
-       }});
+  schema.push_back({"body", "mu",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      const auto* panels = node.as_array();
+                      if (panels == nullptr || panels->empty()) {
+                        *why = "expected a non-empty array of [m1, m2, m3] arrays, got " +
+                               (panels ? std::string("an empty array") : TypeName(node));
+                        return false;
+                      }
+                      std::vector<Vec3> mu;
+                      for (std::size_t p = 0; p < panels->size(); ++p) {
+                        const auto* vector = panels->get(p)->as_array();
+                        if (vector == nullptr || vector->size() != 3) {
+                          *why = "panel " + std::to_string(p) + ": expected [m1, m2, m3]";
+                          return false;
+                        }
+                        Vec3 m;
+                        for (int k = 0; k < 3; ++k) {
+                          if (!ReadNumber(*vector->get(k), &m[k], why)) {
+                            *why = "panel " + std::to_string(p) + ": " + *why;
+                            return false;
+                          }
+                        }
+                        mu.push_back(m);
+                      }
+                      c.mu = mu;
+                      return true;
+                    },
+                    [](const SweepConfig& c) {
+                      std::string text = "[";
+                      for (std::size_t p = 0; p < c.mu.size(); ++p) {
+                        text += (p ? ", [" : "[") + FormatDouble(c.mu[p][0]) + ", " +
+                                FormatDouble(c.mu[p][1]) + ", " + FormatDouble(c.mu[p][2]) + "]";
+                      }
+                      return text + "]";
+                    }});
 
   schema.push_back(IntKey("ensemble", "samples", &SweepConfig::samples, 1, kMaxSamples));
   schema.push_back(UnboundedDoubleKey("ensemble", "energy", &SweepConfig::energy));
-  schema.push_back(
-      {"ensemble", "seed",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         const auto* integer = node.as_integer();
-         if (integer == nullptr || integer->get() < 0) {
-           *why = integer ? "must be >= 0, got " + std::to_string(integer->get())
-                          : "expected an integer, got " + TypeName(node);
-           return false;
-         }
-         c.seed = static_cast<std::uint64_t>(integer->get());
-         return true;
-       },
-       [](const SweepConfig& c) { return std::to_string(c.seed); }});
+  schema.push_back({"ensemble", "seed",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      const auto* integer = node.as_integer();
+                      if (integer == nullptr || integer->get() < 0) {
+                        *why = integer ? "must be >= 0, got " + std::to_string(integer->get())
+                                       : "expected an integer, got " + TypeName(node);
+                        return false;
+                      }
+                      c.seed = static_cast<std::uint64_t>(integer->get());
+                      return true;
+                    },
+                    [](const SweepConfig& c) { return std::to_string(c.seed); }});
   schema.push_back(
       {"ensemble", "measure",
        [](const toml::node& node, SweepConfig& c, std::string* why) {
@@ -545,10 +551,10 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(DoubleKey("indicators", "transient", &SweepConfig::transient, 0.0, false));
   schema.push_back(
       UnboundedDoubleKey("indicators", "chaos_threshold", &SweepConfig::chaos_threshold));
-  schema.push_back(DoubleKey("indicators", "rqa_sample_interval",
-                             &SweepConfig::rqa_sample_interval, 0.0, true));
-  schema.push_back(DoubleKey("indicators", "rqa_recurrence_rate",
-                             &SweepConfig::rqa_recurrence_rate, 0.0, true));
+  schema.push_back(
+      DoubleKey("indicators", "rqa_sample_interval", &SweepConfig::rqa_sample_interval, 0.0, true));
+  schema.push_back(
+      DoubleKey("indicators", "rqa_recurrence_rate", &SweepConfig::rqa_recurrence_rate, 0.0, true));
   schema.push_back(IntKey("indicators", "rqa_theiler", &SweepConfig::rqa_theiler, 1, 100000));
   schema.push_back(
       IntKey("indicators", "rqa_min_diagonal", &SweepConfig::rqa_min_diagonal, 1, 100000));
@@ -573,9 +579,10 @@ std::vector<KeySpec> BuildSchema() {
          const auto* text = node.as_string();
          double bytes = 0;
          if (text == nullptr || !ParseMemorySize(text->get(), &bytes)) {
-           *why = "expected \"auto\" or a size such as \"512MiB\", \"2GiB\" (B, KiB, MiB, GiB, "
-                  "TiB), got " +
-                  (text ? "'" + text->get() + "'" : TypeName(node));
+           *why =
+               "expected \"auto\" or a size such as \"512MiB\", \"2GiB\" (B, KiB, MiB, GiB, "
+               "TiB), got " +
+               (text ? "'" + text->get() + "'" : TypeName(node));
            return false;
          }
          if (text->get() != "auto" && !(bytes >= 1 << 20)) {
@@ -734,8 +741,8 @@ bool ApplyTable(const toml::table& root, std::string_view source, SweepConfig* c
   for (auto&& [table_key, table_node] : root) {
     const auto* table = table_node.as_table();
     if (table == nullptr) {
-      *error = Where(source, table_key.source()) + ": unknown key '" + std::string(table_key.str()) +
-               "' (keys live in tables such as [grid])";
+      *error = Where(source, table_key.source()) + ": unknown key '" +
+               std::string(table_key.str()) + "' (keys live in tables such as [grid])";
       return false;
     }
     for (auto&& [key, node] : *table) {
@@ -766,8 +773,10 @@ bool ApplyTable(const toml::table& root, std::string_view source, SweepConfig* c
 // when the quoted text is a number beyond a double's range, say so.
 std::string ExplainParseError(std::string_view description) {
   const std::size_t open = description.find('\'');
-  const std::size_t close = open == std::string_view::npos ? open : description.find('\'', open + 1);
-  if (description.find("floating-point") == std::string_view::npos || close == std::string_view::npos) {
+  const std::size_t close =
+      open == std::string_view::npos ? open : description.find('\'', open + 1);
+  if (description.find("floating-point") == std::string_view::npos ||
+      close == std::string_view::npos) {
     return std::string(description);
   }
   std::string token(description.substr(open + 1, close - open - 1));
@@ -931,8 +940,8 @@ std::uint64_t ConfigHash(const SweepConfig& config) {
 }
 
 std::vector<std::string> DefaultLayers() {
-  return {"mle_mean",    "chaotic_fraction", "megno_mean",
-          "rqa_rte",     "n_staude_stable",  "scalar_curvature"};
+  return {"mle_mean", "chaotic_fraction", "megno_mean",
+          "rqa_rte",  "n_staude_stable",  "scalar_curvature"};
 }
 
 std::vector<std::string> ColormapNames() { return {"viridis", "cool-warm"}; }

@@ -57,7 +57,7 @@ struct RenderSettings {
 
 struct SweepConfig {
   // [grid] — cell centres span the ranges: x_i = x0 + (x1 − x0)·i/(nx − 1).
-  std::array<double, 2> x{0.1, 3.0};  // I2/I1
+  std::array<double, 2> x{0.1, 3.0};   // I2/I1
   std::array<double, 2> y{0.05, 2.0};  // I3/I1
   int nx = 30;
   int ny = 40;

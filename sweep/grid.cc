@@ -59,8 +59,7 @@ bool TimesPowerOfTen(Wide* v, int times) {
 std::optional<double> DecimalCentre(double lo, double hi, long a, long b, long m) {
   Decimal l = ShortestDecimal(lo), h = ShortestDecimal(hi);
   const int exponent = std::min(l.exponent, h.exponent);
-  if (exponent < -25 || !(hi < 0x1p52) ||
-      !TimesPowerOfTen(&l.digits, l.exponent - exponent) ||
+  if (exponent < -25 || !(hi < 0x1p52) || !TimesPowerOfTen(&l.digits, l.exponent - exponent) ||
       !TimesPowerOfTen(&h.digits, h.exponent - exponent)) {
     return std::nullopt;
   }

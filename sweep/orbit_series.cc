@@ -113,8 +113,8 @@ OrbitSeriesWriter::OrbitSeriesWriter(const std::string& path, const Body& body, 
       const int varid = output_->state_vars[n];
       Check(nc_def_var_chunking(ncid, varid, NC_CHUNKED, chunk), path,
             std::string("chunks of ") + kStateColumns[n].name);
-      Check(nc_set_var_chunk_cache(ncid, varid, 2 * kOrbitSeriesChunkRows * 3 * sizeof(double),
-                                   7, 1.0f),
+      Check(nc_set_var_chunk_cache(ncid, varid, 2 * kOrbitSeriesChunkRows * 3 * sizeof(double), 7,
+                                   1.0f),
             path, std::string("chunk cache of ") + kStateColumns[n].name);
     }
     PutText(ncid, NC_GLOBAL, "Conventions", "CF-1.8", path);
@@ -195,8 +195,8 @@ void OrbitSeriesWriter::Finish(std::vector<LyapunovSample> renormalizations,
       int dim = -1;
       Check(nc_def_dim(ncid, "t_renormalization", renormalization.size(), &dim), path_,
             "dimension t_renormalization");
-      renormalization_vars = netcdf::DefineColumns<OrbitSeries>(
-          ncid, dim, output_->components.dim, kRenormalizationColumns, path_);
+      renormalization_vars = netcdf::DefineColumns<OrbitSeries>(ncid, dim, output_->components.dim,
+                                                                kRenormalizationColumns, path_);
     }
     for (const auto& [name, text] : attributes) {
       PutText(ncid, NC_GLOBAL, name.c_str(), text, path_);

@@ -60,9 +60,8 @@ void Progress::Print(std::int64_t cells_done, bool final_line) {
   const double percent = total_ > 0 ? 100.0 * cells_done / total_ : 100.0;
   std::fprintf(stderr, "%satlas: %lld/%lld cells (%.1f%%), %.1f cells/s, %s %s%s",
                terminal_ ? "\r" : "", static_cast<long long>(cells_done),
-               static_cast<long long>(total_), percent, rate,
-               final_line ? "elapsed" : "left", final_line ? Duration(elapsed).c_str()
-                                                           : Duration(left).c_str(),
+               static_cast<long long>(total_), percent, rate, final_line ? "elapsed" : "left",
+               final_line ? Duration(elapsed).c_str() : Duration(left).c_str(),
                terminal_ && !final_line ? "\033[K" : "\n");
   std::fflush(stderr);
 }

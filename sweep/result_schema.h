@@ -159,11 +159,12 @@ inline constexpr bool kNotSkewed = false;
 
 // Definitions shared by several rows.
 #define ATLAS_OK_SAMPLES " over the ok samples (sample_status = ok)"
-#define ATLAS_STD(of)                                                                           \
-  "Population standard deviation (ddof = 0) of " of ATLAS_OK_SAMPLES                            \
-  ": xarray's ds." of ".std('sample')."
-#define ATLAS_QUANTILE(which, of)                                                               \
-  which " of " of ATLAS_OK_SAMPLES ", linearly interpolated between order statistics (numpy's " \
+#define ATLAS_STD(of)                                                                    \
+  "Population standard deviation (ddof = 0) of " of ATLAS_OK_SAMPLES ": xarray's ds." of \
+  ".std('sample')."
+#define ATLAS_QUANTILE(which, of)                                    \
+  which " of " of ATLAS_OK_SAMPLES                                   \
+        ", linearly interpolated between order statistics (numpy's " \
         "and xarray's default method): ds." of ".quantile(q, 'sample')."
 // A per-cell float64 column with its ColumnPlot `plot`.
 #define ATLAS_CELL_COLUMN(name, layer, long, description, plot)                               \

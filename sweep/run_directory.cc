@@ -140,8 +140,8 @@ DirectoryLock::~DirectoryLock() {
 
 const std::vector<std::string>& ResultEntries() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {kLockFileName, "config.toml", "tiles",  "atlas.csv",
-                                  "manifest.json", "shard.json", "panels", "atlas.nc"};
+    std::vector<std::string> n = {kLockFileName,   "config.toml", "tiles",  "atlas.csv",
+                                  "manifest.json", "shard.json",  "panels", "atlas.nc"};
     n.insert(n.end(), std::begin(kAtlasFigureFiles), std::end(kAtlasFigureFiles));
     return n;
   }();

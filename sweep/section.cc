@@ -60,8 +60,8 @@ bool SectionOptions::IsValid(std::string* error) const {
   if (cell_i < 0 || cell_j < 0) return fail("section: the cell indices must be non-negative");
   if (!(orbit.indicators.time > 0)) return fail("section: time must be positive");
   if (!orbit.IsValid(&inner)) return fail(inner);
-  if (!CheckCommandSteps(samples, "samples", orbit.indicators.time,
-                         orbit.indicators.integrator.dt, &inner)) {
+  if (!CheckCommandSteps(samples, "samples", orbit.indicators.time, orbit.indicators.integrator.dt,
+                         &inner)) {
     return fail("section: " + inner);
   }
   if (!plane.IsValid(&inner)) return fail(inner);

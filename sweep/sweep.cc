@@ -64,7 +64,6 @@ double ThreadCpuSeconds() {
 
 // --- Manifest pieces. ------------------------------------------------------
 
-
 nlohmann::json ConfigJson(const SweepConfig& config) {
   // Through toml++'s JSON writer: one source of truth, the canonical TOML.
   std::stringstream json;
@@ -94,8 +93,8 @@ nlohmann::json BuildInfo(const std::string& version, const World& world) {
                     std::to_string(BOOST_VERSION / 100 % 1000) + "." +
                     std::to_string(BOOST_VERSION % 100)},
       {"ceres", CERES_VERSION_STRING},
-      {"tomlplusplus", std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) +
-                           "." + std::to_string(TOML_LIB_PATCH)},
+      {"tomlplusplus", std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
+                           std::to_string(TOML_LIB_PATCH)},
       {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                             std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                             std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
@@ -197,8 +196,7 @@ void Say(const World& world, const std::string& line) {
 // removes what a killed run left half-written.
 void PrepareRunDirectory(const SweepConfig& config, const RunOptions& options) {
   const std::string& dir = options.out_dir;
-  const std::string foreign =
-      ForeignContents(dir, config, options.shard, options.shard_count);
+  const std::string foreign = ForeignContents(dir, config, options.shard, options.shard_count);
   if (!foreign.empty()) {
     if (!options.force) throw std::runtime_error(foreign);
     RemoveResultEntries(dir);
@@ -366,7 +364,8 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       for (int t : shard_tiles) {
         TileData tile;
         std::string reason;
-        if (options.resume && ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &reason)) {
+        if (options.resume &&
+            ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &reason)) {
           ++summary.tiles_reused;
           continue;
         }
@@ -536,8 +535,8 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
         shard_seconds += tile.seconds;
       }
       if (whole) {
-        manifest["shard"] = {{"index", options.shard}, {"count", options.shard_count},
-                             {"tiles", shard_tiles}};
+        manifest["shard"] = {
+            {"index", options.shard}, {"count", options.shard_count}, {"tiles", shard_tiles}};
         manifest["timings"] = {{"wall_seconds", Since(start)},
                                {"cell_seconds", shard_seconds},
                                {"tiles_computed", summary.tiles_computed},
@@ -553,7 +552,8 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
                                {"tiles_reused", summary.tiles_reused}};
         return manifest;
       };
-      if (AssembleResult(config, dir, [&](int t) { return TilePath(dir, t); }, finish, &problem)) {
+      if (AssembleResult(
+              config, dir, [&](int t) { return TilePath(dir, t); }, finish, &problem)) {
         if (!options.keep_tiles) RemoveOwnFolder(dir, "tiles");
         complete = 1;
       }
@@ -604,8 +604,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   }
   SweepConfig config;
   std::string error;
-  if (!LoadSweepConfig(shards[0].config_toml, shard_dirs[0] + "/shard.json",
-                       {}, &config, &error)) {
+  if (!LoadSweepConfig(shards[0].config_toml, shard_dirs[0] + "/shard.json", {}, &config, &error)) {
     throw std::runtime_error(error);
   }
   if (Hex64(ConfigHash(config)) != hash) {

@@ -31,14 +31,14 @@ namespace atlas {
 
 struct RunOptions {
   std::string out_dir = "out/atlas";
-  int threads = 0;          // OpenMP threads per rank; 0 = OpenMP's default
-  bool resume = false;      // reuse verified tiles of DIR; else start afresh
-  bool force = false;       // write into a DIR holding another result or foreign files
+  int threads = 0;                 // OpenMP threads per rank; 0 = OpenMP's default
+  bool resume = false;             // reuse verified tiles of DIR; else start afresh
+  bool force = false;              // write into a DIR holding another result or foreign files
   double stop_grace_seconds = 20;  // after a signal, the wait for the tiles in flight
-  bool keep_tiles = false;  // keep DIR/tiles after the result is written
-  int shard = 1;            // this job's share K of N (1 ≤ K ≤ N)
+  bool keep_tiles = false;         // keep DIR/tiles after the result is written
+  int shard = 1;                   // this job's share K of N (1 ≤ K ≤ N)
   int shard_count = 1;
-  bool progress = true;     // rank 0 reports on stderr
+  bool progress = true;                              // rank 0 reports on stderr
   std::string config_source = "(embedded default)";  // for the manifest
   std::string version = "unknown";                   // of the binary
 

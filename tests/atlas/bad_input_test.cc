@@ -464,8 +464,9 @@ TEST(BoundedWork, WorkPastTheLimitsIsRefusedBeforeAnyStep) {
   const std::vector<Case> table = {
       // section: samples (the sweep's 2^20), steps per orbit, steps in all.
       {"section --samples 1000000000 --csv s.csv", "samples = 1000000000 is more than the 1048576"},
-      {"section --time 1e15 --output s.nc", "orbit: time / dt = 1e+15 / 0.01 = 1e+17 steps, more "
-                                            "than the 1e+09 of one orbit"},
+      {"section --time 1e15 --output s.nc",
+       "orbit: time / dt = 1e+15 / 0.01 = 1e+17 steps, more "
+       "than the 1e+09 of one orbit"},
       {"section --dt 1e-300 --csv s.csv", "5e+302 steps, more than the 1e+09 of one orbit"},
       // 2^20 samples x 10^8 steps = 1.05e14 > 10^14.
       {"section --samples 1048576 --time 1e6 --csv s.csv",
@@ -504,8 +505,10 @@ TEST(BoundedWork, WorkPastTheLimitsIsRefusedBeforeAnyStep) {
        "ensemble.samples=1 --set integration.time=2 --set sweep.tile=64 --set "
        "sweep.max_memory=1TiB --out out --no-render",
        "free on its file system"},
-      {"run " + small + " --set sweep.max_memory=lots", "key 'sweep.max_memory': expected \"auto\""},
-      {"run " + small + " --set sweep.max_memory=1KiB", "key 'sweep.max_memory': must be at least 1MiB"},
+      {"run " + small + " --set sweep.max_memory=lots",
+       "key 'sweep.max_memory': expected \"auto\""},
+      {"run " + small + " --set sweep.max_memory=1KiB",
+       "key 'sweep.max_memory': must be at least 1MiB"},
   };
   EXPECT_EQ(RunTable("bounded", table, kRefusedWithin), static_cast<int>(table.size()));
 }

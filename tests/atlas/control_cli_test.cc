@@ -12,10 +12,10 @@
 
 namespace {
 
+using atlas::testing::ExpectOneLineError;
 using atlas::testing::Result;
 using atlas::testing::RunAtlas;
 using atlas::testing::Slurp;
-using atlas::testing::ExpectOneLineError;
 using atlas::testing::TempPath;
 
 TEST(ControlCli, JsonHasEveryMethodAndMetricAndAllArrive) {
@@ -34,7 +34,8 @@ TEST(ControlCli, JsonHasEveryMethodAndMetricAndAllArrive) {
       EXPECT_GE(m[key].get<double>(), 0.0)
           << method << "." << key;  // norms and integrals of squares
     }
-    EXPECT_LT(m["terminal_error"].get<double>(), 1e-3) << method;  // the benchmark's arrival tolerance
+    EXPECT_LT(m["terminal_error"].get<double>(), 1e-3)
+        << method;  // the benchmark's arrival tolerance
     // Every method ends on the target, so its kinetic-energy excursion is at
     // least the change the target imposes, ½(sec θ + cos θ) from 20° to 30°.
     EXPECT_GE(m["kinetic_energy_deviation"].get<double>(),
@@ -59,7 +60,8 @@ TEST(ControlCli, PlotWritesAPng) {
     ExpectOneLineError("control --delta 10 --plot " + TempPath("c.png"), "without rendering");
     return;
   }
-  ExpectOneLineError("control --delta 10 --plot " + TempPath("c.txt"), "unknown figure format '.txt'");
+  ExpectOneLineError("control --delta 10 --plot " + TempPath("c.txt"),
+                     "unknown figure format '.txt'");
   const std::string path = TempPath("control_plot.png");
   const Result r = RunAtlas("control --delta 10 --intervals 40 --plot " + path);
   ASSERT_EQ(r.status, 0) << r.err;

@@ -112,7 +112,7 @@ TEST(Fault, DamagedDeletedAndForeignTilesAreRecomputed) {
   const fs::path base = Scratch() / "damage-base", other = Scratch() / "damage-other";
   ASSERT_EQ(RunLogged(Args(base, {"--keep-tiles", "--no-render"}), "damage-base"), 0);
   ASSERT_EQ(RunLogged(Args(other, {"--keep-tiles", "--no-render", "--set", "ensemble.seed=9"}),
-                     "damage-other"),
+                      "damage-other"),
             0);
   auto tile = [](const fs::path& dir, int t) { return fs::path(atlas::TilePath(dir.string(), t)); };
   struct Kind {

@@ -18,10 +18,10 @@
 
 namespace {
 
+using atlas::testing::ExpectOneLineError;
 using atlas::testing::Result;
 using atlas::testing::RunAtlas;
 using atlas::testing::Slurp;
-using atlas::testing::ExpectOneLineError;
 using atlas::testing::TempPath;
 
 TEST(OrbitCli, BadInputGivesOneLineErrorAndNothingOnStdout) {
@@ -107,7 +107,8 @@ TEST(OrbitCli, RecognisesCasesInPermutedAxesAndConservesTheirIntegrals) {
 }
 
 TEST(OrbitCli, PlotWritesThePoissonSpherePng) {
-  if (!ATLAS_WITH_RENDER) GTEST_SKIP() << "built without rendering; see PlotWithoutRenderingIsAnError";
+  if (!ATLAS_WITH_RENDER)
+    GTEST_SKIP() << "built without rendering; see PlotWithoutRenderingIsAnError";
   const std::string png = TempPath("orbit_plot.png");
   const Result r = RunAtlas(
       "orbit --inertia 2,2,1 --mu 1,0,0 --omega 0.3,0.2,1 --gamma 0.6,0,-0.8 --time 5 "

@@ -3,6 +3,7 @@
 #ifndef ATLAS_TESTS_ATLAS_RUN_ATLAS_H_
 #define ATLAS_TESTS_ATLAS_RUN_ATLAS_H_
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,8 +13,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace atlas::testing {
 

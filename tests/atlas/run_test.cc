@@ -1,6 +1,7 @@
 // The sweep driven through the binary, as users and batch systems drive it:
 // the bytes of atlas.csv must not depend on threads, ranks, shards, or on an
 // interruption (SIGKILL or SIGTERM) followed by --resume.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,12 +11,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "tests/atlas/sweep_harness.h"
 
@@ -35,8 +34,8 @@ using atlas::testing::WaitForTiles;
 // A small sweep: 2 panels × 6 × 6 cells in tiles of 2 = 18 tiles, each
 // tile's orbits long enough (T = 60) that a kill lands mid-run.
 const std::vector<std::string> kSmall = {
-    "--quiet", "--no-render",          "--set", "grid.nx=6",          "--set", "grid.ny=6",
-    "--set", "sweep.tile=2",     "--set", "ensemble.samples=2", "--set", "integration.time=60"};
+    "--quiet", "--no-render",  "--set", "grid.nx=6",          "--set", "grid.ny=6",
+    "--set",   "sweep.tile=2", "--set", "ensemble.samples=2", "--set", "integration.time=60"};
 
 // `atlas run --out DIR` with the small sweep and `more`.
 std::vector<std::string> RunArgs(const fs::path& out, const std::vector<std::string>& more = {}) {
@@ -59,10 +58,9 @@ const std::string& ReferenceCsv() {
 // atlas.nc of `out` holds the reference run's data (its run attributes —
 // host, command line, times — aside), judged by xarray.
 void ExpectSameNetcdfData(const fs::path& out) {
-  const std::string command = "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) +
-                              "/tools/check_atlas_nc.py --same " +
-                              (Scratch() / "reference").string() + " " + out.string() +
-                              " >/dev/null";
+  const std::string command =
+      "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) + "/tools/check_atlas_nc.py --same " +
+      (Scratch() / "reference").string() + " " + out.string() + " >/dev/null";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
@@ -126,7 +124,8 @@ TEST(AtlasRun, EveryBatchLevelGivesTheBytesOfOrbitsRunOneByOne) {
     const int status = RunWithBatch(level, out);
     if (status != 0) {
       // Only a level this machine lacks may refuse, with its one-line reason.
-      EXPECT_NE(Slurp(out.string() + ".log").find("ATLAS_BATCH=" + level + ": this binary or this CPU has no"),
+      EXPECT_NE(Slurp(out.string() + ".log")
+                    .find("ATLAS_BATCH=" + level + ": this binary or this CPU has no"),
                 std::string::npos)
           << level << ": " << Slurp(out.string() + ".log");
       continue;
@@ -179,9 +178,9 @@ TEST(AtlasRun, AnotherConfigOverAResultIsRefusedUnlessForced) {
     EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
     EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
   }
-  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1", "--resume", "--force", "--set",
-                                        "ensemble.seed=9"}),
-                          Scratch() / "stale.log");
+  const pid_t pid =
+      Spawn(RunArgs(out, {"--threads", "1", "--resume", "--force", "--set", "ensemble.seed=9"}),
+            Scratch() / "stale.log");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (TileFiles(out) < 1 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -191,7 +190,6 @@ TEST(AtlasRun, AnotherConfigOverAResultIsRefusedUnlessForced) {
   EXPECT_FALSE(fs::exists(out / "atlas.csv"));
   EXPECT_FALSE(fs::exists(out / "manifest.json"));
 }
-
 
 // The interruption names the command that continues the run, word for word,
 // and that command (run by a shell, as the user would paste it) finishes it.
@@ -225,7 +223,7 @@ TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
   const std::string config = Slurp(out / "config.toml");
   // No CONFIG and no --set: the embedded default would be another config.
   ASSERT_EQ(RunLogged({"run", "--out", out.string(), "--resume", "--quiet", "--no-render"},
-                     "own-config-resume"),
+                      "own-config-resume"),
             0)
       << Slurp(Scratch() / "own-config-resume.log");
   EXPECT_EQ(Slurp(out / "config.toml"), config);
@@ -307,7 +305,9 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   ASSERT_EQ(RunLogged(RunArgs(c, {"--shard", "3/3"}), "shard-3"), 0);
   EXPECT_FALSE(fs::exists(a / "atlas.csv"));  // a shard alone is not a result
   const fs::path merged = Scratch() / "merged";
-  ASSERT_EQ(RunLogged({"merge", c.string(), a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge"),
+  ASSERT_EQ(RunLogged({"merge", c.string(), a.string(), b.string(), "--out", merged.string(),
+                       "--no-render"},
+                      "merge"),
             0);
   EXPECT_EQ(Slurp(merged / "atlas.csv"), ReferenceCsv());
   ExpectSameNetcdfData(merged);
@@ -335,18 +335,20 @@ TEST(AtlasRun, ShardedThenMergedGivesTheSameBytes) {
   EXPECT_FALSE(fs::exists(over / "atlas.png"));
   // --resume with the shards' config calls it complete; it is.
   ASSERT_EQ(RunLogged(RunArgs(over, {"--resume"}), "merge-over-resume"), 0);
-  EXPECT_NE(Slurp(Scratch() / "merge-over-resume.log").find("already complete"),
-            std::string::npos);
+  EXPECT_NE(Slurp(Scratch() / "merge-over-resume.log").find("already complete"), std::string::npos);
 
   // Refused: a missing shard, and a shard of another configuration.
-  EXPECT_EQ(RunLogged({"merge", a.string(), b.string(), "--out", merged.string(), "--no-render"}, "merge-incomplete"),
+  EXPECT_EQ(RunLogged({"merge", a.string(), b.string(), "--out", merged.string(), "--no-render"},
+                      "merge-incomplete"),
             1);
   EXPECT_NE(Slurp(Scratch() / "merge-incomplete.log").find("shard 3/3 is missing"),
             std::string::npos);
   const fs::path other = Scratch() / "shard-3-other";
-  ASSERT_EQ(RunLogged(RunArgs(other, {"--shard", "3/3", "--set", "ensemble.seed=9"}), "shard-other"), 0);
-  EXPECT_EQ(RunLogged({"merge", a.string(), b.string(), other.string(), "--out", merged.string(), "--no-render"},
-                "merge-mismatch"),
+  ASSERT_EQ(
+      RunLogged(RunArgs(other, {"--shard", "3/3", "--set", "ensemble.seed=9"}), "shard-other"), 0);
+  EXPECT_EQ(RunLogged({"merge", a.string(), b.string(), other.string(), "--out", merged.string(),
+                       "--no-render"},
+                      "merge-mismatch"),
             1);
   EXPECT_NE(Slurp(Scratch() / "merge-mismatch.log").find("another configuration"),
             std::string::npos);
@@ -397,7 +399,8 @@ TEST(AtlasRun, MoreThreadsThanItsCpusRunOnTheCpusItHasWithOneWarning) {
 // 2 panels × 6 × 6 cells = 72; tiles of 4 → ⌈6/4⌉² = 4 per panel, 8 in all.
 TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
   const auto [status, out, err] = RunAtlas(
-      "plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20 --cells 1");
+      "plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20 --cells "
+      "1");
   EXPECT_EQ(status, 0) << err;
   EXPECT_NE(out.find("cells          72 (6 x 6 per panel)"), std::string::npos) << out;
   EXPECT_NE(out.find("tiles          8 (4 x 4 cells)"), std::string::npos) << out;
@@ -407,9 +410,9 @@ TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
 TEST(AtlasPlan, SuggestsASlurmArrayThatFitsTheTimeLimit) {
   // 8 tiles of a short sweep fit one task of 2 CPUs within a day: one
   // shard, and a time limit in whole minutes (at least the 60 s of startup).
-  const auto [status, out, err] =
-      RunAtlas("plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20"
-               " --set ensemble.samples=2 --cells 1 --array-cpus 2 --time-limit 1-00:00:00");
+  const auto [status, out, err] = RunAtlas(
+      "plan --set grid.nx=6 --set grid.ny=6 --set sweep.tile=4 --set integration.time=20"
+      " --set ensemble.samples=2 --cells 1 --array-cpus 2 --time-limit 1-00:00:00");
   EXPECT_EQ(status, 0) << err;
   EXPECT_NE(out.find("slurm array    --array=1-1 --cpus-per-task=2 --time=00:0"), std::string::npos)
       << out;

@@ -28,8 +28,7 @@ namespace atlas::testing {
 // with a SIGTERM already pending (blocked and raised before the exec, which
 // keeps both): the signal of its very first instant.
 inline pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, bool mpi = false,
-                   const std::vector<std::string>& environment = {},
-                   bool pending_sigterm = false) {
+                   const std::vector<std::string>& environment = {}, bool pending_sigterm = false) {
   std::vector<std::string> argv;
   if (mpi) argv = {"mpirun", "--oversubscribe", "-np", "2"};
   argv.push_back(ATLAS_BINARY);

@@ -2,10 +2,9 @@
 #ifndef ATLAS_TESTS_CORE_AXIS_PERMUTATIONS_H_
 #define ATLAS_TESTS_CORE_AXIS_PERMUTATIONS_H_
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <vector>
 
 namespace atlas::testing {
 

@@ -1,14 +1,14 @@
 // The balance solver and its classification (docs/model.md, "Balance"), the leaf spectrum.
 #include "core/balance.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "core/integrator.h"
 
@@ -46,7 +46,8 @@ TEST(Balance, MultiStartSolutionsWithGammaNotAlongOmegaDrift) {
     const double misalignment = s.gamma.cross(s.omega).norm() / std::max(s.omega.norm(), 1e-300);
     if (misalignment > 1e-3) {
       EXPECT_EQ(s.kind, SolutionKind::kInstantaneous);
-      EXPECT_GT(s.drift, 1e-2) << "Ω0 = " << s.omega.transpose() << ", Γ0 = " << s.gamma.transpose();
+      EXPECT_GT(s.drift, 1e-2) << "Ω0 = " << s.omega.transpose()
+                               << ", Γ0 = " << s.gamma.transpose();
       ++instantaneous;
     }
   }
@@ -145,8 +146,8 @@ TEST(LeafSpectrum, SymmetricHangingTopIsStableThoughItsPairsCollide) {
   // I1 = I2 with μ ∥ e3 hanging at rest: two equal pendulum modes, a double
   // imaginary pair ±i√(m/I1) = ±i — a collision, but at the minimum of the
   // energy on the leaf (Hessian diag(I, m) there): stable, decided.
-  const LeafSpectrum s = LinearStabilityOnLeaf({{1, 1, 0.5}, {0, 0, 1}},
-                                               MakeState(Vec3::Zero(), Vec3::UnitZ()));
+  const LeafSpectrum s =
+      LinearStabilityOnLeaf({{1, 1, 0.5}, {0, 0, 1}}, MakeState(Vec3::Zero(), Vec3::UnitZ()));
   EXPECT_TRUE(s.definite_energy);
   EXPECT_EQ(s.verdict, SpectralVerdict::kStable);
   EXPECT_EQ(s.structure, SpectrumStructure::kSemisimple);
@@ -167,15 +168,15 @@ TEST(LeafSpectrum, IsTheFullJacobianSpectrumWithoutTheTwoCasimirZeros) {
   std::vector<std::complex<double>> remaining(full.eigenvalues().data(),
                                               full.eigenvalues().data() + 6);
   for (const std::complex<double>& lambda : leaf.eigenvalues) {
-    auto nearest = std::min_element(remaining.begin(), remaining.end(),
-                                    [&](auto a, auto b) { return std::abs(a - lambda) < std::abs(b - lambda); });
+    auto nearest = std::min_element(remaining.begin(), remaining.end(), [&](auto a, auto b) {
+      return std::abs(a - lambda) < std::abs(b - lambda);
+    });
     EXPECT_LT(std::abs(*nearest - lambda), 1e-7 * leaf.scale);  // √ε: the zeros may be a 2×2 block
     remaining.erase(nearest);
   }
   ASSERT_EQ(remaining.size(), 2u);
   for (const auto& zero : remaining) EXPECT_LT(std::abs(zero), 1e-7 * leaf.scale);
 }
-
 
 // Rotation about the axis e1 with Γ = −e1, μ = m e1: in the leaf coordinates
 // (δω2, δω3, δγ2, δγ3) the linearisation is X' = BY, Y' = CX for X = (δω2,

@@ -2,12 +2,12 @@
 // GCCT and baseline laws (paper §C1–C3; docs/model.md).
 #include "core/control.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstring>
 #include <numbers>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "core/integrator.h"
 
@@ -69,8 +69,8 @@ TEST(StaudeFamily, IsBalancedAndStationary) {
 
 TEST(StaudeFamily, OmegaDerivativeMatchesCentralDifference) {
   const double theta = 0.7, h = 1e-5;
-  const Vec3 fd = (FamilyOmega(kBenchmarkBody, theta + h) - FamilyOmega(kBenchmarkBody, theta - h)) /
-                  (2 * h);
+  const Vec3 fd =
+      (FamilyOmega(kBenchmarkBody, theta + h) - FamilyOmega(kBenchmarkBody, theta - h)) / (2 * h);
   // Central-difference error ~ h²|Ω'''|/6 ≈ 1e-10, round-off ~ 1e-16/h = 1e-11.
   EXPECT_LT((fd - FamilyOmegaDerivative(kBenchmarkBody, theta)).norm(), 1e-9);
 }

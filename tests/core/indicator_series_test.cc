@@ -1,9 +1,9 @@
 // The convergence series MLE(t), FLI(t), MEGNO(t), GALI(t): one entry per
 // renormalisation and one at T, each the value a run ending there reports.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "core/indicators.h"
 

@@ -1,12 +1,12 @@
 #include "core/indicators.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace atlas {
 namespace {

@@ -1,10 +1,10 @@
 #include "core/integrable_cases.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/core/axis_permutations.h"
 
@@ -149,8 +149,8 @@ TEST(RecogniseCase, InvariantUnderPermutationsAndRotationsAboutTheSymmetryAxis) 
         Body turned;
         turned.inertia = (p * c.body.inertia).cwiseAbs();  // moments relabelled
         turned.mu = q * c.body.mu;
-        EXPECT_EQ(Regime(turned), c.regime) << turned.inertia.transpose() << " mu "
-                                            << turned.mu.transpose();
+        EXPECT_EQ(Regime(turned), c.regime)
+            << turned.inertia.transpose() << " mu " << turned.mu.transpose();
         const IntegrableCase which = RecogniseCase(turned);
         const std::optional<CaseFrame> frame = FindCaseFrame(which, turned);
         ASSERT_TRUE(frame.has_value());

@@ -1,11 +1,11 @@
 #include "core/integrator.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/invariants.h"
 #include "core/lie_poisson.h"
@@ -104,17 +104,18 @@ TEST_P(ConvergenceOrder, ErrorFallsAsDtToTheOrder) {
   // The observed order log2(e(h)/e(h/2)) tends to p; at these step sizes every
   // method is within 0.02 of it, and ±0.1 still tells p from p ± 1.
   const double observed = std::log2(errors[1] / errors[2]);
-  EXPECT_NEAR(observed, c.order, 0.1) << c.name << " errors " << errors[0] << " " << errors[1]
-                                       << " " << errors[2];
+  EXPECT_NEAR(observed, c.order, 0.1)
+      << c.name << " errors " << errors[0] << " " << errors[1] << " " << errors[2];
   EXPECT_GT(errors[2], 1e-14) << "dt too small: the error is at round-off";
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Integrators, ConvergenceOrder,
-    ::testing::Values(OrderCase{"rk4", 4, 0.1}, OrderCase{"dopri5", 5, 0.2},
-                      OrderCase{"rkf78", 8, 0.5}, OrderCase{"lie_poisson2", 2, 0.1},
-                      OrderCase{"lie_poisson4", 4, 0.1}, OrderCase{"lie_poisson6", 6, 0.2}),
-    [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Integrators, ConvergenceOrder,
+                         ::testing::Values(OrderCase{"rk4", 4, 0.1}, OrderCase{"dopri5", 5, 0.2},
+                                           OrderCase{"rkf78", 8, 0.5},
+                                           OrderCase{"lie_poisson2", 2, 0.1},
+                                           OrderCase{"lie_poisson4", 4, 0.1},
+                                           OrderCase{"lie_poisson6", 6, 0.2}),
+                         [](const auto& info) { return info.param.name; });
 
 class TangentMap : public ::testing::TestWithParam<std::string> {};
 
@@ -141,8 +142,8 @@ TEST_P(TangentMap, EqualsFiniteDifferenceOfTheSameDiscreteMap) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, TangentMap,
-                         ::testing::Values("rk4", "dopri5", "rkf78", "lie_poisson2",
-                                           "lie_poisson4", "lie_poisson6"));
+                         ::testing::Values("rk4", "dopri5", "rkf78", "lie_poisson2", "lie_poisson4",
+                                           "lie_poisson6"));
 
 TEST(TangentMap, AdvanceEqualsRepeatedSteps) {
   // rk4: Advance is do_step repeated, bitwise. The splitting's Advance keeps
@@ -189,14 +190,15 @@ LongRun RunLong(const std::string& name) {
   int decade = 0;
   const StepObserver observe = [&](const Orbit& o, double) {
     ++step;
-    run.casimir[decade] = std::max(run.casimir[decade], std::abs(o.x.tail<3>().squaredNorm() - casimir0));
+    run.casimir[decade] =
+        std::max(run.casimir[decade], std::abs(o.x.tail<3>().squaredNorm() - casimir0));
     run.area[decade] = std::max(
         run.area[decade],
         std::abs(EvaluateInvariant(Invariant::kArea, kGeneric, o.x) - area0) / std::abs(area0));
-    run.energy[decade] = std::max(
-        run.energy[decade],
-        std::abs(EvaluateInvariant(Invariant::kEnergy, kGeneric, o.x) - energy0) /
-            std::abs(energy0));
+    run.energy[decade] =
+        std::max(run.energy[decade],
+                 std::abs(EvaluateInvariant(Invariant::kEnergy, kGeneric, o.x) - energy0) /
+                     std::abs(energy0));
   };
   integrator->Advance(kGeneric, orbit, 1000.0, &observe);  // 10⁵ steps
   decade = 1;

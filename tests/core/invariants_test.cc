@@ -1,10 +1,10 @@
 #include "core/invariants.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "core/integrator.h"
 #include "tests/core/axis_permutations.h"
@@ -25,8 +25,7 @@ std::vector<Case> IntegrableCases() {
       {"lagrange", {{3, 3, 1.3}, {0, 0, 1.5}}, MakeState({0.5, 0.2, 2.0}, {0.6, 0, 0.8})},
       {"kovalevskaya", {{4, 4, 2}, {1.5, 0, 0}}, MakeState({0.3, 0.2, 0.5}, {0.6, 0, 0.8})},
       // ⟨IΩ,Γ⟩ = 4·0.5·0.6 + 4·0.1·0 + 1·(−1.5)·0.8 = 0: the G–C case proper.
-      {"goryachev_chaplygin", {{4, 4, 1}, {1.5, 0, 0}},
-       MakeState({0.5, 0.1, -1.5}, {0.6, 0, 0.8})},
+      {"goryachev_chaplygin", {{4, 4, 1}, {1.5, 0, 0}}, MakeState({0.5, 0.1, -1.5}, {0.6, 0, 0.8})},
   };
 }
 
@@ -78,8 +77,8 @@ TEST(Invariants, ConservedAlongOrbitsByAdaptiveAndSplittingIntegrators) {
 TEST(Invariants, EnergyCasimirAndAreaHoldForEveryBody) {
   // A generic body has exactly the three universal integrals, conserved by
   // both kinds of integrator as tightly as in the integrable cases.
-  const Case generic{"generic", {{1.0, 1.7, 0.6}, {0.3, -0.2, 0.9}},
-                     MakeState({0.3, 0.2, 0.5}, {0.6, 0, 0.8})};
+  const Case generic{
+      "generic", {{1.0, 1.7, 0.6}, {0.3, -0.2, 0.9}}, MakeState({0.3, 0.2, 0.5}, {0.6, 0, 0.8})};
   EXPECT_EQ(Regime(generic.body), "generic");
   for (const std::string integrator : {"dopri5", "lie_poisson6"}) {
     const auto drifts = Drifts(generic, integrator);
@@ -117,7 +116,8 @@ TEST(Invariants, CaseIntegralsHoldInEveryAssignmentOfTheAxes) {
       {"lagrange", {{2.5, 2.5, 1.1}, {0, 0, 0.7}}, MakeState({0.3, -0.5, 1.2}, {0, 0.6, 0.8})},
       {"kovalevskaya", {{3, 3, 1.5}, {0.9, 0, 0}}, MakeState({0.2, 0.4, -0.3}, {0.48, 0.6, 0.64})},
       // area = 2·0.4·0.6 + 0.5·(−1.2)·0.8 = 0.
-      {"goryachev_chaplygin", {{2, 2, 0.5}, {1.3, 0, 0}},
+      {"goryachev_chaplygin",
+       {{2, 2, 0.5}, {1.3, 0, 0}},
        MakeState({0.4, 0.3, -1.2}, {0.6, 0, 0.8})},
   };
   const double angles[] = {0.0, 2.1, -0.7, 1.3, -2.9, 0.4};  // one per permutation
@@ -189,13 +189,13 @@ TEST(Invariants, AnIntegralInTheWrongFrameIsNotConserved) {
   double naive_drift = 0, integral_drift = 0;
   const StepObserver observe = [&](const Orbit& o, double) {
     naive_drift = std::max(naive_drift, std::abs(naive(o.x) - initial));
-    integral_drift = std::max(
-        integral_drift,
-        std::abs(EvaluateInvariant(Invariant::kKovalevskaya, body, o.x) - integral0));
+    integral_drift =
+        std::max(integral_drift,
+                 std::abs(EvaluateInvariant(Invariant::kKovalevskaya, body, o.x) - integral0));
   };
   integrator->Advance(body, orbit, 20.0, &observe);
-  EXPECT_GT(naive_drift, 1e-3);        // not an integral
-  EXPECT_LT(integral_drift, 1e-10);    // dopri5 at rtol 1e-12 over T = 20
+  EXPECT_GT(naive_drift, 1e-3);      // not an integral
+  EXPECT_LT(integral_drift, 1e-10);  // dopri5 at rtol 1e-12 over T = 20
 }
 
 TEST(Regime, RecognisesCasesWithRelativeTolerance) {

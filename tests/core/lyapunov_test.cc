@@ -1,11 +1,11 @@
 #include "core/lyapunov.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-
-#include <Eigen/LU>
-#include <gtest/gtest.h>
 
 namespace atlas {
 namespace {
@@ -207,14 +207,14 @@ TEST(Lyapunov, TransientOnlyDelaysTheMeasurement) {
 }
 
 TEST(FixedStepSchedule, EventsFallOnWholeStepsAndHugeIntervalsMeanNever) {
-  EXPECT_EQ(internal::StepsPerEvent(1.0, 0.1), 10);   // τ/h = 10 exactly in binary
-  EXPECT_EQ(internal::StepsPerEvent(0.26, 0.1), 3);   // round(2.6)
-  EXPECT_EQ(internal::StepsPerEvent(0.01, 0.1), 1);   // at least one step between events
+  EXPECT_EQ(internal::StepsPerEvent(1.0, 0.1), 10);  // τ/h = 10 exactly in binary
+  EXPECT_EQ(internal::StepsPerEvent(0.26, 0.1), 3);  // round(2.6)
+  EXPECT_EQ(internal::StepsPerEvent(0.01, 0.1), 1);  // at least one step between events
   // τ/h = 1e302 is beyond long: clamped to 2⁶², later than any run, not
   // the "every step" that an overflowing lround gave.
   EXPECT_EQ(internal::StepsPerEvent(1e300, 0.01), std::int64_t{1} << 62);
-  EXPECT_EQ(internal::TransientEndStep(0.0, 0.1), 0);  // no transient
-  EXPECT_EQ(internal::TransientEndStep(5.0, 0.1), 50);  // 5/0.1 rounds to 50 exactly
+  EXPECT_EQ(internal::TransientEndStep(0.0, 0.1), 0);    // no transient
+  EXPECT_EQ(internal::TransientEndStep(5.0, 0.1), 50);   // 5/0.1 rounds to 50 exactly
   EXPECT_EQ(internal::TransientEndStep(5.01, 0.1), 51);  // the first step at or after it
 }
 

@@ -3,12 +3,12 @@
 // comparison with GCCT and the baseline.
 #include "core/optimal_control.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <string>
 #include <utility>
-
-#include <gtest/gtest.h>
 
 #include "core/control.h"
 

@@ -1,5 +1,7 @@
 #include "core/rqa.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/indicators.h"
 #include "tests/core/uniform.h"

@@ -2,13 +2,13 @@
 // family of the control benchmark, the cone, Maievskii's threshold, degenerate bodies.
 #include "core/staude.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace atlas {
 namespace {
@@ -44,7 +44,8 @@ TEST(StaudeAtEnergy, KovalevskayaRotationsAreSpecFamilyOrAxisE1) {
       const bool on_family = std::abs(g[1]) < 1e-12 && cos_theta > 0 &&
                              std::abs(r.omega.norm() - 1 / std::sqrt(cos_theta)) < 1e-10 &&
                              r.omega.cross(g).norm() < 1e-10;
-      EXPECT_TRUE(about_e1 || on_family) << "Ω = " << r.omega.transpose() << ", Γ = " << g.transpose();
+      EXPECT_TRUE(about_e1 || on_family)
+          << "Ω = " << r.omega.transpose() << ", Γ = " << g.transpose();
       EXPECT_NEAR(r.energy, expected.energy, 1e-12 * expected.energy);
     }
   }
@@ -60,8 +61,8 @@ TEST(StaudeAtEnergy, EveryAxisOnItsConeAndBalancedTo1e10) {
   };
   for (const Body& body : bodies) {
     for (double h : {-0.5, 0.5, 1.5, 4.0, 30.0}) {
-      SCOPED_TRACE(::testing::Message() << body.inertia.transpose() << " / "
-                                        << body.mu.transpose() << " h = " << h);
+      SCOPED_TRACE(::testing::Message()
+                   << body.inertia.transpose() << " / " << body.mu.transpose() << " h = " << h);
       const StaudeSearch found = StaudeRotationsAtEnergy(body, h, {});
       EXPECT_TRUE(found.consistent);
       for (const StaudeRotation& r : found.rotations) {
@@ -281,7 +282,7 @@ TEST(StaudeContinuation, KovalevskayaTiltedFamilyChangesStabilityAtItsEnergyMini
   int tilted = 0;
   for (const StabilityChange& change : family.changes) {
     if (family.branches[change.branch].type != StaudeBranchType::kEigenspace) continue;
-    ++tilted;  // one per sign of θ
+    ++tilted;                                             // one per sign of θ
     EXPECT_NEAR(change.parameter, std::sqrt(3.0), 1e-9);  // bisection to 1e-12 relative
     EXPECT_TRUE(change.stable_above);
   }

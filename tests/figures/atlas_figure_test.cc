@@ -1,5 +1,6 @@
 #include "figures/atlas_figure.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -7,10 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "draw/raster.h"
 #include "draw/render_error.h"
@@ -125,7 +124,8 @@ TEST(AtlasResult, ReadsPanelsLayersValuesAndFailures) {
   EXPECT_EQ(panels[1].mu, Vec3(0, 0, 1));
   // The balance layer was off: no n_staude_stable field.
   EXPECT_FALSE(panels[0].layers.contains("n_staude_stable"));
-  for (const char* layer : {"mle_mean", "chaotic_fraction", "megno_mean", "rqa_rte", "scalar_curvature"}) {
+  for (const char* layer :
+       {"mle_mean", "chaotic_fraction", "megno_mean", "rqa_rte", "scalar_curvature"}) {
     EXPECT_TRUE(panels[0].layers.contains(layer)) << layer;
   }
   const ScalarField& mle = panels[0].layers.at("mle_mean");

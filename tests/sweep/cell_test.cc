@@ -1,12 +1,12 @@
 #include "sweep/cell.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/invariants.h"
 #include "core/model.h"
@@ -19,8 +19,8 @@ TEST(Grid, CellCentresSpanTheRanges) {
   SweepConfig config;  // x ∈ [0.1, 3.0] in 30 cells: steps of 0.1
   EXPECT_EQ(GridX(config, 0), 0.1);
   EXPECT_EQ(GridX(config, config.nx - 1), 3.0);
-  EXPECT_EQ(GridX(config, 9), 1.0);  // the Lagrange line, exactly
-  EXPECT_EQ(GridY(config, 9), 0.5);  // y = 0.05 + 9·0.05: Kovalevskaya
+  EXPECT_EQ(GridX(config, 9), 1.0);   // the Lagrange line, exactly
+  EXPECT_EQ(GridY(config, 9), 0.5);   // y = 0.05 + 9·0.05: Kovalevskaya
   EXPECT_EQ(GridY(config, 4), 0.25);  // Goryachev–Chaplygin
   const Body body = CellBody(config, 0, 9, 9);
   EXPECT_EQ(body.inertia, Vec3(1.0, 1.0, 0.5));
@@ -67,9 +67,9 @@ TEST(DrawSample, LandsOnTheEnergySurface) {
   }
 }
 
-// Ricci of I = (1, 1, 0.5) by Milnor's formulas (core/milnor.h): √(I1I2I3) = √0.5, m1 = m2 = I3/(2√0.5)
-// = 0.5/√2, m3 = (2 − 0.5)/(2√0.5) = 1.5/√2; r1 = 2m2m3 = 0.75, r2 = 0.75,
-// r3 = 2m1m2 = 0.25, S = 1.75.
+// Ricci of I = (1, 1, 0.5) by Milnor's formulas (core/milnor.h): √(I1I2I3) = √0.5, m1 = m2 =
+// I3/(2√0.5) = 0.5/√2, m3 = (2 − 0.5)/(2√0.5) = 1.5/√2; r1 = 2m2m3 = 0.75, r2 = 0.75, r3 = 2m1m2 =
+// 0.25, S = 1.75.
 TEST(CellEvaluator, AnalyticLayerAtTheKovalevskayaPoint) {
   SweepConfig config;
   config.samples = 1;
@@ -215,10 +215,10 @@ TEST(SummarizeEnsemble, QuartilesInterpolateAndSkipSamplesThatAreNotOk) {
   EXPECT_EQ(cell.Get(Col("n_ok")), 4);
   EXPECT_EQ(cell.Get(Col("n_blowup")), 1);
   EXPECT_EQ(StatusText(cell), "blowup:1/5");
-  EXPECT_EQ(cell.Get(Col("mle_mean")), 2.5);       // (4 + 1 + 2 + 3)/4
-  EXPECT_EQ(cell.Get(Col("mle_q1")), 1.75);        // 1 + 0.75·(2 − 1)
-  EXPECT_EQ(cell.Get(Col("mle_median")), 2.5);     // 2 + 0.5·(3 − 2)
-  EXPECT_EQ(cell.Get(Col("mle_q3")), 3.25);        // 3 + 0.25·(4 − 3)
+  EXPECT_EQ(cell.Get(Col("mle_mean")), 2.5);             // (4 + 1 + 2 + 3)/4
+  EXPECT_EQ(cell.Get(Col("mle_q1")), 1.75);              // 1 + 0.75·(2 − 1)
+  EXPECT_EQ(cell.Get(Col("mle_median")), 2.5);           // 2 + 0.5·(3 − 2)
+  EXPECT_EQ(cell.Get(Col("mle_q3")), 3.25);              // 3 + 0.25·(4 − 3)
   EXPECT_EQ(cell.Get(Col("mle_std")), std::sqrt(1.25));  // (2.25 + 0.25 + 0.25 + 2.25)/4
   EXPECT_EQ(cell.Get(Col("energy_drift_max")), 5e-9);    // sample 4; sample 2 is not ok
   EXPECT_EQ(cell.Get(Col("chaotic_fraction")), 1.0);     // every MLE > 0.1

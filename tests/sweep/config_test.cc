@@ -97,7 +97,9 @@ TEST(SweepConfig, OutOfRangeIsRejectedWithFileLineAndKey) {
             "test.toml:2: key 'integration.dt': must be > 0.0, got -0.5");
   EXPECT_EQ(LoadError("[grid]\nx = [2.0, 1.0]\n"),
             "test.toml:2: key 'grid.x': must satisfy 0 < min <= max, got [2.0, 1.0]");
-  EXPECT_EQ(LoadError("[integration]\nintegrator = \"euler\"\n").rfind("test.toml:2: key 'integration.integrator': unknown integrator 'euler'", 0), 0u);
+  EXPECT_EQ(LoadError("[integration]\nintegrator = \"euler\"\n")
+                .rfind("test.toml:2: key 'integration.integrator': unknown integrator 'euler'", 0),
+            0u);
 }
 
 // |μ| = 1, so H = −2 < −|μ| leaves no point with ½⟨IΩ,Ω⟩ = H + ⟨μ,Γ⟩ > 0.
@@ -170,7 +172,8 @@ TEST(SweepConfig, MissingFileIsRejectedWithItsPath) {
   SweepConfig config;
   std::string source, error;
   EXPECT_FALSE(LoadSweepConfigFile("/nonexistent/atlas.toml", {}, &config, &source, &error));
-  EXPECT_EQ(error, "/nonexistent/atlas.toml: cannot read the config file (No such file or directory)");
+  EXPECT_EQ(error,
+            "/nonexistent/atlas.toml: cannot read the config file (No such file or directory)");
 }
 
 // Only a regular file is read: a FIFO would block the open for ever,
@@ -285,11 +288,11 @@ TEST(SweepConfig, MaxMemoryTakesASizeAndChangesNoResultHash) {
   ASSERT_NE(line, std::string::npos);
   old.erase(line, std::string("max_memory = \"auto\"\n").size());
   EXPECT_EQ(ConfigHash(Load(old)), Fnv1a64(old.substr(0, old.find("\n[render]\n"))));
-  EXPECT_EQ(LoadError("[sweep]\nmax_memory = \"lots\"\n").rfind(
-                "test.toml:2: key 'sweep.max_memory': expected \"auto\" or a size", 0),
+  EXPECT_EQ(LoadError("[sweep]\nmax_memory = \"lots\"\n")
+                .rfind("test.toml:2: key 'sweep.max_memory': expected \"auto\" or a size", 0),
             0u);
-  EXPECT_EQ(LoadError("[sweep]\nmax_memory = 4096\n").rfind(
-                "test.toml:2: key 'sweep.max_memory': expected \"auto\"", 0),
+  EXPECT_EQ(LoadError("[sweep]\nmax_memory = 4096\n")
+                .rfind("test.toml:2: key 'sweep.max_memory': expected \"auto\"", 0),
             0u);
   EXPECT_EQ(LoadError("[sweep]\nmax_memory = \"512KiB\"\n"),
             "test.toml:2: key 'sweep.max_memory': must be at least 1MiB, got 512KiB");
@@ -298,12 +301,15 @@ TEST(SweepConfig, MaxMemoryTakesASizeAndChangesNoResultHash) {
 TEST(SweepConfig, BadRenderKeysNameTheKey) {
   SweepConfig config;
   std::string error;
-  EXPECT_FALSE(LoadSweepConfig("[render]\nwidth = \"7 furlongs\"\n", "r.toml", {}, &config, &error));
+  EXPECT_FALSE(
+      LoadSweepConfig("[render]\nwidth = \"7 furlongs\"\n", "r.toml", {}, &config, &error));
   EXPECT_NE(error.find("r.toml:2: key 'render.width'"), std::string::npos) << error;
-  EXPECT_FALSE(LoadSweepConfig("[render]\nlayers = [\"mle_mean\", \"fli\"]\n", "r.toml", {}, &config, &error));
+  EXPECT_FALSE(LoadSweepConfig("[render]\nlayers = [\"mle_mean\", \"fli\"]\n", "r.toml", {},
+                               &config, &error));
   EXPECT_NE(error.find("'fli' is no column of the result, not a drawable layer"), std::string::npos)
       << error;
-  EXPECT_FALSE(LoadSweepConfig("[render]\ncolormaps = { mle_mean = \"jet\" }\n", "r.toml", {}, &config, &error));
+  EXPECT_FALSE(LoadSweepConfig("[render]\ncolormaps = { mle_mean = \"jet\" }\n", "r.toml", {},
+                               &config, &error));
   EXPECT_NE(error.find("render.colormaps"), std::string::npos) << error;
   EXPECT_FALSE(LoadSweepConfig("[render]\nformats = [\"jpg\"]\n", "r.toml", {}, &config, &error));
   EXPECT_FALSE(LoadSweepConfig("[render]\npercentiles = [98, 2]\n", "r.toml", {}, &config, &error));

@@ -1,9 +1,9 @@
 // The optional GALI layer of the sweep: off by default, and when on it adds
 // its columns without moving any other value by a bit (fixed step).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "sweep/cell.h"
 #include "sweep/config.h"

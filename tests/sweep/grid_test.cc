@@ -1,11 +1,11 @@
 #include "sweep/grid.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace atlas {
 namespace {
@@ -33,14 +33,13 @@ struct DecimalGrid {
 // [0.01, 3.0] (counted with exact rationals).
 TEST(GridCentre, DecimalCentresAreExactlyTheirDecimals) {
   const DecimalGrid grids[] = {
-      {"0.1", "3.0", 30, 1, 1, 1},      // the default x: x_9 = 1
-      {"0.05", "2.0", 40, 5, 5, 2},     // the default y: y_9 = 0.5, y_19 = 1
-      {"0.05", "3.0", 60, 5, 5, 2},     //
-      {"1.1", "2.3", 13, 11, 1, 1},     //
-      {"0.2", "1.8", 9, 2, 2, 1},       //
-      {"0.01", "3.0", 300, 1, 1, 2},    //
-      {"0.125", "2.5", 20, 125, 125, 3},
-      {"0.5", "1.5", 3, 5, 5, 1},       // the CI smoke grid
+      {"0.1", "3.0", 30, 1, 1, 1},    // the default x: x_9 = 1
+      {"0.05", "2.0", 40, 5, 5, 2},   // the default y: y_9 = 0.5, y_19 = 1
+      {"0.05", "3.0", 60, 5, 5, 2},   //
+      {"1.1", "2.3", 13, 11, 1, 1},   //
+      {"0.2", "1.8", 9, 2, 2, 1},     //
+      {"0.01", "3.0", 300, 1, 1, 2},  //
+      {"0.125", "2.5", 20, 125, 125, 3}, {"0.5", "1.5", 3, 5, 5, 1},  // the CI smoke grid
   };
   for (const DecimalGrid& g : grids) {
     const std::array<double, 2> range = {std::strtod(g.lo, nullptr), std::strtod(g.hi, nullptr)};
@@ -52,7 +51,7 @@ TEST(GridCentre, DecimalCentresAreExactlyTheirDecimals) {
 }
 
 TEST(GridCentre, OneCellIsTheMidpoint) {
-  EXPECT_EQ(GridCentre({0.3, 0.6}, 1, 0), 0.45);   // a decimal: (0.3 + 0.6)/2, not 0.44999…
+  EXPECT_EQ(GridCentre({0.3, 0.6}, 1, 0), 0.45);  // a decimal: (0.3 + 0.6)/2, not 0.44999…
   EXPECT_EQ(GridCentre({0.7, 0.7}, 1, 0), 0.7);
 }
 

@@ -1,11 +1,11 @@
 #include "sweep/intervals.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "sweep/rng.h"
 

@@ -1,9 +1,9 @@
 // The layers of a cell against what is known: integrable cells are regular,
 // a generic cell is chaotic, and the Staude count is consistent.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "sweep/cell.h"
 
@@ -76,9 +76,9 @@ TEST(CellLayers, GenericCellIsChaotic) {
 // Staude rotations come in pairs ±Ω (the time reversal, with the same
 // stability), so both counts are even; and stable ones are among them.
 TEST(CellLayers, StaudeCountsArePairedAndOrdered) {
-  for (const CellResult& cell : {EvaluateAt(1.0, 0.5, Vec3(1, 0, 0)),
-                                 EvaluateAt(2.2, 1.5, Vec3(1, 0, 0)),
-                                 EvaluateAt(1.0, 0.7, Vec3(0, 0, 1))}) {
+  for (const CellResult& cell :
+       {EvaluateAt(1.0, 0.5, Vec3(1, 0, 0)), EvaluateAt(2.2, 1.5, Vec3(1, 0, 0)),
+        EvaluateAt(1.0, 0.7, Vec3(0, 0, 1))}) {
     const int rotations = static_cast<int>(cell.Get(Col("n_staude")));
     const int stable = static_cast<int>(cell.Get(Col("n_staude_stable")));
     const std::string regime(CategoryMeaning(Col("regime"), cell.Get(Col("regime"))));

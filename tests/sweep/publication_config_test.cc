@@ -2,11 +2,11 @@
 // panels that lies in its plane: the Lagrange lines pass through cells and
 // the Kovalevskaya and Goryachev–Chaplygin points are cells, so the atlas
 // shows them as the program recognises them, not as neighbours.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/integrable_cases.h"
 #include "sweep/config.h"

@@ -145,8 +145,7 @@ TEST(ResultSchema, CsvRowWritesEachTypeAsDocumented) {
   cell.Set(Col("n_blowup"), 1);
   cell.Set(Col("status"), FlagBit(Col("status"), "blowup"));
   const std::string row = FormatCsvRow(cell);
-  EXPECT_EQ(row.substr(0, row.find(",nan")),
-            "1,1,0,0,3,2,0.30000000000000004,0.5,0,lagrange");
+  EXPECT_EQ(row.substr(0, row.find(",nan")), "1,1,0,0,3,2,0.30000000000000004,0.5,0,lagrange");
   // n_staude is missing; the status comes after energy_drift_max.
   EXPECT_NE(row.find(",lagrange,nan,nan,nan,nan,nan,"), std::string::npos) << row;
   EXPECT_NE(row.find(",nan,blowup:1/4,nan,1,nan,"), std::string::npos) << row;

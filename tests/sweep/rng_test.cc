@@ -1,8 +1,8 @@
 #include "sweep/rng.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace atlas {
 namespace {
@@ -12,12 +12,12 @@ namespace {
 TEST(Philox4x32, MatchesRandom123KnownAnswers) {
   EXPECT_EQ(Philox4x32({0, 0, 0, 0}, {0, 0}),
             (PhiloxCounter{0x6627e8d5u, 0xe169c58du, 0xbc57ac4cu, 0x9b00dbd8u}));
-  EXPECT_EQ(Philox4x32({0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu},
-                       {0xffffffffu, 0xffffffffu}),
-            (PhiloxCounter{0x408f276du, 0x41c83b0eu, 0xa20bc7c6u, 0x6d5451fdu}));
-  EXPECT_EQ(Philox4x32({0x243f6a88u, 0x85a308d3u, 0x13198a2eu, 0x03707344u},
-                       {0xa4093822u, 0x299f31d0u}),
-            (PhiloxCounter{0xd16cfe09u, 0x94fdccebu, 0x5001e420u, 0x24126ea1u}));
+  EXPECT_EQ(
+      Philox4x32({0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu}, {0xffffffffu, 0xffffffffu}),
+      (PhiloxCounter{0x408f276du, 0x41c83b0eu, 0xa20bc7c6u, 0x6d5451fdu}));
+  EXPECT_EQ(
+      Philox4x32({0x243f6a88u, 0x85a308d3u, 0x13198a2eu, 0x03707344u}, {0xa4093822u, 0x299f31d0u}),
+      (PhiloxCounter{0xd16cfe09u, 0x94fdccebu, 0x5001e420u, 0x24126ea1u}));
 }
 
 TEST(SampleStream, IsAPureFunctionOfSeedCellAndSample) {
@@ -50,9 +50,9 @@ TEST(SampleStream, IsUniformOnTheSphereByItsMoments) {
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
   double max_norm_error = 0;
   for (int k = 0; k < n; ++k) {
-    const Vec3 v = SampleStream(1, static_cast<std::uint32_t>(k % 100),
-                                static_cast<std::uint32_t>(k / 100), 0)
-                       .NextOnSphere();
+    const Vec3 v =
+        SampleStream(1, static_cast<std::uint32_t>(k % 100), static_cast<std::uint32_t>(k / 100), 0)
+            .NextOnSphere();
     max_norm_error = std::fmax(max_norm_error, std::fabs(v.norm() - 1.0));
     mean += v;
     second += v * v.transpose();

@@ -1,5 +1,6 @@
 #include "sweep/tiles.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -8,8 +9,6 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/sweep/planted_link.h"
 
@@ -63,7 +62,8 @@ class TileFileTest : public ::testing::Test {
 
 TEST_F(TileFileTest, RoundTrips) {
   std::string reason;
-  EXPECT_EQ(Read(&reason), FormatCsvRow(tile_.cells[0]) + "|" + FormatCsvRow(tile_.cells[1]) + "|-0");
+  EXPECT_EQ(Read(&reason),
+            FormatCsvRow(tile_.cells[0]) + "|" + FormatCsvRow(tile_.cells[1]) + "|-0");
   EXPECT_NE(Read(&reason).find(",0.30000000000000004,"), std::string::npos);
   EXPECT_EQ(reason, "ok");
   // Nothing but the tile is left beside it: the temporary was renamed.
