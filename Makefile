@@ -11,13 +11,16 @@
 #                        and UBSan, built by clang in build-sanitize/ (Debug)
 #   make fuzz            the libFuzzer harnesses of the config and tile readers,
 #                        FUZZ_SECONDS each (built in build-sanitize/)
+#   make format          every C++ file of the repository through clang-format
+#   make format-check    the same, changing nothing: fails on the first file off
+#                        the project's .clang-format
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure atlas test bench section-figures sanitize-configure test-sanitize fuzz clean
+.PHONY: all deps configure atlas test bench section-figures sanitize-configure test-sanitize fuzz format format-check clean
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -102,6 +105,17 @@ test-sanitize: sanitize-configure
 fuzz: sanitize-configure
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target config_fuzzer tile_fuzzer
 	ASAN_OPTIONS=$(ASAN_BASE) UBSAN_OPTIONS=$(UBSAN_BASE) $(LSAN_ENV) tools/run-fuzzers $(SANITIZE_BUILD)/bin $(FUZZ_SECONDS)
+
+# The C++ files git tracks (a fresh clone's tree, not build outputs).
+FORMAT_FILES = git ls-files -z '*.h' '*.cc' '*.inc'
+
+format:
+	@tools/install-deps format
+	$(FORMAT_FILES) | xargs -0 clang-format -i
+
+format-check:
+	@tools/install-deps format
+	$(FORMAT_FILES) | xargs -0 clang-format --dry-run -Werror
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)
