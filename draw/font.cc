@@ -199,4 +199,38 @@ TextBitmap Font::Rasterize(const TextRun& run, double scale, double subpixel_x) 
   return bitmap;
 }
 
+std::vector<std::string> WrapText(const Font& font, std::string_view text, double size,
+                                  double width) {
+  // The pieces between the spaces that may break.
+  std::vector<std::string_view> pieces;
+  int depth = 0;
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '(') ++depth;
+    if (c == ')' && depth > 0) --depth;
+    if (c != ' ' || depth > 0) continue;
+    const bool beside_sign = (k > 0 && text[k - 1] == '=') ||
+                             (k + 1 < text.size() && (text[k + 1] == '=' || text[k + 1] == '%'));
+    if (beside_sign || k == start) continue;
+    pieces.push_back(text.substr(start, k - start));
+    start = k + 1;
+  }
+  pieces.push_back(text.substr(start));
+  std::vector<std::string> lines;
+  for (std::string_view piece : pieces) {
+    if (!lines.empty()) {
+      std::string longer = lines.back();
+      longer += ' ';
+      longer += piece;
+      if (font.MeasureWidth(longer, size) <= width) {
+        lines.back() = std::move(longer);
+        continue;
+      }
+    }
+    lines.emplace_back(piece);
+  }
+  return lines;
+}
+
 }  // namespace atlas

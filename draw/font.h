@@ -87,6 +87,15 @@ class Font {
   std::unique_ptr<Impl> impl_;
 };
 
+// `text` broken at spaces into lines of at most `width` at `size`, each as
+// full as it can be (the lines joined by single spaces give `text` back).
+// A space inside parentheses, beside "=" or before "%" does not break, so
+// that "μ = (1, 0, 0)" and "95 %" stay whole; a piece wider than `width`
+// that has no break is a line of its own, wider than `width` — the caller
+// measures the lines it gets.
+std::vector<std::string> WrapText(const Font& font, std::string_view text, double size,
+                                  double width);
+
 namespace internal {
 // Decodes UTF-8; throws RenderError on a malformed sequence.
 std::u32string DecodeUtf8(std::string_view text);

@@ -219,13 +219,10 @@ std::string PanelLetter(std::size_t k) {
   return "(" + letter + ")";
 }
 
-}  // namespace
-
-AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
-                               const AtlasFigureOptions& options,
-                               const std::shared_ptr<const Font>& font) {
-  std::string error;
-  if (!options.IsValid(&error)) throw RenderError(error);
+// The figure at options.width_pt; throws PanelTooNarrow where some text does
+// not fit it.
+AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigureOptions& options,
+                    const std::shared_ptr<const Font>& font) {
   std::vector<DrawableLayer> layers;
   std::string why;
   for (const std::string& name : options.layers.empty() ? DefaultLayers() : options.layers)
@@ -236,6 +233,12 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
   AtlasFigure figure;
   std::set<std::string> drawn;
   std::string mus;
+  // What the grid draws, in order: the field and spec of each panel.
+  struct GridPanel {
+    const ScalarField* field;
+    PanelSpec lettered;
+  };
+  std::vector<GridPanel> grid;
   for (const AtlasPanelData& data : panels) {
     mus += (mus.empty() ? "" : "; ") + FormatMu(data.mu);
     const std::vector<PlaneOverlay> overlays = IntegrableOverlays(options.I1, data.mu);
@@ -257,14 +260,32 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
       if (auto c = options.colormaps.find(column); c != options.colormaps.end())
         spec.scale.colormap = c->second;
       spec.overlays = overlays;
-      PanelOptions in_grid = panel_options;
-      in_grid.legend = false;  // the figure has one legend for all
       PanelSpec lettered = spec;
       lettered.title = PanelLetter(figure.panels.size()) + " " + spec.title;
-      figure.panels.push_back({column, data.panel, data.mu,
-                               DrawPanel(font, found->second, spec, panel_options),
-                               DrawPanel(font, found->second, lettered, in_grid).drawing});
+      AtlasPanelFigure& panel = figure.panels.emplace_back();
+      panel.layer = column;
+      panel.panel = data.panel;
+      panel.mu = data.mu;
+      panel.figure = DrawPanel(font, found->second, spec, panel_options);
+      grid.push_back({&found->second, std::move(lettered)});
     }
+  }
+  // In the grid, without their legends (the figure has one for all), each
+  // panel's title given the room of its row's longest, so that the plots of
+  // a row line up.
+  std::vector<int> title_lines;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    const std::size_t row = k / options.columns;
+    if (title_lines.size() <= row) title_lines.push_back(1);
+    title_lines[row] = std::max(
+        title_lines[row],
+        static_cast<int>(PanelTitleLines(*font, grid[k].lettered.title, panel_options).size()));
+  }
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    PanelOptions in_grid = panel_options;
+    in_grid.legend = false;
+    in_grid.title_lines = title_lines[k / options.columns];
+    figure.panels[k].in_grid = DrawPanel(font, *grid[k].field, grid[k].lettered, in_grid);
   }
   for (const DrawableLayer& layer : layers) {
     if (!drawn.contains(layer.name)) figure.skipped_layers.push_back(layer.name);
@@ -280,17 +301,22 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
   // The grid: rows as tall as their tallest panel, a title over it, one
   // legend under it for what occurs anywhere (each panel keeps none).
   const std::string title = "Curvature atlas over (I\u2082/I\u2081, I\u2083/I\u2081): " + mus;
-  double title_size = 9;
-  while (title_size > 7 &&
-         font->MeasureWidth(title, title_size) > options.width_pt - 2 * kFigurePad) {
-    title_size -= 0.25;
+  const double title_size = 9, text_width = options.width_pt - 2 * kFigurePad;
+  // In as many lines as it needs, at one size.
+  std::vector<std::string> heading = {title};
+  if (font->MeasureWidth(title, title_size) > text_width)
+    heading = WrapText(*font, title, title_size, text_width);
+  for (const std::string& line : heading) {
+    if (font->MeasureWidth(line, title_size) > text_width)
+      throw PanelTooNarrow("atlas figure: no room for the title's '" + line + "'");
   }
-  const double title_h = font->Layout("Ag", title_size).height() + 3;
+  const double title_line = font->Layout("Ag", title_size).height();
+  const double title_h = heading.size() * title_line + 3;
   std::vector<double> row_heights;
   for (std::size_t k = 0; k < figure.panels.size(); ++k) {
     const std::size_t row = k / options.columns;
     if (row_heights.size() <= row) row_heights.push_back(0);
-    row_heights[row] = std::max(row_heights[row], figure.panels[k].in_grid.height());
+    row_heights[row] = std::max(row_heights[row], figure.panels[k].in_grid.layout.height);
   }
   std::vector<LegendEntry> legend;
   // Marked cells, per label in order of appearance, counted over all panels:
@@ -324,33 +350,74 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
                       Colour(Viridis().failed_colour()), ""});
   }
   const double legend_size = 7;
-  const double legend_h =
-      LegendHeight(*font, legend, options.width_pt - 2 * kFigurePad, legend_size);
+  const double legend_h = LegendHeight(*font, legend, text_width, legend_size);
   double height = kFigurePad + title_h;
   for (double h : row_heights) height += h;
   height += (legend_h > 0 ? legend_h + 3 : 0) + kFigurePad;
   figure.drawing = Drawing(options.width_pt, height);
   figure.drawing.FillRect({0, 0, static_cast<float>(options.width_pt), static_cast<float>(height)},
                           kWhite);
-  figure.drawing.DrawText(
-      font, title, {static_cast<float>(options.width_pt / 2), static_cast<float>(kFigurePad)},
-      {.size = title_size, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
+  for (std::size_t k = 0; k < heading.size(); ++k) {
+    const Point at{static_cast<float>(options.width_pt / 2),
+                   static_cast<float>(kFigurePad + k * title_line)};
+    figure.texts.push_back(
+        {heading[k],
+         figure.drawing.DrawText(
+             font, heading[k], at,
+             {.size = title_size, .h_align = HAlign::kCenter, .v_align = VAlign::kTop}),
+         title_size});
+  }
   double y = kFigurePad + title_h;
   for (std::size_t k = 0; k < figure.panels.size(); ++k) {
     const std::size_t row = k / options.columns, column = k % options.columns;
     if (column == 0 && row > 0) y += row_heights[row - 1];
     const Point at{static_cast<float>(kFigurePad + column * column_width), static_cast<float>(y)};
-    figure.drawing.Append(figure.panels[k].in_grid, at);
+    AtlasPanelFigure& panel = figure.panels[k];
+    panel.at = at;
+    figure.drawing.Append(panel.in_grid.drawing, at);
+    for (const PlacedText& t : panel.in_grid.layout.texts)
+      figure.texts.push_back({t.text, t.box.Translated(at), t.size});
   }
   y += row_heights.back();
   if (legend_h > 0) {
-    DrawLegend(
-        figure.drawing, font, legend,
-        {static_cast<float>(kFigurePad), static_cast<float>(y + 3),
-         static_cast<float>(options.width_pt - 2 * kFigurePad), static_cast<float>(legend_h)},
-        legend_size);
+    for (PlacedText& t : DrawLegend(figure.drawing, font, legend,
+                                    {static_cast<float>(kFigurePad), static_cast<float>(y + 3),
+                                     static_cast<float>(text_width), static_cast<float>(legend_h)},
+                                    legend_size)) {
+      figure.texts.push_back(std::move(t));
+    }
   }
   return figure;
+}
+
+}  // namespace
+
+AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
+                               const AtlasFigureOptions& options,
+                               const std::shared_ptr<const Font>& font) {
+  std::string error;
+  if (!options.IsValid(&error)) throw RenderError(error);
+  try {
+    return Compose(panels, options, font);
+  } catch (const PanelTooNarrow&) {
+    // The narrowest width that holds every text, to the next 0.1 in up
+    // (above the one asked for): what to ask for instead.
+    AtlasFigureOptions wider = options;
+    for (int tenths = static_cast<int>(std::floor(options.width_pt / 7.2 + 1e-9)) + 1;
+         tenths <= 400; ++tenths) {
+      wider.width_pt = tenths * 7.2;
+      try {
+        Compose(panels, wider, font);
+      } catch (const PanelTooNarrow&) {
+        continue;
+      }
+      throw RenderError("render.width = " + FormatInches(options.width_pt) + " is too narrow for " +
+                        std::to_string(options.columns) +
+                        (options.columns == 1 ? " column" : " columns") + ": at least " +
+                        FormatInches(wider.width_pt));
+    }
+    throw;  // too narrow at 40 in: say why
+  }
 }
 
 AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,

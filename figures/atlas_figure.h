@@ -86,17 +86,24 @@ struct AtlasPanelFigure {
   std::string layer;  // column
   int panel = 0;
   Vec3 mu = Vec3::Zero();
-  PanelFigure figure;     // on its own, with its legend
-  Drawing in_grid{1, 1};  // as in the composed figure, without
+  PanelFigure figure;   // on its own, with its legend
+  PanelFigure in_grid;  // as in the composed figure, without; its title given its row's room
+  Point at;             // in_grid's top-left corner in the composed figure
 };
 
 struct AtlasFigure {
   std::vector<AtlasPanelFigure> panels;     // in drawing order
   Drawing drawing{1, 1};                    // all of them, with a title and one legend
+  std::vector<PlacedText> texts;            // every line of text `drawing` holds, placed
   std::vector<std::string> skipped_layers;  // asked for but not computed in this result
 };
 
-// Composes the figure (nothing written). Throws RenderError.
+// Composes the figure (nothing written, nothing rasterised). Text keeps its
+// size at any width — titles 8 pt in one line or two, the rest 7 pt or
+// more, wrapped where it is long — so a figure too narrow for its columns
+// is refused, naming the narrowest width (to 0.1 in) that holds them:
+// "render.width = 3.3 in is too narrow for 3 columns: at least 4.6 in".
+// Throws RenderError.
 AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
                                const AtlasFigureOptions& options,
                                const std::shared_ptr<const Font>& font);

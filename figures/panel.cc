@@ -86,10 +86,32 @@ bool ScalarField::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// `value` with at most two decimals and no trailing zeros: 118.4, 3.3, 4.
+std::string TwoDecimals(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", value);
+  std::string s = text;
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+std::string FormatPoints(double pt) { return TwoDecimals(pt) + " pt"; }
+std::string FormatInches(double pt) { return TwoDecimals(pt / 72) + " in"; }
+
 bool PanelOptions::IsValid(std::string* error) const {
-  if (!(width >= 120 && width <= 2000)) {
-    *error = "panel: " + std::to_string(width) +
-             " pt is not a usable width (120…2000 pt; 168 pt is a third of 7 in)";
+  // Narrower panels are refused by their text (PanelTooNarrow), not here.
+  if (!(width > 0 && width <= 2000)) {
+    *error = "panel: " + FormatPoints(width) +
+             " is not a usable width (up to 2000 pt; 168 pt is a third of 7 in)";
+    return false;
+  }
+  if (title_lines < 1 || title_lines > 2) {
+    *error = "panel: a title takes 1 or 2 lines";
     return false;
   }
   for (double size : {title_pt, label_pt, tick_pt, annotation_pt}) {
@@ -339,28 +361,61 @@ constexpr float kSwatch = 6.0f;     // legend symbol box, pt
 constexpr float kSymbolGap = 2.5f;  // symbol to its text
 constexpr float kEntryGap = 7.0f;   // between entries
 
-float EntryWidth(const Font& font, const LegendEntry& e, double size) {
-  const float symbol = e.kind == LegendEntry::Kind::kLine ? 2.2f * kSwatch : kSwatch;
-  return symbol + kSymbolGap + static_cast<float>(font.MeasureWidth(e.label, size));
+float SymbolWidth(const LegendEntry& e) {
+  return e.kind == LegendEntry::Kind::kLine ? 2.2f * kSwatch : kSwatch;
 }
 
-// Entries in rows that fit `width`: their indices per row.
-std::vector<std::vector<std::size_t>> FlowRows(const Font& font,
-                                               const std::vector<LegendEntry>& entries,
-                                               double width, double size) {
+// An entry as laid out in a legend `width` wide: its label in one line, or
+// in as many as it needs where it is too long for a row of its own.
+struct LegendItem {
+  std::vector<std::string> lines;
+  float width = 0;  // symbol, gap and the longest line
+};
+
+LegendItem LayOutEntry(const Font& font, const LegendEntry& e, double width, double size) {
+  const float symbol = SymbolWidth(e) + kSymbolGap;
+  LegendItem item;
+  const float one_line = static_cast<float>(font.MeasureWidth(e.label, size));
+  item.lines = {e.label};
+  if (symbol + one_line > width) item.lines = WrapText(font, e.label, size, width - symbol);
+  float longest = 0;
+  for (const std::string& line : item.lines) {
+    const float w = static_cast<float>(font.MeasureWidth(line, size));
+    if (symbol + w > width) {
+      throw PanelTooNarrow("legend: '" + line + "' does not fit in " + FormatPoints(width) +
+                           "; widen the figure");
+    }
+    longest = std::max(longest, w);
+  }
+  item.width = symbol + longest;
+  return item;
+}
+
+// Entries in rows that fit `width`: their indices per row, and each entry's lines.
+struct LegendRows {
+  std::vector<LegendItem> items;
   std::vector<std::vector<std::size_t>> rows;
+  std::vector<int> lines;  // per row: its tallest entry's
+};
+
+LegendRows FlowRows(const Font& font, const std::vector<LegendEntry>& entries, double width,
+                    double size) {
+  LegendRows out;
   float used = 0;
   for (std::size_t k = 0; k < entries.size(); ++k) {
-    const float w = EntryWidth(font, entries[k], size);
-    if (rows.empty() || used + kEntryGap + w > width) {
-      rows.push_back({});
+    out.items.push_back(LayOutEntry(font, entries[k], width, size));
+    const float w = out.items.back().width;
+    if (out.rows.empty() || used + kEntryGap + w > width) {
+      out.rows.push_back({});
+      out.lines.push_back(1);
       used = w;
     } else {
       used += kEntryGap + w;
     }
-    rows.back().push_back(k);
+    out.rows.back().push_back(k);
+    out.lines.back() = std::max(out.lines.back(), static_cast<int>(out.items.back().lines.size()));
   }
-  return rows;
+  return out;
 }
 
 }  // namespace
@@ -369,7 +424,10 @@ double LegendHeight(const Font& font, const std::vector<LegendEntry>& entries, d
                     double size) {
   if (entries.empty()) return 0;
   const double line = font.Layout("Ag", size).height() + 1.5;
-  return FlowRows(font, entries, width, size).size() * line;
+  const LegendRows flow = FlowRows(font, entries, width, size);
+  int lines = 0;
+  for (int n : flow.lines) lines += n;
+  return lines * line;
 }
 
 std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const Font>& font,
@@ -377,13 +435,17 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
                                    double size) {
   std::vector<PlacedText> texts;
   const double line = font->Layout("Ag", size).height() + 1.5;
-  const auto rows = FlowRows(*font, entries, area.width, size);
+  const LegendRows flow = FlowRows(*font, entries, area.width, size);
+  const auto& rows = flow.rows;
+  int lines_above = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     float total = 0;
-    for (std::size_t k : rows[r]) total += EntryWidth(*font, entries[k], size) + kEntryGap;
+    for (std::size_t k : rows[r]) total += flow.items[k].width + kEntryGap;
     total -= kEntryGap;
     float x = area.x + (area.width - total) / 2;
-    const float mid = static_cast<float>(area.y + r * line + line / 2);
+    // The symbol on the middle of the entry's first line.
+    const float mid = static_cast<float>(area.y + lines_above * line + line / 2);
+    lines_above += flow.lines[r];
     for (std::size_t k : rows[r]) {
       const LegendEntry& e = entries[k];
       const Rect swatch{x, mid - kSwatch / 2, kSwatch, kSwatch};
@@ -415,9 +477,14 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
           break;
       }
       const TextStyle style{.size = size, .colour = kInk, .v_align = VAlign::kMiddle};
-      const Rect box = drawing.DrawText(font, e.label, {x + symbol + kSymbolGap, mid}, style);
-      texts.push_back({e.label, box, size});
-      x = box.right() + kEntryGap;
+      const std::vector<std::string>& label = flow.items[k].lines;
+      float right = x;
+      for (std::size_t l = 0; l < label.size(); ++l) {
+        const Point at{x + symbol + kSymbolGap, mid + static_cast<float>(l * line)};
+        texts.push_back({label[l], drawing.DrawText(font, label[l], at, style), size});
+        right = std::max(right, texts.back().box.right());
+      }
+      x = right + kEntryGap;
     }
   }
   return texts;
@@ -510,6 +577,24 @@ std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<co
 
 namespace {
 
+// The heat map's narrowest: a 30 × 40 grid still shows cells of 1.5 pt.
+constexpr float kMinPlotWidth = 60;
+
+// WrapText's lines made as even as they go in as many lines ("fraction of /
+// chaotic samples", not "fraction of chaotic / samples"): the narrowest room
+// that needs no more lines than `width` does.
+std::vector<std::string> WrapEvenly(const Font& font, const std::string& text, double size,
+                                    double width) {
+  const std::vector<std::string> lines = WrapText(font, text, size, width);
+  if (lines.size() < 2) return lines;
+  double lo = 0, hi = width;
+  for (int k = 0; k < 24; ++k) {  // to width/2²⁴: far below a glyph's width
+    const double mid = (lo + hi) / 2;
+    (WrapText(font, text, size, mid).size() <= lines.size() ? hi : lo) = mid;
+  }
+  return WrapText(font, text, size, hi);
+}
+
 class PanelPainter {
  public:
   PanelPainter(const std::shared_ptr<const Font>& font, const ScalarField& field,
@@ -594,18 +679,22 @@ class PanelPainter {
     }
     const float right = std::max(pad + 1, x_tick_half + 1);
     const float plot_w = width - left - right;
-    if (plot_w < 60) {
-      throw RenderError("panel: " + std::to_string(options_.width) +
-                        " pt leaves no room for the plot at these text sizes; widen the figure "
-                        "or use fewer columns");
+    if (plot_w < kMinPlotWidth) {
+      throw PanelTooNarrow("panel: " + FormatPoints(options_.width) +
+                           " leaves no room for the plot at these text sizes; widen the figure "
+                           "or use fewer columns");
     }
+    title_lines_ = PanelTitleLines(*font_, spec_.title, options_);
     // Equal scales on both axes (the triangle's edges at 45°), within
     // limits that keep a tall or flat grid readable.
     const double aspect = std::clamp(
         (layout_.axis_y_max - layout_.axis_y_min) / (layout_.axis_x_max - layout_.axis_x_min), 0.45,
         1.3);
     const float plot_h = static_cast<float>(plot_w * aspect);
-    const float top = pad + title_h + 2.5f;
+    const int title_rows = std::max(options_.title_lines, static_cast<int>(title_lines_.size()));
+    const float top = pad + title_rows * title_h + 2.5f;
+    // A title shorter than its room sits on the plot.
+    title_y_ = pad + (title_rows - static_cast<int>(title_lines_.size())) * title_h;
     layout_.plot = {left, top, plot_w, plot_h};
     y_ticks_ = NiceTicks(layout_.axis_y_min, layout_.axis_y_max,
                          std::max(2, static_cast<int>(plot_h / 16)));
@@ -620,16 +709,31 @@ class PanelPainter {
         const std::string factor = ColourBarTicks(layout_.scale, layout_.colourbar.width).factor;
         if (!factor.empty()) colourbar_quantity_ += " " + factor;
       }
-      colourbar_label_ = colourbar_quantity_;
-      if (!layout_.scale.note.empty()) colourbar_label_ += " (" + layout_.scale.note + ")";
-      colourbar_label_size_ = options_.annotation_pt;
-      if (font_->MeasureWidth(colourbar_label_, colourbar_label_size_) > plot_w) {
-        // The note on a line of its own.
-        colourbar_two_lines_ = true;
-        y += static_cast<float>(LineHeight(colourbar_label_size_));
+      std::string label = colourbar_quantity_;
+      const std::string note = layout_.scale.note.empty() ? "" : "(" + layout_.scale.note + ")";
+      if (!note.empty()) label += " " + note;
+      const double size = options_.annotation_pt;
+      colourbar_lines_ = {label};
+      if (font_->MeasureWidth(label, size) > plot_w) {
+        // The note on a line of its own (a label without one has no "()"),
+        // and either broken where it is longer than the plot is wide.
+        colourbar_lines_ = WrapEvenly(*font_, colourbar_quantity_, size, plot_w);
+        if (!note.empty()) {
+          for (std::string& line : WrapEvenly(*font_, note, size, plot_w))
+            colourbar_lines_.push_back(std::move(line));
+        }
+      }
+      // Each line under the plot's middle, moved in where it would leave the
+      // panel; one that the panel cannot hold is refused.
+      for (const std::string& line : colourbar_lines_) {
+        if (font_->MeasureWidth(line, size) > width - 2 * pad) {
+          throw PanelTooNarrow("panel: " + FormatPoints(options_.width) + " is too narrow for '" +
+                               line + "' at " + FormatPoints(size) +
+                               "; widen the figure or use fewer columns");
+        }
       }
       colourbar_label_y_ = y;
-      y += static_cast<float>(LineHeight(colourbar_label_size_));
+      y += static_cast<float>(colourbar_lines_.size() * LineHeight(size));
     }
     BuildLegend();
     if (options_.legend && !layout_.legend.empty()) {
@@ -886,17 +990,16 @@ class PanelPainter {
       layout_.texts.push_back(std::move(t));
     }
     DrawThresholdMark();
-    const TextStyle label{.size = colourbar_label_size_,
-                          .colour = kInk,
-                          .h_align = HAlign::kCenter,
-                          .v_align = VAlign::kTop};
+    const double size = options_.annotation_pt;
+    const TextStyle label{
+        .size = size, .colour = kInk, .h_align = HAlign::kCenter, .v_align = VAlign::kTop};
     const float cx = layout_.plot.x + layout_.plot.width / 2;
-    if (colourbar_two_lines_) {
-      const float line = static_cast<float>(LineHeight(colourbar_label_size_));
-      Text(colourbar_quantity_, {cx, colourbar_label_y_ - line}, label);
-      Text("(" + scale.note + ")", {cx, colourbar_label_y_}, label);
-    } else {
-      Text(colourbar_label_, {cx, colourbar_label_y_}, label);
+    const float line = static_cast<float>(LineHeight(size));
+    const float pad = 3, width = static_cast<float>(layout_.width);
+    for (std::size_t k = 0; k < colourbar_lines_.size(); ++k) {
+      const float half = static_cast<float>(font_->MeasureWidth(colourbar_lines_[k], size)) / 2;
+      const float x = std::clamp(cx, pad + half, width - pad - half);
+      Text(colourbar_lines_[k], {x, colourbar_label_y_ + k * line}, label);
     }
   }
 
@@ -919,11 +1022,13 @@ class PanelPainter {
 
   void DrawTitle() {
     const float width = static_cast<float>(layout_.width);
-    double size = options_.title_pt;
-    while (size > 6 && font_->MeasureWidth(spec_.title, size) > width - 6) size -= 0.25;
-    const TextStyle style{
-        .size = size, .colour = kInk, .h_align = HAlign::kCenter, .v_align = VAlign::kTop};
-    Text(spec_.title, {width / 2, 3}, style);
+    const TextStyle style{.size = options_.title_pt,
+                          .colour = kInk,
+                          .h_align = HAlign::kCenter,
+                          .v_align = VAlign::kTop};
+    const float line = static_cast<float>(LineHeight(options_.title_pt));
+    for (std::size_t k = 0; k < title_lines_.size(); ++k)
+      Text(title_lines_[k], {width / 2, title_y_ + k * line}, style);
   }
 
   std::shared_ptr<const Font> font_;
@@ -933,17 +1038,36 @@ class PanelPainter {
   Drawing drawing_;
   PanelLayout layout_;
   bool has_values_ = false;
-  std::string colourbar_quantity_;  // the spec's label and the ticks' factor (×10ⁿ)
-  std::string colourbar_label_;     // with the note
-  double colourbar_label_size_ = 7;
-  bool colourbar_two_lines_ = false;
-  float colourbar_label_y_ = 0;
+  std::string colourbar_quantity_;            // the spec's label and the ticks' factor (×10ⁿ)
+  std::vector<std::string> colourbar_lines_;  // with the note, as drawn
+  float colourbar_label_y_ = 0;               // the first line's top
+  std::vector<std::string> title_lines_;
+  float title_y_ = 3;  // the first line's top
   Rect legend_area_;
   std::vector<double> x_ticks_, y_ticks_;
   std::vector<Rect> taken_;  // overlay labels and markers placed so far
 };
 
 }  // namespace
+
+std::vector<std::string> PanelTitleLines(const Font& font, const std::string& title,
+                                         const PanelOptions& options) {
+  // 3 pt clear of either side.
+  const double room = options.width - 6;
+  std::vector<std::string> lines = {title};
+  if (font.MeasureWidth(title, options.title_pt) > room)
+    lines = WrapText(font, title, options.title_pt, room);
+  bool fits = lines.size() <= 2;
+  for (const std::string& line : lines)
+    fits = fits && font.MeasureWidth(line, options.title_pt) <= room;
+  if (!fits) {
+    throw PanelTooNarrow("panel: " + FormatPoints(options.width) +
+                         " is too narrow for the title '" + title + "' in two lines at " +
+                         FormatPoints(options.title_pt) +
+                         "; widen the figure or use fewer columns");
+  }
+  return lines;
+}
 
 PanelFigure DrawPanel(const std::shared_ptr<const Font>& font, const ScalarField& field,
                       const PanelSpec& spec, const PanelOptions& options) {

@@ -9,8 +9,12 @@
 // legend), guide lines with direct labels, and a legend of only what occurs.
 // Sizes are in points: a panel 168 pt wide is one of three columns of a
 // 7-inch figure, and its tick labels are 7 pt at any output resolution.
-// Labels are placed so that none overlaps another or leaves the plot; the
-// layout reports every box it drew and every overlay it drew.
+// Text is never shrunk to fit: a title too long for one line takes two at
+// its size, a colour-bar label or legend entry as many as it needs, each
+// line measured against its box; a panel too narrow for that is refused
+// (PanelTooNarrow). Labels are placed so that none overlaps another or
+// leaves the panel; the layout reports every box it drew and every overlay
+// it drew.
 //
 //   atlas::ScalarField field = atlas::ScalarField::Filled(64, 48, {0.05, 3.0}, {0.05, 2.0}, NAN);
 //   field.Set(3, 4, 0.12);                  // a value per cell
@@ -33,6 +37,7 @@
 
 #include "draw/drawing.h"
 #include "draw/font.h"
+#include "draw/render_error.h"
 #include "figures/colour_scale.h"
 
 namespace atlas {
@@ -101,7 +106,7 @@ struct GuideLine {
 };
 
 struct PanelSpec {
-  std::string title;            // one line over the plot
+  std::string title;            // over the plot, in one line or two
   std::string colourbar_label;  // quantity and units, e.g. "⟨λ⟩ (1/t)"
   ColourScaleSpec scale{};
   // The legend's text for the shaded region.
@@ -119,9 +124,29 @@ struct PanelOptions {
   bool shade_nonphysical = true;
   double hatch_spacing = 2.6;  // points between hatch lines; 0: wash only
   bool legend = true;          // the panel's own legend (a composed figure may draw one for all)
+  // The lines the title's room holds at least (1 or 2): a composed figure
+  // gives every panel of a row its longest title's, so their plots line up.
+  int title_lines = 1;
 
   bool IsValid(std::string* error) const;
 };
+
+// Text that does not fit the width it is given (a panel's, a legend's): a
+// RenderError, so that a composed figure can look for the width that fits.
+class PanelTooNarrow : public RenderError {
+ public:
+  using RenderError::RenderError;
+};
+
+// The title's lines in a panel of `options.width`: one, or two at the same
+// size. Throws PanelTooNarrow if two do not hold it.
+std::vector<std::string> PanelTitleLines(const Font& font, const std::string& title,
+                                         const PanelOptions& options);
+
+// A length in points as a reader writes it: "118.4 pt", "3.3 in" (at most
+// two decimals, no trailing zeros).
+std::string FormatPoints(double pt);
+std::string FormatInches(double pt);
 
 struct PlacedText {
   std::string text;
@@ -175,13 +200,15 @@ struct PanelFigure {
   PanelLayout layout;
 };
 
-// Throws RenderError for an invalid field or options, or a panel too narrow
-// for its text.
+// Throws RenderError for an invalid field or options, PanelTooNarrow for a
+// panel too narrow for its text.
 PanelFigure DrawPanel(const std::shared_ptr<const Font>& font, const ScalarField& field,
                       const PanelSpec& spec, const PanelOptions& options = {});
 
 // The legend's height when its entries flow left to right and wrap within
-// `width`; DrawLegend draws them so into `area` and returns the text boxes.
+// `width` (an entry too long for a row on its own breaks into lines);
+// DrawLegend draws them so into `area` and returns the text boxes. Both
+// throw PanelTooNarrow if a word of an entry is wider than the legend.
 double LegendHeight(const Font& font, const std::vector<LegendEntry>& entries, double width,
                     double size);
 std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const Font>& font,

@@ -120,5 +120,25 @@ TEST(Font, MissingGlyphAndBadUtf8AreClearErrors) {
   EXPECT_THROW(font.Layout("cut \xce", 12), RenderError);  // a lead byte without its tail
 }
 
+TEST(Font, WrapsAtSpacesButNotInsideParenthesesOrBesideSigns) {
+  const Font font;
+  const std::string title = "Largest Lyapunov exponent, \u03bc = (1, 0, 0)";
+  // Room for exactly the first three words: the μ goes to a line of its own.
+  const double three_words = font.MeasureWidth("Largest Lyapunov exponent,", 8);
+  EXPECT_EQ(WrapText(font, title, 8, three_words),
+            (std::vector<std::string>{"Largest Lyapunov exponent,", "\u03bc = (1, 0, 0)"}));
+  // A hair less: "exponent," no longer fits beside the first two.
+  EXPECT_EQ(WrapText(font, title, 8, three_words - 0.01),
+            (std::vector<std::string>{"Largest Lyapunov", "exponent, \u03bc = (1, 0, 0)"}));
+  // No room at all: every piece on its own, and "μ = (1, 0, 0)" and "95 %"
+  // are one piece each (wider than the room: the caller sees it).
+  EXPECT_EQ(WrapText(font, title, 8, 1),
+            (std::vector<std::string>{"Largest", "Lyapunov", "exponent,", "\u03bc = (1, 0, 0)"}));
+  EXPECT_EQ(WrapText(font, "95 % interval (of 16 samples)", 7, 1),
+            (std::vector<std::string>{"95 %", "interval", "(of 16 samples)"}));
+  // Room enough: the text as it is.
+  EXPECT_EQ(WrapText(font, title, 8, 1000), (std::vector<std::string>{title}));
+}
+
 }  // namespace
 }  // namespace atlas

@@ -17,6 +17,7 @@
 #include "sweep/result.h"
 #include "sweep/sweep.h"
 #include "tests/draw/page_compare.h"
+#include "tests/figures/atlas_test_result.h"
 #include "tests/figures/drawing_texts.h"
 
 namespace atlas {
@@ -26,79 +27,10 @@ namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("atlas_figure_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Milnor's scalar curvature of I = (1, x, y), written out here
-// independently of core/milnor.
-double Scalar(double x, double y) {
-  const double root = std::sqrt(x * y);
-  const double m1 = (x + y - 1) / (2 * root), m2 = (1 + y - x) / (2 * root),
-               m3 = (1 + x - y) / (2 * root);
-  return 2 * (m2 * m3 + m1 * m3 + m1 * m2);
-}
-
-// The MLE the test result gives cell (i, j) of panel p: distinct per cell.
-double Mle(int p, int i, int j) { return 0.01 * (i + 6 * j) + 0.1 * p; }
-
-// Two panels of 6 × 4 cells on [0.5, 1.75] × [0.25, 1.0], written through
-// the sweep's result writer; cell (2, 1) of panel 0 blew up, cell (4, 3) of
-// panel 1 has a NaN MEGNO, and the balance layer was off (its panels must be
-// left out).
-void WriteResult(const fs::path& dir) {
-  SweepConfig config;
-  config.x = {0.5, 1.75};
-  config.y = {0.25, 1.0};
-  config.nx = 6;
-  config.ny = 4;
-  config.mu = {Vec3(1, 0, 0), Vec3(0, 0, 1)};
-  config.balance_layer = false;
-  ResultWriter writer(dir.string(), config);
-  const int balance_off = FlagBit(Col("status"), "balance_off");
-  for (int p = 0; p < 2; ++p) {
-    for (int j = 0; j < 4; ++j) {
-      for (int i = 0; i < 6; ++i) {
-        const double x = 0.5 + 0.25 * i, y = 0.25 + 0.25 * j;
-        const bool blown = p == 0 && i == 2 && j == 1;
-        CellResult cell(config.samples);
-        cell.Set(Col("panel"), p);
-        for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, config.mu[p][k]);
-        cell.Set(Col("i"), i);
-        cell.Set(Col("j"), j);
-        cell.Set(Col("x"), x);
-        cell.Set(Col("y"), y);
-        cell.Set(Col("physical"), 1);
-        cell.Set(Col("regime"), 0);
-        cell.Set(Col("scalar_curvature"), Scalar(x, y));
-        cell.Set(Col("mle_mean"), Mle(p, i, j));
-        // Its interval: ± 0.03, so it contains the chaos threshold 0.1 where
-        // 0.07 ≤ Mle ≤ 0.13 (7 cells of panel 0, 4 of panel 1).
-        cell.Set(Col("mle_mean_lower"), Mle(p, i, j) - 0.03);
-        cell.Set(Col("mle_mean_upper"), Mle(p, i, j) + 0.03);
-        cell.Set(Col("chaotic_fraction"), 0.25);
-        // 1 of 4 has the Wilson interval [0.046, 0.699], which contains one
-        // half; given in column i = 0 only (elsewhere missing: contains nothing).
-        if (i == 0) {
-          cell.Set(Col("chaotic_fraction_lower"), 0.04558726);
-          cell.Set(Col("chaotic_fraction_upper"), 0.69936225);
-        }
-        cell.Set(Col("megno_mean"), (p == 1 && i == 4 && j == 3) ? kNaN : 2.0 + 0.1 * i);
-        cell.Set(Col("rqa_rte"), 2.0);
-        cell.Set(Col("n_ok"), blown ? 3 : 4);
-        cell.Set(Col("n_blowup"), blown ? 1 : 0);
-        cell.Set(Col("n_off_surface"), 0);
-        cell.Set(Col("status"), balance_off | (blown ? FlagBit(Col("status"), "blowup") : 0));
-        writer.Append(cell);
-      }
-    }
-  }
-  writer.Commit({{"version", "test"}});
-}
+using testing::FreshDirectory;
+using testing::Mle;
+using testing::Scalar;
+using testing::WriteResult;
 
 // A real sweep of the default config with `overrides`, on the panels μ = e1
 // and e3, into `out`; true if it completed.
@@ -310,11 +242,14 @@ TEST(AtlasFigure, TextIsAtLeast7PointsAtSevenInchesAndPanelsAreLettered) {
     // Every tick label, axis label, legend entry: 7 pt or more in print.
     EXPECT_GE(t.size, 7.0 - 1e-9) << t.text;
   }
+  // At 8 pt, too long for a third of 7 in: in two lines, the μ on the second.
+  EXPECT_TRUE(testing::HasText(figure.drawing, "(a) Largest Lyapunov exponent,"));
+  EXPECT_TRUE(testing::HasText(figure.drawing, "\u03bc = (1, 0, 0)"));
   EXPECT_TRUE(
-      testing::HasText(figure.drawing, "(a) Largest Lyapunov exponent, \u03bc = (1, 0, 0)"));
+      testing::HasLines(figure.drawing, "(a) Largest Lyapunov exponent, \u03bc = (1, 0, 0)"));
   // The panel files carry no letter.
-  EXPECT_TRUE(testing::HasText(figure.panels[0].figure.drawing,
-                               "Largest Lyapunov exponent, \u03bc = (1, 0, 0)"));
+  EXPECT_TRUE(testing::HasLines(figure.panels[0].figure.drawing,
+                                "Largest Lyapunov exponent, \u03bc = (1, 0, 0)"));
   // One blown-up cell: the figure's legend says so, once.
   EXPECT_TRUE(testing::HasText(figure.drawing, "failed cells (5 over all panels)"));
   // The hatched cells, counted per threshold over both panels (5 + 3 and 3 + 3).
@@ -395,13 +330,12 @@ TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
     const DrawableLayer& layer = layers[k % layers.size()];  // the μ panels one after the other
     ASSERT_EQ(p.layer, layer.name);
     const PanelLayout& l = p.figure.layout;
-    // The title and the colour bar's label (and unit) are the schema row's.
-    EXPECT_TRUE(testing::HasText(p.figure.drawing, layer.Title() + ", " + FormatMu(p.mu)))
+    // The title and the colour bar's label (and unit) are the schema row's,
+    // in one line or wrapped into more.
+    EXPECT_TRUE(testing::HasLines(p.figure.drawing, layer.Title() + ", " + FormatMu(p.mu)))
         << layer.name;
-    bool labelled = false;
-    for (const testing::DrawnText& t : testing::TextsOf(p.figure.drawing))
-      labelled = labelled || t.text.rfind(layer.ColourBarLabel(), 0) == 0;
-    EXPECT_TRUE(labelled) << layer.name << ": no text starts with " << layer.ColourBarLabel();
+    EXPECT_TRUE(testing::HasLines(p.figure.drawing, layer.ColourBarLabel(), /*prefix=*/true))
+        << layer.name << ": no text starts with " << layer.ColourBarLabel();
     // No text leaves the panel at the sides.
     for (const PlacedText& t : l.texts) {
       EXPECT_GE(t.box.x, 0) << layer.name << ": " << t.text;

@@ -30,6 +30,25 @@ inline bool HasText(const Drawing& drawing, const std::string& text) {
   return false;
 }
 
+// Whether consecutive lines of the drawing, joined by single spaces, read
+// `text` (a title or label wrapped into lines; one line is a run of one);
+// with `prefix`, whether they begin with it.
+inline bool HasLines(const Drawing& drawing, const std::string& text, bool prefix = false) {
+  const std::vector<DrawnText> texts = TextsOf(drawing);
+  for (std::size_t k = 0; k < texts.size(); ++k) {
+    std::string joined = texts[k].text;
+    for (std::size_t next = k + 1;; ++next) {
+      if (joined.size() >= text.size()) {
+        if (prefix ? joined.rfind(text, 0) == 0 : joined == text) return true;
+        break;
+      }
+      if (next == texts.size() || text.rfind(joined + " ", 0) != 0) break;
+      joined += " " + texts[next].text;
+    }
+  }
+  return false;
+}
+
 }  // namespace atlas::testing
 
 #endif  // ATLAS_TESTS_FIGURES_DRAWING_TEXTS_H_

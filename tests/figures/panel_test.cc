@@ -301,12 +301,87 @@ TEST_F(PanelTest, BadFieldOrOptionsAreClearErrors) {
   field.values.pop_back();
   const PanelSpec spec = Spec("t", "v");
   EXPECT_THROW(DrawPanel(font_, field, spec), RenderError);
-  PanelOptions tiny;
-  tiny.width = 100;
+  PanelOptions none;
+  none.width = 0;
   std::string error;
-  EXPECT_FALSE(tiny.IsValid(&error));
-  EXPECT_THROW(DrawPanel(font_, ScalarField::Filled(2, 2, {0, 1}, {0, 1}, 0), spec, tiny),
+  EXPECT_FALSE(none.IsValid(&error));
+  EXPECT_THROW(DrawPanel(font_, ScalarField::Filled(2, 2, {0, 1}, {0, 1}, 0), spec, none),
                RenderError);
+  // 80 pt is a valid width, but the margins for the axis label and ticks
+  // (about 33 pt at 7–7.5 pt) leave less than the plot's 60 pt: too narrow.
+  PanelOptions narrow;
+  narrow.width = 80;
+  EXPECT_TRUE(narrow.IsValid(&error));
+  EXPECT_THROW(DrawPanel(font_, ScalarField::Filled(2, 2, {0, 1}, {0, 1}, 0), spec, narrow),
+               PanelTooNarrow);
+}
+
+TEST_F(PanelTest, ALongTitleTakesTwoLinesAtItsSizeAndALongerOneIsRefused) {
+  ScalarField field = ScalarField::Filled(4, 3, {0.8, 1.2}, {0.6, 1.0}, 0.5);
+  PanelOptions options;
+  options.width = 120;  // 114 pt for the title between its 3 pt margins
+  const std::string title = "Largest Lyapunov exponent, \u03bc = (1, 0, 0)";
+  ASSERT_GT(font_->MeasureWidth(title, options.title_pt), 114);  // too long for one line
+  const PanelFigure panel = DrawPanel(font_, field, Spec(title, "v"), options);
+  std::vector<PlacedText> lines;
+  for (const PlacedText& t : panel.layout.texts) {
+    if (t.size == options.title_pt) lines.push_back(t);
+  }
+  ASSERT_EQ(lines.size(), 2u);  // at 8 pt, not shrunk
+  EXPECT_EQ(lines[0].text + " " + lines[1].text, title);
+  EXPECT_LE(lines[1].box.bottom(), panel.layout.plot.y);  // both over the plot
+  // Four times as long does not go in two lines of 114 pt: refused, saying why.
+  try {
+    DrawPanel(font_, field, Spec(title + " " + title + " " + title + " " + title, "v"), options);
+    FAIL() << "drawn";
+  } catch (const PanelTooNarrow& e) {
+    EXPECT_NE(std::string(e.what()).find("120 pt is too narrow for the title"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(PanelTest, AColourBarLabelWithoutNoteWrapsWithoutEmptyParentheses) {
+  // Counts on levels: a discrete bar, whose note is empty. Its label, wider
+  // than the plot of a 120 pt panel, is wrapped at its size under it, and no
+  // line is a stray "()".
+  ScalarField field = ScalarField::Filled(4, 3, {0.8, 1.2}, {0.6, 1.0}, 0);
+  for (int i = 0; i < 4; ++i) field.Set(i, 0, i);
+  PanelSpec spec = Spec("n", "number of stable Staude rotations per cell");
+  spec.scale.values = LayerValues::kInteger;
+  PanelOptions options;
+  options.width = 120;
+  const PanelFigure panel = DrawPanel(font_, field, spec, options);
+  ASSERT_TRUE(panel.layout.scale.discrete);
+  ASSERT_TRUE(panel.layout.scale.note.empty());
+  ASSERT_GT(font_->MeasureWidth(spec.colourbar_label, options.annotation_pt),
+            panel.layout.plot.width);
+  EXPECT_TRUE(testing::HasLines(panel.drawing, spec.colourbar_label));
+  EXPECT_FALSE(testing::HasText(panel.drawing, spec.colourbar_label));  // not in one line
+  for (const PlacedText& t : panel.layout.texts) {
+    EXPECT_EQ(t.text.find("()"), std::string::npos) << t.text;
+    EXPECT_GE(t.size, 7.0) << t.text;
+    EXPECT_GE(t.box.x, 0) << t.text;
+    EXPECT_LE(t.box.right(), options.width) << t.text;
+  }
+}
+
+TEST_F(PanelTest, ALegendEntryTooLongForItsRowBreaksIntoLines) {
+  // A failed cell's entry, "failed cells because … (1)", is longer than the
+  // 114 pt a 120 pt panel's legend has: in lines, each inside the panel.
+  ScalarField field = ScalarField::Filled(4, 3, {0.8, 1.2}, {0.6, 1.0}, 0.5);
+  field.MarkFailed(1, 1);
+  field.failed_label = "failed cells because a sample blew up or left the energy surface";
+  PanelOptions options;
+  options.width = 120;
+  const PanelFigure panel = DrawPanel(font_, field, Spec("t", "v"), options);
+  const std::string entry = field.failed_label + " (1)";
+  EXPECT_TRUE(testing::HasLines(panel.drawing, entry));
+  EXPECT_FALSE(testing::HasText(panel.drawing, entry));
+  for (const PlacedText& t : panel.layout.texts) {
+    EXPECT_GE(t.box.x, 0) << t.text;
+    EXPECT_LE(t.box.right(), options.width) << t.text;
+    EXPECT_LE(t.box.bottom(), panel.layout.height) << t.text;
+  }
 }
 
 TEST(NiceTicks, StepsAreOneTwoOrFiveTimesAPowerOfTen) {
