@@ -29,9 +29,8 @@ constexpr const char* kNetcdfName = "atlas.nc";
 // Buffered writes: the CSV goes out in pieces of about this size.
 constexpr std::size_t kWriteChunk = 1 << 20;
 
-// Size and FNV-1a 64 of the regular file `path`, read in pieces and never
-// beyond one byte past `max_bytes` (what its manifest says it holds); false
-// with why if it cannot be read.
+}  // namespace
+
 bool DigestFile(const std::string& path, std::uint64_t max_bytes, std::uint64_t* bytes,
                 std::uint64_t* digest, std::string* error) {
   InputFile file;
@@ -54,6 +53,8 @@ bool DigestFile(const std::string& path, std::uint64_t max_bytes, std::uint64_t*
   *bytes = read;
   return true;
 }
+
+namespace {
 
 // This process's arguments joined by spaces (from /proc/self/cmdline).
 std::string CommandLine() {
@@ -185,8 +186,7 @@ ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
   fs::create_directories(dir);
   // First the manifest: from here on DIR holds no result until Commit.
   if (fs::remove(dir + "/manifest.json")) SyncDirectory(dir);
-  for (const char* name : kAtlasFigureFiles) fs::remove(dir + "/" + name);
-  RemoveOwnFolder(dir, "panels");
+  RemoveRenderedFigures(dir);
   files_ = std::make_unique<Files>(dir, config);
   files_->pending = CsvHeader() + "\n";
 }
@@ -265,6 +265,9 @@ void ResultWriter::Commit(nlohmann::json manifest) {
         {"rows", config_.CellCount() + 1}}},
       {kNetcdfName, {{"bytes", nc_bytes}, {"fnv1a64", Hex64(nc_digest)}}},
       {"config.toml", {{"bytes", config_toml.size()}, {"fnv1a64", Hex64(Fnv1a64(config_toml))}}}};
+  // Named, not vouched for: each render replaces it, and the manifest is
+  // never rewritten.
+  manifest["companions"] = nlohmann::json::array({kFigureListFile});
   // Last: the manifest makes the result.
   WriteFileAtomically(dir_ + "/manifest.json", manifest.dump(2) + "\n");
   files_.reset();

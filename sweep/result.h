@@ -105,6 +105,13 @@ class ResultWriter {
 // either file with one bound, asserts that the two are equal).
 inline constexpr std::uint64_t kMaxManifestBytes = std::uint64_t{1} << 28;
 
+// Size and FNV-1a 64 (the digest of a manifest's `files`) of the regular
+// file `path`, read in pieces and never beyond one byte past `max_bytes`
+// (what its record says it holds: a larger file reports its size and is not
+// read); false with why if it cannot be read.
+bool DigestFile(const std::string& path, std::uint64_t max_bytes, std::uint64_t* bytes,
+                std::uint64_t* digest, std::string* error);
+
 // What VerifyResult found.
 struct VerifiedResult {
   SweepConfig config;

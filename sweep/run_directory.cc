@@ -143,6 +143,7 @@ const std::vector<std::string>& ResultEntries() {
     std::vector<std::string> n = {kLockFileName,   "config.toml", "tiles",  "atlas.csv",
                                   "manifest.json", "shard.json",  "panels", "atlas.nc"};
     n.insert(n.end(), std::begin(kAtlasFigureFiles), std::end(kAtlasFigureFiles));
+    n.push_back(kFigureListFile);
     return n;
   }();
   return names;
@@ -277,6 +278,12 @@ int RemoveStaleTemporaries(const std::string& dir) {
     for (const fs::path& path : stale) removed += fs::remove(path, error) ? 1 : 0;
   }
   return removed;
+}
+
+void RemoveRenderedFigures(const std::string& dir) {
+  for (const char* name : kAtlasFigureFiles) fs::remove(dir + "/" + name);
+  fs::remove(dir + "/" + kFigureListFile);
+  RemoveOwnFolder(dir, "panels");
 }
 
 void RemoveResultEntries(const std::string& dir) {

@@ -68,6 +68,11 @@ const std::vector<std::string>& ResultEntries();
 // (panels/ holds the panels): removed with the rest of a stale result.
 inline constexpr const char* kAtlasFigureFiles[] = {"atlas.png", "atlas.pdf", "atlas.svg"};
 
+// The record of the figure files the last render wrote (figures/figure_list.h):
+// each render replaces it, and the manifest names it among its companions
+// (files beside the result that it does not vouch for).
+inline constexpr const char* kFigureListFile = "figures.json";
+
 // Why DIR is not (or not only) a result of this run, in one sentence naming
 // DIR and what is in the way; empty when DIR is absent, empty, or holds only
 // result entries of `config`. A shard (K of N, N > 1) also refuses another
@@ -91,6 +96,11 @@ bool IsOwnFolderEntry(const std::string& folder, const std::string& name);
 // folder if nothing is left in it; foreign files stay, and a folder that is
 // a symbolic link is not touched.
 void RemoveOwnFolder(const std::string& dir, const std::string& folder);
+
+// Removes what a render wrote into DIR (the atlas figure, figures.json and
+// the own entries of DIR/panels), as a run does before it writes a result:
+// no figure of an earlier result can be taken for this one's.
+void RemoveRenderedFigures(const std::string& dir);
 
 // Removes every result entry of DIR (not the lock, not anything foreign,
 // not what a user put into tiles/ or panels/): what --force clears before a

@@ -354,8 +354,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       for (const char* name : {"atlas.csv", "manifest.json", "shard.json"}) {
         fs::remove(dir + "/" + name);
       }
-      for (const char* name : kAtlasFigureFiles) fs::remove(dir + "/" + name);
-      RemoveOwnFolder(dir, "panels");
+      RemoveRenderedFigures(dir);
       // config.toml first: it is what marks DIR as this config's run.
       WriteFileAtomically(dir + "/config.toml", CanonicalToml(config));
       if (!options.resume) RemoveOwnFolder(dir, "tiles");

@@ -101,6 +101,13 @@ TEST(Result, WrittenResultVerifiesAndLoads) {
   EXPECT_EQ(table.Get(Col("mle_mean"), 0, 2, 1), 5 / 8.0);  // cell (2, 1): k = 5
   EXPECT_EQ(table.Get(Col("x"), 0, 1, 0), 1.0);             // the middle of [0.5, 1.5]
   EXPECT_EQ(Slurp(dir / "config.toml"), CanonicalToml(config));
+  // figures.json is named, without a size or digest: a render rewrites it,
+  // never the manifest, and whatever it holds, the result verifies.
+  const nlohmann::json manifest = nlohmann::json::parse(Slurp(dir / "manifest.json"));
+  EXPECT_EQ(manifest["companions"], nlohmann::json::array({"figures.json"}));
+  EXPECT_FALSE(manifest["files"].contains("figures.json"));
+  std::ofstream(dir / "figures.json") << "not a record";
+  EXPECT_EQ(Problem(dir), "ok");
   fs::remove_all(dir);
 }
 

@@ -188,6 +188,23 @@ TEST_F(RunDirectoryTest, FilesOfTheUsersInTilesAndPanelsAreForeignAndSurviveARem
   fs::remove_all(elsewhere);
 }
 
+TEST_F(RunDirectoryTest, FigureListIsARunsOwnAndGoesWithTheFigures) {
+  Write("config.toml", CanonicalToml(config_));
+  Write(kFigureListFile, "{}");
+  Write("atlas.png", "ours");
+  Write("panels/mle_mean_0.png", "ours");
+  Write("notes.txt", "mine");
+  // Only notes.txt is in the way, not the render's record.
+  const std::string why = ForeignContents(dir_, config_);
+  EXPECT_NE(why.find("holds 'notes.txt', which"), std::string::npos) << why;
+  RemoveRenderedFigures(dir_);
+  EXPECT_FALSE(Exists(kFigureListFile));
+  EXPECT_FALSE(Exists("atlas.png"));
+  EXPECT_FALSE(Exists("panels"));
+  EXPECT_TRUE(Exists("config.toml"));
+  EXPECT_TRUE(Exists("notes.txt"));
+}
+
 TEST_F(RunDirectoryTest, RemoveResultEntriesKeepsTheLockAndForeignFiles) {
   Write("config.toml", "x");
   Write("tiles/tile-000000.bin", "x");
