@@ -20,6 +20,10 @@
 #define ATLAS_WITH_RENDER 0  // built with -DATLAS_RENDER=OFF: no figures
 #endif
 
+namespace atlas {
+struct AtlasRenderSummary;  // figures/atlas_figure.h
+}  // namespace atlas
+
 namespace atlas::cli {
 
 // Thrown for bad input; main prints "atlas: error: <what>" and exits 1.
@@ -46,6 +50,12 @@ Runner AddSectionCommand(CLI::App& app);
 // atlas.csv and manifest.json are already safe on disk, and `atlas render
 // DIR` can try again.
 void RenderFinishedResult(const std::string& dir);
+
+#if ATLAS_WITH_RENDER
+// One warning line on stderr for each file of the previous render that a
+// render left in place (changed since it was written, …): the user's now.
+void WarnKeptFigures(const AtlasRenderSummary& summary);
+#endif
 
 // The command line as main received it, for messages that tell the user what
 // to type next (the resume hint of an interrupted run).

@@ -57,8 +57,13 @@ int RunRender(const RenderArguments& args) {
       std::fprintf(stderr, "atlas: note: layer %s was not computed in this result; no panel\n",
                    layer.c_str());
     }
-    std::printf("wrote %zu files: %s and the panels in %s\n", summary.written.size(),
+    WarnKeptFigures(summary);
+    std::printf("wrote %zu files: %s and the panels in %s", summary.written.size(),
                 summary.written.back().c_str(), (dir / "panels").c_str());
+    if (!summary.removed.empty()) {
+      std::printf("; removed the previous render's %zu others", summary.removed.size());
+    }
+    std::printf("\n");
   } catch (const RenderError& e) {
     throw std::runtime_error(std::string("render: ") + e.what());
   }
@@ -66,6 +71,13 @@ int RunRender(const RenderArguments& args) {
 }
 
 }  // namespace
+
+void WarnKeptFigures(const AtlasRenderSummary& summary) {
+  for (const KeptFigure& kept : summary.kept) {
+    std::fprintf(stderr, "atlas: warning: %s: %s; kept (%s no longer lists it)\n",
+                 OneLine(kept.path.string()).c_str(), kept.why.c_str(), kFigureListFile);
+  }
+}
 
 Runner AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArguments>();

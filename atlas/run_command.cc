@@ -53,7 +53,7 @@ void RenderFinishedResult(const std::string& dir) {
     const DirectoryLock::Handle lock = DirectoryLock::Acquire(dir);
     AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir);
     options.metadata = ProvenanceText(SoftwareName(), ConfigDigestOf(dir));
-    RenderAtlasDirectory(dir, options);
+    WarnKeptFigures(RenderAtlasDirectory(dir, options));
   } catch (const std::exception& e) {
     std::fprintf(stderr,
                  "atlas: warning: %s: drawing the figures failed (%s); retry with "

@@ -357,6 +357,9 @@ AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
                                         const AtlasFigureOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw RenderError(error);
+  // The previous render's list, before anything is drawn: a malformed one
+  // stops the render with the directory as it was.
+  const FigureList previous = ReadFigureList(dir);
   const std::vector<AtlasPanelData> panels = ReadAtlasResult(dir);
   // Font and context first: a missing font or GL fails before any file.
   const auto font = std::make_shared<const Font>();
@@ -369,29 +372,40 @@ AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
   MakeOwnDirectory(dir / "panels");  // not through a link into another directory
   AtlasRenderSummary summary;
   summary.skipped_layers = figure.skipped_layers;
+  FigureList list;
+  list.layers = options.layers.empty() ? DefaultLayers() : options.layers;
+  list.skipped_layers = figure.skipped_layers;
+  for (FigureFormat format : options.formats) list.formats.emplace_back(FigureFormatName(format));
+  list.width_pt = options.width_pt;
+  list.dpi = options.dpi;
+  list.columns = options.columns;
   FigureFileOptions file;
   file.dpi = options.dpi;
   file.context = context.get();
-  auto write_all = [&](const std::filesystem::path& stem, const Drawing& drawing,
-                       const std::string& title) {
+  // `name_of(format)`: the file's name in DIR (figures/figure_list.h).
+  auto write_all = [&](const auto& name_of, const Drawing& drawing, const std::string& title) {
     file.metadata = options.metadata;
     file.metadata.push_back({"Title", title});
     for (FigureFormat format : options.formats) {
-      // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "." + name.
-      std::filesystem::path path = stem;
-      path += ".";
-      path += std::string(FigureFormatName(format));
-      WriteFigure(path, drawing, file);
-      summary.written.push_back(path);
+      const std::string name = name_of(format);
+      WriteFigure(dir / name, drawing, file);
+      summary.written.push_back(dir / name);
+      list.files.push_back(RecordFigure(dir, name));
     }
   };
   for (const AtlasPanelFigure& p : figure.panels) {
     // Each panel on its own, with its own legend.
-    write_all(dir / "panels" / (p.layer + "_" + std::to_string(p.panel)), p.figure.drawing,
-              p.layer + ", " + FormatMu(p.mu));
+    write_all([&](FigureFormat format) { return PanelFigureName(p.layer, p.panel, format); },
+              p.figure.drawing, p.layer + ", " + FormatMu(p.mu));
   }
-  write_all(dir / "atlas", figure.drawing,
+  write_all(AtlasFigureName, figure.drawing,
             "Curvature atlas: " + std::to_string(figure.panels.size()) + " panels");
+  // The list first: from here on it names what is current, and a render
+  // killed while removing leaves only files it no longer lists.
+  WriteFigureList(dir, list);
+  FigureRemoval removal = RemoveReplacedFigures(dir, previous, list);
+  summary.removed = std::move(removal.removed);
+  summary.kept = std::move(removal.kept);
   return summary;
 }
 

@@ -9,8 +9,10 @@
 // colour-bar label, unit and colour rule of its schema row — each with the
 // integrable loci of its (I1, μ) from core/integrable_cases.h and nothing
 // else, as DIR/panels/<layer>_<panel>.<format> and all of them in one figure
-// DIR/atlas.<format> (PNG, PDF, SVG from the same drawing). Nothing is
-// recomputed.
+// DIR/atlas.<format> (PNG, PDF, SVG from the same drawing), listed in
+// DIR/figures.json, which replaces the previous render's list: what that one
+// wrote and this one did not is removed, unless it was changed since
+// (figures/figure_list.h). Nothing is recomputed.
 //
 // The status flags say which layer groups were not computed (their panels
 // are left out; GALI's, off by default, by the config); a blow-up or samples
@@ -40,6 +42,7 @@
 #include "draw/drawing.h"
 #include "draw/figure_file.h"
 #include "draw/png_io.h"
+#include "figures/figure_list.h"
 #include "figures/panel.h"
 #include "sweep/result.h"
 
@@ -104,10 +107,16 @@ AtlasFigure ComposeAtlasFigure(const std::vector<AtlasPanelData>& panels,
 struct AtlasRenderSummary {
   std::vector<std::filesystem::path> written;  // the atlas files last
   std::vector<std::string> skipped_layers;     // not computed in this result
+  std::vector<std::filesystem::path> removed;  // of the previous render, not written again
+  std::vector<KeptFigure> kept;                // of those, left in place, and why
 };
 
-// Renders the result in DIR into DIR/atlas.<format> and DIR/panels/. Throws
-// RenderError; files already written stay whole (each file is atomic).
+// Renders the result in DIR into DIR/atlas.<format> and DIR/panels/, lists
+// them in DIR/figures.json and removes the previous render's others (a
+// malformed figures.json stops it before it draws). Throws RenderError;
+// files already written stay whole (each file is atomic). Call with DIR
+// locked (sweep/run_directory.h DirectoryLock), as a run and `atlas render`
+// do.
 AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
                                         const AtlasFigureOptions& options = {});
 

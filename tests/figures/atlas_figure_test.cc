@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "draw/raster.h"
 #include "draw/render_error.h"
+#include "figures/figure_list.h"
 #include "sweep/config.h"
 #include "sweep/result.h"
 #include "sweep/sweep.h"
@@ -441,6 +443,188 @@ TEST(AtlasFigure, MissingResultIsAClearErrorAndWritesNothing) {
   const fs::path dir = FreshDirectory("missing");
   EXPECT_THROW(RenderAtlasDirectory(dir), RenderError);
   EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+// The bytes of `path`.
+std::string FileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// FNV-1a 64 of `bytes` as 16 hex digits, from its definition (offset basis
+// 0xcbf29ce484222325, prime 0x100000001b3), not from the program's.
+std::string Fnv1a64Hex(const std::string& bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const char c : bytes) hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+// DIR/figures.json's files: name → (bytes, digest).
+std::map<std::string, std::pair<std::uint64_t, std::string>> ListedFiles(const fs::path& dir) {
+  const nlohmann::json json = nlohmann::json::parse(FileBytes(dir / "figures.json"));
+  std::map<std::string, std::pair<std::uint64_t, std::string>> listed;
+  for (const auto& [name, entry] : json.at("files").items())
+    listed[name] = {entry.at("bytes").get<std::uint64_t>(), entry.at("fnv1a64").get<std::string>()};
+  return listed;
+}
+
+// The options of the render tests: only names, sizes and digests matter, so
+// the PNGs are small (50 dpi).
+AtlasFigureOptions SmallRender(std::vector<std::string> layers, std::vector<FigureFormat> formats) {
+  AtlasFigureOptions options;
+  options.dpi = 50;
+  options.layers = std::move(layers);
+  options.formats = std::move(formats);
+  return options;
+}
+
+TEST(FigureList, ASecondRenderRemovesWhatItNoLongerDrawsButNotWhatTheUserChanged) {
+  const fs::path dir = FreshDirectory("replace");
+  WriteResult(dir);
+  const AtlasRenderSummary first = RenderAtlasDirectory(
+      dir, SmallRender({"mle_mean", "scalar_curvature"}, {FigureFormat::kPng, FigureFormat::kPdf}));
+  // 2 layers × 2 panels and the atlas, each as PNG and PDF; nothing before it.
+  ASSERT_EQ(first.written.size(), 10u);
+  EXPECT_EQ(ListedFiles(dir).size(), 10u);
+  EXPECT_TRUE(first.removed.empty());
+  EXPECT_TRUE(first.kept.empty());
+
+  // The user's doing: a listed panel edited (a byte appended: same name,
+  // another size), a listed one replaced by a link to a file elsewhere, and
+  // a file of their own with a panel's name that no render wrote.
+  std::ofstream(dir / "panels" / "scalar_curvature_1.png", std::ios::app | std::ios::binary) << 'x';
+  const fs::path elsewhere = dir.string() + "-elsewhere.pdf";
+  std::ofstream(elsewhere, std::ios::binary) << "not a figure";
+  fs::remove(dir / "panels" / "scalar_curvature_0.pdf");
+  fs::create_symlink(elsewhere, dir / "panels" / "scalar_curvature_0.pdf");
+  std::ofstream(dir / "panels" / "megno_mean_0.png", std::ios::binary) << "mine";
+
+  const AtlasRenderSummary second =
+      RenderAtlasDirectory(dir, SmallRender({"mle_mean"}, {FigureFormat::kPng}));
+  // 1 layer × 2 panels and the atlas, as PNG.
+  ASSERT_EQ(second.written.size(), 3u);
+  // Of the 10 − 3 = 7 the first wrote and the second did not, the two the
+  // user touched stay; the other 5 (every PDF, the other layer's PNG) go.
+  const std::set<fs::path> removed(second.removed.begin(), second.removed.end());
+  const std::set<fs::path> expected_removed = {
+      dir / "atlas.pdf", dir / "panels" / "mle_mean_0.pdf", dir / "panels" / "mle_mean_1.pdf",
+      dir / "panels" / "scalar_curvature_0.png", dir / "panels" / "scalar_curvature_1.pdf"};
+  EXPECT_EQ(removed, expected_removed);
+  for (const fs::path& path : expected_removed) EXPECT_FALSE(fs::exists(path)) << path;
+  // Kept, in the order of their names, each with why.
+  ASSERT_EQ(second.kept.size(), 2u);
+  EXPECT_EQ(second.kept[0].path, dir / "panels" / "scalar_curvature_0.pdf");
+  EXPECT_NE(second.kept[0].why.find("symbolic link"), std::string::npos) << second.kept[0].why;
+  EXPECT_EQ(second.kept[1].path, dir / "panels" / "scalar_curvature_1.png");
+  EXPECT_EQ(second.kept[1].why, "changed since the render that wrote it");
+  // The link is still a link, and what it points to is untouched.
+  EXPECT_TRUE(fs::is_symlink(dir / "panels" / "scalar_curvature_0.pdf"));
+  EXPECT_EQ(FileBytes(elsewhere), "not a figure");
+  EXPECT_EQ(FileBytes(dir / "panels" / "megno_mean_0.png"), "mine");
+
+  // figures.json lists exactly the second render's files, each with the
+  // size and digest of its bytes on disk, and what drew them.
+  std::map<std::string, std::pair<std::uint64_t, std::string>> expected;
+  for (const fs::path& path : second.written) {
+    const std::string bytes = FileBytes(path);
+    expected[path.lexically_relative(dir).string()] = {bytes.size(), Fnv1a64Hex(bytes)};
+  }
+  EXPECT_EQ(ListedFiles(dir), expected);
+  EXPECT_TRUE(expected.contains("panels/mle_mean_1.png"));
+  const nlohmann::json json = nlohmann::json::parse(FileBytes(dir / "figures.json"));
+  EXPECT_EQ(json["layers"], nlohmann::json::array({"mle_mean"}));
+  EXPECT_EQ(json["formats"], nlohmann::json::array({"png"}));
+  EXPECT_EQ(json["dpi"], 50);
+  EXPECT_EQ(json["columns"], 3);     // the default
+  EXPECT_EQ(json["width_pt"], 504);  // the default 7 in
+
+  // A third render forgets the kept ones: they are the user's now.
+  const AtlasRenderSummary third =
+      RenderAtlasDirectory(dir, SmallRender({"scalar_curvature"}, {FigureFormat::kPng}));
+  EXPECT_TRUE(third.kept.empty());
+  EXPECT_EQ(third.removed.size(), 2u);  // mle_mean_0.png and mle_mean_1.png
+  EXPECT_TRUE(fs::is_symlink(dir / "panels" / "scalar_curvature_0.pdf"));
+  fs::remove_all(dir);
+  fs::remove(elsewhere);
+}
+
+TEST(FigureList, AListedNameTheRendererDoesNotMakeIsNeverTouched) {
+  const fs::path dir = FreshDirectory("foreign_names");
+  WriteResult(dir);
+  fs::create_directories(dir / "panels" / "sub");
+  // Files a hand-made record lists with their true sizes and digests, each
+  // outside what a render writes: not in DIR or DIR/panels, not a drawable
+  // layer, not the renderer's spelling of a panel or a format.
+  // The one outside DIR is named for this process, as DIR is.
+  const std::string outside = "../" + dir.filename().string() + "_outside.png";
+  const std::vector<std::string> names = {"notes.txt",
+                                          outside,
+                                          "panels/sub/mle_mean_0.png",
+                                          "panels/regime_0.png",
+                                          "panels/mle_mean_00.png",
+                                          "atlas.PNG",
+                                          "panels/atlas.png",
+                                          "mle_mean_0.png"};
+  nlohmann::json files = nlohmann::json::object();
+  for (const std::string& name : names) {
+    EXPECT_FALSE(IsRenderedFigureName(name)) << name;
+    std::ofstream(dir / name, std::ios::binary) << "user's " << name;
+    const std::string bytes = FileBytes(dir / name);
+    files[name] = {{"bytes", bytes.size()}, {"fnv1a64", Fnv1a64Hex(bytes)}};
+  }
+  const nlohmann::json record = {{"layers", {"mle_mean"}},
+                                 {"skipped_layers", nlohmann::json::array()},
+                                 {"formats", {"png"}},
+                                 {"width_pt", 504},
+                                 {"dpi", 50},
+                                 {"columns", 3},
+                                 {"files", files}};
+  std::ofstream(dir / "figures.json", std::ios::binary) << record.dump();
+  const AtlasRenderSummary summary =
+      RenderAtlasDirectory(dir, SmallRender({"megno_mean"}, {FigureFormat::kSvg}));
+  EXPECT_TRUE(summary.removed.empty());
+  EXPECT_TRUE(summary.kept.empty());
+  for (const std::string& name : names) EXPECT_TRUE(fs::exists(dir / name)) << name;
+  // The renderer's own names, for contrast (ricci_1: a component's column).
+  for (const char* name : {"atlas.svg", "panels/mle_mean_12.pdf", "panels/ricci_1_0.png"})
+    EXPECT_TRUE(IsRenderedFigureName(name)) << name;
+  EXPECT_EQ(PanelFigureName("mle_mean", 1, FigureFormat::kPdf), "panels/mle_mean_1.pdf");
+  EXPECT_EQ(AtlasFigureName(FigureFormat::kSvg), "atlas.svg");
+  fs::remove(dir / outside);
+  fs::remove_all(dir);
+}
+
+TEST(FigureList, AMalformedListStopsTheRenderBeforeItDrawsOrRemovesAnything) {
+  const fs::path dir = FreshDirectory("malformed");
+  WriteResult(dir);
+  RenderAtlasDirectory(dir, SmallRender({"mle_mean"}, {FigureFormat::kPng}));
+  const std::string figure = FileBytes(dir / "atlas.png");
+  // Not JSON at all, then JSON of another shape (a negative size).
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"files": {"atlas.png": )", "not valid JSON"},
+      {R"({"layers": [], "skipped_layers": [], "formats": [], "width_pt": 504, "dpi": 50,
+           "columns": 3, "files": {"atlas.png": {"bytes": -1, "fnv1a64": "0"}}})",
+       "not the record of a render's figures"}};
+  for (const auto& [text, why] : cases) {
+    std::ofstream(dir / "figures.json", std::ios::binary) << text;
+    try {
+      RenderAtlasDirectory(dir, SmallRender({"scalar_curvature"}, {FigureFormat::kPdf}));
+      ADD_FAILURE() << "expected a RenderError for " << text;
+    } catch (const RenderError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      EXPECT_NE(message.find((dir / "figures.json").string() + ": " + why), std::string::npos)
+          << message;
+    }
+    // Nothing drawn, nothing removed, the record as it was.
+    EXPECT_FALSE(fs::exists(dir / "panels" / "scalar_curvature_0.pdf"));
+    EXPECT_EQ(FileBytes(dir / "atlas.png"), figure);
+    EXPECT_TRUE(fs::exists(dir / "panels" / "mle_mean_1.png"));
+    EXPECT_EQ(FileBytes(dir / "figures.json"), text);
+  }
   fs::remove_all(dir);
 }
 
