@@ -122,7 +122,7 @@ RecordedFigure RecordFigure(const fs::path& dir, const std::string& name) {
   std::uint64_t bytes = 0, digest = 0;
   std::string error;
   if (!DigestFile(path, std::numeric_limits<std::uint64_t>::max() - 1, &bytes, &digest, &error)) {
-    throw RenderError(path + ": cannot be read back (" + error + ")");
+    throw RenderError("reading back a figure just written: " + error);
   }
   return {name, bytes, Hex64(digest)};
 }
