@@ -19,8 +19,10 @@
 //   options.energy = 1.5;                // only balanced states with H = 1.5
 //   std::string error;
 //   atlas::BalanceResult result;
-//   if (!atlas::SolveBalance(body, options, &result, &error)) { ... }
-//   for (const atlas::BalancedSolution& s : result.solutions) { s.kind, s.drift }
+//   if (!atlas::SolveBalance(body, options, &result, &error)) return;  // bad options
+//   for (const atlas::BalancedSolution& s : result.solutions) {
+//     std::printf("%s, drift %.1e\n", atlas::SolutionKindName(s.kind).data(), s.drift);
+//   }
 #ifndef ATLAS_CORE_BALANCE_H_
 #define ATLAS_CORE_BALANCE_H_
 

@@ -14,7 +14,9 @@
 //   options.energy = 1.5;
 //   atlas::BalanceAnalysis balance = atlas::AnalyseBalance(body, options);
 //   std::puts(balance.BriefReport().c_str());
-//   for (const atlas::BalancedSolution& s : balance.solutions) { s.kind, s.spectrum, s.drift }
+//   for (const atlas::BalancedSolution& s : balance.solutions) {
+//     if (s.spectrum) std::puts(atlas::SolutionKindName(s.kind).data());
+//   }
 #ifndef ATLAS_CORE_BALANCE_ANALYSIS_H_
 #define ATLAS_CORE_BALANCE_ANALYSIS_H_
 

@@ -13,9 +13,9 @@
 // scalar path, `atlas orbit`) or in a batch (`atlas run`), whatever the
 // batch width, its position in the batch and the level.
 //
-//   std::vector<atlas::Orbit> orbits = …;     // one body, 0 or 1 tangent each
+//   std::vector<atlas::Orbit> orbits(16, atlas::Orbit(x0, /*num_tangents=*/1));
 //   atlas::AdvanceBatch(body, /*order=*/4, /*dt=*/0.01, orbits, 100.0);
-//   // == MakeIntegrator({"lie_poisson4", 0.01})->Advance(body, orbit, 100.0), bit for bit
+//   // each == MakeIntegrator({"lie_poisson4", 0.01})->Advance(body, orbit, 100.0), bit for bit
 //
 // The indicator engine's batch is IndicatorEngine::RunBatch (core/indicators.h).
 // ATLAS_BATCH in the environment chooses: unset or "auto" = batches at the

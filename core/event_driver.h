@@ -12,6 +12,11 @@
 //   void AdvanceTo(double t, double next);  // adaptive grid: integrate t → next
 //   bool Event(const GridEvent& e);     // at each event; false stops the run
 //
+//   struct EventCount {  // a lane that integrates nothing and counts the events
+//     int events = 0;
+//     void Advance(long, long) {}
+//     bool Event(const atlas::GridEvent&) { return ++events > 0; }
+//   } lane;
 //   atlas::EventGrid grid{.steps = 100, .renormalize_every = 10, .sample_every = 5};
 //   atlas::DriveFixed(grid, 0.01, lane);  // events at n = 5, 10, 15, …, 100
 //

@@ -37,13 +37,13 @@
 //
 //   atlas::GaliOptions options;          // GALI_2, threshold 1e-12
 //   atlas::GaliAccumulator gali;
-//   atlas::Tangents vectors(6, options.k);
-//   gali.Start(options, body, x0, vectors);  // unit vectors on the leaf at x0
-//   for (each renormalisation time t) {
-//     advance(vectors);                   // δ ← DΦ δ, the orbit's own tangent map
-//     gali.Renormalize(t, vectors);       // normalise, measure GALI_k(t)
+//   atlas::Orbit orbit(x0, options.k);
+//   gali.Start(options, body, x0, orbit.tangents);  // unit vectors on the leaf at x0
+//   for (int k = 0; k < 100; ++k) {                 // a renormalisation every τ = 1
+//     integrator->Advance(body, orbit, 1.0);        // δ ← DΦ δ, the orbit's tangent map
+//     gali.Renormalize(orbit.t, orbit.tangents);    // normalise, measure GALI_k(t)
 //   }
-//   atlas::GaliResult r = gali.Finish(t, vectors);
+//   atlas::GaliResult r = gali.Finish(orbit.t, orbit.tangents);
 #ifndef ATLAS_CORE_GALI_H_
 #define ATLAS_CORE_GALI_H_
 

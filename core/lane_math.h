@@ -33,6 +33,7 @@
 //
 //   double s, c;
 //   atlas::lanes::SinCos(1.2, &s, &c);       // sin 1.2, cos 1.2, ≤ 1 ulp
+//   using T = atlas::lanes::Lanes<atlas::lanes::Vector4, 2>;  // core/lanes.h
 //   T l = atlas::lanes::Log(T(10.0));        // ln 10 in every lane, ≤ 1 ulp
 #ifndef ATLAS_CORE_LANE_MATH_H_
 #define ATLAS_CORE_LANE_MATH_H_

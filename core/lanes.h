@@ -13,6 +13,8 @@
 // project's own sine, cosine and logarithm, written on these primitives.
 //
 //   using T = atlas::lanes::Lanes<atlas::lanes::Vector4, 2>;   // 8 lanes
+//   const double values[8] = {-3, -2, -1, 0, 1, 2, 3, 4};
+//   double out[8];
 //   T x = T::Load(values);              // values[0..7]
 //   T y = atlas::lanes::Select(x < 0.0, -x, x) * 0.5 + 1.0;
 //   y.Store(out);

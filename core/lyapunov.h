@@ -34,14 +34,15 @@
 //
 //   atlas::LyapunovOptions options;   // MLE only, τ = 1
 //   atlas::LyapunovAccumulator acc;
-//   Eigen::MatrixXd tangents(6, options.num_exponents);
-//   acc.Start(options, tangents);
-//   for (each step t_k = t_{k−1} + h) {
-//     advance(tangents);                     // δ ← DΦ_h δ
-//     acc.ObserveStep(t_k, h, tangents);
-//     if (t_k is a multiple of τ) acc.Renormalize(t_k, tangents);
+//   atlas::Orbit orbit(x0, options.num_exponents);
+//   acc.Start(options, orbit.tangents);
+//   const double h = 0.01;                       // the integrator's step
+//   for (long k = 1; k <= 10000; ++k) {          // t_k = k h
+//     integrator->Advance(body, orbit, h);       // δ ← DΦ_h δ
+//     acc.ObserveStep(orbit.t, h, orbit.tangents);
+//     if (k % 100 == 0) acc.Renormalize(orbit.t, orbit.tangents);  // every τ = 100 h
 //   }
-//   atlas::LyapunovResult r = acc.Finish(t, tangents);
+//   atlas::LyapunovResult r = acc.Finish(orbit.t, orbit.tangents);
 #ifndef ATLAS_CORE_LYAPUNOV_H_
 #define ATLAS_CORE_LYAPUNOV_H_
 

@@ -24,7 +24,7 @@
 //   section.Start(x0);
 //   atlas::StepObserver observer = section.Observer();
 //   integrator->Advance(body, orbit, 1000.0, &observer);
-//   for (const atlas::SectionCrossing& c : section.crossings()) { c.t, c.x }
+//   for (const atlas::SectionCrossing& c : section.crossings()) std::printf("%g\n", c.t);
 #ifndef ATLAS_CORE_POINCARE_H_
 #define ATLAS_CORE_POINCARE_H_
 

@@ -55,7 +55,7 @@
 //
 //   atlas::RqaOptions options;                 // target rr 5 %, w = 5
 //   atlas::RqaAnalyzer analyzer;               // reusable buffers, one per thread
-//   Eigen::MatrixXd points(6, n);              // one column per sample
+//   Eigen::MatrixXd points = Eigen::MatrixXd::Random(6, 500);  // one column per sample
 //   atlas::RqaResult r = analyzer.Analyze(points, options);
 //   std::printf("det = %.3f  rte = %.3f\n", r.det, r.rte);
 #ifndef ATLAS_CORE_RQA_H_

@@ -6,8 +6,10 @@
 // on whether it was integrated alone or in a batch, nor on the batch width or
 // the instruction-set level.
 //
-//   const atlas::splitting::SplitPlan plan = atlas::SplitPlanFor(body, 4);  // lie_poisson.h
-//   atlas::splitting::SplitState<double, 1> s = …;   // M = IΩ, Γ, (δM, δΓ)
+//   // plan: atlas::SplitPlanFor(body, 4) of core/lie_poisson.h, for the body
+//   atlas::splitting::SplitState<double, 1> s{};   // M = IΩ, Γ, (δM, δΓ)
+//   const long steps = 100;
+//   const double h = 0.01;
 //   atlas::splitting::WithAxes(plan, [&](auto axes) {
 //     for (long n = 0; n < steps; ++n) atlas::splitting::Step<decltype(axes)>(plan, h, s);
 //   });

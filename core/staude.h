@@ -38,9 +38,13 @@
 //   atlas::Body body{{2, 2, 1}, {1, 0, 0}};
 //   atlas::StaudeOptions options;   // 16 seeded Ceres starts as a cross-check
 //   atlas::StaudeSearch found = atlas::StaudeRotationsAtEnergy(body, 1.5, options);
-//   for (const atlas::StaudeRotation& r : found.rotations) { r.spectrum.verdict, ... }
+//   for (const atlas::StaudeRotation& r : found.rotations) {
+//     std::puts(atlas::SpectralVerdictName(r.spectrum.verdict).data());
+//   }
 //   atlas::StaudeFamily family = atlas::ContinueStaudeFamily(body, {});
-//   for (const atlas::StabilityChange& c : family.changes) { c.omega, c.energy }
+//   for (const atlas::StabilityChange& c : family.changes) {
+//     std::printf("%g: %s above\n", c.parameter, c.stable_above ? "stable" : "unstable");
+//   }
 //
 // Symmetric bodies (μ = 0 with equal moments, the Lagrange top I1 = I2 with
 // μ ∥ e3, a spherical free body) have continua of rotations related by the

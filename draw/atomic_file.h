@@ -5,6 +5,7 @@
 // new one, and a failure at any point (a full disk, a signal, a bad path)
 // removes the temporary and leaves any old file untouched.
 //
+//   const std::string pdf_bytes = "%PDF-1.5 …";
 //   atlas::WriteBytesAtomically("out/atlas.pdf", pdf_bytes);
 //
 // A set of files that must appear together (the paper's tables and
@@ -14,6 +15,7 @@
 // on the third file), it removes every temporary, and no part of the new
 // set replaces the old one.
 //
+//   const std::string markdown = "| δ | effort |", latex = "\\begin{tabular}";
 //   atlas::AtomicFileSet files;
 //   atlas::WriteBytesAtomically("out/table.md", markdown);
 //   atlas::WriteBytesAtomically("out/table.tex", latex);

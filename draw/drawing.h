@@ -12,7 +12,7 @@
 //   d.FillRect({0, 0, 252, 180}, atlas::kWhite);
 //   d.StrokeLine({20, 160}, {230, 20}, 0.8f, {0.1f, 0.1f, 0.1f});
 //   d.DrawText(font, "I₂/I₁", {126, 174}, {.size = 8, .h_align = atlas::HAlign::kCenter});
-//   atlas::WriteFigure("line.pdf", d);                // or .png, .svg (draw/figure_file.h)
+//   // then atlas::WriteFigure("line.pdf", d), or .png, .svg (draw/figure_file.h)
 #ifndef ATLAS_DRAW_DRAWING_H_
 #define ATLAS_DRAW_DRAWING_H_
 

@@ -17,7 +17,8 @@
 //
 //   atlas::OffscreenContextOptions options;          // kAuto, GL 3.3 core
 //   std::unique_ptr<atlas::OffscreenContext> gl = atlas::CreateOffscreenContext(options);
-//   auto clear = reinterpret_cast<PFNGLCLEARPROC>(gl->GetProcAddress("glClear"));
+//   using ClearFunction = void (*)(unsigned mask);   // PFNGLCLEARPROC of <GL/gl.h>
+//   auto clear = reinterpret_cast<ClearFunction>(gl->GetProcAddress("glClear"));
 //
 // Rendering runs on one thread (rank 0, after the sweep); a context is
 // current on the thread that created it.

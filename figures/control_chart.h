@@ -4,7 +4,7 @@
 // |K_geo(Ω) + K_ext(Γ)| against time t; every plot with its axis labels, the
 // methods in one legend. Sizes in points (7 in wide by default).
 //
-//   std::vector<atlas::ControlChartCase> cases = ...;   // from the benchmark's runs
+//   std::vector<atlas::ControlChartCase> cases;   // from the benchmark's runs (`atlas control`)
 //   atlas::Drawing chart = atlas::DrawControlChart(font, cases);
 //   atlas::WriteFigure("control.pdf", chart);
 #ifndef ATLAS_FIGURES_CONTROL_CHART_H_

@@ -12,7 +12,9 @@
 // Labels are placed so that none overlaps another or leaves the plot; the
 // layout reports every box it drew and every overlay it drew.
 //
-//   atlas::ScalarField field = atlas::ScalarField::Filled(64, 48, {0.05, 3.0}, {0.05, 2.0}, NAN);
+//   const double kMissing = std::nan("");
+//   atlas::ScalarField field =
+//       atlas::ScalarField::Filled(64, 48, {0.05, 3.0}, {0.05, 2.0}, kMissing);
 //   field.Set(3, 4, 0.12);                  // a value per cell
 //   field.MarkFailed(5, 6);                 // a cell whose samples failed
 //   atlas::PanelSpec spec;

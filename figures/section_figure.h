@@ -10,6 +10,7 @@
 // a title naming the body, energy and leaf. Sizes in points: 252 pt wide is
 // one column (3.5 in); the dots are 1 pt across at any resolution.
 //
+//   atlas::SectionOptions options;  // sweep/section.h: the Kovalevskaya top, 8 orbits
 //   atlas::SectionResult section = atlas::ComputeSection(options);
 //   atlas::SectionFigureOptions figure{.colour_by = atlas::SectionColouring::kMle};
 //   atlas::SectionFigure f = atlas::DrawSectionFigure(font, section, figure);

@@ -9,7 +9,8 @@
 // e₃ are drawn and labelled. Sizes in points.
 //
 //   atlas::SpherePlotData data;
-//   data.gamma = trajectory;                 // unit vectors Γ(t_k), t from 0 to T
+//   const atlas::Vec3 e(0, 0, 1);            // a Staude rotation's axis
+//   data.gamma = {e, atlas::Vec3(0.6, 0, 0.8)};  // unit vectors Γ(t_k), t from 0 to T
 //   data.duration = 200;                     // T
 //   data.staude_axes = {e, -e};
 //   data.title = "Γ(t), I = (2, 2, 1), μ = (1, 0, 0)";

@@ -10,7 +10,9 @@
 //
 //   const std::filesystem::path temporary = atlas::TemporaryPathFor("out/atlas.csv");
 //   // … write, fsync, rename(temporary, "out/atlas.csv")
-//   if (atlas::IsTemporaryName(entry.path().filename().string())) …  // ours: stale
+//   for (const auto& entry : std::filesystem::directory_iterator("out")) {
+//     if (atlas::IsTemporaryName(entry.path().filename().string())) {}  // ours: stale
+//   }
 //
 // Reading. InputFile opens with O_NONBLOCK (a FIFO cannot hang the open),
 // requires fstat to show a regular file (not a FIFO, device, socket or
@@ -18,8 +20,8 @@
 // caller's format implies (a file growing while read is cut off there):
 //
 //   std::string text, error;
-//   // atlas::kMaxManifestBytes: sweep/result.h
-//   if (!atlas::ReadRegularFile("out/manifest.json", atlas::kMaxManifestBytes, &text, &error)) …
+//   const std::size_t max_bytes = 1 << 20;  // a manifest: sweep/result.h's kMaxManifestBytes
+//   if (!atlas::ReadRegularFile("out/manifest.json", max_bytes, &text, &error)) return;
 //
 // Writing. Every directory a command writes into (DIR, DIR/tiles,
 // DIR/panels) goes through MakeOwnDirectory: created if missing, refused if

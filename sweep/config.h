@@ -10,7 +10,8 @@
 //   atlas::SweepConfig config;
 //   std::string error;
 //   if (!atlas::LoadSweepConfig(text, "mine.toml", {"grid.nx=16"}, &config, &error))
-//     ...;  // error: "mine.toml:3: key 'grid.ny': must be at least 1, got 0"
+//     std::fprintf(stderr, "%s\n", error.c_str());
+//   // error: "mine.toml:3: key 'grid.ny': must be at least 1, got 0"
 //
 // The canonical text (CanonicalToml) lists every key with its resolved value
 // in a fixed order, doubles printed to round-trip; its hash identifies the

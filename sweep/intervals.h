@@ -20,6 +20,7 @@
 // thread, rank, shard or resume.
 //
 //   atlas::Interval w = atlas::WilsonInterval(3, 16);  // [0.0659…, 0.4301…]
+//   const std::vector<double> mle_values{0.01, 0.02, 0.35, 0.01}, fli_values{2.1, 2.3, 9.8, 2.0};
 //   const std::vector<std::vector<double>> columns{mle_values, fli_values};
 //   std::vector<atlas::Interval> b =
 //       atlas::BootstrapMeanIntervals(/*seed=*/1, /*panel=*/0, /*i=*/3, /*j=*/4, columns);

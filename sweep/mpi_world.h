@@ -8,7 +8,8 @@
 //
 //   atlas::World& world = atlas::World::Get();
 //   atlas::SharedCounter next(world);             // collective
-//   for (long t; (t = next.FetchAdd(0, 1)) < n;) ...;  // any thread
+//   const long tiles = 64;
+//   for (long t; (t = next.FetchAdd(0, 1)) < tiles;) std::printf("tile %ld\n", t);  // any thread
 #ifndef ATLAS_SWEEP_MPI_WORLD_H_
 #define ATLAS_SWEEP_MPI_WORLD_H_
 

@@ -4,17 +4,25 @@
 // section --output), a file written atomically and a table of columns, each
 // a variable with its CF units, long name and definition.
 //
-//   atlas::netcdf::Check(nc_open(path.c_str(), NC_NOWRITE, &ncid), path, "cannot open");
+//   int ncid = -1;
+//   const std::string path = "orbit.nc";
+//   atlas::netcdf::Check(nc_open(path.c_str(), NC_WRITE, &ncid), path, "cannot open");
 //   atlas::netcdf::PutText(ncid, NC_GLOBAL, "title", "one orbit", path);
 //
-//   constexpr atlas::netcdf::Column<Rows> kColumns[] = {
-//       {"t", 1, "1", "time", "Time of the crossing.", [](const Rows& r, std::size_t n, int) {…}}};
+//   struct Crossings { std::vector<double> t; };   // what the rows come from
+//   const Crossings rows{{0.5, 1.5, 2.5}};
+//   static constexpr atlas::netcdf::Column<Crossings> kColumns[] = {
+//       {"t", 1, "1", "time", "Time of the crossing.",
+//        [](const Crossings& r, std::size_t row, int) { return r.t[row]; }}};
 //   atlas::netcdf::AtomicNetcdf file("out.nc");         // a temporary beside out.nc
-//   int dim = …;  nc_def_dim(file.id(), "crossing", rows, &dim);
-//   auto vars = atlas::netcdf::DefineColumns<Rows>(file.id(), dim, component_dim, kColumns, path);
+//   int dim = -1;
+//   nc_def_dim(file.id(), "crossing", rows.t.size(), &dim);
+//   const auto xyz = atlas::netcdf::DefineComponents(file.id(), file.path());  // (x, y, z)
+//   const std::string& path = file.path();
+//   auto vars = atlas::netcdf::DefineColumns<Crossings>(file.id(), dim, xyz.dim, kColumns, path);
 //   nc_enddef(file.id());
-//   atlas::netcdf::PutColumns<Rows>(file.id(), vars, rows, n, kColumns, path);
-//   file.Commit();                                      // closed and renamed onto out.nc
+//   atlas::netcdf::PutColumns<Crossings>(file.id(), vars, rows, rows.t.size(), kColumns, path);
+//   file.Commit();  // closed and renamed onto out.nc
 #ifndef ATLAS_SWEEP_NETCDF_IO_H_
 #define ATLAS_SWEEP_NETCDF_IO_H_
 

@@ -22,9 +22,9 @@
 // the same result, so two results are compared on their data and the other
 // attributes (tools/check_atlas_nc.py --same).
 //
-//   atlas::NetcdfResultWriter nc(path, config);      // throws std::runtime_error
-//   for (...) nc.Append(cell);                       // in result order
-//   nc.Close(attributes);
+//   atlas::NetcdfResultWriter nc("out/atlas.nc", config);  // throws std::runtime_error
+//   for (const atlas::CellResult& cell : cells) nc.Append(cell);  // in result order
+//   nc.Close({{"title", "Curvature atlas"}});
 #ifndef ATLAS_SWEEP_NETCDF_RESULT_H_
 #define ATLAS_SWEEP_NETCDF_RESULT_H_
 

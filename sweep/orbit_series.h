@@ -17,6 +17,7 @@
 // into the temporary as the steps come, kOrbitSeriesChunkRows rows at a
 // time, so an orbit of 10⁹ steps needs no more memory than one of 10³:
 //
+//   const atlas::OrbitOptions options;  // all five indicators, T = 200
 //   atlas::OrbitSeriesWriter writer("orbit.nc", body, x0, /*interval=*/0.0);  // every step
 //   atlas::StepObserver observer = writer.Observer();
 //   atlas::OrbitAnalysis orbit = atlas::AnalyseOrbit(body, x0, options, &observer);

@@ -3,9 +3,11 @@
 // line every `interval` seconds. Only rank 0 reports; Update is cheap to
 // call often and is thread-safe.
 //
-//   atlas::Progress progress(total_cells, /*enabled=*/world.IsRoot());
-//   progress.Update(cells_done);
-//   progress.Finish(cells_done);
+//   const std::int64_t total_cells = 1024, resumed = 256;  // 256 done by an earlier run
+//   const bool is_rank_0 = true;                           // only rank 0 reports
+//   atlas::Progress progress(total_cells, resumed, /*enabled=*/is_rank_0);
+//   progress.Update(/*cells_done=*/512);
+//   progress.Finish(/*cells_done=*/total_cells);
 #ifndef ATLAS_SWEEP_PROGRESS_H_
 #define ATLAS_SWEEP_PROGRESS_H_
 

@@ -11,7 +11,7 @@
 //   atlas::SectionResult section = atlas::ComputeSection(options);
 //   std::puts(section.BriefReport().c_str());  // orbits, crossings, MLE range
 //   for (const atlas::SectionOrbit& orbit : section.orbits)
-//     for (const atlas::SectionCrossing& c : orbit.crossings) { c.t, c.x }
+//     for (const atlas::SectionCrossing& c : orbit.crossings) std::printf("%g\n", c.t);
 //
 // SectionOptionsForCell gives the options that reproduce the orbits of one
 // atlas cell (its body, energy, seed, samples and indicator settings), so

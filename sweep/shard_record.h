@@ -6,7 +6,7 @@
 //
 //   atlas::ShardRecord shard;
 //   std::string error;
-//   if (!atlas::ReadShardRecord("out/shards/3", &shard, &error)) throw ...;
+//   if (!atlas::ReadShardRecord("out/shards/3", &shard, &error)) throw std::runtime_error(error);
 //   // error: "out/shards/3/shard.json: key 'shard.count': must be >= 1, got 0"
 #ifndef ATLAS_SWEEP_SHARD_RECORD_H_
 #define ATLAS_SWEEP_SHARD_RECORD_H_

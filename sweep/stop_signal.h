@@ -25,7 +25,9 @@
 //   atlas::SetStopMessage("atlas: interrupted; continue with `atlas run --out d --resume`");
 //   {
 //     atlas::StopModeScope finishing(atlas::StopMode::kFinishInFlight, /*grace_seconds=*/30);
-//     while (!atlas::StopRequested()) ...;       // compute tiles
+//     for (int tile = 0; tile < 64 && !atlas::StopRequested(); ++tile) {
+//       // compute the tile
+//     }
 //   }
 #ifndef ATLAS_SWEEP_STOP_SIGNAL_H_
 #define ATLAS_SWEEP_STOP_SIGNAL_H_

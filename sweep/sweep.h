@@ -11,10 +11,13 @@
 // bit, and the result is assembled in a fixed order from the tiles, so its
 // bytes do not depend on threads, ranks, shards, tile order or interruptions.
 //
-//   atlas::RunOptions options;
-//   options.out_dir = "out/atlas";
-//   atlas::RunSummary summary = atlas::RunSweep(config, options);
-//   if (summary.interrupted) return atlas::kExitResumable;
+//   int main() {
+//     const atlas::SweepConfig config;  // the defaults
+//     atlas::RunOptions options;
+//     options.out_dir = "out/atlas";
+//     atlas::RunSummary summary = atlas::RunSweep(config, options);
+//     return summary.interrupted ? atlas::kExitResumable : 0;
+//   }
 //
 // A shard (--shard K/N) computes the tiles t with t mod N = K − 1 and writes
 // DIR/shard.json instead of the CSV; MergeShards joins N shards.
@@ -26,6 +29,7 @@
 #include <vector>
 
 #include "sweep/config.h"
+#include "sweep/stop_signal.h"  // kExitResumable: the status of an interrupted run
 
 namespace atlas {
 

@@ -17,7 +17,7 @@
 // missing.
 //
 //   atlas::TileLayout layout(config);
-//   for (int t = 0; t < layout.count(); ++t) { atlas::TileRect r = layout.Rect(t); ... }
+//   for (int t = 0; t < layout.count(); ++t) atlas::TileRect r = layout.Rect(t);
 #ifndef ATLAS_SWEEP_TILES_H_
 #define ATLAS_SWEEP_TILES_H_
 
