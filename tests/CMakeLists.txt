@@ -32,6 +32,7 @@ if(ATLAS_RENDER)
   atlas_test_suite(figures atlas_figures atlas_sweep)
 endif()
 atlas_test_suite(atlas nlohmann_json::nlohmann_json atlas_sweep)
+add_subdirectory(examples)
 # The fault suite's full disk where no tmpfs can be mounted (LD_PRELOAD).
 add_library(full_disk_shim MODULE atlas/full_disk_shim.cc)
 target_link_libraries(full_disk_shim PRIVATE ${CMAKE_DL_LIBS})
@@ -99,6 +100,10 @@ add_test(NAME Tools.GitVersionDegradesWithoutGit
 add_test(NAME Tools.CitationIsCff120AndCitesThisVersionAndThePaper
   COMMAND ${ATLAS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/citation_test.py
           ${PROJECT_SOURCE_DIR}/CITATION.cff ${PROJECT_VERSION})
+# tools/header-examples, which tests/examples/ compiles every header's examples with.
+add_test(NAME Tools.HeaderExamplesAreTheBlocksThatNameAtlas
+  COMMAND ${ATLAS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/header_examples_test.py
+          ${PROJECT_SOURCE_DIR}/tools/header-examples)
 # The Slurm job-array example, run with SLURM_* set and srun/scontrol stubbed.
 add_test(NAME Cluster.SlurmArrayScriptShardsRequeuesAndResumes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/atlas_array_test.sh $<TARGET_FILE:atlas>

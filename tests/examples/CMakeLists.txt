@@ -1,0 +1,35 @@
+# Every header compiled on its own, then its usage examples
+# (tools/header-examples): compiled, never run, so that an example naming a
+# renamed symbol, or one its header does not provide, breaks the build. The
+# names examples use without declaring them come from <folder>_givens.h.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+function(atlas_header_examples folder)  # ARGN: what the folder's headers need
+  file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/*.h)
+  set(sources)
+  foreach(header ${headers})
+    get_filename_component(name ${header} NAME_WE)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/${folder}/${name}.cc)
+    add_custom_command(OUTPUT ${out}
+      COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/header-examples ${out}
+        tests/examples/${folder}_givens.h ${PROJECT_SOURCE_DIR} ${header}
+      DEPENDS ${header} ${PROJECT_SOURCE_DIR}/tools/header-examples VERBATIM)
+    list(APPEND sources ${out})
+  endforeach()
+  add_library(${folder}_header_examples OBJECT ${sources})
+  target_link_libraries(${folder}_header_examples PRIVATE ${ARGN})
+  target_include_directories(${folder}_header_examples PRIVATE ${PROJECT_SOURCE_DIR})
+  # Examples show a result by naming it (`double mle = …;`) and fill only the
+  # fields they are about; parsing is the point, not code generation.
+  target_compile_options(${folder}_header_examples PRIVATE -O0 -Wno-unused-variable
+    -Wno-unused-but-set-variable -Wno-missing-field-initializers)
+endfunction()
+
+atlas_header_examples(core atlas_core)
+atlas_header_examples(files atlas_files)
+atlas_header_examples(sweep atlas_sweep)
+atlas_header_examples(atlas atlas_sweep CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(ATLAS_RENDER)
+  atlas_header_examples(draw atlas_draw)
+  atlas_header_examples(figures atlas_figures)
+endif()

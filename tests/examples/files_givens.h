@@ -1,0 +1,2 @@
+// The usage examples of files/'s headers declare all they use
+// (tools/header-examples).
