@@ -19,8 +19,12 @@
 // file the record does not list is never touched; a listed file that is
 // gone is no matter.
 //
+//   const std::filesystem::path dir = "out/atlas";
 //   const atlas::FigureList previous = atlas::ReadFigureList(dir);  // throws if malformed
-//   // … write the figures, recording each: list.files.push_back(RecordFigure(dir, name))
+//   atlas::FigureList list;
+//   // write the figures, recording each:
+//   const std::string name = atlas::AtlasFigureName(atlas::FigureFormat::kPng);  // atlas.png
+//   list.files.push_back(atlas::RecordFigure(dir, name));
 //   atlas::WriteFigureList(dir, list);
 //   const atlas::FigureRemoval removal = atlas::RemoveReplacedFigures(dir, previous, list);
 #ifndef ATLAS_FIGURES_FIGURE_LIST_H_
