@@ -26,6 +26,21 @@
 namespace atlas::cli {
 namespace {
 
+// --indicators' help, from the registry: the rows of "all", then the opt-in ones.
+std::string IndicatorsHelp() {
+  std::string all, opt_in;
+  for (const IndicatorInfo& row : kIndicatorTable) {
+    std::string& list = row.in_all ? all : opt_in;
+    if (!list.empty()) list += ',';
+    list += row.name;
+  }
+  std::string help = "Comma-separated, of ";
+  help += all;
+  help += " (all: these, the default) and the opt-in ";
+  help += opt_in;
+  return help;
+}
+
 struct OrbitArguments {
   std::string inertia = "1,1,1", mu = "0,0,0", omega = "1,0,0", gamma = "0,0,1";
   double time = 10.0;
@@ -221,10 +236,7 @@ Runner AddOrbitCommand(CLI::App& app) {
       "--plot", args->plot,
       "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE (.png, .pdf or .svg)");
   IndicatorOptions& ind = args->indicator_options;
-  sub->add_option("--indicators", args->indicators,
-                  "Comma-separated: mle,lyapunov_spectrum,fli,megno,rqa,gali or all (all five "
-                  "but gali)")
-      ->capture_default_str();
+  sub->add_option("--indicators", args->indicators, IndicatorsHelp())->capture_default_str();
   sub->add_option("--tau", ind.renormalization_interval, "Renormalisation interval of the tangents")
       ->capture_default_str();
   sub->add_option("--transient", ind.transient, "Time before the Lyapunov exponents accumulate")

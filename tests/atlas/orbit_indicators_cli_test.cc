@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/indicators.h"
 #include "tests/atlas/run_atlas.h"
 
 namespace {
@@ -105,6 +106,18 @@ TEST(OrbitIndicatorsCli, JsonHasEveryFieldTheDocsPromise) {
   // and ⟨Y⟩, its running mean, lags behind (4.2): Y is not ⟨Y⟩ renamed.
   EXPECT_GT(out["megno_y"].get<double>(), out["megno"].get<double>());
   EXPECT_TRUE(mle_only["megno_y"].is_null());
+}
+
+TEST(OrbitIndicatorsCli, HelpNamesEveryRegistryRow) {
+  // The help is built from the registry: a new row (as OFLI was) is named
+  // without touching the command line, and "all" is said to be the rows in it.
+  const Result r = RunAtlas("orbit --help");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const atlas::IndicatorInfo& row : atlas::kIndicatorTable) {
+    EXPECT_NE(r.out.find(std::string(row.name)), std::string::npos) << row.name;
+  }
+  EXPECT_NE(r.out.find("mle,lyapunov_spectrum,fli,megno,rqa (all: these"), std::string::npos)
+      << r.out;
 }
 
 TEST(OrbitIndicatorsCli, SelectionLeavesTheOthersNull) {
