@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/indicators.h"
@@ -38,6 +39,8 @@ std::vector<State> Ensemble(int count) {
 const Body kGeneric{{1.0, 1.7, 0.6}, {0.3, -0.2, 0.9}};
 const Body kSymmetric{{2.0, 2.0, 1.0}, {1.0, 0.0, 0.0}};   // c_j = 0: one rotation skipped
 const Body kThinDisc{{1.0, 0.05, 1.02}, {0.0, 0.0, 1.0}};  // I2 tiny: large angles
+// I3 the largest moment: the rotations about axes 0 and 2 (a default-atlas cell, x = 1.2, y = 2).
+const Body kHeavyThirdAxis{{1.0, 1.2, 2.0}, {1.0, 0.0, 0.0}};
 
 struct BatchCase {
   std::string name;
@@ -82,7 +85,8 @@ INSTANTIATE_TEST_SUITE_P(Bodies, AdvanceBatchTest,
                                            BatchCase{"generic4", kGeneric, 4},
                                            BatchCase{"generic6", kGeneric, 6},
                                            BatchCase{"symmetric4", kSymmetric, 4},
-                                           BatchCase{"thin_disc4", kThinDisc, 4}),
+                                           BatchCase{"thin_disc4", kThinDisc, 4},
+                                           BatchCase{"heavy_third_axis4", kHeavyThirdAxis, 4}),
                          [](const auto& info) { return info.param.name; });
 
 TEST(BatchLevels, BaselineIsAlwaysThereAndLanesAreWholeVectors) {
@@ -144,6 +148,56 @@ struct EngineCase {
   double transient;
 };
 
+// The bodies of the engine's batch: the generic one, and cells of the
+// default atlas's two panels (μ = e1, μ = e3: zero components of μ), with
+// I3 the largest moment (the rotation axes (j, k) = (0, 2), the plan the
+// generic body does not take) and with I1 = I2 (a skipped rotation). A
+// lane run that kept the kernel's state in its members once moved the
+// tangents of exactly these, at AVX2 and AVX-512 only, while the state
+// itself stayed bitwise right.
+const std::pair<std::string, Body> kEngineBodies[] = {
+    {"generic", kGeneric},
+    {"mu_e1_x1.1_y0.5", Body{{1.0, 1.1, 0.5}, {1.0, 0.0, 0.0}}},
+    {"mu_e1_x1_y2", Body{{1.0, 1.0, 2.0}, {1.0, 0.0, 0.0}}},
+    {"mu_e1_x1.2_y2", Body{{1.0, 1.2, 2.0}, {1.0, 0.0, 0.0}}},
+    {"mu_e3_x1.2_y2", Body{{1.0, 1.2, 2.0}, {0.0, 0.0, 1.0}}},
+};
+
+// RunBatch of the engine, under every available level, for 1, 3 and 19
+// orbits (a full group of 16 and 3 in a masked one), each report bit for
+// bit the scalar Run's.
+void ExpectBatchEqualsScalar(IndicatorEngine& engine, const Body& body, const std::string& name) {
+  const IndicatorOptions& options = engine.options();
+  std::vector<State> x0 = Ensemble(19);  // a full group of 16 and 3 in a masked one
+  // Orbits that fail: a NaN from the start (the first event) and one so fast
+  // (|Ω| ~ 1e154) that its energy overflows, and with tangents their growth
+  // too (the rotations keep the state itself finite).
+  x0[2][4] = NAN;
+  x0[17] = MakeState({1e154, 2e154, -1e154}, {0, 0.6, 0.8});
+  std::vector<IndicatorReport> expected;
+  for (const State& x : x0) expected.push_back(engine.Run(body, x));
+  EXPECT_FALSE(expected[2].ok());
+  EXPECT_FALSE(expected[17].energy_finite);
+  if (options.indicators.NeedsTangents()) {
+    EXPECT_FALSE(expected[17].ok());
+  }
+  EXPECT_TRUE(expected[0].ok()) << expected[0].failure;
+  for (IsaLevel level : AvailableIsaLevels()) {
+    BatchOptions batch;
+    batch.level = level;
+    for (int count : {1, 3, 19}) {
+      const std::vector<IndicatorReport> reports =
+          engine.RunBatch(body, std::span<const State>(x0.data(), count), batch);
+      ASSERT_EQ(reports.size(), static_cast<std::size_t>(count));
+      for (int k = 0; k < count; ++k) {
+        ExpectSameReport(reports[k], expected[k],
+                         name + " " + std::string(IsaLevelName(level)) +
+                             " n=" + std::to_string(count) + " orbit " + std::to_string(k));
+      }
+    }
+  }
+}
+
 class RunBatchTest : public ::testing::TestWithParam<EngineCase> {};
 
 TEST_P(RunBatchTest, EveryLevelEqualsTheScalarEngineMaskedAndBlownUpLanesIncluded) {
@@ -158,33 +212,9 @@ TEST_P(RunBatchTest, EveryLevelEqualsTheScalarEngineMaskedAndBlownUpLanesInclude
   options.energy_drift = true;
   IndicatorEngine engine(options);
   ASSERT_TRUE(engine.Batchable());
-  std::vector<State> x0 = Ensemble(19);  // a full group of 16 and 3 in a masked one
-  // Orbits that fail: a NaN from the start (the first event) and one so fast
-  // (|Ω| ~ 1e154) that its energy overflows, and with tangents their growth
-  // too (the rotations keep the state itself finite).
-  x0[2][4] = NAN;
-  x0[17] = MakeState({1e154, 2e154, -1e154}, {0, 0.6, 0.8});
-  std::vector<IndicatorReport> expected;
-  for (const State& x : x0) expected.push_back(engine.Run(kGeneric, x));
-  EXPECT_FALSE(expected[2].ok());
-  EXPECT_FALSE(expected[17].energy_finite);
-  if (options.indicators.NeedsTangents()) {
-    EXPECT_FALSE(expected[17].ok());
-  }
-  EXPECT_TRUE(expected[0].ok()) << expected[0].failure;
-  for (IsaLevel level : AvailableIsaLevels()) {
-    BatchOptions batch;
-    batch.level = level;
-    for (int count : {1, 3, 19}) {
-      const std::vector<IndicatorReport> reports =
-          engine.RunBatch(kGeneric, std::span<const State>(x0.data(), count), batch);
-      ASSERT_EQ(reports.size(), static_cast<std::size_t>(count));
-      for (int k = 0; k < count; ++k) {
-        ExpectSameReport(reports[k], expected[k],
-                         c.name + " " + std::string(IsaLevelName(level)) +
-                             " n=" + std::to_string(count) + " orbit " + std::to_string(k));
-      }
-    }
+
+  for (const auto& [body_name, body] : kEngineBodies) {
+    ExpectBatchEqualsScalar(engine, body, c.name + " " + body_name);
   }
 }
 
