@@ -93,9 +93,9 @@ void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbit
   const FixedSchedule schedule = FixedSchedule::Over(span, dt);
   splitting::LaneJob job;
   job.plan = SplitPlanFor(body, order);
-  job.steps = schedule.steps;
+  job.grid.steps = schedule.steps;
   job.h = schedule.h;
-  job.renormalize_every = job.sample_every = schedule.steps + 1;
+  job.grid.renormalize_every = job.grid.sample_every = schedule.steps + 1;
   job.engine_segments = false;  // the integrator's Advance: every step span/N
   const int w = kernel->lanes;
   internal::LaneBuffers buffers(w, 0, false);

@@ -3,9 +3,9 @@
 // transient, an RQA sample every Δs, and the end T — and walks it, as
 // odeint's integrate_times walks its times and calls an observer. What runs
 // between the events, and what happens at each, is the lane's: the scalar
-// engine (core/indicators.cc, any integrator) is driven by the functions
-// below; the batch lanes (core/orbit_lanes.h) still repeat the fixed grid's
-// schedule in a loop of their own, operation for operation.
+// engine (core/indicators.cc, any integrator) and the batch's SIMD lanes
+// (core/orbit_lanes.h's LaneRun, per instruction-set level) are both driven
+// by the functions below, so that they walk the very same events.
 //
 // A lane models
 //   void Advance(long n, long next);    // fixed grid: integrate steps n → next

@@ -35,14 +35,11 @@ sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, co
   const IndicatorSet want = options.indicators;
   sp::LaneJob job;
   job.plan = plan;
-  job.steps = grid.steps;
+  job.grid = grid;
   job.h = h;
   job.dt = options.integrator.dt;
   job.engine_segments = true;
-  job.renormalize_every = grid.renormalize_every;
-  job.transient_step = grid.transient_step;
   job.transient = options.transient;
-  job.sample_every = grid.sample_every;
   job.tangents = want.NeedsTangents();
   job.watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   job.sampling = want.Has(Indicator::kRqa);

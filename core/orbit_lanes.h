@@ -1,15 +1,15 @@
 // The fixed-step indicator run of the splitting for batch lanes
-// (T = lanes::Lanes<…>, the batch of `atlas run`, core/batch.h): the scalar
-// IndicatorEngine::Run (core/indicators.cc, `atlas orbit`) repeated lane-wise
-// operation for operation. The same schedule of N steps of h = T/N with its
-// events — a renormalisation every `renormalize_every` steps and at the end
-// of the transient, an RQA sample every `sample_every` steps, and N — taken
-// as the engine takes them: one integrator call per span between events,
-// with the hand-over of (Ω, δΩ) at each (see RunLanes). After every step it
-// updates FLI and MEGNO from ln |δ| (core/tangent_growth.h) and the energy
-// drift; at the events it checks the state, samples and renormalises.
-// Everything a lane computes depends on that lane's input only, so a batch
-// lane is bitwise the scalar run of its initial condition.//
+// (T = lanes::Lanes<…>, the batch of `atlas run`, core/batch.h): a lane of
+// the event driver (core/event_driver.h), walked over the same EventGrid as
+// the scalar IndicatorEngine::Run (core/indicators.cc, `atlas orbit`) and
+// repeating its arithmetic lane-wise, operation for operation. Between events
+// (LaneRun::Advance) one integrator call per span, with FLI and MEGNO from
+// ln |δ| (core/tangent_growth.h) and the energy drift after every step; at
+// each event (LaneRun::Event) the hand-over of (Ω, δΩ), the check of the
+// state, the sample and the renormalisation. Everything a lane computes
+// depends on that lane's input only, so a batch lane is bitwise the scalar
+// run of its initial condition.
+//
 // An orbit that becomes non-finite (at an event, as the scalar engine sees
 // it) is recorded there — its time, state and samples so far — and the lane
 // is parked on a harmless state for the rest of the batch; so are the lanes
@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/event_driver.h"
 #include "core/fixed_steps.h"
 #include "core/lane_math.h"
 #include "core/lanes.h"
@@ -32,18 +33,15 @@ namespace atlas::splitting {
 // What every lane of a run shares.
 struct LaneJob {
   SplitPlan plan;
-  long steps = 0;  // N
-  double h = 0;    // T/N
-  long renormalize_every = 1;
-  long transient_step = 0;  // 0: no transient
-  double transient = 0;     // its time, for the start of the measurement
-  long sample_every = 1;
+  EventGrid grid;            // the events, in whole steps of h
+  double h = 0;              // T/N
+  double transient = 0;      // its time, for the start of the measurement
   bool tangents = false;     // accumulate ln |δ| at the renormalisations (MLE)
   bool watch_steps = false;  // FLI and MEGNO: ln |δ| after every step
-  bool sampling = false;     // (Ω, Γ) at t = 0 and every sample_every steps
+  bool sampling = false;     // (Ω, Γ) at t = 0 and at every grid sample
   bool energy = false;       // max over the steps of |H(x_n) − H(x_0)|
   double initial_tangent[6] = {1, 0, 0, 0, 0, 0};  // δ(0) = (δΩ, δΓ), unit
-  // The engine's segments between events (see RunLanes), of steps ≤ dt; or
+  // The engine's segments between events (see LaneRun::Advance), of steps ≤ dt; or
   // (AdvanceBatch, as the integrator's Advance) every step h.
   bool engine_segments = true;
   double dt = 0;
@@ -128,269 +126,319 @@ T LogRateOf(const SplitPlan& plan, const T* w, const T* g, const T* delta) {
 
 }  // namespace lanes_internal
 
+// W lanes of the splitting kernel (T = double: W = 1) as a lane of the event
+// driver (core/event_driver.h): between events the kernel's steps, with FLI,
+// MEGNO and the energy drift after each; at each event the hand-over, the
+// check of the state, the sample and the renormalisation.
 template <typename Axes, typename T, typename Tangents>
-void RunLanes(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
-  using lanes_internal::LoadLanes;
-  using lanes_internal::StoreLanes;
+class LaneRun {
+ public:
   using M = lanes::Mask<T>;
-  constexpr int W = lanes::kWidthOf<T>;
-  const SplitPlan& plan = job.plan;
-  NoAttitude none;
+  static constexpr int W = lanes::kWidthOf<T>;
 
-  // M = IΩ; the first tangent is δ(0) = (I δΩ(0), δΓ(0)), the others the hooks'.
-  T m[3], g[3];
-  for (int i = 0; i < 3; ++i) {
-    m[i] = plan.inertia[i] * LoadLanes<T>(out.x0 + i * W);
-    g[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
-    if (out.tangent0 != nullptr) {
-      tangents[0].dm[i] = plan.inertia[i] * LoadLanes<T>(out.tangent0 + i * W);
-      tangents[0].dg[i] = LoadLanes<T>(out.tangent0 + (3 + i) * W);
-    } else {
-      tangents[0].dm[i] = T(plan.inertia[i] * job.initial_tangent[i]);
-      tangents[0].dg[i] = T(job.initial_tangent[3 + i]);
-    }
-  }
-  // Lanes without an orbit, and failed ones, turn slowly about e3 forever.
-  M dead = M(false);
-  if constexpr (W > 1) {
-    for (int l = 0; l < W; ++l) {
-      if (!out.live[l]) dead.set_lane(l, true);
-    }
-  }
-  auto park = [&] {
-    if constexpr (W > 1) {
-      for (int i = 0; i < 3; ++i) {
-        const double unit = i == 2 ? 1.0 : 0.0;
-        m[i] = lanes::Select(dead, T(0.0), m[i]);
-        g[i] = lanes::Select(dead, T(unit), g[i]);
-        for (auto& d : tangents) {
-          d.dm[i] = lanes::Select(dead, T(0.0), d.dm[i]);
-          d.dg[i] = lanes::Select(dead, T(unit), d.dg[i]);
-        }
-      }
-    }
-  };
-  park();
+  LaneRun(const LaneJob& job, LaneGroup& out, Tangents& tangents)
+      : job_(job), plan_(job.plan), out_(out), tangents_(tangents) {}
 
-  // H(x_0) per lane, from the initial condition as given (model.h's Energy).
-  T energy0 = 0.0;
-  if (job.energy) {
-    T omega0[3], gamma0[3];
-    for (int i = 0; i < 3; ++i) {
-      omega0[i] = LoadLanes<T>(out.x0 + i * W);
-      gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
-    }
-    energy0 = lanes_internal::EnergyOf(plan, omega0, gamma0);
-  }
-  TangentGrowth<T> growth;
-  T log_sum = 0.0;
-  bool measuring = !(job.transient > 0);
-  double measure_start = 0.0;
-  T drift = 0.0;
-  M energy_bad = M(false);
-  long samples = 0;
-  auto store_sample = [&](const T* omega, const T* gamma) {
-    double* at = out.samples + samples * 6 * W;
-    for (int i = 0; i < 3; ++i) {
-      StoreLanes(omega[i], at + i * W);
-      StoreLanes(gamma[i], at + (3 + i) * W);
-    }
-    ++samples;
-  };
-  if (job.sampling) {
-    T omega0[3], gamma0[3];
-    for (int i = 0; i < 3; ++i) {
-      omega0[i] = LoadLanes<T>(out.x0 + i * W);
-      gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
-    }
-    store_sample(omega0, gamma0);
-  }
-  for (int l = 0; l < W; ++l) out.failed_at[l] = -1;
+  void Start();
+  void Advance(long n, long next);
+  bool Event(const GridEvent& e);
+  void Finish();
 
-  // Ω = M/I, δΩ = I⁻¹ δM and |δ| of the first tangent.
-  auto omega_of = [&](T* omega) {
-    for (int i = 0; i < 3; ++i) omega[i] = m[i] / plan.inertia[i];
-  };
-  auto omega_form = [&](const Tangent<T>& d, T* delta) {
+ private:
+  T Load(const double* p) const { return lanes_internal::LoadLanes<T>(p); }
+  // (Ω, Γ) of the lanes' initial conditions, as given.
+  void LoadInitial(T* omega0, T* gamma0) const {
     for (int i = 0; i < 3; ++i) {
-      delta[i] = plan.inverse_inertia[i] * d.dm[i];
+      omega0[i] = Load(out_.x0 + i * W);
+      gamma0[i] = Load(out_.x0 + (3 + i) * W);
+    }
+  }
+  void Park();
+  void StoreSample(const T* omega, const T* gamma);
+  // Ω = M/I, δΩ = I⁻¹ δM and |δ| of a tangent.
+  void OmegaOf(const T* m, T* omega) const {
+    for (int i = 0; i < 3; ++i) omega[i] = m[i] / plan_.inertia[i];
+  }
+  void OmegaForm(const Tangent<T>& d, T* delta) const {
+    for (int i = 0; i < 3; ++i) {
+      delta[i] = plan_.inverse_inertia[i] * d.dm[i];
       delta[3 + i] = d.dg[i];
     }
-  };
-  auto tangent_norm = [&](const Tangent<T>& d) {
+  }
+  T TangentNorm(const Tangent<T>& d) const {
     T delta[6];
-    omega_form(d, delta);
+    OmegaForm(d, delta);
     return PairedNorm6(delta);
-  };
+  }
   // L' of the first tangent (for MEGNO's Hermite rule).
-  auto log_rate = [&] {
+  T LogRate(const T* m, const T* g, const Tangent<T>& d) const {
     T omega[3], delta[6];
-    omega_of(omega);
-    omega_form(tangents[0], delta);
-    return lanes_internal::LogRateOf(plan, omega, g, delta);
-  };
-  if (job.watch_steps) {
-    // L'(0) from the initial condition and δ(0) as given, as the engine's Start.
-    T omega0[3], gamma0[3], delta0[6];
-    for (int i = 0; i < 3; ++i) {
-      omega0[i] = LoadLanes<T>(out.x0 + i * W);
-      gamma0[i] = LoadLanes<T>(out.x0 + (3 + i) * W);
+    OmegaOf(m, omega);
+    OmegaForm(d, delta);
+    return lanes_internal::LogRateOf(plan_, omega, g, delta);
+  }
+  // What the integrator hands over (Store): Ω = M/I and the first tangent
+  // as (δΩ, δΓ) = (I⁻¹δM, δΓ). The engine measures, samples and reports
+  // these, not M and δM.
+  void Store() {
+    OmegaOf(m_, omega_);
+    OmegaForm(tangents_[0], stored_);
+  }
+  // After each step: FLI and MEGNO from ln |δ|, and the energy drift.
+  void ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t, double step);
+  bool CheckFinite(long n, double t);
+  void Renormalize(double t);
+  // Lane l's state (and first tangent) where it ended: the last hand-over.
+  void RecordEnd(int l, double t);
+
+  const LaneJob& job_;
+  const SplitPlan& plan_;
+  LaneGroup& out_;
+  Tangents& tangents_;
+  NoAttitude none_;
+  T m_[3], g_[3];      // M = IΩ and Γ
+  M dead_ = M(false);  // lanes without an orbit, and failed ones
+  T energy0_ = 0.0;    // H(x_0) per lane
+  TangentGrowth<T> growth_;
+  T log_sum_ = 0.0;
+  bool measuring_ = false;
+  double measure_start_ = 0.0;
+  T drift_ = 0.0;
+  M energy_bad_ = M(false);
+  long samples_ = 0;
+  T omega_[3], stored_[6];       // the last hand-over (Store)
+  double last_step_time_ = 0.0;  // where MEGNO's ⟨Y⟩ ends
+};
+
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::Start() {
+  // M = IΩ; the first tangent is δ(0) = (I δΩ(0), δΓ(0)), the others the hooks'.
+  for (int i = 0; i < 3; ++i) {
+    m_[i] = plan_.inertia[i] * Load(out_.x0 + i * W);
+    g_[i] = Load(out_.x0 + (3 + i) * W);
+    if (out_.tangent0 != nullptr) {
+      tangents_[0].dm[i] = plan_.inertia[i] * Load(out_.tangent0 + i * W);
+      tangents_[0].dg[i] = Load(out_.tangent0 + (3 + i) * W);
+    } else {
+      tangents_[0].dm[i] = T(plan_.inertia[i] * job_.initial_tangent[i]);
+      tangents_[0].dg[i] = T(job_.initial_tangent[3 + i]);
     }
+  }
+  if constexpr (W > 1) {
+    for (int l = 0; l < W; ++l) {
+      if (!out_.live[l]) dead_.set_lane(l, true);
+    }
+  }
+  Park();
+  T omega0[3], gamma0[3];
+  LoadInitial(omega0, gamma0);
+  // H(x_0) from the initial condition as given (model.h's Energy).
+  if (job_.energy) energy0_ = lanes_internal::EnergyOf(plan_, omega0, gamma0);
+  measuring_ = !(job_.transient > 0);
+  if (job_.sampling) StoreSample(omega0, gamma0);
+  for (int l = 0; l < W; ++l) out_.failed_at[l] = -1;
+  if (job_.watch_steps) {
+    // L'(0) from the initial condition and δ(0) as given, as the engine's Start.
+    T delta0[6];
     for (int i = 0; i < 6; ++i) {
       delta0[i] =
-          out.tangent0 != nullptr ? LoadLanes<T>(out.tangent0 + i * W) : T(job.initial_tangent[i]);
+          out_.tangent0 != nullptr ? Load(out_.tangent0 + i * W) : T(job_.initial_tangent[i]);
     }
-    growth.SetStartRate(lanes_internal::LogRateOf(plan, omega0, gamma0, delta0));
+    growth_.SetStartRate(lanes_internal::LogRateOf(plan_, omega0, gamma0, delta0));
   }
-  // What the integrator last handed over (Store): Ω = M/I and the first
-  // tangent as (δΩ, δΓ) = (I⁻¹δM, δΓ). The engine measures, samples and
-  // reports these, not M and δM.
-  T omega[3], stored[6];
-  auto store = [&] {
-    omega_of(omega);
-    omega_form(tangents[0], stored);
-  };
-  store();
-  // Lane l's state (and first tangent) where it ended: the last hand-over.
-  auto record_end = [&](int l, double t) {
-    out.time[l] = t;
-    out.samples_taken[l] = samples;
-    for (int i = 0; i < 3; ++i) {
-      out.final_x[i * W + l] = lanes::LaneOf(omega[i], l);
-      out.final_x[(3 + i) * W + l] = lanes::LaneOf(g[i], l);
-    }
-    if (out.final_tangent != nullptr) {
-      for (int i = 0; i < 6; ++i) out.final_tangent[i * W + l] = lanes::LaneOf(stored[i], l);
-    }
-  };
-  // Records lane l's orbit as failed at step n.
-  auto record_failure = [&](int l, long n, double t) {
-    out.failed_at[l] = n;
-    record_end(l, t);
-  };
+  Store();
+}
 
-  const long steps = job.steps;
-  const double h = job.h;
-  bool stopped = false;
-  double last_step_time = 0.0;  // where MEGNO's ⟨Y⟩ ends
-  // The schedule of the engine (core/indicators.cc): from event to event —
-  // a renormalisation, the end of the transient, a sample, N — one call of
-  // the integrator's Advance over the span n_next·h − n·h, i.e. that span's
-  // ⌈span/dt⌉ steps of span/⌈span/dt⌉ (within an ulp of h, not always h),
-  // with the step times n·h + k·h_seg; at each event the integrator hands
-  // over (Ω, δΩ) = (M/I, I⁻¹δM) and takes back (IΩ, IδΩ), rounded both ways.
-  long n = 0;
-  while (n < steps && !stopped) {
-    long next = std::min(steps, (n / job.renormalize_every + 1) * job.renormalize_every);
-    next = std::min(next, (n / job.sample_every + 1) * job.sample_every);
-    if (job.transient_step > n) next = std::min(next, job.transient_step);
-    const double t0 = static_cast<double>(n) * h;
-    long segment_steps = next - n;
-    double step = h;
-    if (job.engine_segments) {
-      const double span = static_cast<double>(next) * h - t0;
-      segment_steps = FixedStepCount(span, job.dt);
-      step = span / static_cast<double>(segment_steps);
-    }
-    for (long k = 1; k <= segment_steps; ++k) {
-      Step<Axes>(plan, step, m, g, tangents, none);
-      const double t = t0 + static_cast<double>(k) * step;
-      last_step_time = t;
-      if (job.watch_steps) {
-        growth.Observe(lanes::Log(tangent_norm(tangents[0])), t, step, log_rate());
-      }
-      if (job.energy) {
-        T omega[3];
-        omega_of(omega);
-        const T e = lanes_internal::EnergyOf(plan, omega, g);
-        const T d = lanes::Abs(e - energy0);
-        // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
-        const M alive = !dead;
-        drift = lanes::Select((d > drift) & alive, d, drift);
-        energy_bad = energy_bad | ((!lanes::IsFinite(e)) & alive);
-      }
-    }
-    n = next;
-    const double t = static_cast<double>(n) * h;
-    // The hand-over to the engine (Store) and back (the next Advance's Load).
-    store();
+// Lanes without an orbit, and failed ones, turn slowly about e3 forever.
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::Park() {
+  if constexpr (W > 1) {
     for (int i = 0; i < 3; ++i) {
-      m[i] = plan.inertia[i] * omega[i];
-      tangents[0].dm[i] = plan.inertia[i] * stored[i];
-    }
-    const bool sample = n % job.sample_every == 0;
-    const bool renormalize = n % job.renormalize_every == 0 || n == job.transient_step;
-    // An event: the orbit must be finite here (state, and the tangents that are watched).
-    M finite = lanes::IsFinite(omega[0]);
-    for (int i = 0; i < 3; ++i) {
-      finite = finite & lanes::IsFinite(omega[i]) & lanes::IsFinite(g[i]);
-    }
-    if (job.tangents || job.watch_steps) {
-      for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(stored[i]);
-    }
-    if constexpr (W == 1) {
-      if (!finite) {
-        record_failure(0, n, t);
-        stopped = true;
-        break;
-      }
-    } else {
-      const M failing = (!finite) & (!dead);
-      if (lanes::AnyOf(failing)) {
-        for (int l = 0; l < W; ++l) {
-          if (lanes::LaneOf(failing, l)) record_failure(l, n, t);
-        }
-        dead = dead | failing;
-        park();
-        // The parked lanes' hand-over too (the live ones keep theirs), so
-        // that no NaN sends the group down the general sine's path.
-        T parked_omega[3], parked[6];
-        omega_of(parked_omega);
-        omega_form(tangents[0], parked);
-        for (int i = 0; i < 3; ++i) omega[i] = lanes::Select(dead, parked_omega[i], omega[i]);
-        for (int i = 0; i < 6; ++i) stored[i] = lanes::Select(dead, parked[i], stored[i]);
-      }
-    }
-    if (sample && job.sampling) store_sample(omega, g);
-    if (renormalize && n < steps) {
-      // Column 0 as LyapunovAccumulator::Renormalize does it, on (δΩ, δΓ):
-      // δ ← δ/|δ|. Without tangents to measure, the carried one is only kept
-      // bounded.
-      const T norm = PairedNorm6(stored);
-      for (int i = 0; i < 3; ++i) {
-        tangents[0].dm[i] = plan.inertia[i] * (stored[i] / norm);
-        tangents[0].dg[i] = stored[3 + i] / norm;
-      }
-      if (job.tangents) {
-        const T log_norm = lanes::Log(norm);
-        growth.Renormalized(log_norm);
-        if (measuring) {
-          log_sum = log_sum + log_norm;
-        } else if (growth_internal::TransientReached(t, job.transient)) {
-          measuring = true;  // the growth up to here was the transient's
-          measure_start = t;
-        }
+      const double unit = i == 2 ? 1.0 : 0.0;
+      m_[i] = lanes::Select(dead_, T(0.0), m_[i]);
+      g_[i] = lanes::Select(dead_, T(unit), g_[i]);
+      for (auto& d : tangents_) {
+        d.dm[i] = lanes::Select(dead_, T(0.0), d.dm[i]);
+        d.dg[i] = lanes::Select(dead_, T(unit), d.dg[i]);
       }
     }
   }
+}
 
-  // What the lanes reached at the last hand-over (a failed lane keeps what
-  // record_failure wrote).
-  const T log_final = job.tangents ? lanes::Log(PairedNorm6(stored)) : T(0.0);
-  const double end = static_cast<double>(steps) * h;
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::StoreSample(const T* omega, const T* gamma) {
+  double* at = out_.samples + samples_ * 6 * W;
+  for (int i = 0; i < 3; ++i) {
+    lanes_internal::StoreLanes(omega[i], at + i * W);
+    lanes_internal::StoreLanes(gamma[i], at + (3 + i) * W);
+  }
+  ++samples_;
+}
+
+// From event n to event next, as the engine (core/indicators.cc): one call
+// of the integrator's Advance over the span next·h − n·h, i.e. that span's
+// ⌈span/dt⌉ steps of span/⌈span/dt⌉ (within an ulp of h, not always h),
+// with the step times n·h + k·h_seg.
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::Advance(long n, long next) {
+  const double h = job_.h;
+  const double t0 = static_cast<double>(n) * h;
+  long segment_steps = next - n;
+  double step = h;
+  if (job_.engine_segments) {
+    const double span = static_cast<double>(next) * h - t0;
+    segment_steps = FixedStepCount(span, job_.dt);
+    step = span / static_cast<double>(segment_steps);
+  }
+  // The span's state in locals, as one function's registers: stepped in
+  // place in the members, the tangents of some bodies (I3 the largest
+  // moment) came out other bits at AVX2 and AVX-512 (tests/core/batch_test.cc).
+  T m[3], g[3];
+  for (int i = 0; i < 3; ++i) m[i] = m_[i], g[i] = g_[i];
+  Tangents tangents = tangents_;
+  for (long k = 1; k <= segment_steps; ++k) {
+    Step<Axes>(plan_, step, m, g, tangents, none_);
+    const double t = t0 + static_cast<double>(k) * step;
+    last_step_time_ = t;
+    ObserveStep(m, g, tangents[0], t, step);
+  }
+  for (int i = 0; i < 3; ++i) m_[i] = m[i], g_[i] = g[i];
+  tangents_ = tangents;
+}
+
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t,
+                                             double step) {
+  if (job_.watch_steps) growth_.Observe(lanes::Log(TangentNorm(d)), t, step, LogRate(m, g, d));
+  if (job_.energy) {
+    T omega[3];
+    OmegaOf(m, omega);
+    const T e = lanes_internal::EnergyOf(plan_, omega, g);
+    const T d = lanes::Abs(e - energy0_);
+    // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
+    const M alive = !dead_;
+    drift_ = lanes::Select((d > drift_) & alive, d, drift_);
+    energy_bad_ = energy_bad_ | ((!lanes::IsFinite(e)) & alive);
+  }
+}
+
+// At each event the integrator hands over (Ω, δΩ) = (M/I, I⁻¹δM) and takes
+// back (IΩ, IδΩ), rounded both ways; then the engine checks, samples and
+// renormalises.
+template <typename Axes, typename T, typename Tangents>
+bool LaneRun<Axes, T, Tangents>::Event(const GridEvent& e) {
+  Store();
+  for (int i = 0; i < 3; ++i) {
+    m_[i] = plan_.inertia[i] * omega_[i];
+    tangents_[0].dm[i] = plan_.inertia[i] * stored_[i];
+  }
+  if (!CheckFinite(e.n, e.t)) return false;
+  if (e.sample && job_.sampling) StoreSample(omega_, g_);
+  if (e.renormalize) Renormalize(e.t);
+  return true;
+}
+
+// An event: the orbit must be finite here (state, and the tangents that are
+// watched). A failing single lane stops the run; in a group, failing lanes
+// are recorded and parked. False if the run stops.
+template <typename Axes, typename T, typename Tangents>
+bool LaneRun<Axes, T, Tangents>::CheckFinite(long n, double t) {
+  M finite = lanes::IsFinite(omega_[0]);
+  for (int i = 0; i < 3; ++i) finite = finite & lanes::IsFinite(omega_[i]) & lanes::IsFinite(g_[i]);
+  if (job_.tangents || job_.watch_steps) {
+    for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(stored_[i]);
+  }
+  if constexpr (W == 1) {
+    if (!finite) {
+      out_.failed_at[0] = n;
+      RecordEnd(0, t);
+      return false;
+    }
+  } else {
+    const M failing = (!finite) & (!dead_);
+    if (lanes::AnyOf(failing)) {
+      for (int l = 0; l < W; ++l) {
+        if (!lanes::LaneOf(failing, l)) continue;
+        out_.failed_at[l] = n;
+        RecordEnd(l, t);
+      }
+      dead_ = dead_ | failing;
+      Park();
+      // The parked lanes' hand-over too (the live ones keep theirs), so
+      // that no NaN sends the group down the general sine's path.
+      T parked_omega[3], parked[6];
+      OmegaOf(m_, parked_omega);
+      OmegaForm(tangents_[0], parked);
+      for (int i = 0; i < 3; ++i) omega_[i] = lanes::Select(dead_, parked_omega[i], omega_[i]);
+      for (int i = 0; i < 6; ++i) stored_[i] = lanes::Select(dead_, parked[i], stored_[i]);
+    }
+  }
+  return true;
+}
+
+// Column 0 as LyapunovAccumulator::Renormalize does it, on (δΩ, δΓ):
+// δ ← δ/|δ|. Without tangents to measure, the carried one is only kept
+// bounded.
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::Renormalize(double t) {
+  const T norm = PairedNorm6(stored_);
+  for (int i = 0; i < 3; ++i) {
+    tangents_[0].dm[i] = plan_.inertia[i] * (stored_[i] / norm);
+    tangents_[0].dg[i] = stored_[3 + i] / norm;
+  }
+  if (!job_.tangents) return;
+  const T log_norm = lanes::Log(norm);
+  growth_.Renormalized(log_norm);
+  if (measuring_) {
+    log_sum_ = log_sum_ + log_norm;
+  } else if (growth_internal::TransientReached(t, job_.transient)) {
+    measuring_ = true;  // the growth up to here was the transient's
+    measure_start_ = t;
+  }
+}
+
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::RecordEnd(int l, double t) {
+  out_.time[l] = t;
+  out_.samples_taken[l] = samples_;
+  for (int i = 0; i < 3; ++i) {
+    out_.final_x[i * W + l] = lanes::LaneOf(omega_[i], l);
+    out_.final_x[(3 + i) * W + l] = lanes::LaneOf(g_[i], l);
+  }
+  if (out_.final_tangent != nullptr) {
+    for (int i = 0; i < 6; ++i) out_.final_tangent[i * W + l] = lanes::LaneOf(stored_[i], l);
+  }
+}
+
+// What the lanes reached at the last hand-over (a failed lane keeps what
+// its failure recorded).
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::Finish() {
+  using lanes_internal::StoreLanes;
+  const T log_final = job_.tangents ? lanes::Log(PairedNorm6(stored_)) : T(0.0);
+  const double end = static_cast<double>(job_.grid.steps) * job_.h;
   for (int l = 0; l < W; ++l) {
-    if (out.failed_at[l] < 0) record_end(l, end);
+    if (out_.failed_at[l] < 0) RecordEnd(l, end);
   }
-  StoreLanes(log_sum, out.log_sum);
-  StoreLanes(log_final, out.log_final);
-  StoreLanes(growth.fli, out.fli);
-  StoreLanes(growth.megno_y, out.megno_y);
-  StoreLanes(growth.megno_integral, out.megno_integral);
-  StoreLanes(drift, out.energy_drift);
-  for (int l = 0; l < W; ++l) out.energy_finite[l] = !lanes::LaneOf(energy_bad, l);
-  out.measuring = measuring;
-  out.measure_start = measure_start;
-  out.last_step_time = last_step_time;
+  StoreLanes(log_sum_, out_.log_sum);
+  StoreLanes(log_final, out_.log_final);
+  StoreLanes(growth_.fli, out_.fli);
+  StoreLanes(growth_.megno_y, out_.megno_y);
+  StoreLanes(growth_.megno_integral, out_.megno_integral);
+  StoreLanes(drift_, out_.energy_drift);
+  for (int l = 0; l < W; ++l) out_.energy_finite[l] = !lanes::LaneOf(energy_bad_, l);
+  out_.measuring = measuring_;
+  out_.measure_start = measure_start_;
+  out_.last_step_time = last_step_time_;
+}
+
+// One group of lanes over the job's grid, driven as the scalar engine is.
+template <typename Axes, typename T, typename Tangents>
+void RunLaneGroup(const LaneJob& job, LaneGroup& out, Tangents& tangents) {
+  LaneRun<Axes, T, Tangents> run(job, out, tangents);
+  run.Start();
+  DriveFixed(job.grid, job.h, run);
+  run.Finish();
 }
 
 }  // namespace ATLAS_LANES_ISA

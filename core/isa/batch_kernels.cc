@@ -37,7 +37,7 @@ constexpr int kLanes = Lane::kWidth;
 __attribute__((flatten)) void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
   std::array<sp::Tangent<Lane>, 1> tangents;
   sp::WithAxes(job.plan,
-               [&](auto axes) { sp::RunLanes<decltype(axes), Lane>(job, group, tangents); });
+               [&](auto axes) { sp::RunLaneGroup<decltype(axes), Lane>(job, group, tangents); });
 }
 
 void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) {
