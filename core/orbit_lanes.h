@@ -184,8 +184,16 @@ class LaneRun {
     OmegaOf(m_, omega_);
     OmegaForm(tangents_[0], stored_);
   }
-  // After each step: FLI and MEGNO from ln |δ|, and the energy drift.
-  void ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t, double step);
+  // What every step updates: FLI and MEGNO from ln |δ|, the energy drift.
+  struct Watched {
+    TangentGrowth<T> growth;
+    T drift = 0.0;
+    M energy_bad = M(false);
+    double last_step_time = 0.0;  // where MEGNO's ⟨Y⟩ ends
+  };
+  // After each step, into w.
+  void ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t, double step,
+                   Watched& w) const;
   bool CheckFinite(long n, double t);
   void Renormalize(double t);
   // Lane l's state (and first tangent) where it ended: the last hand-over.
@@ -199,15 +207,12 @@ class LaneRun {
   T m_[3], g_[3];      // M = IΩ and Γ
   M dead_ = M(false);  // lanes without an orbit, and failed ones
   T energy0_ = 0.0;    // H(x_0) per lane
-  TangentGrowth<T> growth_;
+  Watched watched_;
   T log_sum_ = 0.0;
   bool measuring_ = false;
   double measure_start_ = 0.0;
-  T drift_ = 0.0;
-  M energy_bad_ = M(false);
   long samples_ = 0;
-  T omega_[3], stored_[6];       // the last hand-over (Store)
-  double last_step_time_ = 0.0;  // where MEGNO's ⟨Y⟩ ends
+  T omega_[3], stored_[6];  // the last hand-over (Store)
 };
 
 template <typename Axes, typename T, typename Tangents>
@@ -244,7 +249,7 @@ void LaneRun<Axes, T, Tangents>::Start() {
       delta0[i] =
           out_.tangent0 != nullptr ? Load(out_.tangent0 + i * W) : T(job_.initial_tangent[i]);
     }
-    growth_.SetStartRate(lanes_internal::LogRateOf(plan_, omega0, gamma0, delta0));
+    watched_.growth.SetStartRate(lanes_internal::LogRateOf(plan_, omega0, gamma0, delta0));
   }
   Store();
 }
@@ -290,26 +295,31 @@ void LaneRun<Axes, T, Tangents>::Advance(long n, long next) {
     segment_steps = FixedStepCount(span, job_.dt);
     step = span / static_cast<double>(segment_steps);
   }
-  // The span's state in locals, as one function's registers: stepped in
-  // place in the members, the tangents of some bodies (I3 the largest
-  // moment) came out other bits at AVX2 and AVX-512 (tests/core/batch_test.cc).
+  // Everything the steps change, in locals for the span, as one function's
+  // registers: stored to the members after every step, the doubles may alias
+  // the plan's, which is then read again in every substep (2–3× slower);
+  // stepped in place in the members, the tangents of some bodies (I3 the
+  // largest moment) came out other bits at AVX2 and AVX-512
+  // (tests/core/batch_test.cc).
   T m[3], g[3];
   for (int i = 0; i < 3; ++i) m[i] = m_[i], g[i] = g_[i];
   Tangents tangents = tangents_;
+  Watched w = watched_;
   for (long k = 1; k <= segment_steps; ++k) {
     Step<Axes>(plan_, step, m, g, tangents, none_);
     const double t = t0 + static_cast<double>(k) * step;
-    last_step_time_ = t;
-    ObserveStep(m, g, tangents[0], t, step);
+    w.last_step_time = t;
+    ObserveStep(m, g, tangents[0], t, step, w);
   }
   for (int i = 0; i < 3; ++i) m_[i] = m[i], g_[i] = g[i];
   tangents_ = tangents;
+  watched_ = w;
 }
 
 template <typename Axes, typename T, typename Tangents>
 void LaneRun<Axes, T, Tangents>::ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t,
-                                             double step) {
-  if (job_.watch_steps) growth_.Observe(lanes::Log(TangentNorm(d)), t, step, LogRate(m, g, d));
+                                             double step, Watched& w) const {
+  if (job_.watch_steps) w.growth.Observe(lanes::Log(TangentNorm(d)), t, step, LogRate(m, g, d));
   if (job_.energy) {
     T omega[3];
     OmegaOf(m, omega);
@@ -317,8 +327,8 @@ void LaneRun<Axes, T, Tangents>::ObserveStep(const T* m, const T* g, const Tange
     const T d = lanes::Abs(e - energy0_);
     // std::fmax: a NaN d leaves it; a parked lane's energy is not its orbit's.
     const M alive = !dead_;
-    drift_ = lanes::Select((d > drift_) & alive, d, drift_);
-    energy_bad_ = energy_bad_ | ((!lanes::IsFinite(e)) & alive);
+    w.drift = lanes::Select((d > w.drift) & alive, d, w.drift);
+    w.energy_bad = w.energy_bad | ((!lanes::IsFinite(e)) & alive);
   }
 }
 
@@ -388,7 +398,7 @@ void LaneRun<Axes, T, Tangents>::Renormalize(double t) {
   }
   if (!job_.tangents) return;
   const T log_norm = lanes::Log(norm);
-  growth_.Renormalized(log_norm);
+  watched_.growth.Renormalized(log_norm);
   if (measuring_) {
     log_sum_ = log_sum_ + log_norm;
   } else if (growth_internal::TransientReached(t, job_.transient)) {
@@ -422,14 +432,14 @@ void LaneRun<Axes, T, Tangents>::Finish() {
   }
   StoreLanes(log_sum_, out_.log_sum);
   StoreLanes(log_final, out_.log_final);
-  StoreLanes(growth_.fli, out_.fli);
-  StoreLanes(growth_.megno_y, out_.megno_y);
-  StoreLanes(growth_.megno_integral, out_.megno_integral);
-  StoreLanes(drift_, out_.energy_drift);
-  for (int l = 0; l < W; ++l) out_.energy_finite[l] = !lanes::LaneOf(energy_bad_, l);
+  StoreLanes(watched_.growth.fli, out_.fli);
+  StoreLanes(watched_.growth.megno_y, out_.megno_y);
+  StoreLanes(watched_.growth.megno_integral, out_.megno_integral);
+  StoreLanes(watched_.drift, out_.energy_drift);
+  for (int l = 0; l < W; ++l) out_.energy_finite[l] = !lanes::LaneOf(watched_.energy_bad, l);
   out_.measuring = measuring_;
   out_.measure_start = measure_start_;
-  out_.last_step_time = last_step_time_;
+  out_.last_step_time = watched_.last_step_time;
 }
 
 // One group of lanes over the job's grid, driven as the scalar engine is.
