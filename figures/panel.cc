@@ -186,10 +186,11 @@ const Colour kInk{0.08f, 0.08f, 0.08f, 1};
 const Colour kLabelBackground{1, 1, 1, 0.85f};
 const Colour kHatch{0.25f, 0.25f, 0.25f, 0.6f};
 const Colour kBoundary{0.2f, 0.2f, 0.2f, 0.9f};
-constexpr float kWashAlpha = 0.72f;  // the non-physical wash: white at this opacity
-constexpr float kTick = 2.5f;        // tick length, pt
-constexpr float kThin = 0.5f;        // frame and tick width, pt
-constexpr float kGap = 2.0f;         // between a tick and its label, pt
+// The non-physical region: no data, this opaque neutral grey under the hatch.
+const Rgb kNonPhysicalFill{0.9f, 0.9f, 0.9f};
+constexpr float kTick = 2.5f;  // tick length, pt
+constexpr float kThin = 0.5f;  // frame and tick width, pt
+constexpr float kGap = 2.0f;   // between a tick and its label, pt
 
 double Step(const std::vector<double>& ticks) { return ticks.size() > 1 ? ticks[1] - ticks[0] : 1; }
 
@@ -308,51 +309,93 @@ void IntervalHatch(Drawing& drawing, const std::vector<Point>& polygon) {
   Hatch(drawing, polygon, kIntervalHatchSpacing, 0.4f, kInk, /*backslash=*/true);
 }
 
-void HatchedSwatch(Drawing& drawing, const Rect& s, const Colour& under) {
-  drawing.FillRect(s, under);
-  drawing.FillRect(s, {1, 1, 1, kWashAlpha});
+void HatchedSwatch(Drawing& drawing, const Rect& s) {
+  drawing.FillRect(s, kNonPhysicalFill);
   Hatch(drawing, {{s.x, s.y}, {s.right(), s.y}, {s.right(), s.bottom()}, {s.x, s.bottom()}},
         std::max(1.6f, s.width / 3), 0.35f);
 }
 
 const float kDash[] = {3.0f, 1.6f};
 
-}  // namespace
+// An overlay line: one stroke of alternating light and dark dashes (a solid
+// white line with `dash` in ink over it, the same width), so that it reads
+// as one line on both ends of a colour map and has no casing beside it.
+constexpr float kOverlayLineWidth = 1.1f;
+const Colour kOverlayLight{1, 1, 1, 0.9f};
+void OverlayLine(Drawing& drawing, Point a, Point b, std::span<const float> dash) {
+  drawing.StrokeLine(a, b, kOverlayLineWidth, kOverlayLight);
+  drawing.StrokeLine(a, b, kOverlayLineWidth, kInk, dash);
+}
 
-void DrawMarker(Drawing& drawing, const std::string& name, Point at, float size) {
-  const float r = size / 2, rim = 0.6f;
+// A marker's outline and its white rim (the outline grown about its
+// centroid); a circle for "spherical".
+struct MarkerShape {
+  bool circle = false;
+  float r = 0, rim = 0;
+  std::vector<Point> shape, grown;
+};
+
+MarkerShape ShapeOfMarker(const std::string& name, Point at, float size) {
+  MarkerShape m;
+  m.r = size / 2;
+  m.rim = 0.6f;
+  const float r = m.r;
   if (name == "spherical") {
-    drawing.FillCircle(at, r + rim, kWhite);
-    drawing.FillCircle(at, r, kInk);
-    drawing.FillCircle(at, r * 0.45f, kWhite);
-    return;
+    m.circle = true;
+    return m;
   }
-  std::vector<Point> shape;
   if (name == "kovalevskaya") {
     const float d = r * 1.25f;  // a diamond looks smaller than a square of its width
-    shape = {{at.x, at.y - d}, {at.x + d, at.y}, {at.x, at.y + d}, {at.x - d, at.y}};
+    m.shape = {{at.x, at.y - d}, {at.x + d, at.y}, {at.x, at.y + d}, {at.x - d, at.y}};
   } else if (name == "goryachev_chaplygin") {
     const float s = r * 0.9f;
-    shape = {
+    m.shape = {
         {at.x - s, at.y - s}, {at.x + s, at.y - s}, {at.x + s, at.y + s}, {at.x - s, at.y + s}};
   } else {
     const float s = r * 1.15f;
-    shape = {{at.x, at.y - s}, {at.x + s, at.y + 0.8f * s}, {at.x - s, at.y + 0.8f * s}};
+    m.shape = {{at.x, at.y - s}, {at.x + s, at.y + 0.8f * s}, {at.x - s, at.y + 0.8f * s}};
   }
-  // The rim: the shape grown by `rim` about its centroid.
   Point centroid{0, 0};
-  for (const Point& p : shape) {
-    centroid.x += p.x / shape.size();
-    centroid.y += p.y / shape.size();
+  for (const Point& p : m.shape) {
+    centroid.x += p.x / m.shape.size();
+    centroid.y += p.y / m.shape.size();
   }
-  std::vector<Point> grown;
-  for (const Point& p : shape) {
+  for (const Point& p : m.shape) {
     const float dx = p.x - centroid.x, dy = p.y - centroid.y, l = std::hypot(dx, dy);
-    const float k = l > 0 ? (l + 1.6f * rim) / l : 1;
-    grown.push_back({centroid.x + k * dx, centroid.y + k * dy});
+    const float k = l > 0 ? (l + 1.6f * m.rim) / l : 1;
+    m.grown.push_back({centroid.x + k * dx, centroid.y + k * dy});
   }
-  drawing.FillConvexPolygon(grown, kWhite);
-  drawing.FillConvexPolygon(shape, kInk);
+  return m;
+}
+
+}  // namespace
+
+void DrawMarker(Drawing& drawing, const std::string& name, Point at, float size) {
+  const MarkerShape m = ShapeOfMarker(name, at, size);
+  if (m.circle) {
+    drawing.FillCircle(at, m.r + m.rim, kWhite);
+    drawing.FillCircle(at, m.r, kInk);
+    drawing.FillCircle(at, m.r * 0.45f, kWhite);
+    return;
+  }
+  drawing.FillConvexPolygon(m.grown, kWhite);
+  drawing.FillConvexPolygon(m.shape, kInk);
+}
+
+Rect MarkerBox(const std::string& name, Point at, float size) {
+  const MarkerShape m = ShapeOfMarker(name, at, size);
+  if (m.circle) {
+    const float r = m.r + m.rim;
+    return {at.x - r, at.y - r, 2 * r, 2 * r};
+  }
+  float x0 = m.grown.front().x, x1 = x0, y0 = m.grown.front().y, y1 = y0;
+  for (const Point& p : m.grown) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
 }
 
 namespace {
@@ -456,7 +499,7 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
           drawing.StrokeRect(swatch, 0.4f, kInk);
           break;
         case LegendEntry::Kind::kHatchedSwatch:
-          HatchedSwatch(drawing, swatch, e.colour);
+          HatchedSwatch(drawing, swatch);
           drawing.StrokeRect(swatch, 0.4f, kInk);
           break;
         case LegendEntry::Kind::kIntervalHatch:
@@ -472,8 +515,7 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
           break;
         case LegendEntry::Kind::kLine:
           symbol = 2.2f * kSwatch;
-          drawing.StrokeLine({x, mid}, {x + symbol, mid}, 2.2f, {1, 1, 1, 0.8f});
-          drawing.StrokeLine({x, mid}, {x + symbol, mid}, 0.9f, kInk, kDash);
+          OverlayLine(drawing, {x, mid}, {x + symbol, mid}, kDash);
           break;
       }
       const TextStyle style{.size = size, .colour = kInk, .v_align = VAlign::kMiddle};
@@ -609,6 +651,7 @@ class PanelPainter {
     DrawCells();
     DrawStraddling();
     if (options_.shade_nonphysical) DrawNonPhysical();
+    DrawGuideLines();
     DrawOverlays();
     DrawGuidesAndRegion();
     DrawAxes();
@@ -782,8 +825,8 @@ class PanelPainter {
     }
     layout_.nonphysical_visible = options_.shade_nonphysical && !NonPhysicalPolygons().empty();
     if (layout_.nonphysical_visible) {
-      layout_.legend.push_back({LegendEntry::Kind::kHatchedSwatch, spec_.nonphysical_legend,
-                                Colour(layout_.scale.map->Map(0.5)), ""});
+      layout_.legend.push_back(
+          {LegendEntry::Kind::kHatchedSwatch, spec_.nonphysical_legend, kNonPhysicalFill, ""});
     }
     if (layout_.straddling_cells > 0) {
       layout_.legend.push_back(
@@ -845,9 +888,11 @@ class PanelPainter {
     }
   }
 
+  // The region where no body lives, exactly (not cell by cell): opaque
+  // neutral grey over whatever its cells hold, hatched, and its boundary.
   void DrawNonPhysical() {
     for (const std::vector<Point>& polygon : NonPhysicalPolygons()) {
-      drawing_.FillConvexPolygon(polygon, {1, 1, 1, kWashAlpha});
+      drawing_.FillConvexPolygon(polygon, kNonPhysicalFill);
       if (options_.hatch_spacing > 0) {
         Hatch(drawing_, polygon, static_cast<float>(options_.hatch_spacing), 0.35f);
       }
@@ -865,9 +910,20 @@ class PanelPainter {
     }
   }
 
-  void OverlayLine(Point a, Point b, std::span<const float> dash) {
-    drawing_.StrokeLine(a, b, 2.2f, {1, 1, 1, 0.8f}, dash);
-    drawing_.StrokeLine(a, b, 0.9f, kInk, dash);
+  // Where a marker of `name` meant for `p` is drawn: at p, or, where it
+  // would cross the frame, moved in just far enough to lie whole inside it
+  // (at most the marker's half size), so that the frame never cuts it and
+  // the axes stay exact.
+  Point InsidePlot(const std::string& name, Point p, float size) const {
+    const Rect inside = layout_.plot.Inflated(-kThin / 2);
+    const Rect box = MarkerBox(name, p, size);
+    auto shift = [](float lo, float hi, float inner_lo, float inner_hi) {
+      if (lo < inner_lo) return inner_lo - lo;
+      if (hi > inner_hi) return inner_hi - hi;
+      return 0.0f;
+    };
+    return {p.x + shift(box.x, box.right(), inside.x, inside.right()),
+            p.y + shift(box.y, box.bottom(), inside.y, inside.bottom())};
   }
 
   void DrawOverlays() {
@@ -878,14 +934,14 @@ class PanelPainter {
       const auto segment = ClipLineToBox(o.a, o.b, o.c, layout_.axis_x_min, layout_.axis_x_max,
                                          layout_.axis_y_min, layout_.axis_y_max);
       if (!segment) continue;
-      OverlayLine(layout_.DataToPoint(segment->first.x, segment->first.y),
+      OverlayLine(drawing_, layout_.DataToPoint(segment->first.x, segment->first.y),
                   layout_.DataToPoint(segment->second.x, segment->second.y), kDash);
       layout_.overlays.push_back(
           {o, segment->first.x, segment->first.y, segment->second.x, segment->second.y});
     }
     for (const PlaneOverlay& o : spec_.overlays) {
       if (o.kind != PlaneOverlay::Kind::kPoint || !InAxes(o.x, o.y)) continue;
-      const Point p = layout_.DataToPoint(o.x, o.y);
+      const Point p = InsidePlot(o.name, layout_.DataToPoint(o.x, o.y), marker);
       DrawMarker(drawing_, o.name, p, marker);
       taken_.push_back({p.x - marker, p.y - marker, 2 * marker, 2 * marker});
       layout_.overlays.push_back({o, o.x, o.y, o.x, o.y});
@@ -924,20 +980,31 @@ class PanelPainter {
     throw RenderError("panel: no room for the label '" + text + "'; widen the figure");
   }
 
-  void DrawGuidesAndRegion() {
+  std::vector<const GuideLine*> ShownGuides() const {
+    std::vector<const GuideLine*> shown;
+    for (const GuideLine& g : spec_.guides) {
+      if (InAxes(layout_.axis_x_min, g.y)) shown.push_back(&g);
+    }
+    return shown;
+  }
+
+  // The guide lines, under the overlays: a marker on a guide stays whole.
+  void DrawGuideLines() {
     const float dotted[] = {0.8f, 1.6f};
+    const Rect& plot = layout_.plot;
+    for (const GuideLine* g : ShownGuides()) {
+      const float py = layout_.DataToPoint(0, g->y).y;
+      OverlayLine(drawing_, {plot.x, py}, {plot.right(), py}, dotted);
+    }
+  }
+
+  // The guides' labels (placed clear of the markers) and the region's name.
+  void DrawGuidesAndRegion() {
     const Rect& plot = layout_.plot;
     auto style = [&](HAlign h, VAlign v) {
       return TextStyle{.size = options_.annotation_pt, .colour = kInk, .h_align = h, .v_align = v};
     };
-    std::vector<const GuideLine*> shown;
-    for (const GuideLine& g : spec_.guides) {
-      if (!InAxes(layout_.axis_x_min, g.y)) continue;
-      const float py = layout_.DataToPoint(0, g.y).y;
-      OverlayLine({plot.x, py}, {plot.right(), py}, dotted);
-      shown.push_back(&g);
-    }
-    for (const GuideLine* g : shown) {
+    for (const GuideLine* g : ShownGuides()) {
       const float py = layout_.DataToPoint(0, g->y).y;
       PlaceLabel(g->label, {{{plot.right() - 2, py - 1.5f}, style(HAlign::kRight, VAlign::kBottom)},
                             {{plot.right() - 2, py + 1.5f}, style(HAlign::kRight, VAlign::kTop)},

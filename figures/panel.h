@@ -3,10 +3,12 @@
 // per cell) with everything a reader needs to read it — axes I₂/I₁ and I₃/I₁
 // with ticks, a title, a horizontal colour bar with its label and the source
 // of its limits (figures/colour_scale.h), the non-physical region (x + y < 1
-// or |x − y| > 1, where no rigid body lives) washed out and hatched, cells
-// whose samples failed in the map's failed colour, the overlays it is given
-// (integrable loci: points as markers, lines dashed, each named in the
-// legend), guide lines with direct labels, and a legend of only what occurs.
+// or |x − y| > 1, where no rigid body lives) hatched on a neutral grey that
+// hides whatever its cells hold, cells whose samples failed in the map's
+// failed colour, the overlays it is given (integrable loci: points as
+// markers, lines as one line of alternating dark and light dashes, each
+// named in the legend), dotted guide lines under the markers with direct
+// labels, and a legend of only what occurs.
 // Sizes are in points: a panel 168 pt wide is one of three columns of a
 // 7-inch figure, and its tick labels are 7 pt at any output resolution.
 // Text is never shrunk to fit: a title too long for one line takes two at
@@ -124,7 +126,7 @@ struct PanelOptions {
   double width = 168;  // points; 168 pt = a third of 7 in
   double title_pt = 8, label_pt = 7.5, tick_pt = 7, annotation_pt = 7;
   bool shade_nonphysical = true;
-  double hatch_spacing = 2.6;  // points between hatch lines; 0: wash only
+  double hatch_spacing = 2.6;  // points between hatch lines; 0: the grey only
   bool legend = true;          // the panel's own legend (a composed figure may draw one for all)
   // The lines the title's room holds at least (1 or 2): a composed figure
   // gives every panel of a row its longest title's, so their plots line up.
@@ -227,6 +229,11 @@ std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<co
 // The symbol of an overlay name: spherical ○, kovalevskaya ◆, goryachev_chaplygin ■,
 // others ▲; drawn centred on `at`, `size` points across, white-rimmed.
 void DrawMarker(Drawing& drawing, const std::string& name, Point at, float size);
+// The box of what DrawMarker draws, its white rim included. A panel draws a
+// marker whose box would cross the frame moved in just far enough to lie
+// whole inside the plot: the frame never cuts a marker, and the axes, the
+// heat map and their scale stay exactly the data's.
+Rect MarkerBox(const std::string& name, Point at, float size);
 
 // "Nice" tick values (1, 2 or 5 × 10^k apart) covering [lo, hi], about
 // `target` of them; and their labels with a true minus sign (U+2212).

@@ -155,8 +155,9 @@ TEST_F(PanelTest, CellsWhoseIntervalSpansTheThresholdAreHatched) {
 }
 
 TEST_F(PanelTest, ShadedRegionIsWhereTheTriangleInequalityFails) {
-  // A constant field: every plot pixel is one colour c, washed where the
-  // body is not physical. Hatching off so that the wash can be checked.
+  // A constant field: every plot pixel is one colour c where a body is
+  // physical and the neutral grey where none is: no trace of c under it.
+  // Hatching off so that the grey can be checked.
   const ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 1.0);
   PanelOptions options;
   options.hatch_spacing = 0;
@@ -170,7 +171,9 @@ TEST_F(PanelTest, ShadedRegionIsWhereTheTriangleInequalityFails) {
   auto distance = [&](double x, double y, double a, double b, double d) {
     return std::abs(a * x + b * y - d) / std::hypot(a / sx, b / sy);
   };
-  int physical = 0, nonphysical = 0, washed = 0;
+  // The neutral fill, 0.9 of white: 229.5, rounded either way.
+  const Rgba8 neutral{230, 230, 230, 255};
+  int physical = 0, nonphysical = 0, neutral_pixels = 0;
   for (int py = static_cast<int>(l.plot.y * scale) + 3; py < l.plot.bottom() * scale - 3; py += 2) {
     for (int px = static_cast<int>(l.plot.x * scale) + 3; px < l.plot.right() * scale - 3;
          px += 2) {
@@ -187,15 +190,127 @@ TEST_F(PanelTest, ShadedRegionIsWhereTheTriangleInequalityFails) {
         ASSERT_TRUE(Near(got, c)) << "at (" << x << ", " << y << "): " << Show(got);
         ++physical;
       } else {
-        // Washed: lighter than c in every channel.
-        washed += got.r > c.r + 40 && got.g > c.g + 20;
+        neutral_pixels += Near(got, neutral);
         ++nonphysical;
       }
     }
   }
   EXPECT_GT(physical, 3000);
   EXPECT_GT(nonphysical, 1500);
-  EXPECT_EQ(washed, nonphysical);
+  EXPECT_EQ(neutral_pixels, nonphysical);
+}
+
+TEST_F(PanelTest, NonPhysicalRegionShowsNoDataOnlyTheHatchOnNeutralGrey) {
+  // Values 0…599: every cell a viridis colour of its own, none of them grey
+  // (viridis's channels differ by 30 or more of 255 everywhere). With the
+  // hatch on, a pixel of the non-physical region may only be the neutral grey,
+  // the grey hatch or a blend of the two: grey, r = g = b within the
+  // rounding. A wash over the data would keep its tint.
+  ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 0);
+  for (std::size_t k = 0; k < field.values.size(); ++k) field.values[k] = static_cast<double>(k);
+  const PanelFigure panel = DrawPanel(font_, field, Spec("c", "c"));
+  const Image image = Raster(panel);
+  const PanelLayout& l = panel.layout;
+  const double scale = kDpi / 72;
+  int nonphysical = 0, grey = 0;
+  for (int py = static_cast<int>(l.plot.y * scale) + 3; py < l.plot.bottom() * scale - 3; py += 2) {
+    for (int px = static_cast<int>(l.plot.x * scale) + 3; px < l.plot.right() * scale - 3;
+         px += 2) {
+      const double x = l.axis_x_min + (px + 0.5 - l.plot.x * scale) *
+                                          (l.axis_x_max - l.axis_x_min) / (l.plot.width * scale);
+      const double y = l.axis_y_min + (l.plot.bottom() * scale - (py + 0.5)) *
+                                          (l.axis_y_max - l.axis_y_min) / (l.plot.height * scale);
+      // 0.1 of a unit (4 px at this size) clear of the boundary lines.
+      if (!(x + y < 0.9 || y - x > 1.1 || x - y > 1.1)) continue;
+      const Rgba8 got = image.At(px, py);
+      ++nonphysical;
+      grey += std::abs(got.r - got.g) <= 1 && std::abs(got.g - got.b) <= 1;
+    }
+  }
+  EXPECT_GT(nonphysical, 1000);
+  EXPECT_EQ(grey, nonphysical);
+  // The region's polygons are filled opaque with the grey, over the heat map.
+  int fills = 0;
+  for (const DrawCommand& command : panel.drawing.commands()) {
+    if (const auto* fill = std::get_if<FillPolygonCommand>(&command)) {
+      const Colour& c = fill->colour;
+      fills += c.r == 0.9f && c.g == 0.9f && c.b == 0.9f && c.a == 1;
+    }
+  }
+  EXPECT_EQ(fills, 4);  // x + y < 1, y − x > 1, x − y > 1, and the legend's swatch
+}
+
+TEST_F(PanelTest, AnOverlayLineIsOneStrokeWideNotACasedPair) {
+  // The Lagrange line x = 1 of μ = e₃: a light solid stroke and the dark
+  // dashes over it, both of one width along the same segment, so that it
+  // reads as one line; nothing wider beside it.
+  const ScalarField field = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 1.0);
+  PanelSpec spec = Spec("t", "v");
+  spec.overlays = {{"lagrange", "Lagrange", PlaneOverlay::Kind::kLine, 0, 0, 1, 0, 1}};
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  const float x = panel.layout.DataToPoint(1, 0).x;
+  std::vector<const StrokeCommand*> strokes;
+  for (const DrawCommand& command : panel.drawing.commands()) {
+    const auto* s = std::get_if<StrokeCommand>(&command);
+    // Along x = 1 inside the plot (the tick at 1.0 below it is not the line).
+    if (s != nullptr && s->points.size() == 2 && std::abs(s->points[0].x - x) < 1e-3f &&
+        std::abs(s->points[1].x - x) < 1e-3f &&
+        s->points[0].y <= panel.layout.plot.bottom() + 1e-3f &&
+        s->points[1].y <= panel.layout.plot.bottom() + 1e-3f)
+      strokes.push_back(s);
+  }
+  ASSERT_EQ(strokes.size(), 2u);
+  EXPECT_EQ(strokes[0]->width, strokes[1]->width);
+  EXPECT_TRUE(strokes[0]->dash.empty());  // the light line, solid
+  EXPECT_GT(strokes[0]->colour.r, 0.9f);
+  EXPECT_FALSE(strokes[1]->dash.empty());  // the dark dashes over it
+  EXPECT_LT(strokes[1]->colour.r, 0.1f);
+  EXPECT_EQ(strokes[1]->points[0].y, strokes[0]->points[0].y);
+  EXPECT_EQ(strokes[1]->points[1].y, strokes[0]->points[1].y);
+}
+
+TEST_F(PanelTest, AMarkerOnTheEdgeIsDrawnWholeInsideThePlotAndTheAxesStayExact) {
+  // The default grid's y centres end at 2.0, so the axes end at 2.025 (half
+  // of a 0.05 cell): the Kovalevskaya point (2, 2) of μ = e₃ is about 1 pt
+  // below the frame, closer than the diamond's half height.
+  const ScalarField field = ScalarField::Filled(60, 40, {0.05, 3.0}, {0.05, 2.0}, 1.0);
+  PanelSpec spec = Spec("t", "v");
+  const PanelFigure bare = DrawPanel(font_, field, spec);
+  spec.overlays = {{"kovalevskaya", "Kovalevskaya", PlaneOverlay::Kind::kPoint, 2, 2}};
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  const PanelLayout& l = panel.layout;
+  // The data area is the bare panel's: same rectangle, same limits.
+  EXPECT_EQ(l.plot.x, bare.layout.plot.x);
+  EXPECT_EQ(l.plot.y, bare.layout.plot.y);
+  EXPECT_EQ(l.plot.width, bare.layout.plot.width);
+  EXPECT_EQ(l.plot.height, bare.layout.plot.height);
+  EXPECT_EQ(l.axis_y_max, bare.layout.axis_y_max);
+  const Point exact = l.DataToPoint(2, 2);
+  const Rect exact_box = MarkerBox("kovalevskaya", exact, 4.2f);
+  ASSERT_LT(exact_box.y, l.plot.y);  // where it would cross the frame
+  // The marker's polygons (every corner within 7 pt of the point: the rim's
+  // 3.6 pt half height and the 2.5 pt it moves): inside
+  // the frame's inner edge (the frame is 0.5 pt wide, centred on the plot's).
+  const Rect inside = l.plot.Inflated(-0.25f);
+  int marker_polygons = 0;
+  for (const DrawCommand& command : panel.drawing.commands()) {
+    const auto* fill = std::get_if<FillPolygonCommand>(&command);
+    if (fill == nullptr) continue;
+    bool near = true;
+    for (const Point& p : fill->corners)
+      near = near && std::hypot(p.x - exact.x, p.y - exact.y) < 7;
+    if (!near) continue;
+    ++marker_polygons;
+    for (const Point& p : fill->corners) {
+      EXPECT_GE(p.y, inside.y - 1e-4f);
+      EXPECT_LE(p.y, inside.bottom() + 1e-4f);
+      EXPECT_GE(p.x, inside.x - 1e-4f);
+      EXPECT_LE(p.x, inside.right() + 1e-4f);
+    }
+  }
+  EXPECT_EQ(marker_polygons, 2);  // the white rim and the ink diamond
+  EXPECT_EQ(l.overlays.size(), 1u);
+  EXPECT_DOUBLE_EQ(l.overlays[0].ax, 2);  // the layout records the point itself
 }
 
 TEST_F(PanelTest, DrawsTheOverlaysItIsGivenInsideThePlotAndNothingElse) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -94,6 +95,39 @@ TEST(Figure1, MarksTheIntegrableLociOfItsMuAndLabelsThePapersLinesForWhatTheyAre
   const PanelFigure schematic = DrawFigure1(font, nullptr, 1.0, Vec3(1, 0, 0));
   EXPECT_EQ(schematic.layout.colourbar.width, 0);
   EXPECT_EQ(schematic.layout.overlay_labels.size(), 3u);
+}
+
+TEST(Figure1, TheDottedLinesAreDrawnUnderTheMarkersTheyPassThrough) {
+  // I₃ = I₁/2 passes through Kovalevskaya's (1, ½), I₃ = I₁/4 through
+  // Goryachev–Chaplygin's (1, ¼): every stroke of a dotted line comes before
+  // the first fill of a marker on it, so the opaque marker covers the line.
+  const auto font = std::make_shared<const Font>();
+  const ScalarField mle = ScalarField::Filled(30, 20, {0.05, 3.0}, {0.05, 2.0}, 0.05);
+  const PanelFigure figure = DrawFigure1(font, &mle, 1.0, Vec3(1, 0, 0));
+  const PanelLayout& l = figure.layout;
+  for (double y : {0.5, 0.25}) {
+    const Point at = l.DataToPoint(1, y);
+    std::size_t last_line = 0, first_marker = 0;
+    int lines = 0;
+    const auto& commands = figure.drawing.commands();
+    for (std::size_t k = 0; k < commands.size(); ++k) {
+      if (const auto* s = std::get_if<StrokeCommand>(&commands[k])) {
+        // The guide: horizontal at the point's height, the plot's full width.
+        if (s->points.size() == 2 && s->points[0].y == at.y && s->points[1].y == at.y &&
+            s->points[0].x == l.plot.x && s->points[1].x == l.plot.right()) {
+          last_line = k;
+          ++lines;
+        }
+      } else if (const auto* f = std::get_if<FillPolygonCommand>(&commands[k])) {
+        bool near = true;  // a marker's polygon: every corner within 5 pt of the point
+        for (const Point& p : f->corners) near = near && std::hypot(p.x - at.x, p.y - at.y) < 5;
+        if (near && first_marker == 0) first_marker = k;
+      }
+    }
+    EXPECT_EQ(lines, 2) << y;  // the light line and the dark dots over it
+    ASSERT_GT(first_marker, 0u) << y;
+    EXPECT_LT(last_line, first_marker) << y;
+  }
 }
 
 TEST(Figure1, RegenerateRefusesAResultWithoutCsvBeforeWritingAnything) {
