@@ -53,6 +53,43 @@ Placement Place(const TextRun& run, Point anchor, const TextStyle& style) {
   return {box, {box.x + ascent, box.bottom()}};
 }
 
+// A line with subscripts, laid out: its box metrics (`line`: the advance of
+// every piece, the full size's ascent and descent) and each piece's run, pen
+// position along the line and drop below its baseline.
+struct SubscriptedLine {
+  TextRun line;
+  std::vector<TextRun> runs;
+  std::vector<double> at, drop;
+};
+
+SubscriptedLine LayOutSubscripted(const Font& font, std::string_view text, double size) {
+  SubscriptedLine out;
+  out.line = font.Layout("", size);
+  double pen = 0;
+  auto add = [&](std::string_view piece, bool sub) {
+    if (piece.empty()) return;
+    out.runs.push_back(font.Layout(piece, sub ? size * Drawing::kSubscriptScale : size));
+    out.at.push_back(pen);
+    out.drop.push_back(sub ? size * Drawing::kSubscriptDrop : 0);
+    pen += out.runs.back().advance;
+  };
+  std::size_t plain = 0;
+  for (std::size_t open = text.find("_{"); open != std::string_view::npos;
+       open = text.find("_{", plain)) {
+    const std::size_t close = text.find('}', open + 2);
+    if (close == std::string_view::npos) {
+      throw RenderError("drawing: '" + std::string(text) + "' opens a subscript it does not close");
+    }
+    add(text.substr(plain, open - plain), false);
+    add(text.substr(open + 2, close - open - 2), true);
+    plain = close + 1;
+  }
+  add(text.substr(plain), false);
+  out.line.text = std::string(text);
+  out.line.advance = pen;
+  return out;
+}
+
 void Move(Point& p, Point d) {
   p.x += d.x;
   p.y += d.y;
@@ -124,6 +161,27 @@ Rect Drawing::DrawText(const std::shared_ptr<const Font>& font, std::string_view
   const Placement placed = Place(run, anchor, style);
   commands_.push_back(
       TextCommand{font, std::move(run), placed.origin, style.colour, style.vertical});
+  return placed.box;
+}
+
+Rect Drawing::SubscriptedTextBox(const Font& font, std::string_view text, Point anchor,
+                                 const TextStyle& style) {
+  return Place(LayOutSubscripted(font, text, style.size).line, anchor, style).box;
+}
+
+Rect Drawing::DrawSubscriptedText(const std::shared_ptr<const Font>& font, std::string_view text,
+                                  Point anchor, const TextStyle& style) {
+  if (!font) throw RenderError("drawing: text without a font");
+  SubscriptedLine laid = LayOutSubscripted(*font, text, style.size);
+  const Placement placed = Place(laid.line, anchor, style);
+  for (std::size_t k = 0; k < laid.runs.size(); ++k) {
+    // Along the line and down across it: upwards and rightwards when vertical.
+    const float u = static_cast<float>(laid.at[k]), v = static_cast<float>(laid.drop[k]);
+    const Point origin = style.vertical ? Point{placed.origin.x + v, placed.origin.y - u}
+                                        : Point{placed.origin.x + u, placed.origin.y + v};
+    commands_.push_back(
+        TextCommand{font, std::move(laid.runs[k]), origin, style.colour, style.vertical});
+  }
   return placed.box;
 }
 

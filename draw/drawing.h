@@ -103,6 +103,19 @@ class Drawing {
   Rect DrawText(const std::shared_ptr<const Font>& font, std::string_view text, Point anchor,
                 const TextStyle& style);
 
+  // Text with subscripts: each "_{…}" of `text` is set at kSubscriptScale
+  // of the size with its baseline kSubscriptDrop em below the line's
+  // ("K_{geo}" draws K with a small lowered "geo", "T_{kin}(t)" likewise),
+  // one TextCommand per piece; the braces and the underscore are not drawn.
+  // The box is the line's, as DrawText's: the advance of every piece, the
+  // ascent and descent of the full size. Throws RenderError for a "_{" that
+  // is not closed.
+  static constexpr double kSubscriptScale = 0.7, kSubscriptDrop = 0.18;
+  static Rect SubscriptedTextBox(const Font& font, std::string_view text, Point anchor,
+                                 const TextStyle& style);
+  Rect DrawSubscriptedText(const std::shared_ptr<const Font>& font, std::string_view text,
+                           Point anchor, const TextStyle& style);
+
   // Every command of `other`, moved by `offset`, painted over this drawing.
   void Append(const Drawing& other, Point offset);
 

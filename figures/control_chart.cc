@@ -16,14 +16,17 @@ const Colour kGrid{0.88f, 0.88f, 0.88f, 1};
 const Colour kMethodColours[] = {{0.0f, 0.45f, 0.70f}, {0.1f, 0.1f, 0.1f}, {0.90f, 0.62f, 0.0f}};
 const float kMethodDash[3][2] = {{0, 0}, {2.5f, 1.2f}, {0.8f, 1.0f}};
 
+// Titles and axis labels, "_{…}" a subscript (Drawing::DrawSubscriptedText):
+// the kinetic energy is T_kin, as in docs/model.md, apart from the horizon T
+// of the title.
 struct Quantity {
   const char* title;
   const char* axis;  // the y axis label, with units
 };
 const Quantity kRows[] = {
     {"control torque |u|", "|u(t)| (torque)"},
-    {"kinetic energy T", "T(t) \u2212 T(0) (energy)"},
-    {"balance residual |K_geo + K_ext|", "residual (1/t\u00b2)"},
+    {"kinetic energy T_{kin}", "T_{kin}(t) \u2212 T_{kin}(0) (energy)"},
+    {"balance residual |K_{geo} + K_{ext}|", "residual (1/t\u00b2)"},
 };
 
 }  // namespace
@@ -143,25 +146,27 @@ Drawing DrawControlChart(const std::shared_ptr<const Font>& font,
       std::snprintf(title, sizeof title, "\u03b4 = %g\u00b0: %s", c.manoeuvre.delta_deg,
                     kRows[row].title);
       double title_size = label_pt;  // within its column
-      while (title_size > 7 && font->MeasureWidth(title, title_size) > cell_w - 4)
+      while (title_size > 7 &&
+             Drawing::SubscriptedTextBox(*font, title, {0, 0}, {.size = title_size}).width >
+                 cell_w - 4)
         title_size -= 0.25;
-      d.DrawText(font, title, {cx + cell_w / 2, plot.y - 2},
-                 {.size = title_size,
-                  .colour = kInk,
-                  .h_align = HAlign::kCenter,
-                  .v_align = VAlign::kBottom});
+      d.DrawSubscriptedText(font, title, {cx + cell_w / 2, plot.y - 2},
+                            {.size = title_size,
+                             .colour = kInk,
+                             .h_align = HAlign::kCenter,
+                             .v_align = VAlign::kBottom});
       d.DrawText(
           font, "time t", {plot.x + plot.width / 2, plot.bottom() + 4.5f + tick_h + 1},
           {.size = label_pt, .colour = kInk, .h_align = HAlign::kCenter, .v_align = VAlign::kTop});
       const std::string axis = v_ticks.factor.empty()
                                    ? std::string(kRows[row].axis)
                                    : std::string(kRows[row].axis) + " " + v_ticks.factor;
-      d.DrawText(font, axis, {cx + 3, plot.y + plot.height / 2},
-                 {.size = tick_pt,
-                  .colour = kInk,
-                  .h_align = HAlign::kCenter,
-                  .v_align = VAlign::kTop,
-                  .vertical = true});
+      d.DrawSubscriptedText(font, axis, {cx + 3, plot.y + plot.height / 2},
+                            {.size = tick_pt,
+                             .colour = kInk,
+                             .h_align = HAlign::kCenter,
+                             .v_align = VAlign::kTop,
+                             .vertical = true});
     }
   }
   return d;

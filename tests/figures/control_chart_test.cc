@@ -33,9 +33,11 @@ TEST(ControlChart, EveryPlotHasItsAxisLabelsAndTheMethodsALegend) {
   for (const testing::DrawnText& t : testing::TextsOf(d)) {
     time_labels += t.text == "time t";
     torque += t.text == "|u(t)| (torque)";
-    energy += t.text == "T(t) \u2212 T(0) (energy)";  // a true minus sign
+    energy += t.text == "(t) \u2212 T";  // T_kin(t) − T_kin(0): a true minus sign
     residual += t.text.rfind("residual (1/t\u00b2)", 0) == 0;
-    EXPECT_GE(t.size, 7.0) << t.text;
+    // 7 pt at least, but for subscripts at 0.7 of a 7 pt line.
+    const bool subscript = t.text == "kin" || t.text == "geo" || t.text == "ext";
+    EXPECT_GE(t.size, subscript ? 0.7 * 7.0 : 7.0) << t.text;
     EXPECT_EQ(t.text.find('-'), std::string::npos) << "a hyphen for a minus: " << t.text;
   }
   EXPECT_EQ(time_labels, 6);  // 3 rows × 2 columns
@@ -45,6 +47,52 @@ TEST(ControlChart, EveryPlotHasItsAxisLabelsAndTheMethodsALegend) {
   for (const char* method : {"gcct", "optimal", "baseline"})
     EXPECT_TRUE(testing::HasText(d, method));
   EXPECT_DOUBLE_EQ(d.width(), 504);  // 7 in
+}
+
+TEST(ControlChart, KineticEnergyAndHorizonHaveTheirOwnSymbolsAndSubscriptsAreSet) {
+  // The horizon is T (the title's "T = 20"), the kinetic energy T_kin and
+  // the spray K_geo, each subscript a smaller run on a lower baseline: no
+  // run holds a literal "_" or the markup's braces.
+  const auto font = std::make_shared<const Font>();
+  const Drawing d = DrawControlChart(font, {Case(10)});
+  const TextCommand* previous = nullptr;
+  int kin = 0, geo = 0;
+  for (const DrawCommand& command : d.commands()) {
+    const auto* t = std::get_if<TextCommand>(&command);
+    if (t == nullptr) continue;
+    EXPECT_EQ(t->run.text.find_first_of("_{}"), std::string::npos) << t->run.text;
+    if (t->run.text == "kin" || t->run.text == "geo") {
+      ASSERT_NE(previous, nullptr);
+      kin += t->run.text == "kin";
+      geo += t->run.text == "geo";
+      // 0.7 of the size, 0.18 of it lower (Drawing::kSubscriptScale, kSubscriptDrop): along
+      // y for a title, along x for the vertical axis label (down the glyphs is right).
+      EXPECT_DOUBLE_EQ(t->run.size, 0.7 * previous->run.size);
+      const float drop = static_cast<float>(0.18 * previous->run.size);
+      if (t->vertical) {
+        EXPECT_FLOAT_EQ(t->origin.x, previous->origin.x + drop);
+        EXPECT_LT(t->origin.y, previous->origin.y);  // after it, upwards
+      } else {
+        EXPECT_FLOAT_EQ(t->origin.y, previous->origin.y + drop);
+        EXPECT_GT(t->origin.x, previous->origin.x);
+      }
+    }
+    previous = t;
+  }
+  EXPECT_EQ(kin, 3);  // the title's T_kin and the axis label's two
+  EXPECT_EQ(geo, 1);  // the residual's title
+}
+
+TEST(Drawing, AnUnclosedSubscriptIsAClearError) {
+  const auto font = std::make_shared<const Font>();
+  Drawing d(100, 20);
+  EXPECT_THROW(d.DrawSubscriptedText(font, "K_{geo", {0, 10}, {}), RenderError);
+  // Without markup it is DrawText: one run, the same box.
+  const Rect plain = Drawing::TextBox(*font, "K (t)", {0, 10}, {});
+  const Rect box = d.DrawSubscriptedText(font, "K (t)", {0, 10}, {});
+  EXPECT_EQ(box.width, plain.width);
+  EXPECT_EQ(box.height, plain.height);
+  EXPECT_EQ(d.commands().size(), 1u);
 }
 
 TEST(AxisTicks, TinyValuesAreScaledByAPowerOfTen) {
