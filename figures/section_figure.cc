@@ -143,9 +143,38 @@ Point SectionFigure::DataToPoint(double x, double y) const {
           plot.bottom() - static_cast<float>((y - y_min) / (y_max - y_min)) * plot.height};
 }
 
-Rgb OrbitColour(int k) {
-  constexpr int n = sizeof kOrbitPalette / sizeof kOrbitPalette[0];
-  return kOrbitPalette[((k % n) + n) % n];
+namespace {
+
+// OKLCh (Ottosson's Oklab in polar form: lightness, chroma, hue in radians)
+// to sRGB, clamped to the gamut.
+Rgb FromOklch(double L, double C, double h) {
+  const double a = C * std::cos(h), b = C * std::sin(h);
+  const double l = std::pow(L + 0.3963377774 * a + 0.2158037573 * b, 3);
+  const double m = std::pow(L - 0.1055613458 * a - 0.0638541728 * b, 3);
+  const double s = std::pow(L - 0.0894841775 * a - 1.2914855480 * b, 3);
+  auto encode = [](double linear) {
+    linear = std::clamp(linear, 0.0, 1.0);
+    return static_cast<float>(linear <= 0.0031308 ? 12.92 * linear
+                                                  : 1.055 * std::pow(linear, 1 / 2.4) - 0.055);
+  };
+  return {encode(4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s),
+          encode(-1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s),
+          encode(-0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s)};
+}
+
+}  // namespace
+
+Rgb OrbitColour(int k, int orbits) {
+  constexpr int kPalette = sizeof kOrbitPalette / sizeof kOrbitPalette[0];
+  const int n = std::max(orbits, 1);
+  k = ((k % n) + n) % n;
+  if (n <= kPalette) return kOrbitPalette[k];
+  // More orbits than the palette has hues: n hues evenly round the OKLCh
+  // circle, every second one lighter, so that each orbit has a colour of
+  // its own and the two of neighbouring hue differ in lightness too.
+  constexpr double kChroma = 0.12;  // inside the sRGB gamut at both lightnesses for most hues
+  const double lightness = k % 2 == 0 ? 0.58 : 0.76;
+  return FromOklch(lightness, kChroma, 2 * std::numbers::pi * k / n);
 }
 
 SectionFigure DrawSectionFigure(const std::shared_ptr<const Font>& font,
@@ -263,11 +292,14 @@ SectionFigure DrawSectionFigure(const std::shared_ptr<const Font>& font,
     });
   }
   const float radius = static_cast<float>(options.dot / 2);
+  int orbit_colours = 0;  // one per sample number
+  for (const SectionOrbit& orbit : section.orbits)
+    orbit_colours = std::max(orbit_colours, orbit.sample + 1);
   for (std::size_t k : order) {
     const SectionOrbit& orbit = section.orbits[k];
     const Colour colour =
         figure.scale ? Colour(figure.scale->ColourOf(ColourValue(orbit, options.colour_by)))
-                     : Colour(OrbitColour(orbit.sample));
+                     : Colour(OrbitColour(orbit.sample, orbit_colours));
     for (const SectionCrossing& c : orbit.crossings) {
       d.FillCircle(figure.DataToPoint(cx.value(body, c.x), cy.value(body, c.x)), radius, colour);
       ++figure.marks;

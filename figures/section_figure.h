@@ -6,7 +6,7 @@
 // a closed curve, a chaotic one a cloud. Each orbit has one colour: its MLE
 // or its FLI on a colour bar (viridis, limits the 2nd and 98th percentiles
 // of the orbits' values, tips where some lie beyond), or a colour of its own
-// (a qualitative palette, cycling). Axes with ticks and labels with units,
+// (OrbitColour: distinct for every orbit, however many). Axes with ticks and labels with units,
 // a title naming the body, energy and leaf. Sizes in points: 252 pt wide is
 // one column (3.5 in); the dots are 1 pt across at any resolution.
 //
@@ -55,8 +55,10 @@ struct SectionFigure {
   Point DataToPoint(double x, double y) const;
 };
 
-// The colour of orbit k under kOrbit.
-Rgb OrbitColour(int k);
+// The colour of orbit k of `orbits` under kOrbit: Tableau 10 for up to ten
+// orbits; for more, `orbits` hues evenly round the OKLCh circle at two
+// alternating lightnesses, so that no two orbits of a section share a colour.
+Rgb OrbitColour(int k, int orbits);
 
 // Throws RenderError for invalid options, an unknown coordinate or a
 // section without crossings.

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <set>
+#include <tuple>
 #include <variant>
 
 #include "draw/offscreen_context.h"
@@ -92,7 +94,7 @@ TEST(SectionFigure, KnownCrossingHasItsOrbitsColourAndEmptyPlotIsWhite) {
   const Image image = RasterizeDrawing(*gl, f.drawing, kDpi);
   const SectionCrossing& c = section.orbits[0].crossings[3];
   const Point p = f.DataToPoint(std::atan2(c.x[4], c.x[3]), 1.5 * c.x[2]);
-  const Rgba8 expected = ToRgba8(OrbitColour(0));
+  const Rgba8 expected = ToRgba8(OrbitColour(0, 1));  // the section's one orbit
   const Rgba8 got = image.At(static_cast<int>(p.x * kDpi / 72), static_cast<int>(p.y * kDpi / 72));
   // The 8-bit rounding of a colour mapped once: within 1 per channel.
   EXPECT_LE(std::abs(got.r - expected.r), 1);
@@ -105,6 +107,32 @@ TEST(SectionFigure, KnownCrossingHasItsOrbitsColourAndEmptyPlotIsWhite) {
   EXPECT_EQ(empty.r, 255);
   EXPECT_EQ(empty.g, 255);
   EXPECT_EQ(empty.b, 255);
+}
+
+TEST(OrbitColour, EveryOrbitOfASectionHasAColourOfItsOwn) {
+  // The README's sections draw 24 orbits; a palette of ten that cycled gave
+  // orbits k and k + 10 one colour. Distinct in 8 bits for 24 and for 80
+  // (the generic section's count), and up to ten orbits Tableau 10's blue
+  // first (0.122, 0.467, 0.706 → 31, 119, 180).
+  for (int n : {24, 80}) {
+    std::set<std::tuple<int, int, int>> seen;
+    for (int k = 0; k < n; ++k) {
+      const Rgba8 c = ToRgba8(OrbitColour(k, n));
+      EXPECT_TRUE(seen.insert({c.r, c.g, c.b}).second) << "orbit " << k << " of " << n;
+    }
+  }
+  const Rgba8 first = ToRgba8(OrbitColour(0, 10));
+  EXPECT_EQ(first.r, 31);
+  EXPECT_EQ(first.g, 119);
+  EXPECT_EQ(first.b, 180);
+  // Orbits told apart by lightness too: neighbours in hue differ by 0.18 of
+  // OKLab lightness (0.58 and 0.76), which is at least 25 steps of 8-bit luma.
+  for (int k = 0; k + 1 < 24; ++k) {
+    const Rgba8 a = ToRgba8(OrbitColour(k, 24)), b = ToRgba8(OrbitColour(k + 1, 24));
+    const double luma_a = 0.2126 * a.r + 0.7152 * a.g + 0.0722 * a.b;
+    const double luma_b = 0.2126 * b.r + 0.7152 * b.g + 0.0722 * b.b;
+    EXPECT_GT(std::abs(luma_a - luma_b), 25) << k;
+  }
 }
 
 TEST(SectionFigure, ColouredByMleTheDotHasTheColourBarsColourOfItsOrbit) {
