@@ -53,8 +53,12 @@ Image RasterizeDrawing(OffscreenContext& context, const Drawing& drawing, double
               canvas.DrawCoverage(bitmap, {x0 - bitmap.origin_x, std::round(o.y) - bitmap.origin_y},
                                   c.colour, false);
             } else {
-              const TextBitmap bitmap = c.font->Rasterize(c.run, scale, 0);
-              const float ox = std::round(o.x), oy = std::round(o.y);
+              // Likewise upwards: the line runs along −y, so its start lies
+              // the fraction ⌈y⌉ − y of a pixel above a whole-pixel row, and
+              // that fraction goes into the outlines (a line drawn in pieces,
+              // as subscripts are, keeps each piece where the layout put it).
+              const float oy = std::ceil(o.y), ox = std::round(o.x);
+              const TextBitmap bitmap = c.font->Rasterize(c.run, scale, oy - o.y);
               canvas.DrawCoverage(bitmap,
                                   {ox - bitmap.origin_y, oy + bitmap.origin_x - bitmap.width},
                                   c.colour, true);

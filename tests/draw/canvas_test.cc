@@ -4,6 +4,8 @@
 
 #include <cstdlib>
 
+#include "draw/drawing.h"
+#include "draw/raster.h"
 #include "draw/render_error.h"
 
 namespace atlas {
@@ -96,6 +98,34 @@ TEST_F(CanvasTest, VerticalCoverageIsTurnedAnticlockwise) {
   for (auto [x, y] : {std::pair{3, 5}, {4, 5}, {4, 8}, {3, 6}}) {
     EXPECT_EQ(image.At(x, y).r, 255) << x << "," << y;
   }
+}
+
+TEST(RasterizeDrawing, VerticalTextKeepsTheFractionOfAPixelAlongItsLine) {
+  // "I" reading upwards at 144 dpi (2 px per pt), its origin at y = 30 pt
+  // and at 30.2 pt: the second lies 0.4 px lower, and so must its ink (the
+  // outline is shifted, not the line snapped to a whole pixel, which would
+  // move it by 0 or 1 px: a subscript drawn as a piece of its own would then
+  // stand up to a pixel off its line).
+  auto gl = CreateOffscreenContext();
+  const auto font = std::make_shared<const Font>();
+  auto ink_centre_y = [&](float y) {
+    Drawing d(40, 60);
+    d.FillRect({0, 0, 40, 60}, kWhite);
+    d.DrawText(font, "I", {20, y}, {.size = 20, .vertical = true});
+    const Image image = RasterizeDrawing(*gl, d, 144);
+    double ink = 0, moment = 0;
+    for (int py = 0; py < image.height(); ++py) {
+      for (int px = 0; px < image.width(); ++px) {
+        const double k = 255 - image.At(px, py).r;
+        ink += k;
+        moment += k * (py + 0.5);
+      }
+    }
+    return moment / ink;
+  };
+  // The anti-aliased outline's centroid follows its shift to a few
+  // hundredths of a pixel; 0.1 px is far below the 0.4 px a snap would lose.
+  EXPECT_NEAR(ink_centre_y(30.2f) - ink_centre_y(30.0f), 0.4, 0.1);
 }
 
 TEST_F(CanvasTest, ImageIsStretchedWithSharpCells) {
