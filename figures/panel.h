@@ -23,7 +23,7 @@
 //   field.MarkFailed(5, 6);                 // a cell whose samples failed
 //   atlas::PanelSpec spec;
 //   spec.title = "Largest Lyapunov exponent";
-//   spec.colourbar_label = "⟨λ⟩ (1/t)";
+//   spec.colourbar_label = "⟨λ⟩ (t₀⁻¹)";
 //   auto font = std::make_shared<const atlas::Font>();
 //   atlas::PanelFigure panel = atlas::DrawPanel(font, field, spec);
 //   atlas::WriteFigure("mle.pdf", panel.drawing);
@@ -109,7 +109,7 @@ struct GuideLine {
 
 struct PanelSpec {
   std::string title;            // over the plot, in one line or two
-  std::string colourbar_label;  // quantity and units, e.g. "⟨λ⟩ (1/t)"
+  std::string colourbar_label;  // quantity and units, e.g. "⟨λ⟩ (t₀⁻¹)"
   ColourScaleSpec scale{};
   // The legend's text for the shaded region.
   std::string nonphysical_legend = "non-physical: triangle inequality fails";

@@ -158,6 +158,20 @@ inline constexpr bool kSkewed = true;
 inline constexpr bool kNotSkewed = false;
 
 // Definitions shared by several rows.
+// The units of docs/model.md, by kind (RATE, TIME, ENERGY, NATS or NONE): as
+// a panel's colour bar prints it after the label (ATLAS_LABEL_), and as the
+// definition names it (ATLAS_UNIT_), which atlas.nc writes as the variable's
+// comment (its `units` attribute is "1": the numbers are dimensionless).
+#define ATLAS_LABEL_RATE "t\u2080\u207b\u00b9"
+#define ATLAS_LABEL_TIME "t\u2080"
+#define ATLAS_LABEL_ENERGY "units of |\u03bc|"
+#define ATLAS_LABEL_NATS "nats"
+#define ATLAS_LABEL_NONE ""
+#define ATLAS_UNIT_RATE " Unit: 1/t0, t0 = sqrt(I1/|mu|) the model's time unit (docs/model.md)."
+#define ATLAS_UNIT_TIME " Unit: t0 = sqrt(I1/|mu|), the model's time unit (docs/model.md)."
+#define ATLAS_UNIT_ENERGY " Unit: |mu|, the model's unit of energy and torque (docs/model.md)."
+#define ATLAS_UNIT_NATS " Unit: nats."
+#define ATLAS_UNIT_NONE ""
 #define ATLAS_OK_SAMPLES " over the ok samples (sample_status = ok)"
 #define ATLAS_STD(of)                                                                    \
   "Population standard deviation (ddof = 0) of " of ATLAS_OK_SAMPLES ": xarray's ds." of \
@@ -173,21 +187,22 @@ inline constexpr bool kNotSkewed = false;
         kNotSkewed, plot                                                                      \
   }
 // `short` names the indicator in a panel's title and colour bar ("MLE"),
-// `unit_text` is its unit there ("" if none).
+// `unit_text` is its unit there ("" if none); `unit` below is a unit's kind.
 #define ATLAS_SPREAD_PLOT(statistic, short, unit_text) \
   ColumnPlot { .title = short " " statistic, .label = statistic " of " short, .unit = unit_text }
-#define ATLAS_SPREAD(name, of, long, short, unit)                                                  \
-  ATLAS_CELL_COLUMN(name "_std", Layer::kIndicators, "standard deviation of " long, ATLAS_STD(of), \
-                    ATLAS_SPREAD_PLOT("standard deviation", short, unit)),                         \
-      ATLAS_CELL_COLUMN(name "_q1", Layer::kIndicators, "first quartile of " long,                 \
-                        ATLAS_QUANTILE("First quartile (q = 0.25)", of),                           \
-                        ATLAS_SPREAD_PLOT("first quartile", short, unit)),                         \
-      ATLAS_CELL_COLUMN(name "_median", Layer::kIndicators, "median of " long,                     \
-                        ATLAS_QUANTILE("Median (q = 0.5)", of),                                    \
-                        ATLAS_SPREAD_PLOT("median", short, unit)),                                 \
-      ATLAS_CELL_COLUMN(name "_q3", Layer::kIndicators, "third quartile of " long,                 \
-                        ATLAS_QUANTILE("Third quartile (q = 0.75)", of),                           \
-                        ATLAS_SPREAD_PLOT("third quartile", short, unit))
+#define ATLAS_SPREAD(name, of, long, short, unit)                                          \
+  ATLAS_CELL_COLUMN(name "_std", Layer::kIndicators, "standard deviation of " long,        \
+                    ATLAS_STD(of) ATLAS_UNIT_##unit,                                       \
+                    ATLAS_SPREAD_PLOT("standard deviation", short, ATLAS_LABEL_##unit)),   \
+      ATLAS_CELL_COLUMN(name "_q1", Layer::kIndicators, "first quartile of " long,         \
+                        ATLAS_QUANTILE("First quartile (q = 0.25)", of) ATLAS_UNIT_##unit, \
+                        ATLAS_SPREAD_PLOT("first quartile", short, ATLAS_LABEL_##unit)),   \
+      ATLAS_CELL_COLUMN(name "_median", Layer::kIndicators, "median of " long,             \
+                        ATLAS_QUANTILE("Median (q = 0.5)", of) ATLAS_UNIT_##unit,          \
+                        ATLAS_SPREAD_PLOT("median", short, ATLAS_LABEL_##unit)),           \
+      ATLAS_CELL_COLUMN(name "_q3", Layer::kIndicators, "third quartile of " long,         \
+                        ATLAS_QUANTILE("Third quartile (q = 0.75)", of) ATLAS_UNIT_##unit, \
+                        ATLAS_SPREAD_PLOT("third quartile", short, ATLAS_LABEL_##unit))
 
 // The 95 % intervals of the estimates (sweep/intervals.h, docs/indicators.md).
 #define ATLAS_WILSON_LOWER(of)                           \
@@ -227,21 +242,21 @@ inline constexpr bool kNotSkewed = false;
   "(quantile 0.975, method='inverted_cdf')."
 #define ATLAS_BOOTSTRAP(of, sample, long, short, unit)                                          \
   ATLAS_CELL_COLUMN(of "_lower", Layer::kIndicators, "lower 95 % bootstrap bound of " long,     \
-                    ATLAS_BOOTSTRAP_LOWER(of, sample),                                          \
-                    ATLAS_BOUND_PLOT(short, "lower bound", unit, false)),                       \
+                    ATLAS_BOOTSTRAP_LOWER(of, sample) ATLAS_UNIT_##unit,                        \
+                    ATLAS_BOUND_PLOT(short, "lower bound", ATLAS_LABEL_##unit, false)),         \
       ATLAS_CELL_COLUMN(of "_upper", Layer::kIndicators, "upper 95 % bootstrap bound of " long, \
-                        ATLAS_BOOTSTRAP_UPPER,                                                  \
-                        ATLAS_BOUND_PLOT(short, "upper bound", unit, false))
+                        ATLAS_BOOTSTRAP_UPPER ATLAS_UNIT_##unit,                                \
+                        ATLAS_BOUND_PLOT(short, "upper bound", ATLAS_LABEL_##unit, false))
 #define ATLAS_STANDARD_ERROR_OF(of, sample)                      \
   "Standard error of " of ": s / sqrt(n_ok), s^2 = sum (x - " of \
   ")^2 / (n_ok - 1) over the "                                   \
   "ok values x of " sample ": xarray's ds." sample               \
   ".std('sample', ddof=1) / sqrt(n_ok). "                        \
   "Missing where n_ok < 2."
-#define ATLAS_STANDARD_ERROR(of, sample, layer, long, short, unit) \
-  ATLAS_CELL_COLUMN(of "_se", layer, "standard error of " long,    \
-                    ATLAS_STANDARD_ERROR_OF(of, sample),           \
-                    ATLAS_BOUND_PLOT(short, "standard error", unit, false))
+#define ATLAS_STANDARD_ERROR(of, sample, layer, long, short, unit)         \
+  ATLAS_CELL_COLUMN(of "_se", layer, "standard error of " long,            \
+                    ATLAS_STANDARD_ERROR_OF(of, sample) ATLAS_UNIT_##unit, \
+                    ATLAS_BOUND_PLOT(short, "standard error", ATLAS_LABEL_##unit, false))
 
 inline constexpr ColumnDescriptor kResultColumns[] = {
     // --- The cell: its place in the atlas and its body. The first 24 per-cell
@@ -251,7 +266,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"mu", ValueType::kFloat64, Extent::kPanel, 3, Layer::kCell, "1",
      "centre-of-mass vector times the weight", "",
      "mu = (m1, m2, m3), the radius vector of the centre of mass times the weight, in the body "
-     "frame, in units of I1 per model time unit squared: the panel's entry of body.mu."},
+     "frame: the panel's entry of body.mu." ATLAS_UNIT_ENERGY},
     {"i", ValueType::kInt32, Extent::kAlongX, 1, Layer::kCell, "1", "cell index along x", "",
      "Index (from 0) of the cell along x."},
     {"j", ValueType::kInt32, Extent::kAlongY, 1, Layer::kCell, "1", "cell index along y", "",
@@ -309,10 +324,10 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
                 .failed_label = "stability undecided"}},
     {"mle_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kIndicators, "1",
      "mean maximal Lyapunov exponent", "",
-     "Mean of sample_mle" ATLAS_OK_SAMPLES ", per model time unit.", kNoFlags, kNotSkewed,
+     "Mean of sample_mle" ATLAS_OK_SAMPLES "." ATLAS_UNIT_RATE, kNoFlags, kNotSkewed,
      ColumnPlot{.title = "Largest Lyapunov exponent",
                 .label = "mean MLE \u27e8\u03bb\u27e9",
-                .unit = "1/t",
+                .unit = ATLAS_LABEL_RATE,
                 .interval_lower = "mle_mean_lower",
                 .interval_upper = "mle_mean_upper",
                 .threshold = LayerThreshold::kChaosThreshold}},
@@ -334,11 +349,10 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "RQA laminarity", .label = "mean RQA LAM"}},
     {"energy_drift_max", ValueType::kFloat64, Extent::kCell, 1, Layer::kEnsemble, "1",
      "largest energy drift of the ensemble", "",
-     "Largest sample_energy_drift" ATLAS_OK_SAMPLES ", in units of I1 per model time unit "
-     "squared.",
-     kNoFlags, kNotSkewed,
-     ColumnPlot{
-         .title = "Largest energy drift", .label = "max |H(t) \u2212 H(0)|", .unit = "energy"}},
+     "Largest sample_energy_drift" ATLAS_OK_SAMPLES "." ATLAS_UNIT_ENERGY, kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Largest energy drift",
+                .label = "max |H(t) \u2212 H(0)|",
+                .unit = ATLAS_LABEL_ENERGY}},
     {"status", ValueType::kFlagMask, Extent::kCell, 1, Layer::kCell, "", "cell status",
      "status_flag",
      "ok, or the reasons, ';'-separated, in this order: analytic:off, balance:off, "
@@ -382,23 +396,23 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      // with one return time.
      kNoFlags, kNotSkewed,
      ColumnPlot{.title = "Recurrence-time entropy", .label = "RQA RTE (nats; high: chaotic)"}},
-    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent", "MLE", "1/t"),
-    ATLAS_SPREAD("megno", "sample_megno", "MEGNO", "MEGNO", ""),
-    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator", "FLI", ""),
-    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism", "RQA DET", ""),
-    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity", "RQA LAM", ""),
-    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy", "RQA RTE", "nats"),
+    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent", "MLE", RATE),
+    ATLAS_SPREAD("megno", "sample_megno", "MEGNO", "MEGNO", NONE),
+    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator", "FLI", NONE),
+    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism", "RQA DET", NONE),
+    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity", "RQA LAM", NONE),
+    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy", "RQA RTE", NATS),
     ATLAS_WILSON("chaotic_fraction", Layer::kIndicators, "the chaotic fraction",
                  "Chaotic fraction"),
-    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", "the mean MLE", "Mean MLE", "1/t"),
-    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", "the mean MEGNO", "Mean MEGNO", ""),
-    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", "the mean FLI", "Mean FLI", ""),
+    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", "the mean MLE", "Mean MLE", RATE),
+    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", "the mean MEGNO", "Mean MEGNO", NONE),
+    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", "the mean FLI", "Mean FLI", NONE),
     ATLAS_STANDARD_ERROR("rqa_det", "sample_rqa_det", Layer::kIndicators,
-                         "the mean RQA determinism", "Mean RQA DET", ""),
+                         "the mean RQA determinism", "Mean RQA DET", NONE),
     ATLAS_STANDARD_ERROR("rqa_lam", "sample_rqa_lam", Layer::kIndicators, "the mean RQA laminarity",
-                         "Mean RQA LAM", ""),
+                         "Mean RQA LAM", NONE),
     ATLAS_STANDARD_ERROR("rqa_rte", "sample_rqa_rte", Layer::kIndicators,
-                         "the mean RQA recurrence-time entropy", "Mean RQA RTE", "nats"),
+                         "the mean RQA recurrence-time entropy", "Mean RQA RTE", NATS),
     {"gali_aligned_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "fraction of samples aligned by GALI", "",
      "Share of the ok samples whose GALI_k fell below indicators.gali_threshold by T "
@@ -406,20 +420,22 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      kNoFlags, kNotSkewed, ATLAS_FRACTION_PLOT("GALI aligned fraction", "gali_aligned_fraction")},
     {"gali_alignment_time_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "mean GALI alignment time", "",
-     "Mean of sample_gali_alignment_time" ATLAS_OK_SAMPLES ", per model time unit: short for "
-     "chaotic ensembles, T for regular ones.",
+     "Mean of sample_gali_alignment_time" ATLAS_OK_SAMPLES ": short for chaotic ensembles, T "
+     "for regular ones." ATLAS_UNIT_TIME,
      kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "GALI alignment time", .label = "mean alignment time", .unit = "t"}},
+     ColumnPlot{
+         .title = "GALI alignment time", .label = "mean alignment time", .unit = ATLAS_LABEL_TIME}},
     ATLAS_WILSON("gali_aligned_fraction", Layer::kGali, "the GALI aligned fraction",
                  "GALI fraction"),
     ATLAS_STANDARD_ERROR("gali_alignment_time_mean", "sample_gali_alignment_time", Layer::kGali,
-                         "the mean GALI alignment time", "GALI time", "t"),
+                         "the mean GALI alignment time", "GALI time", TIME),
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
-     "Omega(0) in the body frame, per model time unit, with H = h: drawn by the sampler "
+     "Omega(0) in the body frame, with H = h: drawn by the sampler "
      "ensemble.measure (the microcanonical one by default: I^(1/2) Omega(0) / sqrt(2(h + <mu, "
-     "Gamma>)) uniform on S^2) from Philox4x32-10 keyed by (ensemble.seed, i, j, sample)."},
+     "Gamma>)) uniform on S^2) from Philox4x32-10 keyed by (ensemble.seed, i, j, "
+     "sample)." ATLAS_UNIT_RATE},
     {"gamma_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial direction of the field", "",
      "Gamma(0) in the body frame, |Gamma(0)| = 1, drawn by the sampler ensemble.measure (the "
@@ -432,8 +448,8 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "delta(0) = (1, ..., 1)/sqrt(6), renormalised every tau = "
      "indicators.renormalization_interval; "
      "mle = (1/(T - t_tr)) sum_k ln|delta_k| over the renormalisations after the transient "
-     "t_tr = indicators.transient, T = integration.time. Per model time unit; decays like "
-     "ln T / T on regular orbits.",
+     "t_tr = indicators.transient, T = integration.time. It decays like ln T / T on regular "
+     "orbits." ATLAS_UNIT_RATE,
      kNoFlags, kSkewed},
     {"sample_fli", ValueType::kFloat64, Extent::kSample, 1, Layer::kIndicators, "1",
      "fast Lyapunov indicator", "",
@@ -482,7 +498,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "GALI alignment time", "",
      "The first renormalisation time at which GALI_k < indicators.gali_threshold, or T if it "
      "never fell below (ChaosTools' convention: the last time of its series). T itself is "
-     "ambiguous: sample_gali_aligned tells."},
+     "ambiguous: sample_gali_aligned tells." ATLAS_UNIT_TIME},
     {"sample_gali_aligned", ValueType::kInt32, Extent::kSample, 1, Layer::kGali, "1",
      "GALI aligned", "",
      "1 if GALI_k fell below indicators.gali_threshold at a renormalisation t < T or at the "
@@ -492,7 +508,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"sample_energy_drift", ValueType::kFloat64, Extent::kSample, 1, Layer::kEnsemble, "1",
      "energy drift of the orbit", "",
      "max over the accepted steps of |H(t) - H(0)|, H = <I Omega, Omega>/2 - <mu, Gamma>: the "
-     "integration error (present for blown-up samples too: it is the evidence)."},
+     "integration error (present for blown-up samples too: it is the evidence)." ATLAS_UNIT_ENERGY},
     {"sample_status", ValueType::kCategory, Extent::kSample, 1, Layer::kEnsemble, "",
      "sample status", "status_flag", "What became of the sample.", kSampleStatusFlags},
 };
@@ -513,6 +529,16 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
 #undef ATLAS_QUANTILE
 #undef ATLAS_STD
 #undef ATLAS_OK_SAMPLES
+#undef ATLAS_UNIT_NONE
+#undef ATLAS_UNIT_NATS
+#undef ATLAS_UNIT_ENERGY
+#undef ATLAS_UNIT_TIME
+#undef ATLAS_UNIT_RATE
+#undef ATLAS_LABEL_NONE
+#undef ATLAS_LABEL_NATS
+#undef ATLAS_LABEL_ENERGY
+#undef ATLAS_LABEL_TIME
+#undef ATLAS_LABEL_RATE
 
 inline constexpr int kResultColumnCount = static_cast<int>(std::size(kResultColumns));
 

@@ -230,8 +230,8 @@ TEST_F(PanelTest, NoTextOverlapsOrLeavesThePanelAndTicksAreAtLeast7Points) {
   ScalarField field = ScalarField::Filled(16, 12, {0.05, 3.0}, {0.05, 2.0}, 0);
   for (std::size_t k = 0; k < field.values.size(); ++k) field.values[k] = std::sin(0.1 * k);
   field.MarkFailed(3, 3);
-  PanelSpec spec =
-      Spec("Maximal Lyapunov exponent, \u03bc = (1, 0, 0)", "mean MLE \u27e8\u03bb\u27e9 (1/t)");
+  PanelSpec spec = Spec("Maximal Lyapunov exponent, \u03bc = (1, 0, 0)",
+                        "mean MLE \u27e8\u03bb\u27e9 (t\u2080\u207b\u00b9)");
   spec.guides = {{0.5, "I\u2083 = I\u2081/2"}, {0.25, "I\u2083 = I\u2081/4"}};
   spec.overlays = {{"spherical", "spherical", PlaneOverlay::Kind::kPoint, 1, 1}};
   spec.region_label = "generic anisotropic";
@@ -286,11 +286,12 @@ TEST_F(PanelTest, TinyValuesAreLabelledOverAPowerOfTenOnTheColourBar) {
   // the ticks read 1…6 and the label says ×10⁻⁷, not "0.0000001".
   ScalarField field = ScalarField::Filled(4, 1, {0.9, 1.2}, {1.0, 1.0}, 0);
   for (int i = 0; i < 4; ++i) field.Set(i, 0, 1e-7 * (1 + i * 5.0 / 3));
-  PanelSpec spec = Spec("drift", "max |H(t) \u2212 H(0)| (energy)");
+  PanelSpec spec = Spec("drift", "max |H(t) \u2212 H(0)| (units of |\u03bc|)");
   spec.scale.natural_limits = std::make_pair(1e-7, 6e-7);  // fixed, so the ticks are known
   const PanelFigure panel = DrawPanel(font_, field, spec);
-  EXPECT_TRUE(
-      testing::HasText(panel.drawing, "max |H(t) \u2212 H(0)| (energy) \u00d710\u207b\u2077"));
+  // (in two lines: too long for the bar of a third of 7 in).
+  EXPECT_TRUE(testing::HasLines(panel.drawing,
+                                "max |H(t) \u2212 H(0)| (units of |\u03bc|) \u00d710\u207b\u2077"));
   EXPECT_FALSE(testing::HasText(panel.drawing, "0.0000001"));
   EXPECT_TRUE(testing::HasText(panel.drawing, "1"));
   EXPECT_TRUE(testing::HasText(panel.drawing, "6"));

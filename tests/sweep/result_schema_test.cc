@@ -161,6 +161,50 @@ TEST(ResultSchema, CellResultRefusesTheWrongExtent) {
   EXPECT_TRUE(std::isnan(cell.Get(Col("mu"), 2)));
 }
 
+// The colour bars name the model's units (docs/model.md) as symbols, never
+// as words, and each row's definition (atlas.nc's comment) names the same
+// unit its colour bar prints.
+TEST(ResultSchema, LabelsAndDefinitionsNameTheModelsUnits) {
+  auto label = [](std::string_view name) {
+    std::string why;
+    return FindDrawableLayer(name, &why)->ColourBarLabel();
+  };
+  EXPECT_EQ(label("mle_mean"), "mean MLE \u27e8\u03bb\u27e9 (t\u2080\u207b\u00b9)");
+  EXPECT_EQ(label("mle_std"), "standard deviation of MLE (t\u2080\u207b\u00b9)");
+  EXPECT_EQ(label("mle_mean_upper"), "upper bound (t\u2080\u207b\u00b9)");
+  EXPECT_EQ(label("gali_alignment_time_mean"), "mean alignment time (t\u2080)");
+  EXPECT_EQ(label("gali_alignment_time_mean_se"), "standard error (t\u2080)");
+  EXPECT_EQ(label("energy_drift_max"), "max |H(t) \u2212 H(0)| (units of |\u03bc|)");
+  // The unit a colour bar prints, and what the definition says of it.
+  const std::pair<std::string_view, std::string_view> kUnits[] = {
+      {"t\u2080\u207b\u00b9", "Unit: 1/t0, t0 = sqrt(I1/|mu|)"},
+      {"t\u2080", "Unit: t0 = sqrt(I1/|mu|)"},
+      {"units of |\u03bc|", "Unit: |mu|,"},
+  };
+  int rates = 0;
+  for (const DrawableLayer& layer : DrawableLayers()) {
+    const ColumnDescriptor& c = layer.column.descriptor();
+    const std::string text = layer.ColourBarLabel();
+    for (std::string_view word : {"1/t)", " (t)", "(energy)"})
+      EXPECT_EQ(text.find(word), std::string::npos) << layer.name << ": " << text;
+    for (const auto& [unit, definition] : kUnits) {
+      EXPECT_EQ(c.plot.unit == unit, c.description.find(definition) != std::string_view::npos)
+          << layer.name << ": colour bar '" << text << "', definition '" << c.description << "'";
+    }
+    rates += c.plot.unit == kUnits[0].first;
+  }
+  // mle_mean, its 4 spreads (std, q1, median, q3) and its 2 bootstrap bounds.
+  EXPECT_EQ(rates, 7);
+  // The per-sample values name theirs too (atlas.nc only: no colour bar).
+  EXPECT_NE(kResultColumns[Col("sample_mle").index].description.find(kUnits[0].second),
+            std::string_view::npos);
+  EXPECT_NE(
+      kResultColumns[Col("sample_gali_alignment_time").index].description.find(kUnits[1].second),
+      std::string_view::npos);
+  EXPECT_NE(kResultColumns[Col("sample_energy_drift").index].description.find(kUnits[2].second),
+            std::string_view::npos);
+}
+
 // docs/output-columns.md is generated: it must be what the schema says now
 // (regenerate with `build/bin/atlas schema --markdown > docs/output-columns.md`).
 TEST(ResultSchema, DocsColumnTableIsTheGeneratedOne) {

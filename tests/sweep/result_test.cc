@@ -111,6 +111,43 @@ TEST(Result, WrittenResultVerifiesAndLoads) {
   fs::remove_all(dir);
 }
 
+// A text attribute of a variable of atlas.nc; "" if it has none.
+std::string TextAttribute(int ncid, const char* variable, const char* name) {
+  int varid = 0;
+  std::size_t length = 0;
+  if (nc_inq_varid(ncid, variable, &varid) != NC_NOERR) return "";
+  if (nc_inq_attlen(ncid, varid, name, &length) != NC_NOERR) return "";
+  std::string text(length, '\0');
+  if (nc_get_att_text(ncid, varid, name, text.data()) != NC_NOERR) return "";
+  return text;
+}
+
+TEST(Result, AtlasNcKeepsItsNumbersDimensionlessAndNamesTheUnitInTheComment) {
+  const fs::path dir = FreshDirectory("units");
+  WriteSmallResult(dir, SmallConfig());
+  int ncid = 0;
+  ASSERT_EQ(nc_open((dir / "atlas.nc").c_str(), NC_NOWRITE, &ncid), NC_NOERR);
+  // The model's units of docs/model.md: a rate, a time, an energy and a
+  // count, each "1" for netCDF, its unit in words in its comment.
+  const char* const kUnits[][2] = {{"mle_mean", "Unit: 1/t0, t0 = sqrt(I1/|mu|)"},
+                                   {"sample_mle", "Unit: 1/t0, t0 = sqrt(I1/|mu|)"},
+                                   {"gali_alignment_time_mean", "Unit: t0 = sqrt(I1/|mu|)"},
+                                   {"energy_drift_max", "Unit: |mu|,"},
+                                   {"n_ok", ""}};
+  for (const auto& [variable, unit] : kUnits) {
+    EXPECT_EQ(TextAttribute(ncid, variable, "units"), "1") << variable;
+    const std::string comment = TextAttribute(ncid, variable, "comment");
+    EXPECT_EQ(comment, kResultColumns[FindColumn(variable)->index].description) << variable;
+    if (*unit != '\0') {
+      EXPECT_NE(comment.find(unit), std::string::npos) << variable << ": " << comment;
+    } else {
+      EXPECT_EQ(comment.find("Unit:"), std::string::npos) << variable << ": " << comment;
+    }
+  }
+  EXPECT_EQ(nc_close(ncid), NC_NOERR);
+  fs::remove_all(dir);
+}
+
 // A truncated, an altered, a replaced and a deleted atlas.csv: each refused
 // with one line naming the file.
 TEST(Result, DamagedResultFilesAreRefusedNamingTheFile) {
