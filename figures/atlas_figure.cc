@@ -1,6 +1,7 @@
 #include "figures/atlas_figure.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "core/integrator.h"
 #include "draw/render_error.h"
 #include "figures/integrable_overlays.h"
 #include "files/owned_files.h"
@@ -53,14 +55,14 @@ ColumnId IntervalColumn(std::string_view name) {
   return *column;
 }
 
-// The shortest decimal that reads back as `value` ("0.1", not 0.10000000000000001).
+// The shortest decimal that reads back as `value` ("0.1", not
+// 0.10000000000000001; "200", not 2e+02), with a true minus sign.
 std::string ShortestDecimal(double value) {
   char text[32];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(text, sizeof text, "%.*g", digits, value);
-    if (std::strtod(text, nullptr) == value) break;
-  }
-  return text;
+  const char* end = std::to_chars(text, text + sizeof text, value).ptr;
+  std::string decimal(text, static_cast<std::size_t>(end - text));
+  if (decimal[0] == '-') decimal = "\u2212" + decimal.substr(1);
+  return decimal;
 }
 
 // Marks `field` with the threshold of `plot` in `config` (none: nothing),
@@ -95,6 +97,21 @@ std::string FormatMu(const Vec3& mu) {
     text += s + (k < 2 ? ", " : ")");
   }
   return text;
+}
+
+std::string AtlasSubtitle(const SweepConfig& config) {
+  std::string text = "h = " + ShortestDecimal(config.energy);
+  text += ", T = " + ShortestDecimal(config.time);
+  text += ", " + std::to_string(config.samples) + (config.samples == 1 ? " sample" : " samples");
+  text += " per cell, " + config.integrator;
+  const IntegratorInfo* info = FindIntegrator(config.integrator);
+  if (info != nullptr && info->adaptive) {
+    text += " (rtol = " + ShortestDecimal(config.rtol);
+    text += ", atol = " + ShortestDecimal(config.atol);
+  } else {
+    text += " (dt = " + ShortestDecimal(config.dt);
+  }
+  return text + ")";
 }
 
 std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
@@ -195,6 +212,7 @@ AtlasFigureOptions AtlasFigureOptionsFromResult(const std::filesystem::path& dir
   }
   options.I1 = config.I1;
   options.samples = config.samples;
+  options.subtitle = AtlasSubtitle(config);
   const RenderSettings& r = config.render;
   options.width_pt = r.width_pt;
   options.dpi = r.dpi;
@@ -217,6 +235,19 @@ std::string PanelLetter(std::size_t k) {
   for (std::size_t n = k + 1; n > 0; n = (n - 1) / 26)
     letter.insert(letter.begin(), static_cast<char>('a' + (n - 1) % 26));
   return "(" + letter + ")";
+}
+
+// `text` in one line, or wrapped into as many as it needs within `width` at
+// `size`; throws PanelTooNarrow if a piece that cannot break is wider.
+std::vector<std::string> HeadingLines(const Font& font, const std::string& text, double size,
+                                      double width, const std::string& what) {
+  std::vector<std::string> lines = {text};
+  if (font.MeasureWidth(text, size) > width) lines = WrapText(font, text, size, width);
+  for (const std::string& line : lines) {
+    if (font.MeasureWidth(line, size) > width)
+      throw PanelTooNarrow("atlas figure: no room for the " + what + "'s '" + line + "'");
+  }
+  return lines;
 }
 
 // The figure at options.width_pt; throws PanelTooNarrow where some text does
@@ -301,17 +332,21 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
   // The grid: rows as tall as their tallest panel, a title over it, one
   // legend under it for what occurs anywhere (each panel keeps none).
   const std::string title = "Curvature atlas over (I\u2082/I\u2081, I\u2083/I\u2081): " + mus;
-  const double title_size = 9, text_width = options.width_pt - 2 * kFigurePad;
-  // In as many lines as it needs, at one size.
-  std::vector<std::string> heading = {title};
-  if (font->MeasureWidth(title, title_size) > text_width)
-    heading = WrapText(*font, title, title_size, text_width);
-  for (const std::string& line : heading) {
-    if (font->MeasureWidth(line, title_size) > text_width)
-      throw PanelTooNarrow("atlas figure: no room for the title's '" + line + "'");
-  }
+  const double title_size = 9, subtitle_size = 7.5;
+  const double text_width = options.width_pt - 2 * kFigurePad;
+  // Each in as many lines as it needs, at one size: the subtitle under the
+  // title, smaller.
+  const std::vector<std::string> heading =
+      HeadingLines(*font, title, title_size, text_width, "title");
+  const std::vector<std::string> subheading =
+      options.subtitle.empty()
+          ? std::vector<std::string>{}
+          : HeadingLines(*font, options.subtitle, subtitle_size, text_width, "subtitle");
   const double title_line = font->Layout("Ag", title_size).height();
-  const double title_h = heading.size() * title_line + 3;
+  const double subtitle_line = font->Layout("Ag", subtitle_size).height();
+  const double subtitle_top = kFigurePad + heading.size() * title_line + 1;
+  const double title_h = heading.size() * title_line +
+                         (subheading.empty() ? 0 : 1 + subheading.size() * subtitle_line) + 3;
   std::vector<double> row_heights;
   for (std::size_t k = 0; k < figure.panels.size(); ++k) {
     const std::size_t row = k / options.columns;
@@ -357,16 +392,21 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
   figure.drawing = Drawing(options.width_pt, height);
   figure.drawing.FillRect({0, 0, static_cast<float>(options.width_pt), static_cast<float>(height)},
                           kWhite);
-  for (std::size_t k = 0; k < heading.size(); ++k) {
-    const Point at{static_cast<float>(options.width_pt / 2),
-                   static_cast<float>(kFigurePad + k * title_line)};
-    figure.texts.push_back(
-        {heading[k],
-         figure.drawing.DrawText(
-             font, heading[k], at,
-             {.size = title_size, .h_align = HAlign::kCenter, .v_align = VAlign::kTop}),
-         title_size});
-  }
+  // Centred lines from `top`, `line` apart.
+  auto draw_lines = [&](const std::vector<std::string>& lines, double top, double line,
+                        double size) {
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const Point at{static_cast<float>(options.width_pt / 2), static_cast<float>(top + k * line)};
+      figure.texts.push_back(
+          {lines[k],
+           figure.drawing.DrawText(
+               font, lines[k], at,
+               {.size = size, .h_align = HAlign::kCenter, .v_align = VAlign::kTop}),
+           size});
+    }
+  };
+  draw_lines(heading, kFigurePad, title_line, title_size);
+  draw_lines(subheading, subtitle_top, subtitle_line, subtitle_size);
   double y = kFigurePad + title_h;
   for (std::size_t k = 0; k < figure.panels.size(); ++k) {
     const std::size_t row = k / options.columns, column = k % options.columns;

@@ -9,7 +9,8 @@
 // colour-bar label, unit and colour rule of its schema row — each with the
 // integrable loci of its (I1, μ) from core/integrable_cases.h and nothing
 // else, as DIR/panels/<layer>_<panel>.<format> and all of them in one figure
-// DIR/atlas.<format> (PNG, PDF, SVG from the same drawing), listed in
+// DIR/atlas.<format> (PNG, PDF, SVG from the same drawing; its subtitle
+// states the energy, time, ensemble and integrator: AtlasSubtitle), listed in
 // DIR/figures.json, which replaces the previous render's list: what that one
 // wrote and this one did not is removed, unless it was changed since
 // (figures/figure_list.h). Nothing is recomputed.
@@ -44,6 +45,7 @@
 #include "draw/png_io.h"
 #include "figures/figure_list.h"
 #include "figures/panel.h"
+#include "sweep/config.h"
 #include "sweep/result.h"
 
 namespace atlas {
@@ -71,15 +73,18 @@ struct AtlasFigureOptions {
   std::array<double, 2> percentiles{2, 98};
   std::map<std::string, std::pair<double, double>> limits;  // by column
   std::map<std::string, std::string> colormaps;             // by column
-  int samples = 0;                // ensemble size n (chaotic_fraction takes k/n); 0: continuous
-  double I1 = 1.0;                // the body family I = I1·(1, x, y)
+  int samples = 0;  // ensemble size n (chaotic_fraction takes k/n); 0: continuous
+  double I1 = 1.0;  // the body family I = I1·(1, x, y)
+  // Under the title: what the panels integrated (AtlasSubtitle of the
+  // result's config); "": none.
+  std::string subtitle;
   std::vector<PngText> metadata;  // added to every file (Software, Config digest, …)
 
   bool IsValid(std::string* error) const;
 };
 
-// The options of DIR/config.toml's [render] table, I1 and ensemble size,
-// after `overrides` ("render.width=180mm", as `--set`); defaults where DIR
+// The options of DIR/config.toml's [render] table, I1, ensemble size and
+// subtitle, after `overrides` ("render.width=180mm", as `--set`); defaults where DIR
 // has no config.toml. Throws RenderError naming the file, line and key.
 AtlasFigureOptions AtlasFigureOptionsFromResult(const std::filesystem::path& dir,
                                                 const std::vector<std::string>& overrides = {});
@@ -129,6 +134,13 @@ AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
 
 // "μ = (1, 0, 0)": shortest round-trip decimal per component, true minus signs.
 std::string FormatMu(const Vec3& mu);
+
+// The atlas's subtitle: the energy, the integration time, the ensemble's
+// size and the integrator with its step (fixed-step methods) or its
+// tolerances (adaptive ones), in shortest round-trip decimals:
+// "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.02)",
+// "h = −0.5, T = 60, 1 sample per cell, dopri5 (rtol = 1e-10, atol = 1e-12)".
+std::string AtlasSubtitle(const SweepConfig& config);
 
 }  // namespace atlas
 

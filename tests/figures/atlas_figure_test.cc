@@ -562,6 +562,46 @@ TEST(FigureList, AMalformedListStopsTheRenderBeforeItDrawsOrRemovesAnything) {
   fs::remove_all(dir);
 }
 
+TEST(AtlasFigure, SubtitleNamesTheEnergyTimeEnsembleAndIntegrator) {
+  SweepConfig config;
+  config.energy = 1.5;
+  config.time = 200;
+  config.samples = 16;
+  config.integrator = "lie_poisson4";
+  config.dt = 0.01;
+  EXPECT_EQ(AtlasSubtitle(config),
+            "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.01)");
+  // An adaptive method: its tolerances, not its first step; one sample; a
+  // negative energy with a true minus sign.
+  config.energy = -0.25;
+  config.time = 60;
+  config.samples = 1;
+  config.integrator = "dopri5";
+  config.rtol = 1e-9;
+  config.atol = 1e-12;
+  EXPECT_EQ(AtlasSubtitle(config),
+            "h = \u22120.25, T = 60, 1 sample per cell, dopri5 (rtol = 1e-09, atol = 1e-12)");
+}
+
+TEST(AtlasFigure, TheResultsSubtitleIsDrawnUnderTheTitle) {
+  // The test result's config is the default one but for its grid and μ.
+  const fs::path dir = FreshDirectory("subtitle");
+  WriteResult(dir);
+  const AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir);
+  EXPECT_EQ(options.subtitle, "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.02)");
+  const AtlasFigure figure =
+      ComposeAtlasFigure(ReadAtlasResult(dir), options, std::make_shared<const Font>());
+  // At 7 in, in one line at 7.5 pt, between the title (9 pt) and the panels.
+  const auto line = std::find_if(figure.texts.begin(), figure.texts.end(),
+                                 [&](const PlacedText& t) { return t.text == options.subtitle; });
+  ASSERT_NE(line, figure.texts.end());
+  EXPECT_EQ(line->size, 7.5);
+  ASSERT_EQ(figure.texts.front().size, 9);  // the title, drawn first
+  EXPECT_GE(line->box.y, figure.texts.front().box.bottom());
+  EXPECT_LE(line->box.bottom(), figure.panels.front().at.y);
+  fs::remove_all(dir);
+}
+
 TEST(AtlasFigure, FormatsMu) {
   EXPECT_EQ(FormatMu(Vec3(1, 0, 0)), "\u03bc = (1, 0, 0)");
   EXPECT_EQ(FormatMu(Vec3(-0.5, 0, 2)), "\u03bc = (\u22120.5, 0, 2)");

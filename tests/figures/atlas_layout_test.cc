@@ -38,23 +38,28 @@ class AtlasLayout : public ::testing::Test {
     const fs::path dir = testing::FreshDirectory("layout");
     testing::WriteResult(dir, /*balance=*/true);  // all six default layers
     data_ = new std::vector<AtlasPanelData>(ReadAtlasResult(dir));
+    subtitle_ = new std::string(AtlasFigureOptionsFromResult(dir).subtitle);
     font_ = new std::shared_ptr<const Font>(std::make_shared<const Font>());
     fs::remove_all(dir);
   }
   static void TearDownTestSuite() {
     delete data_;
+    delete subtitle_;
     delete font_;
   }
   static AtlasFigure Compose(double inches, int columns) {
     AtlasFigureOptions options;
     options.width_pt = inches * 72;
     options.columns = columns;
+    options.subtitle = *subtitle_;
     return ComposeAtlasFigure(*data_, options, *font_);
   }
   static std::vector<AtlasPanelData>* data_;
+  static std::string* subtitle_;
   static std::shared_ptr<const Font>* font_;
 };
 std::vector<AtlasPanelData>* AtlasLayout::data_ = nullptr;
+std::string* AtlasLayout::subtitle_ = nullptr;
 std::shared_ptr<const Font>* AtlasLayout::font_ = nullptr;
 
 TEST_F(AtlasLayout, EveryWidthTakesOneOrTwoColumnsThreeFrom5InAndFourFrom7In) {
@@ -121,6 +126,25 @@ TEST_F(AtlasLayout, LongTitlesWrapAtTheirSizeAndTheirRowLinesUp) {
   // In the grid, the two panels of row 1 have their plots at one height.
   EXPECT_EQ(figure.panels[0].at.y, figure.panels[1].at.y);
   EXPECT_EQ(figure.panels[0].in_grid.layout.plot.y, figure.panels[1].in_grid.layout.plot.y);
+}
+
+TEST_F(AtlasLayout, TheSubtitleWrapsAtItsSizeWhereTheFigureIsNarrow) {
+  // "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.02)" is
+  // 235 pt at 7.5 pt: one line in the 496 pt of 7 in, two in the
+  // 229.6 pt of 3.3 in, broken at a space outside its parentheses.
+  auto lines = [](const AtlasFigure& figure) {
+    std::vector<std::string> subtitle;
+    for (const PlacedText& t : figure.texts) {
+      if (t.size == 7.5 && t.box.y < figure.panels.front().at.y) subtitle.push_back(t.text);
+    }
+    return subtitle;
+  };
+  EXPECT_EQ(lines(Compose(7, 3)), std::vector<std::string>{*subtitle_});
+  const AtlasFigure narrow = Compose(3.3, 1);
+  const std::vector<std::string> two = lines(narrow);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0] + " " + two[1], *subtitle_);
+  EXPECT_TRUE(testing::HasLines(narrow.drawing, *subtitle_));
 }
 
 }  // namespace
