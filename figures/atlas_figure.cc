@@ -250,6 +250,28 @@ std::vector<std::string> HeadingLines(const Font& font, const std::string& text,
   return lines;
 }
 
+bool SameLocus(const PlaneOverlay& a, const PlaneOverlay& b) {
+  return a.name == b.name && a.kind == b.kind && a.x == b.x && a.y == b.y && a.a == b.a &&
+         a.b == b.b && a.c == b.c;
+}
+
+// The loci every panel's μ has: those of a layer drawn once for all of them.
+std::vector<PlaneOverlay> CommonOverlays(const std::vector<AtlasPanelData>& panels, double I1) {
+  std::vector<PlaneOverlay> common;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const std::vector<PlaneOverlay> overlays = IntegrableOverlays(I1, panels[k].mu);
+    if (k == 0) {
+      common = overlays;
+      continue;
+    }
+    std::erase_if(common, [&](const PlaneOverlay& o) {
+      return std::none_of(overlays.begin(), overlays.end(),
+                          [&](const PlaneOverlay& p) { return SameLocus(o, p); });
+    });
+  }
+  return common;
+}
+
 // The figure at options.width_pt; throws PanelTooNarrow where some text does
 // not fit it.
 AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigureOptions& options,
@@ -270,15 +292,19 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
     PanelSpec lettered;
   };
   std::vector<GridPanel> grid;
+  const std::vector<PlaneOverlay> common = CommonOverlays(panels, options.I1);
   for (const AtlasPanelData& data : panels) {
     mus += (mus.empty() ? "" : "; ") + FormatMu(data.mu);
     const std::vector<PlaneOverlay> overlays = IntegrableOverlays(options.I1, data.mu);
     for (const DrawableLayer& layer : layers) {
       const auto found = data.layers.find(layer.name);
       if (found == data.layers.end()) continue;
+      // A layer the same for every μ: once, from the first panel that has it.
+      const bool every_mu = layer.column.descriptor().plot.same_for_every_mu;
+      if (every_mu && drawn.contains(layer.name)) continue;
       drawn.insert(layer.name);
       PanelSpec spec;
-      spec.title = layer.Title() + ", " + FormatMu(data.mu);
+      spec.title = every_mu ? layer.Title() : layer.Title() + ", " + FormatMu(data.mu);
       spec.colourbar_label = layer.ColourBarLabel();
       spec.scale.values = layer.values();
       spec.scale.samples = options.samples;
@@ -290,13 +316,14 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
         spec.scale.limits = l->second;
       if (auto c = options.colormaps.find(column); c != options.colormaps.end())
         spec.scale.colormap = c->second;
-      spec.overlays = overlays;
+      spec.overlays = every_mu ? common : overlays;
       PanelSpec lettered = spec;
       lettered.title = PanelLetter(figure.panels.size()) + " " + spec.title;
       AtlasPanelFigure& panel = figure.panels.emplace_back();
       panel.layer = column;
       panel.panel = data.panel;
       panel.mu = data.mu;
+      panel.every_mu = every_mu;
       panel.figure = DrawPanel(font, found->second, spec, panel_options);
       grid.push_back({&found->second, std::move(lettered)});
     }
@@ -503,7 +530,7 @@ AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
   for (const AtlasPanelFigure& p : figure.panels) {
     // Each panel on its own, with its own legend.
     write_all([&](FigureFormat format) { return PanelFigureName(p.layer, p.panel, format); },
-              p.figure.drawing, p.layer + ", " + FormatMu(p.mu));
+              p.figure.drawing, p.every_mu ? p.layer : p.layer + ", " + FormatMu(p.mu));
   }
   write_all(AtlasFigureName, figure.drawing,
             "Curvature atlas: " + std::to_string(figure.panels.size()) + " panels");

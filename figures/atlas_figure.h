@@ -1,7 +1,10 @@
 // The atlas figure from a finished result: reads it through the verified
 // typed reader (sweep/result.h: LoadResult, which refuses a result whose
 // rows do not match its manifest) and DIR/config.toml's [render] settings,
-// and draws one panel per layer and per μ panel — by default the maximal
+// and draws one panel per layer and per μ panel (one for all of them where
+// the layer's schema row is the same for every μ: the Milnor curvature, the
+// triangle inequality; titled without μ, with the loci common to every μ,
+// as DIR/panels/<layer>_<first panel>) — by default the maximal
 // Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy,
 // stable Staude rotations and the Milnor scalar curvature (DefaultLayers),
 // and any drawable column of the result schema (DrawableLayers in
@@ -94,6 +97,9 @@ struct AtlasPanelFigure {
   std::string layer;  // column
   int panel = 0;
   Vec3 mu = Vec3::Zero();
+  // Drawn once for every μ (ColumnPlot::same_for_every_mu): panel and mu
+  // are the first panel's, which holds the values.
+  bool every_mu = false;
   PanelFigure figure;   // on its own, with its legend
   PanelFigure in_grid;  // as in the composed figure, without; its title given its row's room
   Point at;             // in_grid's top-left corner in the composed figure

@@ -468,6 +468,8 @@ std::string LayerDocumentation(const ColumnDescriptor& c, const Escape& escape) 
   if (c.plot.threshold == LayerThreshold::kChaosThreshold)
     text += ", marks indicators.chaos_threshold";
   if (c.plot.threshold == LayerThreshold::kHalf) text += ", marks one half";
+  if (c.plot.same_for_every_mu)
+    text += "; the same for every \u03bc: drawn once, not per \u03bc panel";
   return text + ".";
 }
 

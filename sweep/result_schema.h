@@ -96,6 +96,10 @@ struct ColumnPlot {
   // what the legend calls such cells (a blow-up or samples off the energy
   // surface fail every indicator and GALI column without saying so here).
   std::string_view failed_by = {}, failed_label = {};
+  // A function of the body's moments alone, the same on every μ panel (the
+  // Milnor curvature of the metric, the triangle inequality): the atlas
+  // draws it once, titled without μ.
+  bool same_for_every_mu = false;
 };
 
 struct ColumnDescriptor {
@@ -284,7 +288,9 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "1 where I obeys the triangle inequality I_i <= I_j + I_k (x + y >= 1 and |x - y| <= 1), "
      "the boundary included (within 4 eps (I1 + I2 + I3), the rounding of the moments), else 0.",
      kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "Physical bodies", .label = "1: triangle inequality holds"}},
+     ColumnPlot{.title = "Physical bodies",
+                .label = "1: triangle inequality holds",
+                .same_for_every_mu = true}},
     {"regime", ValueType::kCategory, Extent::kCell, 1, Layer::kCell, "", "integrable case", "",
      "The integrable case the body (I, mu) is, recognised with a relative tolerance of 1e-9 on "
      "the ratios, or generic.",
@@ -297,11 +303,17 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "physical region, (+,0,0) on its boundary, (+,-,-) outside.",
      // Drawn by component: "Ricci curvature r\u2081", "r\u2081 (units of 1/I\u2081)".
      kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "Ricci curvature", .label = "r", .unit = "units of 1/I\u2081"}},
+     ColumnPlot{.title = "Ricci curvature",
+                .label = "r",
+                .unit = "units of 1/I\u2081",
+                .same_for_every_mu = true}},
     {"scalar_curvature", ValueType::kFloat64, Extent::kCell, 1, Layer::kAnalytic, "1",
      "Milnor scalar curvature", "", "S = r1 + r2 + r3, in units of 1/I1 (3/2 for the sphere).",
      kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "Milnor scalar curvature", .label = "S", .unit = "units of 1/I\u2081"}},
+     ColumnPlot{.title = "Milnor scalar curvature",
+                .label = "S",
+                .unit = "units of 1/I\u2081",
+                .same_for_every_mu = true}},
     {"n_staude", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "number of Staude rotations at H = h", "",
      "Staude's permanent rotations (Omega = w e, Gamma = +-e, e on the cone det(e, Ie, mu) = 0) "

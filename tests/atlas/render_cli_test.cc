@@ -55,11 +55,12 @@ TEST(AtlasRender, AFigureChangedSinceItWasDrawnIsKeptWithOneWarningNamingIt) {
   const fs::path out = SmallResult("changed");
   const std::string manifest = Slurp((out / "manifest.json").string());
   const Result first =
-      RunAtlas(RenderArguments(out, R"(["mle_mean","scalar_curvature"])", R"(["png","pdf"])"));
+      RunAtlas(RenderArguments(out, R"(["mle_mean","chaotic_fraction"])", R"(["png","pdf"])"));
   ASSERT_EQ(first.status, 0) << first.err;
   EXPECT_EQ(first.err, "");
-  // The user edits a panel the first render wrote.
-  const fs::path edited = out / "panels" / "scalar_curvature_1.png";
+  // The user edits a panel the first render wrote (two layers of μ, each on
+  // both panels: the scalar curvature would be drawn once).
+  const fs::path edited = out / "panels" / "chaotic_fraction_1.png";
   std::ofstream(edited, std::ios::app | std::ios::binary) << "edited";
   const std::string edited_bytes = Slurp(edited.string());
 
@@ -75,7 +76,7 @@ TEST(AtlasRender, AFigureChangedSinceItWasDrawnIsKeptWithOneWarningNamingIt) {
       << second.out;
   EXPECT_EQ(Slurp(edited.string()), edited_bytes);
   EXPECT_FALSE(fs::exists(out / "atlas.pdf"));
-  EXPECT_FALSE(fs::exists(out / "panels" / "scalar_curvature_0.png"));
+  EXPECT_FALSE(fs::exists(out / "panels" / "chaotic_fraction_0.png"));
   // Neither render rewrote the manifest.
   EXPECT_EQ(Slurp((out / "manifest.json").string()), manifest);
 }

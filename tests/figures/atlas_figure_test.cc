@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -197,12 +198,15 @@ TEST(AtlasFigure, RendersEveryComputedLayerInEveryFormatWithProvenance) {
       200;  // hatch lines 0.35 pt = 1 px: thinner and readers draw hairlines their own way
   options.metadata = {{"Software", "atlas test"}, {"Config digest", "abc123"}};
   const AtlasRenderSummary summary = RenderAtlasDirectory(dir, options);
-  // 2 panels × 5 computed layers, then the atlas, each as PNG, PDF, SVG.
-  ASSERT_EQ(summary.written.size(), 33u);
+  // 2 panels × 4 computed layers, the scalar curvature once (the same for
+  // every μ), then the atlas, each as PNG, PDF, SVG.
+  ASSERT_EQ(summary.written.size(), 30u);
   EXPECT_EQ(summary.skipped_layers, std::vector<std::string>{"n_staude_stable"});
   for (const char* ext : {".png", ".pdf", ".svg"}) {
     EXPECT_TRUE(fs::exists(dir / "panels" / ("mle_mean_0" + std::string(ext))));
-    EXPECT_TRUE(fs::exists(dir / "panels" / ("scalar_curvature_1" + std::string(ext))));
+    EXPECT_TRUE(fs::exists(dir / "panels" / ("mle_mean_1" + std::string(ext))));
+    EXPECT_TRUE(fs::exists(dir / "panels" / ("scalar_curvature_0" + std::string(ext))));
+    EXPECT_FALSE(fs::exists(dir / "panels" / ("scalar_curvature_1" + std::string(ext))));
   }
   EXPECT_EQ(summary.written.back(), dir / "atlas.svg");
 
@@ -239,7 +243,7 @@ TEST(AtlasFigure, TextIsAtLeast7PointsAtSevenInchesAndPanelsAreLettered) {
   WriteResult(dir);
   const std::vector<AtlasPanelData> data = ReadAtlasResult(dir);
   const AtlasFigure figure = ComposeAtlasFigure(data, {}, std::make_shared<const Font>());
-  ASSERT_EQ(figure.panels.size(), 10u);
+  ASSERT_EQ(figure.panels.size(), 9u);  // 4 layers × 2 μ, the scalar curvature once
   for (const testing::DrawnText& t : testing::TextsOf(figure.drawing)) {
     // Every tick label, axis label, legend entry: 7 pt or more in print.
     EXPECT_GE(t.size, 7.0 - 1e-9) << t.text;
@@ -279,12 +283,15 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
   const nlohmann::json manifest = nlohmann::json::parse(in);
   const std::vector<AtlasPanelData> data = ReadAtlasResult(dir / "result");
   AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
+  // The ensemble's count of ok samples depends on μ, the curvature does not:
+  // its one panel draws the loci that every panel lists.
+  options.layers = {"n_ok", "scalar_curvature"};
   const AtlasFigure figure = ComposeAtlasFigure(data, options, std::make_shared<const Font>());
   ASSERT_EQ(manifest["panels"].size(), 2u);
-  for (const AtlasPanelFigure& p : figure.panels) {
-    const PanelLayout& l = p.figure.layout;
-    std::multiset<std::string> listed_in_range, drawn;
-    for (const nlohmann::json& locus : manifest["panels"][p.panel]["integrable_loci"]) {
+  ASSERT_EQ(figure.panels.size(), 3u);  // n_ok per μ, scalar_curvature once
+  auto listed = [&](int panel, const PanelLayout& l) {
+    std::multiset<std::string> listed_in_range;
+    for (const nlohmann::json& locus : manifest["panels"][panel]["integrable_loci"]) {
       const std::string kind = locus["kind"];
       if (kind == "point") {
         const double x = locus["x"], y = locus["y"];
@@ -294,6 +301,25 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
       } else {
         // Every line of these families crosses [0.25, 2]²: x = 1, y = 1 or y = x.
         listed_in_range.insert(locus["name"].get<std::string>() + " " + kind);
+      }
+    }
+    return listed_in_range;
+  };
+  for (const AtlasPanelFigure& p : figure.panels) {
+    const PanelLayout& l = p.figure.layout;
+    std::multiset<std::string> listed_in_range = listed(p.panel, l), drawn;
+    if (p.every_mu) {
+      // The loci μ = e1 and e3 share (docs/model.md): the sphere and the
+      // Kovalevskaya and Goryachev–Chaplygin points on y = 1, listed by both
+      // panels (their Lagrange lines differ: y = x and x = 1).
+      EXPECT_EQ(p.layer, "scalar_curvature");
+      listed_in_range = {"goryachev_chaplygin point 0.250000 1.000000",
+                         "kovalevskaya point 0.500000 1.000000",
+                         "spherical point 1.000000 1.000000"};
+      for (int panel : {0, 1}) {
+        const std::multiset<std::string> of_panel = listed(panel, l);
+        for (const std::string& locus : listed_in_range)
+          EXPECT_TRUE(of_panel.contains(locus)) << locus << " of panel " << panel;
       }
     }
     for (const DrawnOverlay& d : l.overlays) {
@@ -325,16 +351,39 @@ TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
   const std::vector<AtlasPanelData> data = ReadAtlasResult(dir / "result");
   const AtlasFigure figure = ComposeAtlasFigure(data, options, std::make_shared<const Font>());
   EXPECT_TRUE(figure.skipped_layers.empty());
-  ASSERT_EQ(figure.panels.size(), 2 * layers.size());
+  // The μ panels one after the other, every layer on the first, on the
+  // second those that depend on μ: the curvatures and the triangle
+  // inequality (ricci_1…3, scalar_curvature, physical) are drawn once.
+  std::vector<std::pair<DrawableLayer, int>> expected;
+  for (int panel = 0; panel < 2; ++panel) {
+    for (const DrawableLayer& layer : layers) {
+      if (panel == 0 || !layer.column.descriptor().plot.same_for_every_mu)
+        expected.emplace_back(layer, panel);
+    }
+  }
+  ASSERT_EQ(figure.panels.size(), 2 * layers.size() - 5);
+  ASSERT_EQ(figure.panels.size(), expected.size());
   int counts = 0, fractions = 0;
   for (std::size_t k = 0; k < figure.panels.size(); ++k) {
     const AtlasPanelFigure& p = figure.panels[k];
-    const DrawableLayer& layer = layers[k % layers.size()];  // the μ panels one after the other
+    const DrawableLayer& layer = expected[k].first;
     ASSERT_EQ(p.layer, layer.name);
+    ASSERT_EQ(p.panel, expected[k].second);
+    const bool every_mu = layer.column.descriptor().plot.same_for_every_mu;
+    EXPECT_EQ(p.every_mu, every_mu) << layer.name;
+    if (every_mu) {
+      // It is: the two panels' values are the same bits.
+      const ScalarField& a = data[0].layers.at(layer.name);
+      const ScalarField& b = data[1].layers.at(layer.name);
+      ASSERT_EQ(a.values.size(), b.values.size());
+      EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)), 0)
+          << layer.name;
+    }
     const PanelLayout& l = p.figure.layout;
     // The title and the colour bar's label (and unit) are the schema row's,
-    // in one line or wrapped into more.
-    EXPECT_TRUE(testing::HasLines(p.figure.drawing, layer.Title() + ", " + FormatMu(p.mu)))
+    // in one line or wrapped into more; μ only where the layer depends on it.
+    EXPECT_TRUE(testing::HasLines(p.figure.drawing,
+                                  every_mu ? layer.Title() : layer.Title() + ", " + FormatMu(p.mu)))
         << layer.name;
     EXPECT_TRUE(testing::HasLines(p.figure.drawing, layer.ColourBarLabel(), /*prefix=*/true))
         << layer.name << ": no text starts with " << layer.ColourBarLabel();
@@ -361,15 +410,49 @@ TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
       EXPECT_FALSE(l.scale.discrete) << layer.name;
     }
   }
-  // Each μ panel: the counts physical, n_staude, n_staude_stable, n_ok,
-  // n_blowup, n_off_surface, balance_unmatched_starts, n_staude_undecided;
-  // the fractions chaotic_fraction and gali_aligned_fraction.
-  EXPECT_EQ(counts, 2 * 8);
+  // Each μ panel: the counts n_staude, n_staude_stable, n_ok, n_blowup,
+  // n_off_surface, balance_unmatched_starts, n_staude_undecided, and physical
+  // once; the fractions chaotic_fraction and gali_aligned_fraction.
+  EXPECT_EQ(counts, 2 * 7 + 1);
   EXPECT_EQ(fractions, 2 * 2);
   // Nothing else can be asked for.
   options.layers = {"regime"};
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("'regime' is a text column of atlas.csv"), std::string::npos) << error;
+  fs::remove_all(dir);
+}
+
+TEST(AtlasFigure, TheScalarCurvatureIsDrawnOnceNotPerMu) {
+  // The default six layers on 2 μ panels: five per μ and the Milnor scalar
+  // curvature, a function of the moments alone, once, in the first μ's
+  // place (f), titled without μ, with the loci μ = e1 and e3 share: the
+  // sphere (1, 1) and Kovalevskaya's (½, 1) in this plot (Goryachev–
+  // Chaplygin's (¼, 1) is left of it).
+  const fs::path dir = FreshDirectory("once");
+  WriteResult(dir, /*balance=*/true);
+  const std::vector<AtlasPanelData> data = ReadAtlasResult(dir);
+  const AtlasFigure figure = ComposeAtlasFigure(data, {}, std::make_shared<const Font>());
+  ASSERT_EQ(figure.panels.size(), 2u * 5 + 1);
+  int curvature = 0;
+  for (std::size_t k = 0; k < figure.panels.size(); ++k) {
+    const AtlasPanelFigure& p = figure.panels[k];
+    EXPECT_EQ(p.panel, k < 6 ? 0 : 1) << p.layer;
+    if (p.layer != "scalar_curvature") {
+      EXPECT_FALSE(p.every_mu) << p.layer;
+      continue;
+    }
+    ++curvature;
+    EXPECT_EQ(k, 5u);
+    EXPECT_TRUE(p.every_mu);
+    EXPECT_TRUE(testing::HasLines(figure.drawing, "(f) Milnor scalar curvature"));
+    EXPECT_TRUE(testing::HasLines(p.figure.drawing, "Milnor scalar curvature"));
+    for (const PlacedText& t : p.figure.layout.texts)
+      EXPECT_EQ(t.text.find("\u03bc ="), std::string::npos) << t.text;
+    std::set<std::string> loci;
+    for (const DrawnOverlay& d : p.figure.layout.overlays) loci.insert(d.overlay.name);
+    EXPECT_EQ(loci, (std::set<std::string>{"kovalevskaya", "spherical"}));
+  }
+  EXPECT_EQ(curvature, 1);
   fs::remove_all(dir);
 }
 
@@ -419,7 +502,7 @@ TEST(FigureList, ASecondRenderRemovesWhatItNoLongerDrawsButNotWhatTheUserChanged
   const fs::path dir = FreshDirectory("replace");
   WriteResult(dir);
   const AtlasRenderSummary first = RenderAtlasDirectory(
-      dir, SmallRender({"mle_mean", "scalar_curvature"}, {FigureFormat::kPng, FigureFormat::kPdf}));
+      dir, SmallRender({"mle_mean", "chaotic_fraction"}, {FigureFormat::kPng, FigureFormat::kPdf}));
   // 2 layers × 2 panels and the atlas, each as PNG and PDF; nothing before it.
   ASSERT_EQ(first.written.size(), 10u);
   EXPECT_EQ(ListedFiles(dir).size(), 10u);
@@ -429,11 +512,11 @@ TEST(FigureList, ASecondRenderRemovesWhatItNoLongerDrawsButNotWhatTheUserChanged
   // The user's doing: a listed panel edited (a byte appended: same name,
   // another size), a listed one replaced by a link to a file elsewhere, and
   // a file of their own with a panel's name that no render wrote.
-  std::ofstream(dir / "panels" / "scalar_curvature_1.png", std::ios::app | std::ios::binary) << 'x';
+  std::ofstream(dir / "panels" / "chaotic_fraction_1.png", std::ios::app | std::ios::binary) << 'x';
   const fs::path elsewhere = dir.string() + "-elsewhere.pdf";
   std::ofstream(elsewhere, std::ios::binary) << "not a figure";
-  fs::remove(dir / "panels" / "scalar_curvature_0.pdf");
-  fs::create_symlink(elsewhere, dir / "panels" / "scalar_curvature_0.pdf");
+  fs::remove(dir / "panels" / "chaotic_fraction_0.pdf");
+  fs::create_symlink(elsewhere, dir / "panels" / "chaotic_fraction_0.pdf");
   std::ofstream(dir / "panels" / "megno_mean_0.png", std::ios::binary) << "mine";
 
   const AtlasRenderSummary second =
@@ -445,17 +528,17 @@ TEST(FigureList, ASecondRenderRemovesWhatItNoLongerDrawsButNotWhatTheUserChanged
   const std::set<fs::path> removed(second.removed.begin(), second.removed.end());
   const std::set<fs::path> expected_removed = {
       dir / "atlas.pdf", dir / "panels" / "mle_mean_0.pdf", dir / "panels" / "mle_mean_1.pdf",
-      dir / "panels" / "scalar_curvature_0.png", dir / "panels" / "scalar_curvature_1.pdf"};
+      dir / "panels" / "chaotic_fraction_0.png", dir / "panels" / "chaotic_fraction_1.pdf"};
   EXPECT_EQ(removed, expected_removed);
   for (const fs::path& path : expected_removed) EXPECT_FALSE(fs::exists(path)) << path;
   // Kept, in the order of their names, each with why.
   ASSERT_EQ(second.kept.size(), 2u);
-  EXPECT_EQ(second.kept[0].path, dir / "panels" / "scalar_curvature_0.pdf");
+  EXPECT_EQ(second.kept[0].path, dir / "panels" / "chaotic_fraction_0.pdf");
   EXPECT_NE(second.kept[0].why.find("symbolic link"), std::string::npos) << second.kept[0].why;
-  EXPECT_EQ(second.kept[1].path, dir / "panels" / "scalar_curvature_1.png");
+  EXPECT_EQ(second.kept[1].path, dir / "panels" / "chaotic_fraction_1.png");
   EXPECT_EQ(second.kept[1].why, "changed since the render that wrote it");
   // The link is still a link, and what it points to is untouched.
-  EXPECT_TRUE(fs::is_symlink(dir / "panels" / "scalar_curvature_0.pdf"));
+  EXPECT_TRUE(fs::is_symlink(dir / "panels" / "chaotic_fraction_0.pdf"));
   EXPECT_EQ(FileBytes(elsewhere), "not a figure");
   EXPECT_EQ(FileBytes(dir / "panels" / "megno_mean_0.png"), "mine");
 
@@ -477,10 +560,10 @@ TEST(FigureList, ASecondRenderRemovesWhatItNoLongerDrawsButNotWhatTheUserChanged
 
   // A third render forgets the kept ones: they are the user's now.
   const AtlasRenderSummary third =
-      RenderAtlasDirectory(dir, SmallRender({"scalar_curvature"}, {FigureFormat::kPng}));
+      RenderAtlasDirectory(dir, SmallRender({"chaotic_fraction"}, {FigureFormat::kPng}));
   EXPECT_TRUE(third.kept.empty());
   EXPECT_EQ(third.removed.size(), 2u);  // mle_mean_0.png and mle_mean_1.png
-  EXPECT_TRUE(fs::is_symlink(dir / "panels" / "scalar_curvature_0.pdf"));
+  EXPECT_TRUE(fs::is_symlink(dir / "panels" / "chaotic_fraction_0.pdf"));
   fs::remove_all(dir);
   fs::remove(elsewhere);
 }
@@ -545,7 +628,7 @@ TEST(FigureList, AMalformedListStopsTheRenderBeforeItDrawsOrRemovesAnything) {
   for (const auto& [text, why] : cases) {
     std::ofstream(dir / "figures.json", std::ios::binary) << text;
     try {
-      RenderAtlasDirectory(dir, SmallRender({"scalar_curvature"}, {FigureFormat::kPdf}));
+      RenderAtlasDirectory(dir, SmallRender({"chaotic_fraction"}, {FigureFormat::kPdf}));
       ADD_FAILURE() << "expected a RenderError for " << text;
     } catch (const RenderError& e) {
       const std::string message = e.what();
@@ -554,7 +637,7 @@ TEST(FigureList, AMalformedListStopsTheRenderBeforeItDrawsOrRemovesAnything) {
           << message;
     }
     // Nothing drawn, nothing removed, the record as it was.
-    EXPECT_FALSE(fs::exists(dir / "panels" / "scalar_curvature_0.pdf"));
+    EXPECT_FALSE(fs::exists(dir / "panels" / "chaotic_fraction_0.pdf"));
     EXPECT_EQ(FileBytes(dir / "atlas.png"), figure);
     EXPECT_TRUE(fs::exists(dir / "panels" / "mle_mean_1.png"));
     EXPECT_EQ(FileBytes(dir / "figures.json"), text);

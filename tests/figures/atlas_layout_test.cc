@@ -92,7 +92,8 @@ TEST_F(AtlasLayout, EveryWidthTakesOneOrTwoColumnsThreeFrom5InAndFourFrom7In) {
         continue;
       }
       const AtlasFigure figure = Compose(inches, columns);
-      ASSERT_EQ(figure.panels.size(), 12u) << where;  // 6 layers × 2 μ
+      // 5 layers × 2 μ, the scalar curvature (the same for every μ) once.
+      ASSERT_EQ(figure.panels.size(), 11u) << where;
       EXPECT_DOUBLE_EQ(figure.drawing.width(), inches * 72) << where;
       // Every text the drawing holds was recorded with its box.
       EXPECT_EQ(figure.texts.size(), testing::TextsOf(figure.drawing).size()) << where;

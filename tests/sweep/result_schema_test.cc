@@ -205,6 +205,24 @@ TEST(ResultSchema, LabelsAndDefinitionsNameTheModelsUnits) {
             std::string_view::npos);
 }
 
+// The rows the atlas draws once for every μ are the functions of the
+// moments alone: the Milnor curvatures (the whole analytic layer) and the
+// triangle inequality; every other drawable row depends on μ or on the
+// ensemble (which is drawn on the energy surface of the panel's μ).
+TEST(ResultSchema, TheRowsTheSameForEveryMuAreThoseOfTheMomentsAlone) {
+  std::set<std::string_view> once;
+  for (const ColumnDescriptor& c : kResultColumns) {
+    if (c.plot.same_for_every_mu) {
+      EXPECT_TRUE(IsDrawable(c)) << c.name;
+      once.insert(c.name);
+    }
+    if (c.layer == Layer::kAnalytic) {
+      EXPECT_TRUE(c.plot.same_for_every_mu) << c.name;
+    }
+  }
+  EXPECT_EQ(once, (std::set<std::string_view>{"physical", "ricci", "scalar_curvature"}));
+}
+
 // docs/output-columns.md is generated: it must be what the schema says now
 // (regenerate with `build/bin/atlas schema --markdown > docs/output-columns.md`).
 TEST(ResultSchema, DocsColumnTableIsTheGeneratedOne) {
