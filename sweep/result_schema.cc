@@ -468,6 +468,8 @@ std::string LayerDocumentation(const ColumnDescriptor& c, const Escape& escape) 
   if (c.plot.threshold == LayerThreshold::kChaosThreshold)
     text += ", marks indicators.chaos_threshold";
   if (c.plot.threshold == LayerThreshold::kHalf) text += ", marks one half";
+  if (c.plot.same_for_every_mu)
+    text += "; the same for every \u03bc: drawn once, not per \u03bc panel";
   return text + ".";
 }
 
@@ -528,9 +530,11 @@ std::string SchemaMarkdown() {
       "(`nan` in the CSV and the fill value in atlas.nc where missing), `category` (CSV: the "
       "word; atlas.nc: the code with `flag_values`/`flag_meanings`), `flags` (CSV: the reasons; "
       "atlas.nc: a bit mask with `flag_masks`/`flag_meanings`). The layer says what fills the "
-      "value (a layer switched off in `[layers]` leaves its values missing). Time is in the "
-      "model's unit, that of the equations with I and mu as configured (seconds for I in "
-      "kg m^2 and mu in N m).\n\n"
+      "value (a layer switched off in `[layers]` leaves its values missing). The numbers are "
+      "in the model's units (docs/model.md): time in t0 = sqrt(I1/|mu|), rates in 1/t0, "
+      "energies and torques in |mu|, curvatures in 1/I1, as the shipped configs (I1 = 1, "
+      "|mu| = 1) write the body; atlas.nc's `units` is 1 (dimensionless) and its `comment`, "
+      "the definition below, names the unit.\n\n"
       "Every per-cell number (type `float64` or `int32` on `panel, y, x`; by component, as its "
       "CSV columns) can be drawn as a layer of the atlas (`render.layers`, data/config.md), "
       "with the title, colour-bar label and unit its row states under *Atlas layer*, and its "
