@@ -24,9 +24,9 @@ struct Quantity {
   const char* axis;  // the y axis label, with units
 };
 const Quantity kRows[] = {
-    {"control torque |u|", "|u(t)| (torque)"},
-    {"kinetic energy T_{kin}", "T_{kin}(t) \u2212 T_{kin}(0) (energy)"},
-    {"balance residual |K_{geo} + K_{ext}|", "residual (1/t\u00b2)"},
+    {"control torque |u|", "|u(t)| (units of |\u03bc|)"},
+    {"kinetic energy T_{kin}", "T_{kin}(t) \u2212 T_{kin}(0) (units of |\u03bc|)"},
+    {"balance residual |K_{geo} + K_{ext}|", "residual (t\u2080\u207b\u00b2)"},
 };
 
 }  // namespace

@@ -221,7 +221,7 @@ void WriteTableA7(const std::filesystem::path& dir) {
 PanelFigure DrawFigure1(const std::shared_ptr<const Font>& font, const ScalarField* mle, double I1,
                         const Vec3& mu, double width_pt) {
   PanelSpec spec;
-  spec.colourbar_label = "mean MLE \u27e8\u03bb\u27e9 (1/t)";
+  spec.colourbar_label = "mean MLE \u27e8\u03bb\u27e9 (t\u2080\u207b\u00b9)";
   spec.overlays = IntegrableOverlays(I1, mu);
   spec.guides = {{0.5, "I\u2083 = I\u2081/2"}, {0.25, "I\u2083 = I\u2081/4"}};
   spec.region_label = "generic anisotropic";

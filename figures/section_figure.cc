@@ -342,7 +342,7 @@ SectionFigure DrawSectionFigure(const std::shared_ptr<const Font>& font,
     DrawColourBar(d, font, *figure.scale, bar, options.tick_pt);
     note = options.colour_by == SectionColouring::kFli
                ? "FLI of the orbit (ln of the tangent's growth)"
-               : "maximal Lyapunov exponent of the orbit (1/t)";
+               : "maximal Lyapunov exponent of the orbit (t\u2080\u207b\u00b9)";
     if (!colour_values.empty()) note += "; 2\u201398 % of orbits";
   } else {
     note = "one colour per orbit (" + std::to_string(section.orbits.size()) + " orbits)";

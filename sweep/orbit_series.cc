@@ -69,7 +69,8 @@ constexpr SeriesColumn kRenormalizationColumns[] = {
      [](const OrbitSeries& s, std::size_t r, int) { return R(s, r).mean_megno; }},
     {"mle", 1, "1", "finite-time maximal Lyapunov exponent",
      "Benettin's estimate at t: the sum of ln|delta| over the renormalisations after the "
-     "transient divided by (t - transient), per model time unit; nan inside the transient; at "
+     "transient divided by (t - transient), in 1/t0 (t0 = sqrt(I1/|mu|), docs/model.md); nan "
+     "inside the transient; at "
      "t = T the value atlas orbit reports as mle.",
      [](const OrbitSeries& s, std::size_t r, int) { return R(s, r).mle; }},
     {"fli", 1, "1", "fast Lyapunov indicator up to t",

@@ -440,12 +440,12 @@ double MomentumAt(const Body& body, const State& x) {
 
 constexpr SectionCoordinate kCoordinates[] = {
     {"phi", "azimuth \u03c6 = atan2(\u0393\u2082, \u0393\u2081) (rad)", Azimuth},
-    {"m_1", "M\u2081 = I\u2081\u03a9\u2081 (I\u2081/t)", MomentumAt<0>},
-    {"m_2", "M\u2082 = I\u2082\u03a9\u2082 (I\u2081/t)", MomentumAt<1>},
-    {"m_3", "M\u2083 = I\u2083\u03a9\u2083 (I\u2081/t)", MomentumAt<2>},
-    {"omega_1", "\u03a9\u2081 (1/t)", OmegaAt<0>},
-    {"omega_2", "\u03a9\u2082 (1/t)", OmegaAt<1>},
-    {"omega_3", "\u03a9\u2083 (1/t)", OmegaAt<2>},
+    {"m_1", "M\u2081 = I\u2081\u03a9\u2081 (I\u2081 t\u2080\u207b\u00b9)", MomentumAt<0>},
+    {"m_2", "M\u2082 = I\u2082\u03a9\u2082 (I\u2081 t\u2080\u207b\u00b9)", MomentumAt<1>},
+    {"m_3", "M\u2083 = I\u2083\u03a9\u2083 (I\u2081 t\u2080\u207b\u00b9)", MomentumAt<2>},
+    {"omega_1", "\u03a9\u2081 (t\u2080\u207b\u00b9)", OmegaAt<0>},
+    {"omega_2", "\u03a9\u2082 (t\u2080\u207b\u00b9)", OmegaAt<1>},
+    {"omega_3", "\u03a9\u2083 (t\u2080\u207b\u00b9)", OmegaAt<2>},
     {"gamma_1", "\u0393\u2081 (unit vector)", GammaAt<0>},
     {"gamma_2", "\u0393\u2082 (unit vector)", GammaAt<1>},
     {"gamma_3", "\u0393\u2083 (unit vector)", GammaAt<2>},

@@ -32,9 +32,9 @@ TEST(ControlChart, EveryPlotHasItsAxisLabelsAndTheMethodsALegend) {
   int time_labels = 0, torque = 0, energy = 0, residual = 0;
   for (const testing::DrawnText& t : testing::TextsOf(d)) {
     time_labels += t.text == "time t";
-    torque += t.text == "|u(t)| (torque)";
+    torque += t.text == "|u(t)| (units of |\u03bc|)";
     energy += t.text == "(t) \u2212 T";  // T_kin(t) − T_kin(0): a true minus sign
-    residual += t.text.rfind("residual (1/t\u00b2)", 0) == 0;
+    residual += t.text.rfind("residual (t\u2080\u207b\u00b2)", 0) == 0;
     // 7 pt at least, but for subscripts at 0.7 of a 7 pt line.
     const bool subscript = t.text == "kin" || t.text == "geo" || t.text == "ext";
     EXPECT_GE(t.size, subscript ? 0.7 * 7.0 : 7.0) << t.text;
