@@ -560,7 +560,10 @@ std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<co
     for (int k = 0; k < n; ++k) image->Set(k, 0, ToRgba8(scale.ColourOf(scale.levels[k])));
     drawing.DrawImage(image, bar);
     const float block = bar.width / n;
-    // Label every level, or every second, third, … where they would crowd.
+    // Label every level, or where they would crowd every d-th, d the
+    // smallest spacing that fits and divides the levels' span, so that the
+    // first and the last level are labelled and the rest fall on round
+    // values (k/16: 0, 0.25, 0.5, 0.75, 1; not 0, 0.188, 0.375, …).
     float widest = 0;
     std::vector<std::string> labels;
     const double step = scale.levels.size() > 1 ? scale.levels[1] - scale.levels[0] : 1;
@@ -568,7 +571,14 @@ std::vector<PlacedText> DrawColourBar(Drawing& drawing, const std::shared_ptr<co
       labels.push_back(FormatLevel(v, step));
       widest = std::max(widest, static_cast<float>(font->MeasureWidth(labels.back(), tick.size)));
     }
-    const int every = std::max(1, static_cast<int>(std::ceil((widest + 3) / block)));
+    const int fits = std::max(1, static_cast<int>(std::ceil((widest + 3) / block)));
+    int every = std::max(1, n - 1);
+    for (int d = fits; d < n - 1; ++d) {
+      if ((n - 1) % d == 0) {
+        every = d;
+        break;
+      }
+    }
     for (int k = 0; k < n; k += every) {
       const float px = bar.x + (k + 0.5f) * block;
       drawing.StrokeLine({px, bar.bottom()}, {px, bar.bottom() + kTick}, kThin, kInk);

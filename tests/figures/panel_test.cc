@@ -396,6 +396,27 @@ TEST_F(PanelTest, DiscreteColourBarHasABlockPerLevel) {
     EXPECT_TRUE(testing::HasText(panel.drawing, label));
 }
 
+TEST_F(PanelTest, CrowdedLevelsAreLabelledAtRoundFractions) {
+  // 16 samples: 17 levels k/16 on a bar of a one-column panel (3.4 in), too
+  // short to label them all. Every third level would read 0, 0.188, 0.375,
+  // …; the spacing must divide 16, so the labels are 0, 0.25, 0.5, 0.75, 1
+  // (every fourth) or coarser, always with both ends.
+  ScalarField field = ScalarField::Filled(4, 1, {0.9, 1.2}, {1.0, 1.0}, 0);
+  for (int i = 0; i < 4; ++i) field.Set(i, 0, i / 4.0);
+  PanelSpec spec = Spec("f", "fraction");
+  spec.scale.values = LayerValues::kFraction;
+  spec.scale.samples = 16;
+  PanelOptions options;
+  options.width = 3.4 * 72;
+  const PanelFigure panel = DrawPanel(font_, field, spec, options);
+  ASSERT_TRUE(panel.layout.scale.discrete);
+  EXPECT_TRUE(testing::HasText(panel.drawing, "0"));
+  EXPECT_TRUE(testing::HasText(panel.drawing, "1"));
+  EXPECT_TRUE(testing::HasText(panel.drawing, "0.5"));
+  for (const char* uneven : {"0.188", "0.375", "0.562", "0.938", "0.0625"})
+    EXPECT_FALSE(testing::HasText(panel.drawing, uneven)) << uneven;
+}
+
 TEST_F(PanelTest, TinyValuesAreLabelledOverAPowerOfTenOnTheColourBar) {
   // An energy drift of 1e-7 to 6e-7 on 4 cells (x + y ≥ 1.9: all physical):
   // the ticks read 1…6 and the label says ×10⁻⁷, not "0.0000001".
