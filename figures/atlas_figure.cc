@@ -60,9 +60,7 @@ ColumnId IntervalColumn(std::string_view name) {
 std::string ShortestDecimal(double value) {
   char text[32];
   const char* end = std::to_chars(text, text + sizeof text, value).ptr;
-  std::string decimal(text, static_cast<std::size_t>(end - text));
-  if (decimal[0] == '-') decimal = "\u2212" + decimal.substr(1);
-  return decimal;
+  return WithTrueMinus(std::string(text, static_cast<std::size_t>(end - text)));
 }
 
 // Marks `field` with the threshold of `plot` in `config` (none: nothing),
@@ -92,9 +90,7 @@ std::string FormatMu(const Vec3& mu) {
   for (int k = 0; k < 3; ++k) {
     char number[32];
     std::snprintf(number, sizeof(number), "%g", mu[k] == 0 ? 0.0 : mu[k]);
-    std::string s = number;
-    if (s[0] == '-') s = "\u2212" + s.substr(1);
-    text += s + (k < 2 ? ", " : ")");
+    text += WithTrueMinus(number) + (k < 2 ? ", " : ")");
   }
   return text;
 }

@@ -151,6 +151,11 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
   return ticks;
 }
 
+std::string WithTrueMinus(std::string number) {
+  if (!number.empty() && number[0] == '-') number.replace(0, 1, "\u2212");
+  return number;
+}
+
 std::string FormatTick(double value, double step) {
   const int decimals =
       step > 0 ? std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))) : 2;
@@ -540,8 +545,7 @@ std::string FormatLevel(double v, double step) {
   for (int decimals = 0; decimals <= 3; ++decimals) {
     char text[32];
     std::snprintf(text, sizeof text, "%.*f", decimals, v);
-    if (std::abs(std::atof(text) - v) < 1e-9)
-      return text[0] == '-' ? "\u2212" + std::string(text + 1) : text;
+    if (std::abs(std::atof(text) - v) < 1e-9) return WithTrueMinus(text);
   }
   return FormatTick(v, 0.001);
 }

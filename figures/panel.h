@@ -239,6 +239,8 @@ Rect MarkerBox(const std::string& name, Point at, float size);
 // `target` of them; and their labels with a true minus sign (U+2212).
 std::vector<double> NiceTicks(double lo, double hi, int target);
 std::string FormatTick(double value, double step);
+// `number` as printed, with a leading '-' made the true minus sign U+2212.
+std::string WithTrueMinus(std::string number);
 
 // Ticks for an axis whose values may be tiny or huge: where the largest
 // tick is below 10⁻³ or from 10⁴ up, the labels are the values over 10ⁿ and
