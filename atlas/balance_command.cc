@@ -11,7 +11,7 @@
 
 #include "atlas/command.h"
 #include "core/balance_analysis.h"
-#include "sweep/tiles.h"
+#include "files/atomic_file.h"
 
 namespace atlas::cli {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "atlas/command.h"
 #include "atlas/version.h"
+#include "files/atomic_file.h"
 #include "sweep/section.h"
-#include "sweep/tiles.h"
 #if ATLAS_WITH_RENDER
 #include "draw/figure_file.h"
 #include "draw/font.h"

@@ -6,11 +6,11 @@
 
 #include "draw/atomic_file.h"
 #include "draw/render_error.h"
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/result.h"
 #include "sweep/result_schema.h"
 #include "sweep/run_directory.h"
-#include "sweep/tiles.h"
 
 namespace atlas {
 namespace fs = std::filesystem;

@@ -52,7 +52,7 @@ bool IsRenderedFigureName(std::string_view name);
 struct RecordedFigure {
   std::string name;  // relative to DIR: "atlas.png", "panels/mle_mean_0.png"
   std::uint64_t bytes = 0;
-  std::string fnv1a64;  // 16 hex digits (sweep/tiles.h Hex64)
+  std::string fnv1a64;  // 16 hex digits (files/digest.h Hex64)
 };
 
 // The contents of DIR/figures.json.

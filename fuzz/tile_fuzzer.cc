@@ -19,6 +19,7 @@
 #include <cstring>
 #include <string>
 
+#include "files/digest.h"
 #include "sweep/result_schema.h"
 #include "sweep/tiles.h"
 

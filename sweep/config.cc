@@ -17,10 +17,10 @@
 
 #include "core/balance_analysis.h"
 #include "core/integrator.h"
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/cell.h"
 #include "sweep/result_schema.h"
-#include "sweep/tiles.h"
 
 namespace atlas {
 namespace {

@@ -7,11 +7,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/cell.h"
 #include "sweep/netcdf_io.h"
 #include "sweep/result.h"
-#include "sweep/tiles.h"
 
 namespace atlas {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "files/atomic_file.h"
 #include "sweep/netcdf_io.h"
-#include "sweep/tiles.h"
 
 #ifndef ATLAS_GIT_COMMIT
 #define ATLAS_GIT_COMMIT "unknown"

@@ -12,11 +12,12 @@
 #include <limits>
 #include <optional>
 
+#include "files/atomic_file.h"
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/cell.h"
 #include "sweep/netcdf_result.h"
 #include "sweep/run_directory.h"
-#include "sweep/tiles.h"
 
 namespace atlas {
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "sweep/tiles.h"
+#include "files/digest.h"
 
 namespace atlas {
 namespace {

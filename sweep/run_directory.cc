@@ -17,6 +17,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/result.h"
 #include "sweep/shard_record.h"

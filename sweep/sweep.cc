@@ -24,6 +24,8 @@
 #include <stdexcept>
 
 #include "core/integrable_cases.h"
+#include "files/atomic_file.h"
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/cell.h"
 #include "sweep/mpi_world.h"

@@ -1,26 +1,17 @@
 #include "sweep/tiles.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <bit>
-#include <cerrno>
-#include <cinttypes>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 
+#include "files/digest.h"
 #include "files/owned_files.h"
 
 namespace atlas {
 namespace {
 
 constexpr std::string_view kMagic = "atlas-tile 2";
-
-std::string SystemError(const std::string& what, const std::string& path) {
-  return what + " " + path + ": " + std::strerror(errno);
-}
 
 }  // namespace
 
@@ -43,22 +34,6 @@ TileRect TileLayout::Rect(int tile) const {
   rect.j0 = ty * tile_;
   rect.nj = std::min(tile_, ny_ - rect.j0);
   return rect;
-}
-
-std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t hash) {
-  // FNV-1a, 64 bit: offset basis (the default of `hash`) and prime of
-  // Fowler, Noll and Vo.
-  for (unsigned char byte : bytes) {
-    hash ^= byte;
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
-
-std::string Hex64(std::uint64_t value) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016" PRIx64, value);
-  return text;
 }
 
 std::string TilePath(const std::string& dir, int tile) {
@@ -174,60 +149,6 @@ double TileFileBytes(double cells, int samples) {
   // The header, the cells, the checksum.
   return static_cast<double>(kHeaderSize) + cells * static_cast<double>(EncodedCellSize(samples)) +
          8;
-}
-
-AtomicFile::AtomicFile(const std::string& path) : path_(path) {
-  temporary_ = TemporaryPathFor(path).string();
-  // A new file or none: never through a link (or onto a file) planted at
-  // the temporary's predictable name, whose target would be truncated.
-  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(SystemError("cannot create a temporary for", path_));
-}
-
-AtomicFile::~AtomicFile() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    ::unlink(temporary_.c_str());
-  }
-}
-
-void AtomicFile::Write(std::string_view bytes) {
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd_, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(SystemError("cannot write", temporary_));
-    }
-    written += static_cast<std::size_t>(n);
-  }
-}
-
-void AtomicFile::Commit() {
-  const int fd = fd_;
-  fd_ = -1;
-  // Both always run: a failed fsync must not leak the descriptor.
-  const bool synced = ::fsync(fd) == 0;
-  const std::string sync_error = synced ? "" : SystemError("cannot sync", temporary_);
-  const bool closed = ::close(fd) == 0;
-  if (!synced || !closed) {
-    const std::string message = synced ? SystemError("cannot close", temporary_) : sync_error;
-    ::unlink(temporary_.c_str());
-    throw std::runtime_error(message);
-  }
-  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
-    const std::string message = SystemError("cannot rename onto", path_);
-    ::unlink(temporary_.c_str());
-    throw std::runtime_error(message);
-  }
-  // The rename itself is durable only once the directory is synced.
-  SyncDirectory(DirectoryOf(path_));
-}
-
-void WriteFileAtomically(const std::string& path, std::string_view contents) {
-  AtomicFile file(path);
-  file.Write(contents);
-  file.Commit();
 }
 
 }  // namespace atlas

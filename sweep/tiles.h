@@ -63,10 +63,6 @@ struct TileData {
   std::vector<CellResult> cells;
 };
 
-// FNV-1a 64 of `bytes`, continuing from `hash` (the offset basis: a fresh hash).
-std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t hash = 0xcbf29ce484222325ull);
-std::string Hex64(std::uint64_t value);
-
 std::string TilePath(const std::string& dir, int tile);
 
 // The file's bytes, checksum included.
@@ -81,28 +77,6 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
 // The size in bytes of the file of a tile of `cells` cells with `samples`
 // samples per cell (a double: a planned tile may be beyond any size_t).
 double TileFileBytes(double cells, int samples);
-
-// A file that appears at `path` whole or not at all: written to a temporary
-// beside it, then fsync, rename over `path`, fsync of the directory on
-// Commit. Destroyed without Commit, it leaves no trace.
-class AtomicFile {
- public:
-  explicit AtomicFile(const std::string& path);  // throws on failure
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-
-  void Write(std::string_view bytes);  // throws on failure
-  void Commit();                       // throws on failure
-
- private:
-  std::string path_, temporary_;
-  int fd_ = -1;
-};
-
-// Writes `contents` to `path` atomically: a temporary file beside it,
-// fsync, rename over `path`, fsync of the directory. Throws on failure.
-void WriteFileAtomically(const std::string& path, std::string_view contents);
 
 }  // namespace atlas
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "files/digest.h"
 #include "sweep/result_schema.h"  // CsvHeader
 #include "sweep/tiles.h"          // Fnv1a64
 

@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/cell.h"
 #include "sweep/netcdf_io.h"
-#include "sweep/tiles.h"
 #include "tests/sweep/planted_link.h"
 
 namespace atlas {

@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/config.h"
-#include "sweep/tiles.h"
 
 namespace atlas {
 namespace {

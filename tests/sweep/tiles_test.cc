@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "files/atomic_file.h"
 #include "tests/sweep/planted_link.h"
 
 namespace atlas {
