@@ -13,7 +13,7 @@
 #include "core/integrator.h"
 #include "core/orbit_analysis.h"
 #include "core/staude.h"
-#include "sweep/cell.h"
+#include "sweep/cell_setup.h"
 #include "sweep/config.h"
 #include "sweep/orbit_series.h"
 #if ATLAS_WITH_RENDER

@@ -28,31 +28,12 @@
 
 #include "core/indicators.h"
 #include "core/model.h"
+#include "sweep/cell_setup.h"
 #include "sweep/config.h"
 #include "sweep/result_schema.h"
 #include "sweep/sampler.h"
 
 namespace atlas {
-
-// Cell centres span the configured ranges, exactly (sweep/grid.h).
-double GridX(const SweepConfig& config, int i);
-double GridY(const SweepConfig& config, int j);
-Body CellBody(const SweepConfig& config, int panel, int i, int j);
-
-// The sampler of the config's ensemble: ensemble.measure at ensemble.energy
-// (on the leaf ensemble.area).
-EnsembleSampler ConfigSampler(const SweepConfig& config);
-
-// Sample `sample` of cell (i, j), drawn by ConfigSampler from the stream
-// (seed, i, j, sample) (sweep/sampler.h): a state with H = h. Nothing when
-// the surface is empty or no draw landed on it within a bounded number of
-// attempts.
-std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,
-                                int sample);
-
-// The indicator engine's options of a sweep's ensemble: MLE, FLI, MEGNO and
-// RQA from one trajectory and one tangent vector (not the spectrum).
-IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
 
 // The per-cell columns of the ensemble from its per-sample columns: n_ok,
 // n_blowup, n_off_surface, the means (summed in sample order), the chaotic

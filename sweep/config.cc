@@ -19,7 +19,7 @@
 #include "core/integrator.h"
 #include "files/digest.h"
 #include "files/owned_files.h"
-#include "sweep/cell.h"
+#include "sweep/cell_setup.h"
 #include "sweep/result_schema.h"
 
 namespace atlas {

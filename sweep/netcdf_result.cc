@@ -9,7 +9,7 @@
 
 #include "files/digest.h"
 #include "files/owned_files.h"
-#include "sweep/cell.h"
+#include "sweep/cell_setup.h"
 #include "sweep/netcdf_io.h"
 #include "sweep/result.h"
 

@@ -15,7 +15,6 @@
 #include "files/atomic_file.h"
 #include "files/digest.h"
 #include "files/owned_files.h"
-#include "sweep/cell.h"
 #include "sweep/netcdf_result.h"
 #include "sweep/run_directory.h"
 

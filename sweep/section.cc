@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "core/report_format.h"
-#include "sweep/cell.h"
+#include "sweep/cell_setup.h"
 #include "sweep/netcdf_io.h"
 
 #ifndef ATLAS_GIT_COMMIT
