@@ -5,6 +5,7 @@
 // be redrawn with --from DIR/figure1_sweep).
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "atlas/command.h"
@@ -15,10 +16,34 @@
 #include "figures/paper_figures.h"
 #include "figures/provenance.h"
 #include "files/owned_files.h"
-#include "sweep/result.h"
+#include "sweep/config/config.h"
+#include "sweep/engine/sweep.h"
+#include "sweep/results/result.h"
 
 namespace atlas::cli {
 namespace {
+
+// Figure 1's own sweep (Figure1SweepConfig) into `dir`; a finished earlier
+// run of the same config there is reused as it is.
+std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir) {
+  SweepConfig config;
+  std::string error;
+  if (!LoadSweepConfig(Figure1SweepConfig(), "(built-in Figure 1 sweep)", {}, &config, &error)) {
+    throw std::runtime_error(error);
+  }
+  RunOptions options;
+  options.out_dir = dir.string();
+  options.resume = std::filesystem::exists(dir);
+  // DIR is this command's own scratch: an earlier version's built-in sweep
+  // there is replaced, not refused.
+  options.force = true;
+  options.progress = false;
+  options.config_source = "(built-in Figure 1 sweep)";
+  options.version = VersionString();
+  const RunSummary summary = RunSweep(config, options);
+  if (!summary.complete) throw std::runtime_error("the Figure 1 sweep did not complete");
+  return dir;
+}
 
 struct FiguresArguments {
   std::string out = "out/figures";
@@ -29,7 +54,6 @@ int RunFigures(const FiguresArguments& args) {
   Figure1Options options;
   options.out_dir = args.out;
   options.from = args.from;
-  options.version = VersionString();
   options.metadata = {{"Software", SoftwareName()}, {"Command line", CommandLine()}};
   if (!args.from.empty()) {
     // A finished result, checked against its manifest before anything is written.
@@ -39,6 +63,7 @@ int RunFigures(const FiguresArguments& args) {
   }
   try {
     MakeOwnDirectory(options.out_dir);
+    if (options.from.empty()) options.from = RunFigure1Sweep(options.out_dir / "figure1_sweep");
     // The tables and figures appear together or not at all: a failure (a
     // full disk) leaves an earlier set as it was and no part of this one.
     AtomicFileSet files;

@@ -14,7 +14,7 @@
 #include "atlas/standard_streams.h"
 #include "atlas/version.h"
 #include "core/integrator.h"
-#include "sweep/stop_signal.h"
+#include "sweep/engine/stop_signal.h"
 #if ATLAS_WITH_RENDER
 #include "draw/figure_file.h"
 #include "draw/render_error.h"

@@ -4,7 +4,7 @@
 
 #include "atlas/command.h"
 #include "atlas/version.h"
-#include "sweep/sweep.h"
+#include "sweep/engine/sweep.h"
 
 namespace atlas::cli {
 

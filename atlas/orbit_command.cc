@@ -13,9 +13,9 @@
 #include "core/integrator.h"
 #include "core/orbit_analysis.h"
 #include "core/staude.h"
-#include "sweep/cell_setup.h"
-#include "sweep/config.h"
-#include "sweep/orbit_series.h"
+#include "sweep/config/cell_setup.h"
+#include "sweep/config/config.h"
+#include "sweep/evaluation/orbit_series.h"
 #if ATLAS_WITH_RENDER
 #include "draw/figure_file.h"
 #include "draw/font.h"
@@ -53,7 +53,7 @@ struct OrbitArguments {
   // A sweep config whose ensemble's integrator, steps, time and indicator
   // options replace the flags above (a sample of a result, repeated).
   std::string config;
-  // The time series, to FILE.nc or FILE.csv (sweep/orbit_series.h), every
+  // The time series, to FILE.nc or FILE.csv (sweep/evaluation/orbit_series.h), every
   // accepted step or one per output_interval.
   std::string output;
   double output_interval = 0.0;

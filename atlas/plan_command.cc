@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "atlas/command.h"
-#include "sweep/config.h"
-#include "sweep/sweep.h"
+#include "sweep/config/config.h"
+#include "sweep/engine/sweep.h"
 
 namespace atlas::cli {
 namespace {

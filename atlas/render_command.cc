@@ -13,7 +13,7 @@
 #include "figures/atlas_figure.h"
 #include "figures/provenance.h"
 #include "files/owned_files.h"
-#include "sweep/run_directory.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas::cli {
 namespace {

@@ -14,11 +14,11 @@
 #include "figures/atlas_figure.h"
 #include "figures/provenance.h"
 #endif
-#include "sweep/config.h"
-#include "sweep/mpi_world.h"
-#include "sweep/run_directory.h"
-#include "sweep/stop_signal.h"
-#include "sweep/sweep.h"
+#include "sweep/config/config.h"
+#include "sweep/engine/mpi_world.h"
+#include "sweep/engine/stop_signal.h"
+#include "sweep/engine/sweep.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas::cli {
 namespace {

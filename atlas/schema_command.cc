@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "atlas/command.h"
-#include "sweep/result_schema.h"
+#include "sweep/config/result_schema.h"
 
 namespace atlas::cli {
 

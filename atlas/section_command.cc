@@ -1,5 +1,5 @@
 // atlas section: the Poincaré section of an ensemble of orbits on one energy
-// surface of one body (sweep/section.h), as a table, JSON, CSV or netCDF,
+// surface of one body (sweep/evaluation/section.h), as a table, JSON, CSV or netCDF,
 // and drawn as a figure (figures/section_figure.h).
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "atlas/command.h"
 #include "atlas/version.h"
 #include "files/atomic_file.h"
-#include "sweep/section.h"
+#include "sweep/evaluation/section.h"
 #if ATLAS_WITH_RENDER
 #include "draw/figure_file.h"
 #include "draw/font.h"

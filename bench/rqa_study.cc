@@ -46,8 +46,8 @@
 #include "core/integrator.h"
 #include "core/model.h"
 #include "core/rqa.h"
-#include "sweep/cell.h"
-#include "sweep/config.h"
+#include "sweep/config/config.h"
+#include "sweep/evaluation/cell.h"
 
 namespace atlas {
 namespace {

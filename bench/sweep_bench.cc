@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <string>
 
-#include "sweep/cell.h"
-#include "sweep/config.h"
-#include "sweep/sweep.h"
+#include "sweep/config/config.h"
+#include "sweep/engine/sweep.h"
+#include "sweep/evaluation/cell.h"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include "draw/render_error.h"
 #include "figures/integrable_overlays.h"
 #include "files/owned_files.h"
-#include "sweep/config.h"
+#include "sweep/config/config.h"
 
 namespace atlas {
 

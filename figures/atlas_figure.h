@@ -1,5 +1,5 @@
 // The atlas figure from a finished result: reads it through the verified
-// typed reader (sweep/result.h: LoadResult, which refuses a result whose
+// typed reader (sweep/results/result.h: LoadResult, which refuses a result whose
 // rows do not match its manifest) and DIR/config.toml's [render] settings,
 // and draws one panel per layer and per μ panel (one for all of them where
 // the layer's schema row is the same for every μ: the Milnor curvature, the
@@ -8,7 +8,7 @@
 // Lyapunov exponent, chaotic fraction, MEGNO, RQA recurrence-time entropy,
 // stable Staude rotations and the Milnor scalar curvature (DefaultLayers),
 // and any drawable column of the result schema (DrawableLayers in
-// sweep/result_schema.h: every per-cell number) on request, with the title,
+// sweep/config/result_schema.h: every per-cell number) on request, with the title,
 // colour-bar label, unit and colour rule of its schema row — each with the
 // integrable loci of its (I1, μ) from core/integrable_cases.h and nothing
 // else, as DIR/panels/<layer>_<panel>.<format> and all of them in one figure
@@ -48,8 +48,8 @@
 #include "draw/png_io.h"
 #include "figures/figure_list.h"
 #include "figures/panel.h"
-#include "sweep/config.h"
-#include "sweep/result.h"
+#include "sweep/config/config.h"
+#include "sweep/results/result.h"
 
 namespace atlas {
 
@@ -133,7 +133,7 @@ struct AtlasRenderSummary {
 // them in DIR/figures.json and removes the previous render's others (a
 // malformed figures.json stops it before it draws). Throws RenderError;
 // files already written stay whole (each file is atomic). Call with DIR
-// locked (sweep/run_directory.h DirectoryLock), as a run and `atlas render`
+// locked (sweep/results/run_directory.h DirectoryLock), as a run and `atlas render`
 // do.
 AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
                                         const AtlasFigureOptions& options = {});

@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "draw/colormap.h"
-#include "sweep/result_schema.h"  // LayerValues: what a column's values are
+#include "sweep/config/result_schema.h"  // LayerValues: what a column's values are
 
 namespace atlas {
 

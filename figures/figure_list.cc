@@ -8,9 +8,9 @@
 #include "draw/render_error.h"
 #include "files/digest.h"
 #include "files/owned_files.h"
-#include "sweep/result.h"
-#include "sweep/result_schema.h"
-#include "sweep/run_directory.h"
+#include "sweep/config/result_schema.h"
+#include "sweep/results/result.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas {
 namespace fs = std::filesystem;

@@ -45,7 +45,7 @@ std::string AtlasFigureName(FigureFormat format);
 // "panels/mle_mean_0.png".
 std::string PanelFigureName(std::string_view layer, int panel, FigureFormat format);
 // True exactly for a name one of the two above makes, for any drawable layer
-// (sweep/result_schema.h DrawableLayers), panel and format.
+// (sweep/config/result_schema.h DrawableLayers), panel and format.
 bool IsRenderedFigureName(std::string_view name);
 
 // One file as the render wrote it.

@@ -11,8 +11,6 @@
 #include "figures/integrable_overlays.h"
 #include "figures/provenance.h"
 #include "files/owned_files.h"
-#include "sweep/config.h"
-#include "sweep/sweep.h"
 
 namespace atlas {
 
@@ -239,12 +237,11 @@ PanelFigure DrawFigure1(const std::shared_ptr<const Font>& font, const ScalarFie
   return DrawPanel(font, blank, spec, options);
 }
 
-namespace {
-
 // The small built-in sweep behind Figure 1: one μ in the equatorial plane
 // (the Kovalevskaya and Goryachev–Chaplygin points are integrable there),
 // a coarse grid and short orbits: about 15 s of CPU on one core.
-constexpr const char* kFigure1Sweep = R"(
+std::string_view Figure1SweepConfig() {
+  return R"(
 [grid]
 x = [0.05, 3.0]
 y = [0.05, 2.0]
@@ -259,41 +256,16 @@ time = 60.0
 [layers]
 balance = false
 )";
-
-std::filesystem::path RunFigure1Sweep(const std::filesystem::path& dir,
-                                      const std::string& version) {
-  SweepConfig config;
-  std::string error;
-  if (!LoadSweepConfig(kFigure1Sweep, "(built-in Figure 1 sweep)", {}, &config, &error)) {
-    throw std::runtime_error(error);
-  }
-  RunOptions options;
-  options.out_dir = dir.string();
-  // A finished earlier run of this same config is reused as it is.
-  options.resume = std::filesystem::exists(dir);
-  // DIR is this command's own scratch: an earlier version's built-in sweep
-  // there is replaced, not refused.
-  options.force = true;
-  options.progress = false;
-  options.config_source = "(built-in Figure 1 sweep)";
-  options.version = version;
-  const RunSummary summary = RunSweep(config, options);
-  if (!summary.complete) throw std::runtime_error("the Figure 1 sweep did not complete");
-  return dir;
 }
 
-}  // namespace
-
 Figure1Result RegenerateFigure1(const Figure1Options& options) {
-  if (!options.from.empty() && !std::filesystem::exists(options.from / "atlas.csv")) {
+  if (!std::filesystem::exists(options.from / "atlas.csv")) {
     throw RenderError("--from: '" + options.from.string() + "' holds no atlas.csv");
   }
   if (options.formats.empty()) throw RenderError("Figure 1: no output format");
   MakeOwnDirectory(options.out_dir);
   Figure1Result result;
-  result.source = options.from.empty()
-                      ? RunFigure1Sweep(options.out_dir / "figure1_sweep", options.version)
-                      : options.from;
+  result.source = options.from;
   const std::vector<AtlasPanelData> panels = ReadAtlasResult(result.source);
   const AtlasPanelData& panel = panels.front();
   const auto mle = panel.layers.find("mle_mean");

@@ -19,14 +19,15 @@
 // shaded, and the "generic anisotropic" region.
 //
 //   std::string markdown = atlas::TableA7Markdown();
-//   atlas::Figure1Options options{.out_dir = "out/figures"};
-//   atlas::Figure1Result figure = atlas::RegenerateFigure1(options);   // runs a small sweep
+//   atlas::Figure1Options options{.out_dir = "out/figures", .from = "out/figure1_sweep"};
+//   atlas::Figure1Result figure = atlas::RegenerateFigure1(options);
 #ifndef ATLAS_FIGURES_PAPER_FIGURES_H_
 #define ATLAS_FIGURES_PAPER_FIGURES_H_
 
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/model.h"
@@ -66,15 +67,13 @@ PanelFigure DrawFigure1(const std::shared_ptr<const Font>& font, const ScalarFie
 
 struct Figure1Options {
   std::filesystem::path out_dir = "out/figures";  // figure1.<format>
-  // A finished result whose first μ panel's MLE layer to draw; empty: run
-  // the small built-in sweep (μ = e₁, 36 × 24 cells, about 15 s of CPU)
-  // into out_dir/figure1_sweep, or reuse it if it is finished there.
+  // The finished result whose first μ panel's MLE layer to draw: any
+  // atlas, or the sweep of Figure1SweepConfig, which `atlas figures` runs.
   std::filesystem::path from;
   double width_pt = 252;  // 3.5 in: one column
   double dpi = 300;
   std::vector<FigureFormat> formats{FigureFormat::kPng, FigureFormat::kPdf, FigureFormat::kSvg};
-  std::vector<PngText> metadata;    // Software, …; the result's config digest is added
-  std::string version = "unknown";  // written into the built-in sweep's manifest
+  std::vector<PngText> metadata;  // Software, …; the result's config digest is added
 };
 
 struct Figure1Result {
@@ -84,8 +83,12 @@ struct Figure1Result {
   std::vector<std::filesystem::path> written;
 };
 
-// Throws RenderError (a bad --from, no MLE layer, a file that cannot be
-// written) or std::runtime_error (the built-in sweep failed).
+// The config (TOML) of the small sweep Figure 1 is drawn over by default:
+// μ = e₁, 36 × 24 cells, 3 samples of T = 60, about 15 s of CPU.
+std::string_view Figure1SweepConfig();
+
+// Throws RenderError (a result without atlas.csv or MLE layer, a file that
+// cannot be written).
 Figure1Result RegenerateFigure1(const Figure1Options& options);
 
 }  // namespace atlas

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "files/owned_files.h"
-#include "sweep/result.h"
+#include "sweep/results/result.h"
 
 namespace atlas {
 

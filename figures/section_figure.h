@@ -1,5 +1,5 @@
 // The Poincaré section as a figure: every crossing of every orbit of a
-// SectionResult (sweep/section.h) as a dot in a plane of two of its
+// SectionResult (sweep/evaluation/section.h) as a dot in a plane of two of its
 // coordinates — by default (φ, M₃), the azimuth φ = atan2(Γ₂, Γ₁) of Γ in
 // the plane Γ₃ = 0 and its conjugate momentum M₃ = I₃Ω₃, in which the
 // section of one leaf ⟨IΩ, Γ⟩ = ℓ is area-preserving: a regular orbit draws
@@ -10,7 +10,7 @@
 // a title naming the body, energy and leaf. Sizes in points: 252 pt wide is
 // one column (3.5 in); the dots are 1 pt across at any resolution.
 //
-//   atlas::SectionOptions options;  // sweep/section.h: the Kovalevskaya top, 8 orbits
+//   atlas::SectionOptions options;  // sweep/evaluation/section.h: the Kovalevskaya top, 8 orbits
 //   atlas::SectionResult section = atlas::ComputeSection(options);
 //   atlas::SectionFigureOptions figure{.colour_by = atlas::SectionColouring::kMle};
 //   atlas::SectionFigure f = atlas::DrawSectionFigure(font, section, figure);
@@ -26,7 +26,7 @@
 #include "draw/drawing.h"
 #include "draw/font.h"
 #include "figures/colour_scale.h"
-#include "sweep/section.h"
+#include "sweep/evaluation/section.h"
 
 namespace atlas {
 

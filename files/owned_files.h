@@ -20,7 +20,7 @@
 // caller's format implies (a file growing while read is cut off there):
 //
 //   std::string text, error;
-//   const std::size_t max_bytes = 1 << 20;  // a manifest: sweep/result.h's kMaxManifestBytes
+//   const std::size_t max_bytes = 1 << 20;  // kMaxManifestBytes (sweep/results/result.h)
 //   if (!atlas::ReadRegularFile("out/manifest.json", max_bytes, &text, &error)) return;
 //
 // Writing. Every directory a command writes into (DIR, DIR/tiles,

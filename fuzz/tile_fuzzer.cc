@@ -20,8 +20,8 @@
 #include <string>
 
 #include "files/digest.h"
-#include "sweep/result_schema.h"
-#include "sweep/tiles.h"
+#include "sweep/config/result_schema.h"
+#include "sweep/results/tiles.h"
 
 namespace {
 

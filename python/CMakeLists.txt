@@ -1,5 +1,5 @@
 # The Python package curvature_atlas: the compiled module _core (pybind11,
-# python/module.cc) over atlas_core and atlas_sweep, and the pure-Python
+# python/module.cc) over atlas_core and the sweep's results and evaluation libraries, and the pure-Python
 # curvature_atlas/__init__.py. The build tree holds an importable copy,
 #
 #   PYTHONPATH=build/python /usr/bin/python3 -c "import curvature_atlas"
@@ -10,7 +10,7 @@
 pybind11_add_module(atlas_python MODULE module.cc)
 set_target_properties(atlas_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/curvature_atlas)
-target_link_libraries(atlas_python PRIVATE atlas_core atlas_sweep)
+target_link_libraries(atlas_python PRIVATE atlas_core atlas_sweep_results atlas_sweep_evaluation)
 target_include_directories(atlas_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(atlas_python PRIVATE ATLAS_VERSION="${PROJECT_VERSION}")
 

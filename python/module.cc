@@ -32,11 +32,11 @@
 #include "core/orbit_analysis.h"
 #include "core/poincare.h"
 #include "core/staude.h"
-#include "sweep/cell.h"
-#include "sweep/config.h"
-#include "sweep/result.h"
-#include "sweep/result_schema.h"
-#include "sweep/section.h"
+#include "sweep/config/config.h"
+#include "sweep/config/result_schema.h"
+#include "sweep/evaluation/cell.h"
+#include "sweep/evaluation/section.h"
+#include "sweep/results/result.h"
 
 namespace py = pybind11;
 

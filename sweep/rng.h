@@ -77,7 +77,7 @@ class SampleStream {
 // ensemble.samples), so no bootstrap block is ever a sample's.
 inline constexpr std::uint32_t kBootstrapStreamBase = 0x80000000u;
 
-// The stream of one cell's bootstrap resamples (sweep/intervals.h): key =
+// The stream of one cell's bootstrap resamples (sweep/evaluation/intervals.h): key =
 // seed, counter = (i, j, 2³¹ + panel, n) with n counting the blocks drawn so
 // far. Each block gives two 64-bit words, each word one index. The samples'
 // streams leave the panel out (every panel draws the same samples, common

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "files/owned_files.h"
-#include "sweep/tiles.h"
+#include "sweep/results/tiles.h"
 #include "tests/atlas/sweep_harness.h"
 
 namespace {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sweep/cell.h"
-#include "sweep/result.h"
+#include "sweep/evaluation/cell.h"
+#include "sweep/results/result.h"
 #include "tests/atlas/run_atlas.h"
 
 namespace {

@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "files/owned_files.h"
-#include "sweep/run_directory.h"
+#include "sweep/results/run_directory.h"
 #include "tests/atlas/sweep_harness.h"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep/result.h"
+#include "sweep/results/result.h"
 #include "tests/atlas/run_atlas.h"
 
 namespace {

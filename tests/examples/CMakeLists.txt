@@ -6,29 +6,35 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 function(atlas_header_examples folder)  # ARGN: what the folder's headers need
   file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/*.h)
+  string(REPLACE "/" "_" target ${folder})
+  string(REGEX REPLACE "/.*" "" top ${folder})  # sweep/config's givens are sweep's
   set(sources)
   foreach(header ${headers})
     get_filename_component(name ${header} NAME_WE)
     set(out ${CMAKE_CURRENT_BINARY_DIR}/${folder}/${name}.cc)
     add_custom_command(OUTPUT ${out}
       COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/header-examples ${out}
-        tests/examples/${folder}_givens.h ${PROJECT_SOURCE_DIR} ${header}
+        tests/examples/${top}_givens.h ${PROJECT_SOURCE_DIR} ${header}
       DEPENDS ${header} ${PROJECT_SOURCE_DIR}/tools/header-examples VERBATIM)
     list(APPEND sources ${out})
   endforeach()
-  add_library(${folder}_header_examples OBJECT ${sources})
-  target_link_libraries(${folder}_header_examples PRIVATE ${ARGN})
-  target_include_directories(${folder}_header_examples PRIVATE ${PROJECT_SOURCE_DIR})
+  add_library(${target}_header_examples OBJECT ${sources})
+  target_link_libraries(${target}_header_examples PRIVATE ${ARGN})
+  target_include_directories(${target}_header_examples PRIVATE ${PROJECT_SOURCE_DIR})
   # Examples show a result by naming it (`double mle = …;`) and fill only the
   # fields they are about; parsing is the point, not code generation.
-  target_compile_options(${folder}_header_examples PRIVATE -O0 -Wno-unused-variable
+  target_compile_options(${target}_header_examples PRIVATE -O0 -Wno-unused-variable
     -Wno-unused-but-set-variable -Wno-missing-field-initializers)
 endfunction()
 
 atlas_header_examples(core atlas_core)
 atlas_header_examples(files atlas_files)
-atlas_header_examples(sweep atlas_sweep)
-atlas_header_examples(atlas atlas_sweep CLI11::CLI11 nlohmann_json::nlohmann_json)
+atlas_header_examples(sweep atlas_sweep_config)
+atlas_header_examples(sweep/config atlas_sweep_config)
+atlas_header_examples(sweep/results atlas_sweep_results)
+atlas_header_examples(sweep/evaluation atlas_sweep_evaluation)
+atlas_header_examples(sweep/engine atlas_sweep_engine)
+atlas_header_examples(atlas atlas_sweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(ATLAS_RENDER)
   atlas_header_examples(draw atlas_draw)
   atlas_header_examples(figures atlas_figures)

@@ -9,7 +9,7 @@
 
 #include "draw/figure_file.h"  // WriteFigure, which most examples end with
 #include "draw/font.h"
-#include "sweep/section.h"  // SectionOptions, of section_figure.h's example
+#include "sweep/evaluation/section.h"  // SectionOptions, of section_figure.h's example
 #include "tests/examples/draw_givens.h"
 
 namespace atlas_examples {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/orbit_analysis.h"  // AnalyseOrbit, of sweep/orbit_series.h's example
-#include "sweep/config.h"
-#include "sweep/result_schema.h"
+#include "core/orbit_analysis.h"  // AnalyseOrbit, of sweep/evaluation/orbit_series.h's example
+#include "sweep/config/config.h"
+#include "sweep/config/result_schema.h"
 #include "tests/examples/core_givens.h"
 
 namespace atlas_examples {

@@ -10,9 +10,9 @@
 #include <limits>
 #include <string>
 
-#include "sweep/config.h"
-#include "sweep/result.h"
-#include "sweep/sweep.h"
+#include "sweep/config/config.h"
+#include "sweep/engine/sweep.h"
+#include "sweep/results/result.h"
 
 namespace atlas::testing {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/indicators.h"
-#include "sweep/cell.h"
+#include "sweep/evaluation/cell.h"
 
 namespace atlas {
 namespace {

@@ -1,4 +1,4 @@
-#include "sweep/cell.h"
+#include "sweep/evaluation/cell.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "sweep/config.h"
+#include "sweep/config/config.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "files/digest.h"
-#include "sweep/result_schema.h"  // CsvHeader
-#include "sweep/tiles.h"          // Fnv1a64
+#include "sweep/config/result_schema.h"  // CsvHeader
+#include "sweep/results/tiles.h"         // Fnv1a64
 
 namespace atlas {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "sweep/cell.h"
-#include "sweep/config.h"
+#include "sweep/config/config.h"
+#include "sweep/evaluation/cell.h"
 
 namespace atlas {
 namespace {
@@ -74,7 +74,7 @@ TEST(GaliLayer, CountsTheEnginesAlignedFlagNotTheAlignmentTime) {
   config.gali_layer = true;
   CellResult cell(4);
   cell.Set(Col("status"), 0);
-  // The cell's place keys the bootstrap of its means (sweep/intervals.h).
+  // The cell's place keys the bootstrap of its means (sweep/evaluation/intervals.h).
   cell.Set(Col("panel"), 0);
   cell.Set(Col("i"), 0);
   cell.Set(Col("j"), 0);

@@ -1,4 +1,4 @@
-#include "sweep/grid.h"
+#include "sweep/config/grid.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "sweep/intervals.h"
+#include "sweep/evaluation/intervals.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "sweep/cell.h"
+#include "sweep/evaluation/cell.h"
 
 namespace atlas {
 namespace {

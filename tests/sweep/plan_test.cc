@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "sweep/result_schema.h"
-#include "sweep/sweep.h"
-#include "sweep/tiles.h"
+#include "sweep/config/result_schema.h"
+#include "sweep/engine/sweep.h"
+#include "sweep/results/tiles.h"
 
 namespace atlas {
 namespace {

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/integrable_cases.h"
-#include "sweep/config.h"
-#include "sweep/grid.h"
+#include "sweep/config/config.h"
+#include "sweep/config/grid.h"
 
 namespace atlas {
 namespace {

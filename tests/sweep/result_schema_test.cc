@@ -1,4 +1,4 @@
-#include "sweep/result_schema.h"
+#include "sweep/config/result_schema.h"
 
 #include <gtest/gtest.h>
 

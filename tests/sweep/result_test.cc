@@ -1,4 +1,4 @@
-#include "sweep/result.h"
+#include "sweep/results/result.h"
 
 #include <gtest/gtest.h>
 #include <netcdf.h>
@@ -12,8 +12,8 @@
 
 #include "files/digest.h"
 #include "files/owned_files.h"
-#include "sweep/cell.h"
-#include "sweep/netcdf_io.h"
+#include "sweep/evaluation/cell.h"
+#include "sweep/results/netcdf_io.h"
 #include "tests/sweep/planted_link.h"
 
 namespace atlas {

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "core/rqa.h"
-#include "sweep/cell.h"
-#include "sweep/config.h"
+#include "sweep/config/config.h"
+#include "sweep/evaluation/cell.h"
 
 namespace atlas {
 namespace {

@@ -1,4 +1,4 @@
-#include "sweep/run_directory.h"
+#include "sweep/results/run_directory.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -11,7 +11,7 @@
 
 #include "files/digest.h"
 #include "files/owned_files.h"
-#include "sweep/config.h"
+#include "sweep/config/config.h"
 
 namespace atlas {
 namespace {

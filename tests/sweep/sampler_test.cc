@@ -12,7 +12,7 @@
 
 #include "core/batch.h"
 #include "core/invariants.h"
-#include "sweep/cell.h"
+#include "sweep/evaluation/cell.h"
 #include "sweep/rng.h"
 #include "tests/sweep/kolmogorov.h"
 

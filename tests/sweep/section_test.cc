@@ -1,4 +1,4 @@
-#include "sweep/section.h"
+#include "sweep/evaluation/section.h"
 
 #include <gtest/gtest.h>
 #include <netcdf.h>
@@ -12,7 +12,7 @@
 
 #include "core/integrator.h"
 #include "core/invariants.h"
-#include "sweep/cell.h"
+#include "sweep/evaluation/cell.h"
 
 namespace atlas {
 namespace {

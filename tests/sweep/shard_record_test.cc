@@ -1,4 +1,4 @@
-#include "sweep/shard_record.h"
+#include "sweep/results/shard_record.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

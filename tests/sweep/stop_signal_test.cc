@@ -1,4 +1,4 @@
-#include "sweep/stop_signal.h"
+#include "sweep/engine/stop_signal.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -1,4 +1,4 @@
-#include "sweep/tiles.h"
+#include "sweep/results/tiles.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

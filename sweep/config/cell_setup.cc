@@ -1,0 +1,63 @@
+#include "sweep/config/cell_setup.h"
+
+#include "sweep/config/grid.h"
+
+namespace atlas {
+
+double GridX(const SweepConfig& config, int i) { return GridCentre(config.x, config.nx, i); }
+double GridY(const SweepConfig& config, int j) { return GridCentre(config.y, config.ny, j); }
+
+Body CellBody(const SweepConfig& config, int panel, int i, int j) {
+  Body body;
+  body.inertia = config.I1 * Vec3(1.0, GridX(config, i), GridY(config, j));
+  body.mu = config.mu[panel];
+  return body;
+}
+
+EnsembleSampler ConfigSampler(const SweepConfig& config) {
+  return {config.measure, config.energy, config.area.value_or(0.0)};
+}
+
+std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,
+                                int sample) {
+  return ConfigSampler(config).Draw(body, config.seed, i, j, sample);
+}
+
+IntegratorOptions IntegrationOptions(const SweepConfig& config) {
+  IntegratorOptions options;
+  options.name = config.integrator;
+  options.dt = config.dt;
+  options.rtol = config.rtol;
+  options.atol = config.atol;
+  return options;
+}
+
+IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
+  IndicatorOptions options;
+  options.indicators = IndicatorSet::None()
+                           .Add(Indicator::kMle)
+                           .Add(Indicator::kFli)
+                           .Add(Indicator::kMegno)
+                           .Add(Indicator::kRqa);
+  options.integrator = IntegrationOptions(config);
+  options.time = config.time;
+  options.renormalization_interval = config.renormalization_interval;
+  options.transient = config.transient;
+  options.rqa.threshold = RqaOptions::Threshold::kRecurrenceRate;
+  options.rqa.recurrence_rate = config.rqa_recurrence_rate;
+  options.rqa.theiler_window = config.rqa_theiler;
+  options.rqa.min_diagonal = config.rqa_min_diagonal;
+  options.rqa.min_vertical = config.rqa_min_vertical;
+  options.rqa.min_white = config.rqa_min_white;
+  options.rqa.sample_interval = config.rqa_sample_interval;
+  if (config.gali_layer) {
+    // Its own k tangent vectors: the fixed-step orbit and the other
+    // indicators are the same bits with the layer on or off.
+    options.indicators.Add(Indicator::kGali);
+    options.gali.k = config.gali_k;
+    options.gali.threshold = config.gali_threshold;
+  }
+  return options;
+}
+
+}  // namespace atlas

@@ -1,0 +1,48 @@
+// A cell of the config in core's terms: where it is on the grid, its body,
+// its ensemble's sampler and the options of its integrator and indicator
+// engine. Pure functions of the config, so that the config's validation, the
+// evaluation of a cell and the readers of a result (which check a file's x
+// and y against the grid) agree on them without depending on each other.
+//
+//   atlas::SweepConfig config;
+//   atlas::Body body = atlas::CellBody(config, /*panel=*/0, /*i=*/3, /*j=*/5);
+//   atlas::IndicatorOptions options = atlas::EnsembleIndicatorOptions(config);
+#ifndef ATLAS_SWEEP_CONFIG_CELL_SETUP_H_
+#define ATLAS_SWEEP_CONFIG_CELL_SETUP_H_
+
+#include <optional>
+
+#include "core/indicators.h"
+#include "core/integrator.h"
+#include "core/model.h"
+#include "sweep/config/config.h"
+#include "sweep/sampler.h"
+
+namespace atlas {
+
+// Cell centres span the configured ranges, exactly (sweep/config/grid.h).
+double GridX(const SweepConfig& config, int i);
+double GridY(const SweepConfig& config, int j);
+Body CellBody(const SweepConfig& config, int panel, int i, int j);
+
+// The sampler of the config's ensemble: ensemble.measure at ensemble.energy
+// (on the leaf ensemble.area).
+EnsembleSampler ConfigSampler(const SweepConfig& config);
+
+// Sample `sample` of cell (i, j), drawn by ConfigSampler from the stream
+// (seed, i, j, sample) (sweep/sampler.h): a state with H = h. Nothing when
+// the surface is empty or no draw landed on it within a bounded number of
+// attempts.
+std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,
+                                int sample);
+
+// The integrator of integration.* (name, dt, rtol, atol).
+IntegratorOptions IntegrationOptions(const SweepConfig& config);
+
+// The indicator engine's options of a sweep's ensemble: MLE, FLI, MEGNO and
+// RQA from one trajectory and one tangent vector (not the spectrum).
+IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_CONFIG_CELL_SETUP_H_

@@ -1,0 +1,366 @@
+#include "sweep/evaluation/cell.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "core/indicators.h"
+#include "core/integrator.h"
+#include "core/invariants.h"
+#include "core/milnor.h"
+#include "core/staude.h"
+#include "sweep/evaluation/intervals.h"
+#include "sweep/rng.h"
+#include "sweep/sampler.h"
+
+namespace atlas {
+
+// The per-thread engines: built once, re-initialised per orbit.
+struct CellEvaluator::Engines {
+  std::unique_ptr<Integrator> integrator;       // drift-only orbits (indicators off)
+  std::unique_ptr<IndicatorEngine> indicators;  // owns its own integrator
+  BatchOptions batch;                           // the ensemble in SIMD lockstep, or one by one
+};
+
+CellEvaluator::CellEvaluator(const SweepConfig& config)
+    : config_(config), engines_(std::make_unique<Engines>()) {
+  if (config.indicator_layer) {
+    std::string error;
+    if (!BatchOptions::FromEnvironment(&engines_->batch, &error)) throw std::runtime_error(error);
+    // The engine tracks the energy drift in the same pass (batch lanes too):
+    // the integration's error |H(t) − H(0)|, as `atlas orbit` reports it.
+    IndicatorOptions options = EnsembleIndicatorOptions(config);
+    options.energy_drift = true;
+    try {
+      engines_->indicators = std::make_unique<IndicatorEngine>(options);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("indicators: ") + e.what());
+    }
+  } else {
+    std::string error;
+    engines_->integrator = MakeIntegrator(IntegrationOptions(config), &error);
+    if (!engines_->integrator) throw std::runtime_error("integration: " + error);
+  }
+}
+
+CellEvaluator::~CellEvaluator() = default;
+
+CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
+  const SweepConfig& c = config_;
+  const Body body = CellBody(c, panel, i, j);
+  CellResult cell(c.samples);
+  cell.Set(Col("panel"), panel);
+  for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, body.mu[k]);
+  cell.Set(Col("i"), i);
+  cell.Set(Col("j"), j);
+  cell.Set(Col("x"), GridX(c, i));
+  cell.Set(Col("y"), GridY(c, j));
+  int status = 0;
+  auto flag = [&status](std::string_view reason) { status |= FlagBit(Col("status"), reason); };
+
+  // The analytic layers: exact functions of I and μ.
+  cell.Set(Col("physical"), IsPhysical(body.inertia) ? 1 : 0);
+  cell.Set(Col("regime"), CategoryCode(Col("regime"), Regime(body)));
+  if (c.analytic_layer) {
+    const MilnorCurvature milnor = ComputeMilnorCurvature(body.inertia);
+    for (int k = 0; k < 3; ++k) cell.Set(Col("ricci"), k, milnor.ricci[k]);
+    cell.Set(Col("scalar_curvature"), milnor.scalar);
+  } else {
+    flag("analytic_off");
+  }
+
+  // The balance layer: every Staude rotation at the ensemble's energy.
+  if (c.balance_layer) {
+    StaudeOptions options;
+    options.num_starts = c.balance_starts;
+    options.seed = c.seed;
+    const StaudeSearch found = StaudeRotationsAtEnergy(body, c.energy, options);
+    int rotations = 0, stable = 0;
+    int undecided = 0;  // a spectral collision: counted in n_staude, never as stable
+    for (const StaudeRotation& rotation : found.rotations) {
+      if (rotation.equilibrium) continue;
+      ++rotations;
+      if (rotation.spectrum.stable()) ++stable;
+      if (!rotation.spectrum.decided()) ++undecided;
+    }
+    cell.Set(Col("n_staude"), rotations);
+    cell.Set(Col("n_staude_stable"), stable);
+    cell.Set(Col("balance_unmatched_starts"), found.multistart_unmatched);
+    cell.Set(Col("n_staude_undecided"), undecided);
+    if (!found.consistent) flag("balance_unmatched_starts");
+    if (undecided > 0) flag("balance_undecided_stability");
+  } else {
+    flag("balance_off");
+  }
+  if (!c.indicator_layer) flag("indicators_off");
+  cell.Set(Col("status"), status);
+
+  if (engines_->indicators) {
+    // The ensemble's orbits as one batch: each report is bitwise the one of
+    // Run(body, x0) alone (IndicatorEngine::RunBatch), so the row does not
+    // depend on the batching.
+    std::vector<State> x0s;
+    std::vector<int> drawn;
+    for (int sample = 0; sample < c.samples; ++sample) {
+      const std::optional<State> x0 = StartSample(body, i, j, sample, &cell);
+      if (!x0) continue;
+      x0s.push_back(*x0);
+      drawn.push_back(sample);
+    }
+    const std::vector<IndicatorReport> reports =
+        engines_->indicators->RunBatch(body, x0s, engines_->batch);
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      RecordSample(drawn[k], reports[k], &cell);
+    }
+  } else {
+    for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, i, j, sample, &cell);
+  }
+  SummarizeEnsemble(c, &cell);
+  return cell;
+}
+
+std::optional<State> CellEvaluator::StartSample(const Body& body, int i, int j, int sample,
+                                                CellResult* cell) const {
+  const std::optional<State> x0 = DrawSample(config_, body, i, j, sample);
+  if (!x0) {
+    cell->SetSample(Col("sample_status"), sample,
+                    CategoryCode(Col("sample_status"), "off_surface"));
+    return x0;
+  }
+  for (int k = 0; k < 3; ++k) {
+    cell->SetSample(Col("omega_0"), sample, k, (*x0)[k]);
+    cell->SetSample(Col("gamma_0"), sample, k, (*x0)[3 + k]);
+  }
+  return x0;
+}
+
+void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
+                                 CellResult* cell) const {
+  const bool finite = report.energy_finite;
+  const double drift = report.energy_drift;
+  cell->SetSample(Col("sample_energy_drift"), sample,
+                  finite ? drift : std::numeric_limits<double>::quiet_NaN());
+  const bool orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
+                        std::isfinite(report.fli);
+  const bool ok = orbit_ok && finite && drift <= config_.blowup_energy_drift;
+  cell->SetSample(Col("sample_status"), sample,
+                  CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));
+  if (!ok) return;
+  cell->SetSample(Col("sample_mle"), sample, report.mle);
+  cell->SetSample(Col("sample_fli"), sample, report.fli);
+  cell->SetSample(Col("sample_megno"), sample, report.megno);
+  cell->SetSample(Col("sample_rqa_det"), sample, report.rqa.det);
+  cell->SetSample(Col("sample_rqa_lam"), sample, report.rqa.lam);
+  cell->SetSample(Col("sample_rqa_rte"), sample, report.rqa.rte);
+  if (config_.gali_layer) {
+    cell->SetSample(Col("sample_gali"), sample, report.gali.gali);
+    cell->SetSample(Col("sample_gali_alignment_time"), sample, report.gali.alignment_time);
+    cell->SetSample(Col("sample_gali_aligned"), sample, report.gali.aligned ? 1 : 0);
+  }
+}
+
+void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell) {
+  const SweepConfig& c = config_;
+  const std::optional<State> x0 = StartSample(body, i, j, sample, cell);
+  if (!x0) return;
+  // The indicators off: the orbit for its energy drift alone, |H(t) − H(0)|
+  // as with them (H(0) differs from h by the sampler's rounding).
+  double drift = 0.0;
+  bool finite = true;
+  const double h = Energy(body, x0->data());
+  StepObserver observer = [&](const Orbit& o, double) {
+    const double e = Energy(body, o.x.data());
+    if (!std::isfinite(e)) finite = false;
+    drift = std::fmax(drift, std::fabs(e - h));
+  };
+  Orbit orbit(*x0);
+  engines_->integrator->Reset();
+  bool orbit_ok = true;
+  try {
+    engines_->integrator->Advance(body, orbit, c.time, &observer);
+    orbit_ok = orbit.x.allFinite();
+  } catch (const std::runtime_error&) {
+    // An adaptive method's step-size underflow: this sample blew up, as
+    // the indicator engine reports it; the sweep goes on.
+    orbit_ok = false;
+  }
+  cell->SetSample(Col("sample_energy_drift"), sample,
+                  finite ? drift : std::numeric_limits<double>::quiet_NaN());
+  const bool ok = orbit_ok && finite && drift <= c.blowup_energy_drift;
+  cell->SetSample(Col("sample_status"), sample,
+                  CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));
+}
+
+namespace {
+
+// numpy's linear quantile (its _lerp included, which takes the upper end
+// for t ≥ 1/2), so that xarray's ds.X.quantile(q, "sample") gives the same.
+double Quantile(const std::vector<double>& sorted, double q) {
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  const double t = position - static_cast<double>(below);
+  const double a = sorted[below], b = sorted[above], diff = b - a;
+  return t >= 0.5 ? b - diff * (1 - t) : a + diff * t;
+}
+
+// An indicator: its per-sample column, the column of its mean, those of its
+// spread and those of its mean's interval: the standard error `se` where its
+// values are not skewed, the bootstrap bounds `lower` and `upper` where they
+// are (the other unset).
+struct Reduction {
+  ColumnId sample, mean, std, q1, median, q3;
+  std::optional<ColumnId> se, lower, upper;
+};
+constexpr Reduction kReductions[] = {
+    {Col("sample_mle"), Col("mle_mean"), Col("mle_std"), Col("mle_q1"), Col("mle_median"),
+     Col("mle_q3"), std::nullopt, Col("mle_mean_lower"), Col("mle_mean_upper")},
+    {Col("sample_megno"), Col("megno_mean"), Col("megno_std"), Col("megno_q1"), Col("megno_median"),
+     Col("megno_q3"), std::nullopt, Col("megno_mean_lower"), Col("megno_mean_upper")},
+    {Col("sample_fli"), Col("fli_mean"), Col("fli_std"), Col("fli_q1"), Col("fli_median"),
+     Col("fli_q3"), std::nullopt, Col("fli_mean_lower"), Col("fli_mean_upper")},
+    {Col("sample_rqa_det"), Col("rqa_det"), Col("rqa_det_std"), Col("rqa_det_q1"),
+     Col("rqa_det_median"), Col("rqa_det_q3"), Col("rqa_det_se"), std::nullopt, std::nullopt},
+    {Col("sample_rqa_lam"), Col("rqa_lam"), Col("rqa_lam_std"), Col("rqa_lam_q1"),
+     Col("rqa_lam_median"), Col("rqa_lam_q3"), Col("rqa_lam_se"), std::nullopt, std::nullopt},
+    {Col("sample_rqa_rte"), Col("rqa_rte"), Col("rqa_rte_std"), Col("rqa_rte_q1"),
+     Col("rqa_rte_median"), Col("rqa_rte_q3"), Col("rqa_rte_se"), std::nullopt, std::nullopt},
+};
+// Which interval a mean has is the schema row's `skewed`.
+static_assert(std::ranges::none_of(kReductions, [](const Reduction& r) {
+  return r.sample.descriptor().skewed ? r.se || !r.lower || !r.upper : !r.se || r.lower || r.upper;
+}));
+// The schema's descriptions of the bootstrap bounds say B = 1999, ranks 50 and 1950.
+static_assert(kBootstrapResamples == 1999 && kBootstrapLowerRank == 50 &&
+              kBootstrapUpperRank == 1950);
+
+// The mean of `values` (their sum in their order over their count) and
+// Σ (x − x̄)² in the same order.
+struct Moments {
+  double mean, squares;
+};
+Moments MomentsOf(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / static_cast<double>(values.size());
+  double squares = 0.0;
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return {mean, squares};
+}
+
+// The interval of a fraction `count`/`ok`: its Wilson bounds.
+void SetFractionInterval(int count, int ok, ColumnId lower, ColumnId upper, CellResult* cell) {
+  const Interval wilson = WilsonInterval(count, ok);
+  cell->Set(lower, wilson.lower);
+  cell->Set(upper, wilson.upper);
+}
+
+// The bootstrap intervals of the means of `columns` (the cell's ok values of
+// each, n ≥ 2, in sample order), keyed by its panel, i and j.
+std::vector<Interval> CellBootstrap(const SweepConfig& config, const CellResult& cell,
+                                    std::span<const std::vector<double>> columns) {
+  for (ColumnId index : {Col("panel"), Col("i"), Col("j")}) {
+    if (std::isnan(cell.Get(index))) {
+      throw std::logic_error(
+          "SummarizeEnsemble: the cell has no panel, i and j to key its bootstrap");
+    }
+  }
+  return BootstrapMeanIntervals(config.seed, static_cast<int>(cell.Get(Col("panel"))),
+                                static_cast<int>(cell.Get(Col("i"))),
+                                static_cast<int>(cell.Get(Col("j"))), columns);
+}
+
+}  // namespace
+
+void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
+  const int ok_code = CategoryCode(Col("sample_status"), "ok");
+  const int blowup_code = CategoryCode(Col("sample_status"), "blowup");
+  std::vector<int> ok_samples;  // in sample order
+  int blown_up = 0, off_surface = 0, chaotic = 0;
+  double worst_drift = 0.0;
+  for (int s = 0; s < cell->samples(); ++s) {
+    const double status = cell->GetSample(Col("sample_status"), s);
+    if (status == ok_code) {
+      ok_samples.push_back(s);
+      worst_drift = std::fmax(worst_drift, cell->GetSample(Col("sample_energy_drift"), s));
+      if (cell->GetSample(Col("sample_mle"), s) > config.chaos_threshold) ++chaotic;
+    } else if (status == blowup_code) {
+      ++blown_up;
+    } else {
+      ++off_surface;
+    }
+  }
+  const int ok = static_cast<int>(ok_samples.size());
+  cell->Set(Col("n_ok"), ok);
+  cell->Set(Col("n_blowup"), blown_up);
+  cell->Set(Col("n_off_surface"), off_surface);
+  int status = static_cast<int>(cell->Get(Col("status")));
+  if (blown_up > 0) status |= FlagBit(Col("status"), "blowup");
+  if (off_surface > 0) status |= FlagBit(Col("status"), "off_surface");
+  cell->Set(Col("status"), status);
+  if (ok == 0) return;
+  cell->Set(Col("energy_drift_max"), worst_drift);
+  if (!config.indicator_layer) return;
+  // The ok samples' values of a per-sample column, in sample order.
+  auto ok_values = [&](ColumnId column) {
+    std::vector<double> values;
+    values.reserve(ok_samples.size());
+    for (int s : ok_samples) values.push_back(cell->GetSample(column, s));
+    return values;
+  };
+  cell->Set(Col("chaotic_fraction"), static_cast<double>(chaotic) / ok);
+  SetFractionInterval(chaotic, ok, Col("chaotic_fraction_lower"), Col("chaotic_fraction_upper"),
+                      cell);
+  if (config.gali_layer) {
+    // Aligned: GALI_k fell below indicators.gali_threshold by T, as the
+    // engine saw it (an alignment time of T is also a sample never aligned).
+    const std::vector<double> aligned_flags = ok_values(Col("sample_gali_aligned"));
+    const int aligned = static_cast<int>(std::ranges::count(aligned_flags, 1.0));
+    cell->Set(Col("gali_aligned_fraction"), static_cast<double>(aligned) / ok);
+    SetFractionInterval(aligned, ok, Col("gali_aligned_fraction_lower"),
+                        Col("gali_aligned_fraction_upper"), cell);
+    const Moments time = MomentsOf(ok_values(Col("sample_gali_alignment_time")));
+    cell->Set(Col("gali_alignment_time_mean"), time.mean);
+    cell->Set(Col("gali_alignment_time_mean_se"), StandardErrorOfMean(time.squares, ok));
+  }
+
+  std::vector<const Reduction*> skewed;
+  std::vector<std::vector<double>> skewed_values;  // in sample order, for the bootstrap
+  for (const Reduction& r : kReductions) {
+    std::vector<double> values = ok_values(r.sample);
+    const Moments moments = MomentsOf(values);
+    cell->Set(r.mean, moments.mean);
+    cell->Set(r.std, std::sqrt(moments.squares / ok));
+    if (r.se) cell->Set(*r.se, StandardErrorOfMean(moments.squares, ok));
+    if (r.lower) {
+      skewed.push_back(&r);
+      skewed_values.push_back(values);  // before the sort
+    }
+    std::sort(values.begin(), values.end());
+    cell->Set(r.q1, Quantile(values, 0.25));
+    cell->Set(r.median, Quantile(values, 0.5));
+    cell->Set(r.q3, Quantile(values, 0.75));
+  }
+  if (ok < 2) return;  // one value has no spread to resample
+  // One set of resamples for every skewed mean of the cell.
+  const std::vector<Interval> bootstraps = CellBootstrap(config, *cell, skewed_values);
+  for (std::size_t k = 0; k < skewed.size(); ++k) {
+    cell->Set(*skewed[k]->lower, bootstraps[k].lower);
+    cell->Set(*skewed[k]->upper, bootstraps[k].upper);
+  }
+}
+
+std::string LayerState(const SweepConfig& config, const std::string& layer) {
+  if (layer == "analytic") return config.analytic_layer ? "on" : "off";
+  if (layer == "balance") return config.balance_layer ? "on" : "off";
+  if (layer == "indicators") return config.indicator_layer ? "on" : "off";
+  if (layer == "gali") return config.gali_layer ? "on" : "off";
+  return "unknown";
+}
+
+}  // namespace atlas

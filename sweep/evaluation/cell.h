@@ -1,0 +1,80 @@
+// One cell of the atlas: a body I = I1·(1, x, y) with one panel's μ, its
+// analytic layers (regime, physical region, Milnor curvature), its balance
+// layer (Staude rotations at the ensemble's energy) and the indicators of an
+// ensemble of orbits on the energy surface (docs/model.md).
+//
+// A CellEvaluator owns everything that is expensive to build (the
+// integrator, the indicator engine), so each thread builds one and evaluates
+// many cells with it. A cell's result depends only on (config, panel, i, j):
+//
+//   atlas::CellEvaluator evaluator(config);
+//   atlas::CellResult cell = evaluator.Evaluate(/*panel=*/0, /*i=*/3, /*j=*/5);
+//   double mle = cell.Get(atlas::Col("mle_mean"));
+//   std::string row = atlas::FormatCsvRow(cell);
+//
+// The result is typed by the schema (sweep/config/result_schema.h). Evaluation is
+// in two steps kept apart: the ensemble's orbits fill the per-sample columns
+// (EvaluateSample, one orbit each), then SummarizeEnsemble reduces them to the
+// per-cell columns (means, spread, intervals, counts, status), a pure
+// function of the per-sample values and, through the bootstrap's stream, of
+// (seed, panel, i, j). Layers switched off in [layers] leave their columns
+// missing (NaN) and say so in `status`.
+#ifndef ATLAS_SWEEP_EVALUATION_CELL_H_
+#define ATLAS_SWEEP_EVALUATION_CELL_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/indicators.h"
+#include "core/model.h"
+#include "sweep/config/cell_setup.h"
+#include "sweep/config/config.h"
+#include "sweep/config/result_schema.h"
+#include "sweep/sampler.h"
+
+namespace atlas {
+
+// The per-cell columns of the ensemble from its per-sample columns: n_ok,
+// n_blowup, n_off_surface, the means (summed in sample order), the chaotic
+// and GALI-aligned fractions, energy_drift_max, the spread, the 95 %
+// intervals (sweep/evaluation/intervals.h: Wilson for the fractions, the standard error
+// of a mean whose values are not skewed, the bootstrap bounds of a skewed
+// one), and the blowup / off_surface bits of the status. Missing where no
+// sample is ok (the indicator columns also where the indicator layer is off,
+// the standard errors and bootstrap bounds where fewer than 2 are). The
+// bootstrap is keyed by (config.seed, panel, i, j), so the result depends on
+// them too, not on the per-sample values alone: the cell's panel, i and j
+// columns must be set (std::logic_error otherwise, where there is a
+// bootstrap to draw).
+void SummarizeEnsemble(const SweepConfig& config, CellResult* cell);
+
+class CellEvaluator {
+ public:
+  explicit CellEvaluator(const SweepConfig& config);
+  ~CellEvaluator();
+  CellEvaluator(const CellEvaluator&) = delete;
+  CellEvaluator& operator=(const CellEvaluator&) = delete;
+
+  CellResult Evaluate(int panel, int i, int j);
+
+ private:
+  // Sample s's initial condition into `cell` (or its status off_surface: none).
+  std::optional<State> StartSample(const Body& body, int i, int j, int sample,
+                                   CellResult* cell) const;
+  // Sample s's status, indicators and energy drift from its report.
+  void RecordSample(int sample, const IndicatorReport& report, CellResult* cell) const;
+  // Sample s with the indicators off: its status and energy drift.
+  void EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell);
+
+  struct Engines;
+  SweepConfig config_;
+  std::unique_ptr<Engines> engines_;
+};
+
+// Whether each layer is built into this binary ("on", "off", "not built").
+std::string LayerState(const SweepConfig& config, const std::string& layer);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_EVALUATION_CELL_H_

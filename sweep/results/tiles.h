@@ -1,0 +1,83 @@
+// Tiles: the unit of work, of checkpointing and of distribution.
+//
+// A tile is a rectangle of at most tile × tile cells of one panel. Tiles are
+// numbered panel by panel, row by row: t = (panel·ty_count + ty)·tx_count + tx.
+// A finished tile is one file DIR/tiles/tile-<t>.bin, written atomically
+// (temporary file, fsync, rename) so that a crash leaves either the whole
+// tile or nothing. It holds the cells' typed values, bit for bit:
+//
+//   "atlas-tile 2\n"
+//   u64 result schema digest, u64 config hash        (little-endian)
+//   i32 tile, panel, i0, ni, j0, nj, samples; f64 seconds of compute
+//   ni·nj cells, row by row, each as EncodeCell (sweep/config/result_schema.h)
+//   u64 FNV-1a 64 of every byte above
+//
+// ReadTile verifies all of it (size, checksum, schema, config, place, and
+// that every value is one of its type); a tile that fails is treated as
+// missing.
+//
+//   atlas::TileLayout layout(config);
+//   for (int t = 0; t < layout.count(); ++t) atlas::TileRect r = layout.Rect(t);
+#ifndef ATLAS_SWEEP_RESULTS_TILES_H_
+#define ATLAS_SWEEP_RESULTS_TILES_H_
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sweep/config/config.h"
+#include "sweep/config/result_schema.h"
+
+namespace atlas {
+
+struct TileRect {
+  int panel = 0;
+  int i0 = 0, ni = 0;  // cells i0 … i0 + ni − 1 along x
+  int j0 = 0, nj = 0;  // cells j0 … j0 + nj − 1 along y
+  int cells() const { return ni * nj; }
+};
+
+class TileLayout {
+ public:
+  explicit TileLayout(const SweepConfig& config);
+
+  int count() const { return panels_ * tiles_x_ * tiles_y_; }
+  int tiles_x() const { return tiles_x_; }
+  int tiles_y() const { return tiles_y_; }
+  int panels() const { return panels_; }
+  TileRect Rect(int tile) const;
+  int Index(int panel, int tx, int ty) const { return (panel * tiles_y_ + ty) * tiles_x_ + tx; }
+
+ private:
+  int nx_, ny_, tile_, panels_, tiles_x_, tiles_y_;
+};
+
+// A finished tile: its cells in row-major order (j outer, i inner).
+struct TileData {
+  int index = -1;
+  std::uint64_t config_hash = 0;
+  TileRect rect;
+  int samples = 0;  // per cell
+  double seconds = 0;
+  std::vector<CellResult> cells;
+};
+
+std::string TilePath(const std::string& dir, int tile);
+
+// The file's bytes, checksum included.
+std::string SerializeTile(const TileData& tile);
+
+// True when `path` holds a complete tile `expected_index` of the layout and
+// config with `samples` samples per cell; otherwise false with the reason
+// ("missing", "checksum mismatch", …).
+bool ReadTile(const std::string& path, int expected_index, const TileRect& expected_rect,
+              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason);
+
+// The size in bytes of the file of a tile of `cells` cells with `samples`
+// samples per cell (a double: a planned tile may be beyond any size_t).
+double TileFileBytes(double cells, int samples);
+
+}  // namespace atlas
+
+#endif  // ATLAS_SWEEP_RESULTS_TILES_H_
