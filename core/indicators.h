@@ -70,13 +70,15 @@ struct IndicatorInfo {
 
 inline constexpr std::array<IndicatorInfo, kIndicatorCount> kIndicatorTable = {{
     {Indicator::kMle, "mle", true, 1, true, "renormalization_interval, transient", "mle"},
+    // Not batched: its QR renormalises column 0 too, so MLE, FLI and MEGNO
+    // would have to leave the lanes' own column-0 arithmetic for it.
     {Indicator::kSpectrum, "lyapunov_spectrum", true, 6, false,
      "renormalization_interval, transient", "lyapunov_spectrum"},
     {Indicator::kFli, "fli", true, 1, true, "renormalization_interval", "fli"},
     {Indicator::kMegno, "megno", true, 1, true, "renormalization_interval", "megno, megno_y"},
     {Indicator::kRqa, "rqa", true, 0, true, "rqa", "rqa"},
     // Not in All(): it costs k more tangent vectors.
-    {Indicator::kGali, "gali", false, -1, false, "gali", "gali"},
+    {Indicator::kGali, "gali", false, -1, true, "gali", "gali"},
     // Not in All(): opt-in, a vector of its own.
     {Indicator::kOfli, "ofli", false, 1, false, "renormalization_interval", "ofli"},
 }};

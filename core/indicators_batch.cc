@@ -4,9 +4,12 @@
 // engine's arithmetic (core/indicators.cc) to the bit — its schedule of
 // integrator calls, their rounding at each hand-over, Eigen's norm, the C
 // library's logarithm — so that a batch lane's report is the report of
-// Run(body, x0).
+// Run(body, x0). GALI's vectors ride in the lanes too, and at each
+// renormalisation go lane by lane through the scalar GaliAccumulator
+// (GaliLanes below), the very code of Run.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "core/batch_internal.h"
@@ -29,6 +32,66 @@ namespace {
 
 namespace sp = splitting;
 
+static_assert(kLeafDimension <= sp::kMaxLaneVectors, "the lanes carry GALI's k vectors");
+
+bool LyapunovSelected(const IndicatorSet& want) {
+  return want.Has(Indicator::kMle) || want.Has(Indicator::kSpectrum) || want.Has(Indicator::kFli) ||
+         want.Has(Indicator::kMegno);
+}
+
+// GALI on a group of lanes: one scalar accumulator per lane, started on its
+// orbit's leaf frame as Run's GaliObserver starts it, renormalising that
+// lane's k vectors when the lanes hand them over (LaneGroup::renormalize_vectors).
+// Every call goes through a 6 × k Eigen matrix of its own, aligned and
+// strided as Run's columns of Orbit::tangents, so that Eigen's norms and QR
+// take the same path.
+class GaliLanes {
+ public:
+  GaliLanes(const GaliOptions& options, int w)
+      : options_(options),
+        w_(w),
+        accumulators_(w),
+        columns_(6, options.k),
+        initial_(6 * options.k * w),
+        final_(6 * options.k * w) {}
+
+  // Lane l's start at x0 (live lanes; the others are parked from the start).
+  void Start(const Body& body, int l, const State& x0) {
+    accumulators_[l].Start(options_, body, x0, columns_, 0.0);
+    for (int j = 0; j < options_.k; ++j) {
+      for (int c = 0; c < 6; ++c) initial_[(6 * j + c) * w_ + l] = columns_(c, j);
+    }
+  }
+  void Bind(sp::LaneGroup& group) {
+    group.vectors0 = initial_.data();
+    group.final_vectors = final_.data();
+    group.renormalize_vectors = &GaliLanes::Renormalize;
+    group.vectors_context = this;
+  }
+  // GaliObserver::Finish on lane l's vectors where it ended, at time t.
+  GaliResult Finish(int l, double t) {
+    for (int j = 0; j < options_.k; ++j) {
+      for (int c = 0; c < 6; ++c) columns_(c, j) = final_[(6 * j + c) * w_ + l];
+    }
+    return accumulators_[l].Finish(t, columns_);
+  }
+
+ private:
+  static void Renormalize(void* context, int lane, double t, double* vectors) {
+    GaliLanes& self = *static_cast<GaliLanes*>(context);
+    const int size = 6 * self.options_.k;
+    std::copy(vectors, vectors + size, self.columns_.data());
+    self.accumulators_[lane].Renormalize(t, self.columns_);
+    std::copy(self.columns_.data(), self.columns_.data() + size, vectors);
+  }
+
+  GaliOptions options_;
+  int w_;
+  std::vector<GaliAccumulator> accumulators_;
+  Eigen::MatrixXd columns_;  // 6 × k
+  std::vector<double> initial_, final_;
+};
+
 // The job of a batch of the engine's options.
 sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, const EventGrid& grid,
                   double h, const Eigen::MatrixXd& frame) {
@@ -40,10 +103,11 @@ sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, co
   job.dt = options.integrator.dt;
   job.engine_segments = true;
   job.transient = options.transient;
-  job.tangents = want.NeedsTangents();
+  job.tangents = LyapunovSelected(want);  // column 0's growth; GALI's are its own
   job.watch_steps = want.Has(Indicator::kFli) || want.Has(Indicator::kMegno);
   job.sampling = want.Has(Indicator::kRqa);
   job.energy = options.energy_drift;
+  job.vectors = want.Has(Indicator::kGali) ? options.gali.k : 0;
   for (int i = 0; i < 6; ++i) job.initial_tangent[i] = frame(i, 0);
   return job;
 }
@@ -51,7 +115,7 @@ sp::LaneJob JobOf(const sp::SplitPlan& plan, const IndicatorOptions& options, co
 // The report of lane l of a group, as Run reports it.
 IndicatorReport ReportOfLane(const IndicatorOptions& options, const sp::LaneJob& job,
                              const internal::LaneBuffers& b, int w, int l, double sample_interval,
-                             RqaAnalyzer& rqa,
+                             GaliLanes* gali, RqaAnalyzer& rqa,
                              Eigen::Matrix<double, kStateDimension, Eigen::Dynamic>& points) {
   const IndicatorSet want = options.indicators;
   IndicatorReport report;
@@ -93,6 +157,7 @@ IndicatorReport ReportOfLane(const IndicatorOptions& options, const sp::LaneJob&
     report.rqa = rqa.Analyze(points, options.rqa);
     report.rqa_sample_interval = sample_interval;
   }
+  if (gali != nullptr) report.gali = gali->Finish(l, report.time);
   report.computed = want;
   return report;
 }
@@ -116,6 +181,13 @@ std::vector<IndicatorReport> IndicatorEngine::RunBatch(const Body& body, std::sp
   const sp::LaneJob job = JobOf(batch_plan_(body), options_, s.grid, s.h, frame);
   const int w = kernel->lanes;
   internal::LaneBuffers buffers(w, s.sample_count, job.sampling);
+  std::unique_ptr<GaliLanes> gali;
+  if (job.vectors > 0) {
+    GaliOptions gali_options = options_.gali;
+    gali_options.record_history = false;  // Batchable: no history
+    gali = std::make_unique<GaliLanes>(gali_options, w);
+    gali->Bind(buffers.group);
+  }
   for (std::size_t first = 0; first < x0s.size(); first += w) {
     const int count = static_cast<int>(std::min<std::size_t>(w, x0s.size() - first));
     std::fill(buffers.x0.begin(), buffers.x0.end(), 0.0);
@@ -123,12 +195,13 @@ std::vector<IndicatorReport> IndicatorEngine::RunBatch(const Body& body, std::sp
       buffers.live[l] = l < count;
       if (l < count) {
         for (int c = 0; c < 6; ++c) buffers.x0[c * w + l] = x0s[first + l][c];
+        if (gali != nullptr) gali->Start(body, l, x0s[first + l]);
       }
     }
     kernel->run(job, buffers.group);
     for (int l = 0; l < count; ++l) {
-      reports.push_back(
-          ReportOfLane(options_, job, buffers, w, l, s.sample_interval, rqa_, samples_));
+      reports.push_back(ReportOfLane(options_, job, buffers, w, l, s.sample_interval, gali.get(),
+                                     rqa_, samples_));
     }
   }
   return reports;

@@ -10,6 +10,13 @@
 // depends on that lane's input only, so a batch lane is bitwise the scalar
 // run of its initial condition.
 //
+// An observer's own vectors (GALI's k, core/gali.h) ride after the first
+// tangent: the kernel steps them as it steps the first, each event hands them
+// over as the scalar integrator does, and at every renormalisation each
+// lane's are gathered into a 6 × k array and handed to the observer's scalar
+// code (LaneGroup::renormalize_vectors), compiled once rather than per level,
+// so that its norms, QR and rounding are the scalar run's own.
+//
 // An orbit that becomes non-finite (at an event, as the scalar engine sees
 // it) is recorded there — its time, state and samples so far — and the lane
 // is parked on a harmless state for the rest of the batch; so are the lanes
@@ -20,6 +27,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <tuple>
 
 #include "core/event_driver.h"
 #include "core/fixed_steps.h"
@@ -29,6 +37,9 @@
 #include "core/tangent_growth.h"
 
 namespace atlas::splitting {
+
+// The most vectors an observer may add (GALI's k ≤ 4, the leaf's dimension).
+inline constexpr int kMaxLaneVectors = 4;
 
 // What every lane of a run shares.
 struct LaneJob {
@@ -40,6 +51,7 @@ struct LaneJob {
   bool watch_steps = false;  // FLI and MEGNO: ln |δ| after every step
   bool sampling = false;     // (Ω, Γ) at t = 0 and at every grid sample
   bool energy = false;       // max over the steps of |H(x_n) − H(x_0)|
+  int vectors = 0;           // an observer's vectors after the first tangent (GALI's k), 0–4
   double initial_tangent[6] = {1, 0, 0, 0, 0, 0};  // δ(0) = (δΩ, δΓ), unit
   // The engine's segments between events (see LaneRun::Advance), of steps ≤ dt; or
   // (AdvanceBatch, as the integrator's Advance) every step h.
@@ -67,6 +79,14 @@ struct LaneGroup {
   double* megno_integral = nullptr;        // [W] Σ h Y(t_k)
   double* energy_drift = nullptr;          // [W]
   unsigned char* energy_finite = nullptr;  // [W]
+  // The job's `vectors` (k of them) as (δΩ, δΓ), vector j's component c of
+  // lane l at [(j·6 + c)·W + l]: at t = 0, and at T or where the lane failed.
+  const double* vectors0 = nullptr;
+  double* final_vectors = nullptr;
+  // At every renormalisation, for each live lane: its vectors as a 6 × k
+  // column-major array, normalised (and measured) in place by the observer.
+  void (*renormalize_vectors)(void* context, int lane, double t, double* vectors) = nullptr;
+  void* vectors_context = nullptr;
   // The same for every lane (the schedule's):
   bool measuring = false;
   double measure_start = 0;
@@ -91,6 +111,15 @@ void StoreLanes(const T& v, double* p) {
     *p = v;
   } else {
     v.Store(p);
+  }
+}
+
+template <typename T>
+void SetLane(T& v, int l, double x) {
+  if constexpr (lanes::kWidthOf<T> == 1) {
+    v = x;
+  } else {
+    v.set_lane(l, x);
   }
 }
 
@@ -135,6 +164,8 @@ class LaneRun {
  public:
   using M = lanes::Mask<T>;
   static constexpr int W = lanes::kWidthOf<T>;
+  // The observer's vectors after the first tangent (LaneJob::vectors).
+  static constexpr int kVectors = static_cast<int>(std::tuple_size<Tangents>::value) - 1;
 
   LaneRun(const LaneJob& job, LaneGroup& out, Tangents& tangents)
       : job_(job), plan_(job.plan), out_(out), tangents_(tangents) {}
@@ -177,12 +208,22 @@ class LaneRun {
     OmegaForm(d, delta);
     return lanes_internal::LogRateOf(plan_, omega, g, delta);
   }
-  // What the integrator hands over (Store): Ω = M/I and the first tangent
-  // as (δΩ, δΓ) = (I⁻¹δM, δΓ). The engine measures, samples and reports
-  // these, not M and δM.
+  // What the integrator hands over (Store): Ω = M/I and the tangents as
+  // (δΩ, δΓ) = (I⁻¹δM, δΓ). The engine measures, samples and reports these,
+  // not M and δM.
   void Store() {
     OmegaOf(m_, omega_);
     OmegaForm(tangents_[0], stored_);
+    for (int j = 0; j < kVectors; ++j) OmegaForm(tangents_[1 + j], vectors_[j]);
+  }
+  // What it takes back at the next call: δM = I δΩ of an observer's vectors.
+  void LoadVectors() {
+    for (int j = 0; j < kVectors; ++j) {
+      for (int i = 0; i < 3; ++i) {
+        tangents_[1 + j].dm[i] = plan_.inertia[i] * vectors_[j][i];
+        tangents_[1 + j].dg[i] = vectors_[j][3 + i];
+      }
+    }
   }
   // What every step updates: FLI and MEGNO from ln |δ|, the energy drift.
   struct Watched {
@@ -195,7 +236,10 @@ class LaneRun {
   void ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t, double step,
                    Watched& w) const;
   bool CheckFinite(long n, double t);
+  void ParkHandOver();
   void Renormalize(double t);
+  // The observer's vectors, lane by lane through its scalar code.
+  void RenormalizeVectors(double t);
   // Lane l's state (and first tangent) where it ended: the last hand-over.
   void RecordEnd(int l, double t);
 
@@ -212,7 +256,8 @@ class LaneRun {
   bool measuring_ = false;
   double measure_start_ = 0.0;
   long samples_ = 0;
-  T omega_[3], stored_[6];  // the last hand-over (Store)
+  T omega_[3], stored_[6];                     // the last hand-over (Store)
+  T vectors_[kVectors > 0 ? kVectors : 1][6];  // and of the observer's vectors
 };
 
 template <typename Axes, typename T, typename Tangents>
@@ -227,6 +272,10 @@ void LaneRun<Axes, T, Tangents>::Start() {
     } else {
       tangents_[0].dm[i] = T(plan_.inertia[i] * job_.initial_tangent[i]);
       tangents_[0].dg[i] = T(job_.initial_tangent[3 + i]);
+    }
+    for (int j = 0; j < kVectors; ++j) {
+      tangents_[1 + j].dm[i] = plan_.inertia[i] * Load(out_.vectors0 + (6 * j + i) * W);
+      tangents_[1 + j].dg[i] = Load(out_.vectors0 + (6 * j + 3 + i) * W);
     }
   }
   if constexpr (W > 1) {
@@ -342,9 +391,13 @@ bool LaneRun<Axes, T, Tangents>::Event(const GridEvent& e) {
     m_[i] = plan_.inertia[i] * omega_[i];
     tangents_[0].dm[i] = plan_.inertia[i] * stored_[i];
   }
+  LoadVectors();
   if (!CheckFinite(e.n, e.t)) return false;
   if (e.sample && job_.sampling) StoreSample(omega_, g_);
-  if (e.renormalize) Renormalize(e.t);
+  if (e.renormalize) {
+    Renormalize(e.t);
+    RenormalizeVectors(e.t);
+  }
   return true;
 }
 
@@ -357,6 +410,9 @@ bool LaneRun<Axes, T, Tangents>::CheckFinite(long n, double t) {
   for (int i = 0; i < 3; ++i) finite = finite & lanes::IsFinite(omega_[i]) & lanes::IsFinite(g_[i]);
   if (job_.tangents || job_.watch_steps) {
     for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(stored_[i]);
+  }
+  for (int j = 0; j < kVectors; ++j) {
+    for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(vectors_[j][i]);
   }
   if constexpr (W == 1) {
     if (!finite) {
@@ -374,16 +430,25 @@ bool LaneRun<Axes, T, Tangents>::CheckFinite(long n, double t) {
       }
       dead_ = dead_ | failing;
       Park();
-      // The parked lanes' hand-over too (the live ones keep theirs), so
-      // that no NaN sends the group down the general sine's path.
-      T parked_omega[3], parked[6];
-      OmegaOf(m_, parked_omega);
-      OmegaForm(tangents_[0], parked);
-      for (int i = 0; i < 3; ++i) omega_[i] = lanes::Select(dead_, parked_omega[i], omega_[i]);
-      for (int i = 0; i < 6; ++i) stored_[i] = lanes::Select(dead_, parked[i], stored_[i]);
+      ParkHandOver();
     }
   }
   return true;
+}
+
+// The parked lanes' hand-over too (the live ones keep theirs), so that no
+// NaN sends the group down the general sine's path.
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::ParkHandOver() {
+  T parked_omega[3], parked[6];
+  OmegaOf(m_, parked_omega);
+  OmegaForm(tangents_[0], parked);
+  for (int i = 0; i < 3; ++i) omega_[i] = lanes::Select(dead_, parked_omega[i], omega_[i]);
+  for (int i = 0; i < 6; ++i) stored_[i] = lanes::Select(dead_, parked[i], stored_[i]);
+  for (int j = 0; j < kVectors; ++j) {
+    OmegaForm(tangents_[1 + j], parked);
+    for (int i = 0; i < 6; ++i) vectors_[j][i] = lanes::Select(dead_, parked[i], vectors_[j][i]);
+  }
 }
 
 // Column 0 as LyapunovAccumulator::Renormalize does it, on (δΩ, δΓ):
@@ -407,6 +472,27 @@ void LaneRun<Axes, T, Tangents>::Renormalize(double t) {
   }
 }
 
+// Each live lane's vectors, gathered as a 6 × k (δΩ, δΓ) array, go through
+// the observer's scalar code and come back normalised; the next call of the
+// kernel takes them as the scalar integrator's Load, δM = I δΩ.
+template <typename Axes, typename T, typename Tangents>
+void LaneRun<Axes, T, Tangents>::RenormalizeVectors(double t) {
+  if constexpr (kVectors > 0) {
+    double columns[6 * kVectors];
+    for (int l = 0; l < W; ++l) {
+      if (lanes::LaneOf(dead_, l)) continue;
+      for (int j = 0; j < kVectors; ++j) {
+        for (int i = 0; i < 6; ++i) columns[6 * j + i] = lanes::LaneOf(vectors_[j][i], l);
+      }
+      out_.renormalize_vectors(out_.vectors_context, l, t, columns);
+      for (int j = 0; j < kVectors; ++j) {
+        for (int i = 0; i < 6; ++i) lanes_internal::SetLane(vectors_[j][i], l, columns[6 * j + i]);
+      }
+    }
+    LoadVectors();
+  }
+}
+
 template <typename Axes, typename T, typename Tangents>
 void LaneRun<Axes, T, Tangents>::RecordEnd(int l, double t) {
   out_.time[l] = t;
@@ -417,6 +503,11 @@ void LaneRun<Axes, T, Tangents>::RecordEnd(int l, double t) {
   }
   if (out_.final_tangent != nullptr) {
     for (int i = 0; i < 6; ++i) out_.final_tangent[i * W + l] = lanes::LaneOf(stored_[i], l);
+  }
+  for (int j = 0; j < kVectors; ++j) {
+    for (int i = 0; i < 6; ++i) {
+      out_.final_vectors[(6 * j + i) * W + l] = lanes::LaneOf(vectors_[j][i], l);
+    }
   }
 }
 

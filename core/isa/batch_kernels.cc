@@ -32,12 +32,29 @@ using Lane = lanes::Lanes<lanes::Vector2, 4>;
 #endif
 constexpr int kLanes = Lane::kWidth;
 
-// flatten: the whole step, with every substep and its sine and cosine,
-// inlined into one loop whose state stays in registers.
-__attribute__((flatten)) void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
-  std::array<sp::Tangent<Lane>, 1> tangents;
+// The first tangent and K − 1 vectors of an observer's own. flatten: the
+// whole step, with every substep and its sine and cosine, inlined into one
+// loop whose state stays in registers.
+template <int K>
+__attribute__((flatten)) void RunGroupWith(const sp::LaneJob& job, sp::LaneGroup& group) {
+  std::array<sp::Tangent<Lane>, K> tangents;
   sp::WithAxes(job.plan,
                [&](auto axes) { sp::RunLaneGroup<decltype(axes), Lane>(job, group, tangents); });
+}
+
+static_assert(sp::kMaxLaneVectors == 4, "RunGroup instantiates 2, 3 and 4 vectors");
+
+void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
+  switch (job.vectors) {
+    case 2:
+      return RunGroupWith<3>(job, group);
+    case 3:
+      return RunGroupWith<4>(job, group);
+    case 4:
+      return RunGroupWith<5>(job, group);
+    default:
+      return RunGroupWith<1>(job, group);
+  }
 }
 
 void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) {

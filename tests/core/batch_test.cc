@@ -140,12 +140,18 @@ void ExpectSameReport(const IndicatorReport& a, const IndicatorReport& b,
   ExpectSameBits(a.rqa.det, b.rqa.det, where + " rqa det");
   ExpectSameBits(a.rqa.lam, b.rqa.lam, where + " rqa lam");
   ExpectSameBits(a.rqa.rte, b.rqa.rte, where + " rqa rte");
+  EXPECT_EQ(a.gali.k, b.gali.k) << where;
+  ExpectSameBits(a.gali.gali, b.gali.gali, where + " gali");
+  ExpectSameBits(a.gali.alignment_time, b.gali.alignment_time, where + " gali alignment time");
+  EXPECT_EQ(a.gali.aligned, b.gali.aligned) << where;
+  ExpectSameBits(a.gali.threshold, b.gali.threshold, where + " gali threshold");
 }
 
 struct EngineCase {
   std::string name;
   std::string indicators;
   double transient;
+  int gali_k = 2;  // GaliOptions::k, if "gali" is listed
 };
 
 // The bodies of the engine's batch: the generic one, and cells of the
@@ -210,6 +216,7 @@ TEST_P(RunBatchTest, EveryLevelEqualsTheScalarEngineMaskedAndBlownUpLanesInclude
   options.transient = c.transient;
   options.rqa.sample_interval = 0.2;
   options.energy_drift = true;
+  options.gali.k = c.gali_k;
   IndicatorEngine engine(options);
   ASSERT_TRUE(engine.Batchable());
 
@@ -222,8 +229,64 @@ INSTANTIATE_TEST_SUITE_P(Selections, RunBatchTest,
                          ::testing::Values(EngineCase{"sweep", "mle,fli,megno,rqa", 0.0},
                                            EngineCase{"transient", "mle,megno", 5.0},
                                            EngineCase{"rqa_only", "rqa", 0.0},
-                                           EngineCase{"fli_only", "fli", 0.0}),
+                                           EngineCase{"fli_only", "fli", 0.0},
+                                           // GALI's k vectors ride in the lanes, after
+                                           // column 0 or alone, with a transient or not.
+                                           EngineCase{"sweep_gali2", "mle,fli,megno,rqa,gali", 0.0},
+                                           EngineCase{"gali3_only", "gali", 0.0, 3},
+                                           EngineCase{"mle_gali4", "mle,gali", 5.0, 4}),
                          [](const auto& info) { return info.param.name; });
+
+// GALI on the orbits of tests/core/gali_test.cc, long enough for the chaotic
+// one to align: the generic heavy top from InitialState() is in its chaotic
+// sea (λ ≈ 0.13, GALI_2 < 1e-12 by t ≈ 250, GALI_3 sooner), the
+// Kovalevskaya top from there on a 2-torus (GALI_2 ≈ const, GALI_3 ∝ t⁻²:
+// ~1e-5 at T, far above the threshold). Each batch also holds lanes that end
+// early: a NaN one (at the first event) and a blown-up one (later), and
+// ordinary ones, 19 orbits in all (a full group of 16 and a masked one).
+TEST(RunBatch, GaliOfAChaoticAndARegularOrbitEqualsTheScalarEngine) {
+  const State start = MakeState({0.5, 0.3, 0.8}, Vec3(0.3, 0.5, -0.8).normalized());
+  const Body chaotic{{1, 2, 3}, {1, 1, 1}}, kovalevskaya{{2, 2, 1}, {1, 0, 0}};
+  std::vector<State> x0 = Ensemble(19);
+  x0[0] = start;
+  x0[2][4] = NAN;
+  x0[17] = MakeState({1e154, 2e154, -1e154}, {0, 0.6, 0.8});
+  for (int k : {2, 3}) {
+    IndicatorOptions options;
+    std::string error;
+    ASSERT_TRUE(ParseIndicatorList("mle,gali", &options.indicators, &error)) << error;
+    options.time = 300;  // 3·10⁴ steps of 0.01, 300 renormalisations
+    options.gali.k = k;
+    IndicatorEngine engine(options);
+    ASSERT_TRUE(engine.Batchable());
+    for (const bool regular : {false, true}) {
+      const Body& body = regular ? kovalevskaya : chaotic;
+      const std::string name =
+          std::string(regular ? "regular" : "chaotic") + " k=" + std::to_string(k);
+      std::vector<IndicatorReport> expected;
+      for (const State& x : x0) expected.push_back(engine.Run(body, x));
+      ASSERT_TRUE(expected[0].ok()) << expected[0].failure;
+      EXPECT_EQ(expected[0].gali.aligned, !regular) << name << " GALI " << expected[0].gali.gali;
+      if (!regular) {
+        EXPECT_LT(expected[0].gali.alignment_time, 300.0) << name;
+      }
+      EXPECT_FALSE(expected[2].ok()) << name;
+      EXPECT_FALSE(expected[17].ok()) << name;
+      EXPECT_GT(expected[17].time, expected[2].time) << name;
+      for (IsaLevel level : AvailableIsaLevels()) {
+        BatchOptions batch;
+        batch.level = level;
+        const std::vector<IndicatorReport> reports = engine.RunBatch(body, x0, batch);
+        ASSERT_EQ(reports.size(), x0.size());
+        for (std::size_t n = 0; n < x0.size(); ++n) {
+          ExpectSameReport(
+              reports[n], expected[n],
+              name + " " + std::string(IsaLevelName(level)) + " orbit " + std::to_string(n));
+        }
+      }
+    }
+  }
+}
 
 TEST(RunBatch, BatchingOffOrUnbatchableRunsOneByOne) {
   IndicatorOptions options;  // all indicators: the spectrum is not batchable
