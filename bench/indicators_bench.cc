@@ -3,6 +3,8 @@
 // - MLE of one chaotic orbit over 10⁵ steps (lie_poisson4, dt = 0.01,
 //   T = 1000), against a bare Benettin loop on the same integrator
 //   (Advance τ = 1, normalise, sum the logs) and against the orbit alone;
+// - the sweep's selection on an ensemble, scalar and batched, with and
+//   without GALI;
 // (RQA of that orbit's states: bench/rqa_bench.cc.)
 #include <benchmark/benchmark.h>
 
@@ -45,8 +47,7 @@ BENCHMARK(BM_IndicatorEngineMle)->Unit(benchmark::kMillisecond);
 // on 16 orbits of the chaotic body, T = 200 at dt = 0.01 (2·10⁴ steps, 1001
 // samples each): one by one through the scalar engine (level −1) or as one
 // batch at a level. ns_per_orbit_step: the whole engine, RQA included.
-void BM_IndicatorEnsemble(benchmark::State& state) {
-  const int level = static_cast<int>(state.range(0));
+IndicatorOptions SweepSelection() {
   IndicatorOptions options;
   options.indicators = IndicatorSet::None()
                            .Add(Indicator::kMle)
@@ -56,6 +57,11 @@ void BM_IndicatorEnsemble(benchmark::State& state) {
   options.time = 200;
   options.rqa.sample_interval = 0.2;
   options.energy_drift = true;
+  return options;
+}
+
+void RunEnsemble(benchmark::State& state, const IndicatorOptions& options) {
+  const int level = static_cast<int>(state.range(0));
   IndicatorEngine engine(options);
   std::vector<State> x0;
   for (int k = 0; k < 16; ++k) {
@@ -80,7 +86,23 @@ void BM_IndicatorEnsemble(benchmark::State& state) {
   state.counters["ns_per_orbit_step"] = benchmark::Counter(
       16 * 2e4 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+
+void BM_IndicatorEnsemble(benchmark::State& state) { RunEnsemble(state, SweepSelection()); }
 BENCHMARK(BM_IndicatorEnsemble)
+    ->Arg(-1)
+    ->Arg(static_cast<int>(IsaLevel::kBaseline))
+    ->Arg(static_cast<int>(IsaLevel::kAvx2))
+    ->Arg(static_cast<int>(IsaLevel::kAvx512))
+    ->Unit(benchmark::kMillisecond);
+
+// The same with `layers.gali` (GALI_2, k = 2 vectors more): batched since
+// GALI's vectors ride in the lanes; before, any level fell back to level −1.
+void BM_GaliEnsemble(benchmark::State& state) {
+  IndicatorOptions options = SweepSelection();
+  options.indicators.Add(Indicator::kGali);
+  RunEnsemble(state, options);
+}
+BENCHMARK(BM_GaliEnsemble)
     ->Arg(-1)
     ->Arg(static_cast<int>(IsaLevel::kBaseline))
     ->Arg(static_cast<int>(IsaLevel::kAvx2))
