@@ -87,13 +87,17 @@ void RunEnsemble(benchmark::State& state, const IndicatorOptions& options) {
       16 * 2e4 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// Level −1 (the scalar engine) and every batch level.
+void EveryLevel(benchmark::internal::Benchmark* b) {
+  b->Arg(-1)
+      ->Arg(static_cast<int>(IsaLevel::kBaseline))
+      ->Arg(static_cast<int>(IsaLevel::kAvx2))
+      ->Arg(static_cast<int>(IsaLevel::kAvx512))
+      ->Unit(benchmark::kMillisecond);
+}
+
 void BM_IndicatorEnsemble(benchmark::State& state) { RunEnsemble(state, SweepSelection()); }
-BENCHMARK(BM_IndicatorEnsemble)
-    ->Arg(-1)
-    ->Arg(static_cast<int>(IsaLevel::kBaseline))
-    ->Arg(static_cast<int>(IsaLevel::kAvx2))
-    ->Arg(static_cast<int>(IsaLevel::kAvx512))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IndicatorEnsemble)->Apply(EveryLevel);
 
 // The same with `layers.gali` (GALI_2, k = 2 vectors more): batched since
 // GALI's vectors ride in the lanes; before, any level fell back to level −1.
@@ -102,12 +106,7 @@ void BM_GaliEnsemble(benchmark::State& state) {
   options.indicators.Add(Indicator::kGali);
   RunEnsemble(state, options);
 }
-BENCHMARK(BM_GaliEnsemble)
-    ->Arg(-1)
-    ->Arg(static_cast<int>(IsaLevel::kBaseline))
-    ->Arg(static_cast<int>(IsaLevel::kAvx2))
-    ->Arg(static_cast<int>(IsaLevel::kAvx512))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GaliEnsemble)->Apply(EveryLevel);
 
 // The straightforward Benettin loop: advance τ = 1, normalise, sum ln |δ|.
 void BM_PlainBenettinMle(benchmark::State& state) {
