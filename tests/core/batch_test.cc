@@ -242,8 +242,8 @@ INSTANTIATE_TEST_SUITE_P(Selections, RunBatchTest,
 // sea (λ ≈ 0.13, GALI_2 < 1e-12 by t ≈ 250, GALI_3 sooner), the
 // Kovalevskaya top from there on a 2-torus (GALI_2 ≈ const, GALI_3 ∝ t⁻²:
 // ~1e-5 at T, far above the threshold). Each batch also holds lanes that end
-// early: a NaN one (at the first event) and a blown-up one (later), and
-// ordinary ones, 19 orbits in all (a full group of 16 and a masked one).
+// early, a NaN one and a blown-up one, among lanes that run to T, 19 orbits
+// in all (a full group of 16 and a masked one).
 TEST(RunBatch, GaliOfAChaoticAndARegularOrbitEqualsTheScalarEngine) {
   const State start = MakeState({0.5, 0.3, 0.8}, Vec3(0.3, 0.5, -0.8).normalized());
   const Body chaotic{{1, 2, 3}, {1, 1, 1}}, kovalevskaya{{2, 2, 1}, {1, 0, 0}};
@@ -272,7 +272,10 @@ TEST(RunBatch, GaliOfAChaoticAndARegularOrbitEqualsTheScalarEngine) {
       }
       EXPECT_FALSE(expected[2].ok()) << name;
       EXPECT_FALSE(expected[17].ok()) << name;
-      EXPECT_GT(expected[17].time, expected[2].time) << name;
+      // Both stop at their first event (an RQA sample, t = Δs), the others run to T.
+      EXPECT_LT(expected[2].time, 1.0) << name;
+      EXPECT_LT(expected[17].time, 1.0) << name;
+      EXPECT_EQ(expected[0].time, 300.0) << name;
       for (IsaLevel level : AvailableIsaLevels()) {
         BatchOptions batch;
         batch.level = level;
