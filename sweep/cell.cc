@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/counter_rng.h"
+#include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/invariants.h"
@@ -16,8 +18,6 @@
 #include "core/staude.h"
 #include "sweep/grid.h"
 #include "sweep/intervals.h"
-#include "sweep/rng.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 

@@ -26,11 +26,11 @@
 #include <optional>
 #include <string>
 
+#include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/model.h"
 #include "sweep/config.h"
 #include "sweep/result_schema.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 
@@ -44,7 +44,7 @@ Body CellBody(const SweepConfig& config, int panel, int i, int j);
 EnsembleSampler ConfigSampler(const SweepConfig& config);
 
 // Sample `sample` of cell (i, j), drawn by ConfigSampler from the stream
-// (seed, i, j, sample) (sweep/sampler.h): a state with H = h. Nothing when
+// (seed, i, j, sample) (core/energy_surface_sampler.h): a state with H = h. Nothing when
 // the surface is empty or no draw landed on it within a bounded number of
 // attempts.
 std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,

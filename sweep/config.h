@@ -28,9 +28,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/energy_surface_sampler.h"
 #include "core/integrator.h"
 #include "core/model.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 
@@ -71,7 +71,7 @@ struct SweepConfig {
   int samples = 16;
   double energy = 1.5;
   std::uint64_t seed = 1;
-  // The law of the samples (sweep/sampler.h, docs/model.md): the flow's
+  // The law of the samples (core/energy_surface_sampler.h, docs/model.md): the flow's
   // invariant measure on the energy surface, on one leaf, or the sampler of
   // old results.
   EnsembleMeasure measure = EnsembleMeasure::kMicrocanonical;

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sweep/rng.h"
+#include "core/counter_rng.h"
 
 namespace atlas {
 

@@ -14,7 +14,7 @@
 //     kBootstrapResamples resamples: a symmetric x̄ ± 2 SE would not see that
 //     the mean's own distribution is skewed too.
 //
-// The resamples are drawn from the cell's own Philox stream (sweep/rng.h,
+// The resamples are drawn from the cell's own Philox stream (core/counter_rng.h,
 // BootstrapStream), so an interval is a pure function of (config, panel, i,
 // j) and the per-sample values, as every other column: the same bits on any
 // thread, rank, shard or resume.

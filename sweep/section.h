@@ -40,10 +40,10 @@
 #include <string_view>
 #include <vector>
 
+#include "core/energy_surface_sampler.h"
 #include "core/orbit_analysis.h"
 #include "core/poincare.h"
 #include "sweep/config.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 
@@ -53,14 +53,14 @@ struct SectionOptions {
   int samples = 8;             // orbits
   std::uint64_t seed = 1;      // the sampler's key
   int cell_i = 0, cell_j = 0;  // the sampler's stream: (seed, i, j, sample) as in cell (i, j)
-  // The sweep's sampler of the draws (sweep/sampler.h). With kLeaf, `area`
+  // The sweep's sampler of the draws (core/energy_surface_sampler.h). With kLeaf, `area`
   // is its leaf and the draws are the leaf's invariant measure.
   EnsembleMeasure measure = EnsembleMeasure::kMicrocanonical;
   OrbitOptions orbit = DefaultOrbitOptions();  // indicators, integrator, time T
   SectionPlane plane;                          // default Γ₃ = 0, Γ̇₃ > 0
   // ℓ = ⟨IΩ, Γ⟩ of every orbit; unset: the sweep's draws, as they come.
   // Set with a measure other than kLeaf: not that measure's draws but the
-  // legacy sampler's, moved onto the leaf (DrawLegacyOnLeaf, sweep/sampler.h).
+  // legacy sampler's, moved onto the leaf (DrawLegacyOnLeaf, core/energy_surface_sampler.h).
   std::optional<double> area;
 
   // MLE and FLI (the colours of the figure) over T = 500 with the sweep's

@@ -8,9 +8,9 @@
 #include <tuple>
 #include <vector>
 
+#include "core/counter_rng.h"
 #include "core/invariants.h"
 #include "core/model.h"
-#include "sweep/rng.h"
 
 namespace atlas {
 namespace {
@@ -132,7 +132,7 @@ TEST(CellEvaluator, CellColumnsReduceTheSampleColumns) {
 // The intervals of a real cell recomputed from its per-sample values: the
 // Wilson bounds from the count of sample_mle > chaos_threshold, the standard
 // errors and the bootstrap bounds from the ok values, with the resamples
-// drawn here from the cell's stream (sweep/rng.h) and sorted. The same
+// drawn here from the cell's stream (core/counter_rng.h) and sorted. The same
 // arithmetic in the same order, so the same bits; and the standard error
 // within 4 ulps of xarray's std(ddof=1)/√n, whose three roundings (the
 // division by n − 1, the two roots, the quotient) differ from √(Σ/(n−1)/n)'s.

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "sweep/rng.h"
+#include "core/counter_rng.h"
 
 namespace atlas {
 namespace {

@@ -1,5 +1,3 @@
-#include "sweep/sampler.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -11,9 +9,10 @@
 #include <vector>
 
 #include "core/batch.h"
+#include "core/counter_rng.h"
+#include "core/energy_surface_sampler.h"
 #include "core/invariants.h"
 #include "sweep/cell.h"
-#include "sweep/rng.h"
 #include "tests/sweep/kolmogorov.h"
 
 namespace atlas {

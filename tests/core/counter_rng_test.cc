@@ -1,4 +1,4 @@
-#include "sweep/rng.h"
+#include "core/counter_rng.h"
 
 #include <gtest/gtest.h>
 

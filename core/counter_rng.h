@@ -14,8 +14,8 @@
 //   atlas::Vec3 n = stream.NextOnSphere();  // uniform on S²
 //   atlas::BootstrapStream resamples(/*seed=*/1, /*panel=*/0, /*i=*/3, /*j=*/4);
 //   std::uint32_t k = resamples.NextIndex(16);  // uniform on {0, …, 15}
-#ifndef ATLAS_SWEEP_RNG_H_
-#define ATLAS_SWEEP_RNG_H_
+#ifndef ATLAS_CORE_COUNTER_RNG_H_
+#define ATLAS_CORE_COUNTER_RNG_H_
 
 #include <array>
 #include <cstdint>
@@ -97,4 +97,4 @@ class BootstrapStream {
 
 }  // namespace atlas
 
-#endif  // ATLAS_SWEEP_RNG_H_
+#endif  // ATLAS_CORE_COUNTER_RNG_H_

@@ -1,9 +1,9 @@
-#include "sweep/sampler.h"
+#include "core/energy_surface_sampler.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "sweep/rng.h"
+#include "core/counter_rng.h"
 
 namespace atlas {
 namespace {

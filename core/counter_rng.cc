@@ -1,4 +1,4 @@
-#include "sweep/rng.h"
+#include "core/counter_rng.h"
 
 #include <cmath>
 #include <numbers>

@@ -1,5 +1,5 @@
 // The ensemble's samplers: the initial conditions of a cell, drawn from the
-// counter-based stream of (seed, i, j, sample) (sweep/rng.h) on the energy
+// counter-based stream of (seed, i, j, sample) (core/counter_rng.h) on the energy
 // surface H = h. Which law they follow is `ensemble.measure`:
 //
 // - "microcanonical" (the default): the flow's invariant measure on the
@@ -22,8 +22,8 @@
 //   atlas::EnsembleSampler sampler{atlas::EnsembleMeasure::kMicrocanonical, /*energy=*/1.5};
 //   std::optional<atlas::State> x0 = sampler.Draw(body, /*seed=*/1, /*i=*/3, /*j=*/4,
 //   /*sample=*/0);
-#ifndef ATLAS_SWEEP_SAMPLER_H_
-#define ATLAS_SWEEP_SAMPLER_H_
+#ifndef ATLAS_CORE_ENERGY_SURFACE_SAMPLER_H_
+#define ATLAS_CORE_ENERGY_SURFACE_SAMPLER_H_
 
 #include <array>
 #include <cstdint>
@@ -90,4 +90,4 @@ std::array<Vec3, 2> CompleteFrame(const Vec3& axis);
 
 }  // namespace atlas
 
-#endif  // ATLAS_SWEEP_SAMPLER_H_
+#endif  // ATLAS_CORE_ENERGY_SURFACE_SAMPLER_H_
