@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/balance.h"
+#include "core/energy_surface_sampler.h"
 #include "core/integrator.h"
 #include "core/staude.h"
 
@@ -47,18 +48,15 @@ void BM_ContinueStaudeFamily(benchmark::State& state) {
 }
 BENCHMARK(BM_ContinueStaudeFamily)->Unit(benchmark::kMillisecond);
 
-// The baseline: what the sweep spends on the same cell's orbits.
+// The baseline: what the sweep spends on the same cell's orbits, drawn by
+// the sweep's sampler (the microcanonical measure, seed 1, cell (0, 0)).
 void BM_CellOrbitsBaseline(benchmark::State& state) {
   auto integrator = MakeIntegrator({"lie_poisson4", 0.01, 1e-10, 1e-12}, nullptr);
+  const EnsembleSampler sampler{EnsembleMeasure::kMicrocanonical, kEnergy};
   for (auto _ : state) {
     for (int sample = 0; sample < 8; ++sample) {
-      internal::StartStream stream(1, sample);
-      const Vec3 gamma = stream.OnSphere();
-      const Vec3 direction = stream.OnSphere();
-      const double kinetic = std::max(kEnergy + kCell.mu.dot(gamma), 0.1);
-      const double speed =
-          std::sqrt(2.0 * kinetic / direction.dot(kCell.inertia.cwiseProduct(direction)));
-      Orbit orbit(MakeState(speed * direction, gamma), /*num_tangents=*/1);
+      // h = 1.5 > −|μ| = −1: the energy surface is not empty, every draw lands.
+      Orbit orbit(*sampler.Draw(kCell, /*seed=*/1, /*i=*/0, /*j=*/0, sample), /*num_tangents=*/1);
       orbit.tangents.setOnes();
       integrator->Reset();
       integrator->Advance(kCell, orbit, 200.0);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/counter_rng.h"
+#include "core/energy_surface_sampler.h"
 #include "core/integrable_cases.h"
 
 namespace atlas {
@@ -322,20 +324,23 @@ bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult
   classify.omega_ref = omega_ref;
 
   for (int start = 0; start < options.num_starts; ++start) {
-    internal::StartStream stream(options.seed, static_cast<std::uint64_t>(start));
-    Vec3 gamma = stream.OnSphere();
-    const Vec3 direction = stream.OnSphere();
-    double speed = omega_ref * std::exp(std::log(4.0) * (2.0 * stream.Uniform() - 1.0));
+    // Γ and the direction of Ω uniform on S², |Ω| log-uniform within a
+    // factor 4 of ω_ref; with an energy, Ω scaled onto H = h (the legacy
+    // sampler's law) where the kinetic energy h + ⟨μ, Γ⟩ is positive.
+    SeededStream stream(options.seed, StreamPurpose::kSearchStarts,
+                        static_cast<std::uint64_t>(start));
+    const Vec3 gamma = stream.NextOnSphere();
+    const Vec3 direction = stream.NextOnSphere();
+    const double speed = omega_ref * std::exp(std::log(4.0) * (2.0 * stream.NextUniform() - 1.0));
+    Vec3 omega = speed * direction;
     if (options.energy) {
-      // |Ω| on the energy surface where the kinetic energy h + ⟨μ, Γ⟩ is positive.
-      const double kinetic = *options.energy + body.mu.dot(gamma);
-      if (kinetic > 0) {
-        speed = std::sqrt(2.0 * kinetic / direction.dot(body.inertia.cwiseProduct(direction)));
+      if (const std::optional<State> x = LegacyStateAt(body, *options.energy, gamma, direction)) {
+        omega = x->head<3>();
       }
     }
     ++result->starts;
     internal::PolishedPoint point =
-        internal::SolveBalanceFrom(residual, speed * direction, gamma, options.max_iterations);
+        internal::SolveBalanceFrom(residual, omega, gamma, options.max_iterations);
     if (!(point.max_residual <= options.accept_tolerance)) continue;
     ++result->converged;
     // Ω enters the balance quadratically, so near Ω = 0 Levenberg–Marquardt
@@ -371,26 +376,4 @@ bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult
   return true;
 }
 
-namespace internal {
-
-StartStream::StartStream(std::uint64_t seed, std::uint64_t index)
-    : state_(seed * 0x9E3779B97F4A7C15ULL ^ (index + 0x632BE59BD9B4E019ULL)) {}
-
-double StartStream::Uniform() {
-  // SplitMix64 (Steele, Lea, Flood 2014), then the top 53 bits as a double.
-  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
-}
-
-Vec3 StartStream::OnSphere() {
-  const double z = 2.0 * Uniform() - 1.0;
-  const double azimuth = 2.0 * M_PI * Uniform();
-  const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-  return Vec3(rho * std::cos(azimuth), rho * std::sin(azimuth), z);
-}
-
-}  // namespace internal
 }  // namespace atlas

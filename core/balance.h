@@ -192,8 +192,10 @@ BalancedSolution ClassifyBalanced(const Body& body, const Vec3& omega, const Vec
                                   const ClassifyOptions& options);
 
 struct BalanceOptions {
-  int num_starts = 32;           // seeded starts (≥ 1)
-  std::uint64_t seed = 1;        // starts are a pure function of (seed, start index)
+  int num_starts = 32;  // seeded starts (≥ 1)
+  // The starts are a pure function of (seed, start index): the seeded
+  // stream SeededStream(seed, kSearchStarts, start) (core/counter_rng.h).
+  std::uint64_t seed = 1;
   std::optional<double> energy;  // if set, also ask H = energy
   // A start counts when the dimensionless residual rows (BalanceCostFunctor) are
   // all ≤ accept_tolerance after the solve.
@@ -220,17 +222,6 @@ bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult
                   std::string* error);
 
 namespace internal {
-
-// A deterministic pseudo-random stream (SplitMix64) for the seeded starts.
-class StartStream {
- public:
-  StartStream(std::uint64_t seed, std::uint64_t index);
-  double Uniform();  // [0, 1)
-  Vec3 OnSphere();   // uniform on S² (Archimedes: z uniform, azimuth uniform)
-
- private:
-  std::uint64_t state_;
-};
 
 struct PolishedPoint {
   Vec3 omega;

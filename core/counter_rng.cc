@@ -60,22 +60,27 @@ std::uint64_t PhiloxWordStream::NextWord() {
   return buffer_[2 - buffered_--];
 }
 
-SampleStream::SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j,
-                           std::uint32_t sample)
-    : words_(seed, i, j, sample) {}
-
-Vec3 SampleStream::NextOnSphere() {
+Vec3 PhiloxWordStream::NextOnSphere() {
   const double u_z = NextUniform();
   const double u_phi = NextUniform();
   return SphereFromUniforms(u_z, u_phi);
 }
 
+std::uint32_t PhiloxWordStream::NextIndex(std::uint32_t n) {
+  return static_cast<std::uint32_t>((static_cast<unsigned __int128>(NextWord()) * n) >> 64);
+}
+
+SampleStream::SampleStream(std::uint64_t seed, std::uint32_t i, std::uint32_t j,
+                           std::uint32_t sample)
+    : PhiloxWordStream(seed, i, j, sample) {}
+
+SeededStream::SeededStream(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index)
+    : PhiloxWordStream(seed, static_cast<std::uint32_t>(index),
+                       static_cast<std::uint32_t>(index >> 32),
+                       kSeededStreamBase + static_cast<std::uint32_t>(purpose)) {}
+
 BootstrapStream::BootstrapStream(std::uint64_t seed, std::uint32_t panel, std::uint32_t i,
                                  std::uint32_t j)
-    : words_(seed, i, j, kBootstrapStreamBase + panel) {}
-
-std::uint32_t BootstrapStream::NextIndex(std::uint32_t n) {
-  return static_cast<std::uint32_t>((static_cast<unsigned __int128>(words_.NextWord()) * n) >> 64);
-}
+    : PhiloxWordStream(seed, i, j, kBootstrapStreamBase + panel) {}
 
 }  // namespace atlas

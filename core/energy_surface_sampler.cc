@@ -28,16 +28,12 @@ std::optional<State> DrawLegacyPlaced(const Body& body, double energy, SampleStr
   return std::nullopt;
 }
 
-// The legacy sampler itself: Ω = |Ω| d with |Ω| = √(2(h + ⟨μ,Γ⟩)/⟨Id,d⟩),
-// so that H = h. Its arithmetic is that of the old DrawSample, operation for
-// operation: old results reproduce bit for bit.
+// The legacy sampler itself: each draw placed by LegacyStateAt.
 std::optional<State> DrawLegacy(const Body& body, double energy, SampleStream& stream) {
-  return DrawLegacyPlaced(
-      body, energy, stream, [&](const Vec3& gamma, const Vec3& direction, double kinetic) {
-        const double inertia_along = direction.dot(body.inertia.cwiseProduct(direction));
-        const double speed = std::sqrt(2.0 * kinetic / inertia_along);
-        return std::optional<State>(MakeState(speed * direction, gamma));
-      });
+  return DrawLegacyPlaced(body, energy, stream,
+                          [&](const Vec3& gamma, const Vec3& direction, double /*kinetic*/) {
+                            return LegacyStateAt(body, energy, gamma, direction);
+                          });
 }
 
 // The plane ⟨M,Γ⟩ = ℓ at Γ (|Γ| = 1) where the kinetic energy is K =
@@ -150,6 +146,18 @@ State MicrocanonicalState(const Body& body, double energy, const std::array<doub
   const Vec3 n = SphereFromUniforms(u[2], u[3]);
   const Vec3 omega = std::sqrt(2.0 * kinetic) * n.cwiseQuotient(body.inertia.cwiseSqrt());
   return MakeState(omega, gamma);
+}
+
+std::optional<State> LegacyStateAt(const Body& body, double energy, const Vec3& gamma,
+                                   const Vec3& direction) {
+  // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ on the energy surface H = h. The arithmetic is that
+  // of the old DrawSample, operation for operation: old results reproduce
+  // bit for bit.
+  const double kinetic = energy + body.mu.dot(gamma);
+  if (!(kinetic > 0)) return std::nullopt;
+  const double inertia_along = direction.dot(body.inertia.cwiseProduct(direction));
+  const double speed = std::sqrt(2.0 * kinetic / inertia_along);
+  return MakeState(speed * direction, gamma);
 }
 
 std::optional<State> LeafStateAt(const Body& body, double energy, double area, const Vec3& gamma,

@@ -64,6 +64,14 @@ struct EnsembleSampler {
 // (SphereFromUniforms). Requires h > −|μ|.
 State MicrocanonicalState(const Body& body, double energy, const std::array<double, 4>& u);
 
+// The legacy law's state at a given Γ and direction d of Ω (both unit):
+// Ω = |Ω| d with |Ω| = √(2(h + ⟨μ, Γ⟩)/⟨Id, d⟩), so that H = h. Nothing where
+// h + ⟨μ, Γ⟩ ≤ 0 (no kinetic energy left at this Γ). The legacy sampler
+// places its draws with it, and so do the seeded starts of the balance and
+// Staude searches (core/balance.h, core/staude.h) theirs.
+std::optional<State> LegacyStateAt(const Body& body, double energy, const Vec3& gamma,
+                                   const Vec3& direction);
+
 // The leaf's state at a given Γ (|Γ| = 1): M = ℓ IΓ/⟨IΓ, Γ⟩ + v on the
 // ellipse H = h of the plane ⟨M, Γ⟩ = ℓ, at the angle 2π·u_angle of the
 // coordinates that whiten it (in the frame CompleteFrame(Γ) of the plane,

@@ -9,6 +9,9 @@
 #include <optional>
 #include <sstream>
 
+#include "core/counter_rng.h"
+#include "core/energy_surface_sampler.h"
+
 namespace atlas {
 namespace {
 
@@ -430,15 +433,17 @@ StaudeSearch StaudeRotationsAtEnergy(const Body& body, double h, const StaudeOpt
       std::max(options.dedup_tolerance, 10.0 * std::sqrt(options.accept_tolerance));
   std::vector<int> reached;
   for (int start = 0; start < options.num_starts; ++start) {
-    internal::StartStream stream(options.seed, static_cast<std::uint64_t>(start));
-    const Vec3 gamma = stream.OnSphere();
-    const Vec3 direction = stream.OnSphere();
-    const double kinetic = h + body.mu.dot(gamma);
-    const double speed =
-        kinetic > 0 ? std::sqrt(2.0 * kinetic / direction.dot(body.inertia.cwiseProduct(direction)))
-                    : omega_ref;
+    // Γ and the direction of Ω uniform on S², Ω scaled onto H = h (the
+    // legacy sampler's law); |Ω| = ω_ref where h + ⟨μ, Γ⟩ ≤ 0 leaves no
+    // kinetic energy (the energy residual pulls the start onto the surface).
+    SeededStream stream(options.seed, StreamPurpose::kSearchStarts,
+                        static_cast<std::uint64_t>(start));
+    const Vec3 gamma = stream.NextOnSphere();
+    const Vec3 direction = stream.NextOnSphere();
+    const std::optional<State> on_surface = LegacyStateAt(body, h, gamma, direction);
+    const Vec3 omega = on_surface ? Vec3(on_surface->head<3>()) : Vec3(omega_ref * direction);
     const internal::PolishedPoint point =
-        internal::SolveBalanceFrom(residual, speed * direction, gamma, /*max_iterations=*/100);
+        internal::SolveBalanceFrom(residual, omega, gamma, /*max_iterations=*/100);
     if (!(point.max_residual <= options.accept_tolerance)) continue;
     State x = MakeState(point.omega, point.gamma);
     if (mu == 0 && point.omega.norm() <= 1e-8 * omega_ref) {

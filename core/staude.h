@@ -116,8 +116,8 @@ struct StaudeRotation {
 inline constexpr int kMaxBalanceStarts = 100000;
 
 struct StaudeOptions {
-  int num_starts = 16;  // seeded Ceres starts of the cross-check (0 = none)
-  std::uint64_t seed = 1;
+  int num_starts = 16;          // seeded Ceres starts of the cross-check (0 = none)
+  std::uint64_t seed = 1;       // of the starts: SeededStream(seed, kSearchStarts, start)
   int samples_per_branch = 96;  // interior grid of the 1-D root count, plus 13 decades at each end
   // Same rotation when max_i |x_a,i − x_b,i| ≤ dedup_tolerance·(1 + |Ω|/ω_ref).
   double dedup_tolerance = 1e-7;

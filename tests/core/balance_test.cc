@@ -36,7 +36,7 @@ TEST(Balance, ExplicitNonParallelSolutionIsInstantaneousAndDrifts) {
 TEST(Balance, MultiStartSolutionsWithGammaNotAlongOmegaDrift) {
   BalanceOptions options;
   options.num_starts = 12;
-  options.classify.drift_time = 1.0;
+  options.classify.drift_time = 0.1;  // short enough for the Taylor estimate below
   BalanceResult result;
   std::string error;
   ASSERT_TRUE(SolveBalance(kKovalevskaya, options, &result, &error)) << error;
@@ -46,8 +46,18 @@ TEST(Balance, MultiStartSolutionsWithGammaNotAlongOmegaDrift) {
     const double misalignment = s.gamma.cross(s.omega).norm() / std::max(s.omega.norm(), 1e-300);
     if (misalignment > 1e-3) {
       EXPECT_EQ(s.kind, SolutionKind::kInstantaneous);
-      EXPECT_GT(s.drift, 1e-2) << "Ω0 = " << s.omega.transpose()
-                               << ", Γ0 = " << s.gamma.transpose();
+      // Balanced, Ω' = 0 at t = 0 and Ω'' = I⁻¹ μ × (Γ × Ω) (as in
+      // ExplicitNonParallelSolutionIsInstantaneousAndDrifts), so over t = 0.1
+      // Ω moves by ½|Ω''|·0.01 to leading order, the t³ terms a few per cent
+      // of it (4 % at the largest |Ω''| of these starts, 6.8): a misaligned
+      // solution drifts as fast as its misalignment says (a stationary one's
+      // drift is round-off, ~1e-15). Within 10 %.
+      const double taylor = 0.5 * 0.01 *
+                            kKovalevskaya.mu.cross(s.gamma.cross(s.omega))
+                                .cwiseQuotient(kKovalevskaya.inertia)
+                                .norm();
+      EXPECT_NEAR(s.drift / taylor, 1.0, 0.1)
+          << "Ω0 = " << s.omega.transpose() << ", Γ0 = " << s.gamma.transpose();
       ++instantaneous;
     }
   }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace atlas {
 namespace {
@@ -80,6 +82,80 @@ TEST(SampleStream, PutsAreaProportionalShareInAPolarCap) {
     if (stream.NextOnSphere()[2] >= 0.8) ++in_cap;
   }
   EXPECT_NEAR(static_cast<double>(in_cap) / n, 0.1, 5 * std::sqrt(0.09 / n));
+}
+
+// --- The counter layout: the streams of one seed never share a block. -------
+
+// The first block of a stream as its two 64-bit words, the first high.
+std::array<std::uint64_t, 2> FirstWords(PhiloxWordStream stream) {
+  const std::uint64_t a = stream.NextWord();
+  return {a, stream.NextWord()};
+}
+
+// The documented counter of a seeded stream: key (seed low word, seed high
+// word), counter (index low word, index high word, 2³⁰ + purpose, block).
+TEST(SeededStream, IsThePhiloxBlockOfItsDocumentedCounter) {
+  const std::uint64_t seed = 0x0000000500000007ull;   // both key words non-zero
+  const std::uint64_t index = 0x0000000900000002ull;  // both index words non-zero
+  SeededStream stream(seed, StreamPurpose::kRqaBracket, index);
+  for (std::uint32_t block = 0; block < 3; ++block) {
+    // kRqaBracket is purpose 1: the third word is 2³⁰ + 1.
+    const PhiloxCounter words = Philox4x32({2, 9, 0x40000001u, block}, {7, 5});
+    EXPECT_EQ(stream.NextWord(), (static_cast<std::uint64_t>(words[0]) << 32) | words[1]) << block;
+    EXPECT_EQ(stream.NextWord(), (static_cast<std::uint64_t>(words[2]) << 32) | words[3]) << block;
+  }
+}
+
+TEST(SeededStream, IsAPureFunctionOfSeedPurposeAndIndex) {
+  auto first = [](std::uint64_t seed, StreamPurpose purpose, std::uint64_t index) {
+    return FirstWords(SeededStream(seed, purpose, index));
+  };
+  const auto base = first(7, StreamPurpose::kSearchStarts, 3);
+  EXPECT_EQ(base, first(7, StreamPurpose::kSearchStarts, 3));
+  // Every part of the key and the counter matters, the high words too.
+  EXPECT_NE(base, first(8, StreamPurpose::kSearchStarts, 3));
+  EXPECT_NE(base, first(7 + (1ull << 32), StreamPurpose::kSearchStarts, 3));
+  EXPECT_NE(base, first(7, StreamPurpose::kRqaBracket, 3));
+  EXPECT_NE(base, first(7, StreamPurpose::kSearchStarts, 4));
+  EXPECT_NE(base, first(7, StreamPurpose::kSearchStarts, 3 + (1ull << 32)));
+}
+
+// A start stream whose first two counter words are a cell's (i, j) = (3, 4)
+// (index 4·2³² + 3) against that cell's samples and bootstraps of the same
+// seed: only the third word tells them apart, and Philox is a bijection of
+// the counter under one key, so distinct blocks mean distinct third words.
+// The samples at the ends of their range, 0 and 2²⁰ − 1, and the first
+// panels' bootstraps; every purpose.
+TEST(SeededStream, SharesNoBlockWithTheSamplesAndBootstrapsOfACell) {
+  const std::uint64_t seed = 1;
+  const std::uint64_t index = (std::uint64_t{4} << 32) | 3;
+  for (StreamPurpose purpose : {StreamPurpose::kSearchStarts, StreamPurpose::kRqaBracket}) {
+    const auto start = FirstWords(SeededStream(seed, purpose, index));
+    for (std::uint32_t sample : {0u, 1u, (1u << 20) - 1}) {
+      EXPECT_NE(start, FirstWords(SampleStream(seed, 3, 4, sample))) << sample;
+    }
+    for (std::uint32_t panel : {0u, 1u, 2u}) {
+      EXPECT_NE(start, FirstWords(BootstrapStream(seed, panel, 3, 4))) << panel;
+    }
+  }
+  // The ranges of the third word: samples [0, 2²⁰), seeded streams from
+  // 2³⁰ (a purpose each), bootstraps from 2³¹.
+  EXPECT_GT(kSeededStreamBase, (1u << 20) - 1);
+  EXPECT_LT(kSeededStreamBase + static_cast<std::uint32_t>(StreamPurpose::kRqaBracket),
+            kBootstrapStreamBase);
+}
+
+// The draws are made of whole words: a uniform is UnitInterval of a word, a
+// point of S² is SphereFromUniforms of two, z's first, whatever the stream.
+TEST(SeededStream, DrawsAreThoseOfItsWords) {
+  SeededStream draws(5, StreamPurpose::kSearchStarts, 0);
+  SeededStream words(5, StreamPurpose::kSearchStarts, 0);
+  EXPECT_EQ(draws.NextUniform(), UnitInterval(words.NextWord()));
+  const double u_z = UnitInterval(words.NextWord());
+  const double u_phi = UnitInterval(words.NextWord());
+  EXPECT_EQ(draws.NextOnSphere(), SphereFromUniforms(u_z, u_phi));
+  // ⌊w·2³¹/2⁶⁴⌋: the next word's top 31 bits.
+  EXPECT_EQ(draws.NextIndex(0x80000000u), static_cast<std::uint32_t>(words.NextWord() >> 33));
 }
 
 }  // namespace
