@@ -8,6 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/counter_rng.h"
+
 #if defined(__x86_64__) || defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -31,16 +33,9 @@ constexpr std::int64_t kMaxSampledPairs = std::int64_t{1} << 16;
 // before the selection (SelectFromBracket).
 constexpr int kBuckets = 1 << 12;
 
-// Steele, Lea & Flood's SplitMix64 (OOPSLA 2014): a fixed sequence of pairs to sample.
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t Next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-};
+// The key of the sampled bracket's pairs: with the point count n as the
+// stream's index (StreamPurpose::kRqaBracket), a fixed sequence for each n.
+constexpr std::uint64_t kBracketSeed = 0x5EED;
 
 int WordsFor(int bits) { return (bits + kWordBits - 1) / kWordBits; }
 
@@ -538,16 +533,18 @@ bool RqaAnalyzer::SampledBracket(int w, std::int64_t m, std::int64_t rank, doubl
   if (m < kBracketMinPairs) return false;  // a direct selection is as cheap
   // S pairs drawn uniformly from the admissible ones by a fixed sequence.
   const std::int64_t samples = std::clamp<std::int64_t>(m / 32, kMinSampledPairs, kMaxSampledPairs);
-  SplitMix64 random{0x5EEDull ^ static_cast<std::uint64_t>(n_)};
-  auto index = [&] {  // uniform in [0, n) by Lemire's multiply-shift
-    return static_cast<int>(((random.Next() >> 32) * static_cast<std::uint64_t>(n_)) >> 32);
+  SeededStream random(kBracketSeed, StreamPurpose::kRqaBracket, static_cast<std::uint64_t>(n_));
+  auto index = [&](std::uint32_t bits) {  // uniform in [0, n) by Lemire's multiply-shift
+    return static_cast<int>((static_cast<std::uint64_t>(bits) * static_cast<std::uint64_t>(n_)) >>
+                            32);
   };
   candidates_.resize(samples);
   for (double& d : candidates_) {
     int i = 0, j = 0;
-    do {
-      i = index();
-      j = index();
+    do {  // both ends from the halves of one word: two pairs a Philox block
+      const std::uint64_t word = random.NextWord();
+      i = index(static_cast<std::uint32_t>(word >> 32));
+      j = index(static_cast<std::uint32_t>(word));
     } while (std::abs(i - j) < w);
     d = SquaredDistance(std::min(i, j), std::max(i, j));
   }

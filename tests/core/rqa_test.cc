@@ -582,8 +582,9 @@ TEST(Rqa, MissedBracketGivesTheExactAnalysis) {
   // to ⌈Sq + 4σ + 1⌉ = 262, misses with P(X ≤ 147) + P(X ≥ 263) = 8.1e-6 +
   // 3.3e-5 = 4.1e-5 per cloud (6e-5 at the largest S): 400 000 clouds find
   // none with probability (1 − 4.1e-5)^400 000 = e^−16 ≈ 1e-7. The search
-  // stops at the first miss (seed 7 770 of this sequence, under a second;
-  // the whole limit, ~40 s, only if a change of the sample moved it out).
+  // stops at the first miss (seed 53 344 of this sequence with the sample's
+  // pairs from Philox, some 5 s; the whole limit, ~40 s, only if a change of
+  // the sample moved it out).
   constexpr std::uint64_t kSeeds = 400000;
   RqaAnalyzer analyzer;
   RqaResult missed;
