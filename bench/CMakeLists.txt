@@ -5,6 +5,9 @@ if(bench_sources)
   add_executable(atlas_bench ${bench_sources})
   target_link_libraries(atlas_bench PRIVATE atlas_core atlas_sweep Boost::headers benchmark::benchmark_main)
   target_compile_definitions(atlas_bench PRIVATE ATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The RQA benchmark's baseline is the tests' oracle, tests/core/rqa_oracle.h
+  # (a header: built here without GTest).
+  target_include_directories(atlas_bench PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
 
 # The RQA study (docs/rqa-study.md): labels orbits of the atlas by long MLE /

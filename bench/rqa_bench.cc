@@ -24,6 +24,7 @@
 
 #include "core/integrator.h"
 #include "core/rqa.h"
+#include "tests/core/rqa_oracle.h"
 
 namespace atlas {
 namespace {
@@ -46,51 +47,11 @@ Eigen::MatrixXd SampledStates(int n) {
   return points;
 }
 
-// The straightforward RQA: one byte per pair, a double loop for the matrix,
-// a scan along every diagonal and down every column for the lines.
+// The straightforward RQA, the tests' oracle (tests/core/rqa_oracle.h): one
+// byte per pair, a double loop for the matrix, a walk along every diagonal
+// and down every column for the diagonal, vertical and white lines.
 RecurrenceLines NaiveLines(const Eigen::MatrixXd& points, double epsilon, int w) {
-  const int n = static_cast<int>(points.cols());
-  std::vector<std::uint8_t> r(static_cast<std::size_t>(n) * n, 0);
-  const double e2 = epsilon * epsilon;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (std::abs(i - j) < w) continue;
-      double d2 = 0;
-      for (int c = 0; c < 6; ++c)
-        d2 += (points(c, i) - points(c, j)) * (points(c, i) - points(c, j));
-      r[static_cast<std::size_t>(i) * n + j] = d2 <= e2;
-    }
-  }
-  RecurrenceLines lines;
-  lines.diagonal.assign(n + 1, 0);
-  lines.vertical.assign(n + 1, 0);
-  lines.admissible_pairs = static_cast<std::int64_t>(n - w) * (n - w + 1) / 2;
-  for (int k = w; k < n; ++k) {
-    int run = 0;
-    for (int i = 0; i + k < n; ++i) {
-      if (r[static_cast<std::size_t>(i) * n + i + k]) {
-        ++run;
-        ++lines.recurrences;
-      } else if (run > 0) {
-        ++lines.diagonal[run];
-        run = 0;
-      }
-    }
-    if (run > 0) ++lines.diagonal[run];
-  }
-  for (int j = 0; j < n; ++j) {
-    int run = 0;
-    for (int i = 0; i < n; ++i) {
-      if (r[static_cast<std::size_t>(i) * n + j]) {
-        ++run;
-      } else if (run > 0) {
-        ++lines.vertical[run];
-        run = 0;
-      }
-    }
-    if (run > 0) ++lines.vertical[run];
-  }
-  return lines;
+  return testing::NaiveLines(testing::ByteRecurrenceMatrix(points, epsilon, w), w);
 }
 
 // ε of a 5 % recurrence rate for the sampled orbit, computed once per n.

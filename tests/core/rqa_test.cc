@@ -12,11 +12,13 @@
 #include <vector>
 
 #include "core/indicators.h"
+#include "tests/core/rqa_oracle.h"
 #include "tests/core/uniform.h"
 
 namespace atlas {
 namespace {
 
+using testing::NaiveLines;
 using testing::Uniform;
 
 Eigen::MatrixXd RandomPoints(int dim, int n, std::uint64_t seed) {
@@ -144,54 +146,6 @@ TEST(RecurrenceMatrix, BuiltMatrixEqualsPairwiseThresholdAcrossWordBoundaries) {
     }
   }
   EXPECT_EQ(mismatches, 0);
-}
-
-// The straightforward count: walk every diagonal and every column.
-RecurrenceLines NaiveLines(const RecurrenceMatrix& m, int w) {
-  const int n = m.size();
-  RecurrenceLines lines;
-  lines.diagonal.assign(n + 1, 0);
-  lines.vertical.assign(n + 1, 0);
-  lines.admissible_pairs = static_cast<std::int64_t>(n - w) * (n - w + 1) / 2;
-  for (int k = w; k < n; ++k) {
-    int run = 0;
-    for (int i = 0; i + k < n; ++i) {
-      if (m.Get(i, i + k)) {
-        ++run;
-        ++lines.recurrences;
-      } else if (run > 0) {
-        ++lines.diagonal[run];
-        run = 0;
-      }
-    }
-    if (run > 0) ++lines.diagonal[run];
-  }
-  for (int j = 0; j < n; ++j) {
-    int run = 0;
-    for (int i = 0; i < n; ++i) {
-      if (std::abs(i - j) >= w && m.Get(i, j)) {
-        ++run;
-      } else if (run > 0) {
-        ++lines.vertical[run];
-        run = 0;
-      }
-    }
-    if (run > 0) ++lines.vertical[run];
-  }
-  // White lines: in each column, the two sides of the band [j − w + 1, j + w − 1]
-  // on their own; every gap between two consecutive recurrences of a side.
-  lines.white.assign(n + 1, 0);
-  for (int j = 0; j < n; ++j) {
-    for (const auto& [first, last] : {std::pair{0, j - w}, std::pair{j + w, n - 1}}) {
-      int previous = -1;
-      for (int i = first; i <= last; ++i) {
-        if (!m.Get(i, j)) continue;
-        if (previous >= 0 && i - previous > 1) ++lines.white[i - previous - 1];
-        previous = i;
-      }
-    }
-  }
-  return lines;
 }
 
 // Every histogram and count the same.
