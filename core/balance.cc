@@ -329,8 +329,7 @@ bool SolveBalance(const Body& body, const BalanceOptions& options, BalanceResult
     // sampler's law) where the kinetic energy h + ⟨μ, Γ⟩ is positive.
     SeededStream stream(options.seed, StreamPurpose::kSearchStarts,
                         static_cast<std::uint64_t>(start));
-    const Vec3 gamma = stream.NextOnSphere();
-    const Vec3 direction = stream.NextOnSphere();
+    const auto [gamma, direction] = DrawLegacyDirections(stream);
     const double speed = omega_ref * std::exp(std::log(4.0) * (2.0 * stream.NextUniform() - 1.0));
     Vec3 omega = speed * direction;
     if (options.energy) {

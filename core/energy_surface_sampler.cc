@@ -18,8 +18,7 @@ template <class Place>
 std::optional<State> DrawLegacyPlaced(const Body& body, double energy, SampleStream& stream,
                                       Place place) {
   for (int attempt = 0; attempt < kMaxDrawAttempts; ++attempt) {
-    const Vec3 gamma = stream.NextOnSphere();
-    const Vec3 direction = stream.NextOnSphere();
+    const auto [gamma, direction] = DrawLegacyDirections(stream);
     // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ on the energy surface H = h.
     const double kinetic = energy + body.mu.dot(gamma);
     if (!(kinetic > 0)) continue;
@@ -146,6 +145,11 @@ State MicrocanonicalState(const Body& body, double energy, const std::array<doub
   const Vec3 n = SphereFromUniforms(u[2], u[3]);
   const Vec3 omega = std::sqrt(2.0 * kinetic) * n.cwiseQuotient(body.inertia.cwiseSqrt());
   return MakeState(omega, gamma);
+}
+
+LegacyDirections DrawLegacyDirections(PhiloxWordStream& stream) {
+  const Vec3 gamma = stream.NextOnSphere();
+  return {gamma, stream.NextOnSphere()};
 }
 
 std::optional<State> LegacyStateAt(const Body& body, double energy, const Vec3& gamma,

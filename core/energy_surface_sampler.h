@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/counter_rng.h"
 #include "core/model.h"
 
 namespace atlas {
@@ -63,6 +64,15 @@ struct EnsembleSampler {
 // s = ⟨μ̂, Γ⟩, u[1] Γ's azimuth about μ̂, u[2] and u[3] the point n of S²
 // (SphereFromUniforms). Requires h > −|μ|.
 State MicrocanonicalState(const Body& body, double energy, const std::array<double, 4>& u);
+
+// The legacy law's draw of Γ and the direction d of Ω from a stream: two
+// points uniform on S² (NextOnSphere), Γ's first. The legacy sampler draws
+// with it, and so do the seeded starts of the balance and Staude searches.
+struct LegacyDirections {
+  Vec3 gamma;
+  Vec3 direction;
+};
+LegacyDirections DrawLegacyDirections(PhiloxWordStream& stream);
 
 // The legacy law's state at a given Γ and direction d of Ω (both unit):
 // Ω = |Ω| d with |Ω| = √(2(h + ⟨μ, Γ⟩)/⟨Id, d⟩), so that H = h. Nothing where

@@ -438,8 +438,7 @@ StaudeSearch StaudeRotationsAtEnergy(const Body& body, double h, const StaudeOpt
     // kinetic energy (the energy residual pulls the start onto the surface).
     SeededStream stream(options.seed, StreamPurpose::kSearchStarts,
                         static_cast<std::uint64_t>(start));
-    const Vec3 gamma = stream.NextOnSphere();
-    const Vec3 direction = stream.NextOnSphere();
+    const auto [gamma, direction] = DrawLegacyDirections(stream);
     const std::optional<State> on_surface = LegacyStateAt(body, h, gamma, direction);
     const Vec3 omega = on_surface ? Vec3(on_surface->head<3>()) : Vec3(omega_ref * direction);
     const internal::PolishedPoint point =
