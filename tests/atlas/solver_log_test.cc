@@ -16,18 +16,18 @@ using atlas::testing::Result;
 using atlas::testing::RunAtlas;
 using atlas::testing::TempPath;
 
-// A 2 × 2 sweep whose first cell, (x, y) = (2.58…, 1.79…) with this tilted
-// μ at h = 1.5, makes one of the 16 seeded balance starts end in Ceres'
-// "consecutive invalid steps" termination (found by scanning random bodies;
-// the --verbose case below checks that it still does). No indicators: the
-// balance layer is what calls Ceres.
+// A 2 × 2 sweep at (x, y) = (2.19…, 2.79…) with this tilted μ at h = 1.5,
+// one of whose 16 seeded balance starts per cell ends in Ceres'
+// "consecutive invalid steps" termination (found by scanning random bodies
+// with the starts' Philox streams; the --verbose case below checks that it
+// still does). No indicators: the balance layer is what calls Ceres.
 constexpr const char* kConfig = R"([grid]
-x = [2.5808350633773793, 2.6]
-y = [1.7918785404747286, 1.8]
+x = [2.1978505384028724, 2.2178505384028724]
+y = [2.796450568070838, 2.816450568070838]
 nx = 2
 ny = 2
 [body]
-mu = [[-0.96720188339411128, -0.80369278283803758, 0.081424432573982186]]
+mu = [[0.17180116069020146, 0.6357065077983, -0.8081053782826684]]
 [ensemble]
 samples = 1
 [integration]
