@@ -12,11 +12,11 @@
 
 #include <optional>
 
+#include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/model.h"
 #include "sweep/config/config.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 
@@ -30,7 +30,7 @@ Body CellBody(const SweepConfig& config, int panel, int i, int j);
 EnsembleSampler ConfigSampler(const SweepConfig& config);
 
 // Sample `sample` of cell (i, j), drawn by ConfigSampler from the stream
-// (seed, i, j, sample) (sweep/sampler.h): a state with H = h. Nothing when
+// (seed, i, j, sample) (core/energy_surface_sampler.h): a state with H = h. Nothing when
 // the surface is empty or no draw landed on it within a bounded number of
 // attempts.
 std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,

@@ -9,14 +9,14 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/counter_rng.h"
+#include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/invariants.h"
 #include "core/milnor.h"
 #include "core/staude.h"
 #include "sweep/evaluation/intervals.h"
-#include "sweep/rng.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 

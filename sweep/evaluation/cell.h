@@ -26,12 +26,12 @@
 #include <optional>
 #include <string>
 
+#include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/model.h"
 #include "sweep/config/cell_setup.h"
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
-#include "sweep/sampler.h"
 
 namespace atlas {
 

@@ -12,11 +12,13 @@
 #include <vector>
 
 #include "core/indicators.h"
+#include "tests/core/rqa_oracle.h"
 #include "tests/core/uniform.h"
 
 namespace atlas {
 namespace {
 
+using testing::NaiveLines;
 using testing::Uniform;
 
 Eigen::MatrixXd RandomPoints(int dim, int n, std::uint64_t seed) {
@@ -144,54 +146,6 @@ TEST(RecurrenceMatrix, BuiltMatrixEqualsPairwiseThresholdAcrossWordBoundaries) {
     }
   }
   EXPECT_EQ(mismatches, 0);
-}
-
-// The straightforward count: walk every diagonal and every column.
-RecurrenceLines NaiveLines(const RecurrenceMatrix& m, int w) {
-  const int n = m.size();
-  RecurrenceLines lines;
-  lines.diagonal.assign(n + 1, 0);
-  lines.vertical.assign(n + 1, 0);
-  lines.admissible_pairs = static_cast<std::int64_t>(n - w) * (n - w + 1) / 2;
-  for (int k = w; k < n; ++k) {
-    int run = 0;
-    for (int i = 0; i + k < n; ++i) {
-      if (m.Get(i, i + k)) {
-        ++run;
-        ++lines.recurrences;
-      } else if (run > 0) {
-        ++lines.diagonal[run];
-        run = 0;
-      }
-    }
-    if (run > 0) ++lines.diagonal[run];
-  }
-  for (int j = 0; j < n; ++j) {
-    int run = 0;
-    for (int i = 0; i < n; ++i) {
-      if (std::abs(i - j) >= w && m.Get(i, j)) {
-        ++run;
-      } else if (run > 0) {
-        ++lines.vertical[run];
-        run = 0;
-      }
-    }
-    if (run > 0) ++lines.vertical[run];
-  }
-  // White lines: in each column, the two sides of the band [j − w + 1, j + w − 1]
-  // on their own; every gap between two consecutive recurrences of a side.
-  lines.white.assign(n + 1, 0);
-  for (int j = 0; j < n; ++j) {
-    for (const auto& [first, last] : {std::pair{0, j - w}, std::pair{j + w, n - 1}}) {
-      int previous = -1;
-      for (int i = first; i <= last; ++i) {
-        if (!m.Get(i, j)) continue;
-        if (previous >= 0 && i - previous > 1) ++lines.white[i - previous - 1];
-        previous = i;
-      }
-    }
-  }
-  return lines;
 }
 
 // Every histogram and count the same.
@@ -582,8 +536,9 @@ TEST(Rqa, MissedBracketGivesTheExactAnalysis) {
   // to ⌈Sq + 4σ + 1⌉ = 262, misses with P(X ≤ 147) + P(X ≥ 263) = 8.1e-6 +
   // 3.3e-5 = 4.1e-5 per cloud (6e-5 at the largest S): 400 000 clouds find
   // none with probability (1 − 4.1e-5)^400 000 = e^−16 ≈ 1e-7. The search
-  // stops at the first miss (seed 7 770 of this sequence, under a second;
-  // the whole limit, ~40 s, only if a change of the sample moved it out).
+  // stops at the first miss (seed 53 344 of this sequence with the sample's
+  // pairs from Philox, some 5 s; the whole limit, ~40 s, only if a change of
+  // the sample moved it out).
   constexpr std::uint64_t kSeeds = 400000;
   RqaAnalyzer analyzer;
   RqaResult missed;

@@ -1,5 +1,5 @@
 // The ensemble's samplers: the initial conditions of a cell, drawn from the
-// counter-based stream of (seed, i, j, sample) (sweep/rng.h) on the energy
+// counter-based stream of (seed, i, j, sample) (core/counter_rng.h) on the energy
 // surface H = h. Which law they follow is `ensemble.measure`:
 //
 // - "microcanonical" (the default): the flow's invariant measure on the
@@ -22,8 +22,8 @@
 //   atlas::EnsembleSampler sampler{atlas::EnsembleMeasure::kMicrocanonical, /*energy=*/1.5};
 //   std::optional<atlas::State> x0 = sampler.Draw(body, /*seed=*/1, /*i=*/3, /*j=*/4,
 //   /*sample=*/0);
-#ifndef ATLAS_SWEEP_SAMPLER_H_
-#define ATLAS_SWEEP_SAMPLER_H_
+#ifndef ATLAS_CORE_ENERGY_SURFACE_SAMPLER_H_
+#define ATLAS_CORE_ENERGY_SURFACE_SAMPLER_H_
 
 #include <array>
 #include <cstdint>
@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/counter_rng.h"
 #include "core/model.h"
 
 namespace atlas {
@@ -64,6 +65,23 @@ struct EnsembleSampler {
 // (SphereFromUniforms). Requires h > −|μ|.
 State MicrocanonicalState(const Body& body, double energy, const std::array<double, 4>& u);
 
+// The legacy law's draw of Γ and the direction d of Ω from a stream: two
+// points uniform on S² (NextOnSphere), Γ's first. The legacy sampler draws
+// with it, and so do the seeded starts of the balance and Staude searches.
+struct LegacyDirections {
+  Vec3 gamma;
+  Vec3 direction;
+};
+LegacyDirections DrawLegacyDirections(PhiloxWordStream& stream);
+
+// The legacy law's state at a given Γ and direction d of Ω (both unit):
+// Ω = |Ω| d with |Ω| = √(2(h + ⟨μ, Γ⟩)/⟨Id, d⟩), so that H = h. Nothing where
+// h + ⟨μ, Γ⟩ ≤ 0 (no kinetic energy left at this Γ). The legacy sampler
+// places its draws with it, and so do the seeded starts of the balance and
+// Staude searches (core/balance.h, core/staude.h) theirs.
+std::optional<State> LegacyStateAt(const Body& body, double energy, const Vec3& gamma,
+                                   const Vec3& direction);
+
 // The leaf's state at a given Γ (|Γ| = 1): M = ℓ IΓ/⟨IΓ, Γ⟩ + v on the
 // ellipse H = h of the plane ⟨M, Γ⟩ = ℓ, at the angle 2π·u_angle of the
 // coordinates that whiten it (in the frame CompleteFrame(Γ) of the plane,
@@ -90,4 +108,4 @@ std::array<Vec3, 2> CompleteFrame(const Vec3& axis);
 
 }  // namespace atlas
 
-#endif  // ATLAS_SWEEP_SAMPLER_H_
+#endif  // ATLAS_CORE_ENERGY_SURFACE_SAMPLER_H_
