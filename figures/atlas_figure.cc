@@ -21,16 +21,16 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Whether the layer was computed in the cell: each switchable layer group
-// says so in the status (`<group>_off`), but GALI, off by default, only in
-// the config; the cell and the ensemble always are.
-bool Computed(Layer group, double status, const SweepConfig& config) {
+// Whether the layer was computed in the cell: an opt-in layer (GALI) where
+// the result holds its columns and the indicators' orbit, which it rides on,
+// was run; each other switchable layer group says so in the status
+// (`<group>_off`); the cell and the ensemble always are.
+bool Computed(Layer group, double status, const ResultColumns& columns) {
+  if (IsOptIn(group)) return columns.Has(group) && !HasFlag(status, "indicators_off");
   switch (group) {
     case Layer::kCell:
     case Layer::kEnsemble:
       return true;
-    case Layer::kGali:
-      return config.gali_layer && !HasFlag(status, "indicators_off");
     default:
       return !HasFlag(status, std::string(LayerName(group)) + "_off");
   }
@@ -38,11 +38,11 @@ bool Computed(Layer group, double status, const SweepConfig& config) {
 
 // Whether the cell's value is not to be trusted: a sample that blew up or
 // found no point of the energy surface spoils the ensemble's indicators and
-// GALI (the counts and drift of the ensemble count such samples, and the
-// Staude rotations come from the body alone); a row may name one more flag
+// the opt-in layers on their orbit (the counts and drift of the ensemble count such samples, and
+// the Staude rotations come from the body alone); a row may name one more flag
 // (ColumnPlot::failed_by). The analytic layer has no failure.
 bool FailedCell(double status, const ColumnDescriptor& c) {
-  if ((c.layer == Layer::kIndicators || c.layer == Layer::kGali) &&
+  if ((c.layer == Layer::kIndicators || IsOptIn(c.layer)) &&
       (HasFlag(status, "blowup") || HasFlag(status, "off_surface")))
     return true;
   return !c.plot.failed_by.empty() && HasFlag(status, c.plot.failed_by);
@@ -136,7 +136,7 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
           const double status = result.Get(Col("status"), panel, i, j);
-          if (!Computed(c.layer, status, config)) continue;
+          if (!Computed(c.layer, status, result.columns())) continue;
           computed = true;
           double v = result.Get(layer.column, panel, i, j, layer.component);
           if (count && v < 0) v = kNaN;  // −1: the count is absent

@@ -19,10 +19,10 @@
 // (figures/figure_list.h). Nothing is recomputed.
 //
 // The status flags say which layer groups were not computed (their panels
-// are left out; GALI's, off by default, by the config); a blow-up or samples
-// off the energy surface mark the cell failed in the indicator and GALI
-// layers, and a row's own flag (ColumnPlot::failed_by: Staude rotations of
-// undecided stability in n_staude_stable, where the count is only a lower
+// are left out; an opt-in layer's, GALI's, where the result does not hold
+// its columns); a blow-up or samples off the energy surface mark the cell
+// failed in the indicator layers and the opt-in ones, and a row's own flag (ColumnPlot::failed_by:
+// Staude rotations of undecided stability in n_staude_stable, where the count is only a lower
 // bound) in its layer, drawn in the failed colour. A non-finite value in a
 // computed layer is a failure too.
 //

@@ -400,6 +400,7 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
     const ColumnId id{k};
+    if (!cell.columns().Has(c)) continue;  // an opt-in layer the config leaves off
     if (IsPerSample(c)) {
       Array a = c.components == 1 ? Array(cell.samples())
                                   : Array({py::ssize_t{cell.samples()}, py::ssize_t{c.components}});
@@ -423,7 +424,7 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
   out["values"] = values;
   out["samples"] = samples;
   out["csv_row"] = FormatCsvRow(cell);  // the cell's row of atlas.csv
-  out["csv_header"] = CsvHeader();
+  out["csv_header"] = CsvHeader(cell.columns());
   // What ca.orbit needs to integrate one of its samples again.
   py::dict integration;
   integration["integrator"] = config.integrator;
@@ -476,6 +477,7 @@ py::list SchemaCall() {
     d["extent"] = std::string(ExtentName(c.extent));
     d["components"] = c.components;
     d["layer"] = std::string(LayerName(c.layer));
+    d["opt_in"] = IsOptIn(c.layer);  // in a result only when layers.<layer> = true
     d["units"] = std::string(c.units);
     d["long_name"] = std::string(c.long_name);
     d["description"] = std::string(c.description);
@@ -572,7 +574,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("cell", &CellCall, py::arg("panel"), py::arg("i"), py::arg("j"), py::arg("config") = "",
         py::arg("set") = std::vector<std::string>{},
         "One cell of `atlas run` (config: a TOML file, '' the default; set: key=value "
-        "overrides): its columns and per-sample values, and its atlas.csv row.");
+        "overrides): its columns and per-sample values, and its atlas.csv row (an opt-in "
+        "layer's columns only with layers.<layer> = true).");
 
   m.def("cell_section", &CellSectionCall, py::arg("panel"), py::arg("i"), py::arg("j"),
         py::arg("config") = "", py::arg("set") = std::vector<std::string>{},
@@ -583,5 +586,7 @@ PYBIND11_MODULE(_core, m) {
         "the size and digest of every file it names): a dict of config_toml, config_hash, cells "
         "and the manifest's JSON text, or ValueError with the one-line reason.");
 
-  m.def("schema", &SchemaCall, "The columns of a result: name, extent, layer, units, description.");
+  m.def("schema", &SchemaCall,
+        "The columns of a result: name, extent, layer, opt_in (in a result only when "
+        "layers.<layer> = true), units, description.");
 }

@@ -114,7 +114,7 @@ CellEvaluator::~CellEvaluator() = default;
 CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
   const SweepConfig& c = config_;
   const Body body = CellBody(c, panel, i, j);
-  CellResult cell(c.samples);
+  CellResult cell(c.samples, ResultColumnsOf(c));
   cell.Set(Col("panel"), panel);
   for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, body.mu[k]);
   cell.Set(Col("i"), i);
@@ -422,6 +422,14 @@ std::string LayerState(const SweepConfig& config, const std::string& layer) {
   if (layer == "indicators") return config.indicator_layer ? "on" : "off";
   if (layer == "gali") return config.gali_layer ? "on" : "off";
   return "unknown";
+}
+
+ResultColumns ResultColumnsOf(const SweepConfig& config) {
+  ResultColumns columns;
+  for (const LayerInfo& row : kLayerTable) {
+    if (row.opt_in && LayerState(config, std::string(row.name)) == "on") columns.Add(row.layer);
+  }
+  return columns;
 }
 
 }  // namespace atlas

@@ -94,6 +94,10 @@ class CellEvaluator {
 // Whether each layer is built into this binary ("on", "off", "not built").
 std::string LayerState(const SweepConfig& config, const std::string& layer);
 
+// The columns of the config's result: those of every layer, and of the
+// opt-in layers (sweep/result_schema.h IsOptIn) those switched on.
+ResultColumns ResultColumnsOf(const SweepConfig& config);
+
 }  // namespace atlas
 
 #endif  // ATLAS_SWEEP_CELL_H_

@@ -60,8 +60,9 @@ std::vector<int> DimensionsOf(const ColumnDescriptor& c, const Dimensions& d) {
 struct NetcdfResultWriter::State {
   std::string path;
   SweepConfig config;
+  ResultColumns columns;  // the config's: the variables defined
   int ncid = -1;
-  std::vector<int> varids;  // by column
+  std::vector<int> varids;  // by column; -1 for a column the result does not hold
   std::int64_t next = 0;
   std::vector<CellResult> row;  // the cells of the grid row being filled
 
@@ -73,6 +74,7 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
   State& s = *state_;
   s.path = path;
   s.config = config;
+  s.columns = ResultColumnsOf(config);
   Check(nc_create(path.c_str(), NC_NETCDF4 | NC_CLOBBER, &s.ncid), path, "cannot create");
   const std::size_t panels = config.mu.size(), nx = static_cast<std::size_t>(config.nx),
                     ny = static_cast<std::size_t>(config.ny),
@@ -113,9 +115,10 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
     return chunk;
   };
 
-  s.varids.resize(kResultColumnCount);
+  s.varids.assign(kResultColumnCount, -1);
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
+    if (!s.columns.Has(c)) continue;  // an opt-in layer left off: no variable
     const std::string name(c.name);
     const std::vector<int> dims = DimensionsOf(c, d);
     int& varid = s.varids[static_cast<std::size_t>(k)];
@@ -208,6 +211,7 @@ void NetcdfResultWriter::State::WriteRow() {
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
     if (c.extent != Extent::kCell && c.extent != Extent::kSample) continue;
+    if (!columns.Has(c)) continue;
     const ColumnId column{k};
     const bool per_sample = c.extent == Extent::kSample;
     const std::size_t components = static_cast<std::size_t>(c.components);
@@ -272,6 +276,7 @@ struct OpenResultFile {
 // with `config_hash`, with the config's dimensions.
 void OpenResult(const std::string& path, std::uint64_t config_hash, const SweepConfig& config,
                 OpenResultFile* file) {
+  const std::uint64_t schema = SchemaDigest(ResultColumnsOf(config));
   // netCDF opens by name and would block on a FIFO: a regular file first.
   if (std::string why; !IsReadableRegularFile(path, &why)) throw std::runtime_error(why);
   Check(nc_open(path.c_str(), NC_NOWRITE, &file->ncid), path, "not a readable netCDF file");
@@ -283,7 +288,7 @@ void OpenResult(const std::string& path, std::uint64_t config_hash, const SweepC
     if (nc_get_att_text(ncid, NC_GLOBAL, name, text.data()) != NC_NOERR) return std::string();
     return text;
   };
-  if (attribute("result_schema") != Hex64(SchemaDigest())) {
+  if (attribute("result_schema") != Hex64(schema)) {
     throw std::runtime_error(path + ": not an atlas result of this schema (result_schema '" +
                              attribute("result_schema") + "')");
   }
@@ -319,7 +324,8 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
   std::vector<double> values;
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
-    if (c.extent == Extent::kSample) continue;
+    // An opt-in layer's columns are read only where the config computed them.
+    if (c.extent == Extent::kSample || !table->columns().Has(c)) continue;
     const std::string name(c.name);
     int varid = -1;
     Check(nc_inq_varid(ncid, name.c_str(), &varid), path, "variable " + name);
@@ -425,11 +431,12 @@ CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
   Check(nc_inq_dimid(file.ncid, "x", &d.x), path, "dimension x");
   Check(nc_inq_dimid(file.ncid, "sample", &d.sample), path, "dimension sample");
   Check(nc_inq_dimid(file.ncid, "component", &d.component), path, "dimension component");
-  CellResult cell(config.samples);
+  CellResult cell(config.samples, ResultColumnsOf(config));
   const std::size_t samples = static_cast<std::size_t>(config.samples);
   std::vector<double> values;
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
+    if (!cell.columns().Has(c)) continue;  // not computed: missing
     const std::string name(c.name);
     int varid = -1, ndims = 0;
     int dimids[NC_MAX_VAR_DIMS];

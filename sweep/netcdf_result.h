@@ -3,8 +3,9 @@
 //
 // Dimensions panel, y, x, sample and component (3); coordinate variables
 // panel(panel), y(y), x(x) — exactly the cell centres of the CSV, bit for
-// bit — sample(sample) and component(component); every schema column is one
-// variable on the dimensions of its extent (mu(panel, component),
+// bit — sample(sample) and component(component); every column of the
+// config's result (sweep/cell.h ResultColumnsOf: none of an opt-in layer it
+// left off) is one variable on the dimensions of its extent (mu(panel, component),
 // mle_mean(panel, y, x), omega_0(panel, y, x, sample, component), …) with
 // units, long_name, standard_name where CF has one, comment (the
 // definition), flag_values or flag_masks with flag_meanings for categories

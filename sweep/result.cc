@@ -88,6 +88,7 @@ void CommitRename(const std::string& from, const std::string& to, const std::str
 
 ResultTable::ResultTable(const SweepConfig& config)
     : config_(config),
+      columns_(ResultColumnsOf(config)),
       slots_(static_cast<std::size_t>(kCellSlots),
              std::vector<double>(static_cast<std::size_t>(config.CellCount()), kNaN)) {}
 
@@ -188,7 +189,7 @@ ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
   if (fs::remove(dir + "/manifest.json")) SyncDirectory(dir);
   RemoveRenderedFigures(dir);
   files_ = std::make_unique<Files>(dir, config);
-  files_->pending = CsvHeader() + "\n";
+  files_->pending = CsvHeader(ResultColumnsOf(config)) + "\n";
 }
 
 ResultWriter::~ResultWriter() = default;
@@ -241,7 +242,7 @@ void ResultWriter::Commit(nlohmann::json manifest) {
       {"end_time", text("finished_utc")},
       {"config_toml", config_toml},
       {"config_digest", config_hash},
-      {"result_schema", Hex64(SchemaDigest())},
+      {"result_schema", Hex64(SchemaDigest(ResultColumnsOf(config_)))},
   });
   files_->nc.reset();
   std::uint64_t nc_bytes = 0, nc_digest = 0;
@@ -254,7 +255,7 @@ void ResultWriter::Commit(nlohmann::json manifest) {
   CommitRename(files_->nc_temporary.path, dir_ + "/" + kNetcdfName, dir_);
   files_->nc_temporary.path.clear();
   WriteFileAtomically(dir_ + "/config.toml", config_toml);
-  manifest["result_schema"] = Hex64(SchemaDigest());
+  manifest["result_schema"] = Hex64(SchemaDigest(ResultColumnsOf(config_)));
   manifest["config_toml"] = config_toml;
   manifest["config_hash"] = config_hash;
   manifest["cells"] = config_.CellCount();
@@ -300,15 +301,19 @@ bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* p
     *problem = manifest_path + ": not the manifest of a finished result";
     return false;
   }
-  if (text("result_schema") != Hex64(SchemaDigest())) {
-    *problem = manifest_path + ": written with another result schema (by atlas " + text("version") +
-               "); compute it again with this version";
-    return false;
-  }
+  const std::string another_schema = manifest_path +
+                                     ": written with another result schema (by atlas " +
+                                     text("version") + "); compute it again with this version";
+  // The schema is that of the config's columns (its opt-in layers); a
+  // config this version cannot read is most likely another version's.
   std::string error;
   if (!LoadSweepConfig(text("config_toml"), manifest_path + " config_toml", {}, &verified.config,
                        &error)) {
-    *problem = error;
+    *problem = text("result_schema") != Hex64(SchemaDigest()) ? another_schema : error;
+    return false;
+  }
+  if (text("result_schema") != Hex64(SchemaDigest(ResultColumnsOf(verified.config)))) {
+    *problem = another_schema;
     return false;
   }
   verified.config_hash = ConfigHash(verified.config);
@@ -372,7 +377,8 @@ ResultTable LoadResult(const std::string& dir) {
   // asking for more cells than the file could hold is refused before any
   // allocation.
   const std::uint64_t size = verified.manifest["files"][kCsvName]["bytes"].get<std::uint64_t>();
-  if (static_cast<double>(size) < 2.0 * kCellSlots * static_cast<double>(config.CellCount())) {
+  if (static_cast<double>(size) <
+      2.0 * CsvColumnCount(ResultColumnsOf(config)) * static_cast<double>(config.CellCount())) {
     throw ResultError(path + ": " + std::to_string(size) + " bytes cannot hold the " +
                       std::to_string(config.CellCount()) + " cells of its config");
   }

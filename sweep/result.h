@@ -3,7 +3,8 @@
 //
 // A result directory DIR holds atlas.csv (one row per panel and cell, the
 // per-cell columns of sweep/result_schema.h), atlas.nc (every column, the
-// per-sample ones included: sweep/netcdf_result.h), config.toml and
+// per-sample ones included: sweep/netcdf_result.h) — of an opt-in layer only
+// if the config computed it (ResultTable::columns) —, config.toml and
 // manifest.json, which is
 // written LAST and names the size, FNV-1a 64 digest and row count of every
 // result file, the schema digest and the resolved config. So DIR holds a
@@ -55,6 +56,9 @@ class ResultTable {
   explicit ResultTable(const SweepConfig& config);
 
   const SweepConfig& config() const { return config_; }
+  // The columns the result holds (sweep/cell.h ResultColumnsOf): the values
+  // of the others, opt-in layers not computed, stay missing.
+  const ResultColumns& columns() const { return columns_; }
   int panels() const { return static_cast<int>(config_.mu.size()); }
   int nx() const { return config_.nx; }
   int ny() const { return config_.ny; }
@@ -69,6 +73,7 @@ class ResultTable {
 
  private:
   SweepConfig config_;
+  ResultColumns columns_;
   std::vector<std::vector<double>> slots_;  // kCellSlots columns of cells() values
 };
 

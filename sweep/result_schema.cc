@@ -74,14 +74,14 @@ bool ValidCode(const ColumnDescriptor& c, std::int32_t code) {
   return code > kMissingInt32;
 }
 
-// Calls f(descriptor, slot span) for every column of the given storage in
-// table order.
+// Calls f(descriptor, slot) for every column of `columns` in the given
+// storage, in table order (the slots of the others are skipped).
 template <typename F>
-void ForEachSlotColumn(bool per_sample, F&& f) {
+void ForEachSlotColumn(bool per_sample, const ResultColumns& columns, F&& f) {
   int slot = 0;
   for (const ColumnDescriptor& c : kResultColumns) {
     if (IsPerSample(c) != per_sample) continue;
-    f(c, slot);
+    if (columns.Has(c)) f(c, slot);
     slot += c.components;
   }
 }
@@ -93,8 +93,9 @@ std::string CountText(const CellResult& cell, ColumnId count) {
 
 }  // namespace
 
-CellResult::CellResult(int samples)
+CellResult::CellResult(int samples, ResultColumns columns)
     : samples_(samples),
+      columns_(columns),
       cell_(kCellSlots, kNaN),
       sample_(static_cast<std::size_t>(samples) * kSampleSlots, kNaN) {}
 
@@ -154,9 +155,10 @@ bool HasFlag(double status, std::string_view meaning) {
   return (static_cast<std::int64_t>(status) & FlagBit(Col("status"), meaning)) != 0;
 }
 
-std::uint64_t SchemaDigest() {
+std::uint64_t SchemaDigest(const ResultColumns& columns) {
   std::string text;
   for (const ColumnDescriptor& c : kResultColumns) {
+    if (!columns.Has(c)) continue;
     for (std::string_view part : {c.name, ValueTypeName(c.type), ExtentName(c.extent)}) {
       text.append(part).append(":");
     }
@@ -169,16 +171,24 @@ std::uint64_t SchemaDigest() {
   return Fnv1a64(text);
 }
 
-std::string CsvHeader() {
+std::string CsvHeader(const ResultColumns& columns) {
   std::string header;
   for (const ColumnDescriptor& c : kResultColumns) {
-    if (!InCsv(c)) continue;
+    if (!InCsv(c) || !columns.Has(c)) continue;
     for (int k = 0; k < c.components; ++k) {
       if (!header.empty()) header += ',';
       header += ComponentName(c, k);
     }
   }
   return header;
+}
+
+int CsvColumnCount(const ResultColumns& columns) {
+  int count = 0;
+  for (const ColumnDescriptor& c : kResultColumns) {
+    if (InCsv(c) && columns.Has(c)) count += c.components;
+  }
+  return count;
 }
 
 std::string StatusText(const CellResult& cell) {
@@ -210,7 +220,7 @@ std::string StatusText(const CellResult& cell) {
 std::string FormatCsvRow(const CellResult& cell) {
   std::string row;
   const std::span<const double> slots = cell.cell_slots();
-  ForEachSlotColumn(false, [&](const ColumnDescriptor& c, int slot) {
+  ForEachSlotColumn(false, cell.columns(), [&](const ColumnDescriptor& c, int slot) {
     for (int k = 0; k < c.components; ++k) {
       if (slot + k > 0) row += ',';
       const double value = slots[static_cast<std::size_t>(slot + k)];
@@ -233,9 +243,10 @@ std::string FormatCsvRow(const CellResult& cell) {
   return row;
 }
 
-std::size_t EncodedCellSize(int samples) {
+std::size_t EncodedCellSize(int samples, const ResultColumns& columns) {
   std::size_t bytes = 0;
   for (const ColumnDescriptor& c : kResultColumns) {
+    if (!columns.Has(c)) continue;
     const std::size_t each = static_cast<std::size_t>(c.components) * (IsInteger(c.type) ? 4 : 8);
     bytes += IsPerSample(c) ? each * static_cast<std::size_t>(samples) : each;
   }
@@ -244,7 +255,7 @@ std::size_t EncodedCellSize(int samples) {
 
 void EncodeCell(const CellResult& cell, std::string* out) {
   auto encode = [&](std::span<const double> slots, bool per_sample) {
-    ForEachSlotColumn(per_sample, [&](const ColumnDescriptor& c, int slot) {
+    ForEachSlotColumn(per_sample, cell.columns(), [&](const ColumnDescriptor& c, int slot) {
       for (int k = 0; k < c.components; ++k) {
         const double value = slots[static_cast<std::size_t>(slot + k)];
         if (IsInteger(c.type)) {
@@ -267,16 +278,16 @@ void EncodeCell(const CellResult& cell, std::string* out) {
   }
 }
 
-bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples, CellResult* cell,
-                std::string* error) {
-  if (bytes.size() < *offset || bytes.size() - *offset < EncodedCellSize(samples)) {
+bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples,
+                const ResultColumns& columns, CellResult* cell, std::string* error) {
+  if (bytes.size() < *offset || bytes.size() - *offset < EncodedCellSize(samples, columns)) {
     *error = "truncated cell";
     return false;
   }
-  CellResult result(samples);
+  CellResult result(samples, columns);
   bool ok = true;
   auto decode = [&](std::span<double> slots, bool per_sample) {
-    ForEachSlotColumn(per_sample, [&](const ColumnDescriptor& c, int slot) {
+    ForEachSlotColumn(per_sample, columns, [&](const ColumnDescriptor& c, int slot) {
       for (int k = 0; k < c.components; ++k) {
         double& value = slots[static_cast<std::size_t>(slot + k)];
         if (IsInteger(c.type)) {
@@ -427,19 +438,8 @@ std::optional<DrawableLayer> FindDrawableLayer(std::string_view name, std::strin
 }
 
 std::string_view LayerName(Layer layer) {
-  switch (layer) {
-    case Layer::kCell:
-      return "cell";
-    case Layer::kAnalytic:
-      return "analytic";
-    case Layer::kBalance:
-      return "balance";
-    case Layer::kEnsemble:
-      return "ensemble";
-    case Layer::kIndicators:
-      return "indicators";
-    case Layer::kGali:
-      return "gali";
+  for (const LayerInfo& row : kLayerTable) {
+    if (row.layer == layer) return row.name;
   }
   return "?";
 }
@@ -471,6 +471,26 @@ std::string LayerDocumentation(const ColumnDescriptor& c, const Escape& escape) 
   if (c.plot.same_for_every_mu)
     text += "; the same for every \u03bc: drawn once, not per \u03bc panel";
   return text + ".";
+}
+
+// What the reference says of the opt-in layers, one sentence each.
+std::string OptInParagraph() {
+  std::string text;
+  for (const LayerInfo& row : kLayerTable) {
+    if (!row.opt_in) continue;
+    const std::string name(row.name);
+    text += "The columns of the `";
+    text += name;
+    text +=
+        "` layer are opt-in: they are in atlas.csv, atlas.nc and the manifest's `columns` "
+        "only when `layers.";
+    text += name;
+    text +=
+        " = true` (off by default), and a reader takes a result without them for one that "
+        "did not compute them. ";
+  }
+  if (!text.empty()) text.back() = '\n';
+  return text.empty() ? text : text + "\n";
 }
 
 }  // namespace
@@ -530,7 +550,8 @@ std::string SchemaMarkdown() {
       "(`nan` in the CSV and the fill value in atlas.nc where missing), `category` (CSV: the "
       "word; atlas.nc: the code with `flag_values`/`flag_meanings`), `flags` (CSV: the reasons; "
       "atlas.nc: a bit mask with `flag_masks`/`flag_meanings`). The layer says what fills the "
-      "value (a layer switched off in `[layers]` leaves its values missing). The numbers are "
+      "value (a layer switched off in `[layers]` leaves its values missing; an opt-in layer "
+      "off leaves its columns out, below). The numbers are "
       "in the model's units (docs/model.md): time in t0 = sqrt(I1/|mu|), rates in 1/t0, "
       "energies and torques in |mu|, curvatures in 1/I1, as the shipped configs (I1 = 1, "
       "|mu| = 1) write the body; atlas.nc's `units` is 1 (dimensionless) and its `comment`, "
@@ -540,7 +561,10 @@ std::string SchemaMarkdown() {
       "with the title, colour-bar label and unit its row states under *Atlas layer*, and its "
       "levels: a layer of levels (integers, or k/n of the ensemble) whose values all lie on "
       "them gets a discrete colour bar (data/config.md, `[render]`). The index and coordinate "
-      "columns and the text columns (`regime`, `status`) cannot be drawn.\n\n"
+      "columns and the text columns (`regime`, `status`) cannot be drawn.\n\n";
+  // Appended piece by piece: GCC 12's false -Wrestrict on a literal + std::string.
+  md += OptInParagraph();
+  md +=
       "| name | CSV columns | netCDF dimensions | type | layer | units | definition |\n"
       "|---|---|---|---|---|---|---|\n";
   for (const ColumnDescriptor& c : kResultColumns) {
@@ -559,8 +583,15 @@ std::string SchemaMarkdown() {
           "interval of its mean is a bootstrap one.";
     }
     if (IsDrawable(c)) definition += " " + LayerDocumentation(c, escape);
+    std::string layer(LayerName(c.layer));
+    if (IsOptIn(c.layer)) {
+      const std::string name = layer;
+      layer += " (only when `layers.";
+      layer += name;
+      layer += " = true`)";
+    }
     md += "| `" + std::string(c.name) + "` | " + csv_names(c) + " | " + dims(c) + " | " +
-          std::string(ValueTypeName(c.type)) + " | " + std::string(LayerName(c.layer)) + " | " +
+          std::string(ValueTypeName(c.type)) + " | " + layer + " | " +
           (c.units.empty() ? "—" : std::string(c.units)) + " | **" + escape(c.long_name) + ".** " +
           definition + " |\n";
   }

@@ -57,8 +57,34 @@ enum class Layer : std::uint8_t {
   kBalance,     // Staude rotations ([layers] balance)
   kEnsemble,    // the integration of the samples: always
   kIndicators,  // MLE, FLI, MEGNO, RQA ([layers] indicators)
-  kGali,        // GALI_k on the indicators' orbit ([layers] gali, off by default)
+  kGali,        // GALI_k on the indicators' orbit ([layers] gali, opt-in)
 };
+
+// A layer's row: its name (that of its [layers] key, layers.<name>) and
+// whether it is opt-in. An opt-in layer is off by default, and its columns
+// are part of a result — atlas.csv, atlas.nc, the tiles, the manifest's
+// `columns` — only when it was computed (ResultColumns below); every other
+// layer's columns are in every result, missing (NaN) where it was switched
+// off. This flag is the one place that decides it.
+struct LayerInfo {
+  Layer layer;
+  std::string_view name;
+  bool opt_in;
+};
+inline constexpr LayerInfo kLayerTable[] = {
+    {Layer::kCell, "cell", false},
+    {Layer::kAnalytic, "analytic", false},
+    {Layer::kBalance, "balance", false},
+    {Layer::kEnsemble, "ensemble", false},
+    {Layer::kIndicators, "indicators", false},
+    {Layer::kGali, "gali", true},
+};
+constexpr bool IsOptIn(Layer layer) {
+  for (const LayerInfo& row : kLayerTable) {
+    if (row.layer == layer) return row.opt_in;
+  }
+  return false;
+}
 
 // A value of a category or a bit of a flag mask, with what it means.
 struct FlagMeaning {
@@ -428,7 +454,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"gali_aligned_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "fraction of samples aligned by GALI", "",
      "Share of the ok samples whose GALI_k fell below indicators.gali_threshold by T "
-     "(sample_gali_aligned = 1): GALI's chaotic fraction. Missing unless layers.gali.",
+     "(sample_gali_aligned = 1): GALI's chaotic fraction.",
      kNoFlags, kNotSkewed, ATLAS_FRACTION_PLOT("GALI aligned fraction", "gali_aligned_fraction")},
     {"gali_alignment_time_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "mean GALI alignment time", "",
@@ -572,6 +598,33 @@ consteval ColumnId Col(std::string_view name) {
 // config); nullopt if the table has none.
 std::optional<ColumnId> FindColumn(std::string_view name);
 
+// The columns a result holds: those of every layer that is not opt-in, and
+// those of the opt-in layers it computed (sweep/cell.h ResultColumnsOf gives
+// a config's). The default, no opt-in layer, is the default atlas's.
+class ResultColumns {
+ public:
+  constexpr ResultColumns() = default;
+  // With every opt-in layer: every column of the table.
+  static constexpr ResultColumns All() {
+    ResultColumns all;
+    for (const LayerInfo& row : kLayerTable) all.Add(row.layer);
+    return all;
+  }
+  // With the columns of `layer` (a layer that is not opt-in has them anyway).
+  constexpr ResultColumns& Add(Layer layer) {
+    if (IsOptIn(layer)) opt_in_ |= Bit(layer);
+    return *this;
+  }
+  constexpr bool Has(Layer layer) const { return !IsOptIn(layer) || (opt_in_ & Bit(layer)) != 0; }
+  constexpr bool Has(const ColumnDescriptor& c) const { return Has(c.layer); }
+  constexpr bool Has(ColumnId column) const { return Has(column.descriptor()); }
+  constexpr bool operator==(const ResultColumns&) const = default;
+
+ private:
+  static constexpr unsigned Bit(Layer layer) { return 1u << static_cast<unsigned>(layer); }
+  unsigned opt_in_ = 0;  // the opt-in layers held, a bit each
+};
+
 // The atlas draws a column as a layer (figures/atlas_figure.h) exactly when
 // its row is a per-cell number: Extent::kCell and kFloat64 or kInt32, each
 // component its own layer named as its CSV column (ricci_1). Nothing else
@@ -626,12 +679,16 @@ inline constexpr int kSampleSlots = CountSlots(true);
 inline constexpr std::int32_t kMissingInt32 = -2147483647;
 
 // The typed values of one cell: its per-cell columns and, for each sample of
-// its ensemble, the per-sample ones. Every value starts missing (NaN).
+// its ensemble, the per-sample ones. Every value starts missing (NaN). Every
+// column has its slot; `columns` says which of them the cell's result holds
+// (the CSV row and the tile's bytes have those only), so the columns of an
+// opt-in layer not computed stay missing and are written nowhere.
 class CellResult {
  public:
-  explicit CellResult(int samples = 0);
+  explicit CellResult(int samples = 0, ResultColumns columns = {});
 
   int samples() const { return samples_; }
+  const ResultColumns& columns() const { return columns_; }
   // Per-panel and per-cell columns; per-sample ones throw std::logic_error.
   double Get(ColumnId column, int component = 0) const;
   void Set(ColumnId column, double value) { Set(column, 0, value); }
@@ -651,6 +708,7 @@ class CellResult {
   std::size_t CellIndex(ColumnId column, int component) const;
   std::size_t SampleIndex(ColumnId column, int sample, int component) const;
   int samples_ = 0;
+  ResultColumns columns_;
   std::vector<double> cell_;    // kCellSlots
   std::vector<double> sample_;  // samples × kSampleSlots, sample-major
 };
@@ -665,28 +723,32 @@ int FlagBit(ColumnId column, std::string_view meaning);
 // True where `status` (a value of the status column) has the bit of `meaning`.
 bool HasFlag(double status, std::string_view meaning);
 
-// FNV-1a 64 of every column's name, type, extent and components: tiles and
-// results of another schema are never mixed in.
-std::uint64_t SchemaDigest();
+// FNV-1a 64 of the name, type, extent and components of every column of
+// `columns`: tiles and results of another schema, or with other columns, are
+// never mixed in.
+std::uint64_t SchemaDigest(const ResultColumns& columns = {});
 
-// atlas.csv: the per-panel and per-cell columns in table order, components
-// as name_1…name_3; doubles with %.17g so that they read back bit for bit.
-std::string CsvHeader();
+// atlas.csv: the per-panel and per-cell columns of `columns` (a row: those
+// of its cell's) in table order, components as name_1…name_3; doubles with
+// %.17g so that they read back bit for bit.
+std::string CsvHeader(const ResultColumns& columns);
 std::string FormatCsvRow(const CellResult& cell);
+// The number of values in a row of atlas.csv.
+int CsvColumnCount(const ResultColumns& columns);
 
 // The status text of a cell ("ok", "balance:off;blowup:1/4", …) from its
 // status bits and counts.
 std::string StatusText(const CellResult& cell);
 
-// The binary form of a cell in a tile: each slot little-endian by its
-// column's type (int32 for integers, categories and masks, IEEE binary64
-// for doubles), per-cell slots then sample by sample.
-std::size_t EncodedCellSize(int samples);
+// The binary form of a cell in a tile: each slot of the cell's columns
+// little-endian by its column's type (int32 for integers, categories and
+// masks, IEEE binary64 for doubles), per-cell slots then sample by sample.
+std::size_t EncodedCellSize(int samples, const ResultColumns& columns);
 void EncodeCell(const CellResult& cell, std::string* out);
-// Reads one cell of `samples` samples from `bytes` at *offset (advanced);
-// false with the reason if the bytes do not hold a valid cell.
-bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples, CellResult* cell,
-                std::string* error);
+// Reads one cell of `samples` samples and `columns` from `bytes` at *offset
+// (advanced); false with the reason if the bytes do not hold a valid cell.
+bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples,
+                const ResultColumns& columns, CellResult* cell, std::string* error);
 
 // The reference page of the output (docs/output-columns.md).
 std::string SchemaMarkdown();

@@ -136,11 +136,16 @@ nlohmann::json PanelsJson(const SweepConfig& config) {
   return panels;
 }
 
+// Each switchable layer of the schema's table (the cell and the ensemble
+// always are) and its state.
 nlohmann::json LayersJson(const SweepConfig& config) {
-  return {{"analytic", LayerState(config, "analytic")},
-          {"balance", LayerState(config, "balance")},
-          {"indicators", LayerState(config, "indicators")},
-          {"gali", LayerState(config, "gali")}};
+  nlohmann::json layers = nlohmann::json::object();
+  for (const LayerInfo& row : kLayerTable) {
+    if (row.layer == Layer::kCell || row.layer == Layer::kEnsemble) continue;
+    const std::string name(row.name);
+    layers[name] = LayerState(config, name);
+  }
+  return layers;
 }
 
 // --- Assembly of the result from the tiles. -------------------------------
@@ -154,6 +159,7 @@ bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
                     const std::function<nlohmann::json(double)>& manifest, std::string* problem) {
   const TileLayout layout(config);
   const std::uint64_t hash = ConfigHash(config);
+  const ResultColumns columns = ResultColumnsOf(config);
   ResultWriter writer(out_dir, config);
   double cell_seconds = 0;
   for (int panel = 0; panel < layout.panels(); ++panel) {
@@ -162,7 +168,8 @@ bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
       for (int tx = 0; tx < layout.tiles_x(); ++tx) {
         const int t = layout.Index(panel, tx, ty);
         std::string reason;
-        if (!ReadTile(tile_path(t), t, layout.Rect(t), hash, config.samples, &band[tx], &reason)) {
+        if (!ReadTile(tile_path(t), t, layout.Rect(t), hash, config.samples, &band[tx], &reason,
+                      columns)) {
           *problem = "tile " + std::to_string(t) + ": " + reason;
           return false;  // the writer removes its temporaries
         }
@@ -328,6 +335,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   World& world = World::Get();
   const TileLayout layout(config);
   const std::uint64_t hash = ConfigHash(config);
+  const ResultColumns columns = ResultColumnsOf(config);
   const std::string& dir = options.out_dir;
   const std::vector<int> shard_tiles = ShardTiles(layout, options.shard, options.shard_count);
   const bool sharded = options.shard_count > 1;
@@ -363,8 +371,8 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       for (int t : shard_tiles) {
         TileData tile;
         std::string reason;
-        if (options.resume &&
-            ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &reason)) {
+        if (options.resume && ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples,
+                                       &tile, &reason, columns)) {
           ++summary.tiles_reused;
           continue;
         }
@@ -423,6 +431,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     tile.config_hash = hash;
     tile.rect = layout.Rect(t);
     tile.samples = config.samples;
+    tile.columns = columns;
     for (int j = tile.rect.j0; j < tile.rect.j0 + tile.rect.nj; ++j) {
       for (int i = tile.rect.i0; i < tile.rect.i0 + tile.rect.ni; ++i) {
         tile.cells.push_back(evaluator.Evaluate(tile.rect.panel, i, j));
@@ -519,14 +528,15 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     manifest["ranks"] = summary.ranks;
     manifest["cells"] = config.CellCount();
     manifest["tiles"] = layout.count();
-    manifest["columns"] = CsvHeader();
+    manifest["columns"] = CsvHeader(columns);
     manifest["started_utc"] = started_utc;
     if (sharded) {
       bool whole = true;
       double shard_seconds = 0;
       for (int t : shard_tiles) {
         TileData tile;
-        if (!ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &problem)) {
+        if (!ReadTile(TilePath(dir, t), t, layout.Rect(t), hash, config.samples, &tile, &problem,
+                      columns)) {
           problem = "tile " + std::to_string(t) + ": " + problem;
           whole = false;
           break;
@@ -617,7 +627,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     TileData tile;
     std::string reason;
     if (!ReadTile(tile_path(t), t, layout.Rect(t), ConfigHash(config), config.samples, &tile,
-                  &reason)) {
+                  &reason, ResultColumnsOf(config))) {
       throw std::runtime_error("merge: tile " + std::to_string(t) + " (" + tile_path(t) +
                                "): " + reason);
     }
@@ -637,7 +647,7 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   manifest["layers"] = LayersJson(config);
   manifest["panels"] = PanelsJson(config);
   manifest["tiles"] = layout.count();
-  manifest["columns"] = CsvHeader();
+  manifest["columns"] = CsvHeader(ResultColumnsOf(config));
   manifest["merged_from"] = nlohmann::json::array();
   double wall = 0;
   for (int index = 1; index <= count; ++index) {
@@ -708,7 +718,8 @@ StoragePlan PlanStorage(const SweepConfig& config, const RunOptions& run) {
   StoragePlan plan;
   const TileLayout layout(config);
   const bool sharded = run.shard_count > 1;
-  plan.cell_bytes = static_cast<double>(EncodedCellSize(config.samples));
+  const ResultColumns columns = ResultColumnsOf(config);
+  plan.cell_bytes = static_cast<double>(EncodedCellSize(config.samples, columns));
   // Tile 0 is the largest (only the last column and row are clipped), its
   // band of tiles across the panel the tallest.
   const TileRect first = layout.Rect(0);
@@ -726,7 +737,7 @@ StoragePlan PlanStorage(const SweepConfig& config, const RunOptions& run) {
   // size). A resumed run whose result is complete writes nothing at all,
   // yet is planned as if its tiles were to be written again.
   for (int t : ShardTiles(layout, run.shard, run.shard_count)) {
-    const double bytes = TileFileBytes(layout.Rect(t).cells(), config.samples);
+    const double bytes = TileFileBytes(layout.Rect(t).cells(), config.samples, columns);
     if (run.resume) {
       std::error_code ec;
       const auto size = fs::file_size(TilePath(run.out_dir, t), ec);
@@ -737,10 +748,7 @@ StoragePlan PlanStorage(const SweepConfig& config, const RunOptions& run) {
   if (sharded) return plan;  // a shard writes shard.json, not the result
   // atlas.csv: every per-cell value as %.17g and a comma (at most 25
   // characters); atlas.nc: every value of every cell, before deflation.
-  double csv_row = 0;
-  for (const ColumnDescriptor& c : kResultColumns) {
-    if (!IsPerSample(c)) csv_row += 25.0 * c.components;
-  }
+  const double csv_row = 25.0 * CsvColumnCount(columns);
   const double cells = static_cast<double>(config.CellCount());
   plan.result_disk_bytes = cells * (csv_row + 2 * plan.cell_bytes);
   return plan;

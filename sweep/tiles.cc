@@ -93,19 +93,26 @@ std::int32_t GetInt32(std::string_view bytes, std::size_t* offset) {
 std::string SerializeTile(const TileData& tile) {
   const TileRect& r = tile.rect;
   std::string bytes = std::string(kMagic) + "\n";
-  Put(SchemaDigest(), 8, &bytes);
+  Put(SchemaDigest(tile.columns), 8, &bytes);
   Put(tile.config_hash, 8, &bytes);
   for (int value : {tile.index, r.panel, r.i0, r.ni, r.j0, r.nj, tile.samples}) {
     Put(static_cast<std::uint32_t>(value), 4, &bytes);
   }
   Put(std::bit_cast<std::uint64_t>(tile.seconds), 8, &bytes);
-  for (const CellResult& cell : tile.cells) EncodeCell(cell, &bytes);
+  for (const CellResult& cell : tile.cells) {
+    if (cell.columns() != tile.columns) {
+      throw std::logic_error("SerializeTile: a cell of tile " + std::to_string(tile.index) +
+                             " has other columns than its tile");
+    }
+    EncodeCell(cell, &bytes);
+  }
   Put(Fnv1a64(bytes), 8, &bytes);
   return bytes;
 }
 
 bool ReadTile(const std::string& path, int expected_index, const TileRect& expected_rect,
-              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason) {
+              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason,
+              const ResultColumns& columns) {
   // The size is known before a byte is read: a tile that is a FIFO, a link
   // to /dev/zero or merely too long is refused without reading it.
   InputFile file;
@@ -115,7 +122,7 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
     return false;
   }
   const auto expected_size =
-      static_cast<std::size_t>(TileFileBytes(expected_rect.cells(), samples));
+      static_cast<std::size_t>(TileFileBytes(expected_rect.cells(), samples, columns));
   std::string bytes;
   if (file.size() != expected_size || !file.ReadAll(expected_size, &bytes, &error) ||
       bytes.size() != expected_size) {
@@ -135,7 +142,7 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
     return false;
   }
   offset = kMagic.size() + 1;
-  if (Get(bytes, &offset, 8) != SchemaDigest()) {
+  if (Get(bytes, &offset, 8) != SchemaDigest(columns)) {
     *reason = "written with another result schema";
     return false;
   }
@@ -155,12 +162,13 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
   result.config_hash = config_hash;
   result.rect = expected_rect;
   result.samples = samples;
+  result.columns = columns;
   result.seconds = std::bit_cast<double>(Get(bytes, &offset, 8));
   result.cells.reserve(static_cast<std::size_t>(r.cells()));
   for (int k = 0; k < r.cells(); ++k) {
     CellResult cell;
     std::string error;
-    if (!DecodeCell(bytes, &offset, samples, &cell, &error)) {
+    if (!DecodeCell(bytes, &offset, samples, columns, &cell, &error)) {
       *reason = "cell " + std::to_string(k) + ": " + error;
       return false;
     }
@@ -170,10 +178,10 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
   return true;
 }
 
-double TileFileBytes(double cells, int samples) {
+double TileFileBytes(double cells, int samples, const ResultColumns& columns) {
   // The header, the cells, the checksum.
-  return static_cast<double>(kHeaderSize) + cells * static_cast<double>(EncodedCellSize(samples)) +
-         8;
+  return static_cast<double>(kHeaderSize) +
+         cells * static_cast<double>(EncodedCellSize(samples, columns)) + 8;
 }
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {

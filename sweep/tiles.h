@@ -7,9 +7,10 @@
 // tile or nothing. It holds the cells' typed values, bit for bit:
 //
 //   "atlas-tile 2\n"
-//   u64 result schema digest, u64 config hash        (little-endian)
+//   u64 result schema digest of the config's columns, u64 config hash  (little-endian)
 //   i32 tile, panel, i0, ni, j0, nj, samples; f64 seconds of compute
-//   ni·nj cells, row by row, each as EncodeCell (sweep/result_schema.h)
+//   ni·nj cells, row by row, each as EncodeCell (sweep/result_schema.h): the
+//     config's columns only (no opt-in layer it left off)
 //   u64 FNV-1a 64 of every byte above
 //
 // ReadTile verifies all of it (size, checksum, schema, config, place, and
@@ -58,7 +59,8 @@ struct TileData {
   int index = -1;
   std::uint64_t config_hash = 0;
   TileRect rect;
-  int samples = 0;  // per cell
+  int samples = 0;        // per cell
+  ResultColumns columns;  // the config's (sweep/cell.h ResultColumnsOf); every cell's
   double seconds = 0;
   std::vector<CellResult> cells;
 };
@@ -69,18 +71,22 @@ std::string Hex64(std::uint64_t value);
 
 std::string TilePath(const std::string& dir, int tile);
 
-// The file's bytes, checksum included.
+// The file's bytes, checksum included; throws std::logic_error if a cell
+// has other columns than the tile's.
 std::string SerializeTile(const TileData& tile);
 
 // True when `path` holds a complete tile `expected_index` of the layout and
-// config with `samples` samples per cell; otherwise false with the reason
-// ("missing", "checksum mismatch", …).
+// config with `samples` samples per cell and the config's `columns` (no
+// opt-in layer: the default); otherwise false with the reason ("missing",
+// "checksum mismatch", …).
 bool ReadTile(const std::string& path, int expected_index, const TileRect& expected_rect,
-              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason);
+              std::uint64_t config_hash, int samples, TileData* tile, std::string* reason,
+              const ResultColumns& columns = {});
 
 // The size in bytes of the file of a tile of `cells` cells with `samples`
-// samples per cell (a double: a planned tile may be beyond any size_t).
-double TileFileBytes(double cells, int samples);
+// samples per cell of `columns` (a double: a planned tile may be beyond any
+// size_t).
+double TileFileBytes(double cells, int samples, const ResultColumns& columns);
 
 // A file that appears at `path` whole or not at all: written to a temporary
 // beside it, then fsync, rename over `path`, fsync of the directory on

@@ -5,7 +5,10 @@
   check_atlas_nc.py --same A B    two results hold the same data
 
 DIR mode opens DIR/atlas.nc with xr.open_dataset and DIR/atlas.csv with the
-csv module and requires: every CSV column equals the Dataset's value at that
+csv module and requires: the CSV has exactly the per-panel and per-cell
+variables of the Dataset as columns (an opt-in layer, e.g. gali, in both or in
+neither: its columns are there only when the config computed it, and an
+absent one is not computed); every CSV column equals the Dataset's value at that
 cell bit for bit (missing = NaN; regime by its flag_meanings word; status by
 its flag_masks bits and counts); the coordinates x, y are the CSV's centres
 and ds.sel(x=1.0) works where a centre is 1; every variable has long_name and
@@ -128,6 +131,8 @@ def check_bootstraps(ds, config, panel, j, i):
                                 i.astype(np.uint64), j.astype(np.uint64), counts)
     status = ds.sample_status.values[panel, j, i]
     for stem, mean in BOOTSTRAPS.items():
+        if f"sample_{stem}" not in ds:
+            continue  # an opt-in layer not computed
         samples = ds[f"sample_{stem}"].values[panel, j, i]
         for c in range(len(panel)):
             values = samples[c][status[c] == 0]
@@ -171,6 +176,20 @@ def check_against_csv(directory):
     samples = ds.sizes["sample"]
     cell_vars = [n for n, v in ds.data_vars.items() if v.dims[:3] == ("panel", "y", "x")
                  and "sample" not in v.dims]
+    # The CSV's columns are the Dataset's per-panel and per-cell variables,
+    # components as name_1..name_3, and nothing else.
+    in_nc = {"panel", "i", "j", "x", "y"}
+    for name, var in ds.data_vars.items():
+        if "sample" in var.dims or name in in_nc:
+            continue
+        if "component" in var.dims:
+            in_nc |= {f"{name}_{c + 1}" for c in range(ds.sizes["component"])}
+        else:
+            in_nc.add(name)
+    in_csv = set(rows[0].keys()) if rows else set()
+    if in_csv != in_nc:
+        raise Problem(f"atlas.csv and atlas.nc hold other columns: only in the CSV "
+                      f"{sorted(in_csv - in_nc)}, only in atlas.nc {sorted(in_nc - in_csv)}")
     arrays = {n: ds[n].values for n in cell_vars}
     x, y, mu = ds.x.values, ds.y.values, ds.mu.values
     for k, row in enumerate(rows):
@@ -207,6 +226,8 @@ def check_against_csv(directory):
     if not (count == ds.n_ok).all():
         raise Problem("n_ok is not the number of samples with sample_status = ok")
     for stem, mean in INDICATORS.items():
+        if f"sample_{stem}" not in ds:
+            continue  # an opt-in layer not computed
         values = ds[f"sample_{stem}"].where(ok)
         expected = {mean: values.mean("sample"), f"{stem}_std": values.std("sample"),
                     f"{stem}_q1": values.quantile(0.25, "sample"),

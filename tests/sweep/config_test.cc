@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "sweep/result_schema.h"  // CsvHeader
+#include "sweep/result_schema.h"  // CsvHeader, ResultColumns
 #include "sweep/tiles.h"          // Fnv1a64
 
 namespace atlas {
@@ -320,7 +320,7 @@ TEST(SweepConfig, RenderLayersAreThePerCellNumbersOfTheSchema) {
   // refused are exactly the contract's index and coordinate columns (panel,
   // mu, i, j, x, y: not per cell) and its text columns (regime and status),
   // and each refusal is one line that lists exactly the ones accepted.
-  const std::string header = CsvHeader();
+  const std::string header = CsvHeader(ResultColumns::All());  // every layer's columns
   std::vector<std::string> accepted, refused, messages;
   for (std::size_t at = 0; at <= header.size();) {
     const std::size_t comma = std::min(header.find(',', at), header.size());

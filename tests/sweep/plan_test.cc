@@ -47,7 +47,8 @@ TEST(SuggestSlurmArray, SaysWhenEvenOneTilePerShardDoesNotFit) {
 double TileFilesBytes(const SweepConfig& config, const std::vector<int>& tiles) {
   const TileLayout layout(config);
   double bytes = 0;
-  for (int t : tiles) bytes += TileFileBytes(layout.Rect(t).cells(), config.samples);
+  for (int t : tiles)
+    bytes += TileFileBytes(layout.Rect(t).cells(), config.samples, ResultColumns());
   return bytes;
 }
 
@@ -60,7 +61,7 @@ std::vector<int> AllTiles(const SweepConfig& config) {
 TEST(PlanStorage, TileCellsTimesTheEncodedCellAndTheAssemblysBand) {
   SweepConfig config;  // 2 panels x 30 x 40 cells, tiles of 4 x 4, 16 samples
   const StoragePlan plan = PlanStorage(config);
-  const double cell = static_cast<double>(EncodedCellSize(16));
+  const double cell = static_cast<double>(EncodedCellSize(16, ResultColumns()));
   EXPECT_EQ(plan.cell_bytes, cell);
   EXPECT_EQ(plan.tile_bytes, 16 * cell);          // 4 x 4 cells
   EXPECT_EQ(plan.assembly_bytes, 30 * 4 * cell);  // a band: nx = 30 across, 4 rows
@@ -77,12 +78,13 @@ TEST(PlanStorage, TilesAreClippedToTheGrid) {
   config.nx = config.ny = 2;
   config.tile = 4096;  // one tile per panel, of the grid's 2 x 2 cells (not 4096²)
   const StoragePlan plan = PlanStorage(config);
-  const double cell = static_cast<double>(EncodedCellSize(config.samples));
+  const double cell = static_cast<double>(EncodedCellSize(config.samples, ResultColumns()));
   EXPECT_EQ(plan.tile_ni, 2);
   EXPECT_EQ(plan.tile_nj, 2);
   EXPECT_EQ(plan.tile_bytes, 4 * cell);
   EXPECT_EQ(plan.assembly_bytes, 4 * cell);  // the band is the one tile
-  EXPECT_EQ(plan.tiles_disk_bytes, 2 * TileFileBytes(4, config.samples));  // 2 panels
+  EXPECT_EQ(plan.tiles_disk_bytes,
+            2 * TileFileBytes(4, config.samples, ResultColumns()));  // 2 panels
 }
 
 TEST(PlanStorage, AShardWritesItsTilesAndNoResult) {
@@ -108,8 +110,8 @@ TEST(PlanStorage, AResumedRunCountsOnlyTheTilesNotThereYet) {
   std::filesystem::remove_all(resume.out_dir);
   std::filesystem::create_directories(resume.out_dir + "/tiles");
   // Tile 0 whole (its size: TileFileBytes of 16 cells), tile 1 truncated to 1 byte.
-  std::ofstream(TilePath(resume.out_dir, 0), std::ios::binary)
-      << std::string(static_cast<std::size_t>(TileFileBytes(16, config.samples)), 'x');
+  std::ofstream(TilePath(resume.out_dir, 0), std::ios::binary) << std::string(
+      static_cast<std::size_t>(TileFileBytes(16, config.samples, ResultColumns())), 'x');
   std::ofstream(TilePath(resume.out_dir, 1), std::ios::binary) << "x";
   std::vector<int> missing = AllTiles(config);
   missing.erase(missing.begin());  // all but tile 0
@@ -144,7 +146,7 @@ TEST(StorageProblem, RefusesABandPastTheThreadsBudgetsTogether) {
   config.max_memory_bytes = 1 << 20;
   config.ny = 1;
   config.tile = 1;  // tiles of 1 cell; the band: nx cells of one row
-  const double cell = static_cast<double>(EncodedCellSize(config.samples));
+  const double cell = static_cast<double>(EncodedCellSize(config.samples, ResultColumns()));
   // A band of 1.5 MiB: past one thread's 1 MiB, within two threads' 2 MiB.
   config.nx = static_cast<int>(1.5 * (1 << 20) / cell);
   RunOptions options;

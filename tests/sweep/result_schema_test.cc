@@ -21,11 +21,49 @@ constexpr const char* kContractColumns =
     "energy_drift_max,status";
 
 TEST(ResultSchema, CsvHeaderStartsWithTheContractColumns) {
-  const std::string header = CsvHeader();
-  EXPECT_EQ(header.substr(0, std::string(kContractColumns).size() + 1),
-            std::string(kContractColumns) + ",");
-  // Every per-cell slot is one CSV column, per-sample ones none.
-  EXPECT_EQ(std::count(header.begin(), header.end(), ',') + 1, kCellSlots);
+  for (const ResultColumns& columns : {ResultColumns(), ResultColumns::All()}) {
+    const std::string header = CsvHeader(columns);
+    EXPECT_EQ(header.substr(0, std::string(kContractColumns).size() + 1),
+              std::string(kContractColumns) + ",");
+    EXPECT_EQ(std::count(header.begin(), header.end(), ',') + 1, CsvColumnCount(columns));
+  }
+  // With every layer, every per-cell slot is one CSV column, per-sample ones none.
+  EXPECT_EQ(CsvColumnCount(ResultColumns::All()), kCellSlots);
+}
+
+TEST(ResultSchema, AnOptInLayersColumnsAreThereOnlyWhenItIsComputed) {
+  // GALI is the opt-in layer; the others, the contract's among them, are not.
+  EXPECT_TRUE(IsOptIn(Layer::kGali));
+  for (Layer layer :
+       {Layer::kCell, Layer::kAnalytic, Layer::kBalance, Layer::kEnsemble, Layer::kIndicators}) {
+    EXPECT_FALSE(IsOptIn(layer)) << LayerName(layer);
+    EXPECT_TRUE(ResultColumns().Has(layer)) << LayerName(layer);
+  }
+  const ResultColumns without, with = ResultColumns().Add(Layer::kGali);
+  EXPECT_FALSE(without.Has(Col("gali_aligned_fraction")));
+  EXPECT_TRUE(with.Has(Col("sample_gali")));
+  // GALI's per-cell columns: gali_aligned_fraction, gali_alignment_time_mean,
+  // the fraction's Wilson bounds and the time's standard error, in table order.
+  const std::string gali =
+      ",gali_aligned_fraction,gali_alignment_time_mean,gali_aligned_fraction_lower,"
+      "gali_aligned_fraction_upper,gali_alignment_time_mean_se";
+  EXPECT_EQ(CsvHeader(without).find("gali"), std::string::npos);
+  EXPECT_EQ(CsvHeader(with), CsvHeader(without) + gali);  // they are the last per-cell rows
+  EXPECT_EQ(CsvColumnCount(with) - CsvColumnCount(without), 5);
+  // A tile's cell: those 5 doubles, and per sample sample_gali and
+  // sample_gali_alignment_time (8 bytes each) and sample_gali_aligned (an
+  // int32, 4): 5·8 + 3·20 = 100 bytes more at 3 samples.
+  EXPECT_EQ(EncodedCellSize(3, with) - EncodedCellSize(3, without), 100u);
+  EXPECT_NE(SchemaDigest(with), SchemaDigest(without));
+  EXPECT_EQ(SchemaDigest(), SchemaDigest(without));
+  // A cell of the default columns writes no GALI value, even one that is set.
+  CellResult cell(1);
+  cell.Set(Col("gali_aligned_fraction"), 0.25);
+  const std::string row = FormatCsvRow(cell);
+  EXPECT_EQ(std::count(row.begin(), row.end(), ',') + 1, CsvColumnCount(without));
+  std::string bytes;
+  EncodeCell(cell, &bytes);
+  EXPECT_EQ(bytes.size(), EncodedCellSize(1, without));
 }
 
 TEST(ResultSchema, NamesAreUniqueAndEveryColumnIsDescribed) {
@@ -47,7 +85,7 @@ TEST(ResultSchema, NamesAreUniqueAndEveryColumnIsDescribed) {
 // NaN, −0, a 17-digit double, missing and present integers, categories and
 // flag masks.
 TEST(ResultSchema, BinaryCodecRoundTripsEveryBit) {
-  CellResult cell(3);
+  CellResult cell(3, ResultColumns::All());
   cell.Set(Col("panel"), 1);
   cell.Set(Col("x"), 0.1 + 0.2);
   cell.Set(Col("y"), -0.0);
@@ -58,11 +96,11 @@ TEST(ResultSchema, BinaryCodecRoundTripsEveryBit) {
   cell.SetSample(Col("sample_status"), 1, 2);
   std::string bytes;
   EncodeCell(cell, &bytes);
-  ASSERT_EQ(bytes.size(), EncodedCellSize(3));
+  ASSERT_EQ(bytes.size(), EncodedCellSize(3, ResultColumns::All()));
   std::size_t offset = 0;
   CellResult back;
   std::string error;
-  ASSERT_TRUE(DecodeCell(bytes, &offset, 3, &back, &error)) << error;
+  ASSERT_TRUE(DecodeCell(bytes, &offset, 3, ResultColumns::All(), &back, &error)) << error;
   EXPECT_EQ(offset, bytes.size());
   for (std::size_t k = 0; k < cell.cell_slots().size(); ++k) {
     EXPECT_EQ(std::bit_cast<std::uint64_t>(cell.cell_slots()[k]),
@@ -96,10 +134,10 @@ TEST(ResultSchema, CodecRefusesValuesOutsideTheirType) {
   std::size_t offset = 0;
   CellResult back;
   std::string error;
-  EXPECT_FALSE(DecodeCell(bytes, &offset, 1, &back, &error));
+  EXPECT_FALSE(DecodeCell(bytes, &offset, 1, {}, &back, &error));
   EXPECT_NE(error.find("'regime'"), std::string::npos) << error;
   offset = 0;
-  EXPECT_FALSE(DecodeCell(bytes.substr(0, 10), &offset, 1, &back, &error));
+  EXPECT_FALSE(DecodeCell(bytes.substr(0, 10), &offset, 1, {}, &back, &error));
   EXPECT_EQ(error, "truncated cell");
   // INT32_MIN (bytes 00 00 00 80) as the panel, the int32 at byte 0: below
   // the missing value, so no encodable integer. The tile fuzzer found a
@@ -108,12 +146,12 @@ TEST(ResultSchema, CodecRefusesValuesOutsideTheirType) {
   bytes[0] = bytes[1] = bytes[2] = 0;
   bytes[3] = static_cast<char>(0x80);
   offset = 0;
-  EXPECT_FALSE(DecodeCell(bytes, &offset, 1, &back, &error));
+  EXPECT_FALSE(DecodeCell(bytes, &offset, 1, {}, &back, &error));
   EXPECT_NE(error.find("'panel'"), std::string::npos) << error;
   // One above it is the missing value and decodes to NaN.
   bytes[0] = 1;
   offset = 0;
-  ASSERT_TRUE(DecodeCell(bytes, &offset, 1, &back, &error)) << error;
+  ASSERT_TRUE(DecodeCell(bytes, &offset, 1, {}, &back, &error)) << error;
   EXPECT_TRUE(std::isnan(back.Get(Col("panel"))));
 }
 
@@ -149,7 +187,7 @@ TEST(ResultSchema, CsvRowWritesEachTypeAsDocumented) {
   // n_staude is missing; the status comes after energy_drift_max.
   EXPECT_NE(row.find(",lagrange,nan,nan,nan,nan,nan,"), std::string::npos) << row;
   EXPECT_NE(row.find(",nan,blowup:1/4,nan,1,nan,"), std::string::npos) << row;
-  EXPECT_EQ(std::count(row.begin(), row.end(), ',') + 1, kCellSlots);
+  EXPECT_EQ(std::count(row.begin(), row.end(), ',') + 1, CsvColumnCount(ResultColumns()));
 }
 
 TEST(ResultSchema, CellResultRefusesTheWrongExtent) {

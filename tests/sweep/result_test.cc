@@ -42,7 +42,7 @@ SweepConfig SmallConfig() {
 }
 
 CellResult Cell(const SweepConfig& config, int i, int j) {
-  CellResult cell(config.samples);
+  CellResult cell(config.samples, ResultColumnsOf(config));
   cell.Set(Col("panel"), 0);
   for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, config.mu[0][k]);
   cell.Set(Col("i"), i);
@@ -111,6 +111,49 @@ TEST(Result, WrittenResultVerifiesAndLoads) {
   fs::remove_all(dir);
 }
 
+// GALI, an opt-in layer: its columns are in atlas.csv, atlas.nc and the
+// manifest's schema only when the config computes it, and a result without
+// them reads back with them missing.
+TEST(Result, AnOptInLayersColumnsAreWrittenOnlyWhenComputed) {
+  for (const bool gali : {false, true}) {
+    const fs::path dir = FreshDirectory(gali ? "gali-on" : "gali-off");
+    SweepConfig config = SmallConfig();
+    config.gali_layer = gali;
+    ResultWriter writer(dir.string(), config);
+    for (int j = 0; j < config.ny; ++j) {
+      for (int i = 0; i < config.nx; ++i) {
+        CellResult cell = Cell(config, i, j);
+        cell.Set(Col("gali_aligned_fraction"), 0.5);  // written only where computed
+        writer.Append(cell);
+      }
+    }
+    writer.Commit({{"version", "test"}});
+    const ResultColumns columns = gali ? ResultColumns().Add(Layer::kGali) : ResultColumns();
+    EXPECT_EQ(ResultColumnsOf(config), columns);
+    const std::string csv = Slurp(dir / "atlas.csv");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), CsvHeader(columns));
+    EXPECT_EQ(csv.find("gali") != std::string::npos, gali);
+    const nlohmann::json manifest = nlohmann::json::parse(Slurp(dir / "manifest.json"));
+    EXPECT_EQ(manifest["result_schema"], Hex64(SchemaDigest(columns)));
+    int ncid = -1, varid = -1;
+    ASSERT_EQ(nc_open((dir / "atlas.nc").c_str(), NC_NOWRITE, &ncid), NC_NOERR);
+    EXPECT_EQ(nc_inq_varid(ncid, "gali_aligned_fraction", &varid) == NC_NOERR, gali);
+    EXPECT_EQ(nc_inq_varid(ncid, "sample_gali", &varid) == NC_NOERR, gali);
+    nc_close(ncid);
+    EXPECT_EQ(Problem(dir), "ok");
+    const ResultTable table = LoadResult(dir.string());
+    EXPECT_EQ(table.columns(), columns);
+    const double read = table.Get(Col("gali_aligned_fraction"), 0, 1, 1);
+    EXPECT_TRUE(gali ? read == 0.5 : std::isnan(read)) << read;
+    EXPECT_EQ(table.Get(Col("mle_mean"), 0, 2, 1), 5 / 8.0);  // the rest as without GALI
+    const CellResult cell = LoadResultCell(dir.string(), 0, 1, 1);
+    EXPECT_EQ(cell.columns(), columns);
+    EXPECT_TRUE(gali ? cell.Get(Col("gali_aligned_fraction")) == 0.5
+                     : std::isnan(cell.Get(Col("gali_aligned_fraction"))));
+    fs::remove_all(dir);
+  }
+}
+
 // A text attribute of a variable of atlas.nc; "" if it has none.
 std::string TextAttribute(int ncid, const char* variable, const char* name) {
   int varid = 0;
@@ -124,7 +167,9 @@ std::string TextAttribute(int ncid, const char* variable, const char* name) {
 
 TEST(Result, AtlasNcKeepsItsNumbersDimensionlessAndNamesTheUnitInTheComment) {
   const fs::path dir = FreshDirectory("units");
-  WriteSmallResult(dir, SmallConfig());
+  SweepConfig config = SmallConfig();
+  config.gali_layer = true;  // its alignment time is the table's one time
+  WriteSmallResult(dir, config);
   int ncid = 0;
   ASSERT_EQ(nc_open((dir / "atlas.nc").c_str(), NC_NOWRITE, &ncid), NC_NOERR);
   // The model's units of docs/model.md: a rate, a time, an energy and a
