@@ -78,6 +78,8 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
     options.gali.k = config.gali_k;
     options.gali.threshold = config.gali_threshold;
   }
+  // A vector of its own too: the other indicators keep their bits.
+  if (config.ofli_layer) options.indicators.Add(Indicator::kOfli);
   return options;
 }
 
@@ -223,6 +225,7 @@ void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
     cell->SetSample(Col("sample_gali_alignment_time"), sample, report.gali.alignment_time);
     cell->SetSample(Col("sample_gali_aligned"), sample, report.gali.aligned ? 1 : 0);
   }
+  if (config_.ofli_layer) cell->SetSample(Col("sample_ofli"), sample, report.ofli);
 }
 
 void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell) {
@@ -292,10 +295,17 @@ constexpr Reduction kReductions[] = {
     {Col("sample_rqa_rte"), Col("rqa_rte"), Col("rqa_rte_std"), Col("rqa_rte_q1"),
      Col("rqa_rte_median"), Col("rqa_rte_q3"), Col("rqa_rte_se"), std::nullopt, std::nullopt},
 };
+// The opt-in layer's, after the others: where layers.ofli is on.
+constexpr Reduction kOfliReduction = {
+    Col("sample_ofli"), Col("ofli_mean"),       Col("ofli_std"),
+    Col("ofli_q1"),     Col("ofli_median"),     Col("ofli_q3"),
+    std::nullopt,       Col("ofli_mean_lower"), Col("ofli_mean_upper")};
 // Which interval a mean has is the schema row's `skewed`.
-static_assert(std::ranges::none_of(kReductions, [](const Reduction& r) {
-  return r.sample.descriptor().skewed ? r.se || !r.lower || !r.upper : !r.se || r.lower || r.upper;
-}));
+constexpr bool IntervalOfItsSkew(const Reduction& r) {
+  return r.sample.descriptor().skewed ? !r.se && r.lower && r.upper : r.se && !r.lower && !r.upper;
+}
+static_assert(std::ranges::all_of(kReductions, IntervalOfItsSkew) &&
+              IntervalOfItsSkew(kOfliReduction));
 // The schema's descriptions of the bootstrap bounds say B = 1999, ranks 50 and 1950.
 static_assert(kBootstrapResamples == 1999 && kBootstrapLowerRank == 50 &&
               kBootstrapUpperRank == 1950);
@@ -390,9 +400,11 @@ void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
     cell->Set(Col("gali_alignment_time_mean_se"), StandardErrorOfMean(time.squares, ok));
   }
 
+  std::vector<Reduction> reductions(std::begin(kReductions), std::end(kReductions));
+  if (config.ofli_layer) reductions.push_back(kOfliReduction);
   std::vector<const Reduction*> skewed;
   std::vector<std::vector<double>> skewed_values;  // in sample order, for the bootstrap
-  for (const Reduction& r : kReductions) {
+  for (const Reduction& r : reductions) {
     std::vector<double> values = ok_values(r.sample);
     const Moments moments = MomentsOf(values);
     cell->Set(r.mean, moments.mean);
@@ -421,6 +433,7 @@ std::string LayerState(const SweepConfig& config, const std::string& layer) {
   if (layer == "balance") return config.balance_layer ? "on" : "off";
   if (layer == "indicators") return config.indicator_layer ? "on" : "off";
   if (layer == "gali") return config.gali_layer ? "on" : "off";
+  if (layer == "ofli") return config.ofli_layer ? "on" : "off";
   return "unknown";
 }
 

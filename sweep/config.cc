@@ -571,6 +571,7 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(BoolKey("layers", "balance", &SweepConfig::balance_layer));
   schema.push_back(BoolKey("layers", "indicators", &SweepConfig::indicator_layer));
   schema.push_back(BoolKey("layers", "gali", &SweepConfig::gali_layer));
+  schema.push_back(BoolKey("layers", "ofli", &SweepConfig::ofli_layer));
 
   schema.push_back(IntKey("sweep", "tile", &SweepConfig::tile, 1, 4096));
   schema.push_back(
@@ -684,6 +685,10 @@ std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
   if (c.gali_layer && !c.indicator_layer) {
     return KeyProblem{"layers.gali",
                       "needs layers.indicators = true (GALI rides on the indicators' orbit)"};
+  }
+  if (c.ofli_layer && !c.indicator_layer) {
+    return KeyProblem{"layers.ofli",
+                      "needs layers.indicators = true (OFLI rides on the indicators' orbit)"};
   }
   // The energy surface H = h must meet every panel: a sample needs
   // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ > 0 for some Γ, i.e. h > −|μ|.

@@ -110,6 +110,8 @@ struct SweepConfig {
   bool balance_layer = true;
   bool indicator_layer = true;
   bool gali_layer = false;  // GALI_k on the indicators' trajectory (needs indicator_layer)
+  bool ofli_layer =
+      false;  // the orthogonal FLI on the indicators' trajectory (needs indicator_layer)
 
   // [sweep]
   int tile = 4;  // a tile is tile × tile cells of one panel

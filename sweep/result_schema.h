@@ -58,6 +58,7 @@ enum class Layer : std::uint8_t {
   kEnsemble,    // the integration of the samples: always
   kIndicators,  // MLE, FLI, MEGNO, RQA ([layers] indicators)
   kGali,        // GALI_k on the indicators' orbit ([layers] gali, opt-in)
+  kOfli,        // the orthogonal FLI on the indicators' orbit ([layers] ofli, opt-in)
 };
 
 // A layer's row: its name (that of its [layers] key, layers.<name>) and
@@ -78,6 +79,7 @@ inline constexpr LayerInfo kLayerTable[] = {
     {Layer::kEnsemble, "ensemble", false},
     {Layer::kIndicators, "indicators", false},
     {Layer::kGali, "gali", true},
+    {Layer::kOfli, "ofli", true},
 };
 constexpr bool IsOptIn(Layer layer) {
   for (const LayerInfo& row : kLayerTable) {
@@ -220,17 +222,17 @@ inline constexpr bool kNotSkewed = false;
 // `unit_text` is its unit there ("" if none); `unit` below is a unit's kind.
 #define ATLAS_SPREAD_PLOT(statistic, short, unit_text) \
   ColumnPlot { .title = short " " statistic, .label = statistic " of " short, .unit = unit_text }
-#define ATLAS_SPREAD(name, of, long, short, unit)                                          \
-  ATLAS_CELL_COLUMN(name "_std", Layer::kIndicators, "standard deviation of " long,        \
+#define ATLAS_SPREAD(name, of, layer, long, short, unit)                                   \
+  ATLAS_CELL_COLUMN(name "_std", layer, "standard deviation of " long,                     \
                     ATLAS_STD(of) ATLAS_UNIT_##unit,                                       \
                     ATLAS_SPREAD_PLOT("standard deviation", short, ATLAS_LABEL_##unit)),   \
-      ATLAS_CELL_COLUMN(name "_q1", Layer::kIndicators, "first quartile of " long,         \
+      ATLAS_CELL_COLUMN(name "_q1", layer, "first quartile of " long,                      \
                         ATLAS_QUANTILE("First quartile (q = 0.25)", of) ATLAS_UNIT_##unit, \
                         ATLAS_SPREAD_PLOT("first quartile", short, ATLAS_LABEL_##unit)),   \
-      ATLAS_CELL_COLUMN(name "_median", Layer::kIndicators, "median of " long,             \
+      ATLAS_CELL_COLUMN(name "_median", layer, "median of " long,                          \
                         ATLAS_QUANTILE("Median (q = 0.5)", of) ATLAS_UNIT_##unit,          \
                         ATLAS_SPREAD_PLOT("median", short, ATLAS_LABEL_##unit)),           \
-      ATLAS_CELL_COLUMN(name "_q3", Layer::kIndicators, "third quartile of " long,         \
+      ATLAS_CELL_COLUMN(name "_q3", layer, "third quartile of " long,                      \
                         ATLAS_QUANTILE("Third quartile (q = 0.75)", of) ATLAS_UNIT_##unit, \
                         ATLAS_SPREAD_PLOT("third quartile", short, ATLAS_LABEL_##unit))
 
@@ -270,12 +272,12 @@ inline constexpr bool kNotSkewed = false;
 #define ATLAS_BOOTSTRAP_UPPER                                                       \
   "Upper bound of the same interval: the 50th largest of the 1999 resampled means " \
   "(quantile 0.975, method='inverted_cdf')."
-#define ATLAS_BOOTSTRAP(of, sample, long, short, unit)                                          \
-  ATLAS_CELL_COLUMN(of "_lower", Layer::kIndicators, "lower 95 % bootstrap bound of " long,     \
-                    ATLAS_BOOTSTRAP_LOWER(of, sample) ATLAS_UNIT_##unit,                        \
-                    ATLAS_BOUND_PLOT(short, "lower bound", ATLAS_LABEL_##unit, false)),         \
-      ATLAS_CELL_COLUMN(of "_upper", Layer::kIndicators, "upper 95 % bootstrap bound of " long, \
-                        ATLAS_BOOTSTRAP_UPPER ATLAS_UNIT_##unit,                                \
+#define ATLAS_BOOTSTRAP(of, sample, layer, long, short, unit)                           \
+  ATLAS_CELL_COLUMN(of "_lower", layer, "lower 95 % bootstrap bound of " long,          \
+                    ATLAS_BOOTSTRAP_LOWER(of, sample) ATLAS_UNIT_##unit,                \
+                    ATLAS_BOUND_PLOT(short, "lower bound", ATLAS_LABEL_##unit, false)), \
+      ATLAS_CELL_COLUMN(of "_upper", layer, "upper 95 % bootstrap bound of " long,      \
+                        ATLAS_BOOTSTRAP_UPPER ATLAS_UNIT_##unit,                        \
                         ATLAS_BOUND_PLOT(short, "upper bound", ATLAS_LABEL_##unit, false))
 #define ATLAS_STANDARD_ERROR_OF(of, sample)                      \
   "Standard error of " of ": s / sqrt(n_ok), s^2 = sum (x - " of \
@@ -434,17 +436,23 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      // with one return time.
      kNoFlags, kNotSkewed,
      ColumnPlot{.title = "Recurrence-time entropy", .label = "RQA RTE (nats; high: chaotic)"}},
-    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent", "MLE", RATE),
-    ATLAS_SPREAD("megno", "sample_megno", "MEGNO", "MEGNO", NONE),
-    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator", "FLI", NONE),
-    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism", "RQA DET", NONE),
-    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity", "RQA LAM", NONE),
-    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy", "RQA RTE", NATS),
+    ATLAS_SPREAD("mle", "sample_mle", Layer::kIndicators, "the maximal Lyapunov exponent", "MLE",
+                 RATE),
+    ATLAS_SPREAD("megno", "sample_megno", Layer::kIndicators, "MEGNO", "MEGNO", NONE),
+    ATLAS_SPREAD("fli", "sample_fli", Layer::kIndicators, "the fast Lyapunov indicator", "FLI",
+                 NONE),
+    ATLAS_SPREAD("rqa_det", "sample_rqa_det", Layer::kIndicators, "RQA determinism", "RQA DET",
+                 NONE),
+    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", Layer::kIndicators, "RQA laminarity", "RQA LAM",
+                 NONE),
+    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", Layer::kIndicators, "the RQA recurrence-time entropy",
+                 "RQA RTE", NATS),
     ATLAS_WILSON("chaotic_fraction", Layer::kIndicators, "the chaotic fraction",
                  "Chaotic fraction"),
-    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", "the mean MLE", "Mean MLE", RATE),
-    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", "the mean MEGNO", "Mean MEGNO", NONE),
-    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", "the mean FLI", "Mean FLI", NONE),
+    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", Layer::kIndicators, "the mean MLE", "Mean MLE", RATE),
+    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", Layer::kIndicators, "the mean MEGNO",
+                    "Mean MEGNO", NONE),
+    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", Layer::kIndicators, "the mean FLI", "Mean FLI", NONE),
     ATLAS_STANDARD_ERROR("rqa_det", "sample_rqa_det", Layer::kIndicators,
                          "the mean RQA determinism", "Mean RQA DET", NONE),
     ATLAS_STANDARD_ERROR("rqa_lam", "sample_rqa_lam", Layer::kIndicators, "the mean RQA laminarity",
@@ -467,6 +475,14 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
                  "GALI fraction"),
     ATLAS_STANDARD_ERROR("gali_alignment_time_mean", "sample_gali_alignment_time", Layer::kGali,
                          "the mean GALI alignment time", "GALI time", TIME),
+    {"ofli_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kOfli, "1",
+     "mean orthogonal fast Lyapunov indicator", "",
+     "Mean of sample_ofli" ATLAS_OK_SAMPLES ". Like fli_mean it has no threshold, so no "
+     "fraction: read it against the cell's neighbours and fli_mean.",
+     kNoFlags, kNotSkewed, ColumnPlot{.title = "Orthogonal FLI", .label = "mean OFLI"}},
+    ATLAS_SPREAD("ofli", "sample_ofli", Layer::kOfli, "the orthogonal fast Lyapunov indicator",
+                 "OFLI", NONE),
+    ATLAS_BOOTSTRAP("ofli_mean", "sample_ofli", Layer::kOfli, "the mean OFLI", "Mean OFLI", NONE),
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
@@ -543,6 +559,17 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "end of the orbit, t = T (then sample_gali_alignment_time is T, as for a sample never "
      "aligned), else 0; it stays 1 if GALI_k rises again afterwards. gali_aligned_fraction "
      "counts these."},
+    {"sample_ofli", ValueType::kFloat64, Extent::kSample, 1, Layer::kOfli, "1",
+     "orthogonal fast Lyapunov indicator", "",
+     "OFLI of Fouchard, Lega, Froeschle and Froeschle (Celest. Mech. Dyn. Astron. 83, 2002), as "
+     "`atlas orbit --indicators ofli` computes it: sup over the accepted steps t <= T of "
+     "ln|delta_perp(t)|, delta_perp = delta - (<delta, f>/<f, f>) f the part across the flow f "
+     "of a tangent vector of its own, started across the flow (e_k less its part along f, "
+     "normalised, k the component of least |f_k(x0)|: OFLI(0) = 0) and renormalised every "
+     "tau = indicators.renormalization_interval, from t = 0 (no transient). Without the "
+     "tangent vector's drift along the flow it stays bounded on periodic orbits, grows like "
+     "ln t on quasi-periodic ones and like mle t on chaotic ones. There is no threshold.",
+     kNoFlags, kSkewed},
     {"sample_energy_drift", ValueType::kFloat64, Extent::kSample, 1, Layer::kEnsemble, "1",
      "energy drift of the orbit", "",
      "max over the accepted steps of |H(t) - H(0)|, H = <I Omega, Omega>/2 - <mu, Gamma>: the "

@@ -45,11 +45,12 @@ def reason_bit(reason):
 # bounds of a percentile bootstrap (docs/indicators.md, "Intervals").
 STANDARD_ERRORS = {"rqa_det": "rqa_det", "rqa_lam": "rqa_lam", "rqa_rte": "rqa_rte",
                    "gali_alignment_time": "gali_alignment_time_mean"}
-BOOTSTRAPS = {"mle": "mle_mean", "megno": "megno_mean", "fli": "fli_mean"}
+BOOTSTRAPS = {"mle": "mle_mean", "megno": "megno_mean", "fli": "fli_mean", "ofli": "ofli_mean"}
 Z = 1.959963984540054  # the 0.975 normal quantile
 RESAMPLES, LOWER_RANK, UPPER_RANK = 1999, 50, 1950
 INDICATORS = {"mle": "mle_mean", "megno": "megno_mean", "fli": "fli_mean",
-              "rqa_det": "rqa_det", "rqa_lam": "rqa_lam", "rqa_rte": "rqa_rte"}
+              "rqa_det": "rqa_det", "rqa_lam": "rqa_lam", "rqa_rte": "rqa_rte",
+              "ofli": "ofli_mean"}  # ofli: an opt-in layer, checked where it is there
 
 
 class Problem(Exception):

@@ -214,12 +214,18 @@ TEST(AtlasRun, InterruptionPrintsTheRealResumeCommandWhichFinishesTheRun) {
   EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
 }
 
-TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
-  const fs::path out = Scratch() / "own-config";
-  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / "own-config.log");
+// The small sweep on one thread into `out`, stopped by SIGTERM once 2 tiles
+// are there (exit 75, resumable); its log is Scratch()/<log>.log.
+void InterruptedRun(const fs::path& out, const std::string& log) {
+  const pid_t pid = Spawn(RunArgs(out, {"--threads", "1"}), Scratch() / (log + ".log"));
   WaitForTiles(out, 2);
   ::kill(pid, SIGTERM);
   ASSERT_EQ(Wait(pid), 75);
+}
+
+TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
+  const fs::path out = Scratch() / "own-config";
+  ASSERT_NO_FATAL_FAILURE(InterruptedRun(out, "own-config"));
   const std::string config = Slurp(out / "config.toml");
   // No CONFIG and no --set: the embedded default would be another config.
   ASSERT_EQ(RunLogged({"run", "--out", out.string(), "--resume", "--quiet", "--no-render"},
@@ -235,6 +241,25 @@ TEST(AtlasRun, ResumeWithoutConfigContinuesTheDirectorysOwnConfig) {
             "atlas: error: " + empty.string() +
                 " holds no run to resume (no config.toml); give the CONFIG to start one\n");
   EXPECT_FALSE(fs::exists(empty));
+}
+
+// Tiles of a run cannot be resumed by a config whose layers differ: an
+// opt-in layer switched on is another config (its hash), refused in one line
+// before a tile is touched; the run resumed as it was finishes with the
+// default columns, none of the opt-in layer's.
+TEST(AtlasRun, ResumingTilesWithOtherLayersIsRefused) {
+  const fs::path out = Scratch() / "other-layers";
+  ASSERT_NO_FATAL_FAILURE(InterruptedRun(out, "other-layers-interrupted"));
+  const int tiles = TileFiles(out);
+  EXPECT_EQ(RunLogged(RunArgs(out, {"--resume", "--set", "layers.ofli=true"}), "other-layers"), 1);
+  const std::string log = Slurp(Scratch() / "other-layers.log");
+  EXPECT_NE(log.find("holds the result of another config"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  EXPECT_EQ(TileFiles(out), tiles);
+  ASSERT_EQ(RunLogged(RunArgs(out, {"--resume"}), "other-layers-resumed"), 0);
+  EXPECT_EQ(Slurp(out / "atlas.csv"), ReferenceCsv());
+  EXPECT_EQ(ReferenceCsv().find("ofli"), std::string::npos);
+  EXPECT_EQ(ReferenceCsv().find("gali"), std::string::npos);
 }
 
 TEST(AtlasRun, ASecondWriterIsRefusedInOneLine) {

@@ -335,14 +335,15 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
 }
 
 TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
-  // A real sweep with every layer on, GALI too, small enough for a test: 2 μ
+  // A real sweep with every layer on, the opt-in GALI and OFLI too, small enough for a test: 2 μ
   // panels of 4 × 3 cells in [0.6, 1.4]², all physical (x + y ≥ 1.2,
   // |x − y| ≤ 0.8), 4 samples of T = 60 (300 RQA points, the 100 of
   // rqa_min_diagonal fit), seed 1.
   const fs::path dir = FreshDirectory("every_layer");
-  ASSERT_TRUE(RunTestSweep(dir / "result", {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4",
-                                            "grid.ny=3", "ensemble.samples=4", "ensemble.seed=1",
-                                            "integration.time=60", "layers.gali=true"}));
+  ASSERT_TRUE(RunTestSweep(
+      dir / "result",
+      {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3", "ensemble.samples=4",
+       "ensemble.seed=1", "integration.time=60", "layers.gali=true", "layers.ofli=true"}));
   std::string error;
   AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
   const std::vector<DrawableLayer> layers = DrawableLayers();

@@ -210,6 +210,26 @@ class CellTest(unittest.TestCase):
         with open(os.path.join(self.out, "manifest.json")) as f:
             self.assertEqual(verified["config_hash"], json.load(f)["config_hash"])
 
+    def test_an_opt_in_layer_is_there_only_when_on(self):
+        # The result (the default layers) holds no OFLI or GALI column: load
+        # has no such variable, cell() no such value, schema() says opt-in.
+        sets = [s for s in SWEEP if s != "--set"]
+        ds = ca.load(self.out)
+        self.assertNotIn("ofli_mean", ds)
+        self.assertNotIn("sample_gali", ds)
+        ds.close()
+        self.assertNotIn("ofli_mean", ca.cell(0, 1, 1, set=sets)["values"])
+        on = ca.cell(0, 1, 1, set=sets + ["layers.ofli=true"])
+        self.assertIn("ofli_mean", on["csv_header"].split(","))
+        self.assertEqual(on["samples"]["sample_ofli"].shape, (2,))  # 2 samples (SWEEP)
+        # The cell's mean of its two ok samples' OFLI, summed in sample order.
+        self.assertEqual(on["values"]["ofli_mean"],
+                         (on["samples"]["sample_ofli"][0] + on["samples"]["sample_ofli"][1]) / 2)
+        opt_in = {c["name"] for c in ca.schema() if c["opt_in"]}
+        self.assertIn("sample_ofli", opt_in)
+        self.assertIn("gali_aligned_fraction", opt_in)
+        self.assertNotIn("mle_mean", opt_in)
+
     def copy_of_result(self, tmp):
         copy = os.path.join(tmp, "copy")
         shutil.copytree(self.out, copy)

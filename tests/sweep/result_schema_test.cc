@@ -32,8 +32,13 @@ TEST(ResultSchema, CsvHeaderStartsWithTheContractColumns) {
 }
 
 TEST(ResultSchema, AnOptInLayersColumnsAreThereOnlyWhenItIsComputed) {
-  // GALI is the opt-in layer; the others, the contract's among them, are not.
+  // Every column's layer has its row in kLayerTable (a layer without one
+  // would be taken for one that is not opt-in).
+  for (const ColumnDescriptor& c : kResultColumns) EXPECT_NE(LayerName(c.layer), "?") << c.name;
+  // GALI and OFLI are the opt-in layers; the others, the contract's among
+  // them, are not.
   EXPECT_TRUE(IsOptIn(Layer::kGali));
+  EXPECT_TRUE(IsOptIn(Layer::kOfli));
   for (Layer layer :
        {Layer::kCell, Layer::kAnalytic, Layer::kBalance, Layer::kEnsemble, Layer::kIndicators}) {
     EXPECT_FALSE(IsOptIn(layer)) << LayerName(layer);
