@@ -57,7 +57,26 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
     options.gali.k = config.gali_k;
     options.gali.threshold = config.gali_threshold;
   }
+  // A vector of its own too: the other indicators keep their bits.
+  if (config.ofli_layer) options.indicators.Add(Indicator::kOfli);
   return options;
+}
+
+std::string LayerState(const SweepConfig& config, const std::string& layer) {
+  if (layer == "analytic") return config.analytic_layer ? "on" : "off";
+  if (layer == "balance") return config.balance_layer ? "on" : "off";
+  if (layer == "indicators") return config.indicator_layer ? "on" : "off";
+  if (layer == "gali") return config.gali_layer ? "on" : "off";
+  if (layer == "ofli") return config.ofli_layer ? "on" : "off";
+  return "unknown";
+}
+
+ResultColumns ResultColumnsOf(const SweepConfig& config) {
+  ResultColumns columns;
+  for (const LayerInfo& row : kLayerTable) {
+    if (row.opt_in && LayerState(config, std::string(row.name)) == "on") columns.Add(row.layer);
+  }
+  return columns;
 }
 
 }  // namespace atlas

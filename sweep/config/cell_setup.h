@@ -11,12 +11,14 @@
 #define ATLAS_SWEEP_CONFIG_CELL_SETUP_H_
 
 #include <optional>
+#include <string>
 
 #include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/model.h"
 #include "sweep/config/config.h"
+#include "sweep/config/result_schema.h"
 
 namespace atlas {
 
@@ -42,6 +44,13 @@ IntegratorOptions IntegrationOptions(const SweepConfig& config);
 // The indicator engine's options of a sweep's ensemble: MLE, FLI, MEGNO and
 // RQA from one trajectory and one tangent vector (not the spectrum).
 IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
+
+// Whether each layer is built into this binary ("on", "off", "not built").
+std::string LayerState(const SweepConfig& config, const std::string& layer);
+
+// The columns of the config's result: those of every layer, and of the
+// opt-in layers (result_schema.h IsOptIn) those switched on.
+ResultColumns ResultColumnsOf(const SweepConfig& config);
 
 }  // namespace atlas
 

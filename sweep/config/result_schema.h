@@ -57,8 +57,36 @@ enum class Layer : std::uint8_t {
   kBalance,     // Staude rotations ([layers] balance)
   kEnsemble,    // the integration of the samples: always
   kIndicators,  // MLE, FLI, MEGNO, RQA ([layers] indicators)
-  kGali,        // GALI_k on the indicators' orbit ([layers] gali, off by default)
+  kGali,        // GALI_k on the indicators' orbit ([layers] gali, opt-in)
+  kOfli,        // the orthogonal FLI on the indicators' orbit ([layers] ofli, opt-in)
 };
+
+// A layer's row: its name (that of its [layers] key, layers.<name>) and
+// whether it is opt-in. An opt-in layer is off by default, and its columns
+// are part of a result — atlas.csv, atlas.nc, the tiles, the manifest's
+// `columns` — only when it was computed (ResultColumns below); every other
+// layer's columns are in every result, missing (NaN) where it was switched
+// off. This flag is the one place that decides it.
+struct LayerInfo {
+  Layer layer;
+  std::string_view name;
+  bool opt_in;
+};
+inline constexpr LayerInfo kLayerTable[] = {
+    {Layer::kCell, "cell", false},
+    {Layer::kAnalytic, "analytic", false},
+    {Layer::kBalance, "balance", false},
+    {Layer::kEnsemble, "ensemble", false},
+    {Layer::kIndicators, "indicators", false},
+    {Layer::kGali, "gali", true},
+    {Layer::kOfli, "ofli", true},
+};
+constexpr bool IsOptIn(Layer layer) {
+  for (const LayerInfo& row : kLayerTable) {
+    if (row.layer == layer) return row.opt_in;
+  }
+  return false;
+}
 
 // A value of a category or a bit of a flag mask, with what it means.
 struct FlagMeaning {
@@ -194,17 +222,17 @@ inline constexpr bool kNotSkewed = false;
 // `unit_text` is its unit there ("" if none); `unit` below is a unit's kind.
 #define ATLAS_SPREAD_PLOT(statistic, short, unit_text) \
   ColumnPlot { .title = short " " statistic, .label = statistic " of " short, .unit = unit_text }
-#define ATLAS_SPREAD(name, of, long, short, unit)                                          \
-  ATLAS_CELL_COLUMN(name "_std", Layer::kIndicators, "standard deviation of " long,        \
+#define ATLAS_SPREAD(name, of, layer, long, short, unit)                                   \
+  ATLAS_CELL_COLUMN(name "_std", layer, "standard deviation of " long,                     \
                     ATLAS_STD(of) ATLAS_UNIT_##unit,                                       \
                     ATLAS_SPREAD_PLOT("standard deviation", short, ATLAS_LABEL_##unit)),   \
-      ATLAS_CELL_COLUMN(name "_q1", Layer::kIndicators, "first quartile of " long,         \
+      ATLAS_CELL_COLUMN(name "_q1", layer, "first quartile of " long,                      \
                         ATLAS_QUANTILE("First quartile (q = 0.25)", of) ATLAS_UNIT_##unit, \
                         ATLAS_SPREAD_PLOT("first quartile", short, ATLAS_LABEL_##unit)),   \
-      ATLAS_CELL_COLUMN(name "_median", Layer::kIndicators, "median of " long,             \
+      ATLAS_CELL_COLUMN(name "_median", layer, "median of " long,                          \
                         ATLAS_QUANTILE("Median (q = 0.5)", of) ATLAS_UNIT_##unit,          \
                         ATLAS_SPREAD_PLOT("median", short, ATLAS_LABEL_##unit)),           \
-      ATLAS_CELL_COLUMN(name "_q3", Layer::kIndicators, "third quartile of " long,         \
+      ATLAS_CELL_COLUMN(name "_q3", layer, "third quartile of " long,                      \
                         ATLAS_QUANTILE("Third quartile (q = 0.75)", of) ATLAS_UNIT_##unit, \
                         ATLAS_SPREAD_PLOT("third quartile", short, ATLAS_LABEL_##unit))
 
@@ -244,12 +272,12 @@ inline constexpr bool kNotSkewed = false;
 #define ATLAS_BOOTSTRAP_UPPER                                                       \
   "Upper bound of the same interval: the 50th largest of the 1999 resampled means " \
   "(quantile 0.975, method='inverted_cdf')."
-#define ATLAS_BOOTSTRAP(of, sample, long, short, unit)                                          \
-  ATLAS_CELL_COLUMN(of "_lower", Layer::kIndicators, "lower 95 % bootstrap bound of " long,     \
-                    ATLAS_BOOTSTRAP_LOWER(of, sample) ATLAS_UNIT_##unit,                        \
-                    ATLAS_BOUND_PLOT(short, "lower bound", ATLAS_LABEL_##unit, false)),         \
-      ATLAS_CELL_COLUMN(of "_upper", Layer::kIndicators, "upper 95 % bootstrap bound of " long, \
-                        ATLAS_BOOTSTRAP_UPPER ATLAS_UNIT_##unit,                                \
+#define ATLAS_BOOTSTRAP(of, sample, layer, long, short, unit)                           \
+  ATLAS_CELL_COLUMN(of "_lower", layer, "lower 95 % bootstrap bound of " long,          \
+                    ATLAS_BOOTSTRAP_LOWER(of, sample) ATLAS_UNIT_##unit,                \
+                    ATLAS_BOUND_PLOT(short, "lower bound", ATLAS_LABEL_##unit, false)), \
+      ATLAS_CELL_COLUMN(of "_upper", layer, "upper 95 % bootstrap bound of " long,      \
+                        ATLAS_BOOTSTRAP_UPPER ATLAS_UNIT_##unit,                        \
                         ATLAS_BOUND_PLOT(short, "upper bound", ATLAS_LABEL_##unit, false))
 #define ATLAS_STANDARD_ERROR_OF(of, sample)                      \
   "Standard error of " of ": s / sqrt(n_ok), s^2 = sum (x - " of \
@@ -408,17 +436,23 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      // with one return time.
      kNoFlags, kNotSkewed,
      ColumnPlot{.title = "Recurrence-time entropy", .label = "RQA RTE (nats; high: chaotic)"}},
-    ATLAS_SPREAD("mle", "sample_mle", "the maximal Lyapunov exponent", "MLE", RATE),
-    ATLAS_SPREAD("megno", "sample_megno", "MEGNO", "MEGNO", NONE),
-    ATLAS_SPREAD("fli", "sample_fli", "the fast Lyapunov indicator", "FLI", NONE),
-    ATLAS_SPREAD("rqa_det", "sample_rqa_det", "RQA determinism", "RQA DET", NONE),
-    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", "RQA laminarity", "RQA LAM", NONE),
-    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", "the RQA recurrence-time entropy", "RQA RTE", NATS),
+    ATLAS_SPREAD("mle", "sample_mle", Layer::kIndicators, "the maximal Lyapunov exponent", "MLE",
+                 RATE),
+    ATLAS_SPREAD("megno", "sample_megno", Layer::kIndicators, "MEGNO", "MEGNO", NONE),
+    ATLAS_SPREAD("fli", "sample_fli", Layer::kIndicators, "the fast Lyapunov indicator", "FLI",
+                 NONE),
+    ATLAS_SPREAD("rqa_det", "sample_rqa_det", Layer::kIndicators, "RQA determinism", "RQA DET",
+                 NONE),
+    ATLAS_SPREAD("rqa_lam", "sample_rqa_lam", Layer::kIndicators, "RQA laminarity", "RQA LAM",
+                 NONE),
+    ATLAS_SPREAD("rqa_rte", "sample_rqa_rte", Layer::kIndicators, "the RQA recurrence-time entropy",
+                 "RQA RTE", NATS),
     ATLAS_WILSON("chaotic_fraction", Layer::kIndicators, "the chaotic fraction",
                  "Chaotic fraction"),
-    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", "the mean MLE", "Mean MLE", RATE),
-    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", "the mean MEGNO", "Mean MEGNO", NONE),
-    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", "the mean FLI", "Mean FLI", NONE),
+    ATLAS_BOOTSTRAP("mle_mean", "sample_mle", Layer::kIndicators, "the mean MLE", "Mean MLE", RATE),
+    ATLAS_BOOTSTRAP("megno_mean", "sample_megno", Layer::kIndicators, "the mean MEGNO",
+                    "Mean MEGNO", NONE),
+    ATLAS_BOOTSTRAP("fli_mean", "sample_fli", Layer::kIndicators, "the mean FLI", "Mean FLI", NONE),
     ATLAS_STANDARD_ERROR("rqa_det", "sample_rqa_det", Layer::kIndicators,
                          "the mean RQA determinism", "Mean RQA DET", NONE),
     ATLAS_STANDARD_ERROR("rqa_lam", "sample_rqa_lam", Layer::kIndicators, "the mean RQA laminarity",
@@ -428,7 +462,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"gali_aligned_fraction", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "fraction of samples aligned by GALI", "",
      "Share of the ok samples whose GALI_k fell below indicators.gali_threshold by T "
-     "(sample_gali_aligned = 1): GALI's chaotic fraction. Missing unless layers.gali.",
+     "(sample_gali_aligned = 1): GALI's chaotic fraction.",
      kNoFlags, kNotSkewed, ATLAS_FRACTION_PLOT("GALI aligned fraction", "gali_aligned_fraction")},
     {"gali_alignment_time_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kGali, "1",
      "mean GALI alignment time", "",
@@ -441,6 +475,14 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
                  "GALI fraction"),
     ATLAS_STANDARD_ERROR("gali_alignment_time_mean", "sample_gali_alignment_time", Layer::kGali,
                          "the mean GALI alignment time", "GALI time", TIME),
+    {"ofli_mean", ValueType::kFloat64, Extent::kCell, 1, Layer::kOfli, "1",
+     "mean orthogonal fast Lyapunov indicator", "",
+     "Mean of sample_ofli" ATLAS_OK_SAMPLES ". Like fli_mean it has no threshold, so no "
+     "fraction: read it against the cell's neighbours and fli_mean.",
+     kNoFlags, kNotSkewed, ColumnPlot{.title = "Orthogonal FLI", .label = "mean OFLI"}},
+    ATLAS_SPREAD("ofli", "sample_ofli", Layer::kOfli, "the orthogonal fast Lyapunov indicator",
+                 "OFLI", NONE),
+    ATLAS_BOOTSTRAP("ofli_mean", "sample_ofli", Layer::kOfli, "the mean OFLI", "Mean OFLI", NONE),
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
@@ -517,6 +559,17 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "end of the orbit, t = T (then sample_gali_alignment_time is T, as for a sample never "
      "aligned), else 0; it stays 1 if GALI_k rises again afterwards. gali_aligned_fraction "
      "counts these."},
+    {"sample_ofli", ValueType::kFloat64, Extent::kSample, 1, Layer::kOfli, "1",
+     "orthogonal fast Lyapunov indicator", "",
+     "OFLI of Fouchard, Lega, Froeschle and Froeschle (Celest. Mech. Dyn. Astron. 83, 2002), as "
+     "`atlas orbit --indicators ofli` computes it: sup over the accepted steps t <= T of "
+     "ln|delta_perp(t)|, delta_perp = delta - (<delta, f>/<f, f>) f the part across the flow f "
+     "of a tangent vector of its own, started across the flow (e_k less its part along f, "
+     "normalised, k the component of least |f_k(x0)|: OFLI(0) = 0) and renormalised every "
+     "tau = indicators.renormalization_interval, from t = 0 (no transient). Without the "
+     "tangent vector's drift along the flow it stays bounded on periodic orbits, grows like "
+     "ln t on quasi-periodic ones and like mle t on chaotic ones. There is no threshold.",
+     kNoFlags, kSkewed},
     {"sample_energy_drift", ValueType::kFloat64, Extent::kSample, 1, Layer::kEnsemble, "1",
      "energy drift of the orbit", "",
      "max over the accepted steps of |H(t) - H(0)|, H = <I Omega, Omega>/2 - <mu, Gamma>: the "
@@ -572,6 +625,33 @@ consteval ColumnId Col(std::string_view name) {
 // config); nullopt if the table has none.
 std::optional<ColumnId> FindColumn(std::string_view name);
 
+// The columns a result holds: those of every layer that is not opt-in, and
+// those of the opt-in layers it computed (sweep/config/cell_setup.h ResultColumnsOf gives
+// a config's). The default, no opt-in layer, is the default atlas's.
+class ResultColumns {
+ public:
+  constexpr ResultColumns() = default;
+  // With every opt-in layer: every column of the table.
+  static constexpr ResultColumns All() {
+    ResultColumns all;
+    for (const LayerInfo& row : kLayerTable) all.Add(row.layer);
+    return all;
+  }
+  // With the columns of `layer` (a layer that is not opt-in has them anyway).
+  constexpr ResultColumns& Add(Layer layer) {
+    if (IsOptIn(layer)) opt_in_ |= Bit(layer);
+    return *this;
+  }
+  constexpr bool Has(Layer layer) const { return !IsOptIn(layer) || (opt_in_ & Bit(layer)) != 0; }
+  constexpr bool Has(const ColumnDescriptor& c) const { return Has(c.layer); }
+  constexpr bool Has(ColumnId column) const { return Has(column.descriptor()); }
+  constexpr bool operator==(const ResultColumns&) const = default;
+
+ private:
+  static constexpr unsigned Bit(Layer layer) { return 1u << static_cast<unsigned>(layer); }
+  unsigned opt_in_ = 0;  // the opt-in layers held, a bit each
+};
+
 // The atlas draws a column as a layer (figures/atlas_figure.h) exactly when
 // its row is a per-cell number: Extent::kCell and kFloat64 or kInt32, each
 // component its own layer named as its CSV column (ricci_1). Nothing else
@@ -626,12 +706,16 @@ inline constexpr int kSampleSlots = CountSlots(true);
 inline constexpr std::int32_t kMissingInt32 = -2147483647;
 
 // The typed values of one cell: its per-cell columns and, for each sample of
-// its ensemble, the per-sample ones. Every value starts missing (NaN).
+// its ensemble, the per-sample ones. Every value starts missing (NaN). Every
+// column has its slot; `columns` says which of them the cell's result holds
+// (the CSV row and the tile's bytes have those only), so the columns of an
+// opt-in layer not computed stay missing and are written nowhere.
 class CellResult {
  public:
-  explicit CellResult(int samples = 0);
+  explicit CellResult(int samples = 0, ResultColumns columns = {});
 
   int samples() const { return samples_; }
+  const ResultColumns& columns() const { return columns_; }
   // Per-panel and per-cell columns; per-sample ones throw std::logic_error.
   double Get(ColumnId column, int component = 0) const;
   void Set(ColumnId column, double value) { Set(column, 0, value); }
@@ -651,6 +735,7 @@ class CellResult {
   std::size_t CellIndex(ColumnId column, int component) const;
   std::size_t SampleIndex(ColumnId column, int sample, int component) const;
   int samples_ = 0;
+  ResultColumns columns_;
   std::vector<double> cell_;    // kCellSlots
   std::vector<double> sample_;  // samples × kSampleSlots, sample-major
 };
@@ -665,28 +750,32 @@ int FlagBit(ColumnId column, std::string_view meaning);
 // True where `status` (a value of the status column) has the bit of `meaning`.
 bool HasFlag(double status, std::string_view meaning);
 
-// FNV-1a 64 of every column's name, type, extent and components: tiles and
-// results of another schema are never mixed in.
-std::uint64_t SchemaDigest();
+// FNV-1a 64 of the name, type, extent and components of every column of
+// `columns`: tiles and results of another schema, or with other columns, are
+// never mixed in.
+std::uint64_t SchemaDigest(const ResultColumns& columns = {});
 
-// atlas.csv: the per-panel and per-cell columns in table order, components
-// as name_1…name_3; doubles with %.17g so that they read back bit for bit.
-std::string CsvHeader();
+// atlas.csv: the per-panel and per-cell columns of `columns` (a row: those
+// of its cell's) in table order, components as name_1…name_3; doubles with
+// %.17g so that they read back bit for bit.
+std::string CsvHeader(const ResultColumns& columns);
 std::string FormatCsvRow(const CellResult& cell);
+// The number of values in a row of atlas.csv.
+int CsvColumnCount(const ResultColumns& columns);
 
 // The status text of a cell ("ok", "balance:off;blowup:1/4", …) from its
 // status bits and counts.
 std::string StatusText(const CellResult& cell);
 
-// The binary form of a cell in a tile: each slot little-endian by its
-// column's type (int32 for integers, categories and masks, IEEE binary64
-// for doubles), per-cell slots then sample by sample.
-std::size_t EncodedCellSize(int samples);
+// The binary form of a cell in a tile: each slot of the cell's columns
+// little-endian by its column's type (int32 for integers, categories and
+// masks, IEEE binary64 for doubles), per-cell slots then sample by sample.
+std::size_t EncodedCellSize(int samples, const ResultColumns& columns);
 void EncodeCell(const CellResult& cell, std::string* out);
-// Reads one cell of `samples` samples from `bytes` at *offset (advanced);
-// false with the reason if the bytes do not hold a valid cell.
-bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples, CellResult* cell,
-                std::string* error);
+// Reads one cell of `samples` samples and `columns` from `bytes` at *offset
+// (advanced); false with the reason if the bytes do not hold a valid cell.
+bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples,
+                const ResultColumns& columns, CellResult* cell, std::string* error);
 
 // The reference page of the output (docs/output-columns.md).
 std::string SchemaMarkdown();

@@ -72,9 +72,6 @@ class CellEvaluator {
   std::unique_ptr<Engines> engines_;
 };
 
-// Whether each layer is built into this binary ("on", "off", "not built").
-std::string LayerState(const SweepConfig& config, const std::string& layer);
-
 }  // namespace atlas
 
 #endif  // ATLAS_SWEEP_EVALUATION_CELL_H_

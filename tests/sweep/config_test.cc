@@ -9,8 +9,7 @@
 #include <string>
 
 #include "files/digest.h"
-#include "sweep/config/result_schema.h"  // CsvHeader
-#include "sweep/results/tiles.h"         // Fnv1a64
+#include "sweep/config/result_schema.h"  // CsvHeader, ResultColumns
 
 namespace atlas {
 namespace {
@@ -321,7 +320,7 @@ TEST(SweepConfig, RenderLayersAreThePerCellNumbersOfTheSchema) {
   // refused are exactly the contract's index and coordinate columns (panel,
   // mu, i, j, x, y: not per cell) and its text columns (regime and status),
   // and each refusal is one line that lists exactly the ones accepted.
-  const std::string header = CsvHeader();
+  const std::string header = CsvHeader(ResultColumns::All());  // every layer's columns
   std::vector<std::string> accepted, refused, messages;
   for (std::size_t at = 0; at <= header.size();) {
     const std::size_t comma = std::min(header.find(',', at), header.size());
