@@ -415,12 +415,12 @@ std::vector<OrbitCase> ChooseOrbits(const SweepConfig& config, const StudyOption
     for (int k = 0; k < chosen; ++k) in_subset[cells[k]] = true;
     for (int cell = 0; cell < static_cast<int>(cells.size()); ++cell) {
       const int i = cell % config.nx, j = cell / config.nx;
-      const Body body = CellBody(config, panel, i, j);
+      const Body body = CellBody(config, {.panel = panel, .i = i, .j = j});
       const std::string integrable = IntegrableCase(body);
       if (!in_subset[cell] && integrable.empty()) continue;
       const int samples = in_subset[cell] ? options.samples_per_cell : 1;
       for (int sample = 0; sample < samples; ++sample) {
-        const std::optional<State> x0 = DrawSample(config, body, i, j, sample);
+        const std::optional<State> x0 = DrawSample(config, body, {.i = i, .j = j}, sample);
         if (!x0) continue;
         OrbitCase o;
         o.panel = panel;
@@ -452,7 +452,7 @@ int ApplyLabelRule(const OrbitCase& o, const LabelRule& rule) {
 // The label run: MLE and MEGNO over T_label, with their values at T_label/2
 // from the renormalisation history, and the energy drift.
 void Label(const SweepConfig& config, IndicatorEngine& engine, OrbitCase* o) {
-  const Body body = CellBody(config, o->panel, o->i, o->j);
+  const Body body = CellBody(config, {.panel = o->panel, .i = o->i, .j = o->j});
   double drift = 0;
   bool finite = true;
   const StepObserver observer = [&](const Orbit& orbit, double) {
@@ -495,7 +495,7 @@ Eigen::MatrixXd AtlasSamples(const SweepConfig& config, Integrator& integrator, 
 
 void Measure(const SweepConfig& config, const Grid& grid, Integrator& integrator,
              IndicatorEngine& atlas_engine, RqaAnalyzer& analyzer, OrbitCase* o) {
-  const Body body = CellBody(config, o->panel, o->i, o->j);
+  const Body body = CellBody(config, {.panel = o->panel, .i = o->i, .j = o->j});
   // The atlas's own numbers for this orbit, exactly as a sweep computes them.
   const IndicatorReport atlas = atlas_engine.Run(body, o->x0);
   if (atlas.ok()) {

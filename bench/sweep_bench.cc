@@ -54,7 +54,7 @@ void BM_DefaultCell(benchmark::State& state) {
   config.balance_layer = layers == 0 || layers == 2;
   config.indicator_layer = layers == 0 || layers == 3;
   atlas::CellEvaluator evaluator(config);
-  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(0, 21, 29));
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate({.panel = 0, .i = 21, .j = 29}));
 }
 BENCHMARK(BM_DefaultCell)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
@@ -74,7 +74,7 @@ void BM_PublicationCell(benchmark::State& state) {
   atlas::CellEvaluator evaluator(config);  // reads ATLAS_BATCH
   ::unsetenv("ATLAS_BATCH");
   const int i = config.nx * 21 / 30, j = config.ny * 29 / 40;  // the default cell's place
-  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(0, i, j));
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate({.panel = 0, .i = i, .j = j}));
 }
 BENCHMARK(BM_PublicationCell)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

@@ -135,18 +135,19 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           field.threshold ? std::optional(IntervalColumn(c.plot.interval_upper)) : std::nullopt;
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
-          const double status = result.Get(Col("status"), panel, i, j);
+          const CellKey cell{.panel = panel, .i = i, .j = j};
+          const double status = result.Get(Col("status"), cell);
           if (!Computed(c.layer, status, config)) continue;
           computed = true;
-          double v = result.Get(layer.column, panel, i, j, layer.component);
+          double v = result.Get(layer.column, cell, layer.component);
           if (count && v < 0) v = kNaN;  // −1: the count is absent
           field.Set(i, j, v);
           if (!std::isfinite(v) || FailedCell(status, c)) field.MarkFailed(i, j);
           if (field.threshold) {
             // Missing bounds (fewer than 2 ok samples) contain nothing.
             const double t = *field.threshold;
-            const double lower = result.Get(*lower_column, panel, i, j);
-            const double upper = result.Get(*upper_column, panel, i, j);
+            const double lower = result.Get(*lower_column, cell);
+            const double upper = result.Get(*upper_column, cell);
             if (lower <= t && t <= upper) {
               field.straddles[static_cast<std::size_t>(j) * nx + i] = 1;
             }

@@ -393,7 +393,7 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
   {
     py::gil_scoped_release release;
     CellEvaluator evaluator(config);
-    cell = evaluator.Evaluate(panel, i, j);
+    cell = evaluator.Evaluate({.panel = panel, .i = i, .j = j});
   }
   CheckSignals();  // a cell is one ensemble of the sweep: seconds at most
   py::dict values, samples;
@@ -437,7 +437,7 @@ py::dict CellSectionCall(int panel, int i, int j, const std::string& config_path
                          const std::vector<std::string>& set) {
   const SweepConfig config = ConfigFrom(config_path, set);
   CheckCell(config, panel, i, j);
-  const SectionOptions options = SectionOptionsForCell(config, panel, i, j);
+  const SectionOptions options = SectionOptionsForCell(config, {.panel = panel, .i = i, .j = j});
   SectionResult section;
   {
     py::gil_scoped_release release;

@@ -7,10 +7,10 @@ namespace atlas {
 double GridX(const SweepConfig& config, int i) { return GridCentre(config.x, config.nx, i); }
 double GridY(const SweepConfig& config, int j) { return GridCentre(config.y, config.ny, j); }
 
-Body CellBody(const SweepConfig& config, int panel, int i, int j) {
+Body CellBody(const SweepConfig& config, const CellKey& cell) {
   Body body;
-  body.inertia = config.I1 * Vec3(1.0, GridX(config, i), GridY(config, j));
-  body.mu = config.mu[panel];
+  body.inertia = config.I1 * Vec3(1.0, GridX(config, cell.i), GridY(config, cell.j));
+  body.mu = config.mu[cell.panel];
   return body;
 }
 
@@ -18,9 +18,9 @@ EnsembleSampler ConfigSampler(const SweepConfig& config) {
   return {config.measure, config.energy, config.area.value_or(0.0)};
 }
 
-std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,
+std::optional<State> DrawSample(const SweepConfig& config, const Body& body, const CellKey& cell,
                                 int sample) {
-  return ConfigSampler(config).Draw(body, config.seed, i, j, sample);
+  return ConfigSampler(config).Draw(body, config.seed, cell.i, cell.j, sample);
 }
 
 IntegratorOptions IntegrationOptions(const SweepConfig& config) {

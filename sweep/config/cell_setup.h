@@ -5,7 +5,7 @@
 // and y against the grid) agree on them without depending on each other.
 //
 //   atlas::SweepConfig config;
-//   atlas::Body body = atlas::CellBody(config, /*panel=*/0, /*i=*/3, /*j=*/5);
+//   atlas::Body body = atlas::CellBody(config, {.panel = 0, .i = 3, .j = 5});
 //   atlas::IndicatorOptions options = atlas::EnsembleIndicatorOptions(config);
 #ifndef ATLAS_SWEEP_CONFIG_CELL_SETUP_H_
 #define ATLAS_SWEEP_CONFIG_CELL_SETUP_H_
@@ -15,6 +15,7 @@
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/model.h"
+#include "sweep/config/cell_key.h"
 #include "sweep/config/config.h"
 #include "sweep/sampler.h"
 
@@ -23,17 +24,18 @@ namespace atlas {
 // Cell centres span the configured ranges, exactly (sweep/config/grid.h).
 double GridX(const SweepConfig& config, int i);
 double GridY(const SweepConfig& config, int j);
-Body CellBody(const SweepConfig& config, int panel, int i, int j);
+Body CellBody(const SweepConfig& config, const CellKey& cell);
 
 // The sampler of the config's ensemble: ensemble.measure at ensemble.energy
 // (on the leaf ensemble.area).
 EnsembleSampler ConfigSampler(const SweepConfig& config);
 
-// Sample `sample` of cell (i, j), drawn by ConfigSampler from the stream
-// (seed, i, j, sample) (sweep/sampler.h): a state with H = h. Nothing when
+// Sample `sample` of `cell`, drawn by ConfigSampler from the stream
+// (seed, i, j, sample) (sweep/sampler.h; not the panel, see cell_key.h): a
+// state with H = h. Nothing when
 // the surface is empty or no draw landed on it within a bounded number of
 // attempts.
-std::optional<State> DrawSample(const SweepConfig& config, const Body& body, int i, int j,
+std::optional<State> DrawSample(const SweepConfig& config, const Body& body, const CellKey& cell,
                                 int sample);
 
 // The integrator of integration.* (name, dt, rtol, atol).

@@ -132,6 +132,12 @@ void CellResult::SetSample(ColumnId column, int sample, int component, double va
   sample_[SampleIndex(column, sample, component)] = value;
 }
 
+CellKey CellResult::key() const {
+  return {.panel = static_cast<int>(Get(Col("panel"))),
+          .i = static_cast<int>(Get(Col("i"))),
+          .j = static_cast<int>(Get(Col("j")))};
+}
+
 int CategoryCode(ColumnId column, std::string_view meaning) {
   for (const FlagMeaning& f : column.descriptor().flags) {
     if (f.meaning == meaning) return f.value;

@@ -32,6 +32,8 @@
 #include <string_view>
 #include <vector>
 
+#include "sweep/config/cell_key.h"
+
 namespace atlas {
 
 enum class ValueType : std::uint8_t {
@@ -640,6 +642,8 @@ class CellResult {
   double GetSample(ColumnId column, int sample, int component = 0) const;
   void SetSample(ColumnId column, int sample, double value) { SetSample(column, sample, 0, value); }
   void SetSample(ColumnId column, int sample, int component, double value);
+  // The cell's name, from its panel, i and j columns (which must be set).
+  CellKey key() const;
 
   // The raw slots, for the codecs.
   std::span<double> cell_slots() { return cell_; }

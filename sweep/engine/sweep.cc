@@ -427,7 +427,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     tile.samples = config.samples;
     for (int j = tile.rect.j0; j < tile.rect.j0 + tile.rect.nj; ++j) {
       for (int i = tile.rect.i0; i < tile.rect.i0 + tile.rect.ni; ++i) {
-        tile.cells.push_back(evaluator.Evaluate(tile.rect.panel, i, j));
+        tile.cells.push_back(evaluator.Evaluate({.panel = tile.rect.panel, .i = i, .j = j}));
       }
     }
     tile.seconds = Since(tile_start);
@@ -694,7 +694,7 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
     const int i = std::min(config.nx - 1, static_cast<int>(u * config.nx));
     const int j = std::min(config.ny - 1, static_cast<int>(v * config.ny));
     const double start = ThreadCpuSeconds();
-    evaluator.Evaluate(k % panels, i, j);
+    evaluator.Evaluate({.panel = k % panels, .i = i, .j = j});
     seconds += ThreadCpuSeconds() - start;
   }
   PlanEstimate plan = EstimatePlan(config, timed_cells > 0 ? seconds / timed_cells : 0.0);

@@ -50,16 +50,16 @@ CellEvaluator::CellEvaluator(const SweepConfig& config)
 
 CellEvaluator::~CellEvaluator() = default;
 
-CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
+CellResult CellEvaluator::Evaluate(const CellKey& key) {
   const SweepConfig& c = config_;
-  const Body body = CellBody(c, panel, i, j);
+  const Body body = CellBody(c, key);
   CellResult cell(c.samples);
-  cell.Set(Col("panel"), panel);
+  cell.Set(Col("panel"), key.panel);
   for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, body.mu[k]);
-  cell.Set(Col("i"), i);
-  cell.Set(Col("j"), j);
-  cell.Set(Col("x"), GridX(c, i));
-  cell.Set(Col("y"), GridY(c, j));
+  cell.Set(Col("i"), key.i);
+  cell.Set(Col("j"), key.j);
+  cell.Set(Col("x"), GridX(c, key.i));
+  cell.Set(Col("y"), GridY(c, key.j));
   int status = 0;
   auto flag = [&status](std::string_view reason) { status |= FlagBit(Col("status"), reason); };
 
@@ -107,7 +107,7 @@ CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
     std::vector<State> x0s;
     std::vector<int> drawn;
     for (int sample = 0; sample < c.samples; ++sample) {
-      const std::optional<State> x0 = StartSample(body, i, j, sample, &cell);
+      const std::optional<State> x0 = StartSample(body, key, sample, &cell);
       if (!x0) continue;
       x0s.push_back(*x0);
       drawn.push_back(sample);
@@ -118,15 +118,15 @@ CellResult CellEvaluator::Evaluate(int panel, int i, int j) {
       RecordSample(drawn[k], reports[k], &cell);
     }
   } else {
-    for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, i, j, sample, &cell);
+    for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, key, sample, &cell);
   }
   SummarizeEnsemble(c, &cell);
   return cell;
 }
 
-std::optional<State> CellEvaluator::StartSample(const Body& body, int i, int j, int sample,
+std::optional<State> CellEvaluator::StartSample(const Body& body, const CellKey& key, int sample,
                                                 CellResult* cell) const {
-  const std::optional<State> x0 = DrawSample(config_, body, i, j, sample);
+  const std::optional<State> x0 = DrawSample(config_, body, key, sample);
   if (!x0) {
     cell->SetSample(Col("sample_status"), sample,
                     CategoryCode(Col("sample_status"), "off_surface"));
@@ -164,9 +164,10 @@ void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
   }
 }
 
-void CellEvaluator::EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell) {
+void CellEvaluator::EvaluateSample(const Body& body, const CellKey& key, int sample,
+                                   CellResult* cell) {
   const SweepConfig& c = config_;
-  const std::optional<State> x0 = StartSample(body, i, j, sample, cell);
+  const std::optional<State> x0 = StartSample(body, key, sample, cell);
   if (!x0) return;
   // The indicators off: the orbit for its energy drift alone, |H(t) − H(0)|
   // as with them (H(0) differs from h by the sampler's rounding).
@@ -270,9 +271,7 @@ std::vector<Interval> CellBootstrap(const SweepConfig& config, const CellResult&
           "SummarizeEnsemble: the cell has no panel, i and j to key its bootstrap");
     }
   }
-  return BootstrapMeanIntervals(config.seed, static_cast<int>(cell.Get(Col("panel"))),
-                                static_cast<int>(cell.Get(Col("i"))),
-                                static_cast<int>(cell.Get(Col("j"))), columns);
+  return BootstrapMeanIntervals(config.seed, cell.key(), columns);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 // many cells with it. A cell's result depends only on (config, panel, i, j):
 //
 //   atlas::CellEvaluator evaluator(config);
-//   atlas::CellResult cell = evaluator.Evaluate(/*panel=*/0, /*i=*/3, /*j=*/5);
+//   atlas::CellResult cell = evaluator.Evaluate({.panel = 0, .i = 3, .j = 5});
 //   double mle = cell.Get(atlas::Col("mle_mean"));
 //   std::string row = atlas::FormatCsvRow(cell);
 //
@@ -56,16 +56,16 @@ class CellEvaluator {
   CellEvaluator(const CellEvaluator&) = delete;
   CellEvaluator& operator=(const CellEvaluator&) = delete;
 
-  CellResult Evaluate(int panel, int i, int j);
+  CellResult Evaluate(const CellKey& cell);
 
  private:
   // Sample s's initial condition into `cell` (or its status off_surface: none).
-  std::optional<State> StartSample(const Body& body, int i, int j, int sample,
+  std::optional<State> StartSample(const Body& body, const CellKey& key, int sample,
                                    CellResult* cell) const;
   // Sample s's status, indicators and energy drift from its report.
   void RecordSample(int sample, const IndicatorReport& report, CellResult* cell) const;
   // Sample s with the indicators off: its status and energy drift.
-  void EvaluateSample(const Body& body, int i, int j, int sample, CellResult* cell);
+  void EvaluateSample(const Body& body, const CellKey& key, int sample, CellResult* cell);
 
   struct Engines;
   SweepConfig config_;

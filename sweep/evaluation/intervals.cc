@@ -29,13 +29,15 @@ double StandardErrorOfMean(double squares, int n) {
   return std::sqrt(squares / static_cast<double>(n - 1) / static_cast<double>(n));
 }
 
-std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, int panel, int i, int j,
+std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, const CellKey& cell,
                                              std::span<const std::vector<double>> columns) {
   const std::size_t n = columns.empty() ? 0 : columns[0].size();
-  if (n < 2 || panel < 0 || i < 0 || j < 0) {
-    throw std::logic_error("BootstrapMeanIntervals: no resamples of " + std::to_string(n) +
-                           " values of cell (" + std::to_string(panel) + ", " + std::to_string(i) +
-                           ", " + std::to_string(j) + ")");
+  if (n < 2 || cell.panel < 0 || cell.i < 0 || cell.j < 0) {
+    std::string message = "BootstrapMeanIntervals: no resamples of ";
+    message += std::to_string(n);
+    message += " values of cell ";
+    message += CellName(cell);
+    throw std::logic_error(message);
   }
   for (const std::vector<double>& values : columns) {
     if (values.size() != n) {
@@ -43,8 +45,8 @@ std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, int panel, int 
                              std::to_string(values.size()) + " values");
     }
   }
-  BootstrapStream stream(seed, static_cast<std::uint32_t>(panel), static_cast<std::uint32_t>(i),
-                         static_cast<std::uint32_t>(j));
+  BootstrapStream stream(seed, static_cast<std::uint32_t>(cell.panel),
+                         static_cast<std::uint32_t>(cell.i), static_cast<std::uint32_t>(cell.j));
   const std::size_t resamples = kBootstrapResamples;
   std::vector<double> means(columns.size() * resamples);  // column-major
   std::vector<double> sums(columns.size());

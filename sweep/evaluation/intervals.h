@@ -23,13 +23,15 @@
 //   const std::vector<double> mle_values{0.01, 0.02, 0.35, 0.01}, fli_values{2.1, 2.3, 9.8, 2.0};
 //   const std::vector<std::vector<double>> columns{mle_values, fli_values};
 //   std::vector<atlas::Interval> b =
-//       atlas::BootstrapMeanIntervals(/*seed=*/1, /*panel=*/0, /*i=*/3, /*j=*/4, columns);
+//       atlas::BootstrapMeanIntervals(/*seed=*/1, {.panel = 0, .i = 3, .j = 4}, columns);
 #ifndef ATLAS_SWEEP_EVALUATION_INTERVALS_H_
 #define ATLAS_SWEEP_EVALUATION_INTERVALS_H_
 
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include "sweep/config/cell_key.h"
 
 namespace atlas {
 
@@ -62,14 +64,14 @@ Interval WilsonInterval(int successes, int trials);
 double StandardErrorOfMean(double squares, int n);
 
 // The percentile intervals of the means of `columns`, each the n ≥ 2 values
-// of the same samples of cell (panel, i, j), from one set of
+// of the same samples of `cell`, from one set of
 // kBootstrapResamples resamples: the k-th index of resample b is the
 // (b·n + k)-th BootstrapStream(seed, panel, i, j).NextIndex(n), for every
 // column alike. A resample's mean is its values summed in index order over
 // n; a column's interval is the kBootstrapLowerRank-th and
 // kBootstrapUpperRank-th smallest of its resamples' means. One interval per
 // column, in order.
-std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, int panel, int i, int j,
+std::vector<Interval> BootstrapMeanIntervals(std::uint64_t seed, const CellKey& cell,
                                              std::span<const std::vector<double>> columns);
 
 }  // namespace atlas

@@ -120,16 +120,16 @@ SectionResult ComputeSection(const SectionOptions& options, const StepObserver* 
   return result;
 }
 
-SectionOptions SectionOptionsForCell(const SweepConfig& config, int panel, int i, int j) {
+SectionOptions SectionOptionsForCell(const SweepConfig& config, const CellKey& cell) {
   SectionOptions options;
-  options.body = CellBody(config, panel, i, j);
+  options.body = CellBody(config, cell);
   options.energy = config.energy;
   options.samples = config.samples;
   options.seed = config.seed;
   options.measure = config.measure;
   options.area = config.area;
-  options.cell_i = i;
-  options.cell_j = j;
+  options.cell_i = cell.i;
+  options.cell_j = cell.j;
   options.orbit.indicators = EnsembleIndicatorOptions(config);
   return options;
 }

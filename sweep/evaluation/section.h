@@ -42,6 +42,7 @@
 
 #include "core/orbit_analysis.h"
 #include "core/poincare.h"
+#include "sweep/config/cell_key.h"
 #include "sweep/config/config.h"
 #include "sweep/sampler.h"
 
@@ -126,7 +127,7 @@ const SectionCoordinate* FindSectionCoordinate(std::string_view name);
 
 // The options that redo cell (panel, i, j) of a sweep: its body, energy,
 // seed, sample count, integrator and the sweep's indicator settings.
-SectionOptions SectionOptionsForCell(const SweepConfig& config, int panel, int i, int j);
+SectionOptions SectionOptionsForCell(const SweepConfig& config, const CellKey& cell);
 
 }  // namespace atlas
 

@@ -363,6 +363,7 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
     for (int p = 0; p < table->panels(); ++p) {
       for (int j = 0; j < config.ny; ++j) {
         for (int i = 0; i < config.nx; ++i) {
+          const CellKey cell{.panel = p, .i = i, .j = j};
           for (int m = 0; m < c.components; ++m) {
             std::size_t at = 0;
             switch (c.extent) {
@@ -376,11 +377,11 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
                 at = static_cast<std::size_t>(j);
                 break;
               default:
-                at = static_cast<std::size_t>(table->CellIndex(p, i, j));
+                at = static_cast<std::size_t>(table->CellIndex(cell));
                 break;
             }
             table->Set(
-                column, p, i, j, m,
+                column, cell, m,
                 values[at * static_cast<std::size_t>(c.components) + static_cast<std::size_t>(m)]);
           }
         }
@@ -390,32 +391,34 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
   // The coordinates are the config's centres and μ, bit for bit.
   for (int p = 0; p < table->panels(); ++p) {
     for (int m = 0; m < 3; ++m) {
-      if (table->Get(Col("mu"), p, 0, 0, m) != config.mu[static_cast<std::size_t>(p)][m]) {
+      if (table->Get(Col("mu"), {.panel = p}, m) != config.mu[static_cast<std::size_t>(p)][m]) {
         throw std::runtime_error(path + ": mu of panel " + std::to_string(p) +
                                  " is not the config's");
       }
     }
   }
   for (int i = 0; i < config.nx; ++i) {
-    if (table->Get(Col("x"), 0, i, 0) != GridX(config, i) || table->Get(Col("i"), 0, i, 0) != i) {
+    if (table->Get(Col("x"), {.i = i}) != GridX(config, i) || table->Get(Col("i"), {.i = i}) != i) {
       throw std::runtime_error(path + ": x[" + std::to_string(i) + "] is not the config's centre");
     }
   }
   for (int j = 0; j < config.ny; ++j) {
-    if (table->Get(Col("y"), 0, 0, j) != GridY(config, j) || table->Get(Col("j"), 0, 0, j) != j) {
+    if (table->Get(Col("y"), {.j = j}) != GridY(config, j) || table->Get(Col("j"), {.j = j}) != j) {
       throw std::runtime_error(path + ": y[" + std::to_string(j) + "] is not the config's centre");
     }
   }
 }
 
 CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
-                          const SweepConfig& config, int panel, int i, int j) {
+                          const SweepConfig& config, const CellKey& key) {
+  const auto [panel, i, j] = key;
   if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
       j < 0 || j >= config.ny) {
-    throw std::runtime_error(path + ": no cell (panel " + std::to_string(panel) + ", i " +
-                             std::to_string(i) + ", j " + std::to_string(j) + ") in its " +
-                             std::to_string(config.mu.size()) + " x " + std::to_string(config.nx) +
-                             " x " + std::to_string(config.ny) + " grid");
+    std::string message = path;
+    message += ": no cell " + CellName(key) + " in its ";
+    message += std::to_string(config.mu.size()) + " x " + std::to_string(config.nx) + " x " +
+               std::to_string(config.ny) + " grid";
+    throw std::runtime_error(message);
   }
   OpenResultFile file;
   OpenResult(path, config_hash, config, &file);
@@ -488,9 +491,9 @@ CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
       cell.Get(Col("x")) != GridX(config, i) || cell.Get(Col("y")) != GridY(config, j) ||
       cell.Get(Col("mu"), 0) != mu[0] || cell.Get(Col("mu"), 1) != mu[1] ||
       cell.Get(Col("mu"), 2) != mu[2]) {
-    throw std::runtime_error(path + ": cell (panel " + std::to_string(panel) + ", i " +
-                             std::to_string(i) + ", j " + std::to_string(j) +
-                             ") is not at the config's place and mu");
+    std::string message = path;
+    message += ": cell " + CellName(key) + " is not at the config's place and mu";
+    throw std::runtime_error(message);
   }
   return cell;
 }

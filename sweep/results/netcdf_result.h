@@ -33,6 +33,7 @@
 #include <utility>
 #include <vector>
 
+#include "sweep/config/cell_key.h"
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
 
@@ -74,7 +75,7 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
 // ReadNetcdfResult checks the file, and the cell's coordinates and μ
 // against `config` (the file's). Throws std::runtime_error naming the file.
 CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
-                          const SweepConfig& config, int panel, int i, int j);
+                          const SweepConfig& config, const CellKey& cell);
 
 }  // namespace atlas
 

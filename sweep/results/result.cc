@@ -91,37 +91,35 @@ ResultTable::ResultTable(const SweepConfig& config)
       slots_(static_cast<std::size_t>(kCellSlots),
              std::vector<double>(static_cast<std::size_t>(config.CellCount()), kNaN)) {}
 
-std::int64_t ResultTable::CellIndex(int panel, int i, int j) const {
-  if (panel < 0 || panel >= panels() || i < 0 || i >= nx() || j < 0 || j >= ny()) {
-    throw std::out_of_range("ResultTable: no cell (" + std::to_string(panel) + ", " +
-                            std::to_string(i) + ", " + std::to_string(j) + ")");
+std::int64_t ResultTable::CellIndex(const CellKey& cell) const {
+  if (cell.panel < 0 || cell.panel >= panels() || cell.i < 0 || cell.i >= nx() || cell.j < 0 ||
+      cell.j >= ny()) {
+    throw std::out_of_range("ResultTable: no cell " + CellName(cell));
   }
-  return (static_cast<std::int64_t>(panel) * ny() + j) * nx() + i;
+  return (static_cast<std::int64_t>(cell.panel) * ny() + cell.j) * nx() + cell.i;
 }
 
-double ResultTable::Get(ColumnId column, int panel, int i, int j, int component) const {
+double ResultTable::Get(ColumnId column, const CellKey& cell, int component) const {
   const ColumnDescriptor& c = column.descriptor();
   if (IsPerSample(c) || component < 0 || component >= c.components) {
     throw std::logic_error("ResultTable: '" + std::string(c.name) + "' component " +
                            std::to_string(component) + " is not a per-cell value");
   }
   return slots_[static_cast<std::size_t>(SlotOf(column) + component)]
-               [static_cast<std::size_t>(CellIndex(panel, i, j))];
+               [static_cast<std::size_t>(CellIndex(cell))];
 }
 
-void ResultTable::Set(ColumnId column, int panel, int i, int j, int component, double value) {
+void ResultTable::Set(ColumnId column, const CellKey& cell, int component, double value) {
   const ColumnDescriptor& c = column.descriptor();
   if (IsPerSample(c) || component < 0 || component >= c.components) {
     throw std::logic_error("ResultTable: '" + std::string(c.name) + "' is not a per-cell value");
   }
   slots_[static_cast<std::size_t>(SlotOf(column) + component)]
-        [static_cast<std::size_t>(CellIndex(panel, i, j))] = value;
+        [static_cast<std::size_t>(CellIndex(cell))] = value;
 }
 
 void ResultTable::Put(const CellResult& cell) {
-  const std::int64_t index =
-      CellIndex(static_cast<int>(cell.Get(Col("panel"))), static_cast<int>(cell.Get(Col("i"))),
-                static_cast<int>(cell.Get(Col("j"))));
+  const std::int64_t index = CellIndex(cell.key());
   const std::span<const double> values = cell.cell_slots();
   for (std::size_t slot = 0; slot < values.size(); ++slot) {
     slots_[slot][static_cast<std::size_t>(index)] = values[slot];
@@ -385,14 +383,13 @@ ResultTable LoadResult(const std::string& dir) {
   return table;
 }
 
-CellResult LoadResultCell(const std::string& dir, int panel, int i, int j,
-                          VerifiedResult* verified) {
+CellResult LoadResultCell(const std::string& dir, const CellKey& key, VerifiedResult* verified) {
   VerifiedResult result;
   std::string problem;
   if (!VerifyResult(dir, &result, &problem)) throw ResultError(problem);
   try {
     CellResult cell =
-        ReadNetcdfCell(dir + "/" + kNetcdfName, result.config_hash, result.config, panel, i, j);
+        ReadNetcdfCell(dir + "/" + kNetcdfName, result.config_hash, result.config, key);
     if (verified != nullptr) *verified = std::move(result);
     return cell;
   } catch (const std::runtime_error& e) {

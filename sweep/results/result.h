@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/config/cell_key.h"
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
 
@@ -60,10 +61,10 @@ class ResultTable {
   int ny() const { return config_.ny; }
   std::int64_t cells() const { return config_.CellCount(); }
   // (panel·ny + j)·nx + i: the row of the cell in atlas.csv, less the header.
-  std::int64_t CellIndex(int panel, int i, int j) const;
+  std::int64_t CellIndex(const CellKey& cell) const;
 
-  double Get(ColumnId column, int panel, int i, int j, int component = 0) const;
-  void Set(ColumnId column, int panel, int i, int j, int component, double value);
+  double Get(ColumnId column, const CellKey& cell, int component = 0) const;
+  void Set(ColumnId column, const CellKey& cell, int component, double value);
   // Stores a cell's per-cell values at its own (panel, i, j).
   void Put(const CellResult& cell);
 
@@ -135,11 +136,11 @@ ResultTable LoadResult(const std::string& dir);
 // VerifyResult, then every value of one cell of atlas.nc, the per-sample ones
 // (each orbit's initial condition and indicators) included:
 //
-//   atlas::CellResult cell = atlas::LoadResultCell("out/atlas", /*panel=*/0, /*i=*/3, /*j=*/5);
+//   atlas::CellResult cell = atlas::LoadResultCell("out/atlas", {.panel = 0, .i = 3, .j = 5});
 //   double mle = cell.GetSample(atlas::Col("sample_mle"), /*sample=*/2);
 //
 // Throws ResultError (also for a cell outside the result's grid).
-CellResult LoadResultCell(const std::string& dir, int panel, int i, int j,
+CellResult LoadResultCell(const std::string& dir, const CellKey& cell,
                           VerifiedResult* verified = nullptr);
 
 }  // namespace atlas

@@ -51,8 +51,9 @@ TEST(OrbitSampleCli, ConfigRepeatsEverySampleOfASweepBitForBit) {
     for (int j = 0; j < 2; ++j) {
       for (int i = 0; i < 2; ++i) {
         atlas::VerifiedResult result;
-        const atlas::CellResult cell = atlas::LoadResultCell(dir, panel, i, j, &result);
-        const atlas::Body body = atlas::CellBody(result.config, panel, i, j);
+        const atlas::CellResult cell =
+            atlas::LoadResultCell(dir, {.panel = panel, .i = i, .j = j}, &result);
+        const atlas::Body body = atlas::CellBody(result.config, {.panel = panel, .i = i, .j = j});
         for (int s = 0; s < cell.samples(); ++s) {
           const auto sample = [&](atlas::ColumnId column, int component = 0) {
             return cell.GetSample(column, s, component);

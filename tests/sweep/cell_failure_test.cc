@@ -27,7 +27,8 @@ TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOffIsABlownUpSample) {
   config.indicator_layer = false;
   CellEvaluator evaluator(config);
   CellResult cell;
-  ASSERT_NO_THROW(cell = evaluator.Evaluate(0, 3, 5));  // it threw and ended the sweep
+  ASSERT_NO_THROW(
+      cell = evaluator.Evaluate({.panel = 0, .i = 3, .j = 5}));  // it threw and ended the sweep
   EXPECT_EQ(StatusText(cell), "balance:off;indicators:off;blowup:2/2");
   EXPECT_EQ(cell.Get(Col("n_blowup")), 2);
   EXPECT_TRUE(std::isnan(cell.Get(Col("energy_drift_max"))));  // no sample left to measure
@@ -35,7 +36,7 @@ TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOffIsABlownUpSample) {
 
 TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOnIsABlownUpSample) {
   CellEvaluator evaluator(UnreachableTolerance());
-  const CellResult cell = evaluator.Evaluate(0, 3, 5);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 3, .j = 5});
   EXPECT_EQ(StatusText(cell), "balance:off;blowup:2/2");
 }
 
@@ -44,8 +45,8 @@ TEST(CellFailure, AnAdaptiveFailureWithIndicatorsOnIsABlownUpSample) {
 TEST(CellFailure, TheOrbitsFailureIsNotOverwrittenByTheRqas) {
   const SweepConfig config = UnreachableTolerance();
   IndicatorEngine engine(EnsembleIndicatorOptions(config));
-  const Body body = CellBody(config, 0, 3, 5);
-  const IndicatorReport report = engine.Run(body, *DrawSample(config, body, 3, 5, 0));
+  const Body body = CellBody(config, {.panel = 0, .i = 3, .j = 5});
+  const IndicatorReport report = engine.Run(body, *DrawSample(config, body, {.i = 3, .j = 5}, 0));
   EXPECT_NE(report.failure.find("step size underflow"), std::string::npos) << report.failure;
 }
 

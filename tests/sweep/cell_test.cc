@@ -22,7 +22,7 @@ TEST(Grid, CellCentresSpanTheRanges) {
   EXPECT_EQ(GridX(config, 9), 1.0);   // the Lagrange line, exactly
   EXPECT_EQ(GridY(config, 9), 0.5);   // y = 0.05 + 9·0.05: Kovalevskaya
   EXPECT_EQ(GridY(config, 4), 0.25);  // Goryachev–Chaplygin
-  const Body body = CellBody(config, 0, 9, 9);
+  const Body body = CellBody(config, {.panel = 0, .i = 9, .j = 9});
   EXPECT_EQ(body.inertia, Vec3(1.0, 1.0, 0.5));
   EXPECT_EQ(body.mu, config.mu[0]);
 }
@@ -45,7 +45,7 @@ TEST(Grid, BoundaryCellsOfTheDefaultGridArePhysical) {
       const bool on = 2 * X + Y == 20 || Y - 2 * X == 20 || 2 * X - Y == 20;
       const bool inside = 2 * X + Y > 20 && std::abs(Y - 2 * X) < 20;
       boundary += on ? 1 : 0;
-      EXPECT_EQ(IsPhysical(CellBody(config, 0, i, j).inertia), on || inside)
+      EXPECT_EQ(IsPhysical(CellBody(config, {.panel = 0, .i = i, .j = j}).inertia), on || inside)
           << "x = " << GridX(config, i) << ", y = " << GridY(config, j);
     }
   }
@@ -57,9 +57,9 @@ TEST(Grid, BoundaryCellsOfTheDefaultGridArePhysical) {
 TEST(DrawSample, LandsOnTheEnergySurface) {
   SweepConfig config;
   config.energy = 0.2;
-  const Body body = CellBody(config, 0, 3, 7);
+  const Body body = CellBody(config, {.panel = 0, .i = 3, .j = 7});
   for (int sample = 0; sample < 200; ++sample) {
-    const std::optional<State> x = DrawSample(config, body, 3, 7, sample);
+    const std::optional<State> x = DrawSample(config, body, {.i = 3, .j = 7}, sample);
     ASSERT_TRUE(x.has_value());
     EXPECT_NEAR(x->tail<3>().norm(), 1.0, 1e-15);
     EXPECT_NEAR(Energy(body, x->data()), config.energy, 1e-14);  // a few ulps of |H|
@@ -75,7 +75,7 @@ TEST(CellEvaluator, AnalyticLayerAtTheKovalevskayaPoint) {
   config.samples = 1;
   config.time = 1.0;
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 9, 9);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 9, .j = 9});
   EXPECT_EQ(CategoryMeaning(Col("regime"), cell.Get(Col("regime"))), "kovalevskaya");
   EXPECT_EQ(cell.Get(Col("physical")), 1);
   EXPECT_NEAR(cell.Get(Col("ricci"), 0), 0.75, 1e-14);
@@ -86,13 +86,28 @@ TEST(CellEvaluator, AnalyticLayerAtTheKovalevskayaPoint) {
   EXPECT_LT(cell.Get(Col("energy_drift_max")), 1e-6);
 }
 
+// A cell's result names its cell: the panel, i and j columns read back as
+// the key it was evaluated at (the default config has 2 μ panels on a 30 × 30
+// grid), and CellName spells it as messages do.
+TEST(CellEvaluator, AResultNamesTheCellItWasEvaluatedAt) {
+  SweepConfig config;
+  config.samples = 1;
+  config.time = 1.0;
+  CellEvaluator evaluator(config);
+  const CellKey key{.panel = 1, .i = 29, .j = 7};
+  EXPECT_EQ(evaluator.Evaluate(key).key(), key);
+  EXPECT_EQ(CellName(key), "(panel 1, i 29, j 7)");
+}
+
 TEST(CellEvaluator, SameCellGivesTheSameRowOnAnyEvaluator) {
   SweepConfig config;
   config.samples = 2;
   config.time = 5.0;
   CellEvaluator first(config), second(config);
-  second.Evaluate(1, 20, 30);  // a different cell first: engines carry no state over
-  EXPECT_EQ(FormatCsvRow(first.Evaluate(0, 4, 5)), FormatCsvRow(second.Evaluate(0, 4, 5)));
+  // A different cell first: engines carry no state over.
+  second.Evaluate({.panel = 1, .i = 20, .j = 30});
+  EXPECT_EQ(FormatCsvRow(first.Evaluate({.panel = 0, .i = 4, .j = 5})),
+            FormatCsvRow(second.Evaluate({.panel = 0, .i = 4, .j = 5})));
 }
 
 // The ensemble's per-cell columns are the reductions of its per-sample
@@ -102,7 +117,8 @@ TEST(CellEvaluator, CellColumnsReduceTheSampleColumns) {
   config.samples = 5;  // odd and even positions in the quartiles
   config.time = 20.0;
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 21, 29);  // generic, chaotic samples
+  const CellResult cell =
+      evaluator.Evaluate({.panel = 0, .i = 21, .j = 29});  // generic, chaotic samples
   ASSERT_EQ(cell.Get(Col("n_ok")), 5);
   std::vector<double> mle;
   double sum = 0;
@@ -115,7 +131,9 @@ TEST(CellEvaluator, CellColumnsReduceTheSampleColumns) {
       omega[k] = cell.GetSample(Col("omega_0"), s, k);
       gamma[k] = cell.GetSample(Col("gamma_0"), s, k);
     }
-    EXPECT_NEAR(Energy(CellBody(config, 0, 21, 29), MakeState(omega, gamma).data()), 1.5, 1e-13);
+    EXPECT_NEAR(
+        Energy(CellBody(config, {.panel = 0, .i = 21, .j = 29}), MakeState(omega, gamma).data()),
+        1.5, 1e-13);
   }
   EXPECT_EQ(cell.Get(Col("mle_mean")), sum / 5);  // the same sum, in sample order
   std::sort(mle.begin(), mle.end());
@@ -142,7 +160,7 @@ TEST(CellEvaluator, IntervalsAreTheirFormulasOnTheSamples) {
   config.time = 40.0;
   CellEvaluator evaluator(config);
   const int panel = 1, i = 21, j = 29;  // generic body, regular and chaotic samples
-  const CellResult cell = evaluator.Evaluate(panel, i, j);
+  const CellResult cell = evaluator.Evaluate({.panel = panel, .i = i, .j = j});
   const int n = static_cast<int>(cell.Get(Col("n_ok")));
   ASSERT_EQ(n, 12);
   auto values_of = [&](ColumnId column) {

@@ -25,7 +25,7 @@ TEST(GaliLayer, OffByDefaultLeavesItsColumnsMissing) {
   const SweepConfig config = Small();
   EXPECT_FALSE(config.gali_layer);
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 1, 2);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 1, .j = 2});
   EXPECT_TRUE(std::isnan(cell.Get(Col("gali_aligned_fraction"))));
   EXPECT_TRUE(std::isnan(cell.GetSample(Col("sample_gali"), 0)));
   EXPECT_EQ(LayerState(config, "gali"), "off");
@@ -36,11 +36,11 @@ TEST(GaliLayer, AddsItsColumnsAndChangesNothingElse) {
   // map, so every other value of the cell is the same double.
   SweepConfig config = Small();
   CellEvaluator without(config);
-  const CellResult a = without.Evaluate(0, 1, 2);
+  const CellResult a = without.Evaluate({.panel = 0, .i = 1, .j = 2});
   config.gali_layer = true;
   config.gali_k = 3;
   CellEvaluator with(config);
-  const CellResult b = with.Evaluate(0, 1, 2);
+  const CellResult b = with.Evaluate({.panel = 0, .i = 1, .j = 2});
   for (int s = 0; s < config.samples; ++s) {
     EXPECT_EQ(a.GetSample(Col("sample_mle"), s), b.GetSample(Col("sample_mle"), s));
     EXPECT_EQ(a.GetSample(Col("sample_megno"), s), b.GetSample(Col("sample_megno"), s));
@@ -116,7 +116,7 @@ TEST(GaliLayer, OneCellGali4AlignsSevenOfEight) {
   config.gali_layer = true;
   config.gali_k = 4;
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 0, 0);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 0, .j = 0});
   ASSERT_EQ(cell.Get(Col("n_ok")), 8);
   int aligned = 0, aligned_at_t = 0;
   for (int s = 0; s < 8; ++s) {

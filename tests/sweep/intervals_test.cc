@@ -140,7 +140,8 @@ TEST(BootstrapMeanIntervals, AreTheRankedResampledMeansOfTheStream) {
   std::sort(means.begin(), means.end());
   std::sort(other_means.begin(), other_means.end());
   const std::vector<std::vector<double>> columns{values, other};
-  const std::vector<Interval> got = BootstrapMeanIntervals(11, 1, 5, 6, columns);
+  const std::vector<Interval> got =
+      BootstrapMeanIntervals(11, {.panel = 1, .i = 5, .j = 6}, columns);
   ASSERT_EQ(got.size(), 2u);
   EXPECT_EQ(got[0].lower, means[49]);    // rank 50 = (1999 + 1)·0.025
   EXPECT_EQ(got[0].upper, means[1949]);  // rank 1950: the 50th largest
@@ -148,7 +149,8 @@ TEST(BootstrapMeanIntervals, AreTheRankedResampledMeansOfTheStream) {
   EXPECT_EQ(got[1].upper, other_means[1949]);
   // A column alone draws the same resamples as beside another.
   const std::vector<std::vector<double>> alone{values};
-  const std::vector<Interval> single = BootstrapMeanIntervals(11, 1, 5, 6, alone);
+  const std::vector<Interval> single =
+      BootstrapMeanIntervals(11, {.panel = 1, .i = 5, .j = 6}, alone);
   EXPECT_EQ(single[0].lower, got[0].lower);
   EXPECT_EQ(single[0].upper, got[0].upper);
   // Every resampled mean lies within the values' range, and this skewed set's
@@ -161,11 +163,12 @@ TEST(BootstrapMeanIntervals, AreTheRankedResampledMeansOfTheStream) {
 
 TEST(BootstrapMeanIntervals, RefusesColumnsOfUnequalOrTooFewValues) {
   const std::vector<std::vector<double>> unequal{{1, 2, 3, 4}, {1, 2, 3}};
-  EXPECT_THROW(BootstrapMeanIntervals(1, 0, 0, 0, unequal), std::logic_error);
+  EXPECT_THROW(BootstrapMeanIntervals(1, {.panel = 0, .i = 0, .j = 0}, unequal), std::logic_error);
   const std::vector<std::vector<double>> one{{1}};  // one value has no spread to resample
-  EXPECT_THROW(BootstrapMeanIntervals(1, 0, 0, 0, one), std::logic_error);
+  EXPECT_THROW(BootstrapMeanIntervals(1, {.panel = 0, .i = 0, .j = 0}, one), std::logic_error);
   const std::vector<std::vector<double>> four{{1, 2, 3, 4}};
-  EXPECT_THROW(BootstrapMeanIntervals(1, 0, -1, 0, four), std::logic_error);  // no such cell
+  EXPECT_THROW(BootstrapMeanIntervals(1, {.panel = 0, .i = -1, .j = 0}, four),
+               std::logic_error);  // no such cell
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ CellResult EvaluateAt(double x, double y, const Vec3& mu) {
   config.samples = 4;
   config.time = 200.0;
   CellEvaluator evaluator(config);
-  return evaluator.Evaluate(0, 0, 0);
+  return evaluator.Evaluate({.panel = 0, .i = 0, .j = 0});
 }
 
 // The finite-time MLE of a regular orbit decays like ln T / T (the tangent
@@ -100,7 +100,7 @@ TEST(CellLayers, UndecidedStabilityIsReportedNotCountedStable) {
   config.energy = 2.5;
   config.indicator_layer = false;
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 0, 0);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 0, .j = 0});
   EXPECT_EQ(std::string(CategoryMeaning(Col("regime"), cell.Get(Col("regime")))), "lagrange");
   const int rotations = static_cast<int>(cell.Get(Col("n_staude")));
   ASSERT_GE(rotations, 2);
@@ -131,7 +131,7 @@ TEST(CellLayers, BlownUpSamplesAreCountedAndTheCellGoesOn) {
   config.renormalization_interval = 2.4;  // multiples of dt keep the steps whole
   config.rqa_sample_interval = 2.4;
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 0, 0);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 0, .j = 0});
   ASSERT_EQ(StatusText(cell).rfind("blowup:", 0), 0u) << StatusText(cell);
   const int blown_up = std::stoi(StatusText(cell).substr(7));
   EXPECT_GT(blown_up, 0);

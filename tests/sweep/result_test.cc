@@ -98,8 +98,9 @@ TEST(Result, WrittenResultVerifiesAndLoads) {
   EXPECT_EQ(Problem(dir), "ok");
   const ResultTable table = LoadResult(dir.string());
   EXPECT_EQ(table.cells(), 6);
-  EXPECT_EQ(table.Get(Col("mle_mean"), 0, 2, 1), 5 / 8.0);  // cell (2, 1): k = 5
-  EXPECT_EQ(table.Get(Col("x"), 0, 1, 0), 1.0);             // the middle of [0.5, 1.5]
+  EXPECT_EQ(table.Get(Col("mle_mean"), {.panel = 0, .i = 2, .j = 1}),
+            5 / 8.0);                                                 // cell (2, 1): k = 5
+  EXPECT_EQ(table.Get(Col("x"), {.panel = 0, .i = 1, .j = 0}), 1.0);  // the middle of [0.5, 1.5]
   EXPECT_EQ(Slurp(dir / "config.toml"), CanonicalToml(config));
   // figures.json is named, without a size or digest: a render rewrites it,
   // never the manifest, and whatever it holds, the result verifies.

@@ -254,7 +254,8 @@ TEST(LegacySampler, GivesTheBitsOfTheOldDrawSample) {
     config.energy = c.energy;
     config.measure = EnsembleMeasure::kLegacy;
     const std::optional<State> x =
-        DrawSample(config, CellBody(config, c.panel, c.i, c.j), c.i, c.j, c.sample);
+        DrawSample(config, CellBody(config, {.panel = c.panel, .i = c.i, .j = c.j}),
+                   {.panel = c.panel, .i = c.i, .j = c.j}, c.sample);
     ASSERT_TRUE(x);
     for (int k = 0; k < 6; ++k) EXPECT_EQ((*x)[k], c.x[k]) << c.seed << " component " << k;
   }

@@ -61,9 +61,10 @@ TEST(Section, OfACellHasTheCellsOrbitsExactly) {
     config.measure = *EnsembleMeasureFromName(measure);
     if (config.measure == EnsembleMeasure::kLeaf) config.area = 0.5;
     CellEvaluator evaluator(config);
-    const CellResult cell = evaluator.Evaluate(0, 2, 1);
+    const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 2, .j = 1});
     ASSERT_EQ(StatusText(cell), "ok") << measure;
-    const SectionResult section = ComputeSection(SectionOptionsForCell(config, 0, 2, 1));
+    const SectionResult section =
+        ComputeSection(SectionOptionsForCell(config, {.panel = 0, .i = 2, .j = 1}));
     ASSERT_EQ(section.orbits.size(), 3u);
     double mle = 0;
     for (const SectionOrbit& orbit : section.orbits) {
