@@ -11,10 +11,10 @@
 #include "atlas/command.h"
 #include "atlas/version.h"
 #if ATLAS_WITH_RENDER
-#include "draw/atomic_file.h"
 #include "draw/render_error.h"
 #include "figures/paper_figures.h"
 #include "figures/provenance.h"
+#include "files/atomic_file.h"
 #include "files/owned_files.h"
 #include "sweep/config/config.h"
 #include "sweep/engine/sweep.h"

@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "draw/atomic_file.h"
 #include "draw/render_error.h"
 
 namespace atlas {
@@ -166,7 +165,7 @@ void WritePngAtomically(const std::filesystem::path& path, const Image& image,
                   static_cast<int>(chunks.size()), pixels_per_metre, &sink)) {
     throw RenderError(path.string() + ": libpng: " + sink.message);
   }
-  WriteBytesAtomically(path, bytes);
+  WriteRenderedFile(path, bytes);
 }
 
 PngFile ReadPng(const std::filesystem::path& path) {

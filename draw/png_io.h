@@ -1,5 +1,5 @@
 // PNG files through libpng, with text metadata and the physical pixel size,
-// written atomically (draw/atomic_file.h).
+// written atomically (files/atomic_file.h).
 //
 // Text chunks carry provenance — the software version, the config digest,
 // the command line — as tEXt (Latin-1) when the value is ASCII and as iTXt

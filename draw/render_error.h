@@ -12,7 +12,9 @@
 #ifndef ATLAS_DRAW_RENDER_ERROR_H_
 #define ATLAS_DRAW_RENDER_ERROR_H_
 
+#include <filesystem>
 #include <stdexcept>
+#include <string_view>
 
 namespace atlas {
 
@@ -20,6 +22,12 @@ class RenderError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Every file the drawing layer and the figures write: files/atomic_file.h's
+// WriteFileAtomically (whole or not at all, staged into this thread's
+// AtomicFileSet if one is open), its failure rethrown as a RenderError with
+// the writer's message, which names the path and the failing step.
+void WriteRenderedFile(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace atlas
 

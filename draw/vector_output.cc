@@ -14,7 +14,6 @@
 #include <numbers>
 #include <type_traits>
 
-#include "draw/atomic_file.h"
 #include "draw/render_error.h"
 
 namespace atlas {
@@ -233,12 +232,12 @@ std::string Render(const Drawing& drawing, VectorFormat format,
 
 void WritePdf(const std::filesystem::path& path, const Drawing& drawing,
               const std::vector<PngText>& metadata) {
-  WriteBytesAtomically(path, Render(drawing, VectorFormat::kPdf, metadata, path.string()));
+  WriteRenderedFile(path, Render(drawing, VectorFormat::kPdf, metadata, path.string()));
 }
 
 void WriteSvg(const std::filesystem::path& path, const Drawing& drawing,
               const std::vector<PngText>& metadata) {
-  WriteBytesAtomically(path, Render(drawing, VectorFormat::kSvg, metadata, path.string()));
+  WriteRenderedFile(path, Render(drawing, VectorFormat::kSvg, metadata, path.string()));
 }
 
 }  // namespace atlas

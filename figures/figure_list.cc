@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "draw/atomic_file.h"
 #include "draw/render_error.h"
 #include "files/digest.h"
 #include "files/owned_files.h"
@@ -136,7 +135,7 @@ void WriteFigureList(const fs::path& dir, const FigureList& list) {
                                {"formats", list.formats},  {"width_pt", list.width_pt},
                                {"dpi", list.dpi},          {"columns", list.columns},
                                {"files", std::move(files)}};
-  WriteBytesAtomically(dir / kFigureListFile, json.dump(2) + "\n");
+  WriteRenderedFile(dir / kFigureListFile, json.dump(2) + "\n");
 }
 
 FigureRemoval RemoveReplacedFigures(const fs::path& dir, const FigureList& previous,

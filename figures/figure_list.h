@@ -75,7 +75,7 @@ FigureList ReadFigureList(const std::filesystem::path& dir);
 // DIR/`name` as it is on disk now. Throws RenderError when it cannot be read.
 RecordedFigure RecordFigure(const std::filesystem::path& dir, const std::string& name);
 
-// Writes DIR/figures.json atomically (draw/atomic_file.h). Throws RenderError.
+// Writes DIR/figures.json atomically (files/atomic_file.h). Throws RenderError.
 void WriteFigureList(const std::filesystem::path& dir, const FigureList& list);
 
 // A file of the previous record that was left in place, and why.

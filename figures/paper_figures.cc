@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "core/milnor.h"
-#include "draw/atomic_file.h"
 #include "draw/render_error.h"
 #include "figures/atlas_figure.h"
 #include "figures/integrable_overlays.h"
@@ -212,8 +211,8 @@ std::string TableA7Latex() {
 }
 
 void WriteTableA7(const std::filesystem::path& dir) {
-  WriteBytesAtomically(dir / "table_a7.md", TableA7Markdown());
-  WriteBytesAtomically(dir / "table_a7.tex", TableA7Latex());
+  WriteRenderedFile(dir / "table_a7.md", TableA7Markdown());
+  WriteRenderedFile(dir / "table_a7.tex", TableA7Latex());
 }
 
 PanelFigure DrawFigure1(const std::shared_ptr<const Font>& font, const ScalarField* mle, double I1,

@@ -11,6 +11,8 @@
 #include <iterator>
 
 #include "draw/render_error.h"
+#include "files/atomic_file.h"
+#include "tests/sweep/planted_link.h"
 
 namespace atlas {
 namespace {
@@ -154,6 +156,50 @@ TEST(PngIo, MissingDirectoryIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("atlas_no_such_dir_xyz"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(target));
+}
+
+// One writer for the drawings and the sweep's files: under an
+// AtomicFileSet a PNG and an AtomicFile of the sweep's kind are both staged.
+// Destroyed before Commit, the set leaves neither (the directory is empty);
+// committed, both appear, and only they (2 entries, no temporary).
+TEST(PngIo, AnAtomicFileSetStagesTheSweepsFilesWithTheDrawings) {
+  const fs::path dir = FreshDirectory("set");
+  const std::string csv = (dir / "atlas.csv").string();
+  {
+    AtomicFileSet files;
+    WritePngAtomically(dir / "a.png", Pattern());
+    WriteFileAtomically(csv, "panel\n");
+    EXPECT_FALSE(fs::exists(dir / "a.png"));
+    EXPECT_FALSE(fs::exists(csv));
+  }
+  EXPECT_EQ(EntriesIn(dir), 0);
+  {
+    AtomicFileSet files;
+    WritePngAtomically(dir / "a.png", Pattern());
+    AtomicFile file(csv);
+    file.Write("panel\n");
+    file.Commit();
+    files.Commit();
+  }
+  EXPECT_EQ(Slurp(csv), "panel\n");
+  EXPECT_EQ(ReadPng(dir / "a.png").image.bytes(), Pattern().bytes());
+  EXPECT_EQ(EntriesIn(dir), 2);
+  fs::remove_all(dir);
+}
+
+// A link planted at the temporary's predictable name is refused for a
+// drawing as for the sweep's files (O_EXCL|O_NOFOLLOW): a RenderError, the
+// link's target keeps its bytes, and no PNG appears.
+TEST(PngIo, ALinkAtTheTemporarysNameIsRefused) {
+  const fs::path dir = FreshDirectory("link");
+  const fs::path theirs = dir / "someone-elses-file";
+  std::ofstream(theirs) << "theirs";
+  const fs::path planted = testing::PlantLinkAtNextTemporary(dir / "p.png", theirs);
+  EXPECT_THROW(WritePngAtomically(dir / "p.png", Pattern()), RenderError);
+  EXPECT_TRUE(fs::is_symlink(planted));  // not ours to remove
+  EXPECT_EQ(Slurp(theirs), "theirs");
+  EXPECT_FALSE(fs::exists(dir / "p.png"));
+  fs::remove_all(dir);
 }
 
 TEST(PngIo, ReadingGarbageIsAClearError) {
