@@ -192,12 +192,8 @@ TEST(PngIo, AnAtomicFileSetStagesTheSweepsFilesWithTheDrawings) {
 // link's target keeps its bytes, and no PNG appears.
 TEST(PngIo, ALinkAtTheTemporarysNameIsRefused) {
   const fs::path dir = FreshDirectory("link");
-  const fs::path theirs = dir / "someone-elses-file";
-  std::ofstream(theirs) << "theirs";
-  const fs::path planted = testing::PlantLinkAtNextTemporary(dir / "p.png", theirs);
-  EXPECT_THROW(WritePngAtomically(dir / "p.png", Pattern()), RenderError);
-  EXPECT_TRUE(fs::is_symlink(planted));  // not ours to remove
-  EXPECT_EQ(Slurp(theirs), "theirs");
+  testing::ExpectALinkAtTheNextTemporaryIsRefused<RenderError>(
+      dir / "p.png", [&] { WritePngAtomically(dir / "p.png", Pattern()); });
   EXPECT_FALSE(fs::exists(dir / "p.png"));
   fs::remove_all(dir);
 }

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "files/owned_files.h"
@@ -28,6 +30,21 @@ inline std::filesystem::path PlantLinkAtNextTemporary(const std::filesystem::pat
       target.parent_path() / (prefix + std::to_string(next) + probe.substr(serial_end));
   std::filesystem::create_symlink(link_to, planted);
   return planted;
+}
+
+// Plants a link at `target`'s next temporary name, to a file of someone
+// else's beside it, and runs `write`: it must throw Error, leave the link
+// alone (not ours to remove) and the link's target with its bytes (opened
+// through the link with O_TRUNC, it would be truncated).
+template <typename Error, typename Write>
+void ExpectALinkAtTheNextTemporaryIsRefused(const std::filesystem::path& target, Write write) {
+  const std::filesystem::path theirs = target.parent_path() / "someone-elses-file";
+  std::ofstream(theirs) << "theirs";
+  const std::filesystem::path planted = PlantLinkAtNextTemporary(target, theirs);
+  EXPECT_THROW(write(), Error);
+  EXPECT_TRUE(std::filesystem::is_symlink(planted));
+  std::ifstream in(theirs);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "theirs");
 }
 
 }  // namespace atlas::testing

@@ -307,12 +307,8 @@ TEST(Result, AWriterStartedOverAResultLeavesNoResultUntilItCommits) {
 // (with NC_CLOBBER, HDF5 truncated the target through the link).
 TEST(Result, ALinkAtTheNetcdfTemporarysNameIsNotFollowed) {
   const fs::path dir = FreshDirectory("planted");
-  const fs::path target = dir / "someone-elses-file";
-  std::ofstream(target) << "theirs";
-  const fs::path planted = testing::PlantLinkAtNextTemporary(dir / "atlas.nc", target);
-  EXPECT_THROW(netcdf::AtomicNetcdf file((dir / "atlas.nc").string()), std::runtime_error);
-  EXPECT_TRUE(fs::is_symlink(planted));  // not ours to remove
-  EXPECT_EQ(Slurp(target), "theirs");
+  testing::ExpectALinkAtTheNextTemporaryIsRefused<std::runtime_error>(
+      dir / "atlas.nc", [&] { netcdf::AtomicNetcdf file((dir / "atlas.nc").string()); });
   EXPECT_FALSE(fs::exists(dir / "atlas.nc"));
   fs::remove_all(dir);
 }

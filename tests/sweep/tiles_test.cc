@@ -121,14 +121,8 @@ TEST_F(TileFileTest, UncommittedWriteLeavesTheOldFileAndNoTemporary) {
 // write is refused and the link's target keeps its bytes (opened with
 // O_TRUNC, the temporary truncated it through the link).
 TEST_F(TileFileTest, ALinkAtTheTemporarysNameIsNotFollowed) {
-  const fs::path target = dir_ / "someone-elses-file";
-  std::ofstream(target) << "theirs";
-  const fs::path planted = testing::PlantLinkAtNextTemporary(path_, target);
-  EXPECT_THROW(AtomicFile file(path_), std::runtime_error);
-  EXPECT_TRUE(fs::is_symlink(planted));  // not ours to remove
-  std::ifstream in(target);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_EQ(bytes, "theirs");
+  testing::ExpectALinkAtTheNextTemporaryIsRefused<std::runtime_error>(
+      path_, [&] { AtomicFile file(path_); });
 }
 
 // A directory that does not exist is an error naming the temporary's path,
