@@ -29,7 +29,6 @@ endfunction()
 
 atlas_header_examples(core atlas_core)
 atlas_header_examples(files atlas_files)
-atlas_header_examples(sweep atlas_sweep_config)
 atlas_header_examples(sweep/config atlas_sweep_config)
 atlas_header_examples(sweep/results atlas_sweep_results)
 atlas_header_examples(sweep/evaluation atlas_sweep_evaluation)
