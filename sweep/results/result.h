@@ -19,7 +19,7 @@
 //   atlas::ResultTable result = atlas::LoadResult("out/atlas");  // throws ResultError
 //   for (int j = 0; j < result.ny(); ++j)
 //     for (int i = 0; i < result.nx(); ++i)
-//       double mle = result.Get(atlas::Col("mle_mean"), /*panel=*/0, i, j);
+//       double mle = result.Get(atlas::Col("mle_mean"), {.panel = 0, .i = i, .j = j});
 //
 // LoadResult reads the typed values from atlas.nc and takes the grid from the
 // verified config, never from the file: the file's dimensions must be the

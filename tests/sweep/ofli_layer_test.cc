@@ -35,7 +35,7 @@ TEST(OfliLayer, OffByDefaultHasNoColumnInTheResult) {
   EXPECT_EQ(LayerState(config, "ofli"), "off");
   EXPECT_FALSE(ResultColumnsOf(config).Has(Layer::kOfli));
   CellEvaluator evaluator(config);
-  const CellResult cell = evaluator.Evaluate(0, 1, 2);
+  const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 1, .j = 2});
   EXPECT_FALSE(cell.columns().Has(Col("ofli_mean")));
   EXPECT_TRUE(std::isnan(cell.GetSample(Col("sample_ofli"), 0)));
   EXPECT_EQ(CsvHeader(cell.columns()).find("ofli"), std::string::npos);
@@ -43,11 +43,11 @@ TEST(OfliLayer, OffByDefaultHasNoColumnInTheResult) {
 
 TEST(OfliLayer, ItsColumnsAreTheEnginesOfliOfTheCellsSamples) {
   CellEvaluator without(Small());
-  const CellResult a = without.Evaluate(0, 1, 2);
+  const CellResult a = without.Evaluate({.panel = 0, .i = 1, .j = 2});
   const SweepConfig config = Small({"layers.ofli=true"});
   EXPECT_EQ(LayerState(config, "ofli"), "on");
   CellEvaluator with(config);
-  const CellResult b = with.Evaluate(0, 1, 2);
+  const CellResult b = with.Evaluate({.panel = 0, .i = 1, .j = 2});
   ASSERT_TRUE(b.columns().Has(Col("ofli_mean")));
   ASSERT_EQ(b.Get(Col("n_ok")), 3);  // every sample ok: the mean is over all three
   // The engine on its own, OFLI alone selected, on each of the cell's
@@ -57,10 +57,10 @@ TEST(OfliLayer, ItsColumnsAreTheEnginesOfliOfTheCellsSamples) {
   IndicatorOptions options = EnsembleIndicatorOptions(config);
   options.indicators = IndicatorSet::None().Add(Indicator::kOfli);
   IndicatorEngine engine(options);
-  const Body body = CellBody(config, 0, 1, 2);
+  const Body body = CellBody(config, {.panel = 0, .i = 1, .j = 2});
   double sum = 0;
   for (int s = 0; s < config.samples; ++s) {
-    const std::optional<State> x0 = DrawSample(config, body, 1, 2, s);
+    const std::optional<State> x0 = DrawSample(config, body, {.i = 1, .j = 2}, s);
     ASSERT_TRUE(x0.has_value());
     const IndicatorReport report = engine.Run(body, *x0);
     ASSERT_TRUE(report.ok()) << report.failure;

@@ -144,10 +144,11 @@ TEST(Result, AnOptInLayersColumnsAreWrittenOnlyWhenComputed) {
     EXPECT_EQ(Problem(dir), "ok");
     const ResultTable table = LoadResult(dir.string());
     EXPECT_EQ(table.columns(), columns);
-    const double read = table.Get(Col("gali_aligned_fraction"), 0, 1, 1);
+    const double read = table.Get(Col("gali_aligned_fraction"), {.panel = 0, .i = 1, .j = 1});
     EXPECT_TRUE(gali ? read == 0.5 : std::isnan(read)) << read;
-    EXPECT_EQ(table.Get(Col("mle_mean"), 0, 2, 1), 5 / 8.0);  // the rest as without GALI
-    const CellResult cell = LoadResultCell(dir.string(), 0, 1, 1);
+    // The rest as without GALI.
+    EXPECT_EQ(table.Get(Col("mle_mean"), {.panel = 0, .i = 2, .j = 1}), 5 / 8.0);
+    const CellResult cell = LoadResultCell(dir.string(), {.panel = 0, .i = 1, .j = 1});
     EXPECT_EQ(cell.columns(), columns);
     EXPECT_TRUE(gali ? cell.Get(Col("gali_aligned_fraction")) == 0.5
                      : std::isnan(cell.Get(Col("gali_aligned_fraction"))));

@@ -36,7 +36,8 @@ TEST(Section, OrbitsAreThoseOfAnalyseOrbitBitForBit) {
   sampler.seed = options.seed;
   for (const SectionOrbit& orbit : section.orbits) {
     ASSERT_TRUE(orbit.on_surface);
-    const std::optional<State> x0 = DrawSample(sampler, options.body, 0, 0, orbit.sample);
+    const std::optional<State> x0 =
+        DrawSample(sampler, options.body, {.i = 0, .j = 0}, orbit.sample);
     ASSERT_TRUE(x0);
     EXPECT_EQ(orbit.orbit.initial_state, *x0);
     const OrbitAnalysis alone = AnalyseOrbit(options.body, *x0, options.orbit);
@@ -126,7 +127,8 @@ TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheLegacySweepsGamma) {
       EXPECT_NEAR(Energy(options.body, x->data()), options.energy, 1e-14);
       EXPECT_NEAR(gamma.norm(), 1.0, 1e-15);
       // Where the legacy sampler's first draw fits the leaf, Γ is its Γ.
-      const std::optional<State> sweep = DrawSample(sampler, options.body, 0, 0, sample);
+      const std::optional<State> sweep =
+          DrawSample(sampler, options.body, {.i = 0, .j = 0}, sample);
       const Vec3 g = sweep->tail<3>();
       const double across2 = 2 * (options.energy + options.body.mu.dot(g)) -
                              area * area / g.dot(options.body.inertia.cwiseProduct(g));
