@@ -3,13 +3,13 @@
 // reproducible (README.md, "Sweeps").
 //
 // A result directory DIR holds, while the run is under way, DIR/tiles/ (one
-// checksummed file per finished tile, see sweep/results/tiles.h) and DIR/config.toml
-// (the resolved config). When every tile is present, rank 0 writes the result
-// (sweep/results/result.h: atlas.csv and atlas.nc, then manifest.json last, in one
-// commit). Cells
-// depend only on (config, panel, i, j), tiles hold their typed values bit for
-// bit, and the result is assembled in a fixed order from the tiles, so its
-// bytes do not depend on threads, ranks, shards, tile order or interruptions.
+// checksummed file per finished tile, see sweep/results/tiles.h) and
+// DIR/config.toml (the resolved config). When every tile is present, rank 0
+// writes the result (sweep/results/result.h: atlas.csv and atlas.nc, then
+// manifest.json last, in one commit). Cells depend only on the config and
+// their CellKey, tiles hold their typed values bit for bit, and the result is
+// assembled in a fixed order from the tiles, so its bytes do not depend on
+// threads, ranks, shards, tile order or interruptions.
 //
 //   int main() {
 //     const atlas::SweepConfig config;  // the defaults

@@ -63,3 +63,6 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Architecture.EachLibraryLinksOnlyTheLayersBelowIt
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/link_closure_test.py ${closures})
 set_tests_properties(Architecture.EachLibraryLinksOnlyTheLayersBelowIt PROPERTIES LABELS architecture)
+add_test(NAME Architecture.ThePageNamesOnlyPathsThatExist
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs_paths_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Architecture.ThePageNamesOnlyPathsThatExist PROPERTIES LABELS architecture)
