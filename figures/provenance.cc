@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "files/owned_files.h"
+#include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
 
 namespace atlas {
@@ -16,7 +17,7 @@ std::string ConfigDigestOf(const std::filesystem::path& result_dir) {
   }
   try {
     const nlohmann::json manifest = nlohmann::json::parse(text);
-    const auto hash = manifest.find("config_hash");
+    const auto hash = manifest.find(manifest_key::kConfigHash);
     if (hash != manifest.end() && hash->is_string()) return hash->get<std::string>();
   } catch (const nlohmann::json::exception&) {
     return "unknown (manifest.json is not JSON)";

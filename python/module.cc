@@ -36,6 +36,7 @@
 #include "sweep/config/result_schema.h"
 #include "sweep/evaluation/cell.h"
 #include "sweep/evaluation/section.h"
+#include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
 
 namespace py = pybind11;
@@ -462,7 +463,7 @@ py::dict VerifyResultCall(const std::string& directory) {
   if (!ok) throw py::value_error(problem);
   py::dict out;
   out["config_toml"] = CanonicalToml(verified.config);
-  out["config_hash"] = verified.manifest.value("config_hash", std::string());
+  out["config_hash"] = verified.manifest.value(manifest_key::kConfigHash, std::string());
   out["cells"] = verified.config.CellCount();
   out["manifest"] = verified.manifest.dump();
   return out;

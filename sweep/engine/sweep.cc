@@ -31,6 +31,7 @@
 #include "sweep/engine/progress.h"
 #include "sweep/engine/stop_signal.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
 #include "sweep/results/run_directory.h"
 #include "sweep/results/shard_record.h"
@@ -82,8 +83,8 @@ nlohmann::json MeasureJson(const SweepConfig& config) {
 
 nlohmann::json BuildInfo(const std::string& version, const World& world) {
   nlohmann::json info;
-  info["version"] = version;
-  info["git_commit"] = ATLAS_GIT_COMMIT;
+  info[manifest_key::kVersion] = version;
+  info[manifest_key::kGitCommit] = ATLAS_GIT_COMMIT;
   info["compiler"] = {{"id", ATLAS_COMPILER_ID},
                       {"version", __VERSION__},
                       {"flags", ATLAS_COMPILER_FLAGS},
@@ -148,6 +149,27 @@ nlohmann::json LayersJson(const SweepConfig& config) {
     layers[name] = LayerState(config, name);
   }
   return layers;
+}
+
+// The manifest's description of the config and what follows from it, the
+// part RunSweep and MergeShards both write; `hash` is ConfigHash(config) in
+// hex, `source` where the config came from.
+nlohmann::json ConfigManifest(const SweepConfig& config, const std::string& hash,
+                              const std::string& source) {
+  namespace key = manifest_key;
+  nlohmann::json manifest = nlohmann::json::object();
+  manifest[key::kConfig] = ConfigJson(config);
+  manifest[key::kConfigToml] = CanonicalToml(config);
+  manifest[key::kConfigHash] = hash;
+  manifest[key::kConfigSource] = source;
+  manifest[key::kSeed] = config.seed;
+  manifest[key::kMeasure] = MeasureJson(config);
+  manifest[key::kChaosThreshold] = config.chaos_threshold;
+  manifest[key::kLayers] = LayersJson(config);
+  manifest[key::kPanels] = PanelsJson(config);
+  manifest[key::kTiles] = TileLayout(config).count();
+  manifest[key::kColumns] = CsvHeader(ResultColumnsOf(config));
+  return manifest;
 }
 
 // --- Assembly of the result from the tiles. -------------------------------
@@ -517,21 +539,11 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
   if (world.IsRoot()) {
     std::string problem;
     nlohmann::json manifest = BuildInfo(options.version, world);
-    manifest["config"] = ConfigJson(config);
-    manifest["config_toml"] = CanonicalToml(config);
-    manifest["config_hash"] = Hex64(hash);
-    manifest["config_source"] = options.config_source;
-    manifest["seed"] = config.seed;
-    manifest["measure"] = MeasureJson(config);
-    manifest["chaos_threshold"] = config.chaos_threshold;
-    manifest["layers"] = LayersJson(config);
-    manifest["panels"] = PanelsJson(config);
-    manifest["threads"] = summary.threads;
-    manifest["ranks"] = summary.ranks;
-    manifest["cells"] = config.CellCount();
-    manifest["tiles"] = layout.count();
-    manifest["columns"] = CsvHeader(columns);
-    manifest["started_utc"] = started_utc;
+    manifest.update(ConfigManifest(config, Hex64(hash), options.config_source));
+    manifest[manifest_key::kThreads] = summary.threads;
+    manifest[manifest_key::kRanks] = summary.ranks;
+    manifest[manifest_key::kCells] = config.CellCount();
+    manifest[manifest_key::kStartedUtc] = started_utc;
     if (sharded) {
       bool whole = true;
       double shard_seconds = 0;
@@ -546,21 +558,21 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
         shard_seconds += tile.seconds;
       }
       if (whole) {
-        manifest["shard"] = {
+        manifest[manifest_key::kShard] = {
             {"index", options.shard}, {"count", options.shard_count}, {"tiles", shard_tiles}};
-        manifest["timings"] = {{"wall_seconds", Since(start)},
-                               {"cell_seconds", shard_seconds},
-                               {"tiles_computed", summary.tiles_computed},
-                               {"tiles_reused", summary.tiles_reused}};
+        manifest[manifest_key::kTimings] = {{"wall_seconds", Since(start)},
+                                            {"cell_seconds", shard_seconds},
+                                            {"tiles_computed", summary.tiles_computed},
+                                            {"tiles_reused", summary.tiles_reused}};
         WriteFileAtomically(dir + "/shard.json", manifest.dump(2) + "\n");
         complete = 1;
       }
     } else {
       const auto finish = [&](double seconds) {
-        manifest["timings"] = {{"wall_seconds", Since(start)},
-                               {"cell_seconds", seconds},
-                               {"tiles_computed", summary.tiles_computed},
-                               {"tiles_reused", summary.tiles_reused}};
+        manifest[manifest_key::kTimings] = {{"wall_seconds", Since(start)},
+                                            {"cell_seconds", seconds},
+                                            {"tiles_computed", summary.tiles_computed},
+                                            {"tiles_reused", summary.tiles_reused}};
         return manifest;
       };
       if (AssembleResult(
@@ -639,36 +651,26 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   OutputDirectory out(out_dir, shard_dirs, config, force);
   World& world = World::Get();
   nlohmann::json manifest = BuildInfo(version, world);
-  manifest["config"] = ConfigJson(config);
-  manifest["config_toml"] = CanonicalToml(config);
-  manifest["config_hash"] = hash;
-  manifest["config_source"] = shards[0].config_source;
-  manifest["seed"] = config.seed;
-  manifest["measure"] = MeasureJson(config);
-  manifest["chaos_threshold"] = config.chaos_threshold;
-  manifest["layers"] = LayersJson(config);
-  manifest["panels"] = PanelsJson(config);
-  manifest["tiles"] = layout.count();
-  manifest["columns"] = CsvHeader(ResultColumnsOf(config));
-  manifest["merged_from"] = nlohmann::json::array();
+  manifest.update(ConfigManifest(config, hash, shards[0].config_source));
+  manifest[manifest_key::kMergedFrom] = nlohmann::json::array();
   double wall = 0;
   for (int index = 1; index <= count; ++index) {
     const ShardRecord& shard = shards[static_cast<std::size_t>(
         std::find(shard_dirs.begin(), shard_dirs.end(), dir_of_shard[index]) - shard_dirs.begin())];
-    manifest["merged_from"].push_back({{"dir", dir_of_shard[index]},
-                                       {"shard", index},
-                                       {"threads", shard.threads},
-                                       {"ranks", shard.ranks},
-                                       {"timings", shard.timings}});
+    manifest[manifest_key::kMergedFrom].push_back({{"dir", dir_of_shard[index]},
+                                                   {"shard", index},
+                                                   {"threads", shard.threads},
+                                                   {"ranks", shard.ranks},
+                                                   {"timings", shard.timings}});
     wall = std::max(wall, shard.timings["wall_seconds"].get<double>());
   }
-  manifest["shards"] = count;
+  manifest[manifest_key::kShards] = count;
   std::string problem;
   const bool whole = AssembleResult(
       config, out_dir, tile_path,
       [&](double cell_seconds) {
-        manifest["timings"] = {{"cell_seconds", cell_seconds},
-                               {"longest_shard_wall_seconds", wall}};
+        manifest[manifest_key::kTimings] = {{"cell_seconds", cell_seconds},
+                                            {"longest_shard_wall_seconds", wall}};
         return manifest;
       },
       &problem);

@@ -16,6 +16,7 @@
 #include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/config/cell_setup.h"
+#include "sweep/results/manifest_keys.h"
 #include "sweep/results/netcdf_result.h"
 #include "sweep/results/run_directory.h"
 
@@ -217,9 +218,9 @@ void ResultWriter::Commit(nlohmann::json manifest) {
   files_->Flush();
   const std::string config_toml = CanonicalToml(config_);
   const std::string config_hash = Hex64(ConfigHash(config_));
-  manifest["command_line"] = CommandLine();
-  manifest["host"] = HostName();
-  manifest["finished_utc"] = UtcNow();
+  manifest[manifest_key::kCommandLine] = CommandLine();
+  manifest[manifest_key::kHost] = HostName();
+  manifest[manifest_key::kFinishedUtc] = UtcNow();
   auto text = [&](const char* key) {
     const auto found = manifest.find(key);
     return found != manifest.end() && found->is_string() ? found->get<std::string>()
@@ -228,17 +229,17 @@ void ResultWriter::Commit(nlohmann::json manifest) {
   files_->nc->Close({
       {"Conventions", "CF-1.8"},
       {"title", "Curvature atlas of the heavy rigid body on SU(2) over (I2/I1, I3/I1)"},
-      {"source", "atlas " + text("version")},
+      {"source", "atlas " + text(manifest_key::kVersion)},
       {"references",
        "E. A. Mityushov, Curvature-Driven Dynamics on S^3: A Geometric Atlas; column "
        "definitions: docs/output-columns.md of the program"},
-      {"history", text("finished_utc") + ": " + text("command_line")},
-      {"program_version", text("version")},
-      {"git_commit", text("git_commit")},
-      {"command_line", text("command_line")},
-      {"host", text("host")},
-      {"start_time", text("started_utc")},
-      {"end_time", text("finished_utc")},
+      {"history", text(manifest_key::kFinishedUtc) + ": " + text(manifest_key::kCommandLine)},
+      {"program_version", text(manifest_key::kVersion)},
+      {"git_commit", text(manifest_key::kGitCommit)},
+      {"command_line", text(manifest_key::kCommandLine)},
+      {"host", text(manifest_key::kHost)},
+      {"start_time", text(manifest_key::kStartedUtc)},
+      {"end_time", text(manifest_key::kFinishedUtc)},
       {"config_toml", config_toml},
       {"config_digest", config_hash},
       {"result_schema", Hex64(SchemaDigest(ResultColumnsOf(config_)))},
@@ -254,11 +255,11 @@ void ResultWriter::Commit(nlohmann::json manifest) {
   CommitRename(files_->nc_temporary.path, dir_ + "/" + kNetcdfName, dir_);
   files_->nc_temporary.path.clear();
   WriteFileAtomically(dir_ + "/config.toml", config_toml);
-  manifest["result_schema"] = Hex64(SchemaDigest(ResultColumnsOf(config_)));
-  manifest["config_toml"] = config_toml;
-  manifest["config_hash"] = config_hash;
-  manifest["cells"] = config_.CellCount();
-  manifest["files"] = {
+  manifest[manifest_key::kResultSchema] = Hex64(SchemaDigest(ResultColumnsOf(config_)));
+  manifest[manifest_key::kConfigToml] = config_toml;
+  manifest[manifest_key::kConfigHash] = config_hash;
+  manifest[manifest_key::kCells] = config_.CellCount();
+  manifest[manifest_key::kFiles] = {
       {kCsvName,
        {{"bytes", files_->csv_bytes},
         {"fnv1a64", Hex64(files_->csv_digest)},
@@ -267,7 +268,7 @@ void ResultWriter::Commit(nlohmann::json manifest) {
       {"config.toml", {{"bytes", config_toml.size()}, {"fnv1a64", Hex64(Fnv1a64(config_toml))}}}};
   // Named, not vouched for: each render replaces it, and the manifest is
   // never rewritten.
-  manifest["companions"] = nlohmann::json::array({kFigureListFile});
+  manifest[manifest_key::kCompanions] = nlohmann::json::array({kFigureListFile});
   // Last: the manifest makes the result.
   WriteFileAtomically(dir_ + "/manifest.json", manifest.dump(2) + "\n");
   files_.reset();
@@ -296,37 +297,38 @@ bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* p
     const auto found = m.find(key);
     return found != m.end() && found->is_string() ? found->get<std::string>() : std::string();
   };
-  if (!m.is_object() || text("result_schema").empty() || !m.contains("files")) {
+  if (!m.is_object() || text(manifest_key::kResultSchema).empty() ||
+      !m.contains(manifest_key::kFiles)) {
     *problem = manifest_path + ": not the manifest of a finished result";
     return false;
   }
-  const std::string another_schema = manifest_path +
-                                     ": written with another result schema (by atlas " +
-                                     text("version") + "); compute it again with this version";
+  const std::string another_schema =
+      manifest_path + ": written with another result schema (by atlas " +
+      text(manifest_key::kVersion) + "); compute it again with this version";
   // The schema is that of the config's columns (its opt-in layers); a
   // config this version cannot read is most likely another version's.
   std::string error;
-  if (!LoadSweepConfig(text("config_toml"), manifest_path + " config_toml", {}, &verified.config,
-                       &error)) {
-    *problem = text("result_schema") != Hex64(SchemaDigest()) ? another_schema : error;
+  if (!LoadSweepConfig(text(manifest_key::kConfigToml), manifest_path + " config_toml", {},
+                       &verified.config, &error)) {
+    *problem = text(manifest_key::kResultSchema) != Hex64(SchemaDigest()) ? another_schema : error;
     return false;
   }
-  if (text("result_schema") != Hex64(SchemaDigest(ResultColumnsOf(verified.config)))) {
+  if (text(manifest_key::kResultSchema) != Hex64(SchemaDigest(ResultColumnsOf(verified.config)))) {
     *problem = another_schema;
     return false;
   }
   verified.config_hash = ConfigHash(verified.config);
-  if (text("config_hash") != Hex64(verified.config_hash)) {
+  if (text(manifest_key::kConfigHash) != Hex64(verified.config_hash)) {
     *problem = manifest_path + ": its config does not match its config_hash";
     return false;
   }
-  const auto cells = m.find("cells");
+  const auto cells = m.find(manifest_key::kCells);
   if (cells == m.end() || !cells->is_number_integer() ||
       cells->get<std::int64_t>() != verified.config.CellCount()) {
     *problem = manifest_path + ": its cell count does not match its config";
     return false;
   }
-  const nlohmann::json& files = m["files"];
+  const nlohmann::json& files = m[manifest_key::kFiles];
   for (const char* name : {kCsvName, kNetcdfName}) {
     if (!files.is_object() || !files.contains(name)) {
       *problem = manifest_path + ": names no " + name;
@@ -375,7 +377,8 @@ ResultTable LoadResult(const std::string& dir) {
   // A row holds at least one character and a separator per slot: a config
   // asking for more cells than the file could hold is refused before any
   // allocation.
-  const std::uint64_t size = verified.manifest["files"][kCsvName]["bytes"].get<std::uint64_t>();
+  const std::uint64_t size =
+      verified.manifest[manifest_key::kFiles][kCsvName]["bytes"].get<std::uint64_t>();
   if (static_cast<double>(size) <
       2.0 * CsvColumnCount(ResultColumnsOf(config)) * static_cast<double>(config.CellCount())) {
     throw ResultError(path + ": " + std::to_string(size) + " bytes cannot hold the " +

@@ -19,6 +19,7 @@
 
 #include "files/digest.h"
 #include "files/owned_files.h"
+#include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
 #include "sweep/results/shard_record.h"
 #include "sweep/results/tiles.h"
@@ -73,8 +74,9 @@ std::string RecordedHash(const fs::path& path) {
   if (!ReadRegularFile(path.string(), kMaxManifestBytes, &text, &error)) return "";
   try {
     const nlohmann::json json = nlohmann::json::parse(text);
-    if (json.is_object() && json.contains("config_hash") && json["config_hash"].is_string()) {
-      return json["config_hash"].get<std::string>();
+    if (json.is_object() && json.contains(manifest_key::kConfigHash) &&
+        json[manifest_key::kConfigHash].is_string()) {
+      return json[manifest_key::kConfigHash].get<std::string>();
     }
   } catch (const std::exception&) {
   }

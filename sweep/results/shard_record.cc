@@ -6,6 +6,7 @@
 
 #include "files/owned_files.h"
 #include "sweep/config/config.h"
+#include "sweep/results/manifest_keys.h"
 
 namespace atlas {
 namespace {
@@ -58,8 +59,8 @@ bool Validate(const Json& json, ShardRecord* record, std::string* why) {
     return false;
   }
   const Json* value = nullptr;
-  if (!(value = Member(json, "", "config_hash", why)) ||
-      !String(*value, "config_hash", &record->config_hash, why)) {
+  if (!(value = Member(json, "", manifest_key::kConfigHash, why)) ||
+      !String(*value, manifest_key::kConfigHash, &record->config_hash, why)) {
     return false;
   }
   bool hex = record->config_hash.size() == 16;
@@ -68,21 +69,22 @@ bool Validate(const Json& json, ShardRecord* record, std::string* why) {
     *why = "key 'config_hash': expected 16 hexadecimal digits, got '" + record->config_hash + "'";
     return false;
   }
-  if (!(value = Member(json, "", "config_toml", why)) ||
-      !String(*value, "config_toml", &record->config_toml, why)) {
+  if (!(value = Member(json, "", manifest_key::kConfigToml, why)) ||
+      !String(*value, manifest_key::kConfigToml, &record->config_toml, why)) {
     return false;
   }
-  if (!(value = Member(json, "", "config_source", why)) ||
-      !String(*value, "config_source", &record->config_source, why)) {
+  if (!(value = Member(json, "", manifest_key::kConfigSource, why)) ||
+      !String(*value, manifest_key::kConfigSource, &record->config_source, why)) {
     return false;
   }
-  for (auto [key, out] : {std::pair{"threads", &record->threads}, {"ranks", &record->ranks}}) {
+  for (auto [key, out] : {std::pair{manifest_key::kThreads, &record->threads},
+                          {manifest_key::kRanks, &record->ranks}}) {
     if (!(value = Member(json, "", key, why))) return false;
     const auto number = Integer(*value, key, 1, 1 << 30, why);
     if (!number) return false;
     *out = static_cast<int>(*number);
   }
-  if (!(value = Member(json, "", "timings", why))) return false;
+  if (!(value = Member(json, "", manifest_key::kTimings, why))) return false;
   if (!value->is_object()) {
     *why = "key 'timings': expected an object";
     return false;
@@ -94,7 +96,7 @@ bool Validate(const Json& json, ShardRecord* record, std::string* why) {
     return false;
   }
 
-  const Json* shard = Member(json, "", "shard", why);
+  const Json* shard = Member(json, "", manifest_key::kShard, why);
   if (shard == nullptr) return false;
   if (!shard->is_object()) {
     *why = "key 'shard': expected an object {index, count, tiles}";
