@@ -18,6 +18,7 @@
 #include "figures/figure_list.h"
 #include "sweep/config/config.h"
 #include "sweep/engine/sweep.h"
+#include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
 #include "tests/draw/page_compare.h"
 #include "tests/figures/atlas_test_result.h"
@@ -268,6 +269,22 @@ TEST(AtlasFigure, TextIsAtLeast7PointsAtSevenInchesAndPanelsAreLettered) {
   // Each panel's own legend counts its own.
   EXPECT_TRUE(
       testing::HasText(figure.panels[0].figure.drawing, "95 % interval spans the mark at 0.1 (5)"));
+  fs::remove_all(dir);
+}
+
+TEST(AtlasFigure, ManifestHasEveryKeyAReaderReads) {
+  // A real (tiny, analytic-only) sweep: every key some reader of manifest.json
+  // reads (manifest_key::kReadKeys) is in the manifest it writes, and the
+  // result verifies.
+  const fs::path dir = FreshDirectory("manifest_keys");
+  ASSERT_TRUE(RunTestSweep(dir / "result", {"grid.nx=2", "grid.ny=2", "layers.balance=false",
+                                            "layers.indicators=false"}));
+  std::ifstream in(dir / "result" / "manifest.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  for (const char* key : manifest_key::kReadKeys) EXPECT_TRUE(manifest.contains(key)) << key;
+  VerifiedResult verified;
+  std::string problem;
+  EXPECT_TRUE(VerifyResult((dir / "result").string(), &verified, &problem)) << problem;
   fs::remove_all(dir);
 }
 
