@@ -36,6 +36,7 @@
 #include "sweep/config/result_schema.h"
 #include "sweep/evaluation/cell.h"
 #include "sweep/evaluation/section.h"
+#include "sweep/results/cell_codec.h"
 #include "sweep/results/result.h"
 
 namespace py = pybind11;

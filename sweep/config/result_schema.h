@@ -759,30 +759,12 @@ bool HasFlag(double status, std::string_view meaning);
 // never mixed in.
 std::uint64_t SchemaDigest(const ResultColumns& columns = {});
 
-// atlas.csv: the per-panel and per-cell columns of `columns` (a row: those
-// of its cell's) in table order, components as name_1…name_3; doubles with
-// %.17g so that they read back bit for bit.
-std::string CsvHeader(const ResultColumns& columns);
-std::string FormatCsvRow(const CellResult& cell);
-// The number of values in a row of atlas.csv.
-int CsvColumnCount(const ResultColumns& columns);
-
-// The status text of a cell ("ok", "balance:off;blowup:1/4", …) from its
-// status bits and counts.
-std::string StatusText(const CellResult& cell);
-
-// The binary form of a cell in a tile: each slot of the cell's columns
-// little-endian by its column's type (int32 for integers, categories and
-// masks, IEEE binary64 for doubles), per-cell slots then sample by sample.
-std::size_t EncodedCellSize(int samples, const ResultColumns& columns);
-void EncodeCell(const CellResult& cell, std::string* out);
-// Reads one cell of `samples` samples and `columns` from `bytes` at *offset
-// (advanced); false with the reason if the bytes do not hold a valid cell.
-bool DecodeCell(std::string_view bytes, std::size_t* offset, int samples,
-                const ResultColumns& columns, CellResult* cell, std::string* error);
-
 // The reference page of the output (docs/output-columns.md).
 std::string SchemaMarkdown();
+
+// A column's component as atlas.csv and the layers name it: the column's
+// name, or name_1…name_3 for a 3-component one.
+std::string ComponentName(const ColumnDescriptor& c, int component);
 
 std::string_view ValueTypeName(ValueType type);
 std::string_view ExtentName(Extent extent);

@@ -31,6 +31,7 @@
 #include "sweep/engine/progress.h"
 #include "sweep/engine/stop_signal.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/results/cell_codec.h"
 #include "sweep/results/result.h"
 #include "sweep/results/run_directory.h"
 #include "sweep/results/shard_record.h"

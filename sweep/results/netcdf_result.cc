@@ -421,7 +421,9 @@ CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
   if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
       j < 0 || j >= config.ny) {
     std::string message = path;
-    message += ": no cell " + CellName(key) + " in its ";
+    message += ": no cell ";
+    message += CellName(key);
+    message += " in its ";
     message += std::to_string(config.mu.size()) + " x " + std::to_string(config.nx) + " x " +
                std::to_string(config.ny) + " grid";
     throw std::runtime_error(message);
@@ -499,7 +501,9 @@ CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
       cell.Get(Col("mu"), 0) != mu[0] || cell.Get(Col("mu"), 1) != mu[1] ||
       cell.Get(Col("mu"), 2) != mu[2]) {
     std::string message = path;
-    message += ": cell " + CellName(key) + " is not at the config's place and mu";
+    message += ": cell ";
+    message += CellName(key);
+    message += " is not at the config's place and mu";
     throw std::runtime_error(message);
   }
   return cell;

@@ -16,6 +16,7 @@
 #include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/config/cell_setup.h"
+#include "sweep/results/cell_codec.h"
 #include "sweep/results/netcdf_result.h"
 #include "sweep/results/run_directory.h"
 
@@ -96,7 +97,9 @@ ResultTable::ResultTable(const SweepConfig& config)
 std::int64_t ResultTable::CellIndex(const CellKey& cell) const {
   if (cell.panel < 0 || cell.panel >= panels() || cell.i < 0 || cell.i >= nx() || cell.j < 0 ||
       cell.j >= ny()) {
-    throw std::out_of_range("ResultTable: no cell " + CellName(cell));
+    std::string message = "ResultTable: no cell ";
+    message += CellName(cell);
+    throw std::out_of_range(message);
   }
   return (static_cast<std::int64_t>(cell.panel) * ny() + cell.j) * nx() + cell.i;
 }

@@ -7,6 +7,7 @@
 
 #include "files/digest.h"
 #include "files/owned_files.h"
+#include "sweep/results/cell_codec.h"
 
 namespace atlas {
 namespace {

@@ -9,7 +9,7 @@
 //   "atlas-tile 2\n"
 //   u64 result schema digest of the config's columns, u64 config hash  (little-endian)
 //   i32 tile, panel, i0, ni, j0, nj, samples; f64 seconds of compute
-//   ni·nj cells, row by row, each as EncodeCell (sweep/config/result_schema.h): the
+//   ni·nj cells, row by row, each as EncodeCell (sweep/results/cell_codec.h): the
 //     config's columns only (no opt-in layer it left off)
 //   u64 FNV-1a 64 of every byte above
 //

@@ -10,6 +10,7 @@
 #include "core/orbit_analysis.h"  // AnalyseOrbit, of sweep/evaluation/orbit_series.h's example
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
+#include "sweep/results/cell_codec.h"  // FormatCsvRow, of sweep/evaluation/cell.h's example
 #include "tests/examples/core_givens.h"
 
 namespace atlas_examples {

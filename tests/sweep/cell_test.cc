@@ -11,6 +11,7 @@
 #include "core/counter_rng.h"
 #include "core/invariants.h"
 #include "core/model.h"
+#include "sweep/results/cell_codec.h"
 
 namespace atlas {
 namespace {

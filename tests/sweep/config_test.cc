@@ -10,6 +10,7 @@
 
 #include "files/digest.h"
 #include "sweep/config/result_schema.h"  // CsvHeader, ResultColumns
+#include "sweep/results/cell_codec.h"
 
 namespace atlas {
 namespace {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sweep/evaluation/cell.h"
+#include "sweep/results/cell_codec.h"
 
 namespace atlas {
 namespace {

@@ -13,6 +13,7 @@
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/results/cell_codec.h"
 
 namespace atlas {
 namespace {

@@ -7,6 +7,7 @@
 
 #include "sweep/config/result_schema.h"
 #include "sweep/engine/sweep.h"
+#include "sweep/results/cell_codec.h"
 #include "sweep/results/tiles.h"
 
 namespace atlas {

@@ -8,6 +8,8 @@
 #include <set>
 #include <string>
 
+#include "sweep/results/cell_codec.h"
+
 namespace atlas {
 namespace {
 

@@ -13,6 +13,7 @@
 #include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/results/cell_codec.h"
 #include "sweep/results/netcdf_io.h"
 #include "tests/sweep/planted_link.h"
 

@@ -13,6 +13,7 @@
 #include "core/integrator.h"
 #include "core/invariants.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/results/cell_codec.h"
 
 namespace atlas {
 namespace {

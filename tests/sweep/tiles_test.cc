@@ -11,6 +11,7 @@
 #include <string>
 
 #include "files/atomic_file.h"
+#include "sweep/results/cell_codec.h"
 #include "tests/sweep/planted_link.h"
 
 namespace atlas {
