@@ -146,8 +146,13 @@ Runner AddPlanCommand(CLI::App& app) {
     const int threads = args->threads > 0 ? args->threads : omp_get_num_procs();
     std::printf("config         %s\n", source.c_str());
     std::printf("panels         %d\n", plan.panels);
-    std::printf("cells          %lld (%d x %d per panel)\n", static_cast<long long>(plan.cells),
-                config.nx, config.ny);
+    if (config.HasEnergyAxis()) {
+      std::printf("energies       %d slices, %s from %g to %g\n", plan.energies,
+                  config.energy_relative ? "(h + |mu|)/|mu|" : "h", config.energy.front(),
+                  config.energy.back());
+    }
+    std::printf("cells          %lld (%d x %d per panel%s)\n", static_cast<long long>(plan.cells),
+                config.nx, config.ny, config.HasEnergyAxis() ? " and slice" : "");
     std::printf("tiles          %d (%d x %d cells)\n", plan.tiles, config.tile, config.tile);
     std::printf("orbits         %lld (%d per cell, T = %g)\n",
                 static_cast<long long>(plan.cells) * config.samples, config.samples, config.time);

@@ -458,7 +458,7 @@ void Label(const SweepConfig& config, IndicatorEngine& engine, OrbitCase* o) {
   const StepObserver observer = [&](const Orbit& orbit, double) {
     const double e = Energy(body, orbit.x.data());
     if (!std::isfinite(e)) finite = false;
-    drift = std::fmax(drift, std::fabs(e - config.energy));
+    drift = std::fmax(drift, std::fabs(e - config.energy[0]));
   };
   const IndicatorReport r = engine.Run(body, o->x0, &observer);
   o->label_drift = finite ? drift : kNaN;
@@ -657,7 +657,7 @@ int Run(int argc, char** argv) {
       "Config: grid %d × %d, panels %zu, energy %g, seed %llu; atlas orbit T = %g, dt = %g "
       "(%s). Labels: lie_poisson4, T = %g, dt = %g. %zu orbits, %.0f s wall on %d "
       "threads.\n\n",
-      config.nx, config.ny, config.mu.size(), config.energy,
+      config.nx, config.ny, config.mu.size(), config.energy[0],
       static_cast<unsigned long long>(config.seed), config.time, config.dt,
       config.integrator.c_str(), options.label_time, options.label_dt, orbits.size(), seconds,
       options.threads);

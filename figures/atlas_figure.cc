@@ -96,7 +96,9 @@ std::string FormatMu(const Vec3& mu) {
 }
 
 std::string AtlasSubtitle(const SweepConfig& config) {
-  std::string text = "h = " + ShortestDecimal(config.energy);
+  const double energy = config.energy[static_cast<std::size_t>(config.render.slice)];
+  std::string text =
+      (config.energy_relative ? "(h + |\u03bc|)/|\u03bc| = " : "h = ") + ShortestDecimal(energy);
   text += ", T = " + ShortestDecimal(config.time);
   text += ", " + std::to_string(config.samples) + (config.samples == 1 ? " sample" : " samples");
   text += " per cell, " + config.integrator;
@@ -135,7 +137,7 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           field.threshold ? std::optional(IntervalColumn(c.plot.interval_upper)) : std::nullopt;
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
-          const CellKey cell{.panel = panel, .i = i, .j = j};
+          const CellKey cell{.panel = panel, .energy = config.render.slice, .i = i, .j = j};
           const double status = result.Get(Col("status"), cell);
           if (!Computed(c.layer, status, result.columns())) continue;
           computed = true;

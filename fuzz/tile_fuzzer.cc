@@ -25,7 +25,7 @@
 
 namespace {
 
-// The header of tiles.h: "atlas-tile 2\n", u64 schema digest, u64 config
+// The header of tiles.h: "atlas-tile 3\n", u64 schema digest, u64 config
 // hash, then i32 tile, panel, i0, ni, j0, nj, samples; little-endian.
 constexpr std::size_t kMagicSize = 13;
 constexpr std::size_t kIntsOffset = kMagicSize + 16;
@@ -68,18 +68,20 @@ void Read(const std::string& bytes, int index, const atlas::TileRect& rect, std:
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
   // As they are, expected as tile 0 of a 1-cell panel 0, one sample.
-  Read(bytes, 0, atlas::TileRect{0, 0, 1, 0, 1}, 0x1234, 1);
+  Read(bytes, 0, atlas::TileRect{.panel = 0, .energy = 0, .i0 = 0, .ni = 1, .j0 = 0, .nj = 1},
+       0x1234, 1);
   // With the checksum made right and the header's own claims expected,
   // bounded so that a claim of a billion cells is not an allocation.
-  if (bytes.size() < kIntsOffset + 7 * 4 + 8 + 8) return 0;
+  if (bytes.size() < kIntsOffset + 8 * 4 + 8 + 8) return 0;
   atlas::TileRect rect;
   const int index = Int32At(bytes, kIntsOffset);
   rect.panel = Int32At(bytes, kIntsOffset + 4);
-  rect.i0 = Int32At(bytes, kIntsOffset + 8);
-  rect.ni = Int32At(bytes, kIntsOffset + 12);
-  rect.j0 = Int32At(bytes, kIntsOffset + 16);
-  rect.nj = Int32At(bytes, kIntsOffset + 20);
-  const int samples = Int32At(bytes, kIntsOffset + 24);
+  rect.energy = Int32At(bytes, kIntsOffset + 8);
+  rect.i0 = Int32At(bytes, kIntsOffset + 12);
+  rect.ni = Int32At(bytes, kIntsOffset + 16);
+  rect.j0 = Int32At(bytes, kIntsOffset + 20);
+  rect.nj = Int32At(bytes, kIntsOffset + 24);
+  const int samples = Int32At(bytes, kIntsOffset + 28);
   if (rect.ni < 0 || rect.nj < 0 || rect.ni > 64 || rect.nj > 64 || samples < 0 || samples > 64) {
     return 0;
   }

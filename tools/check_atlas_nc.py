@@ -162,6 +162,31 @@ def check_against_csv(directory):
     ds = xr.open_dataset(f"{directory}/atlas.nc")
     with open(f"{directory}/atlas.csv", newline="") as f:
         rows = list(csv.DictReader(f))
+    if "energy" not in ds.dims:
+        return check_slice(ds, rows, directory, stacked=False)
+    # An energy axis: each slice is an atlas of its own, its rows those of
+    # its energy_index (in result order: panel, slice, j, i).
+    energies = ds.sizes["energy"]
+    if len(rows) != energies * ds.sizes["panel"] * ds.sizes["y"] * ds.sizes["x"]:
+        raise Problem(f"{len(rows)} CSV rows, atlas.nc has {energies} slices of "
+                      f"{ds.sizes['panel']} x {ds.sizes['y']} x {ds.sizes['x']} cells")
+    for e in range(energies):
+        part = [row for row in rows if int(row["energy_index"]) == e]
+        sliced = ds.isel(energy=e)
+        for p in range(ds.sizes["panel"]):
+            for row in part[p * ds.sizes["x"] * ds.sizes["y"]:(p + 1) * ds.sizes["x"] * ds.sizes["y"]]:
+                for name, value in (("energy", sliced.energy), ("energy_absolute",
+                                                                 sliced.energy_absolute[p])):
+                    if not same_number(csv_number(row[name]), float(value)):
+                        raise Problem(f"slice {e}: {name} {row[name]} != atlas.nc {float(value)!r}")
+        check_slice(sliced, part, f"{directory} slice {e}", stacked=True)
+    return (f"{directory}/atlas.nc: {len(rows)} cells over {energies} energies x "
+            f"{ds.sizes['sample']} samples equal atlas.csv; ok")
+
+
+def check_slice(ds, rows, where_from, stacked):
+    """One slice of a result (the whole result without an energy axis);
+    `stacked`: its CSV columns include the slice's energy."""
     nx, ny, npanel = ds.sizes["x"], ds.sizes["y"], ds.sizes["panel"]
     if len(rows) != nx * ny * npanel:
         raise Problem(f"{len(rows)} CSV rows, atlas.nc has {npanel} x {ny} x {nx} cells")
@@ -170,8 +195,6 @@ def check_against_csv(directory):
             raise Problem(f"variable {name} has no long_name")
         if "units" not in var.attrs and "flag_meanings" not in var.attrs:
             raise Problem(f"variable {name} has neither units nor flag_meanings")
-    regime_words = ds.regime.attrs["flag_meanings"].split()
-    regime_codes = list(ds.regime.attrs["flag_values"])
     status_words = ds.status.attrs["flag_meanings"].split()
     status_masks = list(ds.status.attrs["flag_masks"])
     samples = ds.sizes["sample"]
@@ -179,7 +202,7 @@ def check_against_csv(directory):
                  and "sample" not in v.dims]
     # The CSV's columns are the Dataset's per-panel and per-cell variables,
     # components as name_1..name_3, and nothing else.
-    in_nc = {"panel", "i", "j", "x", "y"}
+    in_nc = {"panel", "i", "j", "x", "y"} | ({"energy"} if stacked else set())
     for name, var in ds.data_vars.items():
         if "sample" in var.dims or name in in_nc:
             continue
@@ -204,10 +227,12 @@ def check_against_csv(directory):
                 raise Problem(f"{where}: {name} {row[name]} != atlas.nc {value!r}")
         for name in cell_vars:
             value = arrays[name][p, j, i]
-            if name == "regime":
-                word = regime_words[regime_codes.index(int(value))]
-                if word != row["regime"]:
-                    raise Problem(f"{where}: regime {row['regime']} != atlas.nc {word}")
+            if "flag_values" in ds[name].attrs:  # a category (regime, onset_status): its word
+                words = ds[name].attrs["flag_meanings"].split()
+                codes = list(ds[name].attrs["flag_values"])
+                word = "" if np.isnan(value) else words[codes.index(int(value))]
+                if word != row[name]:
+                    raise Problem(f"{where}: {name} {row[name]} != atlas.nc {word}")
                 continue
             if name == "status":
                 bits = {w for w, m in zip(status_words, status_masks) if int(value) & int(m)}
@@ -245,7 +270,7 @@ def check_against_csv(directory):
     for centre, axis in ((1.0, "x"), (0.5, "y")):
         if centre in ds[axis].values:
             ds.sel({axis: centre})  # must not raise
-    return f"{directory}/atlas.nc: {len(rows)} cells x {samples} samples equal atlas.csv; ok"
+    return f"{where_from}/atlas.nc: {len(rows)} cells x {samples} samples equal atlas.csv; ok"
 
 
 def check_same(a, b):

@@ -10,7 +10,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_config}
 file(READ ${default_config} ATLAS_DEFAULT_CONFIG)
 configure_file(default_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_config.cc @ONLY)
 
-add_library(atlas_sweep_config STATIC config.cc grid.cc cell_setup.cc result_schema.cc
+add_library(atlas_sweep_config STATIC config.cc grid.cc energy_axis.cc cell_setup.cc
+  result_schema.cc
   ${CMAKE_CURRENT_BINARY_DIR}/default_config.cc)
 # Position-independent, as atlas_core: the Python module links it.
 set_target_properties(atlas_sweep_config PROPERTIES POSITION_INDEPENDENT_CODE ON)

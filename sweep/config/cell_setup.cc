@@ -14,13 +14,19 @@ Body CellBody(const SweepConfig& config, const CellKey& cell) {
   return body;
 }
 
-EnsembleSampler ConfigSampler(const SweepConfig& config) {
-  return {config.measure, config.energy, config.area.value_or(0.0)};
+double SliceEnergy(const SweepConfig& config, const CellKey& cell) {
+  return AbsoluteEnergy(config.energy[static_cast<std::size_t>(cell.energy)],
+                        config.energy_relative,
+                        config.mu[static_cast<std::size_t>(cell.panel)].norm());
+}
+
+EnsembleSampler ConfigSampler(const SweepConfig& config, const CellKey& cell) {
+  return {config.measure, SliceEnergy(config, cell), config.area.value_or(0.0)};
 }
 
 std::optional<State> DrawSample(const SweepConfig& config, const Body& body, const CellKey& cell,
                                 int sample) {
-  return ConfigSampler(config).Draw(body, config.seed, cell.i, cell.j, sample);
+  return ConfigSampler(config, cell).Draw(body, config.seed, cell.i, cell.j, sample);
 }
 
 IntegratorOptions IntegrationOptions(const SweepConfig& config) {
@@ -68,7 +74,31 @@ std::string LayerState(const SweepConfig& config, const std::string& layer) {
   if (layer == "indicators") return config.indicator_layer ? "on" : "off";
   if (layer == "gali") return config.gali_layer ? "on" : "off";
   if (layer == "ofli") return config.ofli_layer ? "on" : "off";
+  if (layer == "energy") return config.HasEnergyAxis() ? "on" : "off";
   return "unknown";
+}
+
+std::int64_t CellOrder(const SweepConfig& config, const CellKey& cell) {
+  if (cell.panel < 0 || cell.panel >= static_cast<int>(config.mu.size()) || cell.energy < 0 ||
+      cell.energy >= config.EnergyCount() || cell.i < 0 || cell.i >= config.nx || cell.j < 0 ||
+      cell.j >= config.ny) {
+    std::string message = "no cell ";
+    message += CellName(cell);
+    message += " in the sweep's grid";
+    throw std::out_of_range(message);
+  }
+  const std::int64_t slice =
+      static_cast<std::int64_t>(cell.panel) * config.EnergyCount() + cell.energy;
+  return (slice * config.ny + cell.j) * config.nx + cell.i;
+}
+
+CellKey CellAt(const SweepConfig& config, std::int64_t order) {
+  const std::int64_t plane = static_cast<std::int64_t>(config.nx) * config.ny;
+  const std::int64_t slice = order / plane;
+  return {.panel = static_cast<int>(slice / config.EnergyCount()),
+          .energy = static_cast<int>(slice % config.EnergyCount()),
+          .i = static_cast<int>(order % config.nx),
+          .j = static_cast<int>(order % plane / config.nx)};
 }
 
 ResultColumns ResultColumnsOf(const SweepConfig& config) {

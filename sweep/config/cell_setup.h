@@ -28,13 +28,18 @@ double GridX(const SweepConfig& config, int i);
 double GridY(const SweepConfig& config, int j);
 Body CellBody(const SweepConfig& config, const CellKey& cell);
 
-// The sampler of the config's ensemble: ensemble.measure at ensemble.energy
+// The energy h of the cell's slice: ensemble.energy[cell.energy], or on the
+// cell's panel (h + |μ|)/|μ| of it when ensemble.energy_relative
+// (sweep/config/energy_axis.h).
+double SliceEnergy(const SweepConfig& config, const CellKey& cell);
+
+// The sampler of the cell's ensemble: ensemble.measure at the slice's energy
 // (on the leaf ensemble.area).
-EnsembleSampler ConfigSampler(const SweepConfig& config);
+EnsembleSampler ConfigSampler(const SweepConfig& config, const CellKey& cell);
 
 // Sample `sample` of `cell`, drawn by ConfigSampler from the stream
-// (seed, i, j, sample) (core/energy_surface_sampler.h; not the panel, see cell_key.h): a
-// state with H = h. Nothing when
+// (seed, i, j, sample) (core/energy_surface_sampler.h; neither the panel nor
+// the slice, see cell_key.h): a state with H = h. Nothing when
 // the surface is empty or no draw landed on it within a bounded number of
 // attempts.
 std::optional<State> DrawSample(const SweepConfig& config, const Body& body, const CellKey& cell,
@@ -49,6 +54,13 @@ IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
 
 // Whether each layer is built into this binary ("on", "off", "not built").
 std::string LayerState(const SweepConfig& config, const std::string& layer);
+
+// The cells in result order, the rows of atlas.csv: panel by panel, slice
+// by slice, row by row (j), i fastest. CellOrder is the cell's place in it
+// (std::out_of_range for a cell outside the config's grid), CellAt the
+// inverse.
+std::int64_t CellOrder(const SweepConfig& config, const CellKey& cell);
+CellKey CellAt(const SweepConfig& config, std::int64_t order);
 
 // The columns of the config's result: those of every layer, and of the
 // opt-in layers (result_schema.h IsOptIn) those switched on.

@@ -337,6 +337,9 @@ KeySpec RenderIntKey(std::string name, int RenderSettings::*member, std::int64_t
   return {"render", name, read, write};
 }
 
+// The most slices of an energy axis: each is a whole atlas.
+constexpr int kMaxEnergySlices = 4096;
+
 std::vector<KeySpec> RenderSchema() {
   std::vector<KeySpec> schema;
   schema.push_back({"render", "width",
@@ -359,6 +362,7 @@ std::vector<KeySpec> RenderSchema() {
                     [](const SweepConfig& c) { return Quoted(c.render.width); }});
   schema.push_back(RenderIntKey("dpi", &RenderSettings::dpi, 30, 2400));
   schema.push_back(RenderIntKey("columns", &RenderSettings::columns, 1, 12));
+  schema.push_back(RenderIntKey("slice", &RenderSettings::slice, 0, kMaxEnergySlices - 1));
   schema.push_back({"render", "layers",
                     [](const toml::node& node, SweepConfig& c, std::string* why) {
                       return ReadNameList(node, DrawableName, &c.render.layers, why);
@@ -451,6 +455,130 @@ std::vector<KeySpec> RenderSchema() {
   return schema;
 }
 
+// A key added after results were first written: its line is left out of
+// the canonical text (and so of the config hash) while it has its default,
+// so that a result written before the key existed keeps its identity.
+KeySpec OmittedAtDefault(KeySpec spec) {
+  const std::string default_text = spec.write(SweepConfig{});
+  Writer write = [write = spec.write, default_text](const SweepConfig& c) {
+    std::string text = write(c);
+    return text == default_text ? std::string() : text;
+  };
+  spec.write = write;
+  return spec;
+}
+
+// ensemble.energy: a number, an array of increasing numbers, or a range
+// { from, to, count, spacing = "linear" | "log" } (sweep/config/energy_axis.h).
+bool ReadEnergyRange(const toml::table& table, EnergyRange* range, std::string* why) {
+  bool has_from = false, has_to = false, has_count = false;
+  for (auto&& [key, value] : table) {
+    const std::string name(key.str());
+    if (name == "from" || name == "to") {
+      double number = 0;
+      if (!ReadNumber(value, &number, why)) {
+        *why = name + ": " + *why;
+        return false;
+      }
+      (name == "from" ? range->from : range->to) = number;
+      (name == "from" ? has_from : has_to) = true;
+    } else if (name == "count") {
+      const auto* count = value.as_integer();
+      if (count == nullptr || count->get() < 2 || count->get() > kMaxEnergySlices) {
+        *why = "count: expected an integer in [2, " + std::to_string(kMaxEnergySlices) +
+               "] (one energy is a number), got " +
+               (count ? std::to_string(count->get()) : TypeName(value));
+        return false;
+      }
+      range->count = static_cast<int>(count->get());
+      has_count = true;
+    } else if (name == "spacing") {
+      const auto* spacing = value.as_string();
+      if (spacing == nullptr || (spacing->get() != "linear" && spacing->get() != "log")) {
+        *why = "spacing: expected \"linear\" or \"log\"";
+        return false;
+      }
+      range->logarithmic = spacing->get() == "log";
+    } else {
+      *why = "unknown key '";
+      *why += name;
+      *why += "' of the range (from, to, count, spacing)";
+      return false;
+    }
+  }
+  if (!has_from || !has_to || !has_count) {
+    *why = "a range needs from, to and count";
+    return false;
+  }
+  if (!(range->from < range->to)) {
+    *why = "a range needs from < to, got from = " + FormatDouble(range->from) +
+           ", to = " + FormatDouble(range->to);
+    return false;
+  }
+  if (range->logarithmic && !(range->from > 0)) {
+    *why = "spacing \"log\" needs from > 0, got " + FormatDouble(range->from);
+    return false;
+  }
+  return true;
+}
+
+bool ReadEnergyAxis(const toml::node& node, SweepConfig& c, std::string* why) {
+  std::vector<double> values;
+  std::optional<EnergyRange> range;
+  if (const auto* table = node.as_table()) {
+    range.emplace();
+    if (!ReadEnergyRange(*table, &*range, why)) return false;
+    values = EnergyRangeValues(*range);
+  } else if (const auto* array = node.as_array()) {
+    if (array->empty() || array->size() > kMaxEnergySlices) {
+      *why = "expected 1 to " + std::to_string(kMaxEnergySlices) + " energies, got " +
+             std::to_string(array->size());
+      return false;
+    }
+    for (std::size_t k = 0; k < array->size(); ++k) {
+      double value = 0;
+      if (!ReadNumber(*array->get(k), &value, why)) {
+        *why = "energy " + std::to_string(k) + ": " + *why;
+        return false;
+      }
+      if (!values.empty() && !(value > values.back())) {
+        *why = "the energies must increase, got " + FormatDouble(value) + " after " +
+               FormatDouble(values.back());
+        return false;
+      }
+      values.push_back(value);
+    }
+  } else {
+    double value = 0;
+    if (!AsNumber(node)) {
+      *why = "expected a number, an array of numbers or a range {from, to, count, spacing}, got " +
+             TypeName(node);
+      return false;
+    }
+    if (!ReadNumber(node, &value, why)) return false;
+    values = {value};
+  }
+  c.energy = values;
+  c.energy_range = range;
+  return true;
+}
+
+std::string WriteEnergyAxis(const SweepConfig& c) {
+  if (c.energy_range) {
+    return "{ from = " + FormatDouble(c.energy_range->from) +
+           ", to = " + FormatDouble(c.energy_range->to) +
+           ", count = " + std::to_string(c.energy_range->count) +
+           ", spacing = " + (c.energy_range->logarithmic ? "\"log\"" : "\"linear\"") + " }";
+  }
+  if (c.energy.size() == 1) return FormatDouble(c.energy[0]);
+  std::string text = "[";
+  for (std::size_t k = 0; k < c.energy.size(); ++k) {
+    if (k > 0) text += ", ";
+    text += FormatDouble(c.energy[k]);
+  }
+  return text + "]";
+}
+
 std::vector<KeySpec> BuildSchema() {
   std::vector<KeySpec> schema;
   schema.push_back(RangeKey("grid", "x", &SweepConfig::x));
@@ -496,7 +624,9 @@ std::vector<KeySpec> BuildSchema() {
                     }});
 
   schema.push_back(IntKey("ensemble", "samples", &SweepConfig::samples, 1, kMaxSamples));
-  schema.push_back(UnboundedDoubleKey("ensemble", "energy", &SweepConfig::energy));
+  schema.push_back({"ensemble", "energy", ReadEnergyAxis, WriteEnergyAxis});
+  schema.push_back(
+      OmittedAtDefault(BoolKey("ensemble", "energy_relative", &SweepConfig::energy_relative)));
   schema.push_back({"ensemble", "seed",
                     [](const toml::node& node, SweepConfig& c, std::string* why) {
                       const auto* integer = node.as_integer();
@@ -564,6 +694,9 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back(IntKey("indicators", "gali_k", &SweepConfig::gali_k, 2, 4));
   schema.push_back(
       DoubleKey("indicators", "gali_threshold", &SweepConfig::gali_threshold, 0.0, true));
+
+  schema.push_back(OmittedAtDefault(
+      DoubleKey("analysis", "onset_fraction", &SweepConfig::onset_fraction, 0.0, true)));
 
   schema.push_back(IntKey("balance", "starts", &SweepConfig::balance_starts, 0, kMaxBalanceStarts));
 
@@ -642,7 +775,7 @@ std::string NearestKey(const std::string& dotted) {
 // tiles are numbered with ints and are files of one directory, its cells are
 // rows of atlas.csv, and its orbits are integrated in steps of dt.
 std::optional<KeyProblem> SizeProblem(const SweepConfig& c) {
-  const double panels = static_cast<double>(c.mu.size());
+  const double panels = static_cast<double>(c.mu.size()) * c.EnergyCount();  // (μ, h) slices
   const double tiles = panels * std::ceil(static_cast<double>(c.nx) / c.tile) *
                        std::ceil(static_cast<double>(c.ny) / c.tile);
   if (tiles > static_cast<double>(kMaxSweepTiles)) {
@@ -654,7 +787,7 @@ std::optional<KeyProblem> SizeProblem(const SweepConfig& c) {
   const double cells = panels * c.nx * c.ny;
   if (cells > static_cast<double>(kMaxSweepCells)) {
     return KeyProblem{"grid.nx", "the sweep would have " + Approx(cells) +
-                                     " cells (panels x nx x ny), more than " +
+                                     " cells (panels x energies x nx x ny), more than " +
                                      Approx(kMaxSweepCells) + " (the rows of atlas.csv)"};
   }
   std::string why;
@@ -690,14 +823,42 @@ std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
     return KeyProblem{"layers.ofli",
                       "needs layers.indicators = true (OFLI rides on the indicators' orbit)"};
   }
-  // The energy surface H = h must meet every panel: a sample needs
-  // ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ > 0 for some Γ, i.e. h > −|μ|.
-  for (std::size_t p = 0; p < c.mu.size(); ++p) {
-    if (!(c.energy > -c.mu[p].norm())) {
-      return KeyProblem{"ensemble.energy", "must exceed -|mu| = " + FormatDouble(-c.mu[p].norm()) +
-                                               " of panel " + std::to_string(p) +
-                                               " (the energy surface is empty)"};
+  // The energy surface H = h must meet every panel at every slice: a sample
+  // needs ½⟨IΩ,Ω⟩ = h + ⟨μ,Γ⟩ > 0 for some Γ, i.e. h > −|μ|. The slices
+  // increase, so the lowest decides.
+  if (c.energy_relative) {
+    for (std::size_t p = 0; p < c.mu.size(); ++p) {
+      if (!(c.mu[p].norm() > 0)) {
+        return KeyProblem{"ensemble.energy_relative",
+                          "needs |mu| > 0 on every panel, and panel " + std::to_string(p) +
+                              " has mu = 0 (no (h + |mu|)/|mu|): give absolute energies"};
+      }
     }
+    if (!(c.energy[0] > 0)) {
+      return KeyProblem{"ensemble.energy",
+                        "must exceed 0 with ensemble.energy_relative, got " +
+                            FormatDouble(c.energy[0]) +
+                            " ((h + |mu|)/|mu| = 0 is the hanging equilibrium alone)",
+                        "ensemble.energy_relative"};
+    }
+  }
+  for (std::size_t p = 0; p < c.mu.size() && !c.energy_relative; ++p) {
+    if (!(c.energy[0] > -c.mu[p].norm())) {
+      std::string message = c.HasEnergyAxis() ? "the lowest slice, " + FormatDouble(c.energy[0]) +
+                                                    ", must exceed -|mu| = "
+                                              : std::string("must exceed -|mu| = ");
+      message += FormatDouble(-c.mu[p].norm());
+      message += " of panel " + std::to_string(p);
+      message += " (the energy surface is empty)";
+      if (c.HasEnergyAxis()) message += "; or set ensemble.energy_relative = true";
+      return KeyProblem{"ensemble.energy", message};
+    }
+  }
+  if (c.render.slice >= c.EnergyCount()) {
+    return KeyProblem{"render.slice",
+                      "must be below the " + std::to_string(c.EnergyCount()) +
+                          " slice(s) of ensemble.energy, got " + std::to_string(c.render.slice),
+                      "ensemble.energy"};
   }
   // The leaf measure draws on the leaf ensemble.area, and only it has one.
   const bool leaf = c.measure == EnsembleMeasure::kLeaf;
@@ -715,7 +876,8 @@ std::optional<KeyProblem> CrossKeyProblem(const SweepConfig& c) {
     // largest moment, so beyond that bound no cell of the panel has a state.
     const double largest_moment = c.I1 * std::max({1.0, c.x[1], c.y[1]});
     for (std::size_t p = 0; p < c.mu.size(); ++p) {
-      const double bound = 2 * (c.energy + c.mu[p].norm()) * largest_moment;
+      const double lowest = AbsoluteEnergy(c.energy[0], c.energy_relative, c.mu[p].norm());
+      const double bound = 2 * (lowest + c.mu[p].norm()) * largest_moment;
       if (!(*c.area * *c.area < bound)) {
         return KeyProblem{"ensemble.area",
                           "l^2 = " + Approx(*c.area * *c.area) +
@@ -810,7 +972,7 @@ bool ParseDocument(std::string_view text, std::string_view source, toml::table* 
 }  // namespace
 
 std::int64_t SweepConfig::CellCount() const {
-  return static_cast<std::int64_t>(mu.size()) * nx * ny;
+  return static_cast<std::int64_t>(mu.size()) * EnergyCount() * nx * ny;
 }
 
 bool SweepConfig::IsValid(std::string* error) const {
@@ -924,12 +1086,13 @@ std::string CanonicalToml(const SweepConfig& config) {
   std::string text;
   std::string table;
   for (const KeySpec& spec : Schema()) {
+    const std::string value = spec.write(config);
+    if (value.empty()) continue;  // an unset key; a table of none has no header
     if (spec.table != table) {
       text += (table.empty() ? "[" : "\n[") + spec.table + "]\n";
       table = spec.table;
     }
-    const std::string value = spec.write(config);
-    if (!value.empty()) text += spec.name + " = " + value + "\n";  // empty: an unset key
+    text += spec.name + " = " + value + "\n";
   }
   return text;
 }

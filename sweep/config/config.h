@@ -31,6 +31,7 @@
 #include "core/energy_surface_sampler.h"
 #include "core/integrator.h"
 #include "core/model.h"
+#include "sweep/config/energy_axis.h"
 
 namespace atlas {
 
@@ -49,6 +50,7 @@ struct RenderSettings {
   double width_pt = 504;      // the same in points (1/72 in)
   int dpi = 300;              // of the PNGs
   int columns = 3;            // panels per row
+  int slice = 0;              // the slice of the energy axis drawn (an index of ensemble.energy)
   std::vector<std::string> layers = DefaultLayers();  // drawn, in this order
   std::vector<std::string> formats{"png", "pdf", "svg"};
   std::array<double, 2> percentiles{2, 98};  // robust colour limits of the physical cells
@@ -67,9 +69,13 @@ struct SweepConfig {
   double I1 = 1.0;
   std::vector<Vec3> mu{Vec3(1, 0, 0), Vec3(0, 0, 1)};
 
-  // [ensemble] — samples on the energy surface H = energy.
+  // [ensemble] — samples on the energy surface H = h of each slice of the
+  // energy axis (sweep/config/energy_axis.h): `energy` holds the slices'
+  // values in increasing order, h or, when energy_relative, (h + |μ|)/|μ|.
   int samples = 16;
-  double energy = 1.5;
+  std::vector<double> energy{1.5};
+  std::optional<EnergyRange> energy_range;  // set when `energy` was given as a range
+  bool energy_relative = false;
   std::uint64_t seed = 1;
   // The law of the samples (core/energy_surface_sampler.h, docs/model.md): the flow's
   // invariant measure on the energy surface, on one leaf, or the sampler of
@@ -102,6 +108,9 @@ struct SweepConfig {
   int gali_k = 2;                     // GALI_k of the gali layer: k deviation vectors, 2..4
   double gali_threshold = 1e-12;      // GALI_k below this counts as aligned (chaotic)
 
+  // [analysis] — the layers derived over the energy axis.
+  double onset_fraction = 0.1;  // h_c: where the chaotic fraction's lower bound exceeds this
+
   // [balance]
   int balance_starts = 4;  // Ceres starts cross-checking the Staude count (0 = none)
 
@@ -126,7 +135,10 @@ struct SweepConfig {
   // [render]
   RenderSettings render;
 
-  // The number of cells of the whole sweep (panels × nx × ny).
+  // The number of energy slices, and of cells of the whole sweep
+  // (panels × slices × nx × ny).
+  int EnergyCount() const { return static_cast<int>(energy.size()); }
+  bool HasEnergyAxis() const { return energy.size() > 1; }
   std::int64_t CellCount() const;
 
   // Cross-key checks (the per-key ranges are checked when a file is read).

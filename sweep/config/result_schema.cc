@@ -60,6 +60,7 @@ void CellResult::SetSample(ColumnId column, int sample, int component, double va
 
 CellKey CellResult::key() const {
   return {.panel = static_cast<int>(Get(Col("panel"))),
+          .energy = columns_.Has(Layer::kEnergy) ? static_cast<int>(Get(Col("energy_index"))) : 0,
           .i = static_cast<int>(Get(Col("i"))),
           .j = static_cast<int>(Get(Col("j")))};
 }
@@ -134,6 +135,12 @@ std::string_view ExtentName(Extent extent) {
       return "cell";
     case Extent::kSample:
       return "sample";
+    case Extent::kAlongEnergy:
+      return "energy";
+    case Extent::kSlice:
+      return "slice";
+    case Extent::kCellOverEnergy:
+      return "cell over energy";
   }
   return "?";
 }
@@ -215,7 +222,7 @@ std::optional<DrawableLayer> FindDrawableLayer(std::string_view name, std::strin
     if (!named) continue;
     if (c.extent == Extent::kSample) {
       what = "a per-sample column (atlas.nc only)";
-    } else if (c.extent != Extent::kCell) {
+    } else if (c.extent != Extent::kCell && c.extent != Extent::kCellOverEnergy) {
       what = c.type == ValueType::kFloat64 ? "a coordinate column" : "an index column";
     } else if (!IsDrawable(c)) {
       what = "a text column of atlas.csv";
@@ -279,6 +286,13 @@ std::string OptInParagraph() {
   for (const LayerInfo& row : kLayerTable) {
     if (!row.opt_in) continue;
     const std::string name(row.name);
+    if (row.layer == Layer::kEnergy) {
+      text +=
+          "The columns of the `energy` layer are in a result only when `ensemble.energy` has "
+          "more than one value (an energy axis): then every cell and sample column has the "
+          "dimension `energy` too. ";
+      continue;
+    }
     text += "The columns of the `";
     text += name;
     text +=
@@ -309,10 +323,19 @@ std::string SchemaMarkdown() {
         d = "y";
         break;
       case Extent::kCell:
-        d = "panel, y, x";
+        d = "panel, [energy,] y, x";
         break;
       case Extent::kSample:
-        d = "panel, y, x, sample";
+        d = "panel, [energy,] y, x, sample";
+        break;
+      case Extent::kAlongEnergy:
+        d = "energy";
+        break;
+      case Extent::kSlice:
+        d = "panel, energy";
+        break;
+      case Extent::kCellOverEnergy:
+        d = "panel, y, x";
         break;
     }
     if (c.components > 1) d += ", component";

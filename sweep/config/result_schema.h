@@ -45,12 +45,19 @@ enum class ValueType : std::uint8_t {
 
 // How many values a column has, which is also its netCDF dimensions. The
 // CSV repeats every value but the per-sample ones in each cell's row.
+//
+// With an energy axis (more than one ensemble.energy) a cell is one body on
+// one slice: kCell and kSample gain the dimension `energy` after `panel`,
+// and kCellOverEnergy holds what is derived over a body's slices.
 enum class Extent : std::uint8_t {
   kPanel,   // one per panel: (panel)
   kAlongX,  // one per column of the grid, the same in every panel: (x)
   kAlongY,  // one per row of the grid: (y)
-  kCell,    // one per cell: (panel, y, x)
-  kSample,  // one per sample of the cell's ensemble: (panel, y, x, sample); atlas.nc only
+  kCell,    // one per cell: (panel, y, x); with an energy axis (panel, energy, y, x)
+  kSample,  // one per sample of the cell's ensemble: (panel[, energy], y, x, sample); atlas.nc only
+  kAlongEnergy,     // one per slice of the energy axis: (energy)
+  kSlice,           // one per panel and slice: (panel, energy)
+  kCellOverEnergy,  // one per body over all its slices: (panel, y, x)
 };
 
 enum class Layer : std::uint8_t {
@@ -61,9 +68,11 @@ enum class Layer : std::uint8_t {
   kIndicators,  // MLE, FLI, MEGNO, RQA ([layers] indicators)
   kGali,        // GALI_k on the indicators' orbit ([layers] gali, opt-in)
   kOfli,        // the orthogonal FLI on the indicators' orbit ([layers] ofli, opt-in)
+  kEnergy,      // the energy axis and what is derived over it (on with more than one energy)
 };
 
-// A layer's row: its name (that of its [layers] key, layers.<name>) and
+// A layer's row: its name (that of its [layers] key, layers.<name>, but for
+// the energy axis's, on exactly when ensemble.energy has several values) and
 // whether it is opt-in. An opt-in layer is off by default, and its columns
 // are part of a result — atlas.csv, atlas.nc, the tiles, the manifest's
 // `columns` — only when it was computed (ResultColumns below); every other
@@ -82,6 +91,7 @@ inline constexpr LayerInfo kLayerTable[] = {
     {Layer::kIndicators, "indicators", false},
     {Layer::kGali, "gali", true},
     {Layer::kOfli, "ofli", true},
+    {Layer::kEnergy, "energy", true},  // no [layers] key: on with an energy axis
 };
 constexpr bool IsOptIn(Layer layer) {
   for (const LayerInfo& row : kLayerTable) {
@@ -176,6 +186,14 @@ inline constexpr FlagMeaning kStatusFlags[] = {
      "some Staude rotations sit on a spectral collision the leaf spectrum cannot resolve; they "
      "are in n_staude, not in n_staude_stable (CSV: balance:undecided_stability=k/n, "
      "k = n_staude_undecided, n = n_staude)"},
+};
+
+// Where the chaotic fraction's onset over the energy axis lies.
+inline constexpr FlagMeaning kOnsetFlags[] = {
+    {0, "found", "between two slices: onset_energy is interpolated between them"},
+    {1, "at_lowest",
+     "already at the lowest slice: onset_energy is that slice's energy, an upper bound"},
+    {2, "never", "at no slice: onset_energy is missing"},
 };
 
 inline constexpr FlagMeaning kSampleStatusFlags[] = {
@@ -347,7 +365,7 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     {"n_staude", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
      "number of Staude rotations at H = h", "",
      "Staude's permanent rotations (Omega = w e, Gamma = +-e, e on the cone det(e, Ie, mu) = 0) "
-     "at the ensemble's energy h = ensemble.energy: both senses of rotation, equilibria "
+     "at the energy h of the cell's slice (ensemble.energy): both senses of rotation, equilibria "
      "excluded, a symmetric continuum counted once by its representative.",
      kNoFlags, kNotSkewed, ColumnPlot{.title = "Staude rotations", .label = "number of rotations"}},
     {"n_staude_stable", ValueType::kInt32, Extent::kCell, 1, Layer::kBalance, "1",
@@ -402,6 +420,18 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "balance:undecided_stability=k/n. In atlas.nc the "
      "bits of the reasons (flag_masks; 0 = ok).",
      kStatusFlags},
+    // --- The energy axis (only with more than one ensemble.energy).
+    {"energy_index", ValueType::kInt32, Extent::kAlongEnergy, 1, Layer::kEnergy, "1",
+     "slice index along the energy axis", "", "Index (from 0) of the slice in ensemble.energy."},
+    {"energy", ValueType::kFloat64, Extent::kAlongEnergy, 1, Layer::kEnergy, "1",
+     "energy of the slice as configured", "",
+     "The slice's value of ensemble.energy, in increasing order: the energy h (" ATLAS_LABEL_ENERGY
+     "), or with ensemble.energy_relative the panel-free (h + |mu|)/|mu| (0 at the hanging "
+     "equilibrium). A CF coordinate: ds.sel(energy=...) picks a slice."},
+    {"energy_absolute", ValueType::kFloat64, Extent::kSlice, 1, Layer::kEnergy, "1",
+     "energy h of the slice on the panel", "",
+     "The energy h of the samples of the panel's slice: energy, or (energy - 1) |mu| with "
+     "ensemble.energy_relative." ATLAS_UNIT_ENERGY},
     // --- After the contract: the ensemble's counts and spread.
     {"n_ok", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1", "number of ok samples", "",
      "Samples whose orbit finished within the energy bound: the means and spreads are over "
@@ -485,6 +515,50 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
     ATLAS_SPREAD("ofli", "sample_ofli", Layer::kOfli, "the orthogonal fast Lyapunov indicator",
                  "OFLI", NONE),
     ATLAS_BOOTSTRAP("ofli_mean", "sample_ofli", Layer::kOfli, "the mean OFLI", "Mean OFLI", NONE),
+    // --- Over a body's energy slices (only with an energy axis), from each
+    // slice's chaotic_fraction and its Wilson bounds (sweep/evaluation/onset.h).
+    {"onset_energy", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "chaos-onset energy h_c", "",
+     "The lowest energy h at which chaotic_fraction_lower exceeds analysis.onset_fraction: "
+     "between the first slice k where it does and slice k - 1, h_c = h_(k-1) + (f0 - "
+     "L_(k-1)) (h_k - h_(k-1)) / (L_k - L_(k-1)), L the lower Wilson bound and f0 = "
+     "analysis.onset_fraction (so h_c is where chaos is established at 95 %). onset_status "
+     "says whether it is at the lowest slice or never. Missing where the indicators are "
+     "off." ATLAS_UNIT_ENERGY,
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Chaos-onset energy",
+                .label = "hₒ",
+                .unit = ATLAS_LABEL_ENERGY,
+                .failed_by = "",
+                .failed_label = ""}},
+    {"onset_energy_lower", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "lowest energy of the onset's 95 % interval", "",
+     "The same interpolation on chaotic_fraction_upper: the lowest h at which the upper Wilson "
+     "bound exceeds analysis.onset_fraction. Below it the fraction is below f0 at 95 %; the "
+     "onset's interval is [onset_energy_lower, onset_energy], the slices between straddling "
+     "the threshold. The lowest slice's energy where the upper bound exceeds f0 there "
+     "already; missing where onset_energy is." ATLAS_UNIT_ENERGY,
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Chaos onset, lowest energy",
+                .label = "lower end of hₒ",
+                .unit = ATLAS_LABEL_ENERGY}},
+    {"onset_status", ValueType::kCategory, Extent::kCellOverEnergy, 1, Layer::kEnergy, "",
+     "where the chaos onset lies", "", "Whether onset_energy was found between two slices.",
+     kOnsetFlags},
+    {"peak_chaos_energy", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "energy of maximal chaos", "",
+     "The energy h of the slice with the largest chaotic_fraction (the lowest such slice on a "
+     "tie). Missing where the indicators are off." ATLAS_UNIT_ENERGY,
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Energy of maximal chaos", .label = "h", .unit = ATLAS_LABEL_ENERGY}},
+    {"peak_chaotic_fraction", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "largest chaotic fraction over the energy axis", "",
+     "The largest chaotic_fraction of the body's slices, at peak_chaos_energy.", kNoFlags,
+     kNotSkewed,
+     ColumnPlot{.title = "Largest chaotic fraction",
+                .label = "max over h of the chaotic fraction",
+                .values = LayerValues::kFraction,
+                .unit_range = true}},
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
@@ -661,7 +735,7 @@ class ResultColumns {
 // regime and status are text in atlas.csv (the regimes are drawn on every
 // panel as its integrable loci), and per-sample columns are in atlas.nc only.
 constexpr bool IsDrawable(const ColumnDescriptor& c) {
-  return c.extent == Extent::kCell &&
+  return (c.extent == Extent::kCell || c.extent == Extent::kCellOverEnergy) &&
          (c.type == ValueType::kFloat64 || c.type == ValueType::kInt32);
 }
 
@@ -726,7 +800,8 @@ class CellResult {
   double GetSample(ColumnId column, int sample, int component = 0) const;
   void SetSample(ColumnId column, int sample, double value) { SetSample(column, sample, 0, value); }
   void SetSample(ColumnId column, int sample, int component, double value);
-  // The cell's name, from its panel, i and j columns (which must be set).
+  // The cell's name, from its panel, i and j columns (which must be set) and,
+  // with an energy axis, its energy_index.
   CellKey key() const;
 
   // The raw slots, for the codecs.

@@ -31,6 +31,7 @@
 #include "sweep/engine/progress.h"
 #include "sweep/engine/stop_signal.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/evaluation/onset.h"
 #include "sweep/results/cell_codec.h"
 #include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
@@ -175,8 +176,41 @@ nlohmann::json ConfigManifest(const SweepConfig& config, const std::string& hash
 
 // --- Assembly of the result from the tiles. -------------------------------
 
+// Reads tile t into *tile; false with the problem's line if it is missing
+// or corrupt.
+using TileReader = std::function<bool(int t, TileData* tile, std::string* problem)>;
+
+// The onset and peak of every body of `panel` over the energy axis
+// (sweep/evaluation/onset.h), by (j, i), from each slice's chaotic fraction:
+// the tiles are read one at a time, and only the fractions are kept.
+bool PanelOnsets(const TileLayout& layout, int panel, const SweepConfig& config,
+                 const TileReader& read, std::vector<Onset>* onsets, std::string* problem) {
+  const std::size_t plane = static_cast<std::size_t>(config.nx) * config.ny;
+  std::vector<SliceFraction> fractions(plane * config.energy.size());  // (j, i, energy)
+  for (int e = 0; e < layout.energies(); ++e) {
+    for (int t = layout.Index(panel, e, 0, 0); t < layout.Index(panel, e + 1, 0, 0); ++t) {
+      TileData tile;
+      if (!read(t, &tile, problem)) return false;
+      for (const CellResult& cell : tile.cells) {
+        const CellKey key = cell.key();
+        const std::size_t at = static_cast<std::size_t>(key.j) * config.nx + key.i;
+        fractions[at * config.energy.size() + e] =
+            SliceFractionOf(cell, cell.Get(Col("energy_absolute")));
+      }
+    }
+  }
+  onsets->clear();
+  for (std::size_t at = 0; at < plane; ++at) {
+    onsets->push_back(
+        ChaosOnset(std::span(fractions).subspan(at * config.energy.size(), config.energy.size()),
+                   config.onset_fraction));
+  }
+  return true;
+}
+
 // Writes the result files from the tiles (found by `tile_path`) band by
-// band, so only one row of tiles is in memory, then the manifest that
+// band, so only one row of tiles is in memory (and, with an energy axis, the
+// onsets of one panel, read from its tiles first), then the manifest that
 // `manifest(cell_seconds)` gives, last. False with the first bad tile's
 // reason if any is missing or corrupt; no result is written then.
 bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
@@ -185,25 +219,40 @@ bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
   const TileLayout layout(config);
   const std::uint64_t hash = ConfigHash(config);
   const ResultColumns columns = ResultColumnsOf(config);
+  const TileReader read = [&](int t, TileData* tile, std::string* why) {
+    std::string reason;
+    if (ReadTile(tile_path(t), t, layout.Rect(t), hash, config.samples, tile, &reason, columns)) {
+      return true;
+    }
+    *why = "tile " + std::to_string(t) + ": " + reason;
+    return false;
+  };
   ResultWriter writer(out_dir, config);
   double cell_seconds = 0;
+  std::vector<Onset> onsets;
   for (int panel = 0; panel < layout.panels(); ++panel) {
-    for (int ty = 0; ty < layout.tiles_y(); ++ty) {
-      std::vector<TileData> band(static_cast<std::size_t>(layout.tiles_x()));
-      for (int tx = 0; tx < layout.tiles_x(); ++tx) {
-        const int t = layout.Index(panel, tx, ty);
-        std::string reason;
-        if (!ReadTile(tile_path(t), t, layout.Rect(t), hash, config.samples, &band[tx], &reason,
-                      columns)) {
-          *problem = "tile " + std::to_string(t) + ": " + reason;
-          return false;  // the writer removes its temporaries
+    if (config.HasEnergyAxis() && !PanelOnsets(layout, panel, config, read, &onsets, problem)) {
+      return false;  // the writer removes its temporaries
+    }
+    for (int e = 0; e < layout.energies(); ++e) {
+      for (int ty = 0; ty < layout.tiles_y(); ++ty) {
+        std::vector<TileData> band(static_cast<std::size_t>(layout.tiles_x()));
+        for (int tx = 0; tx < layout.tiles_x(); ++tx) {
+          const int t = layout.Index(panel, e, tx, ty);
+          if (!read(t, &band[tx], problem)) return false;
+          cell_seconds += band[tx].seconds;
         }
-        cell_seconds += band[tx].seconds;
-      }
-      for (int row = 0; row < band[0].rect.nj; ++row) {
-        for (const TileData& tile : band) {
-          for (int col = 0; col < tile.rect.ni; ++col) {
-            writer.Append(tile.cells[static_cast<std::size_t>(row * tile.rect.ni + col)]);
+        for (int row = 0; row < band[0].rect.nj; ++row) {
+          for (TileData& tile : band) {
+            for (int col = 0; col < tile.rect.ni; ++col) {
+              CellResult& cell = tile.cells[static_cast<std::size_t>(row * tile.rect.ni + col)];
+              if (config.HasEnergyAxis()) {
+                const CellKey key = cell.key();
+                PutOnset(onsets[static_cast<std::size_t>(key.j) * config.nx + key.i],
+                         config.indicator_layer, &cell);
+              }
+              writer.Append(cell);
+            }
           }
         }
       }
@@ -459,7 +508,8 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
     tile.columns = columns;
     for (int j = tile.rect.j0; j < tile.rect.j0 + tile.rect.nj; ++j) {
       for (int i = tile.rect.i0; i < tile.rect.i0 + tile.rect.ni; ++i) {
-        tile.cells.push_back(evaluator.Evaluate({.panel = tile.rect.panel, .i = i, .j = j}));
+        tile.cells.push_back(evaluator.Evaluate(
+            {.panel = tile.rect.panel, .energy = tile.rect.energy, .i = i, .j = j}));
       }
     }
     tile.seconds = Since(tile_start);
@@ -684,6 +734,7 @@ PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell) {
   plan.cells = config.CellCount();
   plan.tiles = TileLayout(config).count();
   plan.panels = static_cast<int>(config.mu.size());
+  plan.energies = config.EnergyCount();
   plan.seconds_per_cell = seconds_per_cell;
   plan.cpu_seconds = seconds_per_cell * static_cast<double>(plan.cells);
   return plan;
@@ -692,7 +743,8 @@ PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell) {
 PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
   const int panels = static_cast<int>(config.mu.size());
   CellEvaluator evaluator(config);
-  // Cells spread evenly over the plane, cycling through the panels: the cost
+  // Cells spread evenly over the plane, cycling through the slices (panels and
+  // energies): the cost
   // varies with (x, y) (non-physical cells cost nothing, small inertia ratios
   // turn the rotations' angles large, the balance solve varies). The points
   // are Roberts' R2 sequence, (½ + k·a₁, ½ + k·a₂) mod 1 with a₁ = 1/g,
@@ -707,7 +759,11 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
     const int i = std::min(config.nx - 1, static_cast<int>(u * config.nx));
     const int j = std::min(config.ny - 1, static_cast<int>(v * config.ny));
     const double start = ThreadCpuSeconds();
-    evaluator.Evaluate({.panel = k % panels, .i = i, .j = j});
+    const int slice = k % (panels * config.EnergyCount());
+    evaluator.Evaluate({.panel = slice / config.EnergyCount(),
+                        .energy = slice % config.EnergyCount(),
+                        .i = i,
+                        .j = j});
     seconds += ThreadCpuSeconds() - start;
   }
   PlanEstimate plan = EstimatePlan(config, timed_cells > 0 ? seconds / timed_cells : 0.0);

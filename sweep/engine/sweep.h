@@ -83,6 +83,7 @@ struct PlanEstimate {
   std::int64_t cells = 0;
   int tiles = 0;
   int panels = 0;
+  int energies = 1;             // slices of the energy axis
   int timed_cells = 0;          // cells evaluated to time the estimate
   double seconds_per_cell = 0;  // their mean CPU time (the thread's CPU clock, not the wall)
   double cpu_seconds = 0;       // cells · seconds_per_cell

@@ -60,6 +60,12 @@ CellResult CellEvaluator::Evaluate(const CellKey& key) {
   cell.Set(Col("j"), key.j);
   cell.Set(Col("x"), GridX(c, key.i));
   cell.Set(Col("y"), GridY(c, key.j));
+  const double energy = SliceEnergy(c, key);
+  if (cell.columns().Has(Layer::kEnergy)) {
+    cell.Set(Col("energy_index"), key.energy);
+    cell.Set(Col("energy"), c.energy[static_cast<std::size_t>(key.energy)]);
+    cell.Set(Col("energy_absolute"), energy);
+  }
   int status = 0;
   auto flag = [&status](std::string_view reason) { status |= FlagBit(Col("status"), reason); };
 
@@ -74,12 +80,12 @@ CellResult CellEvaluator::Evaluate(const CellKey& key) {
     flag("analytic_off");
   }
 
-  // The balance layer: every Staude rotation at the ensemble's energy.
+  // The balance layer: every Staude rotation at the slice's energy.
   if (c.balance_layer) {
     StaudeOptions options;
     options.num_starts = c.balance_starts;
     options.seed = c.seed;
-    const StaudeSearch found = StaudeRotationsAtEnergy(body, c.energy, options);
+    const StaudeSearch found = StaudeRotationsAtEnergy(body, energy, options);
     int rotations = 0, stable = 0;
     int undecided = 0;  // a spectral collision: counted in n_staude, never as stable
     for (const StaudeRotation& rotation : found.rotations) {

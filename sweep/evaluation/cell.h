@@ -1,11 +1,12 @@
 // One cell of the atlas: a body I = I1·(1, x, y) with one panel's μ, its
 // analytic layers (regime, physical region, Milnor curvature), its balance
-// layer (Staude rotations at the ensemble's energy) and the indicators of an
-// ensemble of orbits on the energy surface (docs/model.md).
+// layer (Staude rotations at the slice's energy) and the indicators of an
+// ensemble of orbits on the slice's energy surface (docs/model.md).
 //
 // A CellEvaluator owns everything that is expensive to build (the
 // integrator, the indicator engine), so each thread builds one and evaluates
-// many cells with it. A cell's result depends only on (config, panel, i, j):
+// many cells with it. A cell's result depends only on (config, panel, energy,
+// i, j):
 //
 //   atlas::CellEvaluator evaluator(config);
 //   atlas::CellResult cell = evaluator.Evaluate({.panel = 0, .i = 3, .j = 5});

@@ -123,7 +123,7 @@ SectionResult ComputeSection(const SectionOptions& options, const StepObserver* 
 SectionOptions SectionOptionsForCell(const SweepConfig& config, const CellKey& cell) {
   SectionOptions options;
   options.body = CellBody(config, cell);
-  options.energy = config.energy;
+  options.energy = SliceEnergy(config, cell);
   options.samples = config.samples;
   options.seed = config.seed;
   options.measure = config.measure;

@@ -3,6 +3,7 @@
 #include <netcdf.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -27,32 +28,98 @@ using netcdf::PutText;
 
 bool IsInteger(ValueType type) { return type != ValueType::kFloat64; }
 
-// The variable's dimensions (ids in the order panel, y, x, sample, component).
-struct Dimensions {
-  int panel, y, x, sample, component;
-};
+// The netCDF dimensions, in the order a variable lies on them.
+enum class Axis { kPanel, kEnergy, kY, kX, kSample, kComponent };
+constexpr int kAxes = 6;
+constexpr const char* kAxisNames[kAxes] = {"panel", "energy", "y", "x", "sample", "component"};
 
-std::vector<int> DimensionsOf(const ColumnDescriptor& c, const Dimensions& d) {
-  std::vector<int> dims;
+// The axes of a column's variable (sweep/config/result_schema.h Extent);
+// `energy_axis`: the result has one, so cells and samples lie on it too.
+std::vector<Axis> AxesOf(const ColumnDescriptor& c, bool energy_axis) {
+  std::vector<Axis> axes;
   switch (c.extent) {
     case Extent::kPanel:
-      dims = {d.panel};
+      axes = {Axis::kPanel};
       break;
     case Extent::kAlongX:
-      dims = {d.x};
+      axes = {Axis::kX};
       break;
     case Extent::kAlongY:
-      dims = {d.y};
+      axes = {Axis::kY};
+      break;
+    case Extent::kAlongEnergy:
+      axes = {Axis::kEnergy};
+      break;
+    case Extent::kSlice:
+      axes = {Axis::kPanel, Axis::kEnergy};
+      break;
+    case Extent::kCellOverEnergy:
+      axes = {Axis::kPanel, Axis::kY, Axis::kX};
       break;
     case Extent::kCell:
-      dims = {d.panel, d.y, d.x};
-      break;
     case Extent::kSample:
-      dims = {d.panel, d.y, d.x, d.sample};
+      axes = {Axis::kPanel, Axis::kY, Axis::kX};
+      if (energy_axis) axes.insert(axes.begin() + 1, Axis::kEnergy);
+      if (c.extent == Extent::kSample) axes.push_back(Axis::kSample);
       break;
   }
-  if (c.components > 1) dims.push_back(d.component);
-  return dims;
+  if (c.components > 1) axes.push_back(Axis::kComponent);
+  return axes;
+}
+
+// The result's dimensions: their ids in the file and their lengths.
+struct Dimensions {
+  std::array<int, kAxes> ids{};
+  std::array<std::size_t, kAxes> lengths{};
+  bool energy_axis = false;
+
+  explicit Dimensions(const SweepConfig& config) : energy_axis(config.HasEnergyAxis()) {
+    lengths = {config.mu.size(),
+               config.energy.size(),
+               static_cast<std::size_t>(config.ny),
+               static_cast<std::size_t>(config.nx),
+               static_cast<std::size_t>(config.samples),
+               3};
+  }
+  bool Has(Axis axis) const { return axis != Axis::kEnergy || energy_axis; }
+  int Id(Axis axis) const { return ids[static_cast<std::size_t>(axis)]; }
+  std::size_t Length(Axis axis) const { return lengths[static_cast<std::size_t>(axis)]; }
+  std::vector<int> IdsOf(const ColumnDescriptor& c) const {
+    std::vector<int> dims;
+    for (Axis axis : AxesOf(c, energy_axis)) dims.push_back(Id(axis));
+    return dims;
+  }
+};
+
+// A cell's place on an axis: where its value starts (all samples and
+// components from 0).
+std::size_t CoordinateOf(Axis axis, const CellKey& cell) {
+  switch (axis) {
+    case Axis::kPanel:
+      return static_cast<std::size_t>(cell.panel);
+    case Axis::kEnergy:
+      return static_cast<std::size_t>(cell.energy);
+    case Axis::kY:
+      return static_cast<std::size_t>(cell.j);
+    case Axis::kX:
+      return static_cast<std::size_t>(cell.i);
+    default:
+      return 0;
+  }
+}
+
+// The hyperslab of a cell's values of `c`: one place on every axis but the
+// sample and component ones, which are whole; and on x, with `row`, the
+// whole row of the grid from the cell's i.
+void CellHyperslab(const ColumnDescriptor& c, const Dimensions& d, const CellKey& cell, bool row,
+                   std::vector<std::size_t>* start, std::vector<std::size_t>* count) {
+  start->clear();
+  count->clear();
+  for (Axis axis : AxesOf(c, d.energy_axis)) {
+    const bool whole = axis == Axis::kSample || axis == Axis::kComponent;
+    start->push_back(CoordinateOf(axis, cell));
+    count->push_back(whole ? d.Length(axis) : axis == Axis::kX && row ? d.Length(Axis::kX) : 1);
+  }
 }
 
 }  // namespace
@@ -76,42 +143,33 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
   s.config = config;
   s.columns = ResultColumnsOf(config);
   Check(nc_create(path.c_str(), NC_NETCDF4 | NC_CLOBBER, &s.ncid), path, "cannot create");
-  const std::size_t panels = config.mu.size(), nx = static_cast<std::size_t>(config.nx),
-                    ny = static_cast<std::size_t>(config.ny),
-                    samples = static_cast<std::size_t>(config.samples);
-  Dimensions d{};
-  Check(nc_def_dim(s.ncid, "panel", panels, &d.panel), path, "dimension panel");
-  Check(nc_def_dim(s.ncid, "y", ny, &d.y), path, "dimension y");
-  Check(nc_def_dim(s.ncid, "x", nx, &d.x), path, "dimension x");
-  Check(nc_def_dim(s.ncid, "sample", samples, &d.sample), path, "dimension sample");
-  Check(nc_def_dim(s.ncid, "component", 3, &d.component), path, "dimension component");
+  Dimensions d(config);
+  for (int a = 0; a < kAxes; ++a) {
+    if (!d.Has(static_cast<Axis>(a))) continue;
+    Check(nc_def_dim(s.ncid, kAxisNames[a], d.lengths[a], &d.ids[a]), path,
+          std::string("dimension ") + kAxisNames[a]);
+  }
+  const std::size_t nx = d.Length(Axis::kX), ny = d.Length(Axis::kY),
+                    samples = d.Length(Axis::kSample);
 
-  // Chunks: whole rows of x of one panel, as many rows as fit in a chunk.
+  // Chunks: whole rows of x of one panel and slice, as many rows as fit in a
+  // chunk; a small variable in one chunk.
   auto chunking = [&](const ColumnDescriptor& c) {
     const std::size_t per_cell =
         (c.extent == Extent::kSample ? samples : 1) * static_cast<std::size_t>(c.components);
+    const std::size_t columns = std::min(nx, std::max<std::size_t>(1, kChunkValues / per_cell));
+    const std::size_t rows =
+        std::min(ny, std::max<std::size_t>(1, kChunkValues / (per_cell * columns)));
     std::vector<std::size_t> chunk;
-    switch (c.extent) {
-      case Extent::kPanel:
-        chunk = {panels};
-        break;
-      case Extent::kAlongX:
-        chunk = {nx};
-        break;
-      case Extent::kAlongY:
-        chunk = {ny};
-        break;
-      case Extent::kCell:
-      case Extent::kSample: {
-        const std::size_t columns = std::min(nx, std::max<std::size_t>(1, kChunkValues / per_cell));
-        const std::size_t rows =
-            std::min(ny, std::max<std::size_t>(1, kChunkValues / (per_cell * columns)));
-        chunk = {1, rows, columns};
-        if (c.extent == Extent::kSample) chunk.push_back(samples);
-        break;
+    for (Axis axis : AxesOf(c, d.energy_axis)) {
+      const bool grid = c.extent == Extent::kCell || c.extent == Extent::kSample ||
+                        c.extent == Extent::kCellOverEnergy;
+      if (!grid || axis == Axis::kSample || axis == Axis::kComponent) {
+        chunk.push_back(d.Length(axis));
+      } else {
+        chunk.push_back(axis == Axis::kX ? columns : axis == Axis::kY ? rows : 1);
       }
     }
-    if (c.components > 1) chunk.push_back(3);
     return chunk;
   };
 
@@ -120,7 +178,7 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
     const ColumnDescriptor& c = kResultColumns[k];
     if (!s.columns.Has(c)) continue;  // an opt-in layer left off: no variable
     const std::string name(c.name);
-    const std::vector<int> dims = DimensionsOf(c, d);
+    const std::vector<int> dims = d.IdsOf(c);
     int& varid = s.varids[static_cast<std::size_t>(k)];
     Check(nc_def_var(s.ncid, name.c_str(), IsInteger(c.type) ? NC_INT : NC_DOUBLE,
                      static_cast<int>(dims.size()), dims.data(), &varid),
@@ -130,9 +188,11 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
     Check(nc_def_var_deflate(s.ncid, varid, 1, 1, kDeflateLevel), path, "deflate of " + name);
     if (c.type == ValueType::kFloat64) {
       Check(nc_def_var_fill(s.ncid, varid, 0, &kNaN), path, "_FillValue of " + name);
-    } else if (c.type == ValueType::kInt32 &&
-               (c.extent == Extent::kCell || c.extent == Extent::kSample)) {
-      // Indices (panel, i, j) are never missing: no fill value, so they stay integers.
+    } else if ((c.type == ValueType::kInt32 &&
+                (c.extent == Extent::kCell || c.extent == Extent::kSample)) ||
+               c.extent == Extent::kCellOverEnergy) {
+      // Indices (panel, i, j) are never missing: no fill value, so they stay
+      // integers; onset_status is missing where the indicators were off.
       Check(nc_def_var_fill(s.ncid, varid, 0, &kMissingInt32), path, "_FillValue of " + name);
     }
     if (!c.units.empty()) PutText(s.ncid, varid, "units", c.units, path);
@@ -155,15 +215,17 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
   }
   // Coordinates of the two index dimensions.
   int sample_var = -1, component_var = -1;
-  Check(nc_def_var(s.ncid, "sample", NC_INT, 1, &d.sample, &sample_var), path, "variable sample");
+  const int sample_dim = d.Id(Axis::kSample), component_dim = d.Id(Axis::kComponent);
+  Check(nc_def_var(s.ncid, "sample", NC_INT, 1, &sample_dim, &sample_var), path, "variable sample");
   PutText(s.ncid, sample_var, "long_name", "sample of the cell's ensemble", path);
   PutText(s.ncid, sample_var, "units", "1", path);
-  Check(nc_def_var(s.ncid, "component", NC_INT, 1, &d.component, &component_var), path,
+  Check(nc_def_var(s.ncid, "component", NC_INT, 1, &component_dim, &component_var), path,
         "variable component");
   PutText(s.ncid, component_var, "long_name", "vector component in the body frame (1, 2, 3)", path);
   PutText(s.ncid, component_var, "units", "1", path);
 
-  // The values the config fixes: the coordinates, μ and the index variables.
+  // The values the config fixes: the coordinates, μ, the index variables
+  // and, with an energy axis, each slice's energy.
   auto put_ints = [&](int varid, const std::vector<int>& values, const char* what) {
     Check(nc_put_var_int(s.ncid, varid, values.data()), path, what);
   };
@@ -172,7 +234,8 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
         nc_put_var_double(s.ncid, s.varids[static_cast<std::size_t>(column.index)], values.data()),
         path, std::string(column.descriptor().name));
   };
-  std::vector<int> index(std::max({panels, nx, ny, samples}));
+  std::vector<int> index(
+      std::max({d.Length(Axis::kPanel), nx, ny, samples, d.Length(Axis::kEnergy)}));
   for (std::size_t k = 0; k < index.size(); ++k) index[k] = static_cast<int>(k);
   put_ints(s.varids[static_cast<std::size_t>(Col("panel").index)], index, "panel");
   put_ints(s.varids[static_cast<std::size_t>(Col("i").index)], index, "i");
@@ -186,6 +249,17 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
   put_doubles(Col("x"), x);
   put_doubles(Col("y"), y);
   put_doubles(Col("mu"), mu);
+  if (d.energy_axis) {
+    put_ints(s.varids[static_cast<std::size_t>(Col("energy_index").index)], index, "energy_index");
+    put_doubles(Col("energy"), config.energy);
+    std::vector<double> absolute;  // (panel, energy)
+    for (int p = 0; p < static_cast<int>(config.mu.size()); ++p) {
+      for (int e = 0; e < config.EnergyCount(); ++e) {
+        absolute.push_back(SliceEnergy(config, {.panel = p, .energy = e}));
+      }
+    }
+    put_doubles(Col("energy_absolute"), absolute);
+  }
 }
 
 NetcdfResultWriter::~NetcdfResultWriter() {
@@ -200,21 +274,20 @@ void NetcdfResultWriter::Append(const CellResult& cell) {
 }
 
 void NetcdfResultWriter::State::WriteRow() {
-  const std::int64_t first = next - config.nx;
-  const std::int64_t per_panel = static_cast<std::int64_t>(config.nx) * config.ny;
-  const std::size_t panel = static_cast<std::size_t>(first / per_panel);
-  const std::size_t j = static_cast<std::size_t>(first % per_panel / config.nx);
-  const std::size_t nx = static_cast<std::size_t>(config.nx);
+  const CellKey first = CellAt(config, next - config.nx);
+  const Dimensions d(config);
   const std::size_t samples = static_cast<std::size_t>(config.samples);
   std::vector<double> doubles;
   std::vector<int> ints;
+  std::vector<std::size_t> start, count;
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
-    if (c.extent != Extent::kCell && c.extent != Extent::kSample) continue;
-    if (!columns.Has(c)) continue;
+    // Over-energy values are the same in every slice's row: written once.
+    const bool over_energy = c.extent == Extent::kCellOverEnergy;
+    if (c.extent != Extent::kCell && c.extent != Extent::kSample && !over_energy) continue;
+    if (!columns.Has(c) || (over_energy && first.energy != 0)) continue;
     const ColumnId column{k};
     const bool per_sample = c.extent == Extent::kSample;
-    const std::size_t components = static_cast<std::size_t>(c.components);
     doubles.clear();
     for (const CellResult& cell : row) {
       for (std::size_t s = 0; s < (per_sample ? samples : 1); ++s) {
@@ -224,15 +297,7 @@ void NetcdfResultWriter::State::WriteRow() {
         }
       }
     }
-    std::vector<std::size_t> start = {panel, j, 0}, count = {1, 1, nx};
-    if (per_sample) {
-      start.push_back(0);
-      count.push_back(samples);
-    }
-    if (components > 1) {
-      start.push_back(0);
-      count.push_back(components);
-    }
+    CellHyperslab(c, d, first, /*row=*/true, &start, &count);
     const int varid = varids[static_cast<std::size_t>(k)];
     const std::string name(c.name);
     if (IsInteger(c.type)) {
@@ -266,7 +331,9 @@ namespace {
 
 // An atlas.nc opened for reading, closed when it goes out of scope.
 struct OpenResultFile {
+  explicit OpenResultFile(const SweepConfig& config) : dims(config) {}
   int ncid = -1;
+  Dimensions dims;  // the config's, with the file's ids
   ~OpenResultFile() {
     if (ncid >= 0) nc_close(ncid);
   }
@@ -296,20 +363,28 @@ void OpenResult(const std::string& path, std::uint64_t config_hash, const SweepC
     throw std::runtime_error(path + ": written by another configuration (config_digest '" +
                              attribute("config_digest") + "')");
   }
-  const std::pair<const char*, std::size_t> dims[] = {
-      {"panel", config.mu.size()},
-      {"y", static_cast<std::size_t>(config.ny)},
-      {"x", static_cast<std::size_t>(config.nx)},
-      {"sample", static_cast<std::size_t>(config.samples)},
-      {"component", 3}};
-  for (const auto& [name, size] : dims) {
-    int dimid = -1;
+  for (int a = 0; a < kAxes; ++a) {
+    if (!file->dims.Has(static_cast<Axis>(a))) continue;
+    const std::size_t size = file->dims.lengths[a];
     std::size_t length = 0;
-    if (nc_inq_dimid(ncid, name, &dimid) != NC_NOERR ||
-        nc_inq_dimlen(ncid, dimid, &length) != NC_NOERR || length != size) {
-      throw std::runtime_error(path + ": dimension '" + name + "' is not the config's " +
+    if (nc_inq_dimid(ncid, kAxisNames[a], &file->dims.ids[a]) != NC_NOERR ||
+        nc_inq_dimlen(ncid, file->dims.ids[a], &length) != NC_NOERR || length != size) {
+      throw std::runtime_error(path + ": dimension '" + kAxisNames[a] + "' is not the config's " +
                                std::to_string(size));
     }
+  }
+}
+
+// Checks that variable `name` of `c` lies on the dimensions of its extent.
+void CheckDimensions(const OpenResultFile& file, const ColumnDescriptor& c, int varid,
+                     const std::string& path) {
+  const std::string name(c.name);
+  int ndims = 0;
+  int dimids[NC_MAX_VAR_DIMS];
+  Check(nc_inq_var(file.ncid, varid, nullptr, nullptr, &ndims, dimids, nullptr), path, name);
+  if (std::vector<int>(dimids, dimids + ndims) != file.dims.IdsOf(c)) {
+    throw std::runtime_error(path + ": variable '" + name + "' is not on the dimensions of " +
+                             std::string(ExtentName(c.extent)) + " values");
   }
 }
 
@@ -317,10 +392,9 @@ void OpenResult(const std::string& path, std::uint64_t config_hash, const SweepC
 
 void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, ResultTable* table) {
   const SweepConfig& config = table->config();
-  OpenResultFile file;
+  OpenResultFile file(config);
   OpenResult(path, config_hash, config, &file);
   const int ncid = file.ncid;
-  const std::int64_t cells = table->cells();
   std::vector<double> values;
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
@@ -329,72 +403,34 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
     const std::string name(c.name);
     int varid = -1;
     Check(nc_inq_varid(ncid, name.c_str(), &varid), path, "variable " + name);
-    std::size_t expected = static_cast<std::size_t>(c.components);
-    switch (c.extent) {
-      case Extent::kPanel:
-        expected *= config.mu.size();
-        break;
-      case Extent::kAlongX:
-        expected *= static_cast<std::size_t>(config.nx);
-        break;
-      case Extent::kAlongY:
-        expected *= static_cast<std::size_t>(config.ny);
-        break;
-      default:
-        expected *= static_cast<std::size_t>(cells);
-        break;
-    }
     // The variable must have the shape of its extent before it is read.
-    int ndims = 0;
-    int dimids[NC_MAX_VAR_DIMS];
-    Check(nc_inq_var(ncid, varid, nullptr, nullptr, &ndims, dimids, nullptr), path, name);
+    CheckDimensions(file, c, varid, path);
+    const std::vector<Axis> axes = AxesOf(c, file.dims.energy_axis);
     std::size_t size = 1;
-    for (int n = 0; n < ndims; ++n) {
-      std::size_t length = 0;
-      Check(nc_inq_dimlen(ncid, dimids[n], &length), path, name);
-      size *= length;
-    }
-    if (size != expected) {
-      throw std::runtime_error(path + ": variable '" + name + "' has " + std::to_string(size) +
-                               " values, expected " + std::to_string(expected));
-    }
-    values.resize(expected);
+    for (Axis axis : axes) size *= file.dims.Length(axis);
+    values.resize(size);
     Check(nc_get_var_double(ncid, varid, values.data()), path, "variable " + name);
     if (IsInteger(c.type)) {
       for (double& v : values) {
         if (v == kMissingInt32) v = kNaN;
       }
     }
+    // Each cell's values: its place on the variable's axes, row-major.
     const ColumnId column{k};
-    for (int p = 0; p < table->panels(); ++p) {
-      for (int j = 0; j < config.ny; ++j) {
-        for (int i = 0; i < config.nx; ++i) {
-          const CellKey cell{.panel = p, .i = i, .j = j};
-          for (int m = 0; m < c.components; ++m) {
-            std::size_t at = 0;
-            switch (c.extent) {
-              case Extent::kPanel:
-                at = static_cast<std::size_t>(p);
-                break;
-              case Extent::kAlongX:
-                at = static_cast<std::size_t>(i);
-                break;
-              case Extent::kAlongY:
-                at = static_cast<std::size_t>(j);
-                break;
-              default:
-                at = static_cast<std::size_t>(table->CellIndex(cell));
-                break;
-            }
-            table->Set(
-                column, cell, m,
-                values[at * static_cast<std::size_t>(c.components) + static_cast<std::size_t>(m)]);
-          }
-        }
+    for (std::int64_t order = 0; order < table->cells(); ++order) {
+      const CellKey cell = CellAt(config, order);
+      std::size_t at = 0;
+      for (Axis axis : axes) {
+        if (axis != Axis::kComponent) at = at * file.dims.Length(axis) + CoordinateOf(axis, cell);
+      }
+      for (int m = 0; m < c.components; ++m) {
+        table->Set(
+            column, cell, m,
+            values[at * static_cast<std::size_t>(c.components) + static_cast<std::size_t>(m)]);
       }
     }
   }
-  // The coordinates are the config's centres and μ, bit for bit.
+  // The coordinates are the config's centres, μ and energies, bit for bit.
   for (int p = 0; p < table->panels(); ++p) {
     for (int m = 0; m < 3; ++m) {
       if (table->Get(Col("mu"), {.panel = p}, m) != config.mu[static_cast<std::size_t>(p)][m]) {
@@ -413,71 +449,43 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
       throw std::runtime_error(path + ": y[" + std::to_string(j) + "] is not the config's centre");
     }
   }
+  for (int e = 0; e < config.EnergyCount() && config.HasEnergyAxis(); ++e) {
+    if (table->Get(Col("energy"), {.energy = e}) != config.energy[static_cast<std::size_t>(e)] ||
+        table->Get(Col("energy_index"), {.energy = e}) != e) {
+      throw std::runtime_error(path + ": energy[" + std::to_string(e) +
+                               "] is not the config's slice");
+    }
+  }
 }
 
 CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
                           const SweepConfig& config, const CellKey& key) {
-  const auto [panel, i, j] = key;
-  if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
-      j < 0 || j >= config.ny) {
+  try {
+    CellOrder(config, key);
+  } catch (const std::out_of_range&) {
     std::string message = path;
     message += ": no cell ";
     message += CellName(key);
     message += " in its ";
-    message += std::to_string(config.mu.size()) + " x " + std::to_string(config.nx) + " x " +
-               std::to_string(config.ny) + " grid";
+    message += std::to_string(config.mu.size()) + " x ";
+    if (config.HasEnergyAxis()) message += std::to_string(config.EnergyCount()) + " x ";
+    message += std::to_string(config.nx) + " x " + std::to_string(config.ny) + " grid";
     throw std::runtime_error(message);
   }
-  OpenResultFile file;
+  OpenResultFile file(config);
   OpenResult(path, config_hash, config, &file);
-  Dimensions d{};
-  Check(nc_inq_dimid(file.ncid, "panel", &d.panel), path, "dimension panel");
-  Check(nc_inq_dimid(file.ncid, "y", &d.y), path, "dimension y");
-  Check(nc_inq_dimid(file.ncid, "x", &d.x), path, "dimension x");
-  Check(nc_inq_dimid(file.ncid, "sample", &d.sample), path, "dimension sample");
-  Check(nc_inq_dimid(file.ncid, "component", &d.component), path, "dimension component");
   CellResult cell(config.samples, ResultColumnsOf(config));
   const std::size_t samples = static_cast<std::size_t>(config.samples);
   std::vector<double> values;
+  std::vector<std::size_t> start, count;
   for (int k = 0; k < kResultColumnCount; ++k) {
     const ColumnDescriptor& c = kResultColumns[k];
     if (!cell.columns().Has(c)) continue;  // not computed: missing
     const std::string name(c.name);
-    int varid = -1, ndims = 0;
-    int dimids[NC_MAX_VAR_DIMS];
+    int varid = -1;
     Check(nc_inq_varid(file.ncid, name.c_str(), &varid), path, "variable " + name);
-    Check(nc_inq_var(file.ncid, varid, nullptr, nullptr, &ndims, dimids, nullptr), path, name);
-    if (std::vector<int>(dimids, dimids + ndims) != DimensionsOf(c, d)) {
-      throw std::runtime_error(path + ": variable '" + name + "' is not on the dimensions of " +
-                               std::string(ExtentName(c.extent)) + " values");
-    }
-    // The hyperslab of the cell in the variable's dimensions (DimensionsOf).
-    std::vector<std::size_t> start, count;
-    switch (c.extent) {
-      case Extent::kPanel:
-        start = {static_cast<std::size_t>(panel)};
-        break;
-      case Extent::kAlongX:
-        start = {static_cast<std::size_t>(i)};
-        break;
-      case Extent::kAlongY:
-        start = {static_cast<std::size_t>(j)};
-        break;
-      case Extent::kCell:
-      case Extent::kSample:
-        start = {static_cast<std::size_t>(panel), static_cast<std::size_t>(j),
-                 static_cast<std::size_t>(i)};
-        break;
-    }
-    count.assign(start.size(), 1);
-    if (c.extent == Extent::kSample) {
-      start.push_back(0);
-      count.push_back(samples);
-    }
-    if (c.components > 1) {
-      start.push_back(0);
-      count.push_back(static_cast<std::size_t>(c.components));
-    }
+    CheckDimensions(file, c, varid, path);
+    CellHyperslab(c, file.dims, key, /*row=*/false, &start, &count);
     values.resize((c.extent == Extent::kSample ? samples : 1) *
                   static_cast<std::size_t>(c.components));
     Check(nc_get_vara_double(file.ncid, varid, start.data(), count.data(), values.data()), path,
@@ -495,11 +503,15 @@ CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
     }
   }
   // The cell is where the config puts it, bit for bit.
-  const Vec3& mu = config.mu[static_cast<std::size_t>(panel)];
-  if (cell.Get(Col("panel")) != panel || cell.Get(Col("i")) != i || cell.Get(Col("j")) != j ||
-      cell.Get(Col("x")) != GridX(config, i) || cell.Get(Col("y")) != GridY(config, j) ||
-      cell.Get(Col("mu"), 0) != mu[0] || cell.Get(Col("mu"), 1) != mu[1] ||
-      cell.Get(Col("mu"), 2) != mu[2]) {
+  const Vec3& mu = config.mu[static_cast<std::size_t>(key.panel)];
+  const bool energy_ok =
+      !config.HasEnergyAxis() ||
+      (cell.Get(Col("energy_index")) == key.energy &&
+       cell.Get(Col("energy")) == config.energy[static_cast<std::size_t>(key.energy)]);
+  if (cell.Get(Col("panel")) != key.panel || cell.Get(Col("i")) != key.i ||
+      cell.Get(Col("j")) != key.j || cell.Get(Col("x")) != GridX(config, key.i) ||
+      cell.Get(Col("y")) != GridY(config, key.j) || cell.Get(Col("mu"), 0) != mu[0] ||
+      cell.Get(Col("mu"), 1) != mu[1] || cell.Get(Col("mu"), 2) != mu[2] || !energy_ok) {
     std::string message = path;
     message += ": cell ";
     message += CellName(key);

@@ -96,13 +96,11 @@ ResultTable::ResultTable(const SweepConfig& config)
              std::vector<double>(static_cast<std::size_t>(config.CellCount()), kNaN)) {}
 
 std::int64_t ResultTable::CellIndex(const CellKey& cell) const {
-  if (cell.panel < 0 || cell.panel >= panels() || cell.i < 0 || cell.i >= nx() || cell.j < 0 ||
-      cell.j >= ny()) {
-    std::string message = "ResultTable: no cell ";
-    message += CellName(cell);
-    throw std::out_of_range(message);
+  try {
+    return CellOrder(config_, cell);
+  } catch (const std::out_of_range& e) {
+    throw std::out_of_range(std::string("ResultTable: ") + e.what());
   }
-  return (static_cast<std::int64_t>(cell.panel) * ny() + cell.j) * nx() + cell.i;
 }
 
 double ResultTable::Get(ColumnId column, const CellKey& cell, int component) const {
@@ -198,12 +196,7 @@ ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
 ResultWriter::~ResultWriter() = default;
 
 void ResultWriter::Append(const CellResult& cell) {
-  const std::int64_t per_panel = static_cast<std::int64_t>(config_.nx) * config_.ny;
-  const int panel = static_cast<int>(next_ / per_panel);
-  const int j = static_cast<int>(next_ % per_panel / config_.nx);
-  const int i = static_cast<int>(next_ % config_.nx);
-  if (next_ >= config_.CellCount() || cell.Get(Col("panel")) != panel || cell.Get(Col("i")) != i ||
-      cell.Get(Col("j")) != j) {
+  if (next_ >= config_.CellCount() || !(cell.key() == CellAt(config_, next_))) {
     throw std::logic_error("ResultWriter: cell " + std::to_string(next_) + " out of order");
   }
   ++next_;

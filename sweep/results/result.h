@@ -1,7 +1,7 @@
 // A finished result on disk, written in one commit and verified before it is
 // trusted.
 //
-// A result directory DIR holds atlas.csv (one row per panel and cell, the
+// A result directory DIR holds atlas.csv (one row per panel, slice and cell, the
 // per-cell columns of sweep/config/result_schema.h), atlas.nc (every column, the
 // per-sample ones included: sweep/results/netcdf_result.h) — of an opt-in layer only
 // if the config computed it (ResultTable::columns) —, config.toml and
@@ -64,7 +64,9 @@ class ResultTable {
   int nx() const { return config_.nx; }
   int ny() const { return config_.ny; }
   std::int64_t cells() const { return config_.CellCount(); }
-  // (panel·ny + j)·nx + i: the row of the cell in atlas.csv, less the header.
+  int energies() const { return config_.EnergyCount(); }
+  // CellOrder (sweep/config/cell_setup.h): the row of the cell in atlas.csv,
+  // less the header.
   std::int64_t CellIndex(const CellKey& cell) const;
 
   double Get(ColumnId column, const CellKey& cell, int component = 0) const;

@@ -12,7 +12,7 @@
 namespace atlas {
 namespace {
 
-constexpr std::string_view kMagic = "atlas-tile 2";
+constexpr std::string_view kMagic = "atlas-tile 3";
 
 }  // namespace
 
@@ -21,14 +21,17 @@ TileLayout::TileLayout(const SweepConfig& config)
       ny_(config.ny),
       tile_(config.tile),
       panels_(static_cast<int>(config.mu.size())),
+      energies_(config.EnergyCount()),
       tiles_x_((config.nx + config.tile - 1) / config.tile),
       tiles_y_((config.ny + config.tile - 1) / config.tile) {}
 
 TileRect TileLayout::Rect(int tile) const {
   TileRect rect;
-  const int per_panel = tiles_x_ * tiles_y_;
-  rect.panel = tile / per_panel;
-  const int within = tile % per_panel;
+  const int per_slice = tiles_x_ * tiles_y_;
+  const int slice = tile / per_slice;
+  rect.panel = slice / energies_;
+  rect.energy = slice % energies_;
+  const int within = tile % per_slice;
   const int ty = within / tiles_x_, tx = within % tiles_x_;
   rect.i0 = tx * tile_;
   rect.ni = std::min(tile_, nx_ - rect.i0);
@@ -45,7 +48,7 @@ std::string TilePath(const std::string& dir, int tile) {
 
 namespace {
 
-constexpr std::size_t kHeaderSize = kMagic.size() + 1 + 8 + 8 + 7 * 4 + 8;
+constexpr std::size_t kHeaderSize = kMagic.size() + 1 + 8 + 8 + 8 * 4 + 8;
 
 void Put(std::uint64_t bits, int bytes, std::string* out) {
   for (int k = 0; k < bytes; ++k) out->push_back(static_cast<char>((bits >> (8 * k)) & 0xFF));
@@ -71,7 +74,7 @@ std::string SerializeTile(const TileData& tile) {
   std::string bytes = std::string(kMagic) + "\n";
   Put(SchemaDigest(tile.columns), 8, &bytes);
   Put(tile.config_hash, 8, &bytes);
-  for (int value : {tile.index, r.panel, r.i0, r.ni, r.j0, r.nj, tile.samples}) {
+  for (int value : {tile.index, r.panel, r.energy, r.i0, r.ni, r.j0, r.nj, tile.samples}) {
     Put(static_cast<std::uint32_t>(value), 4, &bytes);
   }
   Put(std::bit_cast<std::uint64_t>(tile.seconds), 8, &bytes);
@@ -127,7 +130,7 @@ bool ReadTile(const std::string& path, int expected_index, const TileRect& expec
     return false;
   }
   const TileRect& r = expected_rect;
-  for (int value : {expected_index, r.panel, r.i0, r.ni, r.j0, r.nj, samples}) {
+  for (int value : {expected_index, r.panel, r.energy, r.i0, r.ni, r.j0, r.nj, samples}) {
     if (GetInt32(bytes, &offset) != value) {
       *reason = "holds another tile";
       return false;

@@ -1,14 +1,17 @@
 // Tiles: the unit of work, of checkpointing and of distribution.
 //
-// A tile is a rectangle of at most tile × tile cells of one panel. Tiles are
-// numbered panel by panel, row by row: t = (panel·ty_count + ty)·tx_count + tx.
+// A tile is a rectangle of at most tile × tile cells of one slice: one panel
+// at one energy, so a tile (and a shard, which takes whole tiles) never
+// spans two energies. Tiles are numbered slice by slice (the energies of
+// panel 0, then of panel 1, …), row by row:
+// t = ((panel·energies + energy)·ty_count + ty)·tx_count + tx.
 // A finished tile is one file DIR/tiles/tile-<t>.bin, written atomically
 // (temporary file, fsync, rename) so that a crash leaves either the whole
 // tile or nothing. It holds the cells' typed values, bit for bit:
 //
-//   "atlas-tile 2\n"
+//   "atlas-tile 3\n"
 //   u64 result schema digest of the config's columns, u64 config hash  (little-endian)
-//   i32 tile, panel, i0, ni, j0, nj, samples; f64 seconds of compute
+//   i32 tile, panel, energy, i0, ni, j0, nj, samples; f64 seconds of compute
 //   ni·nj cells, row by row, each as EncodeCell (sweep/results/cell_codec.h): the
 //     config's columns only (no opt-in layer it left off)
 //   u64 FNV-1a 64 of every byte above
@@ -34,6 +37,7 @@ namespace atlas {
 
 struct TileRect {
   int panel = 0;
+  int energy = 0;      // the slice of ensemble.energy
   int i0 = 0, ni = 0;  // cells i0 … i0 + ni − 1 along x
   int j0 = 0, nj = 0;  // cells j0 … j0 + nj − 1 along y
   int cells() const { return ni * nj; }
@@ -43,15 +47,18 @@ class TileLayout {
  public:
   explicit TileLayout(const SweepConfig& config);
 
-  int count() const { return panels_ * tiles_x_ * tiles_y_; }
+  int count() const { return panels_ * energies_ * tiles_x_ * tiles_y_; }
   int tiles_x() const { return tiles_x_; }
   int tiles_y() const { return tiles_y_; }
   int panels() const { return panels_; }
+  int energies() const { return energies_; }
   TileRect Rect(int tile) const;
-  int Index(int panel, int tx, int ty) const { return (panel * tiles_y_ + ty) * tiles_x_ + tx; }
+  int Index(int panel, int energy, int tx, int ty) const {
+    return ((panel * energies_ + energy) * tiles_y_ + ty) * tiles_x_ + tx;
+  }
 
  private:
-  int nx_, ny_, tile_, panels_, tiles_x_, tiles_y_;
+  int nx_, ny_, tile_, panels_, energies_, tiles_x_, tiles_y_;
 };
 
 // A finished tile: its cells in row-major order (j outer, i inner).

@@ -352,15 +352,16 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
 }
 
 TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
-  // A real sweep with every layer on, the opt-in GALI and OFLI too, small enough for a test: 2 μ
-  // panels of 4 × 3 cells in [0.6, 1.4]², all physical (x + y ≥ 1.2,
-  // |x − y| ≤ 0.8), 4 samples of T = 60 (300 RQA points, the 100 of
-  // rqa_min_diagonal fit), seed 1.
+  // A real sweep with every layer on, the opt-in GALI and OFLI too and an
+  // energy axis of two slices (for the layers over it), small enough for a
+  // test: 2 μ panels of 4 × 3 cells in [0.6, 1.4]², all physical (x + y ≥
+  // 1.2, |x − y| ≤ 0.8), 4 samples of T = 60 (300 RQA points, the 100 of
+  // rqa_min_diagonal fit), seed 1; slice 0 is drawn.
   const fs::path dir = FreshDirectory("every_layer");
-  ASSERT_TRUE(RunTestSweep(
-      dir / "result",
-      {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3", "ensemble.samples=4",
-       "ensemble.seed=1", "integration.time=60", "layers.gali=true", "layers.ofli=true"}));
+  ASSERT_TRUE(RunTestSweep(dir / "result",
+                           {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3",
+                            "ensemble.samples=4", "ensemble.seed=1", "integration.time=60",
+                            "layers.gali=true", "layers.ofli=true", "ensemble.energy=[1.0, 1.5]"}));
   std::string error;
   AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
   const std::vector<DrawableLayer> layers = DrawableLayers();
@@ -430,9 +431,10 @@ TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
   }
   // Each μ panel: the counts n_staude, n_staude_stable, n_ok, n_blowup,
   // n_off_surface, balance_unmatched_starts, n_staude_undecided, and physical
-  // once; the fractions chaotic_fraction and gali_aligned_fraction.
+  // once; the fractions chaotic_fraction, gali_aligned_fraction and, over
+  // the energy axis, peak_chaotic_fraction.
   EXPECT_EQ(counts, 2 * 7 + 1);
-  EXPECT_EQ(fractions, 2 * 2);
+  EXPECT_EQ(fractions, 2 * 3);
   // Nothing else can be asked for.
   options.layers = {"regime"};
   EXPECT_FALSE(options.IsValid(&error));
@@ -665,7 +667,7 @@ TEST(FigureList, AMalformedListStopsTheRenderBeforeItDrawsOrRemovesAnything) {
 
 TEST(AtlasFigure, SubtitleNamesTheEnergyTimeEnsembleAndIntegrator) {
   SweepConfig config;
-  config.energy = 1.5;
+  config.energy = {1.5};
   config.time = 200;
   config.samples = 16;
   config.integrator = "lie_poisson4";
@@ -674,7 +676,7 @@ TEST(AtlasFigure, SubtitleNamesTheEnergyTimeEnsembleAndIntegrator) {
             "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.01)");
   // An adaptive method: its tolerances, not its first step; one sample; a
   // negative energy with a true minus sign.
-  config.energy = -0.25;
+  config.energy = {-0.25};
   config.time = 60;
   config.samples = 1;
   config.integrator = "dopri5";

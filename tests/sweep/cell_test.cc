@@ -57,14 +57,14 @@ TEST(Grid, BoundaryCellsOfTheDefaultGridArePhysical) {
 // of the sphere (⟨μ,Γ⟩ ≤ −0.2) is off the surface, where no draw may land.
 TEST(DrawSample, LandsOnTheEnergySurface) {
   SweepConfig config;
-  config.energy = 0.2;
+  config.energy = {0.2};
   const Body body = CellBody(config, {.panel = 0, .i = 3, .j = 7});
   for (int sample = 0; sample < 200; ++sample) {
     const std::optional<State> x = DrawSample(config, body, {.i = 3, .j = 7}, sample);
     ASSERT_TRUE(x.has_value());
     EXPECT_NEAR(x->tail<3>().norm(), 1.0, 1e-15);
-    EXPECT_NEAR(Energy(body, x->data()), config.energy, 1e-14);  // a few ulps of |H|
-    EXPECT_GT(config.energy + body.mu.dot(x->tail<3>()), 0.0);
+    EXPECT_NEAR(Energy(body, x->data()), config.energy[0], 1e-14);  // a few ulps of |H|
+    EXPECT_GT(config.energy[0] + body.mu.dot(x->tail<3>()), 0.0);
   }
 }
 

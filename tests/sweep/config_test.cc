@@ -337,8 +337,11 @@ TEST(SweepConfig, RenderLayersAreThePerCellNumbersOfTheSchema) {
       messages.push_back(error);
     }
   }
+  // The indices and coordinates (those of the energy axis too) and the text
+  // columns (regime, status, onset_status) are no layers.
   EXPECT_EQ(refused, (std::vector<std::string>{"panel", "mu_1", "mu_2", "mu_3", "i", "j", "x", "y",
-                                               "regime", "status"}));
+                                               "regime", "status", "energy_index", "energy",
+                                               "energy_absolute", "onset_status"}));
   std::string list;
   for (const std::string& name : accepted) list += (list.empty() ? "" : ", ") + name;
   for (const std::string& message : messages) {

@@ -98,7 +98,7 @@ TEST(CellLayers, StaudeCountsArePairedAndOrdered) {
 // stable, and the status says so.
 TEST(CellLayers, UndecidedStabilityIsReportedNotCountedStable) {
   SweepConfig config = OneCellConfig(0.75, 0.75, Vec3(1, 0, 0));
-  config.energy = 2.5;
+  config.energy = {2.5};
   config.indicator_layer = false;
   CellEvaluator evaluator(config);
   const CellResult cell = evaluator.Evaluate({.panel = 0, .i = 0, .j = 0});

@@ -250,7 +250,7 @@ TEST(LegacySampler, GivesTheBitsOfTheOldDrawSample) {
     SweepConfig config;
     config.nx = config.ny = 3;
     config.seed = c.seed;
-    config.energy = c.energy;
+    config.energy = {c.energy};
     config.measure = EnsembleMeasure::kLegacy;
     const std::optional<State> x =
         DrawSample(config, CellBody(config, {.panel = c.panel, .i = c.i, .j = c.j}),

@@ -33,7 +33,7 @@ TEST(Section, OrbitsAreThoseOfAnalyseOrbitBitForBit) {
   const SectionResult section = ComputeSection(options);
   ASSERT_EQ(section.orbits.size(), 3u);
   SweepConfig sampler;
-  sampler.energy = options.energy;
+  sampler.energy = {options.energy};
   sampler.seed = options.seed;
   for (const SectionOrbit& orbit : section.orbits) {
     ASSERT_TRUE(orbit.on_surface);
@@ -112,7 +112,7 @@ TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheLegacySweepsGamma) {
   SectionOptions options = Small({{1, 1.6, 2.3}, {0.3, 0.2, 0.9}});
   options.energy = 0.5;
   SweepConfig sampler;
-  sampler.energy = options.energy;
+  sampler.energy = {options.energy};
   sampler.seed = options.seed;
   sampler.measure = EnsembleMeasure::kLegacy;  // the draws that DrawLegacyOnLeaf moves
   auto on_leaf = [&](int sample, double area) {

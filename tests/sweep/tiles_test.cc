@@ -26,7 +26,7 @@ class TileFileTest : public ::testing::Test {
     fs::create_directories(dir_ / "tiles");
     tile_.index = 3;
     tile_.config_hash = 0x1234;
-    tile_.rect = TileRect{1, 4, 2, 0, 1};
+    tile_.rect = TileRect{.panel = 1, .energy = 0, .i0 = 4, .ni = 2, .j0 = 0, .nj = 1};
     tile_.samples = 2;
     for (int k = 0; k < 2; ++k) {
       CellResult cell(2);

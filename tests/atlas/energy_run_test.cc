@@ -1,0 +1,126 @@
+// A sweep with an energy axis driven through the binary: its tiles carry
+// the slice, so an interrupted, resumed, sharded and merged run gives the
+// bytes of one uninterrupted run; its atlas.nc has the energy dimension and
+// its atlas.csv a row per panel, slice and cell.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/atlas/sweep_harness.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using atlas::testing::RunLogged;
+using atlas::testing::Scratch;
+using atlas::testing::Slurp;
+using atlas::testing::Spawn;
+using atlas::testing::TileFiles;
+using atlas::testing::Wait;
+
+// 2 panels × 3 energies × 4 × 4 cells in tiles of 2: 24 tiles, T = 60 so
+// that a kill lands mid-run.
+const std::vector<std::string> kStacked = {"--quiet", "--no-render",
+                                           "--set",   "grid.nx=4",
+                                           "--set",   "grid.ny=4",
+                                           "--set",   "sweep.tile=2",
+                                           "--set",   "ensemble.samples=2",
+                                           "--set",   "integration.time=60",
+                                           "--set",   "ensemble.energy=[-0.5, 0.5, 1.5]"};
+
+std::vector<std::string> StackedArgs(const fs::path& out, const std::vector<std::string>& more) {
+  std::vector<std::string> args = {"run", "--out", out.string()};
+  args.insert(args.end(), kStacked.begin(), kStacked.end());
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+const fs::path& Reference() {
+  static const fs::path out = [] {
+    const fs::path dir = Scratch() / "energy-reference";
+    EXPECT_EQ(RunLogged(StackedArgs(dir, {"--threads", "1"}), "energy-reference"), 0);
+    return dir;
+  }();
+  return out;
+}
+
+void ExpectSameResult(const fs::path& out) {
+  EXPECT_EQ(Slurp(out / "atlas.csv"), Slurp(Reference() / "atlas.csv"));
+  const std::string command = "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) +
+                              "/tools/check_atlas_nc.py --same " + Reference().string() + " " +
+                              out.string() + " >/dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+TEST(EnergyRun, OneRowPerPanelSliceAndCellWithTheSlicesEnergy) {
+  const std::string csv = Slurp(Reference() / "atlas.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3 * 16);  // header, 96 rows
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_NE(header.find(",status,energy_index,energy,energy_absolute,"), std::string::npos)
+      << header;
+  // Rows 17–32 are panel 0's second slice, h = 0.5: the 17th data row starts
+  // "0,1,0,0,0,0," and holds ",1,0.5,0.5," after its status.
+  std::size_t at = 0;
+  for (int row = 0; row <= 16; ++row) at = csv.find('\n', at) + 1;
+  const std::string row17 = csv.substr(at, csv.find('\n', at) - at);
+  EXPECT_EQ(row17.rfind("0,1,0,0,0,0,", 0), 0u) << row17;
+  EXPECT_NE(row17.find(",1,0.5,0.5,"), std::string::npos) << row17;
+}
+
+TEST(EnergyRun, NetcdfHasTheEnergyDimensionAndTheOnsetOverIt) {
+  // xarray: the cell variables on (panel, energy, y, x), the energy a
+  // coordinate of the slices' values, the onset on (panel, y, x).
+  const std::string script =
+      "import sys, xarray as xr\n"
+      "ds = xr.open_dataset(sys.argv[1])\n"
+      "assert ds.chaotic_fraction.dims == ('panel', 'energy', 'y', 'x'), ds.chaotic_fraction.dims\n"
+      "assert ds.sample_mle.dims == ('panel', 'energy', 'y', 'x', 'sample')\n"
+      "assert list(ds.energy.values) == [-0.5, 0.5, 1.5], ds.energy.values\n"
+      "assert ds.onset_energy.dims == ('panel', 'y', 'x')\n"
+      "assert ds.energy_absolute.dims == ('panel', 'energy')\n"
+      "assert float(ds.chaotic_fraction.sel(energy=0.5).isel(panel=0, x=0, y=0)) >= 0\n";
+  const fs::path path = Scratch() / "energy_check.py";
+  std::ofstream(path) << script;
+  const std::string command =
+      "/usr/bin/python3 " + path.string() + " " + (Reference() / "atlas.nc").string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+TEST(EnergyRun, KilledThenResumedGivesTheSameBytes) {
+  const fs::path out = Scratch() / "energy-killed";
+  const pid_t pid = Spawn(StackedArgs(out, {"--threads", "1"}), Scratch() / "energy-killed.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TileFiles(out) < 3 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  EXPECT_LT(TileFiles(out), 24) << "the run finished before the kill; make the tiles slower";
+  ASSERT_EQ(RunLogged(StackedArgs(out, {"--threads", "2", "--resume"}), "energy-resume"), 0);
+  ExpectSameResult(out);
+}
+
+TEST(EnergyRun, ShardedThenMergedGivesTheSameBytes) {
+  std::vector<std::string> merge = {"merge"};
+  for (int shard = 1; shard <= 3; ++shard) {
+    const fs::path dir = Scratch() / ("energy-shard-" + std::to_string(shard));
+    ASSERT_EQ(RunLogged(StackedArgs(dir, {"--shard", std::to_string(shard) + "/3"}),
+                        "energy-shard-" + std::to_string(shard)),
+              0);
+    merge.push_back(dir.string());
+  }
+  const fs::path merged = Scratch() / "energy-merged";
+  merge.insert(merge.end(), {"--out", merged.string(), "--no-render"});
+  ASSERT_EQ(RunLogged(merge, "energy-merge"), 0);
+  ExpectSameResult(merged);
+}
+
+}  // namespace

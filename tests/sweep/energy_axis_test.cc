@@ -1,0 +1,192 @@
+// The energy axis: its keys, its slices' energies and samples, the onset
+// over a body's slices, and a stacked sweep's files.
+#include "sweep/config/energy_axis.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/counter_rng.h"
+#include "core/energy_surface_sampler.h"
+#include "core/invariants.h"
+#include "sweep/config/cell_setup.h"
+#include "sweep/config/config.h"
+#include "sweep/evaluation/onset.h"
+
+namespace atlas {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+SweepConfig Load(const std::string& text) {
+  SweepConfig config;
+  std::string error;
+  EXPECT_TRUE(LoadSweepConfig(text, "test.toml", {}, &config, &error)) << error;
+  return config;
+}
+
+std::string LoadError(const std::string& text) {
+  SweepConfig config;
+  std::string error;
+  EXPECT_FALSE(LoadSweepConfig(text, "test.toml", {}, &config, &error));
+  return error;
+}
+
+TEST(EnergyAxis, OneValueListOrRange) {
+  EXPECT_EQ(Load("[ensemble]\nenergy = 0.5\n").energy, std::vector<double>{0.5});
+  EXPECT_EQ(Load("[ensemble]\nenergy = [-0.5, 0.5, 2]\n").energy,
+            (std::vector<double>{-0.5, 0.5, 2.0}));
+  // A linear range's values are exact decimals where they are decimals: 0.1
+  // to 0.5 in steps of 0.1 reads as the five doubles of "0.1" … "0.5" (the
+  // naive 0.1 + k·0.1 gives 0.30000000000000004 for the third).
+  EXPECT_EQ(Load("[ensemble]\nenergy = { from = 0.1, to = 0.5, count = 5 }\n").energy,
+            (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5}));
+  // A logarithmic one: the ends exactly; the middle of 0.1 … 10 in 3 is 1 to
+  // the rounding of log(0.1) and exp (a couple of ulps).
+  const std::vector<double> log =
+      Load("[ensemble]\nenergy = { from = 0.1, to = 10, count = 3, spacing = \"log\" }\n").energy;
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[0], 0.1);
+  EXPECT_NEAR(log[1], 1.0, 4 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(log[2], 10.0);
+}
+
+TEST(EnergyAxis, CanonicalTextKeepsTheFormAndTheDefaultHash) {
+  for (const char* energy :
+       {"1.5", "[0.5, 1.5]", "{ from = 0.5, to = 2.5, count = 5, spacing = \"log\" }"}) {
+    const SweepConfig config = Load(std::string("[ensemble]\nenergy = ") + energy + "\n");
+    const std::string text = CanonicalToml(config);
+    EXPECT_NE(text.find(std::string("\nenergy = ") + energy + "\n"), std::string::npos) << text;
+    EXPECT_EQ(CanonicalToml(Load(text)), text);
+  }
+  // The keys added with the axis have no line at their defaults, so a result
+  // written before them keeps its config hash (and --resume, render, merge
+  // still take it).
+  const std::string text = CanonicalToml(SweepConfig{});
+  EXPECT_EQ(text.find("energy_relative"), std::string::npos) << text;
+  EXPECT_EQ(text.find("[analysis]"), std::string::npos) << text;
+  const std::string relative =
+      CanonicalToml(Load("[ensemble]\nenergy_relative = true\nenergy = [0.5, 2]\n"));
+  EXPECT_NE(relative.find("energy_relative = true\n"), std::string::npos) << relative;
+}
+
+TEST(EnergyAxis, BadAxesAreRefusedNamingTheProblem) {
+  EXPECT_NE(LoadError("[ensemble]\nenergy = [1.0, 0.5]\n").find("must increase"),
+            std::string::npos);
+  EXPECT_NE(LoadError("[ensemble]\nenergy = []\n").find("expected 1 to 4096 energies, got 0"),
+            std::string::npos);
+  EXPECT_NE(LoadError("[ensemble]\nenergy = { from = 1, to = 2, count = 1 }\n")
+                .find("count: expected an integer in [2, 4096]"),
+            std::string::npos);
+  EXPECT_NE(LoadError("[ensemble]\nenergy = { from = 0, to = 2, count = 3, spacing = \"log\" }\n")
+                .find("spacing \"log\" needs from > 0"),
+            std::string::npos);
+  EXPECT_NE(LoadError("[ensemble]\nenergy = { from = 1, to = 2 }\n")
+                .find("a range needs from, to and count"),
+            std::string::npos);
+  EXPECT_NE(LoadError("[ensemble]\nenergy = \"high\"\n")
+                .find("expected a number, an array of numbers or a range"),
+            std::string::npos);
+  // The lowest slice h = −1.5 is below −|μ| = −1 of panel 0 (panel 1's −2
+  // would take it): panel 0 is named, with the line of ensemble.energy.
+  const std::string empty =
+      LoadError("[body]\nmu = [[1, 0, 0], [0, 0, 2]]\n[ensemble]\nenergy = [-1.5, 1]\n");
+  EXPECT_NE(empty.find("test.toml:4: key 'ensemble.energy': the lowest slice, -1.5, must exceed "
+                       "-|mu| = -1.0 of panel 0"),
+            std::string::npos)
+      << empty;
+  // Relative energies need |μ| > 0 on every panel.
+  const std::string free_top = LoadError(
+      "[body]\nmu = [[1, 0, 0], [0, 0, 0]]\n[ensemble]\nenergy_relative = true\nenergy = [0.5, "
+      "1]\n");
+  EXPECT_NE(free_top.find("panel 1 has mu = 0"), std::string::npos) << free_top;
+  EXPECT_NE(LoadError("[ensemble]\nenergy = [0.5, 1]\n[render]\nslice = 2\n")
+                .find("must be below the 2 slice(s)"),
+            std::string::npos);
+}
+
+TEST(EnergyAxis, SliceEnergiesAbsoluteOrRelative) {
+  const SweepConfig absolute =
+      Load("[body]\nmu = [[1, 0, 0], [0, 0, 2]]\n[ensemble]\nenergy = [-0.5, 1]\n");
+  EXPECT_EQ(absolute.CellCount(), 2 * 2 * 30 * 40);  // panels × slices × nx × ny
+  EXPECT_EQ(SliceEnergy(absolute, {.panel = 1, .energy = 1}), 1.0);
+  // (h + |μ|)/|μ| = 1.5 is h = 0.5·|μ|: 0.5 on panel 0, 1 on panel 1 (|μ| = 2).
+  const SweepConfig relative = Load(
+      "[body]\nmu = [[1, 0, 0], [0, 0, 2]]\n[ensemble]\nenergy_relative = true\nenergy = [0.5, "
+      "1.5]\n");
+  EXPECT_EQ(SliceEnergy(relative, {.panel = 0, .energy = 1}), 0.5);
+  EXPECT_EQ(SliceEnergy(relative, {.panel = 1, .energy = 1}), 1.0);
+  EXPECT_EQ(SliceEnergy(relative, {.panel = 1, .energy = 0}), -1.0);  // (0.5 − 1)·2
+}
+
+// A sample uses the same four uniforms at every slice (common random
+// numbers): each slice's draw is MicrocanonicalState of the one stream
+// (seed, i, j, sample), on its own surface H = h.
+TEST(EnergyAxis, SamplesShareTheirUniformsAcrossSlices) {
+  const SweepConfig config = Load("[ensemble]\nenergy = [-0.5, 0.5, 4]\n");
+  const CellKey cell{.panel = 0, .i = 3, .j = 7};
+  const Body body = CellBody(config, cell);
+  for (int sample = 0; sample < 4; ++sample) {
+    SampleStream stream(config.seed, 3, 7, static_cast<std::uint32_t>(sample));
+    std::array<double, 4> u;
+    for (double& value : u) value = stream.NextUniform();
+    for (int e = 0; e < config.EnergyCount(); ++e) {
+      const CellKey slice{.panel = 0, .energy = e, .i = 3, .j = 7};
+      const std::optional<State> x = DrawSample(config, body, slice, sample);
+      ASSERT_TRUE(x);
+      const State expected = MicrocanonicalState(body, config.energy[e], u);
+      EXPECT_EQ(*x, expected) << "sample " << sample << ", slice " << e;
+      EXPECT_NEAR(Energy(body, x->data()), config.energy[e], 1e-14 * 8);  // a few ulps of |h| ≤ 4
+    }
+  }
+}
+
+TEST(ChaosOnset, InterpolatesTheLowerBoundsCrossing) {
+  // L crosses f0 = 0.1 between h = 1 (L = 0.05) and h = 2 (L = 0.25): at
+  // 1 + (0.1 − 0.05)/(0.25 − 0.05) = 1.25. U crosses between h = 0 (0.08)
+  // and h = 1 (0.3): at 0 + (0.1 − 0.08)/(0.3 − 0.08) = 1/11.
+  const std::vector<SliceFraction> slices{
+      {.energy = 0, .fraction = 0.0, .lower = 0.0, .upper = 0.08},
+      {.energy = 1, .fraction = 0.15, .lower = 0.05, .upper = 0.3},
+      {.energy = 2, .fraction = 0.5, .lower = 0.25, .upper = 0.75},
+      {.energy = 3, .fraction = 0.3, .lower = 0.12, .upper = 0.55}};
+  const Onset onset = ChaosOnset(slices, 0.1);
+  EXPECT_EQ(onset.status, "found");
+  EXPECT_DOUBLE_EQ(onset.energy, 1.25);
+  EXPECT_DOUBLE_EQ(onset.energy_lower, 1.0 / 11.0);
+  EXPECT_EQ(onset.peak_energy, 2.0);  // f = 0.5 is the largest
+  EXPECT_EQ(onset.peak_fraction, 0.5);
+}
+
+TEST(ChaosOnset, AtTheLowestSliceNeverAndMissingSlices) {
+  const std::vector<SliceFraction> chaotic{
+      {.energy = 0.5, .fraction = 0.6, .lower = 0.4, .upper = 0.8},
+      {.energy = 1.0, .fraction = 0.6, .lower = 0.4, .upper = 0.8}};
+  const Onset lowest = ChaosOnset(chaotic, 0.1);
+  EXPECT_EQ(lowest.status, "at_lowest");
+  EXPECT_EQ(lowest.energy, 0.5);
+  EXPECT_EQ(lowest.energy_lower, 0.5);
+  EXPECT_EQ(lowest.peak_energy, 0.5);  // a tie: the lowest slice
+  // k = 0 of 16 has the Wilson interval [0, 0.194]: never established.
+  const std::vector<SliceFraction> regular{
+      {.energy = 0, .fraction = 0, .lower = 0, .upper = 0.194},
+      {.energy = 1, .fraction = 0, .lower = 0, .upper = 0.194}};
+  const Onset never = ChaosOnset(regular, 0.1);
+  EXPECT_EQ(never.status, "never");
+  EXPECT_TRUE(std::isnan(never.energy));
+  EXPECT_TRUE(std::isnan(never.energy_lower));
+  EXPECT_EQ(never.peak_fraction, 0.0);
+  // A slice with no ok sample is skipped: the crossing is interpolated from
+  // h = 0 to h = 2, (0.1 − 0)/(0.3 − 0)·2 = 2/3.
+  const std::vector<SliceFraction> gap{
+      {.energy = 0, .fraction = 0, .lower = 0, .upper = 0.2},
+      {.energy = 1, .fraction = kNaN, .lower = kNaN, .upper = kNaN},
+      {.energy = 2, .fraction = 0.5, .lower = 0.3, .upper = 0.7}};
+  EXPECT_DOUBLE_EQ(ChaosOnset(gap, 0.1).energy, 2.0 / 3.0);
+}
+
+}  // namespace
+}  // namespace atlas
