@@ -27,7 +27,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <tuple>
+#include <cstddef>
 
 #include "core/event_driver.h"
 #include "core/fixed_steps.h"
@@ -40,6 +40,22 @@ namespace atlas::splitting {
 
 // The most vectors an observer may add (GALI's k ≤ 4, the leaf's dimension).
 inline constexpr int kMaxLaneVectors = 4;
+
+// Room for N tangents of which the first `count` are stepped: the kernel's
+// loops over tangents (range-for, core/splitting_kernel.h) run to the count
+// at run time, so that one instantiation serves every number of vectors, the
+// unused slots untouched. A std::array<Tangent<T>, K> fixes the count at
+// compile time instead (the first tangent alone: the default sweep's path).
+template <typename T, int N>
+struct LiveTangents {
+  std::array<Tangent<T>, N> slots{};
+  int count = N;
+  Tangent<T>* begin() { return slots.data(); }
+  Tangent<T>* end() { return slots.data() + count; }
+  bool empty() const { return count == 0; }
+  Tangent<T>& operator[](int i) { return slots[i]; }
+  const Tangent<T>& operator[](int i) const { return slots[i]; }
+};
 
 // What every lane of a run shares.
 struct LaneJob {
@@ -155,6 +171,35 @@ T LogRateOf(const SplitPlan& plan, const T* w, const T* g, const T* delta) {
 
 }  // namespace lanes_internal
 
+// The tangents a LaneRun carries: how many it has room for, and how many it
+// steps (fixed for a std::array, the count of a LiveTangents).
+template <typename Tangents>
+struct TangentSlots;
+
+template <typename T, std::size_t K>
+struct TangentSlots<std::array<Tangent<T>, K>> {
+  static constexpr int kCapacity = static_cast<int>(K);
+  static constexpr bool kFixed = true;
+  static constexpr int Count(const std::array<Tangent<T>, K>&) { return static_cast<int>(K); }
+};
+
+template <typename T, int N>
+struct TangentSlots<LiveTangents<T, N>> {
+  static constexpr int kCapacity = N;
+  static constexpr bool kFixed = false;
+  static int Count(const LiveTangents<T, N>& tangents) { return tangents.count; }
+};
+
+// The kernel's step over a LiveTangents, flattened: its substeps, sines and
+// cosines inlined into one loop over the live tangents (the rest of the run,
+// the events and renormalisations, is compiled as usual).
+template <typename Axes, typename T, int N>
+__attribute__((flatten)) void FlatStep(const SplitPlan& plan, double h, T* m, T* g,
+                                       LiveTangents<T, N>& tangents) {
+  NoAttitude none;
+  Step<Axes>(plan, h, m, g, tangents, none);
+}
+
 // W lanes of the splitting kernel (T = double: W = 1) as a lane of the event
 // driver (core/event_driver.h): between events the kernel's steps, with FLI,
 // MEGNO and the energy drift after each; at each event the hand-over, the
@@ -164,8 +209,8 @@ class LaneRun {
  public:
   using M = lanes::Mask<T>;
   static constexpr int W = lanes::kWidthOf<T>;
-  // The observer's vectors after the first tangent (LaneJob::vectors).
-  static constexpr int kVectors = static_cast<int>(std::tuple_size<Tangents>::value) - 1;
+  // Room for the observer's vectors after the first tangent (LaneJob::vectors).
+  static constexpr int kMaxVectors = TangentSlots<Tangents>::kCapacity - 1;
 
   LaneRun(const LaneJob& job, LaneGroup& out, Tangents& tangents)
       : job_(job), plan_(job.plan), out_(out), tangents_(tangents) {}
@@ -177,6 +222,8 @@ class LaneRun {
 
  private:
   T Load(const double* p) const { return lanes_internal::LoadLanes<T>(p); }
+  // The observer's vectors this run steps: kMaxVectors, or a LiveTangents' count − 1.
+  int Vectors() const { return TangentSlots<Tangents>::Count(tangents_) - 1; }
   // (Ω, Γ) of the lanes' initial conditions, as given.
   void LoadInitial(T* omega0, T* gamma0) const {
     for (int i = 0; i < 3; ++i) {
@@ -214,11 +261,11 @@ class LaneRun {
   void Store() {
     OmegaOf(m_, omega_);
     OmegaForm(tangents_[0], stored_);
-    for (int j = 0; j < kVectors; ++j) OmegaForm(tangents_[1 + j], vectors_[j]);
+    for (int j = 0; j < Vectors(); ++j) OmegaForm(tangents_[1 + j], vectors_[j]);
   }
   // What it takes back at the next call: δM = I δΩ of an observer's vectors.
   void LoadVectors() {
-    for (int j = 0; j < kVectors; ++j) {
+    for (int j = 0; j < Vectors(); ++j) {
       for (int i = 0; i < 3; ++i) {
         tangents_[1 + j].dm[i] = plan_.inertia[i] * vectors_[j][i];
         tangents_[1 + j].dg[i] = vectors_[j][3 + i];
@@ -256,8 +303,8 @@ class LaneRun {
   bool measuring_ = false;
   double measure_start_ = 0.0;
   long samples_ = 0;
-  T omega_[3], stored_[6];                     // the last hand-over (Store)
-  T vectors_[kVectors > 0 ? kVectors : 1][6];  // and of the observer's vectors
+  T omega_[3], stored_[6];                           // the last hand-over (Store)
+  T vectors_[kMaxVectors > 0 ? kMaxVectors : 1][6];  // and of the observer's vectors
 };
 
 template <typename Axes, typename T, typename Tangents>
@@ -273,7 +320,7 @@ void LaneRun<Axes, T, Tangents>::Start() {
       tangents_[0].dm[i] = T(plan_.inertia[i] * job_.initial_tangent[i]);
       tangents_[0].dg[i] = T(job_.initial_tangent[3 + i]);
     }
-    for (int j = 0; j < kVectors; ++j) {
+    for (int j = 0; j < Vectors(); ++j) {
       tangents_[1 + j].dm[i] = plan_.inertia[i] * Load(out_.vectors0 + (6 * j + i) * W);
       tangents_[1 + j].dg[i] = Load(out_.vectors0 + (6 * j + 3 + i) * W);
     }
@@ -355,7 +402,11 @@ void LaneRun<Axes, T, Tangents>::Advance(long n, long next) {
   Tangents tangents = tangents_;
   Watched w = watched_;
   for (long k = 1; k <= segment_steps; ++k) {
-    Step<Axes>(plan_, step, m, g, tangents, none_);
+    if constexpr (TangentSlots<Tangents>::kFixed) {
+      Step<Axes>(plan_, step, m, g, tangents, none_);
+    } else {
+      FlatStep<Axes>(plan_, step, m, g, tangents);
+    }
     const double t = t0 + static_cast<double>(k) * step;
     w.last_step_time = t;
     ObserveStep(m, g, tangents[0], t, step, w);
@@ -411,7 +462,7 @@ bool LaneRun<Axes, T, Tangents>::CheckFinite(long n, double t) {
   if (job_.tangents || job_.watch_steps) {
     for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(stored_[i]);
   }
-  for (int j = 0; j < kVectors; ++j) {
+  for (int j = 0; j < Vectors(); ++j) {
     for (int i = 0; i < 6; ++i) finite = finite & lanes::IsFinite(vectors_[j][i]);
   }
   if constexpr (W == 1) {
@@ -445,7 +496,7 @@ void LaneRun<Axes, T, Tangents>::ParkHandOver() {
   OmegaForm(tangents_[0], parked);
   for (int i = 0; i < 3; ++i) omega_[i] = lanes::Select(dead_, parked_omega[i], omega_[i]);
   for (int i = 0; i < 6; ++i) stored_[i] = lanes::Select(dead_, parked[i], stored_[i]);
-  for (int j = 0; j < kVectors; ++j) {
+  for (int j = 0; j < Vectors(); ++j) {
     OmegaForm(tangents_[1 + j], parked);
     for (int i = 0; i < 6; ++i) vectors_[j][i] = lanes::Select(dead_, parked[i], vectors_[j][i]);
   }
@@ -477,15 +528,15 @@ void LaneRun<Axes, T, Tangents>::Renormalize(double t) {
 // kernel takes them as the scalar integrator's Load, δM = I δΩ.
 template <typename Axes, typename T, typename Tangents>
 void LaneRun<Axes, T, Tangents>::RenormalizeVectors(double t) {
-  if constexpr (kVectors > 0) {
-    double columns[6 * kVectors];
+  if constexpr (kMaxVectors > 0) {
+    double columns[6 * kMaxVectors];
     for (int l = 0; l < W; ++l) {
       if (lanes::LaneOf(dead_, l)) continue;
-      for (int j = 0; j < kVectors; ++j) {
+      for (int j = 0; j < Vectors(); ++j) {
         for (int i = 0; i < 6; ++i) columns[6 * j + i] = lanes::LaneOf(vectors_[j][i], l);
       }
       out_.renormalize_vectors(out_.vectors_context, l, t, columns);
-      for (int j = 0; j < kVectors; ++j) {
+      for (int j = 0; j < Vectors(); ++j) {
         for (int i = 0; i < 6; ++i) lanes_internal::SetLane(vectors_[j][i], l, columns[6 * j + i]);
       }
     }
@@ -504,7 +555,7 @@ void LaneRun<Axes, T, Tangents>::RecordEnd(int l, double t) {
   if (out_.final_tangent != nullptr) {
     for (int i = 0; i < 6; ++i) out_.final_tangent[i * W + l] = lanes::LaneOf(stored_[i], l);
   }
-  for (int j = 0; j < kVectors; ++j) {
+  for (int j = 0; j < Vectors(); ++j) {
     for (int i = 0; i < 6; ++i) {
       out_.final_vectors[(6 * j + i) * W + l] = lanes::LaneOf(vectors_[j][i], l);
     }

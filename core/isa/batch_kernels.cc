@@ -32,29 +32,29 @@ using Lane = lanes::Lanes<lanes::Vector2, 4>;
 #endif
 constexpr int kLanes = Lane::kWidth;
 
-// The first tangent and K − 1 vectors of an observer's own. flatten: the
-// whole step, with every substep and its sine and cosine, inlined into one
-// loop whose state stays in registers.
-template <int K>
-__attribute__((flatten)) void RunGroupWith(const sp::LaneJob& job, sp::LaneGroup& group) {
-  std::array<sp::Tangent<Lane>, K> tangents;
+// The first tangent alone, the default sweep's path. flatten: the whole
+// step, with every substep and its sine and cosine, inlined into one loop
+// whose state stays in registers.
+__attribute__((flatten)) void RunGroupAlone(const sp::LaneJob& job, sp::LaneGroup& group) {
+  std::array<sp::Tangent<Lane>, 1> tangents;
   sp::WithAxes(job.plan,
                [&](auto axes) { sp::RunLaneGroup<decltype(axes), Lane>(job, group, tangents); });
 }
 
-static_assert(sp::kMaxLaneVectors == 4, "RunGroup instantiates 2, 3 and 4 vectors");
+// With an observer's vectors (GALI's, opt-in): one instantiation for every
+// count, its loops over the tangents run to job.vectors + 1, and only its
+// step flattened (orbit_lanes.h's FlatStep): a flattened copy per count made
+// this file's compile 4× longer.
+void RunGroupWithVectors(const sp::LaneJob& job, sp::LaneGroup& group) {
+  sp::LiveTangents<Lane, sp::kMaxLaneVectors + 1> tangents;
+  tangents.count = job.vectors + 1;
+  sp::WithAxes(job.plan,
+               [&](auto axes) { sp::RunLaneGroup<decltype(axes), Lane>(job, group, tangents); });
+}
 
 void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
-  switch (job.vectors) {
-    case 2:
-      return RunGroupWith<3>(job, group);
-    case 3:
-      return RunGroupWith<4>(job, group);
-    case 4:
-      return RunGroupWith<5>(job, group);
-    default:
-      return RunGroupWith<1>(job, group);
-  }
+  if (job.vectors > 0) return RunGroupWithVectors(job, group);
+  RunGroupAlone(job, group);
 }
 
 void Math(const double* x, long n, double* sin_x, double* cos_x, double* log_x) {
