@@ -83,6 +83,7 @@ cmake_dependent_option(ATLAS_PYTHON_MODULE "Build the Python module curvature_at
   "Python3_FOUND;pybind11_FOUND" OFF)
 
 add_subdirectory(files)
+add_subdirectory(figure_spec)
 add_subdirectory(core)
 add_subdirectory(sweep)
 if(ATLAS_RENDER)

@@ -11,6 +11,7 @@
 #include "atlas/command.h"
 #include "atlas/version.h"
 #include "core/control_benchmark.h"
+#include "figure_spec/figure_formats.h"
 #if ATLAS_WITH_RENDER
 #include "draw/figure_file.h"
 #include "figures/control_chart.h"
@@ -66,9 +67,11 @@ Runner AddControlCommand(CLI::App& app) {
                   "Mesh intervals of the optimal control (divides 800)")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print one JSON object");
-  sub->add_option(
-      "--plot", args->plot,
-      "Also draw u, kinetic energy and balance residual against t to FILE (.png, .pdf or .svg)");
+  // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "literal" + string.
+  std::string plot_help = "Also draw u, kinetic energy and balance residual against t to FILE (";
+  plot_help += FigureExtensionList();
+  plot_help += ")";
+  sub->add_option("--plot", args->plot, plot_help);
   return [args] { return RunControl(*args); };
 }
 

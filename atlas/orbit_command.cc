@@ -13,6 +13,7 @@
 #include "core/integrator.h"
 #include "core/orbit_analysis.h"
 #include "core/staude.h"
+#include "figure_spec/figure_formats.h"
 #include "sweep/config/cell_setup.h"
 #include "sweep/config/config.h"
 #include "sweep/evaluation/orbit_series.h"
@@ -232,9 +233,11 @@ Runner AddOrbitCommand(CLI::App& app) {
   sub->add_option("--output-interval", args->output_interval,
                   "Keep one step per this much time in --output (0: every step)")
       ->capture_default_str();
-  sub->add_option(
-      "--plot", args->plot,
-      "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE (.png, .pdf or .svg)");
+  // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "literal" + string.
+  std::string plot_help = "Draw Γ(t) on the Poisson sphere with the body's Staude axes to FILE (";
+  plot_help += FigureExtensionList();
+  plot_help += ")";
+  sub->add_option("--plot", args->plot, plot_help);
   IndicatorOptions& ind = args->indicator_options;
   sub->add_option("--indicators", args->indicators, IndicatorsHelp())->capture_default_str();
   sub->add_option("--tau", ind.renormalization_interval, "Renormalisation interval of the tangents")

@@ -10,6 +10,7 @@
 
 #include "atlas/command.h"
 #include "atlas/version.h"
+#include "figure_spec/figure_formats.h"
 #include "files/atomic_file.h"
 #include "sweep/evaluation/section.h"
 #if ATLAS_WITH_RENDER
@@ -187,7 +188,10 @@ Runner AddSectionCommand(CLI::App& app) {
   sub->add_option("--csv", args->csv, "Write every crossing to FILE.csv");
   sub->add_option("--output", args->output,
                   "Write the section to FILE.nc (netCDF-4: crossings, orbits, their MLE and FLI)");
-  sub->add_option("--figure", args->figure, "Draw the section to FILE.png, .pdf or .svg");
+  // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "literal" + string.
+  std::string figure_help = "Draw the section to FILE";
+  figure_help += FigureExtensionList();
+  sub->add_option("--figure", args->figure, figure_help);
   sub->add_option("--colour", args->colour,
                   "The figure's colours: mle or fli (of each orbit, on a colour bar) or orbit "
                   "(one colour each)")

@@ -32,7 +32,8 @@ Rgb Colormap::Map(double t) const {
 
 const Colormap& Viridis() {
   // Failed cells in a saturated red: viridis has no red in its gamut.
-  static const Colormap map("viridis", "van der Walt & Smith, matplotlib viridis table (2015, CC0)",
+  static const Colormap map(ColormapName(ColormapId::kViridis),
+                            "van der Walt & Smith, matplotlib viridis table (2015, CC0)",
                             internal::kViridisTable, Rgb{0.86f, 0.08f, 0.24f});
   return map;
 }
@@ -40,19 +41,31 @@ const Colormap& Viridis() {
 const Colormap& CoolWarm() {
   // Failed cells in a saturated green: the cool-warm map spans blue, grey
   // and red only.
-  static const Colormap map("cool-warm",
+  static const Colormap map(ColormapName(ColormapId::kCoolWarm),
                             "Moreland, Diverging Color Maps for Scientific Visualization (2009)",
                             internal::kCoolWarmTable, Rgb{0.10f, 0.75f, 0.20f});
   return map;
 }
 
-std::vector<const Colormap*> Colormaps() { return {&Viridis(), &CoolWarm()}; }
+const Colormap& ColormapOf(ColormapId id) {
+  switch (id) {
+    case ColormapId::kViridis:
+      return Viridis();
+    case ColormapId::kCoolWarm:
+      return CoolWarm();
+  }
+  return Viridis();
+}
+
+std::vector<const Colormap*> Colormaps() {
+  std::vector<const Colormap*> maps;
+  for (const ColormapEntry& entry : kColormaps) maps.push_back(&ColormapOf(entry.id));
+  return maps;
+}
 
 const Colormap* FindColormap(std::string_view name) {
-  for (const Colormap* map : Colormaps()) {
-    if (map->name() == name) return map;
-  }
-  return nullptr;
+  const std::optional<ColormapId> id = ParseColormapName(name);
+  return id ? &ColormapOf(*id) : nullptr;
 }
 
 }  // namespace atlas

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "draw/image.h"
+#include "figure_spec/colormaps.h"
 
 namespace atlas {
 
@@ -51,7 +52,9 @@ class Colormap {
 const Colormap& Viridis();
 const Colormap& CoolWarm();
 
-// Every colour map by name ("viridis", "cool-warm"), and the one named, or null.
+// The map of each entry of kColormaps (figure_spec/colormaps.h), which names them.
+const Colormap& ColormapOf(ColormapId id);
+// Every colour map, in the order of kColormaps, and the one named, or null.
 std::vector<const Colormap*> Colormaps();
 const Colormap* FindColormap(std::string_view name);
 

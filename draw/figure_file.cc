@@ -10,25 +10,6 @@
 
 namespace atlas {
 
-std::string_view FigureFormatName(FigureFormat format) {
-  switch (format) {
-    case FigureFormat::kPng:
-      return "png";
-    case FigureFormat::kPdf:
-      return "pdf";
-    case FigureFormat::kSvg:
-      return "svg";
-  }
-  return "?";
-}
-
-std::optional<FigureFormat> ParseFigureFormat(std::string_view name) {
-  for (FigureFormat f : {FigureFormat::kPng, FigureFormat::kPdf, FigureFormat::kSvg}) {
-    if (FigureFormatName(f) == name) return f;
-  }
-  return std::nullopt;
-}
-
 FigureFormat FigureFormatOf(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -36,8 +17,13 @@ FigureFormat FigureFormatOf(const std::filesystem::path& path) {
   if (!extension.empty()) {
     if (const auto format = ParseFigureFormat(extension.substr(1))) return *format;
   }
-  throw RenderError(path.string() + ": unknown figure format '" + path.extension().string() +
-                    "' (the extension chooses it: .png, .pdf or .svg)");
+  std::string message = path.string();
+  message += ": unknown figure format '";
+  message += path.extension().string();
+  message += "' (the extension chooses it: ";
+  message += FigureExtensionList();
+  message += ")";
+  throw RenderError(message);
 }
 
 void WriteFigure(const std::filesystem::path& path, const Drawing& drawing,

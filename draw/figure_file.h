@@ -1,7 +1,7 @@
 // One call that writes a Drawing to a file whose extension chooses the
-// format: .png (GL raster at `dpi`, with the pHYs chunk and the metadata as
-// text chunks), .pdf or .svg (cairo vectors). Any other extension is an
-// error, raised before anything is drawn or written.
+// format (figure_spec/figure_formats.h lists them): .png (GL raster at `dpi`, with the pHYs chunk
+// and the metadata as text chunks), .pdf or .svg (cairo vectors). Any other extension is an error,
+// raised before anything is drawn or written.
 //
 //   atlas::FigureFileOptions options{.dpi = 300, .metadata = {{"Title", "atlas"}}};
 //   atlas::WriteFigure("out/atlas.pdf", drawing, options);
@@ -9,21 +9,15 @@
 #define ATLAS_DRAW_FIGURE_FILE_H_
 
 #include <filesystem>
-#include <optional>
-#include <string_view>
 #include <vector>
 
 #include "draw/drawing.h"
 #include "draw/offscreen_context.h"
 #include "draw/png_io.h"
+#include "figure_spec/figure_formats.h"
 
 namespace atlas {
 
-enum class FigureFormat { kPng, kPdf, kSvg };
-
-// "png", "pdf", "svg".
-std::string_view FigureFormatName(FigureFormat format);
-std::optional<FigureFormat> ParseFigureFormat(std::string_view name);
 // The format of `path` by its extension (case-insensitive); throws
 // RenderError naming the path and the formats there are.
 FigureFormat FigureFormatOf(const std::filesystem::path& path);

@@ -33,12 +33,6 @@ std::vector<std::string> Strings(const nlohmann::json& json, const char* key) {
 
 }  // namespace
 
-std::string AtlasFigureName(FigureFormat format) {
-  std::string name = "atlas.";
-  name += FigureFormatName(format);
-  return name;
-}
-
 std::string PanelFigureName(std::string_view layer, int panel, FigureFormat format) {
   // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "literal" + string.
   std::string name = "panels/";

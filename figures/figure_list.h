@@ -3,9 +3,10 @@
 //
 // Names. The renderer writes the atlas figure as DIR/atlas.<format> and each
 // panel as DIR/panels/<layer>_<panel>.<format> (<layer> a drawable column of
-// the result schema, <panel> the μ panel's index); AtlasFigureName and
-// PanelFigureName make these names, relative to DIR, and IsRenderedFigureName
-// is true for exactly the names they make.
+// the result schema, <panel> the μ panel's index); AtlasFigureName (of the
+// result directory, sweep/results/run_directory.h) and PanelFigureName make
+// these names, relative to DIR, and IsRenderedFigureName is true for exactly
+// the names they make.
 //
 // The record. DIR/figures.json lists every figure file the last render
 // wrote — its name relative to DIR, its size and its FNV-1a 64 digest (as
@@ -37,11 +38,10 @@
 #include <vector>
 
 #include "draw/figure_file.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas {
 
-// "atlas.png".
-std::string AtlasFigureName(FigureFormat format);
 // "panels/mle_mean_0.png".
 std::string PanelFigureName(std::string_view layer, int panel, FigureFormat format);
 // True exactly for a name one of the two above makes, for any drawable layer

@@ -26,6 +26,7 @@ function(atlas_test_suite name)
 endfunction()
 
 atlas_test_suite(core atlas_core Ceres::ceres Boost::headers)
+atlas_test_suite(figure_spec atlas_figure_spec)
 atlas_test_suite(sweep atlas_sweep_engine PkgConfig::NETCDF)
 if(ATLAS_RENDER)
   atlas_test_suite(draw atlas_draw)

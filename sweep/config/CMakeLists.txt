@@ -15,5 +15,5 @@ add_library(atlas_sweep_config STATIC config.cc grid.cc cell_setup.cc result_sch
 # Position-independent, as atlas_core: the Python module links it.
 set_target_properties(atlas_sweep_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(atlas_sweep_config
-  PUBLIC atlas_core atlas_files
+  PUBLIC atlas_core atlas_files atlas_figure_spec
   PRIVATE tomlplusplus::tomlplusplus)

@@ -17,6 +17,7 @@
 
 #include "core/balance_analysis.h"
 #include "core/integrator.h"
+#include "figure_spec/colormaps.h"
 #include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/config/cell_setup.h"
@@ -364,12 +365,11 @@ std::vector<KeySpec> RenderSchema() {
                       return ReadNameList(node, DrawableName, &c.render.layers, why);
                     },
                     [](const SweepConfig& c) { return WriteNameList(c.render.layers); }});
-  schema.push_back(
-      {"render", "formats",
-       [](const toml::node& node, SweepConfig& c, std::string* why) {
-         return ReadNameList(node, OneOf({"png", "pdf", "svg"}), &c.render.formats, why);
-       },
-       [](const SweepConfig& c) { return WriteNameList(c.render.formats); }});
+  schema.push_back({"render", "formats",
+                    [](const toml::node& node, SweepConfig& c, std::string* why) {
+                      return ReadNameList(node, OneOf(FigureFormatNames()), &c.render.formats, why);
+                    },
+                    [](const SweepConfig& c) { return WriteNameList(c.render.formats); }});
   schema.push_back({"render", "percentiles",
                     [](const toml::node& node, SweepConfig& c, std::string* why) {
                       const auto* array = node.as_array();
@@ -948,8 +948,6 @@ std::vector<std::string> DefaultLayers() {
   return {"mle_mean", "chaotic_fraction", "megno_mean",
           "rqa_rte",  "n_staude_stable",  "scalar_curvature"};
 }
-
-std::vector<std::string> ColormapNames() { return {"viridis", "cool-warm"}; }
 
 std::vector<std::string> ConfigKeys() {
   std::vector<std::string> keys;

@@ -31,15 +31,15 @@
 #include "core/energy_surface_sampler.h"
 #include "core/integrator.h"
 #include "core/model.h"
+#include "figure_spec/figure_formats.h"
 
 namespace atlas {
 
 // The layers drawn unless render.layers says otherwise (any drawable column
-// of the result schema can be: DrawableLayers() in sweep/config/result_schema.h),
-// and the colour maps the figures have (figures/ checks that this list
-// matches what it draws).
+// of the result schema can be: DrawableLayers() in sweep/config/result_schema.h).
+// The colour maps and formats render.colormaps and render.formats name are
+// figure_spec/'s (colormaps.h, figure_formats.h).
 std::vector<std::string> DefaultLayers();
-std::vector<std::string> ColormapNames();
 
 // [render] — how the figures are drawn (figures/atlas_figure.h). These keys
 // change no result: they are left out of the config hash, so a finished
@@ -49,8 +49,8 @@ struct RenderSettings {
   double width_pt = 504;      // the same in points (1/72 in)
   int dpi = 300;              // of the PNGs
   int columns = 3;            // panels per row
-  std::vector<std::string> layers = DefaultLayers();  // drawn, in this order
-  std::vector<std::string> formats{"png", "pdf", "svg"};
+  std::vector<std::string> layers = DefaultLayers();       // drawn, in this order
+  std::vector<std::string> formats = FigureFormatNames();  // written, in this order: all
   std::array<double, 2> percentiles{2, 98};  // robust colour limits of the physical cells
   std::map<std::string, std::pair<double, double>> limits;  // layer → [lo, hi]
   std::map<std::string, std::string> colormaps;             // layer → colour map

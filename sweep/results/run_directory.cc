@@ -141,11 +141,17 @@ DirectoryLock::~DirectoryLock() {
   if (found != HeldLocks().end() && found->second.expired()) HeldLocks().erase(found);
 }
 
+std::string AtlasFigureName(FigureFormat format) {
+  std::string name = "atlas.";
+  name += FigureFormatName(format);
+  return name;
+}
+
 const std::vector<std::string>& ResultEntries() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n = {kLockFileName,   "config.toml", "tiles",  "atlas.csv",
                                   "manifest.json", "shard.json",  "panels", "atlas.nc"};
-    n.insert(n.end(), std::begin(kAtlasFigureFiles), std::end(kAtlasFigureFiles));
+    for (const FigureFormatEntry& entry : kFigureFormats) n.push_back(AtlasFigureName(entry.id));
     n.push_back(kFigureListFile);
     return n;
   }();
@@ -245,7 +251,15 @@ bool IsOwnFolderEntry(const std::string& folder, const std::string& name) {
   if (IsTemporaryName(name)) return true;
   // TilePath's tile-NNNNNN.bin; the panels' LAYER_PANEL.EXT (figures/atlas_figure.cc).
   static const std::regex tile(R"(tile-[0-9]{6,}\.bin)");
-  static const std::regex panel(R"([a-z0-9_]+_[0-9]+\.(png|pdf|svg))");
+  static const std::regex panel = [] {
+    std::string pattern = R"([a-z0-9_]+_[0-9]+\.()";
+    for (const FigureFormatEntry& entry : kFigureFormats) {
+      if (entry.id != kFigureFormats.front().id) pattern += '|';
+      pattern += entry.name;
+    }
+    pattern += ')';
+    return std::regex(pattern);
+  }();
   if (folder == "tiles") return std::regex_match(name, tile);
   if (folder == "panels") return std::regex_match(name, panel);
   return false;
@@ -284,7 +298,9 @@ int RemoveStaleTemporaries(const std::string& dir) {
 }
 
 void RemoveRenderedFigures(const std::string& dir) {
-  for (const char* name : kAtlasFigureFiles) fs::remove(dir + "/" + name);
+  for (const FigureFormatEntry& entry : kFigureFormats) {
+    fs::remove(dir + "/" + AtlasFigureName(entry.id));
+  }
   fs::remove(dir + "/" + kFigureListFile);
   RemoveOwnFolder(dir, "panels");
 }

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "figure_spec/figure_formats.h"
 #include "sweep/config/config.h"
 
 namespace atlas {
@@ -64,9 +65,11 @@ inline constexpr const char* kLockFileName = ".atlas.lock";
 // The names a result directory may hold (files and folders), lock included.
 const std::vector<std::string>& ResultEntries();
 
-// The atlas figure in every format the render layer writes beside the data
-// (panels/ holds the panels): removed with the rest of a stale result.
-inline constexpr const char* kAtlasFigureFiles[] = {"atlas.png", "atlas.pdf", "atlas.svg"};
+// The atlas figure in `format`, "atlas.png", as the render layer writes it
+// beside the data (panels/ holds the panels): in every format of
+// figure_spec/figure_formats.h, one of the directory's own names, removed
+// with the rest of a stale result.
+std::string AtlasFigureName(FigureFormat format);
 
 // The record of the figure files the last render wrote (figures/figure_list.h):
 // each render replaces it, and the manifest names it among its companions
@@ -88,8 +91,9 @@ std::string ForeignContents(const std::string& dir, const SweepConfig& config, i
 int RemoveStaleTemporaries(const std::string& dir);
 
 // Whether `name` inside DIR/`folder` is a file a run writes there: in
-// "tiles" tile-NNNNNN.bin, in "panels" LAYER_PANEL.{png,pdf,svg}, in
-// either a temporary (IsTemporaryName). Anything else there is foreign.
+// "tiles" tile-NNNNNN.bin, in "panels" LAYER_PANEL.EXT (EXT the extension of
+// a figure format, figure_spec/figure_formats.h), in either a temporary
+// (IsTemporaryName). Anything else there is foreign.
 bool IsOwnFolderEntry(const std::string& folder, const std::string& name);
 
 // Removes the own entries of DIR/`folder` (IsOwnFolderEntry), then the

@@ -42,7 +42,7 @@ function(atlas_link_closure target out_var)
   set(${out_var} ${seen} PARENT_SCOPE)
 endfunction()
 
-set(layered atlas_files atlas_core atlas_sweep_config atlas_sweep_results atlas_sweep_evaluation
+set(layered atlas_files atlas_figure_spec atlas_core atlas_sweep_config atlas_sweep_results atlas_sweep_evaluation
   atlas_sweep_engine)
 if(TARGET atlas_figures)
   list(APPEND layered atlas_draw atlas_figures)

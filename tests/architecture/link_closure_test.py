@@ -16,6 +16,10 @@ SCHEDULING = {"OpenMP::OpenMP_CXX", "MPI::MPI_CXX", "atlas_sweep_engine"}
 ABOVE = {
     "atlas_files": {"atlas_core", "atlas_sweep_config", "atlas_sweep_results",
                     "atlas_sweep_evaluation", "atlas_sweep_engine", "atlas_draw", "atlas_figures"},
+    # Names only: it links nothing of ours.
+    "atlas_figure_spec": {"atlas_files", "atlas_core", "atlas_sweep_config", "atlas_sweep_results",
+                          "atlas_sweep_evaluation", "atlas_sweep_engine", "atlas_draw",
+                          "atlas_figures"},
     "atlas_core": {"atlas_sweep_config", "atlas_sweep_results", "atlas_sweep_evaluation",
                    "atlas_sweep_engine", "atlas_draw", "atlas_figures"},
     "atlas_sweep_config": {"atlas_sweep_results", "atlas_sweep_evaluation"} | SCHEDULING,
@@ -42,7 +46,7 @@ class LinkClosures(unittest.TestCase):
     def test_each_library_reaches_nothing_above_it(self):
         closures = read_closures(sys.argv[1])
         # The libraries every build has; draw, figures and python only where built.
-        for required in ("atlas_files", "atlas_core", "atlas_sweep_config",
+        for required in ("atlas_files", "atlas_figure_spec", "atlas_core", "atlas_sweep_config",
                          "atlas_sweep_results", "atlas_sweep_evaluation", "atlas_sweep_engine"):
             self.assertIn(required, closures)
         for target, forbidden in ABOVE.items():

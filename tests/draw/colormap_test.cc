@@ -71,7 +71,7 @@ TEST(Colormap, CoolWarmIsNeutralAtItsCentreAndSymmetricInLightness) {
 TEST(Colormap, FailedColourIsFarFromEveryEntry) {
   // A failed cell must not be mistaken for a value: its colour is at least
   // 0.3 (Euclidean, sRGB units) from every table entry.
-  for (const Colormap* map : {&Viridis(), &CoolWarm()}) {
+  for (const Colormap* map : Colormaps()) {
     const Rgb f = map->failed_colour();
     for (std::size_t k = 0; k < map->size(); ++k) {
       const Rgb e = map->Entry(k);
@@ -79,6 +79,19 @@ TEST(Colormap, FailedColourIsFarFromEveryEntry) {
       EXPECT_GT(d, 0.3) << map->name() << " entry " << k;
     }
   }
+}
+
+TEST(Colormap, EveryNamedMapIsDrawnUnderItsName) {
+  // figure_spec/colormaps.h names the maps; each name finds the map that
+  // carries it, so a layer drawn in "cool-warm" gets Moreland's table.
+  ASSERT_EQ(Colormaps().size(), kColormaps.size());
+  for (const ColormapEntry& entry : kColormaps) {
+    EXPECT_EQ(ColormapOf(entry.id).name(), entry.name);
+    EXPECT_EQ(FindColormap(entry.name), &ColormapOf(entry.id)) << entry.name;
+  }
+  EXPECT_EQ(&ColormapOf(ColormapId::kViridis), &Viridis());
+  EXPECT_EQ(&ColormapOf(ColormapId::kCoolWarm), &CoolWarm());
+  EXPECT_EQ(FindColormap("jet"), nullptr);
 }
 
 TEST(Colormap, ToRgba8RoundsToNearestByte) {

@@ -170,7 +170,10 @@ TEST_F(VectorOutputTest, ExtensionChoosesTheFormatAndAnUnknownOneIsAnError) {
     WriteFigure(Scratch("e.jpg"), page, options);
     FAIL() << "expected a RenderError";
   } catch (const RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown figure format '.jpg'"), std::string::npos)
+    // The formats it lists are figure_spec/figure_formats.h's, in its order.
+    EXPECT_NE(std::string(e.what()).find(
+                  "unknown figure format '.jpg' (the extension chooses it: .png, .pdf or .svg)"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_FALSE(fs::exists(Scratch("e.jpg")));  // nothing written

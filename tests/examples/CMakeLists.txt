@@ -29,6 +29,7 @@ endfunction()
 
 atlas_header_examples(core atlas_core)
 atlas_header_examples(files atlas_files)
+atlas_header_examples(figure_spec atlas_figure_spec)
 atlas_header_examples(sweep/config atlas_sweep_config)
 atlas_header_examples(sweep/results atlas_sweep_results)
 atlas_header_examples(sweep/evaluation atlas_sweep_evaluation)
