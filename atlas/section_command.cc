@@ -96,8 +96,7 @@ int RunSection(SectionArguments args) {
       cell[1] != std::floor(cell[1]) || cell[0] > 1 << 20 || cell[1] > 1 << 20) {
     throw UsageError("--cell: expected two non-negative integers i,j, got '" + args.cell + "'");
   }
-  options.cell_i = static_cast<int>(cell[0]);
-  options.cell_j = static_cast<int>(cell[1]);
+  options.cell = {.panel = 0, .i = static_cast<int>(cell[0]), .j = static_cast<int>(cell[1])};
   if (!ParseIndicatorList(args.indicators, &options.orbit.indicators.indicators, &error)) {
     throw UsageError("--indicators: " + error);
   }

@@ -335,8 +335,7 @@ py::dict SectionCall(const Body& body, double energy, int samples, std::uint64_t
   options.samples = samples;
   options.seed = seed;
   if (cell.first < 0 || cell.second < 0) throw py::value_error("cell: expected i, j >= 0");
-  options.cell_i = cell.first;
-  options.cell_j = cell.second;
+  options.cell = {.panel = 0, .i = cell.first, .j = cell.second};
   IndicatorOptions& ind = options.orbit.indicators;
   ind.indicators = Indicators(indicators);
   ind.integrator = IntegratorFrom(integrator, dt, rtol, atol);
@@ -369,14 +368,23 @@ SweepConfig ConfigFrom(const std::string& path, const std::vector<std::string>& 
   return config;
 }
 
-void CheckCell(const SweepConfig& config, int panel, int i, int j) {
+// The cell of the keyword arguments panel, i, j, checked against the grid.
+CellKey CheckedCell(const SweepConfig& config, int panel, int i, int j) {
+  const CellKey cell{.panel = panel, .i = i, .j = j};
   if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
       j < 0 || j >= config.ny) {
-    throw py::value_error("cell (panel " + std::to_string(panel) + ", i " + std::to_string(i) +
-                          ", j " + std::to_string(j) + ") is outside the grid (" +
-                          std::to_string(config.mu.size()) + " panels, " +
-                          std::to_string(config.nx) + " x " + std::to_string(config.ny) + ")");
+    std::string message = "cell ";
+    message += CellName(cell);
+    message += " is outside the grid (";
+    message += std::to_string(config.mu.size());
+    message += " panels, ";
+    message += std::to_string(config.nx);
+    message += " x ";
+    message += std::to_string(config.ny);
+    message += ")";
+    throw py::value_error(message);
   }
+  return cell;
 }
 
 py::object ColumnValue(const ColumnDescriptor& c, double value) {
@@ -390,12 +398,12 @@ py::object ColumnValue(const ColumnDescriptor& c, double value) {
 py::dict CellCall(int panel, int i, int j, const std::string& config_path,
                   const std::vector<std::string>& set) {
   const SweepConfig config = ConfigFrom(config_path, set);
-  CheckCell(config, panel, i, j);
+  const CellKey key = CheckedCell(config, panel, i, j);
   CellResult cell;
   {
     py::gil_scoped_release release;
     CellEvaluator evaluator(config);
-    cell = evaluator.Evaluate({.panel = panel, .i = i, .j = j});
+    cell = evaluator.Evaluate(key);
   }
   CheckSignals();  // a cell is one ensemble of the sweep: seconds at most
   py::dict values, samples;
@@ -439,8 +447,7 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
 py::dict CellSectionCall(int panel, int i, int j, const std::string& config_path,
                          const std::vector<std::string>& set) {
   const SweepConfig config = ConfigFrom(config_path, set);
-  CheckCell(config, panel, i, j);
-  const SectionOptions options = SectionOptionsForCell(config, {.panel = panel, .i = i, .j = j});
+  const SectionOptions options = SectionOptionsForCell(config, CheckedCell(config, panel, i, j));
   SectionResult section;
   {
     py::gil_scoped_release release;

@@ -57,7 +57,9 @@ bool SectionOptions::IsValid(std::string* error) const {
     return fail("section: samples = " + std::to_string(samples) + " is more than the " +
                 std::to_string(kMaxSamples) + " of one ensemble");
   }
-  if (cell_i < 0 || cell_j < 0) return fail("section: the cell indices must be non-negative");
+  if (cell.panel < 0 || cell.i < 0 || cell.j < 0) {
+    return fail("section: the cell indices must be non-negative");
+  }
   if (!(orbit.indicators.time > 0)) return fail("section: time must be positive");
   if (!orbit.IsValid(&inner)) return fail(inner);
   if (!CheckCommandSteps(samples, "samples", orbit.indicators.time, orbit.indicators.integrator.dt,
@@ -106,8 +108,8 @@ SectionResult ComputeSection(const SectionOptions& options, const StepObserver* 
     const std::optional<State> x0 =
         moved_onto_leaf
             ? DrawLegacyOnLeaf(options.body, options.energy, *options.area, options.seed,
-                               options.cell_i, options.cell_j, sample)
-            : sampler.Draw(options.body, options.seed, options.cell_i, options.cell_j, sample);
+                               options.cell.i, options.cell.j, sample)
+            : sampler.Draw(options.body, options.seed, options.cell.i, options.cell.j, sample);
     if (x0) {
       orbit.on_surface = true;
       recorder.Start(*x0);
@@ -128,8 +130,7 @@ SectionOptions SectionOptionsForCell(const SweepConfig& config, const CellKey& c
   options.seed = config.seed;
   options.measure = config.measure;
   options.area = config.area;
-  options.cell_i = cell.i;
-  options.cell_j = cell.j;
+  options.cell = cell;
   options.orbit.indicators = EnsembleIndicatorOptions(config);
   return options;
 }
@@ -194,7 +195,7 @@ std::string SectionResult::ToJson() const {
                  {"regime", std::string(Regime(options.body))}};
   out["energy"] = options.energy;
   out["seed"] = options.seed;
-  out["cell"] = {options.cell_i, options.cell_j};
+  out["cell"] = {options.cell.i, options.cell.j};
   out["integrator"] = options.orbit.indicators.integrator.name;
   out["time"] = options.orbit.indicators.time;
   out["indicators"] = IndicatorListString(options.orbit.indicators.indicators);
@@ -399,7 +400,7 @@ void WriteSectionNetcdf(const std::string& path, const SectionResult& section,
           "the plane is <n, x> = offset over x = (omega_1, omega_2, omega_3, gamma_1, gamma_2, "
           "gamma_3); crossings counted in plane_direction of <n, dx/dt>",
           path);
-  const int cell[2] = {o.cell_i, o.cell_j};
+  const int cell[2] = {o.cell.i, o.cell.j};
   Check(nc_put_att_int(ncid, NC_GLOBAL, "cell", NC_INT, 2, cell), path, "attribute cell");
   const unsigned long long seed = o.seed;
   Check(nc_put_att_ulonglong(ncid, NC_GLOBAL, "seed", NC_UINT64, 1, &seed), path, "attribute seed");

@@ -50,10 +50,12 @@ namespace atlas {
 
 struct SectionOptions {
   Body body{{2, 2, 1}, {1, 0, 0}};
-  double energy = 1.5;         // H = h of every orbit
-  int samples = 8;             // orbits
-  std::uint64_t seed = 1;      // the sampler's key
-  int cell_i = 0, cell_j = 0;  // the sampler's stream: (seed, i, j, sample) as in cell (i, j)
+  double energy = 1.5;     // H = h of every orbit
+  int samples = 8;         // orbits
+  std::uint64_t seed = 1;  // the sampler's key
+  // The cell whose draws these are: the sampler's stream (seed, cell.i,
+  // cell.j, sample), as in that cell of a sweep (its panel chose the body).
+  CellKey cell{};
   // The sweep's sampler of the draws (core/energy_surface_sampler.h). With kLeaf, `area`
   // is its leaf and the draws are the leaf's invariant measure.
   EnsembleMeasure measure = EnsembleMeasure::kMicrocanonical;

@@ -116,8 +116,8 @@ TEST(Section, DrawOnALeafHasTheAreaAndTheEnergyAndTheLegacySweepsGamma) {
   sampler.seed = options.seed;
   sampler.measure = EnsembleMeasure::kLegacy;  // the draws that DrawLegacyOnLeaf moves
   auto on_leaf = [&](int sample, double area) {
-    return DrawLegacyOnLeaf(options.body, options.energy, area, options.seed, options.cell_i,
-                            options.cell_j, sample);
+    return DrawLegacyOnLeaf(options.body, options.energy, area, options.seed, options.cell.i,
+                            options.cell.j, sample);
   };
   for (double area : {0.0, 0.3, -1.1}) {
     for (int sample = 0; sample < 8; ++sample) {
