@@ -17,7 +17,8 @@
 //    fixed ε) and minimum line length l_min the measures DET, LAM, L_mean,
 //    ENTR, TT, L_max, RR, and of the white vertical lines (recurrence times)
 //    their Shannon entropy RTE and mean MRT.
-// 3. Scores. The cells are split in two halves by a hash of (panel, i, j):
+// 3. Scores. The cells are split in two halves by a random bit of each cell
+//    (its panel's stream, as the subset):
 //    a candidate's orientation and its decision threshold (the one of least
 //    balanced error) are chosen on the training half; the table ranks by the
 //    training ROC AUC and reports the held-out AUC, Fisher's ratio and the
@@ -42,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "core/counter_rng.h"
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/model.h"
@@ -53,14 +55,6 @@ namespace atlas {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// SplitMix64 (Steele, Lea & Flood 2014): the fixed sequence that picks cells.
-std::uint64_t Mix(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 // The integrable cases of a body in any assignment of its axes: two equal
 // moments I_a = I_b and μ along the third axis k (Lagrange), or I_a = I_b =
@@ -404,15 +398,22 @@ std::vector<OrbitCase> ChooseOrbits(const SweepConfig& config, const StudyOption
     // every integrable cell that the subset missed, for the label check.
     std::vector<int> cells(static_cast<std::size_t>(config.nx) * config.ny);
     std::iota(cells.begin(), cells.end(), 0);
-    std::uint64_t state = options.selection_seed * 1000003u + static_cast<std::uint64_t>(panel);
+    // The panel's stream (the atlas's generator, core/counter_rng.h) picks
+    // the subset, then gives each cell, in the order of its index, the bit
+    // that holds it out: both a pure function of (seed, panel, cell).
+    SeededStream random(options.selection_seed, StreamPurpose::kRqaStudy,
+                        static_cast<std::uint64_t>(panel));
     const int chosen = std::min<int>(options.cells_per_panel, static_cast<int>(cells.size()));
     for (int k = 0; k < chosen; ++k) {
-      state = Mix(state);
-      const int pick = k + static_cast<int>(state % (cells.size() - k));
+      const int pick =
+          k + static_cast<int>(random.NextIndex(static_cast<std::uint32_t>(cells.size() - k)));
       std::swap(cells[k], cells[pick]);
     }
-    std::vector<bool> in_subset(cells.size(), false);
+    std::vector<bool> in_subset(cells.size(), false), held_out(cells.size(), false);
     for (int k = 0; k < chosen; ++k) in_subset[cells[k]] = true;
+    for (std::size_t cell = 0; cell < cells.size(); ++cell) {
+      held_out[cell] = (random.NextWord() & 1) != 0;
+    }
     for (int cell = 0; cell < static_cast<int>(cells.size()); ++cell) {
       const int i = cell % config.nx, j = cell / config.nx;
       const Body body = CellBody(config, {.panel = panel, .i = i, .j = j});
@@ -431,9 +432,7 @@ std::vector<OrbitCase> ChooseOrbits(const SweepConfig& config, const StudyOption
         o.y = GridY(config, j);
         o.integrable = integrable;
         o.validation_only = !in_subset[cell];
-        o.held_out = (Mix((static_cast<std::uint64_t>(panel) << 40) ^
-                          (static_cast<std::uint64_t>(i) << 20) ^ static_cast<std::uint64_t>(j)) &
-                      1) != 0;
+        o.held_out = held_out[cell];
         o.x0 = *x0;
         orbits.push_back(o);
       }

@@ -103,6 +103,8 @@ inline constexpr std::uint32_t kBootstrapStreamBase = 0x80000000u;
 enum class StreamPurpose : std::uint32_t {
   kSearchStarts = 0,  // start `index` of a multi-start search (core/balance.h, core/staude.h)
   kRqaBracket = 1,    // the pairs RQA's sampled bracket looks at, `index` = n (core/rqa.h)
+  kRqaStudy =
+      2,  // the cells the RQA study picks and holds out, `index` = panel (bench/rqa_study.cc)
 };
 
 // A seeded stream: key = seed, counter = (index mod 2³², ⌊index / 2³²⌋,

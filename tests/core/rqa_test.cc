@@ -751,11 +751,11 @@ TEST(Rqa, DefaultsTellAKovalevskayaOrbitFromAChaoticOne) {
   EXPECT_LT(regular.megno, 2.5);
   EXPECT_GT(chaotic.megno, 4.0);
   // The study's decision rule for the defaults (docs/rqa-study.md): chaotic
-  // where rte > 2.774 nats, the cut of least balanced error on its training
+  // where rte > 3.048 nats, the cut of least balanced error on its training
   // half. Each orbit lies on its side by more than 0.5 nats, about one
-  // held-out standard deviation of either class (0.65 regular, 0.55 chaotic),
+  // held-out standard deviation of either class (0.62 regular, 0.66 chaotic),
   // so the pair fails if the defaults stop separating, not by noise.
-  constexpr double kCut = 2.774, kMargin = 0.5;
+  constexpr double kCut = 3.048, kMargin = 0.5;
   EXPECT_LT(regular.rqa.rte, kCut - kMargin);  // 1.50: few distinct return times
   EXPECT_GT(chaotic.rqa.rte, kCut + kMargin);  // 4.16: a broad spread of them
   // DET on lines of ≥ 100 samples (20 time units) tells them apart too:
