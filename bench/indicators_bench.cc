@@ -19,6 +19,8 @@
 #include "core/indicators.h"
 #include "core/integrator.h"
 #include "core/rqa.h"
+#include "sweep/config/cell_setup.h"
+#include "sweep/config/config.h"
 
 namespace atlas {
 namespace {
@@ -43,19 +45,14 @@ void BM_IndicatorEngineMle(benchmark::State& state) {
 }
 BENCHMARK(BM_IndicatorEngineMle)->Unit(benchmark::kMillisecond);
 
-// The sweep's selection (MLE, FLI, MEGNO, RQA at a 5 % rate, energy drift)
-// on 16 orbits of the chaotic body, T = 200 at dt = 0.01 (2·10⁴ steps, 1001
-// samples each): one by one through the scalar engine (level −1) or as one
+// The default sweep's selection, as a cell's evaluator builds it
+// (sweep/evaluation/cell.cc): EnsembleIndicatorOptions of the default config
+// (MLE, FLI, MEGNO, RQA as data/default.toml sets them; T = 200 at dt = 0.02,
+// 10⁴ steps and 1001 samples each) and the energy drift, on 16 orbits of the
+// chaotic body: one by one through the scalar engine (level −1) or as one
 // batch at a level. ns_per_orbit_step: the whole engine, RQA included.
 IndicatorOptions SweepSelection() {
-  IndicatorOptions options;
-  options.indicators = IndicatorSet::None()
-                           .Add(Indicator::kMle)
-                           .Add(Indicator::kFli)
-                           .Add(Indicator::kMegno)
-                           .Add(Indicator::kRqa);
-  options.time = 200;
-  options.rqa.sample_interval = 0.2;
+  IndicatorOptions options = EnsembleIndicatorOptions(SweepConfig{});
   options.energy_drift = true;
   return options;
 }
@@ -83,8 +80,10 @@ void RunEnsemble(benchmark::State& state, const IndicatorOptions& options) {
     benchmark::DoNotOptimize(mle);
   }
   state.counters["mle"] = mle;
-  state.counters["ns_per_orbit_step"] = benchmark::Counter(
-      16 * 2e4 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  const double steps = options.time / options.integrator.dt;
+  state.counters["ns_per_orbit_step"] =
+      benchmark::Counter(16 * steps * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                                benchmark::Counter::kInvert);
 }
 
 // Level −1 (the scalar engine) and every batch level.
