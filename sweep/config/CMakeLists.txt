@@ -16,5 +16,5 @@ add_library(atlas_sweep_config STATIC config.cc grid.cc energy_axis.cc cell_setu
 # Position-independent, as atlas_core: the Python module links it.
 set_target_properties(atlas_sweep_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(atlas_sweep_config
-  PUBLIC atlas_core atlas_files
+  PUBLIC atlas_core atlas_files atlas_figure_spec
   PRIVATE tomlplusplus::tomlplusplus)
