@@ -97,8 +97,16 @@ std::string FormatMu(const Vec3& mu) {
 
 std::string AtlasSubtitle(const SweepConfig& config) {
   const double energy = config.energy[static_cast<std::size_t>(config.render.slice)];
-  std::string text =
-      (config.energy_relative ? "(h + |\u03bc|)/|\u03bc| = " : "h = ") + ShortestDecimal(energy);
+  // A slice of an energy axis (a logarithmic one's values have all their
+  // digits) to four significant ones; one energy as it was written.
+  char slice[32];
+  std::snprintf(slice, sizeof slice, "%.4g", energy);
+  std::string text = config.energy_relative ? "(h + |\u03bc|)/|\u03bc| = " : "h = ";
+  text += config.HasEnergyAxis() ? WithTrueMinus(slice) : ShortestDecimal(energy);
+  if (config.HasEnergyAxis()) {
+    text += " (slice " + std::to_string(config.render.slice + 1) + " of " +
+            std::to_string(config.EnergyCount()) + ")";
+  }
   text += ", T = " + ShortestDecimal(config.time);
   text += ", " + std::to_string(config.samples) + (config.samples == 1 ? " sample" : " samples");
   text += " per cell, " + config.integrator;

@@ -368,16 +368,18 @@ SweepConfig ConfigFrom(const std::string& path, const std::vector<std::string>& 
   return config;
 }
 
-// The cell of the keyword arguments panel, i, j, checked against the grid.
-CellKey CheckedCell(const SweepConfig& config, int panel, int i, int j) {
-  const CellKey cell{.panel = panel, .i = i, .j = j};
+// The cell of the keyword arguments panel, i, j and energy (the slice),
+// checked against the grid.
+CellKey CheckedCell(const SweepConfig& config, int panel, int i, int j, int energy) {
+  const CellKey cell{.panel = panel, .energy = energy, .i = i, .j = j};
   if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
-      j < 0 || j >= config.ny) {
+      j < 0 || j >= config.ny || energy < 0 || energy >= config.EnergyCount()) {
     std::string message = "cell ";
     message += CellName(cell);
     message += " is outside the grid (";
     message += std::to_string(config.mu.size());
     message += " panels, ";
+    if (config.HasEnergyAxis()) message += std::to_string(config.EnergyCount()) + " energies, ";
     message += std::to_string(config.nx);
     message += " x ";
     message += std::to_string(config.ny);
@@ -396,9 +398,9 @@ py::object ColumnValue(const ColumnDescriptor& c, double value) {
 }
 
 py::dict CellCall(int panel, int i, int j, const std::string& config_path,
-                  const std::vector<std::string>& set) {
+                  const std::vector<std::string>& set, int energy) {
   const SweepConfig config = ConfigFrom(config_path, set);
-  const CellKey key = CheckedCell(config, panel, i, j);
+  const CellKey key = CheckedCell(config, panel, i, j, energy);
   CellResult cell;
   {
     py::gil_scoped_release release;
@@ -445,9 +447,10 @@ py::dict CellCall(int panel, int i, int j, const std::string& config_path,
 }
 
 py::dict CellSectionCall(int panel, int i, int j, const std::string& config_path,
-                         const std::vector<std::string>& set) {
+                         const std::vector<std::string>& set, int energy) {
   const SweepConfig config = ConfigFrom(config_path, set);
-  const SectionOptions options = SectionOptionsForCell(config, CheckedCell(config, panel, i, j));
+  const SectionOptions options =
+      SectionOptionsForCell(config, CheckedCell(config, panel, i, j, energy));
   SectionResult section;
   {
     py::gil_scoped_release release;
@@ -581,14 +584,16 @@ PYBIND11_MODULE(_core, m) {
         "(area: every orbit on the leaf <I omega, gamma> = area, as --area).");
 
   m.def("cell", &CellCall, py::arg("panel"), py::arg("i"), py::arg("j"), py::arg("config") = "",
-        py::arg("set") = std::vector<std::string>{},
+        py::arg("set") = std::vector<std::string>{}, py::arg("energy") = 0,
         "One cell of `atlas run` (config: a TOML file, '' the default; set: key=value "
-        "overrides): its columns and per-sample values, and its atlas.csv row (an opt-in "
-        "layer's columns only with layers.<layer> = true).");
+        "overrides; energy: the slice of an energy axis): its columns and per-sample values, "
+        "and its atlas.csv row (an opt-in layer's columns only with layers.<layer> = true; "
+        "the layers over the energy axis are the result's, not a cell's).");
 
   m.def("cell_section", &CellSectionCall, py::arg("panel"), py::arg("i"), py::arg("j"),
-        py::arg("config") = "", py::arg("set") = std::vector<std::string>{},
-        "The Poincare section of the orbits of one cell, with the cell's very indicators.");
+        py::arg("config") = "", py::arg("set") = std::vector<std::string>{}, py::arg("energy") = 0,
+        "The Poincare section of the orbits of one cell (energy: its slice), with the cell's "
+        "very indicators.");
 
   m.def("verify_result", &VerifyResultCall, py::arg("directory"),
         "Verifies a finished result as `atlas render` does (its manifest, config and hash, and "

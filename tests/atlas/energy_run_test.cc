@@ -94,6 +94,55 @@ TEST(EnergyRun, NetcdfHasTheEnergyDimensionAndTheOnsetOverIt) {
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
+// Every body integrable on every leaf (Lagrange, Kovalevskaya, the sphere,
+// the free Euler top) has no chaotic sample at any slice, so no onset: its
+// samples say so, the regime is not consulted. Two sweeps of 4 × 4 cells
+// that hold such bodies (x, y in {0.5, 1, 1.5, 2}: the sphere (1, 1), μ = e₁'s
+// Lagrange diagonal and Kovalevskaya (1, 0.5), (0.5, 1), μ = e₃'s Lagrange
+// line x = 1 and Kovalevskaya (2, 2)) at the energy example's six slices,
+// and the free top μ = 0 (every cell euler) at h = 0.1, 1 and 10; 16
+// samples of T = 200 as the default atlas.
+TEST(EnergyRun, IntegrableBodiesAreRegularAtEverySlice) {
+  const std::vector<std::string> grid = {
+      "--quiet", "--no-render", "--set", "grid.x=[0.5, 2.0]", "--set", "grid.y=[0.5, 2.0]",
+      "--set",   "grid.nx=4",   "--set", "grid.ny=4"};
+  const fs::path tops = Scratch() / "energy-integrable", free = Scratch() / "energy-free-top";
+  std::vector<std::string> args = {
+      "run", (fs::path(ATLAS_SOURCE_DIR) / "data/energy.toml").string(), "--out", tops.string()};
+  args.insert(args.end(), grid.begin(), grid.end());
+  ASSERT_EQ(RunLogged(args, "energy-integrable"), 0);
+  args = {"run",
+          "--out",
+          free.string(),
+          "--set",
+          "body.mu=[[0.0, 0.0, 0.0]]",
+          "--set",
+          "ensemble.energy=[0.1, 1.0, 10.0]"};
+  args.insert(args.end(), grid.begin(), grid.end());
+  ASSERT_EQ(RunLogged(args, "energy-free-top"), 0);
+  const std::string script =
+      "import sys, numpy as np, xarray as xr\n"
+      "for path in sys.argv[1:]:\n"
+      "    ds = xr.open_dataset(path + '/atlas.nc')\n"
+      "    words = ds.regime.attrs['flag_meanings'].split()\n"
+      "    codes = [words.index(w) for w in ('lagrange', 'kovalevskaya', 'spherical', 'euler')]\n"
+      "    regime = ds.regime.isel(energy=0).values\n"
+      "    mask = np.isin(regime, codes)\n"
+      "    assert mask.sum() > 0, path\n"
+      "    f = ds.chaotic_fraction.values\n"
+      "    for e in range(ds.sizes['energy']):\n"
+      "        assert (f[:, e][mask] == 0).all(), (path, e, f[:, e][mask])\n"
+      "    never = ds.onset_status.attrs['flag_meanings'].split().index('never')\n"
+      "    assert (ds.onset_status.values[mask] == never).all(), path\n"
+      "    print(path, int(mask.sum()), 'integrable bodies, none chaotic')\n";
+  const fs::path path = Scratch() / "integrable_check.py";
+  std::ofstream(path) << script;
+  const std::string command = "/usr/bin/python3 " + path.string() + " " + tops.string() + " " +
+                              free.string() + " >" + (Scratch() / "integrable_check.log").string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n"
+                                             << Slurp(Scratch() / "integrable_check.log");
+}
+
 TEST(EnergyRun, KilledThenResumedGivesTheSameBytes) {
   const fs::path out = Scratch() / "energy-killed";
   const pid_t pid = Spawn(StackedArgs(out, {"--threads", "1"}), Scratch() / "energy-killed.log");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <limits>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "core/invariants.h"
 #include "sweep/config/cell_setup.h"
 #include "sweep/config/config.h"
+#include "sweep/evaluation/cell.h"
 #include "sweep/evaluation/onset.h"
 
 namespace atlas {
@@ -186,6 +188,46 @@ TEST(ChaosOnset, AtTheLowestSliceNeverAndMissingSlices) {
       {.energy = 1, .fraction = kNaN, .lower = kNaN, .upper = kNaN},
       {.energy = 2, .fraction = 0.5, .lower = 0.3, .upper = 0.7}};
   EXPECT_DOUBLE_EQ(ChaosOnset(gap, 0.1).energy, 2.0 / 3.0);
+}
+
+// Chaos lives between the hanging equilibrium and the free top: three
+// bodies of the energy example (data/energy.toml: μ = e₁, (h + |μ|)/|μ| from
+// 0.1 to 10 in six log steps, T = 200) at 64 samples per slice. The generic
+// body (1.75, 0.75) has f = 0 at the lowest slice, at most half its peak at
+// the highest, and chaos between; the two near-integrable ones, (1.125, 1)
+// beside the Lagrange line and the spherical top and (1, 0.625) beside
+// Kovalevskaya's (1, 0.5), peak below it. These are the samples' verdict:
+// a change that contradicts it is to be reported with its numbers.
+TEST(EnergyAxis, ChaosRisesAndFallsAlongTheAxisOfAGenericBody) {
+  SweepConfig config;
+  std::string source, error;
+  ASSERT_TRUE(LoadSweepConfigFile(std::string(ATLAS_SOURCE_DIR) + "/data/energy.toml",
+                                  {"ensemble.samples=64", "body.mu=[[1.0, 0.0, 0.0]]"}, &config,
+                                  &source, &error))
+      << error;
+  CellEvaluator evaluator(config);
+  auto profile = [&](double x, double y) {
+    const int i = static_cast<int>(std::lround((x - config.x[0]) / 0.125));  // grid step 0.125
+    const int j = static_cast<int>(std::lround((y - config.y[0]) / 0.125));
+    EXPECT_EQ(GridX(config, i), x);
+    EXPECT_EQ(GridY(config, j), y);
+    std::vector<SliceFraction> slices;
+    for (int e = 0; e < config.EnergyCount(); ++e) {
+      const CellKey cell{.panel = 0, .energy = e, .i = i, .j = j};
+      slices.push_back(SliceFractionOf(evaluator.Evaluate(cell), SliceEnergy(config, cell)));
+    }
+    return slices;
+  };
+  const std::vector<SliceFraction> generic = profile(1.75, 0.75);
+  const Onset onset = ChaosOnset(generic, config.onset_fraction);
+  EXPECT_EQ(generic.front().fraction, 0.0);
+  EXPECT_GT(onset.peak_fraction, 0.0);
+  EXPECT_LE(generic.back().fraction, onset.peak_fraction / 2);
+  EXPECT_EQ(onset.status, "found");
+  for (const auto& [x, y] : {std::pair{1.125, 1.0}, std::pair{1.0, 0.625}}) {
+    const Onset near = ChaosOnset(profile(x, y), config.onset_fraction);
+    EXPECT_LT(near.peak_fraction, onset.peak_fraction) << "(" << x << ", " << y << ")";
+  }
 }
 
 }  // namespace
