@@ -212,6 +212,24 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
       PutText(s.ncid, varid, "flag_meanings", meanings, path);
     }
     if (name == "x" || name == "y") PutText(s.ncid, varid, "axis", name == "x" ? "X" : "Y", path);
+    // One energy: a scalar coordinate of every cell value (CF 5.7), so
+    // xarray reads ds.mle_mean.energy as the result's h.
+    const bool on_cells = c.extent == Extent::kCell || c.extent == Extent::kSample;
+    if (!d.energy_axis && on_cells) PutText(s.ncid, varid, "coordinates", "energy", path);
+  }
+  int scalar_energy = -1;
+  if (!d.energy_axis) {
+    Check(nc_def_var(s.ncid, "energy", NC_DOUBLE, 0, nullptr, &scalar_energy), path,
+          "variable energy");
+    PutText(s.ncid, scalar_energy, "units", "1", path);
+    PutText(s.ncid, scalar_energy, "long_name",
+            config.energy_relative ? "energy of the samples as configured, (h + |mu|)/|mu|"
+                                   : "energy h of the samples",
+            path);
+    PutText(s.ncid, scalar_energy, "comment",
+            "ensemble.energy: the one energy of this result, a scalar coordinate. A result with "
+            "several energies has the dimension energy instead.",
+            path);
   }
   // Coordinates of the two index dimensions.
   int sample_var = -1, component_var = -1;
@@ -249,6 +267,9 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
   put_doubles(Col("x"), x);
   put_doubles(Col("y"), y);
   put_doubles(Col("mu"), mu);
+  if (scalar_energy >= 0) {
+    Check(nc_put_var_double(s.ncid, scalar_energy, &config.energy[0]), path, "energy");
+  }
   if (d.energy_axis) {
     put_ints(s.varids[static_cast<std::size_t>(Col("energy_index").index)], index, "energy_index");
     put_doubles(Col("energy"), config.energy);
@@ -447,6 +468,15 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
   for (int j = 0; j < config.ny; ++j) {
     if (table->Get(Col("y"), {.j = j}) != GridY(config, j) || table->Get(Col("j"), {.j = j}) != j) {
       throw std::runtime_error(path + ": y[" + std::to_string(j) + "] is not the config's centre");
+    }
+  }
+  if (!config.HasEnergyAxis()) {
+    int varid = -1;
+    double energy = kNaN;
+    Check(nc_inq_varid(ncid, "energy", &varid), path, "variable energy");
+    Check(nc_get_var_double(ncid, varid, &energy), path, "variable energy");
+    if (energy != config.energy[0]) {
+      throw std::runtime_error(path + ": energy is not the config's");
     }
   }
   for (int e = 0; e < config.EnergyCount() && config.HasEnergyAxis(); ++e) {

@@ -1,12 +1,15 @@
 // atlas.nc: the result as netCDF-4 with CF metadata, written and read through
 // the result schema (sweep/config/result_schema.h) with the netCDF C library.
 //
-// Dimensions panel, y, x, sample and component (3); coordinate variables
-// panel(panel), y(y), x(x) — exactly the cell centres of the CSV, bit for
-// bit — sample(sample) and component(component); every column of the
+// Dimensions panel, y, x, sample and component (3), and energy with an
+// energy axis; coordinate variables panel(panel), y(y), x(x) — exactly the
+// cell centres of the CSV, bit for bit — sample(sample),
+// component(component) and energy(energy), or with one energy a scalar
+// `energy` that every cell variable names as its coordinate; every column of the
 // config's result (sweep/config/cell_setup.h ResultColumnsOf: none of an opt-in layer it
 // left off) is one variable on the dimensions of its extent (mu(panel, component),
-// mle_mean(panel, y, x), omega_0(panel, y, x, sample, component), …) with
+// mle_mean(panel[, energy], y, x), omega_0(panel[, energy], y, x, sample,
+// component), onset_energy(panel, y, x), …) with
 // units, long_name, standard_name where CF has one, comment (the
 // definition), flag_values or flag_masks with flag_meanings for categories
 // and status bits, and a _FillValue where a value can be missing (NaN for

@@ -143,6 +143,31 @@ TEST(EnergyRun, IntegrableBodiesAreRegularAtEverySlice) {
                                              << Slurp(Scratch() / "integrable_check.log");
 }
 
+// One energy keeps the files of a result without an axis: the variables on
+// (panel, y, x), no energy columns in atlas.csv, and the energy a scalar
+// coordinate, so two-line plots of older results keep working.
+TEST(EnergyRun, OneEnergyIsAScalarCoordinate) {
+  const fs::path out = Scratch() / "energy-one";
+  ASSERT_EQ(RunLogged({"run", "--out", out.string(), "--quiet", "--no-render", "--set", "grid.nx=2",
+                       "--set", "grid.ny=2", "--set", "ensemble.samples=2", "--set",
+                       "integration.time=20", "--set", "ensemble.energy=0.75"},
+                      "energy-one"),
+            0);
+  const std::string header = Slurp(out / "atlas.csv").substr(0, 400);
+  EXPECT_EQ(header.find("energy_index"), std::string::npos) << header;
+  const std::string script =
+      "import sys, xarray as xr\n"
+      "ds = xr.open_dataset(sys.argv[1])\n"
+      "assert ds.mle_mean.dims == ('panel', 'y', 'x'), ds.mle_mean.dims\n"
+      "assert 'energy' not in ds.dims and 'energy' in ds.mle_mean.coords\n"
+      "assert float(ds.mle_mean.energy) == 0.75 and float(ds.energy) == 0.75\n";
+  const fs::path path = Scratch() / "energy_one_check.py";
+  std::ofstream(path) << script;
+  const std::string command =
+      "/usr/bin/python3 " + path.string() + " " + (out / "atlas.nc").string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
 TEST(EnergyRun, KilledThenResumedGivesTheSameBytes) {
   const fs::path out = Scratch() / "energy-killed";
   const pid_t pid = Spawn(StackedArgs(out, {"--threads", "1"}), Scratch() / "energy-killed.log");
