@@ -2,10 +2,10 @@ cmake_minimum_required(VERSION 3.25)
 project(curvature_atlas VERSION 0.1.0 LANGUAGES CXX)
 
 # The folder layout is the architecture: core (model, integrators, indicators,
-# balance) knows nothing of the sweep; the sweep knows nothing of GL; draw/ is
-# a drawing layer that knows nothing of the atlas (canvas, text, colour maps,
-# PNG/PDF/SVG backends); figures/ composes the atlas's figures from the typed
-# results with it; atlas/ is the command line only.
+# balance) knows nothing of the sweep; the sweep knows nothing of GL;
+# render/draw is a drawing layer that knows nothing of the atlas (canvas, text,
+# colour maps, PNG/PDF/SVG backends); render/figures composes the atlas's
+# figures from the typed results with it; atlas/ is the command line only.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,7 +25,7 @@ set_property(CACHE ATLAS_TESTS PROPERTY STRINGS AUTO ON OFF)
 set_property(CACHE ATLAS_BENCHMARKS PROPERTY STRINGS AUTO ON OFF)
 # Off: core, sweep, the CLI and their tests build without any GL, cairo,
 # FreeType or libpng package; the commands that draw say so and fail.
-option(ATLAS_RENDER "Draw the figures (draw/ and figures/)" ON)
+option(ATLAS_RENDER "Draw the figures (render/)" ON)
 
 # AddressSanitizer and UndefinedBehaviorSanitizer over everything built
 # (`make test-sanitize`: a Debug build by clang in build-sanitize/). With
@@ -86,8 +86,7 @@ add_subdirectory(files)
 add_subdirectory(core)
 add_subdirectory(sweep)
 if(ATLAS_RENDER)
-  add_subdirectory(draw)
-  add_subdirectory(figures)
+  add_subdirectory(render)
 endif()
 add_subdirectory(atlas)
 if(ATLAS_PYTHON_MODULE)

@@ -243,7 +243,7 @@ std::string ForeignContents(const std::string& dir, const SweepConfig& config, i
 
 bool IsOwnFolderEntry(const std::string& folder, const std::string& name) {
   if (IsTemporaryName(name)) return true;
-  // TilePath's tile-NNNNNN.bin; the panels' LAYER_PANEL.EXT (figures/atlas_figure.cc).
+  // TilePath's tile-NNNNNN.bin; the panels' LAYER_PANEL.EXT (render/figures/atlas_figure.cc).
   static const std::regex tile(R"(tile-[0-9]{6,}\.bin)");
   static const std::regex panel(R"([a-z0-9_]+_[0-9]+\.(png|pdf|svg))");
   if (folder == "tiles") return std::regex_match(name, tile);

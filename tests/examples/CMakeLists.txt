@@ -4,8 +4,9 @@
 # names examples use without declaring them come from <folder>_givens.h.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-function(atlas_header_examples folder)  # ARGN: what the folder's headers need
-  file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/*.h)
+# ROOT/FOLDER/*.h are the headers, included as "FOLDER/name.h".
+function(atlas_header_examples root folder)  # ARGN: what the folder's headers need
+  file(GLOB headers CONFIGURE_DEPENDS ${root}/${folder}/*.h)
   string(REPLACE "/" "_" target ${folder})
   string(REGEX REPLACE "/.*" "" top ${folder})  # sweep/config's givens are sweep's
   set(sources)
@@ -14,7 +15,7 @@ function(atlas_header_examples folder)  # ARGN: what the folder's headers need
     set(out ${CMAKE_CURRENT_BINARY_DIR}/${folder}/${name}.cc)
     add_custom_command(OUTPUT ${out}
       COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/header-examples ${out}
-        tests/examples/${top}_givens.h ${PROJECT_SOURCE_DIR} ${header}
+        tests/examples/${top}_givens.h ${root} ${header}
       DEPENDS ${header} ${PROJECT_SOURCE_DIR}/tools/header-examples VERBATIM)
     list(APPEND sources ${out})
   endforeach()
@@ -27,14 +28,14 @@ function(atlas_header_examples folder)  # ARGN: what the folder's headers need
     -Wno-unused-but-set-variable -Wno-missing-field-initializers)
 endfunction()
 
-atlas_header_examples(core atlas_core)
-atlas_header_examples(files atlas_files)
-atlas_header_examples(sweep/config atlas_sweep_config)
-atlas_header_examples(sweep/results atlas_sweep_results)
-atlas_header_examples(sweep/evaluation atlas_sweep_evaluation)
-atlas_header_examples(sweep/engine atlas_sweep_engine)
-atlas_header_examples(atlas atlas_sweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+atlas_header_examples(${PROJECT_SOURCE_DIR} core atlas_core)
+atlas_header_examples(${PROJECT_SOURCE_DIR} files atlas_files)
+atlas_header_examples(${PROJECT_SOURCE_DIR} sweep/config atlas_sweep_config)
+atlas_header_examples(${PROJECT_SOURCE_DIR} sweep/results atlas_sweep_results)
+atlas_header_examples(${PROJECT_SOURCE_DIR} sweep/evaluation atlas_sweep_evaluation)
+atlas_header_examples(${PROJECT_SOURCE_DIR} sweep/engine atlas_sweep_engine)
+atlas_header_examples(${PROJECT_SOURCE_DIR} atlas atlas_sweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(ATLAS_RENDER)
-  atlas_header_examples(draw atlas_draw)
-  atlas_header_examples(figures atlas_figures)
+  atlas_header_examples(${PROJECT_SOURCE_DIR}/render draw atlas_draw)
+  atlas_header_examples(${PROJECT_SOURCE_DIR}/render figures atlas_figures)
 endif()
