@@ -82,6 +82,7 @@ endif()
 cmake_dependent_option(ATLAS_PYTHON_MODULE "Build the Python module curvature_atlas" ON
   "Python3_FOUND;pybind11_FOUND" OFF)
 
+include(cmake/include_roots.cmake)  # atlas_include_root: each library's own include root
 add_subdirectory(files)
 add_subdirectory(core)
 add_subdirectory(sweep)

@@ -7,8 +7,14 @@ include(CMakePackageConfigHelpers)
 set(ATLAS_CMAKE_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/CurvatureAtlas)
 
 install(TARGETS atlas_core EXPORT CurvatureAtlasTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/curvature_atlas)
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# core's headers go flat to include/curvature_atlas/core, from their source
+# folders, under the names they are included by ("core/model.h"): every *.h
+# of core's include roots (cmake/include_roots.cmake).
+get_target_property(core_headers atlas_core ATLAS_SOURCE_HEADERS)
+install(FILES ${core_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/curvature_atlas/core)
+target_include_directories(atlas_core
+  INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/curvature_atlas>)
 install(TARGETS atlas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT CurvatureAtlasTargets
   NAMESPACE CurvatureAtlas::

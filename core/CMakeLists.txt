@@ -3,11 +3,13 @@
 # as CurvatureAtlas::core (cmake/package.cmake); position-independent so that
 # shared objects (the Python module, a consumer's plugin) can link it.
 file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-file(GLOB core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 add_library(atlas_core STATIC ${core_sources})
 add_library(CurvatureAtlas::core ALIAS atlas_core)
-target_sources(atlas_core PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES ${core_headers})
+# The batch's internals and the RQA kernels' bodies (*.inc) only for core's
+# own sources (and the white-box test of the lanes, tests/CMakeLists.txt).
+atlas_include_root(atlas_core core PRIVATE batch_internal.h)
+get_target_property(core_public_root atlas_core ATLAS_PUBLIC_ROOT)
+get_target_property(core_private_root atlas_core ATLAS_PRIVATE_ROOT)
 set_target_properties(atlas_core PROPERTIES EXPORT_NAME core
   OUTPUT_NAME curvature_atlas_core POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(atlas_core
@@ -26,7 +28,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
 endif()
 foreach(level IN LISTS atlas_batch_levels)
   add_library(atlas_batch_${level} OBJECT isa/batch_kernels.cc)
-  target_include_directories(atlas_batch_${level} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(atlas_batch_${level} PRIVATE ${core_public_root} ${core_private_root})
   target_compile_definitions(atlas_batch_${level} PRIVATE ATLAS_BATCH_LEVEL=batch_${level})
   target_compile_options(atlas_batch_${level} PRIVATE ${atlas_batch_flags_${level}})
   target_sources(atlas_core PRIVATE $<TARGET_OBJECTS:atlas_batch_${level}>)

@@ -3,5 +3,5 @@
 # read, which directories it writes into; and the atomic writer and the
 # checksum built on them (atomic_file.h, digest.h). Below the sweep and draw libraries.
 add_library(atlas_files STATIC owned_files.cc atomic_file.cc digest.cc)
-target_include_directories(atlas_files PUBLIC ${PROJECT_SOURCE_DIR})
+atlas_include_root(atlas_files files)
 set_target_properties(atlas_files PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -10,8 +10,8 @@
 pybind11_add_module(atlas_python MODULE module.cc)
 set_target_properties(atlas_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/curvature_atlas)
-target_link_libraries(atlas_python PRIVATE atlas_core atlas_sweep_results atlas_sweep_evaluation)
-target_include_directories(atlas_python PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(atlas_python PRIVATE atlas_core atlas_sweep_config atlas_sweep_results
+  atlas_sweep_evaluation)
 target_compile_definitions(atlas_python PRIVATE ATLAS_VERSION="${PROJECT_VERSION}")
 
 set(package_sources ${CMAKE_CURRENT_SOURCE_DIR}/curvature_atlas/__init__.py)

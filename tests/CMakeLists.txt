@@ -26,12 +26,15 @@ function(atlas_test_suite name)
 endfunction()
 
 atlas_test_suite(core atlas_core Ceres::ceres Boost::headers)
-atlas_test_suite(sweep atlas_sweep_engine PkgConfig::NETCDF)
+# The lanes' white-box test reads the batch's internals (core/batch_internal.h),
+# which core keeps in its private include root.
+target_include_directories(core_tests PRIVATE $<TARGET_PROPERTY:atlas_core,ATLAS_PRIVATE_ROOT>)
+atlas_test_suite(sweep atlas_sweep_engine atlas_files PkgConfig::NETCDF)
 if(ATLAS_RENDER)
-  atlas_test_suite(draw atlas_draw)
+  atlas_test_suite(draw atlas_draw atlas_files)
   atlas_test_suite(figures atlas_figures atlas_sweep_engine)
 endif()
-atlas_test_suite(atlas nlohmann_json::nlohmann_json atlas_sweep_engine)
+atlas_test_suite(atlas nlohmann_json::nlohmann_json atlas_sweep_engine atlas_files)
 add_subdirectory(examples)
 add_subdirectory(architecture)
 # The fault suite's full disk where no tmpfs can be mounted (LD_PRELOAD).

@@ -8,7 +8,7 @@
 # The sweep knows nothing of drawing.
 file(GLOB figures_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(atlas_figures STATIC ${figures_sources})
-target_include_directories(atlas_figures PUBLIC ${PROJECT_SOURCE_DIR}/render)
+atlas_include_root(atlas_figures figures)
 target_link_libraries(atlas_figures
   PUBLIC atlas_draw atlas_core atlas_sweep_results atlas_sweep_evaluation
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE atlas_files nlohmann_json::nlohmann_json)

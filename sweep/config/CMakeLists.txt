@@ -14,6 +14,7 @@ add_library(atlas_sweep_config STATIC config.cc grid.cc cell_setup.cc result_sch
   ${CMAKE_CURRENT_BINARY_DIR}/default_config.cc)
 # Position-independent, as atlas_core: the Python module links it.
 set_target_properties(atlas_sweep_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+atlas_include_root(atlas_sweep_config sweep/config)
 target_link_libraries(atlas_sweep_config
-  PUBLIC atlas_core atlas_files
-  PRIVATE tomlplusplus::tomlplusplus)
+  PUBLIC atlas_core
+  PRIVATE atlas_files tomlplusplus::tomlplusplus)
