@@ -2,9 +2,20 @@
 # indicators and the balanced families. Depends on no other folder. Exported
 # as CurvatureAtlas::core (cmake/package.cmake); position-independent so that
 # shared objects (the Python module, a consumer's plugin) can link it.
-file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(atlas_core STATIC ${core_sources})
+#
+# Its folders group its files by concept, each folder's CMakeLists.txt says
+# what it holds; a header's include name stays "core/<name>.h" whatever its
+# folder (cmake/include_roots.cmake). isa/ is the batch's kernel, below.
+add_library(atlas_core STATIC)
 add_library(CurvatureAtlas::core ALIAS atlas_core)
+# A folder's sources (every *.cc in it) join atlas_core.
+function(atlas_core_folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  target_sources(atlas_core PRIVATE ${sources})
+endfunction()
+foreach(folder model random integrators lanes indicators balance control)
+  add_subdirectory(${folder})
+endforeach()
 # The batch's internals and the RQA kernels' bodies (*.inc) only for core's
 # own sources (and the white-box test of the lanes, tests/CMakeLists.txt).
 atlas_include_root(atlas_core core PRIVATE batch_internal.h)

@@ -5,7 +5,7 @@
 //  - Log(x): the project's own natural logarithm, branch-free polynomial code
 //    (+, −, ×, ÷ and bit operations only, in one fixed order, no FMA), used
 //    for ln |δ| of the tangent vector by the scalar engine
-//    (core/lyapunov.cc) and by the batch (core/orbit_lanes.h) alike: the
+//    (core/indicators/lyapunov.cc) and by the batch (core/orbit_lanes.h) alike: the
 //    C library's log is a call per lane, which cost a sweep's batch as much
 //    as the step's free rotation. Measured against a long double reference
 //    (tests/core/lane_math_test.cc, 10⁶ arguments each): max error 0.81 ulp

@@ -1,7 +1,7 @@
 // The indicator engine's batch: the orbits of one body in SIMD lockstep on
 // the splitting kernel (core/orbit_lanes.h, instantiated per instruction-set
 // level in core/isa/batch_kernels.cc), each lane repeating the scalar
-// engine's arithmetic (core/indicators.cc) to the bit — its schedule of
+// engine's arithmetic (core/indicators/indicators.cc) to the bit — its schedule of
 // integrator calls, their rounding at each hand-over, Eigen's norm, the C
 // library's logarithm — so that a batch lane's report is the report of
 // Run(body, x0). GALI's vectors ride in the lanes too, and at each

@@ -1,4 +1,4 @@
-// The line count of core/rqa.cc, compiled once per instruction set (the
+// The line count of core/indicators/rqa.cc, compiled once per instruction set (the
 // x86-64 baseline has no popcount instruction: libgcc's loop instead), as
 // core/rqa_row_kernel.inc is. No header guard: included more than once.
 //

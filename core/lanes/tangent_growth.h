@@ -1,7 +1,7 @@
 // The per-step arithmetic of the tangent-space indicators for the batch
 // lanes (core/orbit_lanes.h), written for a lane type T (double, or
 // lanes::Lanes<…>): the norm of a tangent vector, and FLI and MEGNO from its
-// logarithm, LyapunovAccumulator's (core/lyapunov.cc) operation for
+// logarithm, LyapunovAccumulator's (core/indicators/lyapunov.cc) operation for
 // operation, so that a lane has the engine's bits. Kept free of Eigen so
 // that the per-level batch translation units stay light.
 #ifndef ATLAS_CORE_TANGENT_GROWTH_H_
@@ -20,7 +20,7 @@ inline namespace ATLAS_LANES_ISA {
 // |v| of a 6-vector as the engine's Eigen computes v.norm() (its 2-lane
 // packets, which the project's x86-64 and NEON builds use):
 // √(((v0² + v2²) + v4²) + ((v1² + v3²) + v5²)), so that a batch lane
-// (core/batch.h) gets the bits of LyapunovAccumulator (core/lyapunov.cc).
+// (core/batch.h) gets the bits of LyapunovAccumulator (core/indicators/lyapunov.cc).
 template <typename T>
 T PairedNorm6(const T* v) {
   const T even = (v[0] * v[0] + v[2] * v[2]) + v[4] * v[4];

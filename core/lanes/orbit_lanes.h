@@ -1,7 +1,7 @@
 // The fixed-step indicator run of the splitting for batch lanes
 // (T = lanes::Lanes<…>, the batch of `atlas run`, core/batch.h): a lane of
 // the event driver (core/event_driver.h), walked over the same EventGrid as
-// the scalar IndicatorEngine::Run (core/indicators.cc, `atlas orbit`) and
+// the scalar IndicatorEngine::Run (core/indicators/indicators.cc, `atlas orbit`) and
 // repeating its arithmetic lane-wise, operation for operation. Between events
 // (LaneRun::Advance) one integrator call per span, with FLI and MEGNO from
 // ln |δ| (core/tangent_growth.h) and the energy drift after every step; at
@@ -329,7 +329,7 @@ void LaneRun<Axes, T, Tangents>::StoreSample(const T* omega, const T* gamma) {
   ++samples_;
 }
 
-// From event n to event next, as the engine (core/indicators.cc): one call
+// From event n to event next, as the engine (core/indicators/indicators.cc): one call
 // of the integrator's Advance over the span next·h − n·h, i.e. that span's
 // ⌈span/dt⌉ steps of span/⌈span/dt⌉ (within an ulp of h, not always h),
 // with the step times n·h + k·h_seg.

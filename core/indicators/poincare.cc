@@ -9,7 +9,7 @@ namespace atlas {
 namespace {
 
 namespace odeint = boost::numeric::odeint;
-// (Ω, Γ, t); a vector, as in core/runge_kutta.cc (odeint's copies of
+// (Ω, Γ, t); a vector, as in core/integrators/runge_kutta.cc (odeint's copies of
 // fixed-size arrays trip GCC's maybe-uninitialized).
 using Extended = std::vector<double>;
 

@@ -3,7 +3,7 @@
 // transient, an RQA sample every Δs, and the end T — and walks it, as
 // odeint's integrate_times walks its times and calls an observer. What runs
 // between the events, and what happens at each, is the lane's: the scalar
-// engine (core/indicators.cc, any integrator) and the batch's SIMD lanes
+// engine (core/indicators/indicators.cc, any integrator) and the batch's SIMD lanes
 // (core/orbit_lanes.h's LaneRun, per instruction-set level) are both driven
 // by the functions below, so that they walk the very same events.
 //

@@ -1,4 +1,4 @@
-// The pairwise-distance kernel of core/rqa.cc, compiled once per instruction
+// The pairwise-distance kernel of core/indicators/rqa.cc, compiled once per instruction
 // set: rqa.cc includes this file inside a namespace that first defines
 //   Vector                 a register of kLanes doubles,
 //   Load(p), Broadcast(x)  a vector from p[0 … kLanes), x in every lane,

@@ -74,7 +74,7 @@
 namespace atlas {
 
 namespace internal {
-struct RqaKernels;  // the kernels of one instruction-set level (core/rqa.cc)
+struct RqaKernels;  // the kernels of one instruction-set level (core/indicators/rqa.cc)
 
 // std::allocator whose value-less construct() default-initialises: a
 // vector of doubles grown by resize() leaves the new elements unwritten, as
@@ -315,7 +315,7 @@ class RqaAnalyzer {
                          double* epsilon2);
 
   IsaLevel level_;
-  const internal::RqaKernels* kernels_;  // compiled for level_ (core/rqa.cc)
+  const internal::RqaKernels* kernels_;  // compiled for level_ (core/indicators/rqa.cc)
   int n_ = 0;
   int dim_ = 0;
   std::size_t stride_ = 0;           // n_ rounded up to whole words

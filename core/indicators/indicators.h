@@ -54,7 +54,7 @@ inline constexpr int kIndicatorCount = 7;
 
 // One indicator's registry row: all that the engine, the command line and
 // `atlas orbit --json` need to know of it. The engine's observer of each
-// (core/indicators.cc) is bound to its row there.
+// (core/indicators/indicators.cc) is bound to its row there.
 struct IndicatorInfo {
   Indicator id;
   std::string_view name;  // in --indicators and `atlas orbit --json`'s "indicators"
@@ -235,7 +235,7 @@ class IndicatorEngine {
   // The splitting kernel's plan of a body (the batch), or null: a method the
   // batched kernel does not run.
   splitting::SplitPlan (*batch_plan_)(const Body&) = nullptr;
-  // The observers of the selected indicators (core/indicators.cc), built
+  // The observers of the selected indicators (core/indicators/indicators.cc), built
   // once and started afresh by every run.
   std::unique_ptr<internal::RunObservers> observers_;
   RqaAnalyzer rqa_;

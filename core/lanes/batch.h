@@ -3,7 +3,7 @@
 // vectors. The substeps (core/splitting_kernel.h) are written once,
 // templated on the lane type, for the scalar integrator and the batch; the
 // batch's indicator run (core/orbit_lanes.h) repeats the scalar engine's
-// arithmetic (core/indicators.cc) operation for operation. This binary holds
+// arithmetic (core/indicators/indicators.cc) operation for operation. This binary holds
 // one copy per instruction-set level — the x86-64 baseline (SSE2), AVX2 and
 // AVX-512 — picking the best the CPU runs. Every level uses the same IEEE
 // operations in the same order (no FMA contraction, correctly rounded √, the

@@ -1,0 +1,2 @@
+# The integrators: their registry, the Lie–Poisson splittings, the odeint steppers, fixed steps.
+atlas_core_folder()
