@@ -5,4 +5,4 @@
 # render.colormaps and render.formats against them, and below draw, which
 # implements them.
 add_library(atlas_figure_spec INTERFACE)
-target_include_directories(atlas_figure_spec INTERFACE ${PROJECT_SOURCE_DIR})
+atlas_include_root(atlas_figure_spec figure_spec)
