@@ -388,16 +388,23 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
     row_heights[row] = std::max(row_heights[row], figure.panels[k].in_grid.layout.height);
   }
   std::vector<LegendEntry> legend;
-  // Marked cells, per label in order of appearance, counted over all panels:
-  // the failed ones and the hatched ones whose interval spans the threshold.
-  using Marked = std::vector<std::pair<std::string, int>>;
+  // Marked cells, per label (and, for the failed ones, per colour of their
+  // panels' colour map) in order of appearance, counted over all panels: the
+  // failed ones and the hatched ones whose interval spans the threshold.
+  struct MarkedCells {
+    std::string label;
+    Rgb colour;
+    int cells = 0;
+  };
+  using Marked = std::vector<MarkedCells>;
   Marked failed, straddling;
-  auto count = [](Marked& marked, const std::string& label, int cells) {
+  auto count = [](Marked& marked, const std::string& label, Rgb colour, int cells) {
     if (cells == 0) return;
-    auto found =
-        std::find_if(marked.begin(), marked.end(), [&](const auto& m) { return m.first == label; });
-    if (found == marked.end()) found = marked.insert(marked.end(), {label, 0});
-    found->second += cells;
+    auto found = std::find_if(marked.begin(), marked.end(), [&](const MarkedCells& m) {
+      return m.label == label && ToRgba8(m.colour) == ToRgba8(colour);
+    });
+    if (found == marked.end()) found = marked.insert(marked.end(), {label, colour, 0});
+    found->cells += cells;
   };
   for (const AtlasPanelFigure& p : figure.panels) {
     for (const LegendEntry& e : p.figure.layout.legend) {
@@ -405,18 +412,20 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
         continue;  // marked cells: counted below
       if (std::find(legend.begin(), legend.end(), e) == legend.end()) legend.push_back(e);
     }
-    count(failed, p.figure.layout.failed_label, p.figure.layout.failed_cells);
-    count(straddling, p.figure.layout.straddling_label, p.figure.layout.straddling_cells);
+    const Colormap& map = *p.figure.layout.scale.map;
+    count(failed, p.figure.layout.failed_label, map.failed_colour(), p.figure.layout.failed_cells);
+    count(straddling, p.figure.layout.straddling_label, Viridis().Map(0.5),
+          p.figure.layout.straddling_cells);
   }
-  for (const auto& [label, cells] : straddling) {
+  for (const MarkedCells& m : straddling) {
     legend.push_back({LegendEntry::Kind::kIntervalHatch,
-                      label + " (" + std::to_string(cells) + " over all panels)",
-                      Colour(Viridis().Map(0.5)), ""});
+                      m.label + " (" + std::to_string(m.cells) + " over all panels)",
+                      Colour(m.colour), ""});
   }
-  for (const auto& [label, cells] : failed) {
+  for (const MarkedCells& m : failed) {
     legend.push_back({LegendEntry::Kind::kSwatch,
-                      label + " (" + std::to_string(cells) + " over all panels)",
-                      Colour(Viridis().failed_colour()), ""});
+                      m.label + " (" + std::to_string(m.cells) + " over all panels)",
+                      Colour(m.colour), ""});
   }
   const double legend_size = 7;
   const double legend_h = LegendHeight(*font, legend, text_width, legend_size);
