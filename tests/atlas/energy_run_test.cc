@@ -6,12 +6,10 @@
 #include <signal.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "tests/atlas/sweep_harness.h"
@@ -25,6 +23,7 @@ using atlas::testing::Slurp;
 using atlas::testing::Spawn;
 using atlas::testing::TileFiles;
 using atlas::testing::Wait;
+using atlas::testing::WaitForTiles;
 
 // 2 panels × 3 energies × 4 × 4 cells in tiles of 2: 24 tiles, T = 60 so
 // that a kill lands mid-run.
@@ -60,6 +59,19 @@ void ExpectSameResult(const fs::path& out) {
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
+// Runs the Python `script` (Debian's, with xarray) with `args`; true when
+// its assertions hold, its output kept in Scratch()/NAME.log.
+bool PythonChecks(const std::string& name, const std::string& script,
+                  const std::vector<std::string>& args) {
+  const fs::path path = Scratch() / (name + ".py"), log = Scratch() / (name + ".log");
+  std::ofstream(path) << script;
+  std::string command = "/usr/bin/python3 " + path.string();
+  for (const std::string& arg : args) command += " " + arg;
+  const bool ok = std::system((command + " >" + log.string() + " 2>&1").c_str()) == 0;
+  if (!ok) ADD_FAILURE() << command << "\n" << Slurp(log);
+  return ok;
+}
+
 TEST(EnergyRun, OneRowPerPanelSliceAndCellWithTheSlicesEnergy) {
   const std::string csv = Slurp(Reference() / "atlas.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3 * 16);  // header, 96 rows
@@ -87,11 +99,7 @@ TEST(EnergyRun, NetcdfHasTheEnergyDimensionAndTheOnsetOverIt) {
       "assert ds.onset_energy.dims == ('panel', 'y', 'x')\n"
       "assert ds.energy_absolute.dims == ('panel', 'energy')\n"
       "assert float(ds.chaotic_fraction.sel(energy=0.5).isel(panel=0, x=0, y=0)) >= 0\n";
-  const fs::path path = Scratch() / "energy_check.py";
-  std::ofstream(path) << script;
-  const std::string command =
-      "/usr/bin/python3 " + path.string() + " " + (Reference() / "atlas.nc").string();
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  PythonChecks("energy_check", script, {(Reference() / "atlas.nc").string()});
 }
 
 // Every body integrable on every leaf (Lagrange, Kovalevskaya, the sphere,
@@ -135,12 +143,7 @@ TEST(EnergyRun, IntegrableBodiesAreRegularAtEverySlice) {
       "    never = ds.onset_status.attrs['flag_meanings'].split().index('never')\n"
       "    assert (ds.onset_status.values[mask] == never).all(), path\n"
       "    print(path, int(mask.sum()), 'integrable bodies, none chaotic')\n";
-  const fs::path path = Scratch() / "integrable_check.py";
-  std::ofstream(path) << script;
-  const std::string command = "/usr/bin/python3 " + path.string() + " " + tops.string() + " " +
-                              free.string() + " >" + (Scratch() / "integrable_check.log").string();
-  EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n"
-                                             << Slurp(Scratch() / "integrable_check.log");
+  PythonChecks("integrable_check", script, {tops.string(), free.string()});
 }
 
 // One energy keeps the files of a result without an axis: the variables on
@@ -161,20 +164,13 @@ TEST(EnergyRun, OneEnergyIsAScalarCoordinate) {
       "assert ds.mle_mean.dims == ('panel', 'y', 'x'), ds.mle_mean.dims\n"
       "assert 'energy' not in ds.dims and 'energy' in ds.mle_mean.coords\n"
       "assert float(ds.mle_mean.energy) == 0.75 and float(ds.energy) == 0.75\n";
-  const fs::path path = Scratch() / "energy_one_check.py";
-  std::ofstream(path) << script;
-  const std::string command =
-      "/usr/bin/python3 " + path.string() + " " + (out / "atlas.nc").string();
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  PythonChecks("energy_one_check", script, {(out / "atlas.nc").string()});
 }
 
 TEST(EnergyRun, KilledThenResumedGivesTheSameBytes) {
   const fs::path out = Scratch() / "energy-killed";
   const pid_t pid = Spawn(StackedArgs(out, {"--threads", "1"}), Scratch() / "energy-killed.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (TileFiles(out) < 3 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  WaitForTiles(out, 3);
   ::kill(pid, SIGKILL);
   EXPECT_EQ(Wait(pid), 128 + SIGKILL);
   EXPECT_LT(TileFiles(out), 24) << "the run finished before the kill; make the tiles slower";
