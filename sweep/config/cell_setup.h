@@ -28,9 +28,9 @@ double GridX(const SweepConfig& config, int i);
 double GridY(const SweepConfig& config, int j);
 Body CellBody(const SweepConfig& config, const CellKey& cell);
 
-// The energy h of the cell's slice: ensemble.energy[cell.energy], or on the
-// cell's panel (h + |μ|)/|μ| of it when ensemble.energy_relative
-// (sweep/config/energy_axis.h).
+// The energy h of the cell's slice: the value ensemble.energy[cell.energy],
+// or, with ensemble.energy_relative, the h whose (h + |μ|)/|μ| on the cell's
+// panel that value is (sweep/config/energy_axis.h).
 double SliceEnergy(const SweepConfig& config, const CellKey& cell);
 
 // The sampler of the cell's ensemble: ensemble.measure at the slice's energy

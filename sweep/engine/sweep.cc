@@ -743,10 +743,10 @@ PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell) {
 PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
   const int panels = static_cast<int>(config.mu.size());
   CellEvaluator evaluator(config);
-  // Cells spread evenly over the plane, cycling through the slices (panels and
-  // energies): the cost
-  // varies with (x, y) (non-physical cells cost nothing, small inertia ratios
-  // turn the rotations' angles large, the balance solve varies). The points
+  // Cells spread evenly over the plane, cycling through the slices (panels
+  // and energies): the cost varies with (x, y) (non-physical cells cost
+  // nothing, small inertia ratios turn the rotations' angles large, the
+  // balance solve varies). The points
   // are Roberts' R2 sequence, (½ + k·a₁, ½ + k·a₂) mod 1 with a₁ = 1/g,
   // a₂ = 1/g², g the plastic number: any prefix covers the square evenly,
   // where a diagonal sampled mostly the corners and overestimated the
