@@ -32,6 +32,7 @@
 #include "core/orbit_analysis.h"
 #include "core/poincare.h"
 #include "core/staude.h"
+#include "sweep/config/cell_setup.h"
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
 #include "sweep/evaluation/cell.h"
@@ -372,8 +373,7 @@ SweepConfig ConfigFrom(const std::string& path, const std::vector<std::string>& 
 // checked against the grid.
 CellKey CheckedCell(const SweepConfig& config, int panel, int i, int j, int energy) {
   const CellKey cell{.panel = panel, .energy = energy, .i = i, .j = j};
-  if (panel < 0 || panel >= static_cast<int>(config.mu.size()) || i < 0 || i >= config.nx ||
-      j < 0 || j >= config.ny || energy < 0 || energy >= config.EnergyCount()) {
+  if (!ContainsCell(config, cell)) {
     std::string message = "cell ";
     message += CellName(cell);
     message += " is outside the grid (";

@@ -78,10 +78,14 @@ std::string LayerState(const SweepConfig& config, const std::string& layer) {
   return "unknown";
 }
 
+bool ContainsCell(const SweepConfig& config, const CellKey& cell) {
+  return cell.panel >= 0 && cell.panel < static_cast<int>(config.mu.size()) && cell.energy >= 0 &&
+         cell.energy < config.EnergyCount() && cell.i >= 0 && cell.i < config.nx && cell.j >= 0 &&
+         cell.j < config.ny;
+}
+
 std::int64_t CellOrder(const SweepConfig& config, const CellKey& cell) {
-  if (cell.panel < 0 || cell.panel >= static_cast<int>(config.mu.size()) || cell.energy < 0 ||
-      cell.energy >= config.EnergyCount() || cell.i < 0 || cell.i >= config.nx || cell.j < 0 ||
-      cell.j >= config.ny) {
+  if (!ContainsCell(config, cell)) {
     std::string message = "no cell ";
     message += CellName(cell);
     message += " in the sweep's grid";

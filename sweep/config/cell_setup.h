@@ -60,6 +60,8 @@ std::string LayerState(const SweepConfig& config, const std::string& layer);
 // (std::out_of_range for a cell outside the config's grid), CellAt the
 // inverse.
 std::int64_t CellOrder(const SweepConfig& config, const CellKey& cell);
+// Whether `cell` is one of the config's: its panel, slice, i and j in range.
+bool ContainsCell(const SweepConfig& config, const CellKey& cell);
 CellKey CellAt(const SweepConfig& config, std::int64_t order);
 
 // The columns of the config's result: those of every layer, and of the

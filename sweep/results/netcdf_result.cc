@@ -73,6 +73,7 @@ struct Dimensions {
   std::array<std::size_t, kAxes> lengths{};
   bool energy_axis = false;
 
+  Dimensions() = default;
   explicit Dimensions(const SweepConfig& config) : energy_axis(config.HasEnergyAxis()) {
     lengths = {config.mu.size(),
                config.energy.size(),
@@ -130,6 +131,7 @@ struct NetcdfResultWriter::State {
   ResultColumns columns;  // the config's: the variables defined
   int ncid = -1;
   std::vector<int> varids;  // by column; -1 for a column the result does not hold
+  Dimensions dims;          // the config's, with the file's ids
   std::int64_t next = 0;
   std::vector<CellResult> row;  // the cells of the grid row being filled
 
@@ -143,7 +145,8 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
   s.config = config;
   s.columns = ResultColumnsOf(config);
   Check(nc_create(path.c_str(), NC_NETCDF4 | NC_CLOBBER, &s.ncid), path, "cannot create");
-  Dimensions d(config);
+  s.dims = Dimensions(config);
+  Dimensions& d = s.dims;
   for (int a = 0; a < kAxes; ++a) {
     if (!d.Has(static_cast<Axis>(a))) continue;
     Check(nc_def_dim(s.ncid, kAxisNames[a], d.lengths[a], &d.ids[a]), path,
@@ -296,7 +299,6 @@ void NetcdfResultWriter::Append(const CellResult& cell) {
 
 void NetcdfResultWriter::State::WriteRow() {
   const CellKey first = CellAt(config, next - config.nx);
-  const Dimensions d(config);
   const std::size_t samples = static_cast<std::size_t>(config.samples);
   std::vector<double> doubles;
   std::vector<int> ints;
@@ -318,7 +320,7 @@ void NetcdfResultWriter::State::WriteRow() {
         }
       }
     }
-    CellHyperslab(c, d, first, /*row=*/true, &start, &count);
+    CellHyperslab(c, dims, first, /*row=*/true, &start, &count);
     const int varid = varids[static_cast<std::size_t>(k)];
     const std::string name(c.name);
     if (IsInteger(c.type)) {
@@ -490,9 +492,7 @@ void ReadNetcdfResult(const std::string& path, std::uint64_t config_hash, Result
 
 CellResult ReadNetcdfCell(const std::string& path, std::uint64_t config_hash,
                           const SweepConfig& config, const CellKey& key) {
-  try {
-    CellOrder(config, key);
-  } catch (const std::out_of_range&) {
+  if (!ContainsCell(config, key)) {
     std::string message = path;
     message += ": no cell ";
     message += CellName(key);
