@@ -53,10 +53,7 @@ const fs::path& Reference() {
 
 void ExpectSameResult(const fs::path& out) {
   EXPECT_EQ(Slurp(out / "atlas.csv"), Slurp(Reference() / "atlas.csv"));
-  const std::string command = "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) +
-                              "/tools/check_atlas_nc.py --same " + Reference().string() + " " +
-                              out.string() + " >/dev/null";
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  atlas::testing::ExpectSameNetcdfData(Reference(), out);
 }
 
 // Runs the Python `script` (Debian's, with xarray) with `args`; true when

@@ -55,13 +55,9 @@ const std::string& ReferenceCsv() {
   return csv;
 }
 
-// atlas.nc of `out` holds the reference run's data (its run attributes —
-// host, command line, times — aside), judged by xarray.
+// atlas.nc of `out` holds the reference run's data.
 void ExpectSameNetcdfData(const fs::path& out) {
-  const std::string command =
-      "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) + "/tools/check_atlas_nc.py --same " +
-      (Scratch() / "reference").string() + " " + out.string() + " >/dev/null";
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  atlas::testing::ExpectSameNetcdfData(Scratch() / "reference", out);
 }
 
 TEST(AtlasRun, ReferenceHasEveryCell) {

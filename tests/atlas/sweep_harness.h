@@ -5,6 +5,7 @@
 #ifndef ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
 #define ATLAS_TESTS_ATLAS_SWEEP_HARNESS_H_
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -74,6 +75,16 @@ inline int Wait(pid_t pid) {
 inline int RunLogged(const std::vector<std::string>& args, const std::string& name,
                      bool mpi = false) {
   return Wait(Spawn(args, Scratch() / (name + ".log"), mpi));
+}
+
+// Results `a` and `b` hold the same atlas.nc data (their run attributes —
+// host, command line, times — aside), judged by xarray
+// (tools/check_atlas_nc.py --same).
+inline void ExpectSameNetcdfData(const fs::path& a, const fs::path& b) {
+  const std::string command = "/usr/bin/python3 " + std::string(ATLAS_SOURCE_DIR) +
+                              "/tools/check_atlas_nc.py --same " + a.string() + " " + b.string() +
+                              " >/dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
 // How many finished tiles DIR/tiles holds.
