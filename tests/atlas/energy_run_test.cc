@@ -95,8 +95,18 @@ TEST(EnergyRun, NetcdfHasTheEnergyDimensionAndTheOnsetOverIt) {
       "assert list(ds.energy.values) == [-0.5, 0.5, 1.5], ds.energy.values\n"
       "assert ds.onset_energy.dims == ('panel', 'y', 'x')\n"
       "assert ds.energy_absolute.dims == ('panel', 'energy')\n"
-      "assert float(ds.chaotic_fraction.sel(energy=0.5).isel(panel=0, x=0, y=0)) >= 0\n";
-  PythonChecks("energy_check", script, {(Reference() / "atlas.nc").string()});
+      // The slice labelled h = 0.5 holds atlas.csv's rows of energy_index 1:
+      // every cell of both panels, value for value.
+      "import csv\n"
+      "rows = [r for r in csv.DictReader(open(sys.argv[2])) if r['energy_index'] == '1']\n"
+      "assert len(rows) == 2 * 4 * 4, len(rows)\n"
+      "at_half = ds.chaotic_fraction.sel(energy=0.5)\n"
+      "for r in rows:\n"
+      "    got = float(at_half.isel(panel=int(r['panel']), x=int(r['i']), y=int(r['j'])))\n"
+      "    want = float(r['chaotic_fraction'] or 'nan')  # an empty field is missing\n"
+      "    assert got == want or (got != got and want != want), (r, got)\n";
+  PythonChecks("energy_check", script,
+               {(Reference() / "atlas.nc").string(), (Reference() / "atlas.csv").string()});
 }
 
 // Every body integrable on every leaf (Lagrange, Kovalevskaya, the sphere,

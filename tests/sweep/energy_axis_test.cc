@@ -141,7 +141,11 @@ TEST(EnergyAxis, SamplesShareTheirUniformsAcrossSlices) {
       ASSERT_TRUE(x);
       const State expected = MicrocanonicalState(body, config.energy[e], u);
       EXPECT_EQ(*x, expected) << "sample " << sample << ", slice " << e;
-      EXPECT_NEAR(Energy(body, x->data()), config.energy[e], 1e-14 * 8);  // a few ulps of |h| ≤ 4
+      // 16 ulp of the largest term, as the sampler's tests bound it: K|n|² and
+      // ⟨μ,Γ⟩ each carry a handful of roundings of numbers at most |h| + |μ|.
+      const double round_off = 16 * std::numeric_limits<double>::epsilon() *
+                               (std::fabs(config.energy[e]) + body.mu.norm() + 1.0);
+      EXPECT_NEAR(Energy(body, x->data()), config.energy[e], round_off);
     }
   }
 }
