@@ -168,11 +168,12 @@ Runner AddPlanCommand(CLI::App& app) {
     constexpr double kMiB = 1 << 20;
     std::printf(
         "memory         %.4g MiB on %d thread(s) (a tile of %d x %d cells x %.4g KiB at "
-        "%d samples: %.4g MiB per thread; then the assembly's band of %d x %d cells: "
+        "%d samples: %.4g MiB per thread; then the assembly's band of %d x %d cells%s: "
         "%.4g MiB)\n",
         storage.PeakBytes(threads) / kMiB, threads, storage.tile_ni, storage.tile_nj,
         storage.cell_bytes / 1024, config.samples, storage.tile_bytes / kMiB, config.nx,
-        storage.band_nj, storage.assembly_bytes / kMiB);
+        storage.band_nj, storage.onset_bytes > 0 ? " and a panel's onsets" : "",
+        storage.assembly_bytes / kMiB);
     std::printf(
         "disk           %.4g MiB (tiles %.4g MiB, atlas.csv and atlas.nc at most %.4g "
         "MiB)\n",

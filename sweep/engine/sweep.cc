@@ -791,7 +791,11 @@ StoragePlan PlanStorage(const SweepConfig& config, const RunOptions& run) {
   if (!sharded) {
     double band_cells = 0;
     for (int tx = 0; tx < layout.tiles_x(); ++tx) band_cells += layout.Rect(tx).cells();
-    plan.assembly_bytes = band_cells * plan.cell_bytes;
+    if (config.HasEnergyAxis()) {  // PanelOnsets's fractions, then its onsets (at most both)
+      const double plane = static_cast<double>(config.nx) * config.ny;
+      plan.onset_bytes = plane * (config.EnergyCount() * sizeof(SliceFraction) + sizeof(Onset));
+    }
+    plan.assembly_bytes = band_cells * plan.cell_bytes + plan.onset_bytes;
   }
   // The shard's tiles; on --resume not those already there whole (a tile of
   // the right size that fails its checksum is replaced by one of the same

@@ -117,7 +117,11 @@ struct StoragePlan {
   int tile_ni = 0, tile_nj = 0;  // the largest tile: min(tile, nx) x min(tile, ny) cells
   double tile_bytes = 0;         // what a thread holds: the largest tile's cells
   int band_nj = 0;               // the tallest band: nx x band_nj cells
-  double assembly_bytes = 0;     // the band rank 0 holds to write the result (0 for a shard)
+  // With an energy axis, one panel's chaotic fractions over every slice and
+  // the onsets computed from them, held while the panel is written.
+  double onset_bytes = 0;
+  // The band and the onsets, held by rank 0 to write the result (0 for a shard).
+  double assembly_bytes = 0;
   double tiles_disk_bytes = 0;   // the tile files the run writes into DIR/tiles
   double result_disk_bytes = 0;  // atlas.csv and atlas.nc (undeflated: at most this; 0 for a shard)
 

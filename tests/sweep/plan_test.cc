@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/config/cell_setup.h"
 #include "sweep/config/result_schema.h"
 #include "sweep/engine/sweep.h"
 #include "sweep/results/cell_codec.h"
@@ -72,6 +73,17 @@ TEST(PlanStorage, TileCellsTimesTheEncodedCellAndTheAssemblysBand) {
   // 160 tiles (2 x 8 x 10), the column at i = 28 two cells wide.
   EXPECT_EQ(plan.tiles_disk_bytes, TileFilesBytes(config, AllTiles(config)));
   EXPECT_GT(plan.result_disk_bytes, 2400 * 2 * cell);  // atlas.nc, and atlas.csv beside
+}
+
+TEST(PlanStorage, WithAnEnergyAxisTheAssemblyHoldsAPanelsOnsets) {
+  SweepConfig config;  // 30 x 40 cells per panel
+  config.energy = {0.5, 1.0, 1.5};
+  const StoragePlan plan = PlanStorage(config);
+  const double cell = static_cast<double>(EncodedCellSize(config.samples, ResultColumnsOf(config)));
+  // 1200 bodies x (3 slices' fractions of 4 doubles, 32 bytes each, and one
+  // onset of 4 doubles and a string_view, 48 bytes on a 64-bit machine).
+  EXPECT_EQ(plan.onset_bytes, 1200 * (3 * 32 + 48));
+  EXPECT_EQ(plan.assembly_bytes, 30 * 4 * cell + plan.onset_bytes);
 }
 
 TEST(PlanStorage, TilesAreClippedToTheGrid) {
