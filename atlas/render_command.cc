@@ -28,14 +28,14 @@ int RunRender(const RenderArguments& args) {
   if (!std::filesystem::is_directory(dir)) {
     throw UsageError("render: '" + args.dir + "' is not a directory");
   }
-  if (!std::filesystem::exists(dir / "manifest.json")) {
+  if (!std::filesystem::exists(dir / kManifestFileName)) {
     throw UsageError("render: '" + args.dir + "' holds no finished result (no manifest.json; run " +
                      "`atlas run --out " + args.dir + "` first)");
   }
   // Refused by the open helper's rule (and in its words) before the lock
   // file is made: a directory that holds no readable manifest is left as it
   // was.
-  if (std::string why; !IsReadableRegularFile((dir / "manifest.json").string(), &why)) {
+  if (std::string why; !IsReadableRegularFile((dir / kManifestFileName).string(), &why)) {
     throw UsageError("render: " + why);
   }
   for (const std::string& assignment : args.overrides) {
@@ -59,7 +59,7 @@ int RunRender(const RenderArguments& args) {
     }
     WarnKeptFigures(summary);
     std::printf("wrote %zu files: %s and the panels in %s", summary.written.size(),
-                summary.written.back().c_str(), (dir / "panels").c_str());
+                summary.written.back().c_str(), (dir / kPanelsFolderName).c_str());
     if (!summary.removed.empty()) {
       std::printf("; removed the previous render's %zu others", summary.removed.size());
     }

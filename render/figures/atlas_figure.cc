@@ -14,6 +14,7 @@
 #include "figures/integrable_overlays.h"
 #include "files/owned_files.h"
 #include "sweep/config/config.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas {
 
@@ -209,7 +210,7 @@ bool AtlasFigureOptions::IsValid(std::string* error) const {
 AtlasFigureOptions AtlasFigureOptionsFromResult(const std::filesystem::path& dir,
                                                 const std::vector<std::string>& overrides) {
   AtlasFigureOptions options;
-  const std::filesystem::path path = dir / "config.toml";
+  const std::filesystem::path path = dir / kConfigFileName;
   SweepConfig config;
   std::string source, error;
   if (!std::filesystem::exists(path)) {
@@ -519,7 +520,7 @@ AtlasRenderSummary RenderAtlasDirectory(const std::filesystem::path& dir,
     context = CreateOffscreenContext();
   }
   const AtlasFigure figure = ComposeAtlasFigure(panels, options, font);
-  MakeOwnDirectory(dir / "panels");  // not through a link into another directory
+  MakeOwnDirectory(dir / kPanelsFolderName);  // not through a link into another directory
   AtlasRenderSummary summary;
   summary.skipped_layers = figure.skipped_layers;
   FigureList list;

@@ -138,7 +138,7 @@ FigureRemoval RemoveReplacedFigures(const fs::path& dir, const FigureList& previ
   for (const RecordedFigure& f : current.files) written.insert(f.name);
   // Not through a link into another directory (MakeOwnDirectory refuses one
   // before a render writes, and so does this).
-  const bool own_panels = WhyNotOwnDirectory(dir / "panels").empty();
+  const bool own_panels = WhyNotOwnDirectory(dir / kPanelsFolderName).empty();
   FigureRemoval removal;
   for (const RecordedFigure& f : previous.files) {
     if (written.contains(f.name) || !IsRenderedFigureName(f.name)) continue;

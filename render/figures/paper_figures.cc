@@ -10,6 +10,7 @@
 #include "figures/integrable_overlays.h"
 #include "figures/provenance.h"
 #include "files/owned_files.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas {
 
@@ -258,7 +259,7 @@ balance = false
 }
 
 Figure1Result RegenerateFigure1(const Figure1Options& options) {
-  if (!std::filesystem::exists(options.from / "atlas.csv")) {
+  if (!std::filesystem::exists(options.from / kCsvFileName)) {
     throw RenderError("--from: '" + options.from.string() + "' holds no atlas.csv");
   }
   if (options.formats.empty()) throw RenderError("Figure 1: no output format");
@@ -280,7 +281,7 @@ Figure1Result RegenerateFigure1(const Figure1Options& options) {
   file.metadata = options.metadata;
   file.metadata.push_back({"Config digest", ConfigDigestOf(result.source)});
   file.metadata.push_back({"Title", "Figure 1 (regenerated)"});
-  file.metadata.push_back({"Source", (result.source / "atlas.csv").string()});
+  file.metadata.push_back({"Source", (result.source / kCsvFileName).string()});
   for (FigureFormat format : options.formats) {
     const std::filesystem::path path =
         options.out_dir / ("figure1." + std::string(FigureFormatName(format)));

@@ -7,12 +7,14 @@
 #include "files/owned_files.h"
 #include "sweep/results/manifest_keys.h"
 #include "sweep/results/result.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas {
 
 std::string ConfigDigestOf(const std::filesystem::path& result_dir) {
   std::string text, error;
-  if (!ReadRegularFile((result_dir / "manifest.json").string(), kMaxManifestBytes, &text, &error)) {
+  if (!ReadRegularFile((result_dir / kManifestFileName).string(), kMaxManifestBytes, &text,
+                       &error)) {
     return "unknown (" + error + ")";
   }
   try {

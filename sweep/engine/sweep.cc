@@ -331,7 +331,7 @@ class OutputDirectory {
     const std::string foreign = ForeignContents(dir_, config);
     if (foreign.empty()) return;
     bool forceable = WhyNotOwnDirectory(dir_).empty();
-    for (const char* folder : {"tiles", "panels"}) {
+    for (const char* folder : {kTilesFolderName, kPanelsFolderName}) {
       std::error_code error;
       forceable = forceable && !fs::is_symlink(fs::symlink_status(fs::path(dir_) / folder, error));
     }
@@ -360,7 +360,8 @@ bool AlreadyComplete(const World& world, const std::string& dir, std::uint64_t h
   VerifiedResult result;
   std::string problem;
   if (!VerifyResult(dir, &result, &problem)) {
-    if (fs::exists(dir + "/manifest.json")) Say(world, problem + "; computing the result again");
+    if (fs::exists(dir + "/" + kManifestFileName))
+      Say(world, problem + "; computing the result again");
     return false;
   }
   return result.config_hash == hash;
@@ -433,14 +434,14 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       // that could be taken for it (the figures included): not even on
       // --resume, where it would be another config's result until this run
       // completes, and for ever if it is interrupted.
-      for (const char* name : {"atlas.csv", "manifest.json", "shard.json"}) {
+      for (const char* name : {kCsvFileName, kManifestFileName, kShardFileName}) {
         fs::remove(dir + "/" + name);
       }
       RemoveRenderedFigures(dir);
       // config.toml first: it is what marks DIR as this config's run.
-      WriteFileAtomically(dir + "/config.toml", CanonicalToml(config));
-      if (!options.resume) RemoveOwnFolder(dir, "tiles");
-      MakeOwnDirectory(dir + "/tiles");
+      WriteFileAtomically(dir + "/" + kConfigFileName, CanonicalToml(config));
+      if (!options.resume) RemoveOwnFolder(dir, kTilesFolderName);
+      MakeOwnDirectory(dir + "/" + kTilesFolderName);
       std::map<std::string, int> reasons;
       for (int t : shard_tiles) {
         TileData tile;
@@ -615,7 +616,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
                                             {"cell_seconds", shard_seconds},
                                             {"tiles_computed", summary.tiles_computed},
                                             {"tiles_reused", summary.tiles_reused}};
-        WriteFileAtomically(dir + "/shard.json", manifest.dump(2) + "\n");
+        WriteFileAtomically(dir + "/" + kShardFileName, manifest.dump(2) + "\n");
         complete = 1;
       }
     } else {
@@ -628,7 +629,7 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
       };
       if (AssembleResult(
               config, dir, [&](int t) { return TilePath(dir, t); }, finish, &problem)) {
-        if (!options.keep_tiles) RemoveOwnFolder(dir, "tiles");
+        if (!options.keep_tiles) RemoveOwnFolder(dir, kTilesFolderName);
         complete = 1;
       }
     }
@@ -678,7 +679,8 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   }
   SweepConfig config;
   std::string error;
-  if (!LoadSweepConfig(shards[0].config_toml, shard_dirs[0] + "/shard.json", {}, &config, &error)) {
+  if (!LoadSweepConfig(shards[0].config_toml, shard_dirs[0] + "/" + kShardFileName, {}, &config,
+                       &error)) {
     throw std::runtime_error(error);
   }
   if (Hex64(ConfigHash(config)) != hash) {

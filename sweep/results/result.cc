@@ -26,8 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr const char* kCsvName = "atlas.csv";
-constexpr const char* kNetcdfName = "atlas.nc";
 
 // Buffered writes: the CSV goes out in pieces of about this size.
 constexpr std::size_t kWriteChunk = 1 << 20;
@@ -156,8 +154,8 @@ struct TemporaryName {
 
 struct ResultWriter::Files {
   Files(const std::string& dir, const SweepConfig& config)
-      : csv(dir + "/" + kCsvName),
-        nc_temporary{TemporaryPathFor(dir + "/" + kNetcdfName).string()},
+      : csv(dir + "/" + kCsvFileName),
+        nc_temporary{TemporaryPathFor(dir + "/" + kNetcdfFileName).string()},
         nc(std::in_place, nc_temporary.path, config) {}
   ~Files() {
     // Unlinked before it is closed: HDF5 may crash closing a file whose
@@ -187,7 +185,7 @@ ResultWriter::ResultWriter(const std::string& dir, const SweepConfig& config)
     : dir_(dir), config_(config) {
   fs::create_directories(dir);
   // First the manifest: from here on DIR holds no result until Commit.
-  if (fs::remove(dir + "/manifest.json")) SyncDirectory(dir);
+  if (fs::remove(dir + "/" + kManifestFileName)) SyncDirectory(dir);
   RemoveRenderedFigures(dir);
   files_ = std::make_unique<Files>(dir, config);
   files_->pending = CsvHeader(ResultColumnsOf(config)) + "\n";
@@ -248,7 +246,7 @@ void ResultWriter::Commit(nlohmann::json manifest) {
     throw std::runtime_error(files_->nc_temporary.path + ": cannot be read back (" + unread + ")");
   }
   files_->csv.Commit();
-  CommitRename(files_->nc_temporary.path, dir_ + "/" + kNetcdfName, dir_);
+  CommitRename(files_->nc_temporary.path, dir_ + "/" + kNetcdfFileName, dir_);
   files_->nc_temporary.path.clear();
   WriteFileAtomically(dir_ + "/config.toml", config_toml);
   manifest[manifest_key::kResultSchema] = Hex64(SchemaDigest(ResultColumnsOf(config_)));
@@ -256,24 +254,24 @@ void ResultWriter::Commit(nlohmann::json manifest) {
   manifest[manifest_key::kConfigHash] = config_hash;
   manifest[manifest_key::kCells] = config_.CellCount();
   manifest[manifest_key::kFiles] = {
-      {kCsvName,
+      {kCsvFileName,
        {{"bytes", files_->csv_bytes},
         {"fnv1a64", Hex64(files_->csv_digest)},
         {"rows", config_.CellCount() + 1}}},
-      {kNetcdfName, {{"bytes", nc_bytes}, {"fnv1a64", Hex64(nc_digest)}}},
-      {"config.toml", {{"bytes", config_toml.size()}, {"fnv1a64", Hex64(Fnv1a64(config_toml))}}}};
+      {kNetcdfFileName, {{"bytes", nc_bytes}, {"fnv1a64", Hex64(nc_digest)}}},
+      {kConfigFileName, {{"bytes", config_toml.size()}, {"fnv1a64", Hex64(Fnv1a64(config_toml))}}}};
   // Named, not vouched for: each render replaces it, and the manifest is
   // never rewritten.
   manifest[manifest_key::kCompanions] = nlohmann::json::array({kFigureListFile});
   // Last: the manifest makes the result.
-  WriteFileAtomically(dir_ + "/manifest.json", manifest.dump(2) + "\n");
+  WriteFileAtomically(dir_ + "/" + kManifestFileName, manifest.dump(2) + "\n");
   files_.reset();
 }
 
 // --- Verifying and reading. -------------------------------------------------
 
 bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* problem) {
-  const std::string manifest_path = dir + "/manifest.json";
+  const std::string manifest_path = dir + "/" + kManifestFileName;
   InputFile manifest_file;
   std::string manifest_text;
   if (!manifest_file.Open(manifest_path, problem)) {
@@ -325,7 +323,7 @@ bool VerifyResult(const std::string& dir, VerifiedResult* result, std::string* p
     return false;
   }
   const nlohmann::json& files = m[manifest_key::kFiles];
-  for (const char* name : {kCsvName, kNetcdfName}) {
+  for (const char* name : {kCsvFileName, kNetcdfFileName}) {
     if (!files.is_object() || !files.contains(name)) {
       *problem = manifest_path + ": names no " + name;
       return false;
@@ -369,12 +367,12 @@ ResultTable LoadResult(const std::string& dir) {
   std::string problem;
   if (!VerifyResult(dir, &verified, &problem)) throw ResultError(problem);
   const SweepConfig& config = verified.config;
-  const std::string path = dir + "/" + kCsvName;
+  const std::string path = dir + "/" + kCsvFileName;
   // A row holds at least one character and a separator per slot: a config
   // asking for more cells than the file could hold is refused before any
   // allocation.
   const std::uint64_t size =
-      verified.manifest[manifest_key::kFiles][kCsvName]["bytes"].get<std::uint64_t>();
+      verified.manifest[manifest_key::kFiles][kCsvFileName]["bytes"].get<std::uint64_t>();
   if (static_cast<double>(size) <
       2.0 * CsvColumnCount(ResultColumnsOf(config)) * static_cast<double>(config.CellCount())) {
     throw ResultError(path + ": " + std::to_string(size) + " bytes cannot hold the " +
@@ -382,7 +380,7 @@ ResultTable LoadResult(const std::string& dir) {
   }
   ResultTable table(config);
   try {
-    ReadNetcdfResult(dir + "/" + kNetcdfName, verified.config_hash, &table);
+    ReadNetcdfResult(dir + "/" + kNetcdfFileName, verified.config_hash, &table);
   } catch (const std::runtime_error& e) {
     throw ResultError(e.what());
   }
@@ -395,7 +393,7 @@ CellResult LoadResultCell(const std::string& dir, const CellKey& key, VerifiedRe
   if (!VerifyResult(dir, &result, &problem)) throw ResultError(problem);
   try {
     CellResult cell =
-        ReadNetcdfCell(dir + "/" + kNetcdfName, result.config_hash, result.config, key);
+        ReadNetcdfCell(dir + "/" + kNetcdfFileName, result.config_hash, result.config, key);
     if (verified != nullptr) *verified = std::move(result);
     return cell;
   } catch (const std::runtime_error& e) {

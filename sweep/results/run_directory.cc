@@ -149,8 +149,9 @@ std::string AtlasFigureName(FigureFormat format) {
 
 const std::vector<std::string>& ResultEntries() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {kLockFileName,   "config.toml", "tiles",  "atlas.csv",
-                                  "manifest.json", "shard.json",  "panels", "atlas.nc"};
+    std::vector<std::string> n = {kLockFileName,     kConfigFileName,   kTilesFolderName,
+                                  kCsvFileName,      kManifestFileName, kShardFileName,
+                                  kPanelsFolderName, kNetcdfFileName};
     for (const FigureFormatEntry& entry : kFigureFormats) n.push_back(AtlasFigureName(entry.id));
     n.push_back(kFigureListFile);
     return n;
@@ -172,7 +173,7 @@ std::string ForeignContents(const std::string& dir, const SweepConfig& config, i
       foreign.push_back(name);
       continue;
     }
-    if (name == "tiles" || name == "panels") {
+    if (name == kTilesFolderName || name == kPanelsFolderName) {
       // What a user put there is foreign too (it must survive a run).
       if (entry.is_symlink(error)) {
         foreign.push_back(name + " (a symbolic link)");
@@ -198,16 +199,16 @@ std::string ForeignContents(const std::string& dir, const SweepConfig& config, i
   const std::string hash = Hex64(ConfigHash(config));
   const fs::path path(dir);
   std::string theirs;
-  if (fs::exists(path / "config.toml", error)) {
+  if (fs::exists(path / kConfigFileName, error)) {
     SweepConfig recorded;
     std::string source, why;
-    if (!LoadSweepConfigFile((path / "config.toml").string(), {}, &recorded, &source, &why)) {
+    if (!LoadSweepConfigFile((path / kConfigFileName).string(), {}, &recorded, &source, &why)) {
       return dir + " holds a config.toml this version cannot read (" + why +
              "); refusing to replace it without --force";
     }
     theirs = Hex64(ConfigHash(recorded));
   } else {
-    for (const char* name : {"manifest.json", "shard.json"}) {
+    for (const char* name : {kManifestFileName, kShardFileName}) {
       if (theirs.empty()) theirs = RecordedHash(path / name);
     }
   }
@@ -222,14 +223,14 @@ std::string ForeignContents(const std::string& dir, const SweepConfig& config, i
   }
   // This config's result; a shard must not replace another part of it.
   if (shard_count > 1) {
-    if (fs::exists(path / "manifest.json", error)) {
+    if (fs::exists(path / kManifestFileName, error)) {
       return dir +
              " holds the finished result of this config; a shard would replace it "
              "(choose another --out for shard " +
              std::to_string(shard) + "/" + std::to_string(shard_count) + ")";
     }
     std::string text, why;
-    if (ReadRegularFile((path / "shard.json").string(), kMaxShardRecordBytes, &text, &why)) {
+    if (ReadRegularFile((path / kShardFileName).string(), kMaxShardRecordBytes, &text, &why)) {
       try {
         const nlohmann::json json = nlohmann::json::parse(text);
         const nlohmann::json& part = json.at("shard");
@@ -260,8 +261,8 @@ bool IsOwnFolderEntry(const std::string& folder, const std::string& name) {
     pattern += ')';
     return std::regex(pattern);
   }();
-  if (folder == "tiles") return std::regex_match(name, tile);
-  if (folder == "panels") return std::regex_match(name, panel);
+  if (folder == kTilesFolderName) return std::regex_match(name, tile);
+  if (folder == kPanelsFolderName) return std::regex_match(name, panel);
   return false;
 }
 
@@ -282,7 +283,7 @@ void RemoveOwnFolder(const std::string& dir, const std::string& folder) {
 int RemoveStaleTemporaries(const std::string& dir) {
   int removed = 0;
   for (const fs::path& folder :
-       {fs::path(dir), fs::path(dir) / "tiles", fs::path(dir) / "panels"}) {
+       {fs::path(dir), fs::path(dir) / kTilesFolderName, fs::path(dir) / kPanelsFolderName}) {
     std::error_code error;
     // Not through a link: its temporaries would be another directory's.
     if (!WhyNotOwnDirectory(folder).empty() || !fs::is_directory(folder, error)) continue;
@@ -302,13 +303,13 @@ void RemoveRenderedFigures(const std::string& dir) {
     fs::remove(dir + "/" + AtlasFigureName(entry.id));
   }
   fs::remove(dir + "/" + kFigureListFile);
-  RemoveOwnFolder(dir, "panels");
+  RemoveOwnFolder(dir, kPanelsFolderName);
 }
 
 void RemoveResultEntries(const std::string& dir) {
   for (const std::string& name : ResultEntries()) {
     if (name == kLockFileName) continue;
-    if (name == "tiles" || name == "panels") {
+    if (name == kTilesFolderName || name == kPanelsFolderName) {
       RemoveOwnFolder(dir, name);
     } else {
       std::error_code ignored;  // a directory a user made there stays

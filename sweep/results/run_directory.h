@@ -59,8 +59,17 @@ class DirectoryLock {
   int pid_;  // of the process that locked
 };
 
-// The name of the lock file inside a result directory.
+// The names inside a result directory, each spelled here once.
 inline constexpr const char* kLockFileName = ".atlas.lock";
+inline constexpr const char* kConfigFileName = "config.toml";  // the run's config, written first
+inline constexpr const char* kTilesFolderName = "tiles";       // finished tiles, until assembly
+inline constexpr const char* kCsvFileName = "atlas.csv";
+inline constexpr const char* kNetcdfFileName = "atlas.nc";
+inline constexpr const char* kManifestFileName =
+    "manifest.json";  // written last: the result is whole
+inline constexpr const char* kShardFileName =
+    "shard.json";  // a shard's record, in its manifest's place
+inline constexpr const char* kPanelsFolderName = "panels";  // the panels' figures
 
 // The names a result directory may hold (files and folders), lock included.
 const std::vector<std::string>& ResultEntries();

@@ -8,6 +8,7 @@
 #include "files/digest.h"
 #include "files/owned_files.h"
 #include "sweep/results/cell_codec.h"
+#include "sweep/results/run_directory.h"
 
 namespace atlas {
 namespace {
@@ -43,7 +44,7 @@ TileRect TileLayout::Rect(int tile) const {
 std::string TilePath(const std::string& dir, int tile) {
   char name[32];
   std::snprintf(name, sizeof name, "tile-%06d.bin", tile);
-  return dir + "/tiles/" + name;
+  return dir + "/" + kTilesFolderName + "/" + name;
 }
 
 namespace {
