@@ -1,7 +1,8 @@
 // `atlas plan [CONFIG.toml] [--set key=value]... [--cells N | --cell-seconds S]
 //  [--threads N] [--array-cpus N] [--time-limit D-HH:MM:SS]`: a dry run that
 // counts cells and tiles, estimates the CPU time by timing a few cells on the
-// thread's CPU clock (or from a given time per cell), states the memory per
+// run's threads' CPU clocks (or from a given time per cell) and the wall time
+// from the share of a core those threads had, states the memory per
 // thread and the bytes on disk, and with --array-cpus suggests a Slurm job
 // array for it, as the sbatch line of data/atlas-array.slurm.
 #include <omp.h>
@@ -112,7 +113,10 @@ Runner AddPlanCommand(CLI::App& app) {
   sub->add_option("--cell-seconds", args->cell_seconds,
                   "Plan with this CPU time per cell instead of timing cells (e.g. one measured "
                   "on the cluster's nodes)");
-  sub->add_option("--threads", args->threads, "Threads to assume for the wall time (0: all cores)");
+  sub->add_option(
+      "--threads", args->threads,
+      "Threads of the run: the cells are timed on as many, and the wall time is theirs (0: all "
+      "cores)");
   CLI::Option* array_cpus =
       sub->add_option("--array-cpus", args->array_cpus,
                       "Suggest a Slurm job array of tasks with this many CPUs each (1 to 4096)");
@@ -141,9 +145,9 @@ Runner AddPlanCommand(CLI::App& app) {
       throw UsageError("--cell-seconds: must be between 0 and 1e6 (0: time cells)");
     }
     const bool given = args->cell_seconds > 0;
-    const PlanEstimate plan =
-        given ? EstimatePlan(config, args->cell_seconds) : EstimatePlan(config, args->timed_cells);
     const int threads = args->threads > 0 ? args->threads : omp_get_num_procs();
+    const PlanEstimate plan = given ? EstimatePlan(config, args->cell_seconds)
+                                    : EstimatePlan(config, args->timed_cells, threads);
     std::printf("config         %s\n", source.c_str());
     std::printf("panels         %d\n", plan.panels);
     if (config.HasEnergyAxis()) {
@@ -156,14 +160,39 @@ Runner AddPlanCommand(CLI::App& app) {
     std::printf("tiles          %d (%d x %d cells)\n", plan.tiles, config.tile, config.tile);
     std::printf("orbits         %lld (%d per cell, T = %g)\n",
                 static_cast<long long>(plan.cells) * config.samples, config.samples, config.time);
+    const double wall = plan.WallSeconds(threads, omp_get_num_procs());
     if (given) {
       std::printf("per cell       %.4g s CPU (given by --cell-seconds)\n", plan.seconds_per_cell);
+      std::printf("cpu time       %.4g s\n", plan.cpu_seconds);
+      std::printf(
+          "wall time      %.4g s on %d thread(s), assuming a free core for each of up to %d\n",
+          wall, threads, omp_get_num_procs());
     } else {
-      std::printf("per cell       %.4g s CPU (mean of %d timed cells)\n", plan.seconds_per_cell,
-                  plan.timed_cells);
+      // The cells differ (the plane's corners cost more), so the spread is
+      // mostly theirs, not the clock's: the standard error says how far the
+      // extrapolation can be off.
+      if (plan.timed_cells == 1) {
+        std::printf("per cell       %.4g s CPU (1 timed cell)\n", plan.seconds_per_cell);
+      } else {
+        std::printf(
+            "per cell       %.4g s CPU (mean of %d timed cells, from %.4g to %.4g s; standard "
+            "error %.2g s)\n",
+            plan.seconds_per_cell, plan.timed_cells, plan.fastest_cell_seconds,
+            plan.slowest_cell_seconds, plan.seconds_per_cell_error);
+      }
+      const double spread = 2 * plan.seconds_per_cell_error * static_cast<double>(plan.cells);
+      if (std::isfinite(spread)) {
+        std::printf("cpu time       %.4g s (+/- %.2g s: 2 standard errors of the mean)\n",
+                    plan.cpu_seconds, spread);
+      } else {
+        std::printf("cpu time       %.4g s\n", plan.cpu_seconds);
+      }
+      std::printf(
+          "wall time      %.4g s on %d thread(s), each at the %.2f of a core the probe's %d "
+          "thread(s) had (%.4g s with a free core each)\n",
+          wall, threads, plan.core_share, plan.probe_threads,
+          plan.cpu_seconds / std::min(threads, omp_get_num_procs()));
     }
-    std::printf("cpu time       %.4g s\n", plan.cpu_seconds);
-    std::printf("wall time      %.4g s on %d thread(s)\n", plan.cpu_seconds / threads, threads);
     const StoragePlan storage = PlanStorage(config);
     constexpr double kMiB = 1 << 20;
     std::printf(

@@ -31,6 +31,7 @@
 #include "sweep/engine/progress.h"
 #include "sweep/engine/stop_signal.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/evaluation/intervals.h"
 #include "sweep/evaluation/onset.h"
 #include "sweep/results/cell_codec.h"
 #include "sweep/results/manifest_keys.h"
@@ -737,14 +738,22 @@ PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell) {
   plan.tiles = TileLayout(config).count();
   plan.panels = static_cast<int>(config.mu.size());
   plan.energies = config.EnergyCount();
-  plan.seconds_per_cell = seconds_per_cell;
+  plan.seconds_per_cell = plan.fastest_cell_seconds = plan.slowest_cell_seconds = seconds_per_cell;
   plan.cpu_seconds = seconds_per_cell * static_cast<double>(plan.cells);
   return plan;
 }
 
-PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
+double PlanEstimate::WallSeconds(int threads, int cores) const {
+  threads = std::max(1, threads);
+  // No more than the host's cores shared out, which a probe on fewer
+  // threads than the run's (fewer cells than threads) could not see.
+  const double free_share = std::min(1.0, static_cast<double>(std::max(1, cores)) / threads);
+  return cpu_seconds / (threads * (core_share > 0 ? std::min(core_share, free_share) : free_share));
+}
+
+PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells, int threads) {
   const int panels = static_cast<int>(config.mu.size());
-  CellEvaluator evaluator(config);
+  threads = std::max(1, std::min(threads, timed_cells));
   // Cells spread evenly over the plane, cycling through the slices (panels
   // and energies): the cost varies with (x, y) (non-physical cells cost
   // nothing, small inertia ratios turn the rotations' angles large, the
@@ -755,21 +764,56 @@ PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells) {
   // publication sweep by 1.6–1.9× against two of its shards run.
   constexpr double kPlastic = 1.32471795724474602596;
   constexpr double a1 = 1.0 / kPlastic, a2 = 1.0 / (kPlastic * kPlastic);
-  double seconds = 0;
-  for (int k = 0; k < timed_cells; ++k) {
-    const double u = std::fmod(0.5 + k * a1, 1.0), v = std::fmod(0.5 + k * a2, 1.0);
-    const int i = std::min(config.nx - 1, static_cast<int>(u * config.nx));
-    const int j = std::min(config.ny - 1, static_cast<int>(v * config.ny));
-    const double start = ThreadCpuSeconds();
-    const int slice = k % (panels * config.EnergyCount());
-    evaluator.Evaluate({.panel = slice / config.EnergyCount(),
-                        .energy = slice % config.EnergyCount(),
-                        .i = i,
-                        .j = j});
-    seconds += ThreadCpuSeconds() - start;
+  std::vector<double> cell_seconds(static_cast<std::size_t>(std::max(0, timed_cells)));
+  std::vector<double> shares(static_cast<std::size_t>(threads), 0.0);
+  // On as many threads as the run will have, so that the share of a core
+  // each gets is the one the run would get from the host as it is now.
+#pragma omp parallel num_threads(threads)
+  {
+    CellEvaluator evaluator(config);
+    const double cpu_start = ThreadCpuSeconds();
+    const Clock::time_point wall_start = Clock::now();
+    bool busy = false;
+#pragma omp for schedule(dynamic, 1) nowait
+    for (int k = 0; k < timed_cells; ++k) {
+      const double u = std::fmod(0.5 + k * a1, 1.0), v = std::fmod(0.5 + k * a2, 1.0);
+      const int i = std::min(config.nx - 1, static_cast<int>(u * config.nx));
+      const int j = std::min(config.ny - 1, static_cast<int>(v * config.ny));
+      const double start = ThreadCpuSeconds();
+      const int slice = k % (panels * config.EnergyCount());
+      evaluator.Evaluate({.panel = slice / config.EnergyCount(),
+                          .energy = slice % config.EnergyCount(),
+                          .i = i,
+                          .j = j});
+      cell_seconds[static_cast<std::size_t>(k)] = ThreadCpuSeconds() - start;
+      busy = true;
+    }
+    // Its busy time only: nowait, so no barrier waits for the other threads.
+    const double wall = Since(wall_start);
+    if (busy && wall > 0) {
+      shares[static_cast<std::size_t>(omp_get_thread_num())] =
+          std::min(1.0, (ThreadCpuSeconds() - cpu_start) / wall);
+    }
   }
-  PlanEstimate plan = EstimatePlan(config, timed_cells > 0 ? seconds / timed_cells : 0.0);
+  double sum = 0;
+  for (double t : cell_seconds) sum += t;
+  const double mean = timed_cells > 0 ? sum / timed_cells : 0.0;
+  PlanEstimate plan = EstimatePlan(config, mean);
   plan.timed_cells = timed_cells;
+  if (timed_cells > 0) {
+    double squares = 0;
+    for (double t : cell_seconds) squares += (t - mean) * (t - mean);
+    plan.seconds_per_cell_error = StandardErrorOfMean(squares, timed_cells);
+    plan.fastest_cell_seconds = *std::min_element(cell_seconds.begin(), cell_seconds.end());
+    plan.slowest_cell_seconds = *std::max_element(cell_seconds.begin(), cell_seconds.end());
+    int busy_threads = 0;
+    double share_sum = 0;
+    for (double share : shares) {
+      if (share > 0) ++busy_threads, share_sum += share;
+    }
+    plan.probe_threads = threads;
+    plan.core_share = busy_threads > 0 ? share_sum / busy_threads : 0.0;
+  }
   return plan;
 }
 

@@ -86,12 +86,27 @@ struct PlanEstimate {
   int energies = 1;             // slices of the energy axis
   int timed_cells = 0;          // cells evaluated to time the estimate
   double seconds_per_cell = 0;  // their mean CPU time (the thread's CPU clock, not the wall)
-  double cpu_seconds = 0;       // cells · seconds_per_cell
+  // The timed cells' spread: the cheapest and the dearest, and the standard
+  // error of their mean (NaN below 2 cells; 0 for a given time).
+  double fastest_cell_seconds = 0, slowest_cell_seconds = 0;
+  double seconds_per_cell_error = 0;
+  double cpu_seconds = 0;  // cells · seconds_per_cell
+  // The share of a core each of the probe's threads had: its CPU time over
+  // the wall time it was busy, averaged over the threads (1 on an idle host
+  // with a core per thread; below on a loaded or oversubscribed one). 0 when
+  // nothing was timed.
+  int probe_threads = 0;
+  double core_share = 0;
+
+  // The run's wall time on `threads` threads of a host of `cores` cores,
+  // each with the probe's share of a core, at most its share of the cores.
+  double WallSeconds(int threads, int cores) const;
 };
 
-// Times `timed_cells` cells spread over the grid and panels and extrapolates
-// (none: only the counts, seconds_per_cell 0).
-PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells = 6);
+// Times `timed_cells` cells spread over the grid and panels on `threads`
+// threads at once (each with a CellEvaluator of its own, as the run has)
+// and extrapolates (none: only the counts, seconds_per_cell 0).
+PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells = 6, int threads = 1);
 // The same with the CPU time of a cell given (measured elsewhere): no cell is
 // computed, timed_cells is 0.
 PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell);

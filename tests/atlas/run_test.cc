@@ -425,7 +425,7 @@ TEST(AtlasPlan, CountsCellsAndTilesAndTimesACell) {
   EXPECT_EQ(status, 0) << err;
   EXPECT_NE(out.find("cells          72 (6 x 6 per panel)"), std::string::npos) << out;
   EXPECT_NE(out.find("tiles          8 (4 x 4 cells)"), std::string::npos) << out;
-  EXPECT_NE(out.find("(mean of 1 timed cells)"), std::string::npos) << out;
+  EXPECT_NE(out.find("s CPU (1 timed cell)"), std::string::npos) << out;
 }
 
 TEST(AtlasPlan, SuggestsASlurmArrayThatFitsTheTimeLimit) {

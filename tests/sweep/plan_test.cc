@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -58,6 +59,39 @@ std::vector<int> AllTiles(const SweepConfig& config) {
   std::vector<int> tiles(static_cast<std::size_t>(TileLayout(config).count()));
   for (std::size_t t = 0; t < tiles.size(); ++t) tiles[t] = static_cast<int>(t);
   return tiles;
+}
+
+TEST(PlanEstimate, WallTimeDividesTheCpuTimeByTheCoresTheThreadsGet) {
+  PlanEstimate plan = EstimatePlan(SweepConfig{}, 0.05);  // 2400 cells x 0.05 s
+  EXPECT_EQ(plan.cpu_seconds, 120);
+  EXPECT_EQ(plan.fastest_cell_seconds, 0.05);  // a given time has no spread
+  EXPECT_EQ(plan.slowest_cell_seconds, 0.05);
+  EXPECT_EQ(plan.seconds_per_cell_error, 0);
+  // Nothing probed: a core each, up to the host's.
+  EXPECT_EQ(plan.WallSeconds(2, 8), 60);  // 120 s over 2 cores
+  EXPECT_EQ(plan.WallSeconds(4, 2), 60);  // 4 threads on 2 cores: half a core each
+  // Probed at a third of a core each (a 2-core host running 6 threads).
+  plan.core_share = 1.0 / 3;
+  EXPECT_DOUBLE_EQ(plan.WallSeconds(2, 2), 180);  // 120 / (2 / 3)
+  // Probed at 0.9 on 1 thread, run on 4 of 2 cores: half a core each at most.
+  plan.core_share = 0.9;
+  EXPECT_EQ(plan.WallSeconds(4, 2), 60);
+}
+
+TEST(PlanEstimate, TimesEachProbedCellOnTheRunsThreads) {
+  SweepConfig config;
+  config.nx = config.ny = 4;
+  config.samples = 2;
+  config.time = 10;
+  const PlanEstimate plan = EstimatePlan(config, 5, 2);
+  EXPECT_EQ(plan.timed_cells, 5);
+  EXPECT_EQ(plan.probe_threads, 2);
+  EXPECT_LE(plan.fastest_cell_seconds, plan.seconds_per_cell);
+  EXPECT_LE(plan.seconds_per_cell, plan.slowest_cell_seconds);
+  EXPECT_TRUE(std::isfinite(plan.seconds_per_cell_error));  // 5 cells: n - 1 = 4 > 0
+  EXPECT_GT(plan.core_share, 0);  // a thread's CPU time over its wall time
+  EXPECT_LE(plan.core_share, 1);
+  EXPECT_EQ(plan.cpu_seconds, 32 * plan.seconds_per_cell);  // 2 panels x 16 cells
 }
 
 TEST(PlanStorage, TileCellsTimesTheEncodedCellAndTheAssemblysBand) {
