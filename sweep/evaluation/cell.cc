@@ -51,15 +51,22 @@ CellEvaluator::CellEvaluator(const SweepConfig& config)
 CellEvaluator::~CellEvaluator() = default;
 
 CellResult CellEvaluator::Evaluate(const CellKey& key) {
+  CellResult cell = Evaluate(CellBody(config_, key), key);
+  // The grid's centres, exactly: I₂/I₁ of the body need not round back to them.
+  cell.Set(Col("x"), GridX(config_, key.i));
+  cell.Set(Col("y"), GridY(config_, key.j));
+  return cell;
+}
+
+CellResult CellEvaluator::Evaluate(const Body& body, const CellKey& key) {
   const SweepConfig& c = config_;
-  const Body body = CellBody(c, key);
   CellResult cell(c.samples, ResultColumnsOf(c));
   cell.Set(Col("panel"), key.panel);
   for (int k = 0; k < 3; ++k) cell.Set(Col("mu"), k, body.mu[k]);
   cell.Set(Col("i"), key.i);
   cell.Set(Col("j"), key.j);
-  cell.Set(Col("x"), GridX(c, key.i));
-  cell.Set(Col("y"), GridY(c, key.j));
+  cell.Set(Col("x"), body.inertia[1] / body.inertia[0]);
+  cell.Set(Col("y"), body.inertia[2] / body.inertia[0]);
   const double energy = SliceEnergy(c, key);
   if (cell.columns().Has(Layer::kEnergy)) {
     cell.Set(Col("energy_index"), key.energy);

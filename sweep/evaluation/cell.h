@@ -58,6 +58,13 @@ class CellEvaluator {
   CellEvaluator& operator=(const CellEvaluator&) = delete;
 
   CellResult Evaluate(const CellKey& cell);
+  // The cell's ensemble for `body` instead of the grid's: everything else
+  // (the slice's energy, the sampler's and the bootstrap's key) is `cell`'s
+  // of the config, and its x and y columns are the body's I₂/I₁ and I₃/I₁.
+  // With the cell's own body (CellBody) its columns are Evaluate(cell)'s,
+  // bit for bit, but x and y, which Evaluate(cell) gives as the grid's
+  // centres (sweep/evaluation/profile.h evaluates one body so).
+  CellResult Evaluate(const Body& body, const CellKey& cell);
 
  private:
   // Sample s's initial condition into `cell` (or its status off_surface: none).
