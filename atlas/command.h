@@ -44,6 +44,7 @@ Runner AddFiguresCommand(CLI::App& app);
 Runner AddControlCommand(CLI::App& app);
 Runner AddSchemaCommand(CLI::App& app);
 Runner AddSectionCommand(CLI::App& app);
+Runner AddProfileCommand(CLI::App& app);
 
 // Draws atlas.png and the per-panel PNGs of a finished result (run, merge),
 // with the provenance text chunks. A failure is a warning, not an error:

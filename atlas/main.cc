@@ -177,6 +177,7 @@ int Main(int argc, char** argv) {
   add(AddControlCommand);
   add(AddSchemaCommand);
   add(AddSectionCommand);
+  add(AddProfileCommand);
   // `atlas help [COMMAND]`, as --help and COMMAND --help print.
   CLI::App* help = app.add_subcommand("help", "Print this help; help COMMAND: that command's");
   std::string help_topic;
