@@ -2,10 +2,8 @@
 // f(h), ⟨MLE⟩(h) and the Staude counts with their intervals and the onset
 // of chaos, as a table, JSON, CSV or netCDF, and drawn as a figure
 // (figures/profile_figure.h).
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -15,7 +13,6 @@
 #include "figure_spec/figure_formats.h"
 #include "files/atomic_file.h"
 #include "sweep/config/config.h"
-#include "sweep/config/energy_axis.h"
 #include "sweep/evaluation/profile.h"
 #if ATLAS_WITH_RENDER
 #include "draw/figure_file.h"
@@ -50,68 +47,6 @@ bool EndsWith(const std::string& text, const std::string& end) {
   return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
 }
 
-// A finite number that is the whole of `text`, else a UsageError.
-double Number(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE ||
-      !std::isfinite(value)) {
-    throw UsageError(what + ": expected a finite number, got '" + text + "'");
-  }
-  return value;
-}
-
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t at = text.find(separator, start);
-    parts.push_back(text.substr(start, at - start));
-    if (at == std::string::npos) return parts;
-    start = at + 1;
-  }
-}
-
-// --energy: a list "a,b,c", or a range "from:to:count" spaced as --spacing
-// (sweep/config/energy_axis.h's values, as ensemble.energy's range gives them).
-std::vector<double> ParseEnergies(const ProfileArguments& args) {
-  const bool log = args.spacing == "log";
-  if (!log && args.spacing != "linear") {
-    throw UsageError("--spacing: expected linear or log, got '" + args.spacing + "'");
-  }
-  if (args.energy.find(':') == std::string::npos) {
-    if (args.spacing_option->count() > 0) {
-      throw UsageError("--spacing: only with a range --energy FROM:TO:COUNT");
-    }
-    std::vector<double> values;
-    for (const std::string& part : Split(args.energy, ',')) {
-      values.push_back(Number(part, "--energy"));
-    }
-    return values;
-  }
-  const std::vector<std::string> parts = Split(args.energy, ':');
-  if (parts.size() != 3) {
-    throw UsageError("--energy: expected a range FROM:TO:COUNT, got '" + args.energy + "'");
-  }
-  EnergyRange range{.from = Number(parts[0], "--energy FROM"),
-                    .to = Number(parts[1], "--energy TO"),
-                    .count = 0,
-                    .logarithmic = log};
-  const double count = Number(parts[2], "--energy COUNT");
-  if (count != std::floor(count) || count < 2 || count > 4096) {
-    throw UsageError("--energy COUNT: expected an integer from 2 to 4096, got '" + parts[2] + "'");
-  }
-  range.count = static_cast<int>(count);
-  if (!(range.from < range.to)) {
-    throw UsageError("--energy: a range needs FROM < TO, got '" + args.energy + "'");
-  }
-  if (log && !(range.from > 0)) {
-    throw UsageError("--energy: --spacing log needs FROM > 0, got '" + args.energy + "'");
-  }
-  return EnergyRangeValues(range);
-}
-
 // The config of --config (none: the embedded default) with the --set
 // overrides and then those of --seed, --samples, --time, --dt, --integrator.
 SweepConfig LoadProfileConfig(const ProfileArguments& args) {
@@ -137,6 +72,9 @@ SweepConfig LoadProfileConfig(const ProfileArguments& args) {
 }
 
 int RunProfile(const ProfileArguments& args) {
+  if (args.spacing != "linear" && args.spacing != "log") {
+    throw UsageError("--spacing: expected linear or log, got '" + args.spacing + "'");
+  }
   if (!args.output.empty() && !EndsWith(args.output, ".nc")) {
     throw UsageError("--output: the file must end in .nc (netCDF-4), got '" + args.output + "'");
   }
@@ -167,7 +105,9 @@ int RunProfile(const ProfileArguments& args) {
     options.energies = options.config.energy;
     options.relative = options.config.energy_relative || args.relative;
   } else {
-    options.energies = ParseEnergies(args);
+    if (!ParseProfileEnergies(args.energy, args.spacing, "--energy", &options.energies, &error)) {
+      throw UsageError(error);
+    }
     options.relative = args.relative;
   }
   const std::vector<double> cell = ParseNumbers(args.cell, "--cell", 2, "i,j");

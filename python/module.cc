@@ -7,6 +7,8 @@
 //   section(...)          ComputeSection, as `atlas section`
 //   staude_rotations(...) StaudeRotationsAtEnergy, the balance layer's count
 //   cell(...)             CellEvaluator::Evaluate, one cell of `atlas run`
+//   profile(...)          ComputeProfile, as `atlas profile`: one body over a
+//                         range of energies
 //
 // The Python package (curvature_atlas/__init__.py) re-exports these and adds
 // load(), which opens a finished result. Options are keyword arguments with
@@ -18,9 +20,11 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/balance.h"
@@ -36,6 +40,7 @@
 #include "sweep/config/config.h"
 #include "sweep/config/result_schema.h"
 #include "sweep/evaluation/cell.h"
+#include "sweep/evaluation/profile.h"
 #include "sweep/evaluation/section.h"
 #include "sweep/results/cell_codec.h"
 #include "sweep/results/manifest_keys.h"
@@ -460,6 +465,83 @@ py::dict CellSectionCall(int panel, int i, int j, const std::string& config_path
   return SectionDict(section);
 }
 
+// --- one body over a range of energies -------------------------------------
+
+// `atlas profile`'s options as keyword arguments: the energies a list of h
+// (or relative values), or the command's text "a,b,c" / "from:to:count";
+// None, the config's own axis. seed, samples, time, dt and integrator, if
+// given, are --set overrides of their config keys, after `set`, as the
+// command's options are.
+py::dict ProfileCall(const Body& body,
+                     const std::optional<std::variant<std::vector<double>, std::string>>& energy,
+                     const std::string& spacing, bool relative, std::optional<std::uint64_t> seed,
+                     std::pair<int, int> cell, int panel, const std::string& config_path,
+                     std::vector<std::string> set, std::optional<int> samples,
+                     std::optional<double> time, std::optional<double> dt,
+                     const std::optional<std::string>& integrator) {
+  auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return std::string(text);
+  };
+  if (seed) set.push_back("ensemble.seed=" + std::to_string(*seed));
+  if (samples) set.push_back("ensemble.samples=" + std::to_string(*samples));
+  if (time) set.push_back("integration.time=" + number(*time));
+  if (dt) set.push_back("integration.dt=" + number(*dt));
+  if (integrator) set.push_back("integration.integrator=\"" + *integrator + "\"");
+  ProfileOptions options;
+  options.config = ConfigFrom(config_path, set);
+  options.body = body;
+  std::string error;
+  if (!energy) {
+    options.energies = options.config.energy;
+    options.relative = options.config.energy_relative || relative;
+  } else {
+    if (const auto* values = std::get_if<std::vector<double>>(&*energy)) {
+      options.energies = *values;
+    } else if (!ParseProfileEnergies(std::get<std::string>(*energy), spacing, "energy",
+                                     &options.energies, &error)) {
+      throw py::value_error(error);
+    }
+    options.relative = relative;
+  }
+  options.cell = {.panel = panel, .i = cell.first, .j = cell.second};
+  if (!options.IsValid(&error)) throw py::value_error(error);
+  ProfileResult profile;
+  {
+    py::gil_scoped_release release;
+    profile = ComputeProfile(options, [](std::size_t) { CheckSignals(); });
+  }
+  py::dict out;
+  out["energy"] = Vector(profile.energy);
+  out["energy_value"] = Vector(options.energies);
+  for (ColumnId column : ProfileColumns()) {
+    std::vector<double> values;
+    for (std::size_t k = 0; k < profile.slices.size(); ++k) {
+      values.push_back(profile.Value(column, k));
+    }
+    out[py::str(std::string(column.descriptor().name))] = Vector(values);
+  }
+  if (profile.onset) {
+    py::dict onset;
+    onset["energy"] = profile.onset->energy;
+    onset["energy_lower"] = profile.onset->energy_lower;
+    onset["status"] = std::string(profile.onset->status);
+    onset["peak_energy"] = profile.onset->peak_energy;
+    onset["peak_fraction"] = profile.onset->peak_fraction;
+    out["onset"] = onset;
+  } else {
+    out["onset"] = py::none();
+  }
+  out["inertia"] = Vec3Array(body.inertia);
+  out["mu"] = Vec3Array(body.mu);
+  out["relative"] = options.relative;
+  out["json"] = profile.ToJson();  // the very text of `atlas profile --json`
+  out["csv"] = profile.ToCsv();
+  out["report"] = profile.Report();
+  return out;
+}
+
 // VerifyResult, as `atlas render` and `run --resume` trust a result: the
 // manifest, its config and hash, every file's size and digest. A result it
 // refuses is a ValueError with its one line.
@@ -594,6 +676,19 @@ PYBIND11_MODULE(_core, m) {
         py::arg("config") = "", py::arg("set") = std::vector<std::string>{}, py::arg("energy") = 0,
         "The Poincare section of the orbits of one cell (energy: its slice), with the cell's "
         "very indicators.");
+
+  m.def("profile", &ProfileCall, py::arg("body"), py::arg("energy") = py::none(),
+        py::arg("spacing") = "linear", py::arg("relative") = false, py::arg("seed") = py::none(),
+        py::arg("cell") = std::pair<int, int>{0, 0}, py::arg("panel") = 0, py::arg("config") = "",
+        py::arg("set") = std::vector<std::string>{}, py::arg("samples") = py::none(),
+        py::arg("time") = py::none(), py::arg("dt") = py::none(),
+        py::arg("integrator") = py::none(),
+        "One body over a range of energies, as `atlas profile`: energy a list (h, or with "
+        "relative (h + |mu|)/|mu|) or the command's 'a,b,c' / 'from:to:count' (spaced by "
+        "spacing), None the config's axis; the key seed, cell (i, j) and panel; the settings "
+        "of config and set. A dict of NumPy arrays per energy (energy, chaotic_fraction and "
+        "its bounds, mle_mean and its interval, n_staude, n_staude_stable, n_ok, n_blowup, "
+        "...), the onset, and the command's json, csv and report text.");
 
   m.def("verify_result", &VerifyResultCall, py::arg("directory"),
         "Verifies a finished result as `atlas render` does (its manifest, config and hash, and "

@@ -1,8 +1,10 @@
 #include "sweep/evaluation/profile.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -10,6 +12,7 @@
 #include "core/invariants.h"
 #include "core/report_format.h"
 #include "sweep/config/cell_setup.h"
+#include "sweep/config/energy_axis.h"
 #include "sweep/evaluation/cell.h"
 #include "sweep/results/netcdf_io.h"
 
@@ -51,7 +54,67 @@ nlohmann::json Vec3Json(const Vec3& v) { return {v[0], v[1], v[2]}; }
 // The energies as given (relative values or h).
 const std::vector<double>& EnergyValues(const ProfileResult& p) { return p.options.energies; }
 
+// A finite number that is the whole of `text`.
+bool Number(const std::string& text, double* value) {
+  char* end = nullptr;
+  errno = 0;
+  *value = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && errno != ERANGE &&
+         std::isfinite(*value);
+}
+
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = text.find(separator, start);
+    parts.push_back(text.substr(start, at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+
 }  // namespace
+
+bool ParseProfileEnergies(const std::string& text, const std::string& spacing,
+                          const std::string& option, std::vector<double>* energies,
+                          std::string* error) {
+  auto fail = [&](const std::string& message) {
+    *error = option + message;
+    return false;
+  };
+  const bool log = spacing == "log";
+  if (!log && spacing != "linear")
+    return fail(": spacing must be linear or log, got '" + spacing + "'");
+  energies->clear();
+  if (text.find(':') == std::string::npos) {
+    if (log) return fail(": the spacing log needs a range FROM:TO:COUNT, got '" + text + "'");
+    for (const std::string& part : Split(text, ',')) {
+      double value = 0;
+      if (!Number(part, &value)) return fail(": expected a finite number, got '" + part + "'");
+      energies->push_back(value);
+    }
+    return true;
+  }
+  const std::vector<std::string> parts = Split(text, ':');
+  EnergyRange range{.logarithmic = log};
+  double count = 0;
+  if (parts.size() != 3 || !Number(parts[0], &range.from) || !Number(parts[1], &range.to) ||
+      !Number(parts[2], &count)) {
+    return fail(": expected a range FROM:TO:COUNT of numbers, got '" + text + "'");
+  }
+  // The bounds of ensemble.energy's range (sweep/config/config.cc).
+  if (count != std::floor(count) || count < 2 || count > 4096) {
+    return fail(": the range's COUNT must be an integer from 2 to 4096, got '" + parts[2] + "'");
+  }
+  range.count = static_cast<int>(count);
+  if (!(range.from < range.to)) return fail(": a range needs FROM < TO, got '" + text + "'");
+  if (log && !(range.from > 0)) {
+    return fail(": the spacing log needs FROM > 0, got '" + text + "'");
+  }
+  *energies = EnergyRangeValues(range);
+  return true;
+}
 
 std::span<const ColumnId> ProfileColumns() { return kProfileColumns; }
 

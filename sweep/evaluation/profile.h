@@ -85,6 +85,18 @@ struct ProfileResult {
   std::string ToCsv() const;
 };
 
+// The energies of `atlas profile --energy TEXT --spacing SPACING`: a list
+// "a,b,c", or a range "from:to:count" (both ends included) spaced "linear"
+// or "log" as ensemble.energy's range is (EnergyRangeValues,
+// sweep/config/energy_axis.h). False with a one-line reason naming
+// `option` (the list's order and energies are ProfileOptions::IsValid's).
+//   std::vector<double> h;
+//   std::string error;
+//   atlas::ParseProfileEnergies("0.1:10:5", "log", "--energy", &h, &error);  // 0.1 … 10
+bool ParseProfileEnergies(const std::string& text, const std::string& spacing,
+                          const std::string& option, std::vector<double>* energies,
+                          std::string* error);
+
 // The per-energy columns of a profile, in the order of its files.
 std::span<const ColumnId> ProfileColumns();
 
