@@ -78,6 +78,12 @@ add_test(NAME AtlasSection.OutputReadByXarrayMatchesCsvAndAtlasOrbit
   COMMAND ${ATLAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_section_output.py
     $<TARGET_FILE:atlas> ${CMAKE_CURRENT_BINARY_DIR}/section-output-check)
 
+# atlas profile of a cell against the atlas.csv rows of an energy run, and
+# its --output read by xarray against its JSON.
+add_test(NAME AtlasProfile.IsTheRunsCellAndItsNetcdfIsTheJson
+  COMMAND ${ATLAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_profile_output.py
+    $<TARGET_FILE:atlas> ${CMAKE_CURRENT_BINARY_DIR}/profile-output-check)
+
 # The Python module against the commands (tests/python): the same bits as
 # atlas orbit, atlas section, atlas balance and atlas run, from the build tree.
 if(ATLAS_PYTHON_MODULE)

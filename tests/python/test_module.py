@@ -291,6 +291,58 @@ def cli_error(*args):
     return r.stderr[len("atlas: error: "):-1]
 
 
+class ProfileTest(unittest.TestCase):
+    # An energy axis of three relative slices on a panel with |mu| = 2 (h = -1.8, 1, 10).
+    ENERGY = ["grid.nx=3", "grid.ny=2", "ensemble.samples=4", "integration.time=20",
+              "body.mu=[[1.0, 0.0, 0.0], [0.0, 0.0, 2.0]]", "ensemble.energy_relative=true",
+              "ensemble.energy=[0.1, 1.5, 6.0]"]
+
+    def same(self, a, b, what):
+        """Equal bits, NaN (a JSON null) equal to NaN."""
+        a = np.array([np.nan if v is None else v for v in a], dtype=np.float64)
+        b = np.array([np.nan if v is None else v for v in b], dtype=np.float64)
+        self.assertEqual(a.tobytes(), b.tobytes(), what)
+
+    def test_profile_is_atlas_profile_json_bit_for_bit(self):
+        body = ca.Body([1, 1.75, 0.75], [1, 0, 0])
+        p = ca.profile(body, energy="0.1:10:4", spacing="log", relative=True, samples=4,
+                       time=20, cell=(2, 1), panel=1, seed=3)
+        j = json.loads(run("profile", "--inertia", "1,1.75,0.75", "--mu", "1,0,0", "--energy",
+                           "0.1:10:4", "--spacing", "log", "--relative", "--samples", "4",
+                           "--time", "20", "--cell", "2,1", "--panel", "1", "--seed", "3",
+                           "--json"))
+        self.assertEqual(json.loads(p["json"]), j)
+        for name in ("energy", "energy_value", "chaotic_fraction", "chaotic_fraction_lower",
+                     "chaotic_fraction_upper", "mle_mean", "mle_mean_lower", "mle_mean_upper",
+                     "n_staude", "n_staude_stable", "n_ok", "n_blowup", "energy_drift_max"):
+            self.same(p[name], j[name], name)
+        self.assertEqual(p["onset"]["status"], j["onset"]["status"])
+        self.same([p["onset"]["energy"]], [j["onset"]["energy"]], "onset")
+
+    def test_profile_of_a_cell_is_ca_cell_at_every_slice(self):
+        # Cell (panel 1, i 2, j 1): its body I1 (1, x, y) as the grid has it (I1 = 1).
+        slices = [ca.cell(1, 2, 1, set=self.ENERGY, energy=e)["values"] for e in range(3)]
+        x, y = slices[0]["x"], slices[0]["y"]
+        p = ca.profile(ca.Body([1.0, x, y], list(slices[0]["mu"])), set=self.ENERGY,
+                       cell=(2, 1), panel=1)
+        self.assertTrue(p["relative"])  # the config's axis, as it reads it
+        for name in ("chaotic_fraction", "chaotic_fraction_lower", "chaotic_fraction_upper",
+                     "mle_mean", "mle_mean_lower", "mle_mean_upper", "n_staude",
+                     "n_staude_stable", "n_ok", "n_blowup", "energy_drift_max"):
+            self.same(p[name], [s[name] for s in slices], name)
+        self.same(p["energy"], [s["energy_absolute"] for s in slices], "energy")
+        self.assertGreater(min(p["n_ok"]), 0)  # numbers compared, not only NaNs
+
+    def test_bad_energies_are_value_errors(self):
+        body = ca.Body([1, 1.75, 0.75], [1, 0, 0])
+        with self.assertRaisesRegex(ValueError, "must increase"):
+            ca.profile(body, energy=[1.0, 0.5])
+        with self.assertRaisesRegex(ValueError, "must exceed -\\|mu\\| = -1"):
+            ca.profile(body, energy=[-1.0, 0.5])
+        with self.assertRaisesRegex(ValueError, "FROM < TO"):
+            ca.profile(body, energy="2:1:3")
+
+
 class LimitsTest(unittest.TestCase):
     """What the commands refuse, the module refuses with the same line."""
 
