@@ -41,4 +41,13 @@ std::vector<PlaneOverlay> IntegrableOverlays(double I1, const Vec3& mu) {
   return overlays;
 }
 
+std::string IntegrableTopTitle(std::string_view regime) {
+  if (regime == "kovalevskaya") return "Kovalevskaya top";
+  if (regime == "lagrange") return "Lagrange top";
+  if (regime == "goryachev_chaplygin") return "Goryachev\u2013Chaplygin top";
+  if (regime == "euler") return "Euler top (\u03bc = 0)";
+  if (regime == "spherical") return "spherical top";
+  return std::string(regime);
+}
+
 }  // namespace atlas

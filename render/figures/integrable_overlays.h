@@ -10,6 +10,7 @@
 #define ATLAS_FIGURES_INTEGRABLE_OVERLAYS_H_
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/model.h"
@@ -21,6 +22,11 @@ std::vector<PlaneOverlay> IntegrableOverlays(double I1, const Vec3& mu);
 
 // The legend's name of a case ("Goryachev–Chaplygin (area 0)").
 std::string IntegrableCaseLabel(const std::string& name);
+
+// The name of a body's top in a figure's title, by its regime
+// (core/invariants.h Regime): "Kovalevskaya top", "Lagrange top", …, "Euler
+// top (μ = 0)"; any other regime ("generic") as it is.
+std::string IntegrableTopTitle(std::string_view regime);
 
 }  // namespace atlas
 

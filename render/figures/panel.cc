@@ -1158,4 +1158,12 @@ PanelFigure DrawPanel(const std::shared_ptr<const Font>& font, const ScalarField
   return PanelPainter(font, field, spec, options).Paint();
 }
 
+float WidestLabel(const Font& font, const std::vector<std::string>& labels, double size) {
+  float widest = 0;
+  for (const std::string& label : labels) {
+    widest = std::max(widest, static_cast<float>(font.MeasureWidth(label, size)));
+  }
+  return widest;
+}
+
 }  // namespace atlas

@@ -252,6 +252,10 @@ struct AxisTicks {
 };
 AxisTicks MakeAxisTicks(double lo, double hi, int target);
 
+// The width of the widest of `labels` at `size` points (0 for none): what
+// an axis's tick labels need beside the plot.
+float WidestLabel(const Font& font, const std::vector<std::string>& labels, double size);
+
 }  // namespace atlas
 
 #endif  // ATLAS_FIGURES_PANEL_H_

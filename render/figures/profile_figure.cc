@@ -8,6 +8,7 @@
 
 #include "core/invariants.h"
 #include "draw/render_error.h"
+#include "figures/integrable_overlays.h"
 #include "figures/panel.h"
 
 namespace atlas {
@@ -68,16 +69,6 @@ Axis EnergyAxis(double lo, double hi) {
   a.labels = ticks.labels;
   a.factor = ticks.factor;
   return a;
-}
-
-// The integrable case of the title, if any.
-std::string CaseName(std::string_view regime) {
-  if (regime == "kovalevskaya") return "Kovalevskaya top";
-  if (regime == "lagrange") return "Lagrange top";
-  if (regime == "goryachev_chaplygin") return "Goryachev\u2013Chaplygin top";
-  if (regime == "euler") return "Euler top";
-  if (regime == "spherical") return "spherical top";
-  return "";
 }
 
 // A line through the finite points in order, broken where one is missing.
@@ -182,17 +173,10 @@ ProfileFigure DrawProfileFigure(const std::shared_ptr<const Font>& font,
   const float title_h = line_height(options.title_pt), tick_h = line_height(options.tick_pt),
               label_h = line_height(options.label_pt);
   float y_tick_w = 0;
-  for (const Axis& a : y_axes) {
-    for (const std::string& label : a.labels) {
-      y_tick_w = std::max(y_tick_w, static_cast<float>(font->MeasureWidth(label, options.tick_pt)));
-    }
-  }
+  for (const Axis& a : y_axes)
+    y_tick_w = std::max(y_tick_w, WidestLabel(*font, a.labels, options.tick_pt));
   const float left = kPad + tick_h + kGap + y_tick_w + kGap + kTick;
-  float x_tick_half = 0;
-  for (const std::string& label : x_axis.labels) {
-    x_tick_half = std::max(x_tick_half,
-                           0.5f * static_cast<float>(font->MeasureWidth(label, options.tick_pt)));
-  }
+  const float x_tick_half = 0.5f * WidestLabel(*font, x_axis.labels, options.tick_pt);
   const float right = std::max(kPad + 2, x_tick_half + 1);
   const float plot_w = width - left - right;
   const float plot_h = plot_w * 0.36f;
@@ -218,8 +202,8 @@ ProfileFigure DrawProfileFigure(const std::shared_ptr<const Font>& font,
                 body.inertia[0], body.inertia[1], body.inertia[2], body.mu[0], body.mu[1],
                 body.mu[2]);
   std::string title = text;
-  const std::string case_name = CaseName(Regime(body));
-  if (!case_name.empty()) title += ", " + case_name;
+  const std::string regime(Regime(body));
+  if (regime != "generic") title += ", " + IntegrableTopTitle(regime);
   d.DrawText(font, title, {width / 2, kPad},
              {.size = Fit(*font, title, options.title_pt, width - 6),
               .colour = kInk,

@@ -8,6 +8,7 @@
 
 #include "core/integrable_cases.h"
 #include "draw/render_error.h"
+#include "figures/integrable_overlays.h"
 #include "figures/panel.h"
 
 namespace atlas {
@@ -53,16 +54,6 @@ Axis ValueAxis(double lo, double hi, int target) {
   a.ticks = ticks.values;
   a.labels = ticks.labels;
   return a;
-}
-
-// The integrable case in the title (core/integrable_cases.h's names).
-std::string CaseTitle(std::string_view regime) {
-  if (regime == "kovalevskaya") return "Kovalevskaya top";
-  if (regime == "lagrange") return "Lagrange top";
-  if (regime == "goryachev_chaplygin") return "Goryachev\u2013Chaplygin top";
-  if (regime == "euler") return "Euler top (\u03bc = 0)";
-  if (regime == "spherical") return "spherical top";
-  return std::string(regime);
 }
 
 bool IsDefaultPlane(const SectionPlane& plane) {
@@ -222,16 +213,9 @@ SectionFigure DrawSectionFigure(const std::shared_ptr<const Font>& font,
   const float width = static_cast<float>(options.width);
   const float title_h = line_height(options.title_pt), tick_h = line_height(options.tick_pt),
               label_h = line_height(options.label_pt);
-  float y_tick_w = 0;
-  for (const std::string& label : y_axis.labels) {
-    y_tick_w = std::max(y_tick_w, static_cast<float>(font->MeasureWidth(label, options.tick_pt)));
-  }
+  const float y_tick_w = WidestLabel(*font, y_axis.labels, options.tick_pt);
   const float left = kPad + label_h + kGap + y_tick_w + kGap + kTick;
-  float x_tick_half = 0;
-  for (const std::string& label : x_axis.labels) {
-    x_tick_half = std::max(x_tick_half,
-                           0.5f * static_cast<float>(font->MeasureWidth(label, options.tick_pt)));
-  }
+  const float x_tick_half = 0.5f * WidestLabel(*font, x_axis.labels, options.tick_pt);
   const float right = std::max(kPad + 2, x_tick_half + 1);
   const float plot_w = width - left - right;
   const float plot_h = plot_w * 0.8f;
@@ -256,7 +240,7 @@ SectionFigure DrawSectionFigure(const std::shared_ptr<const Font>& font,
   // Title: the plane and the body's case; subtitle: the body, energy, leaf.
   const std::string regime(Regime(body));
   std::string title = "Poincar\u00e9 section " + PlaneTitle(section.options.plane);
-  if (regime != "generic") title += ": " + CaseTitle(regime);
+  if (regime != "generic") title += ": " + IntegrableTopTitle(regime);
   double title_size = options.title_pt;
   while (title_size > 6 && font->MeasureWidth(title, title_size) > width - 6) title_size -= 0.25;
   d.DrawText(

@@ -15,6 +15,7 @@
 #include "sweep/config/energy_axis.h"
 #include "sweep/evaluation/cell.h"
 #include "sweep/results/netcdf_io.h"
+#include "sweep/results/netcdf_result.h"
 
 #ifndef ATLAS_GIT_COMMIT
 #define ATLAS_GIT_COMMIT "unknown"
@@ -285,9 +286,9 @@ std::string ProfileResult::ToCsv() const {
 
 namespace {
 
-// A variable of the schema's column `column`: its units, long_name and
-// definition, its type (NC_INT for counts, missing as kMissingInt32; NaN
-// for doubles), its flags; along `dims` (none: a scalar).
+// A variable of the schema's column `column`: its type (NC_INT for counts
+// and categories, missing as kMissingInt32; NaN for doubles) and its CF
+// attributes (PutColumnAttributes); along `dims` (none: a scalar).
 int DefineSchemaVariable(int ncid, const char* name, ColumnId column, std::span<const int> dims,
                          const std::string& path) {
   using netcdf::Check;
@@ -304,20 +305,7 @@ int DefineSchemaVariable(int ncid, const char* name, ColumnId column, std::span<
   } else {
     Check(nc_def_var_fill(ncid, varid, 0, &kNaN), path, std::string("_FillValue of ") + name);
   }
-  if (!c.units.empty()) PutText(ncid, varid, "units", c.units, path);
-  PutText(ncid, varid, "long_name", c.long_name, path);
-  PutText(ncid, varid, "comment", c.description, path);
-  if (!c.flags.empty()) {
-    std::vector<int> values;
-    std::string meanings;
-    for (const FlagMeaning& f : c.flags) {
-      values.push_back(f.value);
-      meanings.append(meanings.empty() ? "" : " ").append(f.meaning);
-    }
-    Check(nc_put_att_int(ncid, varid, "flag_values", NC_INT, values.size(), values.data()), path,
-          std::string("flag_values of ") + name);
-    PutText(ncid, varid, "flag_meanings", meanings, path);
-  }
+  PutColumnAttributes(ncid, varid, c, path);
   return varid;
 }
 

@@ -198,22 +198,7 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
       // integers; onset_status is missing where the indicators were off.
       Check(nc_def_var_fill(s.ncid, varid, 0, &kMissingInt32), path, "_FillValue of " + name);
     }
-    if (!c.units.empty()) PutText(s.ncid, varid, "units", c.units, path);
-    PutText(s.ncid, varid, "long_name", c.long_name, path);
-    if (!c.standard_name.empty()) PutText(s.ncid, varid, "standard_name", c.standard_name, path);
-    PutText(s.ncid, varid, "comment", c.description, path);
-    if (!c.flags.empty()) {
-      std::vector<int> values;
-      std::string meanings;
-      for (const FlagMeaning& f : c.flags) {
-        values.push_back(f.value);
-        meanings.append(meanings.empty() ? "" : " ").append(f.meaning);
-      }
-      const char* key = c.type == ValueType::kFlagMask ? "flag_masks" : "flag_values";
-      Check(nc_put_att_int(s.ncid, varid, key, NC_INT, values.size(), values.data()), path,
-            std::string(key) + " of " + name);
-      PutText(s.ncid, varid, "flag_meanings", meanings, path);
-    }
+    PutColumnAttributes(s.ncid, varid, c, path);
     if (name == "x" || name == "y") PutText(s.ncid, varid, "axis", name == "x" ? "X" : "Y", path);
     // One energy: a scalar coordinate of every cell value (CF 5.7), so
     // xarray reads ds.mle_mean.energy as the result's h.
@@ -288,6 +273,26 @@ NetcdfResultWriter::NetcdfResultWriter(const std::string& path, const SweepConfi
 
 NetcdfResultWriter::~NetcdfResultWriter() {
   if (state_ && state_->ncid >= 0) nc_close(state_->ncid);
+}
+
+void PutColumnAttributes(int ncid, int varid, const ColumnDescriptor& c, const std::string& path) {
+  const std::string name(c.name);
+  if (!c.units.empty()) PutText(ncid, varid, "units", c.units, path);
+  PutText(ncid, varid, "long_name", c.long_name, path);
+  if (!c.standard_name.empty()) PutText(ncid, varid, "standard_name", c.standard_name, path);
+  PutText(ncid, varid, "comment", c.description, path);
+  if (!c.flags.empty()) {
+    std::vector<int> values;
+    std::string meanings;
+    for (const FlagMeaning& f : c.flags) {
+      values.push_back(f.value);
+      meanings.append(meanings.empty() ? "" : " ").append(f.meaning);
+    }
+    const char* key = c.type == ValueType::kFlagMask ? "flag_masks" : "flag_values";
+    Check(nc_put_att_int(ncid, varid, key, NC_INT, values.size(), values.data()), path,
+          std::string(key) + " of " + name);
+    PutText(ncid, varid, "flag_meanings", meanings, path);
+  }
 }
 
 void NetcdfResultWriter::Append(const CellResult& cell) {

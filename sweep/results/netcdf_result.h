@@ -69,6 +69,12 @@ class NetcdfResultWriter {
   std::unique_ptr<State> state_;
 };
 
+// The CF attributes of column `c` on variable `varid` (in define mode): its
+// units (where it has any), long_name, standard_name (where CF has one),
+// comment (its definition) and, for a category or a flag mask, flag_values
+// or flag_masks with flag_meanings. Throws std::runtime_error naming `path`.
+void PutColumnAttributes(int ncid, int varid, const ColumnDescriptor& c, const std::string& path);
+
 // Reads the per-cell values of `path` into `table`, whose config must be
 // the file's: its result schema and config digest attributes, its
 // dimensions and its coordinates (bit for bit) are checked first. Throws
