@@ -358,12 +358,7 @@ void WriteProfileNetcdf(const std::string& path, const ProfileResult& profile,
   PutText(ncid, NC_GLOBAL, "Conventions", "CF-1.8", path);
   PutText(ncid, NC_GLOBAL, "title", "One body over a range of energies (atlas profile)", path);
   PutText(ncid, NC_GLOBAL, "git_commit", ATLAS_GIT_COMMIT, path);
-  const Vec3& I = o.body.inertia;
-  const Vec3& mu = o.body.mu;
-  const double inertia[3] = {I[0], I[1], I[2]}, moment[3] = {mu[0], mu[1], mu[2]};
-  PutNumbers(ncid, NC_GLOBAL, "inertia", inertia, path);
-  PutNumbers(ncid, NC_GLOBAL, "mu", moment, path);
-  PutText(ncid, NC_GLOBAL, "regime", Regime(o.body), path);
+  netcdf::PutBodyAttributes(ncid, o.body, path);
   PutText(ncid, NC_GLOBAL, "energy_relative", o.relative ? "true" : "false", path);
   const unsigned long long seed = o.config.seed;
   Check(nc_put_att_ulonglong(ncid, NC_GLOBAL, "seed", NC_UINT64, 1, &seed), path, "attribute seed");

@@ -383,12 +383,7 @@ void WriteSectionNetcdf(const std::string& path, const SectionResult& section,
   PutText(ncid, NC_GLOBAL, "title", "Poincare section of an ensemble of orbits (atlas section)",
           path);
   PutText(ncid, NC_GLOBAL, "git_commit", ATLAS_GIT_COMMIT, path);
-  const Vec3& I = o.body.inertia;
-  const Vec3& mu = o.body.mu;
-  const double inertia[3] = {I[0], I[1], I[2]}, moment[3] = {mu[0], mu[1], mu[2]};
-  PutNumbers(ncid, NC_GLOBAL, "inertia", inertia, path);
-  PutNumbers(ncid, NC_GLOBAL, "mu", moment, path);
-  PutText(ncid, NC_GLOBAL, "regime", Regime(o.body), path);
+  netcdf::PutBodyAttributes(ncid, o.body, path);
   PutNumbers(ncid, NC_GLOBAL, "energy", std::span<const double>(&o.energy, 1), path);
   if (o.area) PutNumbers(ncid, NC_GLOBAL, "area", std::span<const double>(&*o.area, 1), path);
   const State& n = o.plane.normal;

@@ -4,9 +4,19 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/invariants.h"
 #include "files/owned_files.h"
 
 namespace atlas::netcdf {
+
+void PutBodyAttributes(int ncid, const Body& body, const std::string& path) {
+  const Vec3& I = body.inertia;
+  const Vec3& mu = body.mu;
+  const double inertia[3] = {I[0], I[1], I[2]}, moment[3] = {mu[0], mu[1], mu[2]};
+  PutNumbers(ncid, NC_GLOBAL, "inertia", inertia, path);
+  PutNumbers(ncid, NC_GLOBAL, "mu", moment, path);
+  PutText(ncid, NC_GLOBAL, "regime", Regime(body), path);
+}
 
 AtomicNetcdf::AtomicNetcdf(std::string path)
     : path_(std::move(path)), temporary_(TemporaryPathFor(path_).string()) {

@@ -38,6 +38,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/model.h"
+
 namespace atlas::netcdf {
 
 // Throws std::runtime_error "PATH: WHAT: netCDF's message" unless NC_NOERR.
@@ -68,6 +70,11 @@ inline void PutNumbers(int ncid, int varid, const char* name, std::span<const do
   Check(nc_put_att_double(ncid, varid, name, NC_DOUBLE, values.size(), values.data()), path,
         std::string("attribute ") + name);
 }
+
+// The body as global attributes: inertia and mu (three numbers each) and
+// its regime (core/invariants.h), as the files of one computation (atlas
+// section, atlas profile) record it.
+void PutBodyAttributes(int ncid, const Body& body, const std::string& path);
 
 // A netCDF-4 file that appears at `path` whole or not at all: created as a
 // temporary beside it (files/owned_files.h's TemporaryPathFor, which a run
