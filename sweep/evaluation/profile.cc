@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/integrator.h"
 #include "core/invariants.h"
 #include "core/report_format.h"
 #include "sweep/config/cell_setup.h"
@@ -163,6 +164,12 @@ bool ProfileOptions::IsValid(std::string* error) const {
   if (config.samples < 1 || config.samples > kMaxSamples) {
     return fail("profile: samples must be in [1, " + std::to_string(kMaxSamples) + "], got " +
                 std::to_string(config.samples));
+  }
+  // The sweep's bounds, for its orbits: per orbit and in all.
+  if (!CheckOrbitSteps(config.time, config.dt, &inner) ||
+      !CheckCommandSteps(static_cast<double>(energies.size()) * config.samples,
+                         "energies x samples", config.time, config.dt, &inner)) {
+    return fail("profile: " + inner);
   }
   return true;
 }
