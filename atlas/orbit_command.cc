@@ -113,11 +113,16 @@ int RunOrbit(const OrbitArguments& args) {
     options.indicators.time = args.time;
   } else {
     // The options of the sweep's ensemble, as its cells build them: the
-    // same engine on the same x0 gives the sample's values bit for bit.
+    // same engine on the same x0 gives the sample's values bit for bit. With
+    // ensemble.scale_time its times are in the body's τ at H(x0), which
+    // differs from the slice's h by the sampler's rounding: the times agree
+    // with the cell's to round-off.
     SweepConfig config;
     std::string source;
     if (!LoadSweepConfigFile(args.config, {}, &config, &source, &error)) throw UsageError(error);
-    options.indicators = EnsembleIndicatorOptions(config);
+    const State start = MakeState(omega, gamma);
+    options.indicators = EnsembleIndicatorOptions(
+        config, config.scale_time ? TimeScale(body, Energy(body, start.data())) : 1.0);
   }
   if (!options.IsValid(&error)) throw UsageError(error);  // the step limit among them
   const double time = options.indicators.time;

@@ -154,8 +154,11 @@ Runner AddPlanCommand(CLI::App& app) {
     std::printf("cells          %lld (%d x %d per panel%s)\n", static_cast<long long>(plan.cells),
                 config.nx, config.ny, config.HasEnergyAxis() ? " and slice" : "");
     std::printf("tiles          %d (%d x %d cells)\n", plan.tiles, config.tile, config.tile);
-    std::printf("orbits         %lld (%d per cell, T = %g)\n",
-                static_cast<long long>(plan.cells) * config.samples, config.samples, config.time);
+    // With ensemble.scale_time T and dt are in each cell's τ: its T differs,
+    // its steps T/dt (and so the cost the timed cells measure) do not.
+    std::printf("orbits         %lld (%d per cell, T = %g%s)\n",
+                static_cast<long long>(plan.cells) * config.samples, config.samples, config.time,
+                config.scale_time ? " in units of each cell's time scale" : "");
     if (given) {
       std::printf("per cell       %.4g s CPU (given by --cell-seconds)\n", plan.seconds_per_cell);
     } else {

@@ -1,5 +1,7 @@
 #include "sweep/config/cell_setup.h"
 
+#include <cmath>
+
 #include "sweep/config/grid.h"
 
 namespace atlas {
@@ -29,33 +31,41 @@ std::optional<State> DrawSample(const SweepConfig& config, const Body& body, con
   return ConfigSampler(config, cell).Draw(body, config.seed, cell.i, cell.j, sample);
 }
 
-IntegratorOptions IntegrationOptions(const SweepConfig& config) {
+double TimeScale(const Body& body, double energy) {
+  return std::sqrt(body.inertia.minCoeff() / (2 * (energy + body.mu.norm())));
+}
+
+double CellTimeScale(const SweepConfig& config, const CellKey& cell) {
+  return config.scale_time ? TimeScale(CellBody(config, cell), SliceEnergy(config, cell)) : 1.0;
+}
+
+IntegratorOptions IntegrationOptions(const SweepConfig& config, double time_scale) {
   IntegratorOptions options;
   options.name = config.integrator;
-  options.dt = config.dt;
+  options.dt = config.dt * time_scale;
   options.rtol = config.rtol;
   options.atol = config.atol;
   return options;
 }
 
-IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config) {
+IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config, double time_scale) {
   IndicatorOptions options;
   options.indicators = IndicatorSet::None()
                            .Add(Indicator::kMle)
                            .Add(Indicator::kFli)
                            .Add(Indicator::kMegno)
                            .Add(Indicator::kRqa);
-  options.integrator = IntegrationOptions(config);
-  options.time = config.time;
-  options.renormalization_interval = config.renormalization_interval;
-  options.transient = config.transient;
+  options.integrator = IntegrationOptions(config, time_scale);
+  options.time = config.time * time_scale;
+  options.renormalization_interval = config.renormalization_interval * time_scale;
+  options.transient = config.transient * time_scale;
   options.rqa.threshold = RqaOptions::Threshold::kRecurrenceRate;
   options.rqa.recurrence_rate = config.rqa_recurrence_rate;
   options.rqa.theiler_window = config.rqa_theiler;
   options.rqa.min_diagonal = config.rqa_min_diagonal;
   options.rqa.min_vertical = config.rqa_min_vertical;
   options.rqa.min_white = config.rqa_min_white;
-  options.rqa.sample_interval = config.rqa_sample_interval;
+  options.rqa.sample_interval = config.rqa_sample_interval * time_scale;
   if (config.gali_layer) {
     // Its own k tangent vectors: the fixed-step orbit and the other
     // indicators are the same bits with the layer on or off.
@@ -75,6 +85,7 @@ std::string LayerState(const SweepConfig& config, const std::string& layer) {
   if (layer == "gali") return config.gali_layer ? "on" : "off";
   if (layer == "ofli") return config.ofli_layer ? "on" : "off";
   if (layer == "energy") return config.HasEnergyAxis() ? "on" : "off";
+  if (layer == "time_scale") return config.scale_time ? "on" : "off";
   return "unknown";
 }
 

@@ -45,12 +45,26 @@ EnsembleSampler ConfigSampler(const SweepConfig& config, const CellKey& cell);
 std::optional<State> DrawSample(const SweepConfig& config, const Body& body, const CellKey& cell,
                                 int sample);
 
-// The integrator of integration.* (name, dt, rtol, atol).
-IntegratorOptions IntegrationOptions(const SweepConfig& config);
+// The time scale of a body at energy h: τ = 1/ω_max = √(I_min / (2(h + |μ|))),
+// ω_max the rate of a spin about the axis of least moment I_min with all of
+// the kinetic energy h + |μ| the surface H = h allows (Γ along μ), the fastest
+// rotation on it (docs/model.md). Finite and positive for h > −|μ|.
+double TimeScale(const Body& body, double energy);
+
+// The unit of the cell's times: TimeScale of its body at its slice's energy
+// with ensemble.scale_time, else 1 (the configured times as they are).
+double CellTimeScale(const SweepConfig& config, const CellKey& cell);
+
+// The integrator of integration.* (name, dt, rtol, atol), dt in units of
+// `time_scale` (multiplied by it; the tolerances are left as they are).
+IntegratorOptions IntegrationOptions(const SweepConfig& config, double time_scale = 1.0);
 
 // The indicator engine's options of a sweep's ensemble: MLE, FLI, MEGNO and
-// RQA from one trajectory and one tangent vector (not the spectrum).
-IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config);
+// RQA from one trajectory and one tangent vector (not the spectrum). Every
+// time — dt, T, the renormalisation interval, the transient, RQA's Δs — in
+// units of `time_scale` (CellTimeScale); what is counted in samples or steps
+// and the dimensionless thresholds (GALI's, RQA's rate) are left as they are.
+IndicatorOptions EnsembleIndicatorOptions(const SweepConfig& config, double time_scale = 1.0);
 
 // Whether each layer is built into this binary ("on", "off", "not built").
 std::string LayerState(const SweepConfig& config, const std::string& layer);

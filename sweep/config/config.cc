@@ -627,6 +627,7 @@ std::vector<KeySpec> BuildSchema() {
   schema.push_back({"ensemble", "energy", ReadEnergyAxis, WriteEnergyAxis});
   schema.push_back(
       OmittedAtDefault(BoolKey("ensemble", "energy_relative", &SweepConfig::energy_relative)));
+  schema.push_back(OmittedAtDefault(BoolKey("ensemble", "scale_time", &SweepConfig::scale_time)));
   schema.push_back({"ensemble", "seed",
                     [](const toml::node& node, SweepConfig& c, std::string* why) {
                       const auto* integer = node.as_integer();

@@ -82,6 +82,11 @@ struct SweepConfig {
   // old results.
   EnsembleMeasure measure = EnsembleMeasure::kMicrocanonical;
   std::optional<double> area;  // ℓ = ⟨IΩ, Γ⟩ of the leaf measure; set exactly when it is chosen
+  // Each slice's orbits in its own time scale τ = √(I_min / (2(h + |μ|)))
+  // (TimeScale in sweep/config/cell_setup.h, docs/model.md): the times of
+  // [integration] and [indicators] are read in units of τ, and a sample is
+  // chaotic where MLE·τ > chaos_threshold. Off: they are in the body's units.
+  bool scale_time = false;
 
   // [integration]
   std::string integrator = "lie_poisson4";

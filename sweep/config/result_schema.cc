@@ -293,6 +293,12 @@ std::string OptInParagraph() {
           "dimension `energy` too. ";
       continue;
     }
+    if (row.layer == Layer::kTimeScale) {
+      text +=
+          "The column of the `time_scale` layer is in a result only with "
+          "`ensemble.scale_time = true`. ";
+      continue;
+    }
     text += "The columns of the `";
     text += name;
     text +=
@@ -408,7 +414,11 @@ std::string SchemaMarkdown() {
     }
     if (IsDrawable(c)) definition += " " + LayerDocumentation(c, escape);
     std::string layer(LayerName(c.layer));
-    if (IsOptIn(c.layer)) {
+    if (c.layer == Layer::kEnergy) {
+      layer += " (only with an energy axis)";
+    } else if (c.layer == Layer::kTimeScale) {
+      layer += " (only when `ensemble.scale_time = true`)";
+    } else if (IsOptIn(c.layer)) {
       const std::string name = layer;
       layer += " (only when `layers.";
       layer += name;

@@ -69,6 +69,7 @@ enum class Layer : std::uint8_t {
   kGali,        // GALI_k on the indicators' orbit ([layers] gali, opt-in)
   kOfli,        // the orthogonal FLI on the indicators' orbit ([layers] ofli, opt-in)
   kEnergy,      // the energy axis and what is derived over it (on with more than one energy)
+  kTimeScale,   // the unit of the cell's times (on with ensemble.scale_time)
 };
 
 // A layer's row: its name (that of its [layers] key, layers.<name>, but for
@@ -91,7 +92,8 @@ inline constexpr LayerInfo kLayerTable[] = {
     {Layer::kIndicators, "indicators", false},
     {Layer::kGali, "gali", true},
     {Layer::kOfli, "ofli", true},
-    {Layer::kEnergy, "energy", true},  // no [layers] key: on with an energy axis
+    {Layer::kEnergy, "energy", true},         // no [layers] key: on with an energy axis
+    {Layer::kTimeScale, "time_scale", true},  // no [layers] key: on with ensemble.scale_time
 };
 constexpr bool IsOptIn(Layer layer) {
   for (const LayerInfo& row : kLayerTable) {
@@ -432,6 +434,17 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "energy h of the slice on the panel", "",
      "The energy h of the samples of the panel's slice: energy, or (energy - 1) |mu| with "
      "ensemble.energy_relative." ATLAS_UNIT_ENERGY},
+    // --- The time scale (only with ensemble.scale_time).
+    {"time_scale", ValueType::kFloat64, Extent::kCell, 1, Layer::kTimeScale, "1",
+     "time scale of the cell's orbits", "",
+     "tau = sqrt(I_min / (2(h + |mu|))), 1/omega_max of the fastest rotation on the energy "
+     "surface (a spin about the axis of least moment with all of h + |mu| kinetic, "
+     "docs/model.md): the unit in which ensemble.scale_time reads integration.dt, "
+     "integration.time and the indicators' times. A sample is chaotic where "
+     "sample_mle * time_scale > indicators.chaos_threshold; sample_mle, the MLE columns and "
+     "the GALI alignment times stay in t0." ATLAS_UNIT_TIME,
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Time scale", .label = "\u03c4 = 1/\u03c9_max", .unit = ATLAS_LABEL_TIME}},
     // --- After the contract: the ensemble's counts and spread.
     {"n_ok", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1", "number of ok samples", "",
      "Samples whose orbit finished within the energy bound: the means and spreads are over "

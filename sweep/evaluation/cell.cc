@@ -20,32 +20,44 @@
 
 namespace atlas {
 
-// The per-thread engines: built once, re-initialised per orbit.
+// The per-thread engines: built once, re-initialised per orbit (and built
+// again for a cell of another time scale, with ensemble.scale_time).
 struct CellEvaluator::Engines {
   std::unique_ptr<Integrator> integrator;       // drift-only orbits (indicators off)
   std::unique_ptr<IndicatorEngine> indicators;  // owns its own integrator
   BatchOptions batch;                           // the ensemble in SIMD lockstep, or one by one
+  double time_scale = 1.0;                      // the unit of the times they were built with
+
+  // The engine of the config's orbits, its times in units of `tau`.
+  void Build(const SweepConfig& config, double tau);
 };
+
+void CellEvaluator::Engines::Build(const SweepConfig& config, double tau) {
+  time_scale = tau;
+  if (config.indicator_layer) {
+    // The engine tracks the energy drift in the same pass (batch lanes too):
+    // the integration's error |H(t) − H(0)|, as `atlas orbit` reports it.
+    IndicatorOptions options = EnsembleIndicatorOptions(config, tau);
+    options.energy_drift = true;
+    try {
+      indicators = std::make_unique<IndicatorEngine>(options);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("indicators: ") + e.what());
+    }
+  } else {
+    std::string error;
+    integrator = MakeIntegrator(IntegrationOptions(config, tau), &error);
+    if (!integrator) throw std::runtime_error("integration: " + error);
+  }
+}
 
 CellEvaluator::CellEvaluator(const SweepConfig& config)
     : config_(config), engines_(std::make_unique<Engines>()) {
   if (config.indicator_layer) {
     std::string error;
     if (!BatchOptions::FromEnvironment(&engines_->batch, &error)) throw std::runtime_error(error);
-    // The engine tracks the energy drift in the same pass (batch lanes too):
-    // the integration's error |H(t) − H(0)|, as `atlas orbit` reports it.
-    IndicatorOptions options = EnsembleIndicatorOptions(config);
-    options.energy_drift = true;
-    try {
-      engines_->indicators = std::make_unique<IndicatorEngine>(options);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string("indicators: ") + e.what());
-    }
-  } else {
-    std::string error;
-    engines_->integrator = MakeIntegrator(IntegrationOptions(config), &error);
-    if (!engines_->integrator) throw std::runtime_error("integration: " + error);
   }
+  engines_->Build(config, 1.0);
 }
 
 CellEvaluator::~CellEvaluator() = default;
@@ -61,6 +73,10 @@ CellResult CellEvaluator::Evaluate(const CellKey& key) {
   cell.Set(Col("x"), GridX(c, key.i));
   cell.Set(Col("y"), GridY(c, key.j));
   const double energy = SliceEnergy(c, key);
+  // The unit of the cell's times (1 unless ensemble.scale_time).
+  const double time_scale = CellTimeScale(c, key);
+  if (time_scale != engines_->time_scale) engines_->Build(c, time_scale);
+  if (cell.columns().Has(Layer::kTimeScale)) cell.Set(Col("time_scale"), time_scale);
   if (cell.columns().Has(Layer::kEnergy)) {
     cell.Set(Col("energy_index"), key.energy);
     cell.Set(Col("energy"), c.energy[static_cast<std::size_t>(key.energy)]);
@@ -190,7 +206,7 @@ void CellEvaluator::EvaluateSample(const Body& body, const CellKey& key, int sam
   engines_->integrator->Reset();
   bool orbit_ok = true;
   try {
-    engines_->integrator->Advance(body, orbit, c.time, &observer);
+    engines_->integrator->Advance(body, orbit, c.time * engines_->time_scale, &observer);
     orbit_ok = orbit.x.allFinite();
   } catch (const std::runtime_error&) {
     // An adaptive method's step-size underflow: this sample blew up, as
@@ -293,6 +309,12 @@ std::vector<Interval> CellBootstrap(const SweepConfig& config, const CellResult&
 void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
   const int ok_code = CategoryCode(Col("sample_status"), "ok");
   const int blowup_code = CategoryCode(Col("sample_status"), "blowup");
+  // A sample is chaotic where MLE·τ exceeds the threshold: its exponent in
+  // units of the cell's time scale (τ = 1 unless ensemble.scale_time).
+  const double time_scale = config.scale_time ? cell->Get(Col("time_scale")) : 1.0;
+  if (std::isnan(time_scale)) {
+    throw std::logic_error("SummarizeEnsemble: ensemble.scale_time and no time_scale column");
+  }
   std::vector<int> ok_samples;  // in sample order
   int blown_up = 0, off_surface = 0, chaotic = 0;
   double worst_drift = 0.0;
@@ -301,7 +323,7 @@ void SummarizeEnsemble(const SweepConfig& config, CellResult* cell) {
     if (status == ok_code) {
       ok_samples.push_back(s);
       worst_drift = std::fmax(worst_drift, cell->GetSample(Col("sample_energy_drift"), s));
-      if (cell->GetSample(Col("sample_mle"), s) > config.chaos_threshold) ++chaotic;
+      if (cell->GetSample(Col("sample_mle"), s) * time_scale > config.chaos_threshold) ++chaotic;
     } else if (status == blowup_code) {
       ++blown_up;
     } else {

@@ -131,7 +131,9 @@ SectionOptions SectionOptionsForCell(const SweepConfig& config, const CellKey& c
   options.measure = config.measure;
   options.area = config.area;
   options.cell = cell;
-  options.orbit.indicators = EnsembleIndicatorOptions(config);
+  // The cell's orbits as the sweep integrates them: in its time scale with
+  // ensemble.scale_time.
+  options.orbit.indicators = EnsembleIndicatorOptions(config, CellTimeScale(config, cell));
   return options;
 }
 
