@@ -212,6 +212,16 @@ Runner AddRunCommand(CLI::App& app) {
           options.shard_count > 1 ? ("shard " + args->shard).c_str() : "done", summary.tiles_total,
           summary.tiles_computed, summary.tiles_reused, summary.wall_seconds, summary.threads,
           summary.ranks);
+      // Each slice's worst integration error, over every sample that ran
+      // (the manifest's `slices`): how far to trust its panels.
+      for (const SliceDrift& slice : summary.slices) {
+        std::fprintf(stderr,
+                     "atlas: panel %d, h = %g: energy drift at most %.3g over %lld samples, "
+                     "%lld over integration.blowup_energy_drift = %g\n",
+                     slice.panel, slice.energy_absolute, slice.drift_max,
+                     static_cast<long long>(slice.samples),
+                     static_cast<long long>(slice.over_drift), config.blowup_energy_drift);
+      }
     }
     if (world.IsRoot() && options.shard_count == 1 && !args->no_render) {
       RenderFinishedResult(options.out_dir);

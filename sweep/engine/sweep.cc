@@ -208,14 +208,42 @@ bool PanelOnsets(const TileLayout& layout, int panel, const SweepConfig& config,
   return true;
 }
 
+// Adds the samples of `cell` that ran to its slice's drift: a NaN drift of
+// a sample that ran is an energy that stopped being finite.
+void AddSampleDrifts(const CellResult& cell, double bound, SliceDrift* slice) {
+  const int off_surface = CategoryCode(Col("sample_status"), "off_surface");
+  for (int s = 0; s < cell.samples(); ++s) {
+    if (cell.GetSample(Col("sample_status"), s) == off_surface) continue;
+    ++slice->samples;
+    const double drift = cell.GetSample(Col("sample_energy_drift"), s);
+    if (std::isnan(drift) || drift > bound) ++slice->over_drift;
+    if (!std::isnan(drift)) slice->drift_max = std::fmax(slice->drift_max, drift);
+  }
+}
+
+nlohmann::json SlicesJson(const std::vector<SliceDrift>& slices) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const SliceDrift& slice : slices) {
+    list.push_back({{"panel", slice.panel},
+                    {"energy_index", slice.energy},
+                    {"energy_absolute", slice.energy_absolute},
+                    {"energy_drift_max", slice.drift_max},
+                    {"samples", slice.samples},
+                    {"samples_over_drift", slice.over_drift}});
+  }
+  return list;
+}
+
 // Writes the result files from the tiles (found by `tile_path`) band by
 // band, so only one row of tiles is in memory (and, with an energy axis, the
 // onsets of one panel, read from its tiles first), then the manifest that
-// `manifest(cell_seconds)` gives, last. False with the first bad tile's
-// reason if any is missing or corrupt; no result is written then.
+// `manifest(cell_seconds)` gives, last, with each slice's drift (also into
+// `slices` if given). False with the first bad tile's reason if any is
+// missing or corrupt; no result is written then.
 bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
                     const std::function<std::string(int)>& tile_path,
-                    const std::function<nlohmann::json(double)>& manifest, std::string* problem) {
+                    const std::function<nlohmann::json(double)>& manifest, std::string* problem,
+                    std::vector<SliceDrift>* slices = nullptr) {
   const TileLayout layout(config);
   const std::uint64_t hash = ConfigHash(config);
   const ResultColumns columns = ResultColumnsOf(config);
@@ -230,11 +258,16 @@ bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
   ResultWriter writer(out_dir, config);
   double cell_seconds = 0;
   std::vector<Onset> onsets;
+  std::vector<SliceDrift> drifts;
   for (int panel = 0; panel < layout.panels(); ++panel) {
     if (config.HasEnergyAxis() && !PanelOnsets(layout, panel, config, read, &onsets, problem)) {
       return false;  // the writer removes its temporaries
     }
     for (int e = 0; e < layout.energies(); ++e) {
+      SliceDrift& drift = drifts.emplace_back();
+      drift.panel = panel;
+      drift.energy = e;
+      drift.energy_absolute = SliceEnergy(config, {.panel = panel, .energy = e});
       for (int ty = 0; ty < layout.tiles_y(); ++ty) {
         std::vector<TileData> band(static_cast<std::size_t>(layout.tiles_x()));
         for (int tx = 0; tx < layout.tiles_x(); ++tx) {
@@ -251,6 +284,7 @@ bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
                 PutOnset(onsets[static_cast<std::size_t>(key.j) * config.nx + key.i],
                          config.indicator_layer, &cell);
               }
+              AddSampleDrifts(cell, config.blowup_energy_drift, &drift);
               writer.Append(cell);
             }
           }
@@ -258,7 +292,10 @@ bool AssembleResult(const SweepConfig& config, const std::string& out_dir,
       }
     }
   }
-  writer.Commit(manifest(cell_seconds));
+  nlohmann::json record = manifest(cell_seconds);
+  record[manifest_key::kSlices] = SlicesJson(drifts);
+  writer.Commit(record);
+  if (slices != nullptr) *slices = std::move(drifts);
   return true;
 }
 
@@ -627,7 +664,8 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options) {
         return manifest;
       };
       if (AssembleResult(
-              config, dir, [&](int t) { return TilePath(dir, t); }, finish, &problem)) {
+              config, dir, [&](int t) { return TilePath(dir, t); }, finish, &problem,
+              &summary.slices)) {
         if (!options.keep_tiles) RemoveOwnFolder(dir, "tiles");
         complete = 1;
       }

@@ -49,6 +49,18 @@ struct RunOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The energy drift of one slice (a panel, and an energy of the axis) over
+// every sample of its cells that ran, those that blew up included: the
+// per-cell energy_drift_max is over the ok samples only.
+struct SliceDrift {
+  int panel = 0;
+  int energy = 0;               // the slice's index in ensemble.energy
+  double energy_absolute = 0;   // its h on the panel
+  double drift_max = 0;         // the largest finite sample_energy_drift
+  std::int64_t samples = 0;     // samples that ran (not off_surface)
+  std::int64_t over_drift = 0;  // of them, drift > blowup_energy_drift or energy not finite
+};
+
 struct RunSummary {
   bool complete = false;     // atlas.csv (or this shard) is whole
   bool interrupted = false;  // a signal stopped it; --resume continues
@@ -58,6 +70,7 @@ struct RunSummary {
   int threads = 1;
   int ranks = 1;
   double wall_seconds = 0;
+  std::vector<SliceDrift> slices;  // of a complete, assembled result (not of a shard)
 };
 
 // Runs (or resumes) the sweep. Collective over MPI ranks. Locks DIR for the

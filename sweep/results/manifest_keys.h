@@ -38,6 +38,8 @@ inline constexpr char kTimings[] = "timings";
 inline constexpr char kShard[] = "shard";
 inline constexpr char kMergedFrom[] = "merged_from";
 inline constexpr char kShards[] = "shards";
+// Each slice's energy drift over all its samples (AssembleResult).
+inline constexpr char kSlices[] = "slices";
 // The finished result (ResultWriter::Commit).
 inline constexpr char kCommandLine[] = "command_line";
 inline constexpr char kHost[] = "host";
