@@ -143,6 +143,12 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           field.threshold ? std::optional(IntervalColumn(c.plot.interval_lower)) : std::nullopt;
       const std::optional<ColumnId> upper_column =
           field.threshold ? std::optional(IntervalColumn(c.plot.interval_upper)) : std::nullopt;
+      // The count of blown-up slices the value rests on, where the row names one.
+      const std::optional<ColumnId> blowup_column =
+          c.plot.blowup_by.empty() || !result.columns().Has(*FindColumn(c.plot.blowup_by))
+              ? std::nullopt
+              : FindColumn(c.plot.blowup_by);
+      if (blowup_column) field.blowups.assign(field.values.size(), 0);
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
           const CellKey cell{.panel = panel, .energy = config.render.slice, .i = i, .j = j};
@@ -153,6 +159,9 @@ std::vector<AtlasPanelData> AtlasPanels(const ResultTable& result) {
           if (count && v < 0) v = kNaN;  // −1: the count is absent
           field.Set(i, j, v);
           if (!std::isfinite(v) || FailedCell(status, c)) field.MarkFailed(i, j);
+          if (blowup_column && result.Get(*blowup_column, cell) > 0) {
+            field.blowups[static_cast<std::size_t>(j) * nx + i] = 1;
+          }
           if (field.threshold) {
             // Missing bounds (fewer than 2 ok samples) contain nothing.
             const double t = *field.threshold;
@@ -397,7 +406,7 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
     int cells = 0;
   };
   using Marked = std::vector<MarkedCells>;
-  Marked failed, straddling;
+  Marked failed, straddling, blowups;
   auto count = [](Marked& marked, const std::string& label, Rgb colour, int cells) {
     if (cells == 0) return;
     auto found = std::find_if(marked.begin(), marked.end(), [&](const MarkedCells& m) {
@@ -408,7 +417,8 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
   };
   for (const AtlasPanelFigure& p : figure.panels) {
     for (const LegendEntry& e : p.figure.layout.legend) {
-      if (e.kind == LegendEntry::Kind::kSwatch || e.kind == LegendEntry::Kind::kIntervalHatch)
+      if (e.kind == LegendEntry::Kind::kSwatch || e.kind == LegendEntry::Kind::kIntervalHatch ||
+          e.kind == LegendEntry::Kind::kBlowupHatch)
         continue;  // marked cells: counted below
       if (std::find(legend.begin(), legend.end(), e) == legend.end()) legend.push_back(e);
     }
@@ -416,6 +426,12 @@ AtlasFigure Compose(const std::vector<AtlasPanelData>& panels, const AtlasFigure
     count(failed, p.figure.layout.failed_label, map.failed_colour(), p.figure.layout.failed_cells);
     count(straddling, p.figure.layout.straddling_label, Viridis().Map(0.5),
           p.figure.layout.straddling_cells);
+    count(blowups, p.figure.layout.blowup_label, Rgb{1, 1, 1}, p.figure.layout.blowup_cells);
+  }
+  for (const MarkedCells& m : blowups) {
+    legend.push_back({LegendEntry::Kind::kBlowupHatch,
+                      m.label + " (" + std::to_string(m.cells) + " over all panels)",
+                      Colour(m.colour), ""});
   }
   for (const MarkedCells& m : straddling) {
     legend.push_back({LegendEntry::Kind::kIntervalHatch,

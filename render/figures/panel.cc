@@ -48,6 +48,19 @@ int ScalarField::StraddlingCount() const {
   return count;
 }
 
+bool ScalarField::IsBlowupHatched(int i, int j) const {
+  return !blowups.empty() && blowups[static_cast<std::size_t>(j) * nx + i] != 0 &&
+         is_physical(i, j);
+}
+
+int ScalarField::BlowupCount() const {
+  int count = 0;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) count += IsBlowupHatched(i, j);
+  }
+  return count;
+}
+
 std::vector<double> ScalarField::PhysicalValues() const {
   std::vector<double> out;
   for (int j = 0; j < ny; ++j) {
@@ -70,6 +83,11 @@ bool ScalarField::IsValid(std::string* error) const {
   if (!straddles.empty() && (straddles.size() != cells || !threshold)) {
     *error = "field: " + std::to_string(straddles.size()) + " interval flags for " +
              std::to_string(cells) + " cells" + (threshold ? "" : " and no threshold");
+    return false;
+  }
+  if (!blowups.empty() && blowups.size() != cells) {
+    *error = "field: " + std::to_string(blowups.size()) + " blow-up flags for " +
+             std::to_string(cells) + " cells";
     return false;
   }
   if (values.size() != cells || failed.size() != cells) {
@@ -314,6 +332,15 @@ void IntervalHatch(Drawing& drawing, const std::vector<Point>& polygon) {
   Hatch(drawing, polygon, kIntervalHatchSpacing, 0.4f, kInk, /*backslash=*/true);
 }
 
+// The hatch of cells resting on a slice where a sample blew up: red slash
+// lines on a light halo, across the interval hatch's backslashes and unlike
+// the non-physical region's grey ones.
+const Colour kBlowupInk{0.80f, 0.10f, 0.10f, 1};
+void BlowupHatch(Drawing& drawing, const std::vector<Point>& polygon) {
+  Hatch(drawing, polygon, kIntervalHatchSpacing, 1.1f, {1, 1, 1, 0.7f});
+  Hatch(drawing, polygon, kIntervalHatchSpacing, 0.5f, kBlowupInk);
+}
+
 void HatchedSwatch(Drawing& drawing, const Rect& s) {
   drawing.FillRect(s, kNonPhysicalFill);
   Hatch(drawing, {{s.x, s.y}, {s.right(), s.y}, {s.right(), s.bottom()}, {s.x, s.bottom()}},
@@ -515,6 +542,14 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
                                   {swatch.x, swatch.bottom()}});
           drawing.StrokeRect(swatch, 0.4f, kInk);
           break;
+        case LegendEntry::Kind::kBlowupHatch:
+          drawing.FillRect(swatch, e.colour);
+          BlowupHatch(drawing, {{swatch.x, swatch.y},
+                                {swatch.right(), swatch.y},
+                                {swatch.right(), swatch.bottom()},
+                                {swatch.x, swatch.bottom()}});
+          drawing.StrokeRect(swatch, 0.4f, kInk);
+          break;
         case LegendEntry::Kind::kMarker:
           DrawMarker(drawing, e.marker, {x + kSwatch / 2, mid}, 4.2f);
           break;
@@ -664,6 +699,7 @@ class PanelPainter {
                       kWhite);
     DrawCells();
     DrawStraddling();
+    DrawBlowups();
     if (options_.shade_nonphysical) DrawNonPhysical();
     DrawGuideLines();
     DrawOverlays();
@@ -707,6 +743,8 @@ class PanelPainter {
     layout_.straddling_label =
         "95 % interval spans " + field_.threshold_label + ", marked on the colour bar";
     layout_.straddling_short_label = "95 % interval spans the mark at " + field_.threshold_text;
+    layout_.blowup_cells = field_.BlowupCount();
+    layout_.blowup_label = field_.blowup_label;
     const std::vector<double> physical = field_.PhysicalValues();
     has_values_ = std::any_of(field_.values.begin(), field_.values.end(),
                               [](double v) { return std::isfinite(v); });
@@ -848,6 +886,11 @@ class PanelPainter {
            layout_.straddling_short_label + " (" + std::to_string(layout_.straddling_cells) + ")",
            Colour(layout_.scale.map->Map(0.5)), ""});
     }
+    if (layout_.blowup_cells > 0) {
+      layout_.legend.push_back(
+          {LegendEntry::Kind::kBlowupHatch,
+           layout_.blowup_label + " (" + std::to_string(layout_.blowup_cells) + ")", kWhite, ""});
+    }
     if (layout_.failed_cells > 0) {
       layout_.legend.push_back(
           {LegendEntry::Kind::kSwatch,
@@ -898,6 +941,20 @@ class PanelPainter {
         const Point a = layout_.DataToPoint(field_.x(i) - dx / 2, field_.y(j) + dy / 2);
         const Point b = layout_.DataToPoint(field_.x(i) + dx / 2, field_.y(j) - dy / 2);
         IntervalHatch(drawing_, {{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}});
+      }
+    }
+  }
+
+  // The cells resting on a blown-up slice, hatched cell by cell like the
+  // straddling ones, in the blow-up hatch.
+  void DrawBlowups() {
+    const double dx = field_.dx(), dy = field_.dy();
+    for (int j = 0; j < field_.ny; ++j) {
+      for (int i = 0; i < field_.nx; ++i) {
+        if (!field_.IsBlowupHatched(i, j)) continue;
+        const Point a = layout_.DataToPoint(field_.x(i) - dx / 2, field_.y(j) + dy / 2);
+        const Point b = layout_.DataToPoint(field_.x(i) + dx / 2, field_.y(j) - dy / 2);
+        BlowupHatch(drawing_, {{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}});
       }
     }
   }

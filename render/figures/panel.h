@@ -64,6 +64,11 @@ struct ScalarField {
   std::optional<double> threshold;
   std::string threshold_text, threshold_label;
   std::vector<std::uint8_t> straddles;
+  // Cells whose value rests on a slice of the energy axis where a sample
+  // blew up (j·nx + i; empty: none): hatched in a hatch of their own, failed
+  // cells too, and named in the legend by `blowup_label`.
+  std::vector<std::uint8_t> blowups;
+  std::string blowup_label = "rests on a slice where a sample blew up";
 
   static ScalarField Filled(int nx, int ny, std::pair<double, double> x,
                             std::pair<double, double> y, double value);
@@ -79,6 +84,9 @@ struct ScalarField {
   // A straddling cell that is drawn hatched: physical, finite and not failed.
   bool IsHatched(int i, int j) const;
   int StraddlingCount() const;  // of the hatched cells
+  // A cell drawn with the blow-up hatch: marked in `blowups` and physical.
+  bool IsBlowupHatched(int i, int j) const;
+  int BlowupCount() const;
   // Cell pitch; a single cell along an axis is given a width of 0.1.
   double dx() const { return nx > 1 ? (x_max - x_min) / (nx - 1) : 0.1; }
   double dy() const { return ny > 1 ? (y_max - y_min) / (ny - 1) : 0.1; }
@@ -168,8 +176,9 @@ struct DrawnOverlay {
 // One entry of a legend: a swatch (a colour, hatched or not), a marker of an
 // overlay's name, or a dashed line.
 struct LegendEntry {
-  // kIntervalHatch: the hatch of the cells whose interval spans the threshold.
-  enum class Kind { kSwatch, kHatchedSwatch, kMarker, kLine, kIntervalHatch };
+  // kIntervalHatch: the hatch of the cells whose interval spans the threshold;
+  // kBlowupHatch: that of the cells resting on a slice where a sample blew up.
+  enum class Kind { kSwatch, kHatchedSwatch, kMarker, kLine, kIntervalHatch, kBlowupHatch };
   Kind kind = Kind::kSwatch;
   std::string label;
   Colour colour;
@@ -193,6 +202,8 @@ struct PanelLayout {
   // What the hatch means, without the count: in full (a composed figure's
   // legend) and as the panel's own legend says it, in a third of 7 in.
   std::string straddling_label, straddling_short_label;
+  int blowup_cells = 0;       // drawn with the blow-up hatch
+  std::string blowup_label;   // the field's: what that hatch means
   float threshold_mark = -1;  // x of the threshold's mark on the colour bar; −1: none
   bool nonphysical_visible = false;
 

@@ -138,6 +138,9 @@ struct ColumnPlot {
   // what the legend calls such cells (a blow-up or samples off the energy
   // surface fail every indicator and GALI column without saying so here).
   std::string_view failed_by = {}, failed_label = {};
+  // A count column (over the energy axis) whose cells above 0 rest on a
+  // slice where a sample blew up: hatched so, in a hatch of their own; empty: none.
+  std::string_view blowup_by = {};
   // A function of the body's moments alone, the same on every μ panel (the
   // Milnor curvature of the metric, the triangle inequality): the atlas
   // draws it once, titled without μ.
@@ -542,7 +545,8 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "Chaos-onset energy",
                 .label = "onset energy",
                 .unit = ATLAS_LABEL_ENERGY,
-                .failed_label = "no onset: chaos established at no slice"}},
+                .failed_label = "no onset: chaos established at no slice",
+                .blowup_by = "onset_blowup_slices"}},
     {"onset_energy_lower", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
      "lowest energy of the onset's 95 % interval", "",
      "The same interpolation on chaotic_fraction_upper: the lowest h at which the upper Wilson "
@@ -554,7 +558,8 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "Chaos onset, lowest energy",
                 .label = "lowest onset energy",
                 .unit = ATLAS_LABEL_ENERGY,
-                .failed_label = "no onset: chaos established at no slice"}},
+                .failed_label = "no onset: chaos established at no slice",
+                .blowup_by = "onset_blowup_slices"}},
     {"onset_status", ValueType::kCategory, Extent::kCellOverEnergy, 1, Layer::kEnergy, "",
      "where the chaos onset lies", "", "Whether onset_energy was found between two slices.",
      kOnsetFlags},
@@ -563,7 +568,10 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "The energy h of the slice with the largest chaotic_fraction (the lowest such slice on a "
      "tie). Missing where the indicators are off." ATLAS_UNIT_ENERGY,
      kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "Energy of maximal chaos", .label = "h", .unit = ATLAS_LABEL_ENERGY}},
+     ColumnPlot{.title = "Energy of maximal chaos",
+                .label = "h",
+                .unit = ATLAS_LABEL_ENERGY,
+                .blowup_by = "blowup_slices"}},
     {"peak_chaotic_fraction", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
      "largest chaotic fraction over the energy axis", "",
      "The largest chaotic_fraction of the body's slices, at peak_chaos_energy.", kNoFlags,
@@ -571,7 +579,24 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "Largest chaotic fraction",
                 .label = "max over h of the chaotic fraction",
                 .values = LayerValues::kFraction,
-                .unit_range = true}},
+                .unit_range = true,
+                .blowup_by = "blowup_slices"}},
+    {"onset_blowup_slices", ValueType::kInt32, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "slices with a blow-up under the chaos onset", "",
+     "Of the slices onset_energy rests on (those up to the first whose chaotic_fraction_lower "
+     "exceeds analysis.onset_fraction, all of them where the onset is never), the number with a "
+     "sample that blew up (n_blowup > 0: its energy drift exceeded "
+     "integration.blowup_energy_drift). Such a slice's fraction is over the samples left, so "
+     "the onset may lie elsewhere: the onset maps hatch these cells. Missing where the "
+     "indicators are off.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Blown-up slices under the onset", .label = "slices with a blow-up"}},
+    {"blowup_slices", ValueType::kInt32, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "slices with a blow-up", "",
+     "The number of the body's slices with a sample that blew up (n_blowup > 0). The peak "
+     "rests on every slice: the peak maps hatch the cells where this is not 0.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Slices with a blow-up", .label = "slices with a blow-up"}},
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",

@@ -31,8 +31,9 @@ std::optional<double> Crossing(std::span<const SliceFraction> slices, double thr
 }  // namespace
 
 Onset ChaosOnset(std::span<const SliceFraction> slices, double threshold) {
-  Onset onset{kNaN, kNaN, "never", kNaN, kNaN};
+  Onset onset{kNaN, kNaN, "never", kNaN, kNaN, 0, 0};
   for (const SliceFraction& slice : slices) {
+    if (slice.blowup) ++onset.blowup_slices;
     if (std::isnan(slice.fraction)) continue;
     if (std::isnan(onset.peak_fraction) || slice.fraction > onset.peak_fraction) {
       onset.peak_fraction = slice.fraction;
@@ -47,6 +48,11 @@ Onset ChaosOnset(std::span<const SliceFraction> slices, double threshold) {
     // L ≤ U, so the upper bound crosses at or below the lower one.
     onset.energy_lower = *Crossing(slices, threshold, &SliceFraction::upper, &upper_at_lowest);
   }
+  // The slices the onset rests on: up to the first whose L exceeds f0, or all.
+  for (const SliceFraction& slice : slices) {
+    if (slice.blowup) ++onset.onset_blowup_slices;
+    if (!std::isnan(slice.fraction) && slice.lower > threshold) break;
+  }
   return onset;
 }
 
@@ -54,11 +60,14 @@ SliceFraction SliceFractionOf(const CellResult& cell, double energy) {
   return {.energy = energy,
           .fraction = cell.Get(Col("chaotic_fraction")),
           .lower = cell.Get(Col("chaotic_fraction_lower")),
-          .upper = cell.Get(Col("chaotic_fraction_upper"))};
+          .upper = cell.Get(Col("chaotic_fraction_upper")),
+          .blowup = cell.Get(Col("n_blowup")) > 0};
 }
 
 void PutOnset(const Onset& onset, bool indicators, CellResult* cell) {
+  cell->Set(Col("blowup_slices"), onset.blowup_slices);
   if (!indicators) return;
+  cell->Set(Col("onset_blowup_slices"), onset.onset_blowup_slices);
   cell->Set(Col("onset_energy"), onset.energy);
   cell->Set(Col("onset_energy_lower"), onset.energy_lower);
   cell->Set(Col("onset_status"), CategoryCode(Col("onset_status"), onset.status));

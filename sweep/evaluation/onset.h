@@ -14,6 +14,11 @@
 //     those whose intervals straddle f0;
 //   - the peak is the slice of the largest f (the lowest on a tie).
 // A slice without ok samples (f missing) is skipped, as if not on the axis.
+// The onset rests on the slices up to the first with L > f0 (all of them when
+// never): a sample that blew up in one of them (its drift past
+// integration.blowup_energy_drift) left it, so its fraction is over fewer,
+// the more regular samples, and such slices are counted; so are those of the
+// whole axis, on which the peak rests.
 // Nothing here branches on the body's regime: an integrable body's h_c is
 // "never" because its samples say so.
 //
@@ -37,6 +42,7 @@ struct SliceFraction {
   double fraction = 0;  // chaotic_fraction (NaN: no ok sample)
   double lower = 0;     // chaotic_fraction_lower
   double upper = 0;     // chaotic_fraction_upper
+  bool blowup = false;  // a sample of the slice blew up (n_blowup > 0)
 };
 
 struct Onset {
@@ -45,17 +51,20 @@ struct Onset {
   std::string_view status;  // a meaning of onset_status: "found", "at_lowest", "never"
   double peak_energy;       // NaN when no slice has a fraction
   double peak_fraction;
+  int onset_blowup_slices;  // slices with a blow-up among those the onset rests on
+  int blowup_slices;        // slices with a blow-up, of all
 };
 
 // The onset and peak of `slices`, in increasing energy.
 Onset ChaosOnset(std::span<const SliceFraction> slices, double threshold);
 
-// The slice's values from a cell's columns (chaotic_fraction and its bounds)
-// at energy h.
+// The slice's values from a cell's columns (chaotic_fraction and its bounds,
+// n_blowup) at energy h.
 SliceFraction SliceFractionOf(const CellResult& cell, double energy);
 
-// Sets the energy layer's over-energy columns (onset_*, peak_*) of `cell`.
-// Where `indicators` is false (the layer was off) they stay missing.
+// Sets the energy layer's over-energy columns (onset_*, peak_*, blowup_slices)
+// of `cell`. Where `indicators` is false (the layer was off) those of the
+// fraction stay missing; blowup_slices is set anyway.
 void PutOnset(const Onset& onset, bool indicators, CellResult* cell);
 
 }  // namespace atlas

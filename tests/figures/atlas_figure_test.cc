@@ -352,16 +352,18 @@ TEST(AtlasFigure, ManifestListsTheLociThePanelsDraw) {
 }
 
 TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
-  // A real sweep with every layer on, the opt-in GALI and OFLI too and an
-  // energy axis of two slices (for the layers over it), small enough for a
-  // test: 2 μ panels of 4 × 3 cells in [0.6, 1.4]², all physical (x + y ≥
-  // 1.2, |x − y| ≤ 0.8), 4 samples of T = 60 (300 RQA points, the 100 of
-  // rqa_min_diagonal fit), seed 1; slice 0 is drawn.
+  // A real sweep with every layer on, the opt-in GALI and OFLI too, an
+  // energy axis of two slices (for the layers over it) and each cell in its
+  // time scale (for time_scale), small enough for a test: 2 μ panels of
+  // 4 × 3 cells in [0.6, 1.4]², all physical (x + y ≥ 1.2, |x − y| ≤ 0.8),
+  // 4 samples of T = 60 τ (300 RQA points, the 100 of rqa_min_diagonal
+  // fit), seed 1; slice 0 is drawn.
   const fs::path dir = FreshDirectory("every_layer");
-  ASSERT_TRUE(RunTestSweep(dir / "result",
-                           {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3",
-                            "ensemble.samples=4", "ensemble.seed=1", "integration.time=60",
-                            "layers.gali=true", "layers.ofli=true", "ensemble.energy=[1.0, 1.5]"}));
+  ASSERT_TRUE(RunTestSweep(
+      dir / "result",
+      {"grid.x=[0.6,1.4]", "grid.y=[0.6,1.4]", "grid.nx=4", "grid.ny=3", "ensemble.samples=4",
+       "ensemble.seed=1", "integration.time=60", "layers.gali=true", "layers.ofli=true",
+       "ensemble.energy=[1.0, 1.5]", "ensemble.scale_time=true"}));
   std::string error;
   AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir / "result");
   const std::vector<DrawableLayer> layers = DrawableLayers();

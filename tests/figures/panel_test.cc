@@ -154,6 +154,58 @@ TEST_F(PanelTest, CellsWhoseIntervalSpansTheThresholdAreHatched) {
   EXPECT_EQ(marked_pixels(0, 0), 0);
 }
 
+// Cells resting on a slice where a sample blew up get a hatch of their own,
+// failed cells too (an onset "never" may hide chaos a blow-up removed), and a
+// legend entry that says what it means; unmarked cells keep their colour.
+TEST_F(PanelTest, CellsRestingOnABlownUpSliceHaveTheirOwnHatch) {
+  // 4 × 3 physical cells 0…11; (1, 1) and the failed (3, 2) marked: 2 cells.
+  ScalarField field = ScalarField::Filled(4, 3, {0.8, 1.2}, {0.6, 1.0}, 0);
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 4; ++i) field.Set(i, j, i + 4 * j);
+  }
+  field.blowups.assign(12, 0);
+  field.blowups[1 * 4 + 1] = 1;
+  field.blowups[2 * 4 + 3] = 1;
+  field.MarkFailed(3, 2);
+  PanelSpec spec = Spec("test", "v");
+  spec.scale.percentiles = {0, 100};
+  const PanelFigure panel = DrawPanel(font_, field, spec);
+  const PanelLayout& l = panel.layout;
+  EXPECT_EQ(l.blowup_cells, 2);
+  EXPECT_EQ(l.straddling_cells, 0);
+  ASSERT_EQ(l.legend.size(), 2u);  // the hatch, then the failed cell
+  EXPECT_EQ(l.legend[0].kind, LegendEntry::Kind::kBlowupHatch);
+  EXPECT_EQ(l.legend[0].label, "rests on a slice where a sample blew up (2)");
+
+  const Image image = Raster(panel);
+  // The hatch's red ink: far from every colour of the map (viridis has no red).
+  auto red_pixels = [&](int i, int j) {
+    const Point a = l.DataToPoint(field.x(i) - 0.045, field.y(j) + 0.045);
+    const Point b = l.DataToPoint(field.x(i) + 0.045, field.y(j) - 0.045);
+    int red = 0;
+    for (float y = a.y; y < b.y; y += 0.25f) {
+      for (float x = a.x; x < b.x; x += 0.25f) {
+        const Rgba8 p = PixelAt(image, {x, y});
+        red += p.r > 150 && p.g < 110 && p.b < 110;
+      }
+    }
+    return red;
+  };
+  EXPECT_GT(red_pixels(1, 1), 0);
+  EXPECT_EQ(red_pixels(2, 1), 0);
+  EXPECT_EQ(red_pixels(0, 0), 0);
+  // The failed cell's colour may be a red itself: its hatch shows in the
+  // light halo, off that colour.
+  const Rgba8 failed = ToRgba8(l.scale.map->failed_colour());
+  const Point a = l.DataToPoint(field.x(3) - 0.045, field.y(2) + 0.045);
+  const Point b = l.DataToPoint(field.x(3) + 0.045, field.y(2) - 0.045);
+  int off_failed = 0;
+  for (float y = a.y; y < b.y; y += 0.25f) {
+    for (float x = a.x; x < b.x; x += 0.25f) off_failed += !Near(PixelAt(image, {x, y}), failed, 8);
+  }
+  EXPECT_GT(off_failed, 0);
+}
+
 TEST_F(PanelTest, ShadedRegionIsWhereTheTriangleInequalityFails) {
   // A constant field: every plot pixel is one colour c where a body is
   // physical and the neutral grey where none is: no trace of c under it.

@@ -190,6 +190,32 @@ TEST(ChaosOnset, AtTheLowestSliceNeverAndMissingSlices) {
   EXPECT_DOUBLE_EQ(ChaosOnset(gap, 0.1).energy, 2.0 / 3.0);
 }
 
+TEST(ChaosOnset, CountsTheBlownUpSlicesItRestsOn) {
+  // The onset is found at slice 1 (L = 0.28 > 0.1): it rests on slices 0 and
+  // 1, of which 0 blew up; slice 2, all of its samples blown up (no
+  // fraction), is above it: 1 of 3 under the onset, 2 of 3 in all.
+  const std::vector<SliceFraction> found{
+      {.energy = 0, .fraction = 0, .lower = 0, .upper = 0.19, .blowup = true},
+      {.energy = 1, .fraction = 0.5, .lower = 0.28, .upper = 0.72},
+      {.energy = 2, .fraction = kNaN, .lower = kNaN, .upper = kNaN, .blowup = true}};
+  const Onset onset = ChaosOnset(found, 0.1);
+  EXPECT_EQ(onset.status, "found");
+  EXPECT_EQ(onset.onset_blowup_slices, 1);
+  EXPECT_EQ(onset.blowup_slices, 2);
+  // Never: the onset rests on every slice, so both blown-up ones count.
+  const std::vector<SliceFraction> never{
+      {.energy = 0, .fraction = 0, .lower = 0, .upper = 0.19},
+      {.energy = 1, .fraction = 0, .lower = 0, .upper = 0.19, .blowup = true},
+      {.energy = 2, .fraction = kNaN, .lower = kNaN, .upper = kNaN, .blowup = true}};
+  EXPECT_EQ(ChaosOnset(never, 0.1).onset_blowup_slices, 2);
+  // At the lowest slice: it rests on slice 0 alone, which did not blow up.
+  const std::vector<SliceFraction> lowest{
+      {.energy = 0, .fraction = 0.6, .lower = 0.4, .upper = 0.8},
+      {.energy = 1, .fraction = 0.6, .lower = 0.4, .upper = 0.8, .blowup = true}};
+  EXPECT_EQ(ChaosOnset(lowest, 0.1).onset_blowup_slices, 0);
+  EXPECT_EQ(ChaosOnset(lowest, 0.1).blowup_slices, 1);
+}
+
 // Chaos lives between the hanging equilibrium and the free top: three
 // bodies of the energy example (data/energy.toml: μ = e₁, (h + |μ|)/|μ| from
 // 0.1 to 10 in six log steps, T = 200) at 64 samples per slice. The generic
