@@ -69,6 +69,7 @@ enum class Layer : std::uint8_t {
   kGali,        // GALI_k on the indicators' orbit ([layers] gali, opt-in)
   kOfli,        // the orthogonal FLI on the indicators' orbit ([layers] ofli, opt-in)
   kEnergy,      // the energy axis and what is derived over it (on with more than one energy)
+  kTimeScale,   // the unit of the cell's times (on with ensemble.scale_time)
 };
 
 // A layer's row: its name (that of its [layers] key, layers.<name>, but for
@@ -91,7 +92,8 @@ inline constexpr LayerInfo kLayerTable[] = {
     {Layer::kIndicators, "indicators", false},
     {Layer::kGali, "gali", true},
     {Layer::kOfli, "ofli", true},
-    {Layer::kEnergy, "energy", true},  // no [layers] key: on with an energy axis
+    {Layer::kEnergy, "energy", true},         // no [layers] key: on with an energy axis
+    {Layer::kTimeScale, "time_scale", true},  // no [layers] key: on with ensemble.scale_time
 };
 constexpr bool IsOptIn(Layer layer) {
   for (const LayerInfo& row : kLayerTable) {
@@ -136,6 +138,9 @@ struct ColumnPlot {
   // what the legend calls such cells (a blow-up or samples off the energy
   // surface fail every indicator and GALI column without saying so here).
   std::string_view failed_by = {}, failed_label = {};
+  // A count column (over the energy axis) whose cells above 0 rest on a
+  // slice where a sample blew up: hatched so, in a hatch of their own; empty: none.
+  std::string_view blowup_by = {};
   // A function of the body's moments alone, the same on every μ panel (the
   // Milnor curvature of the metric, the triangle inequality): the atlas
   // draws it once, titled without μ.
@@ -432,6 +437,17 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "energy h of the slice on the panel", "",
      "The energy h of the samples of the panel's slice: energy, or (energy - 1) |mu| with "
      "ensemble.energy_relative." ATLAS_UNIT_ENERGY},
+    // --- The time scale (only with ensemble.scale_time).
+    {"time_scale", ValueType::kFloat64, Extent::kCell, 1, Layer::kTimeScale, "1",
+     "time scale of the cell's orbits", "",
+     "tau = sqrt(I_min / (2(h + |mu|))), 1/omega_max of the fastest rotation on the energy "
+     "surface (a spin about the axis of least moment with all of h + |mu| kinetic, "
+     "docs/model.md): the unit in which ensemble.scale_time reads integration.dt, "
+     "integration.time and the indicators' times. A sample is chaotic where "
+     "sample_mle * time_scale > indicators.chaos_threshold; sample_mle, the MLE columns and "
+     "the GALI alignment times stay in t0." ATLAS_UNIT_TIME,
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Time scale", .label = "\u03c4 = 1/\u03c9_max", .unit = ATLAS_LABEL_TIME}},
     // --- After the contract: the ensemble's counts and spread.
     {"n_ok", ValueType::kInt32, Extent::kCell, 1, Layer::kEnsemble, "1", "number of ok samples", "",
      "Samples whose orbit finished within the energy bound: the means and spreads are over "
@@ -529,7 +545,8 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "Chaos-onset energy",
                 .label = "onset energy",
                 .unit = ATLAS_LABEL_ENERGY,
-                .failed_label = "no onset: chaos established at no slice"}},
+                .failed_label = "no onset: chaos established at no slice",
+                .blowup_by = "onset_blowup_slices"}},
     {"onset_energy_lower", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
      "lowest energy of the onset's 95 % interval", "",
      "The same interpolation on chaotic_fraction_upper: the lowest h at which the upper Wilson "
@@ -541,7 +558,8 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "Chaos onset, lowest energy",
                 .label = "lowest onset energy",
                 .unit = ATLAS_LABEL_ENERGY,
-                .failed_label = "no onset: chaos established at no slice"}},
+                .failed_label = "no onset: chaos established at no slice",
+                .blowup_by = "onset_blowup_slices"}},
     {"onset_status", ValueType::kCategory, Extent::kCellOverEnergy, 1, Layer::kEnergy, "",
      "where the chaos onset lies", "", "Whether onset_energy was found between two slices.",
      kOnsetFlags},
@@ -550,7 +568,10 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      "The energy h of the slice with the largest chaotic_fraction (the lowest such slice on a "
      "tie). Missing where the indicators are off." ATLAS_UNIT_ENERGY,
      kNoFlags, kNotSkewed,
-     ColumnPlot{.title = "Energy of maximal chaos", .label = "h", .unit = ATLAS_LABEL_ENERGY}},
+     ColumnPlot{.title = "Energy of maximal chaos",
+                .label = "h",
+                .unit = ATLAS_LABEL_ENERGY,
+                .blowup_by = "blowup_slices"}},
     {"peak_chaotic_fraction", ValueType::kFloat64, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
      "largest chaotic fraction over the energy axis", "",
      "The largest chaotic_fraction of the body's slices, at peak_chaos_energy.", kNoFlags,
@@ -558,7 +579,24 @@ inline constexpr ColumnDescriptor kResultColumns[] = {
      ColumnPlot{.title = "Largest chaotic fraction",
                 .label = "max over h of the chaotic fraction",
                 .values = LayerValues::kFraction,
-                .unit_range = true}},
+                .unit_range = true,
+                .blowup_by = "blowup_slices"}},
+    {"onset_blowup_slices", ValueType::kInt32, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "slices with a blow-up under the chaos onset", "",
+     "Of the slices onset_energy rests on (those up to the first whose chaotic_fraction_lower "
+     "exceeds analysis.onset_fraction, all of them where the onset is never), the number with a "
+     "sample that blew up (n_blowup > 0: its energy drift exceeded "
+     "integration.blowup_energy_drift). Such a slice's fraction is over the samples left, so "
+     "the onset may lie elsewhere: the onset maps hatch these cells. Missing where the "
+     "indicators are off.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Blown-up slices under the onset", .label = "slices with a blow-up"}},
+    {"blowup_slices", ValueType::kInt32, Extent::kCellOverEnergy, 1, Layer::kEnergy, "1",
+     "slices with a blow-up", "",
+     "The number of the body's slices with a sample that blew up (n_blowup > 0). The peak "
+     "rests on every slice: the peak maps hatch the cells where this is not 0.",
+     kNoFlags, kNotSkewed,
+     ColumnPlot{.title = "Slices with a blow-up", .label = "slices with a blow-up"}},
     // --- Per sample of the ensemble (atlas.nc only).
     {"omega_0", ValueType::kFloat64, Extent::kSample, 3, Layer::kEnsemble, "1",
      "initial angular velocity", "",
