@@ -14,3 +14,9 @@ endif()
 # MEGNO runs and scores every candidate recurrence measure against them.
 add_executable(rqa_study rqa_study.cc)
 target_link_libraries(rqa_study PRIVATE atlas_core atlas_sweep_evaluation CLI11::CLI11 OpenMP::OpenMP_CXX)
+
+# The integrator study (docs/integrator-study.md): energy and Casimir errors
+# of every method against cost, and the sweep's labels at each candidate
+# against a fine reference (McNemar's test against the config's current one).
+add_executable(integrator_study integrator_study.cc)
+target_link_libraries(integrator_study PRIVATE atlas_core atlas_sweep_evaluation CLI11::CLI11 OpenMP::OpenMP_CXX)
