@@ -511,8 +511,8 @@ int PrintSweepPart(const std::string& config_path, const std::vector<std::string
   std::printf(
       "| candidate | CPU s | × | samples unlike the reference | b | c | McNemar p | vs the "
       "baseline | cells with the reference's chaotic_fraction | regular cells' mle_mean "
-      "within %g | largest |Δ mle_mean| of a regular cell | regular samples' MLE within %g | "
-      "largest |Δ MLE| of a regular sample |\n"
+      "within %g | largest \\|Δ mle_mean\\| of a regular cell | regular samples' MLE within %g | "
+      "largest \\|Δ MLE\\| of a regular sample |\n"
       "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|\n",
       mle_tolerance, mle_tolerance);
   const SweepRun* choice = nullptr;
