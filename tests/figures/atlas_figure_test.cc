@@ -432,10 +432,11 @@ TEST(AtlasFigure, DrawsEveryDrawableColumnOfTheSchema) {
     }
   }
   // Each μ panel: the counts n_staude, n_staude_stable, n_ok, n_blowup,
-  // n_off_surface, balance_unmatched_starts, n_staude_undecided, and physical
+  // n_off_surface, balance_unmatched_starts, n_staude_undecided and, over
+  // the energy axis, onset_blowup_slices and blowup_slices, and physical
   // once; the fractions chaotic_fraction, gali_aligned_fraction and, over
   // the energy axis, peak_chaotic_fraction.
-  EXPECT_EQ(counts, 2 * 7 + 1);
+  EXPECT_EQ(counts, 2 * 9 + 1);
   EXPECT_EQ(fractions, 2 * 3);
   // Nothing else can be asked for.
   options.layers = {"regime"};

@@ -114,9 +114,10 @@ TEST(PlanStorage, WithAnEnergyAxisTheAssemblyHoldsAPanelsOnsets) {
   config.energy = {0.5, 1.0, 1.5};
   const StoragePlan plan = PlanStorage(config);
   const double cell = static_cast<double>(EncodedCellSize(config.samples, ResultColumnsOf(config)));
-  // 1200 bodies x (3 slices' fractions of 4 doubles, 32 bytes each, and one
-  // onset of 4 doubles and a string_view, 48 bytes on a 64-bit machine).
-  EXPECT_EQ(plan.onset_bytes, 1200 * (3 * 32 + 48));
+  // 1200 bodies x (3 slices' fractions of 4 doubles and a blow-up flag, 40
+  // bytes each with padding, and one onset of 4 doubles, a string_view and 2
+  // ints, 56 bytes on a 64-bit machine).
+  EXPECT_EQ(plan.onset_bytes, 1200 * (3 * 40 + 56));
   EXPECT_EQ(plan.assembly_bytes, 30 * 4 * cell + plan.onset_bytes);
 }
 

@@ -147,12 +147,14 @@ TEST(Profile, BadOptionsAreRefusedWithTheirReason) {
   ProfileOptions none;
   none.energies = {};
   EXPECT_NE(reason(none).find("no energy"), std::string::npos);
-  // 4096 energies × 2²⁰ samples × 10⁴ steps (T = 200, dt = 0.02) = 4.3·10¹⁶,
-  // beyond the 10¹⁴ steps of one command, though each orbit is short.
+  // 4096 energies × 2²⁰ samples × 5·10⁴ steps (T = 1000, dt = 0.02) =
+  // 2.1·10¹⁴, beyond the 10¹⁴ steps of one command, though each orbit is short.
   ProfileOptions huge;
   huge.energies.clear();
   for (int k = 0; k < 4096; ++k) huge.energies.push_back(k);
   huge.config.samples = kMaxSamples;
+  huge.config.time = 1000;
+  huge.config.dt = 0.02;
   EXPECT_NE(reason(huge).find("energies x samples"), std::string::npos) << reason(huge);
   EXPECT_THROW(ComputeProfile(decreasing), std::invalid_argument);
 }
