@@ -260,5 +260,28 @@ TEST(EnergyAxis, ChaosRisesAndFallsAlongTheAxisOfAGenericBody) {
   }
 }
 
+// The Goryachev–Chaplygin body (1, ¼) with μ = e₁ is integrable on the leaf
+// ⟨IΩ, Γ⟩ = 0 alone, a null set of the flow's invariant measure, so it is
+// left out of the bodies that must be regular at every slice: on its energy
+// surface a large share of the orbits is chaotic. Its cell (i = 9, j = 4) of
+// the default grid at h = 1.5 with 64 samples was measured outside this
+// project at 0.45; that value lies in the cell's 95 % Wilson interval (the
+// seed is fixed, so this is one deterministic draw), and the interval's lower
+// end is above analysis.onset_fraction: chaos is established there.
+TEST(EnergyAxis, GoryachevChaplyginIsChaoticOffItsLeaf) {
+  SweepConfig config = Load("[ensemble]\nsamples = 64\n");
+  ASSERT_EQ(GridX(config, 9), 1.0);
+  ASSERT_EQ(GridY(config, 4), 0.25);
+  ASSERT_EQ(config.mu[0], Vec3(1, 0, 0));
+  ASSERT_EQ(config.energy, std::vector<double>{1.5});
+  const CellResult cell = CellEvaluator(config).Evaluate({.panel = 0, .energy = 0, .i = 9, .j = 4});
+  ASSERT_EQ(cell.Get(Col("n_ok")), 64);
+  const double lower = cell.Get(Col("chaotic_fraction_lower"));
+  const double upper = cell.Get(Col("chaotic_fraction_upper"));
+  EXPECT_LE(lower, 0.45) << "chaotic_fraction " << cell.Get(Col("chaotic_fraction"));
+  EXPECT_GE(upper, 0.45) << "chaotic_fraction " << cell.Get(Col("chaotic_fraction"));
+  EXPECT_GT(lower, config.onset_fraction);
+}
+
 }  // namespace
 }  // namespace atlas
