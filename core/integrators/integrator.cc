@@ -39,10 +39,10 @@ constexpr std::array<IntegratorInfo, 6> kTable = {{
      "Lie–Poisson splitting, Strang composition: keeps |Γ| and the area to round-off",
      &MakeLiePoisson<2>, &LiePoissonPlan<2>},
     {"lie_poisson4", 4, false,
-     "Lie–Poisson splitting, Yoshida triple jump: the default for long sweeps", &MakeLiePoisson<4>,
+     "Lie–Poisson splitting, Yoshida triple jump: the default of single orbits", &MakeLiePoisson<4>,
      &LiePoissonPlan<4>},
     {"lie_poisson6", 6, false,
-     "Lie–Poisson splitting, Yoshida 7-stage composition: high accuracy at fixed step",
+     "Lie–Poisson splitting, Yoshida 7-stage composition: the sweep's default (dt = 0.05)",
      &MakeLiePoisson<6>, &LiePoissonPlan<6>},
 }};
 

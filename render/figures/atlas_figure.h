@@ -144,7 +144,7 @@ std::string FormatMu(const Vec3& mu);
 // The atlas's subtitle: the energy, the integration time, the ensemble's
 // size and the integrator with its step (fixed-step methods) or its
 // tolerances (adaptive ones), in shortest round-trip decimals:
-// "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.02)",
+// "h = 1.5, T = 200, 16 samples per cell, lie_poisson6 (dt = 0.05)",
 // "h = −0.5, T = 60, 1 sample per cell, dopri5 (rtol = 1e-10, atol = 1e-12)".
 std::string AtlasSubtitle(const SweepConfig& config);
 

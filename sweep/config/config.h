@@ -89,8 +89,8 @@ struct SweepConfig {
   bool scale_time = false;
 
   // [integration]
-  std::string integrator = "lie_poisson4";
-  double dt = 0.02;
+  std::string integrator = "lie_poisson6";  // docs/integrator-study.md
+  double dt = 0.05;
   double time = 200.0;
   double rtol = 1e-10;
   double atol = 1e-12;

@@ -197,7 +197,7 @@ TEST(BadInput, ConfigFilesAreRefusedInOneLine) {
       {"run c.toml --out out", "key 'grid.nx': the sweep would have 1.1e+12 cells", C,
        "[grid]\nnx = 1048576\nny = 1048576\n[body]\nmu = [[1, 0, 0]]\n[sweep]\ntile = 4096\n"},
       {"run c.toml --out out",
-       "key 'integration.time': time / dt = 1e+12 / 0.02 = 5e+13 steps, more than the 1e+09 of one "
+       "key 'integration.time': time / dt = 1e+12 / 0.05 = 2e+13 steps, more than the 1e+09 of one "
        "orbit",
        C, "[integration]\ntime = 1e12\n"},
       {"run c.toml --out out",
@@ -207,7 +207,7 @@ TEST(BadInput, ConfigFilesAreRefusedInOneLine) {
       {"run c.toml --out out",
        "key 'integration.time': cells x samples x time / dt = 2.52e+09 x 5e+04 = 1.26e+14 orbit "
        "steps, more than the 1e+14 of one computation (CPU-years)",
-       C, "[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000.0\n"},
+       C, "[ensemble]\nsamples = 1048576\n[integration]\ndt = 0.02\ntime = 1000.0\n"},
       {"plan c.toml", "the sweep would have 2.2e+12 tiles", C,
        "[grid]\nnx = 1048576\nny = 1048576\n[sweep]\ntile = 1\n"},
       // Wrong types.

@@ -694,7 +694,7 @@ TEST(AtlasFigure, TheResultsSubtitleIsDrawnUnderTheTitle) {
   const fs::path dir = FreshDirectory("subtitle");
   WriteResult(dir);
   const AtlasFigureOptions options = AtlasFigureOptionsFromResult(dir);
-  EXPECT_EQ(options.subtitle, "h = 1.5, T = 200, 16 samples per cell, lie_poisson4 (dt = 0.02)");
+  EXPECT_EQ(options.subtitle, "h = 1.5, T = 200, 16 samples per cell, lie_poisson6 (dt = 0.05)");
   const AtlasFigure figure =
       ComposeAtlasFigure(ReadAtlasResult(dir), options, std::make_shared<const Font>());
   // At 7 in, in one line at 7.5 pt, between the title (9 pt) and the panels.

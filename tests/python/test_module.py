@@ -192,8 +192,8 @@ class CellTest(unittest.TestCase):
                 self.assertEqual(c["samples"]["sample_mle"].shape, (2,))
                 # integration.time=20 from SWEEP; integrator and dt the defaults.
                 self.assertEqual(c["integration"]["time"], 20.0)
-                self.assertEqual(c["integration"]["integrator"], "lie_poisson4")
-                self.assertEqual(c["integration"]["dt"], 0.02)
+                self.assertEqual(c["integration"]["integrator"], "lie_poisson6")
+                self.assertEqual(c["integration"]["dt"], 0.05)
 
     def test_load_gives_the_verified_xarray_dataset(self):
         import xarray

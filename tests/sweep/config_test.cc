@@ -214,8 +214,9 @@ TEST(SweepConfig, SweepsBeyondTheLimitsAreRefusedNamingTheKey) {
   // The later of time and dt is named: here time, set by --set.
   EXPECT_NE(LoadError("", {"integration.time=1e12"}).find("key 'integration.time'"),
             std::string::npos);
-  // 2 × 30 × 40 cells × 2^20 samples × 1000/0.02 steps = 1.26e14 > 1e14 steps.
-  EXPECT_NE(LoadError("[ensemble]\nsamples = 1048576\n[integration]\ntime = 1000\n")
+  // 2 × 30 × 40 cells × 2^20 samples × 1000/0.02 steps = 1.26e14 > 1e14 steps
+  // (dt set before time, so that time is the later key named).
+  EXPECT_NE(LoadError("[ensemble]\nsamples = 1048576\n[integration]\ndt = 0.02\ntime = 1000\n")
                 .find("key 'integration.time': cells x samples x time / dt = 2.52e+09 x 5e+04 = "
                       "1.26e+14 orbit steps"),
             std::string::npos);

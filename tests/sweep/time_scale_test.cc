@@ -78,7 +78,7 @@ TEST(TimeScale, ReadsEveryTimeOfTheOrbitInItsUnitAndNothingElse) {
 TEST(TimeScale, TheScaledOrbitTakesTheConfiguredNumberOfSteps) {
   // T = 20, dt = 0.02: 1000 steps by hand, in units of τ = 1/√5 (irrational,
   // so T·τ / (dt·τ) is 1000 only to rounding) as in the body's own.
-  const SweepConfig config = Load("[integration]\ntime = 20\n");
+  const SweepConfig config = Load("[integration]\ndt = 0.02\ntime = 20\n");
   const Body body{Vec3(2, 2, 1), Vec3(1, 0, 0)};
   const double tau = TimeScale(body, 1.5);
   IndicatorEngine engine(EnsembleIndicatorOptions(config, tau));
