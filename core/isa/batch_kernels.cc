@@ -41,6 +41,14 @@ __attribute__((flatten)) void RunGroupAlone(const sp::LaneJob& job, sp::LaneGrou
                [&](auto axes) { sp::RunLaneGroup<decltype(axes), Lane>(job, group, tangents); });
 }
 
+// No tangent: the state alone, for a job that reads no δ (the energy drift
+// alone, AdvanceBatch of orbits without tangents). Flattened as the above.
+__attribute__((flatten)) void RunGroupStateOnly(const sp::LaneJob& job, sp::LaneGroup& group) {
+  std::array<sp::Tangent<Lane>, 0> none;
+  sp::WithAxes(job.plan,
+               [&](auto axes) { sp::RunLaneGroup<decltype(axes), Lane>(job, group, none); });
+}
+
 // With an observer's vectors (GALI's, opt-in): one instantiation for every
 // count, its loops over the tangents run to job.vectors + 1, and only its
 // step flattened (orbit_lanes.h's FlatStep): a flattened copy per count made
@@ -54,6 +62,9 @@ void RunGroupWithVectors(const sp::LaneJob& job, sp::LaneGroup& group) {
 
 void RunGroup(const sp::LaneJob& job, sp::LaneGroup& group) {
   if (job.vectors > 0) return RunGroupWithVectors(job, group);
+  // δ never feeds back into (M, Γ): stepping it or not, the orbit is the same bits.
+  const bool reads_tangent = job.tangents || job.watch_steps || group.final_tangent != nullptr;
+  if (!reads_tangent) return RunGroupStateOnly(job, group);
   RunGroupAlone(job, group);
 }
 

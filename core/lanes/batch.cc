@@ -82,11 +82,14 @@ bool BatchOptions::FromEnvironment(BatchOptions* options, std::string* error) {
 }
 
 void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbits, double span,
-                  IsaLevel level) {
+                  IsaLevel level, std::span<EnergyDrift> drifts) {
   const internal::BatchKernel* kernel = internal::KernelOf(level);
   if (kernel == nullptr) {
     throw std::invalid_argument("AdvanceBatch: level " + std::string(IsaLevelName(level)) +
                                 " is not available");
+  }
+  if (!drifts.empty() && drifts.size() != orbits.size()) {
+    throw std::invalid_argument("AdvanceBatch: one energy drift per orbit");
   }
   if (span <= 0 || orbits.empty()) return;
   // The indicator run with nothing to watch and no events but the last step.
@@ -97,11 +100,16 @@ void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbit
   job.h = schedule.h;
   job.grid.renormalize_every = job.grid.sample_every = schedule.steps + 1;
   job.engine_segments = false;  // the integrator's Advance: every step span/N
+  job.energy = !drifts.empty();
   const int w = kernel->lanes;
   internal::LaneBuffers buffers(w, 0, false);
   std::vector<double> tangent0(6 * w), final_tangent(6 * w);
-  buffers.group.tangent0 = tangent0.data();
-  buffers.group.final_tangent = final_tangent.data();
+  // Orbits without a tangent: the kernel steps the state alone.
+  const bool with_tangent = orbits.front().tangents.cols() > 0;
+  if (with_tangent) {
+    buffers.group.tangent0 = tangent0.data();
+    buffers.group.final_tangent = final_tangent.data();
+  }
   for (std::size_t first = 0; first < orbits.size(); first += w) {
     const int count = static_cast<int>(std::min<std::size_t>(w, orbits.size() - first));
     std::fill(buffers.x0.begin(), buffers.x0.end(), 0.0);
@@ -123,6 +131,9 @@ void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbit
         if (o.tangents.cols() > 0) o.tangents(c, 0) = final_tangent[c * w + l];
       }
       o.t += span;
+      if (job.energy) {
+        drifts[first + l] = {buffers.energy_drift[l], buffers.energy_finite[l] != 0};
+      }
     }
   }
 }

@@ -61,11 +61,20 @@ struct BatchOptions {
   static bool FromEnvironment(BatchOptions* options, std::string* error);
 };
 
+// An orbit's energy error along an Advance: max over its steps of
+// |H(x_n) − H(x_0)| (model.h's Energy), and whether every H(x_n) was finite.
+struct EnergyDrift {
+  double max = 0.0;
+  bool finite = true;
+};
+
 // Advances orbits of one body by `span` with lie_poisson<order> at step dt,
 // each bitwise as the scalar integrator's Advance(body, orbit, span) would
-// (no attitude; each orbit's tangents: 0 or 1 column, all alike).
+// (no attitude; each orbit's tangents: 0 or 1 column, all alike). With
+// `drifts` (one per orbit) it also watches each orbit's energy after every
+// step, bitwise as an observer of Energy(body, o.x) passed to that Advance.
 void AdvanceBatch(const Body& body, int order, double dt, std::span<Orbit> orbits, double span,
-                  IsaLevel level = BestIsaLevel());
+                  IsaLevel level = BestIsaLevel(), std::span<EnergyDrift> drifts = {});
 
 }  // namespace atlas
 

@@ -17,6 +17,10 @@
 // code (LaneGroup::renormalize_vectors), compiled once rather than per level,
 // so that its norms, QR and rounding are the scalar run's own.
 //
+// With no tangent at all (Tangents = std::array<Tangent<T>, 0>: nothing
+// reads δ, e.g. the energy drift alone) the kernel steps the state only,
+// which is the same bits, since δ never feeds back into (M, Γ).
+//
 // An orbit that becomes non-finite (at an event, as the scalar engine sees
 // it) is recorded there — its time, state and samples so far — and the lane
 // is parked on a harmless state for the rest of the batch; so are the lanes
@@ -209,8 +213,10 @@ class LaneRun {
  public:
   using M = lanes::Mask<T>;
   static constexpr int W = lanes::kWidthOf<T>;
+  // Whether the lanes step a first tangent at all (std::array<Tangent<T>, 0>: the state alone).
+  static constexpr bool kCarriesTangent = TangentSlots<Tangents>::kCapacity > 0;
   // Room for the observer's vectors after the first tangent (LaneJob::vectors).
-  static constexpr int kMaxVectors = TangentSlots<Tangents>::kCapacity - 1;
+  static constexpr int kMaxVectors = kCarriesTangent ? TangentSlots<Tangents>::kCapacity - 1 : 0;
 
   LaneRun(const LaneJob& job, LaneGroup& out, Tangents& tangents)
       : job_(job), plan_(job.plan), out_(out), tangents_(tangents) {}
@@ -223,7 +229,7 @@ class LaneRun {
  private:
   T Load(const double* p) const { return lanes_internal::LoadLanes<T>(p); }
   // The observer's vectors this run steps: kMaxVectors, or a LiveTangents' count − 1.
-  int Vectors() const { return TangentSlots<Tangents>::Count(tangents_) - 1; }
+  int Vectors() const { return kCarriesTangent ? TangentSlots<Tangents>::Count(tangents_) - 1 : 0; }
   // (Ω, Γ) of the lanes' initial conditions, as given.
   void LoadInitial(T* omega0, T* gamma0) const {
     for (int i = 0; i < 3; ++i) {
@@ -260,15 +266,19 @@ class LaneRun {
   // not M and δM.
   void Store() {
     OmegaOf(m_, omega_);
-    OmegaForm(tangents_[0], stored_);
-    for (int j = 0; j < Vectors(); ++j) OmegaForm(tangents_[1 + j], vectors_[j]);
+    if constexpr (kCarriesTangent) {
+      OmegaForm(tangents_[0], stored_);
+      for (int j = 0; j < Vectors(); ++j) OmegaForm(tangents_[1 + j], vectors_[j]);
+    }
   }
   // What it takes back at the next call: δM = I δΩ of an observer's vectors.
   void LoadVectors() {
-    for (int j = 0; j < Vectors(); ++j) {
-      for (int i = 0; i < 3; ++i) {
-        tangents_[1 + j].dm[i] = plan_.inertia[i] * vectors_[j][i];
-        tangents_[1 + j].dg[i] = vectors_[j][3 + i];
+    if constexpr (kMaxVectors > 0) {
+      for (int j = 0; j < Vectors(); ++j) {
+        for (int i = 0; i < 3; ++i) {
+          tangents_[1 + j].dm[i] = plan_.inertia[i] * vectors_[j][i];
+          tangents_[1 + j].dg[i] = vectors_[j][3 + i];
+        }
       }
     }
   }
@@ -280,7 +290,7 @@ class LaneRun {
     double last_step_time = 0.0;  // where MEGNO's ⟨Y⟩ ends
   };
   // After each step, into w.
-  void ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t, double step,
+  void ObserveStep(const T* m, const T* g, const Tangents& tangents, double t, double step,
                    Watched& w) const;
   bool CheckFinite(long n, double t);
   void ParkHandOver();
@@ -303,7 +313,7 @@ class LaneRun {
   bool measuring_ = false;
   double measure_start_ = 0.0;
   long samples_ = 0;
-  T omega_[3], stored_[6];                           // the last hand-over (Store)
+  T omega_[3], stored_[6] = {};                      // the last hand-over (Store)
   T vectors_[kMaxVectors > 0 ? kMaxVectors : 1][6];  // and of the observer's vectors
 };
 
@@ -313,16 +323,18 @@ void LaneRun<Axes, T, Tangents>::Start() {
   for (int i = 0; i < 3; ++i) {
     m_[i] = plan_.inertia[i] * Load(out_.x0 + i * W);
     g_[i] = Load(out_.x0 + (3 + i) * W);
-    if (out_.tangent0 != nullptr) {
-      tangents_[0].dm[i] = plan_.inertia[i] * Load(out_.tangent0 + i * W);
-      tangents_[0].dg[i] = Load(out_.tangent0 + (3 + i) * W);
-    } else {
-      tangents_[0].dm[i] = T(plan_.inertia[i] * job_.initial_tangent[i]);
-      tangents_[0].dg[i] = T(job_.initial_tangent[3 + i]);
-    }
-    for (int j = 0; j < Vectors(); ++j) {
-      tangents_[1 + j].dm[i] = plan_.inertia[i] * Load(out_.vectors0 + (6 * j + i) * W);
-      tangents_[1 + j].dg[i] = Load(out_.vectors0 + (6 * j + 3 + i) * W);
+    if constexpr (kCarriesTangent) {
+      if (out_.tangent0 != nullptr) {
+        tangents_[0].dm[i] = plan_.inertia[i] * Load(out_.tangent0 + i * W);
+        tangents_[0].dg[i] = Load(out_.tangent0 + (3 + i) * W);
+      } else {
+        tangents_[0].dm[i] = T(plan_.inertia[i] * job_.initial_tangent[i]);
+        tangents_[0].dg[i] = T(job_.initial_tangent[3 + i]);
+      }
+      for (int j = 0; j < Vectors(); ++j) {
+        tangents_[1 + j].dm[i] = plan_.inertia[i] * Load(out_.vectors0 + (6 * j + i) * W);
+        tangents_[1 + j].dg[i] = Load(out_.vectors0 + (6 * j + 3 + i) * W);
+      }
     }
   }
   if constexpr (W > 1) {
@@ -338,7 +350,7 @@ void LaneRun<Axes, T, Tangents>::Start() {
   measuring_ = !(job_.transient > 0);
   if (job_.sampling) StoreSample(omega0, gamma0);
   for (int l = 0; l < W; ++l) out_.failed_at[l] = -1;
-  if (job_.watch_steps) {
+  if (kCarriesTangent && job_.watch_steps) {
     // L'(0) from the initial condition and δ(0) as given, as the engine's Start.
     T delta0[6];
     for (int i = 0; i < 6; ++i) {
@@ -409,7 +421,7 @@ void LaneRun<Axes, T, Tangents>::Advance(long n, long next) {
     }
     const double t = t0 + static_cast<double>(k) * step;
     w.last_step_time = t;
-    ObserveStep(m, g, tangents[0], t, step, w);
+    ObserveStep(m, g, tangents, t, step, w);
   }
   for (int i = 0; i < 3; ++i) m_[i] = m[i], g_[i] = g[i];
   tangents_ = tangents;
@@ -417,9 +429,14 @@ void LaneRun<Axes, T, Tangents>::Advance(long n, long next) {
 }
 
 template <typename Axes, typename T, typename Tangents>
-void LaneRun<Axes, T, Tangents>::ObserveStep(const T* m, const T* g, const Tangent<T>& d, double t,
-                                             double step, Watched& w) const {
-  if (job_.watch_steps) w.growth.Observe(lanes::Log(TangentNorm(d)), t, step, LogRate(m, g, d));
+void LaneRun<Axes, T, Tangents>::ObserveStep(const T* m, const T* g, const Tangents& tangents,
+                                             double t, double step, Watched& w) const {
+  if constexpr (kCarriesTangent) {
+    if (job_.watch_steps) {
+      const Tangent<T>& d = tangents[0];
+      w.growth.Observe(lanes::Log(TangentNorm(d)), t, step, LogRate(m, g, d));
+    }
+  }
   if (job_.energy) {
     T omega[3];
     OmegaOf(m, omega);
@@ -440,7 +457,7 @@ bool LaneRun<Axes, T, Tangents>::Event(const GridEvent& e) {
   Store();
   for (int i = 0; i < 3; ++i) {
     m_[i] = plan_.inertia[i] * omega_[i];
-    tangents_[0].dm[i] = plan_.inertia[i] * stored_[i];
+    if constexpr (kCarriesTangent) tangents_[0].dm[i] = plan_.inertia[i] * stored_[i];
   }
   LoadVectors();
   if (!CheckFinite(e.n, e.t)) return false;
@@ -493,33 +510,37 @@ template <typename Axes, typename T, typename Tangents>
 void LaneRun<Axes, T, Tangents>::ParkHandOver() {
   T parked_omega[3], parked[6];
   OmegaOf(m_, parked_omega);
-  OmegaForm(tangents_[0], parked);
   for (int i = 0; i < 3; ++i) omega_[i] = lanes::Select(dead_, parked_omega[i], omega_[i]);
-  for (int i = 0; i < 6; ++i) stored_[i] = lanes::Select(dead_, parked[i], stored_[i]);
-  for (int j = 0; j < Vectors(); ++j) {
-    OmegaForm(tangents_[1 + j], parked);
-    for (int i = 0; i < 6; ++i) vectors_[j][i] = lanes::Select(dead_, parked[i], vectors_[j][i]);
+  if constexpr (kCarriesTangent) {
+    OmegaForm(tangents_[0], parked);
+    for (int i = 0; i < 6; ++i) stored_[i] = lanes::Select(dead_, parked[i], stored_[i]);
+    for (int j = 0; j < Vectors(); ++j) {
+      OmegaForm(tangents_[1 + j], parked);
+      for (int i = 0; i < 6; ++i) vectors_[j][i] = lanes::Select(dead_, parked[i], vectors_[j][i]);
+    }
   }
 }
 
 // Column 0 as LyapunovAccumulator::Renormalize does it, on (δΩ, δΓ):
 // δ ← δ/|δ|. Without tangents to measure, the carried one is only kept
-// bounded.
+// bounded; without one carried (the state alone), there is nothing to do.
 template <typename Axes, typename T, typename Tangents>
 void LaneRun<Axes, T, Tangents>::Renormalize(double t) {
-  const T norm = PairedNorm6(stored_);
-  for (int i = 0; i < 3; ++i) {
-    tangents_[0].dm[i] = plan_.inertia[i] * (stored_[i] / norm);
-    tangents_[0].dg[i] = stored_[3 + i] / norm;
-  }
-  if (!job_.tangents) return;
-  const T log_norm = lanes::Log(norm);
-  watched_.growth.Renormalized(log_norm);
-  if (measuring_) {
-    log_sum_ = log_sum_ + log_norm;
-  } else if (growth_internal::TransientReached(t, job_.transient)) {
-    measuring_ = true;  // the growth up to here was the transient's
-    measure_start_ = t;
+  if constexpr (kCarriesTangent) {
+    const T norm = PairedNorm6(stored_);
+    for (int i = 0; i < 3; ++i) {
+      tangents_[0].dm[i] = plan_.inertia[i] * (stored_[i] / norm);
+      tangents_[0].dg[i] = stored_[3 + i] / norm;
+    }
+    if (!job_.tangents) return;
+    const T log_norm = lanes::Log(norm);
+    watched_.growth.Renormalized(log_norm);
+    if (measuring_) {
+      log_sum_ = log_sum_ + log_norm;
+    } else if (growth_internal::TransientReached(t, job_.transient)) {
+      measuring_ = true;  // the growth up to here was the transient's
+      measure_start_ = t;
+    }
   }
 }
 

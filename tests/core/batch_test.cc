@@ -12,6 +12,7 @@
 
 #include "core/indicators.h"
 #include "core/integrator.h"
+#include "core/model.h"
 
 namespace atlas {
 namespace {
@@ -88,6 +89,53 @@ INSTANTIATE_TEST_SUITE_P(Bodies, AdvanceBatchTest,
                                            BatchCase{"thin_disc4", kThinDisc, 4},
                                            BatchCase{"heavy_third_axis4", kHeavyThirdAxis, 4}),
                          [](const auto& info) { return info.param.name; });
+
+// The energy drift of orbits without a tangent (the kernel steps the state
+// alone), against the scalar integrator's Advance with an observer of
+// Energy after every step: the orbit and its drift bit for bit, for a
+// partial group and 19 orbits (a full group of 16 and a masked one), with a
+// NaN orbit and one whose energy overflows (|Ω| ~ 1e154) among them.
+TEST(AdvanceBatch, EnergyDriftOfOrbitsWithoutTangentsEqualsTheScalarObserverBitForBit) {
+  const Body& body = kHeavyThirdAxis;
+  auto scalar = MakeIntegrator({"lie_poisson4", 0.01, 1e-10, 1e-12}, nullptr);
+  std::vector<State> x0 = Ensemble(19);
+  x0[2][4] = NAN;
+  x0[17] = MakeState({1e154, 2e154, -1e154}, {0, 0.6, 0.8});
+  std::vector<Orbit> expected;
+  std::vector<EnergyDrift> expected_drift;
+  for (const State& x : x0) {
+    Orbit o(x);
+    EnergyDrift drift;
+    const double h = Energy(body, x.data());
+    const StepObserver observer = [&](const Orbit& at, double) {
+      const double e = Energy(body, at.x.data());
+      if (!std::isfinite(e)) drift.finite = false;
+      drift.max = std::fmax(drift.max, std::fabs(e - h));
+    };
+    scalar->Advance(body, o, 20.0, &observer);  // 2000 steps
+    expected.push_back(o);
+    expected_drift.push_back(drift);
+  }
+  EXPECT_FALSE(expected_drift[2].finite);   // NaN from the start
+  EXPECT_FALSE(expected_drift[17].finite);  // H overflows
+  EXPECT_TRUE(expected_drift[0].finite);
+  EXPECT_GT(expected_drift[0].max, 0.0);  // a drift to compare, not the initial 0
+  for (IsaLevel level : AvailableIsaLevels()) {
+    for (int count : {5, 19}) {
+      std::vector<Orbit> batch;
+      for (int k = 0; k < count; ++k) batch.emplace_back(x0[k]);
+      std::vector<EnergyDrift> drifts(count);
+      AdvanceBatch(body, 4, 0.01, batch, 20.0, level, drifts);
+      for (int k = 0; k < count; ++k) {
+        const std::string where = std::string(IsaLevelName(level)) + " n=" + std::to_string(count) +
+                                  " orbit " + std::to_string(k);
+        for (int i = 0; i < 6; ++i) ExpectSameBits(batch[k].x[i], expected[k].x[i], where + " x");
+        ExpectSameBits(drifts[k].max, expected_drift[k].max, where + " drift");
+        EXPECT_EQ(drifts[k].finite, expected_drift[k].finite) << where;
+      }
+    }
+  }
+}
 
 TEST(BatchLevels, BaselineIsAlwaysThereAndLanesAreWholeVectors) {
   const std::vector<IsaLevel> levels = AvailableIsaLevels();
