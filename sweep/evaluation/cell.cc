@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/batch.h"
 #include "core/counter_rng.h"
 #include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
@@ -23,7 +24,11 @@ namespace atlas {
 // The per-thread engines: built once, re-initialised per orbit (and built
 // again for a cell of another time scale, with ensemble.scale_time).
 struct CellEvaluator::Engines {
-  std::unique_ptr<Integrator> integrator;       // drift-only orbits (indicators off)
+  // Drift-only orbits (indicators off), one by one: a method the batch does
+  // not run, or batching off.
+  std::unique_ptr<Integrator> integrator;
+  // Drift-only orbits as one batch (AdvanceBatch): the splitting's order, or 0.
+  int batched_drift_order = 0;
   std::unique_ptr<IndicatorEngine> indicators;  // owns its own integrator
   BatchOptions batch;                           // the ensemble in SIMD lockstep, or one by one
   double time_scale = 1.0;                      // the unit of the times they were built with
@@ -48,15 +53,15 @@ void CellEvaluator::Engines::Build(const SweepConfig& config, double tau) {
     std::string error;
     integrator = MakeIntegrator(IntegrationOptions(config, tau), &error);
     if (!integrator) throw std::runtime_error("integration: " + error);
+    const IntegratorInfo* method = FindIntegrator(config.integrator);
+    batched_drift_order = batch.enabled && method->batch_plan != nullptr ? method->order : 0;
   }
 }
 
 CellEvaluator::CellEvaluator(const SweepConfig& config)
     : config_(config), engines_(std::make_unique<Engines>()) {
-  if (config.indicator_layer) {
-    std::string error;
-    if (!BatchOptions::FromEnvironment(&engines_->batch, &error)) throw std::runtime_error(error);
-  }
+  std::string error;
+  if (!BatchOptions::FromEnvironment(&engines_->batch, &error)) throw std::runtime_error(error);
   engines_->Build(config, 1.0);
 }
 
@@ -133,18 +138,23 @@ CellResult CellEvaluator::Evaluate(const Body& body, const CellKey& key) {
     // The ensemble's orbits as one batch: each report is bitwise the one of
     // Run(body, x0) alone (IndicatorEngine::RunBatch), so the row does not
     // depend on the batching.
-    std::vector<State> x0s;
-    std::vector<int> drawn;
-    for (int sample = 0; sample < c.samples; ++sample) {
-      const std::optional<State> x0 = StartSample(body, key, sample, &cell);
-      if (!x0) continue;
-      x0s.push_back(*x0);
-      drawn.push_back(sample);
-    }
+    const Ensemble ensemble = StartEnsemble(body, key, &cell);
     const std::vector<IndicatorReport> reports =
-        engines_->indicators->RunBatch(body, x0s, engines_->batch);
+        engines_->indicators->RunBatch(body, ensemble.x0s, engines_->batch);
     for (std::size_t k = 0; k < reports.size(); ++k) {
-      RecordSample(drawn[k], reports[k], &cell);
+      RecordSample(ensemble.samples[k], reports[k], &cell);
+    }
+  } else if (engines_->batched_drift_order > 0) {
+    // The drift-only orbits as one batch too: each orbit and its drift are
+    // bitwise those of EvaluateSample (AdvanceBatch).
+    const Ensemble ensemble = StartEnsemble(body, key, &cell);
+    std::vector<Orbit> orbits(ensemble.x0s.begin(), ensemble.x0s.end());
+    std::vector<EnergyDrift> drifts(orbits.size());
+    AdvanceBatch(body, engines_->batched_drift_order,
+                 IntegrationOptions(c, engines_->time_scale).dt, orbits,
+                 c.time * engines_->time_scale, engines_->batch.ResolvedLevel(), drifts);
+    for (std::size_t k = 0; k < orbits.size(); ++k) {
+      RecordDrift(ensemble.samples[k], drifts[k], orbits[k].x.allFinite(), &cell);
     }
   } else {
     for (int sample = 0; sample < c.samples; ++sample) EvaluateSample(body, key, sample, &cell);
@@ -168,18 +178,33 @@ std::optional<State> CellEvaluator::StartSample(const Body& body, const CellKey&
   return x0;
 }
 
-void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
-                                 CellResult* cell) const {
-  const bool finite = report.energy_finite;
-  const double drift = report.energy_drift;
+CellEvaluator::Ensemble CellEvaluator::StartEnsemble(const Body& body, const CellKey& key,
+                                                     CellResult* cell) const {
+  Ensemble ensemble;
+  for (int sample = 0; sample < config_.samples; ++sample) {
+    const std::optional<State> x0 = StartSample(body, key, sample, cell);
+    if (!x0) continue;
+    ensemble.x0s.push_back(*x0);
+    ensemble.samples.push_back(sample);
+  }
+  return ensemble;
+}
+
+bool CellEvaluator::RecordDrift(int sample, const EnergyDrift& drift, bool orbit_ok,
+                                CellResult* cell) const {
   cell->SetSample(Col("sample_energy_drift"), sample,
-                  finite ? drift : std::numeric_limits<double>::quiet_NaN());
-  const bool orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
-                        std::isfinite(report.fli);
-  const bool ok = orbit_ok && finite && drift <= config_.blowup_energy_drift;
+                  drift.finite ? drift.max : std::numeric_limits<double>::quiet_NaN());
+  const bool ok = orbit_ok && drift.finite && drift.max <= config_.blowup_energy_drift;
   cell->SetSample(Col("sample_status"), sample,
                   CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));
-  if (!ok) return;
+  return ok;
+}
+
+void CellEvaluator::RecordSample(int sample, const IndicatorReport& report,
+                                 CellResult* cell) const {
+  const bool orbit_ok = report.ok() && std::isfinite(report.mle) && std::isfinite(report.megno) &&
+                        std::isfinite(report.fli);
+  if (!RecordDrift(sample, {report.energy_drift, report.energy_finite}, orbit_ok, cell)) return;
   cell->SetSample(Col("sample_mle"), sample, report.mle);
   cell->SetSample(Col("sample_fli"), sample, report.fli);
   cell->SetSample(Col("sample_megno"), sample, report.megno);
@@ -201,13 +226,12 @@ void CellEvaluator::EvaluateSample(const Body& body, const CellKey& key, int sam
   if (!x0) return;
   // The indicators off: the orbit for its energy drift alone, |H(t) − H(0)|
   // as with them (H(0) differs from h by the sampler's rounding).
-  double drift = 0.0;
-  bool finite = true;
+  EnergyDrift drift;
   const double h = Energy(body, x0->data());
   StepObserver observer = [&](const Orbit& o, double) {
     const double e = Energy(body, o.x.data());
-    if (!std::isfinite(e)) finite = false;
-    drift = std::fmax(drift, std::fabs(e - h));
+    if (!std::isfinite(e)) drift.finite = false;
+    drift.max = std::fmax(drift.max, std::fabs(e - h));
   };
   Orbit orbit(*x0);
   engines_->integrator->Reset();
@@ -220,11 +244,7 @@ void CellEvaluator::EvaluateSample(const Body& body, const CellKey& key, int sam
     // the indicator engine reports it; the sweep goes on.
     orbit_ok = false;
   }
-  cell->SetSample(Col("sample_energy_drift"), sample,
-                  finite ? drift : std::numeric_limits<double>::quiet_NaN());
-  const bool ok = orbit_ok && finite && drift <= c.blowup_energy_drift;
-  cell->SetSample(Col("sample_status"), sample,
-                  CategoryCode(Col("sample_status"), ok ? "ok" : "blowup"));
+  RecordDrift(sample, drift, orbit_ok, cell);
 }
 
 namespace {

@@ -15,7 +15,8 @@
 //
 // The result is typed by the schema (sweep/config/result_schema.h). Evaluation is
 // in two steps kept apart: the ensemble's orbits fill the per-sample columns
-// (EvaluateSample, one orbit each), then SummarizeEnsemble reduces them to the
+// (as one batch of SIMD lanes, or one orbit at a time: the same bits), then
+// SummarizeEnsemble reduces them to the
 // per-cell columns (means, spread, intervals, counts, status), a pure
 // function of the per-sample values and, through the bootstrap's stream, of
 // (seed, panel, i, j). Layers switched off in [layers] leave their columns
@@ -26,7 +27,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "core/batch.h"
 #include "core/energy_surface_sampler.h"
 #include "core/indicators.h"
 #include "core/model.h"
@@ -70,9 +73,17 @@ class CellEvaluator {
   // Sample s's initial condition into `cell` (or its status off_surface: none).
   std::optional<State> StartSample(const Body& body, const CellKey& key, int sample,
                                    CellResult* cell) const;
+  // The samples on the surface, in sample order, and their initial conditions.
+  struct Ensemble {
+    std::vector<State> x0s;
+    std::vector<int> samples;
+  };
+  Ensemble StartEnsemble(const Body& body, const CellKey& key, CellResult* cell) const;
+  // Sample s's energy drift and status; true if it is ok.
+  bool RecordDrift(int sample, const EnergyDrift& drift, bool orbit_ok, CellResult* cell) const;
   // Sample s's status, indicators and energy drift from its report.
   void RecordSample(int sample, const IndicatorReport& report, CellResult* cell) const;
-  // Sample s with the indicators off: its status and energy drift.
+  // Sample s with the indicators off, alone: its status and energy drift.
   void EvaluateSample(const Body& body, const CellKey& key, int sample, CellResult* cell);
 
   struct Engines;
