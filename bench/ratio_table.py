@@ -20,7 +20,7 @@ import tempfile
 FILTER = ("ClockDependentAdds|PlainOdeintRk4"
           "|BM_Integrator/lie_poisson[246]_one_tangent|BM_Integrator/rk4_one_tangent"
           "|BM_Batched/.*one_tangent|BM_IndicatorEnsemble|BM_RqaTargetRate/10000"
-          "|BM_DefaultCell/0|BM_PublicationCell")
+          "|BM_DefaultCell/0|BM_SmallCellLayers|BM_PublicationCell")
 LEVELS = ["baseline", "avx2", "avx512"]
 
 
@@ -124,6 +124,12 @@ def main():
     cell = get("BM_DefaultCell/0")
     if cell:
         lines.append("| cell of the default config, every layer | %.1f ms | | |" % ms(cell))
+    all_on, indicators_off = get("BM_SmallCellLayers/0"), get("BM_SmallCellLayers/1")
+    if all_on and indicators_off:
+        ratio = ms(indicators_off) / ms(all_on)
+        lines.append("| cell of the small sweep, indicators off ÷ every layer on (target ≤ 1) "
+                     "| %.2f%s (%.1f ms ÷ %.1f ms) | | |"
+                     % (ratio, "" if ratio <= 1 else ", MISSED", ms(indicators_off), ms(all_on)))
     pub_scalar = get("BM_PublicationCell/0")
     pub_batch = get("BM_PublicationCell/1")
     if pub_scalar:

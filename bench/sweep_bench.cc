@@ -58,6 +58,20 @@ void BM_DefaultCell(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultCell)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
+// One cell of the small sweep above (BenchConfig: 2 samples of T = 50, the
+// default cell's place on its 8 × 8 grid): 0 = every layer, 1 = the same
+// with the indicators off (the orbits for their energy drift alone, through
+// the batch as the indicators' are). Switching a layer off must never make
+// the cell slower: bench/ratio_table.py prints 1 ÷ 0.
+void BM_SmallCellLayers(benchmark::State& state) {
+  atlas::SweepConfig config = BenchConfig();
+  config.indicator_layer = state.range(0) == 0;
+  atlas::CellEvaluator evaluator(config);
+  const int i = config.nx * 21 / 30, j = config.ny * 29 / 40;  // the default cell's place
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate({.panel = 0, .i = i, .j = j}));
+}
+BENCHMARK(BM_SmallCellLayers)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // One cell of data/publication.toml (16 orbits of T = 400, every layer),
 // the same cell as above: 0 = the orbits one by one (ATLAS_BATCH=off),
 // 1 = the ensemble as one batch at the best level. Same bytes, see
