@@ -141,16 +141,6 @@ bool ParseCandidates(const std::string& text, std::vector<Candidate>* out, std::
   return true;
 }
 
-std::vector<double> ParseList(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (!item.empty()) values.push_back(std::stod(item));
-  }
-  return values;
-}
-
 double ThreadSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -590,7 +580,7 @@ int Run(int argc, char** argv) {
       "lie_poisson6:0.0666666666666667,lie_poisson6:0.05,lie_poisson6:0.04,lie_poisson6:0.02,"
       "rk4:0.02,rk4:0.01,dopri5:1e-8,rkf78:1e-10";
   std::string baseline_text, reference_text = "lie_poisson4:0.005";
-  std::string energies_text = "0.5,1.5,5";
+  std::vector<double> energies = {0.5, 1.5, 5};
   std::string subgrid = "12x6";
   double orbit_time = 5000, alpha = 0.05, mle_tolerance = 1e-3;
   int repeats = 3, threads = 1;
@@ -603,7 +593,7 @@ int Run(int argc, char** argv) {
   app.add_option("--methods", sweep_methods, "part 2: the candidates, name:dt or name:rtol");
   app.add_option("--baseline", baseline_text, "part 2: name:value (default: the config's own)");
   app.add_option("--reference", reference_text, "part 2: the fine reference, name:value");
-  app.add_option("--energies", energies_text, "part 1: the energies h");
+  app.add_option("--energies", energies, "part 1: the energies h, comma-separated")->delimiter(',');
   app.add_option("--orbit-time", orbit_time, "part 1: T of each orbit");
   app.add_option("--subgrid", subgrid, "part 2: NXxNY cells per panel");
   app.add_option("--alpha", alpha, "part 2: the level of McNemar's test");
@@ -647,8 +637,7 @@ int Run(int argc, char** argv) {
     }
     Candidate unit;
     ParseCandidate("lie_poisson4:0.02", &unit, &error);
-    PrintOrbitPart(base, orbit_candidates, ParseList(energies_text), orbit_time, repeats, threads,
-                   unit);
+    PrintOrbitPart(base, orbit_candidates, energies, orbit_time, repeats, threads, unit);
   }
   if (part != "orbits") {
     return PrintSweepPart(config_path, overrides, baseline, reference, sweep_candidates, sub_x,
