@@ -347,6 +347,11 @@ void WriteProfileNetcdf(const std::string& path, const ProfileResult& profile,
   const int energy_var = DefineSchemaVariable(ncid, "energy", Col("energy_absolute"), along, path);
   PutText(ncid, energy_var, "axis", "X", path);
   const int value_var = DefineSchemaVariable(ncid, "energy_value", Col("energy"), along, path);
+  // The schema's comment is the atlas's, where this is the coordinate.
+  PutText(ncid, value_var, "comment",
+          "The energies as given: h (units of |mu|), or with --relative (h + |mu|)/|mu| (0 at "
+          "the hanging equilibrium). The coordinate energy holds h.",
+          path);
   std::vector<int> column_vars;
   for (ColumnId column : kProfileColumns) {
     const std::string name(column.descriptor().name);
