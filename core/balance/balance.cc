@@ -77,6 +77,29 @@ bool SymmetryForcesZeroPair(const Body& body, const State& x) {
   return xi.norm() > 1e-8 * x.norm();
 }
 
+// The linearisation restricted to the leaf's tangent space T (balance.h,
+// LinearStabilityOnLeaf): an orthonormal basis of T from the QR of the
+// Casimirs' gradients, and A = J|_T in it.
+struct LeafRestriction {
+  LeafRestriction(const Body& body, const State& x);
+
+  Eigen::HouseholderQR<Eigen::Matrix<double, 6, 2>> qr;  // of the Casimirs' gradients
+  Eigen::Matrix<double, 6, 4> tangent;                   // orthonormal basis of T
+  Eigen::Matrix4d restricted;                            // J|_T
+};
+
+LeafRestriction::LeafRestriction(const Body& body, const State& x) {
+  const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
+  // ∇|Γ|² = (0, 2Γ) and ∇⟨IΩ, Γ⟩ = (IΓ, IΩ): independent, since IΓ ≠ 0.
+  Eigen::Matrix<double, 6, 2> normals;
+  normals.col(0) << Vec3::Zero(), 2.0 * gamma;
+  normals.col(1) << body.inertia.cwiseProduct(gamma), body.inertia.cwiseProduct(omega);
+  qr.compute(normals);
+  const Jacobian q = qr.householderQ();
+  tangent = q.rightCols<4>();
+  restricted = tangent.transpose() * EulerPoissonJacobian(body, x) * tangent;
+}
+
 }  // namespace
 
 double BalanceResidualNorm(const Body& body, const Vec3& omega, const Vec3& gamma) {
@@ -122,17 +145,19 @@ std::string_view SpectrumStructureName(SpectrumStructure structure) {
   return "defective";
 }
 
+LeafPolynomial LeafCharacteristicPolynomial(const Body& body, const State& x) {
+  const Eigen::Matrix4d restricted = LeafRestriction(body, x).restricted;
+  // det(λ − A) = λ⁴ − ½ tr(A²) λ² + det A for a Hamiltonian A (tr A = tr A³ = 0).
+  return {.a = -0.5 * (restricted * restricted).trace(),
+          .b = restricted.determinant(),
+          .scale = restricted.norm()};
+}
+
 LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x, double tolerance) {
-  const Jacobian jacobian = EulerPoissonJacobian(body, x);
-  const Vec3 omega = x.head<3>(), gamma = x.tail<3>();
-  // ∇|Γ|² = (0, 2Γ) and ∇⟨IΩ, Γ⟩ = (IΓ, IΩ): independent, since IΓ ≠ 0.
-  Eigen::Matrix<double, 6, 2> normals;
-  normals.col(0) << Vec3::Zero(), 2.0 * gamma;
-  normals.col(1) << body.inertia.cwiseProduct(gamma), body.inertia.cwiseProduct(omega);
-  Eigen::HouseholderQR<Eigen::Matrix<double, 6, 2>> qr(normals);
-  const Jacobian q = qr.householderQ();
-  const Eigen::Matrix<double, 6, 4> tangent = q.rightCols<4>();  // orthonormal basis of T
-  const Eigen::Matrix4d restricted = tangent.transpose() * jacobian * tangent;
+  const LeafRestriction leaf(body, x);
+  const Eigen::HouseholderQR<Eigen::Matrix<double, 6, 2>>& qr = leaf.qr;
+  const Eigen::Matrix<double, 6, 4>& tangent = leaf.tangent;
+  const Eigen::Matrix4d& restricted = leaf.restricted;
 
   LeafSpectrum spectrum;
   spectrum.scale = restricted.norm();

@@ -155,6 +155,19 @@ inline constexpr double kDefaultStabilityTolerance = 1e-7;
 LeafSpectrum LinearStabilityOnLeaf(const Body& body, const State& x,
                                    double tolerance = kDefaultStabilityTolerance);
 
+// The characteristic polynomial λ⁴ + aλ² + b of J|_T, the linearisation on
+// the leaf of the stationary state x (see above): a = −½ tr(J|_T²),
+// b = det J|_T, in units of 1/time² and 1/time⁴; scale = ‖J|_T‖ (Frobenius).
+// The pair roots z = λ² solve z² + az + b = 0: b = 0 puts a pair at 0 (a
+// candidate change of stability), a² = 4b with a > 0 makes two imaginary
+// pairs collide (a Hamiltonian–Hopf candidate).
+struct LeafPolynomial {
+  double a = 0.0;
+  double b = 0.0;
+  double scale = 0.0;
+};
+LeafPolynomial LeafCharacteristicPolynomial(const Body& body, const State& x);
+
 // One solution of the balance, with what it really is.
 struct BalancedSolution {
   Vec3 omega = Vec3::Zero();

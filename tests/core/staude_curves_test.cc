@@ -1,0 +1,67 @@
+// The curves over the atlas plane where Staude rotations fold or change
+// stability (core/staude_curves.h), checked against the closed forms of the
+// rotation about μ's axis (docs/model.md, "The rotation about μ's axis").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/balance.h"
+#include "core/model.h"
+
+namespace atlas {
+namespace {
+
+// The rotation Ω = ω e1, Γ = s e1 of a body with μ = m e1 at energy h:
+// H = ½ I1 ω² − s m gives ω² = 2(h + s m)/I1, and its leaf polynomial
+// λ⁴ + aλ² + b has the coefficients of docs/model.md.
+struct AxisRotation {
+  double omega_squared, a, b;
+};
+
+AxisRotation AxisRotationClosedForm(const Vec3& inertia, double m, double s, double h) {
+  const double i1 = inertia[0], i2 = inertia[1], i3 = inertia[2];
+  const double w2 = 2.0 * (h + s * m) / i1;
+  const double b = ((i1 - i2) * w2 + s * m) * ((i1 - i3) * w2 + s * m) / (i2 * i3);
+  const double a =
+      (i1 * i1 * w2 - i1 * (i2 + i3) * w2 + 2.0 * i2 * i3 * w2 + s * m * (i2 + i3)) / (i2 * i3);
+  return {w2, a, b};
+}
+
+State AxisRotationState(double omega_squared, double s) {
+  return MakeState(std::sqrt(omega_squared) * Vec3::UnitX(), s * Vec3::UnitX());
+}
+
+TEST(AxisRotationClosedForm, LeafPolynomialOfTheCodeIsTheClosedForm) {
+  struct Case {
+    Vec3 inertia;
+    double m, s, h;
+  };
+  // Hanging (s = +1) and upright (s = −1, which needs h > m) rotations of
+  // bodies on both sides of I1 in each of I2, I3, including the atlas's
+  // (I1 = m = 1 at h = 1.5 and 3) and ones with I1, m ≠ 1.
+  const std::vector<Case> cases = {
+      {{1, 1.2, 0.7}, 1.0, 1.0, 1.5},     {{1, 0.6, 1.9}, 1.0, 1.0, 1.5},
+      {{1, 0.8, 1.4}, 1.0, -1.0, 3.0},    {{1, 1.7, 0.3}, 1.0, -1.0, 3.0},
+      {{2, 3.1, 1.3}, 0.7, 1.0, 0.4},     {{2, 1.1, 2.5}, 0.7, -1.0, 4.0},
+      {{0.5, 0.45, 0.9}, 2.5, 1.0, -1.0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(testing::Message()
+                 << c.inertia.transpose() << " m " << c.m << " s " << c.s << " h " << c.h);
+    const Body body{c.inertia, c.m * Vec3::UnitX()};
+    const AxisRotation closed = AxisRotationClosedForm(c.inertia, c.m, c.s, c.h);
+    ASSERT_GT(closed.omega_squared, 0.0);
+    const State x = AxisRotationState(closed.omega_squared, c.s);
+    ASSERT_NEAR(Energy(body, x.data()), c.h, 1e-14 * (1.0 + std::abs(c.h)));  // the energy level
+    const LeafPolynomial code = LeafCharacteristicPolynomial(body, x);
+    // Round-off: a is a sum of products of entries of J|_T (size ≤ ‖J|_T‖),
+    // b a 4×4 determinant of them; a few dozen ulps of ‖J|_T‖², ‖J|_T‖⁴.
+    const double s2 = code.scale * code.scale;
+    EXPECT_NEAR(code.a, closed.a, 1e-14 * s2);
+    EXPECT_NEAR(code.b, closed.b, 1e-14 * s2 * s2);
+  }
+}
+
+}  // namespace
+}  // namespace atlas
