@@ -341,6 +341,15 @@ StaudePoint EvaluateStaudeBranch(const Body& body, const StaudeBranch& branch, d
   return point;
 }
 
+double StaudeBranchEnergySlope(const Body& body, const StaudeBranch& branch, double parameter) {
+  if (branch.type == StaudeBranchType::kEigenspace) {
+    return 0.5 * branch.eigenvalue - 1.5 * body.mu.dot(branch.p) / (parameter * parameter);
+  }
+  double energy = 0.0, slope = 0.0;
+  PencilEnergy(body, parameter, &energy, &slope);
+  return slope;
+}
+
 bool StaudeOptions::IsValid(std::string* error) const {
   if (num_starts < 0) return Fail(error, "num_starts must be non-negative");
   if (num_starts > kMaxBalanceStarts) {

@@ -96,6 +96,12 @@ struct StaudePoint {
 };
 StaudePoint EvaluateStaudeBranch(const Body& body, const StaudeBranch& branch, double parameter);
 
+// dH/d(parameter) along a branch: on a pencil branch H(λ) = (3/2)⟨μ, n⟩/|n| +
+// ½λ|n|, on an eigenspace branch H(s) = ½ I_v s + (3/2)⟨μ, p⟩/s. Its zeros at
+// H = h are the double roots of the cone root function H − h: the folds,
+// where two rotations at the energy h are born or die together.
+double StaudeBranchEnergySlope(const Body& body, const StaudeBranch& branch, double parameter);
+
 struct StaudeRotation {
   Vec3 omega = Vec3::Zero();
   Vec3 gamma = Vec3::Zero();

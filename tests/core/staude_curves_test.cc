@@ -1,13 +1,17 @@
 // The curves over the atlas plane where Staude rotations fold or change
 // stability (core/staude_curves.h), checked against the closed forms of the
 // rotation about μ's axis (docs/model.md, "The rotation about μ's axis").
+#include "core/staude_curves.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "core/balance.h"
 #include "core/model.h"
+#include "core/staude.h"
 
 namespace atlas {
 namespace {
@@ -61,6 +65,64 @@ TEST(AxisRotationClosedForm, LeafPolynomialOfTheCodeIsTheClosedForm) {
     EXPECT_NEAR(code.a, closed.a, 1e-14 * s2);
     EXPECT_NEAR(code.b, closed.b, 1e-14 * s2 * s2);
   }
+}
+
+// The slope the fold test function uses is dH/dt of the branch's own energy.
+TEST(StaudeBranchEnergySlope, IsTheDerivativeOfTheBranchEnergy) {
+  const Body body{{1.0, 0.6, 1.7}, {1.0, 0.0, 0.4}};  // pencil branches and one eigenspace (e2)
+  for (const StaudeBranch& branch : StaudeBranches(body)) {
+    SCOPED_TRACE(branch.Describe());
+    // A point inside the branch away from its ends.
+    double t = 0.0;
+    if (branch.type == StaudeBranchType::kEigenspace) {
+      t = 2.0 * branch.lower + 1.0;
+    } else if (std::isinf(branch.lower)) {
+      t = branch.upper - 0.3;
+    } else if (std::isinf(branch.upper)) {
+      t = branch.lower + 0.3;
+    } else {
+      t = 0.5 * (branch.lower + branch.upper);
+    }
+    const double step = 1e-5;
+    const double difference = (EvaluateStaudeBranch(body, branch, t + step).energy -
+                               EvaluateStaudeBranch(body, branch, t - step).energy) /
+                              (2.0 * step);
+    // Central difference: truncation ~step²·|H‴| ~ 1e-10, round-off ~1e-16/step.
+    EXPECT_NEAR(StaudeBranchEnergySlope(body, branch, t), difference, 1e-8);
+  }
+}
+
+CurveProblem AxisPanel(double energy, CurveKind kind) {
+  CurveProblem problem;
+  problem.panel = {.inertia1 = 1.0, .mu = Vec3::UnitX(), .energy = energy};
+  problem.panel.x_min = problem.panel.y_min = 0.2;
+  problem.panel.x_max = problem.panel.y_max = 2.2;
+  problem.kind = kind;
+  return problem;  // the pencil branch: the rotation about e1
+}
+
+// The tilted rotations of e2's eigenspace (λ = I2, Γ = −p/s ± √(1 − |p|²/s²) e2)
+// fold where dH/ds = ½I2 − (3/2)m²/((I1 − I2)s²) = 0 at H = h, i.e. at
+// h² = 3m²I2/(I1 − I2): x = h²/(3 + h²) = 3/7 at h = 1.5, whatever y.
+TEST(StaudeCurves, TiltedRotationsFoldOnTheLineXEqual3Over7) {
+  CurveProblem problem = AxisPanel(1.5, CurveKind::kFold);
+  problem.branch = {.type = StaudeBranchType::kEigenspace, .axis = 1, .sign = 1};
+  const CurveOptions options;
+  // s = √(3/(x(1 − x))) = 3.5 at the fold.
+  const TracedCurve curve = TraceCurve(problem, {0.44, 0.9, 3.4}, options);
+  ASSERT_GE(curve.vertices.size(), 10u);
+  EXPECT_EQ(curve.start_end, CurveEnd::kPanelEdge);
+  EXPECT_EQ(curve.finish_end, CurveEnd::kPanelEdge);
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const CurveVertex& v : curve.vertices) {
+    EXPECT_NEAR(v.point.x, 3.0 / 7.0, 1e-10);
+    EXPECT_NEAR(v.point.parameter, 3.5, 1e-10);
+    lo = std::min(lo, v.point.y);
+    hi = std::max(hi, v.point.y);
+  }
+  // Through x = y (where e2, e3 span one eigenspace) to both edges.
+  EXPECT_NEAR(lo, 0.2, 1e-12);
+  EXPECT_NEAR(hi, 2.2, 1e-12);
 }
 
 }  // namespace

@@ -1,0 +1,351 @@
+#include "core/staude_curves.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace atlas {
+namespace {
+
+using Point3 = Eigen::Vector3d;
+
+Point3 ToVector(const CurvePoint& p) { return {p.x, p.y, p.parameter}; }
+CurvePoint ToPoint(const Point3& v) { return {v[0], v[1], v[2]}; }
+
+// (E, T) at v, and whether the rotation exists there.
+bool Residuals(const CurveProblem& problem, const Point3& v, Eigen::Vector2d* residual,
+               CurveEvaluation* evaluation = nullptr) {
+  const CurveEvaluation at = EvaluateCurve(problem, ToPoint(v));
+  if (evaluation) *evaluation = at;
+  if (!at.valid) return false;
+  *residual << at.energy_residual, at.test_residual;
+  return true;
+}
+
+// ∂(E, T)/∂(x, y, t) by central differences, steps of 1e-6 relative: a
+// truncation error ~1e-12 and a round-off one ~1e-10 of the derivatives,
+// which slows Newton's convergence only to a contraction of ~1e-10.
+bool ResidualJacobian(const CurveProblem& problem, const Point3& v,
+                      Eigen::Matrix<double, 2, 3>* jacobian) {
+  for (int j = 0; j < 3; ++j) {
+    const double step = 1e-6 * (1.0 + std::abs(v[j]));
+    Point3 plus = v, minus = v;
+    plus[j] += step;
+    minus[j] -= step;
+    Eigen::Vector2d r_plus, r_minus;
+    if (!Residuals(problem, plus, &r_plus) || !Residuals(problem, minus, &r_minus)) return false;
+    jacobian->col(j) = (r_plus - r_minus) / (2.0 * step);
+  }
+  return jacobian->allFinite();
+}
+
+// The unit tangent of the curve: the null vector of the 2×3 Jacobian, the
+// cross product of its rows.
+std::optional<Point3> Tangent(const CurveProblem& problem, const Point3& v) {
+  Eigen::Matrix<double, 2, 3> jacobian;
+  if (!ResidualJacobian(problem, v, &jacobian)) return std::nullopt;
+  const Point3 t = Point3(jacobian.row(0)).cross(Point3(jacobian.row(1)));
+  const double norm = t.norm();
+  if (!(norm > 0) || !std::isfinite(norm)) return std::nullopt;
+  return t / norm;
+}
+
+struct NewtonResult {
+  Point3 v;
+  CurveEvaluation at;
+  int steps = 0;
+  bool converged = false;
+};
+
+// Newton on (E, T) = 0 plus an optional third row: the arclength condition
+// ⟨v − predictor, tangent⟩ = 0, or a coordinate fixed to a value. Without
+// it, the least-norm step of the 2×3 system.
+struct ExtraRow {
+  Point3 normal;  // the row
+  double offset;  // the row is ⟨normal, v⟩ − offset
+};
+
+NewtonResult Newton(const CurveProblem& problem, Point3 v, const std::optional<ExtraRow>& extra,
+                    const CurveOptions& options) {
+  NewtonResult result;
+  double best = HUGE_VAL;  // the largest residual at the accepted iterate
+  for (int step = 0;; ++step) {
+    Eigen::Vector2d residual;
+    CurveEvaluation at;
+    const bool valid = Residuals(problem, v, &residual, &at);
+    const double extra_residual = extra ? extra->normal.dot(v) - extra->offset : 0.0;
+    const double largest =
+        valid ? std::max(residual.cwiseAbs().maxCoeff(), std::abs(extra_residual)) : HUGE_VAL;
+    if (result.converged) {
+      // One more step after reaching the tolerance: quadratic convergence
+      // takes a residual of 1e-12 to round-off, and the vertex to ~1e-15
+      // instead of 1e-12/|∇T|. Kept only if it did not make things worse.
+      if (largest <= best) {
+        result.v = v;
+        result.at = at;
+      }
+      return result;
+    }
+    if (!valid) return result;
+    if (largest <= options.residual_tolerance) {
+      result.v = v;
+      result.at = at;
+      result.steps = step;
+      result.converged = true;
+      best = largest;
+    } else if (step >= options.max_newton_steps) {
+      return result;
+    }
+    Eigen::Matrix<double, 2, 3> jacobian;
+    if (!ResidualJacobian(problem, v, &jacobian)) return result;
+    Point3 delta;
+    if (extra) {
+      Eigen::Matrix3d full;
+      full << jacobian, extra->normal.transpose();
+      const Eigen::Vector3d rhs(residual[0], residual[1], extra_residual);
+      delta = full.partialPivLu().solve(rhs);
+    } else {
+      // Least norm: δ = Jᵀ(JJᵀ)⁻¹r.
+      delta = jacobian.transpose() * (jacobian * jacobian.transpose()).ldlt().solve(residual);
+    }
+    if (!delta.allFinite()) return result;
+    v -= delta;
+  }
+}
+
+CurveVertex MakeVertex(const NewtonResult& newton) { return {ToPoint(newton.v), newton.at}; }
+
+// The point of the curve on the panel's edge between an inside vertex and
+// an outside one: the edge crossed first along the chord, then Newton with
+// that coordinate fixed.
+std::optional<CurveVertex> EdgePoint(const CurveProblem& problem, const Point3& inside,
+                                     const Point3& outside, const CurveOptions& options) {
+  const CurvePanel& panel = problem.panel;
+  const double bounds[2][2] = {{panel.x_min, panel.x_max}, {panel.y_min, panel.y_max}};
+  double first = HUGE_VAL;
+  int axis = -1;
+  double value = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    for (double bound : bounds[k]) {
+      const double span = outside[k] - inside[k];
+      if (span == 0.0) continue;
+      const double fraction = (bound - inside[k]) / span;
+      if (fraction >= 0.0 && fraction <= 1.0 && fraction < first) {
+        first = fraction;
+        axis = k;
+        value = bound;
+      }
+    }
+  }
+  if (axis < 0) return std::nullopt;
+  const Point3 guess = inside + first * (outside - inside);
+  const NewtonResult newton = Newton(problem, guess, ExtraRow{Point3::Unit(axis), value}, options);
+  if (!newton.converged) return std::nullopt;
+  return MakeVertex(newton);
+}
+
+// Follows the curve from `start` in the direction of `direction` until an
+// end; appends the vertices after `start` to `out`.
+CurveEnd Follow(const CurveProblem& problem, const CurveVertex& start, Point3 direction,
+                const CurveOptions& options, std::vector<CurveVertex>* out) {
+  const Point3 origin = ToVector(start.point);
+  Point3 v = origin;
+  Point3 tangent = direction;
+  double step = options.initial_step;
+  double travelled = 0.0;
+  while (static_cast<int>(out->size()) < options.max_vertices) {
+    if (step < options.min_step) return CurveEnd::kStepTooSmall;
+    const Point3 predictor = v + step * tangent;
+    const NewtonResult newton =
+        Newton(problem, predictor, ExtraRow{tangent, tangent.dot(predictor)}, options);
+    std::optional<Point3> next_tangent;
+    if (newton.converged) next_tangent = Tangent(problem, newton.v);
+    if (!newton.converged || !next_tangent) {
+      step *= 0.5;
+      continue;
+    }
+    if (next_tangent->dot(tangent) < 0) *next_tangent = -*next_tangent;
+    const double turn = std::acos(std::clamp(next_tangent->dot(tangent), -1.0, 1.0));
+    if (turn > options.max_turn || newton.steps > 4) {
+      step *= 0.5;
+      continue;
+    }
+    const Point3 previous = v;
+    v = newton.v;
+    travelled += (v - previous).norm();
+    if (!problem.panel.Contains(v[0], v[1])) {
+      const std::optional<CurveVertex> edge = EdgePoint(problem, previous, v, options);
+      if (edge) out->push_back(*edge);
+      return edge ? CurveEnd::kPanelEdge : CurveEnd::kStepTooSmall;
+    }
+    if (problem.kind == CurveKind::kHamiltonianHopf && !(newton.at.leaf.a > 0)) {
+      return CurveEnd::kConditionLost;
+    }
+    // Back at the start, having gone round: the chord to the start is
+    // shorter than this step and points along the way we go.
+    if (travelled > 4.0 * step && (origin - v).norm() <= step &&
+        (origin - v).dot(*next_tangent) > 0) {
+      out->push_back(start);
+      return CurveEnd::kClosed;
+    }
+    out->push_back(MakeVertex(newton));
+    tangent = *next_tangent;
+    if (newton.steps <= 2 && turn <= 0.25 * options.max_turn) {
+      step = std::min(1.5 * step, options.max_step);
+    }
+  }
+  return CurveEnd::kVertexLimit;
+}
+
+}  // namespace
+
+Body PanelBody(const CurvePanel& panel, double x, double y) {
+  return {panel.inertia1 * Vec3(1.0, x, y), panel.mu};
+}
+
+RotationBranch RotationBranchOf(const StaudeBranch& branch) {
+  RotationBranch out;
+  out.type = branch.type;
+  if (branch.type == StaudeBranchType::kEigenspace) {
+    branch.f.cwiseAbs().maxCoeff(&out.axis);
+    out.sign = branch.sign;
+  }
+  return out;
+}
+
+std::optional<StaudeBranch> StaudeBranchAt(const Body& body, const RotationBranch& branch) {
+  StaudeBranch out;
+  out.type = branch.type;
+  if (branch.type == StaudeBranchType::kPencil) return out;
+  const int k = branch.axis;
+  if (k < 0 || k > 2 || body.mu[k] != 0.0) return std::nullopt;
+  out.eigenvalue = body.inertia[k];
+  for (int i = 0; i < 3; ++i) {
+    if (i == k || body.mu[i] == 0.0) continue;
+    const double gap = body.inertia[i] - out.eigenvalue;
+    if (gap == 0.0) return std::nullopt;  // a double eigenvalue not orthogonal to μ
+    out.p[i] = body.mu[i] / gap;
+  }
+  out.lower = out.p.norm();
+  out.upper = HUGE_VAL;
+  out.f = Vec3::Unit(k);
+  out.sign = branch.sign;
+  return out;
+}
+
+std::string_view CurveKindName(CurveKind kind) {
+  switch (kind) {
+    case CurveKind::kFold:
+      return "fold";
+    case CurveKind::kStabilityCandidate:
+      return "stability_candidate";
+    case CurveKind::kHamiltonianHopf:
+      return "hamiltonian_hopf";
+  }
+  return "fold";
+}
+
+std::string_view CurveEndName(CurveEnd end) {
+  switch (end) {
+    case CurveEnd::kPanelEdge:
+      return "panel_edge";
+    case CurveEnd::kClosed:
+      return "closed";
+    case CurveEnd::kConditionLost:
+      return "condition_lost";
+    case CurveEnd::kStepTooSmall:
+      return "step_too_small";
+    case CurveEnd::kVertexLimit:
+      return "vertex_limit";
+  }
+  return "step_too_small";
+}
+
+CurveEvaluation EvaluateCurve(const CurveProblem& problem, const CurvePoint& point) {
+  CurveEvaluation at;
+  if (!(point.x > 0) || !(point.y > 0)) return at;
+  const Body body = PanelBody(problem.panel, point.x, point.y);
+  const std::optional<StaudeBranch> branch = StaudeBranchAt(body, problem.branch);
+  if (!branch) return at;
+  if (branch->type == StaudeBranchType::kEigenspace && !(point.parameter >= branch->lower)) {
+    return at;  // s < |p|: no rotation on this branch
+  }
+  at.rotation = EvaluateStaudeBranch(body, *branch, point.parameter);
+  if (!(at.rotation.omega > 0) || !std::isfinite(at.rotation.energy)) return at;
+  at.energy_slope = StaudeBranchEnergySlope(body, *branch, point.parameter);
+  at.leaf = LeafCharacteristicPolynomial(
+      body, MakeState(at.rotation.omega * at.rotation.gamma, at.rotation.gamma));
+  const double energy_scale = std::abs(problem.panel.energy) + problem.panel.mu.norm();
+  const double leaf_scale = std::pow(at.leaf.scale, 4);
+  at.energy_residual = (at.rotation.energy - problem.panel.energy) / energy_scale;
+  switch (problem.kind) {
+    case CurveKind::kFold:
+      at.test_residual = at.energy_slope * problem.panel.inertia1 / energy_scale;
+      break;
+    case CurveKind::kStabilityCandidate:
+      at.test_residual = at.leaf.b / leaf_scale;
+      break;
+    case CurveKind::kHamiltonianHopf:
+      at.test_residual = (at.leaf.a * at.leaf.a - 4.0 * at.leaf.b) / leaf_scale;
+      break;
+  }
+  at.valid = std::isfinite(at.energy_residual) && std::isfinite(at.test_residual) &&
+             std::isfinite(at.leaf.a) && leaf_scale > 0;
+  return at;
+}
+
+std::optional<CurveVertex> RefineCurvePoint(const CurveProblem& problem, const CurvePoint& guess,
+                                            const CurveOptions& options) {
+  const NewtonResult newton = Newton(problem, ToVector(guess), std::nullopt, options);
+  if (!newton.converged) return std::nullopt;
+  return MakeVertex(newton);
+}
+
+TracedCurve TraceCurve(const CurveProblem& problem, const CurvePoint& seed,
+                       const CurveOptions& options) {
+  TracedCurve curve;
+  curve.problem = problem;
+  const std::optional<CurveVertex> start = RefineCurvePoint(problem, seed, options);
+  if (!start) return curve;
+  const std::optional<Point3> tangent = Tangent(problem, ToVector(start->point));
+  if (!tangent) {
+    curve.vertices.push_back(*start);
+    return curve;
+  }
+  std::vector<CurveVertex> forward, backward;
+  curve.finish_end = Follow(problem, *start, *tangent, options, &forward);
+  if (curve.finish_end == CurveEnd::kClosed) {
+    curve.start_end = CurveEnd::kClosed;
+  } else {
+    curve.start_end = Follow(problem, *start, -*tangent, options, &backward);
+  }
+  curve.vertices.assign(backward.rbegin(), backward.rend());
+  curve.vertices.push_back(*start);
+  curve.vertices.insert(curve.vertices.end(), forward.begin(), forward.end());
+  return curve;
+}
+
+std::vector<CurveVertex> CurveCrossings(const TracedCurve& curve, int axis, double value,
+                                        const CurveOptions& options) {
+  std::vector<CurveVertex> crossings;
+  if (axis < 0 || axis > 1) return crossings;
+  auto coordinate = [axis](const CurveVertex& v) { return axis == 0 ? v.point.x : v.point.y; };
+  for (std::size_t k = 1; k < curve.vertices.size(); ++k) {
+    const double lo = coordinate(curve.vertices[k - 1]) - value;
+    const double hi = coordinate(curve.vertices[k]) - value;
+    if (lo == 0.0) {
+      if (k == 1) crossings.push_back(curve.vertices[0]);
+      continue;
+    }
+    if (hi != 0.0 && (lo < 0) == (hi < 0)) continue;
+    const Point3 a = ToVector(curve.vertices[k - 1].point);
+    const Point3 b = ToVector(curve.vertices[k].point);
+    const Point3 guess = hi == 0.0 ? b : a + (lo / (lo - hi)) * (b - a);
+    const NewtonResult newton =
+        Newton(curve.problem, guess, ExtraRow{Point3::Unit(axis), value}, options);
+    if (newton.converged) crossings.push_back(MakeVertex(newton));
+  }
+  return crossings;
+}
+
+}  // namespace atlas
