@@ -101,6 +101,81 @@ CurveProblem AxisPanel(double energy, CurveKind kind) {
   return problem;  // the pencil branch: the rotation about e1
 }
 
+double CoordinateOf(const CurveVertex& v, int axis) { return axis == 0 ? v.point.x : v.point.y; }
+
+// The hanging rotation (Γ = e1, the pencil at λ = I1 + m/ω² = 1.2 with
+// ω² = 5 at h = 1.5) has b = 0 exactly on x = 1.2 and on y = 1.2, from edge
+// to edge of the panel, through their crossing.
+TEST(StaudeCurves, HangingRotationChangesStabilityOnTheLinesXAndYEqual1_2) {
+  const CurveProblem problem = AxisPanel(1.5, CurveKind::kStabilityCandidate);
+  const CurveOptions options;
+  for (int axis : {0, 1}) {
+    SCOPED_TRACE(axis == 0 ? "x = 1.2" : "y = 1.2");
+    // Seeded off the line (0.01 in the coordinate and in λ): Newton brings it on.
+    const CurvePoint seed = axis == 0 ? CurvePoint{1.21, 0.5, 1.21} : CurvePoint{0.5, 1.21, 1.21};
+    const TracedCurve curve = TraceCurve(problem, seed, options);
+    ASSERT_GE(curve.vertices.size(), 10u);
+    EXPECT_EQ(curve.start_end, CurveEnd::kPanelEdge);
+    EXPECT_EQ(curve.finish_end, CurveEnd::kPanelEdge);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const CurveVertex& v : curve.vertices) {
+      EXPECT_NEAR(CoordinateOf(v, axis), 1.2, 1e-10);  // the closed form I1 + m/ω²
+      EXPECT_NEAR(v.point.parameter, 1.2, 1e-10);      // λ = I1 + m/ω², whatever (x, y)
+      lo = std::min(lo, CoordinateOf(v, 1 - axis));
+      hi = std::max(hi, CoordinateOf(v, 1 - axis));
+    }
+    // From edge to edge: the other coordinate spans the panel, 0.2 to 2.2.
+    EXPECT_NEAR(lo, 0.2, 1e-12);
+    EXPECT_NEAR(hi, 2.2, 1e-12);
+  }
+  // And it is a change of stability, not only b = 0: at y = 0.5 the
+  // rotation is stable at x = 1.15 and unstable at x = 1.25 (b < 0 there:
+  // a real pair), by the project's own verdicts.
+  const AxisRotation closed = AxisRotationClosedForm({1, 1.15, 0.5}, 1.0, 1.0, 1.5);
+  const State x = AxisRotationState(closed.omega_squared, 1.0);
+  EXPECT_EQ(LinearStabilityOnLeaf(PanelBody(problem.panel, 1.15, 0.5), x).verdict,
+            SpectralVerdict::kStable);
+  EXPECT_EQ(LinearStabilityOnLeaf(PanelBody(problem.panel, 1.25, 0.5), x).verdict,
+            SpectralVerdict::kUnstable);
+}
+
+// The upright rotation (Γ = −e1, λ = I1 − m/ω² = 0.75 with ω² = 4 at h = 3)
+// has its Hamiltonian–Hopf curve a² = 4b, a > 0, crossing y = 1.4 at
+// x = 0.857410328303 (the root of the closed forms, docs/model.md).
+TEST(StaudeCurves, UprightRotationHamiltonianHopfCurveIsTheClosedForm) {
+  const CurveProblem problem = AxisPanel(3.0, CurveKind::kHamiltonianHopf);
+  const CurveOptions options;
+  const TracedCurve curve = TraceCurve(problem, {0.86, 1.4, 0.75}, options);
+  ASSERT_GE(curve.vertices.size(), 10u);
+  // Edge to edge, from y = 2.2 to x = 2.2 (the curve is symmetric under
+  // x ↔ y, as a and b are under I2 ↔ I3).
+  EXPECT_EQ(curve.start_end, CurveEnd::kPanelEdge);
+  EXPECT_EQ(curve.finish_end, CurveEnd::kPanelEdge);
+  const CurvePoint first = curve.vertices.front().point, last = curve.vertices.back().point;
+  EXPECT_NEAR(std::max(first.y, last.y), 2.2, 1e-12);
+  EXPECT_NEAR(std::max(first.x, last.x), 2.2, 1e-12);
+  EXPECT_NEAR(std::min(first.x, last.x), std::min(first.y, last.y), 1e-10);
+  for (const CurveVertex& v : curve.vertices) {
+    const AxisRotation closed = AxisRotationClosedForm({1, v.point.x, v.point.y}, 1.0, -1.0, 3.0);
+    SCOPED_TRACE(testing::Message() << "(" << v.point.x << ", " << v.point.y << ")");
+    EXPECT_GT(closed.a, 0.0);
+    EXPECT_LE(std::abs(closed.a * closed.a - 4.0 * closed.b), 1e-10 * closed.a * closed.a);
+    EXPECT_NEAR(v.point.parameter, 0.75, 1e-10);
+  }
+  const std::vector<CurveVertex> crossings = CurveCrossings(curve, 1, 1.4, options);
+  ASSERT_EQ(crossings.size(), 1u);
+  EXPECT_NEAR(crossings[0].point.x, 0.857410, 5e-7);            // the six digits
+  EXPECT_NEAR(crossings[0].point.x, 0.857410328303233, 1e-10);  // mpmath, 30 digits
+  const AxisRotation closed = AxisRotationClosedForm({1, 0.85, 1.4}, 1.0, -1.0, 3.0);
+  const State x = AxisRotationState(closed.omega_squared, -1.0);
+  // A change of stability: at y = 1.4 the rotation is stable below the
+  // collision (two imaginary pairs) and unstable above it (a complex quartet).
+  EXPECT_EQ(LinearStabilityOnLeaf(PanelBody(problem.panel, 0.85, 1.4), x).verdict,
+            SpectralVerdict::kStable);
+  EXPECT_EQ(LinearStabilityOnLeaf(PanelBody(problem.panel, 0.865, 1.4), x).verdict,
+            SpectralVerdict::kUnstable);
+}
+
 // The tilted rotations of e2's eigenspace (λ = I2, Γ = −p/s ± √(1 − |p|²/s²) e2)
 // fold where dH/ds = ½I2 − (3/2)m²/((I1 − I2)s²) = 0 at H = h, i.e. at
 // h² = 3m²I2/(I1 − I2): x = h²/(3 + h²) = 3/7 at h = 1.5, whatever y.
