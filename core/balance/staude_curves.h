@@ -27,7 +27,9 @@
 //   problem.panel = {.mu = {1, 0, 0}, .energy = 1.5};  // x, y ∈ [0.2, 2.2]
 //   problem.kind = atlas::CurveKind::kStabilityCandidate;  // the pencil branch by default
 //   atlas::TracedCurve curve = atlas::TraceCurve(problem, {1.21, 0.5, 1.2}, {});
-//   for (const atlas::CurveVertex& v : curve.vertices) std::printf("%g %g\n", v.x, v.y);
+//   for (const atlas::CurveVertex& v : curve.vertices) {
+//     std::printf("%g %g\n", v.point.x, v.point.y);
+//   }
 #ifndef ATLAS_CORE_STAUDE_CURVES_H_
 #define ATLAS_CORE_STAUDE_CURVES_H_
 
