@@ -166,6 +166,12 @@ TEST(StaudeCurves, UprightRotationHamiltonianHopfCurveIsTheClosedForm) {
   ASSERT_EQ(crossings.size(), 1u);
   EXPECT_NEAR(crossings[0].point.x, 0.857410, 5e-7);            // the six digits
   EXPECT_NEAR(crossings[0].point.x, 0.857410328303233, 1e-10);  // mpmath, 30 digits
+  // On x = y the body is a Lagrange top about e1, where a² − 4b =
+  // ω²(2x − 1)²(ω² + 4smx)/x⁴ with s = −1 (docs/model.md):
+  // the curve crosses the diagonal at Maievskii's threshold x = ω²/(4m) = 1.
+  const std::vector<CurveVertex> on_diagonal = CurveCrossings(curve, 1, 1.0, options);
+  ASSERT_EQ(on_diagonal.size(), 1u);
+  EXPECT_NEAR(on_diagonal[0].point.x, 1.0, 1e-10);
   const AxisRotation closed = AxisRotationClosedForm({1, 0.85, 1.4}, 1.0, -1.0, 3.0);
   const State x = AxisRotationState(closed.omega_squared, -1.0);
   // A change of stability: at y = 1.4 the rotation is stable below the
