@@ -24,7 +24,7 @@
 // vertex is accepted on.
 //
 //   atlas::CurveProblem problem;
-//   problem.panel = {.mu = {1, 0, 0}, .energy = 1.5};  // x, y ∈ [0.2, 2.2]
+//   problem.panel = {.mu = {1, 0, 0}, .energy = 1.5};  // x ∈ [0.1, 3], y ∈ [0.05, 2]
 //   problem.kind = atlas::CurveKind::kStabilityCandidate;  // the pencil branch by default
 //   atlas::TracedCurve curve = atlas::TraceCurve(problem, {1.21, 0.5, 1.2}, {});
 //   for (const atlas::CurveVertex& v : curve.vertices) {
@@ -49,8 +49,8 @@ struct CurvePanel {
   double inertia1 = 1.0;
   Vec3 mu = Vec3::UnitX();
   double energy = 0.0;
-  double x_min = 0.2, x_max = 2.2;
-  double y_min = 0.2, y_max = 2.2;
+  double x_min = 0.1, x_max = 3.0;  // the default atlas's ranges (data/default.toml)
+  double y_min = 0.05, y_max = 2.0;
 
   bool Contains(double x, double y) const {
     return x >= x_min && x <= x_max && y >= y_min && y <= y_max;

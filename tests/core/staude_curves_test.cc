@@ -182,6 +182,55 @@ TEST(StaudeCurves, UprightRotationHamiltonianHopfCurveIsTheClosedForm) {
             SpectralVerdict::kUnstable);
 }
 
+// Panel (k) of the default atlas, μ = e3 at h = 1.5: the hanging rotation
+// about e3 (the closed forms with indices 1 and 3 exchanged: ω² = 2(h + m)/I3
+// = 5/y, λ = I3 + m/ω² = 1.2y) has b = ((y − 1)ω² + m)((y − x)ω² + m)/(xy),
+// zero on y = 5/6 and on the slanted line x = 1.2y, along which λ moves.
+TEST(StaudeCurves, HangingRotationAboutE3ChangesStabilityOnX1_2Y) {
+  CurveProblem problem;
+  problem.panel = {
+      .inertia1 = 1.0, .mu = Vec3::UnitZ(), .energy = 1.5};  // x ∈ [0.1, 3], y ∈ [0.05, 2]
+  problem.kind = CurveKind::kStabilityCandidate;
+  const CurveOptions options;
+  const TracedCurve slanted = TraceCurve(problem, {1.5, 1.2, 1.45}, options);
+  ASSERT_GE(slanted.vertices.size(), 10u);
+  EXPECT_EQ(slanted.start_end, CurveEnd::kPanelEdge);
+  EXPECT_EQ(slanted.finish_end, CurveEnd::kPanelEdge);
+  for (const CurveVertex& v : slanted.vertices) {
+    EXPECT_NEAR(v.point.x, 1.2 * v.point.y, 1e-10);
+    EXPECT_NEAR(v.point.parameter, 1.2 * v.point.y, 1e-10);
+  }
+  // Its ends: x = 0.1 at y = 1/12, and y = 2 at x = 2.4.
+  const CurvePoint first = slanted.vertices.front().point, last = slanted.vertices.back().point;
+  EXPECT_NEAR(std::min(first.x, last.x), 0.1, 1e-12);
+  EXPECT_NEAR(std::max(first.y, last.y), 2.0, 1e-12);
+  // The other line, y = 5/6 (λ = 1), crosses the slanted one on the Lagrange line x = 1.
+  const TracedCurve level = TraceCurve(problem, {0.5, 0.84, 1.0}, options);
+  ASSERT_GE(level.vertices.size(), 10u);
+  EXPECT_EQ(level.start_end, CurveEnd::kPanelEdge);
+  EXPECT_EQ(level.finish_end, CurveEnd::kPanelEdge);
+  for (const CurveVertex& v : level.vertices) {
+    EXPECT_NEAR(v.point.y, 5.0 / 6.0, 1e-10);
+    EXPECT_NEAR(v.point.parameter, 1.0, 1e-10);
+  }
+  const std::vector<CurveVertex> at_lagrange = CurveCrossings(level, 0, 1.0, options);
+  ASSERT_EQ(at_lagrange.size(), 1u);
+  EXPECT_NEAR(at_lagrange[0].point.y, 5.0 / 6.0, 1e-10);
+}
+
+// A seed with no rotation (x ≤ 0, or s below the eigenspace branch's |p|) gives no curve.
+TEST(StaudeCurves, SeedWithoutARotationGivesNoCurve) {
+  CurveProblem problem = AxisPanel(1.5, CurveKind::kFold);
+  EXPECT_TRUE(TraceCurve(problem, {-0.5, 1.0, 1.2}, {}).vertices.empty());
+  problem.branch = {.type = StaudeBranchType::kEigenspace, .axis = 1, .sign = 1};
+  // |p| = m/(I1 − I2) = 2 at x = 0.5, and s = 1 < 2; the fold is at x = 3/7, far away.
+  EXPECT_FALSE(EvaluateCurve(problem, {0.5, 1.0, 1.0}).valid);
+  // An axis with μ_k ≠ 0 is no eigenspace branch.
+  problem.branch.axis = 0;
+  EXPECT_FALSE(EvaluateCurve(problem, {0.5, 1.0, 3.0}).valid);
+  EXPECT_TRUE(TraceCurve(problem, {0.5, 1.0, 3.0}, {}).vertices.empty());
+}
+
 // The tilted rotations of e2's eigenspace (λ = I2, Γ = −p/s ± √(1 − |p|²/s²) e2)
 // fold where dH/ds = ½I2 − (3/2)m²/((I1 − I2)s²) = 0 at H = h, i.e. at
 // h² = 3m²I2/(I1 − I2): x = h²/(3 + h²) = 3/7 at h = 1.5, whatever y.
