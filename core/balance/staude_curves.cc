@@ -9,6 +9,9 @@ namespace {
 
 using Point3 = Eigen::Vector3d;
 
+// Halvings of a Newton step before it is taken as it is (2⁻¹⁰ of it).
+constexpr int kMaxHalvings = 10;
+
 Point3 ToVector(const CurvePoint& p) { return {p.x, p.y, p.parameter}; }
 CurvePoint ToPoint(const Point3& v) { return {v[0], v[1], v[2]}; }
 
@@ -109,7 +112,19 @@ NewtonResult Newton(const CurveProblem& problem, Point3 v, const std::optional<E
       delta = jacobian.transpose() * (jacobian * jacobian.transpose()).ldlt().solve(residual);
     }
     if (!delta.allFinite()) return result;
-    v -= delta;
+    // Backtracking: the full step unless it does not lower the largest
+    // residual, then halves of it. Near the curve the full step is taken
+    // (quadratic convergence); from a seed a cell away, Newton's full step
+    // can overshoot onto a larger residual, or past a pole.
+    double fraction = 1.0;
+    for (int halving = 0; halving < kMaxHalvings; ++halving, fraction *= 0.5) {
+      const Point3 trial = v - fraction * delta;
+      Eigen::Vector2d trial_residual;
+      if (!Residuals(problem, trial, &trial_residual)) continue;
+      const double trial_extra = extra ? extra->normal.dot(trial) - extra->offset : 0.0;
+      if (std::max(trial_residual.cwiseAbs().maxCoeff(), std::abs(trial_extra)) < largest) break;
+    }
+    v -= fraction * delta;
   }
 }
 

@@ -218,6 +218,34 @@ TEST(StaudeCurves, HangingRotationAboutE3ChangesStabilityOnX1_2Y) {
   EXPECT_NEAR(at_lagrange[0].point.y, 5.0 / 6.0, 1e-10);
 }
 
+// A generic μ (no zero component) at h = 3: the fold of the pencil branch
+// λ ∈ (I2, I1), seeded a cell away from it, at (0.5, 0.5) midway between the
+// two rotations there (λ = 0.551563 and 0.873680), where the full Newton step
+// overshoots (the residual grows from 1.06 to 35) and the damped one does not.
+// Every vertex is an extremum of H(λ) at the level h: a double root of the
+// cone root function.
+TEST(StaudeCurves, FoldOfAGenericBodyIsADoubleRootOfTheConeRootFunction) {
+  CurveProblem problem;
+  problem.panel = {.inertia1 = 1.0, .mu = Vec3(0.666, 0.685, 0.296).normalized(), .energy = 3.0};
+  problem.kind = CurveKind::kFold;
+  const TracedCurve curve = TraceCurve(problem, {0.5, 0.5, 0.5 * (0.551563 + 0.873680)}, {});
+  ASSERT_GE(curve.vertices.size(), 10u);
+  EXPECT_EQ(curve.start_end, CurveEnd::kPanelEdge);
+  EXPECT_EQ(curve.finish_end, CurveEnd::kPanelEdge);
+  const StaudeBranch pencil;  // only its type matters for evaluation
+  for (const CurveVertex& v : curve.vertices) {
+    SCOPED_TRACE(testing::Message() << "(" << v.point.x << ", " << v.point.y << ")");
+    const Body body = PanelBody(problem.panel, v.point.x, v.point.y);
+    const double t = v.point.parameter;
+    EXPECT_NEAR(EvaluateStaudeBranch(body, pencil, t).energy, 3.0, 1e-12);
+    // H(t ± δ) − h ≈ ½H''δ² on both sides, of one sign: δ = 1e-4 makes that
+    // ~1e-8·|H''| against an error of the vertex's ~1e-15 times H'' δ.
+    const double below = EvaluateStaudeBranch(body, pencil, t - 1e-4).energy - 3.0;
+    const double above = EvaluateStaudeBranch(body, pencil, t + 1e-4).energy - 3.0;
+    EXPECT_GT(below * above, 0.0);
+  }
+}
+
 // A seed with no rotation (x ≤ 0, or s below the eigenspace branch's |p|) gives no curve.
 TEST(StaudeCurves, SeedWithoutARotationGivesNoCurve) {
   CurveProblem problem = AxisPanel(1.5, CurveKind::kFold);
