@@ -159,6 +159,33 @@ std::optional<CurveVertex> EdgePoint(const CurveProblem& problem, const Point3& 
   return MakeVertex(newton);
 }
 
+// Where a Hamiltonian–Hopf curve reaches a = 0 (and with a² = 4b also
+// b = 0: a quadruple zero, where the curve meets the curves b = 0), between
+// `from` (a > 0) and the corrected point `step` along `tangent` (a ≤ 0):
+// bisection of the arclength step, each probe corrected onto the curve,
+// until the bracket is at round-off. The vertex on the a > 0 side.
+std::optional<CurveVertex> ConditionEnd(const CurveProblem& problem, const Point3& from,
+                                        const Point3& tangent, double step,
+                                        const CurveOptions& options) {
+  double lo = 0.0, hi = step;
+  std::optional<CurveVertex> end;
+  while (hi - lo > 1e-14 * (1.0 + from.norm())) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    const Point3 predictor = from + mid * tangent;
+    const NewtonResult newton =
+        Newton(problem, predictor, ExtraRow{tangent, tangent.dot(predictor)}, options);
+    if (!newton.converged) break;
+    if (newton.at.leaf.a > 0) {
+      lo = mid;
+      end = MakeVertex(newton);
+    } else {
+      hi = mid;
+    }
+  }
+  return end;
+}
+
 // Follows the curve from `start` in the direction of `direction` until an
 // end; appends the vertices after `start` to `out`.
 CurveEnd Follow(const CurveProblem& problem, const CurveVertex& start, Point3 direction,
@@ -194,6 +221,9 @@ CurveEnd Follow(const CurveProblem& problem, const CurveVertex& start, Point3 di
       return edge ? CurveEnd::kPanelEdge : CurveEnd::kStepTooSmall;
     }
     if (problem.kind == CurveKind::kHamiltonianHopf && !(newton.at.leaf.a > 0)) {
+      const std::optional<CurveVertex> end =
+          ConditionEnd(problem, previous, tangent, step, options);
+      if (end) out->push_back(*end);
       return CurveEnd::kConditionLost;
     }
     // Back at the start, having gone round: the chord to the start is

@@ -125,11 +125,13 @@ struct CurveOptions {
 };
 
 enum class CurveEnd {
-  kPanelEdge,      // left the panel: the last vertex is on its edge
-  kClosed,         // came back to its start: the last vertex is the first
-  kConditionLost,  // Hamiltonian–Hopf: a reached 0, the collision is no longer of imaginary pairs
-  kStepTooSmall,   // Newton failed even at min_step (a pole, a singular point)
-  kVertexLimit,    // max_vertices
+  kPanelEdge,  // left the panel: the last vertex is on its edge
+  kClosed,     // came back to its start: the last vertex is the first
+  // Hamiltonian–Hopf: a reaches 0 (and b with it), beyond which the collision
+  // is of real pairs; the last vertex is that point, to round-off in arclength.
+  kConditionLost,
+  kStepTooSmall,  // Newton failed even at min_step (a pole, a singular point)
+  kVertexLimit,   // max_vertices
 };
 std::string_view CurveEndName(CurveEnd end);
 

@@ -259,6 +259,30 @@ TEST(StaudeCurves, SeedWithoutARotationGivesNoCurve) {
   EXPECT_TRUE(TraceCurve(problem, {0.5, 1.0, 3.0}, {}).vertices.empty());
 }
 
+// Nearer the upright rotation's existence threshold, at h = 1.7 (ω² = 1.4),
+// the Hamiltonian–Hopf curve crosses the diagonal at Maievskii's x = ω²/4 =
+// 0.35 and ends, both ways, where a = 0 and so b = 0: on the line
+// x = 1 − m/ω² = 2/7, at y = (ω² − xω² − x)/(ω² − 2xω² + 1) = 25/56 from
+// a·xy = 0, and at its mirror image (25/56, 2/7).
+TEST(StaudeCurves, UprightHamiltonianHopfCurveEndsWhereAAndBVanish) {
+  const CurveProblem problem = AxisPanel(1.7, CurveKind::kHamiltonianHopf);
+  const TracedCurve curve = TraceCurve(problem, {0.36, 0.35, 2.0 / 7.0}, {});
+  ASSERT_GE(curve.vertices.size(), 3u);
+  EXPECT_EQ(curve.start_end, CurveEnd::kConditionLost);
+  EXPECT_EQ(curve.finish_end, CurveEnd::kConditionLost);
+  const CurvePoint first = curve.vertices.front().point, last = curve.vertices.back().point;
+  // The ends to 1e-12: the bisection brackets a = 0 to 1e-14 in arclength
+  // (4e-15 measured).
+  EXPECT_NEAR(std::min(first.x, last.x), 2.0 / 7.0, 1e-12);
+  EXPECT_NEAR(std::max(first.x, last.x), 25.0 / 56.0, 1e-12);
+  EXPECT_NEAR(std::min(first.y, last.y), 2.0 / 7.0, 1e-12);
+  EXPECT_NEAR(std::max(first.y, last.y), 25.0 / 56.0, 1e-12);
+  for (const CurveVertex& v : curve.vertices) EXPECT_GT(v.at.leaf.a, 0.0);
+  const std::vector<CurveVertex> on_diagonal = CurveCrossings(curve, 1, 0.35, {});
+  ASSERT_EQ(on_diagonal.size(), 1u);
+  EXPECT_NEAR(on_diagonal[0].point.x, 0.35, 1e-10);
+}
+
 // The tilted rotations of e2's eigenspace (λ = I2, Γ = −p/s ± √(1 − |p|²/s²) e2)
 // fold where dH/ds = ½I2 − (3/2)m²/((I1 − I2)s²) = 0 at H = h, i.e. at
 // h² = 3m²I2/(I1 − I2): x = h²/(3 + h²) = 3/7 at h = 1.5, whatever y.
