@@ -352,6 +352,9 @@ TracedCurve TraceCurve(const CurveProblem& problem, const CurvePoint& seed,
   curve.problem = problem;
   const std::optional<CurveVertex> start = RefineCurvePoint(problem, seed, options);
   if (!start) return curve;
+  // a² = 4b with a ≤ 0 is a collision of real pairs (or of zeros), not a
+  // Hamiltonian–Hopf one: no curve of that kind passes there.
+  if (problem.kind == CurveKind::kHamiltonianHopf && !(start->at.leaf.a > 0)) return curve;
   const std::optional<Point3> tangent = Tangent(problem, ToVector(start->point));
   if (!tangent) {
     curve.vertices.push_back(*start);

@@ -150,7 +150,8 @@ std::optional<CurveVertex> RefineCurvePoint(const CurveProblem& problem, const C
                                             const CurveOptions& options);
 
 // The curve through the refined `seed`, followed both ways by
-// pseudo-arclength continuation. Empty if the seed does not refine.
+// pseudo-arclength continuation. Empty if the seed does not refine, or
+// refines (for a Hamiltonian–Hopf curve) onto a point with a ≤ 0.
 TracedCurve TraceCurve(const CurveProblem& problem, const CurvePoint& seed,
                        const CurveOptions& options);
 

@@ -257,6 +257,15 @@ TEST(StaudeCurves, SeedWithoutARotationGivesNoCurve) {
   problem.branch.axis = 0;
   EXPECT_FALSE(EvaluateCurve(problem, {0.5, 1.0, 3.0}).valid);
   EXPECT_TRUE(TraceCurve(problem, {0.5, 1.0, 3.0}, {}).vertices.empty());
+  // The upright rotation at h = 1.05 (ω² = 0.1, λ = I1 − m/ω² = −9) on
+  // y = 0.05 has a² = 4b at x = 0.215028, where a = −17.6 < 0 (the closed
+  // forms, mpmath): a collision of real pairs, no Hamiltonian–Hopf curve.
+  problem = AxisPanel(1.05, CurveKind::kHamiltonianHopf);
+  problem.panel.y_min = 0.01;
+  const CurvePoint real_pairs{0.215027877285182, 0.05, -9.0};
+  EXPECT_LT(EvaluateCurve(problem, real_pairs).leaf.a, 0.0);
+  EXPECT_NEAR(EvaluateCurve(problem, real_pairs).test_residual, 0.0, 1e-12);
+  EXPECT_TRUE(TraceCurve(problem, real_pairs, {}).vertices.empty());
 }
 
 // Nearer the upright rotation's existence threshold, at h = 1.7 (ω² = 1.4),
