@@ -1,10 +1,11 @@
 // `atlas plan [CONFIG.toml] [--set key=value]... [--cells N | --cell-seconds S]
-//  [--threads N] [--array-cpus N] [--time-limit D-HH:MM:SS]`: a dry run that
-// counts cells and tiles, estimates the CPU time by timing a few cells on the
-// run's threads' CPU clocks (or from a given time per cell) and the wall time
-// from the share of a core those threads had, states the memory per
-// thread and the bytes on disk, and with --array-cpus suggests a Slurm job
-// array for it, as the sbatch line of data/atlas-array.slurm.
+//  [--threads N] [--ranks N] [--array-cpus N] [--time-limit D-HH:MM:SS]`: a
+// dry run that counts cells and tiles, estimates the CPU time by timing a
+// few cells on the run's threads' CPU clocks (or from a given time per cell)
+// and the wall time from the share of a core those threads had (on MPI
+// ranks, their start-up added, and whether they gain at all), states the
+// memory per thread and the bytes on disk, and with --array-cpus suggests a
+// Slurm job array for it, as the sbatch line of data/atlas-array.slurm.
 #include <omp.h>
 
 #include <cmath>
@@ -22,6 +23,8 @@ namespace {
 constexpr int kMostTimeLimitDays = 365;
 // The most CPUs a node has today is a few hundred; 4096 leaves room.
 constexpr int kMostArrayCpus = 4096;
+// As many ranks as CPUs: one thread each.
+constexpr int kMostRanks = kMostArrayCpus;
 
 // Slurm's time formats: "M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S".
 double ParseSlurmTime(const std::string& text) {
@@ -103,6 +106,7 @@ Runner AddPlanCommand(CLI::App& app) {
     int timed_cells = 16;
     double cell_seconds = 0;
     int threads = 0;
+    int ranks = 1;
     int array_cpus = 0;
     std::string time_limit = "02:00:00";
   };
@@ -115,8 +119,12 @@ Runner AddPlanCommand(CLI::App& app) {
                   "on the cluster's nodes)");
   sub->add_option(
       "--threads", args->threads,
-      "Threads of the run: the cells are timed on as many, and the wall time is theirs (0: all "
-      "cores)");
+      "Threads of the run (per rank): the cells are timed on as many, and the wall time is "
+      "theirs (0: all cores, shared out over the ranks)");
+  sub->add_option("--ranks", args->ranks,
+                  "MPI ranks of the run (`mpirun -np N` on this host): the wall time adds their "
+                  "start-up and says whether they gain")
+      ->capture_default_str();
   CLI::Option* array_cpus =
       sub->add_option("--array-cpus", args->array_cpus,
                       "Suggest a Slurm job array of tasks with this many CPUs each (1 to 4096)");
@@ -127,6 +135,10 @@ Runner AddPlanCommand(CLI::App& app) {
   return [args, array_cpus, time_limit_option]() -> int {
     if (args->timed_cells < 1) throw UsageError("--cells: must be >= 1");
     if (args->threads < 0) throw UsageError("--threads: must be >= 0");
+    if (args->ranks < 1 || args->ranks > kMostRanks) {
+      throw UsageError("--ranks: must be from 1 to " + std::to_string(kMostRanks) + ", got " +
+                       std::to_string(args->ranks));
+    }
     // Given, it asks for an array: a task of no CPUs is none.
     if (array_cpus->count() > 0 && (args->array_cpus < 1 || args->array_cpus > kMostArrayCpus)) {
       throw UsageError("--array-cpus: must be from 1 to " + std::to_string(kMostArrayCpus) +
@@ -145,9 +157,26 @@ Runner AddPlanCommand(CLI::App& app) {
       throw UsageError("--cell-seconds: must be between 0 and 1e6 (0: time cells)");
     }
     const bool given = args->cell_seconds > 0;
-    const int threads = args->threads > 0 ? args->threads : omp_get_num_procs();
+    const int cores = omp_get_num_procs();
+    const int ranks = args->ranks;
+    // --threads 0: the cores shared out over the ranks, as the run does.
+    const int threads = args->threads > 0 ? args->threads : std::max(1, cores / ranks);
+    // The ranks run on this host: their threads are probed together.
+    const int workers = ranks * threads;
     const PlanEstimate plan = given ? EstimatePlan(config, args->cell_seconds)
-                                    : EstimatePlan(config, args->timed_cells, threads);
+                                    : EstimatePlan(config, args->timed_cells, workers);
+    const std::string run_on =
+        ranks > 1 ? std::to_string(ranks) + " ranks x " + std::to_string(threads) + " thread(s)"
+                  : std::to_string(threads) + " thread(s)";
+    char startup[160] = "";
+    if (ranks > 1) {
+      // A constant, not a probe (MPI_Init in a child would cost as much):
+      // the line says where it comes from.
+      std::snprintf(startup, sizeof startup,
+                    ", the ranks' start-up of %.2g s included (assumed: measured with Open MPI "
+                    "4.1 on a 2-core host, BENCHMARKS.md)",
+                    plan.rank_startup_seconds);
+    }
     std::printf("config         %s\n", source.c_str());
     std::printf("panels         %d\n", plan.panels);
     if (config.HasEnergyAxis()) {
@@ -163,13 +192,12 @@ Runner AddPlanCommand(CLI::App& app) {
     std::printf("orbits         %lld (%d per cell, T = %g%s)\n",
                 static_cast<long long>(plan.cells) * config.samples, config.samples, config.time,
                 config.scale_time ? " in units of each cell's time scale" : "");
-    const double wall = plan.WallSeconds(threads, omp_get_num_procs());
+    const double wall = plan.WallSeconds(threads, cores, ranks);
     if (given) {
       std::printf("per cell       %.4g s CPU (given by --cell-seconds)\n", plan.seconds_per_cell);
       std::printf("cpu time       %.4g s\n", plan.cpu_seconds);
-      std::printf(
-          "wall time      %.4g s on %d thread(s), assuming a free core for each of up to %d\n",
-          wall, threads, omp_get_num_procs());
+      std::printf("wall time      %.4g s on %s, assuming a free core for each of up to %d%s\n",
+                  wall, run_on.c_str(), cores, startup);
     } else {
       // The cells differ (the plane's corners cost more), so the spread is
       // mostly theirs, not the clock's: the standard error says how far the
@@ -190,19 +218,36 @@ Runner AddPlanCommand(CLI::App& app) {
       } else {
         std::printf("cpu time       %.4g s\n", plan.cpu_seconds);
       }
+      PlanEstimate free_cores = plan;
+      free_cores.core_share = 0;  // a free core each, up to the host's
       std::printf(
-          "wall time      %.4g s on %d thread(s), each at the %.2f of a core the probe's %d "
-          "thread(s) had (%.4g s with a free core each)\n",
-          wall, threads, plan.core_share, plan.probe_threads,
-          plan.cpu_seconds / std::min(threads, omp_get_num_procs()));
+          "wall time      %.4g s on %s, each at the %.2f of a core the probe's %d "
+          "thread(s) had (%.4g s with a free core each)%s\n",
+          wall, run_on.c_str(), plan.core_share, plan.probe_threads,
+          free_cores.WallSeconds(threads, cores, ranks), startup);
+    }
+    if (ranks > 1) {
+      const double one_rank = plan.WallSeconds(threads, cores, 1);
+      const double saved = plan.RanksSaveSeconds(threads, cores, ranks);
+      if (saved > 0) {
+        std::printf(
+            "ranks          %d ranks save %.4g s over 1 rank of %d thread(s) (%.4g s), their "
+            "start-up of %.2g s paid (1 rank of %d threads does as well without it)\n",
+            ranks, saved, threads, one_rank, plan.rank_startup_seconds, workers);
+      } else {
+        std::printf(
+            "ranks          too short to gain from %d ranks: their start-up of %.2g s exceeds "
+            "the %.4g s they save over 1 rank of %d thread(s) (%.4g s); run without mpirun\n",
+            ranks, plan.rank_startup_seconds, saved + plan.rank_startup_seconds, threads, one_rank);
+      }
     }
     const StoragePlan storage = PlanStorage(config);
     constexpr double kMiB = 1 << 20;
     std::printf(
-        "memory         %.4g MiB on %d thread(s) (a tile of %d x %d cells x %.4g KiB at "
+        "memory         %.4g MiB on %s (a tile of %d x %d cells x %.4g KiB at "
         "%d samples: %.4g MiB per thread; then the assembly's band of %d x %d cells%s: "
         "%.4g MiB)\n",
-        storage.PeakBytes(threads) / kMiB, threads, storage.tile_ni, storage.tile_nj,
+        storage.PeakBytes(workers) / kMiB, run_on.c_str(), storage.tile_ni, storage.tile_nj,
         storage.cell_bytes / 1024, config.samples, storage.tile_bytes / kMiB, config.nx,
         storage.band_nj, storage.onset_bytes > 0 ? " and a panel's onsets" : "",
         storage.assembly_bytes / kMiB);

@@ -781,12 +781,19 @@ PlanEstimate EstimatePlan(const SweepConfig& config, double seconds_per_cell) {
   return plan;
 }
 
-double PlanEstimate::WallSeconds(int threads, int cores) const {
-  threads = std::max(1, threads);
+double PlanEstimate::WallSeconds(int threads, int cores, int ranks) const {
+  ranks = std::max(1, ranks);
+  // The ranks' threads share the host's cores, as `mpirun -np N` there.
+  const int workers = std::max(1, threads) * ranks;
   // No more than the host's cores shared out, which a probe on fewer
   // threads than the run's (fewer cells than threads) could not see.
-  const double free_share = std::min(1.0, static_cast<double>(std::max(1, cores)) / threads);
-  return cpu_seconds / (threads * (core_share > 0 ? std::min(core_share, free_share) : free_share));
+  const double free_share = std::min(1.0, static_cast<double>(std::max(1, cores)) / workers);
+  const double share = core_share > 0 ? std::min(core_share, free_share) : free_share;
+  return cpu_seconds / (workers * share) + (ranks > 1 ? rank_startup_seconds : 0.0);
+}
+
+double PlanEstimate::RanksSaveSeconds(int threads, int cores, int ranks) const {
+  return WallSeconds(threads, cores, 1) - WallSeconds(threads, cores, ranks);
 }
 
 PlanEstimate EstimatePlan(const SweepConfig& config, int timed_cells, int threads) {

@@ -92,6 +92,16 @@ RunSummary RunSweep(const SweepConfig& config, const RunOptions& options);
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
                  const std::string& version, bool force = false);
 
+// The wall time an `mpirun -np 2` run of atlas spends beyond a run on 2
+// threads, cells aside: mpirun starting its processes, MPI_Init (its
+// transports probed, the shared-memory segments set up) and MPI_Finalize,
+// the idle rank polling while the other finishes and rank 0 writes the
+// result. Measured on a lightly loaded 2-core host with Open MPI 4.1
+// (bench/mpi_startup.sh; BENCHMARKS.md, "MPI start-up"): 0.5-0.6 s whatever
+// the grid, 0.7-0.9 s at load 5. A cluster's launcher and network differ:
+// the order of its figure, not the figure.
+constexpr double kRankStartupSeconds = 0.6;
+
 struct PlanEstimate {
   std::int64_t cells = 0;
   int tiles = 0;
@@ -110,10 +120,18 @@ struct PlanEstimate {
   // nothing was timed.
   int probe_threads = 0;
   double core_share = 0;
+  // What a run on more than one MPI rank spends outside its cells, in wall
+  // seconds (kRankStartupSeconds unless set).
+  double rank_startup_seconds = kRankStartupSeconds;
 
-  // The run's wall time on `threads` threads of a host of `cores` cores,
-  // each with the probe's share of a core, at most its share of the cores.
-  double WallSeconds(int threads, int cores) const;
+  // The run's wall time on `ranks` ranks of `threads` threads each on a host
+  // of `cores` cores, each thread with the probe's share of a core, at most
+  // its share of the cores, plus rank_startup_seconds when ranks > 1.
+  double WallSeconds(int threads, int cores, int ranks = 1) const;
+  // The wall time `ranks` ranks save over one rank of as many threads,
+  // their start-up included: below 0 when the job is too short to gain
+  // from them (or the cores are already taken by the threads).
+  double RanksSaveSeconds(int threads, int cores, int ranks) const;
 };
 
 // Times `timed_cells` cells spread over the grid and panels on `threads`

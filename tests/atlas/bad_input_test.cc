@@ -398,6 +398,7 @@ TEST(BadInput, PlanMergeRenderAndFiguresAreRefusedInOneLine) {
   const std::vector<Case> table = {
       {"plan --cells 0", "--cells: must be >= 1"},
       {"plan --threads -1", "--threads: must be >= 0"},
+      {"plan --ranks 0", "--ranks: must be from 1 to 4096, got 0"},
       {"plan missing.toml", "missing.toml: cannot read"},
       // Given, --array-cpus asks for an array: 0 CPUs per task is none (it
       // printed no array and said nothing).

@@ -440,6 +440,36 @@ TEST(AtlasPlan, SuggestsASlurmArrayThatFitsTheTimeLimit) {
   EXPECT_EQ(out.find("does NOT fit"), std::string::npos) << out;
 }
 
+// 72 cells at a given 1 ms each: 0.072 s of CPU, far below the ranks'
+// start-up (kRankStartupSeconds, 0.6 s), whatever the host's cores: on one
+// core the ranks save nothing, on two 0.036 s.
+TEST(AtlasPlan, SaysWhenAJobIsTooShortToGainFromRanks) {
+  const auto [status, out, err] =
+      RunAtlas("plan --set grid.nx=6 --set grid.ny=6 --cell-seconds 0.001 --threads 1 --ranks 2");
+  EXPECT_EQ(status, 0) << err;
+  EXPECT_NE(out.find("cpu time       0.072 s\n"), std::string::npos) << out;
+  EXPECT_NE(out.find(" s on 2 ranks x 1 thread(s), assuming a free core for each of up to "),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find(", the ranks' start-up of 0.6 s included (assumed: measured with Open MPI "
+                     "4.1 on a 2-core host, BENCHMARKS.md)\n"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("ranks          too short to gain from 2 ranks: their start-up of 0.6 s "
+                     "exceeds the "),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find(" s they save over 1 rank of 1 thread(s) (0.072 s); run without mpirun\n"),
+            std::string::npos)
+      << out;
+  // One rank (the default) says nothing of ranks.
+  const auto [one_status, one_rank, one_err] =
+      RunAtlas("plan --set grid.nx=6 --set grid.ny=6 --cell-seconds 0.001 --threads 1");
+  EXPECT_EQ(one_status, 0) << one_err;
+  EXPECT_EQ(one_rank.find("ranks "), std::string::npos) << one_rank;
+  EXPECT_EQ(one_rank.find("start-up"), std::string::npos) << one_rank;
+}
+
 TEST(AtlasPlan, BadTimeLimitIsOneLineError) {
   ExpectOneLineError("plan --cells 1 --array-cpus 2 --time-limit 1:2:3:4",
                      "--time-limit: '1:2:3:4' is not a Slurm time");

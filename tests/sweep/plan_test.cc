@@ -78,6 +78,40 @@ TEST(PlanEstimate, WallTimeDividesTheCpuTimeByTheCoresTheThreadsGet) {
   EXPECT_EQ(plan.WallSeconds(4, 2), 60);
 }
 
+TEST(PlanEstimate, RanksShareTheHostsCoresAndAddTheirStartUp) {
+  PlanEstimate plan = EstimatePlan(SweepConfig{}, 0.05);      // 120 s CPU, as above
+  EXPECT_EQ(plan.rank_startup_seconds, kRankStartupSeconds);  // the measured default
+  plan.rank_startup_seconds = 1;
+  EXPECT_EQ(plan.WallSeconds(1, 2, 1), 120);      // one rank: no start-up
+  EXPECT_EQ(plan.WallSeconds(1, 2, 2), 61);       // 2 ranks x 1 thread, a core each: 60 + 1
+  EXPECT_EQ(plan.RanksSaveSeconds(1, 2, 2), 59);  // 120 - 61
+  // 2 ranks x 2 threads on 2 cores: half a core each, 120 / 2 + 1 = 61,
+  // where 1 rank of 2 threads took the cores already (60 s): 1 s lost.
+  EXPECT_EQ(plan.WallSeconds(2, 2, 2), 61);
+  EXPECT_EQ(plan.RanksSaveSeconds(2, 2, 2), -1);
+  // Probed at half a core each: 2 ranks x 1 thread, 120 / (2 x 0.5) + 1.
+  plan.core_share = 0.5;
+  EXPECT_EQ(plan.WallSeconds(1, 2, 2), 121);
+}
+
+TEST(PlanEstimate, AJobShorterThanTheRanksStartUpDoesNotGainFromThem) {
+  // Binary fractions, so that every sum below is exact.
+  PlanEstimate plan = Plan(2, 1.25);  // 1.25 s CPU on free cores
+  plan.rank_startup_seconds = 0.75;
+  // 2 ranks x 1 thread on 2 cores save 1.25 - 0.625 = 0.625 s, less than
+  // the 0.75 s start-up: 0.625 + 0.75 = 1.375 s against 1.25 s on one rank.
+  EXPECT_EQ(plan.WallSeconds(1, 2, 2), 1.375);
+  EXPECT_EQ(plan.RanksSaveSeconds(1, 2, 2), -0.125);
+  // 4 ranks on 4 cores save 1.25 - 0.3125 = 0.9375 s > 0.75 s: 0.1875 s gained.
+  EXPECT_EQ(plan.RanksSaveSeconds(1, 4, 4), 0.1875);
+  // Break-even on 2 ranks: the job's CPU at twice the start-up, 1.5 s
+  // (0.75 + 0.75 against 1.5): no gain.
+  plan.cpu_seconds = 1.5;
+  EXPECT_EQ(plan.RanksSaveSeconds(1, 2, 2), 0);
+  plan.cpu_seconds = 2;  // 2 - (1 + 0.75): 0.25 s gained
+  EXPECT_EQ(plan.RanksSaveSeconds(1, 2, 2), 0.25);
+}
+
 TEST(PlanEstimate, TimesEachProbedCellOnTheRunsThreads) {
   SweepConfig config;
   config.nx = config.ny = 4;
