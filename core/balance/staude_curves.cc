@@ -3,6 +3,10 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
+
+#include "core/balance.h"
 
 namespace atlas {
 namespace {
@@ -242,6 +246,145 @@ CurveEnd Follow(const CurveProblem& problem, const CurveVertex& start, Point3 di
   return CurveEnd::kVertexLimit;
 }
 
+// A branch of the cone in a form comparable between bodies: the type and,
+// for a pencil branch, the axes of its bounding poles (−1 for ±∞), for an
+// eigenspace branch its axis and sign.
+using BranchKey = std::tuple<int, int, int>;
+
+int PoleAxis(const Body& body, double pole) {
+  if (!std::isfinite(pole)) return -1;
+  for (int i = 0; i < 3; ++i) {
+    if (body.mu[i] != 0.0 && body.inertia[i] == pole) return i;
+  }
+  return -1;
+}
+
+BranchKey KeyOf(const Body& body, const StaudeBranch& branch) {
+  if (branch.type == StaudeBranchType::kPencil) {
+    return {0, PoleAxis(body, branch.lower), PoleAxis(body, branch.upper)};
+  }
+  const RotationBranch rotation = RotationBranchOf(branch);
+  return {1, rotation.axis, rotation.sign};
+}
+
+// One cone root at a centre: its parameter and leaf polynomial.
+struct CentreRoot {
+  double parameter;
+  LeafPolynomial leaf;
+};
+struct CentreRoots {
+  std::map<BranchKey, std::vector<CentreRoot>> by_branch;  // increasing parameter
+  std::map<BranchKey, RotationBranch> branches;
+};
+
+CentreRoots RootsAtCentre(const CurvePanel& panel, double x, double y) {
+  CentreRoots out;
+  const Body body = PanelBody(panel, x, y);
+  StaudeOptions options;
+  options.num_starts = 0;  // the 1-D count alone: the roots are what the curves continue
+  const StaudeSearch search = StaudeRotationsAtEnergy(body, panel.energy, options);
+  const std::vector<StaudeBranch> branches = StaudeBranches(body);
+  for (const StaudeRotation& r : search.rotations) {
+    if (r.equilibrium || r.branch < 0) continue;
+    const StaudeBranch& branch = branches[static_cast<std::size_t>(r.branch)];
+    if (branch.continuum) continue;
+    const BranchKey key = KeyOf(body, branch);
+    std::vector<CentreRoot>& roots = out.by_branch[key];
+    // ±Ω share the parameter: one root each.
+    const bool seen = std::any_of(roots.begin(), roots.end(), [&](const CentreRoot& c) {
+      return std::abs(c.parameter - r.parameter) <= 1e-12 * (1.0 + std::abs(r.parameter));
+    });
+    if (seen) continue;
+    const StaudePoint point = EvaluateStaudeBranch(body, branch, r.parameter);
+    roots.push_back({r.parameter, LeafCharacteristicPolynomial(
+                                      body, MakeState(point.omega * point.gamma, point.gamma))});
+    out.branches[key] = RotationBranchOf(branch);
+  }
+  for (auto& [key, roots] : out.by_branch) {
+    std::sort(roots.begin(), roots.end(),
+              [](const CentreRoot& p, const CentreRoot& q) { return p.parameter < q.parameter; });
+  }
+  return out;
+}
+
+double TestValue(CurveKind kind, const LeafPolynomial& leaf) {
+  return kind == CurveKind::kStabilityCandidate ? leaf.b : leaf.a * leaf.a - 4.0 * leaf.b;
+}
+
+struct Seed {
+  CurveProblem problem;
+  CurvePoint guess;
+};
+
+// The seeds between two neighbouring centres.
+void SeedsBetween(const CurvePanel& panel, const CentreRoots& p, double px, double py,
+                  const CentreRoots& q, double qx, double qy, std::vector<Seed>* seeds) {
+  const double mx = 0.5 * (px + qx), my = 0.5 * (py + qy);
+  for (const auto& [key, p_roots] : p.by_branch) {
+    const auto found = q.by_branch.find(key);
+    const std::vector<CentreRoot> none;
+    const std::vector<CentreRoot>& q_roots = found == q.by_branch.end() ? none : found->second;
+    const RotationBranch branch = p.branches.at(key);
+    if (p_roots.size() == q_roots.size()) {
+      for (std::size_t k = 0; k < p_roots.size(); ++k) {
+        for (CurveKind kind : {CurveKind::kStabilityCandidate, CurveKind::kHamiltonianHopf}) {
+          const double tp = TestValue(kind, p_roots[k].leaf), tq = TestValue(kind, q_roots[k].leaf);
+          if ((tp < 0) == (tq < 0)) continue;
+          seeds->push_back({{panel, branch, kind},
+                            {mx, my, 0.5 * (p_roots[k].parameter + q_roots[k].parameter)}});
+        }
+      }
+      continue;
+    }
+    // The count changed: a pair was born or died, nearest where its two
+    // roots are closest, at the centre with more of them.
+    const bool p_more = p_roots.size() > q_roots.size();
+    const std::vector<CentreRoot>& more = p_more ? p_roots : q_roots;
+    if (more.size() < 2) continue;
+    std::size_t closest = 1;
+    for (std::size_t k = 2; k < more.size(); ++k) {
+      if (more[k].parameter - more[k - 1].parameter <
+          more[closest].parameter - more[closest - 1].parameter) {
+        closest = k;
+      }
+    }
+    seeds->push_back({{panel, branch, CurveKind::kFold},
+                      {p_more ? px : qx, p_more ? py : qy,
+                       0.5 * (more[closest].parameter + more[closest - 1].parameter)}});
+  }
+}
+
+bool SameBranch(const RotationBranch& a, const RotationBranch& b) {
+  return a.type == b.type &&
+         (a.type == StaudeBranchType::kPencil || (a.axis == b.axis && a.sign == b.sign));
+}
+
+// Whether the refined point is on a traced curve of its kind and branch: a
+// crossing of that curve with the line x = point.x or y = point.y is the
+// point, to the Newton tolerance's reach. Both lines, since near a turn of
+// the curve in x the crossing with x = point.x is ill-conditioned (Newton
+// lands on another point of the curve near the turn).
+bool OnTracedCurve(const std::vector<TracedCurve>& curves, const CurveProblem& problem,
+                   const CurvePoint& point, const CurveOptions& options) {
+  for (const TracedCurve& curve : curves) {
+    if (curve.problem.kind != problem.kind || !SameBranch(curve.problem.branch, problem.branch)) {
+      continue;
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      for (const CurveVertex& c :
+           CurveCrossings(curve, axis, axis == 0 ? point.x : point.y, options)) {
+        if (std::abs(c.point.x - point.x) <= 1e-7 * (1.0 + std::abs(point.x)) &&
+            std::abs(c.point.y - point.y) <= 1e-7 * (1.0 + std::abs(point.y)) &&
+            std::abs(c.point.parameter - point.parameter) <=
+                1e-7 * (1.0 + std::abs(point.parameter))) {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 Body PanelBody(const CurvePanel& panel, double x, double y) {
@@ -394,6 +537,50 @@ std::vector<CurveVertex> CurveCrossings(const TracedCurve& curve, int axis, doub
     if (newton.converged) crossings.push_back(MakeVertex(newton));
   }
   return crossings;
+}
+
+PanelCurves TracePanelCurves(const CurvePanel& panel, const std::vector<double>& x_centres,
+                             const std::vector<double>& y_centres, const CurveOptions& options) {
+  const std::size_t nx = x_centres.size(), ny = y_centres.size();
+  std::vector<CentreRoots> roots(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      roots[j * nx + i] = RootsAtCentre(panel, x_centres[i], y_centres[j]);
+    }
+  }
+  std::vector<Seed> seeds;
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      const CentreRoots& here = roots[j * nx + i];
+      if (i + 1 < nx) {
+        SeedsBetween(panel, here, x_centres[i], y_centres[j], roots[j * nx + i + 1],
+                     x_centres[i + 1], y_centres[j], &seeds);
+      }
+      if (j + 1 < ny) {
+        SeedsBetween(panel, here, x_centres[i], y_centres[j], roots[(j + 1) * nx + i], x_centres[i],
+                     y_centres[j + 1], &seeds);
+      }
+    }
+  }
+  PanelCurves out;
+  out.seeds = static_cast<int>(seeds.size());
+  for (const Seed& seed : seeds) {
+    const std::optional<CurveVertex> start = RefineCurvePoint(seed.problem, seed.guess, options);
+    // A seed that refines off the panel belongs to no curve of it here (a
+    // curve that enters the panel is seeded inside it too).
+    if (!start || !panel.Contains(start->point.x, start->point.y) ||
+        (seed.problem.kind == CurveKind::kHamiltonianHopf && !(start->at.leaf.a > 0))) {
+      ++out.seeds_not_refined;
+      continue;
+    }
+    if (OnTracedCurve(out.curves, seed.problem, start->point, options)) {
+      ++out.seeds_on_traced;
+      continue;
+    }
+    TracedCurve curve = TraceCurve(seed.problem, start->point, options);
+    if (!curve.vertices.empty()) out.curves.push_back(std::move(curve));
+  }
+  return out;
 }
 
 }  // namespace atlas

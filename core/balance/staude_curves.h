@@ -161,6 +161,27 @@ TracedCurve TraceCurve(const CurveProblem& problem, const CurvePoint& seed,
 std::vector<CurveVertex> CurveCrossings(const TracedCurve& curve, int axis, double value,
                                         const CurveOptions& options);
 
+// Every curve of the panel on its grid of cell centres (the sweep's centres,
+// passed in: core/ does not read the sweep's config). At each centre the
+// rotations at the panel's energy are the solver's cone roots
+// (StaudeRotationsAtEnergy without Ceres starts), grouped by branch: an
+// eigenspace branch by its axis and sign, a pencil branch by the two poles
+// (axes) that bound it, so that roots on different branches are never
+// compared. Between neighbouring centres, on one branch with the same number
+// of roots, the k-th roots (in t) are compared: a sign change of b or of
+// a² − 4b seeds that curve at the midpoint. A branch whose number of roots
+// changes seeds a fold at the closest pair of roots of the centre with more.
+// Each seed is refined and, unless it lies on a curve already traced (of its
+// kind and branch), traced. Continuum branches are skipped.
+struct PanelCurves {
+  std::vector<TracedCurve> curves;
+  int seeds = 0;              // sign changes and count changes found
+  int seeds_on_traced = 0;    // skipped: already on a traced curve
+  int seeds_not_refined = 0;  // Newton did not reach the curve, off the panel, or a ≤ 0 for a²=4b
+};
+PanelCurves TracePanelCurves(const CurvePanel& panel, const std::vector<double>& x_centres,
+                             const std::vector<double>& y_centres, const CurveOptions& options);
+
 }  // namespace atlas
 
 #endif  // ATLAS_CORE_STAUDE_CURVES_H_
