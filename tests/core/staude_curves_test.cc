@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "core/balance.h"
@@ -314,6 +316,239 @@ TEST(StaudeCurves, TiltedRotationsFoldOnTheLineXEqual3Over7) {
   // Through x = y (where e2, e3 span one eigenspace) to both edges.
   EXPECT_NEAR(lo, 0.2, 1e-12);
   EXPECT_NEAR(hi, 2.2, 1e-12);
+}
+
+// The centres of an n-cell axis spanning [lo, hi], placed as the sweep places
+// them (sweep/config/grid.cc): c_k = ((n − 1 − k)·lo + k·hi)/(n − 1).
+std::vector<double> GridCentres(double lo, double hi, int n) {
+  std::vector<double> centres;
+  for (int k = 0; k < n; ++k) centres.push_back(((n - 1 - k) * lo + k * hi) / (n - 1));
+  return centres;
+}
+
+// The pole of a pencil interval as the axis whose moment it is (−1 for ±∞):
+// what identifies the interval as the body moves along a line.
+int PoleAxis(const Body& body, double pole) {
+  for (int i = 0; i < 3; ++i) {
+    if (std::isfinite(pole) && body.mu[i] != 0.0 && body.inertia[i] == pole) return i;
+  }
+  return -1;
+}
+
+// The branch a curve's rotation is on at a body: for a pencil rotation the
+// interval between poles, named by its pole axes at the curve's own body.
+struct LineBranch {
+  RotationBranch rotation;
+  int lower_axis = -1, upper_axis = -1;
+};
+
+LineBranch LineBranchAt(const Body& body, const RotationBranch& rotation, double t) {
+  LineBranch out{rotation};
+  if (rotation.type != StaudeBranchType::kPencil) return out;
+  for (const StaudeBranch& b : StaudeBranches(body)) {
+    if (b.type == StaudeBranchType::kPencil && b.lower < t && t < b.upper) {
+      out.lower_axis = PoleAxis(body, b.lower);
+      out.upper_axis = PoleAxis(body, b.upper);
+    }
+  }
+  return out;
+}
+
+bool IsOn(const Body& body, const StaudeBranch& branch, const LineBranch& on) {
+  if (branch.type != on.rotation.type) return false;
+  if (branch.type == StaudeBranchType::kEigenspace) {
+    const RotationBranch r = RotationBranchOf(branch);
+    return r.axis == on.rotation.axis && r.sign == on.rotation.sign;
+  }
+  return PoleAxis(body, branch.lower) == on.lower_axis &&
+         PoleAxis(body, branch.upper) == on.upper_axis;
+}
+
+// What changes sign across a curve of `kind`, at a body on the grid line,
+// for the rotation on the curve's branch nearest the curve's t_near, found
+// without the curve code: for a fold, H − h at the extremum of H(t) nearest
+// t_near (the zero of dH/dt bracketed by widening, then bisected; where it
+// is 0 the cone root function has a double root); for the others b or
+// a² − 4b of the solver's cone root nearest t_near. NaN if there is none.
+double CrossingIndicator(const CurveProblem& problem, const LineBranch& on, const Body& body,
+                         double t_near) {
+  const std::vector<StaudeBranch> branches = StaudeBranches(body);
+  const auto branch = std::find_if(branches.begin(), branches.end(),
+                                   [&](const StaudeBranch& b) { return IsOn(body, b, on); });
+  if (branch == branches.end()) return NAN;
+  if (problem.kind == CurveKind::kFold) {
+    // Inside the branch, a tenth of the way from its finite ends at least.
+    const double t_min = std::isfinite(branch->lower) ? branch->lower : -HUGE_VAL;
+    const double t_max = std::isfinite(branch->upper) ? branch->upper : HUGE_VAL;
+    auto inside = [&](double t) {
+      if (std::isfinite(t_min) && std::isfinite(t_max)) {
+        const double margin = 0.1 * (t_max - t_min);
+        return std::clamp(t, t_min + margin, t_max - margin);
+      }
+      return std::clamp(t, std::nextafter(t_min, 0.0) + 1e-9, std::nextafter(t_max, 0.0) - 1e-9);
+    };
+    const double start = inside(t_near);
+    auto slope = [&](double t) { return StaudeBranchEnergySlope(body, *branch, t); };
+    double lo = start, hi = start;
+    for (double width = 1e-6; width < 1e3; width *= 2.0) {
+      // Up to 1e-9 of the way from a pole, where H grows without bound.
+      lo = std::isfinite(t_min) ? std::max(start - width, t_min + 1e-9 * (start - t_min))
+                                : start - width;
+      hi = std::isfinite(t_max) ? std::min(start + width, t_max - 1e-9 * (t_max - start))
+                                : start + width;
+      if ((slope(lo) < 0) != (slope(hi) < 0)) break;
+    }
+    if ((slope(lo) < 0) == (slope(hi) < 0)) return NAN;
+    const bool rising = slope(hi) > 0;
+    for (int k = 0; k < 200 && hi - lo > 1e-15 * (1.0 + std::abs(lo)); ++k) {
+      const double mid = 0.5 * (lo + hi);
+      if ((slope(mid) > 0) == rising) {
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+    return EvaluateStaudeBranch(body, *branch, 0.5 * (lo + hi)).energy - problem.panel.energy;
+  }
+  StaudeOptions options;
+  options.num_starts = 0;
+  const StaudeSearch search = StaudeRotationsAtEnergy(body, problem.panel.energy, options);
+  const int index = static_cast<int>(branch - branches.begin());
+  const StaudeRotation* nearest = nullptr;
+  for (const StaudeRotation& r : search.rotations) {
+    if (r.equilibrium || r.branch != index) continue;
+    if (!nearest || std::abs(r.parameter - t_near) < std::abs(nearest->parameter - t_near)) {
+      nearest = &r;
+    }
+  }
+  if (!nearest) return NAN;
+  const LeafPolynomial leaf =
+      LeafCharacteristicPolynomial(body, MakeState(nearest->omega, nearest->gamma));
+  return problem.kind == CurveKind::kStabilityCandidate ? leaf.b : leaf.a * leaf.a - 4.0 * leaf.b;
+}
+
+// Issue 35's "generic curves": for μ with no zero component at h = 3 on the
+// default 30 × 40 grid (folds and Hamiltonian–Hopf curves; the stability
+// candidates b = 0 are the folds themselves, checked below), every crossing
+// of a traced curve with a grid line through cell centres matches a
+// bisection along that line, over a quarter of a cell either side (or up to
+// the midpoints to the next crossings of curves of its kind and branch, if
+// nearer), to 1e-8.
+TEST(TracePanelCurves, CrossingsOfTheGridLinesMatchABisectionAlongThem) {
+  const CurvePanel panel{
+      .inertia1 = 1.0, .mu = Vec3(0.666, 0.685, 0.296).normalized(), .energy = 3.0};
+  const std::vector<double> xs = GridCentres(panel.x_min, panel.x_max, 30);
+  const std::vector<double> ys = GridCentres(panel.y_min, panel.y_max, 40);
+  const CurveOptions options;
+  const PanelCurves found = TracePanelCurves(panel, xs, ys, options);
+  int folds = 0, candidates = 0, hopf = 0;
+  for (const TracedCurve& curve : found.curves) {
+    folds += curve.problem.kind == CurveKind::kFold;
+    candidates += curve.problem.kind == CurveKind::kStabilityCandidate;
+    hopf += curve.problem.kind == CurveKind::kHamiltonianHopf;
+  }
+  std::printf("curves %zu (fold %d, stability %d, hopf %d), seeds %d, on traced %d, unrefined %d\n",
+              found.curves.size(), folds, candidates, hopf, found.seeds, found.seeds_on_traced,
+              found.seeds_not_refined);
+  EXPECT_GE(folds, 1);
+  EXPECT_GE(hopf, 1);
+  // No b = 0 curve of its own: along a branch dH = ω dℓ (a rotation is a
+  // critical point of H − ωℓ), so b, zero where two critical points of H on
+  // the leaf meet (an extremum of ℓ(t)), vanishes exactly on the folds.
+  EXPECT_EQ(candidates, 0);
+  double worst_fold_b = 0.0;
+  for (const TracedCurve& curve : found.curves) {
+    if (curve.problem.kind != CurveKind::kFold) continue;
+    for (const CurveVertex& v : curve.vertices) {
+      worst_fold_b = std::max(worst_fold_b, std::abs(v.at.leaf.b) / std::pow(v.at.leaf.scale, 4));
+    }
+  }
+  std::printf("largest |b|/|J|^4 on a fold %.3g\n", worst_fold_b);
+  // b is linear in t across a fold and the vertices are at round-off: the
+  // Newton tolerance (1e-12, dimensionless) bounds it.
+  EXPECT_LE(worst_fold_b, 1e-12);
+
+  int checked = 0, at_pole_collisions = 0;
+  double worst = 0.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const std::vector<double>& lines = axis == 0 ? xs : ys;  // the line's fixed coordinate
+    const std::vector<double>& along = axis == 0 ? ys : xs;  // the coordinate bisected
+    for (double line : lines) {
+      std::vector<std::vector<CurveVertex>> crossings;
+      for (const TracedCurve& curve : found.curves) {
+        crossings.push_back(CurveCrossings(curve, axis, line, options));
+      }
+      auto free_coordinate = [axis](const CurveVertex& v) {
+        return axis == 0 ? v.point.y : v.point.x;
+      };
+      for (std::size_t c = 0; c < found.curves.size(); ++c) {
+        const CurveProblem& problem = found.curves[c].problem;
+        for (const CurveVertex& crossing : crossings[c]) {
+          const double at = free_coordinate(crossing);
+          // A quarter of a cell either side, within the panel: the bisection
+          // starts from points the curve code never visited.
+          const double quarter = 0.25 * (along[1] - along[0]);
+          double lo = std::max(along.front(), at - quarter);
+          double hi = std::min(along.back(), at + quarter);
+          // Nor across a point where two poles of the pencil meet (the free
+          // coordinate equal to 1 = I1/I1 or to the line's): there the
+          // interval holding the rotation shrinks to nothing and changes name.
+          for (double collision : {1.0, line}) {
+            if (collision < at) lo = std::max(lo, at - 0.9 * (at - collision));
+            if (collision > at) hi = std::min(hi, at + 0.9 * (collision - at));
+          }
+          for (std::size_t d = 0; d < found.curves.size(); ++d) {
+            const CurveProblem& other = found.curves[d].problem;
+            if (other.kind != problem.kind || other.branch.type != problem.branch.type ||
+                other.branch.axis != problem.branch.axis ||
+                other.branch.sign != problem.branch.sign) {
+              continue;
+            }
+            for (const CurveVertex& o : crossings[d]) {
+              const double there = free_coordinate(o);
+              if (there == at) continue;
+              if (there < at) lo = std::max(lo, 0.5 * (there + at));
+              if (there > at) hi = std::min(hi, 0.5 * (there + at));
+            }
+          }
+          SCOPED_TRACE(testing::Message()
+                       << CurveKindName(problem.kind) << " axis " << axis << " line " << line
+                       << " at " << at << " bracket [" << lo << ", " << hi << "]");
+          // A crossing at a meeting of poles (x = y = 1 is the spherical body,
+          // where every curve of a branch meets) has no bracket on one branch.
+          if (std::min(at - lo, hi - at) < 1e-6) {
+            ++at_pole_collisions;
+            continue;
+          }
+          const LineBranch on = LineBranchAt(PanelBody(panel, crossing.point.x, crossing.point.y),
+                                             problem.branch, crossing.point.parameter);
+          auto indicator = [&](double u) {
+            const double x = axis == 0 ? line : u, y = axis == 0 ? u : line;
+            return CrossingIndicator(problem, on, PanelBody(panel, x, y), crossing.point.parameter);
+          };
+          const double f_lo = indicator(lo), f_hi = indicator(hi);
+          ASSERT_TRUE(std::isfinite(f_lo) && std::isfinite(f_hi));
+          ASSERT_NE(f_lo < 0, f_hi < 0);
+          double a = lo, b = hi;
+          for (int k = 0; k < 100 && b - a > 1e-14; ++k) {
+            const double mid = 0.5 * (a + b);
+            if ((indicator(mid) < 0) == (f_lo < 0)) {
+              a = mid;
+            } else {
+              b = mid;
+            }
+          }
+          const double deviation = std::abs(0.5 * (a + b) - at);
+          EXPECT_LE(deviation, 1e-8);
+          worst = std::max(worst, deviation);
+          ++checked;
+        }
+      }
+    }
+  }
+  std::printf("crossings checked %d, worst deviation %.3g, at meetings of poles %d\n", checked,
+              worst, at_pole_collisions);
+  EXPECT_GT(checked, 0);  // else the check above is empty
 }
 
 }  // namespace
