@@ -427,49 +427,21 @@ double CrossingIndicator(const CurveProblem& problem, const LineBranch& on, cons
   return problem.kind == CurveKind::kStabilityCandidate ? leaf.b : leaf.a * leaf.a - 4.0 * leaf.b;
 }
 
-// Issue 35's "generic curves": for μ with no zero component at h = 3 on the
-// default 30 × 40 grid (folds and Hamiltonian–Hopf curves; the stability
-// candidates b = 0 are the folds themselves, checked below), every crossing
-// of a traced curve with a grid line through cell centres matches a
-// bisection along that line, over a quarter of a cell either side (or up to
-// the midpoints to the next crossings of curves of its kind and branch, if
-// nearer), to 1e-8.
-TEST(TracePanelCurves, CrossingsOfTheGridLinesMatchABisectionAlongThem) {
-  const CurvePanel panel{
-      .inertia1 = 1.0, .mu = Vec3(0.666, 0.685, 0.296).normalized(), .energy = 3.0};
-  const std::vector<double> xs = GridCentres(panel.x_min, panel.x_max, 30);
-  const std::vector<double> ys = GridCentres(panel.y_min, panel.y_max, 40);
-  const CurveOptions options;
-  const PanelCurves found = TracePanelCurves(panel, xs, ys, options);
-  int folds = 0, candidates = 0, hopf = 0;
-  for (const TracedCurve& curve : found.curves) {
-    folds += curve.problem.kind == CurveKind::kFold;
-    candidates += curve.problem.kind == CurveKind::kStabilityCandidate;
-    hopf += curve.problem.kind == CurveKind::kHamiltonianHopf;
-  }
-  std::printf("curves %zu (fold %d, stability %d, hopf %d), seeds %d, on traced %d, unrefined %d\n",
-              found.curves.size(), folds, candidates, hopf, found.seeds, found.seeds_on_traced,
-              found.seeds_not_refined);
-  EXPECT_GE(folds, 1);
-  EXPECT_GE(hopf, 1);
-  // No b = 0 curve of its own: along a branch dH = ω dℓ (a rotation is a
-  // critical point of H − ωℓ), so b, zero where two critical points of H on
-  // the leaf meet (an extremum of ℓ(t)), vanishes exactly on the folds.
-  EXPECT_EQ(candidates, 0);
-  double worst_fold_b = 0.0;
-  for (const TracedCurve& curve : found.curves) {
-    if (curve.problem.kind != CurveKind::kFold) continue;
-    for (const CurveVertex& v : curve.vertices) {
-      worst_fold_b = std::max(worst_fold_b, std::abs(v.at.leaf.b) / std::pow(v.at.leaf.scale, 4));
-    }
-  }
-  std::printf("largest |b|/|J|^4 on a fold %.3g\n", worst_fold_b);
-  // b is linear in t across a fold and the vertices are at round-off: the
-  // Newton tolerance (1e-12, dimensionless) bounds it.
-  EXPECT_LE(worst_fold_b, 1e-12);
-
+// Every crossing of the panel's traced curves with a grid line through cell
+// centres against a bisection along that line, over a quarter of a cell
+// either side (or up to the midpoints to the next crossings of curves of its
+// kind and branch, if nearer): within 1e-8.
+struct GridCrossingCheck {
   int checked = 0, at_pole_collisions = 0;
   double worst = 0.0;
+};
+GridCrossingCheck CheckGridCrossings(const CurvePanel& panel, const std::vector<double>& xs,
+                                     const std::vector<double>& ys, const PanelCurves& found,
+                                     const CurveOptions& options) {
+  GridCrossingCheck out;
+  int& checked = out.checked;
+  int& at_pole_collisions = out.at_pole_collisions;
+  double& worst = out.worst;
   for (int axis = 0; axis < 2; ++axis) {
     const std::vector<double>& lines = axis == 0 ? xs : ys;  // the line's fixed coordinate
     const std::vector<double>& along = axis == 0 ? ys : xs;  // the coordinate bisected
@@ -514,8 +486,9 @@ TEST(TracePanelCurves, CrossingsOfTheGridLinesMatchABisectionAlongThem) {
           SCOPED_TRACE(testing::Message()
                        << CurveKindName(problem.kind) << " axis " << axis << " line " << line
                        << " at " << at << " bracket [" << lo << ", " << hi << "]");
-          // A crossing at a meeting of poles (x = y = 1 is the spherical body,
-          // where every curve of a branch meets) has no bracket on one branch.
+          // A crossing within 1e-6/0.9 of a meeting of moments (x = y = 1, the
+          // spherical body where the curves of a branch meet; x = 1, the
+          // Lagrange line of μ = e3, a continuum) has no bracket on one branch.
           if (std::min(at - lo, hi - at) < 1e-6) {
             ++at_pole_collisions;
             continue;
@@ -527,8 +500,10 @@ TEST(TracePanelCurves, CrossingsOfTheGridLinesMatchABisectionAlongThem) {
             return CrossingIndicator(problem, on, PanelBody(panel, x, y), crossing.point.parameter);
           };
           const double f_lo = indicator(lo), f_hi = indicator(hi);
-          ASSERT_TRUE(std::isfinite(f_lo) && std::isfinite(f_hi));
-          ASSERT_NE(f_lo < 0, f_hi < 0);
+          const bool bracketed =
+              std::isfinite(f_lo) && std::isfinite(f_hi) && (f_lo < 0) != (f_hi < 0);
+          EXPECT_TRUE(bracketed) << "ends " << f_lo << ", " << f_hi;
+          if (!bracketed) continue;
           double a = lo, b = hi;
           for (int k = 0; k < 100 && b - a > 1e-14; ++k) {
             const double mid = 0.5 * (a + b);
@@ -546,9 +521,78 @@ TEST(TracePanelCurves, CrossingsOfTheGridLinesMatchABisectionAlongThem) {
       }
     }
   }
-  std::printf("crossings checked %d, worst deviation %.3g, at meetings of poles %d\n", checked,
-              worst, at_pole_collisions);
-  EXPECT_GT(checked, 0);  // else the check above is empty
+  return out;
+}
+
+// Issue 35's "generic curves": for μ with no zero component at h = 3 on the
+// default 30 × 40 grid (folds and Hamiltonian–Hopf curves; the stability
+// candidates b = 0 are the folds themselves, checked below), every crossing
+// of a traced curve with a grid line through cell centres matches a
+// bisection along that line, over a quarter of a cell either side (or up to
+// the midpoints to the next crossings of curves of its kind and branch, if
+// nearer), to 1e-8.
+TEST(TracePanelCurves, CrossingsOfTheGridLinesMatchABisectionAlongThem) {
+  const CurvePanel panel{
+      .inertia1 = 1.0, .mu = Vec3(0.666, 0.685, 0.296).normalized(), .energy = 3.0};
+  const std::vector<double> xs = GridCentres(panel.x_min, panel.x_max, 30);
+  const std::vector<double> ys = GridCentres(panel.y_min, panel.y_max, 40);
+  const CurveOptions options;
+  const PanelCurves found = TracePanelCurves(panel, xs, ys, options);
+  int folds = 0, candidates = 0, hopf = 0;
+  for (const TracedCurve& curve : found.curves) {
+    folds += curve.problem.kind == CurveKind::kFold;
+    candidates += curve.problem.kind == CurveKind::kStabilityCandidate;
+    hopf += curve.problem.kind == CurveKind::kHamiltonianHopf;
+  }
+  std::printf("curves %zu (fold %d, stability %d, hopf %d), seeds %d, on traced %d, unrefined %d\n",
+              found.curves.size(), folds, candidates, hopf, found.seeds, found.seeds_on_traced,
+              found.seeds_not_refined);
+  EXPECT_GE(folds, 1);
+  EXPECT_GE(hopf, 1);
+  // No b = 0 curve of its own: along a branch dH = ω dℓ (a rotation is a
+  // critical point of H − ωℓ), so b, zero where two critical points of H on
+  // the leaf meet (an extremum of ℓ(t)), vanishes exactly on the folds.
+  EXPECT_EQ(candidates, 0);
+  double worst_fold_b = 0.0;
+  for (const TracedCurve& curve : found.curves) {
+    if (curve.problem.kind != CurveKind::kFold) continue;
+    for (const CurveVertex& v : curve.vertices) {
+      worst_fold_b = std::max(worst_fold_b, std::abs(v.at.leaf.b) / std::pow(v.at.leaf.scale, 4));
+    }
+  }
+  std::printf("largest |b|/|J|^4 on a fold %.3g\n", worst_fold_b);
+  // b is linear in t across a fold and the vertices are at round-off: the
+  // Newton tolerance (1e-12, dimensionless) bounds it.
+  EXPECT_LE(worst_fold_b, 1e-12);
+
+  const GridCrossingCheck check = CheckGridCrossings(panel, xs, ys, found, options);
+  std::printf("crossings checked %d, worst deviation %.3g, at meetings of poles %d\n",
+              check.checked, check.worst, check.at_pole_collisions);
+  EXPECT_GT(check.checked, 0);  // else the check is empty
+}
+
+// The same check on panel (k) of the default atlas (μ = e3 at h = 1.5), where
+// the hanging rotation's b = 0 curves (y = 5/6 and x = 1.2y) are stability
+// candidates of their own, bisected with the solver's b. (Panel μ = e1 is not
+// checked so: its b = 0 lines x = 1.2 and y = 1.2 lie on grid lines, along
+// which no crossing is defined.)
+TEST(TracePanelCurves, DefaultStaudePanelCrossingsMatchABisectionAlongThem) {
+  const CurvePanel panel{.mu = Vec3::UnitZ(), .energy = 1.5};
+  const std::vector<double> xs = GridCentres(panel.x_min, panel.x_max, 30);
+  const std::vector<double> ys = GridCentres(panel.y_min, panel.y_max, 40);
+  const CurveOptions options;
+  const PanelCurves found = TracePanelCurves(panel, xs, ys, options);
+  int candidates = 0;
+  for (const TracedCurve& curve : found.curves) {
+    candidates += curve.problem.kind == CurveKind::kStabilityCandidate;
+  }
+  EXPECT_GE(candidates, 2);  // y = 5/6 and x = 1.2y
+  const GridCrossingCheck check = CheckGridCrossings(panel, xs, ys, found, options);
+  std::printf(
+      "curves %zu (stability %d), crossings checked %d, worst deviation %.3g, at "
+      "meetings of poles %d\n",
+      found.curves.size(), candidates, check.checked, check.worst, check.at_pole_collisions);
+  EXPECT_GT(check.checked, 0);  // else the check is empty
 }
 
 }  // namespace
