@@ -535,19 +535,13 @@ std::vector<PlacedText> DrawLegend(Drawing& drawing, const std::shared_ptr<const
           drawing.StrokeRect(swatch, 0.4f, kInk);
           break;
         case LegendEntry::Kind::kIntervalHatch:
-          drawing.FillRect(swatch, e.colour);
-          IntervalHatch(drawing, {{swatch.x, swatch.y},
-                                  {swatch.right(), swatch.y},
-                                  {swatch.right(), swatch.bottom()},
-                                  {swatch.x, swatch.bottom()}});
-          drawing.StrokeRect(swatch, 0.4f, kInk);
-          break;
         case LegendEntry::Kind::kBlowupHatch:
           drawing.FillRect(swatch, e.colour);
-          BlowupHatch(drawing, {{swatch.x, swatch.y},
-                                {swatch.right(), swatch.y},
-                                {swatch.right(), swatch.bottom()},
-                                {swatch.x, swatch.bottom()}});
+          (e.kind == LegendEntry::Kind::kIntervalHatch ? IntervalHatch : BlowupHatch)(
+              drawing, {{swatch.x, swatch.y},
+                        {swatch.right(), swatch.y},
+                        {swatch.right(), swatch.bottom()},
+                        {swatch.x, swatch.bottom()}});
           drawing.StrokeRect(swatch, 0.4f, kInk);
           break;
         case LegendEntry::Kind::kMarker:
@@ -698,8 +692,8 @@ class PanelPainter {
     drawing_.FillRect({0, 0, static_cast<float>(layout_.width), static_cast<float>(layout_.height)},
                       kWhite);
     DrawCells();
-    DrawStraddling();
-    DrawBlowups();
+    HatchCells([this](int i, int j) { return field_.IsHatched(i, j); }, IntervalHatch);
+    HatchCells([this](int i, int j) { return field_.IsBlowupHatched(i, j); }, BlowupHatch);
     if (options_.shade_nonphysical) DrawNonPhysical();
     DrawGuideLines();
     DrawOverlays();
@@ -930,31 +924,19 @@ class PanelPainter {
     drawing_.DrawImage(image, layout_.plot);
   }
 
-  // The physical cells whose interval spans the threshold, hatched cell by
-  // cell (the lines of neighbours join into one hatch); the non-physical
+  // The cells `marked` picks, hatched cell by cell with `hatch` (the lines of
+  // neighbours join into one hatch): those whose interval spans the
+  // threshold, and those resting on a blown-up slice; the non-physical
   // region has its own hatch.
-  void DrawStraddling() {
+  template <typename Marked>
+  void HatchCells(Marked marked, void (*hatch)(Drawing&, const std::vector<Point>&)) {
     const double dx = field_.dx(), dy = field_.dy();
     for (int j = 0; j < field_.ny; ++j) {
       for (int i = 0; i < field_.nx; ++i) {
-        if (!field_.IsHatched(i, j)) continue;
+        if (!marked(i, j)) continue;
         const Point a = layout_.DataToPoint(field_.x(i) - dx / 2, field_.y(j) + dy / 2);
         const Point b = layout_.DataToPoint(field_.x(i) + dx / 2, field_.y(j) - dy / 2);
-        IntervalHatch(drawing_, {{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}});
-      }
-    }
-  }
-
-  // The cells resting on a blown-up slice, hatched cell by cell like the
-  // straddling ones, in the blow-up hatch.
-  void DrawBlowups() {
-    const double dx = field_.dx(), dy = field_.dy();
-    for (int j = 0; j < field_.ny; ++j) {
-      for (int i = 0; i < field_.nx; ++i) {
-        if (!field_.IsBlowupHatched(i, j)) continue;
-        const Point a = layout_.DataToPoint(field_.x(i) - dx / 2, field_.y(j) + dy / 2);
-        const Point b = layout_.DataToPoint(field_.x(i) + dx / 2, field_.y(j) - dy / 2);
-        BlowupHatch(drawing_, {{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}});
+        hatch(drawing_, {{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}});
       }
     }
   }
